@@ -1,0 +1,69 @@
+cmake_minimum_required(VERSION 3.16)
+project(catlas VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(CATLAS_WERROR "Treat warnings as errors" OFF)
+option(CATLAS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(CATLAS_BUILD_TESTS "Build the test suite" ON)
+
+include(GNUInstallDirs)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CBC REQUIRED IMPORTED_TARGET cbc)
+find_package(Eigen3 3.3 REQUIRED CONFIG)
+find_package(nlohmann_json 3.2 REQUIRED CONFIG)
+find_package(yaml-cpp REQUIRED CONFIG)
+find_package(CLI11 2 REQUIRED CONFIG)
+
+set(catlas_warnings -Wall -Wextra -Wpedantic -Wshadow)
+if(CATLAS_WERROR)
+  list(APPEND catlas_warnings -Werror)
+endif()
+if(CATLAS_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+file(GLOB catlas_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
+add_library(catlas ${catlas_sources})
+add_library(catlas::catlas ALIAS catlas)
+target_include_directories(catlas PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_options(catlas PRIVATE ${catlas_warnings})
+target_link_libraries(catlas
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE PkgConfig::CBC yaml-cpp)
+set_target_properties(catlas PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+add_executable(catlas_cli apps/catlas.cpp)
+set_target_properties(catlas_cli PROPERTIES OUTPUT_NAME catlas)
+target_compile_options(catlas_cli PRIVATE ${catlas_warnings})
+target_link_libraries(catlas_cli PRIVATE catlas::catlas CLI11::CLI11)
+
+install(TARGETS catlas EXPORT catlasTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS catlas_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/catlas DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT catlasTargets NAMESPACE catlas:: FILE catlasTargets.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/catlas)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/catlasConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/catlasConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/catlas)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/catlasConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/catlasConfig.cmake
+  ${PROJECT_BINARY_DIR}/catlasConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/catlas)
+
+if(CATLAS_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,135 @@
+// The transition system Env = (Q, E, W, AP, L) of formulation.md section 1.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <unordered_map>
+#include <utility>
+#include <vector>
+
+#include "catlas/error.hpp"
+
+namespace catlas {
+
+/// A point in the plane (drawing only).
+struct Point {
+  double x = 0;
+  double y = 0;
+};
+
+/// A state q with its labels L(q) and optional geometry for drawing.
+struct State {
+  std::string id;
+  std::vector<std::string> labels;  ///< L(q), may be empty
+  std::optional<Point> xy;          ///< position (grid: column,row)
+  std::vector<Point> shape;         ///< polygon (LOMAP), may be empty
+};
+
+/// A directed edge e = (from, to) with travel time W(e) >= 1. A self-loop
+/// (from == to, weight 1) lets a robot wait at `from`.
+struct Edge {
+  int from = -1;
+  int to = -1;
+  int weight = 1;
+};
+
+/// Immutable transition system with adjacency indexes. States and edges are
+/// numbered densely from 0 in the order given.
+class Environment {
+ public:
+  Environment() = default;
+  /// Builds the indexes. Preconditions (checked): edge endpoints are valid
+  /// state indices, weights >= 1, state ids are unique.
+  Environment(std::vector<State> states, std::vector<Edge> edges)
+      : states_(std::move(states)), edges_(std::move(edges)) {
+    out_.resize(states_.size());
+    in_.resize(states_.size());
+    self_loop_.assign(states_.size(), -1);
+    for (int q = 0; q < num_states(); ++q) {
+      bool fresh = index_.emplace(states_[q].id, q).second;
+      CATLAS_CHECK(fresh, "duplicate state id " + states_[q].id);
+    }
+    for (int e = 0; e < num_edges(); ++e) {
+      const Edge& ed = edges_[e];
+      CATLAS_CHECK(ed.from >= 0 && ed.from < num_states() && ed.to >= 0 &&
+                       ed.to < num_states() && ed.weight >= 1,
+                   "bad edge");
+      out_[ed.from].push_back(e);
+      in_[ed.to].push_back(e);
+      if (ed.from == ed.to) self_loop_[ed.from] = e;
+      edge_index_.emplace(key(ed.from, ed.to), e);
+    }
+  }
+
+  int num_states() const { return static_cast<int>(states_.size()); }
+  int num_edges() const { return static_cast<int>(edges_.size()); }
+  const std::vector<State>& states() const { return states_; }
+  const std::vector<Edge>& edges() const { return edges_; }
+  const State& state(int q) const { return states_.at(q); }
+  const Edge& edge(int e) const { return edges_.at(e); }
+
+  /// Index of the state with this id, or -1.
+  int find_state(std::string_view id) const {
+    auto it = index_.find(std::string(id));
+    return it == index_.end() ? -1 : it->second;
+  }
+  /// Index of the edge (from, to), or -1 (the first one if several).
+  int find_edge(int from, int to) const {
+    auto it = edge_index_.find(key(from, to));
+    return it == edge_index_.end() ? -1 : it->second;
+  }
+  /// Edges leaving / entering q (self-loop included).
+  const std::vector<int>& out_edges(int q) const { return out_.at(q); }
+  const std::vector<int>& in_edges(int q) const { return in_.at(q); }
+  /// Index of the self-loop at q, or -1 (robots can wait only where >= 0).
+  int self_loop(int q) const { return self_loop_.at(q); }
+  bool has_label(int q, std::string_view label) const {
+    for (const auto& l : states_.at(q).labels)
+      if (l == label) return true;
+    return false;
+  }
+  /// L^{-1}(label): states carrying the label, ascending.
+  std::vector<int> states_with_label(std::string_view label) const {
+    std::vector<int> out;
+    for (int q = 0; q < num_states(); ++q)
+      if (has_label(q, label)) out.push_back(q);
+    return out;
+  }
+  /// Every label carried by some state, in order of first appearance.
+  std::vector<std::string> labels() const {
+    std::vector<std::string> out;
+    for (const auto& s : states_)
+      for (const auto& l : s.labels) {
+        bool seen = false;
+        for (const auto& o : out) seen = seen || o == l;
+        if (!seen) out.push_back(l);
+      }
+    return out;
+  }
+
+ private:
+  static long long key(int from, int to) {
+    return (static_cast<long long>(from) << 32) | static_cast<unsigned>(to);
+  }
+  std::vector<State> states_;
+  std::vector<Edge> edges_;
+  std::vector<std::vector<int>> out_;
+  std::vector<std::vector<int>> in_;
+  std::vector<int> self_loop_;
+  std::unordered_map<std::string, int> index_;
+  std::unordered_map<long long, int> edge_index_;
+};
+
+/// Shortest travel time (sum of weights) from any of `sources` to every
+/// state; -1 where unreachable. Dijkstra, O(E log Q).
+std::vector<int> shortest_times(const Environment& env,
+                                const std::vector<int>& sources);
+
+/// Hop distance ignoring direction and weights (a sensor sees across an edge
+/// both ways, formulation.md section 7), from `source`, up to `max_hops`;
+/// returns the states within `max_hops` (source included), ascending.
+std::vector<int> states_within_hops(const Environment& env, int source,
+                                    int max_hops);
+
+}  // namespace catlas

@@ -1,0 +1,134 @@
+// The CaTL language: an immutable std::variant AST, its parser, printer and
+// horizon (formulation.md sections 1, 2 and 6).
+#pragma once
+
+#include <memory>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <variant>
+#include <vector>
+
+namespace catlas {
+
+struct FormulaNode;
+/// Shared, immutable handle to a formula node.
+using Formula = std::shared_ptr<const FormulaNode>;
+
+/// Closed integer interval [a, b], 0 <= a <= b.
+struct Interval {
+  int a = 0;
+  int b = 0;
+  bool operator==(const Interval& o) const { return a == o.a && b == o.b; }
+};
+
+/// The constant `true`.
+struct TrueFormula {
+  bool operator==(const TrueFormula&) const { return true; }
+};
+
+/// A task T(d, π, cp, rs): for d+1 steps from its start every state labelled
+/// π hosts at least cp(c) robots with capability c, and at the start every
+/// such state holds at least rs(h) of resource h.
+struct Task {
+  int duration = 0;                                          ///< d >= 0
+  std::string label;                                         ///< π
+  std::vector<std::pair<std::string, int>> capabilities;     ///< cp, in text order
+  std::vector<std::pair<std::string, double>> resources;     ///< rs, in text order
+  int id = 0;  ///< position among the formula's tasks in text order, from 0
+  int line = 0;    ///< where the task starts in the formula text (1-based)
+  int column = 0;  ///< (positions are not compared by ==)
+  bool operator==(const Task& o) const {
+    return duration == o.duration && label == o.label &&
+           capabilities == o.capabilities && resources == o.resources &&
+           id == o.id;
+  }
+};
+
+/// n-ary conjunction (partial value: the mean of the operands).
+struct And {
+  std::vector<Formula> operands;
+  bool operator==(const And& o) const;
+};
+/// n-ary disjunction (partial value: the max of the operands).
+struct Or {
+  std::vector<Formula> operands;
+  bool operator==(const Or& o) const;
+};
+/// F[a,b] ψ (partial value: max over the window).
+struct Eventually {
+  Interval interval;
+  Formula operand;
+  bool operator==(const Eventually& o) const;
+};
+/// G[a,b] ψ (partial value: mean over the window).
+struct Always {
+  Interval interval;
+  Formula operand;
+  bool operator==(const Always& o) const;
+};
+/// ψ1 U[a,b] ψ2 (partial value: see formulation.md section 6).
+struct Until {
+  Interval interval;
+  Formula left;
+  Formula right;
+  bool operator==(const Until& o) const;
+};
+
+/// One node of the AST.
+struct FormulaNode {
+  std::variant<TrueFormula, Task, And, Or, Eventually, Always, Until> value;
+  bool operator==(const FormulaNode& o) const { return value == o.value; }
+};
+
+/// Deep structural equality (null == null).
+bool equal(const Formula& a, const Formula& b);
+
+inline bool And::operator==(const And& o) const {
+  if (operands.size() != o.operands.size()) return false;
+  for (size_t i = 0; i < operands.size(); ++i)
+    if (!equal(operands[i], o.operands[i])) return false;
+  return true;
+}
+inline bool Or::operator==(const Or& o) const {
+  if (operands.size() != o.operands.size()) return false;
+  for (size_t i = 0; i < operands.size(); ++i)
+    if (!equal(operands[i], o.operands[i])) return false;
+  return true;
+}
+inline bool Eventually::operator==(const Eventually& o) const {
+  return interval == o.interval && equal(operand, o.operand);
+}
+inline bool Always::operator==(const Always& o) const {
+  return interval == o.interval && equal(operand, o.operand);
+}
+inline bool Until::operator==(const Until& o) const {
+  return interval == o.interval && equal(left, o.left) && equal(right, o.right);
+}
+inline bool equal(const Formula& a, const Formula& b) {
+  if (!a || !b) return !a && !b;
+  return *a == *b;
+}
+
+/// Small constructors for building formulas in code.
+template <class T>
+Formula make_formula(T node) {
+  return std::make_shared<const FormulaNode>(FormulaNode{std::move(node)});
+}
+
+/// Parses CaTL text (grammar in README). Tasks are numbered in text order.
+/// Throws InputError with id "formula.syntax" (or "formula.interval",
+/// "formula.number") at `source:line:col` with the source line and a caret.
+Formula parse_formula(std::string_view text, const std::string& source = "spec");
+
+/// Prints a formula so that parse_formula(to_string(f)) is equal to f.
+/// Parenthesises every nested binary/n-ary operand; amounts printed exactly.
+std::string to_string(const Formula& f);
+
+/// Horizon bound(φ) of formulation.md section 2.
+int bound(const Formula& f);
+
+/// All tasks in id order.
+std::vector<const Task*> tasks(const Formula& f);
+
+}  // namespace catlas

@@ -1,0 +1,131 @@
+// A planning problem as read from a scenario JSON file (README: "Scenario
+// format"). Everything is resolved to dense indices and validated.
+#pragma once
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "catlas/environment.hpp"
+#include "catlas/formula.hpp"
+
+namespace catlas {
+
+/// A resource type h; divisible resources take real amounts, indivisible ones
+/// integer amounts.
+struct Resource {
+  std::string name;
+  bool divisible = true;
+};
+
+/// Storage capacity of one robot of a class: either one uniform budget shared
+/// by all resources (Σ_h carried ≤ uniform) or a per-resource bound.
+struct Capacity {
+  bool uniform = true;
+  double total = 0;                  ///< κ_g when uniform
+  std::vector<double> per_resource;  ///< κ_{g,h} when !uniform, by resource index
+  /// What one robot can carry of resource h alone.
+  double of(int h) const { return uniform ? total : per_resource.at(h); }
+};
+
+/// A class's sensor: per-resource noise σ_{g,h} (0 = exact) and radius ρ_g in
+/// hops (0 = only the state the robot stands on).
+struct Sensor {
+  std::vector<double> sigma;  ///< by resource index, default 0
+  int radius = 0;
+};
+
+/// A robot class g ⊆ C.
+struct RobotClass {
+  std::string name;
+  std::vector<std::string> capabilities;
+  Capacity capacity;
+  Sensor sensor;
+  bool has(const std::string& capability) const {
+    for (const auto& c : capabilities)
+      if (c == capability) return true;
+    return false;
+  }
+};
+
+/// One robot j (a scenario's `count` is expanded into several robots).
+struct Robot {
+  std::string id;  ///< "<class>.<n>", n counting from 1 within the class
+  int cls = 0;     ///< class index
+  int start = 0;   ///< initial state index
+};
+
+/// Prior of the per-(state, resource) Kalman filters and the weights α_h of
+/// the uncertainty map (formulation.md section 10).
+struct BeliefSettings {
+  double prior_mean = 0.0;
+  double prior_variance = 3.0;
+  std::vector<double> weights;  ///< α_h by resource index, default 1
+};
+
+/// The iterative loop (formulation.md section 11).
+struct LoopSettings {
+  double alpha = 1.0;         ///< α0
+  double decay = 0.8;         ///< α *= decay after every iteration
+  int max_iterations = 20;
+  int patience = 2;
+  double tolerance = 1e-6;    ///< ε
+  unsigned long long seed = 1;
+  double exploration_weight = 1.0;  ///< w in J_sat + w·α·J_exp
+};
+
+/// MILP solver settings.
+struct SolverSettings {
+  double time_limit_s = 60;
+  double mip_gap = 0.001;
+  int threads = 2;
+};
+
+/// A validated planning problem.
+struct Scenario {
+  std::string name;
+  std::string file;  ///< path it was read from ("" if built in code)
+  Environment env;
+  std::vector<Resource> resources;
+  std::vector<RobotClass> classes;
+  std::vector<Robot> robots;
+  Eigen::MatrixXd truth;       ///< R[h, q]: rows resources, cols states
+  std::string specification;   ///< the formula text
+  Formula formula;             ///< parsed specification
+  int horizon = 0;             ///< K = bound(formula)
+  BeliefSettings belief;
+  LoopSettings loop;
+  SolverSettings solver;
+
+  int find_resource(const std::string& name) const {
+    for (int h = 0; h < static_cast<int>(resources.size()); ++h)
+      if (resources[h].name == name) return h;
+    return -1;
+  }
+  int find_class(const std::string& name) const {
+    for (int g = 0; g < static_cast<int>(classes.size()); ++g)
+      if (classes[g].name == name) return g;
+    return -1;
+  }
+  int num_resources() const { return static_cast<int>(resources.size()); }
+  int num_classes() const { return static_cast<int>(classes.size()); }
+};
+
+/// Reads and validates a scenario file. Throws InputError listing every
+/// problem found (file, line/column or JSON path, what was expected).
+Scenario load_scenario(const std::string& path);
+
+/// Same, from JSON text; `file` names it in messages and anchors relative
+/// paths (a "lomap" environment file is relative to the scenario file).
+Scenario parse_scenario(const std::string& text, const std::string& file);
+
+/// Builds a scenario from parts (used by the sweep generator and tests);
+/// validates like the file reader.
+Scenario make_scenario(std::string name, Environment env,
+                       std::vector<Resource> resources,
+                       std::vector<RobotClass> classes,
+                       std::vector<Robot> robots, Eigen::MatrixXd truth,
+                       const std::string& specification);
+
+}  // namespace catlas

@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Installs every Debian package catlas needs to build, test and run.
+# Idempotent: does nothing (and prints nothing) when all packages are present.
+set -euo pipefail
+packages=(
+  build-essential cmake pkg-config git
+  coinor-libcbc-dev coinor-cbc
+  libeigen3-dev nlohmann-json3-dev catch2 libcli11-dev libyaml-cpp-dev
+  clang-format
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  echo "setup: installing ${missing[*]}"
+  SUDO=""
+  if [[ $(id -u) -ne 0 ]]; then SUDO="sudo"; fi
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update -qq
+  $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi

@@ -1,0 +1,59 @@
+#include "catlas/environment.hpp"
+
+#include <functional>
+#include <queue>
+#include <utility>
+
+namespace catlas {
+
+std::vector<int> shortest_times(const Environment& env,
+                                const std::vector<int>& sources) {
+  std::vector<int> dist(env.num_states(), -1);
+  using Item = std::pair<int, int>;  // (time, state)
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
+  for (int s : sources) {
+    dist.at(s) = 0;
+    queue.emplace(0, s);
+  }
+  while (!queue.empty()) {
+    auto [d, q] = queue.top();
+    queue.pop();
+    if (d > dist[q]) continue;
+    for (int e : env.out_edges(q)) {
+      const Edge& ed = env.edge(e);
+      int nd = d + ed.weight;
+      if (dist[ed.to] < 0 || nd < dist[ed.to]) {
+        dist[ed.to] = nd;
+        queue.emplace(nd, ed.to);
+      }
+    }
+  }
+  return dist;
+}
+
+std::vector<int> states_within_hops(const Environment& env, int source,
+                                    int max_hops) {
+  std::vector<int> hops(env.num_states(), -1);
+  std::vector<int> frontier{source};
+  hops.at(source) = 0;
+  for (int h = 1; h <= max_hops && !frontier.empty(); ++h) {
+    std::vector<int> next;
+    auto visit = [&](int q) {
+      if (hops[q] < 0) {
+        hops[q] = h;
+        next.push_back(q);
+      }
+    };
+    for (int q : frontier) {
+      for (int e : env.out_edges(q)) visit(env.edge(e).to);
+      for (int e : env.in_edges(q)) visit(env.edge(e).from);
+    }
+    frontier = std::move(next);
+  }
+  std::vector<int> out;
+  for (int q = 0; q < env.num_states(); ++q)
+    if (hops[q] >= 0) out.push_back(q);
+  return out;
+}
+
+}  // namespace catlas
