@@ -25,27 +25,39 @@ if(CATLAS_WERROR)
   list(APPEND catlas_warnings -Werror)
 endif()
 if(CATLAS_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # Everything (library, CLI, tests) is instrumented; libstdc++ assertions
+  # catch out-of-range operator[] on std containers as well.
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_compile_definitions(_GLIBCXX_ASSERTIONS)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# The library: every src/*.cpp.
 file(GLOB catlas_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
 add_library(catlas ${catlas_sources})
 add_library(catlas::catlas ALIAS catlas)
 target_include_directories(catlas PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(catlas PUBLIC cxx_std_17)
 target_compile_options(catlas PRIVATE ${catlas_warnings})
 target_link_libraries(catlas
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE PkgConfig::CBC yaml-cpp)
 set_target_properties(catlas PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-add_executable(catlas_cli apps/catlas.cpp)
+# The command-line tool: apps/catlas.cpp (main) and one apps/commands_*.cpp
+# per subcommand.
+file(GLOB catlas_cli_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/*.cpp)
+add_executable(catlas_cli ${catlas_cli_sources})
 set_target_properties(catlas_cli PROPERTIES OUTPUT_NAME catlas)
 target_compile_options(catlas_cli PRIVATE ${catlas_warnings})
+target_compile_definitions(catlas_cli PRIVATE
+  CATLAS_VERSION="${PROJECT_VERSION}")
 target_link_libraries(catlas_cli PRIVATE catlas::catlas CLI11::CLI11)
 
+# Installation and the CMake package (find_package(catlas) -> catlas::catlas).
 install(TARGETS catlas EXPORT catlasTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

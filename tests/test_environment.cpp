@@ -6,7 +6,10 @@ using namespace catlas;
 
 TEST_CASE("shortest times and hop neighbourhoods", "[environment]") {
   // q0 -> q1 (w2) -> q2 (w1); q2 -> q0 (w5)
-  Environment env({{"q0", {}, {}, {}}, {"q1", {"red"}, {}, {}}, {"q2", {}, {}, {}}, {"q3", {}, {}, {}}},
+  Environment env({{"q0", {}, {}, {}},
+                   {"q1", {"red"}, {}, {}},
+                   {"q2", {}, {}, {}},
+                   {"q3", {}, {}, {}}},
                   {{0, 1, 2}, {1, 2, 1}, {2, 0, 5}, {0, 0, 1}});
   auto d = shortest_times(env, {0});
   CHECK(d == std::vector<int>{0, 2, 3, -1});

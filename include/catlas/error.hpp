@@ -14,10 +14,11 @@ namespace catlas {
 /// Where in the user's input a problem was found. Every field is optional
 /// (empty string / 0 means "unknown").
 struct SourceLocation {
-  std::string file;       ///< file name as the user gave it (or "spec", "<string>")
-  int line = 0;           ///< 1-based line, 0 if unknown
-  int column = 0;         ///< 1-based column, 0 if unknown
-  std::string json_path;  ///< JSON pointer such as "/robots/2/start", empty if none
+  std::string file;  ///< file name as the user gave it (or "spec", "<string>")
+  int line = 0;      ///< 1-based line, 0 if unknown
+  int column = 0;    ///< 1-based column, 0 if unknown
+  std::string
+      json_path;  ///< JSON pointer such as "/robots/2/start", empty if none
 
   /// "file:line:col" / "file /json/path" / "file" as available.
   std::string to_string() const {
@@ -33,7 +34,7 @@ struct SourceLocation {
 
 /// One problem in the user's input.
 struct Diagnostic {
-  std::string id;           ///< stable identifier, e.g. "scenario.unknown_state"
+  std::string id;  ///< stable identifier, e.g. "scenario.unknown_state"
   SourceLocation location;  ///< where it was found
   std::string message;      ///< what was expected / what is wrong
   std::string context;      ///< optional extra lines (e.g. source line + caret)
@@ -95,8 +96,8 @@ namespace detail {
 }  // namespace catlas
 
 /// Programmer-error check: aborts with a message when `cond` is false.
-#define CATLAS_CHECK(cond, msg)                                          \
-  do {                                                                   \
-    if (!(cond)) ::catlas::detail::check_failed(#cond, __FILE__, __LINE__, \
-                                                (msg));                  \
+#define CATLAS_CHECK(cond, msg)                                         \
+  do {                                                                  \
+    if (!(cond))                                                        \
+      ::catlas::detail::check_failed(#cond, __FILE__, __LINE__, (msg)); \
   } while (0)

@@ -31,11 +31,11 @@ struct TrueFormula {
 /// π hosts at least cp(c) robots with capability c, and at the start every
 /// such state holds at least rs(h) of resource h.
 struct Task {
-  int duration = 0;                                          ///< d >= 0
-  std::string label;                                         ///< π
-  std::vector<std::pair<std::string, int>> capabilities;     ///< cp, in text order
-  std::vector<std::pair<std::string, double>> resources;     ///< rs, in text order
-  int id = 0;  ///< position among the formula's tasks in text order, from 0
+  int duration = 0;                                       ///< d >= 0
+  std::string label;                                      ///< π
+  std::vector<std::pair<std::string, int>> capabilities;  ///< cp, in text order
+  std::vector<std::pair<std::string, double>> resources;  ///< rs, in text order
+  int id = 0;      ///< position among the formula's tasks in text order, from 0
   int line = 0;    ///< where the task starts in the formula text (1-based)
   int column = 0;  ///< (positions are not compared by ==)
   bool operator==(const Task& o) const {
@@ -119,7 +119,8 @@ Formula make_formula(T node) {
 /// Parses CaTL text (grammar in README). Tasks are numbered in text order.
 /// Throws InputError with id "formula.syntax" (or "formula.interval",
 /// "formula.number") at `source:line:col` with the source line and a caret.
-Formula parse_formula(std::string_view text, const std::string& source = "spec");
+Formula parse_formula(std::string_view text,
+                      const std::string& source = "spec");
 
 /// Prints a formula so that parse_formula(to_string(f)) is equal to f.
 /// Parenthesises every nested binary/n-ary operand; amounts printed exactly.

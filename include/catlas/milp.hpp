@@ -30,8 +30,8 @@ struct Row {
   std::string name;
   double lo = -kInf;
   double hi = kInf;
-  std::vector<int> index;   ///< column indices (no duplicates)
-  std::vector<double> coef; ///< matching coefficients
+  std::vector<int> index;    ///< column indices (no duplicates)
+  std::vector<double> coef;  ///< matching coefficients
 };
 
 /// Linear term builder: duplicate columns are merged when added to a model.

@@ -14,9 +14,9 @@ namespace catlas {
 
 /// One reason a plan is infeasible.
 struct Violation {
-  std::string id;       ///< stable id, e.g. "monitor.no_edge", "monitor.capacity"
-  std::string robot;    ///< robot id, empty if not robot-specific
-  int t = -1;           ///< time step, -1 if not time-specific
+  std::string id;     ///< stable id, e.g. "monitor.no_edge", "monitor.capacity"
+  std::string robot;  ///< robot id, empty if not robot-specific
+  int t = -1;         ///< time step, -1 if not time-specific
   std::string message;
   std::string to_string() const;
 };

@@ -4,11 +4,10 @@
 #pragma once
 
 #include <map>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 namespace catlas {
 
@@ -55,9 +54,9 @@ struct Claim {
 /// A plan for one round.
 struct Plan {
   int horizon = 0;
-  std::string status;                 ///< solver status ("optimal", ...), may be empty
-  std::optional<double> satisfaction; ///< J_sat the planner reports
-  std::optional<double> exploration;  ///< J_exp the planner reports
+  std::string status;  ///< solver status ("optimal", ...), may be empty
+  std::optional<double> satisfaction;  ///< J_sat the planner reports
+  std::optional<double> exploration;   ///< J_exp the planner reports
   std::optional<double> objective;
   std::vector<RobotPlan> robots;
   std::vector<Claim> claims;

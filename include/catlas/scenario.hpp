@@ -23,8 +23,9 @@ struct Resource {
 /// by all resources (Σ_h carried ≤ uniform) or a per-resource bound.
 struct Capacity {
   bool uniform = true;
-  double total = 0;                  ///< κ_g when uniform
-  std::vector<double> per_resource;  ///< κ_{g,h} when !uniform, by resource index
+  double total = 0;  ///< κ_g when uniform
+  std::vector<double>
+      per_resource;  ///< κ_{g,h} when !uniform, by resource index
   /// What one robot can carry of resource h alone.
   double of(int h) const { return uniform ? total : per_resource.at(h); }
 };
@@ -66,11 +67,11 @@ struct BeliefSettings {
 
 /// The iterative loop (formulation.md section 11).
 struct LoopSettings {
-  double alpha = 1.0;         ///< α0
-  double decay = 0.8;         ///< α *= decay after every iteration
+  double alpha = 1.0;  ///< α0
+  double decay = 0.8;  ///< α *= decay after every iteration
   int max_iterations = 20;
   int patience = 2;
-  double tolerance = 1e-6;    ///< ε
+  double tolerance = 1e-6;  ///< ε
   unsigned long long seed = 1;
   double exploration_weight = 1.0;  ///< w in J_sat + w·α·J_exp
 };
@@ -90,22 +91,22 @@ struct Scenario {
   std::vector<Resource> resources;
   std::vector<RobotClass> classes;
   std::vector<Robot> robots;
-  Eigen::MatrixXd truth;       ///< R[h, q]: rows resources, cols states
-  std::string specification;   ///< the formula text
-  Formula formula;             ///< parsed specification
-  int horizon = 0;             ///< K = bound(formula)
+  Eigen::MatrixXd truth;      ///< R[h, q]: rows resources, cols states
+  std::string specification;  ///< the formula text
+  Formula formula;            ///< parsed specification
+  int horizon = 0;            ///< K = bound(formula)
   BeliefSettings belief;
   LoopSettings loop;
   SolverSettings solver;
 
-  int find_resource(const std::string& name) const {
+  int find_resource(const std::string& resource) const {
     for (int h = 0; h < static_cast<int>(resources.size()); ++h)
-      if (resources[h].name == name) return h;
+      if (resources[h].name == resource) return h;
     return -1;
   }
-  int find_class(const std::string& name) const {
+  int find_class(const std::string& cls) const {
     for (int g = 0; g < static_cast<int>(classes.size()); ++g)
-      if (classes[g].name == name) return g;
+      if (classes[g].name == cls) return g;
     return -1;
   }
   int num_resources() const { return static_cast<int>(resources.size()); }

@@ -29,8 +29,8 @@ struct SolverOptions {
   double time_limit_s = 60;  ///< wall-clock seconds
   double mip_gap = 1e-3;     ///< relative gap
   int threads = 1;
-  bool log = false;          ///< solver log to stderr
-  bool deterministic = true; ///< deterministic parallel mode when threads > 1
+  bool log = false;           ///< solver log to stderr
+  bool deterministic = true;  ///< deterministic parallel mode when threads > 1
   std::vector<double> mip_start;  ///< full assignment or empty
 };
 
@@ -40,7 +40,7 @@ struct SolveResult {
   double best_bound = 0;  ///< offset included
   double gap = 0;         ///< relative gap reported
   long long nodes = 0;
-  double seconds = 0;     ///< wall time of the solve
+  double seconds = 0;          ///< wall time of the solve
   std::vector<double> values;  ///< one per variable when has_solution
   std::string message;         ///< solver message on error
 };

@@ -1,0 +1,32 @@
+// Pieces shared by the subcommands of the catlas tool. Each subcommand lives
+// in its own apps/commands_<name>.cpp and is registered by one add_*_command
+// function; main (apps/catlas.cpp) runs the one chosen.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <string>
+
+namespace catlas::cli {
+
+// Exit codes of the tool.
+inline constexpr int kExitOk = 0;  // success (check: the plan is feasible)
+inline constexpr int kExitNo = 1;  // ran, answer is no (check: infeasible)
+inline constexpr int kExitBadInput = 2;  // bad command line or input file
+inline constexpr int kExitInternal = 4;  // a bug inside catlas
+
+// A registered subcommand and the action to run when it was chosen. The
+// action returns the exit code; it may throw (main reports the exception).
+struct Command {
+  CLI::App* app = nullptr;
+  std::function<int()> run;
+};
+
+Command add_validate_command(CLI::App& parent);
+Command add_check_command(CLI::App& parent);
+
+// The shortest decimal text (at most `max_digits` significant digits) that
+// reads back as `x`; integers print without exponent or decimal point.
+std::string format_number(double x, int max_digits = 17);
+
+}  // namespace catlas::cli

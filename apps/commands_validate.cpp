@@ -1,0 +1,133 @@
+// `catlas validate SCENARIO`: reads and checks a scenario, prints a summary.
+#include <algorithm>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "catlas/formula.hpp"
+#include "catlas/scenario.hpp"
+#include "cli.hpp"
+
+namespace catlas::cli {
+namespace {
+
+// "{a, b}" from names.
+std::string braced(const std::vector<std::string>& items) {
+  std::string out = "{";
+  for (size_t i = 0; i < items.size(); ++i) out += (i ? ", " : "") + items[i];
+  return out + "}";
+}
+
+// "{h1: 1.5, h2: 2}" from per-resource values.
+std::string per_resource(const Scenario& s, const std::vector<double>& values) {
+  std::vector<std::string> items;
+  for (int h = 0; h < s.num_resources(); ++h)
+    items.push_back(
+        s.resources[h].name + ": " +
+        format_number(h < static_cast<int>(values.size()) ? values[h] : 0.0));
+  return braced(items);
+}
+
+void print_environment(const Environment& env) {
+  int self_loops = 0;
+  int isolated = 0;
+  int min_weight = 0;
+  int max_weight = 0;
+  for (const Edge& e : env.edges()) {
+    self_loops += e.from == e.to;
+    min_weight = min_weight ? std::min(min_weight, e.weight) : e.weight;
+    max_weight = std::max(max_weight, e.weight);
+  }
+  for (int q = 0; q < env.num_states(); ++q)
+    isolated += env.out_edges(q).empty() && env.in_edges(q).empty();
+  std::cout << "states: " << env.num_states() << " (" << isolated
+            << " isolated)\n";
+  std::cout << "edges: " << env.num_edges() << " (" << self_loops
+            << " self-loops";
+  if (env.num_edges() > 0)
+    std::cout << ", weights " << min_weight << ".." << max_weight;
+  std::cout << ")\n";
+  std::vector<std::string> labels;
+  for (const auto& label : env.labels())
+    labels.push_back(label + ": " +
+                     std::to_string(env.states_with_label(label).size()));
+  std::cout << "labels: " << braced(labels) << " (states per label)\n";
+}
+
+void print_resources(const Scenario& s) {
+  std::cout << "resources:";
+  if (s.resources.empty()) std::cout << " none";
+  std::cout << "\n";
+  for (int h = 0; h < s.num_resources(); ++h)
+    std::cout << "  " << s.resources[h].name << ": "
+              << (s.resources[h].divisible ? "divisible" : "indivisible")
+              << ", truth total " << format_number(s.truth.row(h).sum())
+              << "\n";
+}
+
+void print_classes(const Scenario& s) {
+  std::cout << "classes:\n";
+  for (const RobotClass& g : s.classes) {
+    std::cout << "  " << g.name << ": capabilities " << braced(g.capabilities)
+              << ", capacity ";
+    if (g.capacity.uniform)
+      std::cout << format_number(g.capacity.total) << " (uniform)";
+    else
+      std::cout << per_resource(s, g.capacity.per_resource);
+    std::cout << ", sensor sigma " << per_resource(s, g.sensor.sigma)
+              << " radius " << g.sensor.radius << "\n";
+  }
+}
+
+// Robots grouped by class, then by start in order of first appearance.
+void print_robots(const Scenario& s) {
+  std::cout << "robots: " << s.robots.size() << "\n";
+  for (int g = 0; g < s.num_classes(); ++g) {
+    std::vector<std::pair<int, int>> starts;  // (state, count)
+    for (const Robot& r : s.robots) {
+      if (r.cls != g) continue;
+      auto it = std::find_if(starts.begin(), starts.end(),
+                             [&](const auto& p) { return p.first == r.start; });
+      if (it == starts.end())
+        starts.emplace_back(r.start, 1);
+      else
+        ++it->second;
+    }
+    if (starts.empty()) continue;
+    std::cout << "  " << s.classes[g].name << ":";
+    for (size_t i = 0; i < starts.size(); ++i)
+      std::cout << (i ? "," : "") << " " << starts[i].second << " at "
+                << s.env.state(starts[i].first).id;
+    std::cout << "\n";
+  }
+}
+
+int run_validate(const std::string& path) {
+  const Scenario s = load_scenario(path);
+  std::cout << "scenario: " << s.name << "\n";
+  print_environment(s.env);
+  print_resources(s);
+  print_classes(s);
+  print_robots(s);
+  std::cout << "formula: " << to_string(s.formula) << "\n";
+  std::cout << "tasks: " << tasks(s.formula).size() << "\n";
+  std::cout << "horizon: K = " << s.horizon << "\n";
+  std::cout << "valid: yes\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+Command add_validate_command(CLI::App& parent) {
+  auto* app = parent.add_subcommand(
+      "validate", "Read and check a scenario file and print a summary");
+  auto path = std::make_shared<std::string>();
+  app->add_option("SCENARIO", *path, "Scenario JSON file")
+      ->required()
+      ->check(CLI::ExistingFile);
+  return {app, [path] { return run_validate(*path); }};
+}
+
+}  // namespace catlas::cli

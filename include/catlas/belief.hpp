@@ -1,0 +1,54 @@
+// The planner's belief about the resources: one scalar Kalman filter per
+// (resource, state) and the uncertainty map Ω derived from its variances
+// (formulation.md sections 10 and 11).
+#pragma once
+
+#include <Eigen/Core>
+#include <map>
+#include <string>
+
+#include "catlas/scenario.hpp"
+
+namespace catlas {
+
+/// Gaussian belief R̃[h, q] ~ N(mean[h, q], variance[h, q]), independent per
+/// entry. Both matrices are H×Q: rows resources, columns states.
+struct Belief {
+  Eigen::MatrixXd mean;
+  Eigen::MatrixXd variance;
+};
+
+/// The prior: μ = scenario.belief.prior_mean and P = prior_variance for every
+/// (resource, state).
+Belief make_prior(const Scenario& scenario);
+
+/// One scalar Kalman update of entry (h, q) with measurement `z` of standard
+/// deviation `sigma` (no process noise): K = P/(P+σ²), μ += K(z − μ),
+/// P *= (1 − K). An exact measurement (σ = 0) sets μ = z and P = 0, also
+/// when P is already 0 (the measurement wins: there is no K to compute).
+/// With P = 0 and σ > 0, K = 0 and nothing changes. Preconditions
+/// (checked): σ >= 0, P >= 0, (h, q) in range.
+void kalman_update(Belief& belief, int h, int q, double z, double sigma);
+
+/// The uncertainty map Ω(q) = Σ_h α_h P[h,q] / Σ_q' Σ_h α_h P[h,q'], with
+/// α_h = scenario.belief.weights[h] (1 for every h when the weights are
+/// empty). When the denominator is 0 (nothing left to learn) Ω is uniform,
+/// 1/|Q|. Σ_q Ω(q) = 1 whenever |Q| > 0.
+Eigen::VectorXd uncertainty_map(const Scenario& scenario, const Belief& belief);
+
+/// The stocks B[h, q] a plan may rely on: the mean clamped at 0, rounded down
+/// to an integer for indivisible resources (an amount within 1e-6 of the
+/// next integer counts as that integer).
+Eigen::MatrixXd planning_stocks(const Scenario& scenario, const Belief& belief);
+
+/// Per resource name: the mean of |R[h,q] − μ[h,q]| over the states where
+/// the truth R[h,q] > 0 (0 when the resource lies nowhere).
+std::map<std::string, double> estimation_error(const Scenario& scenario,
+                                               const Belief& belief);
+
+/// Σ_{h,q} P[h,q], the total variance left.
+inline double uncertainty_total(const Belief& belief) {
+  return belief.variance.sum();
+}
+
+}  // namespace catlas

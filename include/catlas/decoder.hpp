@@ -1,0 +1,28 @@
+// Class-level MILP solution to one trajectory per robot (formulation.md
+// section 12).
+#pragma once
+
+#include <vector>
+
+#include "catlas/encoder.hpp"
+#include "catlas/plan.hpp"
+#include "catlas/scenario.hpp"
+
+namespace catlas {
+
+/// Decomposes the integer class flows x[e,g,k] into one timeline per robot
+/// (robots of a class are interchangeable: at every (q, k) the robots that
+/// are there take the departing edges in edge order, robots in id order),
+/// splits each edge's carried resources among the robots on it within each
+/// robot's capacity (indivisible amounts first, in whole units), and lists a
+/// claim for every resource-requesting task instance with positive credit.
+/// Throws InternalError if the flows do not decompose (a broken model).
+Plan decode(const Scenario& scenario, const Encoding& encoding,
+            const std::vector<double>& values);
+
+/// J_exp of a plan as section 7 counts it: Σ Ω(q) over the states q within
+/// ρ_g hops of a state occupied by a class-g robot at some k < K.
+double exploration_value(const Scenario& scenario, const Plan& plan,
+                         const Eigen::VectorXd& omega);
+
+}  // namespace catlas

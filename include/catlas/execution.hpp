@@ -1,0 +1,88 @@
+// Executing a plan against the ground truth, and what the robots observe
+// while doing so (formulation.md sections 9 and 10). Only this stage and the
+// scoring monitor ever look at scenario.truth.
+#pragma once
+
+#include <random>
+#include <vector>
+
+#include "catlas/belief.hpp"
+#include "catlas/monitor.hpp"
+#include "catlas/plan.hpp"
+#include "catlas/scenario.hpp"
+
+namespace catlas {
+
+/// One measurement z of resource `resource` at state `state` taken by a
+/// robot of class `cls`, with the class's noise σ_{g,h} = `sigma`.
+struct Observation {
+  int cls = 0;
+  int state = 0;
+  int resource = 0;
+  double value = 0;
+  double sigma = 0;
+};
+
+/// What really happened when a plan was executed.
+struct Execution {
+  /// The plan as executed: the same timelines; every carry holds what the
+  /// robot really took along; every claim (same order as the input plan's)
+  /// holds the credit really paid; stocks are the truth; status "executed";
+  /// satisfaction is the J_sat achieved on the truth.
+  Plan executed;
+  /// monitor_plan(scenario, executed, scenario.truth): feasible by
+  /// construction; its satisfaction is J_sat on the truth.
+  MonitorReport report;
+  /// States observed by at least one robot (union over classes), ascending.
+  std::vector<int> observed_states;
+};
+
+/// Simulates `plan` against the ground truth R = scenario.truth.
+///
+/// Robots follow their timelines. Stocks start at R and are replayed in time
+/// order; at each time k:
+///  1. predicates are evaluated on s[·,·,k] (arrivals at k included);
+///  2. the claims made at k are paid in task-id order (claim order among
+///     equal ids): an instance of a resource-requesting task counts
+///     c = min(claim clamped to [0,1], value of its predicates,
+///     min(1, min_{q∈region, h∈rs} rest[h,q]/rs(h))) and consumes c·rs(h)
+///     at every state of its region; a task without resources counts the
+///     value of its predicates (its executed claim is min(claim, value));
+///  3. departing robots, in scenario robot order and resource by resource,
+///     take min(planned amount, what truly remains at the state), rounded
+///     down to an integer for indivisible resources;
+///  4. what remains stays; the carried amounts arrive at k + W(e).
+/// The executed plan is then scored by the monitor.
+///
+/// Throws InternalError when the plan's trajectories are infeasible (the
+/// executor assumes a plan the monitor accepts), when a carry does not name
+/// a known edge and resources, or when the monitor rejects the executed plan.
+Execution execute_plan(const Scenario& scenario, const Plan& plan);
+
+/// The states a class-`cls` robot observes during `plan`: every state within
+/// the class's sensor radius ρ_g (hops ignoring edge direction,
+/// states_within_hops) of some state one of its robots occupies at some
+/// k = 0..K (timeline entries on an edge occupy no state), ascending. Note
+/// that the planner's J_exp counts only k < K (formulation.md section 7), so
+/// this set contains the one the planner aimed at. Throws InternalError for
+/// an unknown state or robot class in the plan.
+std::vector<int> observed_states(const Scenario& scenario, const Plan& plan,
+                                 int cls);
+
+/// One measurement per (class, observed state, resource) for this iteration:
+/// z = R[h,q] + σ_{g,h}·ε with ε ~ N(0, 1), and exactly z = 0 where
+/// R[h,q] = 0 (presence is perfect); Observation::sigma is σ_{g,h} in both
+/// cases. Draws happen in a fixed order (classes by index, states ascending,
+/// resources by index), one ε per measurement, drawn also when it is not
+/// used, so a given rng state always yields the same noise for the same
+/// (class, state, resource) sequence. std::normal_distribution's algorithm
+/// is implementation-defined: results are reproducible with one standard
+/// library (libstdc++ here), not across libraries.
+std::vector<Observation> observe(const Scenario& scenario, const Plan& executed,
+                                 std::mt19937_64& rng);
+
+/// Applies kalman_update for every observation, in order.
+void update_belief(Belief& belief,
+                   const std::vector<Observation>& observations);
+
+}  // namespace catlas

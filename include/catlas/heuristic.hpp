@@ -1,0 +1,26 @@
+// Constructive plans used as MIP starts (formulation.md section 13).
+#pragma once
+
+#include <Eigen/Core>
+
+#include "catlas/plan.hpp"
+#include "catlas/scenario.hpp"
+
+namespace catlas {
+
+/// Every robot waits at its start for the whole horizon. Robots whose start
+/// has no self-loop cannot wait: the result is then empty (no robots).
+Plan waiting_plan(const Scenario& scenario);
+
+/// Local search on exploration: every stretch in which a robot waits at one
+/// state (k0..k1) is replaced, one at a time, by a greedy walk that leaves the
+/// state and is back by k1 (or, for the final stretch, ends anywhere it can
+/// wait), heading each time for the state that adds the most uncertainty Ω
+/// per unit of travel time (states within the class's sensor radius of the
+/// walk count as observed). A change is kept only if the monitor, run on
+/// `stocks`, still finds the plan feasible with no less satisfaction.
+Plan improve_exploration(const Scenario& scenario, const Plan& plan,
+                         const Eigen::MatrixXd& stocks,
+                         const Eigen::VectorXd& omega);
+
+}  // namespace catlas

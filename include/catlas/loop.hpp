@@ -1,0 +1,93 @@
+// The iterative loop of the paper's Algorithm 1 (formulation.md section 11):
+// plan on the belief, execute, observe, update the belief, decay α.
+#pragma once
+
+#include <functional>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "catlas/belief.hpp"
+#include "catlas/execution.hpp"
+#include "catlas/planner.hpp"
+
+namespace catlas {
+
+/// What came back from executing one plan.
+struct ExecutionOutcome {
+  Plan executed;                          ///< what really happened
+  double satisfaction = 0;                ///< J_sat achieved (on the truth)
+  std::vector<Observation> observations;  ///< for the belief update
+  int states_observed = 0;
+};
+
+/// Executes a plan and reports observations. The simulator is one; a real
+/// robot team is another.
+using Executor =
+    std::function<ExecutionOutcome(const Plan& plan, int iteration)>;
+
+/// The simulator of formulation.md sections 9-10 as an Executor: executes
+/// against scenario.truth and draws observations from `rng` (which must
+/// outlive the executor).
+Executor simulator_executor(const Scenario& scenario, std::mt19937_64& rng);
+
+/// One iteration's figures.
+struct IterationRecord {
+  int iteration = 0;
+  double alpha = 0;
+  std::string status;
+  double satisfaction_planned = 0;
+  double satisfaction_executed = 0;
+  double exploration = 0;
+  std::map<std::string, double> estimation_error;  ///< after the update
+  double uncertainty_total = 0;                    ///< after the update
+  int states_observed = 0;
+  double solve_seconds = 0;
+  double build_seconds = 0;
+  int variables = 0;
+  int constraints = 0;
+  Plan plan;      ///< the plan of this round
+  Plan executed;  ///< what the executor reported
+};
+
+/// Loop settings (defaults from the scenario's `loop` and `solver`).
+struct LoopOptions {
+  PlannerOptions planner;  ///< encoder.alpha is overwritten each round
+  double alpha = 1.0;
+  double decay = 0.8;
+  int max_iterations = 20;
+  int patience = 2;
+  double tolerance = 1e-6;
+  bool oracle = false;  ///< finish with a round planned on the truth, α = 0
+  /// Polled between iterations; true stops the loop (Ctrl-C).
+  std::function<bool()> stop_requested;
+};
+LoopOptions loop_options(const Scenario& scenario);
+
+struct LoopResult {
+  std::vector<IterationRecord> iterations;
+  bool converged = false;
+  bool interrupted = false;
+  std::optional<double> oracle_satisfaction;
+  std::optional<Plan> oracle_plan;
+  Belief belief;  ///< final belief
+};
+
+/// Runs the loop. `observer` (may be empty) is called after every iteration.
+/// Stops at max_iterations, when stop_requested() is true, or when the
+/// planned satisfaction changed by less than `tolerance` for `patience`
+/// consecutive iterations and the executed satisfaction equals the planned one.
+LoopResult run_loop(
+    const Scenario& scenario, const LoopOptions& options,
+    const Executor& execute,
+    const std::function<void(const IterationRecord&)>& observer = {});
+
+/// The result file (README: "Result format"); timings included unless
+/// `with_timings` is false (for byte-comparisons).
+nlohmann::json to_json(const Scenario& scenario, unsigned long long seed,
+                       const LoopResult& result, bool with_timings = true);
+
+}  // namespace catlas

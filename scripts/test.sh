@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# Builds and tests catlas: the clang-format check, a Release build (build/)
+# and an ASan+UBSan build (build-asan/), both with warnings as errors, each
+# followed by its ctest run (unit tests, CLI golden tests, format check, and
+# in build/ the install test). Exits non-zero on the first failure.
+# Run `bash scripts/setup.sh` first (the README's test command does).
+# JOBS (default 2) sets the build and ctest parallelism.
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+jobs=${JOBS:-2}
+timings=()
+
+stage() {  # stage NAME COMMAND...: runs the command, records its wall time
+  local name=$1 start end
+  shift
+  echo "==> ${name}"
+  start=$(date +%s)
+  if ! "$@"; then
+    echo "==> FAILED: ${name}" >&2
+    exit 1
+  fi
+  end=$(date +%s)
+  timings+=("$(printf '%-24s %5ds' "${name}" $((end - start)))")
+}
+
+run_ctest() {  # run_ctest BUILD_DIR
+  ctest --test-dir "$1" --output-on-failure -j"${jobs}" --timeout 900
+}
+
+total_start=$(date +%s)
+stage "format check" bash scripts/check-format.sh
+
+stage "release configure" cmake -S . -B build -DCMAKE_BUILD_TYPE=Release \
+  -DCATLAS_WERROR=ON -DCATLAS_SANITIZE=OFF -DCATLAS_BUILD_TESTS=ON
+stage "release build" cmake --build build -j"${jobs}"
+stage "release ctest" run_ctest build
+
+stage "asan configure" cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug \
+  -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" \
+  -DCATLAS_WERROR=ON -DCATLAS_SANITIZE=ON -DCATLAS_BUILD_TESTS=ON
+stage "asan build" cmake --build build-asan -j"${jobs}"
+stage "asan ctest" run_ctest build-asan
+
+echo "==> all passed; wall times:"
+printf '  %s\n' "${timings[@]}"
+printf '  %-24s %5ds\n' "total" $(($(date +%s) - total_start))

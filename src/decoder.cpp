@@ -1,0 +1,184 @@
+#include "catlas/decoder.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <string>
+
+namespace catlas {
+namespace {
+
+constexpr double kTol = 1e-7;
+
+/// Snaps solver noise: values within 1e-9 of an integer become that integer.
+double clean(double v) {
+  double r = std::round(v);
+  return std::abs(v - r) < 1e-9 ? r : v;
+}
+
+}  // namespace
+
+Plan decode(const Scenario& sc, const Encoding& enc,
+            const std::vector<double>& values) {
+  const Environment& env = sc.env;
+  const int K = enc.horizon;
+  const int num_robots = static_cast<int>(sc.robots.size());
+  Plan plan;
+  plan.horizon = K;
+  plan.robots.resize(num_robots);
+  std::vector<int> arrival_state(num_robots);
+  for (int j = 0; j < num_robots; ++j) {
+    const Robot& r = sc.robots[j];
+    RobotPlan& rp = plan.robots[j];
+    rp.id = r.id;
+    rp.cls = sc.classes[r.cls].name;
+    rp.start = env.state(r.start).id;
+    rp.timeline.assign(K + 1, PlanStep{});
+    arrival_state[j] = r.start;
+  }
+  // free[k][q] = robots that are at q at time k, in id order.
+  std::vector<std::map<int, std::vector<int>>> free(K + 1);
+  for (int j = 0; j < num_robots; ++j) free[0][sc.robots[j].start].push_back(j);
+  // departures[(e,k)] = robots taking e at k.
+  std::map<std::pair<int, int>, std::vector<int>> departures;
+  for (int k = 0; k < K; ++k) {
+    for (auto& [q, robots] : free[k]) {
+      std::sort(robots.begin(), robots.end());
+      for (int e : env.out_edges(q)) {
+        const Edge& ed = env.edge(e);
+        for (int g = 0; g < sc.num_classes(); ++g) {
+          int var = enc.x[enc.x_index(e, g, k)];
+          if (var < 0) continue;
+          long m = std::lround(values.at(var));
+          // Take m robots of class g from the free list.
+          for (size_t i = 0; i < robots.size() && m > 0; ++i) {
+            int j = robots[i];
+            if (j < 0 || sc.robots[j].cls != g) continue;
+            robots[i] = -1;
+            --m;
+            plan.robots[j].timeline[k] = PlanStep::at(env.state(q).id);
+            for (int s = k + 1; s < k + ed.weight; ++s)
+              plan.robots[j].timeline[s] =
+                  PlanStep::edge(env.state(ed.from).id, env.state(ed.to).id);
+            free[k + ed.weight][ed.to].push_back(j);
+            departures[{e, k}].push_back(j);
+          }
+          if (m != 0)
+            throw InternalError("decode: flow of class " + sc.classes[g].name +
+                                " leaving " + env.state(q).id +
+                                " at k=" + std::to_string(k) +
+                                " exceeds the robots there");
+        }
+      }
+      for (int j : robots)
+        if (j >= 0)
+          throw InternalError("decode: robot " + sc.robots[j].id + " at " +
+                              env.state(q).id + " at k=" + std::to_string(k) +
+                              " has no departing flow");
+    }
+  }
+  for (auto& [q, robots] : free[K])
+    for (int j : robots)
+      plan.robots[j].timeline[K] = PlanStep::at(env.state(q).id);
+  for (int j = 0; j < num_robots; ++j)
+    for (int k = 0; k <= K; ++k)
+      if (plan.robots[j].timeline[k] == PlanStep{})
+        throw InternalError("decode: robot " + sc.robots[j].id +
+                            " has no position at k=" + std::to_string(k));
+
+  // Split carried resources among the robots on each edge.
+  std::map<std::pair<int, int>, std::vector<const Encoding::Flow*>> flows;
+  for (const auto& f : enc.flows)
+    if (values.at(f.var) > kTol) flows[{f.edge, f.k}].push_back(&f);
+  for (auto& [key, list] : flows) {
+    auto [e, k] = key;
+    const Edge& ed = env.edge(e);
+    const auto& robots = departures[{e, k}];
+    std::map<int, std::map<std::string, double>> load;  // robot -> amounts
+    std::map<int, double> budget;                       // uniform robots
+    for (int j : robots) {
+      int g = sc.robots[j].cls;
+      if (sc.classes[g].capacity.uniform)
+        budget[j] = effective_capacity(sc, g, 0);
+    }
+    // Indivisible resources first, so whole units fill whole capacities.
+    std::stable_sort(list.begin(), list.end(),
+                     [&](const auto* a, const auto* b) {
+                       return !sc.resources[a->resource].divisible &&
+                              sc.resources[b->resource].divisible;
+                     });
+    for (const auto* f : list) {
+      const int h = f->resource;
+      const bool whole = !sc.resources[h].divisible;
+      double left = whole ? std::round(values[f->var]) : clean(values[f->var]);
+      for (int j : robots) {
+        if (left <= kTol) break;
+        int g = sc.robots[j].cls;
+        const Capacity& cap = sc.classes[g].capacity;
+        if (cap.uniform != f->uniform_group) continue;
+        double room = cap.uniform ? budget[j] : effective_capacity(sc, g, h);
+        double take = std::min(left, room);
+        if (whole) take = std::floor(take + 1e-9);
+        if (take <= kTol) continue;
+        load[j][sc.resources[h].name] += take;
+        if (cap.uniform) budget[j] -= take;
+        left -= take;
+      }
+      if (left > 1e-6 * std::max(1.0, values[f->var]))
+        throw InternalError("decode: " + std::to_string(values[f->var]) +
+                            " of " + sc.resources[h].name + " on " +
+                            env.state(ed.from).id + ">" + env.state(ed.to).id +
+                            " at k=" + std::to_string(k) +
+                            " exceeds the robots' capacity");
+    }
+    for (auto& [j, amounts] : load) {
+      for (auto& [name, a] : amounts) a = clean(a);
+      plan.robots[j].carry.push_back(
+          Carry{k, env.state(ed.from).id, env.state(ed.to).id, amounts});
+    }
+  }
+  for (auto& rp : plan.robots)
+    std::sort(rp.carry.begin(), rp.carry.end(),
+              [](const Carry& a, const Carry& b) { return a.t < b.t; });
+
+  // Claims of resource-requesting task instances.
+  auto all_tasks = tasks(sc.formula);
+  for (const auto& inst : enc.instances) {
+    if (all_tasks.at(inst.task)->resources.empty()) continue;
+    double z = clean(value_of(inst.value, values));
+    if (z > kTol)
+      plan.claims.push_back(Claim{inst.task, inst.t, std::min(1.0, z)});
+  }
+  std::sort(plan.claims.begin(), plan.claims.end(),
+            [](const Claim& a, const Claim& b) {
+              return std::tie(a.task, a.t) < std::tie(b.task, b.t);
+            });
+  for (int h = 0; h < sc.num_resources(); ++h)
+    for (int q = 0; q < env.num_states(); ++q)
+      if (enc.stocks(h, q) != 0)
+        plan.stocks[sc.resources[h].name][env.state(q).id] = enc.stocks(h, q);
+  return plan;
+}
+
+double exploration_value(const Scenario& sc, const Plan& plan,
+                         const Eigen::VectorXd& omega) {
+  const Environment& env = sc.env;
+  std::vector<char> seen(env.num_states(), 0);
+  for (const auto& rp : plan.robots) {
+    int g = sc.find_class(rp.cls);
+    CATLAS_CHECK(g >= 0, "unknown class " + rp.cls);
+    for (int k = 0; k + 1 < static_cast<int>(rp.timeline.size()); ++k) {
+      if (rp.timeline[k].on_edge()) continue;
+      int q = env.find_state(rp.timeline[k].state);
+      CATLAS_CHECK(q >= 0, "unknown state " + rp.timeline[k].state);
+      for (int o : states_within_hops(env, q, sc.classes[g].sensor.radius))
+        seen[o] = 1;
+    }
+  }
+  double total = 0;
+  for (int q = 0; q < env.num_states(); ++q)
+    if (seen[q]) total += omega(q);
+  return total;
+}
+
+}  // namespace catlas

@@ -1,0 +1,239 @@
+#include "catlas/heuristic.hpp"
+
+#include <algorithm>
+#include <functional>
+#include <limits>
+#include <queue>
+
+#include "catlas/decoder.hpp"
+#include "catlas/monitor.hpp"
+
+namespace catlas {
+namespace {
+
+constexpr int kUnreachable = std::numeric_limits<int>::max() / 4;
+
+/// All-pairs shortest travel times with first hops for path recovery.
+struct Distances {
+  int n = 0;
+  std::vector<int> time;  ///< time[u·n+v]
+  std::vector<int> next;  ///< first edge of a shortest u→v path
+  int at(int u, int v) const { return time[u * n + v]; }
+};
+
+Distances all_pairs(const Environment& env) {
+  Distances d;
+  d.n = env.num_states();
+  d.time.assign(d.n * d.n, kUnreachable);
+  d.next.assign(d.n * d.n, -1);
+  for (int src = 0; src < d.n; ++src) {
+    // Dijkstra; record for each v the first edge of the path from src.
+    using Item = std::pair<int, int>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
+    d.time[src * d.n + src] = 0;
+    queue.emplace(0, src);
+    while (!queue.empty()) {
+      auto [t, u] = queue.top();
+      queue.pop();
+      if (t > d.time[src * d.n + u]) continue;
+      for (int e : env.out_edges(u)) {
+        const Edge& ed = env.edge(e);
+        int nt = t + ed.weight;
+        if (nt < d.time[src * d.n + ed.to]) {
+          d.time[src * d.n + ed.to] = nt;
+          d.next[src * d.n + ed.to] = u == src ? e : d.next[src * d.n + u];
+          queue.emplace(nt, ed.to);
+        }
+      }
+    }
+  }
+  return d;
+}
+
+class Explorer {
+ public:
+  Explorer(const Scenario& sc, const Eigen::MatrixXd& stocks,
+           const Eigen::VectorXd& omega)
+      : sc_(sc),
+        env_(sc.env),
+        stocks_(stocks),
+        omega_(omega),
+        K_(sc.horizon),
+        dist_(all_pairs(sc.env)) {
+    wait_dist_.assign(env_.num_states(), kUnreachable);
+    for (int v = 0; v < env_.num_states(); ++v)
+      for (int w = 0; w < env_.num_states(); ++w)
+        if (env_.self_loop(w) >= 0)
+          wait_dist_[v] = std::min(wait_dist_[v], dist_.at(v, w));
+    sight_.resize(sc.num_classes());
+    for (int g = 0; g < sc.num_classes(); ++g)
+      for (int q = 0; q < env_.num_states(); ++q)
+        sight_[g].push_back(
+            states_within_hops(env_, q, sc.classes[g].sensor.radius));
+  }
+
+  Plan run(Plan plan) {
+    MonitorReport base = monitor_plan(sc_, plan, stocks_);
+    if (!base.feasible) return plan;
+    double satisfaction = base.satisfaction;
+    double explored = exploration_value(sc_, plan, omega_);
+    for (size_t j = 0; j < plan.robots.size(); ++j) {
+      for (auto [k0, k1] : idle_stretches(plan.robots[j])) {
+        Plan trial = plan;
+        if (!excursion(trial, j, k0, k1)) continue;
+        double e = exploration_value(sc_, trial, omega_);
+        if (e <= explored + 1e-12) continue;
+        MonitorReport r = monitor_plan(sc_, trial, stocks_);
+        if (!r.feasible || r.satisfaction < satisfaction - 1e-9) continue;
+        plan = std::move(trial);
+        explored = e;
+      }
+    }
+    return plan;
+  }
+
+ private:
+  int state_at(const RobotPlan& rp, int k) const {
+    return rp.timeline[k].on_edge() ? -1
+                                    : env_.find_state(rp.timeline[k].state);
+  }
+
+  /// Maximal [k0, k1] with the robot at one state throughout, k1 > k0 + 1.
+  std::vector<std::pair<int, int>> idle_stretches(const RobotPlan& rp) const {
+    std::vector<std::pair<int, int>> out;
+    int k = 0;
+    while (k <= K_) {
+      int q = state_at(rp, k);
+      int end = k;
+      while (q >= 0 && end + 1 <= K_ && state_at(rp, end + 1) == q) ++end;
+      if (q >= 0 && end - k >= 2) out.emplace_back(k, end);
+      k = end + 1;
+    }
+    // Longest first: they leave the most room.
+    std::stable_sort(out.begin(), out.end(), [](auto a, auto b) {
+      return a.second - a.first > b.second - b.first;
+    });
+    return out;
+  }
+
+  /// States observed by the plan without robot j's steps in [k0, k1).
+  std::vector<char> observed_without(const Plan& plan, size_t j, int k0,
+                                     int k1) const {
+    std::vector<char> seen(env_.num_states(), 0);
+    for (size_t i = 0; i < plan.robots.size(); ++i) {
+      const RobotPlan& rp = plan.robots[i];
+      int g = sc_.find_class(rp.cls);
+      for (int k = 0; k < K_; ++k) {
+        if (i == j && k >= k0 && k < k1) continue;
+        int q = state_at(rp, k);
+        if (q >= 0)
+          for (int o : sight_[g][q]) seen[o] = 1;
+      }
+    }
+    return seen;
+  }
+
+  /// Replaces robot j's wait at q over [k0, k1] by a greedy walk.
+  bool excursion(Plan& plan, size_t j, int k0, int k1) const {
+    RobotPlan& rp = plan.robots[j];
+    const int g = sc_.find_class(rp.cls);
+    const int home = state_at(rp, k0);
+    const bool open = k1 == K_;
+    std::vector<char> seen = observed_without(plan, j, k0, k1);
+    for (int o : sight_[g][home]) seen[o] = 1;
+    std::vector<int> path_states{home};
+    std::vector<int> path_edges;
+    int at = home, t = k0;
+    while (true) {
+      int best = -1;
+      double best_ratio = 0;
+      for (int v = 0; v < env_.num_states(); ++v) {
+        int d = dist_.at(at, v);
+        if (v == at || d >= kUnreachable) continue;
+        int back = open ? wait_dist_[v] : dist_.at(v, home);
+        if (back >= kUnreachable || t + d + back > k1) continue;
+        // Gain along the shortest path to v.
+        double gain = 0;
+        std::vector<char> local = seen;
+        for (int u = at; u != v;) {
+          int e = dist_.next[u * dist_.n + v];
+          u = env_.edge(e).to;
+          for (int o : sight_[g][u])
+            if (!local[o]) gain += omega_(o), local[o] = 1;
+        }
+        double ratio = gain / d;
+        if (gain > 1e-12 && ratio > best_ratio + 1e-12)
+          best_ratio = ratio, best = v;
+      }
+      if (best < 0) break;
+      go(at, best, t, path_states, path_edges, seen, g);
+    }
+    int target = home;
+    if (open) {  // end at the nearest state where the robot can wait
+      int best_wait = kUnreachable;
+      for (int w = 0; w < env_.num_states(); ++w)
+        if (env_.self_loop(w) >= 0 && dist_.at(at, w) < best_wait)
+          best_wait = dist_.at(at, w), target = w;
+    }
+    if (target != at) go(at, target, t, path_states, path_edges, seen, g);
+    if (path_edges.empty() || t > k1) return false;
+    // Write the walk into the timeline, then wait at the end until k1.
+    int k = k0;
+    for (size_t i = 0; i < path_edges.size(); ++i) {
+      const Edge& ed = env_.edge(path_edges[i]);
+      rp.timeline[k] = PlanStep::at(env_.state(ed.from).id);
+      for (int s = 1; s < ed.weight; ++s)
+        rp.timeline[k + s] =
+            PlanStep::edge(env_.state(ed.from).id, env_.state(ed.to).id);
+      k += ed.weight;
+    }
+    for (; k <= k1; ++k) rp.timeline[k] = PlanStep::at(env_.state(target).id);
+    return true;
+  }
+
+  void go(int& at, int v, int& t, std::vector<int>& states,
+          std::vector<int>& edges, std::vector<char>& seen, int g) const {
+    while (at != v) {
+      int e = dist_.next[at * dist_.n + v];
+      edges.push_back(e);
+      t += env_.edge(e).weight;
+      at = env_.edge(e).to;
+      states.push_back(at);
+      for (int o : sight_[g][at]) seen[o] = 1;
+    }
+  }
+
+  const Scenario& sc_;
+  const Environment& env_;
+  const Eigen::MatrixXd& stocks_;
+  const Eigen::VectorXd& omega_;
+  const int K_;
+  Distances dist_;
+  std::vector<int> wait_dist_;
+  std::vector<std::vector<std::vector<int>>> sight_;
+};
+
+}  // namespace
+
+Plan waiting_plan(const Scenario& sc) {
+  Plan plan;
+  plan.horizon = sc.horizon;
+  for (const Robot& r : sc.robots) {
+    if (sc.env.self_loop(r.start) < 0) return Plan{};
+    RobotPlan rp;
+    rp.id = r.id;
+    rp.cls = sc.classes[r.cls].name;
+    rp.start = sc.env.state(r.start).id;
+    rp.timeline.assign(sc.horizon + 1, PlanStep::at(rp.start));
+    plan.robots.push_back(std::move(rp));
+  }
+  return plan;
+}
+
+Plan improve_exploration(const Scenario& scenario, const Plan& plan,
+                         const Eigen::MatrixXd& stocks,
+                         const Eigen::VectorXd& omega) {
+  return Explorer(scenario, stocks, omega).run(plan);
+}
+
+}  // namespace catlas

@@ -1,0 +1,136 @@
+#include "catlas/loop.hpp"
+
+#include <cmath>
+
+namespace catlas {
+
+Executor simulator_executor(const Scenario& scenario, std::mt19937_64& rng) {
+  return [&scenario, &rng](const Plan& plan, int) {
+    Execution ex = execute_plan(scenario, plan);
+    ExecutionOutcome out;
+    out.satisfaction = ex.report.satisfaction;
+    out.observations = observe(scenario, ex.executed, rng);
+    out.states_observed = static_cast<int>(ex.observed_states.size());
+    out.executed = std::move(ex.executed);
+    return out;
+  };
+}
+
+LoopOptions loop_options(const Scenario& sc) {
+  LoopOptions o;
+  o.alpha = sc.loop.alpha;
+  o.decay = sc.loop.decay;
+  o.max_iterations = sc.loop.max_iterations;
+  o.patience = sc.loop.patience;
+  o.tolerance = sc.loop.tolerance;
+  o.planner.encoder.exploration_weight = sc.loop.exploration_weight;
+  o.planner.solver.time_limit_s = sc.solver.time_limit_s;
+  o.planner.solver.mip_gap = sc.solver.mip_gap;
+  o.planner.solver.threads = sc.solver.threads;
+  return o;
+}
+
+LoopResult run_loop(
+    const Scenario& sc, const LoopOptions& options, const Executor& execute,
+    const std::function<void(const IterationRecord&)>& observer) {
+  LoopResult result;
+  result.belief = make_prior(sc);
+  double alpha = options.alpha;
+  int stable = 0;
+  for (int i = 0; i < options.max_iterations; ++i) {
+    if (options.stop_requested && options.stop_requested()) {
+      result.interrupted = true;
+      break;
+    }
+    PlannerOptions po = options.planner;
+    po.encoder.alpha = alpha;
+    Eigen::MatrixXd stocks = planning_stocks(sc, result.belief);
+    Eigen::VectorXd omega = uncertainty_map(sc, result.belief);
+    PlanningResult planned = plan_round(sc, stocks, omega, po);
+    IterationRecord rec;
+    rec.iteration = i;
+    rec.alpha = alpha;
+    rec.status = to_string(planned.solve.status);
+    rec.build_seconds = planned.build_seconds;
+    rec.solve_seconds = planned.solve_seconds;
+    rec.variables = planned.variables;
+    rec.constraints = planned.rows;
+    if (!has_solution(planned.solve.status)) {
+      // No plan this round: nothing is executed or observed.
+      rec.estimation_error = estimation_error(sc, result.belief);
+      rec.uncertainty_total = uncertainty_total(result.belief);
+      result.iterations.push_back(rec);
+      if (observer) observer(result.iterations.back());
+      break;
+    }
+    rec.satisfaction_planned = planned.satisfaction;
+    rec.exploration = planned.exploration;
+    ExecutionOutcome outcome = execute(planned.plan, i);
+    rec.satisfaction_executed = outcome.satisfaction;
+    rec.states_observed = outcome.states_observed;
+    update_belief(result.belief, outcome.observations);
+    rec.estimation_error = estimation_error(sc, result.belief);
+    rec.uncertainty_total = uncertainty_total(result.belief);
+    rec.plan = std::move(planned.plan);
+    rec.executed = std::move(outcome.executed);
+    if (!result.iterations.empty()) {
+      double change = std::abs(rec.satisfaction_planned -
+                               result.iterations.back().satisfaction_planned);
+      stable = change < options.tolerance ? stable + 1 : 0;
+    }
+    bool executed_as_planned =
+        std::abs(rec.satisfaction_executed - rec.satisfaction_planned) < 1e-6;
+    result.iterations.push_back(std::move(rec));
+    if (observer) observer(result.iterations.back());
+    alpha *= options.decay;
+    if (stable >= options.patience && executed_as_planned) {
+      result.converged = true;
+      break;
+    }
+  }
+  if (options.oracle && !result.interrupted) {
+    PlannerOptions po = options.planner;
+    po.encoder.alpha = 0;
+    PlanningResult oracle = plan_round(sc, sc.truth, uniform_omega(sc), po);
+    if (has_solution(oracle.solve.status)) {
+      result.oracle_satisfaction = oracle.satisfaction;
+      result.oracle_plan = std::move(oracle.plan);
+    }
+  }
+  return result;
+}
+
+nlohmann::json to_json(const Scenario& sc, unsigned long long seed,
+                       const LoopResult& result, bool with_timings) {
+  nlohmann::json iterations = nlohmann::json::array();
+  for (const auto& r : result.iterations) {
+    nlohmann::json it = {
+        {"iteration", r.iteration},
+        {"alpha", r.alpha},
+        {"status", r.status},
+        {"satisfaction_planned", r.satisfaction_planned},
+        {"satisfaction_executed", r.satisfaction_executed},
+        {"exploration", r.exploration},
+        {"estimation_error", r.estimation_error},
+        {"uncertainty_total", r.uncertainty_total},
+        {"states_observed", r.states_observed},
+        {"variables", r.variables},
+        {"constraints", r.constraints},
+    };
+    if (with_timings) {
+      it["solve_seconds"] = r.solve_seconds;
+      it["build_seconds"] = r.build_seconds;
+    }
+    iterations.push_back(std::move(it));
+  }
+  nlohmann::json out = {{"scenario", sc.name},
+                        {"seed", seed},
+                        {"converged", result.converged},
+                        {"interrupted", result.interrupted},
+                        {"iterations", std::move(iterations)}};
+  if (result.oracle_satisfaction)
+    out["oracle"] = {{"satisfaction", *result.oracle_satisfaction}};
+  return out;
+}
+
+}  // namespace catlas

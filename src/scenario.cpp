@@ -1,0 +1,1140 @@
+// Scenario files: JSON reading, validation (collecting every problem) and
+// robot expansion. The format is documented in docs/scenario-format.md.
+#include "catlas/scenario.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <unordered_map>
+
+#include "catlas/lomap.hpp"
+
+namespace catlas {
+namespace {
+
+using Json = nlohmann::ordered_json;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr long long kMaxInt = std::numeric_limits<int>::max();
+constexpr long long kMaxGridCells = 1000000;
+constexpr long long kMaxCount = 100000;
+
+// Optimal string alignment distance: insertions, deletions, substitutions
+// and adjacent transpositions each cost 1.
+int edit_distance(std::string_view a, std::string_view b) {
+  std::vector<std::vector<int>> d(a.size() + 1,
+                                  std::vector<int>(b.size() + 1, 0));
+  for (size_t i = 0; i <= a.size(); ++i) d[i][0] = static_cast<int>(i);
+  for (size_t j = 0; j <= b.size(); ++j) d[0][j] = static_cast<int>(j);
+  for (size_t i = 1; i <= a.size(); ++i)
+    for (size_t j = 1; j <= b.size(); ++j) {
+      int cost = a[i - 1] == b[j - 1] ? 0 : 1;
+      d[i][j] =
+          std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
+        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+    }
+  return d[a.size()][b.size()];
+}
+
+// "; did you mean 'x'?" naming the closest candidate (first on ties), or ""
+// when there is none.
+std::string did_you_mean(std::string_view name,
+                         const std::vector<std::string>& candidates) {
+  const std::string* best = nullptr;
+  int best_distance = 0;
+  for (const auto& c : candidates) {
+    int d = edit_distance(name, c);
+    if (!best || d < best_distance) {
+      best = &c;
+      best_distance = d;
+    }
+  }
+  return best ? "; did you mean '" + *best + "'?" : "";
+}
+
+std::string quote(const std::string& s) { return "'" + s + "'"; }
+
+// JSON pointer of a member / an element.
+std::string key_path(const std::string& path, std::string_view key) {
+  std::string out = path + "/";
+  for (char ch : key) {
+    if (ch == '~')
+      out += "~0";
+    else if (ch == '/')
+      out += "~1";
+    else
+      out += ch;
+  }
+  return out;
+}
+std::string index_path(const std::string& path, size_t index) {
+  return path + "/" + std::to_string(index);
+}
+
+// "a number 2.5", "an object", ... for "got ..." in messages.
+std::string describe(const Json& j) {
+  std::string type = j.type_name();
+  if (j.is_null()) return "null";
+  std::string article = (type == "object" || type == "array") ? "an " : "a ";
+  if (j.is_structured()) return article + type;
+  return article + type + " " + j.dump();
+}
+
+// Collects the diagnostics of one scenario.
+struct Reader {
+  std::string file;
+  std::vector<Diagnostic> diagnostics;
+
+  void error(std::string id, std::string path, std::string message) {
+    diagnostics.push_back(
+        Diagnostic{std::move(id),
+                   SourceLocation{file, 0, 0, std::move(path)},
+                   std::move(message),
+                   {}});
+  }
+  void type_error(const std::string& path, const std::string& expected,
+                  const Json& j) {
+    error("scenario.type", path,
+          "expected " + expected + ", got " + describe(j));
+  }
+  size_t count() const { return diagnostics.size(); }
+};
+
+// ---------------------------------------------------------------------------
+// Typed value readers: each reports what it expected and returns nullopt on
+// failure.
+
+std::optional<std::string> read_string(Reader& r, const Json& j,
+                                       const std::string& path) {
+  if (!j.is_string()) {
+    r.type_error(path, "a string", j);
+    return std::nullopt;
+  }
+  return j.get<std::string>();
+}
+
+std::optional<std::string> read_name(Reader& r, const Json& j,
+                                     const std::string& path) {
+  auto s = read_string(r, j, path);
+  if (s && s->empty()) {
+    r.error("scenario.empty_name", path, "expected a non-empty name");
+    return std::nullopt;
+  }
+  return s;
+}
+
+std::optional<bool> read_bool(Reader& r, const Json& j,
+                              const std::string& path) {
+  if (!j.is_boolean()) {
+    r.type_error(path, "a boolean", j);
+    return std::nullopt;
+  }
+  return j.get<bool>();
+}
+
+// Allowed range of a number.
+struct Bound {
+  double lo = -kInf;
+  double hi = kInf;
+  bool lo_open = false;
+  std::string text() const {
+    auto num = [](double v) {
+      std::ostringstream os;
+      os << v;
+      return os.str();
+    };
+    if (hi < kInf) return "between " + num(lo) + " and " + num(hi);
+    return (lo_open ? "> " : ">= ") + num(lo);
+  }
+  bool contains(double v) const {
+    return (lo_open ? v > lo : v >= lo) && v <= hi;
+  }
+};
+
+std::optional<double> read_number(Reader& r, const Json& j,
+                                  const std::string& path, Bound bound = {},
+                                  const std::string& id = "scenario.range") {
+  if (!j.is_number() || !std::isfinite(j.get<double>())) {
+    r.type_error(path, "a number", j);
+    return std::nullopt;
+  }
+  double v = j.get<double>();
+  if (!bound.contains(v)) {
+    r.error(id, path,
+            "expected a number " + bound.text() + ", got " + j.dump());
+    return std::nullopt;
+  }
+  return v;
+}
+
+// The value of an integral JSON number (2 and 2.0 alike), else nullopt.
+std::optional<long long> integral(const Json& j) {
+  if (!j.is_number()) return std::nullopt;
+  double v = j.get<double>();
+  if (v != std::floor(v) || std::fabs(v) > 9e15) return std::nullopt;
+  return static_cast<long long>(v);
+}
+
+std::optional<int> read_integer(Reader& r, const Json& j,
+                                const std::string& path, long long lo,
+                                long long hi = kMaxInt,
+                                const std::string& id = "scenario.range",
+                                const std::string& noun = "an integer") {
+  if (!j.is_number()) {
+    r.type_error(path, "an integer", j);
+    return std::nullopt;
+  }
+  auto v = integral(j);
+  if (!v || *v < lo || *v > hi) {
+    std::string range = hi == kMaxInt ? ">= " + std::to_string(lo)
+                                      : "between " + std::to_string(lo) +
+                                            " and " + std::to_string(hi);
+    r.error(id, path, "expected " + noun + " " + range + ", got " + j.dump());
+    return std::nullopt;
+  }
+  return static_cast<int>(*v);
+}
+
+std::optional<Point> read_point(Reader& r, const Json& j,
+                                const std::string& path) {
+  if (!j.is_array() || j.size() != 2 || !j[0].is_number() ||
+      !j[1].is_number()) {
+    r.type_error(path, "a point [x, y]", j);
+    return std::nullopt;
+  }
+  return Point{j[0].get<double>(), j[1].get<double>()};
+}
+
+// One member of a JSON object: its key, whether it is required, and what to
+// do with its value (called with the value and its path).
+struct Field {
+  std::string key;
+  bool required = false;
+  std::function<void(const Json&, const std::string&)> read;
+};
+
+// Checks that `j` is an object with no unknown and no missing keys, then
+// reads the present members in the order of `fields`.
+bool read_object(Reader& r, const Json& j, const std::string& path,
+                 const std::vector<Field>& fields) {
+  if (!j.is_object()) {
+    r.type_error(path, "an object", j);
+    return false;
+  }
+  std::vector<std::string> keys;
+  for (const auto& f : fields) keys.push_back(f.key);
+  for (const auto& item : j.items())
+    if (std::find(keys.begin(), keys.end(), item.key()) == keys.end())
+      r.error(
+          "scenario.unknown_key", key_path(path, item.key()),
+          "unknown key " + quote(item.key()) + did_you_mean(item.key(), keys));
+  for (const auto& f : fields) {
+    auto it = j.find(f.key);
+    if (it == j.end()) {
+      if (f.required)
+        r.error("scenario.missing_key", path,
+                "missing required key " + quote(f.key));
+      continue;
+    }
+    f.read(*it, key_path(path, f.key));
+  }
+  return true;
+}
+
+void read_array(
+    Reader& r, const Json& j, const std::string& path,
+    const std::function<void(const Json&, const std::string&)>& each) {
+  if (!j.is_array()) {
+    r.type_error(path, "an array", j);
+    return;
+  }
+  for (size_t i = 0; i < j.size(); ++i) each(j[i], index_path(path, i));
+}
+
+// Remembers where each name was first declared; reports duplicates as
+// "scenario.duplicate_<kind>".
+class UniqueNames {
+ public:
+  explicit UniqueNames(std::string kind) : kind_(std::move(kind)) {}
+  bool add(Reader& r, const std::string& name, const std::string& path) {
+    auto [it, fresh] = first_.emplace(name, path);
+    if (!fresh)
+      r.error("scenario.duplicate_" + kind_, path,
+              "duplicate " + kind_ + " " + quote(name) + " (first at " +
+                  it->second + ")");
+    return fresh;
+  }
+
+ private:
+  std::string kind_;
+  std::unordered_map<std::string, std::string> first_;
+};
+
+// A list of distinct non-empty names ("labels", "capabilities").
+std::vector<std::string> read_name_list(Reader& r, const Json& j,
+                                        const std::string& path,
+                                        const std::string& kind) {
+  std::vector<std::string> out;
+  UniqueNames unique(kind);
+  read_array(r, j, path, [&](const Json& item, const std::string& p) {
+    if (auto name = read_name(r, item, p))
+      if (unique.add(r, *name, p)) out.push_back(*name);
+  });
+  return out;
+}
+
+// Index of `name` in `names`, or -1 after reporting "scenario.unknown_<kind>".
+int resolve(Reader& r, const std::string& name, const std::string& path,
+            const std::vector<std::string>& names, const std::string& kind) {
+  auto it = std::find(names.begin(), names.end(), name);
+  if (it != names.end()) return static_cast<int>(it - names.begin());
+  r.error("scenario.unknown_" + kind, path,
+          "unknown " + kind + " " + quote(name) + did_you_mean(name, names));
+  return -1;
+}
+
+// Names a later section may refer to; `known` is false when the section that
+// declares them failed (then references are not checked, to avoid cascades).
+struct NameSet {
+  std::vector<std::string> names;
+  bool known = false;
+};
+
+int resolve_json(Reader& r, const Json& j, const std::string& path,
+                 const NameSet& set, const std::string& kind) {
+  auto name = read_name(r, j, path);
+  if (!name || !set.known) return -1;
+  return resolve(r, *name, path, set.names, kind);
+}
+
+// ---------------------------------------------------------------------------
+// Environment.
+
+// States and edges given one by one; `ids` gets the state ids.
+std::optional<Environment> read_explicit(Reader& r, const Json& states_json,
+                                         const std::string& states_path,
+                                         const Json& edges_json,
+                                         const std::string& edges_path,
+                                         NameSet& ids) {
+  size_t before = r.count();
+  std::vector<State> states;
+  ids = NameSet{{}, true};
+  UniqueNames unique_states("state");
+  read_array(
+      r, states_json, states_path, [&](const Json& j, const std::string& path) {
+        State s;
+        std::optional<std::string> id;
+        bool fresh = false;
+        read_object(r, j, path,
+                    {{"id", true,
+                      [&](const Json& v, const std::string& p) {
+                        id = read_name(r, v, p);
+                        fresh = id && unique_states.add(r, *id, p);
+                      }},
+                     {"labels", false,
+                      [&](const Json& v, const std::string& p) {
+                        s.labels = read_name_list(r, v, p, "label");
+                      }},
+                     {"xy", false,
+                      [&](const Json& v, const std::string& p) {
+                        s.xy = read_point(r, v, p);
+                      }},
+                     {"shape", false, [&](const Json& v, const std::string& p) {
+                        read_array(r, v, p,
+                                   [&](const Json& pt, const std::string& pp) {
+                                     if (auto point = read_point(r, pt, pp))
+                                       s.shape.push_back(*point);
+                                   });
+                      }}});
+        if (!id) ids.known = false;
+        if (!fresh) return;
+        s.id = *id;
+        states.push_back(s);
+        ids.names.push_back(s.id);
+      });
+
+  std::vector<Edge> edges;
+  std::map<std::pair<int, int>, std::string> first_edge;
+  read_array(
+      r, edges_json, edges_path, [&](const Json& j, const std::string& path) {
+        Edge e{-1, -1, 0};
+        read_object(r, j, path,
+                    {{"from", true,
+                      [&](const Json& v, const std::string& p) {
+                        e.from = resolve_json(r, v, p, ids, "state");
+                      }},
+                     {"to", true,
+                      [&](const Json& v, const std::string& p) {
+                        e.to = resolve_json(r, v, p, ids, "state");
+                      }},
+                     {"weight", true, [&](const Json& v, const std::string& p) {
+                        e.weight =
+                            read_integer(r, v, p, 1, kMaxInt, "scenario.weight",
+                                         "an integer weight")
+                                .value_or(0);
+                      }}});
+        if (e.from < 0 || e.to < 0 || e.weight < 1) return;
+        if (e.from == e.to && e.weight != 1)
+          r.error("scenario.self_loop", key_path(path, "weight"),
+                  "a self-loop (waiting at " + quote(ids.names[e.from]) +
+                      ") must have weight 1, got " + std::to_string(e.weight));
+        auto [it, fresh] =
+            first_edge.emplace(std::make_pair(e.from, e.to), path);
+        if (!fresh)
+          r.error("scenario.duplicate_edge", path,
+                  "duplicate edge " + quote(ids.names[e.from]) + " -> " +
+                      quote(ids.names[e.to]) + " (first at " + it->second +
+                      ")");
+        edges.push_back(e);
+      });
+  if (r.count() != before) return std::nullopt;
+  return Environment(std::move(states), std::move(edges));
+}
+
+struct Cell {
+  int row = 0;
+  int col = 0;
+};
+
+std::optional<Environment> read_grid(Reader& r, const Json& j,
+                                     const std::string& path) {
+  size_t before = r.count();
+  std::optional<int> rows, cols;
+  int weight = 1;
+  bool wait = true;
+  std::vector<std::optional<Cell>> blocked;  // nullopt: malformed
+  std::vector<std::pair<std::string, std::vector<Cell>>> labels;
+
+  // A cell [row, column] inside the grid (checked when the size is valid).
+  auto read_cell = [&](const Json& v,
+                       const std::string& p) -> std::optional<Cell> {
+    std::optional<long long> row, col;
+    if (v.is_array() && v.size() == 2) {
+      row = integral(v[0]);
+      col = integral(v[1]);
+    }
+    if (!row || !col) {
+      r.type_error(p, "a cell [row, column] of integers", v);
+      return std::nullopt;
+    }
+    if (rows && cols &&
+        (*row < 0 || *row >= *rows || *col < 0 || *col >= *cols)) {
+      r.error("scenario.grid_cell", p,
+              "cell " + v.dump() + " is outside the " + std::to_string(*rows) +
+                  " x " + std::to_string(*cols) + " grid (rows 0.." +
+                  std::to_string(*rows - 1) + ", columns 0.." +
+                  std::to_string(*cols - 1) + ")");
+      return std::nullopt;
+    }
+    return Cell{static_cast<int>(*row), static_cast<int>(*col)};
+  };
+  auto size_field = [&](const char* key, std::optional<int>& target) {
+    return Field{key, true, [&](const Json& v, const std::string& p) {
+                   target = read_integer(r, v, p, 1, kMaxGridCells,
+                                         "scenario.grid_size");
+                 }};
+  };
+  if (!read_object(
+          r, j, path,
+          {size_field("rows", rows),
+           size_field("cols", cols),
+           {"weight", false,
+            [&](const Json& v, const std::string& p) {
+              weight = read_integer(r, v, p, 1, kMaxInt, "scenario.weight",
+                                    "an integer weight")
+                           .value_or(1);
+            }},
+           {"wait", false,
+            [&](const Json& v, const std::string& p) {
+              wait = read_bool(r, v, p).value_or(true);
+            }},
+           {"blocked", false,
+            [&](const Json& v, const std::string& p) {
+              read_array(r, v, p, [&](const Json& c, const std::string& cp) {
+                blocked.push_back(read_cell(c, cp));
+              });
+            }},
+           {"labels", false, [&](const Json& v, const std::string& p) {
+              if (!v.is_object()) return r.type_error(p, "an object", v);
+              for (const auto& item : v.items()) {
+                std::string lp = key_path(p, item.key());
+                if (item.key().empty())
+                  r.error("scenario.empty_name", lp,
+                          "expected a non-empty label");
+                std::vector<Cell> cells;
+                read_array(r, item.value(), lp,
+                           [&](const Json& c, const std::string& cp) {
+                             if (auto cell = read_cell(c, cp)) {
+                               bool is_blocked = false;
+                               for (const auto& b : blocked)
+                                 is_blocked =
+                                     is_blocked || (b && b->row == cell->row &&
+                                                    b->col == cell->col);
+                               if (is_blocked)
+                                 r.error("scenario.grid_cell", cp,
+                                         "cell " + c.dump() +
+                                             " is blocked, so it is not a "
+                                             "state and cannot carry a label");
+                               else
+                                 cells.push_back(*cell);
+                             }
+                           });
+                labels.emplace_back(item.key(), cells);
+              }
+            }}}))
+    return std::nullopt;
+  if (rows && cols && static_cast<long long>(*rows) * *cols > kMaxGridCells)
+    r.error("scenario.grid_size", path,
+            "a grid has at most " + std::to_string(kMaxGridCells) +
+                " cells, got " + std::to_string(*rows) + " x " +
+                std::to_string(*cols));
+  if (r.count() != before) return std::nullopt;
+
+  const int R = *rows, C = *cols;
+  std::vector<int> index(static_cast<size_t>(R) * C, 0);
+  for (const auto& b : blocked) index[b->row * C + b->col] = -1;
+  std::vector<State> states;
+  for (int row = 0; row < R; ++row)
+    for (int col = 0; col < C; ++col) {
+      if (index[row * C + col] < 0) continue;
+      index[row * C + col] = static_cast<int>(states.size());
+      State s;
+      s.id = "r" + std::to_string(row) + "c" + std::to_string(col);
+      s.xy = Point{static_cast<double>(col), static_cast<double>(row)};
+      for (const auto& [label, cells] : labels)
+        for (const auto& c : cells)
+          if (c.row == row && c.col == col &&
+              std::find(s.labels.begin(), s.labels.end(), label) ==
+                  s.labels.end())
+            s.labels.push_back(label);
+      states.push_back(std::move(s));
+    }
+  // Out-edges of each state in increasing order of the target: below, left,
+  // the self-loop, right, above.
+  std::vector<Edge> edges;
+  for (int row = 0; row < R; ++row)
+    for (int col = 0; col < C; ++col) {
+      int from = index[row * C + col];
+      if (from < 0) continue;
+      const int dr[] = {-1, 0, 0, 0, 1}, dc[] = {0, -1, 0, 1, 0};
+      for (int k = 0; k < 5; ++k) {
+        int r2 = row + dr[k], c2 = col + dc[k];
+        bool self = k == 2;
+        if (r2 < 0 || r2 >= R || c2 < 0 || c2 >= C || (self && !wait)) continue;
+        int to = index[r2 * C + c2];
+        if (to >= 0) edges.push_back(Edge{from, to, self ? 1 : weight});
+      }
+    }
+  return Environment(std::move(states), std::move(edges));
+}
+
+std::optional<Environment> read_lomap_reference(Reader& r, const Json& j,
+                                                const std::string& path) {
+  auto given = read_name(r, j, path);
+  if (!given) return std::nullopt;
+  std::filesystem::path resolved(*given);
+  if (resolved.is_relative())
+    resolved = std::filesystem::path(r.file).parent_path() / resolved;
+  try {
+    return load_lomap(resolved.string());
+  } catch (const InputError& e) {
+    for (Diagnostic d : e.diagnostics()) {
+      if (d.id == "io.read")
+        d = Diagnostic{"io.read",
+                       SourceLocation{r.file, 0, 0, path},
+                       "cannot read LOMAP file " + quote(*given) +
+                           " (looked for " + resolved.string() + ")",
+                       {}};
+      r.diagnostics.push_back(std::move(d));
+    }
+    return std::nullopt;
+  }
+}
+
+// The environment, and in `names` its state ids (also when only the edges
+// are wrong, so that references to states can still be checked).
+std::optional<Environment> read_environment(Reader& r, const Json& j,
+                                            const std::string& path,
+                                            NameSet& names) {
+  const Json *states = nullptr, *edges = nullptr, *lomap = nullptr,
+             *grid = nullptr;
+  auto keep = [](const Json*& target) {
+    return [&target](const Json& v, const std::string&) { target = &v; };
+  };
+  size_t before = r.count();
+  if (!read_object(r, j, path,
+                   {{"states", false, keep(states)},
+                    {"edges", false, keep(edges)},
+                    {"lomap", false, keep(lomap)},
+                    {"grid", false, keep(grid)}}))
+    return std::nullopt;
+  int kinds = (states || edges) + (lomap != nullptr) + (grid != nullptr);
+  if (kinds != 1) {
+    r.error("scenario.environment", path,
+            "expected exactly one of 'states' with 'edges', 'lomap' or 'grid'");
+    return std::nullopt;
+  }
+  if (r.count() != before) return std::nullopt;
+  if (!states != !edges) {
+    r.error("scenario.missing_key", path,
+            std::string("missing required key ") +
+                (states ? "'edges'" : "'states'"));
+    return std::nullopt;
+  }
+  if (states)
+    return read_explicit(r, *states, key_path(path, "states"), *edges,
+                         key_path(path, "edges"), names);
+  auto env = lomap ? read_lomap_reference(r, *lomap, key_path(path, "lomap"))
+                   : read_grid(r, *grid, key_path(path, "grid"));
+  if (env) {
+    names = NameSet{{}, true};
+    for (const auto& st : env->states()) names.names.push_back(st.id);
+  }
+  return env;
+}
+
+// ---------------------------------------------------------------------------
+// The rest of the document.
+
+// A number for every resource: one uniform number, or an object
+// {resource: value} where missing resources get `missing`.
+std::optional<std::vector<double>> read_per_resource(Reader& r, const Json& j,
+                                                     const std::string& path,
+                                                     const NameSet& res,
+                                                     double missing,
+                                                     Bound bound) {
+  size_t n = res.names.size();
+  if (j.is_number()) {
+    auto v = read_number(r, j, path, bound);
+    return v ? std::optional(std::vector<double>(n, *v)) : std::nullopt;
+  }
+  if (!j.is_object()) {
+    r.type_error(path, "a number or an object {resource: number}", j);
+    return std::nullopt;
+  }
+  std::vector<double> out(n, missing);
+  for (const auto& item : j.items()) {
+    std::string p = key_path(path, item.key());
+    auto v = read_number(r, item.value(), p, bound);
+    if (!res.known) continue;
+    int h = resolve(r, item.key(), p, res.names, "resource");
+    if (h >= 0 && v) out[h] = *v;
+  }
+  return out;
+}
+
+struct RobotEntry {
+  int cls = -1;
+  int start = -1;
+  int count = 1;
+};
+
+struct Document {
+  Scenario s;
+  bool env_ok = false;  // s.env holds the valid environment
+  NameSet states, resources, classes;
+};
+
+void read_resources(Reader& r, Document& d, const Json& j,
+                    const std::string& path) {
+  UniqueNames unique("resource");
+  d.resources.known = true;
+  read_array(r, j, path, [&](const Json& item, const std::string& p) {
+    Resource res;
+    std::optional<std::string> name;
+    bool fresh = false;
+    read_object(r, item, p,
+                {{"name", true,
+                  [&](const Json& v, const std::string& vp) {
+                    name = read_name(r, v, vp);
+                    fresh = name && unique.add(r, *name, vp);
+                  }},
+                 {"divisible", true, [&](const Json& v, const std::string& vp) {
+                    res.divisible = read_bool(r, v, vp).value_or(true);
+                  }}});
+    if (!name) d.resources.known = false;
+    if (!fresh) return;
+    res.name = *name;
+    d.s.resources.push_back(res);
+    d.resources.names.push_back(res.name);
+  });
+}
+
+void read_classes(Reader& r, Document& d, const Json& j,
+                  const std::string& path) {
+  const size_t H = d.resources.names.size();
+  UniqueNames unique("class");
+  d.classes.known = true;
+  read_array(r, j, path, [&](const Json& item, const std::string& p) {
+    RobotClass g;
+    g.sensor.sigma.assign(H, 0.0);
+    std::optional<std::string> name;
+    bool fresh = false;
+    read_object(
+        r, item, p,
+        {{"name", true,
+          [&](const Json& v, const std::string& vp) {
+            name = read_name(r, v, vp);
+            fresh = name && unique.add(r, *name, vp);
+          }},
+         {"capabilities", true,
+          [&](const Json& v, const std::string& vp) {
+            g.capabilities = read_name_list(r, v, vp, "capability");
+          }},
+         {"capacity", true,
+          [&](const Json& v, const std::string& vp) {
+            if (v.is_number()) {
+              g.capacity.total = read_number(r, v, vp, {0}).value_or(0);
+            } else if (auto per =
+                           read_per_resource(r, v, vp, d.resources, 0, {0})) {
+              g.capacity.uniform = false;
+              g.capacity.per_resource = *per;
+            }
+          }},
+         {"sensor", false, [&](const Json& v, const std::string& vp) {
+            read_object(
+                r, v, vp,
+                {{"sigma", false,
+                  [&](const Json& s, const std::string& sp) {
+                    if (auto sigma =
+                            read_per_resource(r, s, sp, d.resources, 0, {0}))
+                      g.sensor.sigma = *sigma;
+                  }},
+                 {"radius", false, [&](const Json& s, const std::string& sp) {
+                    g.sensor.radius = read_integer(r, s, sp, 0).value_or(0);
+                  }}});
+          }}});
+    if (!name) d.classes.known = false;
+    if (!fresh) return;
+    g.name = *name;
+    d.s.classes.push_back(g);
+    d.classes.names.push_back(g.name);
+  });
+}
+
+void read_robots(Reader& r, Document& d, const Json& j,
+                 const std::string& path) {
+  std::vector<RobotEntry> entries;
+  read_array(r, j, path, [&](const Json& item, const std::string& p) {
+    RobotEntry e;
+    read_object(
+        r, item, p,
+        {{"class", true,
+          [&](const Json& v, const std::string& vp) {
+            e.cls = resolve_json(r, v, vp, d.classes, "class");
+          }},
+         {"start", true,
+          [&](const Json& v, const std::string& vp) {
+            e.start = resolve_json(r, v, vp, d.states, "state");
+            if (e.start >= 0 && d.env_ok && d.s.env.out_edges(e.start).empty())
+              r.error("scenario.stuck_start", vp,
+                      "state " + quote(d.states.names[e.start]) +
+                          " has no outgoing edge (not even a self-loop), so a "
+                          "robot cannot start there");
+          }},
+         {"count", false, [&](const Json& v, const std::string& vp) {
+            e.count = read_integer(r, v, vp, 1, kMaxCount, "scenario.count",
+                                   "an integer count")
+                          .value_or(0);
+          }}});
+    entries.push_back(e);
+  });
+  std::vector<int> numbered(d.s.classes.size(), 0);
+  for (const auto& e : entries) {
+    if (e.cls < 0 || e.start < 0) continue;
+    for (int n = 0; n < e.count; ++n)
+      d.s.robots.push_back(Robot{
+          d.s.classes[e.cls].name + "." + std::to_string(++numbered[e.cls]),
+          e.cls, e.start});
+  }
+}
+
+void read_truth(Reader& r, Document& d, const Json& j,
+                const std::string& path) {
+  if (!j.is_object()) return r.type_error(path, "an object", j);
+  for (const auto& res : j.items()) {
+    std::string rp = key_path(path, res.key());
+    int h = d.resources.known
+                ? resolve(r, res.key(), rp, d.resources.names, "resource")
+                : -1;
+    if (!res.value().is_object()) {
+      r.type_error(rp, "an object {state: amount}", res.value());
+      continue;
+    }
+    for (const auto& at : res.value().items()) {
+      std::string ap = key_path(rp, at.key());
+      auto amount = read_number(r, at.value(), ap);
+      int q = d.states.known ? resolve(r, at.key(), ap, d.states.names, "state")
+                             : -1;
+      if (!amount) continue;
+      if (*amount < 0) {
+        r.error("scenario.truth_amount", ap,
+                "expected an amount >= 0, got " + at.value().dump());
+      } else if (h >= 0 && !d.s.resources[h].divisible &&
+                 *amount != std::floor(*amount)) {
+        r.error("scenario.truth_amount", ap,
+                "resource " + quote(res.key()) +
+                    " is indivisible: expected a whole amount, got " +
+                    at.value().dump());
+      } else if (h >= 0 && q >= 0) {
+        d.s.truth(h, q) = *amount;
+      }
+    }
+  }
+}
+
+// Parses the specification and checks that its labels, capabilities and
+// resources exist.
+void read_specification(Reader& r, Document& d, const Json& j,
+                        const std::string& path) {
+  auto text = read_string(r, j, path);
+  if (!text) return;
+  d.s.specification = *text;
+  try {
+    d.s.formula = parse_formula(*text, r.file);
+  } catch (const InputError& e) {
+    for (Diagnostic diag : e.diagnostics()) {
+      diag.location.file = r.file;
+      diag.location.json_path = path;
+      r.diagnostics.push_back(std::move(diag));
+    }
+    return;
+  }
+  d.s.horizon = bound(d.s.formula);
+  std::vector<std::string> labels = d.s.env.labels(), capabilities;
+  for (const auto& g : d.s.classes)
+    for (const auto& c : g.capabilities)
+      if (std::find(capabilities.begin(), capabilities.end(), c) ==
+          capabilities.end())
+        capabilities.push_back(c);
+  for (const Task* task : tasks(d.s.formula)) {
+    auto report = [&](const std::string& kind, const std::string& name,
+                      const std::string& problem,
+                      const std::vector<std::string>& valid) {
+      r.diagnostics.push_back(Diagnostic{
+          "scenario.unknown_" + kind,
+          SourceLocation{r.file, task->line, task->column, path},
+          kind + " " + quote(name) + " " + problem + did_you_mean(name, valid),
+          {}});
+    };
+    if (d.env_ok &&
+        std::find(labels.begin(), labels.end(), task->label) == labels.end())
+      report("label", task->label, "is carried by no state", labels);
+    if (d.classes.known)
+      for (const auto& [c, n] : task->capabilities)
+        if (std::find(capabilities.begin(), capabilities.end(), c) ==
+            capabilities.end())
+          report("capability", c, "belongs to no class", capabilities);
+    if (d.resources.known)
+      for (const auto& [h, amount] : task->resources)
+        if (d.s.find_resource(h) < 0)
+          report("resource", h, "is not declared", d.resources.names);
+  }
+}
+
+void read_belief(Reader& r, Document& d, const Json& j,
+                 const std::string& path) {
+  BeliefSettings& b = d.s.belief;
+  read_object(
+      r, j, path,
+      {{"prior_mean", false,
+        [&](const Json& v, const std::string& p) {
+          b.prior_mean = read_number(r, v, p).value_or(b.prior_mean);
+        }},
+       {"prior_variance", false,
+        [&](const Json& v, const std::string& p) {
+          b.prior_variance =
+              read_number(r, v, p, {0, kInf, true}).value_or(b.prior_variance);
+        }},
+       {"weights", false, [&](const Json& v, const std::string& p) {
+          if (!v.is_object())
+            return r.type_error(p, "an object {resource: weight}", v);
+          if (auto w = read_per_resource(r, v, p, d.resources, 1, {0})) {
+            b.weights = *w;
+            bool positive = b.weights.empty();
+            for (double x : b.weights) positive = positive || x > 0;
+            if (!positive)
+              r.error("scenario.range", p,
+                      "expected at least one positive weight");
+          }
+        }}});
+}
+
+// A member that sets a number / an integer in a settings struct.
+Field number_field(Reader& r, const char* key, double& target, Bound bound) {
+  return {key, false,
+          [&r, &target, bound](const Json& v, const std::string& p) {
+            target = read_number(r, v, p, bound).value_or(target);
+          }};
+}
+Field integer_field(Reader& r, const char* key, int& target, long long lo) {
+  return {key, false, [&r, &target, lo](const Json& v, const std::string& p) {
+            target = read_integer(r, v, p, lo).value_or(target);
+          }};
+}
+
+void read_loop(Reader& r, LoopSettings& loop, const Json& j,
+               const std::string& path) {
+  read_object(
+      r, j, path,
+      {number_field(r, "alpha", loop.alpha, {0}),
+       number_field(r, "decay", loop.decay, {0, 1}),
+       integer_field(r, "max_iterations", loop.max_iterations, 1),
+       integer_field(r, "patience", loop.patience, 1),
+       number_field(r, "tolerance", loop.tolerance, {0}),
+       {"seed", false,
+        [&](const Json& v, const std::string& p) {
+          if (v.is_number_unsigned())
+            loop.seed = v.get<unsigned long long>();
+          else if (auto s = read_integer(r, v, p, 0))
+            loop.seed = static_cast<unsigned long long>(*s);
+        }},
+       number_field(r, "exploration_weight", loop.exploration_weight, {0})});
+}
+
+void read_solver(Reader& r, SolverSettings& solver, const Json& j,
+                 const std::string& path) {
+  read_object(
+      r, j, path,
+      {number_field(r, "time_limit_s", solver.time_limit_s, {0, kInf, true}),
+       number_field(r, "mip_gap", solver.mip_gap, {0}),
+       integer_field(r, "threads", solver.threads, 1)});
+}
+
+// Reads a whole scenario document; throws InputError with every diagnostic
+// collected in `r` (including earlier ones) if there is any.
+Scenario read_document(Reader& r, const Json& doc) {
+  Document d;
+  d.s.file = r.file;
+  d.s.name = std::filesystem::path(r.file).stem().string();
+  auto section =
+      [&](void (*read)(Reader&, Document&, const Json&, const std::string&)) {
+        return [&r, &d, read](const Json& v, const std::string& p) {
+          read(r, d, v, p);
+        };
+      };
+  read_object(r, doc, "",
+              {{"name", false,
+                [&](const Json& v, const std::string& p) {
+                  d.s.name = read_string(r, v, p).value_or(d.s.name);
+                }},
+               {"environment", true,
+                [&](const Json& v, const std::string& p) {
+                  if (auto env = read_environment(r, v, p, d.states)) {
+                    d.s.env = std::move(*env);
+                    d.env_ok = true;
+                  }
+                }},
+               {"resources", true,
+                [&](const Json& v, const std::string& p) {
+                  read_resources(r, d, v, p);
+                  d.s.truth = Eigen::MatrixXd::Zero(
+                      d.s.num_resources(),
+                      static_cast<Eigen::Index>(d.states.names.size()));
+                  d.s.belief.weights.assign(d.s.resources.size(), 1.0);
+                }},
+               {"classes", true, section(read_classes)},
+               {"robots", true, section(read_robots)},
+               {"truth", false, section(read_truth)},
+               {"specification", true, section(read_specification)},
+               {"belief", false, section(read_belief)},
+               {"loop", false,
+                [&](const Json& v, const std::string& p) {
+                  read_loop(r, d.s.loop, v, p);
+                }},
+               {"solver", false, [&](const Json& v, const std::string& p) {
+                  read_solver(r, d.s.solver, v, p);
+                }}});
+  if (!r.diagnostics.empty()) throw InputError(std::move(r.diagnostics));
+  return std::move(d.s);
+}
+
+// ---------------------------------------------------------------------------
+// JSON text.
+
+// The source line `line` (1-based) of `text` and a caret under `column`.
+std::string caret_context(const std::string& text, int line, int column) {
+  std::istringstream in(text);
+  std::string content;
+  for (int i = 0; i < line && std::getline(in, content);) ++i;
+  if (!content.empty() && content.back() == '\r') content.pop_back();
+  std::string pad;
+  for (int i = 0; i + 1 < column && i < static_cast<int>(content.size()); ++i)
+    pad += content[i] == '\t' ? '\t' : ' ';
+  return content + "\n" + pad + "^";
+}
+
+// Parses JSON text; reports syntax errors with line and column, and keys
+// given twice in one object (which the JSON library would silently merge).
+Json parse_json(Reader& r, const std::string& text) {
+  struct Frame {
+    bool object = false;
+    std::string path;
+    std::set<std::string> keys;
+    std::string key;  // current member (objects)
+    size_t next = 0;  // next element index (arrays)
+  };
+  std::vector<Frame> stack;
+  auto element_path = [&]() -> std::string {
+    if (stack.empty()) return "";
+    Frame& top = stack.back();
+    return top.object ? key_path(top.path, top.key)
+                      : index_path(top.path, top.next++);
+  };
+  using Event = Json::parse_event_t;
+  Json::parser_callback_t callback = [&](int, Event event, Json& parsed) {
+    switch (event) {
+      case Event::object_start:
+      case Event::array_start: {
+        std::string path = element_path();
+        stack.push_back(Frame{event == Event::object_start, path, {}, {}, 0});
+        break;
+      }
+      case Event::key: {
+        Frame& top = stack.back();
+        top.key = parsed.get<std::string>();
+        if (!top.keys.insert(top.key).second)
+          r.error("scenario.duplicate_key", key_path(top.path, top.key),
+                  "key " + quote(top.key) + " is given twice in this object");
+        break;
+      }
+      case Event::value:
+        if (!stack.empty() && !stack.back().object) element_path();
+        break;
+      case Event::object_end:
+      case Event::array_end:
+        stack.pop_back();
+        break;
+    }
+    return true;
+  };
+  try {
+    return Json::parse(text, callback);
+  } catch (const Json::parse_error& e) {
+    size_t pos = std::min<size_t>(e.byte > 0 ? e.byte - 1 : 0, text.size());
+    int line = 1 + static_cast<int>(
+                       std::count(text.begin(), text.begin() + pos, '\n'));
+    size_t line_start = text.rfind('\n', pos == 0 ? 0 : pos - 1);
+    line_start =
+        (line_start == std::string::npos || pos == 0) ? 0 : line_start + 1;
+    int column = static_cast<int>(pos - line_start) + 1;
+    std::string message = e.what();
+    size_t colon = message.find(": ");
+    if (colon != std::string::npos) message = message.substr(colon + 2);
+    r.diagnostics.push_back(Diagnostic{
+        "scenario.json_syntax", SourceLocation{r.file, line, column, ""},
+        "invalid JSON: " + message, caret_context(text, line, column)});
+  } catch (const Json::exception& e) {
+    std::string message = e.what();
+    size_t bracket = message.find("] ");
+    if (bracket != std::string::npos) message = message.substr(bracket + 2);
+    r.error("scenario.json_syntax", "", "invalid JSON: " + message);
+  }
+  throw InputError(std::move(r.diagnostics));
+}
+
+std::string read_text_file(const std::string& path, const std::string& what) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  if (in && !std::filesystem::is_directory(path)) text << in.rdbuf();
+  if (!in || !text)
+    throw InputError("io.read", SourceLocation{path, 0, 0, ""},
+                     "cannot read " + what + " " + quote(path));
+  return text.str();
+}
+
+}  // namespace
+
+Scenario parse_scenario(const std::string& text, const std::string& file) {
+  Reader r{file, {}};
+  Json doc = parse_json(r, text);
+  return read_document(r, doc);
+}
+
+Scenario load_scenario(const std::string& path) {
+  return parse_scenario(read_text_file(path, "scenario file"), path);
+}
+
+Scenario make_scenario(std::string name, Environment env,
+                       std::vector<Resource> resources,
+                       std::vector<RobotClass> classes,
+                       std::vector<Robot> robots, Eigen::MatrixXd truth,
+                       const std::string& specification) {
+  const int H = static_cast<int>(resources.size());
+  const int Q = env.num_states();
+  auto points = [](const std::vector<Point>& pts) {
+    Json out = Json::array();
+    for (const auto& p : pts) out.push_back({p.x, p.y});
+    return out;
+  };
+  auto by_resource = [&](const std::vector<double>& values) {
+    CATLAS_CHECK(static_cast<int>(values.size()) == H,
+                 "per-resource values need one entry per resource");
+    Json out = Json::object();
+    for (int h = 0; h < H; ++h) out[resources[h].name] = values[h];
+    return out;
+  };
+  Json doc = {{"name", name}};
+  Json& environment = doc["environment"];
+  environment["states"] = Json::array();
+  for (const auto& s : env.states()) {
+    Json state = {{"id", s.id}, {"labels", s.labels}};
+    if (s.xy) state["xy"] = points({*s.xy})[0];
+    if (!s.shape.empty()) state["shape"] = points(s.shape);
+    environment["states"].push_back(state);
+  }
+  environment["edges"] = Json::array();
+  for (const auto& e : env.edges())
+    environment["edges"].push_back({{"from", env.state(e.from).id},
+                                    {"to", env.state(e.to).id},
+                                    {"weight", e.weight}});
+  doc["resources"] = Json::array();
+  for (const auto& h : resources)
+    doc["resources"].push_back({{"name", h.name}, {"divisible", h.divisible}});
+  doc["classes"] = Json::array();
+  for (const auto& g : classes) {
+    Json cls = {{"name", g.name}, {"capabilities", g.capabilities}};
+    cls["capacity"] = g.capacity.uniform ? Json(g.capacity.total)
+                                         : by_resource(g.capacity.per_resource);
+    cls["sensor"] = {{"radius", g.sensor.radius}};
+    if (!g.sensor.sigma.empty())
+      cls["sensor"]["sigma"] = by_resource(g.sensor.sigma);
+    doc["classes"].push_back(cls);
+  }
+  doc["robots"] = Json::array();
+  for (const auto& robot : robots) {
+    CATLAS_CHECK(robot.cls >= 0 &&
+                     robot.cls < static_cast<int>(classes.size()) &&
+                     robot.start >= 0 && robot.start < Q,
+                 "robot class or start index out of range");
+    doc["robots"].push_back({{"class", classes[robot.cls].name},
+                             {"start", env.state(robot.start).id}});
+  }
+  if (truth.size() > 0) {
+    CATLAS_CHECK(truth.rows() == H && truth.cols() == Q,
+                 "truth must be resources x states");
+    Json& t = doc["truth"];
+    t = Json::object();
+    for (int h = 0; h < H; ++h)
+      for (int q = 0; q < Q; ++q)
+        if (truth(h, q) != 0)
+          t[resources[h].name][env.state(q).id] = truth(h, q);
+  }
+  doc["specification"] = specification;
+  Reader r{"", {}};
+  Scenario s = read_document(r, doc);
+  for (size_t i = 0; i < robots.size(); ++i)
+    CATLAS_CHECK(robots[i].id.empty() || robots[i].id == s.robots[i].id,
+                 "robot ids are '<class>.<n>' in order: expected " +
+                     s.robots[i].id + ", got " + robots[i].id);
+  return s;
+}
+
+}  // namespace catlas

@@ -1,0 +1,310 @@
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <random>
+#include <thread>
+
+#include "catlas/solver.hpp"
+
+using namespace catlas;
+
+namespace {
+
+SolverOptions quick() {
+  SolverOptions o;
+  o.time_limit_s = 20;
+  o.mip_gap = 0;
+  return o;
+}
+
+// values {10, 13, 7, 8}, weights {5, 6, 3, 4}, capacity 10: the best pack is
+// items 1 and 3 (21); the LP takes items 2, 1 and a fifth of item 0 (22).
+MilpModel knapsack(VarType type) {
+  MilpModel m;
+  const double value[] = {10, 13, 7, 8}, weight[] = {5, 6, 3, 4};
+  LinExpr cap;
+  for (int j = 0; j < 4; ++j) {
+    int x = m.add_variable("x" + std::to_string(j), type, 0, 1, value[j]);
+    cap.add(x, weight[j]);
+  }
+  m.add_row("capacity", cap, -kInf, 10);
+  m.set_sense(Sense::kMaximize);
+  return m;
+}
+
+// A market-split instance (Cornuéjols–Dawande): 4 equality rows over 40
+// binaries with coefficients in [0, 99], the right-hand sides those of a
+// planted solution `planted`. Feasible points are rare: CBC finds none
+// within a fraction of a second, and proving anything takes far longer.
+MilpModel market_split(std::vector<double>& planted) {
+  std::mt19937_64 rng(7);
+  const int m = 4, n = 40;
+  MilpModel model;
+  planted.assign(n, 0);
+  for (int j = 0; j < n; ++j) {
+    planted[j] = static_cast<double>(rng() % 2);
+    model.add_variable("y" + std::to_string(j), VarType::kBinary, 0, 1,
+                       static_cast<double>(rng() % 10 + 1));
+  }
+  for (int i = 0; i < m; ++i) {
+    LinExpr e;
+    double b = 0;
+    for (int j = 0; j < n; ++j) {
+      double a = static_cast<double>(rng() % 100);
+      e.add(j, a);
+      b += a * planted[j];
+    }
+    model.add_row("split" + std::to_string(i), e, b, b);
+  }
+  model.set_sense(Sense::kMaximize);
+  return model;
+}
+
+// A correlated two-row knapsack over 25 binaries that CBC needs a few
+// dozen nodes for (and whose node count varies from run to run in
+// non-deterministic parallel mode).
+MilpModel multi_knapsack() {
+  std::mt19937_64 rng(3);
+  const int n = 25, m = 2;
+  std::vector<std::vector<double>> w(m, std::vector<double>(n));
+  for (auto& row : w)
+    for (double& x : row) x = static_cast<double>(rng() % 90 + 10);
+  MilpModel model;
+  for (int j = 0; j < n; ++j)
+    model.add_variable(
+        "z" + std::to_string(j), VarType::kBinary, 0, 1,
+        (w[0][j] + w[1][j]) / 2 + static_cast<double>(rng() % 10));
+  for (int i = 0; i < m; ++i) {
+    LinExpr e;
+    double total = 0;
+    for (int j = 0; j < n; ++j) {
+      e.add(j, w[i][j]);
+      total += w[i][j];
+    }
+    model.add_row("c" + std::to_string(i), e, -kInf, std::floor(total / 2));
+  }
+  model.set_sense(Sense::kMaximize);
+  return model;
+}
+
+}  // namespace
+
+TEST_CASE("status names", "[solver]") {
+  CHECK(std::string(to_string(SolveStatus::kOptimal)) == "optimal");
+  CHECK(std::string(to_string(SolveStatus::kFeasible)) == "feasible");
+  CHECK(std::string(to_string(SolveStatus::kInfeasible)) == "infeasible");
+  CHECK(std::string(to_string(SolveStatus::kUnbounded)) == "unbounded");
+  CHECK(std::string(to_string(SolveStatus::kNoSolutionAtLimit)) ==
+        "no_solution");
+  CHECK(std::string(to_string(SolveStatus::kError)) == "error");
+  CHECK(make_cbc_solver()->name() == "cbc");
+}
+
+TEST_CASE("knapsack: integer optimum and LP relaxation", "[solver]") {
+  auto solver = make_cbc_solver();
+  SolveResult r = solver->solve(knapsack(VarType::kBinary), quick());
+  REQUIRE(r.status == SolveStatus::kOptimal);
+  CHECK(r.objective == Approx(21));
+  CHECK(r.best_bound == Approx(21).margin(1e-6));
+  CHECK(r.values == std::vector<double>{0, 1, 0, 1});  // snapped exactly
+  CHECK(r.gap == Approx(0).margin(1e-9));
+  CHECK(r.seconds > 0);
+
+  SolveResult lp = solver->solve(knapsack(VarType::kContinuous), quick());
+  REQUIRE(lp.status == SolveStatus::kOptimal);
+  CHECK(lp.objective == Approx(22));
+  // Items 0 and 3 tie (value/weight 2): the last unit of weight is split
+  // between them in some way.
+  CHECK(lp.values[1] == Approx(1));
+  CHECK(lp.values[2] == Approx(1));
+  CHECK(5 * lp.values[0] + 4 * lp.values[3] == Approx(1));
+}
+
+TEST_CASE("objective offset is added to objective and bound", "[solver]") {
+  MilpModel m = knapsack(VarType::kBinary);
+  m.set_objective_offset(-4.5);
+  SolveResult r = make_cbc_solver()->solve(m, quick());
+  REQUIRE(r.status == SolveStatus::kOptimal);
+  CHECK(r.objective == Approx(16.5));
+  CHECK(r.best_bound == Approx(16.5));
+}
+
+TEST_CASE("assignment: minimise cost", "[solver]") {
+  const double cost[3][3] = {{4, 1, 3}, {2, 0, 5}, {3, 2, 2}};
+  MilpModel m;
+  int x[3][3];
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      x[i][j] = m.add_variable("x" + std::to_string(i) + std::to_string(j),
+                               VarType::kBinary, 0, 1, cost[i][j]);
+  for (int i = 0; i < 3; ++i) {
+    LinExpr row, col;
+    for (int j = 0; j < 3; ++j) {
+      row.add(x[i][j], 1);
+      col.add(x[j][i], 1);
+    }
+    m.add_row("r" + std::to_string(i), row, 1, 1);
+    m.add_row("c" + std::to_string(i), col, 1, 1);
+  }
+  m.set_sense(Sense::kMinimize);
+  m.set_objective_offset(10);
+  SolveResult r = make_cbc_solver()->solve(m, quick());
+  REQUIRE(r.status == SolveStatus::kOptimal);
+  // 0->1, 1->0, 2->2 costs 1 + 2 + 2 = 5; every other permutation >= 6.
+  CHECK(r.objective == Approx(15));
+  CHECK(r.values[x[0][1]] == 1);
+  CHECK(r.values[x[1][0]] == 1);
+  CHECK(r.values[x[2][2]] == 1);
+  CHECK(m.max_violation(r.values) < 1e-9);
+}
+
+TEST_CASE("infeasible models", "[solver]") {
+  auto solver = make_cbc_solver();
+  MilpModel lp;  // x + y >= 3 with x, y <= 1
+  int x = lp.add_variable("x", VarType::kContinuous, 0, 1, 1);
+  int y = lp.add_variable("y", VarType::kContinuous, 0, 1, 1);
+  lp.add_row("r", LinExpr().add(x, 1).add(y, 1), 3, kInf);
+  CHECK(solver->solve(lp, quick()).status == SolveStatus::kInfeasible);
+
+  MilpModel ip;  // 2z = 1 has a fractional solution only
+  int z = ip.add_variable("z", VarType::kInteger, 0, 10, 1);
+  ip.add_row("r", LinExpr().add(z, 2), 1, 1);
+  SolveResult r = solver->solve(ip, quick());
+  CHECK(r.status == SolveStatus::kInfeasible);
+  CHECK(r.values.empty());
+
+  MilpModel empty_row;  // 0 >= 1
+  empty_row.add_variable("x", VarType::kContinuous, 0, 1, 1);
+  empty_row.add_row("r", LinExpr(), 1, kInf);
+  CHECK(solver->solve(empty_row, quick()).status == SolveStatus::kInfeasible);
+
+  MilpModel no_integer;  // integer column in [0.2, 0.8], in no row
+  no_integer.add_variable("w", VarType::kInteger, 0.2, 0.8, 1);
+  CHECK(solver->solve(no_integer, quick()).status == SolveStatus::kInfeasible);
+}
+
+TEST_CASE("unbounded models", "[solver]") {
+  auto solver = make_cbc_solver();
+  for (VarType type : {VarType::kContinuous, VarType::kInteger}) {
+    MilpModel m;  // max x + y with x - y <= 1: the ray (1, 1)
+    int x = m.add_variable("x", type, 0, kInf, 1);
+    int y = m.add_variable("y", type, 0, kInf, 1);
+    m.add_row("r", LinExpr().add(x, 1).add(y, -1), -kInf, 1);
+    SolveResult r = solver->solve(m, quick());
+    CHECK(r.status == SolveStatus::kUnbounded);
+    CHECK(r.objective == kInf);
+  }
+  // A column in no row with an unbounded improving direction.
+  MilpModel lone = knapsack(VarType::kBinary);
+  lone.add_variable("free", VarType::kContinuous, -kInf, kInf, -1);
+  CHECK(solver->solve(lone, quick()).status == SolveStatus::kUnbounded);
+  // ... makes the model unbounded only if the rest is feasible.
+  lone.add_row("impossible", LinExpr().add(0, 1), 2, 3);
+  CHECK(solver->solve(lone, quick()).status == SolveStatus::kInfeasible);
+}
+
+TEST_CASE("models without rows or columns are solved directly", "[solver]") {
+  auto solver = make_cbc_solver();
+  MilpModel none;
+  none.set_objective_offset(3);
+  SolveResult r = solver->solve(none, quick());
+  CHECK(r.status == SolveStatus::kOptimal);
+  CHECK(r.objective == 3);
+  CHECK(r.values.empty());
+
+  for (Sense sense : {Sense::kMaximize, Sense::kMinimize}) {
+    MilpModel m;  // columns only
+    m.add_variable("x", VarType::kInteger, -1.5, 4.5, 2);
+    m.add_variable("y", VarType::kContinuous, -1, 3, -1);
+    m.add_variable("z", VarType::kContinuous, 2, 5, 0);
+    m.add_variable("w", VarType::kContinuous, -kInf, kInf, 0);
+    m.add_row("free row", LinExpr().add(0, 1), -kInf, kInf);
+    m.set_sense(sense);
+    m.set_objective_offset(1);
+    r = solver->solve(m, quick());
+    REQUIRE(r.status == SolveStatus::kOptimal);
+    if (sense == Sense::kMaximize) {
+      CHECK(r.values == std::vector<double>{4, -1, 2, 0});
+      CHECK(r.objective == 10);  // 8 + 1 + 1
+    } else {
+      CHECK(r.values == std::vector<double>{-1, 3, 2, 0});
+      CHECK(r.objective == -4);  // -2 - 3 + 1
+    }
+    CHECK(r.best_bound == r.objective);
+  }
+}
+
+TEST_CASE("time limit without an incumbent", "[solver]") {
+  std::vector<double> planted;
+  MilpModel m = market_split(planted);
+  SolverOptions o;
+  o.time_limit_s = 0.05;
+  SolveResult r = make_cbc_solver()->solve(m, o);
+  CHECK(r.status == SolveStatus::kNoSolutionAtLimit);
+  CHECK(r.values.empty());
+  CHECK(r.seconds < 1.5);
+}
+
+TEST_CASE("MIP start is used and gives an incumbent at the time limit",
+          "[solver]") {
+  std::vector<double> planted;
+  MilpModel m = market_split(planted);
+  REQUIRE(m.max_violation(planted) == 0);
+  SolverOptions o;
+  o.time_limit_s = 0.05;
+  o.mip_start = planted;
+  SolveResult r = make_cbc_solver()->solve(m, o);
+  REQUIRE(r.status == SolveStatus::kFeasible);
+  CHECK(r.objective >= m.objective_value(planted) - 1e-9);
+  CHECK(m.max_violation(r.values) < 1e-9);
+  CHECK(r.best_bound >= r.objective);
+  CHECK(r.gap > 0);
+  CHECK(r.seconds < 1.5);
+}
+
+TEST_CASE("MIP start on an easy model still ends optimal", "[solver]") {
+  SolverOptions o = quick();
+  o.mip_start = {1, 0, 1, 0};  // 17, feasible but not optimal
+  SolveResult r = make_cbc_solver()->solve(knapsack(VarType::kBinary), o);
+  REQUIRE(r.status == SolveStatus::kOptimal);
+  CHECK(r.objective == Approx(21));
+}
+
+TEST_CASE("stopping on the gap counts as optimal", "[solver]") {
+  SolverOptions o = quick();
+  o.mip_gap = 0.5;
+  MilpModel m = multi_knapsack();
+  SolveResult r = make_cbc_solver()->solve(m, o);
+  REQUIRE(r.status == SolveStatus::kOptimal);
+  CHECK(r.gap <= 0.5);
+  CHECK(m.max_violation(r.values) < 1e-9);
+}
+
+TEST_CASE("deterministic parallel solves repeat exactly", "[solver]") {
+  SolverOptions o = quick();
+  o.threads = 2;
+  o.deterministic = true;
+  MilpModel m = multi_knapsack();
+  auto solver = make_cbc_solver();
+  SolveResult a = solver->solve(m, o);
+  SolveResult b = solver->solve(m, o);
+  REQUIRE(a.status == SolveStatus::kOptimal);
+  REQUIRE(b.status == SolveStatus::kOptimal);
+  CHECK(a.nodes > 10);
+  CHECK(a.values == b.values);
+  CHECK(a.nodes == b.nodes);
+  CHECK(a.objective == b.objective);
+}
+
+TEST_CASE("solves from several threads are serialised", "[solver]") {
+  std::vector<SolveResult> results(4);
+  std::vector<std::thread> threads;
+  for (auto& r : results)
+    threads.emplace_back([&r] {
+      r = make_cbc_solver()->solve(knapsack(VarType::kBinary), quick());
+    });
+  for (auto& t : threads) t.join();
+  for (const auto& r : results) {
+    CHECK(r.status == SolveStatus::kOptimal);
+    CHECK(r.objective == Approx(21));
+  }
+}
