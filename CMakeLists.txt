@@ -26,7 +26,10 @@ if(CATLAS_WERROR)
 endif()
 if(CATLAS_SANITIZE)
   # Everything (library, CLI, tests) is instrumented; libstdc++ assertions
-  # catch out-of-range operator[] on std containers as well.
+  # catch out-of-range operator[] on std containers as well. GCC 12 gives
+  # false -Wmaybe-uninitialized warnings on instrumented code (e.g. in
+  # <regex> via Catch2's main); the Release build still checks it.
+  list(APPEND catlas_warnings -Wno-maybe-uninitialized)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined)
   add_compile_definitions(_GLIBCXX_ASSERTIONS)

@@ -36,6 +36,8 @@ int run(int argc, char** argv) {
   const std::vector<Command> commands = {
       catlas::cli::add_validate_command(app),
       catlas::cli::add_check_command(app),
+      catlas::cli::add_plan_command(app),
+      catlas::cli::add_run_command(app),
   };
 
   if (argc > 1 && argv[1][0] != '-' && !is_command(commands, argv[1])) {

@@ -5,6 +5,8 @@
 
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <initializer_list>
+#include <nlohmann/json.hpp>
 #include <string>
 
 namespace catlas::cli {
@@ -12,8 +14,10 @@ namespace catlas::cli {
 // Exit codes of the tool.
 inline constexpr int kExitOk = 0;  // success (check: the plan is feasible)
 inline constexpr int kExitNo = 1;  // ran, answer is no (check: infeasible)
-inline constexpr int kExitBadInput = 2;  // bad command line or input file
-inline constexpr int kExitInternal = 4;  // a bug inside catlas
+inline constexpr int kExitBadInput = 2;       // bad command line or input file
+inline constexpr int kExitNoPlan = 3;         // plan: no plan was found
+inline constexpr int kExitInternal = 4;       // a bug inside catlas
+inline constexpr int kExitInterrupted = 130;  // run: stopped by Ctrl-C
 
 // A registered subcommand and the action to run when it was chosen. The
 // action returns the exit code; it may throw (main reports the exception).
@@ -24,6 +28,16 @@ struct Command {
 
 Command add_validate_command(CLI::App& parent);
 Command add_check_command(CLI::App& parent);
+Command add_plan_command(CLI::App& parent);
+Command add_run_command(CLI::App& parent);
+
+// Writes JSON (2-space indent) through a temporary file and a rename.
+void write_json_file(const std::string& path, const nlohmann::json& j);
+
+// Refuses (InputError "cli.overwrite_input") to write `output` when it is one
+// of the user's input files: nothing the user gave is overwritten.
+void guard_output(const std::string& output,
+                  std::initializer_list<std::string> inputs);
 
 // The shortest decimal text (at most `max_digits` significant digits) that
 // reads back as `x`; integers print without exponent or decimal point.

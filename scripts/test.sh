@@ -4,23 +4,35 @@
 # followed by its ctest run (unit tests, CLI golden tests, format check, and
 # in build/ the install test). Exits non-zero on the first failure.
 # Run `bash scripts/setup.sh` first (the README's test command does).
-# JOBS (default 2) sets the build and ctest parallelism.
+# JOBS (default 2) sets the build and ctest parallelism; KEEP_GOING=1 runs
+# the later stages after a failed one (the exit status is still non-zero).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 jobs=${JOBS:-2}
 timings=()
+failed=()
+
+summary() {
+  printf '  %s\n' "${timings[@]}"
+  printf '  %-24s %5ds\n' "total" $(($(date +%s) - total_start))
+}
 
 stage() {  # stage NAME COMMAND...: runs the command, records its wall time
-  local name=$1 start end
+  local name=$1 start status=0
   shift
   echo "==> ${name}"
   start=$(date +%s)
-  if ! "$@"; then
-    echo "==> FAILED: ${name}" >&2
-    exit 1
+  "$@" || status=$?
+  timings+=("$(printf '%-24s %5ds' "${name}" $(($(date +%s) - start)))")
+  if ((status != 0)); then
+    echo "==> FAILED: ${name} (exit ${status})" >&2
+    failed+=("${name}")
+    if [[ ${KEEP_GOING:-0} != 1 ]]; then
+      echo "==> wall times:" >&2
+      summary >&2
+      exit 1
+    fi
   fi
-  end=$(date +%s)
-  timings+=("$(printf '%-24s %5ds' "${name}" $((end - start)))")
 }
 
 run_ctest() {  # run_ctest BUILD_DIR
@@ -41,6 +53,10 @@ stage "asan configure" cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug \
 stage "asan build" cmake --build build-asan -j"${jobs}"
 stage "asan ctest" run_ctest build-asan
 
+if ((${#failed[@]})); then
+  echo "==> FAILED: ${failed[*]}; wall times:" >&2
+  summary >&2
+  exit 1
+fi
 echo "==> all passed; wall times:"
-printf '  %s\n' "${timings[@]}"
-printf '  %-24s %5ds\n' "total" $(($(date +%s) - total_start))
+summary

@@ -45,10 +45,15 @@ namespace {
 constexpr double kIntegerSnap = 1e-6;
 
 // CBC spends much of its time handing memory back to the kernel. Keeping it
-// (no trimming below 1 GiB, no mmap below 256 MiB) cut the CPU time of a
-// fixed 40-node solve of a 10k-row flow model from 20.4 s to 14.9 s and from
-// 15.3 s to 13.4 s (system time 2.0 -> 0.5 s); small models are unaffected.
-// Done once, at the first solve.
+// (no trimming below 1 GiB, no mmap below 256 MiB; either alone does not
+// help) cut the CPU time of a fixed 40-node solve of a 10k-row flow model
+// from 20.4 s to 14.9 s and from 15.3 s to 13.4 s (system time 2.0 -> 0.5 s).
+// But it makes every later solve memset a large zeroed block CBC allocates
+// (RSS 13 -> 92 MB): a 2-row knapsack went from 0.1 to 0.46 s of CPU. So it
+// is done once, at the first solve of a model with at least this many rows,
+// and stays for the process.
+constexpr int kTuneMallocRows = 10000;
+
 void tune_malloc() {
 #ifdef __GLIBC__
   static std::once_flag once;
@@ -137,7 +142,41 @@ struct CoinModel {
   std::vector<double> value;
   std::vector<double> row_lo, row_hi;
   std::vector<double> col_lo, col_hi, cost;
+  std::vector<double> scale;  ///< model column j = scale[j] · CBC column j
 };
+
+// CBC 2.10's CbcModel::analyzeObjective() takes a continuous column with a
+// cost, integral bounds and +-1 entries that lies in a single row to be
+// integer-valued, even when that row holds other fractional columns. It then
+// sets an objective increment of about 1 and prunes every node less than 1
+// better than the incumbent: on a planner model a MIP start of value 0 came
+// back "optimal" where 5/6 was feasible. Continuous columns with a cost are
+// therefore scaled by a power of two (exact in floating point) chosen so that
+// none of their entries becomes +-1.
+void scale_cost_columns(const MilpModel& model, CoinModel& coin) {
+  const int n = model.num_variables();
+  std::vector<unsigned> unit_at(n, 0);  // bit k: an entry is +-2^-k
+  for (size_t k = 0; k < coin.index.size(); ++k) {
+    int e = 0;
+    if (std::frexp(std::abs(coin.value[k]), &e) == 0.5 && e <= 0 && e > -31)
+      unit_at[coin.index[k]] |= 1u << (1 - e);
+  }
+  coin.scale.assign(n, 1.0);
+  for (int j = 0; j < n; ++j) {
+    if (model.variable(j).type != VarType::kContinuous || coin.cost[j] == 0 ||
+        coin.col_lo[j] == coin.col_hi[j])
+      continue;
+    int k = 1;
+    while (k < 31 && (unit_at[j] & (1u << k))) ++k;
+    const double s = std::ldexp(1.0, k);
+    coin.scale[j] = s;
+    coin.cost[j] *= s;
+    if (std::abs(coin.col_lo[j]) < COIN_DBL_MAX) coin.col_lo[j] /= s;
+    if (std::abs(coin.col_hi[j]) < COIN_DBL_MAX) coin.col_hi[j] /= s;
+  }
+  for (size_t k = 0; k < coin.index.size(); ++k)
+    coin.value[k] *= coin.scale[coin.index[k]];
+}
 
 int no_op_callback(CbcModel*, int) { return 0; }
 
@@ -148,7 +187,7 @@ SolveResult run_cbc(const MilpModel& model, const CoinModel& coin,
   const int n = model.num_variables();
   const int m = static_cast<int>(coin.row_lo.size());
   std::lock_guard<std::mutex> lock(solve_mutex());
-  tune_malloc();
+  if (m >= kTuneMallocRows) tune_malloc();
   StdoutToStderr redirect;
   SolveResult result;
   OsiClpSolverInterface solver;
@@ -158,13 +197,24 @@ SolveResult run_cbc(const MilpModel& model, const CoinModel& coin,
                      coin.cost.data(), coin.row_lo.data(), coin.row_hi.data());
   for (int j = 0; j < n; ++j)
     if (model.variable(j).type != VarType::kContinuous) solver.setInteger(j);
+  // The root LP by dual simplex: Clp's default for large models (an Idiot
+  // crash and a primal cross-over) took minutes on planner models whose dual
+  // solve takes seconds, and the time limit is not checked during it.
+  solver.setHintParam(OsiDoDualInInitial, true, OsiHintDo);
   // The MIP start goes by column name: give the columns plain unique names.
+  // The rows need names too: with column names only, Clp's presolve crashes
+  // (null pointer) when CglPreProcess::postProcess re-solves a start.
   std::vector<std::pair<std::string, double>> mip_start;
   for (size_t j = 0; j < start.size(); ++j) {
     std::string name = "C";
     name += std::to_string(j);
     solver.setColName(static_cast<int>(j), name);
     mip_start.emplace_back(std::move(name), start[j]);
+  }
+  for (int i = 0; !start.empty() && i < m; ++i) {
+    std::string name = "R";
+    name += std::to_string(i);
+    solver.setRowName(i, name);
   }
 
   CbcSolverUsefulData data;
@@ -186,6 +236,7 @@ SolveResult run_cbc(const MilpModel& model, const CoinModel& coin,
     args.push_back("-threads");
     args.push_back(std::to_string(threads));
   }
+  args.insert(args.end(), options.extra_args.begin(), options.extra_args.end());
   args.push_back("-solve");
   args.push_back("-quit");
   std::vector<const char*> argv;
@@ -199,7 +250,9 @@ SolveResult run_cbc(const MilpModel& model, const CoinModel& coin,
   int status = cbc.status(), secondary = cbc.secondaryStatus();
   if (cbc.isContinuousUnbounded() || secondary == 7) {
     result.status = SolveStatus::kUnbounded;
-  } else if (cbc.isProvenInfeasible() || (status == 0 && secondary == 1)) {
+  } else if (!x && (cbc.isProvenInfeasible() || secondary == 1)) {
+    // Secondary status 1 also reports an LP made infeasible by the cutoff of
+    // an incumbent (e.g. from a MIP start): with a solution, that is optimal.
     result.status = SolveStatus::kInfeasible;
   } else if (x && status == 0) {
     result.status = SolveStatus::kOptimal;  // also when stopped on the gap
@@ -226,7 +279,7 @@ class CbcSolver : public MilpSolver {
     auto begin = std::chrono::steady_clock::now();
     SolveResult result;
     try {
-      result = solve_model(model, options);
+      result = solve_without_fixed(model, options);
     } catch (const CoinError& e) {
       result = SolveResult{};
       result.message =
@@ -244,7 +297,106 @@ class CbcSolver : public MilpSolver {
  private:
   static SolveResult solve_model(const MilpModel& model,
                                  const SolverOptions& options);
+  static SolveResult solve_from_start(const MilpModel& model,
+                                      const SolverOptions& options);
+  static SolveResult solve_without_fixed(const MilpModel& model,
+                                         const SolverOptions& options);
 };
+
+// Columns whose bounds fix them (lb == ub) are substituted out before CBC
+// sees the model: CBC's preprocessing aborted the process (an assertion in
+// OsiClpSolverInterface::crunch) on planner models with many fixed columns.
+SolveResult CbcSolver::solve_without_fixed(const MilpModel& model,
+                                           const SolverOptions& options) {
+  const int n = model.num_variables();
+  std::vector<int> new_index(n, -1);
+  bool any_fixed = false;
+  for (int j = 0; j < n; ++j) {
+    const Variable& v = model.variable(j);
+    any_fixed = any_fixed || v.lb == v.ub;
+  }
+  auto solve = [&](const MilpModel& m, const SolverOptions& o) {
+    return o.mip_start.empty() ? solve_model(m, o) : solve_from_start(m, o);
+  };
+  if (!any_fixed) return solve(model, options);
+  MilpModel reduced;
+  reduced.set_sense(model.sense());
+  double offset = model.objective_offset();
+  SolverOptions o = options;
+  o.mip_start.clear();
+  for (int j = 0; j < n; ++j) {
+    const Variable& v = model.variable(j);
+    if (v.lb == v.ub) {
+      offset += v.obj * v.lb;
+      continue;
+    }
+    new_index[j] = reduced.add_variable(v.name, v.type, v.lb, v.ub, v.obj);
+    if (!options.mip_start.empty()) o.mip_start.push_back(options.mip_start[j]);
+  }
+  reduced.set_objective_offset(offset);
+  for (const Row& r : model.rows()) {
+    LinExpr expr;
+    double constant = 0;
+    for (size_t i = 0; i < r.index.size(); ++i) {
+      int j = r.index[i];
+      if (new_index[j] >= 0) {
+        expr.add(new_index[j], r.coef[i]);
+      } else {
+        constant += r.coef[i] * model.variable(j).lb;
+      }
+    }
+    reduced.add_row(r.name, expr, r.lo - constant, r.hi - constant);
+  }
+  SolveResult out = solve(reduced, o);
+  if (!out.values.empty()) {
+    std::vector<double> full(n);
+    for (int j = 0; j < n; ++j)
+      full[j] =
+          new_index[j] >= 0 ? out.values[new_index[j]] : model.variable(j).lb;
+    out.values = std::move(full);
+  }
+  return out;
+}
+
+// A feasible MIP start is handed to CBC as an objective cutoff, not through
+// CBC's MIP-start mechanism: on the planner's models that mechanism can spend
+// minutes completing the start (ignoring the time limit) before the search
+// begins. With the cutoff CBC looks only for solutions better than the start
+// by the relative gap; if it proves there are none the start is optimal
+// within the gap, and if it stops at a limit without one the start is the
+// incumbent.
+SolveResult CbcSolver::solve_from_start(const MilpModel& model,
+                                        const SolverOptions& options) {
+  const std::vector<double>& start = options.mip_start;
+  SolverOptions inner = options;
+  inner.mip_start.clear();
+  if (model.max_violation(start) > 1e-6) return solve_model(model, inner);
+  const double sign = model.sense() == Sense::kMaximize ? -1.0 : 1.0;
+  const double s = model.objective_value(start);
+  const double delta = options.mip_gap * std::max(1e-6, std::abs(s));
+  // In CBC's terms (minimise, no offset), solutions must beat this value.
+  const double cutoff = sign * (s - model.objective_offset()) - delta;
+  inner.extra_args.insert(inner.extra_args.begin(), {"-cutoff", arg(cutoff)});
+  SolveResult r = solve_model(model, inner);
+  if (has_solution(r.status) && sign * r.objective < sign * s) return r;
+  if (r.status == SolveStatus::kError || r.status == SolveStatus::kUnbounded)
+    return r;
+  SolveResult out;
+  out.values = start;
+  out.objective = s;
+  out.nodes = r.nodes;
+  if (r.status == SolveStatus::kInfeasible || has_solution(r.status)) {
+    out.status = SolveStatus::kOptimal;  // nothing beats the start by the gap
+    out.best_bound = s - sign * delta;
+  } else {
+    out.status = SolveStatus::kFeasible;
+    out.best_bound = std::isfinite(r.best_bound) ? r.best_bound : s;
+    if (sign * out.best_bound > sign * s) out.best_bound = s;
+  }
+  out.gap =
+      std::abs(out.objective - out.best_bound) / std::max(1e-10, std::abs(s));
+  return out;
+}
 
 SolveResult CbcSolver::solve_model(const MilpModel& model,
                                    const SolverOptions& options) {
@@ -300,7 +452,11 @@ SolveResult CbcSolver::solve_model(const MilpModel& model,
     result.status = SolveStatus::kOptimal;
     result.values = coin.col_lo;
   } else {
+    scale_cost_columns(model, coin);
+    for (size_t j = 0; j < start.size(); ++j) start[j] /= coin.scale[j];
     result = run_cbc(model, coin, start, options);
+    for (size_t j = 0; j < result.values.size(); ++j)
+      result.values[j] *= coin.scale[j];
   }
   if (ray && has_solution(result.status)) {
     result.status = SolveStatus::kUnbounded;

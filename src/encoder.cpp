@@ -384,6 +384,23 @@ class Builder {
         for (const auto* f : flows) expr.add(f->var, 1.0);
         robots(expr, flows.front()->resource);
         enc_.model.add_row("cap" + tag + ",U]", expr, -kInf, 0);
+        // Whole units: each robot takes at most ⌊κ⌋ of them.
+        LinExpr whole;
+        bool fractional = false, any_whole = false;
+        for (const auto* f : flows)
+          if (!sc_.resources[f->resource].divisible) {
+            whole.add(f->var, 1.0);
+            any_whole = true;
+          }
+        for (int g = 0; g < sc_.num_classes(); ++g) {
+          int v = enc_.x[enc_.x_index(e, g, k)];
+          if (v < 0 || !sc_.classes[g].capacity.uniform) continue;
+          double kappa = sc_.classes[g].capacity.total;
+          fractional = fractional || kappa != std::floor(kappa);
+          whole.add(v, -std::floor(kappa + kEps));
+        }
+        if (fractional && any_whole)
+          enc_.model.add_row("capwhole" + tag + "]", whole, -kInf, 0);
       } else {
         for (const auto* f : flows) {
           LinExpr expr;

@@ -193,7 +193,8 @@ class Lexer {
   std::vector<size_t> line_starts_;
 };
 
-/// Recursive descent over the token list. Syntax errors stop the parse;
+/// Recursive descent (precedence climbing for the infix operators) over the
+/// token list. Syntax errors stop the parse;
 /// value errors (bad numbers, empty intervals, duplicates) are collected and
 /// reported together at the end.
 class Parser {
@@ -205,7 +206,7 @@ class Parser {
     if (peek().kind == Tok::kEnd)
       fail(peek(), "formula.syntax", "empty formula");
     Formula f = parse_binary(kOrLevel).formula;
-    if (peek().kind == Tok::kInvalid) fail_expected("");
+    if (peek().kind == Tok::kInvalid) fail_invalid();
     if (peek().kind != Tok::kEnd)
       fail(peek(), "formula.syntax",
            "unexpected trailing input " + quote(peek()) +
@@ -228,10 +229,8 @@ class Parser {
    public:
     Nesting(Parser& parser, const Token& at) : parser_(parser) {
       if (++parser_.recursion_ > kMaxRecursion)
-        parser_.fail(at, "formula.depth",
-                     "formula nested too deeply (more than " +
-                         std::to_string(kMaxRecursion) +
-                         " nested parentheses and operators)");
+        parser_.fail_depth(at, kMaxRecursion,
+                           "nested parentheses and operators");
     }
     ~Nesting() { --parser_.recursion_; }
     Nesting(const Nesting&) = delete;
@@ -262,26 +261,44 @@ class Parser {
     return lexer_.diagnostic(at.line, at.column, std::move(id),
                              std::move(message));
   }
-  void report(const Token& at, std::string id, std::string message) {
+  // The helpers below are kept out of line so that the recursive parse
+  // functions have small stack frames (a few hundred bytes per nesting
+  // level, even under AddressSanitizer).
+  [[gnu::noinline]] void report(const Token& at, std::string id,
+                                std::string message) {
     diagnostics_.push_back(diagnostic(at, std::move(id), std::move(message)));
   }
-  [[noreturn]] void fail(const Token& at, std::string id, std::string message) {
+  [[noreturn, gnu::noinline]] void fail(const Token& at, std::string id,
+                                        std::string message) {
     report(at, std::move(id), std::move(message));
     throw InputError(std::move(diagnostics_));
   }
   /// "expected X, found 'y'", "unexpected end of formula, expected X" or
   /// "unexpected character 'y'".
-  [[noreturn]] void fail_expected(const std::string& what) {
-    if (peek().kind == Tok::kInvalid)
-      fail(peek(), "formula.syntax",
-           "unexpected character " + describe_char(peek().text.front()));
+  [[noreturn, gnu::noinline]] void fail_expected(std::string_view expected) {
+    std::string what(expected);
+    if (peek().kind == Tok::kInvalid) fail_invalid();
     if (peek().kind == Tok::kEnd)
       fail(peek(), "formula.syntax",
            "unexpected end of formula, expected " + what);
     fail(peek(), "formula.syntax",
          "expected " + what + ", found " + quote(peek()));
   }
-  const Token& expect(Tok kind, const std::string& what) {
+  [[noreturn, gnu::noinline]] void fail_invalid() {
+    fail(peek(), "formula.syntax",
+         "unexpected character " + describe_char(peek().text.front()));
+  }
+  [[noreturn, gnu::noinline]] void fail_depth(const Token& at, int limit,
+                                              const char* what) {
+    fail(at, "formula.depth",
+         "formula nested too deeply (more than " + std::to_string(limit) + " " +
+             what + ")");
+  }
+  [[noreturn, gnu::noinline]] void fail_horizon(const Token& at) {
+    fail(at, "formula.interval",
+         "the horizon of this formula exceeds " + std::to_string(INT_MAX));
+  }
+  const Token& expect(Tok kind, std::string_view what) {
     if (peek().kind != kind) fail_expected(what);
     return next();
   }
@@ -296,13 +313,7 @@ class Parser {
     Parsed left = parse_unary();
     while (true) {
       if (at_keyword("U")) {
-        const Token& u = next();
-        Interval interval = parse_interval();
-        Nesting nesting(*this, u);
-        Parsed right = parse_binary(kUntilLevel);
-        left = node(u, Until{interval, left.formula, right.formula},
-                    interval.b + std::max(left.horizon, right.horizon),
-                    std::max(left.depth, right.depth));
+        left = parse_until(std::move(left));
       } else if (peek().kind == Tok::kAnd && min_level <= kAndLevel) {
         left = parse_chain(std::move(left), kUntilLevel);
       } else if (peek().kind == Tok::kOr && min_level <= kOrLevel) {
@@ -313,9 +324,20 @@ class Parser {
     }
   }
 
+  // The rest of `left U[a,b] right`, right-associative.
+  [[gnu::noinline]] Parsed parse_until(Parsed left) {
+    const Token& u = next();
+    Interval interval = parse_interval();
+    Nesting nesting(*this, u);
+    Parsed right = parse_binary(kUntilLevel);
+    return node(u, Until{interval, left.formula, right.formula},
+                interval.b + std::max(left.horizon, right.horizon),
+                std::max(left.depth, right.depth));
+  }
+
   // The rest of a chain `first op operand op operand ...` at the current
   // operator; operands bind at `operand_level`.
-  Parsed parse_chain(Parsed first, int operand_level) {
+  [[gnu::noinline]] Parsed parse_chain(Parsed first, int operand_level) {
     const Token& at = peek();
     std::vector<Formula> operands{first.formula};
     long long horizon = first.horizon;
@@ -332,9 +354,14 @@ class Parser {
     return node(at, And{std::move(operands)}, horizon, depth);
   }
 
-  // unary := ("F" | "G") interval unary | primary
+  // unary := ("F" | "G") interval unary | "(" formula ")" | "true" | task
   Parsed parse_unary() {
-    if (!at_keyword("F") && !at_keyword("G")) return parse_primary();
+    if (at_keyword("F") || at_keyword("G")) return parse_prefix();
+    if (peek().kind == Tok::kLParen) return parse_group();
+    return parse_atom();
+  }
+
+  [[gnu::noinline]] Parsed parse_prefix() {
     const Token& op = next();
     Interval interval = parse_interval();
     Nesting nesting(*this, op);
@@ -346,22 +373,22 @@ class Parser {
     return node(op, Always{interval, operand.formula}, horizon, operand.depth);
   }
 
-  // primary := "true" | task | "(" formula ")"
-  Parsed parse_primary() {
-    if (at_keyword("true")) {
-      next();
-      return {make_formula(TrueFormula{}), 0, 0};
-    }
-    if (at_keyword("T")) return parse_task();
-    if (peek().kind != Tok::kLParen) fail_expected("a formula");
+  [[gnu::noinline]] Parsed parse_group() {
     Nesting nesting(*this, next());
     Parsed inner = parse_binary(kOrLevel);
     expect(Tok::kRParen, "')'");
     return inner;
   }
 
+  [[gnu::noinline]] Parsed parse_atom() {
+    if (at_keyword("T")) return parse_task();
+    if (!at_keyword("true")) fail_expected("a formula");
+    next();
+    return {make_formula(TrueFormula{}), 0, 0};
+  }
+
   // task := "T" "(" int "," ident "," caps [ "," resources ] ")"
-  Parsed parse_task() {
+  [[gnu::noinline]] Parsed parse_task() {
     const Token& t = next();
     Task task;
     task.id = task_count_++;
@@ -413,7 +440,7 @@ class Parser {
   }
 
   // interval := "[" int "," int "]" with 0 <= a <= b
-  Interval parse_interval() {
+  [[gnu::noinline]] Interval parse_interval() {
     const Token& open = expect(Tok::kLBracket, "'[' to start the interval");
     Interval interval;
     interval.a = parse_integer("interval bound", "formula.interval");
@@ -469,14 +496,11 @@ class Parser {
   /// An operator node over operands of depth `operand_depth`, checked
   /// against the depth and horizon limits.
   template <class Node>
-  Parsed node(const Token& at, Node n, long long horizon, int operand_depth) {
+  [[gnu::noinline]] Parsed node(const Token& at, Node n, long long horizon,
+                                int operand_depth) {
     if (operand_depth + 1 > kMaxDepth)
-      fail(at, "formula.depth",
-           "formula nested too deeply (more than " + std::to_string(kMaxDepth) +
-               " nested operators)");
-    if (horizon > INT_MAX)
-      fail(at, "formula.interval",
-           "the horizon of this formula exceeds " + std::to_string(INT_MAX));
+      fail_depth(at, kMaxDepth, "nested operators");
+    if (horizon > INT_MAX) fail_horizon(at);
     return {make_formula(std::move(n)), horizon, operand_depth + 1};
   }
 

@@ -7,13 +7,12 @@
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
-#include <filesystem>
-#include <fstream>
 #include <limits>
 #include <map>
 #include <optional>
-#include <sstream>
 #include <unordered_map>
+
+#include "catlas/io.hpp"
 
 namespace catlas {
 namespace {
@@ -315,13 +314,7 @@ Environment parse_lomap(const std::string& text, const std::string& file) {
 }
 
 Environment load_lomap(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  if (in && !std::filesystem::is_directory(path)) text << in.rdbuf();
-  if (!in || !text)
-    throw InputError("io.read", SourceLocation{path, 0, 0, ""},
-                     "cannot read LOMAP file " + quote(path));
-  return parse_lomap(text.str(), path);
+  return parse_lomap(read_text_file(path), path);
 }
 
 }  // namespace catlas

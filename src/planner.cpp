@@ -45,6 +45,49 @@ double objective_ceiling(const Encoding& enc) {
   return ceiling;
 }
 
+/// LP-guided fix-and-solve on `easy`: solve its LP relaxation, send every
+/// robot along the time-expanded arcs with the most remaining LP flow (one
+/// unit per robot), fix the robot flows to those paths and solve what is left
+/// (resources, predicates, claims) as a MILP. Empty plan if a step fails.
+Plan lp_guided_plan(const Scenario& sc, const Encoding& easy,
+                    const SolverOptions& so, MilpSolver& solver) {
+  MilpModel lp = easy.model;
+  for (int j = 0; j < lp.num_variables(); ++j)
+    lp.set_type(j, VarType::kContinuous);
+  SolveResult relaxed = solver.solve(lp, so);
+  if (!has_solution(relaxed.status)) return {};
+  std::vector<double> residual = relaxed.values;
+  const Environment& env = sc.env;
+  const int K = easy.horizon;
+  std::vector<double> count(easy.model.num_variables(), 0.0);
+  for (const Robot& robot : sc.robots) {
+    int q = robot.start, k = 0;
+    while (k < K) {
+      int best = -1, best_var = -1;
+      for (int e : env.out_edges(q)) {
+        int v = easy.x[easy.x_index(e, robot.cls, k)];
+        if (v >= 0 && (best_var < 0 || residual[v] > residual[best_var] + 1e-9))
+          best = e, best_var = v;
+      }
+      if (best_var < 0) return {};  // cannot happen on a feasible model
+      residual[best_var] -= 1;
+      count[best_var] += 1;
+      k += env.edge(best).weight;
+      q = env.edge(best).to;
+    }
+  }
+  MilpModel fixed = easy.model;
+  for (int e = 0; e < env.num_edges(); ++e)
+    for (int g = 0; g < sc.num_classes(); ++g)
+      for (int k = 0; k <= K; ++k) {
+        int v = easy.x[easy.x_index(e, g, k)];
+        if (v >= 0) fixed.set_bounds(v, count[v], count[v]);
+      }
+  SolveResult r = solver.solve(fixed, so);
+  if (!has_solution(r.status)) return {};
+  return decode(sc, easy, r.values);
+}
+
 /// A constructive plan for `enc`: the model restricted to the latest starts
 /// and without exploration, solved by `solver`, or robots waiting; then the
 /// exploration local search.
@@ -60,7 +103,11 @@ Plan heuristic_plan(const Scenario& sc, const Eigen::MatrixXd& stocks,
     Encoding easy = encode(sc, stocks, omega, eo);
     SolverOptions so = options.solver;
     so.mip_start.clear();
-    so.time_limit_s = std::max(1.0, options.solver.time_limit_s / 3);
+    so.time_limit_s = std::max(1.0, options.solver.time_limit_s / 6);
+    plan = lp_guided_plan(sc, easy, so, solver);
+    // Then CBC on the easy model, looking only for plans better than that.
+    if (!plan.robots.empty())
+      so.mip_start = assignment_from_plan(sc, easy, plan);
     SolveResult r = solver.solve(easy.model, so);
     if (has_solution(r.status)) plan = decode(sc, easy, r.values);
   }
@@ -115,6 +162,9 @@ PlanningResult plan_round(const Scenario& sc, const Eigen::MatrixXd& stocks,
     }
     out.heuristic_seconds = seconds_since(th);
   }
+  // One time budget for the round: the full model gets what is left.
+  so.time_limit_s =
+      std::max(1.0, options.solver.time_limit_s - out.heuristic_seconds);
   if (!proven_by_start) out.solve = solver.solve(enc.model, so);
   out.solve_seconds = out.solve.seconds + out.heuristic_seconds;
   out.plan.status = to_string(out.solve.status);

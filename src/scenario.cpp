@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <functional>
 #include <limits>
 #include <map>
@@ -14,6 +13,7 @@
 #include <sstream>
 #include <unordered_map>
 
+#include "catlas/io.hpp"
 #include "catlas/lomap.hpp"
 
 namespace catlas {
@@ -1040,16 +1040,6 @@ Json parse_json(Reader& r, const std::string& text) {
   throw InputError(std::move(r.diagnostics));
 }
 
-std::string read_text_file(const std::string& path, const std::string& what) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  if (in && !std::filesystem::is_directory(path)) text << in.rdbuf();
-  if (!in || !text)
-    throw InputError("io.read", SourceLocation{path, 0, 0, ""},
-                     "cannot read " + what + " " + quote(path));
-  return text.str();
-}
-
 }  // namespace
 
 Scenario parse_scenario(const std::string& text, const std::string& file) {
@@ -1059,7 +1049,7 @@ Scenario parse_scenario(const std::string& text, const std::string& file) {
 }
 
 Scenario load_scenario(const std::string& path) {
-  return parse_scenario(read_text_file(path, "scenario file"), path);
+  return parse_scenario(read_text_file(path), path);
 }
 
 Scenario make_scenario(std::string name, Environment env,

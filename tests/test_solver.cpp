@@ -31,6 +31,29 @@ MilpModel knapsack(VarType type) {
   return m;
 }
 
+// 3x3 assignment, costs {{4, 1, 3}, {2, 0, 5}, {3, 2, 2}}, offset 10; column
+// 3i + j assigns i to j.
+MilpModel assignment() {
+  const double cost[3][3] = {{4, 1, 3}, {2, 0, 5}, {3, 2, 2}};
+  MilpModel m;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      m.add_variable("x" + std::to_string(i) + std::to_string(j),
+                     VarType::kBinary, 0, 1, cost[i][j]);
+  for (int i = 0; i < 3; ++i) {
+    LinExpr row, col;
+    for (int j = 0; j < 3; ++j) {
+      row.add(3 * i + j, 1);
+      col.add(3 * j + i, 1);
+    }
+    m.add_row("r" + std::to_string(i), row, 1, 1);
+    m.add_row("c" + std::to_string(i), col, 1, 1);
+  }
+  m.set_sense(Sense::kMinimize);
+  m.set_objective_offset(10);
+  return m;
+}
+
 // A market-split instance (Cornuéjols–Dawande): 4 equality rows over 40
 // binaries with coefficients in [0, 99], the right-hand sides those of a
 // planted solution `planted`. Feasible points are rare: CBC finds none
@@ -59,12 +82,12 @@ MilpModel market_split(std::vector<double>& planted) {
   return model;
 }
 
-// A correlated two-row knapsack over 25 binaries that CBC needs a few
+// A correlated two-row knapsack over 18 binaries that CBC needs a few
 // dozen nodes for (and whose node count varies from run to run in
 // non-deterministic parallel mode).
 MilpModel multi_knapsack() {
   std::mt19937_64 rng(3);
-  const int n = 25, m = 2;
+  const int n = 18, m = 2;
   std::vector<std::vector<double>> w(m, std::vector<double>(n));
   for (auto& row : w)
     for (double& x : row) x = static_cast<double>(rng() % 90 + 10);
@@ -84,6 +107,19 @@ MilpModel multi_knapsack() {
   }
   model.set_sense(Sense::kMaximize);
   return model;
+}
+
+// Rows lo <= Σ terms <= hi, named r0, r1, ...
+struct RowData {
+  double lo, hi;
+  std::vector<std::pair<int, double>> terms;
+};
+void add_rows(MilpModel& m, const std::vector<RowData>& rows) {
+  for (const RowData& row : rows) {
+    LinExpr e;
+    e.terms = row.terms;
+    m.add_row("r" + std::to_string(m.num_rows()), e, row.lo, row.hi);
+  }
 }
 
 }  // namespace
@@ -129,31 +165,12 @@ TEST_CASE("objective offset is added to objective and bound", "[solver]") {
 }
 
 TEST_CASE("assignment: minimise cost", "[solver]") {
-  const double cost[3][3] = {{4, 1, 3}, {2, 0, 5}, {3, 2, 2}};
-  MilpModel m;
-  int x[3][3];
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j)
-      x[i][j] = m.add_variable("x" + std::to_string(i) + std::to_string(j),
-                               VarType::kBinary, 0, 1, cost[i][j]);
-  for (int i = 0; i < 3; ++i) {
-    LinExpr row, col;
-    for (int j = 0; j < 3; ++j) {
-      row.add(x[i][j], 1);
-      col.add(x[j][i], 1);
-    }
-    m.add_row("r" + std::to_string(i), row, 1, 1);
-    m.add_row("c" + std::to_string(i), col, 1, 1);
-  }
-  m.set_sense(Sense::kMinimize);
-  m.set_objective_offset(10);
+  MilpModel m = assignment();
   SolveResult r = make_cbc_solver()->solve(m, quick());
   REQUIRE(r.status == SolveStatus::kOptimal);
   // 0->1, 1->0, 2->2 costs 1 + 2 + 2 = 5; every other permutation >= 6.
   CHECK(r.objective == Approx(15));
-  CHECK(r.values[x[0][1]] == 1);
-  CHECK(r.values[x[1][0]] == 1);
-  CHECK(r.values[x[2][2]] == 1);
+  CHECK(r.values == std::vector<double>{0, 1, 0, 1, 0, 0, 0, 0, 1});
   CHECK(m.max_violation(r.values) < 1e-9);
 }
 
@@ -267,6 +284,225 @@ TEST_CASE("MIP start on an easy model still ends optimal", "[solver]") {
   SolveResult r = make_cbc_solver()->solve(knapsack(VarType::kBinary), o);
   REQUIRE(r.status == SolveStatus::kOptimal);
   CHECK(r.objective == Approx(21));
+}
+
+// With an incumbent whose value the LP bound cannot beat, CBC ends with
+// status 0 / secondary 1 ("LP relaxation infeasible") and a solution: that
+// is optimal, not infeasible.
+TEST_CASE("an optimal MIP start ends optimal, not infeasible", "[solver]") {
+  MilpModel m = assignment();
+  SolverOptions o = quick();
+  o.mip_start = {0, 1, 0, 1, 0, 0, 0, 0, 1};  // the optimum
+  SolveResult r = make_cbc_solver()->solve(m, o);
+  REQUIRE(r.status == SolveStatus::kOptimal);
+  CHECK(r.objective == Approx(15));
+}
+
+// A planner model: one robot at b (times 0..2) should reach c by time 1 and
+// stay. CBC improves the start (stay at b, value 1/2) to 5/6 before its root
+// LP, which the new cutoff then makes infeasible (status 0 / secondary 1).
+TEST_CASE("a MIP start CBC improves on is not reported infeasible",
+          "[solver]") {
+  MilpModel m;
+  auto x = [&m](const char* name) {
+    return m.add_variable(name, VarType::kInteger, 0, 1);
+  };
+  int aa1 = x("x[a>a,1]"), bb0 = x("x[b>b,0]"), bb1 = x("x[b>b,1]");
+  int cc1 = x("x[c>c,1]"), ab1 = x("x[a>b,1]"), ba0 = x("x[b>a,0]");
+  int ba1 = x("x[b>a,1]"), bc0 = x("x[b>c,0]"), bc1 = x("x[b>c,1]");
+  int cb1 = x("x[c>b,1]");
+  int z1 = m.add_variable("zeta1", VarType::kContinuous, 0, 1);
+  int z2 = m.add_variable("zeta2", VarType::kContinuous, 0, 1);
+  int g = m.add_variable("G", VarType::kContinuous, 0, 1);
+  int a = m.add_variable("and", VarType::kContinuous, 0, 1, 1);
+  m.add_row("z1", LinExpr().add(cc1, 1).add(cb1, 1).add(z1, -1), 0, kInf);
+  m.add_row("z2", LinExpr().add(cc1, 1).add(bc1, 1).add(z2, -1), 0, kInf);
+  m.add_row("G", LinExpr().add(z1, -1.0 / 3).add(z2, -1.0 / 3).add(g, 1), -kInf,
+            0);
+  m.add_row("and", LinExpr().add(g, -0.5).add(a, 1), -kInf, 0.5);
+  m.add_row("a1", LinExpr().add(aa1, 1).add(ab1, 1).add(ba0, -1), 0, 0);
+  m.add_row("b0", LinExpr().add(bb0, 1).add(ba0, 1).add(bc0, 1), 1, 1);
+  m.add_row("b1", LinExpr().add(bb0, -1).add(bb1, 1).add(ba1, 1).add(bc1, 1), 0,
+            0);
+  m.add_row("c1", LinExpr().add(cc1, 1).add(cb1, 1).add(bc0, -1), 0, 0);
+  m.set_sense(Sense::kMaximize);
+  SolverOptions o = quick();
+  o.mip_start.assign(m.num_variables(), 0);
+  o.mip_start[bb0] = o.mip_start[bb1] = 1;
+  o.mip_start[a] = 0.5;
+  REQUIRE(m.max_violation(o.mip_start) == 0);
+  SolveResult r = make_cbc_solver()->solve(m, o);
+  REQUIRE(r.status == SolveStatus::kOptimal);
+  CHECK(r.objective == Approx(5.0 / 6));
+  CHECK(r.values[bc0] == 1);
+  CHECK(r.values[cc1] == 1);
+}
+
+// A planner model (an until over three states a, b, c: 14 robot moves, 11
+// continuous values, 2 binaries choosing the until's instant). Its objective
+// U sits in one row U <= u0 + u1 with +-1 entries only, which CBC 2.10 takes
+// for an integer-valued objective (increment 1): given the start of value 0
+// it pruned everything and called 0 optimal, where 5/6 is reachable.
+TEST_CASE("a fractional objective CBC mistakes for integral", "[solver]") {
+  MilpModel m;
+  for (int j = 0; j < 14; ++j)  // robot moves
+    m.add_variable("x" + std::to_string(j), VarType::kInteger, 0, 1);
+  for (int j = 14; j < 25; ++j) {
+    bool beta = j == 21 || j == 23;
+    m.add_variable("v" + std::to_string(j),
+                   beta ? VarType::kInteger : VarType::kContinuous, 0, 1,
+                   j == 20 ? 1 : 0);
+  }
+  const double kSixth = 1.0 / 6;
+  add_rows(m, {{0, kInf, {{5, 1}, {13, 1}, {14, -1}}},
+               {0, kInf, {{3, 1}, {9, 1}, {11, 1}, {15, -1}}},
+               {-kInf, 0, {{14, -0.5}, {15, -0.25}, {16, 1}}},
+               {0, kInf, {{5, 1}, {12, 1}, {17, -1}}},
+               {0, kInf, {{4, 1}, {10, 1}, {12, 1}, {18, -1}}},
+               {-kInf, 0, {{15, -kSixth}, {17, -0.5}, {18, -kSixth}, {19, 1}}},
+               {-kInf, 0, {{16, -1}, {22, 1}}},
+               {-kInf, 0, {{21, -1}, {22, 1}}},
+               {-kInf, 0, {{19, -1}, {24, 1}}},
+               {-kInf, 0, {{23, -1}, {24, 1}}},
+               {-kInf, 0, {{20, 1}, {22, -1}, {24, -1}}},  // U <= u0 + u1
+               {-kInf, 1, {{21, 1}, {23, 1}}},
+               {1, 1, {{0, 1}, {6, 1}}},  // robot flow from here on
+               {0, 0, {{0, -1}, {1, 1}, {7, 1}}},
+               {0, 0, {{1, -1}, {2, 1}, {8, 1}, {9, -1}}},
+               {0, 0, {{3, 1}, {6, -1}, {9, 1}, {11, 1}}},
+               {0, 0, {{3, -1}, {4, 1}, {7, -1}, {10, 1}, {12, 1}}},
+               {0, 0, {{5, 1}, {11, -1}, {13, 1}}}});
+  m.set_sense(Sense::kMaximize);
+  SolverOptions o = quick();
+  o.mip_start.assign(25, 0);
+  o.mip_start[0] = o.mip_start[1] = o.mip_start[2] = o.mip_start[21] = 1;
+  REQUIRE(m.max_violation(o.mip_start) == 0);
+  for (bool with_start : {false, true}) {
+    INFO("with_start = " << with_start);
+    SolverOptions run = o;
+    if (!with_start) run.mip_start.clear();
+    SolveResult r = make_cbc_solver()->solve(m, run);
+    REQUIRE(r.status == SolveStatus::kOptimal);
+    CHECK(r.objective == Approx(5.0 / 6));
+    CHECK(m.max_violation(r.values) < 1e-9);
+  }
+}
+
+// A planner model (a robot carries fuel and water from a to c; 45 columns).
+// Handing CBC a MIP start by column name, with no row names, made Clp's
+// presolve dereference a null pointer in CglPreProcess::postProcess.
+TEST_CASE("a MIP start on a model CBC post-processes does not crash",
+          "[solver]") {
+  MilpModel m;
+  for (int j = 0; j < 45; ++j) {
+    bool integer = j < 14 || j == 32 || j == 33 || j == 36 || j == 37 ||
+                   j == 41 || j == 43;
+    double ub = j >= 14 && j < 32 ? 2 : 1;
+    m.add_variable("c" + std::to_string(j),
+                   integer ? VarType::kInteger : VarType::kContinuous, 0, ub,
+                   j == 40 ? 1 : 0);
+  }
+  const double kThird = 1.0 / 3;
+  add_rows(m, {
+                  {0, kInf, {{20, 1}, {32, -2}}},
+                  {0, kInf, {{22, 1}, {33, -1}}},
+                  {-kInf, kThird, {{32, -kThird}, {33, -kThird}, {34, 1}}},
+                  {-kInf, 0, {{34, -1}, {35, 1}}},
+                  {0, kInf, {{21, 1}, {36, -2}}},
+                  {0, kInf, {{23, 1}, {37, -1}}},
+                  {-kInf, kThird, {{36, -kThird}, {37, -kThird}, {38, 1}}},
+                  {-kInf, 0, {{38, -1}, {39, 1}}},
+                  {-kInf, 0, {{35, -1}, {42, 1}}},
+                  {-kInf, 0, {{41, -1}, {42, 1}}},
+                  {-kInf, 0, {{39, -1}, {44, 1}}},
+                  {-kInf, 0, {{43, -1}, {44, 1}}},
+                  {-kInf, 0, {{40, 1}, {42, -1}, {44, -1}}},
+                  {-kInf, 1, {{41, 1}, {43, 1}}},
+                  {1, 1, {{0, 1}, {6, 1}}},
+                  {0, 0, {{0, -1}, {1, 1}, {7, 1}}},
+                  {0, 0, {{1, -1}, {2, 1}, {8, 1}, {9, -1}}},
+                  {0, 0, {{3, 1}, {6, -1}, {9, 1}, {11, 1}}},
+                  {0, 0, {{3, -1}, {4, 1}, {7, -1}, {10, 1}, {12, 1}}},
+                  {0, 0, {{5, 1}, {11, -1}, {13, 1}}},
+                  {2, 2, {{14, 1}, {24, 1}}},
+                  {-2, kInf, {{24, -1}}},
+                  {0, kInf, {{14, 1}, {26, -1}}},
+                  {0, 0, {{16, 1}, {24, -1}}},
+                  {0, 0, {{16, -1}, {17, 1}, {26, -1}, {28, 1}}},
+                  {0, kInf, {{16, 1}, {28, -1}}},
+                  {0, kInf, {{17, 1}, {30, -1}}},
+                  {0, 0, {{20, 1}, {28, -1}}},
+                  {0, 0, {{20, -1}, {21, 1}, {30, -1}, {35, 2}}},
+                  {0, kInf, {{20, 1}, {35, -2}}},
+                  {0, kInf, {{21, 1}, {39, -2}}},
+                  {2, 2, {{15, 1}, {25, 1}}},
+                  {-2, kInf, {{25, -1}}},
+                  {0, kInf, {{15, 1}, {27, -1}}},
+                  {0, 0, {{18, 1}, {25, -1}}},
+                  {0, 0, {{18, -1}, {19, 1}, {27, -1}, {29, 1}}},
+                  {0, kInf, {{18, 1}, {29, -1}}},
+                  {0, kInf, {{19, 1}, {31, -1}}},
+                  {0, 0, {{22, 1}, {29, -1}}},
+                  {0, 0, {{22, -1}, {23, 1}, {31, -1}, {35, 1}}},
+                  {0, kInf, {{22, 1}, {35, -1}}},
+                  {0, kInf, {{23, 1}, {39, -1}}},
+                  {-kInf, 0, {{6, -2}, {24, 1}, {25, 1}}},
+                  {-kInf, 0, {{7, -2}, {26, 1}, {27, 1}}},
+                  {-kInf, 0, {{11, -2}, {28, 1}, {29, 1}}},
+                  {-kInf, 0, {{12, -2}, {30, 1}, {31, 1}}},
+              });
+  m.set_sense(Sense::kMaximize);
+  SolverOptions o = quick();
+  o.mip_start = {0,
+                 0,
+                 0,
+                 0,
+                 0,
+                 1,
+                 1,
+                 0,
+                 0,
+                 0,
+                 0,
+                 1,
+                 0,
+                 0,
+                 1,
+                 1,
+                 1,
+                 0,
+                 1,
+                 0,
+                 1,
+                 1,
+                 1,
+                 1,
+                 1,
+                 1,
+                 0,
+                 0,
+                 1,
+                 1,
+                 0,
+                 0,
+                 0,
+                 1,
+                 0.66666666666666663,
+                 0,
+                 0,
+                 1,
+                 0.66666666666666663,
+                 0.49999999999999989,
+                 0.49999999999999989,
+                 0,
+                 0,
+                 1,
+                 0.49999999999999989};
+  REQUIRE(m.max_violation(o.mip_start) < 1e-9);
+  SolveResult r = make_cbc_solver()->solve(m, o);
+  REQUIRE(r.status == SolveStatus::kOptimal);
+  CHECK(r.objective == Approx(0.5));
+  CHECK(m.max_violation(r.values) < 1e-9);
 }
 
 TEST_CASE("stopping on the gap counts as optimal", "[solver]") {

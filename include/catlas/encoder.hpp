@@ -121,15 +121,13 @@ Encoding encode(const Scenario& scenario, const Eigen::MatrixXd& stocks,
                 const Eigen::VectorXd& omega, const EncoderOptions& options);
 
 /// κ a class-g robot contributes for resource h in capacity rows: the
-/// scenario's κ, floored where indivisible amounts must be split among robots
-/// in whole units (per-resource capacity of an indivisible resource; uniform
-/// capacity when any resource is indivisible). See docs/decisions.md.
+/// scenario's κ, floored for the per-resource capacity of an indivisible
+/// resource (whole units must fit each robot). Uniform budgets stay as given;
+/// the encoder adds Σ_{h indivisible} r_h ≤ Σ_g ⌊κ_g⌋·x_g for them.
 inline double effective_capacity(const Scenario& sc, int g, int h) {
   const Capacity& c = sc.classes.at(g).capacity;
   double kappa = c.of(h);
-  bool any_indivisible = false;
-  for (const Resource& r : sc.resources) any_indivisible |= !r.divisible;
-  if (c.uniform ? any_indivisible : !sc.resources.at(h).divisible)
+  if (!c.uniform && !sc.resources.at(h).divisible)
     kappa = std::floor(kappa + 1e-9);
   return kappa;
 }

@@ -116,9 +116,10 @@ Formula make_formula(T node) {
   return std::make_shared<const FormulaNode>(FormulaNode{std::move(node)});
 }
 
-/// Parses CaTL text (grammar in README). Tasks are numbered in text order.
-/// Throws InputError with id "formula.syntax" (or "formula.interval",
-/// "formula.number") at `source:line:col` with the source line and a caret.
+/// Parses CaTL text (grammar in docs/formula-grammar.md). Tasks are numbered in
+/// text order. Throws InputError with id "formula.syntax" (or
+/// "formula.interval", "formula.number", "formula.duplicate", "formula.depth")
+/// at `source:line:col` with the source line and a caret.
 Formula parse_formula(std::string_view text,
                       const std::string& source = "spec");
 

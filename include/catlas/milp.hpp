@@ -63,6 +63,7 @@ class MilpModel {
   void add_objective_coef(int var, double c) { vars_.at(var).obj += c; }
   void set_sense(Sense s) { sense_ = s; }
   void set_objective_offset(double o) { offset_ = o; }
+  void set_type(int var, VarType t) { vars_.at(var).type = t; }
   void set_bounds(int var, double lb, double ub) {
     vars_.at(var).lb = lb;
     vars_.at(var).ub = ub;

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "catlas/encoder.hpp"
@@ -52,6 +53,20 @@ PlanningResult plan_round(const Scenario& scenario,
                           const Eigen::MatrixXd& stocks,
                           const Eigen::VectorXd& omega,
                           const PlannerOptions& options);
+
+/// Stocks from JSON `{"h1": {"q9": 10, ...}, ...}` (the scenario's `truth`
+/// format; missing entries are 0). Throws InputError ("stocks.*") with the
+/// JSON path on unknown names, non-numbers, negative or (for indivisible
+/// resources) fractional amounts.
+Eigen::MatrixXd stocks_from_json(const Scenario& scenario,
+                                 const nlohmann::json& j,
+                                 const std::string& file);
+/// Reads a stocks file (see stocks_from_json).
+Eigen::MatrixXd load_stocks(const Scenario& scenario, const std::string& path);
+/// Reads an uncertainty map `{"q1": 0.2, ...}` (missing states 0), normalised
+/// to sum 1. Throws InputError ("omega.*") on unknown states, negative
+/// weights or an all-zero map.
+Eigen::VectorXd load_omega(const Scenario& scenario, const std::string& path);
 
 /// Uniform Ω = 1/|Q|.
 Eigen::VectorXd uniform_omega(const Scenario& scenario);

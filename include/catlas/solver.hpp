@@ -32,6 +32,9 @@ struct SolverOptions {
   bool log = false;           ///< solver log to stderr
   bool deterministic = true;  ///< deterministic parallel mode when threads > 1
   std::vector<double> mip_start;  ///< full assignment or empty
+  /// Backend-specific settings passed through verbatim (CBC: driver
+  /// arguments such as "-preprocess", "off", placed before "-solve").
+  std::vector<std::string> extra_args;
 };
 
 struct SolveResult {

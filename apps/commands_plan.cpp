@@ -1,0 +1,134 @@
+// `catlas plan SCENARIO ...`: plans one round and writes the plan file.
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "catlas/planner.hpp"
+#include "catlas/scenario.hpp"
+#include "cli.hpp"
+
+namespace catlas::cli {
+namespace {
+
+struct PlanCommandOptions {
+  std::string scenario;
+  std::string output;
+  std::string stocks = "truth";
+  std::string omega = "uniform";
+  double alpha = 0;
+  double exploration_weight = -1;  // < 0: the scenario's
+  double travel_penalty = 0;
+  double time_limit = -1;  // < 0: the scenario's
+  double gap = -1;
+  int threads = 0;  // 0: the scenario's
+  std::string write_lp, write_mps;
+  bool no_heuristic = false;
+  bool verbose = false;
+};
+
+int run_plan(const PlanCommandOptions& o) {
+  const Scenario sc = load_scenario(o.scenario);
+  for (const std::string& out : {o.output, o.write_lp, o.write_mps})
+    guard_output(out, {o.scenario, o.stocks, o.omega});
+  Eigen::MatrixXd stocks;
+  if (o.stocks == "truth") {
+    stocks = sc.truth;
+  } else if (o.stocks == "zero") {
+    stocks = Eigen::MatrixXd::Zero(sc.num_resources(), sc.env.num_states());
+  } else {
+    stocks = load_stocks(sc, o.stocks);
+  }
+  Eigen::VectorXd omega =
+      o.omega == "uniform" ? uniform_omega(sc) : load_omega(sc, o.omega);
+  PlannerOptions po;
+  po.encoder.alpha = o.alpha;
+  po.encoder.exploration_weight = o.exploration_weight >= 0
+                                      ? o.exploration_weight
+                                      : sc.loop.exploration_weight;
+  po.encoder.travel_penalty = o.travel_penalty;
+  po.solver.time_limit_s =
+      o.time_limit >= 0 ? o.time_limit : sc.solver.time_limit_s;
+  po.solver.mip_gap = o.gap >= 0 ? o.gap : sc.solver.mip_gap;
+  po.solver.threads = o.threads > 0 ? o.threads : sc.solver.threads;
+  po.solver.log = o.verbose;
+  po.write_lp = o.write_lp;
+  po.write_mps = o.write_mps;
+  po.heuristic_start = !o.no_heuristic;
+  const PlanningResult r = plan_round(sc, stocks, omega, po);
+  std::cout << "status: " << to_string(r.solve.status) << "\n";
+  if (has_solution(r.solve.status)) {
+    std::cout << "satisfaction: " << format_number(r.satisfaction, 6) << "\n"
+              << "exploration: " << format_number(r.exploration, 6) << "\n"
+              << "objective: " << format_number(r.solve.objective, 6) << "\n"
+              << "best_bound: " << format_number(r.solve.best_bound, 6) << "\n";
+  }
+  std::cout << "variables: " << r.variables << "\n"
+            << "constraints: " << r.rows << "\n"
+            << "integer_variables: " << r.integers << "\n"
+            << "nodes: " << r.solve.nodes << "\n"
+            << "build_seconds: " << format_number(r.build_seconds, 3) << "\n"
+            << "solve_seconds: " << format_number(r.solve_seconds, 3) << "\n";
+  if (!has_solution(r.solve.status)) return kExitNoPlan;
+  if (!o.output.empty()) {
+    save_plan(r.plan, o.output);
+    std::cout << "plan: " << o.output << "\n";
+  } else {
+    std::cout << "plan: not written (use -o FILE)\n";
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+Command add_plan_command(CLI::App& parent) {
+  auto* app = parent.add_subcommand(
+      "plan",
+      "Plan one round: build the MILP, solve it with CBC, decode one "
+      "trajectory per robot, re-check it with the monitor (exit 0 plan found, "
+      "3 none)");
+  auto o = std::make_shared<PlanCommandOptions>();
+  app->add_option("SCENARIO", o->scenario, "Scenario JSON file")
+      ->required()
+      ->check(CLI::ExistingFile);
+  app->add_option("-o,--output", o->output, "Write the plan file here");
+  app->add_option("--stocks", o->stocks,
+                  "Stocks the plan may rely on: truth (the oracle), zero, or a "
+                  "JSON file {resource: {state: amount}}")
+      ->capture_default_str();
+  app->add_option("--omega", o->omega,
+                  "Uncertainty map: uniform, or a JSON file {state: weight} "
+                  "(normalised)")
+      ->capture_default_str();
+  app->add_option("--alpha", o->alpha, "Exploration weight alpha of this round")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app->add_option(
+         "--exploration-weight", o->exploration_weight,
+         "w in J_sat + w*alpha*J_exp (default: the scenario's loop "
+         "setting, 1 = the paper's equation, 0.001 = the paper's code)")
+      ->check(CLI::NonNegativeNumber);
+  app->add_option("--travel-penalty", o->travel_penalty,
+                  "lambda: subtract lambda * travel time of every move")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app->add_option(
+         "--time-limit", o->time_limit,
+         "Solver wall-clock limit in seconds (default: the scenario's)")
+      ->check(CLI::NonNegativeNumber);
+  app->add_option("--gap", o->gap, "Relative MIP gap (default: the scenario's)")
+      ->check(CLI::NonNegativeNumber);
+  app->add_option("--threads", o->threads,
+                  "Solver threads (default: the scenario's)")
+      ->check(CLI::PositiveNumber);
+  app->add_option("--write-lp", o->write_lp,
+                  "Also write the model as an LP file");
+  app->add_option("--write-mps", o->write_mps,
+                  "Also write the model as an MPS file");
+  app->add_flag(
+      "--no-heuristic", o->no_heuristic,
+      "Hand the plain model to CBC, without the constructive MIP start");
+  app->add_flag("--verbose", o->verbose, "Show the solver log");
+  return {app, [o] { return run_plan(*o); }};
+}
+
+}  // namespace catlas::cli

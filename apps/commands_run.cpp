@@ -1,0 +1,146 @@
+// `catlas run SCENARIO ...`: the iterative loop with the simulator.
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <random>
+#include <string>
+
+#include "catlas/loop.hpp"
+#include "catlas/scenario.hpp"
+#include "cli.hpp"
+
+namespace catlas::cli {
+namespace {
+
+volatile std::sig_atomic_t g_interrupted = 0;
+extern "C" void on_sigint(int) { g_interrupted = 1; }
+
+struct RunCommandOptions {
+  std::string scenario;
+  std::string output;
+  std::string save_plans;
+  long long seed = -1;
+  int max_iterations = -1;
+  double time_limit = -1;
+  int threads = 0;
+  double exploration_weight = -1;
+  bool oracle = false;
+  bool quiet = false;
+};
+
+std::string fixed(double v, int digits) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+
+std::string progress_line(const IterationRecord& r, int max_iterations) {
+  std::string line = "iter " + std::to_string(r.iteration + 1) + "/" +
+                     std::to_string(max_iterations) + "  alpha " +
+                     fixed(r.alpha, 3) + "  planned " +
+                     fixed(r.satisfaction_planned, 3) + "  executed " +
+                     fixed(r.satisfaction_executed, 3) + "  explored " +
+                     fixed(r.exploration, 2) + "  error";
+  for (const auto& [h, e] : r.estimation_error)
+    line += " " + h + " " + fixed(e, 2);
+  line += "  solve " + fixed(r.solve_seconds, 1) + "s";
+  if (r.status != "optimal") line += "  (" + r.status + ")";
+  return line;
+}
+
+int run_run(const RunCommandOptions& o) {
+  const Scenario sc = load_scenario(o.scenario);
+  guard_output(o.output, {o.scenario});
+  namespace fs = std::filesystem;
+  if (!o.save_plans.empty()) {
+    std::error_code ec;
+    fs::create_directories(o.save_plans, ec);
+    if (ec || !fs::is_directory(o.save_plans))
+      throw InputError("cli.save_plans", SourceLocation{o.save_plans, 0, 0, {}},
+                       "cannot create the folder: " + ec.message());
+  }
+  LoopOptions lo = loop_options(sc);
+  if (o.max_iterations >= 0) lo.max_iterations = o.max_iterations;
+  if (o.time_limit >= 0) lo.planner.solver.time_limit_s = o.time_limit;
+  if (o.threads > 0) lo.planner.solver.threads = o.threads;
+  if (o.exploration_weight >= 0)
+    lo.planner.encoder.exploration_weight = o.exploration_weight;
+  lo.oracle = o.oracle;
+  g_interrupted = 0;
+  auto previous = std::signal(SIGINT, on_sigint);
+  lo.stop_requested = [] { return g_interrupted != 0; };
+  const unsigned long long seed =
+      o.seed >= 0 ? static_cast<unsigned long long>(o.seed) : sc.loop.seed;
+  std::mt19937_64 rng(seed);
+  const LoopResult result = run_loop(
+      sc, lo, simulator_executor(sc, rng), [&](const IterationRecord& r) {
+        std::signal(SIGINT, on_sigint);  // the solver may have taken it over
+        if (!o.quiet)
+          std::cout << progress_line(r, lo.max_iterations) << std::endl;
+        if (!o.save_plans.empty()) {
+          const std::string stem =
+              (fs::path(o.save_plans) /
+               ("iteration-" + std::to_string(r.iteration)))
+                  .string();
+          if (!r.plan.robots.empty()) save_plan(r.plan, stem + "-plan.json");
+          if (!r.executed.robots.empty())
+            save_plan(r.executed, stem + "-executed.json");
+        }
+      });
+  std::signal(SIGINT, previous);
+  if (!o.quiet) {
+    std::cout << (result.converged ? "converged" : "not converged") << " after "
+              << result.iterations.size() << " iterations";
+    if (result.interrupted) std::cout << " (interrupted)";
+    std::cout << "\n";
+    if (result.oracle_satisfaction)
+      std::cout << "oracle satisfaction "
+                << fixed(*result.oracle_satisfaction, 3) << "\n";
+  }
+  if (!o.output.empty()) {
+    write_json_file(o.output, to_json(sc, seed, result));
+    if (!o.quiet) std::cout << "result: " << o.output << "\n";
+  }
+  return result.interrupted ? kExitInterrupted : kExitOk;
+}
+
+}  // namespace
+
+Command add_run_command(CLI::App& parent) {
+  auto* app = parent.add_subcommand(
+      "run",
+      "Run the iterative loop: plan on the belief, execute against the truth, "
+      "observe, update the belief, replan");
+  auto o = std::make_shared<RunCommandOptions>();
+  app->add_option("SCENARIO", o->scenario, "Scenario JSON file")
+      ->required()
+      ->check(CLI::ExistingFile);
+  app->add_option("-o,--output", o->output, "Write the result JSON here");
+  app->add_option("--seed", o->seed,
+                  "Random seed (default: the scenario's loop.seed)")
+      ->check(CLI::NonNegativeNumber);
+  app->add_option("--max-iterations", o->max_iterations,
+                  "Stop after this many iterations (default: the scenario's)")
+      ->check(CLI::NonNegativeNumber);
+  app->add_option("--time-limit", o->time_limit,
+                  "Solver limit per round in seconds (default: the scenario's)")
+      ->check(CLI::NonNegativeNumber);
+  app->add_option("--threads", o->threads,
+                  "Solver threads (default: the scenario's)")
+      ->check(CLI::PositiveNumber);
+  app->add_option("--exploration-weight", o->exploration_weight,
+                  "w in J_sat + w*alpha*J_exp (default: the scenario's)")
+      ->check(CLI::NonNegativeNumber);
+  app->add_flag(
+      "--oracle", o->oracle,
+      "Finish with a round planned on the truth (alpha 0) as the reference");
+  app->add_flag("--quiet", o->quiet, "No progress lines");
+  app->add_option(
+      "--save-plans", o->save_plans,
+      "Write every round's plan and executed plan into this folder");
+  return {app, [o] { return run_run(*o); }};
+}
+
+}  // namespace catlas::cli

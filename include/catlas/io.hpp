@@ -1,0 +1,21 @@
+// Reading and writing the files catlas uses (errors as InputError).
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace catlas {
+
+/// Reads a whole file; InputError "io.read" naming the path if it cannot.
+std::string read_text_file(const std::string& path);
+
+/// Parses JSON text; on a syntax error throws InputError `<kind>.json_syntax`
+/// at file:line:column with the parser's explanation.
+nlohmann::json parse_json_text(const std::string& text, const std::string& file,
+                               const std::string& kind);
+
+/// Writes a file through a temporary in the same folder and a rename, so a
+/// reader never sees half a file; InputError "io.write" if it cannot.
+void write_text_file(const std::string& path, const std::string& text);
+
+}  // namespace catlas

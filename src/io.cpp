@@ -1,0 +1,69 @@
+#include "catlas/io.hpp"
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "catlas/error.hpp"
+
+namespace catlas {
+
+std::string read_text_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in)
+    throw InputError("io.read", SourceLocation{path, 0, 0, {}},
+                     "cannot read the file");
+  std::ostringstream buf;
+  buf << in.rdbuf();
+  return buf.str();
+}
+
+nlohmann::json parse_json_text(const std::string& text, const std::string& file,
+                               const std::string& kind) {
+  try {
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    size_t offset = e.byte > 0 ? std::min(e.byte - 1, text.size()) : 0;
+    int line = 1, column = 1;
+    for (size_t i = 0; i < offset; ++i) {
+      if (text[i] == '\n') {
+        ++line;
+        column = 1;
+      } else {
+        ++column;
+      }
+    }
+    std::string what = e.what();
+    // nlohmann's message: "[json.exception.parse_error.101] parse error at
+    // line 1, column 2: syntax error while parsing value - ..."; keep the tail.
+    auto pos = what.find(": ");
+    std::string detail = pos == std::string::npos ? what : what.substr(pos + 2);
+    throw InputError(kind + ".json_syntax",
+                     SourceLocation{file, line, column, {}},
+                     "malformed JSON: " + detail);
+  }
+}
+
+void write_text_file(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out)
+      throw InputError("io.write", SourceLocation{path, 0, 0, {}},
+                       "cannot write the file");
+    out << text;
+    out.flush();
+    if (!out) {
+      std::remove(tmp.c_str());
+      throw InputError("io.write", SourceLocation{path, 0, 0, {}},
+                       "cannot write the file");
+    }
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw InputError("io.write", SourceLocation{path, 0, 0, {}},
+                     "cannot write the file");
+  }
+}
+
+}  // namespace catlas

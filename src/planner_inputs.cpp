@@ -1,0 +1,113 @@
+// Stocks and uncertainty maps given by the user.
+#include <cmath>
+
+#include "catlas/io.hpp"
+#include "catlas/planner.hpp"
+
+namespace catlas {
+namespace {
+
+[[noreturn]] void fail(const std::string& id, const std::string& file,
+                       const std::string& path, const std::string& message) {
+  throw InputError(id, SourceLocation{file, 0, 0, path}, message);
+}
+
+std::string pointer_token(std::string key) {
+  std::string out;
+  for (char c : key) {
+    if (c == '~') {
+      out += "~0";
+    } else if (c == '/') {
+      out += "~1";
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+Eigen::MatrixXd stocks_from_json(const Scenario& sc, const nlohmann::json& j,
+                                 const std::string& file) {
+  Eigen::MatrixXd out =
+      Eigen::MatrixXd::Zero(sc.num_resources(), sc.env.num_states());
+  if (!j.is_object())
+    fail("stocks.type", file, "",
+         "expected an object {resource: {state: amount}}");
+  std::vector<Diagnostic> problems;
+  auto problem = [&](const std::string& id, const std::string& path,
+                     const std::string& message) {
+    problems.push_back(
+        Diagnostic{id, SourceLocation{file, 0, 0, path}, message, {}});
+  };
+  for (const auto& [res, by_state] : j.items()) {
+    const std::string rpath = "/" + pointer_token(res);
+    int h = sc.find_resource(res);
+    if (h < 0) {
+      problem("stocks.unknown_resource", rpath,
+              "unknown resource \"" + res + "\"");
+      continue;
+    }
+    if (!by_state.is_object()) {
+      problem("stocks.type", rpath, "expected an object {state: amount}");
+      continue;
+    }
+    for (const auto& [state, amount] : by_state.items()) {
+      const std::string path = rpath + "/" + pointer_token(state);
+      int q = sc.env.find_state(state);
+      if (q < 0) {
+        problem("stocks.unknown_state", path,
+                "unknown state \"" + state + "\"");
+      } else if (!amount.is_number()) {
+        problem("stocks.type", path, "expected a number");
+      } else if (amount.get<double>() < 0 ||
+                 !std::isfinite(amount.get<double>())) {
+        problem("stocks.negative", path, "expected an amount >= 0");
+      } else if (!sc.resources[h].divisible &&
+                 amount.get<double>() != std::floor(amount.get<double>())) {
+        problem("stocks.fractional", path,
+                "expected an integer amount: \"" + res + "\" is indivisible");
+      } else {
+        out(h, q) = amount.get<double>();
+      }
+    }
+  }
+  if (!problems.empty()) throw InputError(std::move(problems));
+  return out;
+}
+
+Eigen::MatrixXd load_stocks(const Scenario& sc, const std::string& path) {
+  return stocks_from_json(
+      sc, parse_json_text(read_text_file(path), path, "stocks"), path);
+}
+
+Eigen::VectorXd load_omega(const Scenario& sc, const std::string& path) {
+  auto j = parse_json_text(read_text_file(path), path, "omega");
+  if (!j.is_object())
+    fail("omega.type", path, "", "expected an object {state: weight}");
+  Eigen::VectorXd omega = Eigen::VectorXd::Zero(sc.env.num_states());
+  std::vector<Diagnostic> problems;
+  for (const auto& [state, w] : j.items()) {
+    const std::string p = "/" + pointer_token(state);
+    int q = sc.env.find_state(state);
+    if (q < 0) {
+      problems.push_back({"omega.unknown_state",
+                          {path, 0, 0, p},
+                          "unknown state \"" + state + "\"",
+                          {}});
+    } else if (!w.is_number() || w.get<double>() < 0 ||
+               !std::isfinite(w.get<double>())) {
+      problems.push_back(
+          {"omega.type", {path, 0, 0, p}, "expected a weight >= 0", {}});
+    } else {
+      omega(q) = w.get<double>();
+    }
+  }
+  if (!problems.empty()) throw InputError(std::move(problems));
+  if (omega.sum() <= 0)
+    fail("omega.zero", path, "", "expected at least one positive weight");
+  return omega / omega.sum();
+}
+
+}  // namespace catlas

@@ -1,0 +1,1019 @@
+// The planner (encode, solve, decode, re-score) against an independent brute
+// force on tiny instances, hand-computed values, solver statuses and the
+// structure of the model.
+#include <Eigen/Core>
+#include <algorithm>
+#include <catch2/catch.hpp>
+#include <functional>
+#include <map>
+#include <set>
+#include <string>
+#include <type_traits>
+#include <utility>
+#include <variant>
+#include <vector>
+
+#include "catlas/decoder.hpp"
+#include "catlas/encoder.hpp"
+#include "catlas/execution.hpp"
+#include "catlas/formula.hpp"
+#include "catlas/heuristic.hpp"
+#include "catlas/monitor.hpp"
+#include "catlas/plan.hpp"
+#include "catlas/planner.hpp"
+#include "catlas/scenario.hpp"
+#include "catlas/solver.hpp"
+
+using namespace catlas;
+
+namespace {
+
+// ---------------------------------------------------------------------------
+// Scenarios: every part is JSON text.
+
+// a - b - c, edges both ways, every state can wait, every weight 1. Labels:
+// a "left", b "mid", c "right".
+const char* kLineStates =
+    R"([{"id": "a", "labels": ["left"]}, {"id": "b", "labels": ["mid"]},
+        {"id": "c", "labels": ["right"]}])";
+const char* kLineEdges = R"([
+    {"from": "a", "to": "a", "weight": 1}, {"from": "b", "to": "b", "weight": 1},
+    {"from": "c", "to": "c", "weight": 1}, {"from": "a", "to": "b", "weight": 1},
+    {"from": "b", "to": "a", "weight": 1}, {"from": "b", "to": "c", "weight": 1},
+    {"from": "c", "to": "b", "weight": 1}])";
+
+struct Setup {
+  std::string states = kLineStates;
+  std::string edges = kLineEdges;
+  std::string resources = "[]";
+  std::string classes =
+      R"([{"name": "A", "capabilities": ["x"], "capacity": 0}])";
+  std::string robots = R"([{"class": "A", "start": "a"}])";
+  std::string truth = "{}";
+  std::string spec;
+
+  Scenario build() const {
+    return parse_scenario(
+        R"({"name": "planner-test", "environment": {"states": )" + states +
+            R"(, "edges": )" + edges + R"(}, "resources": )" + resources +
+            R"(, "classes": )" + classes + R"(, "robots": )" + robots +
+            R"(, "truth": )" + truth + R"(, "specification": ")" + spec +
+            R"("})",
+        "test.json");
+  }
+};
+
+// ---------------------------------------------------------------------------
+// Brute force. It shares nothing with the encoder: it enumerates plans and
+// lets the executor (against a truth equal to the stocks) and the monitor
+// score them.
+
+struct Move {
+  int t = 0;
+  int from = 0;
+  int to = 0;
+};
+
+struct Trajectory {
+  std::vector<PlanStep> timeline;  ///< K+1 entries
+  std::vector<Move> moves;         ///< departures on non-self-loop edges
+  std::vector<int> at;             ///< state at k, or -1 on an edge
+};
+
+// Every timeline of a robot starting at `start` (any out-edge at a state,
+// the edge's weight respected, at a state at K).
+std::vector<Trajectory> trajectories(const Scenario& sc, int start) {
+  const Environment& env = sc.env;
+  const int K = sc.horizon;
+  std::vector<Trajectory> out;
+  Trajectory cur;
+  cur.timeline.push_back(PlanStep::at(env.state(start).id));
+  cur.at.push_back(start);
+  std::function<void(int, int)> walk = [&](int q, int k) {
+    if (k == K) {
+      out.push_back(cur);
+      return;
+    }
+    for (const Edge& ed : env.edges()) {
+      if (ed.from != q || k + ed.weight > K) continue;
+      const size_t size = cur.timeline.size(), moves = cur.moves.size();
+      for (int s = 1; s < ed.weight; ++s) {
+        cur.timeline.push_back(
+            PlanStep::edge(env.state(ed.from).id, env.state(ed.to).id));
+        cur.at.push_back(-1);
+      }
+      cur.timeline.push_back(PlanStep::at(env.state(ed.to).id));
+      cur.at.push_back(ed.to);
+      if (ed.from != ed.to) cur.moves.push_back(Move{k, ed.from, ed.to});
+      walk(ed.to, k + ed.weight);
+      cur.timeline.resize(size);
+      cur.at.resize(size);
+      cur.moves.resize(moves);
+    }
+  };
+  walk(start, 0);
+  return out;
+}
+
+// Start times at which the formula evaluates each task (formulation.md
+// section 6), by task id.
+void instance_times(const Formula& f, int t,
+                    std::map<int, std::set<int>>& out) {
+  std::visit(
+      [&](const auto& n) {
+        using T = std::decay_t<decltype(n)>;
+        if constexpr (std::is_same_v<T, Task>) {
+          out[n.id].insert(t);
+        } else if constexpr (std::is_same_v<T, And> || std::is_same_v<T, Or>) {
+          for (const auto& op : n.operands) instance_times(op, t, out);
+        } else if constexpr (std::is_same_v<T, Eventually> ||
+                             std::is_same_v<T, Always>) {
+          for (int s = t + n.interval.a; s <= t + n.interval.b; ++s)
+            instance_times(n.operand, s, out);
+        } else if constexpr (std::is_same_v<T, Until>) {
+          for (int s = t; s < t + n.interval.b; ++s)
+            instance_times(n.left, s, out);
+          for (int s = t + n.interval.a; s <= t + n.interval.b; ++s)
+            instance_times(n.right, s, out);
+        }
+      },
+      f->value);
+}
+
+// Σ Ω(q) over the states within ρ_g hops of a state a class-g robot occupies
+// at some k < K (formulation.md section 7).
+double observed_uncertainty(const Scenario& sc, const Plan& plan,
+                            const Eigen::VectorXd& omega) {
+  std::vector<char> seen(sc.env.num_states(), 0);
+  for (const RobotPlan& rp : plan.robots) {
+    const int g = sc.find_class(rp.cls);
+    for (int k = 0; k < sc.horizon; ++k) {
+      if (rp.timeline[k].on_edge()) continue;
+      const int q = sc.env.find_state(rp.timeline[k].state);
+      for (int o : states_within_hops(sc.env, q, sc.classes[g].sensor.radius))
+        seen[o] = 1;
+    }
+  }
+  double total = 0;
+  for (int q = 0; q < sc.env.num_states(); ++q)
+    if (seen[q]) total += omega(q);
+  return total;
+}
+
+struct Best {
+  double value = -1;        ///< J_sat + w·α·J_exp of `plan`
+  double satisfaction = 0;  ///< J_sat of `plan` on the truth
+  double carried = 0;       ///< total amount the plan carries
+  Plan plan;                ///< the executed plan
+  long long plans = 0;      ///< plans scored
+};
+
+// Every joint trajectory; for robots that can carry, every whole amount
+// 0..min(capacity, what can lie there) at each departure on a moving edge
+// (more is the same plan: the executor takes what lies there); for every
+// instance of a resource-requesting task, no claim or a claim of 1 (the
+// executor pays min(claim, predicates, payable), so 1 pays what it can).
+// The instances below have whole stocks, demands and capacities and are
+// chosen so that neither fractional amounts nor fractional claims do better
+// (a MILP finding more would show up as a failure). `weight` is w·α;
+// `omega` is Ω.
+class BruteForce {
+ public:
+  BruteForce(const Scenario& sc, double weight, const Eigen::VectorXd& omega)
+      : sc_(sc), weight_(weight), omega_(omega) {
+    for (const Robot& r : sc.robots)
+      options_.push_back(trajectories(sc, r.start));
+    std::map<int, std::set<int>> times;
+    instance_times(sc.formula, 0, times);
+    for (const Task* task : tasks(sc.formula))
+      if (!task->resources.empty())
+        for (int t : times[task->id]) instances_.emplace_back(task->id, t);
+    total_.assign(sc.num_resources(), 0);
+    for (int h = 0; h < sc.num_resources(); ++h)
+      total_[h] = static_cast<int>(sc.truth.row(h).sum() + 1e-9);
+  }
+
+  Best run() {
+    plan_.horizon = sc_.horizon;
+    plan_.robots.resize(sc_.robots.size());
+    choose_trajectory(0);
+    return best_;
+  }
+
+ private:
+  struct Departure {
+    int robot;
+    Move move;
+  };
+
+  void choose_trajectory(size_t j) {
+    if (j == sc_.robots.size()) {
+      departures_.clear();
+      for (size_t i = 0; i < sc_.robots.size(); ++i) {
+        const RobotClass& cls = sc_.classes[sc_.robots[i].cls];
+        bool carries = false;
+        for (int h = 0; h < sc_.num_resources(); ++h)
+          carries = carries || (cls.capacity.of(h) >= 1 && total_[h] > 0);
+        if (carries)
+          for (const Move& m : chosen_[i]->moves)
+            departures_.push_back({static_cast<int>(i), m});
+      }
+      std::stable_sort(departures_.begin(), departures_.end(),
+                       [](const Departure& a, const Departure& b) {
+                         return a.move.t < b.move.t;
+                       });
+      amounts_.assign(departures_.size(),
+                      std::vector<int>(sc_.num_resources(), 0));
+      choose_carry(0);
+      return;
+    }
+    const Robot& r = sc_.robots[j];
+    chosen_.resize(sc_.robots.size());
+    for (const Trajectory& tr : options_[j]) {
+      chosen_[j] = &tr;
+      RobotPlan& rp = plan_.robots[j];
+      rp.id = r.id;
+      rp.cls = sc_.classes[r.cls].name;
+      rp.start = sc_.env.state(r.start).id;
+      rp.timeline = tr.timeline;
+      choose_trajectory(j + 1);
+    }
+  }
+
+  // What can lie at departure d's state (no claim paid): the truth, plus
+  // what the earlier departures brought, minus what they took.
+  int available(size_t d, int h) const {
+    const Departure& dep = departures_[d];
+    double s = sc_.truth(h, dep.move.from);
+    for (size_t i = 0; i < d; ++i) {
+      const Move& m = departures_[i].move;
+      if (m.from == dep.move.from) s -= amounts_[i][h];
+      int w = sc_.env.edge(sc_.env.find_edge(m.from, m.to)).weight;
+      if (m.to == dep.move.from && m.t + w <= dep.move.t) s += amounts_[i][h];
+    }
+    return static_cast<int>(std::max(0.0, s) + 1e-9);
+  }
+
+  void choose_carry(size_t d) {
+    if (d == departures_.size()) {
+      for (auto& rp : plan_.robots) rp.carry.clear();
+      double carried = 0;
+      for (size_t i = 0; i < departures_.size(); ++i) {
+        Carry c{departures_[i].move.t,
+                sc_.env.state(departures_[i].move.from).id,
+                sc_.env.state(departures_[i].move.to).id,
+                {}};
+        for (int h = 0; h < sc_.num_resources(); ++h)
+          if (amounts_[i][h] > 0) {
+            c.amounts[sc_.resources[h].name] = amounts_[i][h];
+            carried += amounts_[i][h];
+          }
+        if (!c.amounts.empty())
+          plan_.robots[departures_[i].robot].carry.push_back(c);
+      }
+      plan_.claims.clear();
+      choose_claims(0, carried);
+      return;
+    }
+    const Capacity& cap =
+        sc_.classes[sc_.robots[departures_[d].robot].cls].capacity;
+    std::function<void(int, int)> resource = [&](int h, int budget) {
+      if (h == sc_.num_resources()) {
+        choose_carry(d + 1);
+        return;
+      }
+      int most =
+          std::min(available(d, h),
+                   static_cast<int>((cap.uniform ? budget : cap.of(h)) + 1e-9));
+      for (int a = 0; a <= most; ++a) {
+        amounts_[d][h] = a;
+        resource(h + 1, budget - a);
+      }
+      amounts_[d][h] = 0;
+    };
+    resource(0, static_cast<int>(cap.total + 1e-9));
+  }
+
+  void choose_claims(size_t i, double carried) {
+    if (i == instances_.size()) {
+      score(carried);
+      return;
+    }
+    choose_claims(i + 1, carried);
+    plan_.claims.push_back(Claim{instances_[i].first, instances_[i].second, 1});
+    choose_claims(i + 1, carried);
+    plan_.claims.pop_back();
+  }
+
+  void score(double carried) {
+    ++best_.plans;
+    Execution ex = execute_plan(sc_, plan_);
+    REQUIRE(ex.report.feasible);
+    const double sat = ex.report.satisfaction;
+    const double value =
+        sat + (weight_ > 0 ? weight_ * observed_uncertainty(sc_, plan_, omega_)
+                           : 0.0);
+    if (value > best_.value + 1e-9 ||
+        (value > best_.value - 1e-9 && carried < best_.carried - 1e-9)) {
+      best_.value = value;
+      best_.satisfaction = sat;
+      best_.carried = carried;
+      best_.plan = ex.executed;
+    }
+  }
+
+  const Scenario& sc_;
+  const double weight_;
+  const Eigen::VectorXd omega_;
+  std::vector<std::vector<Trajectory>> options_;
+  std::vector<std::pair<int, int>> instances_;  ///< (task, t)
+  std::vector<int> total_;
+  std::vector<const Trajectory*> chosen_;
+  std::vector<Departure> departures_;
+  std::vector<std::vector<int>> amounts_;  ///< per departure, per resource
+  Plan plan_;
+  Best best_;
+};
+
+Best brute_force(const Scenario& sc, double weight = 0,
+                 Eigen::VectorXd omega = Eigen::VectorXd()) {
+  if (omega.size() == 0) omega = uniform_omega(sc);
+  return BruteForce(sc, weight, omega).run();
+}
+
+// ---------------------------------------------------------------------------
+// The planner.
+
+PlannerOptions pure_satisfaction(bool heuristic) {
+  PlannerOptions o;
+  o.encoder.alpha = 0;
+  o.solver.threads = 1;
+  o.solver.time_limit_s = 10;
+  o.solver.mip_gap = 0;
+  o.heuristic_start = heuristic;
+  return o;
+}
+
+// Plans `sc` on its truth and checks the result: the monitor finds the plan
+// feasible and scores it like the MILP; both equal `expected`.
+PlanningResult check_round(const Scenario& sc, double expected,
+                           const PlannerOptions& options) {
+  PlanningResult r;
+  REQUIRE_NOTHROW(r = plan_round(sc, sc.truth, uniform_omega(sc), options));
+  REQUIRE(r.solve.status == SolveStatus::kOptimal);
+  REQUIRE(r.plan.status == "optimal");
+  MonitorReport check = monitor_plan(sc, r.plan, sc.truth);
+  INFO(check.violations.size() << " violations");
+  REQUIRE(check.feasible);
+  REQUIRE(r.check.feasible);
+  CHECK(check.satisfaction == Approx(r.satisfaction).margin(1e-9));
+  CHECK(r.satisfaction == Approx(expected).margin(1e-6));
+  CHECK(r.milp_satisfaction == Approx(expected).margin(1e-6));
+  if (options.heuristic_start) CHECK(r.heuristic_satisfaction >= 0);
+  return r;
+}
+
+// The planner's J_sat (with and without the heuristic MIP start) equals the
+// brute force's, and the brute force's optimal plan is a valid assignment of
+// the model with that objective. Returns the brute-force optimum.
+double check_against_brute_force(const Scenario& sc) {
+  Best best = brute_force(sc);
+  INFO("brute force scored " << best.plans << " plans");
+  REQUIRE(best.plans < 100000);
+  for (bool heuristic : {false, true}) {
+    INFO("heuristic_start = " << heuristic);
+    check_round(sc, best.satisfaction, pure_satisfaction(heuristic));
+  }
+  EncoderOptions eo;
+  eo.alpha = 0;
+  Encoding enc = encode(sc, sc.truth, uniform_omega(sc), eo);
+  REQUIRE_NOTHROW(enc.model.validate_names());
+  std::vector<double> v = assignment_from_plan(sc, enc, best.plan);
+  REQUIRE(v.size() == static_cast<size_t>(enc.model.num_variables()));
+  CHECK(enc.model.max_violation(v) <= 1e-6);
+  CHECK(enc.model.objective_value(v) == Approx(best.satisfaction).margin(1e-6));
+  return best.satisfaction;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------
+// Operators, on a line a - b - c, against the brute force and by hand.
+
+TEST_CASE("planner F over a task with duration reaches the best window",
+          "[planner]") {
+  Setup s;
+  // K = 3; the robot reaches c at 2 at the earliest: the instance at 1 holds
+  // at 2 and 3 of {1, 2, 3}.
+  s.spec = "F[0,1] T(2, right, {(x,1)})";
+  CHECK(check_against_brute_force(s.build()) == Approx(2.0 / 3));
+}
+
+TEST_CASE("planner G with one sample that cannot hold gives two thirds",
+          "[planner]") {
+  Setup s;
+  s.robots = R"([{"class": "A", "start": "b"}])";
+  s.spec = "G[0,2] T(0, right, {(x,1)})";
+  CHECK(check_against_brute_force(s.build()) == Approx(2.0 / 3));
+}
+
+TEST_CASE("planner conjunction of three operands is their mean", "[planner]") {
+  Setup s;
+  s.classes = R"([{"name": "A", "capabilities": ["x"], "capacity": 0},
+                  {"name": "B", "capabilities": ["y"], "capacity": 0}])";
+  s.robots = R"([{"class": "A", "start": "b"}, {"class": "B", "start": "b"}])";
+  // A goes left (1, and G mid keeps 1/2) and B goes right (1): 5/6.
+  s.spec =
+      "F[0,1] T(0, left, {(x,1)}) && F[0,1] T(0, right, {(y,1)}) && G[0,1] "
+      "T(0, mid, {(x,1)})";
+  CHECK(check_against_brute_force(s.build()) == Approx(5.0 / 6));
+}
+
+TEST_CASE("planner disjunction takes the best partial operand", "[planner]") {
+  Setup s;
+  s.robots = R"([{"class": "A", "start": "b", "count": 2}])";
+  // Left: both robots at a at 1 and 2 of {0, 1, 2} = 2/3; right: 1/2.
+  s.spec = "T(2, left, {(x,2)}) || G[0,1] T(0, right, {(x,1)})";
+  CHECK(check_against_brute_force(s.build()) == Approx(2.0 / 3));
+}
+
+TEST_CASE("planner until waits on the left operand", "[planner]") {
+  Setup s;
+  // a, b, b, c: max at t' = 3 of (1 + mean(0, 1, 1)) / 2 = 5/6.
+  s.spec = "T(0, mid, {(x,1)}) U[1,3] T(0, right, {(x,1)})";
+  CHECK(check_against_brute_force(s.build()) == Approx(5.0 / 6));
+}
+
+TEST_CASE("planner true in a conjunction counts as one", "[planner]") {
+  Setup s;
+  s.robots = R"([{"class": "A", "start": "b"}])";
+  s.spec = "true && G[0,2] T(0, right, {(x,1)})";
+  CHECK(check_against_brute_force(s.build()) == Approx(5.0 / 6));
+}
+
+TEST_CASE("planner three robots of two classes share one task", "[planner]") {
+  Setup s;
+  s.classes = R"([{"name": "A", "capabilities": ["x"], "capacity": 0},
+                  {"name": "B", "capabilities": ["x", "y"], "capacity": 0}])";
+  s.robots = R"([{"class": "A", "start": "a", "count": 2},
+                 {"class": "B", "start": "c"}])";
+  // B at b for the task makes it hold at 1 (value 1) but leaves the G at
+  // 1/3: 2/3. Better: B stays at c (G = 1) and the two A robots make the
+  // x half of the task hold at 1 and 2: (1/2 + 1)/2 = 3/4.
+  s.spec = "F[0,1] T(1, mid, {(x,2),(y,1)}) && G[0,2] T(0, right, {(y,1)})";
+  CHECK(check_against_brute_force(s.build()) == Approx(0.75));
+}
+
+TEST_CASE("planner edges of weight two delay the task", "[planner]") {
+  Setup s;
+  s.edges = R"([
+    {"from": "a", "to": "a", "weight": 1}, {"from": "c", "to": "c", "weight": 1},
+    {"from": "a", "to": "b", "weight": 2}, {"from": "b", "to": "c", "weight": 2},
+    {"from": "a", "to": "c", "weight": 3}, {"from": "c", "to": "a", "weight": 1}])";
+  // b cannot be waited at; c is reached at 3 at the earliest (a>c, or
+  // a>b>c at 4), so T(1, right) at 2 holds at 3 only: 1/2.
+  s.spec = "F[0,2] T(1, right, {(x,1)})";
+  CHECK(check_against_brute_force(s.build()) == Approx(0.5));
+}
+
+// ---------------------------------------------------------------------------
+// Resources.
+
+namespace {
+
+// The line without the self-loop at b (robots pass b without waiting
+// there): fewer trajectories for the brute force.
+const char* kPassEdges = R"([
+    {"from": "a", "to": "a", "weight": 1}, {"from": "c", "to": "c", "weight": 1},
+    {"from": "a", "to": "b", "weight": 1}, {"from": "b", "to": "a", "weight": 1},
+    {"from": "b", "to": "c", "weight": 1}, {"from": "c", "to": "b", "weight": 1}])";
+
+// store a - b - depot c (no waiting at b); one carrier at a.
+Setup carry_setup(const std::string& capacity, const std::string& resources,
+                  const std::string& truth, const std::string& spec) {
+  Setup s;
+  s.states = R"([{"id": "a", "labels": ["store"]}, {"id": "b"},
+                 {"id": "c", "labels": ["depot"]}])";
+  s.edges = kPassEdges;
+  s.resources = resources;
+  s.classes = R"([{"name": "C", "capabilities": ["carry"], "capacity": )" +
+              capacity + "}]";
+  s.robots = R"([{"class": "C", "start": "a"}])";
+  s.truth = truth;
+  s.spec = spec;
+  return s;
+}
+
+const char* kBox = R"([{"name": "box", "divisible": false}])";
+const char* kFuelWater = R"([{"name": "fuel", "divisible": true},
+                             {"name": "water", "divisible": true}])";
+
+}  // namespace
+
+TEST_CASE("planner a robot carries an indivisible resource to the region",
+          "[planner]") {
+  Setup s = carry_setup(R"({"box": 2})", kBox, R"({"box": {"a": 2}})",
+                        "F[2,3] T(0, depot, {(carry,1)}, {(box,2)})");
+  CHECK(check_against_brute_force(s.build()) == Approx(1.0));
+}
+
+TEST_CASE("planner infeasible by capacity pays what one trip brings",
+          "[planner]") {
+  // One box per trip: at 2 the depot holds 1 of 2; the instance's value is
+  // (1 + 0)/2 and the stock pays half: 1/2.
+  Setup s = carry_setup(R"({"box": 1})", kBox, R"({"box": {"a": 2}})",
+                        "F[2,3] T(0, depot, {(carry,1)}, {(box,2)})");
+  CHECK(check_against_brute_force(s.build()) == Approx(0.5));
+}
+
+TEST_CASE("planner nothing to pay with gives no credit", "[planner]") {
+  // Without stock the capability part (1/2) is not paid: the claim is 0.
+  Setup s = carry_setup(R"({"box": 2})", kBox, "{}",
+                        "F[2,3] T(0, depot, {(carry,1)}, {(box,2)})");
+  CHECK(check_against_brute_force(s.build()) == Approx(0.0));
+}
+
+TEST_CASE("planner uniform capacity shared by two divisible resources",
+          "[planner]") {
+  const char* truth = R"({"fuel": {"a": 2}, "water": {"a": 2}})";
+  const char* spec = "F[2,3] T(0, depot, {}, {(fuel,2),(water,1)})";
+  SECTION("capacity 3 carries both") {
+    Setup s = carry_setup("3", kFuelWater, truth, spec);
+    CHECK(check_against_brute_force(s.build()) == Approx(1.0));
+  }
+  SECTION("capacity 2: one fuel and one water are paid half") {
+    // fuel 1 + water 1: value (1 + 0 + 1)/3, the stock pays 1/2.
+    Setup s = carry_setup("2", kFuelWater, truth, spec);
+    CHECK(check_against_brute_force(s.build()) == Approx(0.5));
+  }
+}
+
+TEST_CASE("planner per-resource capacity", "[planner]") {
+  const char* truth = R"({"fuel": {"a": 2}, "water": {"a": 2}})";
+  const char* spec = "F[2,3] T(0, depot, {}, {(fuel,2),(water,1)})";
+  SECTION("enough of each") {
+    Setup s =
+        carry_setup(R"({"fuel": 2, "water": 1})", kFuelWater, truth, spec);
+    CHECK(check_against_brute_force(s.build()) == Approx(1.0));
+  }
+  SECTION("a resource the class cannot carry") {
+    // Fuel arrives, water cannot: value 2/3, nothing of water to pay.
+    Setup s = carry_setup(R"({"fuel": 2})", kFuelWater, truth, spec);
+    CHECK(check_against_brute_force(s.build()) == Approx(0.0));
+  }
+}
+
+TEST_CASE("planner resource on the spot and a second robot for the task",
+          "[planner]") {
+  Setup s;
+  s.edges = kPassEdges;
+  s.resources = kBox;
+  s.classes = R"([{"name": "C", "capabilities": ["carry"], "capacity": 1},
+                  {"name": "S", "capabilities": ["look"], "capacity": 0}])";
+  s.robots = R"([{"class": "C", "start": "a"}, {"class": "S", "start": "a"}])";
+  // One box lies at the goal already, one must be brought (capacity 1);
+  // the scout must watch for two steps.
+  s.truth = R"({"box": {"c": 1, "a": 1}})";
+  s.spec = "F[1,2] T(1, right, {(look,1)}, {(box,2)})";
+  CHECK(check_against_brute_force(s.build()) == Approx(1.0));
+}
+
+TEST_CASE("planner weights above one on the way of a carry", "[planner]") {
+  Setup s = carry_setup(R"({"box": 2})", kBox, R"({"box": {"a": 2}})",
+                        "F[2,4] T(0, depot, {(carry,1)}, {(box,2)})");
+  s.edges = R"([
+    {"from": "a", "to": "a", "weight": 1}, {"from": "b", "to": "b", "weight": 1},
+    {"from": "c", "to": "c", "weight": 1}, {"from": "a", "to": "b", "weight": 2},
+    {"from": "b", "to": "a", "weight": 2}, {"from": "b", "to": "c", "weight": 1},
+    {"from": "c", "to": "b", "weight": 1}])";
+  CHECK(check_against_brute_force(s.build()) == Approx(1.0));
+}
+
+TEST_CASE("planner uniform capacity 2.5 takes two boxes and half a fuel",
+          "[planner]") {
+  // formulation.md section 4: Σ_h r ≤ κ·x. Whole boxes only need
+  // Σ_{indivisible} r ≤ floor(κ)·x; flooring κ for every resource as soon as
+  // one is indivisible (effective_capacity) loses this plan.
+  const char* resources = R"([{"name": "box", "divisible": false},
+                              {"name": "fuel", "divisible": true}])";
+  Setup s =
+      carry_setup("2.5", resources, R"({"box": {"a": 2}, "fuel": {"a": 0.5}})",
+                  "F[2,3] T(0, depot, {}, {(box,2),(fuel,0.5)})");
+  s.edges = kLineEdges;
+  const Scenario sc = s.build();
+  Plan hand;
+  hand.horizon = sc.horizon;
+  RobotPlan rp;
+  rp.id = "C.1";
+  rp.cls = "C";
+  rp.start = "a";
+  for (const char* q : {"a", "b", "c", "c"})
+    rp.timeline.push_back(PlanStep::at(q));
+  rp.carry = {Carry{0, "a", "b", {{"box", 2}, {"fuel", 0.5}}},
+              Carry{1, "b", "c", {{"box", 2}, {"fuel", 0.5}}}};
+  hand.robots = {rp};
+  hand.claims = {Claim{0, 2, 1}};
+  MonitorReport m = monitor_plan(sc, hand, sc.truth);
+  REQUIRE(m.feasible);
+  REQUIRE(m.satisfaction == Approx(1));
+  for (bool heuristic : {false, true}) {
+    INFO("heuristic_start = " << heuristic);
+    PlanningResult r;
+    REQUIRE_NOTHROW(r = plan_round(sc, sc.truth, uniform_omega(sc),
+                                   pure_satisfaction(heuristic)));
+    CHECK(r.satisfaction == Approx(1).margin(1e-6));
+  }
+}
+
+TEST_CASE("planner two robots of one class split a load", "[planner]") {
+  // Each carrier holds one box; both boxes must reach c by 2.
+  Setup s = carry_setup("1", kBox, R"({"box": {"a": 2}})",
+                        "F[2,2] T(0, depot, {}, {(box,2)})");
+  s.robots = R"([{"class": "C", "start": "a", "count": 2}])";
+  CHECK(check_against_brute_force(s.build()) == Approx(1.0));
+}
+
+TEST_CASE("planner uniform and per-resource carriers on one edge",
+          "[planner]") {
+  Setup s = carry_setup("1", kBox, R"({"box": {"a": 2}})",
+                        "F[2,2] T(0, depot, {}, {(box,2)})");
+  s.classes = R"([{"name": "U", "capabilities": ["u"], "capacity": 1},
+                  {"name": "P", "capabilities": ["p"],
+                   "capacity": {"box": 1}}])";
+  s.robots = R"([{"class": "U", "start": "a"}, {"class": "P", "start": "a"}])";
+  CHECK(check_against_brute_force(s.build()) == Approx(1.0));
+}
+
+TEST_CASE("planner two tasks share the stock of one state", "[planner]") {
+  // One box at c: the first task (in id order) is paid, the second finds
+  // the stock empty; with two boxes both are paid.
+  Setup s;
+  s.resources = kBox;
+  s.spec =
+      "F[0,1] T(0, right, {}, {(box,1)}) && F[0,1] T(0, right, {}, "
+      "{(box,1)})";
+  s.truth = R"({"box": {"c": 1}})";
+  CHECK(check_against_brute_force(s.build()) == Approx(0.5));
+  s.truth = R"({"box": {"c": 2}})";
+  CHECK(check_against_brute_force(s.build()) == Approx(1.0));
+}
+
+TEST_CASE("planner a region of two states needs robots and stock at both",
+          "[planner]") {
+  // goal = {a, c}. Two robots at b: one goes to a, the other carries the box
+  // from b to c; a already holds one.
+  Setup s;
+  s.states = R"([{"id": "a", "labels": ["goal"]}, {"id": "b"},
+                 {"id": "c", "labels": ["goal"]}])";
+  s.resources = kBox;
+  s.classes = R"([{"name": "A", "capabilities": ["x"], "capacity": 1}])";
+  s.robots = R"([{"class": "A", "start": "b", "count": 2}])";
+  s.truth = R"({"box": {"a": 1, "b": 1}})";
+  s.spec = "F[1,2] T(0, goal, {(x,1)}, {(box,1)})";
+  CHECK(check_against_brute_force(s.build()) == Approx(1.0));
+}
+
+TEST_CASE("planner two instances compete for one stock", "[planner]") {
+  // 3 boxes at the depot, each instance of the G needs 2: the first is paid
+  // in full, the second half (or the other way round): 3/4.
+  Setup s;
+  s.resources = kBox;
+  s.truth = R"({"box": {"c": 3}})";
+  s.spec = "G[0,1] T(0, right, {}, {(box,2)})";
+  CHECK(check_against_brute_force(s.build()) == Approx(0.75));
+}
+
+// ---------------------------------------------------------------------------
+// Exploration.
+
+TEST_CASE(
+    "planner exploration trades against satisfaction like the brute "
+    "force",
+    "[planner]") {
+  // s0 - s1 - s2 - s3 - s4; A (x, radius 0) at s2, B (y, radius 1) at s0.
+  // The task wants A at s0 by 2; the uncertainty lies to the right.
+  Setup s;
+  s.states = R"([{"id": "s0", "labels": ["home"]}, {"id": "s1"}, {"id": "s2"},
+                 {"id": "s3"}, {"id": "s4"}])";
+  s.edges = "[";
+  for (int i = 0; i < 5; ++i) {
+    auto e = [](int u, int v) {
+      return R"({"from": "s)" + std::to_string(u) + R"(", "to": "s)" +
+             std::to_string(v) + R"(", "weight": 1})";
+    };
+    s.edges += (i ? ", " : "") + e(i, i);
+    if (i + 1 < 5) s.edges += ", " + e(i, i + 1) + ", " + e(i + 1, i);
+  }
+  s.edges += "]";
+  s.classes = R"([{"name": "A", "capabilities": ["x"], "capacity": 0},
+                  {"name": "B", "capabilities": ["y"], "capacity": 0,
+                   "sensor": {"radius": 1}}])";
+  s.robots =
+      R"([{"class": "A", "start": "s2"}, {"class": "B", "start": "s0"}])";
+  s.spec = "F[0,2] T(0, home, {(x,1)})";
+  const Scenario sc = s.build();
+  Eigen::VectorXd omega(5);
+  omega << 0.05, 0.05, 0.1, 0.4, 0.4;
+
+  // Going home: J_sat 1, s0..s2 seen (0.2); going right: J_sat 0, s0..s3
+  // seen (0.6). Weight 1 prefers home (1.2), weight 3 the right (1.8).
+  auto [weight, sat, exp] = GENERATE(
+      table<double, double, double>({{1.0, 1.0, 0.2}, {3.0, 0.0, 0.6}}));
+  INFO("exploration weight " << weight);
+  Best best = brute_force(sc, weight, omega);
+  REQUIRE(best.value == Approx(sat + weight * exp));
+  CHECK(exploration_value(sc, best.plan, omega) ==
+        Approx(observed_uncertainty(sc, best.plan, omega)));
+  for (bool heuristic : {false, true}) {
+    INFO("heuristic_start = " << heuristic);
+    PlannerOptions o = pure_satisfaction(heuristic);
+    o.encoder.alpha = 1;
+    o.encoder.exploration_weight = weight;
+    PlanningResult r;
+    REQUIRE_NOTHROW(r = plan_round(sc, sc.truth, omega, o));
+    REQUIRE(r.solve.status == SolveStatus::kOptimal);
+    REQUIRE(monitor_plan(sc, r.plan, sc.truth).feasible);
+    CHECK(r.satisfaction == Approx(sat).margin(1e-6));
+    CHECK(r.exploration == Approx(exp).margin(1e-6));
+    CHECK(r.exploration ==
+          Approx(observed_uncertainty(sc, r.plan, omega)).margin(1e-9));
+    CHECK(r.satisfaction + weight * r.exploration ==
+          Approx(best.value).margin(1e-6));
+    CHECK(r.solve.objective == Approx(best.value).margin(1e-6));
+    if (heuristic) CHECK(r.heuristic_satisfaction >= 0);
+  }
+  EncoderOptions eo;
+  eo.exploration_weight = weight;
+  Encoding enc = encode(sc, sc.truth, omega, eo);
+  REQUIRE_NOTHROW(enc.model.validate_names());
+  std::vector<double> v = assignment_from_plan(sc, enc, best.plan);
+  REQUIRE(v.size() == static_cast<size_t>(enc.model.num_variables()));
+  CHECK(enc.model.max_violation(v) <= 1e-6);
+  CHECK(enc.model.objective_value(v) == Approx(best.value).margin(1e-6));
+}
+
+// ---------------------------------------------------------------------------
+// Solver statuses.
+
+namespace {
+
+// A solver that answers what the test scripts, and counts its calls.
+class ScriptedSolver : public MilpSolver {
+ public:
+  using Script =
+      std::function<SolveResult(const MilpModel&, const SolverOptions&)>;
+  explicit ScriptedSolver(Script script) : script_(std::move(script)) {}
+  std::string name() const override { return "scripted"; }
+  SolveResult solve(const MilpModel& model,
+                    const SolverOptions& options) override {
+    ++calls;
+    return script_(model, options);
+  }
+  int calls = 0;
+
+ private:
+  Script script_;
+};
+
+// Same columns (names, types, bounds) and rows.
+bool same_model(const MilpModel& a, const MilpModel& b) {
+  if (a.num_variables() != b.num_variables() || a.num_rows() != b.num_rows())
+    return false;
+  for (int j = 0; j < a.num_variables(); ++j) {
+    const Variable &u = a.variable(j), &v = b.variable(j);
+    if (u.name != v.name || u.type != v.type || u.lb != v.lb || u.ub != v.ub)
+      return false;
+  }
+  return true;
+}
+
+// The robot at a waits; the task wants it at c.
+Scenario waiting_is_not_optimal() {
+  Setup s;
+  s.spec = "F[0,3] T(0, right, {(x,1)})";
+  return s.build();
+}
+
+}  // namespace
+
+TEST_CASE("planner with an infeasible model reports it without a plan",
+          "[planner]") {
+  // a > b only: the robot cannot wait and is stuck at b from 1, before K.
+  Setup s;
+  s.states = R"([{"id": "a"}, {"id": "b", "labels": ["right"]}])";
+  s.edges = R"([{"from": "a", "to": "b", "weight": 1}])";
+  s.spec = "F[0,2] T(0, right, {(x,1)})";
+  const Scenario sc = s.build();
+  REQUIRE(sc.horizon == 2);
+  for (bool heuristic : {false, true}) {
+    INFO("heuristic_start = " << heuristic);
+    PlanningResult r;
+    REQUIRE_NOTHROW(r = plan_round(sc, sc.truth, uniform_omega(sc),
+                                   pure_satisfaction(heuristic)));
+    CHECK(r.solve.status == SolveStatus::kInfeasible);
+    CHECK(r.plan.status == "infeasible");
+    CHECK(r.plan.robots.empty());
+    CHECK(r.satisfaction == 0);
+  }
+}
+
+TEST_CASE("planner with the empty model of true", "[planner]") {
+  Setup s;
+  s.robots = R"([{"class": "A", "start": "b", "count": 2}])";
+  s.spec = "true";
+  const Scenario sc = s.build();
+  REQUIRE(sc.horizon == 0);
+  Encoding enc = encode(sc, sc.truth, uniform_omega(sc), EncoderOptions{});
+  CHECK(enc.model.num_variables() == 0);
+  CHECK(enc.model.num_rows() == 0);
+  for (bool heuristic : {false, true}) {
+    INFO("heuristic_start = " << heuristic);
+    PlannerOptions o = pure_satisfaction(heuristic);
+    o.encoder.alpha = 1;
+    PlanningResult r;
+    REQUIRE_NOTHROW(r = plan_round(sc, sc.truth, uniform_omega(sc), o));
+    REQUIRE(r.solve.status == SolveStatus::kOptimal);
+    CHECK(r.satisfaction == 1);
+    CHECK(r.milp_satisfaction == 1);
+    CHECK(r.exploration == 0);
+    CHECK(r.solve.objective == Approx(1));
+    REQUIRE(r.plan.robots.size() == 2);
+    for (const RobotPlan& rp : r.plan.robots)
+      CHECK(rp.timeline == std::vector<PlanStep>{PlanStep::at("b")});
+    CHECK(monitor_plan(sc, r.plan, sc.truth).feasible);
+  }
+}
+
+TEST_CASE("planner at the time limit without an incumbent", "[planner]") {
+  const Scenario sc = waiting_is_not_optimal();
+  for (bool heuristic : {false, true}) {
+    INFO("heuristic_start = " << heuristic);
+    ScriptedSolver solver([](const MilpModel&, const SolverOptions&) {
+      SolveResult r;
+      r.status = SolveStatus::kNoSolutionAtLimit;
+      return r;
+    });
+    PlanningResult r;
+    REQUIRE_NOTHROW(r = plan_round(sc, sc.truth, uniform_omega(sc),
+                                   pure_satisfaction(heuristic), solver));
+    CHECK(solver.calls >= 1);
+    CHECK(r.solve.status == SolveStatus::kNoSolutionAtLimit);
+    CHECK(r.plan.status == "no_solution");
+    CHECK(r.plan.robots.empty());
+    CHECK(r.satisfaction == 0);
+  }
+}
+
+TEST_CASE("planner at the time limit with an incumbent", "[planner]") {
+  const Scenario sc = waiting_is_not_optimal();
+  // The incumbent: the robot waits at a (J_sat 0), or the MIP start.
+  Encoding enc =
+      encode(sc, sc.truth, uniform_omega(sc), pure_satisfaction(false).encoder);
+  const std::vector<double> waiting =
+      assignment_from_plan(sc, enc, waiting_plan(sc));
+  REQUIRE(enc.model.max_violation(waiting) <= 1e-6);
+  for (bool heuristic : {false, true}) {
+    INFO("heuristic_start = " << heuristic);
+    bool full_model_solved = false;
+    std::vector<double> start;
+    ScriptedSolver solver([&](const MilpModel& model,
+                              const SolverOptions& options) {
+      SolveResult r;
+      r.status = SolveStatus::kNoSolutionAtLimit;
+      // The heuristic's own models (restricted, relaxed) find nothing.
+      if (!same_model(model, enc.model)) return r;
+      full_model_solved = true;
+      start = options.mip_start;
+      r.status = SolveStatus::kFeasible;
+      r.values = start.empty() ? waiting : start;
+      REQUIRE(r.values.size() == static_cast<size_t>(model.num_variables()));
+      r.objective = model.objective_value(r.values);
+      return r;
+    });
+    PlanningResult r;
+    REQUIRE_NOTHROW(r = plan_round(sc, sc.truth, uniform_omega(sc),
+                                   pure_satisfaction(heuristic), solver));
+    REQUIRE(full_model_solved);
+    if (!heuristic) CHECK(solver.calls == 1);
+    CHECK(r.solve.status == SolveStatus::kFeasible);
+    CHECK(r.plan.status == "feasible");
+    REQUIRE(r.check.feasible);
+    CHECK(monitor_plan(sc, r.plan, sc.truth).feasible);
+    if (heuristic) {
+      // The heuristic's models gave nothing: the start is the waiting plan.
+      CHECK(r.heuristic_satisfaction == 0);
+      CHECK(start == waiting);
+    } else {
+      CHECK(start.empty());
+    }
+    CHECK(r.satisfaction == 0);
+    CHECK(r.milp_satisfaction == 0);
+    REQUIRE(r.plan.robots.size() == 1);
+    CHECK(r.plan.robots[0].timeline ==
+          std::vector<PlanStep>(4, PlanStep::at("a")));
+  }
+}
+
+// ---------------------------------------------------------------------------
+// The structure of the model.
+
+TEST_CASE("encoder creates x exactly on the moves of complete trajectories",
+          "[encoder]") {
+  // p <-> q, q > r (weight 2), r > q, r > s, s waits; nothing else waits.
+  // A starts at p, B at s. Parity and the weight-2 edge leave many (state,
+  // time) pairs unreachable, and a robot stuck at the wrong time is dead.
+  Setup s;
+  s.states = R"([{"id": "p"}, {"id": "q"}, {"id": "r"},
+                 {"id": "s", "labels": ["goal"]}, {"id": "t"}])";
+  s.edges = R"([{"from": "p", "to": "q", "weight": 1},
+                {"from": "q", "to": "p", "weight": 1},
+                {"from": "q", "to": "r", "weight": 2},
+                {"from": "r", "to": "q", "weight": 1},
+                {"from": "r", "to": "s", "weight": 1},
+                {"from": "s", "to": "s", "weight": 1},
+                {"from": "p", "to": "t", "weight": 1}])";
+  s.classes = R"([{"name": "A", "capabilities": ["x"], "capacity": 0},
+                  {"name": "B", "capabilities": ["x"], "capacity": 0}])";
+  s.robots = R"([{"class": "A", "start": "p"}, {"class": "B", "start": "s"}])";
+  s.spec = "F[0,5] T(0, goal, {(x,2)})";
+  const Scenario sc = s.build();
+  const int K = sc.horizon;
+  Encoding enc = encode(sc, sc.truth, uniform_omega(sc), EncoderOptions{});
+  REQUIRE_NOTHROW(enc.model.validate_names());
+  for (int g = 0; g < sc.num_classes(); ++g) {
+    std::set<std::pair<int, int>> used;  // (edge, k) on complete trajectories
+    for (const Robot& robot : sc.robots) {
+      if (robot.cls != g) continue;
+      for (const Trajectory& tr : trajectories(sc, robot.start)) {
+        for (int k = 0; k < K; ++k) {
+          if (tr.at[k] < 0) continue;
+          int next = k + 1;
+          while (tr.at[next] < 0) ++next;
+          used.emplace(sc.env.find_edge(tr.at[k], tr.at[next]), k);
+        }
+      }
+    }
+    std::set<std::pair<int, int>> columns;
+    for (int e = 0; e < sc.env.num_edges(); ++e)
+      for (int k = 0; k <= K; ++k)
+        if (enc.x[enc.x_index(e, g, k)] >= 0) columns.emplace(e, k);
+    INFO("class " << sc.classes[g].name);
+    CHECK(columns == used);
+  }
+  // In particular the dead end t can only be entered at K, and no A robot
+  // is at p at an odd time.
+  const int pt = sc.env.find_edge(0, 4), pq = sc.env.find_edge(0, 1);
+  REQUIRE(K == 5);
+  for (int k = 0; k <= K; ++k) {
+    CHECK((enc.x[enc.x_index(pt, 0, k)] >= 0) == (k == K - 1));
+    if (k % 2) CHECK(enc.x[enc.x_index(pq, 0, k)] == -1);
+  }
+}
+
+TEST_CASE("encoder model names are unique on the case study", "[encoder]") {
+  const Scenario sc = load_scenario(std::string(CATLAS_SOURCE_DIR) +
+                                    "/examples/planetary.json");
+  Encoding enc = encode(sc, sc.truth, uniform_omega(sc), EncoderOptions{});
+  CHECK(enc.model.num_variables() > 0);
+  REQUIRE_NOTHROW(enc.model.validate_names());
+}
+
+// ---------------------------------------------------------------------------
+// The paper's case study.
+
+TEST_CASE("planner oracle round of the case study reaches satisfaction one",
+          "[planner][slow]") {
+  const Scenario sc = load_scenario(std::string(CATLAS_SOURCE_DIR) +
+                                    "/examples/planetary.json");
+  PlannerOptions o = pure_satisfaction(true);
+  o.solver.time_limit_s = 60;
+  o.solver.mip_gap = 1e-3;
+  PlanningResult r;
+  REQUIRE_NOTHROW(r = plan_round(sc, sc.truth, uniform_omega(sc), o));
+  REQUIRE(has_solution(r.solve.status));
+  CHECK(r.satisfaction == Approx(1).margin(1e-6));
+  CHECK(monitor_plan(sc, r.plan, sc.truth).feasible);
+  // The plan trusted the truth: executing it loses nothing.
+  CHECK(execute_plan(sc, r.plan).report.satisfaction == Approx(1).margin(1e-6));
+}
+
+TEST_CASE("planner first round of the case study on an empty belief explores",
+          "[planner][slow]") {
+  const Scenario sc = load_scenario(std::string(CATLAS_SOURCE_DIR) +
+                                    "/examples/planetary.json");
+  PlannerOptions o = pure_satisfaction(true);
+  o.encoder.alpha = 1;
+  o.solver.time_limit_s = 20;
+  o.solver.mip_gap = 1e-3;
+  const Eigen::MatrixXd zero =
+      Eigen::MatrixXd::Zero(sc.num_resources(), sc.env.num_states());
+  PlanningResult r;
+  REQUIRE_NOTHROW(r = plan_round(sc, zero, uniform_omega(sc), o));
+  REQUIRE(has_solution(r.solve.status));
+  CHECK(r.satisfaction == 0);
+  CHECK(r.milp_satisfaction == 0);
+  CHECK(r.exploration > 0);
+  CHECK(r.exploration ==
+        Approx(observed_uncertainty(sc, r.plan, uniform_omega(sc))));
+  CHECK(monitor_plan(sc, r.plan, zero).feasible);
+}
