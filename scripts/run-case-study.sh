@@ -22,5 +22,9 @@ quietly cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DCATLAS_WERROR=ON \
   -DCATLAS_SANITIZE=OFF
 quietly cmake --build build --target catlas_cli -j"${JOBS:-2}"
 
-# MAIN JOB (the lead switches this line to `catlas run`):
-build/catlas validate examples/planetary.json "$@"
+# MAIN JOB: the paper's case study, the iterative loop with the simulator,
+# then an oracle round (planned on the truth) as the reference.
+mkdir -p out
+build/catlas validate examples/planetary.json > /dev/null
+build/catlas run examples/planetary.json --max-iterations 10 --oracle \
+  --save-plans out/planetary-plans -o out/planetary-result.json "$@"

@@ -6,7 +6,7 @@ packages=(
   build-essential cmake pkg-config git
   coinor-libcbc-dev coinor-cbc
   libeigen3-dev nlohmann-json3-dev catch2 libcli11-dev libyaml-cpp-dev
-  clang-format
+  clang-format time
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -625,6 +625,31 @@ TEST_CASE("planner uniform capacity 2.5 takes two boxes and half a fuel",
   }
 }
 
+TEST_CASE("planner two robots of capacity 1.5 split whole and divisible units",
+          "[planner]") {
+  // Σ = 3 = 2·1.5 and 2 whole units ≤ 2·⌊1.5⌋: each robot takes one whole
+  // unit and half the fuel.
+  const char* resources = R"([{"name": "box", "divisible": false},
+                              {"name": "crate", "divisible": false},
+                              {"name": "fuel", "divisible": true}])";
+  Setup s = carry_setup("1.5", resources,
+                        R"({"box": {"a": 1}, "crate": {"a": 1},
+                            "fuel": {"a": 1}})",
+                        "F[2,3] T(0, depot, {}, {(box,1),(crate,1),(fuel,1)})");
+  s.robots = R"([{"class": "C", "start": "a", "count": 2}])";
+  const Scenario sc = s.build();
+  for (bool heuristic : {false, true}) {
+    INFO("heuristic_start = " << heuristic);
+    PlanningResult r = check_round(sc, 1.0, pure_satisfaction(heuristic));
+    for (const RobotPlan& rp : r.plan.robots)
+      for (const Carry& c : rp.carry) {
+        double sum = 0;
+        for (const auto& [name, amount] : c.amounts) sum += amount;
+        CHECK(sum <= 1.5 + 1e-9);
+      }
+  }
+}
+
 TEST_CASE("planner two robots of one class split a load", "[planner]") {
   // Each carrier holds one box; both boxes must reach c by 2.
   Setup s = carry_setup("1", kBox, R"({"box": {"a": 2}})",

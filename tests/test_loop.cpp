@@ -1,0 +1,102 @@
+#include <catch2/catch.hpp>
+#include <random>
+
+#include "catlas/loop.hpp"
+
+using namespace catlas;
+
+namespace {
+
+// A line q0 - q1 - q2 with waiting everywhere; 6 units of h1 lie at q2, the
+// goal, which asks for 3 of them while the robot stands there.
+const char* kLine = R"json({
+  "name": "loop-line",
+  "environment": {"states": [{"id": "q0"}, {"id": "q1"}, {"id": "q2", "labels": ["goal"]}],
+                  "edges": [{"from": "q0", "to": "q0", "weight": 1}, {"from": "q1", "to": "q1", "weight": 1},
+                            {"from": "q2", "to": "q2", "weight": 1}, {"from": "q0", "to": "q1", "weight": 1},
+                            {"from": "q1", "to": "q0", "weight": 1}, {"from": "q1", "to": "q2", "weight": 1},
+                            {"from": "q2", "to": "q1", "weight": 1}]},
+  "resources": [{"name": "h1", "divisible": true}],
+  "classes": [{"name": "a", "capabilities": ["a"], "capacity": 10,
+               "sensor": {"sigma": {"h1": 0.5}, "radius": 0}}],
+  "robots": [{"class": "a", "start": "q0"}],
+  "truth": {"h1": {"q2": 6}},
+  "specification": "F[0,3] T(1, goal, {(a,1)}, {(h1,3)})",
+  "loop": {"alpha": 1.0, "decay": 0.8, "max_iterations": 6, "patience": 2, "seed": 7}
+})json";
+
+LoopResult run(const Scenario& sc, unsigned long long seed) {
+  std::mt19937_64 rng(seed);
+  LoopOptions o = loop_options(sc);
+  o.planner.solver.threads = 1;
+  o.planner.solver.time_limit_s = 10;
+  return run_loop(sc, o, simulator_executor(sc, rng));
+}
+
+}  // namespace
+
+TEST_CASE("loop explores first then satisfies the task", "[loop]") {
+  const Scenario sc = parse_scenario(kLine, "loop.json");
+  const LoopResult r = run(sc, 7);
+  REQUIRE(r.iterations.size() >= 2);
+  // Iteration 0 plans on an all-zero belief: no credit, but exploration.
+  CHECK(r.iterations[0].satisfaction_planned == Approx(0));
+  CHECK(r.iterations[0].exploration > 0);
+  CHECK(r.iterations[0].alpha == Approx(1.0));
+  if (r.iterations.size() > 1) CHECK(r.iterations[1].alpha == Approx(0.8));
+  // The goal state was observed, so the belief now supports the task.
+  CHECK(r.iterations.back().satisfaction_planned == Approx(1));
+  CHECK(r.iterations.back().satisfaction_executed == Approx(1));
+  CHECK(r.converged);
+  // The prior (mean 0) misses the 6 units by 6.
+  CHECK(r.iterations.back().estimation_error.at("h1") < 6.0);
+  CHECK(r.belief.variance(0, 2) < 3.0);  // q2 observed: variance fell
+}
+
+TEST_CASE("loop is deterministic for a seed and differs across seeds",
+          "[loop]") {
+  const Scenario sc = parse_scenario(kLine, "loop.json");
+  auto a = to_json(sc, 7, run(sc, 7), false).dump();
+  auto b = to_json(sc, 7, run(sc, 7), false).dump();
+  CHECK(a == b);
+  auto c = to_json(sc, 7, run(sc, 8), false).dump();
+  CHECK(a != c);  // other noise, other estimation errors
+}
+
+TEST_CASE("loop stops when asked between iterations", "[loop]") {
+  const Scenario sc = parse_scenario(kLine, "loop.json");
+  std::mt19937_64 rng(1);
+  LoopOptions o = loop_options(sc);
+  o.planner.solver.threads = 1;
+  int calls = 0;
+  o.stop_requested = [&] { return ++calls > 1; };
+  const LoopResult r = run_loop(sc, o, simulator_executor(sc, rng));
+  CHECK(r.interrupted);
+  CHECK(r.iterations.size() == 1);
+  CHECK_FALSE(r.converged);
+}
+
+TEST_CASE("loop with a custom executor and the oracle round", "[loop]") {
+  const Scenario sc = parse_scenario(kLine, "loop.json");
+  LoopOptions o = loop_options(sc);
+  o.planner.solver.threads = 1;
+  o.max_iterations = 2;
+  o.oracle = true;
+  int executed = 0;
+  // A "real team" that reports nothing observed: the belief never moves.
+  Executor team = [&](const Plan& plan, int) {
+    ++executed;
+    ExecutionOutcome out;
+    out.executed = plan;
+    return out;
+  };
+  std::vector<int> seen;
+  const LoopResult r = run_loop(sc, o, team, [&](const IterationRecord& rec) {
+    seen.push_back(rec.iteration);
+  });
+  CHECK(executed == 2);
+  CHECK(seen == std::vector<int>{0, 1});
+  CHECK(r.iterations.back().satisfaction_planned == Approx(0));
+  REQUIRE(r.oracle_satisfaction);
+  CHECK(*r.oracle_satisfaction == Approx(1));
+}
