@@ -376,7 +376,10 @@ SolveResult CbcSolver::solve_from_start(const MilpModel& model,
   const double delta = options.mip_gap * std::max(1e-6, std::abs(s));
   // In CBC's terms (minimise, no offset), solutions must beat this value.
   const double cutoff = sign * (s - model.objective_offset()) - delta;
-  inner.extra_args.insert(inner.extra_args.begin(), {"-cutoff", arg(cutoff)});
+  // The feasibility pump is of no use with an incumbent, and it aborted the
+  // process (an assertion in OsiClpSolverInterface::crunch) on one model.
+  inner.extra_args.insert(inner.extra_args.begin(),
+                          {"-cutoff", arg(cutoff), "-feas", "off"});
   SolveResult r = solve_model(model, inner);
   if (has_solution(r.status) && sign * r.objective < sign * s) return r;
   if (r.status == SolveStatus::kError || r.status == SolveStatus::kUnbounded)

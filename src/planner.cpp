@@ -108,6 +108,7 @@ Plan heuristic_plan(const Scenario& sc, const Eigen::MatrixXd& stocks,
     // Then CBC on the easy model, looking only for plans better than that.
     if (!plan.robots.empty())
       so.mip_start = assignment_from_plan(sc, easy, plan);
+    so.time_limit_s = std::max(1.0, options.solver.time_limit_s / 3);
     SolveResult r = solver.solve(easy.model, so);
     if (has_solution(r.status)) plan = decode(sc, easy, r.values);
   }
