@@ -388,7 +388,9 @@ SolveResult CbcSolver::solve_from_start(const MilpModel& model,
   out.values = start;
   out.objective = s;
   out.nodes = r.nodes;
-  if (r.status == SolveStatus::kInfeasible || has_solution(r.status)) {
+  // Only a finished search is a proof; a stop at a limit is not.
+  if (r.status == SolveStatus::kInfeasible ||
+      r.status == SolveStatus::kOptimal) {
     out.status = SolveStatus::kOptimal;  // nothing beats the start by the gap
     out.best_bound = s - sign * delta;
   } else {

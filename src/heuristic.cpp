@@ -141,7 +141,6 @@ class Explorer {
     const bool open = k1 == K_;
     std::vector<char> seen = observed_without(plan, j, k0, k1);
     for (int o : sight_[g][home]) seen[o] = 1;
-    std::vector<int> path_states{home};
     std::vector<int> path_edges;
     int at = home, t = k0;
     while (true) {
@@ -166,7 +165,7 @@ class Explorer {
           best_ratio = ratio, best = v;
       }
       if (best < 0) break;
-      go(at, best, t, path_states, path_edges, seen, g);
+      go(at, best, t, path_edges, seen, g);
     }
     int target = home;
     if (open) {  // end at the nearest state where the robot can wait
@@ -175,7 +174,7 @@ class Explorer {
         if (env_.self_loop(w) >= 0 && dist_.at(at, w) < best_wait)
           best_wait = dist_.at(at, w), target = w;
     }
-    if (target != at) go(at, target, t, path_states, path_edges, seen, g);
+    if (target != at) go(at, target, t, path_edges, seen, g);
     if (path_edges.empty() || t > k1) return false;
     // Write the walk into the timeline, then wait at the end until k1.
     int k = k0;
@@ -191,14 +190,14 @@ class Explorer {
     return true;
   }
 
-  void go(int& at, int v, int& t, std::vector<int>& states,
-          std::vector<int>& edges, std::vector<char>& seen, int g) const {
+  /// Moves from `at` to v along a shortest path, marking what it sees.
+  void go(int& at, int v, int& t, std::vector<int>& edges,
+          std::vector<char>& seen, int g) const {
     while (at != v) {
       int e = dist_.next[at * dist_.n + v];
       edges.push_back(e);
       t += env_.edge(e).weight;
       at = env_.edge(e).to;
-      states.push_back(at);
       for (int o : sight_[g][at]) seen[o] = 1;
     }
   }

@@ -1,16 +1,11 @@
 #include "catlas/plan.hpp"
 
-#include <unistd.h>
-
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 #include <initializer_list>
 #include <limits>
-#include <sstream>
-#include <system_error>
 
 #include "catlas/error.hpp"
+#include "catlas/io.hpp"
 
 namespace catlas {
 
@@ -38,18 +33,7 @@ json step_json(const PlanStep& s) {
 }
 
 // JSON pointer reference token (RFC 6901 escaping).
-std::string token(const std::string& key) {
-  std::string out;
-  for (char c : key) {
-    if (c == '~')
-      out += "~0";
-    else if (c == '/')
-      out += "~1";
-    else
-      out += c;
-  }
-  return "/" + out;
-}
+std::string token(const std::string& key) { return json_pointer_key(key); }
 
 std::string index_token(size_t i) { return "/" + std::to_string(i); }
 
@@ -374,13 +358,7 @@ Plan plan_from_json(const json& j, const std::string& file) {
 }
 
 Plan load_plan(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-    throw InputError("io.read", SourceLocation{path, 0, 0, {}},
-                     "cannot open the plan file for reading");
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  const std::string text = buffer.str();
+  const std::string text = read_text_file(path);
   json j;
   try {
     j = json::parse(text);
@@ -397,27 +375,7 @@ Plan load_plan(const std::string& path) {
 }
 
 void save_plan(const Plan& plan, const std::string& path) {
-  const std::string text = to_json(plan).dump(2) + "\n";
-  const std::string temp = path + ".tmp." + std::to_string(::getpid());
-  bool ok = false;
-  {
-    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-    if (out) {
-      out << text;
-      out.close();
-      ok = !out.fail();
-    }
-  }
-  std::error_code ec;
-  if (ok) {
-    std::filesystem::rename(temp, path, ec);
-    ok = !ec;
-  }
-  if (!ok) {
-    std::filesystem::remove(temp, ec);
-    throw InputError("io.write", SourceLocation{path, 0, 0, {}},
-                     "cannot write the plan file");
-  }
+  write_text_file(path, to_json(plan).dump(2) + "\n");
 }
 
 }  // namespace catlas

@@ -12,20 +12,6 @@ namespace {
   throw InputError(id, SourceLocation{file, 0, 0, path}, message);
 }
 
-std::string pointer_token(std::string key) {
-  std::string out;
-  for (char c : key) {
-    if (c == '~') {
-      out += "~0";
-    } else if (c == '/') {
-      out += "~1";
-    } else {
-      out += c;
-    }
-  }
-  return out;
-}
-
 }  // namespace
 
 Eigen::MatrixXd stocks_from_json(const Scenario& sc, const nlohmann::json& j,
@@ -42,7 +28,7 @@ Eigen::MatrixXd stocks_from_json(const Scenario& sc, const nlohmann::json& j,
         Diagnostic{id, SourceLocation{file, 0, 0, path}, message, {}});
   };
   for (const auto& [res, by_state] : j.items()) {
-    const std::string rpath = "/" + pointer_token(res);
+    const std::string rpath = json_pointer_key(res);
     int h = sc.find_resource(res);
     if (h < 0) {
       problem("stocks.unknown_resource", rpath,
@@ -54,7 +40,7 @@ Eigen::MatrixXd stocks_from_json(const Scenario& sc, const nlohmann::json& j,
       continue;
     }
     for (const auto& [state, amount] : by_state.items()) {
-      const std::string path = rpath + "/" + pointer_token(state);
+      const std::string path = rpath + json_pointer_key(state);
       int q = sc.env.find_state(state);
       if (q < 0) {
         problem("stocks.unknown_state", path,
@@ -89,7 +75,7 @@ Eigen::VectorXd load_omega(const Scenario& sc, const std::string& path) {
   Eigen::VectorXd omega = Eigen::VectorXd::Zero(sc.env.num_states());
   std::vector<Diagnostic> problems;
   for (const auto& [state, w] : j.items()) {
-    const std::string p = "/" + pointer_token(state);
+    const std::string p = json_pointer_key(state);
     int q = sc.env.find_state(state);
     if (q < 0) {
       problems.push_back({"omega.unknown_state",

@@ -63,16 +63,7 @@ std::string quote(const std::string& s) { return "'" + s + "'"; }
 
 // JSON pointer of a member / an element.
 std::string key_path(const std::string& path, std::string_view key) {
-  std::string out = path + "/";
-  for (char ch : key) {
-    if (ch == '~')
-      out += "~0";
-    else if (ch == '/')
-      out += "~1";
-    else
-      out += ch;
-  }
-  return out;
+  return path + json_pointer_key(key);
 }
 std::string index_path(const std::string& path, size_t index) {
   return path + "/" + std::to_string(index);

@@ -3,8 +3,13 @@
 
 #include <nlohmann/json.hpp>
 #include <string>
+#include <string_view>
 
 namespace catlas {
+
+/// "/" + key with RFC 6901 escaping ("~" -> "~0", "/" -> "~1"): one
+/// reference token of a JSON pointer, for error locations.
+std::string json_pointer_key(std::string_view key);
 
 /// Reads a whole file; InputError "io.read" naming the path if it cannot.
 std::string read_text_file(const std::string& path);
