@@ -84,6 +84,8 @@ int run_run(const RunCommandOptions& o) {
               (fs::path(o.save_plans) /
                ("iteration-" + std::to_string(r.iteration)))
                   .string();
+          write_json_file(stem + "-stocks.json", stocks_to_json(sc, r.stocks));
+          write_json_file(stem + "-omega.json", omega_to_json(sc, r.omega));
           if (!r.plan.robots.empty()) save_plan(r.plan, stem + "-plan.json");
           if (!r.executed.robots.empty())
             save_plan(r.executed, stem + "-executed.json");
@@ -139,7 +141,8 @@ Command add_run_command(CLI::App& parent) {
   app->add_flag("--quiet", o->quiet, "No progress lines");
   app->add_option(
       "--save-plans", o->save_plans,
-      "Write every round's plan and executed plan into this folder");
+      "Write every round's stocks, uncertainty map, plan and executed plan "
+      "into this folder (catlas plan --stocks/--omega replays a round)");
   return {app, [o] { return run_run(*o); }};
 }
 

@@ -6,29 +6,45 @@
 
 namespace catlas {
 
-std::vector<int> shortest_times(const Environment& env,
-                                const std::vector<int>& sources) {
-  std::vector<int> dist(env.num_states(), -1);
+ShortestPathTree shortest_path_tree(const Environment& env,
+                                    const std::vector<int>& sources) {
+  ShortestPathTree tree;
+  tree.time.assign(env.num_states(), -1);
+  tree.via.assign(env.num_states(), -1);
   using Item = std::pair<int, int>;  // (time, state)
   std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
   for (int s : sources) {
-    dist.at(s) = 0;
+    tree.time.at(s) = 0;
     queue.emplace(0, s);
   }
   while (!queue.empty()) {
     auto [d, q] = queue.top();
     queue.pop();
-    if (d > dist[q]) continue;
+    if (d > tree.time[q]) continue;
     for (int e : env.out_edges(q)) {
       const Edge& ed = env.edge(e);
       int nd = d + ed.weight;
-      if (dist[ed.to] < 0 || nd < dist[ed.to]) {
-        dist[ed.to] = nd;
+      if (tree.time[ed.to] < 0 || nd < tree.time[ed.to]) {
+        tree.time[ed.to] = nd;
+        tree.via[ed.to] = e;
         queue.emplace(nd, ed.to);
       }
     }
   }
-  return dist;
+  return tree;
+}
+
+std::vector<int> ShortestPathTree::path_to(const Environment& env,
+                                           int target) const {
+  std::vector<int> edges;
+  for (int q = target; via.at(q) >= 0; q = env.edge(via[q]).from)
+    edges.push_back(via[q]);
+  return {edges.rbegin(), edges.rend()};
+}
+
+std::vector<int> shortest_times(const Environment& env,
+                                const std::vector<int>& sources) {
+  return shortest_path_tree(env, sources).time;
 }
 
 std::vector<int> states_within_hops(const Environment& env, int source,

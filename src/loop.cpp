@@ -55,6 +55,8 @@ LoopResult run_loop(
     rec.solve_seconds = planned.solve_seconds;
     rec.variables = planned.variables;
     rec.constraints = planned.rows;
+    rec.stocks = stocks;
+    rec.omega = omega;
     if (!has_solution(planned.solve.status)) {
       // No plan this round: nothing is executed or observed.
       rec.estimation_error = estimation_error(sc, result.belief);

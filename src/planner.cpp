@@ -2,6 +2,9 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
+#include <map>
+#include <optional>
 
 #include "catlas/decoder.hpp"
 #include "catlas/heuristic.hpp"
@@ -36,87 +39,68 @@ std::unordered_map<int, std::vector<int>> latest_starts(const Formula& f) {
   return out;
 }
 
-/// Largest objective the model can reach: J_sat ≤ 1 and every y at 1.
-double objective_ceiling(const Encoding& enc) {
-  double ceiling =
-      enc.satisfaction.is_constant() ? enc.satisfaction.constant : 1.0;
+/// Largest objective the model can reach: J_sat at its bound (1 without
+/// one) and every y at 1.
+double objective_ceiling(const Encoding& enc, std::optional<double> bound) {
+  double ceiling = enc.satisfaction.is_constant() ? enc.satisfaction.constant
+                                                  : bound.value_or(1.0);
   for (int y : enc.y)
     if (y >= 0) ceiling += enc.model.variable(y).obj;
   return ceiling;
 }
 
-/// LP-guided fix-and-solve on `easy`: solve its LP relaxation, send every
-/// robot along the time-expanded arcs with the most remaining LP flow (one
-/// unit per robot), fix the robot flows to those paths and solve what is left
-/// (resources, predicates, claims) as a MILP. Empty plan if a step fails.
-Plan lp_guided_plan(const Scenario& sc, const Encoding& easy,
-                    const SolverOptions& so, MilpSolver& solver) {
-  MilpModel lp = easy.model;
-  for (int j = 0; j < lp.num_variables(); ++j)
-    lp.set_type(j, VarType::kContinuous);
-  SolveResult relaxed = solver.solve(lp, so);
-  if (!has_solution(relaxed.status)) return {};
-  std::vector<double> residual = relaxed.values;
-  const Environment& env = sc.env;
-  const int K = easy.horizon;
-  std::vector<double> count(easy.model.num_variables(), 0.0);
-  for (const Robot& robot : sc.robots) {
-    int q = robot.start, k = 0;
-    while (k < K) {
-      int best = -1, best_var = -1;
-      for (int e : env.out_edges(q)) {
-        int v = easy.x[easy.x_index(e, robot.cls, k)];
-        if (v >= 0 && (best_var < 0 || residual[v] > residual[best_var] + 1e-9))
-          best = e, best_var = v;
-      }
-      if (best_var < 0) return {};  // cannot happen on a feasible model
-      residual[best_var] -= 1;
-      count[best_var] += 1;
-      k += env.edge(best).weight;
-      q = env.edge(best).to;
-    }
-  }
-  MilpModel fixed = easy.model;
-  for (int e = 0; e < env.num_edges(); ++e)
-    for (int g = 0; g < sc.num_classes(); ++g)
-      for (int k = 0; k <= K; ++k) {
-        int v = easy.x[easy.x_index(e, g, k)];
-        if (v >= 0) fixed.set_bounds(v, count[v], count[v]);
-      }
+/// `enc` with every robot flow x fixed to its value in `flows` (a column
+/// vector of the model's size), the rest (resources, predicates, claims,
+/// exploration) solved as a MILP and decoded. Empty plan if that fails.
+Plan plan_on_flows(const Scenario& sc, const Encoding& enc,
+                   const std::vector<double>& flows, const SolverOptions& so,
+                   MilpSolver& solver) {
+  MilpModel fixed = enc.model;
+  for (int v : enc.x)
+    if (v >= 0) fixed.set_bounds(v, flows[v], flows[v]);
   SolveResult r = solver.solve(fixed, so);
   if (!has_solution(r.status)) return {};
-  return decode(sc, easy, r.values);
+  return decode(sc, enc, r.values);
 }
 
-/// A constructive plan for `enc`: the model restricted to the latest starts
-/// and without exploration, solved by `solver`, or robots waiting; then the
-/// exploration local search.
+/// The best constructive plan for `enc` by its objective: for each variant
+/// of the greedy delivery routes (latest starts), the robot flows fixed to
+/// the routes and the rest of the latest-start model solved by CBC; robots
+/// waiting if none; then the exploration local search.
 Plan heuristic_plan(const Scenario& sc, const Eigen::MatrixXd& stocks,
                     const Eigen::VectorXd& omega, const Encoding& enc,
                     const PlannerOptions& options, MilpSolver& solver) {
-  Plan plan;
+  Plan best;
+  double best_objective = -std::numeric_limits<double>::infinity();
+  auto consider = [&](Plan plan) {
+    if (plan.robots.empty()) return;
+    std::vector<double> a = assignment_from_plan(sc, enc, plan);
+    if (a.empty() || enc.model.max_violation(a) > 1e-6) return;
+    double objective = enc.model.objective_value(a);
+    if (objective > best_objective + 1e-9)
+      best = std::move(plan), best_objective = objective;
+  };
   auto fixed = latest_starts(sc.formula);
   if (!fixed.empty() && !enc.satisfaction.is_constant()) {
+    SolverOptions so = options.solver;
+    so.mip_start.clear();
+    so.time_limit_s = std::max(1.0, options.solver.time_limit_s / 10);
+    std::map<int, int> starts;
+    for (const auto& [task, times] : fixed) starts[task] = times.front();
     EncoderOptions eo = options.encoder;
     eo.alpha = 0;
     eo.allowed_starts = fixed;
     Encoding easy = encode(sc, stocks, omega, eo);
-    SolverOptions so = options.solver;
-    so.mip_start.clear();
-    so.time_limit_s = std::max(1.0, options.solver.time_limit_s / 6);
-    plan = lp_guided_plan(sc, easy, so, solver);
-    // Then CBC on the easy model, looking only for plans better than that.
-    if (!plan.robots.empty())
-      so.mip_start = assignment_from_plan(sc, easy, plan);
-    so.time_limit_s = std::max(1.0, options.solver.time_limit_s / 3);
-    SolveResult r = solver.solve(easy.model, so);
-    if (has_solution(r.status)) plan = decode(sc, easy, r.values);
+    for (const Plan& routes : delivery_routes(sc, stocks, starts)) {
+      std::vector<double> flows = assignment_from_plan(sc, easy, routes);
+      if (!flows.empty()) consider(plan_on_flows(sc, easy, flows, so, solver));
+    }
   }
-  if (plan.robots.empty()) plan = waiting_plan(sc);
-  if (!plan.robots.empty() &&
+  if (best.robots.empty()) consider(waiting_plan(sc));
+  if (!best.robots.empty() &&
       options.encoder.alpha * options.encoder.exploration_weight > 0)
-    plan = improve_exploration(sc, plan, stocks, omega);
-  return plan;
+    consider(improve_exploration(sc, best, stocks, omega));
+  return best;
 }
 
 }  // namespace
@@ -136,6 +120,17 @@ PlanningResult plan_round(const Scenario& sc, const Eigen::MatrixXd& stocks,
   out.variables = enc.model.num_variables();
   out.rows = enc.model.num_rows();
   out.integers = enc.model.num_integer();
+  // The resource bound as a valid row z_φ ≤ bound: CBC's LP bound starts
+  // there instead of near 1 when the stocks cannot pay for every task.
+  std::optional<double> bound;
+  if (!enc.satisfaction.is_constant())
+    bound = satisfaction_bound(sc, stocks, solver);
+  if (bound && *bound < 1) {
+    LinExpr row;
+    row.add(enc.satisfaction.var, 1.0);
+    enc.model.add_row("satisfaction_bound", row, -kInf, *bound);
+  }
+  out.satisfaction_bound = bound.value_or(1.0);
   if (!options.write_lp.empty()) write_lp(enc.model, options.write_lp);
   if (!options.write_mps.empty()) write_mps(enc.model, options.write_mps);
 
@@ -151,13 +146,18 @@ PlanningResult plan_round(const Scenario& sc, const Eigen::MatrixXd& stocks,
       so.mip_start = start;
       out.heuristic_satisfaction = value_of(enc.satisfaction, start);
       // The start reaches the ceiling of the objective: it is optimal.
-      double obj = enc.model.objective_value(start);
+      // The start is within the gap of the ceiling: optimal, as CBC would
+      // call it, without a search.
+      const double obj = enc.model.objective_value(start);
+      const double ceiling = objective_ceiling(enc, bound);
       if (options.encoder.travel_penalty == 0 &&
-          obj >= objective_ceiling(enc) - 1e-9) {
+          ceiling - obj <= std::max(1e-9, so.mip_gap * std::abs(obj))) {
         proven_by_start = true;
         out.solve.status = SolveStatus::kOptimal;
         out.solve.objective = obj;
-        out.solve.best_bound = objective_ceiling(enc);
+        out.solve.best_bound = std::max(ceiling, obj);
+        out.solve.gap =
+            (out.solve.best_bound - obj) / std::max(1e-9, std::abs(obj));
         out.solve.values = start;
       }
     }
@@ -205,6 +205,7 @@ PlanningResult plan_round(const Scenario& sc, const Eigen::MatrixXd& stocks,
       {"heuristic_seconds", out.heuristic_seconds},
       {"heuristic_satisfaction", out.heuristic_satisfaction},
       {"proven_by_start", proven_by_start},
+      {"satisfaction_bound", out.satisfaction_bound},
       {"alpha", options.encoder.alpha},
       {"exploration_weight", options.encoder.exploration_weight},
   };

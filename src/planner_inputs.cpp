@@ -96,4 +96,22 @@ Eigen::VectorXd load_omega(const Scenario& sc, const std::string& path) {
   return omega / omega.sum();
 }
 
+nlohmann::json stocks_to_json(const Scenario& sc, const Eigen::MatrixXd& s) {
+  nlohmann::json out = nlohmann::json::object();
+  for (int h = 0; h < sc.num_resources(); ++h) {
+    nlohmann::json by_state = nlohmann::json::object();
+    for (int q = 0; q < sc.env.num_states(); ++q)
+      if (s(h, q) != 0) by_state[sc.env.state(q).id] = s(h, q);
+    out[sc.resources[h].name] = std::move(by_state);
+  }
+  return out;
+}
+
+nlohmann::json omega_to_json(const Scenario& sc, const Eigen::VectorXd& omega) {
+  nlohmann::json out = nlohmann::json::object();
+  for (int q = 0; q < sc.env.num_states(); ++q)
+    if (omega(q) != 0) out[sc.env.state(q).id] = omega(q);
+  return out;
+}
+
 }  // namespace catlas

@@ -384,6 +384,10 @@ double check_against_brute_force(const Scenario& sc) {
     INFO("heuristic_start = " << heuristic);
     check_round(sc, best.satisfaction, pure_satisfaction(heuristic));
   }
+  // The resource bound is valid: no plan beats it.
+  auto cbc = make_cbc_solver();
+  if (auto bound = satisfaction_bound(sc, sc.truth, *cbc))
+    CHECK(*bound >= best.satisfaction - 1e-6);
   EncoderOptions eo;
   eo.alpha = 0;
   Encoding enc = encode(sc, sc.truth, uniform_omega(sc), eo);
@@ -1041,4 +1045,91 @@ TEST_CASE("planner first round of the case study on an empty belief explores",
   CHECK(r.exploration ==
         Approx(observed_uncertainty(sc, r.plan, uniform_omega(sc))));
   CHECK(monitor_plan(sc, r.plan, zero).feasible);
+}
+
+// ---------------------------------------------------------------------------
+// The resource bound and the delivery routes, by hand.
+
+namespace {
+
+const char* kH1H2 = R"([{"name": "h1", "divisible": true},
+                        {"name": "h2", "divisible": true}])";
+
+double bound_of(const std::string& spec, const std::string& truth) {
+  Setup s;
+  s.resources = kH1H2;
+  s.truth = truth;
+  s.spec = spec;
+  auto cbc = make_cbc_solver();
+  auto bound = satisfaction_bound(s.build(), s.build().truth, *cbc);
+  REQUIRE(bound.has_value());
+  return *bound;
+}
+
+}  // namespace
+
+TEST_CASE("planner resource bound by hand", "[planner]") {
+  // Three tasks want 15, 15 and 10 of both; 31 of h1 pay 1 + 1 + 6/15.
+  CHECK(bound_of("F[0,3] T(0, left, {(x,1)}, {(h1,15),(h2,15)}) && "
+                 "F[0,3] T(0, mid, {(x,1)}, {(h1,15),(h2,15)}) && "
+                 "F[0,3] T(0, right, {(x,1)}, {(h1,10),(h2,10)})",
+                 R"({"h1": {"a": 20, "c": 11}, "h2": {"b": 36}})") ==
+        Approx(2.4 / 3).margin(1e-6));
+  // 8 of 10: the predicate cannot hold (value at most 1/2), 8/10 is paid.
+  CHECK(bound_of("F[0,3] T(0, left, {(x,1)}, {(h1,10)})",
+                 R"({"h1": {"b": 8}})") == Approx(0.5).margin(1e-6));
+  CHECK(bound_of("F[0,3] T(0, left, {(x,1)}, {(h1,10)})",
+                 R"({"h1": {"b": 4}})") == Approx(0.4).margin(1e-6));
+  // ∨: the best single task; ∧ with an operand that is not F T: it counts 1.
+  CHECK(bound_of("F[0,3] T(0, left, {(x,1)}, {(h1,10)}) || "
+                 "F[0,3] T(0, mid, {(x,1)}, {(h1,20)})",
+                 R"({"h1": {"b": 8}})") == Approx(0.5).margin(1e-6));
+  CHECK(bound_of("F[0,3] T(0, left, {(x,1)}, {(h1,10)}) && "
+                 "G[0,1] T(0, mid, {(x,1)})",
+                 R"({"h1": {"b": 4}})") == Approx(0.7).margin(1e-6));
+  // Enough of everything: the bound is 1.
+  CHECK(bound_of("F[0,3] T(0, left, {(x,1)}, {(h1,10),(h2,1)})",
+                 R"({"h1": {"b": 10}, "h2": {"a": 1}})") ==
+        Approx(1).margin(1e-6));
+  // Other shapes have none.
+  Setup g;
+  g.spec = "G[0,2] T(0, right, {(x,1)})";
+  auto cbc = make_cbc_solver();
+  CHECK_FALSE(satisfaction_bound(g.build(), g.build().truth, *cbc));
+}
+
+TEST_CASE("planner delivery route fetches the stock before the deadline",
+          "[planner]") {
+  // The carrier starts at the depot; the box lies at the store, 2 steps
+  // away; the task starts at 4: out and back, just in time.
+  Setup s = carry_setup(R"({"box": 1})", kBox, R"({"box": {"a": 1}})",
+                        "F[0,4] T(0, depot, {(carry,1)}, {(box,1)})");
+  s.robots = R"([{"class": "C", "start": "c"}])";
+  const Scenario sc = s.build();
+  auto plans = delivery_routes(sc, sc.truth, {{0, 4}});
+  REQUIRE(plans.size() == 1);
+  std::vector<std::string> at;
+  for (const auto& step : plans[0].robots.at(0).timeline)
+    at.push_back(step.on_edge() ? "-" : step.state);
+  CHECK(at == std::vector<std::string>{"c", "b", "a", "b", "c"});
+  CHECK(monitor_plan(sc, plans[0], sc.truth).feasible);
+  // One step less and the store is out of reach: the robot waits.
+  auto late = delivery_routes(sc, sc.truth, {{0, 3}});
+  REQUIRE(late.size() == 1);
+  CHECK(late[0].robots.at(0).timeline.at(1).state == "c");
+}
+
+TEST_CASE("planner delivery routes of the case study are feasible plans",
+          "[planner]") {
+  const Scenario sc = load_scenario(std::string(CATLAS_SOURCE_DIR) +
+                                    "/examples/planetary.json");
+  auto plans = delivery_routes(sc, sc.truth, {{0, 30}, {1, 30}, {2, 30}});
+  // All tasks equal, then each task first.
+  REQUIRE(plans.size() == 4);
+  for (const Plan& p : plans) {
+    REQUIRE(p.robots.size() == sc.robots.size());
+    for (const auto& r : p.robots)
+      CHECK(r.timeline.size() == static_cast<size_t>(sc.horizon + 1));
+    CHECK(monitor_plan(sc, p, sc.truth).feasible);
+  }
 }

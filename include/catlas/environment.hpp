@@ -126,6 +126,21 @@ class Environment {
 std::vector<int> shortest_times(const Environment& env,
                                 const std::vector<int>& sources);
 
+/// Shortest travel times from a set of sources, with the last edge of one
+/// shortest path into every reached state.
+struct ShortestPathTree {
+  std::vector<int> time;  ///< -1 where unreachable
+  std::vector<int> via;   ///< edge entering the state on the path; -1 at a
+                          ///< source or where unreachable
+  /// The edges of a shortest path from the sources to `target` (empty when
+  /// target is a source or unreachable; check time[target]).
+  std::vector<int> path_to(const Environment& env, int target) const;
+};
+
+/// Dijkstra from `sources` (ties broken by lower state index).
+ShortestPathTree shortest_path_tree(const Environment& env,
+                                    const std::vector<int>& sources);
+
 /// Hop distance ignoring direction and weights (a sensor sees across an edge
 /// both ways, formulation.md section 7), from `source`, up to `max_hops`;
 /// returns the states within `max_hops` (source included), ascending.

@@ -2,6 +2,8 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <map>
+#include <vector>
 
 #include "catlas/plan.hpp"
 #include "catlas/scenario.hpp"
@@ -11,6 +13,20 @@ namespace catlas {
 /// Every robot waits at its start for the whole horizon. Robots whose start
 /// has no self-loop cannot wait: the result is then empty (no robots).
 Plan waiting_plan(const Scenario& scenario);
+
+/// Greedy delivery routes for task instances with fixed start times (task id
+/// -> t): robots are assigned, scarcest need first, as the nearest free robots
+/// with each capability a task needs at every state of its region by t; then
+/// pickups are inserted one at a time, each the (robot, stocked state,
+/// position) with the most requested amount per unit of added travel time
+/// (amount / rs(h), within the robot's capacity) that still arrives by t.
+/// Free robots become couriers to any region. Routes follow shortest paths;
+/// a robot waits at the last state of its route that can wait. One plan of
+/// timelines (no carries, no claims) per variant: all tasks equal, then each
+/// task first in turn. Plans that cannot be built are left out.
+std::vector<Plan> delivery_routes(const Scenario& scenario,
+                                  const Eigen::MatrixXd& stocks,
+                                  const std::map<int, int>& starts);
 
 /// Local search on exploration: every stretch in which a robot waits at one
 /// state (k0..k1) is replaced, one at a time, by a greedy walk that leaves the

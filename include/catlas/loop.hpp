@@ -49,8 +49,10 @@ struct IterationRecord {
   double build_seconds = 0;
   int variables = 0;
   int constraints = 0;
-  Plan plan;      ///< the plan of this round
-  Plan executed;  ///< what the executor reported
+  Eigen::MatrixXd stocks;  ///< the stocks this round planned on
+  Eigen::VectorXd omega;   ///< the uncertainty map this round planned with
+  Plan plan;               ///< the plan of this round
+  Plan executed;           ///< what the executor reported
 };
 
 /// Loop settings (defaults from the scenario's `loop` and `solver`).

@@ -3,6 +3,7 @@
 
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 #include "catlas/encoder.hpp"
@@ -38,7 +39,23 @@ struct PlanningResult {
   double solve_seconds = 0;
   double heuristic_seconds = 0;
   double heuristic_satisfaction = -1;  ///< J_sat of the MIP start, -1 if none
+  double satisfaction_bound = 1;       ///< the resource bound (1 if none)
 };
+
+/// The resource bound: an upper bound on J_sat from the stocks alone, for a
+/// formula that is an ∧ (mean) or ∨ (max) of operands of which some are
+/// `F[a,b] T` with resources (other operands count 1). With S_h = Σ_q B[h,q]
+/// and u_ih = rs_i(h)·|R_i| it is the optimum of the small MILP
+///   max mean_i z_i,  (1 + |rs_i|)·z_i − Σ_h ζ_ih ≤ 1,  z ∈ [0,1],
+///   Σ_i u_ih·z_i ≤ S_h  (claims consume z·rs at every region state),
+///   ζ_ih ∈ {0,1}, and ζ_ih = 0 where u_ih > S_h (a resource predicate needs
+///   rs at every state of the region at once).
+/// For ∨ the max of the single-task bounds. It ignores travel, time and
+/// capacity, so no plan can beat it. nullopt for other shapes or without
+/// resource tasks.
+std::optional<double> satisfaction_bound(const Scenario& scenario,
+                                         const Eigen::MatrixXd& stocks,
+                                         MilpSolver& solver);
 
 /// Plans one round on stocks B (H×Q) and uncertainty map Ω. Every plan is
 /// re-scored by the monitor against B: an infeasible plan, or a monitor
@@ -67,6 +84,15 @@ Eigen::MatrixXd load_stocks(const Scenario& scenario, const std::string& path);
 /// to sum 1. Throws InputError ("omega.*") on unknown states, negative
 /// weights or an all-zero map.
 Eigen::VectorXd load_omega(const Scenario& scenario, const std::string& path);
+
+/// Stocks as JSON in the format stocks_from_json reads (zero entries left out;
+/// amounts printed to full precision, so they read back exactly).
+nlohmann::json stocks_to_json(const Scenario& scenario,
+                              const Eigen::MatrixXd& stocks);
+/// An uncertainty map as JSON `{state: weight}` (zero weights left out), the
+/// format load_omega reads.
+nlohmann::json omega_to_json(const Scenario& scenario,
+                             const Eigen::VectorXd& omega);
 
 /// Uniform Ω = 1/|Q|.
 Eigen::VectorXd uniform_omega(const Scenario& scenario);

@@ -1,0 +1,287 @@
+// Delivery routes for tasks with fixed start times: the constructive part of
+// the planner's heuristic (formulation.md section 13, "a greedy plan").
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numeric>
+
+#include "catlas/heuristic.hpp"
+
+namespace catlas {
+namespace {
+
+constexpr double kEps = 1e-9;
+
+/// One region state of one task instance: where robots must be and stocks
+/// must arrive.
+struct Slot {
+  int task = 0;
+  int state = 0;
+  int t = 0;          ///< start time: deliveries must arrive by t
+  int until = 0;      ///< robots assigned for capabilities stay until t + d
+  double weight = 1;  ///< priority of the task in this variant
+  std::vector<std::pair<std::string, int>> capabilities;  ///< counts left
+  std::vector<double> need;     ///< by resource: amount still wanted
+  std::vector<double> request;  ///< by resource: rs(h), 0 if not requested
+};
+
+struct Route {
+  std::vector<int> stops;  ///< states: start, pickups..., destination
+  int slot = -1;           ///< destination slot, -1 while unassigned
+  bool stays = false;      ///< assigned for its capabilities
+  std::vector<double> load;
+};
+
+class RouteBuilder {
+ public:
+  RouteBuilder(const Scenario& sc, const Eigen::MatrixXd& stocks,
+               std::vector<Slot> slots)
+      : sc_(sc), env_(sc.env), avail_(stocks), slots_(std::move(slots)) {
+    for (const Robot& r : sc_.robots)
+      routes_.push_back(Route{
+          {r.start}, -1, false, std::vector<double>(sc_.num_resources(), 0.0)});
+  }
+
+  Plan build() {
+    assign_capabilities();
+    while (insert_best_pickup()) {
+    }
+    return timelines();
+  }
+
+ private:
+  const ShortestPathTree& tree(int q) {
+    auto it = trees_.find(q);
+    if (it == trees_.end())
+      it = trees_.emplace(q, shortest_path_tree(env_, {q})).first;
+    return it->second;
+  }
+  /// Travel time a→b, or a large number when b cannot be reached.
+  int dist(int a, int b) {
+    int t = tree(a).time[b];
+    return t < 0 ? kUnreachable : t;
+  }
+  int route_time(const std::vector<int>& stops) {
+    int total = 0;
+    for (size_t i = 1; i < stops.size(); ++i)
+      total = std::min(kUnreachable, total + dist(stops[i - 1], stops[i]));
+    return total;
+  }
+
+  /// Every capability count of every slot, scarcest first, gets the nearest
+  /// free robot that has the capability and can be there by t.
+  void assign_capabilities() {
+    for (int s = 0; s < static_cast<int>(slots_.size()); ++s) {
+      Slot& slot = slots_[s];
+      if (env_.self_loop(slot.state) < 0 && slot.until > slot.t) continue;
+      for (auto& [capability, count] : slot.capabilities) {
+        while (count > 0) {
+          int best = -1, best_time = kUnreachable;
+          for (int j = 0; j < static_cast<int>(routes_.size()); ++j) {
+            const RobotClass& g = sc_.classes[sc_.robots[j].cls];
+            if (routes_[j].slot >= 0 || !g.has(capability)) continue;
+            int t = dist(sc_.robots[j].start, slot.state);
+            if (t <= slot.t && t < best_time) best = j, best_time = t;
+          }
+          if (best < 0) break;
+          routes_[best].slot = s;
+          routes_[best].stays = true;
+          routes_[best].stops.push_back(slot.state);
+          // The robot counts for every capability of its class here.
+          for (auto& [c, n] : slot.capabilities)
+            if (n > 0 && sc_.classes[sc_.robots[best].cls].has(c)) --n;
+        }
+      }
+    }
+  }
+
+  /// Amounts robot j can take at `cell` for slot s, within its capacity.
+  std::vector<double> takeable(int j, int cell, int s) const {
+    const Capacity& cap = sc_.classes[sc_.robots[j].cls].capacity;
+    const Route& r = routes_[j];
+    std::vector<double> take(sc_.num_resources(), 0.0);
+    double room = cap.total;
+    for (double l : r.load) room -= l;
+    for (int h = 0; h < sc_.num_resources(); ++h) {
+      double left = cap.uniform ? room : cap.of(h) - r.load[h];
+      double a = std::min({avail_(h, cell), slots_[s].need[h], left});
+      if (!sc_.resources[h].divisible) a = std::floor(a + kEps);
+      if (a <= kEps) continue;
+      take[h] = a;
+      if (cap.uniform) room -= a;
+    }
+    return take;
+  }
+
+  double value(int s, const std::vector<double>& take) const {
+    double v = 0;
+    for (int h = 0; h < sc_.num_resources(); ++h)
+      if (take[h] > 0) v += take[h] / slots_[s].request[h];
+    return v * slots_[s].weight;
+  }
+
+  /// The pickup (robot, cell, position, destination) with the most value
+  /// per unit of added travel time that keeps the robot on time; applied.
+  bool insert_best_pickup() {
+    struct Choice {
+      int robot = -1, cell = -1, pos = -1, slot = -1;
+      double score = 0;
+      std::vector<double> take;
+    } best;
+    for (int j = 0; j < static_cast<int>(routes_.size()); ++j) {
+      const Route& r = routes_[j];
+      std::vector<int> targets;
+      if (r.slot >= 0) {
+        targets = {r.slot};
+      } else {
+        targets.resize(slots_.size());
+        std::iota(targets.begin(), targets.end(), 0);
+      }
+      for (int cell = 0; cell < env_.num_states(); ++cell) {
+        bool any = false;
+        for (int h = 0; h < sc_.num_resources(); ++h)
+          any = any || avail_(h, cell) > kEps;
+        if (!any) continue;
+        for (int s : targets) {
+          std::vector<double> take = takeable(j, cell, s);
+          double v = value(s, take);
+          if (v <= kEps) continue;
+          std::vector<int> stops = r.stops;
+          if (r.slot < 0) stops.push_back(slots_[s].state);
+          const int base = r.slot < 0 ? route_time(r.stops) : route_time(stops);
+          // Insert before the destination (the last stop).
+          for (int pos = 1; pos < static_cast<int>(stops.size()); ++pos) {
+            std::vector<int> trial = stops;
+            trial.insert(trial.begin() + pos, cell);
+            int time = route_time(trial);
+            if (time > slots_[s].t) continue;
+            double score = v / (1.0 + time - base);
+            if (score > best.score + kEps)
+              best = Choice{j, cell, pos, s, score, take};
+          }
+        }
+      }
+    }
+    if (best.robot < 0) return false;
+    Route& r = routes_[best.robot];
+    if (r.slot < 0) {
+      r.slot = best.slot;
+      r.stops.push_back(slots_[best.slot].state);
+    }
+    r.stops.insert(r.stops.begin() + best.pos, best.cell);
+    for (int h = 0; h < sc_.num_resources(); ++h) {
+      avail_(h, best.cell) -= best.take[h];
+      slots_[best.slot].need[h] -= best.take[h];
+      r.load[h] += best.take[h];
+    }
+    return true;
+  }
+
+  /// Shortest paths between the stops; all waiting at the last state of the
+  /// route that has a self-loop. Robots without a route wait at the start.
+  Plan timelines() {
+    Plan plan;
+    const int K = sc_.horizon;
+    plan.horizon = K;
+    for (int j = 0; j < static_cast<int>(routes_.size()); ++j) {
+      const Robot& robot = sc_.robots[j];
+      std::vector<int> edges;
+      for (size_t i = 1; i < routes_[j].stops.size(); ++i) {
+        auto p =
+            tree(routes_[j].stops[i - 1]).path_to(env_, routes_[j].stops[i]);
+        edges.insert(edges.end(), p.begin(), p.end());
+      }
+      int travel = 0;
+      for (int e : edges) travel += env_.edge(e).weight;
+      // Where to wait: after the latest edge whose target can wait.
+      int wait_after = -1;
+      for (int i = static_cast<int>(edges.size()); i >= 0 && wait_after < 0;
+           --i) {
+        int q = i == 0 ? robot.start : env_.edge(edges[i - 1]).to;
+        if (env_.self_loop(q) >= 0) wait_after = i;
+      }
+      if (travel > K || wait_after < 0) return Plan{};
+      RobotPlan rp;
+      rp.id = robot.id;
+      rp.cls = sc_.classes[robot.cls].name;
+      rp.start = env_.state(robot.start).id;
+      rp.timeline.push_back(PlanStep::at(rp.start));
+      for (int i = 0; i <= static_cast<int>(edges.size()); ++i) {
+        if (i == wait_after) {
+          const std::string here = rp.timeline.back().state;
+          for (int w = 0; w < K - travel; ++w)
+            rp.timeline.push_back(PlanStep::at(here));
+        }
+        if (i == static_cast<int>(edges.size())) break;
+        const Edge& ed = env_.edge(edges[i]);
+        for (int w = 1; w < ed.weight; ++w)
+          rp.timeline.push_back(
+              PlanStep::edge(env_.state(ed.from).id, env_.state(ed.to).id));
+        rp.timeline.push_back(PlanStep::at(env_.state(ed.to).id));
+      }
+      plan.robots.push_back(std::move(rp));
+    }
+    return plan;
+  }
+
+  static constexpr int kUnreachable = 1 << 28;
+  const Scenario& sc_;
+  const Environment& env_;
+  Eigen::MatrixXd avail_;
+  std::vector<Slot> slots_;
+  std::vector<Route> routes_;
+  std::map<int, ShortestPathTree> trees_;
+};
+
+}  // namespace
+
+std::vector<Plan> delivery_routes(const Scenario& sc,
+                                  const Eigen::MatrixXd& stocks,
+                                  const std::map<int, int>& starts) {
+  std::vector<const Task*> chosen;
+  for (const Task* task : tasks(sc.formula))
+    if (starts.count(task->id)) chosen.push_back(task);
+  // Variants: every task equally important, then each task first in turn
+  // (the greedy then serves it before the others).
+  std::vector<std::vector<double>> weights(
+      1, std::vector<double>(chosen.size(), 1.0));
+  if (chosen.size() > 1)
+    for (size_t first = 0; first < chosen.size(); ++first) {
+      std::vector<double> w(chosen.size(), 1.0);
+      w[first] = 100.0;
+      weights.push_back(w);
+    }
+  std::vector<Plan> out;
+  for (const auto& w : weights) {
+    std::vector<Slot> slots;
+    for (size_t i = 0; i < chosen.size(); ++i) {
+      const Task& task = *chosen[i];
+      const int t = starts.at(task.id);
+      for (int q : sc.env.states_with_label(task.label)) {
+        Slot slot;
+        slot.task = task.id;
+        slot.state = q;
+        slot.t = t;
+        slot.until = t + task.duration;
+        slot.weight = w[i];
+        slot.capabilities = task.capabilities;
+        slot.need.assign(sc.num_resources(), 0.0);
+        slot.request.assign(sc.num_resources(), 0.0);
+        for (const auto& [name, amount] : task.resources) {
+          int h = sc.find_resource(name);
+          slot.need[h] = slot.request[h] = amount;
+        }
+        slots.push_back(std::move(slot));
+      }
+    }
+    // The task this variant puts first gets its robots and stocks first.
+    std::stable_sort(
+        slots.begin(), slots.end(),
+        [](const Slot& a, const Slot& b) { return a.weight > b.weight; });
+    Plan plan = RouteBuilder(sc, stocks, std::move(slots)).build();
+    if (!plan.robots.empty()) out.push_back(std::move(plan));
+  }
+  return out;
+}
+
+}  // namespace catlas
