@@ -38,6 +38,8 @@ int run(int argc, char** argv) {
       catlas::cli::add_check_command(app),
       catlas::cli::add_plan_command(app),
       catlas::cli::add_run_command(app),
+      catlas::cli::add_render_command(app),
+      catlas::cli::add_sweep_command(app),
   };
 
   if (argc > 1 && argv[1][0] != '-' && !is_command(commands, argv[1])) {

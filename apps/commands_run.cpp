@@ -8,6 +8,7 @@
 #include <string>
 
 #include "catlas/loop.hpp"
+#include "catlas/render.hpp"
 #include "catlas/scenario.hpp"
 #include "cli.hpp"
 
@@ -21,6 +22,7 @@ struct RunCommandOptions {
   std::string scenario;
   std::string output;
   std::string save_plans;
+  std::string report;
   long long seed = -1;
   int max_iterations = -1;
   double time_limit = -1;
@@ -54,6 +56,9 @@ int run_run(const RunCommandOptions& o) {
   const Scenario sc = load_scenario(o.scenario);
   guard_output(o.output, {o.scenario});
   namespace fs = std::filesystem;
+  if (!o.report.empty() && fs::exists(o.report) && !fs::is_directory(o.report))
+    throw InputError("cli.report_dir", SourceLocation{o.report, 0, 0, {}},
+                     "expected a folder for the report, found a file");
   if (!o.save_plans.empty()) {
     std::error_code ec;
     fs::create_directories(o.save_plans, ec);
@@ -105,6 +110,15 @@ int run_run(const RunCommandOptions& o) {
     write_json_file(o.output, to_json(sc, seed, result));
     if (!o.quiet) std::cout << "result: " << o.output << "\n";
   }
+  if (!o.report.empty()) {
+    std::vector<Plan> plans;
+    for (const IterationRecord& r : result.iterations) plans.push_back(r.plan);
+    write_run_report(o.report, sc, to_json(sc, seed, result), plans,
+                     &result.belief);
+    if (!o.quiet)
+      std::cout << "report: " << (fs::path(o.report) / "index.html").string()
+                << "\n";
+  }
   return result.interrupted ? kExitInterrupted : kExitOk;
 }
 
@@ -143,6 +157,9 @@ Command add_run_command(CLI::App& parent) {
       "--save-plans", o->save_plans,
       "Write every round's stocks, uncertainty map, plan and executed plan "
       "into this folder (catlas plan --stocks/--omega replays a round)");
+  app->add_option("--report", o->report,
+                  "Write an HTML report (index.html, the run curves, maps "
+                  "and every plan as SVG) into this folder");
   return {app, [o] { return run_run(*o); }};
 }
 

@@ -1133,3 +1133,49 @@ TEST_CASE("planner delivery routes of the case study are feasible plans",
     CHECK(monitor_plan(sc, p, sc.truth).feasible);
   }
 }
+
+TEST_CASE("planner margin tops up a delivery with stock nothing uses",
+          "[planner]") {
+  // store a - b - depot c; the depot wants 2 fuel; capacity 5.
+  const char* spec = "F[2,3] T(0, depot, {(carry,1)}, {(fuel,2)})";
+  auto fuel_at = [](const Plan& p, const std::string& to) {
+    double sum = 0;
+    for (const Carry& c : p.robots.at(0).carry)
+      if (c.to == to && c.amounts.count("fuel")) sum += c.amounts.at("fuel");
+    return sum;
+  };
+  // Planned on stocks a 0.4, b 1.6, the plan must use every unit.
+  const Scenario tight = carry_setup(R"({"fuel": 5})", kFuelWater,
+                                     R"({"fuel": {"a": 0.4, "b": 1.6}})", spec)
+                             .build();
+  PlanningResult r;
+  REQUIRE_NOTHROW(r = plan_round(tight, tight.truth, uniform_omega(tight),
+                                 pure_satisfaction(true)));
+  REQUIRE(r.satisfaction == Approx(1));
+  REQUIRE(fuel_at(r.plan, "c") == Approx(2));
+  // No spare stock: nothing to add.
+  CHECK(fuel_at(add_margin(tight, r.plan, tight.truth), "c") == Approx(2));
+
+  // A belief with 2.6 spare at a: the margin takes it along (the simulator
+  // picks up at b only what the load still lacks), and the plan then
+  // survives a truth with only 0.5 at b.
+  const Scenario sc = carry_setup(R"({"fuel": 5})", kFuelWater,
+                                  R"({"fuel": {"a": 3, "b": 0.5}})", spec)
+                          .build();
+  Eigen::MatrixXd belief = sc.truth;
+  belief(sc.find_resource("fuel"), sc.env.find_state("b")) = 1.6;
+  const Plan topped = add_margin(sc, r.plan, belief);
+  CHECK(fuel_at(topped, "b") == Approx(3));
+  CHECK(fuel_at(topped, "c") == Approx(4.6));  // b has nothing spare
+  const MonitorReport on_belief = monitor_plan(sc, topped, belief);
+  CHECK(on_belief.feasible);
+  CHECK(on_belief.satisfaction == Approx(1));
+  CHECK(execute_plan(sc, r.plan).report.satisfaction < 1 - 1e-6);
+  CHECK(execute_plan(sc, topped).report.satisfaction == Approx(1));
+
+  // Within capacity: with capacity 2.5 the top-up stops at 2.5.
+  const Scenario small =
+      carry_setup(R"({"fuel": 2.5})", kFuelWater, R"({"fuel": {"b": 3}})", spec)
+          .build();
+  CHECK(fuel_at(add_margin(small, r.plan, belief), "c") == Approx(2.5));
+}

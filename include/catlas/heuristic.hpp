@@ -28,6 +28,17 @@ std::vector<Plan> delivery_routes(const Scenario& scenario,
                                   const Eigen::MatrixXd& stocks,
                                   const std::map<int, int>& starts);
 
+/// A safety margin against a belief that over-estimates: every chain of
+/// carries of a robot (each leaving from where the previous one landed) that
+/// ends at a region state is topped up, within capacity, with stock of the
+/// resources requested there that lies at the chain's departure states and
+/// that nothing in the plan uses later (min over k' ≥ t of the replayed
+/// stock). Region states are never thinned. J_sat on `stocks` is unchanged;
+/// on the truth, the extra covers a shortfall elsewhere. The input plan is
+/// returned when the monitor finds the result infeasible or worse.
+Plan add_margin(const Scenario& scenario, const Plan& plan,
+                const Eigen::MatrixXd& stocks);
+
 /// Local search on exploration: every stretch in which a robot waits at one
 /// state (k0..k1) is replaced, one at a time, by a greedy walk that leaves the
 /// state and is back by k1 (or, for the final stretch, ends anywhere it can

@@ -5,6 +5,8 @@
 #   args: validate examples/planetary.json   (shell-like quoting; paths
 #                                             relative to the source dir)
 #   exit: 0
+#   files: out/a.svg out/b.html   (optional: files the command must write;
+#                                  removed before the run)
 # tests/cli/<name>.out: the expected stdout, then, if anything was written to
 # stderr, a line "--- stderr ---" and the expected stderr.
 #
@@ -30,20 +32,26 @@ set(golden "${case_dir}/${name}.out")
 file(STRINGS "${CASE}" lines)
 set(args_text "")
 set(expected_exit "")
+set(expected_files "")
 foreach(line IN LISTS lines)
   if(line MATCHES "^args:(.*)$")
     string(STRIP "${CMAKE_MATCH_1}" args_text)
   elseif(line MATCHES "^exit: *([0-9]+) *$")
     set(expected_exit "${CMAKE_MATCH_1}")
+  elseif(line MATCHES "^files:(.*)$")
+    separate_arguments(expected_files UNIX_COMMAND "${CMAKE_MATCH_1}")
   elseif(NOT line MATCHES "^ *(#.*)?$")
     message(FATAL_ERROR "${CASE}: unexpected line '${line}' "
-                        "(expected 'args: ...', 'exit: N' or a # comment)")
+                        "(expected 'args: ...', 'exit: N', 'files: ...' or a # comment)")
   endif()
 endforeach()
 if(expected_exit STREQUAL "")
   message(FATAL_ERROR "${CASE}: missing 'exit: N' line")
 endif()
 separate_arguments(args UNIX_COMMAND "${args_text}")
+foreach(f IN LISTS expected_files)
+  file(REMOVE "${SOURCE_DIR}/${f}")
+endforeach()
 
 # Run it.
 execute_process(
@@ -70,6 +78,13 @@ if(NOT rc STREQUAL expected_exit)
   message(FATAL_ERROR "${name}: `${command_text}` exited with '${rc}', "
                       "expected ${expected_exit}")
 endif()
+
+foreach(f IN LISTS expected_files)
+  if(NOT EXISTS "${SOURCE_DIR}/${f}")
+    message("output:\n${actual}")
+    message(FATAL_ERROR "${name}: `${command_text}` did not write ${f}")
+  endif()
+endforeach()
 
 if("$ENV{CATLAS_UPDATE_GOLDEN}" STREQUAL "1")
   file(WRITE "${golden}" "${actual}")

@@ -1,0 +1,760 @@
+#include "catlas/sweep.hpp"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <limits>
+#include <map>
+#include <numeric>
+#include <random>
+#include <set>
+#include <sstream>
+
+#include "catlas/io.hpp"
+#include "catlas/render.hpp"
+
+namespace catlas {
+namespace {
+
+using Json = nlohmann::json;
+
+constexpr int kMinGrid = 2, kMaxGrid = 100;
+constexpr int kMinRobots = 1, kMaxRobots = 1000;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// ---------------------------------------------------------------------------
+// Generator.
+
+// A uniform draw from 0..bound-1 by rejection from the raw 64-bit output
+// (std::uniform_int_distribution differs between standard libraries): the
+// 2^64 mod bound smallest outputs are rejected, the rest split evenly.
+std::uint64_t draw_below(std::mt19937_64& rng, std::uint64_t bound) {
+  const std::uint64_t threshold = (0 - bound) % bound;
+  for (;;) {
+    const std::uint64_t r = rng();
+    if (r >= threshold) return r % bound;
+  }
+}
+
+// `k` distinct values of 0..size-1 (a partial Fisher-Yates shuffle).
+std::vector<int> draw_distinct(std::mt19937_64& rng, int size, int k) {
+  std::vector<int> values(size);
+  std::iota(values.begin(), values.end(), 0);
+  for (int i = 0; i < k; ++i)
+    std::swap(values[i], values[i + draw_below(rng, size - i)]);
+  values.resize(k);
+  return values;
+}
+
+std::string grid_state(int row, int col) {
+  return "r" + std::to_string(row) + "c" + std::to_string(col);
+}
+
+// `total` units in `piles` random positive integer amounts at distinct random
+// cells of the n x n grid: the cells first, then piles-1 distinct cut points
+// of 1..total-1.
+Json random_piles(std::mt19937_64& rng, int n, int total, int piles) {
+  const std::vector<int> cells = draw_distinct(rng, n * n, piles);
+  std::vector<int> cuts = draw_distinct(rng, total - 1, piles - 1);
+  for (int& c : cuts) ++c;
+  std::sort(cuts.begin(), cuts.end());
+  cuts.push_back(total);
+  Json out = Json::object();
+  int previous = 0;
+  for (int i = 0; i < piles; ++i) {
+    out[grid_state(cells[i] / n, cells[i] % n)] = cuts[i] - previous;
+    previous = cuts[i];
+  }
+  return out;
+}
+
+Json robot_class(const std::string& name, double sigma) {
+  return {
+      {"name", name},
+      {"capabilities", Json::array({name})},
+      {"capacity", 50},
+      {"sensor", {{"sigma", {{"h1", sigma}, {"h2", sigma}}}, {"radius", 0}}}};
+}
+
+// ---------------------------------------------------------------------------
+// Option values.
+
+[[noreturn]] void option_error(const std::string& id, const std::string& option,
+                               const std::string& message) {
+  throw InputError(id, SourceLocation{option, 0, 0, {}}, message);
+}
+
+std::optional<long long> parse_whole(const std::string& text) {
+  if (text.empty() || text.size() > 9) return std::nullopt;
+  for (char c : text)
+    if (c < '0' || c > '9') return std::nullopt;
+  return std::stoll(text);
+}
+
+// "X=a,b,c-d" or "a,b,c-d" (X = `name`): distinct integers in [min, max].
+std::vector<int> parse_value_list(const std::string& text,
+                                  const std::string& option, char name, int min,
+                                  int max, const std::string& id) {
+  const std::string expected =
+      std::string("expected ") + name + "=LIST such as " + name + "=" +
+      std::to_string(min) + "," + std::to_string(min + 1) + " or " + name +
+      "=" + std::to_string(min) + "-" + std::to_string(min + 2) +
+      " (whole numbers in " + std::to_string(min) + ".." + std::to_string(max) +
+      ")";
+  std::string list = text;
+  if (list.size() >= 2 && list[1] == '=' &&
+      (list[0] == name || list[0] == name + ('a' - 'A')))
+    list = list.substr(2);
+  std::vector<int> values;
+  std::stringstream in(list);
+  std::string item;
+  auto bad = [&](const std::string& what) {
+    option_error(id, option, what + " in '" + text + "': " + expected);
+  };
+  if (list.empty() || list.back() == ',') bad("an empty item");
+  while (std::getline(in, item, ',')) {
+    const size_t dash = item.find('-');
+    auto low = parse_whole(item.substr(0, dash));
+    auto high =
+        dash == std::string::npos ? low : parse_whole(item.substr(dash + 1));
+    if (!low || !high) bad(item.empty() ? "an empty item" : "'" + item + "'");
+    if (*low < min || *high > max || *low > *high)
+      bad("'" + item + "' is out of range");
+    for (long long v = *low; v <= *high; ++v) {
+      if (std::find(values.begin(), values.end(), v) != values.end())
+        bad(std::to_string(v) + " is given twice");
+      values.push_back(static_cast<int>(v));
+    }
+  }
+  return values;
+}
+
+// ---------------------------------------------------------------------------
+// Records.
+
+std::string stem_of(const std::string& file) {
+  return std::filesystem::path(file).stem().string();
+}
+
+// Field readers of a results line; a missing or mistyped field is an error.
+struct RecordReader {
+  const Json& j;
+  const SourceLocation& where;
+
+  [[noreturn]] void fail(const std::string& message) const {
+    throw InputError("sweep.results_record", where, message);
+  }
+  const Json* find(const char* key, bool required) const {
+    auto it = j.find(key);
+    if (it == j.end() || it->is_null()) {
+      if (required) fail(std::string("missing field '") + key + "'");
+      return nullptr;
+    }
+    return &*it;
+  }
+  std::string text(const char* key, bool required = true) const {
+    const Json* v = find(key, required);
+    if (v && !v->is_string())
+      fail(std::string("field '") + key + "' must be a string");
+    return v ? v->get<std::string>() : "";
+  }
+  std::optional<double> number(const char* key, bool required = true) const {
+    const Json* v = find(key, required);
+    if (v && !v->is_number())
+      fail(std::string("field '") + key + "' must be a number");
+    return v ? std::optional<double>(v->get<double>()) : std::nullopt;
+  }
+  int integer(const char* key, bool required = true) const {
+    const Json* v = find(key, required);
+    if (v && !v->is_number_integer())
+      fail(std::string("field '") + key + "' must be an integer");
+    return v ? v->get<int>() : 0;
+  }
+  bool boolean(const char* key) const {
+    const Json* v = find(key, true);
+    if (!v->is_boolean())
+      fail(std::string("field '") + key + "' must be true or false");
+    return v->get<bool>();
+  }
+};
+
+[[noreturn]] void result_error(const SweepCell& cell,
+                               const std::string& message) {
+  throw InputError("sweep.result", SourceLocation{cell.id, 0, 0, {}},
+                   "result file: " + message);
+}
+
+SweepRecord cell_record(const SweepCell& cell) {
+  SweepRecord r;
+  r.id = cell.id;
+  r.group = cell.group;
+  r.n = cell.n;
+  r.m = cell.m;
+  r.seed = cell.seed;
+  r.file = cell.file;
+  return r;
+}
+
+// ---------------------------------------------------------------------------
+// Summary.
+
+std::string fixed(double v, int digits) {
+  if (std::isnan(v)) return "-";
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+
+std::string csv_number(double v) {
+  if (std::isnan(v)) return "";
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+std::string csv_text(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+}  // namespace
+
+Json scalability_scenario(int n, int m, unsigned long long seed) {
+  CATLAS_CHECK(n >= kMinGrid && m >= kMinRobots, "grid >= 2, robots >= 1");
+  std::mt19937_64 rng(seed);
+  const int piles = std::min(std::max(2, m), n * n);
+  Json truth = Json::object();
+  for (const char* h : {"h1", "h2"})
+    truth[h] = random_piles(rng, n, 15 * m, piles);
+  const std::string window = "F[0," + std::to_string(3 * n) + "] ";
+  const std::string ms = std::to_string(m);
+  const std::string spec =
+      window + "T(1, BottomRight, {(a," + ms + "),(c," +
+      std::to_string((m + 1) / 2) + ")}, {(h1," + std::to_string(10 * m) +
+      ")}) && " + window + "T(1, TopRight, {(b," + ms + "),(c," +
+      std::to_string(m / 2) + ")}, {(h2," + std::to_string(10 * m) + ")})";
+  return {
+      {"name", "scalability-" + std::to_string(n) + "x" + std::to_string(n) +
+                   "-m" + ms + "-s" + std::to_string(seed)},
+      {"environment",
+       {{"grid",
+         {{"rows", n},
+          {"cols", n},
+          {"weight", 1},
+          {"wait", true},
+          {"labels",
+           {{"BottomRight", Json::array({Json::array({0, n - 1})})},
+            {"TopRight", Json::array({Json::array({n - 1, n - 1})})}}}}}}},
+      {"resources",
+       {{{"name", "h1"}, {"divisible", true}},
+        {{"name", "h2"}, {"divisible", true}}}},
+      {"classes",
+       {robot_class("a", 0.5), robot_class("b", 0.8), robot_class("c", 0.5)}},
+      {"robots",
+       {{{"class", "a"}, {"start", grid_state(0, 0)}, {"count", m}},
+        {{"class", "b"}, {"start", grid_state(n - 1, 0)}, {"count", m}},
+        {{"class", "c"}, {"start", grid_state((n - 1) / 2, 0)}, {"count", m}}}},
+      {"truth", truth},
+      {"specification", spec},
+      {"belief", {{"prior_mean", 0}, {"prior_variance", 3.0}}},
+      {"loop",
+       {{"alpha", 1.0},
+        {"decay", 0.8},
+        {"max_iterations", 20},
+        {"patience", 2},
+        {"seed", seed}}},
+      {"solver", {{"time_limit_s", 60}, {"mip_gap", 0.001}, {"threads", 2}}}};
+}
+
+std::vector<int> parse_grid_sizes(const std::string& text) {
+  return parse_value_list(text, "--grid", 'N', kMinGrid, kMaxGrid,
+                          "cli.sweep_grid");
+}
+
+std::vector<int> parse_robot_counts(const std::string& text) {
+  return parse_value_list(text, "--robots", 'M', kMinRobots, kMaxRobots,
+                          "cli.sweep_robots");
+}
+
+int parse_sweep_count(const std::string& text, const std::string& option,
+                      const std::string& id, int min, int max) {
+  auto v = parse_whole(text);
+  if (!v || *v < min || *v > max)
+    option_error(id, option,
+                 "expected a whole number in " + std::to_string(min) + ".." +
+                     std::to_string(max) + ", got '" + text + "'");
+  return static_cast<int>(*v);
+}
+
+Shard parse_shard(const std::string& text) {
+  const size_t slash = text.find('/');
+  auto index = parse_whole(text.substr(0, slash));
+  auto count = slash == std::string::npos ? std::nullopt
+                                          : parse_whole(text.substr(slash + 1));
+  if (!index || !count || *index < 1 || *index > *count || *count > 1000000)
+    option_error("cli.sweep_shard", "--shard",
+                 "expected I/N with 1 <= I <= N (this process runs every N-th "
+                 "cell, starting at the I-th), got '" +
+                     text + "'");
+  return Shard{static_cast<int>(*index), static_cast<int>(*count)};
+}
+
+std::vector<SweepCell> scalability_cells(const std::vector<int>& sizes,
+                                         const std::vector<int>& robots,
+                                         int seeds) {
+  std::vector<SweepCell> cells;
+  for (int n : sizes)
+    for (int m : robots)
+      for (int s = 0; s < seeds; ++s) {
+        SweepCell c;
+        c.group = "n" + std::to_string(n) + "-m" + std::to_string(m);
+        c.id = c.group + "-s" + std::to_string(s);
+        c.n = n;
+        c.m = m;
+        c.seed = static_cast<unsigned long long>(s);
+        cells.push_back(std::move(c));
+      }
+  return cells;
+}
+
+std::vector<SweepCell> file_cells(const std::vector<std::string>& files,
+                                  std::optional<int> seeds) {
+  std::vector<Diagnostic> problems;
+  std::map<std::string, std::string> first_file;
+  std::vector<SweepCell> cells;
+  for (const std::string& file : files) {
+    const std::string stem = stem_of(file);
+    auto [it, fresh] = first_file.emplace(stem, file);
+    if (!fresh) {
+      problems.push_back(
+          {"cli.sweep_duplicate_id",
+           SourceLocation{file, 0, 0, {}},
+           "has the same name '" + stem + "' as " + it->second +
+               "; cells are named by file stem, so rename one of them",
+           {}});
+      continue;
+    }
+    SweepCell c;
+    c.group = stem;
+    c.file = file;
+    if (!seeds) {
+      c.id = stem;
+      cells.push_back(c);
+    }
+    for (int s = 0; seeds && s < *seeds; ++s) {
+      c.id = stem + "-s" + std::to_string(s);
+      c.seed = static_cast<unsigned long long>(s);
+      cells.push_back(c);
+    }
+  }
+  if (!problems.empty()) throw InputError(std::move(problems));
+  return cells;
+}
+
+std::vector<SweepCell> shard_cells(const std::vector<SweepCell>& cells,
+                                   const Shard& shard) {
+  std::vector<SweepCell> out;
+  for (size_t i = 0; i < cells.size(); ++i)
+    if (static_cast<int>(i % shard.count) == shard.index - 1)
+      out.push_back(cells[i]);
+  return out;
+}
+
+std::string cell_scenario_path(const std::string& dir, const SweepCell& cell) {
+  if (!cell.generated()) return cell.file;
+  return (std::filesystem::path(dir) / "cells" / (cell.id + ".json")).string();
+}
+
+std::string cell_result_path(const std::string& dir, const SweepCell& cell) {
+  return (std::filesystem::path(dir) / "cells" / (cell.id + ".result.json"))
+      .string();
+}
+
+std::string cell_log_path(const std::string& dir, const SweepCell& cell) {
+  return (std::filesystem::path(dir) / "cells" / (cell.id + ".log")).string();
+}
+
+std::vector<std::string> run_arguments(const std::string& dir,
+                                       const SweepCell& cell,
+                                       const SweepRunSettings& settings) {
+  std::vector<std::string> args = {"run",
+                                   cell_scenario_path(dir, cell),
+                                   "-o",
+                                   cell_result_path(dir, cell),
+                                   "--quiet",
+                                   "--threads",
+                                   std::to_string(settings.threads)};
+  auto add = [&](const char* option, const std::string& value) {
+    args.push_back(option);
+    args.push_back(value);
+  };
+  if (cell.seed) add("--seed", std::to_string(*cell.seed));
+  if (settings.time_limit) {
+    char buf[40];
+    std::snprintf(buf, sizeof buf, "%.17g", *settings.time_limit);
+    add("--time-limit", buf);
+  }
+  if (settings.max_iterations)
+    add("--max-iterations", std::to_string(*settings.max_iterations));
+  if (settings.oracle) args.push_back("--oracle");
+  return args;
+}
+
+SweepRecord record_from_result(const SweepCell& cell, const Json& result,
+                               double seconds) {
+  if (!result.is_object()) result_error(cell, "expected a JSON object");
+  auto iterations = result.find("iterations");
+  if (iterations == result.end() || !iterations->is_array())
+    result_error(cell, "missing the 'iterations' array");
+  SweepRecord r = cell_record(cell);
+  r.ok = true;
+  r.seconds = seconds;
+  try {
+    if (result.value("interrupted", false))
+      result_error(cell, "the run was interrupted");
+    r.converged = result.at("converged").get<bool>();
+    if (result.contains("seed"))
+      r.seed = result.at("seed").get<unsigned long long>();
+    r.iterations = static_cast<int>(iterations->size());
+    if (!iterations->empty()) {
+      const Json& last = iterations->back();
+      r.satisfaction_planned = last.at("satisfaction_planned").get<double>();
+      r.satisfaction_executed = last.at("satisfaction_executed").get<double>();
+    }
+    bool timed = !iterations->empty();
+    double total = 0;
+    for (const Json& it : *iterations) {
+      timed = timed && it.contains("solve_seconds");
+      if (timed)
+        total += it.at("solve_seconds").get<double>() +
+                 it.value("build_seconds", 0.0);
+    }
+    if (timed) r.solve_seconds = total;
+    if (result.contains("oracle"))
+      r.oracle = result.at("oracle").at("satisfaction").get<double>();
+  } catch (const Json::exception& e) {
+    result_error(cell, e.what());
+  }
+  return r;
+}
+
+SweepRecord failed_record(const SweepCell& cell, int exit_code,
+                          std::string error, double seconds) {
+  SweepRecord r = cell_record(cell);
+  r.exit_code = exit_code;
+  r.error = std::move(error);
+  r.seconds = seconds;
+  return r;
+}
+
+Json record_to_json(const SweepRecord& r) {
+  Json j = {{"id", r.id},
+            {"group", r.group},
+            {"status", r.ok ? "ok" : "failed"},
+            {"exit_code", r.exit_code},
+            {"seconds", r.seconds},
+            {"iterations", r.iterations},
+            {"converged", r.converged},
+            {"satisfaction_planned", r.satisfaction_planned},
+            {"satisfaction_executed", r.satisfaction_executed}};
+  if (r.n > 0) j["n"] = r.n;
+  if (r.m > 0) j["m"] = r.m;
+  if (r.seed) j["seed"] = *r.seed;
+  if (!r.file.empty()) j["file"] = r.file;
+  if (!r.error.empty()) j["error"] = r.error;
+  if (r.solve_seconds) j["solve_seconds"] = *r.solve_seconds;
+  if (r.oracle) j["oracle"] = *r.oracle;
+  return j;
+}
+
+SweepRecord record_from_json(const Json& j, const SourceLocation& where) {
+  if (!j.is_object())
+    throw InputError("sweep.results_record", where, "expected a JSON object");
+  const RecordReader in{j, where};
+  SweepRecord r;
+  r.id = in.text("id");
+  if (r.id.empty()) in.fail("field 'id' must not be empty");
+  r.group = in.text("group");
+  const std::string status = in.text("status");
+  if (status != "ok" && status != "failed")
+    in.fail("field 'status' must be \"ok\" or \"failed\", got \"" + status +
+            "\"");
+  r.ok = status == "ok";
+  r.exit_code = in.integer("exit_code");
+  r.seconds = *in.number("seconds");
+  r.iterations = in.integer("iterations");
+  r.converged = in.boolean("converged");
+  r.satisfaction_planned = *in.number("satisfaction_planned");
+  r.satisfaction_executed = *in.number("satisfaction_executed");
+  r.n = in.integer("n", false);
+  r.m = in.integer("m", false);
+  if (const Json* seed = in.find("seed", false)) {
+    if (!seed->is_number_unsigned())
+      in.fail("field 'seed' must be a whole number");
+    r.seed = seed->get<unsigned long long>();
+  }
+  r.file = in.text("file", false);
+  r.error = in.text("error", false);
+  r.solve_seconds = in.number("solve_seconds", false);
+  r.oracle = in.number("oracle", false);
+  return r;
+}
+
+std::vector<SweepRecord> read_results(const std::string& path) {
+  if (!std::filesystem::exists(path)) return {};
+  const std::string text = read_text_file(path);
+  std::vector<SweepRecord> records;
+  std::vector<Diagnostic> problems;
+  size_t begin = 0;
+  for (int line = 1; begin < text.size(); ++line) {
+    const size_t end = text.find('\n', begin);
+    if (end == std::string::npos) break;  // unfinished last write
+    const std::string content = text.substr(begin, end - begin);
+    begin = end + 1;
+    if (content.find_first_not_of(" \t\r") == std::string::npos) continue;
+    const SourceLocation where{path, line, 0, {}};
+    const Json j = Json::parse(content, nullptr, false);
+    if (j.is_discarded()) {
+      problems.push_back({"sweep.results_syntax",
+                          where,
+                          "expected one JSON object per line",
+                          {}});
+      continue;
+    }
+    try {
+      records.push_back(record_from_json(j, where));
+    } catch (const InputError& e) {
+      problems.insert(problems.end(), e.diagnostics().begin(),
+                      e.diagnostics().end());
+    }
+  }
+  if (!problems.empty()) throw InputError(std::move(problems));
+  return records;
+}
+
+void append_result(const std::string& path, const SweepRecord& record) {
+  auto fail = [&](const std::string& what) {
+    throw InputError("io.write", SourceLocation{path, 0, 0, {}},
+                     "cannot " + what + ": " + std::strerror(errno));
+  };
+  const int fd =
+      ::open(path.c_str(), O_RDWR | O_APPEND | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) fail("open the file for appending");
+  struct FdCloser {
+    int fd;
+    ~FdCloser() { ::close(fd); }
+  } closer{fd};
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) fail("read the file's size");
+  if (st.st_size > 0) {
+    // Drop an unfinished last line (the tail after the last newline).
+    std::string text = read_text_file(path);
+    const size_t keep =
+        text.rfind('\n') == std::string::npos ? 0 : text.rfind('\n') + 1;
+    if (keep != text.size() && ::ftruncate(fd, static_cast<off_t>(keep)) != 0)
+      fail("drop the unfinished last line");
+  }
+  const std::string line = record_to_json(record).dump() + "\n";
+  const ssize_t written = ::write(fd, line.data(), line.size());
+  if (written != static_cast<ssize_t>(line.size())) {
+    if (written > 0)  // leave no half line behind
+      (void)!::ftruncate(fd, static_cast<off_t>(st.st_size));
+    fail("append a line");
+  }
+  if (::fsync(fd) != 0) fail("flush the file");
+}
+
+std::vector<SweepRecord> latest_records(
+    const std::vector<SweepRecord>& records) {
+  std::vector<SweepRecord> out;
+  std::map<std::string, size_t> index;
+  for (const SweepRecord& r : records) {
+    auto [it, fresh] = index.emplace(r.id, out.size());
+    if (fresh)
+      out.push_back(r);
+    else if (r.ok || !out[it->second].ok)
+      out[it->second] = r;
+  }
+  return out;
+}
+
+std::vector<SweepCell> remaining_cells(
+    const std::vector<SweepCell>& cells,
+    const std::vector<SweepRecord>& records) {
+  std::set<std::string> done;
+  for (const SweepRecord& r : records)
+    if (r.ok) done.insert(r.id);
+  std::vector<SweepCell> out;
+  for (const SweepCell& c : cells)
+    if (!done.count(c.id)) out.push_back(c);
+  return out;
+}
+
+std::vector<SweepRecord> merge_results(const std::vector<std::string>& dirs) {
+  std::vector<SweepRecord> all;
+  std::vector<Diagnostic> problems;
+  for (const std::string& dir : dirs) {
+    const std::string path =
+        (std::filesystem::path(dir) / "results.jsonl").string();
+    if (!std::filesystem::is_regular_file(path)) {
+      problems.push_back({"sweep.no_results",
+                          SourceLocation{dir, 0, 0, {}},
+                          "expected a sweep folder with a results.jsonl",
+                          {}});
+      continue;
+    }
+    try {
+      const std::vector<SweepRecord> records = read_results(path);
+      all.insert(all.end(), records.begin(), records.end());
+    } catch (const InputError& e) {
+      problems.insert(problems.end(), e.diagnostics().begin(),
+                      e.diagnostics().end());
+    }
+  }
+  if (!problems.empty()) throw InputError(std::move(problems));
+  return latest_records(all);
+}
+
+std::vector<SweepSummaryRow> summarize(
+    const std::vector<SweepRecord>& records) {
+  std::vector<SweepSummaryRow> rows;
+  std::map<std::string, size_t> index;
+  std::vector<std::vector<const SweepRecord*>> ok;
+  const std::vector<SweepRecord> latest = latest_records(records);
+  for (const SweepRecord& r : latest) {
+    auto [it, fresh] = index.emplace(r.group, rows.size());
+    if (fresh) {
+      SweepSummaryRow row;
+      row.group = r.group;
+      row.n = r.n;
+      row.m = r.m;
+      rows.push_back(row);
+      ok.emplace_back();
+    }
+    SweepSummaryRow& row = rows[it->second];
+    ++row.cells;
+    if (r.ok)
+      ok[it->second].push_back(&r);
+    else
+      ++row.failures;
+  }
+  for (size_t i = 0; i < rows.size(); ++i) {
+    SweepSummaryRow& row = rows[i];
+    const auto& cells = ok[i];
+    auto mean = [&](auto field) {
+      if (cells.empty()) return kNaN;
+      double sum = 0;
+      for (const SweepRecord* r : cells) sum += field(*r);
+      return sum / static_cast<double>(cells.size());
+    };
+    row.mean_seconds = mean([](const SweepRecord& r) { return r.seconds; });
+    row.mean_iterations = mean(
+        [](const SweepRecord& r) { return static_cast<double>(r.iterations); });
+    row.mean_planned =
+        mean([](const SweepRecord& r) { return r.satisfaction_planned; });
+    row.mean_executed =
+        mean([](const SweepRecord& r) { return r.satisfaction_executed; });
+    row.max_seconds = cells.empty() ? kNaN : 0;
+    for (const SweepRecord* r : cells)
+      row.max_seconds = std::max(row.max_seconds, r->seconds);
+  }
+  // Generated groups by (N, M), then user files as they came.
+  std::stable_sort(rows.begin(), rows.end(),
+                   [](const SweepSummaryRow& a, const SweepSummaryRow& b) {
+                     const bool ga = a.n > 0, gb = b.n > 0;
+                     if (ga != gb) return ga;
+                     return ga && (a.n != b.n ? a.n < b.n : a.m < b.m);
+                   });
+  return rows;
+}
+
+std::string summary_csv(const std::vector<SweepSummaryRow>& rows) {
+  std::string out =
+      "group,n,m,cells,failures,mean_seconds,max_seconds,mean_iterations,"
+      "mean_satisfaction_planned,mean_satisfaction_executed\n";
+  for (const SweepSummaryRow& r : rows) {
+    out += csv_text(r.group) + "," + (r.n > 0 ? std::to_string(r.n) : "") +
+           "," + (r.m > 0 ? std::to_string(r.m) : "") + "," +
+           std::to_string(r.cells) + "," + std::to_string(r.failures) + "," +
+           csv_number(r.mean_seconds) + "," + csv_number(r.max_seconds) + "," +
+           csv_number(r.mean_iterations) + "," + csv_number(r.mean_planned) +
+           "," + csv_number(r.mean_executed) + "\n";
+  }
+  return out;
+}
+
+std::string summary_table(const std::vector<SweepSummaryRow>& rows,
+                          bool with_timings) {
+  std::vector<std::vector<std::string>> table = {
+      {"group", "N", "M", "cells", "failed"}};
+  if (with_timings) table[0].insert(table[0].end(), {"mean s", "max s"});
+  table[0].insert(table[0].end(), {"iterations", "planned", "executed"});
+  for (const SweepSummaryRow& r : rows) {
+    std::vector<std::string> line = {
+        r.group, r.n > 0 ? std::to_string(r.n) : "-",
+        r.m > 0 ? std::to_string(r.m) : "-", std::to_string(r.cells),
+        std::to_string(r.failures)};
+    if (with_timings)
+      line.insert(line.end(),
+                  {fixed(r.mean_seconds, 1), fixed(r.max_seconds, 1)});
+    line.insert(line.end(),
+                {fixed(r.mean_iterations, 2), fixed(r.mean_planned, 3),
+                 fixed(r.mean_executed, 3)});
+    table.push_back(std::move(line));
+  }
+  std::vector<size_t> width(table[0].size(), 0);
+  for (const auto& line : table)
+    for (size_t c = 0; c < line.size(); ++c)
+      width[c] = std::max(width[c], line[c].size());
+  std::string out;
+  for (const auto& line : table) {
+    std::string text;
+    for (size_t c = 0; c < line.size(); ++c) {
+      const std::string pad(width[c] - line[c].size(), ' ');
+      // The group column is left-aligned, the numbers right-aligned.
+      text += c == 0 ? line[c] + pad : "  " + pad + line[c];
+    }
+    out += text + "\n";
+  }
+  return out;
+}
+
+std::string summary_svg(const std::vector<SweepSummaryRow>& rows) {
+  ChartPanel time, iterations;
+  time.title = "Run time";
+  time.y_label = "mean run time (s)";
+  iterations.title = "Iterations";
+  iterations.y_label = "mean iterations";
+  for (ChartPanel* panel : {&time, &iterations}) {
+    panel->x_label = "robots per class M";
+    panel->y_min = 0;
+  }
+  std::map<int, size_t> series;            // N -> series index
+  for (const SweepSummaryRow& r : rows) {  // sorted by (N, M)
+    if (r.n <= 0) continue;
+    auto [it, fresh] = series.emplace(r.n, time.series.size());
+    for (auto [panel, y] : {std::pair{&time, r.mean_seconds},
+                            std::pair{&iterations, r.mean_iterations}}) {
+      if (fresh) {
+        panel->series.emplace_back();
+        panel->series.back().name = "N = " + std::to_string(r.n);
+      }
+      panel->series[it->second].x.push_back(r.m);
+      panel->series[it->second].y.push_back(y);
+    }
+  }
+  if (series.empty()) return "";
+  return render_charts_svg({time, iterations});
+}
+
+}  // namespace catlas
