@@ -43,6 +43,7 @@ struct SweepCommandOptions {
   std::vector<std::string> scenarios;
   std::string grid, robots, seeds, jobs, shard = "1/1", output;
   double time_limit = -1;
+  double exploration_weight = -1;
   int max_iterations = -1;
   int threads = 0;
   bool oracle = false;
@@ -195,18 +196,19 @@ void check_settings(const std::string& dir, const SweepRunSettings& s) {
                       {"max_iterations", nullptr},
                       {"oracle", s.oracle}};
   if (s.time_limit) j["time_limit"] = *s.time_limit;
+  if (s.exploration_weight) j["exploration_weight"] = *s.exploration_weight;
   if (s.max_iterations) j["max_iterations"] = *s.max_iterations;
   const std::string path = (fs::path(dir) / "sweep.json").string();
   if (fs::exists(path)) {
     const nlohmann::json before =
         parse_json_text(read_text_file(path), path, "sweep");
     if (before != j)
-      throw InputError(
-          "cli.sweep_settings", SourceLocation{path, 0, 0, {}},
-          "this folder was started with other settings (" + before.dump() +
-              ", now " + j.dump() +
-              "); give the same --time-limit/--max-iterations/--oracle, use "
-              "a new folder, or --restart");
+      throw InputError("cli.sweep_settings", SourceLocation{path, 0, 0, {}},
+                       "this folder was started with other settings (" +
+                           before.dump() + ", now " + j.dump() +
+                           "); give the same --time-limit/--max-iterations/"
+                           "--exploration-weight/--oracle, use "
+                           "a new folder, or --restart");
     return;
   }
   write_json_file(path, j);
@@ -301,6 +303,8 @@ int run_sweep(const SweepCommandOptions& o) {
   settings.threads = o.threads > 0 ? o.threads : std::max(1, cores / jobs);
   if (o.time_limit >= 0) settings.time_limit = o.time_limit;
   if (o.max_iterations >= 0) settings.max_iterations = o.max_iterations;
+  if (o.exploration_weight >= 0)
+    settings.exploration_weight = o.exploration_weight;
   settings.oracle = o.oracle;
   const std::vector<SweepCell> cells = shard_cells(all, shard);
 
@@ -503,6 +507,10 @@ Command add_sweep_command(CLI::App& parent) {
       ->type_name("DIR");
   app->add_option("--time-limit", o->time_limit,
                   "Solver limit per round in seconds (default: the scenario's)")
+      ->check(CLI::NonNegativeNumber);
+  app->add_option("--exploration-weight", o->exploration_weight,
+                  "w in J_sat + w*alpha*J_exp for every run (catlas run "
+                  "--exploration-weight; default: the scenario's)")
       ->check(CLI::NonNegativeNumber);
   app->add_option("--max-iterations", o->max_iterations,
                   "Loop iterations per cell at most (default: the scenario's)")

@@ -406,6 +406,11 @@ std::vector<std::string> run_arguments(const std::string& dir,
   }
   if (settings.max_iterations)
     add("--max-iterations", std::to_string(*settings.max_iterations));
+  if (settings.exploration_weight) {
+    char buf[40];
+    std::snprintf(buf, sizeof buf, "%.17g", *settings.exploration_weight);
+    add("--exploration-weight", buf);
+  }
   if (settings.oracle) args.push_back("--oracle");
   return args;
 }

@@ -267,13 +267,15 @@ TEST_CASE("a cell runs as catlas run with the sweep's settings", "[sweep]") {
                                  "--threads", "3", "--seed", "0"});
   settings.time_limit = 2.5;
   settings.max_iterations = 4;
+  settings.exploration_weight = 0.001;
   settings.oracle = true;
   const SweepCell file = file_cells({"ex/tiny-line.json"}, std::nullopt)[0];
   CHECK(run_arguments("out", file, settings) ==
         std::vector<std::string>{"run", "ex/tiny-line.json", "-o",
                                  "out/cells/tiny-line.result.json", "--quiet",
                                  "--threads", "3", "--time-limit", "2.5",
-                                 "--max-iterations", "4", "--oracle"});
+                                 "--max-iterations", "4",
+                                 "--exploration-weight", "0.001", "--oracle"});
   CHECK(cell_log_path("out", file) == "out/cells/tiny-line.log");
 }
 

@@ -75,10 +75,11 @@ std::vector<SweepCell> shard_cells(const std::vector<SweepCell>& cells,
 
 /// Settings passed to every `catlas run` of a sweep.
 struct SweepRunSettings {
-  std::optional<double> time_limit;   ///< --time-limit
-  std::optional<int> max_iterations;  ///< --max-iterations
-  int threads = 1;                    ///< --threads
-  bool oracle = false;                ///< --oracle
+  std::optional<double> time_limit;          ///< --time-limit
+  std::optional<int> max_iterations;         ///< --max-iterations
+  std::optional<double> exploration_weight;  ///< --exploration-weight
+  int threads = 1;                           ///< --threads
+  bool oracle = false;                       ///< --oracle
 };
 
 /// The scenario a cell runs: DIR/cells/<id>.json when generated, else the
