@@ -271,6 +271,9 @@ SolveResult run_cbc(const MilpModel& model, const CoinModel& coin,
   return result;
 }
 
+// Largest row or bound violation accepted in a solution CBC returns.
+constexpr double kSolutionTolerance = 1e-5;
+
 class CbcSolver : public MilpSolver {
  public:
   std::string name() const override { return "cbc"; }
@@ -280,6 +283,25 @@ class CbcSolver : public MilpSolver {
     SolveResult result;
     try {
       result = solve_without_fixed(model, options);
+      // CBC's preprocessing can return a "solution" that breaks rows of the
+      // model (log: "Postprocessed model is infeasible - possible tolerance
+      // issue"). Every solution is checked here; a broken one is solved
+      // again without preprocessing, and never handed on.
+      if (has_solution(result.status) &&
+          model.max_violation(result.values) > kSolutionTolerance) {
+        SolverOptions again = options;
+        again.extra_args.push_back("-preprocess");
+        again.extra_args.push_back("off");
+        result = solve_without_fixed(model, again);
+        if (has_solution(result.status) &&
+            model.max_violation(result.values) > kSolutionTolerance) {
+          const double violation = model.max_violation(result.values);
+          result = SolveResult{};
+          result.message =
+              "CBC returned a solution that violates the model by " +
+              std::to_string(violation) + ", also without preprocessing";
+        }
+      }
     } catch (const CoinError& e) {
       result = SolveResult{};
       result.message =

@@ -124,12 +124,20 @@ Plan decode(const Scenario& sc, const Encoding& enc,
         if (cap.uniform) budget[j] -= take;
         left -= take;
       }
-      if (left > 1e-6 * std::max(1.0, values[f->var]))
-        throw InternalError("decode: " + std::to_string(values[f->var]) +
-                            " of " + sc.resources[h].name + " on " +
-                            env.state(ed.from).id + ">" + env.state(ed.to).id +
-                            " at k=" + std::to_string(k) +
-                            " exceeds the robots' capacity");
+      if (left > 1e-6 * std::max(1.0, values[f->var])) {
+        std::string flows_text;
+        for (int g = 0; g < sc.num_classes(); ++g) {
+          int var = enc.x[enc.x_index(e, g, k)];
+          if (var >= 0)
+            flows_text +=
+                " " + sc.classes[g].name + "=" + std::to_string(values.at(var));
+        }
+        throw InternalError(
+            "decode: " + std::to_string(values[f->var]) + " of " +
+            sc.resources[h].name + " on " + env.state(ed.from).id + ">" +
+            env.state(ed.to).id + " at k=" + std::to_string(k) +
+            " exceeds the robots' capacity (robot flows:" + flows_text + ")");
+      }
     }
     for (auto& [j, amounts] : load) {
       for (auto& [name, a] : amounts) a = clean(a);

@@ -1179,3 +1179,28 @@ TEST_CASE("planner margin tops up a delivery with stock nothing uses",
           .build();
   CHECK(fuel_at(add_margin(small, r.plan, belief), "c") == Approx(2.5));
 }
+
+TEST_CASE("planner never hands on a solution CBC's preprocessing broke",
+          "[planner][solver]") {
+  // A round of the sweep cell n6-m1-s2 (6x6 grid, one robot per class),
+  // replayed from its stocks and uncertainty map: CBC's preprocessing
+  // returned "optimal" with a solution that carried 10 h1 on an edge no robot
+  // takes ("Postprocessed model is infeasible - possible tolerance issue").
+  // The solver wrapper checks every solution and solves such a model again
+  // without preprocessing.
+  const std::string dir =
+      std::string(CATLAS_SOURCE_DIR) + "/tests/data/preprocess-trap/";
+  const Scenario sc = load_scenario(dir + "scenario.json");
+  PlannerOptions o;
+  o.encoder.alpha = 0.8;
+  o.encoder.exploration_weight = 0.001;
+  o.solver.threads = 1;
+  o.solver.time_limit_s = 60;
+  o.solver.mip_gap = 0.001;
+  PlanningResult r;
+  REQUIRE_NOTHROW(r = plan_round(sc, load_stocks(sc, dir + "stocks.json"),
+                                 load_omega(sc, dir + "omega.json"), o));
+  REQUIRE(has_solution(r.solve.status));
+  CHECK(r.check.feasible);
+  CHECK(r.satisfaction == Approx(r.milp_satisfaction).margin(1e-6));
+}
