@@ -2,7 +2,8 @@
 # Builds and tests catlas: the clang-format check, a Release build (build/)
 # and an ASan+UBSan build (build-asan/), both with warnings as errors, each
 # followed by its ctest run (unit tests, CLI golden tests, format check, and
-# in build/ the install test). Exits non-zero on the first failure.
+# in build/ the install test and the slow case-study loop, which the
+# sanitizer run leaves out: ctest -LE slow). Exits non-zero on the first failure.
 # Run `bash scripts/setup.sh` first (the README's test command does).
 # JOBS (default 2) sets the build and ctest parallelism; KEEP_GOING=1 runs
 # the later stages after a failed one (the exit status is still non-zero).
@@ -35,8 +36,10 @@ stage() {  # stage NAME COMMAND...: runs the command, records its wall time
   fi
 }
 
-run_ctest() {  # run_ctest BUILD_DIR
-  ctest --test-dir "$1" --output-on-failure -j"${jobs}" --timeout 900
+run_ctest() {  # run_ctest BUILD_DIR [CTEST ARGS...]
+  local dir=$1
+  shift
+  ctest --test-dir "${dir}" --output-on-failure -j"${jobs}" --timeout 900 "$@"
 }
 
 total_start=$(date +%s)
@@ -51,7 +54,7 @@ stage "asan configure" cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug \
   -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" \
   -DCATLAS_WERROR=ON -DCATLAS_SANITIZE=ON -DCATLAS_BUILD_TESTS=ON
 stage "asan build" cmake --build build-asan -j"${jobs}"
-stage "asan ctest" run_ctest build-asan
+stage "asan ctest" run_ctest build-asan -LE slow
 
 if ((${#failed[@]})); then
   echo "==> FAILED: ${failed[*]}; wall times:" >&2

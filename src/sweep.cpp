@@ -272,7 +272,8 @@ Json scalability_scenario(int n, int m, unsigned long long seed) {
         {"decay", 0.8},
         {"max_iterations", 20},
         {"patience", 2},
-        {"seed", seed}}},
+        {"seed", seed},
+        {"exploration_weight", 0.001}}},
       {"solver", {{"time_limit_s", 60}, {"mip_gap", 0.001}, {"threads", 2}}}};
 }
 
