@@ -27,4 +27,6 @@ quietly cmake --build build --target catlas_cli -j"${JOBS:-2}"
 mkdir -p out
 build/catlas validate examples/planetary.json > /dev/null
 build/catlas run examples/planetary.json --max-iterations 10 --oracle \
-  --save-plans out/planetary-plans -o out/planetary-result.json "$@"
+  --save-plans out/planetary-plans --report out/planetary-report \
+  -o out/planetary-result.json "$@"
+echo "run-case-study: open out/planetary-report/index.html in a browser"

@@ -1,71 +1,236 @@
-// A safety margin on deliveries: loads topped up with stock no one uses.
+// A safety margin on deliveries: loads topped up with stock no one uses, and
+// detours through spare stock where a robot has time to spare.
 #include <algorithm>
 #include <cmath>
 #include <set>
 
+#include "catlas/decoder.hpp"
 #include "catlas/heuristic.hpp"
 #include "catlas/monitor.hpp"
 
 namespace catlas {
+namespace {
 
-Plan add_margin(const Scenario& sc, const Plan& plan,
-                const Eigen::MatrixXd& stocks) {
-  const MonitorReport before = monitor_plan(sc, plan, stocks);
-  if (!before.feasible || before.stocks.empty()) return plan;
-  const Environment& env = sc.env;
-  const int H = sc.num_resources();
-  const int K = static_cast<int>(before.stocks.size()) - 1;
-  // Region states, and the resources requested at each.
-  std::vector<std::set<int>> wanted(env.num_states());
-  for (const Task* task : tasks(sc.formula))
-    for (int q : env.states_with_label(task->label))
-      for (const auto& [name, amount] : task->resources)
-        wanted[q].insert(sc.find_resource(name));
-  // Stock at q from k on that nothing in the plan uses: min_{k' ≥ k} s.
-  auto spare = [&](int h, int q, int k) {
-    double m = before.stocks[k](h, q);
+constexpr double kEps = 1e-9;
+
+// What the margin works with: the plan's replayed stocks on the belief, the
+// resources requested at each region state and what the margin already took.
+struct MarginState {
+  const Scenario& sc;
+  MonitorReport replay;               // of the input plan, on the belief
+  std::vector<std::set<int>> wanted;  // state -> resources requested there
+  Eigen::MatrixXd taken;              // H×Q, taken by the margin so far
+
+  // Stock of h at q from k on that nothing in the plan uses:
+  // min_{k' ≥ k} s[h, q, k'] minus what the margin took.
+  double spare(int h, int q, int k) const {
+    const int K = static_cast<int>(replay.stocks.size()) - 1;
+    double m = replay.stocks[std::min(k, K)](h, q);
     for (int k2 = k + 1; k2 <= K; ++k2)
-      m = std::min(m, before.stocks[k2](h, q));
-    return m;
-  };
-  Eigen::MatrixXd taken = Eigen::MatrixXd::Zero(H, env.num_states());
-  Plan out = plan;
+      m = std::min(m, replay.stocks[k2](h, q));
+    return m - taken(h, q);
+  }
+};
+
+// Load counted against the capacity for resource `name`: with a uniform
+// capacity, every resource.
+double load_of(const Capacity& cap, const std::map<std::string, double>& load,
+               const std::string& name) {
+  double sum = 0;
+  for (const auto& [r, a] : load)
+    if (cap.uniform || r == name) sum += a;
+  return sum;
+}
+
+// Chains of carries (indices into carry, sorted by time), each leaving from
+// where the previous one landed.
+std::vector<std::pair<size_t, size_t>> chains(const std::vector<Carry>& carry) {
+  std::vector<std::pair<size_t, size_t>> out;
+  for (size_t first = 0; first < carry.size();) {
+    size_t last = first;
+    while (last + 1 < carry.size() && carry[last + 1].from == carry[last].to)
+      ++last;
+    out.push_back({first, last});
+    first = last + 1;
+  }
+  return out;
+}
+
+// Phase 1: every chain ending at a region state takes along the spare stock
+// of the requested resources at its departure states, within capacity.
+void top_up(MarginState& st, Plan& out) {
+  const Scenario& sc = st.sc;
+  const Environment& env = sc.env;
   for (RobotPlan& rp : out.robots) {
     const Capacity& cap = sc.classes[sc.find_class(rp.cls)].capacity;
     auto& carry = rp.carry;
-    std::sort(carry.begin(), carry.end(),
-              [](const Carry& a, const Carry& b) { return a.t < b.t; });
-    // Chains of carries, each leaving from where the previous one landed.
-    for (size_t first = 0; first < carry.size();) {
-      size_t last = first;
-      while (last + 1 < carry.size() && carry[last + 1].from == carry[last].to)
-        ++last;
+    for (auto [first, last] : chains(carry)) {
       const int end = env.find_state(carry[last].to);
       for (size_t i = first; i <= last; ++i) {
         const int u = env.find_state(carry[i].from);
-        if (!wanted[u].empty()) continue;  // never thin a region's stock
-        for (int h : wanted[end]) {
+        if (!st.wanted[u].empty()) continue;  // never thin a region's stock
+        for (int h : st.wanted[end]) {
           const std::string& name = sc.resources[h].name;
-          // Room on every later edge of the chain.
-          double room = spare(h, u, carry[i].t) - taken(h, u);
-          for (size_t j = i; j <= last; ++j) {
-            double load = 0;
-            for (const auto& [r, a] : carry[j].amounts)
-              if (cap.uniform || r == name) load += a;
-            room = std::min(room, cap.of(h) - load);
-          }
-          if (!sc.resources[h].divisible) room = std::floor(room + 1e-9);
-          if (room <= 1e-9) continue;
-          taken(h, u) += room;
+          double room = st.spare(h, u, carry[i].t);
+          for (size_t j = i; j <= last; ++j)
+            room = std::min(room,
+                            cap.of(h) - load_of(cap, carry[j].amounts, name));
+          if (!sc.resources[h].divisible) room = std::floor(room + kEps);
+          if (room <= kEps) continue;
+          st.taken(h, u) += room;
           for (size_t j = i; j <= last; ++j) carry[j].amounts[name] += room;
         }
       }
-      first = last + 1;
     }
   }
-  const MonitorReport after = monitor_plan(sc, out, stocks);
-  if (!after.feasible || after.satisfaction < before.satisfaction - 1e-9)
-    return plan;
+}
+
+// Phase 2, for one robot: the stretch of a chain after its last pickup
+// (leaving p at tp, landing at the region state r at ta, at r again at tw
+// before its next carry) is replaced by p → s → r through a state s with
+// spare stock of a resource requested at r that arrives by tw, then a wait
+// at r until tw. The best s takes the most; the changed plan is returned if
+// there is one.
+std::optional<Plan> detour(MarginState& st, const Plan& plan, int robot) {
+  const Scenario& sc = st.sc;
+  const Environment& env = sc.env;
+  const RobotPlan& rp = plan.robots[robot];
+  const Capacity& cap = sc.classes[sc.find_class(rp.cls)].capacity;
+  const int K = plan.horizon;
+  for (auto [first, last] : chains(rp.carry)) {
+    const int r = env.find_state(rp.carry[last].to);
+    if (st.wanted[r].empty()) continue;
+    // The last pickup: the last edge whose load grew.
+    size_t i = first;
+    for (size_t j = first + 1; j <= last; ++j)
+      for (const auto& [name, a] : rp.carry[j].amounts) {
+        auto prev = rp.carry[j - 1].amounts.find(name);
+        if (prev == rp.carry[j - 1].amounts.end() || a > prev->second + kEps)
+          i = j;
+      }
+    const int p = env.find_state(rp.carry[i].from);
+    const int tp = rp.carry[i].t;
+    int ta = tp;  // arrival at r: the first k > tp at which the robot is at r
+    while (ta <= K && !(ta > tp && rp.timeline[ta].state == env.state(r).id))
+      ++ta;
+    if (ta > K) continue;
+    // The detour may arrive as late as tw: the last time the robot is at r
+    // before its next carry leaves (it may wander in between; the walk is
+    // given up and the robot waits at r instead).
+    int next = K;
+    for (const Carry& c : rp.carry)
+      if (c.t >= ta) next = std::min(next, c.t);
+    int tw = ta;
+    for (int k = ta + 1; k <= next; ++k)
+      if (rp.timeline[k].state == env.state(r).id) tw = k;
+    const auto& load = rp.carry[i].amounts;
+
+    const ShortestPathTree from_p = shortest_path_tree(env, {p});
+    int best = -1;
+    double best_gain = kEps;
+    std::map<std::string, double> best_extra;
+    for (int s = 0; s < env.num_states(); ++s) {
+      if (s == p || s == r || !st.wanted[s].empty() || from_p.time[s] < 0)
+        continue;
+      const ShortestPathTree from_s = shortest_path_tree(env, {s});
+      if (from_s.time[r] < 0) continue;
+      const int ks = tp + from_p.time[s];
+      if (ks + from_s.time[r] > tw) continue;
+      std::map<std::string, double> extra;
+      double gain = 0;
+      std::map<std::string, double> carried = load;
+      for (int h : st.wanted[r]) {
+        const std::string& name = sc.resources[h].name;
+        double take = std::min(st.spare(h, s, ks),
+                               cap.of(h) - load_of(cap, carried, name));
+        if (!sc.resources[h].divisible) take = std::floor(take + kEps);
+        if (take <= kEps) continue;
+        extra[name] = take;
+        carried[name] += take;
+        gain += take;
+      }
+      if (gain > best_gain + kEps) {
+        best = s;
+        best_gain = gain;
+        best_extra = extra;
+      }
+    }
+    if (best < 0) continue;
+
+    Plan out = plan;
+    RobotPlan& nr = out.robots[robot];
+    // Carries leaving in [tp, tw) are replaced by the detour's.
+    std::vector<Carry> kept;
+    for (const Carry& c : nr.carry)
+      if (c.t < tp || c.t >= tw) kept.push_back(c);
+    int k = tp;
+    auto walk = [&](const std::vector<int>& edges,
+                    const std::map<std::string, double>& amounts) {
+      for (int e : edges) {
+        const Edge& ed = env.edge(e);
+        kept.push_back(
+            Carry{k, env.state(ed.from).id, env.state(ed.to).id, amounts});
+        for (int j = k + 1; j < k + ed.weight; ++j)
+          nr.timeline[j] =
+              PlanStep::edge(env.state(ed.from).id, env.state(ed.to).id);
+        k += ed.weight;
+        nr.timeline[k] = PlanStep::at(env.state(ed.to).id);
+      }
+    };
+    walk(from_p.path_to(env, best), load);
+    std::map<std::string, double> more = load;
+    for (const auto& [name, a] : best_extra) more[name] += a;
+    walk(shortest_path_tree(env, {best}).path_to(env, r), more);
+    for (; k <= tw; ++k) nr.timeline[k] = PlanStep::at(env.state(r).id);
+    std::sort(kept.begin(), kept.end(),
+              [](const Carry& a, const Carry& b) { return a.t < b.t; });
+    nr.carry = std::move(kept);
+    for (const auto& [name, a] : best_extra)
+      st.taken(sc.find_resource(name), best) += a;
+    return out;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+Plan add_margin(const Scenario& sc, const Plan& plan,
+                const Eigen::MatrixXd& stocks, const Eigen::VectorXd& omega) {
+  MarginState st{sc, monitor_plan(sc, plan, stocks), {}, {}};
+  if (!st.replay.feasible || st.replay.stocks.empty()) return plan;
+  const double satisfaction = st.replay.satisfaction;
+  const double exploration = exploration_value(sc, plan, omega);
+  st.wanted.resize(sc.env.num_states());
+  for (const Task* task : tasks(sc.formula))
+    for (int q : sc.env.states_with_label(task->label))
+      for (const auto& [name, amount] : task->resources)
+        st.wanted[q].insert(sc.find_resource(name));
+  st.taken = Eigen::MatrixXd::Zero(sc.num_resources(), sc.env.num_states());
+  // A change is kept only if, on the planning stocks, the plan stays
+  // feasible with no less satisfaction and no less exploration.
+  auto holds = [&](const Plan& p) {
+    const MonitorReport m = monitor_plan(sc, p, stocks);
+    return m.feasible && m.satisfaction >= satisfaction - kEps &&
+           exploration_value(sc, p, omega) >= exploration - kEps;
+  };
+
+  Plan out = plan;
+  for (RobotPlan& rp : out.robots)
+    std::sort(rp.carry.begin(), rp.carry.end(),
+              [](const Carry& a, const Carry& b) { return a.t < b.t; });
+  top_up(st, out);
+  if (!holds(out)) return plan;
+  for (int j = 0; j < static_cast<int>(out.robots.size()); ++j) {
+    const Eigen::MatrixXd taken = st.taken;
+    std::optional<Plan> changed = detour(st, out, j);
+    // The wait at r may replace a walk: the exploration search gets it back.
+    if (changed) changed = improve_exploration(sc, *changed, stocks, omega);
+    if (changed && holds(*changed)) {
+      out = std::move(*changed);
+    } else {
+      st.taken = taken;
+    }
+  }
   return out;
 }
 

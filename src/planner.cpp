@@ -173,7 +173,7 @@ PlanningResult plan_round(const Scenario& sc, const Eigen::MatrixXd& stocks,
 
   const auto& x = out.solve.values;
   out.milp_satisfaction = value_of(enc.satisfaction, x);
-  out.plan = add_margin(sc, decode(sc, enc, x), stocks);
+  out.plan = add_margin(sc, decode(sc, enc, x), stocks, omega);
   out.plan.status = to_string(out.solve.status);
   out.check = monitor_plan(sc, out.plan, stocks);
   if (!out.check.feasible) {

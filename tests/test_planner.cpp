@@ -1154,7 +1154,8 @@ TEST_CASE("planner margin tops up a delivery with stock nothing uses",
   REQUIRE(r.satisfaction == Approx(1));
   REQUIRE(fuel_at(r.plan, "c") == Approx(2));
   // No spare stock: nothing to add.
-  CHECK(fuel_at(add_margin(tight, r.plan, tight.truth), "c") == Approx(2));
+  CHECK(fuel_at(add_margin(tight, r.plan, tight.truth, uniform_omega(tight)),
+                "c") == Approx(2));
 
   // A belief with 2.6 spare at a: the margin takes it along (the simulator
   // picks up at b only what the load still lacks), and the plan then
@@ -1164,7 +1165,7 @@ TEST_CASE("planner margin tops up a delivery with stock nothing uses",
                           .build();
   Eigen::MatrixXd belief = sc.truth;
   belief(sc.find_resource("fuel"), sc.env.find_state("b")) = 1.6;
-  const Plan topped = add_margin(sc, r.plan, belief);
+  const Plan topped = add_margin(sc, r.plan, belief, uniform_omega(sc));
   CHECK(fuel_at(topped, "b") == Approx(3));
   CHECK(fuel_at(topped, "c") == Approx(4.6));  // b has nothing spare
   const MonitorReport on_belief = monitor_plan(sc, topped, belief);
@@ -1177,7 +1178,8 @@ TEST_CASE("planner margin tops up a delivery with stock nothing uses",
   const Scenario small =
       carry_setup(R"({"fuel": 2.5})", kFuelWater, R"({"fuel": {"b": 3}})", spec)
           .build();
-  CHECK(fuel_at(add_margin(small, r.plan, belief), "c") == Approx(2.5));
+  CHECK(fuel_at(add_margin(small, r.plan, belief, uniform_omega(small)), "c") ==
+        Approx(2.5));
 }
 
 TEST_CASE("planner never hands on a solution CBC's preprocessing broke",
@@ -1203,4 +1205,67 @@ TEST_CASE("planner never hands on a solution CBC's preprocessing broke",
   REQUIRE(has_solution(r.solve.status));
   CHECK(r.check.feasible);
   CHECK(r.satisfaction == Approx(r.milp_satisfaction).margin(1e-6));
+}
+
+TEST_CASE("planner margin detours through spare stock when there is time",
+          "[planner]") {
+  // store a - b - depot c, and d off the route at b. The plan fetches 2
+  // fuel from a by k = 2 and waits at the depot until 5; the belief has 1
+  // spare fuel at d, which a → b → d → b → c (arriving at 4) takes along.
+  Setup s;
+  s.states = R"([{"id": "a", "labels": ["store"]}, {"id": "b"},
+                 {"id": "c", "labels": ["depot"]}, {"id": "d"}])";
+  s.edges = R"([
+    {"from": "a", "to": "a", "weight": 1}, {"from": "c", "to": "c", "weight": 1},
+    {"from": "a", "to": "b", "weight": 1}, {"from": "b", "to": "a", "weight": 1},
+    {"from": "b", "to": "c", "weight": 1}, {"from": "c", "to": "b", "weight": 1},
+    {"from": "b", "to": "d", "weight": 1}, {"from": "d", "to": "b", "weight": 1}])";
+  s.resources = kFuelWater;
+  s.classes = R"([{"name": "C", "capabilities": ["carry"], "capacity": 5}])";
+  s.robots = R"([{"class": "C", "start": "a"}])";
+  s.truth = R"({"fuel": {"a": 1.5, "d": 1}})";  // a is over-estimated
+  s.spec = "F[4,5] T(0, depot, {(carry,1)}, {(fuel,2)})";
+  const Scenario sc = s.build();
+  Eigen::MatrixXd belief = sc.truth;
+  belief(sc.find_resource("fuel"), sc.env.find_state("a")) = 2;
+
+  Plan hand;
+  hand.horizon = sc.horizon;
+  RobotPlan rp;
+  rp.id = "C.1";
+  rp.cls = "C";
+  rp.start = "a";
+  for (const char* q : {"a", "b", "c", "c", "c", "c"})
+    rp.timeline.push_back(PlanStep::at(q));
+  rp.carry = {Carry{0, "a", "b", {{"fuel", 2}}},
+              Carry{1, "b", "c", {{"fuel", 2}}}};
+  hand.robots = {rp};
+  hand.claims = {Claim{0, 4, 1}};
+  hand.stocks = {{"fuel", {{"a", 2}, {"d", 1}}}};
+  REQUIRE(monitor_plan(sc, hand, belief).satisfaction == Approx(1));
+  REQUIRE(execute_plan(sc, hand).report.satisfaction < 1 - 1e-6);
+
+  const Plan m = add_margin(sc, hand, belief, uniform_omega(sc));
+  std::vector<std::string> at;
+  for (const auto& step : m.robots.at(0).timeline) at.push_back(step.state);
+  CHECK(at == std::vector<std::string>{"a", "b", "d", "b", "c", "c"});
+  REQUIRE(m.robots.at(0).carry.size() == 4);
+  CHECK(m.robots.at(0).carry.back().amounts.at("fuel") == Approx(3));
+  const MonitorReport on_belief = monitor_plan(sc, m, belief);
+  CHECK(on_belief.feasible);
+  CHECK(on_belief.satisfaction == Approx(1));
+  CHECK(execute_plan(sc, m).report.satisfaction == Approx(1));
+
+  // No time to spare (the robot leaves a at 2 and is at the depot at 4):
+  // the plan comes back as it was.
+  Plan late = hand;
+  late.robots[0].timeline = {PlanStep::at("a"), PlanStep::at("a"),
+                             PlanStep::at("a"), PlanStep::at("b"),
+                             PlanStep::at("c"), PlanStep::at("c")};
+  late.robots[0].carry = {Carry{2, "a", "b", {{"fuel", 2}}},
+                          Carry{3, "b", "c", {{"fuel", 2}}}};
+  REQUIRE(monitor_plan(sc, late, belief).feasible);
+  const Plan same = add_margin(sc, late, belief, uniform_omega(sc));
+  CHECK(same.robots.at(0).carry.back().amounts.at("fuel") == Approx(2));
+  CHECK(same.robots.at(0).timeline.at(2).state == "a");
 }

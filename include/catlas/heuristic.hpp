@@ -28,16 +28,24 @@ std::vector<Plan> delivery_routes(const Scenario& scenario,
                                   const Eigen::MatrixXd& stocks,
                                   const std::map<int, int>& starts);
 
-/// A safety margin against a belief that over-estimates: every chain of
-/// carries of a robot (each leaving from where the previous one landed) that
-/// ends at a region state is topped up, within capacity, with stock of the
-/// resources requested there that lies at the chain's departure states and
-/// that nothing in the plan uses later (min over k' ≥ t of the replayed
-/// stock). Region states are never thinned. J_sat on `stocks` is unchanged;
-/// on the truth, the extra covers a shortfall elsewhere. The input plan is
-/// returned when the monitor finds the result infeasible or worse.
+/// A safety margin against a belief that over-estimates, in two phases.
+/// (1) Top-up: every chain of carries of a robot (each leaving from where the
+/// previous one landed) that ends at a region state takes along, within
+/// capacity, the stock of the resources requested there that lies at the
+/// chain's departure states and that nothing in the plan uses later
+/// (min over k' ≥ t of the replayed stock). (2) Detours: where a robot,
+/// after its chain's last pickup at p (time tp), lands at the region state r
+/// and is there again at tw before its next carry, the stretch is replaced by
+/// shortest paths p → s → r through the non-region state s with the most
+/// spare stock of r's resources that still arrives by tw, taking that stock
+/// along, and a wait at r until tw (which improve_exploration may turn into
+/// a walk again).
+/// Region states are never thinned. Each change is kept only if the monitor,
+/// on `stocks`, finds the plan feasible with no less J_sat, and its
+/// exploration value on `omega` is no less; the input plan is returned when
+/// nothing holds.
 Plan add_margin(const Scenario& scenario, const Plan& plan,
-                const Eigen::MatrixXd& stocks);
+                const Eigen::MatrixXd& stocks, const Eigen::VectorXd& omega);
 
 /// Local search on exploration: every stretch in which a robot waits at one
 /// state (k0..k1) is replaced, one at a time, by a greedy walk that leaves the
