@@ -1,13 +1,43 @@
 #!/usr/bin/env bash
 # Planner benchmark: model size, build and solve time, nodes and peak memory
-# of single planning rounds, with and without the constructive MIP start,
-# measured side by side in one run. Usage: bash scripts/bench.sh [TIME_LIMIT]
+# of single planning rounds, measured side by side in one run:
+#   1. single rounds of the case study and of the sweep's largest cell
+#      (8x8, M = 5), with catlas' constructive start and without it;
+#   2. every round of the case study's loop, replayed from the belief and
+#      uncertainty map the loop planned on (catlas run --save-plans);
+#   3. with SCALE=1, past the paper: oracle rounds of generated grids up to
+#      20x20 with 60 robots.
+# Usage: bash scripts/bench.sh [TIME_LIMIT]   (default 60 s per round)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 limit=${1:-60}
 bash scripts/setup.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release > /dev/null
 cmake --build build -j"$(nproc)" --target catlas_cli > /dev/null
+work=$(mktemp -d)
+trap 'rm -rf "${work}"' EXIT
+
+header() {
+  printf '%-26s %-9s %-9s %-6s %-6s %-8s %-8s %-6s %-8s %-8s %-7s\n' \
+    case start status sat exp vars rows nodes build_s solve_s peak_MB
+}
+# bench_round NAME START ARGS...: one `catlas plan`, one line of figures.
+bench_round() {
+  local name=$1 start=$2 out
+  shift 2
+  local extra=()
+  [[ $start == plain ]] && extra=(--no-heuristic)
+  out=$(/usr/bin/time -f 'peak_kb: %M' build/catlas plan "$@" "${extra[@]}" \
+          --threads 2 --time-limit "${limit}" -o "${work}/plan.json" 2>&1 || true)
+  get() { grep -m1 "^$1:" <<<"${out}" | awk '{print $2}'; }
+  printf '%-26s %-9s %-9s %-6s %-6s %-8s %-8s %-6s %-8s %-8s %-7s\n' \
+    "${name}" "${start}" "$(get status)" "$(get satisfaction)" "$(get exploration)" \
+    "$(get variables)" "$(get constraints)" "$(get nodes)" "$(get build_seconds)" \
+    "$(get solve_seconds)" "$(( $(get peak_kb) / 1024 ))"
+}
+
+echo "== single rounds, with and without the constructive start"
+header
 cases=(
   "planetary-oracle|examples/planetary.json --stocks truth --alpha 0"
   "planetary-round0|examples/planetary.json --stocks zero --alpha 1"
@@ -15,21 +45,36 @@ cases=(
   "grid-8x8-m5-oracle|examples/scalability-8x8-m5.json --stocks truth --alpha 0"
   "grid-8x8-m5-round0|examples/scalability-8x8-m5.json --stocks zero --alpha 1"
 )
-printf '%-26s %-9s %-9s %-6s %-6s %-8s %-8s %-6s %-8s %-8s %-7s\n' \
-  case start status sat exp vars rows nodes build_s solve_s peak_MB
 for entry in "${cases[@]}"; do
   name=${entry%%|*}
-  args=${entry#*|}
+  read -r -a args <<<"${entry#*|}"
   for start in heuristic plain; do
-    extra=""
-    [[ $start == plain ]] && extra="--no-heuristic"
-    # shellcheck disable=SC2086
-    out=$(/usr/bin/time -f 'peak_kb: %M' build/catlas plan $args $extra \
-            --threads 2 --time-limit "$limit" 2>&1 || true)
-    get() { grep -m1 "^$1:" <<<"$out" | awk '{print $2}'; }
-    printf '%-26s %-9s %-9s %-6s %-6s %-8s %-8s %-6s %-8s %-8s %-7s\n' \
-      "$name" "$start" "$(get status)" "$(get satisfaction)" "$(get exploration)" \
-      "$(get variables)" "$(get constraints)" "$(get nodes)" "$(get build_seconds)" \
-      "$(get solve_seconds)" "$(( $(get peak_kb) / 1024 ))"
+    bench_round "${name}" "${start}" "${args[@]}"
   done
 done
+
+echo
+echo "== the case study's rounds (loop with --time-limit ${limit}, replayed)"
+build/catlas run examples/planetary.json --max-iterations 8 --quiet \
+  --time-limit "${limit}" --save-plans "${work}/loop" -o "${work}/result.json"
+header
+alpha=1
+for i in 0 1 2 3 4 5 6 7; do
+  [[ -f ${work}/loop/iteration-${i}-stocks.json ]] || break
+  bench_round "planetary-round${i}" heuristic examples/planetary.json \
+    --stocks "${work}/loop/iteration-${i}-stocks.json" \
+    --omega "${work}/loop/iteration-${i}-omega.json" --alpha "${alpha}"
+  alpha=$(awk -v a="${alpha}" 'BEGIN { printf "%.10g", a * 0.8 }')
+done
+
+if [[ ${SCALE:-0} == 1 ]]; then
+  echo
+  echo "== past the paper: oracle rounds of generated grids (N x N, M robots per class)"
+  build/catlas sweep --grid N=12,16,20 --robots M=10,20 --seeds 1 \
+    --max-iterations 0 -j 1 --quiet -o "${work}/scale" > /dev/null
+  header
+  for cell in n12-m10 n16-m10 n20-m10 n20-m20; do
+    bench_round "${cell}-oracle" heuristic "${work}/scale/cells/${cell}-s0.json" \
+      --stocks truth --alpha 0
+  done
+fi

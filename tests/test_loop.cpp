@@ -103,34 +103,33 @@ TEST_CASE("loop with a custom executor and the oracle round", "[loop]") {
   CHECK(*r.oracle_satisfaction == Approx(1));
 }
 
-// The paper's case study, 10 iterations (about 40 s in a Release build; the
-// ctest entry loop.case-study runs it, labelled slow, and the sanitizer run
-// leaves it out).
+// The paper's case study (about 40 s in a Release build; the ctest entry
+// loop.case-study runs it, labelled slow, and the sanitizer run leaves it
+// out). The scenario allows 20 iterations; measured here: planned 1 from
+// iteration 4, converged after iteration 9 with executed 1.
 TEST_CASE("loop on the paper's case study", "[loop][case-study]") {
   const Scenario sc = load_scenario(std::string(CATLAS_SOURCE_DIR) +
                                     "/examples/planetary.json");
   std::mt19937_64 rng(sc.loop.seed);
   LoopOptions o = loop_options(sc);
-  o.max_iterations = 10;
   o.planner.solver.time_limit_s = 10;
   const LoopResult r = run_loop(sc, o, simulator_executor(sc, rng));
   REQUIRE(r.iterations.size() >= 2);
   // Nothing is known at first: no plan can claim resources.
   CHECK(r.iterations.front().satisfaction_planned == Approx(0).margin(1e-9));
-  // The planned satisfaction reaches 1 within 10 iterations ...
+  // The planned satisfaction reaches 1 within 10 iterations.
   int first_full = -1;
   for (const IterationRecord& it : r.iterations)
     if (first_full < 0 && it.satisfaction_planned > 1 - 1e-6)
       first_full = it.iteration;
   CHECK(first_full >= 1);
-  // ... what is executed never beats the plan, and from then on the truth
-  // pays at least 8/9 (measured: 1 at the first full plan, then 8/9 while
-  // the belief over-estimates one cell the plan empties; README).
-  for (const IterationRecord& it : r.iterations) {
+  CHECK(first_full <= 9);
+  // What is executed never beats the plan.
+  for (const IterationRecord& it : r.iterations)
     CHECK(it.satisfaction_executed <= it.satisfaction_planned + 1e-6);
-    if (it.iteration >= first_full && first_full >= 0)
-      CHECK(it.satisfaction_executed >= 8.0 / 9 - 1e-6);
-  }
+  // The loop converges, and the executed satisfaction ends at 1.
+  CHECK(r.converged);
+  CHECK(r.iterations.back().satisfaction_executed == Approx(1).margin(1e-6));
   // The estimation error of every resource falls.
   for (const auto& [h, e0] : r.iterations.front().estimation_error)
     CHECK(r.iterations.back().estimation_error.at(h) < e0);
