@@ -8,6 +8,12 @@ packages=(
   libeigen3-dev nlohmann-json3-dev catch2 libcli11-dev libyaml-cpp-dev
   clang-format time
 )
+# `setup.sh --docs` also installs what scripts/render-docs.sh needs to turn
+# the SVG pictures into the PNG files under docs/img (not needed to build,
+# test or run catlas).
+if [[ ${1:-} == --docs ]]; then
+  packages+=(librsvg2-bin)
+fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")
