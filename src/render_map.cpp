@@ -333,15 +333,21 @@ std::string render_map_svg(const Scenario& sc, const MapLayers& layers) {
     return static_cast<int>(std::find(labels.begin(), labels.end(), l) -
                             labels.begin());
   };
+  // States without edges can never be observed: their Ω stays at the prior
+  // and would outshine every other cell, so they are not shaded (the value
+  // is in their tooltip).
+  auto no_edges = [&](int q) {
+    return env.out_edges(q).empty() && env.in_edges(q).empty();
+  };
   double omega_max = 0;
   if (layers.omega)
     for (int q = 0; q < nq; ++q)
-      if (std::isfinite((*layers.omega)(q)))
+      if (!no_edges(q) && std::isfinite((*layers.omega)(q)))
         omega_max = std::max(omega_max, (*layers.omega)(q));
   bool any_impassable = false;
   for (int q = 0; q < nq; ++q) {
     const State& s = env.state(q);
-    const bool impassable = env.out_edges(q).empty() && env.in_edges(q).empty();
+    const bool impassable = no_edges(q);
     any_impassable = any_impassable || impassable;
     const std::string fill =
         impassable         ? kImpassable
@@ -360,7 +366,7 @@ std::string render_map_svg(const Scenario& sc, const MapLayers& layers) {
             "\" points=\"" + points + "\" fill=\"" + fill +
             "\" stroke=\"#999\" stroke-width=\"0.8\"><title>" +
             xml_escape(tip) + "</title></polygon>\n";
-    if (omega_max > 0 && std::isfinite((*layers.omega)(q)) &&
+    if (omega_max > 0 && !impassable && std::isfinite((*layers.omega)(q)) &&
         (*layers.omega)(q) > 0)
       body += "<polygon class=\"omega\" points=\"" + points + "\" fill=\"" +
               kOmegaColor + "\" fill-opacity=\"" +

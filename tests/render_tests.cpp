@@ -345,6 +345,16 @@ TEST_CASE("the planetary map has one robot path per robot", "[render]") {
   CHECK(count(svg, "class=\"stock\"") == (sc.truth.array() > 0).count());
   // Craters (no edges) are drawn as impassable.
   CHECK(count(svg, "no edges (impassable)") == 1);
+
+  // A uniform Ω shades every state with edges, and no crater.
+  int passable = 0;
+  for (int q = 0; q < sc.env.num_states(); ++q)
+    if (!sc.env.out_edges(q).empty() || !sc.env.in_edges(q).empty()) ++passable;
+  REQUIRE(passable < sc.env.num_states());
+  MapLayers shaded;
+  shaded.omega =
+      Eigen::VectorXd::Constant(sc.env.num_states(), 1.0 / sc.env.num_states());
+  CHECK(count(render_map_svg(sc, shaded), "class=\"omega\"") == passable);
 }
 
 TEST_CASE("map text is escaped and states without geometry get a layout",
