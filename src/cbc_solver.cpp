@@ -400,8 +400,13 @@ SolveResult CbcSolver::solve_from_start(const MilpModel& model,
   const double cutoff = sign * (s - model.objective_offset()) - delta;
   // The feasibility pump is of no use with an incumbent, and it aborted the
   // process (an assertion in OsiClpSolverInterface::crunch) on one model.
+  // Preprocessing and root cuts are off: CBC does not check its time limit
+  // inside them, and on the case study's partial rounds they overran a 60 s
+  // limit by 26 s (10 s: by 7.6 s) without improving on the start; without
+  // them the overrun is 3-4 s (under 1 s) with the same result.
   inner.extra_args.insert(inner.extra_args.begin(),
-                          {"-cutoff", arg(cutoff), "-feas", "off"});
+                          {"-cutoff", arg(cutoff), "-feas", "off",
+                           "-preprocess", "off", "-cuts", "off"});
   SolveResult r = solve_model(model, inner);
   if (has_solution(r.status) && sign * r.objective < sign * s) return r;
   if (r.status == SolveStatus::kError || r.status == SolveStatus::kUnbounded)
