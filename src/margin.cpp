@@ -130,12 +130,10 @@ std::optional<Plan> detour(MarginState& st, const Plan& plan, int robot) {
     double best_gain = kEps;
     std::map<std::string, double> best_extra;
     for (int s = 0; s < env.num_states(); ++s) {
-      if (s == p || s == r || !st.wanted[s].empty() || from_p.time[s] < 0)
+      if (s == p || s == r || !st.wanted[s].empty() || from_p.time[s] < 0 ||
+          tp + from_p.time[s] >= tw)
         continue;
-      const ShortestPathTree from_s = shortest_path_tree(env, {s});
-      if (from_s.time[r] < 0) continue;
       const int ks = tp + from_p.time[s];
-      if (ks + from_s.time[r] > tw) continue;
       std::map<std::string, double> extra;
       double gain = 0;
       std::map<std::string, double> carried = load;
@@ -149,11 +147,13 @@ std::optional<Plan> detour(MarginState& st, const Plan& plan, int robot) {
         carried[name] += take;
         gain += take;
       }
-      if (gain > best_gain + kEps) {
-        best = s;
-        best_gain = gain;
-        best_extra = extra;
-      }
+      if (gain <= best_gain + kEps) continue;
+      // The way on to r, only for a candidate that would take more.
+      const ShortestPathTree from_s = shortest_path_tree(env, {s});
+      if (from_s.time[r] < 0 || ks + from_s.time[r] > tw) continue;
+      best = s;
+      best_gain = gain;
+      best_extra = extra;
     }
     if (best < 0) continue;
 
