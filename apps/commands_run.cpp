@@ -106,15 +106,15 @@ int run_run(const RunCommandOptions& o) {
       std::cout << "oracle satisfaction "
                 << fixed(*result.oracle_satisfaction, 3) << "\n";
   }
+  const nlohmann::json result_json = to_json(sc, seed, result);
   if (!o.output.empty()) {
-    write_json_file(o.output, to_json(sc, seed, result));
+    write_json_file(o.output, result_json);
     if (!o.quiet) std::cout << "result: " << o.output << "\n";
   }
   if (!o.report.empty()) {
     std::vector<Plan> plans;
     for (const IterationRecord& r : result.iterations) plans.push_back(r.plan);
-    write_run_report(o.report, sc, to_json(sc, seed, result), plans,
-                     &result.belief);
+    write_run_report(o.report, sc, result_json, plans, &result.belief);
     if (!o.quiet)
       std::cout << "report: " << (fs::path(o.report) / "index.html").string()
                 << "\n";

@@ -318,15 +318,15 @@ int run_sweep(const SweepCommandOptions& o) {
     fs::remove(fs::path(dir) / "sweep.json", ec);
   }
   check_settings(dir, settings);
-  const std::vector<SweepCell> todo =
+  const std::vector<SweepCell> to_run =
       remaining_cells(cells, read_results(results));
-  const int done_before = static_cast<int>(cells.size() - todo.size());
+  const int done_before = static_cast<int>(cells.size() - to_run.size());
   if (!o.quiet)
     std::cerr << "sweep: " << count_text(cells.size(), "cell")
               << (shard.count > 1 ? " in shard " + std::to_string(shard.index) +
                                         "/" + std::to_string(shard.count)
                                   : std::string())
-              << ", " << done_before << " done earlier, " << todo.size()
+              << ", " << done_before << " done earlier, " << to_run.size()
               << " to run; " << count_text(jobs, "worker") << " x "
               << count_text(settings.threads, "solver thread") << "; folder "
               << dir << std::endl;
@@ -353,7 +353,7 @@ int run_sweep(const SweepCommandOptions& o) {
                        std::to_string(running.size()) + " failed " +
                        std::to_string(failed) + "  " + r.id + " ";
     line += r.ok ? fixed(r.seconds, 1) + "s" : "FAILED (" + r.error + ")";
-    const size_t left = todo.size() - finished_now;
+    const size_t left = to_run.size() - finished_now;
     if (left > 0 && !g_stop)
       line +=
           "  eta " + duration_text(seconds_now / finished_now *
@@ -414,8 +414,8 @@ int run_sweep(const SweepCommandOptions& o) {
       killed = true;
     }
     while (!g_stop && running.size() < static_cast<size_t>(jobs) &&
-           next < todo.size())
-      start(todo[next++]);
+           next < to_run.size())
+      start(to_run[next++]);
     if (running.empty()) break;
     int status = 0;
     const pid_t pid = ::waitpid(-1, &status, WNOHANG);

@@ -14,6 +14,7 @@
 #include "catlas/loop.hpp"
 #include "catlas/render.hpp"
 #include "catlas/scenario.hpp"
+#include "temp_dir.hpp"
 
 using namespace catlas;
 
@@ -473,9 +474,8 @@ TEST_CASE("a malformed result is an input error with the JSON path",
 
 TEST_CASE("the run report writes its pictures and only its files", "[render]") {
   namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / "catlas-render-report-test";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const catlas_test::TempDir tmp("catlas-render-report-test");
+  const fs::path& dir = tmp.path;
   { std::ofstream(dir / "mine.txt") << "keep"; }
   const Scenario sc = line_scenario("b");
   nlohmann::json result = hand_result();

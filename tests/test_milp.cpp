@@ -1,5 +1,3 @@
-#include <unistd.h>
-
 #include <catch2/catch.hpp>
 #include <cstdio>
 #include <cstdlib>
@@ -10,6 +8,7 @@
 
 #include "catlas/milp.hpp"
 #include "catlas/solver.hpp"
+#include "temp_dir.hpp"
 
 using namespace catlas;
 
@@ -22,16 +21,7 @@ std::string read_text(const std::string& path) {
   return s.str();
 }
 
-// A scratch directory removed at the end of the test.
-struct TempDir {
-  std::filesystem::path path = std::filesystem::temp_directory_path() /
-                               ("catlas_test_milp_" + std::to_string(getpid()));
-  TempDir() { std::filesystem::create_directories(path); }
-  ~TempDir() { std::filesystem::remove_all(path); }
-  std::string file(const std::string& name) const {
-    return (path / name).string();
-  }
-};
+using catlas_test::TempDir;
 
 // Runs the stand-alone cbc program on `file` and returns the objective it
 // prints ("Objective value: ..."); its solution goes to `solution`.

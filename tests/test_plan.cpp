@@ -1,5 +1,3 @@
-#include <unistd.h>
-
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
@@ -7,6 +5,7 @@
 
 #include "catlas/error.hpp"
 #include "catlas/plan.hpp"
+#include "temp_dir.hpp"
 
 using namespace catlas;
 using nlohmann::json;
@@ -93,24 +92,7 @@ std::vector<std::pair<std::string, std::string>> problems(
 
 using Problems = std::vector<std::pair<std::string, std::string>>;
 
-// A fresh directory under the system temp dir, removed at scope exit.
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    static int counter = 0;
-    path = fs::temp_directory_path() /
-           ("catlas-test-plan-" + std::to_string(::getpid()) + "-" +
-            std::to_string(counter++));
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  std::string file(const std::string& name) const {
-    return (path / name).string();
-  }
-};
+using catlas_test::TempDir;
 
 void write(const std::string& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;

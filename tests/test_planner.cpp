@@ -508,6 +508,17 @@ Setup carry_setup(const std::string& capacity, const std::string& resources,
   return s;
 }
 
+// The robot "C.1" of class C, standing at `states` in turn (the first is its
+// start), carrying nothing.
+RobotPlan robot_at(const std::vector<std::string>& states) {
+  RobotPlan rp;
+  rp.id = "C.1";
+  rp.cls = "C";
+  rp.start = states.front();
+  for (const std::string& q : states) rp.timeline.push_back(PlanStep::at(q));
+  return rp;
+}
+
 const char* kBox = R"([{"name": "box", "divisible": false}])";
 const char* kFuelWater = R"([{"name": "fuel", "divisible": true},
                              {"name": "water", "divisible": true}])";
@@ -607,12 +618,7 @@ TEST_CASE("planner uniform capacity 2.5 takes two boxes and half a fuel",
   const Scenario sc = s.build();
   Plan hand;
   hand.horizon = sc.horizon;
-  RobotPlan rp;
-  rp.id = "C.1";
-  rp.cls = "C";
-  rp.start = "a";
-  for (const char* q : {"a", "b", "c", "c"})
-    rp.timeline.push_back(PlanStep::at(q));
+  RobotPlan rp = robot_at({"a", "b", "c", "c"});
   rp.carry = {Carry{0, "a", "b", {{"box", 2}, {"fuel", 0.5}}},
               Carry{1, "b", "c", {{"box", 2}, {"fuel", 0.5}}}};
   hand.robots = {rp};
@@ -1231,12 +1237,7 @@ TEST_CASE("planner margin detours through spare stock when there is time",
 
   Plan hand;
   hand.horizon = sc.horizon;
-  RobotPlan rp;
-  rp.id = "C.1";
-  rp.cls = "C";
-  rp.start = "a";
-  for (const char* q : {"a", "b", "c", "c", "c", "c"})
-    rp.timeline.push_back(PlanStep::at(q));
+  RobotPlan rp = robot_at({"a", "b", "c", "c", "c", "c"});
   rp.carry = {Carry{0, "a", "b", {{"fuel", 2}}},
               Carry{1, "b", "c", {{"fuel", 2}}}};
   hand.robots = {rp};
@@ -1259,9 +1260,7 @@ TEST_CASE("planner margin detours through spare stock when there is time",
   // No time to spare (the robot leaves a at 2 and is at the depot at 4):
   // the plan comes back as it was.
   Plan late = hand;
-  late.robots[0].timeline = {PlanStep::at("a"), PlanStep::at("a"),
-                             PlanStep::at("a"), PlanStep::at("b"),
-                             PlanStep::at("c"), PlanStep::at("c")};
+  late.robots[0].timeline = robot_at({"a", "a", "a", "b", "c", "c"}).timeline;
   late.robots[0].carry = {Carry{2, "a", "b", {{"fuel", 2}}},
                           Carry{3, "b", "c", {{"fuel", 2}}}};
   REQUIRE(monitor_plan(sc, late, belief).feasible);
