@@ -1,5 +1,6 @@
 #include "catlas/planner.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -18,10 +19,10 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 }
 
 /// For a formula whose top is F[a,b] T or an ∧/∨ of such operands, each of
-/// those tasks mapped to its latest start b: the easy model the heuristic
-/// solves first. Empty when the formula has another shape.
-std::unordered_map<int, std::vector<int>> latest_starts(const Formula& f) {
-  std::unordered_map<int, std::vector<int>> out;
+/// those tasks mapped to its window [a,b]. Empty when the formula has
+/// another shape.
+std::map<int, Interval> eventually_windows(const Formula& f) {
+  std::map<int, Interval> out;
   std::vector<Formula> operands;
   if (const auto* a = std::get_if<And>(&f->value)) {
     operands = a->operands;
@@ -34,7 +35,60 @@ std::unordered_map<int, std::vector<int>> latest_starts(const Formula& f) {
     const auto* ev = std::get_if<Eventually>(&op->value);
     if (!ev) continue;
     if (const auto* task = std::get_if<Task>(&ev->operand->value))
-      out[task->id] = {ev->interval.b};
+      out[task->id] = ev->interval;
+  }
+  return out;
+}
+
+/// Start-time variants that stagger the claims (the easy model otherwise
+/// starts every task at its latest start b): for each task S that requests
+/// resources and that `plan` claims below 1, and each other windowed task B
+/// that requests one of the same resources, S starts at
+/// min(b_S, b_B − the longest travel time from a state of S's region to one
+/// of B's), if that is in S's window; the others keep their latest starts.
+/// A robot bound for B can then lend its load to S at S's start and take
+/// the rest on (delivery_routes' relays), so that S's resource predicate
+/// holds while it consumes only its claim.
+std::vector<std::map<int, int>> staggered_starts(
+    const Scenario& sc, const std::map<int, Interval>& windows,
+    const Plan& plan) {
+  std::map<int, const Task*> by_id;
+  for (const Task* task : tasks(sc.formula)) by_id[task->id] = task;
+  auto requests = [&](int task, const std::string& h) {
+    for (const auto& [name, amount] : by_id.at(task)->resources)
+      if (name == h && amount > 0) return true;
+    return false;
+  };
+  std::vector<std::map<int, int>> out;
+  for (const auto& [s, window_s] : windows) {
+    const Task& task_s = *by_id.at(s);
+    if (task_s.resources.empty()) continue;
+    double credit = 0;
+    for (const Claim& c : plan.claims)
+      if (c.task == s) credit = std::max(credit, c.credit);
+    if (credit >= 1 - 1e-6) continue;
+    const auto states_s = sc.env.states_with_label(task_s.label);
+    for (const auto& [b, window_b] : windows) {
+      if (b == s) continue;
+      bool shared = false;
+      for (const auto& [h, amount] : task_s.resources)
+        shared = shared || (amount > 0 && requests(b, h));
+      if (!shared) continue;
+      int travel = 0;
+      for (int qs : states_s) {
+        ShortestPathTree tree = shortest_path_tree(sc.env, {qs});
+        for (int qb : sc.env.states_with_label(by_id.at(b)->label))
+          travel = tree.time[qb] < 0 ? std::numeric_limits<int>::max() / 2
+                                     : std::max(travel, tree.time[qb]);
+      }
+      const int t = std::min(window_s.b, window_b.b - travel);
+      if (t < window_s.a || t >= window_s.b) continue;
+      std::map<int, int> starts;
+      for (const auto& [task, window] : windows) starts[task] = window.b;
+      starts[s] = t;
+      if (std::find(out.begin(), out.end(), starts) == out.end())
+        out.push_back(std::move(starts));
+    }
   }
   return out;
 }
@@ -64,12 +118,15 @@ Plan plan_on_flows(const Scenario& sc, const Encoding& enc,
 }
 
 /// The best constructive plan for `enc` by its objective: for each variant
-/// of the greedy delivery routes (latest starts), the robot flows fixed to
-/// the routes and the rest of the latest-start model solved by CBC; robots
-/// waiting if none; then the exploration local search.
+/// of the greedy delivery routes (latest starts, then staggered starts when
+/// a task is left short), the robot flows fixed to the routes and the rest
+/// of the easy model for those starts solved by CBC; robots waiting if none;
+/// then the exploration local search. Stops trying routes once a plan is
+/// within `gap` of `ceiling`.
 Plan heuristic_plan(const Scenario& sc, const Eigen::MatrixXd& stocks,
                     const Eigen::VectorXd& omega, const Encoding& enc,
-                    const PlannerOptions& options, MilpSolver& solver) {
+                    const PlannerOptions& options, double ceiling,
+                    MilpSolver& solver) {
   Plan best;
   double best_objective = -std::numeric_limits<double>::infinity();
   auto consider = [&](Plan plan) {
@@ -80,21 +137,35 @@ Plan heuristic_plan(const Scenario& sc, const Eigen::MatrixXd& stocks,
     if (objective > best_objective + 1e-9)
       best = std::move(plan), best_objective = objective;
   };
-  auto fixed = latest_starts(sc.formula);
-  if (!fixed.empty() && !enc.satisfaction.is_constant()) {
+  auto reached_ceiling = [&] {
+    return !best.robots.empty() &&
+           ceiling - best_objective <=
+               std::max(1e-9,
+                        options.solver.mip_gap * std::abs(best_objective));
+  };
+  const auto windows = eventually_windows(sc.formula);
+  if (!windows.empty() && !enc.satisfaction.is_constant()) {
     SolverOptions so = options.solver;
     so.mip_start.clear();
     so.time_limit_s = std::max(1.0, options.solver.time_limit_s / 10);
-    std::map<int, int> starts;
-    for (const auto& [task, times] : fixed) starts[task] = times.front();
-    EncoderOptions eo = options.encoder;
-    eo.alpha = 0;
-    eo.allowed_starts = fixed;
-    Encoding easy = encode(sc, stocks, omega, eo);
-    for (const Plan& routes : delivery_routes(sc, stocks, starts)) {
-      std::vector<double> flows = assignment_from_plan(sc, easy, routes);
-      if (!flows.empty()) consider(plan_on_flows(sc, easy, flows, so, solver));
-    }
+    auto try_starts = [&](const std::map<int, int>& starts) {
+      EncoderOptions eo = options.encoder;
+      eo.alpha = 0;
+      for (const auto& [task, t] : starts) eo.allowed_starts[task] = {t};
+      Encoding easy = encode(sc, stocks, omega, eo);
+      for (const Plan& routes : delivery_routes(sc, stocks, starts)) {
+        if (reached_ceiling()) return;
+        std::vector<double> flows = assignment_from_plan(sc, easy, routes);
+        if (!flows.empty())
+          consider(plan_on_flows(sc, easy, flows, so, solver));
+      }
+    };
+    std::map<int, int> latest;
+    for (const auto& [task, window] : windows) latest[task] = window.b;
+    try_starts(latest);
+    if (!best.robots.empty())
+      for (const auto& starts : staggered_starts(sc, windows, best))
+        try_starts(starts);
   }
   if (best.robots.empty()) consider(waiting_plan(sc));
   if (!best.robots.empty() &&
@@ -138,7 +209,8 @@ PlanningResult plan_round(const Scenario& sc, const Eigen::MatrixXd& stocks,
   bool proven_by_start = false;
   if (options.heuristic_start) {
     auto th = std::chrono::steady_clock::now();
-    Plan start_plan = heuristic_plan(sc, stocks, omega, enc, options, solver);
+    Plan start_plan = heuristic_plan(sc, stocks, omega, enc, options,
+                                     objective_ceiling(enc, bound), solver);
     std::vector<double> start = start_plan.robots.empty()
                                     ? std::vector<double>{}
                                     : assignment_from_plan(sc, enc, start_plan);

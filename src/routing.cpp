@@ -23,6 +23,7 @@ struct Slot {
   std::vector<std::pair<std::string, int>> capabilities;  ///< counts left
   std::vector<double> need;     ///< by resource: amount still wanted
   std::vector<double> request;  ///< by resource: rs(h), 0 if not requested
+  std::vector<double> lent;     ///< by resource: what relays bring through
 };
 
 struct Route {
@@ -30,6 +31,12 @@ struct Route {
   int slot = -1;           ///< destination slot, -1 while unassigned
   bool stays = false;      ///< assigned for its capabilities
   std::vector<double> load;
+  /// By stop: what the robot picks up there (empty vector: nothing).
+  std::vector<std::vector<double>> picked;
+  /// A relay: the robot waits at stops[hold] until hold_until (it lends its
+  /// load to the slot there and takes the rest on); -1 for none.
+  int hold = -1;
+  int hold_until = 0;
 };
 
 class RouteBuilder {
@@ -37,14 +44,20 @@ class RouteBuilder {
   RouteBuilder(const Scenario& sc, const Eigen::MatrixXd& stocks,
                std::vector<Slot> slots)
       : sc_(sc), env_(sc.env), avail_(stocks), slots_(std::move(slots)) {
-    for (const Robot& r : sc_.robots)
-      routes_.push_back(Route{
-          {r.start}, -1, false, std::vector<double>(sc_.num_resources(), 0.0)});
+    for (const Robot& r : sc_.robots) {
+      Route route;
+      route.stops = {r.start};
+      route.load.assign(sc_.num_resources(), 0.0);
+      route.picked.resize(1);
+      routes_.push_back(std::move(route));
+    }
   }
 
   Plan build() {
     assign_capabilities();
     while (insert_best_pickup()) {
+    }
+    while (insert_best_relay()) {
     }
     return timelines();
   }
@@ -87,6 +100,7 @@ class RouteBuilder {
           routes_[best].slot = s;
           routes_[best].stays = true;
           routes_[best].stops.push_back(slot.state);
+          routes_[best].picked.emplace_back();
           // The robot counts for every capability of its class here.
           for (auto& [c, n] : slot.capabilities)
             if (n > 0 && sc_.classes[sc_.robots[best].cls].has(c)) --n;
@@ -167,8 +181,10 @@ class RouteBuilder {
     if (r.slot < 0) {
       r.slot = best.slot;
       r.stops.push_back(slots_[best.slot].state);
+      r.picked.emplace_back();
     }
     r.stops.insert(r.stops.begin() + best.pos, best.cell);
+    r.picked.insert(r.picked.begin() + best.pos, best.take);
     for (int h = 0; h < sc_.num_resources(); ++h) {
       avail_(h, best.cell) -= best.take[h];
       slots_[best.slot].need[h] -= best.take[h];
@@ -177,41 +193,107 @@ class RouteBuilder {
     return true;
   }
 
-  /// Shortest paths between the stops; all waiting at the last state of the
-  /// route that has a self-loop. Robots without a route wait at the start.
+  /// A slot still short of a requested resource borrows from a robot bound
+  /// for a slot with a later start: the robot goes through the slot's state
+  /// right after some of its pickups, is there at the slot's start t (the
+  /// load counts toward the slot's resource predicate; only the claim is
+  /// consumed) and takes the rest on, still arriving by its own slot's
+  /// start. The (short slot, robot, position) that lends the most requested
+  /// amount (per rs(h)) per unit of added travel time; applied.
+  bool insert_best_relay() {
+    struct Choice {
+      int robot = -1, pos = -1, slot = -1;
+      double score = 0;
+      std::vector<double> lent;
+    } best;
+    const int R = sc_.num_resources();
+    for (int s = 0; s < static_cast<int>(slots_.size()); ++s) {
+      const Slot& slot = slots_[s];
+      if (env_.self_loop(slot.state) < 0) continue;
+      for (int j = 0; j < static_cast<int>(routes_.size()); ++j) {
+        const Route& r = routes_[j];
+        if (r.hold >= 0 || r.slot < 0 || r.slot == s) continue;
+        const Slot& dest = slots_[r.slot];
+        if (dest.t <= slot.t || env_.self_loop(r.stops.back()) < 0) continue;
+        const int base = route_time(r.stops);
+        std::vector<double> carried(R, 0.0);
+        for (int pos = 1; pos < static_cast<int>(r.stops.size()); ++pos) {
+          for (int h = 0; h < R && !r.picked[pos - 1].empty(); ++h)
+            carried[h] += r.picked[pos - 1][h];
+          std::vector<int> head(r.stops.begin(), r.stops.begin() + pos);
+          head.push_back(slot.state);
+          std::vector<int> tail(r.stops.begin() + pos, r.stops.end());
+          tail.insert(tail.begin(), slot.state);
+          const int arrive = route_time(head), rest = route_time(tail);
+          if (arrive > slot.t || slot.t + rest > dest.t) continue;
+          std::vector<double> lent(R, 0.0);
+          double v = 0;
+          for (int h = 0; h < R; ++h) {
+            if (slot.request[h] <= 0) continue;
+            lent[h] = std::min(carried[h],
+                               std::max(0.0, slot.request[h] - slot.lent[h]));
+            v += lent[h] / slot.request[h];
+          }
+          if (v <= kEps) continue;
+          double score = v / (1.0 + std::max(0, arrive + rest - base));
+          if (score > best.score + kEps)
+            best = Choice{j, pos, s, score, std::move(lent)};
+        }
+      }
+    }
+    if (best.robot < 0) return false;
+    Route& r = routes_[best.robot];
+    r.stops.insert(r.stops.begin() + best.pos, slots_[best.slot].state);
+    r.picked.insert(r.picked.begin() + best.pos, std::vector<double>{});
+    r.hold = best.pos;
+    r.hold_until = slots_[best.slot].t;
+    for (int h = 0; h < R; ++h) slots_[best.slot].lent[h] += best.lent[h];
+    return true;
+  }
+
+  /// Shortest paths between the stops; a relay waits at its hold stop until
+  /// the hold time, and all other waiting is at the last state of the route
+  /// that can wait (after the hold). Robots without a route wait at the
+  /// start.
   Plan timelines() {
     Plan plan;
     const int K = sc_.horizon;
     plan.horizon = K;
     for (int j = 0; j < static_cast<int>(routes_.size()); ++j) {
       const Robot& robot = sc_.robots[j];
+      const Route& route = routes_[j];
       std::vector<int> edges;
-      for (size_t i = 1; i < routes_[j].stops.size(); ++i) {
-        auto p =
-            tree(routes_[j].stops[i - 1]).path_to(env_, routes_[j].stops[i]);
+      int hold_edge = -1, hold_wait = 0, travel = 0;
+      for (size_t i = 1; i < route.stops.size(); ++i) {
+        auto p = tree(route.stops[i - 1]).path_to(env_, route.stops[i]);
         edges.insert(edges.end(), p.begin(), p.end());
+        for (int e : p) travel += env_.edge(e).weight;
+        if (static_cast<int>(i) == route.hold) {
+          hold_edge = static_cast<int>(edges.size());
+          hold_wait = std::max(0, route.hold_until - travel);
+        }
       }
-      int travel = 0;
-      for (int e : edges) travel += env_.edge(e).weight;
       // Where to wait: after the latest edge whose target can wait.
       int wait_after = -1;
-      for (int i = static_cast<int>(edges.size()); i >= 0 && wait_after < 0;
-           --i) {
+      for (int i = static_cast<int>(edges.size());
+           i >= std::max(0, hold_edge) && wait_after < 0; --i) {
         int q = i == 0 ? robot.start : env_.edge(edges[i - 1]).to;
         if (env_.self_loop(q) >= 0) wait_after = i;
       }
-      if (travel > K || wait_after < 0) return Plan{};
+      if (travel + hold_wait > K || wait_after < 0) return Plan{};
       RobotPlan rp;
       rp.id = robot.id;
       rp.cls = sc_.classes[robot.cls].name;
       rp.start = env_.state(robot.start).id;
       rp.timeline.push_back(PlanStep::at(rp.start));
       for (int i = 0; i <= static_cast<int>(edges.size()); ++i) {
-        if (i == wait_after) {
-          const std::string here = rp.timeline.back().state;
-          for (int w = 0; w < K - travel; ++w)
+        const std::string here = rp.timeline.back().state;
+        if (i == hold_edge)
+          for (int w = 0; w < hold_wait; ++w)
             rp.timeline.push_back(PlanStep::at(here));
-        }
+        if (i == wait_after)
+          for (int w = 0; w < K - travel - hold_wait; ++w)
+            rp.timeline.push_back(PlanStep::at(here));
         if (i == static_cast<int>(edges.size())) break;
         const Edge& ed = env_.edge(edges[i]);
         for (int w = 1; w < ed.weight; ++w)
@@ -267,6 +349,7 @@ std::vector<Plan> delivery_routes(const Scenario& sc,
         slot.capabilities = task.capabilities;
         slot.need.assign(sc.num_resources(), 0.0);
         slot.request.assign(sc.num_resources(), 0.0);
+        slot.lent.assign(sc.num_resources(), 0.0);
         for (const auto& [name, amount] : task.resources) {
           int h = sc.find_resource(name);
           slot.need[h] = slot.request[h] = amount;

@@ -1140,6 +1140,106 @@ TEST_CASE("planner delivery routes of the case study are feasible plans",
   }
 }
 
+namespace {
+
+// a - b - c (labels left, mid, right); two carriers at a; 7 fuel at a; mid
+// and right each want 4 by t = 4. At one time both cannot have 4: the best
+// with both tasks at t = 4 is 1 + 1/2 (3 fuel: the predicate fails, the claim
+// is at most 1/2). Staggered: 7 at b at t = 3, mid claims 3/4 (3 fuel) and
+// the other 4 go on to c by 4: (3/4 + 1)/2 = 7/8, the resource bound
+// (4·z1 + 4·z2 ≤ 7).
+Setup relay_setup() {
+  Setup s;
+  s.resources = R"([{"name": "fuel", "divisible": true}])";
+  s.classes = R"([{"name": "X", "capabilities": ["x"], "capacity": 10}])";
+  s.robots = R"([{"class": "X", "start": "a", "count": 2}])";
+  s.truth = R"({"fuel": {"a": 7}})";
+  s.spec =
+      "F[0,4] T(0, mid, {(x,1)}, {(fuel,4)}) && "
+      "F[0,4] T(0, right, {(x,1)}, {(fuel,4)})";
+  return s;
+}
+
+std::vector<std::string> states_of(const RobotPlan& rp) {
+  std::vector<std::string> at;
+  for (const auto& step : rp.timeline)
+    at.push_back(step.on_edge() ? "-" : step.state);
+  return at;
+}
+
+}  // namespace
+
+TEST_CASE("planner delivery route lends a later task's load to a short task",
+          "[planner]") {
+  const Scenario sc = relay_setup().build();
+  // mid at 3, right at 4: the robot bound for right brings its 3 fuel
+  // through b, is there at 3 and goes on to c.
+  auto plans = delivery_routes(sc, sc.truth, {{0, 3}, {1, 4}});
+  REQUIRE_FALSE(plans.empty());
+  const std::vector<std::string> relay{"a", "b", "b", "b", "c"};
+  for (const Plan& p : plans) {
+    CHECK(monitor_plan(sc, p, sc.truth).feasible);
+    bool found = false;
+    for (const auto& rp : p.robots) found = found || states_of(rp) == relay;
+    CHECK(found);
+  }
+  // Both at 4: a robot at b at 4 cannot be at c by 4; no relay.
+  for (const Plan& p : delivery_routes(sc, sc.truth, {{0, 4}, {1, 4}}))
+    for (const auto& rp : p.robots) CHECK(states_of(rp) != relay);
+}
+
+TEST_CASE("planner a short task claims part of a stock a relay takes on",
+          "[planner]") {
+  const Scenario sc = relay_setup().build();
+  auto cbc = make_cbc_solver();
+  REQUIRE(satisfaction_bound(sc, sc.truth, *cbc).value_or(0) ==
+          Approx(0.875).margin(1e-6));
+  for (bool heuristic : {false, true}) {
+    INFO("heuristic_start = " << heuristic);
+    PlanningResult r = check_round(sc, 0.875, pure_satisfaction(heuristic));
+    // The claims: first 3/4 (at b, while 7 lie there), later 1 (at c).
+    std::vector<std::pair<int, double>> claims;
+    for (const Claim& c : r.plan.claims)
+      if (c.credit > 1e-9) claims.emplace_back(c.t, c.credit);
+    std::sort(claims.begin(), claims.end());
+    REQUIRE(claims.size() == 2);
+    CHECK(claims[0].first < claims[1].first);
+    CHECK(claims[0].second == Approx(0.75));
+    CHECK(claims[1].second == Approx(1));
+    if (heuristic) CHECK(r.heuristic_satisfaction == Approx(0.875));
+  }
+}
+
+TEST_CASE("planner case-study round short of h2 is proven optimal by a relay",
+          "[planner]") {
+  // Round 2 of the case study's loop (seed 1), replayed: the belief has
+  // 38.46 h2 where the tasks want 40. With every task at its latest start
+  // the best is 0.889 (one task without its h2 predicate); yellow claimed
+  // at 20 while a robot bound for red or green lends it its load reaches the
+  // resource bound 0.9656, so the start is optimal without a search.
+  const std::string dir =
+      std::string(CATLAS_SOURCE_DIR) + "/tests/data/relay-round/";
+  const Scenario sc = load_scenario(std::string(CATLAS_SOURCE_DIR) +
+                                    "/examples/planetary.json");
+  PlannerOptions o;
+  o.encoder.alpha = 0.64;
+  o.encoder.exploration_weight = 0.001;
+  o.solver.threads = 1;
+  o.solver.time_limit_s = 10;
+  o.solver.mip_gap = 0.001;
+  PlanningResult r;
+  REQUIRE_NOTHROW(r = plan_round(sc, load_stocks(sc, dir + "stocks.json"),
+                                 load_omega(sc, dir + "omega.json"), o));
+  REQUIRE(r.solve.status == SolveStatus::kOptimal);
+  CHECK(r.plan.statistics.at("proven_by_start").get<bool>());
+  CHECK(r.satisfaction_bound < 0.966);
+  CHECK(r.satisfaction >= r.satisfaction_bound - 1e-3);
+  CHECK(r.satisfaction == Approx(r.milp_satisfaction).margin(1e-6));
+  bool staggered = false;
+  for (const Claim& c : r.plan.claims) staggered = staggered || c.t < 30;
+  CHECK(staggered);
+}
+
 TEST_CASE("planner margin tops up a delivery with stock nothing uses",
           "[planner]") {
   // store a - b - depot c; the depot wants 2 fuel; capacity 5.

@@ -20,8 +20,17 @@ Plan waiting_plan(const Scenario& scenario);
 /// pickups are inserted one at a time, each the (robot, stocked state,
 /// position) with the most requested amount per unit of added travel time
 /// (amount / rs(h), within the robot's capacity) that still arrives by t.
-/// Free robots become couriers to any region. Routes follow shortest paths;
-/// a robot waits at the last state of its route that can wait. One plan of
+/// Free robots become couriers to any region. Then relays, one at a time:
+/// a robot bound for a region state whose task starts later is routed
+/// through the state of a task that starts earlier and requests the same
+/// resources, right after some of its pickups, and waits there until that
+/// task's start t_S (its load counts toward the resource predicate
+/// `s[q,h,t_S] >= rs(h)` while the claim consumes only `z·rs(h)`; the rest
+/// goes on), provided it still arrives by its own task's start; the (state,
+/// robot, position) that brings the most (amount / rs(h), up to rs(h) in all
+/// per state) per unit of added travel time first. With equal starts there
+/// are no relays. Routes follow shortest paths; a robot waits at the last
+/// state of its route that can wait (after its relay stop). One plan of
 /// timelines (no carries, no claims) per variant: all tasks equal, then each
 /// task first in turn. Plans that cannot be built are left out.
 std::vector<Plan> delivery_routes(const Scenario& scenario,
