@@ -3,7 +3,8 @@
 # of single planning rounds, measured side by side in one run:
 #   1. single rounds of the case study and of the sweep's largest cell
 #      (8x8, M = 5), with catlas' constructive start and without it;
-#   2. every round of the case study's loop, replayed from the belief and
+#   2. a round whose belief cannot pay for every task (tests/data/relay-round),
+#      and every round of the case study's loop, replayed from the belief and
 #      uncertainty map the loop planned on (catlas run --save-plans);
 #   3. with SCALE=1, past the paper: oracle rounds of generated grids up to
 #      20x20 with 60 robots.
@@ -51,6 +52,16 @@ for entry in "${cases[@]}"; do
   for start in heuristic plain; do
     bench_round "${name}" "${start}" "${args[@]}"
   done
+done
+
+echo
+echo "== a round the stock cannot fully pay (tests/data/relay-round: round 2 of an"
+echo "   earlier loop, 38.46 h2 of the 40 wanted), with and without the start"
+header
+for start in heuristic plain; do
+  bench_round "planetary-short-h2" "${start}" examples/planetary.json \
+    --stocks tests/data/relay-round/stocks.json \
+    --omega tests/data/relay-round/omega.json --alpha 0.64
 done
 
 echo

@@ -7,11 +7,25 @@
 #include <map>
 #include <set>
 #include <string>
+#include <string_view>
 #include <tuple>
 #include <unordered_map>
 
 namespace catlas {
 namespace {
+
+/// The concatenation of `parts` in one allocation (model names are built
+/// for every column and row).
+template <class... Parts>
+std::string cat(const Parts&... parts) {
+  const std::string_view views[] = {std::string_view(parts)...};
+  size_t size = 0;
+  for (std::string_view v : views) size += v.size();
+  std::string out;
+  out.reserve(size);
+  for (std::string_view v : views) out.append(v);
+  return out;
+}
 
 constexpr double kEps = 1e-9;
 
@@ -47,6 +61,7 @@ class Builder {
   Encoding build() {
     collect_instance_times(sc_.formula.get(), 0);
     robot_reachability();
+    reserve_model();
     create_robot_flows();
     resource_reachability();
     create_resource_flows();
@@ -68,9 +83,13 @@ class Builder {
     return (h * env_.num_states() + q) * (K_ + 1) + k;
   }
   const std::string& qid(int q) const { return env_.state(q).id; }
-  std::string edge_name(int e) const {
-    const Edge& ed = env_.edge(e);
-    return qid(ed.from) + ">" + qid(ed.to);
+  const std::string& edge_name(int e) {
+    if (edge_names_.empty()) {
+      edge_names_.reserve(env_.num_edges());
+      for (const Edge& ed : env_.edges())
+        edge_names_.push_back(cat(qid(ed.from), ">", qid(ed.to)));
+    }
+    return edge_names_[e];
   }
 
   // ---- task instance times ------------------------------------------------
@@ -139,6 +158,26 @@ class Builder {
         }
   }
 
+  /// Room in the model for what it will get (over-estimated: untouched
+  /// capacity costs address space only): the robot flows, a resource flow
+  /// per robot flow and resource, a stock per state, resource and time, and
+  /// rows of about the same number.
+  void reserve_model() {
+    const int E = env_.num_edges(), G = sc_.num_classes(),
+              H = sc_.num_resources(), Q = env_.num_states();
+    int moves = 0;
+    for (int e = 0; e < E; ++e) {
+      const Edge& ed = env_.edge(e);
+      for (int g = 0; g < G; ++g)
+        for (int k = 0; k + ed.weight <= K_; ++k)
+          moves += class_size_[g] > 0 && at_[at_index(g, ed.from, k)] &&
+                   alive_[ed.to * (K_ + 1) + k + ed.weight];
+    }
+    const int stocks = Q * H * (K_ + 1);
+    enc_.model.reserve(moves * (1 + 2 * H) + stocks + 4 * Q,
+                       2 * stocks + Q * G * (K_ + 1) + moves);
+  }
+
   void create_robot_flows() {
     const int E = env_.num_edges(), G = sc_.num_classes();
     enc_.x.assign(E * G * (K_ + 1), -1);
@@ -151,8 +190,8 @@ class Builder {
               !alive_[ed.to * (K_ + 1) + k + ed.weight])
             continue;
           enc_.x[enc_.x_index(e, g, k)] = enc_.model.add_variable(
-              "x[e=" + edge_name(e) + ",g=" + sc_.classes[g].name +
-                  ",k=" + std::to_string(k) + "]",
+              cat("x[e=", edge_name(e), ",g=", sc_.classes[g].name,
+                  ",k=", std::to_string(k), "]"),
               VarType::kInteger, 0, class_size_[g]);
         }
       }
@@ -194,8 +233,8 @@ class Builder {
           }
           double rhs = k == 0 ? eta[g * Q + q] : 0.0;
           if (expr.terms.empty() && rhs == 0) continue;
-          enc_.model.add_row("flow[q=" + qid(q) + ",g=" + sc_.classes[g].name +
-                                 ",k=" + std::to_string(k) + "]",
+          enc_.model.add_row(cat("flow[q=", qid(q), ",g=", sc_.classes[g].name,
+                                 ",k=", std::to_string(k), "]"),
                              expr, rhs, rhs);
         }
     }
@@ -281,8 +320,8 @@ class Builder {
         for (int k = 1; k <= K_; ++k) {
           if (!stock_matters(h, q, k)) continue;
           enc_.s[enc_.s_index(q, h, k)] = enc_.model.add_variable(
-              "s[q=" + qid(q) + ",h=" + sc_.resources[h].name +
-                  ",k=" + std::to_string(k) + "]",
+              cat("s[q=", qid(q), ",h=", sc_.resources[h].name,
+                  ",k=", std::to_string(k), "]"),
               type_of(h), 0, total_[h]);
         }
       }
@@ -304,8 +343,8 @@ class Builder {
                 cap += capacity(g, h) * class_size_[g];
             if (cap <= kEps) continue;
             int var = enc_.model.add_variable(
-                "r[e=" + edge_name(e) + ",h=" + sc_.resources[h].name +
-                    ",k=" + std::to_string(k) + (uniform ? ",U]" : ",P]"),
+                cat("r[e=", edge_name(e), ",h=", sc_.resources[h].name,
+                    ",k=", std::to_string(k), uniform ? ",U]" : ",P]"),
                 type_of(h), 0, std::min(total_[h], cap));
             enc_.flows.push_back({e, h, k, var, uniform});
           }
@@ -332,11 +371,11 @@ class Builder {
   void resource_rows() {
     const int Q = env_.num_states(), H = sc_.num_resources();
     // Outflows and inflows per (q, h, k).
-    std::map<std::tuple<int, int, int>, std::vector<int>> out, in;
+    std::vector<std::vector<int>> out(Q * H * (K_ + 1)), in(Q * H * (K_ + 1));
     for (const auto& f : enc_.flows) {
       const Edge& ed = env_.edge(f.edge);
-      out[{ed.from, f.resource, f.k}].push_back(f.var);
-      in[{ed.to, f.resource, f.k + ed.weight}].push_back(f.var);
+      out[enc_.s_index(ed.from, f.resource, f.k)].push_back(f.var);
+      in[enc_.s_index(ed.to, f.resource, f.k + ed.weight)].push_back(f.var);
     }
     for (int h = 0; h < H; ++h)
       for (int q = 0; q < Q; ++q)
@@ -344,24 +383,26 @@ class Builder {
           LinExpr rest;  // s[k] - out(k) - use(k)
           double c = add_stock(rest, q, h, k, 1.0);
           bool has_outflow = false;
-          if (auto it = out.find({q, h, k}); it != out.end())
-            for (int v : it->second) rest.add(v, -1.0), has_outflow = true;
+          for (int v : out[enc_.s_index(q, h, k)])
+            rest.add(v, -1.0), has_outflow = true;
           if (auto it = uses_.find({q, h, k}); it != uses_.end())
             for (auto [v, coef] : it->second)
               rest.add(v, -coef), has_outflow = true;
-          std::string tag = "[q=" + qid(q) + ",h=" + sc_.resources[h].name +
-                            ",k=" + std::to_string(k) + "]";
-          if (k < K_ && enc_.s[enc_.s_index(q, h, k + 1)] >= 0) {
+          const bool balance = k < K_ && enc_.s[enc_.s_index(q, h, k + 1)] >= 0;
+          if (!balance && !has_outflow) continue;
+          const std::string tag =
+              cat("[q=", qid(q), ",h=", sc_.resources[h].name,
+                  ",k=", std::to_string(k), "]");
+          if (balance) {
             // s[k+1] - rest - in(k+1) = 0
             LinExpr bal = rest;
             for (auto& term : bal.terms) term.second = -term.second;
             double cc = -c;
             cc += add_stock(bal, q, h, k + 1, 1.0);
-            if (auto it = in.find({q, h, k + 1}); it != in.end())
-              for (int v : it->second) bal.add(v, -1.0);
-            enc_.model.add_row("stock" + tag, bal, -cc, -cc);
+            for (int v : in[enc_.s_index(q, h, k + 1)]) bal.add(v, -1.0);
+            enc_.model.add_row(cat("stock", tag), bal, -cc, -cc);
           }
-          if (has_outflow) enc_.model.add_row("rest" + tag, rest, -c, kInf);
+          if (has_outflow) enc_.model.add_row(cat("rest", tag), rest, -c, kInf);
         }
     // Capacity per (edge, time, group).
     std::map<std::tuple<int, int, bool>, std::vector<const Encoding::Flow*>>
@@ -378,7 +419,8 @@ class Builder {
             expr.add(v, -capacity(g, h));
         }
       };
-      std::string tag = "[e=" + edge_name(e) + ",k=" + std::to_string(k);
+      const std::string tag =
+          cat("[e=", edge_name(e), ",k=", std::to_string(k));
       if (uniform) {
         LinExpr expr;
         for (const auto* f : flows) expr.add(f->var, 1.0);
@@ -765,6 +807,7 @@ class Builder {
   std::vector<double> total_;
   std::set<std::pair<const FormulaNode*, int>> visited_;
   std::set<std::pair<int, int>> instance_times_;
+  std::vector<std::string> edge_names_;  ///< "from>to", built on first use
   std::map<std::pair<const FormulaNode*, int>, Value> memo_;
   std::map<const FormulaNode*, int> node_ids_;
   std::map<std::tuple<std::string, std::string, int, int>, Value> cap_pred_;

@@ -20,10 +20,15 @@ int MilpModel::add_row(std::string name, const LinExpr& expr, double lo,
                  "row " + name + " uses unknown column " + std::to_string(j));
     CATLAS_CHECK(std::isfinite(c), "row " + name + " has a non-finite coef");
   }
-  std::stable_sort(
-      terms.begin(), terms.end(),
-      [](const auto& a, const auto& b) { return a.first < b.first; });
+  // Rows usually come sorted; stable: duplicates are summed in input order.
+  auto by_column = [](const auto& a, const auto& b) {
+    return a.first < b.first;
+  };
+  if (!std::is_sorted(terms.begin(), terms.end(), by_column))
+    std::stable_sort(terms.begin(), terms.end(), by_column);
   Row row{std::move(name), lo, hi, {}, {}};
+  row.index.reserve(terms.size());
+  row.coef.reserve(terms.size());
   for (size_t i = 0; i < terms.size();) {
     int j = terms[i].first;
     double sum = 0;

@@ -83,6 +83,12 @@ TEST_CASE("add_row merges duplicate columns and drops zeros", "[milp]") {
   CHECK(row.lo == -1);
   CHECK(row.hi == 4);
   CHECK(m.num_rows() == 1);
+  // Already in column order (no sort): duplicates still merge.
+  LinExpr sorted;
+  sorted.terms = {{x, 1}, {x, 2}, {y, 0}, {z, -1}, {z, 1}};
+  m.add_row("sorted", sorted, 0, 1);
+  CHECK(m.rows()[1].index == std::vector<int>{x});
+  CHECK(m.rows()[1].coef == std::vector<double>{3});
 }
 
 TEST_CASE("num_integer counts integer and binary columns", "[milp]") {

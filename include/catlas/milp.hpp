@@ -56,6 +56,11 @@ class MilpModel {
     vars_.push_back(Variable{std::move(name), type, lb, ub, obj});
     return static_cast<int>(vars_.size()) - 1;
   }
+  /// Room for this many columns and rows without reallocation (a hint).
+  void reserve(int num_variables, int num_rows) {
+    vars_.reserve(num_variables);
+    rows_.reserve(num_rows);
+  }
   /// Adds lo <= expr <= hi; merges duplicate columns, drops zero terms.
   int add_row(std::string name, const LinExpr& expr, double lo, double hi);
 
