@@ -55,8 +55,8 @@ for entry in "${cases[@]}"; do
 done
 
 echo
-echo "== a round the stock cannot fully pay (tests/data/relay-round: round 2 of an"
-echo "   earlier loop, 38.46 h2 of the 40 wanted), with and without the start"
+echo "== a round the stock cannot fully pay (tests/data/relay-round: the case study's"
+echo "   round 2, seed 1: 38.46 h2 of the 40 wanted), with and without the start"
 header
 for start in heuristic plain; do
   bench_round "planetary-short-h2" "${start}" examples/planetary.json \

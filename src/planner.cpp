@@ -238,6 +238,12 @@ PlanningResult plan_round(const Scenario& sc, const Eigen::MatrixXd& stocks,
   // One time budget for the round: the full model gets what is left.
   so.time_limit_s =
       std::max(1.0, options.solver.time_limit_s - out.heuristic_seconds);
+  // Without a start, CBC's preprocessing with its feasibility pump has
+  // called a plan optimal at the root with a better one feasible (3/4 where
+  // 1 holds: the two-carrier test "margin spreads spare stock"); the search
+  // then runs without preprocessing. (With a start it already does.)
+  if (!proven_by_start && so.mip_start.empty())
+    so.extra_args.insert(so.extra_args.begin(), {"-preprocess", "off"});
   if (!proven_by_start) out.solve = solver.solve(enc.model, so);
   out.solve_seconds = out.solve.seconds + out.heuristic_seconds;
   out.plan.status = to_string(out.solve.status);
@@ -245,7 +251,13 @@ PlanningResult plan_round(const Scenario& sc, const Eigen::MatrixXd& stocks,
 
   const auto& x = out.solve.values;
   out.milp_satisfaction = value_of(enc.satisfaction, x);
-  out.plan = add_margin(sc, decode(sc, enc, x), stocks, omega);
+  // The margin: spare belief stock spread over the claims along the robots'
+  // paths (an LP), then top-ups and detours.
+  SolverOptions margin_options = options.solver;
+  margin_options.time_limit_s = std::max(1.0, options.solver.time_limit_s / 10);
+  const std::vector<double> spread =
+      spread_margin(enc, x, margin_options, solver);
+  out.plan = add_margin(sc, decode(sc, enc, spread), stocks, omega);
   out.plan.status = to_string(out.solve.status);
   out.check = monitor_plan(sc, out.plan, stocks);
   if (!out.check.feasible) {

@@ -1240,6 +1240,40 @@ TEST_CASE("planner case-study round short of h2 is proven optimal by a relay",
   CHECK(staggered);
 }
 
+TEST_CASE("planner margin spreads spare stock evenly over the claims",
+          "[planner]") {
+  // A star: the store a with the regions b (mid) and c (right) one step
+  // away each, K = 2: a robot serves one region. Two carriers at a, 10 fuel
+  // there; b and c want 4 each. The 2 spare units go half to each region
+  // (5 and 5: a relative surplus of 1/4 for both), not both to the first
+  // robot that can take them.
+  Setup s = relay_setup();
+  s.edges = R"([
+    {"from": "a", "to": "a", "weight": 1}, {"from": "b", "to": "b", "weight": 1},
+    {"from": "c", "to": "c", "weight": 1}, {"from": "a", "to": "b", "weight": 1},
+    {"from": "b", "to": "a", "weight": 1}, {"from": "a", "to": "c", "weight": 1},
+    {"from": "c", "to": "a", "weight": 1}])";
+  s.truth = R"({"fuel": {"a": 10}})";
+  s.spec =
+      "F[0,2] T(0, mid, {(x,1)}, {(fuel,4)}) && "
+      "F[0,2] T(0, right, {(x,1)}, {(fuel,4)})";
+  const Scenario sc = s.build();
+  for (bool heuristic : {false, true}) {
+    INFO("heuristic_start = " << heuristic);
+    PlanningResult r = check_round(sc, 1.0, pure_satisfaction(heuristic));
+    // The stock at each region state when its claim is paid.
+    MonitorReport replay = monitor_plan(sc, r.plan, sc.truth);
+    std::map<int, double> present;
+    for (const Claim& c : r.plan.claims) {
+      if (c.credit <= 1e-9) continue;
+      const int q = sc.env.find_state(c.task == 0 ? "b" : "c");
+      present[c.task] = replay.stocks.at(c.t)(0, q);
+    }
+    CHECK(present[0] == Approx(5).margin(1e-6));
+    CHECK(present[1] == Approx(5).margin(1e-6));
+  }
+}
+
 TEST_CASE("planner margin tops up a delivery with stock nothing uses",
           "[planner]") {
   // store a - b - depot c; the depot wants 2 fuel; capacity 5.

@@ -5,8 +5,10 @@
 #include <map>
 #include <vector>
 
+#include "catlas/encoder.hpp"
 #include "catlas/plan.hpp"
 #include "catlas/scenario.hpp"
+#include "catlas/solver.hpp"
 
 namespace catlas {
 
@@ -55,6 +57,24 @@ std::vector<Plan> delivery_routes(const Scenario& scenario,
 /// nothing holds.
 Plan add_margin(const Scenario& scenario, const Plan& plan,
                 const Eigen::MatrixXd& stocks, const Eigen::VectorXd& omega);
+
+/// A safety margin spread over the claims, on the robot flows of an optimal
+/// `solution` of `encoding`: robot flows, integer and binary columns (window
+/// choices, predicates) and exploration stay at their values; resource
+/// flows r, stocks s, claims and the continuous formula columns are free,
+/// J_sat may not drop (z_φ ≥ its value, weighted 10⁴ in the objective), and
+/// an LP (a MILP for indivisible resources) maximises m + 0.01·mean_i e_i
+/// over s[q,h,t] ≥ rs(h)·(1 + m) and s[q,h,t] ≥ rs(h)·(1 + e_i), m, e_i ∈
+/// [0,1], for every state q of a resource predicate ζ[π,h,t] that is true
+/// and that a claim with credit at t relies on. The belief's spare stock
+/// moves along the robots' paths so that the claim with the least relative
+/// surplus gets the most, and a claim the formula does not count (an F
+/// instance not chosen) no longer consumes stock. Returns `solution` itself
+/// when there is nothing to protect or the solve fails.
+std::vector<double> spread_margin(const Encoding& encoding,
+                                  const std::vector<double>& solution,
+                                  const SolverOptions& options,
+                                  MilpSolver& solver);
 
 /// Local search on exploration: every stretch in which a robot waits at one
 /// state (k0..k1) is replaced, one at a time, by a greedy walk that leaves the
