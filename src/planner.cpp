@@ -253,11 +253,13 @@ PlanningResult plan_round(const Scenario& sc, const Eigen::MatrixXd& stocks,
   out.milp_satisfaction = value_of(enc.satisfaction, x);
   // The margin: spare belief stock spread over the claims along the robots'
   // paths (an LP), then top-ups and detours.
+  auto tm = std::chrono::steady_clock::now();
   SolverOptions margin_options = options.solver;
   margin_options.time_limit_s = std::max(1.0, options.solver.time_limit_s / 10);
   const std::vector<double> spread =
       spread_margin(enc, x, margin_options, solver);
   out.plan = add_margin(sc, decode(sc, enc, spread), stocks, omega);
+  out.margin_seconds = seconds_since(tm);
   out.plan.status = to_string(out.solve.status);
   out.check = monitor_plan(sc, out.plan, stocks);
   if (!out.check.feasible) {
@@ -287,6 +289,7 @@ PlanningResult plan_round(const Scenario& sc, const Eigen::MatrixXd& stocks,
       {"build_seconds", out.build_seconds},
       {"solve_seconds", out.solve_seconds},
       {"heuristic_seconds", out.heuristic_seconds},
+      {"margin_seconds", out.margin_seconds},
       {"heuristic_satisfaction", out.heuristic_satisfaction},
       {"proven_by_start", proven_by_start},
       {"satisfaction_bound", out.satisfaction_bound},

@@ -38,6 +38,7 @@ struct PlanningResult {
   double build_seconds = 0;
   double solve_seconds = 0;
   double heuristic_seconds = 0;
+  double margin_seconds = 0;  ///< spread_margin and add_margin, after the solve
   double heuristic_satisfaction = -1;  ///< J_sat of the MIP start, -1 if none
   double satisfaction_bound = 1;       ///< the resource bound (1 if none)
 };
