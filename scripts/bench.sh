@@ -7,7 +7,7 @@
 #      and every round of the case study's loop, replayed from the belief and
 #      uncertainty map the loop planned on (catlas run --save-plans);
 #   3. with SCALE=1, past the paper: oracle rounds of generated grids up to
-#      20x20 with 60 robots.
+#      30x30 with 90 robots.
 # Usage: bash scripts/bench.sh [TIME_LIMIT]   (default 60 s per round)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -83,9 +83,12 @@ if [[ ${SCALE:-0} == 1 ]]; then
   echo "== past the paper: oracle rounds of generated grids (N x N, M robots per class)"
   build/catlas sweep --grid N=12,16,20 --robots M=10,20 --seeds 1 \
     --max-iterations 0 -j 1 --quiet -o "${work}/scale" > /dev/null
+  build/catlas sweep --grid N=30 --robots M=30 --seeds 1 \
+    --max-iterations 0 -j 1 --quiet -o "${work}/scale30" > /dev/null
   header
-  for cell in n12-m10 n16-m10 n20-m10 n20-m20; do
-    bench_round "${cell}-oracle" heuristic "${work}/scale/cells/${cell}-s0.json" \
+  for cell in scale/cells/n12-m10 scale/cells/n16-m10 scale/cells/n20-m10 \
+              scale/cells/n20-m20 scale30/cells/n30-m30; do
+    bench_round "${cell##*/}-oracle" heuristic "${work}/${cell}-s0.json" \
       --stocks truth --alpha 0
   done
 fi

@@ -823,4 +823,24 @@ Encoding encode(const Scenario& scenario, const Eigen::MatrixXd& stocks,
   return Builder(scenario, stocks, omega, options).build();
 }
 
+void fix_robot_flows(const Scenario& sc, const Encoding& enc,
+                     const std::vector<double>& values, MilpModel& model) {
+  CATLAS_CHECK(
+      values.size() == static_cast<size_t>(enc.model.num_variables()) &&
+          model.num_variables() >= enc.model.num_variables(),
+      "fix_robot_flows: values or model do not fit the encoding");
+  for (int v : enc.x)
+    if (v >= 0) model.set_bounds(v, values[v], values[v]);
+  for (const auto& f : enc.flows) {
+    bool carried = false;
+    for (int g = 0; g < enc.num_classes && !carried; ++g) {
+      const int v = enc.x[enc.x_index(f.edge, g, f.k)];
+      carried = v >= 0 && values[v] > 0.5 &&
+                sc.classes[g].capacity.uniform == f.uniform_group &&
+                effective_capacity(sc, g, f.resource) > kEps;
+    }
+    if (!carried) model.set_bounds(f.var, 0, 0);
+  }
+}
+
 }  // namespace catlas

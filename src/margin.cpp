@@ -238,7 +238,7 @@ Plan add_margin(const Scenario& sc, const Plan& plan,
 
 namespace catlas {
 
-std::vector<double> spread_margin(const Encoding& enc,
+std::vector<double> spread_margin(const Scenario& sc, const Encoding& enc,
                                   const std::vector<double>& solution,
                                   const SolverOptions& options,
                                   MilpSolver& solver) {
@@ -284,6 +284,7 @@ std::vector<double> spread_margin(const Encoding& enc,
     lp.set_objective_coef(j, 0);
     if (!free_column[j]) lp.set_bounds(j, solution[j], solution[j]);
   }
+  fix_robot_flows(sc, enc, solution, lp);  // and no flow where no robot goes
   if (!enc.satisfaction.is_constant()) {
     // J_sat no lower, and worth far more than any margin (m, e ≤ 1).
     const int z = enc.satisfaction.var;

@@ -110,8 +110,7 @@ Plan plan_on_flows(const Scenario& sc, const Encoding& enc,
                    const std::vector<double>& flows, const SolverOptions& so,
                    MilpSolver& solver) {
   MilpModel fixed = enc.model;
-  for (int v : enc.x)
-    if (v >= 0) fixed.set_bounds(v, flows[v], flows[v]);
+  fix_robot_flows(sc, enc, flows, fixed);
   SolveResult r = solver.solve(fixed, so);
   if (!has_solution(r.status)) return {};
   return decode(sc, enc, r.values);
@@ -257,7 +256,7 @@ PlanningResult plan_round(const Scenario& sc, const Eigen::MatrixXd& stocks,
   SolverOptions margin_options = options.solver;
   margin_options.time_limit_s = std::max(1.0, options.solver.time_limit_s / 10);
   const std::vector<double> spread =
-      spread_margin(enc, x, margin_options, solver);
+      spread_margin(sc, enc, x, margin_options, solver);
   out.plan = add_margin(sc, decode(sc, enc, spread), stocks, omega);
   out.margin_seconds = seconds_since(tm);
   out.plan.status = to_string(out.solve.status);

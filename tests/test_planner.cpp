@@ -1188,6 +1188,45 @@ TEST_CASE("planner delivery route lends a later task's load to a short task",
     for (const auto& rp : p.robots) CHECK(states_of(rp) != relay);
 }
 
+TEST_CASE("encoder fix_robot_flows closes the flows no robot carries",
+          "[encoder]") {
+  const Scenario sc = relay_setup().build();
+  EncoderOptions eo;
+  eo.alpha = 0;
+  Encoding enc = encode(sc, sc.truth, uniform_omega(sc), eo);
+  auto plans = delivery_routes(sc, sc.truth, {{0, 3}, {1, 4}});
+  REQUIRE_FALSE(plans.empty());
+  std::vector<double> values = assignment_from_plan(sc, enc, plans[0]);
+  REQUIRE_FALSE(values.empty());
+  MilpModel only_x = enc.model, closed = enc.model;
+  for (int v : enc.x)
+    if (v >= 0) only_x.set_bounds(v, values[v], values[v]);
+  fix_robot_flows(sc, enc, values, closed);
+  int zeroed = 0;
+  for (const auto& f : enc.flows) {
+    const Variable& v = closed.variable(f.var);
+    if (v.ub == 0) {
+      ++zeroed;
+      // No robot on that edge at that time.
+      for (int g = 0; g < sc.num_classes(); ++g) {
+        const int x = enc.x[enc.x_index(f.edge, g, f.k)];
+        CHECK((x < 0 || values[x] < 0.5));
+      }
+    }
+  }
+  CHECK(zeroed > 0);
+  CHECK(zeroed < static_cast<int>(enc.flows.size()));
+  // The same optimum either way.
+  auto cbc = make_cbc_solver();
+  SolverOptions so;
+  so.mip_gap = 0;
+  SolveResult a = cbc->solve(only_x, so), b = cbc->solve(closed, so);
+  REQUIRE(a.status == SolveStatus::kOptimal);
+  REQUIRE(b.status == SolveStatus::kOptimal);
+  CHECK(a.objective == Approx(b.objective).margin(1e-9));
+  CHECK(b.objective == Approx(0.875).margin(1e-6));
+}
+
 TEST_CASE("planner a short task claims part of a stock a relay takes on",
           "[planner]") {
   const Scenario sc = relay_setup().build();

@@ -142,6 +142,13 @@ std::vector<double> assignment_from_plan(const Scenario& scenario,
                                          const Encoding& encoding,
                                          const struct Plan& plan);
 
+/// Fixes, in `model` (a copy of `encoding.model`), every robot flow
+/// x[e,g,k] at its value in `values`, and every resource flow r[e,h,k] whose
+/// capacity row then allows nothing (no robot of a class that can carry h
+/// on e at k) at 0: exact, and the solver no longer sees the columns.
+void fix_robot_flows(const Scenario& scenario, const Encoding& encoding,
+                     const std::vector<double>& values, MilpModel& model);
+
 /// Value of a Value under a solution vector.
 inline double value_of(const Value& v, const std::vector<double>& x) {
   return v.is_constant() ? v.constant : x.at(v.var);

@@ -71,7 +71,8 @@ Plan add_margin(const Scenario& scenario, const Plan& plan,
 /// surplus gets the most, and a claim the formula does not count (an F
 /// instance not chosen) no longer consumes stock. Returns `solution` itself
 /// when there is nothing to protect or the solve fails.
-std::vector<double> spread_margin(const Encoding& encoding,
+std::vector<double> spread_margin(const Scenario& scenario,
+                                  const Encoding& encoding,
                                   const std::vector<double>& solution,
                                   const SolverOptions& options,
                                   MilpSolver& solver);
