@@ -1,5 +1,6 @@
-// A safety margin on deliveries: loads topped up with stock no one uses, and
-// detours through spare stock where a robot has time to spare.
+// A safety margin on deliveries: spare belief stock spread over the claims by
+// an LP, loads topped up with stock no one uses, and detours through spare
+// stock where a robot has time to spare.
 #include <algorithm>
 #include <cmath>
 #include <set>
@@ -233,10 +234,6 @@ Plan add_margin(const Scenario& sc, const Plan& plan,
   }
   return out;
 }
-
-}  // namespace catlas
-
-namespace catlas {
 
 std::vector<double> spread_margin(const Scenario& sc, const Encoding& enc,
                                   const std::vector<double>& solution,

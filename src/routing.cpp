@@ -193,13 +193,14 @@ class RouteBuilder {
     return true;
   }
 
-  /// A slot still short of a requested resource borrows from a robot bound
-  /// for a slot with a later start: the robot goes through the slot's state
-  /// right after some of its pickups, is there at the slot's start t (the
-  /// load counts toward the slot's resource predicate; only the claim is
+  /// A slot borrows, up to rs(h) in all, the load of a robot bound for a
+  /// slot with a later start: the robot goes through the slot's state right
+  /// after some of its pickups, is there at the slot's start t (the load
+  /// counts toward the slot's resource predicate; only the claim is
   /// consumed) and takes the rest on, still arriving by its own slot's
-  /// start. The (short slot, robot, position) that lends the most requested
-  /// amount (per rs(h)) per unit of added travel time; applied.
+  /// start. The (slot, robot, position) that lends the most requested amount
+  /// (per rs(h)) per unit of added travel time; applied. CBC, solving the
+  /// resource flows on the routes, decides what is dropped and taken on.
   bool insert_best_relay() {
     struct Choice {
       int robot = -1, pos = -1, slot = -1;
