@@ -841,6 +841,27 @@ void fix_robot_flows(const Scenario& sc, const Encoding& enc,
     }
     if (!carried) model.set_bounds(f.var, 0, 0);
   }
+  // A stock no open flow reaches or leaves and no claim can consume stays
+  // what it was at 0 for the whole horizon.
+  const int Q = enc.num_states, H = enc.num_resources, K = enc.horizon;
+  std::vector<char> touched(Q * H, 0);
+  for (const auto& f : enc.flows) {
+    if (model.variable(f.var).ub <= 0) continue;
+    const Edge& ed = sc.env.edge(f.edge);
+    touched[ed.from * H + f.resource] = touched[ed.to * H + f.resource] = 1;
+  }
+  for (const Derivation& d : enc.derivations)
+    if (d.kind == Derivation::Kind::kClaim)
+      for (int q : d.region)
+        for (int h = 0; h < H; ++h) touched[q * H + h] = 1;
+  for (int q = 0; q < Q; ++q)
+    for (int h = 0; h < H; ++h) {
+      if (touched[q * H + h]) continue;
+      for (int k = 1; k <= K; ++k) {
+        const int v = enc.s[enc.s_index(q, h, k)];
+        if (v >= 0) model.set_bounds(v, enc.stocks(h, q), enc.stocks(h, q));
+      }
+    }
 }
 
 }  // namespace catlas

@@ -1227,6 +1227,49 @@ TEST_CASE("encoder fix_robot_flows closes the flows no robot carries",
   CHECK(b.objective == Approx(0.875).margin(1e-6));
 }
 
+TEST_CASE("encoder fix_robot_flows fixes the stocks nothing can move",
+          "[encoder]") {
+  // The case study's oracle with every task at 30, on the routes' flows:
+  // cells no robot visits keep their stock; the optimum is unchanged.
+  const Scenario sc = load_scenario(std::string(CATLAS_SOURCE_DIR) +
+                                    "/examples/planetary.json");
+  EncoderOptions eo;
+  eo.alpha = 0;
+  eo.allowed_starts = {{0, {30}}, {1, {30}}, {2, {30}}};
+  Encoding enc = encode(sc, sc.truth, uniform_omega(sc), eo);
+  auto plans = delivery_routes(sc, sc.truth, {{0, 30}, {1, 30}, {2, 30}});
+  REQUIRE_FALSE(plans.empty());
+  std::vector<double> values = assignment_from_plan(sc, enc, plans[0]);
+  REQUIRE_FALSE(values.empty());
+  MilpModel only_x = enc.model, closed = enc.model;
+  for (int v : enc.x)
+    if (v >= 0) only_x.set_bounds(v, values[v], values[v]);
+  fix_robot_flows(sc, enc, values, closed);
+  int fixed = 0, open = 0;
+  for (int q = 0; q < sc.env.num_states(); ++q)
+    for (int h = 0; h < sc.num_resources(); ++h)
+      for (int k = 1; k <= sc.horizon; ++k) {
+        const int v = enc.s[enc.s_index(q, h, k)];
+        if (v < 0) continue;
+        const Variable& col = closed.variable(v);
+        if (col.lb == col.ub) {
+          ++fixed;
+          CHECK(col.lb == Approx(sc.truth(h, q)));
+        } else {
+          ++open;
+        }
+      }
+  CHECK(fixed > 0);
+  CHECK(open > 0);
+  auto cbc = make_cbc_solver();
+  SolverOptions so;
+  so.threads = 1;
+  SolveResult a = cbc->solve(only_x, so), b = cbc->solve(closed, so);
+  REQUIRE(has_solution(a.status));
+  REQUIRE(has_solution(b.status));
+  CHECK(a.objective == Approx(b.objective).margin(1e-6));
+}
+
 TEST_CASE("planner a short task claims part of a stock a relay takes on",
           "[planner]") {
   const Scenario sc = relay_setup().build();

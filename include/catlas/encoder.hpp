@@ -143,9 +143,12 @@ std::vector<double> assignment_from_plan(const Scenario& scenario,
                                          const struct Plan& plan);
 
 /// Fixes, in `model` (a copy of `encoding.model`), every robot flow
-/// x[e,g,k] at its value in `values`, and every resource flow r[e,h,k] whose
+/// x[e,g,k] at its value in `values`; every resource flow r[e,h,k] whose
 /// capacity row then allows nothing (no robot of a class that can carry h
-/// on e at k) at 0: exact, and the solver no longer sees the columns.
+/// on e at k) at 0; and every stock s[q,h,k] of a (q,h) that no open flow
+/// reaches or leaves and that no claim's region contains at B[h,q] (the
+/// balance rows then say s[q,h,k] = s[q,h,k−1]). Exact, and the solver no
+/// longer sees those columns.
 void fix_robot_flows(const Scenario& scenario, const Encoding& encoding,
                      const std::vector<double>& values, MilpModel& model);
 
