@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The paper's case study from a clean clone: installs the dependencies,
 # builds catlas (Release, build/) and runs the main job on
-# examples/planetary.json: ten iterations of the loop, an oracle round, the
+# examples/planetary.json: up to ten iterations of the loop, an oracle round, the
 # result in out/planetary-result.json, every round's files in
 # out/planetary-plans/ and the report in out/planetary-report/index.html.
 # Extra arguments are passed on to catlas run.
