@@ -67,20 +67,11 @@ double group_bound(const Scenario& sc, const Eigen::MatrixXd& stocks,
 std::optional<double> satisfaction_bound(const Scenario& sc,
                                          const Eigen::MatrixXd& stocks,
                                          MilpSolver& solver) {
-  std::vector<Formula> operands;
-  bool mean = true;
-  if (const auto* a = std::get_if<And>(&sc.formula->value)) {
-    operands = a->operands;
-  } else if (const auto* o = std::get_if<Or>(&sc.formula->value)) {
-    operands = o->operands;
-    mean = false;
-  } else {
-    operands = {sc.formula};
-  }
+  const std::vector<Formula> operands = top_level_operands(sc.formula);
+  const bool mean = !std::holds_alternative<Or>(sc.formula->value);
   std::vector<const Task*> group;
   for (const Formula& op : operands) {
-    const auto* ev = std::get_if<Eventually>(&op->value);
-    const Task* task = ev ? std::get_if<Task>(&ev->operand->value) : nullptr;
+    const Task* task = eventually_task(op);
     if (task && !task->resources.empty()) group.push_back(task);
   }
   if (group.empty()) return std::nullopt;

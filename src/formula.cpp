@@ -645,4 +645,17 @@ std::vector<const Task*> tasks(const Formula& f) {
   return out;
 }
 
+std::vector<Formula> top_level_operands(const Formula& f) {
+  if (const auto* a = std::get_if<And>(&f->value)) return a->operands;
+  if (const auto* o = std::get_if<Or>(&f->value)) return o->operands;
+  return {f};
+}
+
+const Task* eventually_task(const Formula& f, Interval* window) {
+  const auto* ev = std::get_if<Eventually>(&f->value);
+  const Task* task = ev ? std::get_if<Task>(&ev->operand->value) : nullptr;
+  if (task && window) *window = ev->interval;
+  return task;
+}
+
 }  // namespace catlas

@@ -23,19 +23,9 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 /// another shape.
 std::map<int, Interval> eventually_windows(const Formula& f) {
   std::map<int, Interval> out;
-  std::vector<Formula> operands;
-  if (const auto* a = std::get_if<And>(&f->value)) {
-    operands = a->operands;
-  } else if (const auto* o = std::get_if<Or>(&f->value)) {
-    operands = o->operands;
-  } else {
-    operands = {f};
-  }
-  for (const Formula& op : operands) {
-    const auto* ev = std::get_if<Eventually>(&op->value);
-    if (!ev) continue;
-    if (const auto* task = std::get_if<Task>(&ev->operand->value))
-      out[task->id] = ev->interval;
+  for (const Formula& op : top_level_operands(f)) {
+    Interval window;
+    if (const Task* task = eventually_task(op, &window)) out[task->id] = window;
   }
   return out;
 }
@@ -67,7 +57,9 @@ std::vector<std::map<int, int>> staggered_starts(
     for (const Claim& c : plan.claims)
       if (c.task == s) credit = std::max(credit, c.credit);
     if (credit >= 1 - 1e-6) continue;
-    const auto states_s = sc.env.states_with_label(task_s.label);
+    std::vector<ShortestPathTree> from_s;
+    for (int qs : sc.env.states_with_label(task_s.label))
+      from_s.push_back(shortest_path_tree(sc.env, {qs}));
     for (const auto& [b, window_b] : windows) {
       if (b == s) continue;
       bool shared = false;
@@ -75,8 +67,7 @@ std::vector<std::map<int, int>> staggered_starts(
         shared = shared || (amount > 0 && requests(b, h));
       if (!shared) continue;
       int travel = 0;
-      for (int qs : states_s) {
-        ShortestPathTree tree = shortest_path_tree(sc.env, {qs});
+      for (const ShortestPathTree& tree : from_s) {
         for (int qb : sc.env.states_with_label(by_id.at(b)->label))
           travel = tree.time[qb] < 0 ? std::numeric_limits<int>::max() / 2
                                      : std::max(travel, tree.time[qb]);

@@ -138,6 +138,29 @@ TEST_CASE("case study formula parses into one And of three F tasks",
   CHECK(to_string(f) == kCaseStudy);
 }
 
+TEST_CASE("top-level operands and F tasks", "[formula]") {
+  // ∧ and ∨ chains give their operands; anything else is its own operand.
+  Formula conj = parse_formula(kCaseStudy);
+  CHECK(top_level_operands(conj).size() == 3);
+  Formula disj = parse_formula(
+      "F[0,3] T(1, a, {(x,1)}) || G[0,2] T(1, b, {(x,1)}) || "
+      "(F[0,1] T(1, a, {(x,1)}) && F[0,1] T(1, b, {(x,1)}))");
+  const auto ops = top_level_operands(disj);
+  REQUIRE(ops.size() == 3);
+  Formula single = parse_formula("F[2,5] T(1, a, {(x,1)})");
+  REQUIRE(top_level_operands(single).size() == 1);
+  CHECK(top_level_operands(single)[0] == single);
+  // F T gives its task and window; G T and a group give none.
+  Interval window;
+  const Task* task = eventually_task(ops[0], &window);
+  REQUIRE(task);
+  CHECK(task->label == "a");
+  CHECK(window == Interval{0, 3});
+  CHECK(eventually_task(single) != nullptr);
+  CHECK(eventually_task(ops[1]) == nullptr);
+  CHECK(eventually_task(ops[2]) == nullptr);
+}
+
 TEST_CASE("scalability formulas parse with zero counts", "[formula]") {
   // N = 5, M = 1: ceil(1/2) = 1, floor(1/2) = 0, interval [0, 15].
   Formula small = parse_formula(

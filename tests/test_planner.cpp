@@ -1167,6 +1167,47 @@ std::vector<std::string> states_of(const RobotPlan& rp) {
   return at;
 }
 
+// enc's model with the robot flows of the first delivery-routes plan for
+// `starts` fixed: by hand (only x) and by fix_robot_flows (closed).
+struct FixedFlows {
+  std::vector<double> values;
+  MilpModel only_x, closed;
+};
+FixedFlows fixed_flows(const Scenario& sc, const Encoding& enc,
+                       const std::map<int, int>& starts) {
+  auto plans = delivery_routes(sc, sc.truth, starts);
+  REQUIRE_FALSE(plans.empty());
+  FixedFlows out{assignment_from_plan(sc, enc, plans[0]), enc.model, enc.model};
+  REQUIRE_FALSE(out.values.empty());
+  for (int v : enc.x)
+    if (v >= 0) out.only_x.set_bounds(v, out.values[v], out.values[v]);
+  fix_robot_flows(sc, enc, out.values, out.closed);
+  return out;
+}
+
+// A round of the case study's scenario (or `scenario` in `dir`), replayed
+// from the stocks and uncertainty map saved in `dir` (tests/data/...).
+PlanningResult replay_round(const std::string& dir_name,
+                            const std::string& scenario, double alpha,
+                            double time_limit_s) {
+  const std::string dir =
+      std::string(CATLAS_SOURCE_DIR) + "/tests/data/" + dir_name + "/";
+  const Scenario sc =
+      load_scenario(scenario.empty() ? std::string(CATLAS_SOURCE_DIR) +
+                                           "/examples/planetary.json"
+                                     : dir + scenario);
+  PlannerOptions o;
+  o.encoder.alpha = alpha;
+  o.encoder.exploration_weight = 0.001;
+  o.solver.threads = 1;
+  o.solver.time_limit_s = time_limit_s;
+  o.solver.mip_gap = 0.001;
+  PlanningResult r;
+  REQUIRE_NOTHROW(r = plan_round(sc, load_stocks(sc, dir + "stocks.json"),
+                                 load_omega(sc, dir + "omega.json"), o));
+  return r;
+}
+
 }  // namespace
 
 TEST_CASE("planner delivery route lends a later task's load to a short task",
@@ -1194,14 +1235,7 @@ TEST_CASE("encoder fix_robot_flows closes the flows no robot carries",
   EncoderOptions eo;
   eo.alpha = 0;
   Encoding enc = encode(sc, sc.truth, uniform_omega(sc), eo);
-  auto plans = delivery_routes(sc, sc.truth, {{0, 3}, {1, 4}});
-  REQUIRE_FALSE(plans.empty());
-  std::vector<double> values = assignment_from_plan(sc, enc, plans[0]);
-  REQUIRE_FALSE(values.empty());
-  MilpModel only_x = enc.model, closed = enc.model;
-  for (int v : enc.x)
-    if (v >= 0) only_x.set_bounds(v, values[v], values[v]);
-  fix_robot_flows(sc, enc, values, closed);
+  const auto [values, only_x, closed] = fixed_flows(sc, enc, {{0, 3}, {1, 4}});
   int zeroed = 0;
   for (const auto& f : enc.flows) {
     const Variable& v = closed.variable(f.var);
@@ -1237,14 +1271,8 @@ TEST_CASE("encoder fix_robot_flows fixes the stocks nothing can move",
   eo.alpha = 0;
   eo.allowed_starts = {{0, {30}}, {1, {30}}, {2, {30}}};
   Encoding enc = encode(sc, sc.truth, uniform_omega(sc), eo);
-  auto plans = delivery_routes(sc, sc.truth, {{0, 30}, {1, 30}, {2, 30}});
-  REQUIRE_FALSE(plans.empty());
-  std::vector<double> values = assignment_from_plan(sc, enc, plans[0]);
-  REQUIRE_FALSE(values.empty());
-  MilpModel only_x = enc.model, closed = enc.model;
-  for (int v : enc.x)
-    if (v >= 0) only_x.set_bounds(v, values[v], values[v]);
-  fix_robot_flows(sc, enc, values, closed);
+  const auto [values, only_x, closed] =
+      fixed_flows(sc, enc, {{0, 30}, {1, 30}, {2, 30}});
   int fixed = 0, open = 0;
   for (int q = 0; q < sc.env.num_states(); ++q)
     for (int h = 0; h < sc.num_resources(); ++h)
@@ -1299,19 +1327,7 @@ TEST_CASE("planner case-study round short of h2 is proven optimal by a relay",
   // the best is 0.889 (one task without its h2 predicate); yellow claimed
   // at 20 while a robot bound for red or green lends it its load reaches the
   // resource bound 0.9656, so the start is optimal without a search.
-  const std::string dir =
-      std::string(CATLAS_SOURCE_DIR) + "/tests/data/relay-round/";
-  const Scenario sc = load_scenario(std::string(CATLAS_SOURCE_DIR) +
-                                    "/examples/planetary.json");
-  PlannerOptions o;
-  o.encoder.alpha = 0.64;
-  o.encoder.exploration_weight = 0.001;
-  o.solver.threads = 1;
-  o.solver.time_limit_s = 10;
-  o.solver.mip_gap = 0.001;
-  PlanningResult r;
-  REQUIRE_NOTHROW(r = plan_round(sc, load_stocks(sc, dir + "stocks.json"),
-                                 load_omega(sc, dir + "omega.json"), o));
+  const PlanningResult r = replay_round("relay-round", "", 0.64, 10);
   REQUIRE(r.solve.status == SolveStatus::kOptimal);
   CHECK(r.plan.statistics.at("proven_by_start").get<bool>());
   CHECK(r.satisfaction_bound < 0.966);
@@ -1412,18 +1428,8 @@ TEST_CASE("planner never hands on a solution CBC's preprocessing broke",
   // takes ("Postprocessed model is infeasible - possible tolerance issue").
   // The solver wrapper checks every solution and solves such a model again
   // without preprocessing.
-  const std::string dir =
-      std::string(CATLAS_SOURCE_DIR) + "/tests/data/preprocess-trap/";
-  const Scenario sc = load_scenario(dir + "scenario.json");
-  PlannerOptions o;
-  o.encoder.alpha = 0.8;
-  o.encoder.exploration_weight = 0.001;
-  o.solver.threads = 1;
-  o.solver.time_limit_s = 60;
-  o.solver.mip_gap = 0.001;
-  PlanningResult r;
-  REQUIRE_NOTHROW(r = plan_round(sc, load_stocks(sc, dir + "stocks.json"),
-                                 load_omega(sc, dir + "omega.json"), o));
+  const PlanningResult r =
+      replay_round("preprocess-trap", "scenario.json", 0.8, 60);
   REQUIRE(has_solution(r.solve.status));
   CHECK(r.check.feasible);
   CHECK(r.satisfaction == Approx(r.milp_satisfaction).margin(1e-6));

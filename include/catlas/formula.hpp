@@ -133,4 +133,12 @@ int bound(const Formula& f);
 /// All tasks in id order.
 std::vector<const Task*> tasks(const Formula& f);
 
+/// The operands of a top-level ∧ or ∨ (one node with all of them, section
+/// 6), or {f} for any other formula.
+std::vector<Formula> top_level_operands(const Formula& f);
+
+/// The task of an operand of the form F[a,b] T (its window in `window` if
+/// given), or nullptr.
+const Task* eventually_task(const Formula& f, Interval* window = nullptr);
+
 }  // namespace catlas
