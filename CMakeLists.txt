@@ -36,13 +36,16 @@ if(CATLAS_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# The library: every src/*.cpp.
-file(GLOB catlas_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
+# The library: every src/<stage>/*.cpp (docs/architecture.md). Headers in
+# src/ are private: the library and its tests include them, nothing installs
+# them.
+file(GLOB_RECURSE catlas_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
 add_library(catlas ${catlas_sources})
 add_library(catlas::catlas ALIAS catlas)
 target_include_directories(catlas PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_features(catlas PUBLIC cxx_std_17)
 target_compile_options(catlas PRIVATE ${catlas_warnings})
 target_link_libraries(catlas

@@ -10,9 +10,15 @@ if(CATLAS_SANITIZE)
     "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
 endif()
 
-# Unit tests: one binary from every tests/*.cpp, one ctest case per Catch2 test.
-file(GLOB catlas_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+# Unit tests: one binary from tests/main.cpp and every tests/<stage>/*.cpp
+# (the folders mirror src/), one ctest case per Catch2 test. The tests may
+# include the library's private headers (src/).
+file(GLOB catlas_test_sources CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/*/test_*.cpp)
 add_executable(catlas_tests ${catlas_test_sources})
+target_include_directories(catlas_tests PRIVATE
+  ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(catlas_tests PRIVATE ${catlas_warnings})
 target_link_libraries(catlas_tests PRIVATE catlas::catlas Catch2::Catch2)
 target_compile_definitions(catlas_tests PRIVATE
@@ -59,6 +65,11 @@ endforeach()
 add_test(NAME format
   COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-format.sh)
 set_tests_properties(format PROPERTIES LABELS format SKIP_RETURN_CODE 77)
+
+# The layering of docs/architecture.md: no stage includes a higher one.
+add_test(NAME architecture
+  COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-architecture.sh)
+set_tests_properties(architecture PROPERTIES LABELS format)
 
 # Install the build into a temporary prefix and build tests/install/ against
 # it. Not in a sanitizer build: the consumer would need the sanitizer flags.

@@ -1,6 +1,6 @@
 // The planner's belief about the resources: one scalar Kalman filter per
 // (resource, state) and the uncertainty map Ω derived from its variances
-// (formulation.md sections 10 and 11).
+// (docs/formulation.md sections 10 and 11).
 #pragma once
 
 #include <Eigen/Core>

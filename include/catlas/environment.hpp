@@ -1,4 +1,5 @@
-// The transition system Env = (Q, E, W, AP, L) of formulation.md section 1.
+// The transition system Env = (Q, E, W, AP, L) of docs/formulation.md
+// section 1.
 #pragma once
 
 #include <optional>
@@ -142,7 +143,7 @@ ShortestPathTree shortest_path_tree(const Environment& env,
                                     const std::vector<int>& sources);
 
 /// Hop distance ignoring direction and weights (a sensor sees across an edge
-/// both ways, formulation.md section 7), from `source`, up to `max_hops`;
+/// both ways, docs/formulation.md section 7), from `source`, up to `max_hops`;
 /// returns the states within `max_hops` (source included), ascending.
 std::vector<int> states_within_hops(const Environment& env, int source,
                                     int max_hops);

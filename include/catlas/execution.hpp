@@ -1,6 +1,6 @@
 // Executing a plan against the ground truth, and what the robots observe
-// while doing so (formulation.md sections 9 and 10). Only this stage and the
-// scoring monitor ever look at scenario.truth.
+// while doing so (docs/formulation.md sections 9 and 10). Only this stage and
+// the scoring monitor ever look at scenario.truth.
 #pragma once
 
 #include <random>
@@ -63,8 +63,8 @@ Execution execute_plan(const Scenario& scenario, const Plan& plan);
 /// the class's sensor radius ρ_g (hops ignoring edge direction,
 /// states_within_hops) of some state one of its robots occupies at some
 /// k = 0..K (timeline entries on an edge occupy no state), ascending. Note
-/// that the planner's J_exp counts only k < K (formulation.md section 7), so
-/// this set contains the one the planner aimed at. Throws InternalError for
+/// that the planner's J_exp counts only k < K (docs/formulation.md section 7),
+/// so this set contains the one the planner aimed at. Throws InternalError for
 /// an unknown state or robot class in the plan.
 std::vector<int> observed_states(const Scenario& scenario, const Plan& plan,
                                  int cls);

@@ -1,5 +1,5 @@
 // The CaTL language: an immutable std::variant AST, its parser, printer and
-// horizon (formulation.md sections 1, 2 and 6).
+// horizon (docs/formulation.md sections 1, 2 and 6).
 #pragma once
 
 #include <memory>
@@ -67,7 +67,7 @@ struct Always {
   Formula operand;
   bool operator==(const Always& o) const;
 };
-/// ψ1 U[a,b] ψ2 (partial value: see formulation.md section 6).
+/// ψ1 U[a,b] ψ2 (partial value: see docs/formulation.md section 6).
 struct Until {
   Interval interval;
   Formula left;
@@ -127,7 +127,7 @@ Formula parse_formula(std::string_view text,
 /// Parenthesises every nested binary/n-ary operand; amounts printed exactly.
 std::string to_string(const Formula& f);
 
-/// Horizon bound(φ) of formulation.md section 2.
+/// Horizon bound(φ) of docs/formulation.md section 2.
 int bound(const Formula& f);
 
 /// All tasks in id order.

@@ -1,5 +1,5 @@
-// The iterative loop of the paper's Algorithm 1 (formulation.md section 11):
-// plan on the belief, execute, observe, update the belief, decay α.
+// The iterative loop of the paper's Algorithm 1 (docs/formulation.md section
+// 11): plan on the belief, execute, observe, update the belief, decay α.
 #pragma once
 
 #include <functional>
@@ -29,7 +29,7 @@ struct ExecutionOutcome {
 using Executor =
     std::function<ExecutionOutcome(const Plan& plan, int iteration)>;
 
-/// The simulator of formulation.md sections 9-10 as an Executor: executes
+/// The simulator of docs/formulation.md sections 9-10 as an Executor: executes
 /// against scenario.truth and draws observations from `rng` (which must
 /// outlive the executor).
 Executor simulator_executor(const Scenario& scenario, std::mt19937_64& rng);

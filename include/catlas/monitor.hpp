@@ -1,5 +1,5 @@
 // The independent CaTL monitor: checks a plan's feasibility and computes the
-// partial satisfaction J_sat it achieves (formulation.md sections 4-6). It
+// partial satisfaction J_sat it achieves (docs/formulation.md sections 4-6). It
 // shares no code with the MILP encoder: it is the referee.
 #pragma once
 

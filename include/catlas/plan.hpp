@@ -44,7 +44,7 @@ struct RobotPlan {
 };
 
 /// The credit a plan claims for the instance of task `task` started at `t`
-/// (formulation.md section 4, "Claims").
+/// (docs/formulation.md section 4, "Claims").
 struct Claim {
   int task = 0;
   int t = 0;

@@ -5,14 +5,26 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <unordered_map>
+#include <vector>
 
-#include "catlas/encoder.hpp"
 #include "catlas/monitor.hpp"
 #include "catlas/plan.hpp"
 #include "catlas/scenario.hpp"
 #include "catlas/solver.hpp"
+#include "catlas/stocks.hpp"
 
 namespace catlas {
+
+/// Weights and switches of the encoding.
+struct EncoderOptions {
+  double alpha = 1.0;  ///< α, the exploration weight of this round
+  double exploration_weight = 1.0;  ///< w: objective J_sat + w·α·J_exp
+  double travel_penalty = 0.0;  ///< λ: − λ·Σ W(e)·x over moving edges
+  /// Restrict each listed task instance: task id -> the only start times
+  /// allowed (others are fixed to 0). Empty: no restriction.
+  std::unordered_map<int, std::vector<int>> allowed_starts;
+};
 
 /// How to plan one round.
 struct PlannerOptions {
@@ -71,31 +83,5 @@ PlanningResult plan_round(const Scenario& scenario,
                           const Eigen::MatrixXd& stocks,
                           const Eigen::VectorXd& omega,
                           const PlannerOptions& options);
-
-/// Stocks from JSON `{"h1": {"q9": 10, ...}, ...}` (the scenario's `truth`
-/// format; missing entries are 0). Throws InputError ("stocks.*") with the
-/// JSON path on unknown names, non-numbers, negative or (for indivisible
-/// resources) fractional amounts.
-Eigen::MatrixXd stocks_from_json(const Scenario& scenario,
-                                 const nlohmann::json& j,
-                                 const std::string& file);
-/// Reads a stocks file (see stocks_from_json).
-Eigen::MatrixXd load_stocks(const Scenario& scenario, const std::string& path);
-/// Reads an uncertainty map `{"q1": 0.2, ...}` (missing states 0), normalised
-/// to sum 1. Throws InputError ("omega.*") on unknown states, negative
-/// weights or an all-zero map.
-Eigen::VectorXd load_omega(const Scenario& scenario, const std::string& path);
-
-/// Stocks as JSON in the format stocks_from_json reads (zero entries left out;
-/// amounts printed to full precision, so they read back exactly).
-nlohmann::json stocks_to_json(const Scenario& scenario,
-                              const Eigen::MatrixXd& stocks);
-/// An uncertainty map as JSON `{state: weight}` (zero weights left out), the
-/// format load_omega reads.
-nlohmann::json omega_to_json(const Scenario& scenario,
-                             const Eigen::VectorXd& omega);
-
-/// Uniform Ω = 1/|Q|.
-Eigen::VectorXd uniform_omega(const Scenario& scenario);
 
 }  // namespace catlas

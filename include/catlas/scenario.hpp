@@ -58,14 +58,14 @@ struct Robot {
 };
 
 /// Prior of the per-(state, resource) Kalman filters and the weights α_h of
-/// the uncertainty map (formulation.md section 10).
+/// the uncertainty map (docs/formulation.md section 10).
 struct BeliefSettings {
   double prior_mean = 0.0;
   double prior_variance = 3.0;
   std::vector<double> weights;  ///< α_h by resource index, default 1
 };
 
-/// The iterative loop (formulation.md section 11).
+/// The iterative loop (docs/formulation.md section 11).
 struct LoopSettings {
   double alpha = 1.0;  ///< α0
   double decay = 0.8;  ///< α *= decay after every iteration

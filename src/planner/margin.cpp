@@ -5,9 +5,9 @@
 #include <cmath>
 #include <set>
 
-#include "catlas/decoder.hpp"
-#include "catlas/heuristic.hpp"
 #include "catlas/monitor.hpp"
+#include "planner/decoder.hpp"
+#include "planner/heuristic.hpp"
 
 namespace catlas {
 namespace {

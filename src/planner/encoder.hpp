@@ -1,4 +1,4 @@
-// CaTL + resources to a MILP (formulation.md sections 3-8): the encoder.
+// CaTL + resources to a MILP (docs/formulation.md sections 3-8): the encoder.
 #pragma once
 
 #include <Eigen/Core>
@@ -8,19 +8,10 @@
 #include <vector>
 
 #include "catlas/milp.hpp"
+#include "catlas/planner.hpp"
 #include "catlas/scenario.hpp"
 
 namespace catlas {
-
-/// Weights and switches of the encoding.
-struct EncoderOptions {
-  double alpha = 1.0;  ///< α, the exploration weight of this round
-  double exploration_weight = 1.0;  ///< w: objective J_sat + w·α·J_exp
-  double travel_penalty = 0.0;  ///< λ: − λ·Σ W(e)·x over moving edges
-  /// Restrict each listed task instance: task id -> the only start times
-  /// allowed (others are fixed to 0). Empty: no restriction.
-  std::unordered_map<int, std::vector<int>> allowed_starts;
-};
 
 /// A value in [0,1] of the encoding: a constant, or a column of the model.
 struct Value {
@@ -114,7 +105,7 @@ struct Encoding {
 /// s[q,h,t] ≥ rs(h)·ζ[π,h,t] ∀q ∈ L⁻¹(π).
 /// Operators: z_∧ ≤ mean(z_i); z_∨ ≤ Σ u_i, u_i ≤ z_i, u_i ≤ β_i, Σ β_i ≤ 1
 /// (β binary); F = ∨ over the window, G = ∧ over the window, U per
-/// formulation.md section 6; task z_T(t) ≤ mean(capability child, ζ_h).
+/// docs/formulation.md section 6; task z_T(t) ≤ mean(capability child, ζ_h).
 /// Exploration: y[q] ≤ Σ_g Σ_{hops(q',q) ≤ ρ_g} Σ_{k<K} n[q',g,k], y ∈ [0,1].
 /// Objective: max z_φ(0) + w·α·Σ_q Ω(q)·y[q] − λ·Σ W(e)·x[e,g,k].
 Encoding encode(const Scenario& scenario, const Eigen::MatrixXd& stocks,

@@ -1,14 +1,14 @@
-// Constructive plans used as MIP starts (formulation.md section 13).
+// Constructive plans used as MIP starts (docs/formulation.md section 13).
 #pragma once
 
 #include <Eigen/Core>
 #include <map>
 #include <vector>
 
-#include "catlas/encoder.hpp"
 #include "catlas/plan.hpp"
 #include "catlas/scenario.hpp"
 #include "catlas/solver.hpp"
+#include "planner/encoder.hpp"
 
 namespace catlas {
 

@@ -7,8 +7,8 @@
 #include <map>
 #include <optional>
 
-#include "catlas/decoder.hpp"
-#include "catlas/heuristic.hpp"
+#include "planner/decoder.hpp"
+#include "planner/heuristic.hpp"
 
 namespace catlas {
 namespace {
@@ -165,11 +165,6 @@ Plan heuristic_plan(const Scenario& sc, const Eigen::MatrixXd& stocks,
 }
 
 }  // namespace
-
-Eigen::VectorXd uniform_omega(const Scenario& scenario) {
-  const int Q = scenario.env.num_states();
-  return Eigen::VectorXd::Constant(Q, Q > 0 ? 1.0 / Q : 0.0);
-}
 
 PlanningResult plan_round(const Scenario& sc, const Eigen::MatrixXd& stocks,
                           const Eigen::VectorXd& omega,

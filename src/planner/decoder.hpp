@@ -1,12 +1,12 @@
-// Class-level MILP solution to one trajectory per robot (formulation.md
+// Class-level MILP solution to one trajectory per robot (docs/formulation.md
 // section 12).
 #pragma once
 
 #include <vector>
 
-#include "catlas/encoder.hpp"
 #include "catlas/plan.hpp"
 #include "catlas/scenario.hpp"
+#include "planner/encoder.hpp"
 
 namespace catlas {
 

@@ -9,11 +9,11 @@
 #include <vector>
 
 #include "catlas/belief.hpp"
-#include "catlas/heuristic.hpp"
 #include "catlas/io.hpp"
 #include "catlas/loop.hpp"
 #include "catlas/render.hpp"
 #include "catlas/scenario.hpp"
+#include "planner/heuristic.hpp"
 #include "temp_dir.hpp"
 
 using namespace catlas;

@@ -1,4 +1,4 @@
-// The independent monitor (formulation.md sections 3-6). It reads only the
+// The independent monitor (docs/formulation.md sections 3-6). It reads only the
 // scenario, the environment and the formula AST, never the MILP encoder.
 #include "catlas/monitor.hpp"
 
@@ -346,7 +346,7 @@ struct Signals {
       if (s(h, q) < required - slack(required)) return false;
     return true;
   }
-  /// Mean of the 1 + |rs| children of the task at t (formulation.md 6).
+  /// Mean of the 1 + |rs| children of the task at t (docs/formulation.md 6).
   double task_predicates(const TaskInfo& info, int t) const {
     double capability = 1;
     if (!info.caps.empty()) {
@@ -523,7 +523,7 @@ Replay replay(const Scenario& sc, const Plan& plan,
 }
 
 // ---------------------------------------------------------------------------
-// Partial satisfaction (formulation.md section 6)
+// Partial satisfaction (docs/formulation.md section 6)
 
 class Evaluator {
  public:

@@ -68,8 +68,8 @@ Occupancy occupancy(const Scenario& scenario, const Plan& plan) {
   return counts;
 }
 
-/// The value of a task's predicates at start time t (formulation.md section
-/// 6): the mean of its capability child and its resource children.
+/// The value of a task's predicates at start time t (docs/formulation.md
+/// section 6): the mean of its capability child and its resource children.
 double task_value(const Scenario& scenario, const Task& task,
                   const std::vector<int>& region, int t,
                   const Occupancy& counts, const Eigen::MatrixXd& stock) {

@@ -13,16 +13,16 @@
 #include <variant>
 #include <vector>
 
-#include "catlas/decoder.hpp"
-#include "catlas/encoder.hpp"
 #include "catlas/execution.hpp"
 #include "catlas/formula.hpp"
-#include "catlas/heuristic.hpp"
 #include "catlas/monitor.hpp"
 #include "catlas/plan.hpp"
 #include "catlas/planner.hpp"
 #include "catlas/scenario.hpp"
 #include "catlas/solver.hpp"
+#include "planner/decoder.hpp"
+#include "planner/encoder.hpp"
+#include "planner/heuristic.hpp"
 
 using namespace catlas;
 
@@ -115,7 +115,7 @@ std::vector<Trajectory> trajectories(const Scenario& sc, int start) {
   return out;
 }
 
-// Start times at which the formula evaluates each task (formulation.md
+// Start times at which the formula evaluates each task (docs/formulation.md
 // section 6), by task id.
 void instance_times(const Formula& f, int t,
                     std::map<int, std::set<int>>& out) {
@@ -141,7 +141,7 @@ void instance_times(const Formula& f, int t,
 }
 
 // Σ Ω(q) over the states within ρ_g hops of a state a class-g robot occupies
-// at some k < K (formulation.md section 7).
+// at some k < K (docs/formulation.md section 7).
 double observed_uncertainty(const Scenario& sc, const Plan& plan,
                             const Eigen::VectorXd& omega) {
   std::vector<char> seen(sc.env.num_states(), 0);
@@ -606,7 +606,7 @@ TEST_CASE("planner weights above one on the way of a carry", "[planner]") {
 
 TEST_CASE("planner uniform capacity 2.5 takes two boxes and half a fuel",
           "[planner]") {
-  // formulation.md section 4: Σ_h r ≤ κ·x. Whole boxes only need
+  // docs/formulation.md section 4: Σ_h r ≤ κ·x. Whole boxes only need
   // Σ_{indivisible} r ≤ floor(κ)·x; flooring κ for every resource as soon as
   // one is indivisible (effective_capacity) loses this plan.
   const char* resources = R"([{"name": "box", "divisible": false},

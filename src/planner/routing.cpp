@@ -1,11 +1,11 @@
 // Delivery routes for tasks with fixed start times: the constructive part of
-// the planner's heuristic (formulation.md section 13, "a greedy plan").
+// the planner's heuristic (docs/formulation.md section 13, "a greedy plan").
 #include <algorithm>
 #include <cmath>
 #include <map>
 #include <numeric>
 
-#include "catlas/heuristic.hpp"
+#include "planner/heuristic.hpp"
 
 namespace catlas {
 namespace {

@@ -1,8 +1,9 @@
 // Stocks and uncertainty maps given by the user.
+#include "catlas/stocks.hpp"
+
 #include <cmath>
 
 #include "catlas/io.hpp"
-#include "catlas/planner.hpp"
 
 namespace catlas {
 namespace {
@@ -112,6 +113,11 @@ nlohmann::json omega_to_json(const Scenario& sc, const Eigen::VectorXd& omega) {
   for (int q = 0; q < sc.env.num_states(); ++q)
     if (omega(q) != 0) out[sc.env.state(q).id] = omega(q);
   return out;
+}
+
+Eigen::VectorXd uniform_omega(const Scenario& scenario) {
+  const int Q = scenario.env.num_states();
+  return Eigen::VectorXd::Constant(Q, Q > 0 ? 1.0 / Q : 0.0);
 }
 
 }  // namespace catlas

@@ -1,12 +1,12 @@
-#include "catlas/heuristic.hpp"
+#include "planner/heuristic.hpp"
 
 #include <algorithm>
 #include <functional>
 #include <limits>
 #include <queue>
 
-#include "catlas/decoder.hpp"
 #include "catlas/monitor.hpp"
+#include "planner/decoder.hpp"
 
 namespace catlas {
 namespace {

@@ -1,4 +1,4 @@
-#include "catlas/decoder.hpp"
+#include "planner/decoder.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,6 +1,6 @@
-// The MILP encoder of formulation.md sections 3-8. See encoder.hpp for the
+// The MILP encoder of docs/formulation.md sections 3-8. See encoder.hpp for the
 // math of every constraint family.
-#include "catlas/encoder.hpp"
+#include "planner/encoder.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -4,8 +4,8 @@
 #include <map>
 #include <tuple>
 
-#include "catlas/encoder.hpp"
 #include "catlas/plan.hpp"
+#include "planner/encoder.hpp"
 
 namespace catlas {
 namespace {

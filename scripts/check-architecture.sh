@@ -1,0 +1,99 @@
+#!/usr/bin/env bash
+# Checks the layering of docs/architecture.md on every #include "..." line of
+# include/, src/, apps/ and tests/: a file may include headers of its own
+# stage and of the stages below it, never of a stage above. Exits 0 when the
+# layering holds, 1 listing each offending line (file:line: A includes B).
+#
+# A file's stage: include/catlas/NAME.hpp by the table below; src/STAGE/...
+# by its folder; apps/ and tests/ sit above every stage (a stage's tests may
+# use a higher stage to check it, e.g. the planner's plans executed by the
+# simulator).
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+
+# The stages, lowest first. A stage may include the ones listed after it.
+declare -A allowed=(
+  [io]=""
+  [spec]="io"
+  [world]="io spec"
+  [milp]="io"
+  [plan]="io spec world"
+  [check]="io spec world plan"
+  [planner]="io spec world plan check milp"
+  [loop]="io spec world plan check milp planner"
+  [report]="io spec world plan check milp planner loop"
+  [sweep]="io spec world plan check milp planner loop report"
+  [apps]="io spec world plan check milp planner loop report sweep"
+  [tests]="io spec world plan check milp planner loop report sweep"
+)
+# The stage of each public header.
+declare -A public=(
+  [error]=io [io]=io
+  [formula]=spec
+  [environment]=world [lomap]=world [scenario]=world [stocks]=world
+  [milp]=milp [solver]=milp
+  [plan]=plan
+  [monitor]=check
+  [planner]=planner
+  [belief]=loop [execution]=loop [loop]=loop
+  [render]=report
+  [sweep]=sweep
+)
+
+stage_of_file() {  # prints the stage of a source file, or nothing
+  local f=$1 name
+  case ${f} in
+    include/catlas/*.hpp)
+      name=$(basename "${f}" .hpp)
+      echo "${public[${name}]:-unknown:${f}}" ;;
+    src/*/*) cut -d/ -f2 <<<"${f}" ;;
+    tests/*) echo tests ;;
+    apps/*) echo apps ;;
+  esac
+}
+
+stage_of_include() {  # prints the stage of an included header
+  local h=$1 name
+  case ${h} in
+    catlas/*.hpp)
+      name=$(basename "${h}" .hpp)
+      echo "${public[${name}]:-unknown:${h}}" ;;
+    */*) cut -d/ -f1 <<<"${h}" ;;
+    *) echo local ;;  # same folder (e.g. tests' temp_dir.hpp)
+  esac
+}
+
+status=0
+checked=0
+while IFS= read -r file; do
+  from=$(stage_of_file "${file}")
+  [[ -z ${from} ]] && continue
+  case ${file} in tests/cli/* | tests/install/* | tests/fuzz/*) continue ;; esac
+  if [[ ${from} == unknown:* ]]; then
+    echo "architecture: ${file}: public header without a stage (add it to scripts/check-architecture.sh)"
+    status=1
+    continue
+  fi
+  if [[ -z ${allowed[${from}]+x} ]]; then
+    echo "architecture: ${file}: folder '${from}' is not a stage of docs/architecture.md"
+    status=1
+    continue
+  fi
+  while IFS=: read -r line header; do
+    to=$(stage_of_include "${header}")
+    [[ ${to} == local || ${to} == "${from}" ]] && continue
+    checked=$((checked + 1))
+    if [[ ${to} == unknown:* ]]; then
+      echo "architecture: ${file}:${line}: includes ${header}, a header without a stage"
+      status=1
+    elif [[ " ${allowed[${from}]} " != *" ${to} "* ]]; then
+      echo "architecture: ${file}:${line}: ${from} includes ${header} (${to}), a higher stage"
+      status=1
+    fi
+  done < <(grep -n '^#include "' "${file}" | sed -E 's/^([0-9]+):#include "([^"]+)".*/\1:\2/')
+done < <(find include src apps tests -type f \( -name '*.cpp' -o -name '*.hpp' \) | LC_ALL=C sort)
+
+if ((status == 0)); then
+  echo "architecture: ${checked} cross-stage includes, all downward"
+fi
+exit "${status}"
