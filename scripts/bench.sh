@@ -9,6 +9,10 @@
 #   3. with SCALE=1, past the paper: oracle rounds of generated grids up to
 #      30x30 with 90 robots.
 # Usage: bash scripts/bench.sh [TIME_LIMIT]   (default 60 s per round)
+# BASELINE=PATH runs every round also with the catlas binary at PATH (e.g. a
+# build of an earlier commit), one line each, next to this build's
+# ("binary" column: this / base), so that before/after figures come from one
+# run on the same machine state.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 limit=${1:-60}
@@ -18,23 +22,34 @@ cmake --build build -j"$(nproc)" --target catlas_cli > /dev/null
 work=$(mktemp -d)
 trap 'rm -rf "${work}"' EXIT
 
+binaries=("this|build/catlas")
+if [[ -n ${BASELINE:-} ]]; then
+  [[ -x ${BASELINE} ]] || { echo "bench: BASELINE=${BASELINE} is not an executable" >&2; exit 2; }
+  binaries+=("base|${BASELINE}")
+fi
+
 header() {
-  printf '%-26s %-9s %-9s %-6s %-6s %-8s %-8s %-6s %-8s %-8s %-7s\n' \
-    case start status sat exp vars rows nodes build_s solve_s peak_MB
+  printf '%-26s %-6s %-9s %-9s %-6s %-6s %-8s %-8s %-6s %-8s %-8s %-7s\n' \
+    case binary start status sat exp vars rows nodes build_s solve_s peak_MB
 }
-# bench_round NAME START ARGS...: one `catlas plan`, one line of figures.
+# bench_round NAME START ARGS...: one `catlas plan` per binary, one line of
+# figures each.
 bench_round() {
-  local name=$1 start=$2 out
+  local name=$1 start=$2 out entry label bin
   shift 2
   local extra=()
   [[ $start == plain ]] && extra=(--no-heuristic)
-  out=$(/usr/bin/time -f 'peak_kb: %M' build/catlas plan "$@" "${extra[@]}" \
-          --threads 2 --time-limit "${limit}" -o "${work}/plan.json" 2>&1 || true)
-  get() { grep -m1 "^$1:" <<<"${out}" | awk '{print $2}'; }
-  printf '%-26s %-9s %-9s %-6s %-6s %-8s %-8s %-6s %-8s %-8s %-7s\n' \
-    "${name}" "${start}" "$(get status)" "$(get satisfaction)" "$(get exploration)" \
-    "$(get variables)" "$(get constraints)" "$(get nodes)" "$(get build_seconds)" \
-    "$(get solve_seconds)" "$(( $(get peak_kb) / 1024 ))"
+  for entry in "${binaries[@]}"; do
+    label=${entry%%|*}
+    bin=${entry#*|}
+    out=$(/usr/bin/time -f 'peak_kb: %M' "${bin}" plan "$@" "${extra[@]}" \
+            --threads 2 --time-limit "${limit}" -o "${work}/plan.json" 2>&1 || true)
+    get() { grep -m1 "^$1:" <<<"${out}" | awk '{print $2}'; }
+    printf '%-26s %-6s %-9s %-9s %-6s %-6s %-8s %-8s %-6s %-8s %-8s %-7s\n' \
+      "${name}" "${label}" "${start}" "$(get status)" "$(get satisfaction)" \
+      "$(get exploration)" "$(get variables)" "$(get constraints)" "$(get nodes)" \
+      "$(get build_seconds)" "$(get solve_seconds)" "$(( $(get peak_kb) / 1024 ))"
+  done
 }
 
 echo "== single rounds, with and without the constructive start"

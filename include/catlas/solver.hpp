@@ -25,6 +25,12 @@ inline bool has_solution(SolveStatus s) {
   return s == SolveStatus::kOptimal || s == SolveStatus::kFeasible;
 }
 
+/// Whether the solver may presolve (CBC: preprocess) the model.
+enum class Presolve {
+  kAuto,  ///< the solver's default
+  kOff,   ///< solve the model as given
+};
+
 struct SolverOptions {
   double time_limit_s = 60;  ///< wall-clock seconds
   double mip_gap = 1e-3;     ///< relative gap
@@ -32,9 +38,7 @@ struct SolverOptions {
   bool log = false;           ///< solver log to stderr
   bool deterministic = true;  ///< deterministic parallel mode when threads > 1
   std::vector<double> mip_start;  ///< full assignment or empty
-  /// Backend-specific settings passed through verbatim (CBC: driver
-  /// arguments such as "-preprocess", "off", placed before "-solve").
-  std::vector<std::string> extra_args;
+  Presolve presolve = Presolve::kAuto;
 };
 
 struct SolveResult {

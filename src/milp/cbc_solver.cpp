@@ -180,10 +180,19 @@ void scale_cost_columns(const MilpModel& model, CoinModel& coin) {
 
 int no_op_callback(CbcModel*, int) { return 0; }
 
+// The caller's options and the driver arguments the backend adds to them
+// (placed before "-solve"): the only place catlas names CBC's flags.
+struct CbcOptions : SolverOptions {
+  explicit CbcOptions(const SolverOptions& o) : SolverOptions(o) {
+    if (presolve == Presolve::kOff) driver_args = {"-preprocess", "off"};
+  }
+  std::vector<std::string> driver_args;
+};
+
 // Runs CBC on `coin`; the caller fills objective, bound and gap.
 SolveResult run_cbc(const MilpModel& model, const CoinModel& coin,
                     const std::vector<double>& start,
-                    const SolverOptions& options) {
+                    const CbcOptions& options) {
   const int n = model.num_variables();
   const int m = static_cast<int>(coin.row_lo.size());
   std::lock_guard<std::mutex> lock(solve_mutex());
@@ -236,7 +245,8 @@ SolveResult run_cbc(const MilpModel& model, const CoinModel& coin,
     args.push_back("-threads");
     args.push_back(std::to_string(threads));
   }
-  args.insert(args.end(), options.extra_args.begin(), options.extra_args.end());
+  args.insert(args.end(), options.driver_args.begin(),
+              options.driver_args.end());
   args.push_back("-solve");
   args.push_back("-quit");
   std::vector<const char*> argv;
@@ -282,16 +292,16 @@ class CbcSolver : public MilpSolver {
     auto begin = std::chrono::steady_clock::now();
     SolveResult result;
     try {
-      result = solve_without_fixed(model, options);
+      result = solve_without_fixed(model, CbcOptions(options));
       // CBC's preprocessing can return a "solution" that breaks rows of the
       // model (log: "Postprocessed model is infeasible - possible tolerance
       // issue"). Every solution is checked here; a broken one is solved
       // again without preprocessing, and never handed on.
       if (has_solution(result.status) &&
           model.max_violation(result.values) > kSolutionTolerance) {
-        SolverOptions again = options;
-        again.extra_args.push_back("-preprocess");
-        again.extra_args.push_back("off");
+        SolverOptions no_presolve = options;
+        no_presolve.presolve = Presolve::kOff;
+        const CbcOptions again(no_presolve);
         result = solve_without_fixed(model, again);
         if (has_solution(result.status) &&
             model.max_violation(result.values) > kSolutionTolerance) {
@@ -318,18 +328,18 @@ class CbcSolver : public MilpSolver {
 
  private:
   static SolveResult solve_model(const MilpModel& model,
-                                 const SolverOptions& options);
+                                 const CbcOptions& options);
   static SolveResult solve_from_start(const MilpModel& model,
-                                      const SolverOptions& options);
+                                      const CbcOptions& options);
   static SolveResult solve_without_fixed(const MilpModel& model,
-                                         const SolverOptions& options);
+                                         const CbcOptions& options);
 };
 
 // Columns whose bounds fix them (lb == ub) are substituted out before CBC
 // sees the model: CBC's preprocessing aborted the process (an assertion in
 // OsiClpSolverInterface::crunch) on planner models with many fixed columns.
 SolveResult CbcSolver::solve_without_fixed(const MilpModel& model,
-                                           const SolverOptions& options) {
+                                           const CbcOptions& options) {
   const int n = model.num_variables();
   std::vector<int> new_index(n, -1);
   bool any_fixed = false;
@@ -337,14 +347,14 @@ SolveResult CbcSolver::solve_without_fixed(const MilpModel& model,
     const Variable& v = model.variable(j);
     any_fixed = any_fixed || v.lb == v.ub;
   }
-  auto solve = [&](const MilpModel& m, const SolverOptions& o) {
+  auto solve = [&](const MilpModel& m, const CbcOptions& o) {
     return o.mip_start.empty() ? solve_model(m, o) : solve_from_start(m, o);
   };
   if (!any_fixed) return solve(model, options);
   MilpModel reduced;
   reduced.set_sense(model.sense());
   double offset = model.objective_offset();
-  SolverOptions o = options;
+  CbcOptions o = options;
   o.mip_start.clear();
   for (int j = 0; j < n; ++j) {
     const Variable& v = model.variable(j);
@@ -388,9 +398,9 @@ SolveResult CbcSolver::solve_without_fixed(const MilpModel& model,
 // within the gap, and if it stops at a limit without one the start is the
 // incumbent.
 SolveResult CbcSolver::solve_from_start(const MilpModel& model,
-                                        const SolverOptions& options) {
+                                        const CbcOptions& options) {
   const std::vector<double>& start = options.mip_start;
-  SolverOptions inner = options;
+  CbcOptions inner = options;
   inner.mip_start.clear();
   if (model.max_violation(start) > 1e-6) return solve_model(model, inner);
   const double sign = model.sense() == Sense::kMaximize ? -1.0 : 1.0;
@@ -404,9 +414,9 @@ SolveResult CbcSolver::solve_from_start(const MilpModel& model,
   // inside them, and on the case study's partial rounds they overran a 60 s
   // limit by 26 s (10 s: by 7.6 s) without improving on the start; without
   // them the overrun is 3-4 s (under 1 s) with the same result.
-  inner.extra_args.insert(inner.extra_args.begin(),
-                          {"-cutoff", arg(cutoff), "-feas", "off",
-                           "-preprocess", "off", "-cuts", "off"});
+  inner.driver_args.insert(inner.driver_args.begin(),
+                           {"-cutoff", arg(cutoff), "-feas", "off",
+                            "-preprocess", "off", "-cuts", "off"});
   SolveResult r = solve_model(model, inner);
   if (has_solution(r.status) && sign * r.objective < sign * s) return r;
   if (r.status == SolveStatus::kError || r.status == SolveStatus::kUnbounded)
@@ -431,7 +441,7 @@ SolveResult CbcSolver::solve_from_start(const MilpModel& model,
 }
 
 SolveResult CbcSolver::solve_model(const MilpModel& model,
-                                   const SolverOptions& options) {
+                                   const CbcOptions& options) {
   const int n = model.num_variables();
   CATLAS_CHECK(options.mip_start.empty() ||
                    static_cast<int>(options.mip_start.size()) == n,

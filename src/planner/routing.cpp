@@ -1,11 +1,11 @@
 // Delivery routes for tasks with fixed start times: the constructive part of
-// the planner's heuristic (docs/formulation.md section 13, "a greedy plan").
+// a candidate generator (docs/formulation.md section 13).
 #include <algorithm>
 #include <cmath>
 #include <map>
 #include <numeric>
 
-#include "planner/heuristic.hpp"
+#include "planner/candidates.hpp"
 
 namespace catlas {
 namespace {

@@ -544,3 +544,15 @@ TEST_CASE("solves from several threads are serialised", "[solver]") {
     CHECK(r.objective == Approx(21));
   }
 }
+
+TEST_CASE("solver presolve off solves the same models", "[solver]") {
+  auto solver = make_cbc_solver();
+  SolverOptions o = quick();
+  o.presolve = Presolve::kOff;
+  SolveResult k = solver->solve(knapsack(VarType::kBinary), o);
+  REQUIRE(k.status == SolveStatus::kOptimal);
+  CHECK(k.objective == Approx(21));
+  SolveResult a = solver->solve(assignment(), o);
+  REQUIRE(a.status == SolveStatus::kOptimal);
+  CHECK(a.objective == Approx(15));
+}

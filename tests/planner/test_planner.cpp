@@ -20,9 +20,11 @@
 #include "catlas/planner.hpp"
 #include "catlas/scenario.hpp"
 #include "catlas/solver.hpp"
+#include "planner/candidates.hpp"
 #include "planner/decoder.hpp"
 #include "planner/encoder.hpp"
-#include "planner/heuristic.hpp"
+#include "planner/improve.hpp"
+#include "planner/margin_lp.hpp"
 
 using namespace catlas;
 

@@ -13,7 +13,7 @@
 #include "catlas/loop.hpp"
 #include "catlas/render.hpp"
 #include "catlas/scenario.hpp"
-#include "planner/heuristic.hpp"
+#include "planner/candidates.hpp"
 #include "temp_dir.hpp"
 
 using namespace catlas;

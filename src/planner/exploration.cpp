@@ -1,12 +1,13 @@
-#include "planner/heuristic.hpp"
-
+// The exploration improver: idle stretches turned into greedy walks through
+// uncertain states.
 #include <algorithm>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <queue>
 
-#include "catlas/monitor.hpp"
 #include "planner/decoder.hpp"
+#include "planner/improve.hpp"
 
 namespace catlas {
 namespace {
@@ -73,20 +74,18 @@ class Explorer {
   }
 
   Plan run(Plan plan) {
-    MonitorReport base = monitor_plan(sc_, plan, stocks_);
-    if (!base.feasible) return plan;
-    double satisfaction = base.satisfaction;
-    double explored = exploration_value(sc_, plan, omega_);
+    std::optional<Acceptance> rule =
+        Acceptance::no_worse_than(sc_, stocks_, omega_, plan);
+    if (!rule) return plan;
     for (size_t j = 0; j < plan.robots.size(); ++j) {
       for (auto [k0, k1] : idle_stretches(plan.robots[j])) {
         Plan trial = plan;
         if (!excursion(trial, j, k0, k1)) continue;
-        double e = exploration_value(sc_, trial, omega_);
-        if (e <= explored + 1e-12) continue;
-        MonitorReport r = monitor_plan(sc_, trial, stocks_);
-        if (!r.feasible || r.satisfaction < satisfaction - 1e-9) continue;
+        const double e = exploration_value(sc_, trial, omega_);
+        if (e <= rule->min_exploration() + 1e-12 || !rule->accepts(trial))
+          continue;
         plan = std::move(trial);
-        explored = e;
+        rule->raise_exploration(e);
       }
     }
     return plan;
@@ -213,21 +212,6 @@ class Explorer {
 };
 
 }  // namespace
-
-Plan waiting_plan(const Scenario& sc) {
-  Plan plan;
-  plan.horizon = sc.horizon;
-  for (const Robot& r : sc.robots) {
-    if (sc.env.self_loop(r.start) < 0) return Plan{};
-    RobotPlan rp;
-    rp.id = r.id;
-    rp.cls = sc.classes[r.cls].name;
-    rp.start = sc.env.state(r.start).id;
-    rp.timeline.assign(sc.horizon + 1, PlanStep::at(rp.start));
-    plan.robots.push_back(std::move(rp));
-  }
-  return plan;
-}
 
 Plan improve_exploration(const Scenario& scenario, const Plan& plan,
                          const Eigen::MatrixXd& stocks,

@@ -1,0 +1,152 @@
+// Candidate generators: the waiting plan and the delivery routes under each
+// start variant, each completed by a fixed-flow solve of the easy model.
+#include "planner/candidates.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "planner/decoder.hpp"
+
+namespace catlas {
+namespace {
+
+/// `encoding` with every robot flow fixed to its value in `flows` (a column
+/// vector of the model's size), the rest (resources, predicates, claims,
+/// exploration) solved as a MILP and decoded. Empty plan if that fails.
+Plan plan_on_flows(const Scenario& sc, const Encoding& enc,
+                   const std::vector<double>& flows, const SolverOptions& so,
+                   MilpSolver& solver) {
+  MilpModel fixed = enc.model;
+  fix_robot_flows(sc, enc, flows, fixed);
+  SolveResult r = solver.solve(fixed, so);
+  if (!has_solution(r.status)) return {};
+  return decode(sc, enc, r.values);
+}
+
+}  // namespace
+
+std::optional<Candidate> make_candidate(const Scenario& sc, const Encoding& enc,
+                                        Plan plan) {
+  if (plan.robots.empty()) return std::nullopt;
+  std::vector<double> a = assignment_from_plan(sc, enc, plan);
+  if (a.empty() || enc.model.max_violation(a) > 1e-6) return std::nullopt;
+  const double objective = enc.model.objective_value(a);
+  return Candidate{std::move(plan), std::move(a), objective};
+}
+
+Plan waiting_plan(const Scenario& sc) {
+  Plan plan;
+  plan.horizon = sc.horizon;
+  for (const Robot& r : sc.robots) {
+    if (sc.env.self_loop(r.start) < 0) return Plan{};
+    RobotPlan rp;
+    rp.id = r.id;
+    rp.cls = sc.classes[r.cls].name;
+    rp.start = sc.env.state(r.start).id;
+    rp.timeline.assign(sc.horizon + 1, PlanStep::at(rp.start));
+    plan.robots.push_back(std::move(rp));
+  }
+  return plan;
+}
+
+std::map<int, Interval> eventually_windows(const Formula& f) {
+  std::map<int, Interval> out;
+  for (const Formula& op : top_level_operands(f)) {
+    Interval window;
+    if (const Task* task = eventually_task(op, &window)) out[task->id] = window;
+  }
+  return out;
+}
+
+std::vector<std::map<int, int>> staggered_starts(
+    const Scenario& sc, const std::map<int, Interval>& windows,
+    const Plan& plan) {
+  std::map<int, const Task*> by_id;
+  for (const Task* task : tasks(sc.formula)) by_id[task->id] = task;
+  auto requests = [&](int task, const std::string& h) {
+    for (const auto& [name, amount] : by_id.at(task)->resources)
+      if (name == h && amount > 0) return true;
+    return false;
+  };
+  std::vector<std::map<int, int>> out;
+  for (const auto& [s, window_s] : windows) {
+    const Task& task_s = *by_id.at(s);
+    if (task_s.resources.empty()) continue;
+    double credit = 0;
+    for (const Claim& c : plan.claims)
+      if (c.task == s) credit = std::max(credit, c.credit);
+    if (credit >= 1 - 1e-6) continue;
+    std::vector<ShortestPathTree> from_s;
+    for (int qs : sc.env.states_with_label(task_s.label))
+      from_s.push_back(shortest_path_tree(sc.env, {qs}));
+    for (const auto& [b, window_b] : windows) {
+      if (b == s) continue;
+      bool shared = false;
+      for (const auto& [h, amount] : task_s.resources)
+        shared = shared || (amount > 0 && requests(b, h));
+      if (!shared) continue;
+      int travel = 0;
+      for (const ShortestPathTree& tree : from_s) {
+        for (int qb : sc.env.states_with_label(by_id.at(b)->label))
+          travel = tree.time[qb] < 0 ? std::numeric_limits<int>::max() / 2
+                                     : std::max(travel, tree.time[qb]);
+      }
+      const int t = std::min(window_s.b, window_b.b - travel);
+      if (t < window_s.a || t >= window_s.b) continue;
+      std::map<int, int> starts;
+      for (const auto& [task, window] : windows) starts[task] = window.b;
+      starts[s] = t;
+      if (std::find(out.begin(), out.end(), starts) == out.end())
+        out.push_back(std::move(starts));
+    }
+  }
+  return out;
+}
+
+std::optional<Candidate> best_candidate(
+    const Scenario& sc, const Eigen::MatrixXd& stocks,
+    const Eigen::VectorXd& omega, const Encoding& enc,
+    const PlannerOptions& options, double ceiling, const RoundBudget& budget,
+    MilpSolver& solver) {
+  std::optional<Candidate> best;
+  auto consider = [&](Plan plan) {
+    std::optional<Candidate> c = make_candidate(sc, enc, std::move(plan));
+    if (c && (!best || c->objective > best->objective + 1e-9))
+      best = std::move(c);
+  };
+  auto reached_ceiling = [&] {
+    return best && ceiling - best->objective <=
+                       std::max(1e-9, options.solver.mip_gap *
+                                          std::abs(best->objective));
+  };
+  const auto windows = eventually_windows(sc.formula);
+  if (!windows.empty() && !enc.satisfaction.is_constant()) {
+    SolverOptions so = options.solver;
+    so.mip_start.clear();
+    so.time_limit_s = budget.candidate_solve_s();
+    auto try_starts = [&](const std::map<int, int>& starts) {
+      EncoderOptions eo = options.encoder;
+      eo.alpha = 0;
+      for (const auto& [task, t] : starts) eo.allowed_starts[task] = {t};
+      Encoding easy = encode(sc, stocks, omega, eo);
+      for (const Plan& routes : delivery_routes(sc, stocks, starts)) {
+        if (reached_ceiling()) return;
+        std::vector<double> flows = assignment_from_plan(sc, easy, routes);
+        if (!flows.empty())
+          consider(plan_on_flows(sc, easy, flows, so, solver));
+      }
+    };
+    std::map<int, int> latest;
+    for (const auto& [task, window] : windows) latest[task] = window.b;
+    try_starts(latest);
+    if (best)
+      for (const auto& starts : staggered_starts(sc, windows, best->plan))
+        try_starts(starts);
+  }
+  if (!best) consider(waiting_plan(sc));
+  return best;
+}
+
+}  // namespace catlas

@@ -1,0 +1,43 @@
+#include "planner/exact_solve.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace catlas {
+
+double objective_ceiling(const Encoding& enc, std::optional<double> bound) {
+  double ceiling = enc.satisfaction.is_constant() ? enc.satisfaction.constant
+                                                  : bound.value_or(1.0);
+  for (int y : enc.y)
+    if (y >= 0) ceiling += enc.model.variable(y).obj;
+  return ceiling;
+}
+
+std::optional<SolveResult> proof_by_start(const Candidate& start,
+                                          double ceiling, double mip_gap,
+                                          double travel_penalty) {
+  const double obj = start.objective;
+  if (travel_penalty != 0 ||
+      ceiling - obj > std::max(1e-9, mip_gap * std::abs(obj)))
+    return std::nullopt;
+  SolveResult r;
+  r.status = SolveStatus::kOptimal;
+  r.objective = obj;
+  r.best_bound = std::max(ceiling, obj);
+  r.gap = (r.best_bound - obj) / std::max(1e-9, std::abs(obj));
+  r.values = start.assignment;
+  return r;
+}
+
+SolveResult solve_exact(const Encoding& enc,
+                        const std::optional<Candidate>& start,
+                        const SolverOptions& options, const RoundBudget& budget,
+                        double candidates_s, MilpSolver& solver) {
+  SolverOptions so = options;
+  so.time_limit_s = budget.exact_solve_s(candidates_s);
+  if (start) so.mip_start = start->assignment;
+  if (so.mip_start.empty()) so.presolve = Presolve::kOff;
+  return solver.solve(enc.model, so);
+}
+
+}  // namespace catlas

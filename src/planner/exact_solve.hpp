@@ -1,0 +1,39 @@
+// The exact solve of a round's model, and the proof by the start that can
+// make it unnecessary.
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include "catlas/solver.hpp"
+#include "planner/budget.hpp"
+#include "planner/candidates.hpp"
+#include "planner/encoder.hpp"
+
+namespace catlas {
+
+/// The largest objective the model can reach: J_sat at `bound` (1 without
+/// one; its constant when the formula folded to one) plus the objective
+/// coefficient of every exploration column y[q] at 1.
+double objective_ceiling(const Encoding& encoding, std::optional<double> bound);
+
+/// The proof by the start: when the travel penalty is 0 and the start's
+/// objective s is within the relative gap of `ceiling`
+/// (ceiling − s ≤ max(1e-9, gap·|s|)), the start is optimal as CBC would
+/// call it, without a search. Returns that result (status optimal, values
+/// the start, best bound max(ceiling, s)), or nullopt.
+std::optional<SolveResult> proof_by_start(const Candidate& start,
+                                          double ceiling, double mip_gap,
+                                          double travel_penalty);
+
+/// Solves the whole model with `options`, warm-started with `start` when
+/// there is one (handed to the solver as a MIP start; else the options' own
+/// start, if any), in budget.exact_solve_s(candidates_s) seconds. Without any
+/// start the solver's presolve is off (Presolve::kOff; docs/cbc.md explains
+/// why).
+SolveResult solve_exact(const Encoding& encoding,
+                        const std::optional<Candidate>& start,
+                        const SolverOptions& options, const RoundBudget& budget,
+                        double candidates_s, MilpSolver& solver);
+
+}  // namespace catlas

@@ -1,0 +1,40 @@
+#include "planner/improve.hpp"
+
+#include "catlas/monitor.hpp"
+#include "planner/decoder.hpp"
+
+namespace catlas {
+namespace {
+
+// Slack of the floors: solver-free changes reproduce values up to rounding.
+constexpr double kFloorTolerance = 1e-9;
+
+}  // namespace
+
+Acceptance::Acceptance(const Scenario& scenario, const Eigen::MatrixXd& stocks,
+                       const Eigen::VectorXd& omega, double min_satisfaction,
+                       double min_exploration)
+    : scenario_(scenario),
+      stocks_(stocks),
+      omega_(omega),
+      min_satisfaction_(min_satisfaction),
+      min_exploration_(min_exploration) {}
+
+std::optional<Acceptance> Acceptance::no_worse_than(
+    const Scenario& scenario, const Eigen::MatrixXd& stocks,
+    const Eigen::VectorXd& omega, const Plan& plan) {
+  const MonitorReport base = monitor_plan(scenario, plan, stocks);
+  if (!base.feasible) return std::nullopt;
+  return Acceptance(scenario, stocks, omega, base.satisfaction,
+                    exploration_value(scenario, plan, omega));
+}
+
+bool Acceptance::accepts(const Plan& plan) const {
+  if (exploration_value(scenario_, plan, omega_) <
+      min_exploration_ - kFloorTolerance)
+    return false;
+  const MonitorReport r = monitor_plan(scenario_, plan, stocks_);
+  return r.feasible && r.satisfaction >= min_satisfaction_ - kFloorTolerance;
+}
+
+}  // namespace catlas

@@ -1,0 +1,66 @@
+// Improvers: changes to a plan that keep what it achieves (docs/planner.md,
+// "The round"). Every change is accepted by one rule, Acceptance.
+#pragma once
+
+#include <Eigen/Core>
+#include <optional>
+
+#include "catlas/plan.hpp"
+#include "catlas/scenario.hpp"
+
+namespace catlas {
+
+/// The rule every improver's change must pass: on the planning stocks the
+/// monitor finds the plan feasible, its J_sat is no lower than
+/// min_satisfaction and its J_exp (on Ω) no lower than min_exploration, both
+/// within 1e-9.
+class Acceptance {
+ public:
+  Acceptance(const Scenario& scenario, const Eigen::MatrixXd& stocks,
+             const Eigen::VectorXd& omega, double min_satisfaction,
+             double min_exploration);
+  /// The floors at `plan`'s own values; nullopt when the monitor finds
+  /// `plan` infeasible on `stocks`.
+  static std::optional<Acceptance> no_worse_than(const Scenario& scenario,
+                                                 const Eigen::MatrixXd& stocks,
+                                                 const Eigen::VectorXd& omega,
+                                                 const Plan& plan);
+
+  bool accepts(const Plan& plan) const;
+  double min_satisfaction() const { return min_satisfaction_; }
+  double min_exploration() const { return min_exploration_; }
+  /// A local search keeps what it gained: later changes must keep it too.
+  void raise_exploration(double floor) { min_exploration_ = floor; }
+
+  const Scenario& scenario() const { return scenario_; }
+  const Eigen::MatrixXd& stocks() const { return stocks_; }
+  const Eigen::VectorXd& omega() const { return omega_; }
+
+ private:
+  const Scenario& scenario_;
+  const Eigen::MatrixXd& stocks_;
+  const Eigen::VectorXd& omega_;
+  double min_satisfaction_;
+  double min_exploration_;
+};
+
+/// Exploration improver: every stretch in which a robot waits at one state
+/// is replaced, one at a time, by a greedy walk through the states that add
+/// the most uncertainty Ω per unit of travel time (back in time, or for the
+/// final stretch ending where it can wait); a walk is kept when it raises
+/// J_exp and Acceptance::no_worse_than(plan) accepts it. Returns `plan`
+/// unchanged when the monitor finds it infeasible on the stocks.
+Plan improve_exploration(const Scenario& scenario, const Plan& plan,
+                         const Eigen::MatrixXd& stocks,
+                         const Eigen::VectorXd& omega);
+
+/// Margin improver, against a belief that over-estimates: top-ups (chains of
+/// carries ending at a region take along spare stock of what is requested
+/// there), then detours through spare stock where a robot has time, each
+/// followed by improve_exploration. Each phase's change is kept only when
+/// Acceptance::no_worse_than(plan) accepts it; a failed top-up returns
+/// `plan` (docs/planner.md, "Delivery margin").
+Plan add_margin(const Scenario& scenario, const Plan& plan,
+                const Eigen::MatrixXd& stocks, const Eigen::VectorXd& omega);
+
+}  // namespace catlas

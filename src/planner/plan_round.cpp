@@ -1,0 +1,165 @@
+// One planning round as a pipeline (docs/planner.md, "The round"):
+// build → bound → best candidate → exact solve → improve → verify → report.
+#include <optional>
+#include <string>
+
+#include "catlas/planner.hpp"
+#include "planner/budget.hpp"
+#include "planner/candidates.hpp"
+#include "planner/decoder.hpp"
+#include "planner/exact_solve.hpp"
+#include "planner/improve.hpp"
+#include "planner/margin_lp.hpp"
+
+namespace catlas {
+namespace {
+
+/// The resource bound as a valid row z_φ ≤ bound: CBC's LP bound starts
+/// there instead of near 1 when the stocks cannot pay for every task.
+std::optional<double> add_satisfaction_bound(const Scenario& sc,
+                                             const Eigen::MatrixXd& stocks,
+                                             Encoding& enc,
+                                             MilpSolver& solver) {
+  if (enc.satisfaction.is_constant()) return std::nullopt;
+  std::optional<double> bound = satisfaction_bound(sc, stocks, solver);
+  if (bound && *bound < 1) {
+    LinExpr row;
+    row.add(enc.satisfaction.var, 1.0);
+    enc.model.add_row("satisfaction_bound", row, -kInf, *bound);
+  }
+  return bound;
+}
+
+/// The start of the exact solve: the best candidate, then the exploration
+/// improver on it when exploration has weight (kept if its objective is
+/// higher).
+std::optional<Candidate> start_of(const Scenario& sc,
+                                  const Eigen::MatrixXd& stocks,
+                                  const Eigen::VectorXd& omega,
+                                  const Encoding& enc,
+                                  const PlannerOptions& options, double ceiling,
+                                  const RoundBudget& budget,
+                                  MilpSolver& solver) {
+  std::optional<Candidate> best =
+      best_candidate(sc, stocks, omega, enc, options, ceiling, budget, solver);
+  if (best && options.encoder.alpha * options.encoder.exploration_weight > 0) {
+    std::optional<Candidate> explored = make_candidate(
+        sc, enc, improve_exploration(sc, best->plan, stocks, omega));
+    if (explored && explored->objective > best->objective + 1e-9)
+      best = std::move(explored);
+  }
+  return best;
+}
+
+/// The monitor's verdict on the final plan: infeasible, or below the MILP's
+/// J_sat by more than 1e-6, is a bug.
+MonitorReport verify(const Scenario& sc, const Plan& plan,
+                     const Eigen::MatrixXd& stocks, double milp_satisfaction) {
+  MonitorReport check = monitor_plan(sc, plan, stocks);
+  if (!check.feasible) {
+    std::string msg = "the monitor finds the decoded plan infeasible:";
+    for (const auto& v : check.violations) msg += "\n  " + v.to_string();
+    throw InternalError(msg);
+  }
+  if (check.satisfaction < milp_satisfaction - 1e-6)
+    throw InternalError(
+        "the monitor scores the plan " + std::to_string(check.satisfaction) +
+        " but the MILP claims " + std::to_string(milp_satisfaction));
+  return check;
+}
+
+/// The plan file's figures of the round.
+void report(const PlannerOptions& options, bool proven_by_start,
+            PlanningResult& out) {
+  out.satisfaction = out.check.satisfaction;
+  out.plan.status = to_string(out.solve.status);
+  out.plan.satisfaction = out.satisfaction;
+  out.plan.exploration = out.exploration;
+  out.plan.objective = out.solve.objective;
+  out.plan.statistics = {
+      {"milp_satisfaction", out.milp_satisfaction},
+      {"objective", out.solve.objective},
+      {"best_bound", out.solve.best_bound},
+      {"gap", out.solve.gap},
+      {"nodes", out.solve.nodes},
+      {"variables", out.variables},
+      {"constraints", out.rows},
+      {"integer_variables", out.integers},
+      {"build_seconds", out.build_seconds},
+      {"solve_seconds", out.solve_seconds},
+      {"heuristic_seconds", out.heuristic_seconds},
+      {"margin_seconds", out.margin_seconds},
+      {"heuristic_satisfaction", out.heuristic_satisfaction},
+      {"proven_by_start", proven_by_start},
+      {"satisfaction_bound", out.satisfaction_bound},
+      {"alpha", options.encoder.alpha},
+      {"exploration_weight", options.encoder.exploration_weight},
+  };
+}
+
+}  // namespace
+
+PlanningResult plan_round(const Scenario& sc, const Eigen::MatrixXd& stocks,
+                          const Eigen::VectorXd& omega,
+                          const PlannerOptions& options, MilpSolver& solver) {
+  PlanningResult out;
+  const RoundBudget budget(options.solver.time_limit_s);
+  // Build.
+  auto t0 = std::chrono::steady_clock::now();
+  Encoding enc = encode(sc, stocks, omega, options.encoder);
+  out.build_seconds = seconds_since(t0);
+  out.variables = enc.model.num_variables();
+  out.rows = enc.model.num_rows();
+  out.integers = enc.model.num_integer();
+  // Bound.
+  const std::optional<double> bound =
+      add_satisfaction_bound(sc, stocks, enc, solver);
+  out.satisfaction_bound = bound.value_or(1.0);
+  const double ceiling = objective_ceiling(enc, bound);
+  if (!options.write_lp.empty()) write_lp(enc.model, options.write_lp);
+  if (!options.write_mps.empty()) write_mps(enc.model, options.write_mps);
+  // Best candidate, and the proof by it.
+  std::optional<Candidate> start;
+  std::optional<SolveResult> proof;
+  if (options.heuristic_start) {
+    auto th = std::chrono::steady_clock::now();
+    start = start_of(sc, stocks, omega, enc, options, ceiling, budget, solver);
+    if (start) {
+      out.heuristic_satisfaction =
+          value_of(enc.satisfaction, start->assignment);
+      proof = proof_by_start(*start, ceiling, options.solver.mip_gap,
+                             options.encoder.travel_penalty);
+    }
+    out.heuristic_seconds = seconds_since(th);
+  }
+  // Exact solve.
+  out.solve = proof ? *proof
+                    : solve_exact(enc, start, options.solver, budget,
+                                  out.heuristic_seconds, solver);
+  out.solve_seconds = out.solve.seconds + out.heuristic_seconds;
+  out.plan.status = to_string(out.solve.status);
+  if (!has_solution(out.solve.status)) return out;
+  out.milp_satisfaction = value_of(enc.satisfaction, out.solve.values);
+  // Improve: the margin LP on the model, then the plan-level margin.
+  auto tm = std::chrono::steady_clock::now();
+  SolverOptions lp_options = options.solver;
+  lp_options.time_limit_s = budget.improver_solve_s();
+  const std::vector<double> spread =
+      spread_margin(sc, enc, out.solve.values, lp_options, solver);
+  out.plan = add_margin(sc, decode(sc, enc, spread), stocks, omega);
+  out.margin_seconds = seconds_since(tm);
+  // Verify and report.
+  out.check = verify(sc, out.plan, stocks, out.milp_satisfaction);
+  out.exploration = exploration_value(sc, out.plan, omega);
+  report(options, proof.has_value(), out);
+  return out;
+}
+
+PlanningResult plan_round(const Scenario& sc, const Eigen::MatrixXd& stocks,
+                          const Eigen::VectorXd& omega,
+                          const PlannerOptions& options) {
+  auto solver = make_cbc_solver();
+  return plan_round(sc, stocks, omega, options, *solver);
+}
+
+}  // namespace catlas

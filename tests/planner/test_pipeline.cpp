@@ -1,0 +1,193 @@
+// The stages of a planning round as separate functions: the time budget, the
+// proof by the start, the exact solve's options, the acceptance rule of the
+// improvers and the candidate generators' contract.
+#include <Eigen/Core>
+#include <catch2/catch.hpp>
+#include <string>
+#include <vector>
+
+#include "catlas/monitor.hpp"
+#include "catlas/planner.hpp"
+#include "catlas/scenario.hpp"
+#include "catlas/solver.hpp"
+#include "planner/budget.hpp"
+#include "planner/candidates.hpp"
+#include "planner/decoder.hpp"
+#include "planner/encoder.hpp"
+#include "planner/exact_solve.hpp"
+#include "planner/improve.hpp"
+
+using namespace catlas;
+
+namespace {
+
+std::string example(const std::string& name) {
+  return std::string(CATLAS_SOURCE_DIR) + "/examples/" + name;
+}
+
+/// A solver that records what it was asked and answers "no solution".
+class RecordingSolver : public MilpSolver {
+ public:
+  std::string name() const override { return "recording"; }
+  SolveResult solve(const MilpModel& model,
+                    const SolverOptions& options) override {
+    calls.push_back(options);
+    columns = model.num_variables();
+    SolveResult r;
+    r.status = SolveStatus::kNoSolutionAtLimit;
+    return r;
+  }
+  std::vector<SolverOptions> calls;
+  int columns = 0;
+};
+
+Candidate candidate_with(double objective) {
+  Candidate c;
+  c.objective = objective;
+  c.assignment = {1.0, 0.0, 2.0};
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("budget hands out the round's shares", "[planner][pipeline]") {
+  const RoundBudget sixty(60);
+  CHECK(sixty.limit_s() == 60);
+  CHECK(sixty.candidate_solve_s() == Approx(6));
+  CHECK(sixty.improver_solve_s() == Approx(6));
+  CHECK(sixty.exact_solve_s(10) == Approx(50));
+  const RoundBudget five(5);
+  CHECK(five.candidate_solve_s() == 1);  // at least one second each
+  CHECK(five.exact_solve_s(4.5) == 1);
+  CHECK(five.elapsed_s() >= 0);
+}
+
+TEST_CASE("proof by the start: within the gap of the ceiling only",
+          "[planner][pipeline]") {
+  SECTION("at the ceiling") {
+    auto r = proof_by_start(candidate_with(1.0), 1.0, 1e-3, 0);
+    REQUIRE(r);
+    CHECK(r->status == SolveStatus::kOptimal);
+    CHECK(r->objective == 1.0);
+    CHECK(r->best_bound == 1.0);
+    CHECK(r->gap == 0);
+    CHECK(r->values == std::vector<double>{1.0, 0.0, 2.0});
+  }
+  SECTION("within the relative gap") {
+    auto r = proof_by_start(candidate_with(0.9995), 1.0, 1e-3, 0);
+    REQUIRE(r);
+    CHECK(r->best_bound == 1.0);
+    CHECK(r->gap == Approx(0.0005 / 0.9995));
+  }
+  SECTION("outside the gap") {
+    CHECK_FALSE(proof_by_start(candidate_with(0.99), 1.0, 1e-3, 0));
+  }
+  SECTION("a travel penalty voids the ceiling") {
+    CHECK_FALSE(proof_by_start(candidate_with(1.0), 1.0, 1e-3, 0.1));
+  }
+  SECTION("a start above the ceiling bounds itself") {
+    auto r = proof_by_start(candidate_with(1.2), 1.0, 1e-3, 0);
+    REQUIRE(r);
+    CHECK(r->best_bound == 1.2);
+    CHECK(r->gap == 0);
+  }
+}
+
+TEST_CASE("exact solve: the start, the time share and the presolve",
+          "[planner][pipeline]") {
+  const Scenario sc = load_scenario(example("tiny-carry.json"));
+  const Encoding enc =
+      encode(sc, sc.truth, uniform_omega(sc), EncoderOptions{});
+  const RoundBudget budget(30);
+  RecordingSolver solver;
+  SolverOptions options;
+  options.time_limit_s = 30;
+
+  solve_exact(enc, std::nullopt, options, budget, 4, solver);
+  REQUIRE(solver.calls.size() == 1);
+  CHECK(solver.calls[0].presolve == Presolve::kOff);
+  CHECK(solver.calls[0].mip_start.empty());
+  CHECK(solver.calls[0].time_limit_s == Approx(26));
+
+  std::optional<Candidate> start = make_candidate(sc, enc, waiting_plan(sc));
+  REQUIRE(start);
+  solve_exact(enc, start, options, budget, 29.5, solver);
+  REQUIRE(solver.calls.size() == 2);
+  CHECK(solver.calls[1].presolve == Presolve::kAuto);
+  CHECK(solver.calls[1].mip_start == start->assignment);
+  CHECK(solver.calls[1].time_limit_s == 1);
+  CHECK(solver.columns == enc.model.num_variables());
+}
+
+TEST_CASE("candidates carry their assignment and its objective",
+          "[planner][pipeline]") {
+  const Scenario sc = load_scenario(example("tiny-carry.json"));
+  EncoderOptions eo;
+  eo.alpha = 1;
+  const Encoding enc = encode(sc, sc.truth, uniform_omega(sc), eo);
+  std::optional<Candidate> waiting = make_candidate(sc, enc, waiting_plan(sc));
+  REQUIRE(waiting);
+  CHECK(waiting->assignment == assignment_from_plan(sc, enc, waiting->plan));
+  CHECK(waiting->objective ==
+        Approx(enc.model.objective_value(waiting->assignment)));
+  CHECK(enc.model.max_violation(waiting->assignment) <= 1e-6);
+  // Not candidates: no robots, or a move the model does not have.
+  CHECK_FALSE(make_candidate(sc, enc, Plan{}));
+  Plan jump = waiting_plan(sc);
+  jump.robots[0].timeline[1] = PlanStep::at("q4");  // q1 -> q4: no edge
+  CHECK_FALSE(make_candidate(sc, enc, jump));
+
+  // The best candidate is at least as good as waiting, and its plan is one
+  // the monitor accepts on the planning stocks.
+  PlannerOptions po;
+  po.encoder = eo;
+  auto solver = make_cbc_solver();
+  std::optional<Candidate> best = best_candidate(
+      sc, sc.truth, uniform_omega(sc), enc, po,
+      objective_ceiling(enc, std::nullopt), RoundBudget(10), *solver);
+  REQUIRE(best);
+  CHECK(best->objective >= waiting->objective - 1e-9);
+  CHECK(monitor_plan(sc, best->plan, sc.truth).feasible);
+  CHECK(best->assignment == assignment_from_plan(sc, enc, best->plan));
+}
+
+TEST_CASE("objective ceiling: the bound plus every exploration reward",
+          "[planner][pipeline]") {
+  const Scenario sc = load_scenario(example("tiny-carry.json"));
+  EncoderOptions eo;
+  eo.alpha = 0.5;
+  eo.exploration_weight = 2;
+  const Encoding enc = encode(sc, sc.truth, uniform_omega(sc), eo);
+  double rewards = 0;
+  for (int y : enc.y)
+    if (y >= 0) rewards += enc.model.variable(y).obj;
+  CHECK(rewards > 0);
+  CHECK(objective_ceiling(enc, std::nullopt) == Approx(1 + rewards));
+  CHECK(objective_ceiling(enc, 0.25) == Approx(0.25 + rewards));
+}
+
+TEST_CASE("acceptance: feasible on the stocks, J_sat and J_exp no lower",
+          "[planner][pipeline]") {
+  const Scenario sc = load_scenario(example("tiny-carry.json"));
+  const Eigen::VectorXd omega = uniform_omega(sc);
+  PlannerOptions po;
+  po.encoder.alpha = 0;
+  const PlanningResult r = plan_round(sc, sc.truth, omega, po);
+  REQUIRE(r.satisfaction == Approx(1));
+  std::optional<Acceptance> rule =
+      Acceptance::no_worse_than(sc, sc.truth, omega, r.plan);
+  REQUIRE(rule);
+  CHECK(rule->min_satisfaction() == Approx(1));
+  CHECK(rule->min_exploration() ==
+        Approx(exploration_value(sc, r.plan, omega)));
+  CHECK(rule->accepts(r.plan));
+  // Waiting earns nothing: lower J_sat.
+  CHECK_FALSE(rule->accepts(waiting_plan(sc)));
+  // On half the stocks the plan overdraws: infeasible, and no rule from it.
+  const Eigen::MatrixXd half = sc.truth * 0.5;
+  CHECK_FALSE(Acceptance(sc, half, omega, 0, 0).accepts(r.plan));
+  CHECK_FALSE(Acceptance::no_worse_than(sc, half, omega, r.plan));
+  // A floor above what the plan explores rejects it.
+  rule->raise_exploration(rule->min_exploration() + 0.1);
+  CHECK_FALSE(rule->accepts(r.plan));
+}
