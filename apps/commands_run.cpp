@@ -1,4 +1,5 @@
 // `catlas run SCENARIO ...`: the iterative loop with the simulator.
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -48,7 +49,11 @@ std::string progress_line(const IterationRecord& r, int max_iterations) {
   for (const auto& [h, e] : r.estimation_error)
     line += " " + h + " " + fixed(e, 2);
   line += "  solve " + fixed(r.solve_seconds, 1) + "s";
-  if (r.status != "optimal") line += "  (" + r.status + ")";
+  if (r.status == "feasible" && std::isfinite(r.gap)) {
+    line += "  (feasible, gap " + fixed(100 * r.gap, 1) + "%)";
+  } else if (r.status != "optimal") {
+    line += "  (" + r.status + ")";
+  }
   return line;
 }
 

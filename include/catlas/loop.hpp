@@ -39,6 +39,11 @@ struct IterationRecord {
   int iteration = 0;
   double alpha = 0;
   std::string status;
+  /// The solver's best bound on the round's objective and the relative gap
+  /// to the plan's objective (gap ≤ the MIP gap when proven; infinite when
+  /// the round found no plan).
+  double best_bound = 0;
+  double gap = 0;
   double satisfaction_planned = 0;
   double satisfaction_executed = 0;
   double exploration = 0;

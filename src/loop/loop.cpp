@@ -51,6 +51,8 @@ LoopResult run_loop(
     rec.iteration = i;
     rec.alpha = alpha;
     rec.status = to_string(planned.solve.status);
+    rec.best_bound = planned.solve.best_bound;
+    rec.gap = planned.solve.gap;
     rec.build_seconds = planned.build_seconds;
     rec.solve_seconds = planned.solve_seconds;
     rec.variables = planned.variables;
@@ -102,6 +104,14 @@ LoopResult run_loop(
   return result;
 }
 
+namespace {
+
+nlohmann::json finite_or_null(double x) {
+  return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr);
+}
+
+}  // namespace
+
 nlohmann::json to_json(const Scenario& sc, unsigned long long seed,
                        const LoopResult& result, bool with_timings) {
   nlohmann::json iterations = nlohmann::json::array();
@@ -110,6 +120,8 @@ nlohmann::json to_json(const Scenario& sc, unsigned long long seed,
         {"iteration", r.iteration},
         {"alpha", r.alpha},
         {"status", r.status},
+        {"best_bound", finite_or_null(r.best_bound)},
+        {"gap", finite_or_null(r.gap)},
         {"satisfaction_planned", r.satisfaction_planned},
         {"satisfaction_executed", r.satisfaction_executed},
         {"exploration", r.exploration},

@@ -55,6 +55,24 @@ TEST_CASE("loop explores first then satisfies the task", "[loop]") {
   CHECK(r.belief.variance(0, 2) < 3.0);  // q2 observed: variance fell
 }
 
+TEST_CASE("loop records each round's bound and gap", "[loop]") {
+  const Scenario sc = parse_scenario(kLine, "loop.json");
+  const LoopResult r = run(sc, 7);
+  const nlohmann::json j = to_json(sc, 7, r, false);
+  REQUIRE(j.at("iterations").size() == r.iterations.size());
+  for (size_t i = 0; i < r.iterations.size(); ++i) {
+    const IterationRecord& rec = r.iterations[i];
+    INFO("iteration " << i);
+    REQUIRE(rec.status == "optimal");
+    // Proven: the bound is within the MIP gap of the objective, which is at
+    // least the planned J_sat (exploration adds to it).
+    CHECK(rec.gap <= 1e-3 + 1e-12);
+    CHECK(rec.best_bound >= rec.satisfaction_planned - 1e-6);
+    CHECK(j["iterations"][i].at("best_bound").get<double>() == rec.best_bound);
+    CHECK(j["iterations"][i].at("gap").get<double>() == rec.gap);
+  }
+}
+
 TEST_CASE("loop is deterministic for a seed and differs across seeds",
           "[loop]") {
   const Scenario sc = parse_scenario(kLine, "loop.json");
