@@ -7,6 +7,8 @@ packages=(
   coinor-libcbc-dev coinor-cbc
   libeigen3-dev nlohmann-json3-dev catch2 libcli11-dev libyaml-cpp-dev
   clang-format time
+  # the cluster test (tests/cluster/): a one-node Slurm for scripts/slurm/
+  slurmctld slurmd slurm-client munge
 )
 # `setup.sh --docs` also installs what scripts/render-docs.sh needs to turn
 # the SVG pictures into the PNG files under docs/img (not needed to build,

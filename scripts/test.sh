@@ -2,7 +2,8 @@
 # Builds and tests catlas: the clang-format check, a Release build (build/)
 # and an ASan+UBSan build (build-asan/), both with warnings as errors, each
 # followed by its ctest run (unit tests, CLI golden tests, format check, and
-# in build/ the install test and the slow case-study loop, which the
+# in build/ the install test, the cluster test (scripts/slurm/ on a one-node
+# Slurm it starts, tests/cluster/) and the slow case-study loop, which the
 # sanitizer run leaves out: ctest -LE slow). Exits non-zero on the first failure.
 # Run `bash scripts/setup.sh` first (the README's test command does).
 # JOBS (default 2) sets the build and ctest parallelism; KEEP_GOING=1 runs

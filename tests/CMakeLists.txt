@@ -73,3 +73,14 @@ if(NOT CATLAS_SANITIZE)
       -P ${CMAKE_CURRENT_SOURCE_DIR}/install/run_install_test.cmake)
   set_tests_properties(install PROPERTIES LABELS install)
 endif()
+
+# The Slurm scripts (scripts/slurm/) on a one-node Slurm cluster that the test
+# starts and stops itself (tests/cluster/run_cluster_test.sh; needs root and
+# the Slurm and munge packages of scripts/setup.sh, fails without them). Not
+# in a sanitizer build: it tests the scripts, the binary is the Release one.
+if(NOT CATLAS_SANITIZE)
+  add_test(NAME cluster
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/run_cluster_test.sh
+      $<TARGET_FILE:catlas_cli>)
+  set_tests_properties(cluster PROPERTIES LABELS cluster TIMEOUT 600)
+endif()
