@@ -318,6 +318,9 @@ int run_sweep(const SweepCommandOptions& o) {
     fs::remove(fs::path(dir) / "sweep.json", ec);
   }
   check_settings(dir, settings);
+  // A shard without cells (more shards than cells) still leaves an (empty)
+  // results file, so that `sweep merge` of every shard's folder works.
+  if (!fs::exists(results)) write_text_file(results, "");
   const std::vector<SweepCell> to_run =
       remaining_cells(cells, read_results(results));
   const int done_before = static_cast<int>(cells.size() - to_run.size());
