@@ -16,6 +16,11 @@
 #  2. At the same time, a second submission whose shard 3 fails every time:
 #     the task is retried once, fails, the merge job is cancelled and
 #     submit.sh --wait exits 1 and names the failed task.
+#  3. Resuming as docs/sweep.md says: the same submit.sh command again (no
+#     cell runs twice, the merge is unchanged); and, the fault removed, the
+#     failed shard alone (sbatch --array=3 sweep.sbatch ...) and a merge by
+#     hand (catlas sweep merge DIR/shards/{1..4} -o DIR), equal to the local
+#     sweep.
 #
 # Every daemon started is stopped by its pid on exit, also on failure; when a
 # daemon cannot start, the test fails and prints its log. Needs root (slurmd
@@ -284,7 +289,7 @@ for i in 1 3 4; do
     fail "task ${i} should have run once"
 done
 
-# 2. The merge: every cell once, all ok, equal to the local run.
+# 1. The merge: every cell once, all ok, equal to the local run.
 [[ $(grep -o '"id":"[^"]*"' "${out}/results.jsonl" | cut -d'"' -f4 | LC_ALL=C sort) == "$(sorted "${cells[@]}")" ]] ||
   fail "the merged results.jsonl does not hold every cell exactly once: $(cat "${out}/results.jsonl")"
 [[ $(ok_ids "${out}/results.jsonl" | wc -l) == "${#cells[@]}" ]] ||
@@ -299,7 +304,7 @@ grep -q '<svg' "${out}/summary.svg" || fail "no summary.svg"
 grep -q 'merged 4 shards' "${tmp}/submit.log" || fail "submit.sh did not report the merge"
 say "merged: $(wc -l <"${out}/results.jsonl") cells, summary.csv equals the local sweep's"
 
-# 3. A shard that fails for good: retried once, then no merge, exit 1.
+# 2. A shard that fails for good: retried once, then no merge, exit 1.
 ((bad_status == 1)) || {
   cat "${tmp}/submit-bad.log" >&2
   fail "submit.sh --wait with a failing shard exited ${bad_status}, expected 1"
@@ -311,4 +316,42 @@ grep -q 'ended CANCELLED Reason=DependencyNeverSatisfied' "${tmp}/submit-bad.log
 [[ $(grep -c "\"id\":\"${cells[2]}\".*\"status\":\"failed\"" "${bad}/shards/3/results.jsonl") == 2 ]] ||
   fail "the failing cell should have run twice (one retry)"
 say "a shard failing twice cancels the merge and submit.sh exits 1"
+
+# 3. Resuming, as docs/sweep.md says, both at once: the same submit.sh
+# command again (complete shards run nothing, the merge is redone); and,
+# the cause fixed, the failed shard submitted alone, then merged by hand.
+cp "${out}/results.jsonl" "${tmp}/merged-before.jsonl"
+lines_before=$(cat "${out}"/shards/*/results.jsonl | wc -l)
+printf '%s\n' "${out}/shards/2 ${cells[1]} once" >"${tmp}/faults"
+rm -r "${bad}/shards/3/cells/${cells[2]}.result.json"  # the fix
+resume_start=$(date +%s)
+submit "${out}" >"${tmp}/submit-again.log" 2>&1 &
+submit_pids+=($!)
+shard3=$(sbatch --parsable --array=3 --cpus-per-task=1 --time=10 \
+  --output="${bad}/slurm/sweep-%A_%a.out" --export=ALL,CATLAS="${tmp}/bin/catlas" \
+  "${src}/scripts/slurm/sweep.sbatch" "${bad}" 4 "${grid[@]}")
+shard3=${shard3%%;*}
+for ((n = 0; n < 600; ++n)); do
+  [[ -z $(squeue -h -j "${shard3}" 2>/dev/null) ]] && break
+  sleep 0.2
+done
+again_status=0
+wait "${submit_pids[0]}" || again_status=$?
+submit_pids=()
+say "resubmissions ended after $(($(date +%s) - resume_start)) s"
+((again_status == 0)) || {
+  cat "${tmp}/submit-again.log" >&2
+  fail "the same submit.sh command again exited ${again_status}"
+}
+[[ $(cat "${out}"/shards/*/results.jsonl | wc -l) == "${lines_before}" ]] ||
+  fail "submitting again ran cells that were done"
+cmp -s "${out}/results.jsonl" "${tmp}/merged-before.jsonl" ||
+  fail "merging again changed results.jsonl"
+[[ $(scontrol show job -o "${shard3}" | grep -o 'JobState=[A-Z]*') == JobState=COMPLETED ]] ||
+  fail "shard 3 submitted alone did not complete: $(scontrol show job -o "${shard3}")"
+"${catlas}" sweep merge "${bad}"/shards/{1..4} -o "${bad}" >/dev/null ||
+  fail "merging by hand failed"
+[[ $(untimed "${bad}/results.jsonl") == "$(untimed "${tmp}/local/results.jsonl")" ]] ||
+  fail "after shard 3 alone, the hand merge differs from the local sweep: $(diff <(untimed "${tmp}/local/results.jsonl") <(untimed "${bad}/results.jsonl"))"
+say "submitting again resumes; one shard alone, merged by hand, completes the failed sweep"
 say "passed in $(($(date +%s) - start_time)) s"
