@@ -238,7 +238,9 @@ printf '%s\n' "${out}/shards/2 ${cells[1]} once" \
   "${bad}/shards/3 ${cells[2]} always" >"${tmp}/faults"
 
 submit() {  # the command of docs/sweep.md, with the wrapper as CATLAS
-  CATLAS=${tmp}/bin/catlas timeout 240 bash "${src}/scripts/slurm/submit.sh" \
+  # (exec: run in the background, the pid is that of timeout, which passes
+  # a TERM from cleanup on to submit.sh)
+  CATLAS=${tmp}/bin/catlas exec timeout 240 bash "${src}/scripts/slurm/submit.sh" \
     --shards 4 --cpus-per-task 1 --time 10 --wait "${grid[@]}" -o "$1"
 }
 submit_start=$(date +%s)
@@ -265,6 +267,9 @@ say "both submissions ended after $(($(date +%s) - submit_start)) s"
 ok_ids() {  # ok_ids RESULTS: the ids of its ok lines, sorted
   grep '"status":"ok"' "$1" | grep -o '"id":"[^"]*"' | cut -d'"' -f4 | LC_ALL=C sort
 }
+all_ids() {  # all_ids RESULTS: the ids of all its lines, sorted, each once
+  grep -o '"id":"[^"]*"' "$1" | cut -d'"' -f4 | LC_ALL=C sort -u
+}
 sorted() { printf '%s\n' "$@" | LC_ALL=C sort; }
 untimed() {  # untimed RESULTS: its lines without the run times, sorted
   sed -E 's/"(solve_)?seconds":[^,}]*,?//g' "$1" | LC_ALL=C sort
@@ -274,8 +279,9 @@ untimed() {  # untimed RESULTS: its lines without the run times, sorted
 for i in 1 2 3 4; do
   mine=()
   for ((c = i - 1; c < ${#cells[@]}; c += 4)); do mine+=("${cells[c]}"); done
-  [[ $(ok_ids "${out}/shards/${i}/results.jsonl") == "$(sorted "${mine[@]}")" ]] ||
-    fail "shard ${i} did not run exactly its cells ${mine[*]}: $(ok_ids "${out}/shards/${i}/results.jsonl" | tr '\n' ' ')"
+  [[ $(all_ids "${out}/shards/${i}/results.jsonl") == "$(sorted "${mine[@]}")" &&
+    $(ok_ids "${out}/shards/${i}/results.jsonl") == "$(sorted "${mine[@]}")" ]] ||
+    fail "shard ${i} did not run exactly its cells ${mine[*]}: $(all_ids "${out}/shards/${i}/results.jsonl" | tr '\n' ' ')"
 done
 history=$(grep -o '"id":"[^"]*"\|"status":"[a-z]*"' "${out}/shards/2/results.jsonl" |
   paste -d' ' - - | grep "\"${cells[1]}\"" | cut -d'"' -f8 | tr '\n' ' ')
@@ -289,7 +295,7 @@ for i in 1 3 4; do
     fail "task ${i} should have run once"
 done
 
-# 1. The merge: every cell once, all ok, equal to the local run.
+# The merge: every cell once, all ok, equal to the local run.
 [[ $(grep -o '"id":"[^"]*"' "${out}/results.jsonl" | cut -d'"' -f4 | LC_ALL=C sort) == "$(sorted "${cells[@]}")" ]] ||
   fail "the merged results.jsonl does not hold every cell exactly once: $(cat "${out}/results.jsonl")"
 [[ $(ok_ids "${out}/results.jsonl" | wc -l) == "${#cells[@]}" ]] ||
