@@ -21,7 +21,7 @@ double clean(double v) {
 Plan decode(const Scenario& sc, const Encoding& enc,
             const std::vector<double>& values) {
   const Environment& env = sc.env;
-  const int K = enc.horizon;
+  const int K = enc.horizon();
   const int num_robots = static_cast<int>(sc.robots.size());
   Plan plan;
   plan.horizon = K;
@@ -47,8 +47,8 @@ Plan decode(const Scenario& sc, const Encoding& enc,
       for (int e : env.out_edges(q)) {
         const Edge& ed = env.edge(e);
         for (int g = 0; g < sc.num_classes(); ++g) {
-          int var = enc.x[enc.x_index(e, g, k)];
-          if (var < 0) continue;
+          int var = enc.robot_flow(e, g, k);
+          if (var == kNoColumn) continue;
           long m = std::lround(values.at(var));
           // Take m robots of class g from the free list.
           for (size_t i = 0; i < robots.size() && m > 0; ++i) {
@@ -87,8 +87,8 @@ Plan decode(const Scenario& sc, const Encoding& enc,
                             " has no position at k=" + std::to_string(k));
 
   // Split carried resources among the robots on each edge.
-  std::map<std::pair<int, int>, std::vector<const Encoding::Flow*>> flows;
-  for (const auto& f : enc.flows)
+  std::map<std::pair<int, int>, std::vector<const ResourceFlow*>> flows;
+  for (const ResourceFlow& f : enc.resource_flows())
     if (values.at(f.var) > kTol) flows[{f.edge, f.k}].push_back(&f);
   for (auto& [key, list] : flows) {
     auto [e, k] = key;
@@ -127,8 +127,8 @@ Plan decode(const Scenario& sc, const Encoding& enc,
       if (left > 1e-6 * std::max(1.0, values[f->var])) {
         std::string flows_text;
         for (int g = 0; g < sc.num_classes(); ++g) {
-          int var = enc.x[enc.x_index(e, g, k)];
-          if (var >= 0)
+          int var = enc.robot_flow(e, g, k);
+          if (var != kNoColumn)
             flows_text +=
                 " " + sc.classes[g].name + "=" + std::to_string(values.at(var));
         }

@@ -3,8 +3,12 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <cstddef>
 #include <string>
+#include <type_traits>
 #include <unordered_map>
+#include <utility>
+#include <variant>
 #include <vector>
 
 #include "catlas/milp.hpp"
@@ -13,9 +17,43 @@
 
 namespace catlas {
 
-/// A value in [0,1] of the encoding: a constant, or a column of the model.
+/// The column of a quantity the model does not have.
+constexpr int kNoColumn = -1;
+
+/// A table over two keys and the steps k = 0..K, row-major in (a, b, k):
+/// the one index formula of every per-step table of the encoding (robot
+/// flows x[e,g,k], stocks s[q,h,k]), of the encoder's reachability tables
+/// and of the MIP start's replay.
+template <class T>
+class StepTable {
+ public:
+  StepTable() = default;
+  /// num_a × num_b × (horizon + 1) cells, each `fill`.
+  StepTable(int num_a, int num_b, int horizon, const T& fill)
+      : num_b_(num_b),
+        steps_(horizon + 1),
+        cells_(static_cast<size_t>(num_a) * num_b * (horizon + 1), fill) {}
+
+  T& operator()(int a, int b, int k) { return cells_[index(a, b, k)]; }
+  const T& operator()(int a, int b, int k) const {
+    return cells_[index(a, b, k)];
+  }
+  /// Every cell, in (a, b, k) order.
+  const std::vector<T>& cells() const { return cells_; }
+
+ private:
+  size_t index(int a, int b, int k) const {
+    return (static_cast<size_t>(a) * num_b_ + b) * steps_ + k;
+  }
+  int num_b_ = 0;
+  int steps_ = 0;
+  std::vector<T> cells_;
+};
+
+/// A quantity of the encoding: a constant, or a column of the model (the
+/// formula's values lie in [0,1]; stocks are amounts).
 struct Value {
-  int var = -1;         ///< column index, or -1 for a constant
+  int var = kNoColumn;  ///< column index, or kNoColumn for a constant
   double constant = 0;  ///< used when var < 0
   bool is_constant() const { return var < 0; }
 };
@@ -27,66 +65,149 @@ struct TaskInstance {
   Value value;  ///< z_T(t); for resource tasks this is the claim
 };
 
-/// How an auxiliary column of the formula encoding takes its value from the
-/// columns it bounds (used to turn a plan into a complete MIP start).
-struct Derivation {
-  enum class Kind {
-    kMean,  ///< var ≤ constant + Σ w·operand (∧, G, task value, U window)
-    kMax,   ///< var ≤ max operand via β (binary) and u columns
-    kCapability,  ///< ζ[π,c,t]: n[q,c,t] ≥ count ∀q ∈ region
-    kResource,    ///< ζ[π,h,t]: s[q,h,t] ≥ amount ∀q ∈ region
-    kClaim,       ///< z_T(t) of a resource task: ≤ bound, consumes
-  };
-  Kind kind = Kind::kMean;
-  int var = -1;
-  double constant = 0;
-  std::vector<std::pair<Value, double>>
-      operands;              ///< mean: (value, w); max: (value, ·)
-  std::vector<int> beta, u;  ///< max: one of each per operand
-  std::vector<int> region;   ///< predicates, claims
-  std::vector<int> classes;  ///< capability: classes having c
-  double threshold = 0;      ///< count or amount
-  int resource = -1;
-  int t = 0;
-  int task = -1;  ///< claim
-  Value bound;    ///< claim: the task's value bound
+/// A resource flow column r[e,h,k]: the amount of h that the robots of one
+/// carrier group take along edge e, leaving at k.
+struct ResourceFlow {
+  int edge, resource, k, var;
+  bool uniform_group;  ///< carried by uniform-capacity classes (else
+                       ///< per-resource)
 };
 
-/// The model and the maps from model columns back to plan quantities.
-struct Encoding {
+/// How an auxiliary column of the formula encoding takes its value from the
+/// columns it bounds (used to turn a plan into a complete MIP start). Each
+/// kind holds its column `var` (always a column of the model).
+///
+/// var ≤ constant + Σ w·operand (∧, G, task value, U window).
+struct MeanDerivation {
+  int var = kNoColumn;
+  double constant = 0;
+  std::vector<std::pair<Value, double>> operands;  ///< (value, w)
+};
+/// var ≤ max operand via β (binary) and u columns, one of each per operand.
+struct MaxDerivation {
+  int var = kNoColumn;
+  std::vector<Value> operands;
+  std::vector<int> beta, u;
+};
+/// ζ[π,c,t]: n[q,c,t] ≥ count ∀q ∈ region, n counting the classes having c.
+struct CapabilityDerivation {
+  int var = kNoColumn;
+  std::vector<int> region;
+  std::vector<int> classes;  ///< the classes having c
+  int count = 0;
+  int t = 0;
+};
+/// ζ[π,h,t]: s[q,h,t] ≥ amount ∀q ∈ region.
+struct ResourceDerivation {
+  int var = kNoColumn;
+  std::vector<int> region;
+  int resource = -1;
+  double amount = 0;
+  int t = 0;
+};
+/// z_T(t) of a resource task: ≤ bound, consumes from every state of region.
+struct ClaimDerivation {
+  int var = kNoColumn;
+  int task = -1;
+  int t = 0;
+  std::vector<int> region;
+  Value bound;  ///< the task's value bound
+};
+using Derivation =
+    std::variant<MeanDerivation, MaxDerivation, CapabilityDerivation,
+                 ResourceDerivation, ClaimDerivation>;
+
+/// The column a derivation gives its value to.
+inline int column_of(const Derivation& d) {
+  return std::visit([](const auto& kind) { return kind.var; }, d);
+}
+
+namespace encoder {
+class Builder;
+}
+
+/// The model of one round and the layout of its columns: which column holds
+/// each robot flow, stock, resource flow, exploration credit and derived
+/// formula value. The layout is read through the accessors (only the encoder
+/// writes it); the model may be extended by its users (extra rows, columns
+/// after the encoding's).
+class Encoding {
+ public:
   MilpModel model;
-  int horizon = 0;  ///< K
-  int num_states = 0, num_edges = 0, num_classes = 0, num_resources = 0;
-  /// x[e,g,k] column or -1: index ((e·G + g)·(K+1) + k).
-  std::vector<int> x;
-  /// Resource flows: one entry per carrier group per (e,h,k).
-  struct Flow {
-    int edge, resource, k, var;
-    bool uniform_group;  ///< carried by uniform-capacity classes (else
-                         ///< per-resource)
-  };
-  std::vector<Flow> flows;
-  /// s[q,h,k] column or -1 (then the stock is `stock_constant`):
-  /// ((q·H+h)·(K+1)+k).
-  std::vector<int> s;
-  std::vector<double> stock_constant;
+  Value satisfaction;  ///< z_φ(0)
   std::vector<TaskInstance>
       instances;           ///< every task instance with a column or constant
-  std::vector<int> y;      ///< y[q] column or -1
-  Value satisfaction;      ///< z_φ(0)
   Eigen::MatrixXd stocks;  ///< B[h,q], the stocks relied on
   Eigen::VectorXd omega;   ///< Ω
   EncoderOptions options;
-  std::vector<Derivation> derivations;  ///< in creation order
   /// Counts for reporting.
   int num_predicates = 0;
 
-  int x_index(int e, int g, int k) const {
-    return (e * num_classes + g) * (horizon + 1) + k;
+  int horizon() const { return horizon_; }  ///< K
+  int num_states() const { return num_states_; }
+  int num_edges() const { return num_edges_; }
+  int num_classes() const { return num_classes_; }
+  int num_resources() const { return num_resources_; }
+
+  /// The column of x[e,g,k], the number of class-g robots that take edge e
+  /// at step k (0 ≤ k ≤ K), or kNoColumn where no class-g robot can be at
+  /// e's source at k with e's target still reaching K in time.
+  int robot_flow(int e, int g, int k) const { return robot_flows_(e, g, k); }
+  /// Calls f(column) for every robot flow column, in (e, g, k) order.
+  template <class F>
+  void for_each_robot_flow(F&& f) const {
+    for (int v : robot_flows_.cells())
+      if (v != kNoColumn) f(v);
   }
-  int s_index(int q, int h, int k) const {
-    return (q * num_resources + h) * (horizon + 1) + k;
+
+  /// s[q,h,k], the amount of h at q at step k (before the departures and
+  /// claims of k): a column, or the constant it is (B[h,q] at k = 0, 0 where
+  /// no amount of h can lie or none could still be used).
+  Value stock(int q, int h, int k) const {
+    const int v = stock_columns_(q, h, k);
+    if (v != kNoColumn) return Value{v, 0};
+    return Value{kNoColumn, k == 0 ? stocks(h, q) : 0.0};
   }
+  /// Calls f(column) for every stock column, in (q, h, k) order.
+  template <class F>
+  void for_each_stock_column(F&& f) const {
+    for (int v : stock_columns_.cells())
+      if (v != kNoColumn) f(v);
+  }
+
+  /// The resource flows r[e,h,k], one per carrier group, in creation order.
+  const std::vector<ResourceFlow>& resource_flows() const {
+    return resource_flows_;
+  }
+
+  /// The column of y[q] (q observed, weighted w·α·Ω(q) in the objective),
+  /// or kNoColumn.
+  int exploration_column(int q) const { return exploration_columns_[q]; }
+  /// Calls f(column) for every exploration column, in state order.
+  template <class F>
+  void for_each_exploration_column(F&& f) const {
+    for (int v : exploration_columns_)
+      if (v != kNoColumn) f(v);
+  }
+
+  /// The derived formula columns, in creation order.
+  const std::vector<Derivation>& derivations() const { return derivations_; }
+  /// Calls f(d) for every derivation d of kind `Kind`, in creation order.
+  template <class Kind, class F>
+  void for_each_derivation(F&& f) const {
+    for (const Derivation& d : derivations_)
+      if (const Kind* kind = std::get_if<Kind>(&d)) f(*kind);
+  }
+
+ private:
+  friend class encoder::Builder;
+  int horizon_ = 0;
+  int num_states_ = 0, num_edges_ = 0, num_classes_ = 0, num_resources_ = 0;
+  StepTable<int> robot_flows_;    ///< x[e,g,k] column or kNoColumn
+  StepTable<int> stock_columns_;  ///< s[q,h,k] column or kNoColumn
+  std::vector<ResourceFlow> resource_flows_;
+  std::vector<int> exploration_columns_;  ///< y[q] column or kNoColumn
+  std::vector<Derivation> derivations_;
 };
 
 /// Builds the MILP for one round: stocks B (H×Q, ≥ 0) the plan may rely on
@@ -108,6 +229,7 @@ struct Encoding {
 /// docs/formulation.md section 6; task z_T(t) ≤ mean(capability child, ζ_h).
 /// Exploration: y[q] ≤ Σ_g Σ_{hops(q',q) ≤ ρ_g} Σ_{k<K} n[q',g,k], y ∈ [0,1].
 /// Objective: max z_φ(0) + w·α·Σ_q Ω(q)·y[q] − λ·Σ W(e)·x[e,g,k].
+/// The families are built in src/planner/encoder/ (builder.hpp lists them).
 Encoding encode(const Scenario& scenario, const Eigen::MatrixXd& stocks,
                 const Eigen::VectorXd& omega, const EncoderOptions& options);
 

@@ -245,24 +245,21 @@ std::vector<double> spread_margin(const Scenario& sc, const Encoding& enc,
   // The resource predicates a positive claim relies on: same region and
   // start time as a claim with credit, and true in the solution.
   std::set<std::pair<std::vector<int>, int>> claimed;
-  for (const Derivation& d : enc.derivations)
-    if (d.kind == Derivation::Kind::kClaim && d.var >= 0 &&
-        solution[d.var] > kEps)
-      claimed.insert({d.region, d.t});
+  enc.for_each_derivation<ClaimDerivation>([&](const ClaimDerivation& d) {
+    if (solution[d.var] > kEps) claimed.insert({d.region, d.t});
+  });
   struct Protected {
     int stock;  // s[q,h,t] column
     double amount;
   };
   std::vector<Protected> rows;
-  for (const Derivation& d : enc.derivations) {
-    if (d.kind != Derivation::Kind::kResource || d.var < 0 ||
-        solution[d.var] < 0.5 || !claimed.count({d.region, d.t}))
-      continue;
+  enc.for_each_derivation<ResourceDerivation>([&](const ResourceDerivation& d) {
+    if (solution[d.var] < 0.5 || !claimed.count({d.region, d.t})) return;
     for (int q : d.region) {
-      int s = enc.s[enc.s_index(q, d.resource, d.t)];
-      if (s >= 0) rows.push_back({s, d.threshold});
+      const Value s = enc.stock(q, d.resource, d.t);
+      if (!s.is_constant()) rows.push_back({s.var, d.amount});
     }
-  }
+  });
   if (rows.empty()) return solution;
   // Robot flows, binaries and integers (window choices, predicates with a
   // threshold above 1) and exploration fixed at the solution; resource flows,
@@ -272,11 +269,9 @@ std::vector<double> spread_margin(const Scenario& sc, const Encoding& enc,
   std::vector<char> free_column(model.num_variables(), 0);
   for (int j = 0; j < model.num_variables(); ++j)
     free_column[j] = model.variable(j).type == VarType::kContinuous;
-  for (int y : enc.y)
-    if (y >= 0) free_column[y] = 0;
-  for (const auto& f : enc.flows) free_column[f.var] = 1;
-  for (int s : enc.s)
-    if (s >= 0) free_column[s] = 1;
+  enc.for_each_exploration_column([&](int y) { free_column[y] = 0; });
+  for (const ResourceFlow& f : enc.resource_flows()) free_column[f.var] = 1;
+  enc.for_each_stock_column([&](int s) { free_column[s] = 1; });
   for (int j = 0; j < model.num_variables(); ++j) {
     lp.set_objective_coef(j, 0);
     if (!free_column[j]) lp.set_bounds(j, solution[j], solution[j]);

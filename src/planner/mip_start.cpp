@@ -3,6 +3,7 @@
 #include <cmath>
 #include <map>
 #include <tuple>
+#include <variant>
 
 #include "catlas/plan.hpp"
 #include "planner/encoder.hpp"
@@ -15,18 +16,18 @@ constexpr double kTol = 1e-7;
 class StartBuilder {
  public:
   StartBuilder(const Scenario& sc, const Encoding& enc, const Plan& plan)
-      : sc_(sc), env_(sc.env), enc_(enc), plan_(plan), K_(enc.horizon) {
+      : sc_(sc), env_(sc.env), enc_(enc), plan_(plan), K_(enc.horizon()) {
     vals_.assign(enc.model.num_variables(), 0.0);
     derived_of_.assign(enc.model.num_variables(), -1);
     done_.assign(enc.model.num_variables(), 0);
-    for (int i = 0; i < static_cast<int>(enc.derivations.size()); ++i)
-      derived_of_[enc.derivations[i].var] = i;
+    for (int i = 0; i < static_cast<int>(enc.derivations().size()); ++i)
+      derived_of_[column_of(enc.derivations()[i])] = i;
   }
 
   std::vector<double> build() {
     if (!robot_flows() || !resource_flows() || !replay_stocks()) return {};
     exploration();
-    for (const auto& d : enc_.derivations) eval(d.var);
+    for (const Derivation& d : enc_.derivations()) eval(column_of(d));
     return vals_;
   }
 
@@ -35,15 +36,15 @@ class StartBuilder {
     double n = 0;
     if (k < K_) {
       for (int e : env_.out_edges(q)) {
-        int v = enc_.x[enc_.x_index(e, g, k)];
-        if (v >= 0) n += vals_[v];
+        int v = enc_.robot_flow(e, g, k);
+        if (v != kNoColumn) n += vals_[v];
       }
     } else {
       for (int e : env_.in_edges(q)) {
         int k0 = k - env_.edge(e).weight;
         if (k0 < 0) continue;
-        int v = enc_.x[enc_.x_index(e, g, k0)];
-        if (v >= 0) n += vals_[v];
+        int v = enc_.robot_flow(e, g, k0);
+        if (v != kNoColumn) n += vals_[v];
       }
     }
     return static_cast<int>(std::lround(n));
@@ -63,8 +64,8 @@ class StartBuilder {
           return false;
         int e = env_.find_edge(q, v);
         if (e < 0) return false;
-        int var = enc_.x[enc_.x_index(e, g, k)];
-        if (var < 0) return false;
+        int var = enc_.robot_flow(e, g, k);
+        if (var == kNoColumn) return false;
         vals_[var] += 1;
         done_[var] = 1;
       }
@@ -74,7 +75,7 @@ class StartBuilder {
 
   bool resource_flows() {
     std::map<std::tuple<int, int, int, bool>, int> index;
-    for (const auto& f : enc_.flows) {
+    for (const ResourceFlow& f : enc_.resource_flows()) {
       index[{f.edge, f.resource, f.k, f.uniform_group}] = f.var;
       done_[f.var] = 1;
     }
@@ -95,24 +96,20 @@ class StartBuilder {
     return true;
   }
 
-  int sidx(int q, int h, int k) const {
-    return (q * sc_.num_resources() + h) * (K_ + 1) + k;
-  }
-
   bool replay_stocks() {
     const int Q = env_.num_states(), H = sc_.num_resources();
-    stock_.assign(Q * H * (K_ + 1), 0.0);
-    std::vector<double> out(Q * H * (K_ + 1), 0.0), in(Q * H * (K_ + 1), 0.0);
-    for (const auto& f : enc_.flows) {
+    stock_ = StepTable<double>(Q, H, K_, 0.0);
+    StepTable<double> out(Q, H, K_, 0.0), in(Q, H, K_, 0.0);
+    for (const ResourceFlow& f : enc_.resource_flows()) {
       const Edge& ed = env_.edge(f.edge);
-      out[sidx(ed.from, f.resource, f.k)] += vals_[f.var];
-      in[sidx(ed.to, f.resource, f.k + ed.weight)] += vals_[f.var];
+      out(ed.from, f.resource, f.k) += vals_[f.var];
+      in(ed.to, f.resource, f.k + ed.weight) += vals_[f.var];
     }
     std::map<std::pair<int, int>, double> claimed;
     for (const Claim& c : plan_.claims) claimed[{c.task, c.t}] = c.credit;
-    std::vector<std::vector<const Derivation*>> claims_at(K_ + 1);
-    for (const auto& d : enc_.derivations)
-      if (d.kind == Derivation::Kind::kClaim) claims_at[d.t].push_back(&d);
+    std::vector<std::vector<const ClaimDerivation*>> claims_at(K_ + 1);
+    enc_.for_each_derivation<ClaimDerivation>(
+        [&](const ClaimDerivation& d) { claims_at[d.t].push_back(&d); });
     for (auto& list : claims_at)
       std::sort(list.begin(), list.end(),
                 [](const auto* a, const auto* b) { return a->task < b->task; });
@@ -121,20 +118,19 @@ class StartBuilder {
     for (int k = 0; k <= K_; ++k) {
       for (int q = 0; q < Q; ++q)
         for (int h = 0; h < H; ++h) {
-          double s = k == 0
-                         ? enc_.stocks(h, q)
-                         : stock_[sidx(q, h, k - 1)] - out[sidx(q, h, k - 1)] -
-                               used[q * H + h] + in[sidx(q, h, k)];
-          stock_[sidx(q, h, k)] = std::max(0.0, s);
-          int var = enc_.s[enc_.s_index(q, h, k)];
-          if (var >= 0) {
-            vals_[var] = std::max(0.0, s);
-            done_[var] = 1;
+          double s = k == 0 ? enc_.stocks(h, q)
+                            : stock_(q, h, k - 1) - out(q, h, k - 1) -
+                                  used[q * H + h] + in(q, h, k);
+          stock_(q, h, k) = std::max(0.0, s);
+          const Value column = enc_.stock(q, h, k);
+          if (!column.is_constant()) {
+            vals_[column.var] = std::max(0.0, s);
+            done_[column.var] = 1;
           }
         }
       std::fill(used.begin(), used.end(), 0.0);
       stocks_known_ = k;
-      for (const Derivation* d : claims_at[k]) {
+      for (const ClaimDerivation* d : claims_at[k]) {
         auto it = claimed.find({d->task, k});
         double credit = it == claimed.end() ? 0.0 : it->second;
         credit = std::min(credit, d->bound.is_constant() ? d->bound.constant
@@ -144,8 +140,8 @@ class StartBuilder {
           if (amount <= 0) continue;
           int h = sc_.find_resource(name);
           for (int q : d->region)
-            credit = std::min(
-                credit, (stock_[sidx(q, h, k)] - used[q * H + h]) / amount);
+            credit =
+                std::min(credit, (stock_(q, h, k) - used[q * H + h]) / amount);
         }
         credit = std::max(0.0, credit);
         for (const auto& [name, amount] : task.resources) {
@@ -158,8 +154,8 @@ class StartBuilder {
       }
       for (int q = 0; q < Q; ++q)
         for (int h = 0; h < H; ++h)
-          if (stock_[sidx(q, h, k)] - out[sidx(q, h, k)] - used[q * H + h] <
-              -kTol * std::max(1.0, stock_[sidx(q, h, k)]))
+          if (stock_(q, h, k) - out(q, h, k) - used[q * H + h] <
+              -kTol * std::max(1.0, stock_(q, h, k)))
             return false;
     }
     return true;
@@ -167,8 +163,8 @@ class StartBuilder {
 
   void exploration() {
     for (int q = 0; q < env_.num_states(); ++q) {
-      int y = enc_.y[q];
-      if (y < 0) continue;
+      int y = enc_.exploration_column(q);
+      if (y == kNoColumn) continue;
       int count = 0;
       for (int g = 0; g < sc_.num_classes() && count == 0; ++g)
         for (int q2 : states_within_hops(env_, q, sc_.classes[g].sensor.radius))
@@ -186,53 +182,50 @@ class StartBuilder {
     if (done_[var]) return vals_[var];
     int di = derived_of_[var];
     CATLAS_CHECK(di >= 0, "start: column without a derivation");
-    const Derivation& d = enc_.derivations[di];
-    double result = 0;
-    switch (d.kind) {
-      case Derivation::Kind::kMean: {
-        double sum = d.constant;
-        for (const auto& [v, w] : d.operands) sum += w * value(v);
-        result = std::min(1.0, sum);
-        break;
-      }
-      case Derivation::Kind::kMax: {
-        size_t best = 0;
-        double best_value = -1;
-        for (size_t i = 0; i < d.operands.size(); ++i) {
-          double v = value(d.operands[i].first);
-          if (v > best_value + 1e-12) best_value = v, best = i;
-        }
-        for (size_t i = 0; i < d.operands.size(); ++i) {
-          vals_[d.beta[i]] = i == best ? 1.0 : 0.0;
-          vals_[d.u[i]] = i == best ? best_value : 0.0;
-          done_[d.beta[i]] = done_[d.u[i]] = 1;
-        }
-        result = best_value;
-        break;
-      }
-      case Derivation::Kind::kCapability: {
-        result = 1;
-        for (int q : d.region) {
-          int n = 0;
-          for (int g : d.classes) n += occupancy(q, g, d.t);
-          if (n < d.threshold) result = 0;
-        }
-        break;
-      }
-      case Derivation::Kind::kResource: {
-        CATLAS_CHECK(d.t <= stocks_known_, "start: stock read before replay");
-        result = 1;
-        for (int q : d.region)
-          if (stock_[sidx(q, d.resource, d.t)] < d.threshold - 1e-9) result = 0;
-        break;
-      }
-      case Derivation::Kind::kClaim:
-        result = 0;  // not reached by the replay: no claim
-        break;
-    }
+    const double result = std::visit([&](const auto& d) { return derive(d); },
+                                     enc_.derivations()[di]);
     vals_[var] = result;
     done_[var] = 1;
     return result;
+  }
+
+  double derive(const MeanDerivation& d) {
+    double sum = d.constant;
+    for (const auto& [v, w] : d.operands) sum += w * value(v);
+    return std::min(1.0, sum);
+  }
+  double derive(const MaxDerivation& d) {
+    size_t best = 0;
+    double best_value = -1;
+    for (size_t i = 0; i < d.operands.size(); ++i) {
+      double v = value(d.operands[i]);
+      if (v > best_value + 1e-12) best_value = v, best = i;
+    }
+    for (size_t i = 0; i < d.operands.size(); ++i) {
+      vals_[d.beta[i]] = i == best ? 1.0 : 0.0;
+      vals_[d.u[i]] = i == best ? best_value : 0.0;
+      done_[d.beta[i]] = done_[d.u[i]] = 1;
+    }
+    return best_value;
+  }
+  double derive(const CapabilityDerivation& d) {
+    double result = 1;
+    for (int q : d.region) {
+      int n = 0;
+      for (int g : d.classes) n += occupancy(q, g, d.t);
+      if (n < d.count) result = 0;
+    }
+    return result;
+  }
+  double derive(const ResourceDerivation& d) {
+    CATLAS_CHECK(d.t <= stocks_known_, "start: stock read before replay");
+    double result = 1;
+    for (int q : d.region)
+      if (stock_(q, d.resource, d.t) < d.amount - 1e-9) result = 0;
+    return result;
+  }
+  double derive(const ClaimDerivation&) {
+    return 0;  // not reached by the replay: no claim
   }
 
   const Scenario& sc_;
@@ -243,7 +236,7 @@ class StartBuilder {
   std::vector<double> vals_;
   std::vector<int> derived_of_;
   std::vector<char> done_;
-  std::vector<double> stock_;
+  StepTable<double> stock_;  ///< (q, h, k), replayed
   int stocks_known_ = -1;
 };
 

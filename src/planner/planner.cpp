@@ -89,8 +89,8 @@ std::vector<std::map<int, int>> staggered_starts(
 double objective_ceiling(const Encoding& enc, std::optional<double> bound) {
   double ceiling = enc.satisfaction.is_constant() ? enc.satisfaction.constant
                                                   : bound.value_or(1.0);
-  for (int y : enc.y)
-    if (y >= 0) ceiling += enc.model.variable(y).obj;
+  enc.for_each_exploration_column(
+      [&](int y) { ceiling += enc.model.variable(y).obj; });
   return ceiling;
 }
 

@@ -991,7 +991,7 @@ TEST_CASE("encoder creates x exactly on the moves of complete trajectories",
     std::set<std::pair<int, int>> columns;
     for (int e = 0; e < sc.env.num_edges(); ++e)
       for (int k = 0; k <= K; ++k)
-        if (enc.x[enc.x_index(e, g, k)] >= 0) columns.emplace(e, k);
+        if (enc.robot_flow(e, g, k) != kNoColumn) columns.emplace(e, k);
     INFO("class " << sc.classes[g].name);
     CHECK(columns == used);
   }
@@ -1000,8 +1000,8 @@ TEST_CASE("encoder creates x exactly on the moves of complete trajectories",
   const int pt = sc.env.find_edge(0, 4), pq = sc.env.find_edge(0, 1);
   REQUIRE(K == 5);
   for (int k = 0; k <= K; ++k) {
-    CHECK((enc.x[enc.x_index(pt, 0, k)] >= 0) == (k == K - 1));
-    if (k % 2) CHECK(enc.x[enc.x_index(pq, 0, k)] == -1);
+    CHECK((enc.robot_flow(pt, 0, k) != kNoColumn) == (k == K - 1));
+    if (k % 2) CHECK(enc.robot_flow(pq, 0, k) == kNoColumn);
   }
 }
 
@@ -1179,8 +1179,8 @@ FixedFlows fixed_flows(const Scenario& sc, const Encoding& enc,
   REQUIRE_FALSE(plans.empty());
   FixedFlows out{assignment_from_plan(sc, enc, plans[0]), enc.model, enc.model};
   REQUIRE_FALSE(out.values.empty());
-  for (int v : enc.x)
-    if (v >= 0) out.only_x.set_bounds(v, out.values[v], out.values[v]);
+  enc.for_each_robot_flow(
+      [&](int v) { out.only_x.set_bounds(v, out.values[v], out.values[v]); });
   fix_robot_flows(sc, enc, out.values, out.closed);
   return out;
 }
@@ -1237,19 +1237,19 @@ TEST_CASE("encoder fix_robot_flows closes the flows no robot carries",
   Encoding enc = encode(sc, sc.truth, uniform_omega(sc), eo);
   const auto [values, only_x, closed] = fixed_flows(sc, enc, {{0, 3}, {1, 4}});
   int zeroed = 0;
-  for (const auto& f : enc.flows) {
+  for (const ResourceFlow& f : enc.resource_flows()) {
     const Variable& v = closed.variable(f.var);
     if (v.ub == 0) {
       ++zeroed;
       // No robot on that edge at that time.
       for (int g = 0; g < sc.num_classes(); ++g) {
-        const int x = enc.x[enc.x_index(f.edge, g, f.k)];
-        CHECK((x < 0 || values[x] < 0.5));
+        const int x = enc.robot_flow(f.edge, g, f.k);
+        CHECK((x == kNoColumn || values[x] < 0.5));
       }
     }
   }
   CHECK(zeroed > 0);
-  CHECK(zeroed < static_cast<int>(enc.flows.size()));
+  CHECK(zeroed < static_cast<int>(enc.resource_flows().size()));
   // The same optimum either way.
   auto cbc = make_cbc_solver();
   SolverOptions so;
@@ -1277,9 +1277,9 @@ TEST_CASE("encoder fix_robot_flows fixes the stocks nothing can move",
   for (int q = 0; q < sc.env.num_states(); ++q)
     for (int h = 0; h < sc.num_resources(); ++h)
       for (int k = 1; k <= sc.horizon; ++k) {
-        const int v = enc.s[enc.s_index(q, h, k)];
-        if (v < 0) continue;
-        const Variable& col = closed.variable(v);
+        const Value s = enc.stock(q, h, k);
+        if (s.is_constant()) continue;
+        const Variable& col = closed.variable(s.var);
         if (col.lb == col.ub) {
           ++fixed;
           CHECK(col.lb == Approx(sc.truth(h, q)));

@@ -1,0 +1,337 @@
+// Robot and resource flows, reachability, capacity and stocks of the encoder
+// (docs/formulation.md sections 3-4); builder.hpp states the math.
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include "planner/encoder/builder.hpp"
+
+namespace catlas {
+namespace encoder {
+
+// ---- robot flows ------------------------------------------------------------
+
+void Builder::robot_reachability() {
+  const int Q = env_.num_states(), G = sc_.num_classes();
+  reaches_horizon_ = StepTable<char>(Q, 1, K_, 0);
+  for (int q = 0; q < Q; ++q) reaches_horizon_(q, 0, K_) = 1;
+  for (int k = K_ - 1; k >= 0; --k)
+    for (int q = 0; q < Q; ++q)
+      for (int e : env_.out_edges(q)) {
+        const Edge& ed = env_.edge(e);
+        if (k + ed.weight <= K_ && reaches_horizon_(ed.to, 0, k + ed.weight)) {
+          reaches_horizon_(q, 0, k) = 1;
+          break;
+        }
+      }
+  can_be_at_ = StepTable<char>(G, Q, K_, 0);
+  for (const Robot& r : sc_.robots) can_be_at_(r.cls, r.start, 0) = 1;
+  for (int g = 0; g < G; ++g)
+    for (int k = 0; k < K_; ++k)
+      for (int q = 0; q < Q; ++q) {
+        if (!can_be_at_(g, q, k)) continue;
+        for (int e : env_.out_edges(q)) {
+          const Edge& ed = env_.edge(e);
+          int arrive = k + ed.weight;
+          if (arrive <= K_ && reaches_horizon_(ed.to, 0, arrive))
+            can_be_at_(g, ed.to, arrive) = 1;
+        }
+      }
+}
+
+bool Builder::robot_move_possible(int e, int g, int k) const {
+  const Edge& ed = env_.edge(e);
+  return robots_in_class_[g] > 0 && can_be_at_(g, ed.from, k) &&
+         reaches_horizon_(ed.to, 0, k + ed.weight);
+}
+
+void Builder::reserve_model() {
+  const int E = env_.num_edges(), G = sc_.num_classes(),
+            H = sc_.num_resources(), Q = env_.num_states();
+  int moves = 0;
+  for (int e = 0; e < E; ++e) {
+    const Edge& ed = env_.edge(e);
+    for (int g = 0; g < G; ++g)
+      for (int k = 0; k + ed.weight <= K_; ++k)
+        moves += robot_move_possible(e, g, k);
+  }
+  const int stocks = Q * H * (K_ + 1);
+  enc_.model.reserve(moves * (1 + 2 * H) + stocks + 4 * Q,
+                     2 * stocks + Q * G * (K_ + 1) + moves);
+}
+
+void Builder::create_robot_flows() {
+  const int E = env_.num_edges(), G = sc_.num_classes();
+  enc_.robot_flows_ = StepTable<int>(E, G, K_, kNoColumn);
+  for (int e = 0; e < E; ++e) {
+    const Edge& ed = env_.edge(e);
+    for (int g = 0; g < G; ++g) {
+      if (robots_in_class_[g] == 0) continue;
+      for (int k = 0; k + ed.weight <= K_; ++k) {
+        if (!robot_move_possible(e, g, k)) continue;
+        enc_.robot_flows_(e, g, k) = enc_.model.add_variable(
+            cat("x[e=", edge_name(e), ",g=", sc_.classes[g].name,
+                ",k=", std::to_string(k), "]"),
+            VarType::kInteger, 0, robots_in_class_[g]);
+      }
+    }
+  }
+}
+
+void Builder::add_occupancy(LinExpr& expr, int q, int g, int k,
+                            double coef) const {
+  if (k < K_) {
+    for (int e : env_.out_edges(q)) {
+      int v = enc_.robot_flow(e, g, k);
+      if (v != kNoColumn) expr.add(v, coef);
+    }
+  } else {
+    for (int e : env_.in_edges(q)) {
+      int k0 = k - env_.edge(e).weight;
+      if (k0 < 0) continue;
+      int v = enc_.robot_flow(e, g, k0);
+      if (v != kNoColumn) expr.add(v, coef);
+    }
+  }
+}
+
+void Builder::robot_flow_rows() {
+  const int Q = env_.num_states(), G = sc_.num_classes();
+  std::vector<int> eta(G * Q, 0);
+  for (const Robot& r : sc_.robots) ++eta[r.cls * Q + r.start];
+  for (int g = 0; g < G; ++g) {
+    if (robots_in_class_[g] == 0) continue;
+    for (int q = 0; q < Q; ++q)
+      for (int k = 0; k < K_; ++k) {
+        LinExpr expr;
+        add_occupancy(expr, q, g, k, 1.0);
+        for (int e : env_.in_edges(q)) {
+          int k0 = k - env_.edge(e).weight;
+          if (k0 < 0) continue;
+          int v = enc_.robot_flow(e, g, k0);
+          if (v != kNoColumn) expr.add(v, -1.0);
+        }
+        double rhs = k == 0 ? eta[g * Q + q] : 0.0;
+        if (expr.terms.empty() && rhs == 0) continue;
+        enc_.model.add_row(cat("flow[q=", qid(q), ",g=", sc_.classes[g].name,
+                               ",k=", std::to_string(k), "]"),
+                           expr, rhs, rhs);
+      }
+  }
+}
+
+// ---- resources --------------------------------------------------------------
+
+bool Builder::can_carry(int g, int h) const {
+  return robots_in_class_[g] > 0 && sc_.classes[g].capacity.of(h) > kEps;
+}
+
+bool Builder::carrier_exists(int e, int h, int k) const {
+  for (int g = 0; g < sc_.num_classes(); ++g)
+    if (can_carry(g, h) && enc_.robot_flow(e, g, k) != kNoColumn) return true;
+  return false;
+}
+
+void Builder::resource_reachability() {
+  const int Q = env_.num_states(), H = sc_.num_resources();
+  requested_at_ = StepTable<char>(H, Q, K_, 0);
+  for (const Task* task : tasks(sc_.formula)) {
+    auto region = env_.states_with_label(task->label);
+    for (const auto& [res, amount] : task->resources) {
+      int h = sc_.find_resource(res);
+      if (amount <= 0) continue;
+      for (const auto& [id, t] : evaluated_instances_)
+        if (id == task->id)
+          for (int q : region) requested_at_(h, q, t) = 1;
+    }
+  }
+  reaches_request_ = StepTable<char>(H, Q, K_, 0);
+  for (int h = 0; h < H; ++h)
+    for (int k = K_; k >= 0; --k)
+      for (int q = 0; q < Q; ++q) {
+        bool u =
+            requested_at_(h, q, k) || (k < K_ && reaches_request_(h, q, k + 1));
+        for (int e : env_.out_edges(q)) {
+          if (u) break;
+          const Edge& ed = env_.edge(e);
+          if (ed.from == ed.to || k + ed.weight > K_) continue;
+          u = reaches_request_(h, ed.to, k + ed.weight) &&
+              carrier_exists(e, h, k);
+        }
+        reaches_request_(h, q, k) = u;
+      }
+  can_be_present_ = StepTable<char>(H, Q, K_, 0);
+  total_stock_.assign(H, 0.0);
+  for (int h = 0; h < H; ++h) {
+    for (int q = 0; q < Q; ++q) {
+      total_stock_[h] += enc_.stocks(h, q);
+      if (enc_.stocks(h, q) > kEps) can_be_present_(h, q, 0) = 1;
+    }
+    for (int k = 0; k < K_; ++k)
+      for (int q = 0; q < Q; ++q) {
+        if (!can_be_present_(h, q, k)) continue;
+        can_be_present_(h, q, k + 1) = 1;
+        for (int e : env_.out_edges(q)) {
+          const Edge& ed = env_.edge(e);
+          if (ed.from == ed.to || k + ed.weight > K_) continue;
+          if (carrier_exists(e, h, k))
+            can_be_present_(h, ed.to, k + ed.weight) = 1;
+        }
+      }
+  }
+}
+
+bool Builder::stock_matters(int h, int q, int k) const {
+  return can_be_present_(h, q, k) && reaches_request_(h, q, k);
+}
+
+void Builder::create_resource_flows() {
+  const int Q = env_.num_states(), H = sc_.num_resources(),
+            G = sc_.num_classes();
+  // Stocks: constant B at k = 0 and wherever nothing can lie.
+  enc_.stock_columns_ = StepTable<int>(Q, H, K_, kNoColumn);
+  for (int q = 0; q < Q; ++q)
+    for (int h = 0; h < H; ++h)
+      for (int k = 1; k <= K_; ++k) {
+        if (!stock_matters(h, q, k)) continue;
+        enc_.stock_columns_(q, h, k) = enc_.model.add_variable(
+            cat("s[q=", qid(q), ",h=", sc_.resources[h].name,
+                ",k=", std::to_string(k), "]"),
+            type_of(h), 0, total_stock_[h]);
+      }
+  // Flows per carrier group (uniform-capacity classes / per-resource ones).
+  for (int e = 0; e < env_.num_edges(); ++e) {
+    const Edge& ed = env_.edge(e);
+    if (ed.from == ed.to) continue;
+    for (int k = 0; k + ed.weight <= K_; ++k)
+      for (int h = 0; h < H; ++h) {
+        if (!stock_matters(h, ed.from, k) ||
+            !reaches_request_(h, ed.to, k + ed.weight))
+          continue;
+        for (int group = 0; group < 2; ++group) {
+          bool uniform = group == 0;
+          double cap = 0;
+          for (int g = 0; g < G; ++g)
+            if (sc_.classes[g].capacity.uniform == uniform && can_carry(g, h) &&
+                enc_.robot_flow(e, g, k) != kNoColumn)
+              cap += capacity(g, h) * robots_in_class_[g];
+          if (cap <= kEps) continue;
+          int var = enc_.model.add_variable(
+              cat("r[e=", edge_name(e), ",h=", sc_.resources[h].name,
+                  ",k=", std::to_string(k), uniform ? ",U]" : ",P]"),
+              type_of(h), 0, std::min(total_stock_[h], cap));
+          enc_.resource_flows_.push_back({e, h, k, var, uniform});
+        }
+      }
+  }
+}
+
+VarType Builder::type_of(int h) const {
+  return sc_.resources[h].divisible ? VarType::kContinuous : VarType::kInteger;
+}
+
+double Builder::capacity(int g, int h) const {
+  return effective_capacity(sc_, g, h);
+}
+
+double Builder::add_stock(LinExpr& expr, int q, int h, int k,
+                          double coef) const {
+  const Value s = enc_.stock(q, h, k);
+  if (!s.is_constant()) {
+    expr.add(s.var, coef);
+    return 0;
+  }
+  return coef * s.constant;
+}
+
+void Builder::resource_rows() {
+  const int Q = env_.num_states(), H = sc_.num_resources();
+  // Outflows and inflows per (q, h, k).
+  StepTable<std::vector<int>> out(Q, H, K_, {}), in(Q, H, K_, {});
+  for (const ResourceFlow& f : enc_.resource_flows_) {
+    const Edge& ed = env_.edge(f.edge);
+    out(ed.from, f.resource, f.k).push_back(f.var);
+    in(ed.to, f.resource, f.k + ed.weight).push_back(f.var);
+  }
+  for (int h = 0; h < H; ++h)
+    for (int q = 0; q < Q; ++q)
+      for (int k = 0; k <= K_; ++k) {
+        LinExpr rest;  // s[k] - out(k) - use(k)
+        double c = add_stock(rest, q, h, k, 1.0);
+        bool has_outflow = false;
+        for (int v : out(q, h, k)) rest.add(v, -1.0), has_outflow = true;
+        if (auto it = claims_on_stock_.find({q, h, k});
+            it != claims_on_stock_.end())
+          for (auto [v, coef] : it->second)
+            rest.add(v, -coef), has_outflow = true;
+        const bool balance =
+            k < K_ && enc_.stock_columns_(q, h, k + 1) != kNoColumn;
+        if (!balance && !has_outflow) continue;
+        const std::string tag = cat("[q=", qid(q), ",h=", sc_.resources[h].name,
+                                    ",k=", std::to_string(k), "]");
+        if (balance) {
+          // s[k+1] - rest - in(k+1) = 0
+          LinExpr bal = rest;
+          for (auto& term : bal.terms) term.second = -term.second;
+          double cc = -c;
+          cc += add_stock(bal, q, h, k + 1, 1.0);
+          for (int v : in(q, h, k + 1)) bal.add(v, -1.0);
+          enc_.model.add_row(cat("stock", tag), bal, -cc, -cc);
+        }
+        if (has_outflow) enc_.model.add_row(cat("rest", tag), rest, -c, kInf);
+      }
+  // Capacity per (edge, time, group).
+  std::map<std::tuple<int, int, bool>, std::vector<const ResourceFlow*>> groups;
+  for (const ResourceFlow& f : enc_.resource_flows_)
+    groups[{f.edge, f.k, f.uniform_group}].push_back(&f);
+  for (const auto& [key, flows] : groups) {
+    auto [e, k, uniform] = key;
+    auto robots = [&](LinExpr& expr, int h) {
+      for (int g = 0; g < sc_.num_classes(); ++g) {
+        int v = enc_.robot_flow(e, g, k);
+        if (v != kNoColumn && sc_.classes[g].capacity.uniform == uniform &&
+            can_carry(g, h))
+          expr.add(v, -capacity(g, h));
+      }
+    };
+    const std::string tag = cat("[e=", edge_name(e), ",k=", std::to_string(k));
+    if (uniform) {
+      LinExpr expr;
+      for (const ResourceFlow* f : flows) expr.add(f->var, 1.0);
+      robots(expr, flows.front()->resource);
+      enc_.model.add_row("cap" + tag + ",U]", expr, -kInf, 0);
+      // Whole units: each robot takes at most ⌊κ⌋ of them.
+      LinExpr whole;
+      bool fractional = false, any_whole = false;
+      for (const ResourceFlow* f : flows)
+        if (!sc_.resources[f->resource].divisible) {
+          whole.add(f->var, 1.0);
+          any_whole = true;
+        }
+      for (int g = 0; g < sc_.num_classes(); ++g) {
+        int v = enc_.robot_flow(e, g, k);
+        if (v == kNoColumn || !sc_.classes[g].capacity.uniform) continue;
+        double kappa = sc_.classes[g].capacity.total;
+        fractional = fractional || kappa != std::floor(kappa);
+        whole.add(v, -std::floor(kappa + kEps));
+      }
+      if (fractional && any_whole)
+        enc_.model.add_row("capwhole" + tag + "]", whole, -kInf, 0);
+    } else {
+      for (const ResourceFlow* f : flows) {
+        LinExpr expr;
+        expr.add(f->var, 1.0);
+        robots(expr, f->resource);
+        enc_.model.add_row(
+            "cap" + tag + ",h=" + sc_.resources[f->resource].name + "]", expr,
+            -kInf, 0);
+      }
+    }
+  }
+}
+
+}  // namespace encoder
+}  // namespace catlas
