@@ -159,8 +159,8 @@ TEST_CASE("objective ceiling: the bound plus every exploration reward",
   eo.exploration_weight = 2;
   const Encoding enc = encode(sc, sc.truth, uniform_omega(sc), eo);
   double rewards = 0;
-  for (int y : enc.y)
-    if (y >= 0) rewards += enc.model.variable(y).obj;
+  enc.for_each_exploration_column(
+      [&](int y) { rewards += enc.model.variable(y).obj; });
   CHECK(rewards > 0);
   CHECK(objective_ceiling(enc, std::nullopt) == Approx(1 + rewards));
   CHECK(objective_ceiling(enc, 0.25) == Approx(0.25 + rewards));
