@@ -1181,3 +1181,12 @@ TEST_CASE("planner margin detours through spare stock when there is time",
   CHECK(same.robots.at(0).carry.back().amounts.at("fuel") == Approx(2));
   CHECK(same.robots.at(0).timeline.at(2).state == "a");
 }
+
+TEST_CASE("planner at horizon 0 counts the robots at their starts",
+          "[planner]") {
+  Setup s;
+  s.spec = "T(0, left, {(x,1)})";  // the robot starts in `left`: J_sat 1
+  CHECK(check_against_brute_force(s.build()) == Approx(1));
+  s.spec = "T(0, right, {(x,1)}) && T(0, left, {(x,1)})";
+  CHECK(check_against_brute_force(s.build()) == Approx(0.5));
+}

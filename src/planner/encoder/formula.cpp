@@ -130,6 +130,18 @@ Value Builder::capability_predicate(const std::string& label,
       it != capability_predicates_.end())
     return it->second;
   auto region = env_.states_with_label(label);
+  if (K_ == 0) {
+    // No moves and no flow columns: every robot stays at its start.
+    Value v = constant(region.empty() ? 0 : 1);
+    for (int q : region) {
+      int here = 0;
+      for (const Robot& r : sc_.robots)
+        if (r.start == q && sc_.classes[r.cls].has(cap)) ++here;
+      if (here < count) v = constant(0);
+    }
+    capability_predicates_.emplace(key, v);
+    return v;
+  }
   std::vector<LinExpr> rows;
   Value result = constant(0);
   bool possible = !region.empty();

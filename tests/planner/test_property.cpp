@@ -1,0 +1,154 @@
+// Random formulas over the whole grammar on tiny instances where brute force
+// is possible: the satisfaction bound is never below the brute-force
+// optimum, and the planner's proven optimum equals it, with and without its
+// constructive start.
+#include <catch2/catch.hpp>
+#include <random>
+#include <sstream>
+#include <string>
+
+#include "catlas/formula.hpp"
+#include "catlas/monitor.hpp"
+#include "catlas/planner.hpp"
+#include "planner/brute_force.hpp"
+
+using namespace catlas;
+using namespace catlas::testing;
+
+namespace {
+
+/// Random formulas and scenarios on the line a - b - c (labels left, mid,
+/// right), from one seed.
+class Generator {
+ public:
+  explicit Generator(unsigned long long seed) : rng_(seed) {}
+
+  int pick(int lo, int hi) {
+    return std::uniform_int_distribution<int>(lo, hi)(rng_);
+  }
+  bool chance(double p) { return std::bernoulli_distribution(p)(rng_); }
+
+  std::string interval() {
+    const int a = pick(0, 1);
+    return "[" + std::to_string(a) + "," + std::to_string(a + pick(0, 1)) + "]";
+  }
+
+  std::string task() {
+    static const char* labels[] = {"left", "mid", "right"};
+    std::ostringstream out;
+    out << "T(" << pick(0, 1) << ", " << labels[pick(0, 2)] << ", {";
+    if (chance(0.8)) out << "(x," << 1 << ")";
+    if (chance(0.25)) out << (out.str().back() == '{' ? "" : ",") << "(y,1)";
+    out << "}";
+    if (chance(0.6)) {
+      out << ", {";
+      const bool box = chance(0.6), fuel = !box || chance(0.4);
+      if (box) out << "(box," << pick(1, 2) << ")";
+      if (fuel) out << (box ? "," : "") << "(fuel," << pick(1, 2) << ")";
+      out << "}";
+    }
+    out << ")";
+    return out.str();
+  }
+
+  std::string formula(int depth) {
+    if (depth == 0) return chance(0.1) ? "true" : task();
+    switch (pick(0, 5)) {
+      case 0:
+        return "(" + formula(depth - 1) + " && " + formula(depth - 1) + ")";
+      case 1:
+        return "(" + formula(depth - 1) + " || " + formula(depth - 1) + ")";
+      case 2:
+        return "F" + interval() + " " + formula(depth - 1);
+      case 3:
+        return "G" + interval() + " " + formula(depth - 1);
+      case 4:
+        return "(" + formula(depth - 1) + " U" + interval() + " " +
+               formula(depth - 1) + ")";
+      default:
+        return task();
+    }
+  }
+
+  /// A scenario for `spec`: a carrier of class A (capability x) at a, and
+  /// sometimes a robot of class B (capability y, carrying nothing) at c; an
+  /// indivisible box and a divisible fuel at random states.
+  Scenario scenario(const std::string& spec, bool indivisible_box) {
+    Setup s;
+    s.spec = spec;
+    s.resources = std::string(R"([{"name": "box", "divisible": )") +
+                  (indivisible_box ? "false" : "true") +
+                  R"(}, {"name": "fuel", "divisible": true}])";
+    const bool uniform = chance(0.5);
+    s.classes = std::string(R"([{"name": "A", "capabilities": ["x"], )") +
+                (uniform ? R"("capacity": 2})"
+                         : R"("capacity": {"box": 2, "fuel": 1}})") +
+                R"(, {"name": "B", "capabilities": ["y"], "capacity": 0}])";
+    s.robots = chance(0.5) ? R"([{"class": "A", "start": "a"},
+                                 {"class": "B", "start": "c"}])"
+                           : R"([{"class": "A", "start": "a"}])";
+    static const char* states[] = {"a", "b", "c"};
+    s.truth = std::string(R"({"box": {")") + states[pick(0, 2)] + R"(": )" +
+              std::to_string(pick(0, 3)) + R"(}, "fuel": {")" +
+              states[pick(0, 2)] + R"(": )" + std::to_string(pick(0, 2)) + "}}";
+    return s.build();
+  }
+
+ private:
+  std::mt19937_64 rng_;
+};
+
+PlannerOptions exact(bool start) {
+  PlannerOptions o;
+  o.encoder.alpha = 0;
+  o.solver.threads = 1;
+  o.solver.time_limit_s = 20;
+  o.solver.mip_gap = 0;
+  o.heuristic_start = start;
+  return o;
+}
+
+/// Runs `cases` random instances; returns how many were checked (brute
+/// force complete within its budget).
+int check_random_instances(unsigned long long seed, int cases,
+                           bool indivisible_box) {
+  Generator gen(seed);
+  auto solver = make_cbc_solver();
+  int checked = 0;
+  for (int i = 0; i < cases; ++i) {
+    std::string spec;
+    Formula f;
+    do {  // horizons up to 4 keep the brute force small
+      spec = gen.formula(gen.pick(1, 2));
+      f = parse_formula(spec);
+    } while (bound(f) > 4);
+    const Scenario sc = gen.scenario(spec, indivisible_box);
+    BruteForceOptions search;
+    search.claim_grid = true;
+    search.max_plans = 60000;
+    const Best best = brute_force(sc, 0, Eigen::VectorXd(), search);
+    if (!best.complete) continue;
+    ++checked;
+    INFO("case " << i << ": " << spec << " (horizon " << sc.horizon << ", "
+                 << sc.robots.size() << " robots, box "
+                 << (indivisible_box ? "indivisible" : "divisible") << ")");
+    if (auto b = satisfaction_bound(sc, sc.truth, *solver))
+      CHECK(*b >= best.satisfaction - 1e-6);
+    for (bool start : {false, true}) {
+      INFO("constructive start " << start);
+      const PlanningResult r =
+          plan_round(sc, sc.truth, uniform_omega(sc), exact(start), *solver);
+      REQUIRE(r.solve.status == SolveStatus::kOptimal);
+      CHECK(monitor_plan(sc, r.plan, sc.truth).feasible);
+      CHECK(r.satisfaction == Approx(best.satisfaction).margin(1e-6));
+    }
+  }
+  return checked;
+}
+
+}  // namespace
+
+TEST_CASE("planner property: random formulas, divisible resources",
+          "[planner][property]") {
+  CHECK(check_random_instances(11, 80, false) >= 40);
+}
