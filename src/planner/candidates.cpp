@@ -31,7 +31,10 @@ std::optional<Candidate> make_candidate(const Scenario& sc, const Encoding& enc,
                                         Plan plan) {
   if (plan.robots.empty()) return std::nullopt;
   std::vector<double> a = assignment_from_plan(sc, enc, plan);
-  if (a.empty() || enc.model.max_violation(a) > 1e-6) return std::nullopt;
+  // An empty assignment is a failure, except for a model without columns.
+  if (static_cast<int>(a.size()) != enc.model.num_variables() ||
+      enc.model.max_violation(a) > 1e-6)
+    return std::nullopt;
   const double objective = enc.model.objective_value(a);
   return Candidate{std::move(plan), std::move(a), objective};
 }
