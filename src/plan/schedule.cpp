@@ -11,23 +11,50 @@ RobotRoute start_route(const Scenario& sc, int robot) {
   return route;
 }
 
-void append_path(RobotRoute& route, const Environment& env,
-                 const std::vector<int>& edges) {
-  CATLAS_CHECK(!route.steps.empty(), "append_path: empty route");
-  for (int e : edges) {
-    const Edge& ed = env.edge(e);
-    CATLAS_CHECK(route.steps.back().state == ed.from,
-                 "append_path: the edge does not leave the route's state");
-    for (int s = 1; s < ed.weight; ++s) route.steps.push_back(Step::along(e));
-    route.steps.push_back(Step::at(ed.to));
+namespace {
+
+void set_step(RobotRoute& route, int k, Step step) {
+  CATLAS_CHECK(k >= 0 && k <= static_cast<int>(route.steps.size()),
+               "schedule: a step past the end of the route");
+  if (k == static_cast<int>(route.steps.size())) {
+    route.steps.push_back(step);
+  } else {
+    route.steps[k] = step;
   }
 }
 
+}  // namespace
+
+int write_path(RobotRoute& route, const Environment& env, int k,
+               const std::vector<int>& edges) {
+  CATLAS_CHECK(k >= 0 && k < static_cast<int>(route.steps.size()),
+               "write_path: no step to start from");
+  for (int e : edges) {
+    const Edge& ed = env.edge(e);
+    CATLAS_CHECK(route.steps[k].state == ed.from,
+                 "write_path: the edge does not leave the route's state");
+    for (int s = 1; s < ed.weight; ++s) set_step(route, k + s, Step::along(e));
+    k += ed.weight;
+    set_step(route, k, Step::at(ed.to));
+  }
+  return k;
+}
+
+void stay(RobotRoute& route, int k, int k_end) {
+  CATLAS_CHECK(k >= 0 && k < static_cast<int>(route.steps.size()) &&
+                   !route.steps[k].on_edge(),
+               "stay: the route is not at a state at that step");
+  const Step here = route.steps[k];
+  for (int s = k + 1; s <= k_end; ++s) set_step(route, s, here);
+}
+
+void append_path(RobotRoute& route, const Environment& env,
+                 const std::vector<int>& edges) {
+  write_path(route, env, static_cast<int>(route.steps.size()) - 1, edges);
+}
+
 void wait_until(RobotRoute& route, int k) {
-  CATLAS_CHECK(!route.steps.empty() && !route.steps.back().on_edge(),
-               "wait_until: the route does not end at a state");
-  const Step here = route.steps.back();
-  while (static_cast<int>(route.steps.size()) <= k) route.steps.push_back(here);
+  stay(route, static_cast<int>(route.steps.size()) - 1, k);
 }
 
 Plan to_plan(const Scenario& sc, const Schedule& schedule) {

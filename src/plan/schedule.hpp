@@ -54,9 +54,19 @@ struct Schedule {
 /// A route for robot `robot` that is at its start at k = 0 (one step).
 RobotRoute start_route(const Scenario& scenario, int robot);
 
-/// Moves along `edges` from where the route is (its last step): for an edge
-/// (u, v) of weight w entered at k, steps k+1 … k+w−1 are on the edge and
-/// step k+w is at v. Each edge must leave the state the route is at.
+/// Writes a walk along `edges` from step k, where the route is at the first
+/// edge's source: for an edge (u, v) of weight w entered at k', steps
+/// k'+1 … k'+w−1 are on the edge and step k'+w is at v. Steps are
+/// overwritten, or added past the route's end. Each edge must leave the state
+/// the walk is at. Returns the step of the last arrival (k without edges).
+int write_path(RobotRoute& route, const Environment& env, int k,
+               const std::vector<int>& edges);
+
+/// The robot stays at its state of step k through step k_end (overwritten,
+/// or added past the route's end).
+void stay(RobotRoute& route, int k, int k_end);
+
+/// write_path from the route's last step.
 void append_path(RobotRoute& route, const Environment& env,
                  const std::vector<int>& edges);
 

@@ -15,22 +15,22 @@ namespace {
 /// `encoding` with every robot flow fixed to its value in `flows` (a column
 /// vector of the model's size), the rest (resources, predicates, claims,
 /// exploration) solved as a MILP and decoded. Empty plan if that fails.
-Plan plan_on_flows(const Scenario& sc, const Encoding& enc,
-                   const std::vector<double>& flows, const SolverOptions& so,
-                   MilpSolver& solver) {
+Schedule plan_on_flows(const Scenario& sc, const Encoding& enc,
+                       const std::vector<double>& flows,
+                       const SolverOptions& so, MilpSolver& solver) {
   MilpModel fixed = enc.model;
   fix_robot_flows(sc, enc, flows, fixed);
   SolveResult r = solver.solve(fixed, so);
   if (!has_solution(r.status)) return {};
-  return decode(sc, enc, r.values);
+  return decode_schedule(sc, enc, r.values);
 }
 
 }  // namespace
 
 std::optional<Candidate> make_candidate(const Scenario& sc, const Encoding& enc,
-                                        Plan plan) {
+                                        Schedule plan) {
   if (plan.robots.empty()) return std::nullopt;
-  std::vector<double> a = assignment_from_plan(sc, enc, plan);
+  std::vector<double> a = assignment_from_schedule(sc, enc, plan);
   // An empty assignment is a failure, except for a model without columns.
   if (static_cast<int>(a.size()) != enc.model.num_variables() ||
       enc.model.max_violation(a) > 1e-6)
@@ -39,17 +39,14 @@ std::optional<Candidate> make_candidate(const Scenario& sc, const Encoding& enc,
   return Candidate{std::move(plan), std::move(a), objective};
 }
 
-Plan waiting_plan(const Scenario& sc) {
-  Plan plan;
+Schedule waiting_plan(const Scenario& sc) {
+  Schedule plan;
   plan.horizon = sc.horizon;
-  for (const Robot& r : sc.robots) {
-    if (sc.env.self_loop(r.start) < 0) return Plan{};
-    RobotPlan rp;
-    rp.id = r.id;
-    rp.cls = sc.classes[r.cls].name;
-    rp.start = sc.env.state(r.start).id;
-    rp.timeline.assign(sc.horizon + 1, PlanStep::at(rp.start));
-    plan.robots.push_back(std::move(rp));
+  for (int j = 0; j < static_cast<int>(sc.robots.size()); ++j) {
+    if (sc.env.self_loop(sc.robots[j].start) < 0) return Schedule{};
+    RobotRoute route = start_route(sc, j);
+    wait_until(route, sc.horizon);
+    plan.robots.push_back(std::move(route));
   }
   return plan;
 }
@@ -65,7 +62,7 @@ std::map<int, Interval> eventually_windows(const Formula& f) {
 
 std::vector<std::map<int, int>> staggered_starts(
     const Scenario& sc, const std::map<int, Interval>& windows,
-    const Plan& plan) {
+    const Schedule& plan) {
   std::map<int, const Task*> by_id;
   for (const Task* task : tasks(sc.formula)) by_id[task->id] = task;
   auto requests = [&](int task, const std::string& h) {
@@ -114,7 +111,7 @@ std::optional<Candidate> best_candidate(
     const PlannerOptions& options, double ceiling, const RoundBudget& budget,
     MilpSolver& solver) {
   std::optional<Candidate> best;
-  auto consider = [&](Plan plan) {
+  auto consider = [&](Schedule plan) {
     std::optional<Candidate> c = make_candidate(sc, enc, std::move(plan));
     if (c && (!best || c->objective > best->objective + 1e-9))
       best = std::move(c);
@@ -134,9 +131,9 @@ std::optional<Candidate> best_candidate(
       eo.alpha = 0;
       for (const auto& [task, t] : starts) eo.allowed_starts[task] = {t};
       Encoding easy = encode(sc, stocks, omega, eo);
-      for (const Plan& routes : delivery_routes(sc, stocks, starts)) {
+      for (const Schedule& routes : delivery_routes(sc, stocks, starts)) {
         if (reached_ceiling()) return;
-        std::vector<double> flows = assignment_from_plan(sc, easy, routes);
+        std::vector<double> flows = assignment_from_schedule(sc, easy, routes);
         if (!flows.empty())
           consider(plan_on_flows(sc, easy, flows, so, solver));
       }

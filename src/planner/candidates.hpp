@@ -13,6 +13,7 @@
 #include "catlas/planner.hpp"
 #include "catlas/scenario.hpp"
 #include "catlas/solver.hpp"
+#include "plan/schedule.hpp"
 #include "planner/budget.hpp"
 #include "planner/encoder.hpp"
 
@@ -21,7 +22,7 @@ namespace catlas {
 /// A plan together with its assignment of the round model's columns
 /// (computed once) and that assignment's objective value.
 struct Candidate {
-  Plan plan;
+  Schedule plan;
   std::vector<double> assignment;
   double objective = -std::numeric_limits<double>::infinity();
 };
@@ -30,11 +31,12 @@ struct Candidate {
 /// uses a move or flow the model does not have, or its assignment violates a
 /// row by more than 1e-6.
 std::optional<Candidate> make_candidate(const Scenario& scenario,
-                                        const Encoding& encoding, Plan plan);
+                                        const Encoding& encoding,
+                                        Schedule plan);
 
 /// Every robot waits at its start for the whole horizon. Robots whose start
 /// has no self-loop cannot wait: the result is then empty (no robots).
-Plan waiting_plan(const Scenario& scenario);
+Schedule waiting_plan(const Scenario& scenario);
 
 /// Greedy delivery routes for the task instances with the fixed start times
 /// `starts` (task id -> t): one plan of timelines (no carries, no claims) per
@@ -42,9 +44,9 @@ Plan waiting_plan(const Scenario& scenario);
 /// cannot be built. Robots are assigned to capabilities, pickups and relays
 /// inserted by value per unit of added travel time (docs/planner.md,
 /// "Delivery routes").
-std::vector<Plan> delivery_routes(const Scenario& scenario,
-                                  const Eigen::MatrixXd& stocks,
-                                  const std::map<int, int>& starts);
+std::vector<Schedule> delivery_routes(const Scenario& scenario,
+                                      const Eigen::MatrixXd& stocks,
+                                      const std::map<int, int>& starts);
 
 /// For a formula whose top is F[a,b] T or an ∧/∨ of such operands, each of
 /// those tasks mapped to its window [a,b]; empty for other shapes.
@@ -57,7 +59,7 @@ std::map<int, Interval> eventually_windows(const Formula& formula);
 /// others keep their latest starts.
 std::vector<std::map<int, int>> staggered_starts(
     const Scenario& scenario, const std::map<int, Interval>& windows,
-    const Plan& plan);
+    const Schedule& plan);
 
 /// The best candidate for `encoding` by objective, from the generators in
 /// turn: for the latest starts and then each staggered variant, the

@@ -18,23 +18,17 @@ double clean(double v) {
 
 }  // namespace
 
-Plan decode(const Scenario& sc, const Encoding& enc,
-            const std::vector<double>& values) {
+Schedule decode_schedule(const Scenario& sc, const Encoding& enc,
+                         const std::vector<double>& values) {
   const Environment& env = sc.env;
   const int K = enc.horizon();
   const int num_robots = static_cast<int>(sc.robots.size());
-  Plan plan;
+  Schedule plan;
   plan.horizon = K;
   plan.robots.resize(num_robots);
-  std::vector<int> arrival_state(num_robots);
   for (int j = 0; j < num_robots; ++j) {
-    const Robot& r = sc.robots[j];
-    RobotPlan& rp = plan.robots[j];
-    rp.id = r.id;
-    rp.cls = sc.classes[r.cls].name;
-    rp.start = env.state(r.start).id;
-    rp.timeline.assign(K + 1, PlanStep{});
-    arrival_state[j] = r.start;
+    plan.robots[j].robot = j;
+    plan.robots[j].steps.assign(K + 1, Step{});
   }
   // free[k][q] = robots that are at q at time k, in id order.
   std::vector<std::map<int, std::vector<int>>> free(K + 1);
@@ -56,10 +50,8 @@ Plan decode(const Scenario& sc, const Encoding& enc,
             if (j < 0 || sc.robots[j].cls != g) continue;
             robots[i] = -1;
             --m;
-            plan.robots[j].timeline[k] = PlanStep::at(env.state(q).id);
-            for (int s = k + 1; s < k + ed.weight; ++s)
-              plan.robots[j].timeline[s] =
-                  PlanStep::edge(env.state(ed.from).id, env.state(ed.to).id);
+            plan.robots[j].steps[k] = Step::at(q);
+            write_path(plan.robots[j], env, k, {e});
             free[k + ed.weight][ed.to].push_back(j);
             departures[{e, k}].push_back(j);
           }
@@ -78,11 +70,10 @@ Plan decode(const Scenario& sc, const Encoding& enc,
     }
   }
   for (auto& [q, robots] : free[K])
-    for (int j : robots)
-      plan.robots[j].timeline[K] = PlanStep::at(env.state(q).id);
+    for (int j : robots) plan.robots[j].steps[K] = Step::at(q);
   for (int j = 0; j < num_robots; ++j)
     for (int k = 0; k <= K; ++k)
-      if (plan.robots[j].timeline[k] == PlanStep{})
+      if (plan.robots[j].steps[k] == Step{})
         throw InternalError("decode: robot " + sc.robots[j].id +
                             " has no position at k=" + std::to_string(k));
 
@@ -94,8 +85,8 @@ Plan decode(const Scenario& sc, const Encoding& enc,
     auto [e, k] = key;
     const Edge& ed = env.edge(e);
     const auto& robots = departures[{e, k}];
-    std::map<int, std::map<std::string, double>> load;  // robot -> amounts
-    std::map<int, double> budget;                       // uniform robots
+    std::map<int, std::vector<double>> load;  // robot -> amounts
+    std::map<int, double> budget;             // uniform robots
     for (int j : robots) {
       int g = sc.robots[j].cls;
       if (sc.classes[g].capacity.uniform)
@@ -120,7 +111,9 @@ Plan decode(const Scenario& sc, const Encoding& enc,
         double take = std::min(left, room);
         if (whole) take = std::floor(take + 1e-9);
         if (take <= kTol) continue;
-        load[j][sc.resources[h].name] += take;
+        auto& amounts = load[j];
+        amounts.resize(sc.num_resources(), 0.0);
+        amounts[h] += take;
         if (cap.uniform) budget[j] -= take;
         left -= take;
       }
@@ -140,14 +133,14 @@ Plan decode(const Scenario& sc, const Encoding& enc,
       }
     }
     for (auto& [j, amounts] : load) {
-      for (auto& [name, a] : amounts) a = clean(a);
-      plan.robots[j].carry.push_back(
-          Carry{k, env.state(ed.from).id, env.state(ed.to).id, amounts});
+      for (double& a : amounts) a = clean(a);
+      plan.robots[j].shipments.push_back(Shipment{k, e, std::move(amounts)});
     }
   }
-  for (auto& rp : plan.robots)
-    std::sort(rp.carry.begin(), rp.carry.end(),
-              [](const Carry& a, const Carry& b) { return a.t < b.t; });
+  for (auto& route : plan.robots)
+    std::stable_sort(
+        route.shipments.begin(), route.shipments.end(),
+        [](const Shipment& a, const Shipment& b) { return a.t < b.t; });
 
   // Claims of resource-requesting task instances.
   auto all_tasks = tasks(sc.formula);
@@ -161,11 +154,32 @@ Plan decode(const Scenario& sc, const Encoding& enc,
             [](const Claim& a, const Claim& b) {
               return std::tie(a.task, a.t) < std::tie(b.task, b.t);
             });
-  for (int h = 0; h < sc.num_resources(); ++h)
-    for (int q = 0; q < env.num_states(); ++q)
-      if (enc.stocks(h, q) != 0)
-        plan.stocks[sc.resources[h].name][env.state(q).id] = enc.stocks(h, q);
+  plan.stocks = enc.stocks;
   return plan;
+}
+
+Plan decode(const Scenario& sc, const Encoding& enc,
+            const std::vector<double>& values) {
+  return to_plan(sc, decode_schedule(sc, enc, values));
+}
+
+double exploration_value(const Scenario& sc, const Schedule& schedule,
+                         const Eigen::VectorXd& omega) {
+  const Environment& env = sc.env;
+  std::vector<char> seen(env.num_states(), 0);
+  for (const RobotRoute& route : schedule.robots) {
+    const int g = sc.robots.at(route.robot).cls;
+    for (int k = 0; k + 1 < static_cast<int>(route.steps.size()); ++k) {
+      const int q = route.steps[k].state;
+      if (q < 0) continue;
+      for (int o : states_within_hops(env, q, sc.classes[g].sensor.radius))
+        seen[o] = 1;
+    }
+  }
+  double total = 0;
+  for (int q = 0; q < env.num_states(); ++q)
+    if (seen[q]) total += omega(q);
+  return total;
 }
 
 double exploration_value(const Scenario& sc, const Plan& plan,

@@ -6,6 +6,7 @@
 
 #include "catlas/plan.hpp"
 #include "catlas/scenario.hpp"
+#include "plan/schedule.hpp"
 #include "planner/encoder.hpp"
 
 namespace catlas {
@@ -17,12 +18,19 @@ namespace catlas {
 /// robot's capacity (indivisible amounts first, in whole units), and lists a
 /// claim for every resource-requesting task instance with positive credit.
 /// Throws InternalError if the flows do not decompose (a broken model).
+/// The schedule's stocks are the encoding's.
+Schedule decode_schedule(const Scenario& scenario, const Encoding& encoding,
+                         const std::vector<double>& values);
+/// decode_schedule as a plan file's plan.
 Plan decode(const Scenario& scenario, const Encoding& encoding,
             const std::vector<double>& values);
 
 /// J_exp of a plan as section 7 counts it: Σ Ω(q) over the states q within
 /// ρ_g hops of a state occupied by a class-g robot at some k < K.
 double exploration_value(const Scenario& scenario, const Plan& plan,
+                         const Eigen::VectorXd& omega);
+/// The same on indices.
+double exploration_value(const Scenario& scenario, const Schedule& schedule,
                          const Eigen::VectorXd& omega);
 
 }  // namespace catlas

@@ -14,6 +14,7 @@
 #include "catlas/milp.hpp"
 #include "catlas/planner.hpp"
 #include "catlas/scenario.hpp"
+#include "plan/schedule.hpp"
 
 namespace catlas {
 
@@ -245,15 +246,20 @@ inline double effective_capacity(const Scenario& sc, int g, int h) {
   return kappa;
 }
 
-/// A complete assignment of the model's columns that represents `plan`
-/// (robot flows from the timelines, resource flows from the carries, stocks
+/// A complete assignment of the model's columns that represents `schedule`
+/// (robot flows from the steps, resource flows from the shipments, stocks
 /// replayed, each claim paid as far as the stocks and predicates allow, every
 /// formula column at its largest feasible value), for use as a MIP start.
-/// Returns an empty vector if the plan uses a move or flow the model does not
-/// have, or picks up more than lies there.
+/// Returns an empty vector if the schedule uses a move or flow the model does
+/// not have, or picks up more than lies there.
+std::vector<double> assignment_from_schedule(const Scenario& scenario,
+                                             const Encoding& encoding,
+                                             const Schedule& schedule);
+/// The same for a plan file's plan (empty also when its names do not
+/// resolve).
 std::vector<double> assignment_from_plan(const Scenario& scenario,
                                          const Encoding& encoding,
-                                         const struct Plan& plan);
+                                         const Plan& plan);
 
 /// Fixes, in `model` (a copy of `encoding.model`), every robot flow
 /// x[e,g,k] at its value in `values`; every resource flow r[e,h,k] whose

@@ -73,13 +73,13 @@ class Explorer {
             states_within_hops(env_, q, sc.classes[g].sensor.radius));
   }
 
-  Plan run(Plan plan) {
+  Schedule run(Schedule plan) {
     std::optional<Acceptance> rule =
         Acceptance::no_worse_than(sc_, stocks_, omega_, plan);
     if (!rule) return plan;
     for (size_t j = 0; j < plan.robots.size(); ++j) {
       for (auto [k0, k1] : idle_stretches(plan.robots[j])) {
-        Plan trial = plan;
+        Schedule trial = plan;
         if (!excursion(trial, j, k0, k1)) continue;
         const double e = exploration_value(sc_, trial, omega_);
         if (e <= rule->min_exploration() + 1e-12 || !rule->accepts(trial))
@@ -92,13 +92,10 @@ class Explorer {
   }
 
  private:
-  int state_at(const RobotPlan& rp, int k) const {
-    return rp.timeline[k].on_edge() ? -1
-                                    : env_.find_state(rp.timeline[k].state);
-  }
+  static int state_at(const RobotRoute& rp, int k) { return rp.state_at(k); }
 
   /// Maximal [k0, k1] with the robot at one state throughout, k1 > k0 + 1.
-  std::vector<std::pair<int, int>> idle_stretches(const RobotPlan& rp) const {
+  std::vector<std::pair<int, int>> idle_stretches(const RobotRoute& rp) const {
     std::vector<std::pair<int, int>> out;
     int k = 0;
     while (k <= K_) {
@@ -116,12 +113,12 @@ class Explorer {
   }
 
   /// States observed by the plan without robot j's steps in [k0, k1).
-  std::vector<char> observed_without(const Plan& plan, size_t j, int k0,
+  std::vector<char> observed_without(const Schedule& plan, size_t j, int k0,
                                      int k1) const {
     std::vector<char> seen(env_.num_states(), 0);
     for (size_t i = 0; i < plan.robots.size(); ++i) {
-      const RobotPlan& rp = plan.robots[i];
-      int g = sc_.find_class(rp.cls);
+      const RobotRoute& rp = plan.robots[i];
+      const int g = sc_.robots[rp.robot].cls;
       for (int k = 0; k < K_; ++k) {
         if (i == j && k >= k0 && k < k1) continue;
         int q = state_at(rp, k);
@@ -133,9 +130,9 @@ class Explorer {
   }
 
   /// Replaces robot j's wait at q over [k0, k1] by a greedy walk.
-  bool excursion(Plan& plan, size_t j, int k0, int k1) const {
-    RobotPlan& rp = plan.robots[j];
-    const int g = sc_.find_class(rp.cls);
+  bool excursion(Schedule& plan, size_t j, int k0, int k1) const {
+    RobotRoute& rp = plan.robots[j];
+    const int g = sc_.robots[rp.robot].cls;
     const int home = state_at(rp, k0);
     const bool open = k1 == K_;
     std::vector<char> seen = observed_without(plan, j, k0, k1);
@@ -175,17 +172,8 @@ class Explorer {
     }
     if (target != at) go(at, target, t, path_edges, seen, g);
     if (path_edges.empty() || t > k1) return false;
-    // Write the walk into the timeline, then wait at the end until k1.
-    int k = k0;
-    for (size_t i = 0; i < path_edges.size(); ++i) {
-      const Edge& ed = env_.edge(path_edges[i]);
-      rp.timeline[k] = PlanStep::at(env_.state(ed.from).id);
-      for (int s = 1; s < ed.weight; ++s)
-        rp.timeline[k + s] =
-            PlanStep::edge(env_.state(ed.from).id, env_.state(ed.to).id);
-      k += ed.weight;
-    }
-    for (; k <= k1; ++k) rp.timeline[k] = PlanStep::at(env_.state(target).id);
+    // Write the walk into the steps, then wait at its end until k1.
+    stay(rp, write_path(rp, env_, k0, path_edges), k1);
     return true;
   }
 
@@ -213,9 +201,9 @@ class Explorer {
 
 }  // namespace
 
-Plan improve_exploration(const Scenario& scenario, const Plan& plan,
-                         const Eigen::MatrixXd& stocks,
-                         const Eigen::VectorXd& omega) {
+Schedule improve_exploration(const Scenario& scenario, const Schedule& plan,
+                             const Eigen::MatrixXd& stocks,
+                             const Eigen::VectorXd& omega) {
   return Explorer(scenario, stocks, omega).run(plan);
 }
 

@@ -11,6 +11,11 @@ constexpr double kFloorTolerance = 1e-9;
 
 }  // namespace
 
+MonitorReport check_schedule(const Scenario& scenario, const Schedule& plan,
+                             const Eigen::MatrixXd& stocks) {
+  return monitor_plan(scenario, to_plan(scenario, plan), stocks);
+}
+
 Acceptance::Acceptance(const Scenario& scenario, const Eigen::MatrixXd& stocks,
                        const Eigen::VectorXd& omega, double min_satisfaction,
                        double min_exploration)
@@ -22,18 +27,18 @@ Acceptance::Acceptance(const Scenario& scenario, const Eigen::MatrixXd& stocks,
 
 std::optional<Acceptance> Acceptance::no_worse_than(
     const Scenario& scenario, const Eigen::MatrixXd& stocks,
-    const Eigen::VectorXd& omega, const Plan& plan) {
-  const MonitorReport base = monitor_plan(scenario, plan, stocks);
+    const Eigen::VectorXd& omega, const Schedule& plan) {
+  const MonitorReport base = check_schedule(scenario, plan, stocks);
   if (!base.feasible) return std::nullopt;
   return Acceptance(scenario, stocks, omega, base.satisfaction,
                     exploration_value(scenario, plan, omega));
 }
 
-bool Acceptance::accepts(const Plan& plan) const {
+bool Acceptance::accepts(const Schedule& plan) const {
   if (exploration_value(scenario_, plan, omega_) <
       min_exploration_ - kFloorTolerance)
     return false;
-  const MonitorReport r = monitor_plan(scenario_, plan, stocks_);
+  const MonitorReport r = check_schedule(scenario_, plan, stocks_);
   return r.feasible && r.satisfaction >= min_satisfaction_ - kFloorTolerance;
 }
 

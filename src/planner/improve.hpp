@@ -5,8 +5,9 @@
 #include <Eigen/Core>
 #include <optional>
 
-#include "catlas/plan.hpp"
+#include "catlas/monitor.hpp"
 #include "catlas/scenario.hpp"
+#include "plan/schedule.hpp"
 
 namespace catlas {
 
@@ -24,9 +25,9 @@ class Acceptance {
   static std::optional<Acceptance> no_worse_than(const Scenario& scenario,
                                                  const Eigen::MatrixXd& stocks,
                                                  const Eigen::VectorXd& omega,
-                                                 const Plan& plan);
+                                                 const Schedule& plan);
 
-  bool accepts(const Plan& plan) const;
+  bool accepts(const Schedule& plan) const;
   double min_satisfaction() const { return min_satisfaction_; }
   double min_exploration() const { return min_exploration_; }
   /// A local search keeps what it gained: later changes must keep it too.
@@ -50,9 +51,9 @@ class Acceptance {
 /// final stretch ending where it can wait); a walk is kept when it raises
 /// J_exp and Acceptance::no_worse_than(plan) accepts it. Returns `plan`
 /// unchanged when the monitor finds it infeasible on the stocks.
-Plan improve_exploration(const Scenario& scenario, const Plan& plan,
-                         const Eigen::MatrixXd& stocks,
-                         const Eigen::VectorXd& omega);
+Schedule improve_exploration(const Scenario& scenario, const Schedule& plan,
+                             const Eigen::MatrixXd& stocks,
+                             const Eigen::VectorXd& omega);
 
 /// Margin improver, against a belief that over-estimates: top-ups (chains of
 /// carries ending at a region take along spare stock of what is requested
@@ -60,7 +61,12 @@ Plan improve_exploration(const Scenario& scenario, const Plan& plan,
 /// followed by improve_exploration. Each phase's change is kept only when
 /// Acceptance::no_worse_than(plan) accepts it; a failed top-up returns
 /// `plan` (docs/planner.md, "Delivery margin").
-Plan add_margin(const Scenario& scenario, const Plan& plan,
-                const Eigen::MatrixXd& stocks, const Eigen::VectorXd& omega);
+Schedule add_margin(const Scenario& scenario, const Schedule& plan,
+                    const Eigen::MatrixXd& stocks,
+                    const Eigen::VectorXd& omega);
+
+/// The monitor's verdict on a schedule, with the initial stocks `stocks`.
+MonitorReport check_schedule(const Scenario& scenario, const Schedule& plan,
+                             const Eigen::MatrixXd& stocks);
 
 }  // namespace catlas

@@ -1,6 +1,5 @@
-// A safety margin on deliveries: spare belief stock spread over the claims by
-// an LP, loads topped up with stock no one uses, and detours through spare
-// stock where a robot has time to spare.
+// The margin improver: loads topped up with stock no one uses, and detours
+// through spare stock where a robot has time to spare.
 #include <algorithm>
 #include <cmath>
 #include <set>
@@ -33,23 +32,24 @@ struct MarginState {
   }
 };
 
-// Load counted against the capacity for resource `name`: with a uniform
-// capacity, every resource.
-double load_of(const Capacity& cap, const std::map<std::string, double>& load,
-               const std::string& name) {
+// Load counted against the capacity for resource h: with a uniform capacity,
+// every resource.
+double load_of(const Capacity& cap, const std::vector<double>& load, int h) {
+  if (!cap.uniform) return load[h];
   double sum = 0;
-  for (const auto& [r, a] : load)
-    if (cap.uniform || r == name) sum += a;
+  for (double a : load) sum += a;
   return sum;
 }
 
-// Chains of carries (indices into carry, sorted by time), each leaving from
-// where the previous one landed.
-std::vector<std::pair<size_t, size_t>> chains(const std::vector<Carry>& carry) {
+// Chains of shipments (indices, sorted by time), each leaving from where the
+// previous one landed.
+std::vector<std::pair<size_t, size_t>> chains(
+    const Environment& env, const std::vector<Shipment>& carry) {
   std::vector<std::pair<size_t, size_t>> out;
   for (size_t first = 0; first < carry.size();) {
     size_t last = first;
-    while (last + 1 < carry.size() && carry[last + 1].from == carry[last].to)
+    while (last + 1 < carry.size() &&
+           env.edge(carry[last + 1].edge).from == env.edge(carry[last].edge).to)
       ++last;
     out.push_back({first, last});
     first = last + 1;
@@ -59,27 +59,26 @@ std::vector<std::pair<size_t, size_t>> chains(const std::vector<Carry>& carry) {
 
 // Phase 1: every chain ending at a region state takes along the spare stock
 // of the requested resources at its departure states, within capacity.
-void top_up(MarginState& st, Plan& out) {
+void top_up(MarginState& st, Schedule& out) {
   const Scenario& sc = st.sc;
   const Environment& env = sc.env;
-  for (RobotPlan& rp : out.robots) {
-    const Capacity& cap = sc.classes[sc.find_class(rp.cls)].capacity;
-    auto& carry = rp.carry;
-    for (auto [first, last] : chains(carry)) {
-      const int end = env.find_state(carry[last].to);
+  for (RobotRoute& rp : out.robots) {
+    const Capacity& cap = sc.classes[sc.robots[rp.robot].cls].capacity;
+    auto& carry = rp.shipments;
+    for (auto [first, last] : chains(env, carry)) {
+      const int end = env.edge(carry[last].edge).to;
       for (size_t i = first; i <= last; ++i) {
-        const int u = env.find_state(carry[i].from);
+        const int u = env.edge(carry[i].edge).from;
         if (!st.wanted[u].empty()) continue;  // never thin a region's stock
         for (int h : st.wanted[end]) {
-          const std::string& name = sc.resources[h].name;
           double room = st.spare(h, u, carry[i].t);
           for (size_t j = i; j <= last; ++j)
-            room = std::min(room,
-                            cap.of(h) - load_of(cap, carry[j].amounts, name));
+            room =
+                std::min(room, cap.of(h) - load_of(cap, carry[j].amounts, h));
           if (!sc.resources[h].divisible) room = std::floor(room + kEps);
           if (room <= kEps) continue;
           st.taken(h, u) += room;
-          for (size_t j = i; j <= last; ++j) carry[j].amounts[name] += room;
+          for (size_t j = i; j <= last; ++j) carry[j].amounts[h] += room;
         }
       }
     }
@@ -88,64 +87,63 @@ void top_up(MarginState& st, Plan& out) {
 
 // Phase 2, for one robot: the stretch of a chain after its last pickup
 // (leaving p at tp, landing at the region state r at ta, at r again at tw
-// before its next carry) is replaced by p → s → r through a state s with
+// before its next shipment) is replaced by p → s → r through a state s with
 // spare stock of a resource requested at r that arrives by tw, then a wait
-// at r until tw. The best s takes the most; the changed plan is returned if
-// there is one.
-std::optional<Plan> detour(MarginState& st, const Plan& plan, int robot) {
+// at r until tw. The best s takes the most; the changed schedule is returned
+// if there is one.
+std::optional<Schedule> detour(MarginState& st, const Schedule& plan,
+                               int robot) {
   const Scenario& sc = st.sc;
   const Environment& env = sc.env;
-  const RobotPlan& rp = plan.robots[robot];
-  const Capacity& cap = sc.classes[sc.find_class(rp.cls)].capacity;
+  const int H = sc.num_resources();
+  const RobotRoute& rp = plan.robots[robot];
+  const Capacity& cap = sc.classes[sc.robots[rp.robot].cls].capacity;
   const int K = plan.horizon;
-  for (auto [first, last] : chains(rp.carry)) {
-    const int r = env.find_state(rp.carry[last].to);
+  for (auto [first, last] : chains(env, rp.shipments)) {
+    const int r = env.edge(rp.shipments[last].edge).to;
     if (st.wanted[r].empty()) continue;
     // The last pickup: the last edge whose load grew.
     size_t i = first;
     for (size_t j = first + 1; j <= last; ++j)
-      for (const auto& [name, a] : rp.carry[j].amounts) {
-        auto prev = rp.carry[j - 1].amounts.find(name);
-        if (prev == rp.carry[j - 1].amounts.end() || a > prev->second + kEps)
-          i = j;
+      for (int h = 0; h < H; ++h) {
+        const double a = rp.shipments[j].amounts[h];
+        if (a > 0 && a > rp.shipments[j - 1].amounts[h] + kEps) i = j;
       }
-    const int p = env.find_state(rp.carry[i].from);
-    const int tp = rp.carry[i].t;
+    const int p = env.edge(rp.shipments[i].edge).from;
+    const int tp = rp.shipments[i].t;
     int ta = tp;  // arrival at r: the first k > tp at which the robot is at r
-    while (ta <= K && !(ta > tp && rp.timeline[ta].state == env.state(r).id))
-      ++ta;
+    while (ta <= K && !(ta > tp && rp.state_at(ta) == r)) ++ta;
     if (ta > K) continue;
     // The detour may arrive as late as tw: the last time the robot is at r
-    // before its next carry leaves (it may wander in between; the walk is
+    // before its next shipment leaves (it may wander in between; the walk is
     // given up and the robot waits at r instead).
     int next = K;
-    for (const Carry& c : rp.carry)
+    for (const Shipment& c : rp.shipments)
       if (c.t >= ta) next = std::min(next, c.t);
     int tw = ta;
     for (int k = ta + 1; k <= next; ++k)
-      if (rp.timeline[k].state == env.state(r).id) tw = k;
-    const auto& load = rp.carry[i].amounts;
+      if (rp.state_at(k) == r) tw = k;
+    const std::vector<double>& load = rp.shipments[i].amounts;
 
     const ShortestPathTree from_p = shortest_path_tree(env, {p});
     int best = -1;
     double best_gain = kEps;
-    std::map<std::string, double> best_extra;
+    std::vector<double> best_extra;
     for (int s = 0; s < env.num_states(); ++s) {
       if (s == p || s == r || !st.wanted[s].empty() || from_p.time[s] < 0 ||
           tp + from_p.time[s] >= tw)
         continue;
       const int ks = tp + from_p.time[s];
-      std::map<std::string, double> extra;
+      std::vector<double> extra(H, 0.0);
       double gain = 0;
-      std::map<std::string, double> carried = load;
+      std::vector<double> carried = load;
       for (int h : st.wanted[r]) {
-        const std::string& name = sc.resources[h].name;
-        double take = std::min(st.spare(h, s, ks),
-                               cap.of(h) - load_of(cap, carried, name));
+        double take =
+            std::min(st.spare(h, s, ks), cap.of(h) - load_of(cap, carried, h));
         if (!sc.resources[h].divisible) take = std::floor(take + kEps);
         if (take <= kEps) continue;
-        extra[name] = take;
-        carried[name] += take;
+        extra[h] = take;
+        carried[h] += take;
         gain += take;
       }
       if (gain <= best_gain + kEps) continue;
@@ -158,36 +156,29 @@ std::optional<Plan> detour(MarginState& st, const Plan& plan, int robot) {
     }
     if (best < 0) continue;
 
-    Plan out = plan;
-    RobotPlan& nr = out.robots[robot];
-    // Carries leaving in [tp, tw) are replaced by the detour's.
-    std::vector<Carry> kept;
-    for (const Carry& c : nr.carry)
+    Schedule out = plan;
+    RobotRoute& nr = out.robots[robot];
+    // Shipments leaving in [tp, tw) are replaced by the detour's.
+    std::vector<Shipment> kept;
+    for (const Shipment& c : nr.shipments)
       if (c.t < tp || c.t >= tw) kept.push_back(c);
     int k = tp;
     auto walk = [&](const std::vector<int>& edges,
-                    const std::map<std::string, double>& amounts) {
+                    const std::vector<double>& amounts) {
       for (int e : edges) {
-        const Edge& ed = env.edge(e);
-        kept.push_back(
-            Carry{k, env.state(ed.from).id, env.state(ed.to).id, amounts});
-        for (int j = k + 1; j < k + ed.weight; ++j)
-          nr.timeline[j] =
-              PlanStep::edge(env.state(ed.from).id, env.state(ed.to).id);
-        k += ed.weight;
-        nr.timeline[k] = PlanStep::at(env.state(ed.to).id);
+        kept.push_back(Shipment{k, e, amounts});
+        k = write_path(nr, env, k, {e});
       }
     };
     walk(from_p.path_to(env, best), load);
-    std::map<std::string, double> more = load;
-    for (const auto& [name, a] : best_extra) more[name] += a;
+    std::vector<double> more = load;
+    for (int h = 0; h < H; ++h) more[h] += best_extra[h];
     walk(shortest_path_tree(env, {best}).path_to(env, r), more);
-    for (; k <= tw; ++k) nr.timeline[k] = PlanStep::at(env.state(r).id);
+    stay(nr, k, tw);
     std::sort(kept.begin(), kept.end(),
-              [](const Carry& a, const Carry& b) { return a.t < b.t; });
-    nr.carry = std::move(kept);
-    for (const auto& [name, a] : best_extra)
-      st.taken(sc.find_resource(name), best) += a;
+              [](const Shipment& a, const Shipment& b) { return a.t < b.t; });
+    nr.shipments = std::move(kept);
+    for (int h = 0; h < H; ++h) st.taken(h, best) += best_extra[h];
     return out;
   }
   return std::nullopt;
@@ -195,9 +186,10 @@ std::optional<Plan> detour(MarginState& st, const Plan& plan, int robot) {
 
 }  // namespace
 
-Plan add_margin(const Scenario& sc, const Plan& plan,
-                const Eigen::MatrixXd& stocks, const Eigen::VectorXd& omega) {
-  MarginState st{sc, monitor_plan(sc, plan, stocks), {}, {}};
+Schedule add_margin(const Scenario& sc, const Schedule& plan,
+                    const Eigen::MatrixXd& stocks,
+                    const Eigen::VectorXd& omega) {
+  MarginState st{sc, check_schedule(sc, plan, stocks), {}, {}};
   if (!st.replay.feasible || st.replay.stocks.empty()) return plan;
   // A change is kept only if, on the planning stocks, the plan stays
   // feasible with no less satisfaction and no less exploration.
@@ -210,15 +202,15 @@ Plan add_margin(const Scenario& sc, const Plan& plan,
         st.wanted[q].insert(sc.find_resource(name));
   st.taken = Eigen::MatrixXd::Zero(sc.num_resources(), sc.env.num_states());
 
-  Plan out = plan;
-  for (RobotPlan& rp : out.robots)
-    std::sort(rp.carry.begin(), rp.carry.end(),
-              [](const Carry& a, const Carry& b) { return a.t < b.t; });
+  Schedule out = plan;
+  for (RobotRoute& rp : out.robots)
+    std::sort(rp.shipments.begin(), rp.shipments.end(),
+              [](const Shipment& a, const Shipment& b) { return a.t < b.t; });
   top_up(st, out);
   if (!rule.accepts(out)) return plan;
   for (int j = 0; j < static_cast<int>(out.robots.size()); ++j) {
     const Eigen::MatrixXd taken = st.taken;
-    std::optional<Plan> changed = detour(st, out, j);
+    std::optional<Schedule> changed = detour(st, out, j);
     // The wait at r may replace a walk: the exploration search gets it back.
     if (changed) changed = improve_exploration(sc, *changed, stocks, omega);
     if (changed && rule.accepts(*changed)) {

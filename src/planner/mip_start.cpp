@@ -6,6 +6,7 @@
 #include <variant>
 
 #include "catlas/plan.hpp"
+#include "plan/schedule.hpp"
 #include "planner/encoder.hpp"
 
 namespace catlas {
@@ -15,8 +16,13 @@ constexpr double kTol = 1e-7;
 
 class StartBuilder {
  public:
-  StartBuilder(const Scenario& sc, const Encoding& enc, const Plan& plan)
-      : sc_(sc), env_(sc.env), enc_(enc), plan_(plan), K_(enc.horizon()) {
+  StartBuilder(const Scenario& sc, const Encoding& enc,
+               const Schedule& schedule)
+      : sc_(sc),
+        env_(sc.env),
+        enc_(enc),
+        schedule_(schedule),
+        K_(enc.horizon()) {
     vals_.assign(enc.model.num_variables(), 0.0);
     derived_of_.assign(enc.model.num_variables(), -1);
     done_.assign(enc.model.num_variables(), 0);
@@ -51,19 +57,16 @@ class StartBuilder {
   }
 
   bool robot_flows() {
-    for (const RobotPlan& rp : plan_.robots) {
-      int g = sc_.find_class(rp.cls);
-      if (g < 0 || static_cast<int>(rp.timeline.size()) != K_ + 1) return false;
+    for (const RobotRoute& route : schedule_.robots) {
+      const int g = sc_.robots.at(route.robot).cls;
+      if (static_cast<int>(route.steps.size()) != K_ + 1) return false;
       for (int k = 0; k < K_; ++k) {
-        const PlanStep& now = rp.timeline[k];
+        const Step& now = route.steps[k];
         if (now.on_edge()) continue;
-        const PlanStep& next = rp.timeline[k + 1];
-        int q = env_.find_state(now.state);
-        int v = env_.find_state(next.on_edge() ? next.to : next.state);
-        if (q < 0 || v < 0 || (next.on_edge() && next.from != now.state))
-          return false;
-        int e = env_.find_edge(q, v);
-        if (e < 0) return false;
+        const Step& next = route.steps[k + 1];
+        const int e =
+            next.on_edge() ? next.edge : env_.find_edge(now.state, next.state);
+        if (e < 0 || env_.edge(e).from != now.state) return false;
         int var = enc_.robot_flow(e, g, k);
         if (var == kNoColumn) return false;
         vals_[var] += 1;
@@ -79,17 +82,15 @@ class StartBuilder {
       index[{f.edge, f.resource, f.k, f.uniform_group}] = f.var;
       done_[f.var] = 1;
     }
-    for (const RobotPlan& rp : plan_.robots) {
-      int g = sc_.find_class(rp.cls);
-      bool uniform = sc_.classes[g].capacity.uniform;
-      for (const Carry& c : rp.carry) {
-        int e = env_.find_edge(env_.find_state(c.from), env_.find_state(c.to));
-        for (const auto& [name, amount] : c.amounts) {
-          if (amount <= kTol) continue;
-          int h = sc_.find_resource(name);
-          auto it = index.find({e, h, c.t, uniform});
-          if (e < 0 || h < 0 || it == index.end()) return false;
-          vals_[it->second] += amount;
+    for (const RobotRoute& route : schedule_.robots) {
+      const int g = sc_.robots.at(route.robot).cls;
+      const bool uniform = sc_.classes[g].capacity.uniform;
+      for (const Shipment& c : route.shipments) {
+        for (int h = 0; h < static_cast<int>(c.amounts.size()); ++h) {
+          if (c.amounts[h] <= kTol) continue;
+          auto it = index.find({c.edge, h, c.t, uniform});
+          if (it == index.end()) return false;
+          vals_[it->second] += c.amounts[h];
         }
       }
     }
@@ -106,7 +107,7 @@ class StartBuilder {
       in(ed.to, f.resource, f.k + ed.weight) += vals_[f.var];
     }
     std::map<std::pair<int, int>, double> claimed;
-    for (const Claim& c : plan_.claims) claimed[{c.task, c.t}] = c.credit;
+    for (const Claim& c : schedule_.claims) claimed[{c.task, c.t}] = c.credit;
     std::vector<std::vector<const ClaimDerivation*>> claims_at(K_ + 1);
     enc_.for_each_derivation<ClaimDerivation>(
         [&](const ClaimDerivation& d) { claims_at[d.t].push_back(&d); });
@@ -231,7 +232,7 @@ class StartBuilder {
   const Scenario& sc_;
   const Environment& env_;
   const Encoding& enc_;
-  const Plan& plan_;
+  const Schedule& schedule_;
   const int K_;
   std::vector<double> vals_;
   std::vector<int> derived_of_;
@@ -242,10 +243,18 @@ class StartBuilder {
 
 }  // namespace
 
+std::vector<double> assignment_from_schedule(const Scenario& scenario,
+                                             const Encoding& encoding,
+                                             const Schedule& schedule) {
+  return StartBuilder(scenario, encoding, schedule).build();
+}
+
 std::vector<double> assignment_from_plan(const Scenario& scenario,
                                          const Encoding& encoding,
                                          const Plan& plan) {
-  return StartBuilder(scenario, encoding, plan).build();
+  const std::optional<Schedule> schedule = resolve(scenario, plan);
+  if (!schedule) return {};
+  return assignment_from_schedule(scenario, encoding, *schedule);
 }
 
 }  // namespace catlas

@@ -146,11 +146,13 @@ PlanningResult plan_round(const Scenario& sc, const Eigen::MatrixXd& stocks,
   lp_options.time_limit_s = budget.improver_solve_s();
   const std::vector<double> spread =
       spread_margin(sc, enc, out.solve.values, lp_options, solver);
-  out.plan = add_margin(sc, decode(sc, enc, spread), stocks, omega);
+  const Schedule plan =
+      add_margin(sc, decode_schedule(sc, enc, spread), stocks, omega);
   out.margin_seconds = seconds_since(tm);
-  // Verify and report.
+  // Verify and report: the plan file's plan, checked by the referee.
+  out.plan = to_plan(sc, plan);
   out.check = verify(sc, out.plan, stocks, out.milp_satisfaction);
-  out.exploration = exploration_value(sc, out.plan, omega);
+  out.exploration = exploration_value(sc, plan, omega);
   report(options, proof.has_value(), out);
   return out;
 }

@@ -53,7 +53,7 @@ class RouteBuilder {
     }
   }
 
-  Plan build() {
+  Schedule build() {
     assign_capabilities();
     while (insert_best_pickup()) {
     }
@@ -255,9 +255,9 @@ class RouteBuilder {
   /// Shortest paths between the stops; a relay waits at its hold stop until
   /// the hold time, and all other waiting is at the last state of the route
   /// that can wait (after the hold). Robots without a route wait at the
-  /// start.
-  Plan timelines() {
-    Plan plan;
+  /// start. Empty (no robots) when a route does not fit the horizon.
+  Schedule timelines() {
+    Schedule plan;
     const int K = sc_.horizon;
     plan.horizon = K;
     for (int j = 0; j < static_cast<int>(routes_.size()); ++j) {
@@ -281,28 +281,18 @@ class RouteBuilder {
         int q = i == 0 ? robot.start : env_.edge(edges[i - 1]).to;
         if (env_.self_loop(q) >= 0) wait_after = i;
       }
-      if (travel + hold_wait > K || wait_after < 0) return Plan{};
-      RobotPlan rp;
-      rp.id = robot.id;
-      rp.cls = sc_.classes[robot.cls].name;
-      rp.start = env_.state(robot.start).id;
-      rp.timeline.push_back(PlanStep::at(rp.start));
+      if (travel + hold_wait > K || wait_after < 0) return Schedule{};
+      RobotRoute out = start_route(sc_, j);
       for (int i = 0; i <= static_cast<int>(edges.size()); ++i) {
-        const std::string here = rp.timeline.back().state;
-        if (i == hold_edge)
-          for (int w = 0; w < hold_wait; ++w)
-            rp.timeline.push_back(PlanStep::at(here));
+        const int already = static_cast<int>(out.steps.size()) - 1;
+        if (i == hold_edge) wait_until(out, already + hold_wait);
         if (i == wait_after)
-          for (int w = 0; w < K - travel - hold_wait; ++w)
-            rp.timeline.push_back(PlanStep::at(here));
+          wait_until(out, static_cast<int>(out.steps.size()) - 1 + K - travel -
+                              hold_wait);
         if (i == static_cast<int>(edges.size())) break;
-        const Edge& ed = env_.edge(edges[i]);
-        for (int w = 1; w < ed.weight; ++w)
-          rp.timeline.push_back(
-              PlanStep::edge(env_.state(ed.from).id, env_.state(ed.to).id));
-        rp.timeline.push_back(PlanStep::at(env_.state(ed.to).id));
+        append_path(out, env_, {edges[i]});
       }
-      plan.robots.push_back(std::move(rp));
+      plan.robots.push_back(std::move(out));
     }
     return plan;
   }
@@ -318,9 +308,9 @@ class RouteBuilder {
 
 }  // namespace
 
-std::vector<Plan> delivery_routes(const Scenario& sc,
-                                  const Eigen::MatrixXd& stocks,
-                                  const std::map<int, int>& starts) {
+std::vector<Schedule> delivery_routes(const Scenario& sc,
+                                      const Eigen::MatrixXd& stocks,
+                                      const std::map<int, int>& starts) {
   std::vector<const Task*> chosen;
   for (const Task* task : tasks(sc.formula))
     if (starts.count(task->id)) chosen.push_back(task);
@@ -334,7 +324,7 @@ std::vector<Plan> delivery_routes(const Scenario& sc,
       w[first] = 100.0;
       weights.push_back(w);
     }
-  std::vector<Plan> out;
+  std::vector<Schedule> out;
   for (const auto& w : weights) {
     std::vector<Slot> slots;
     for (size_t i = 0; i < chosen.size(); ++i) {
@@ -362,7 +352,7 @@ std::vector<Plan> delivery_routes(const Scenario& sc,
     std::stable_sort(
         slots.begin(), slots.end(),
         [](const Slot& a, const Slot& b) { return a.weight > b.weight; });
-    Plan plan = RouteBuilder(sc, stocks, std::move(slots)).build();
+    Schedule plan = RouteBuilder(sc, stocks, std::move(slots)).build();
     if (!plan.robots.empty()) out.push_back(std::move(plan));
   }
   return out;

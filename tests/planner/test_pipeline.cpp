@@ -127,14 +127,15 @@ TEST_CASE("candidates carry their assignment and its objective",
   const Encoding enc = encode(sc, sc.truth, uniform_omega(sc), eo);
   std::optional<Candidate> waiting = make_candidate(sc, enc, waiting_plan(sc));
   REQUIRE(waiting);
-  CHECK(waiting->assignment == assignment_from_plan(sc, enc, waiting->plan));
+  CHECK(waiting->assignment ==
+        assignment_from_schedule(sc, enc, waiting->plan));
   CHECK(waiting->objective ==
         Approx(enc.model.objective_value(waiting->assignment)));
   CHECK(enc.model.max_violation(waiting->assignment) <= 1e-6);
   // Not candidates: no robots, or a move the model does not have.
-  CHECK_FALSE(make_candidate(sc, enc, Plan{}));
-  Plan jump = waiting_plan(sc);
-  jump.robots[0].timeline[1] = PlanStep::at("q4");  // q1 -> q4: no edge
+  CHECK_FALSE(make_candidate(sc, enc, Schedule{}));
+  Schedule jump = waiting_plan(sc);
+  jump.robots[0].steps[1] = Step::at(sc.env.find_state("q4"));  // no edge
   CHECK_FALSE(make_candidate(sc, enc, jump));
 
   // The best candidate is at least as good as waiting, and its plan is one
@@ -147,8 +148,8 @@ TEST_CASE("candidates carry their assignment and its objective",
       objective_ceiling(enc, std::nullopt), RoundBudget(10), *solver);
   REQUIRE(best);
   CHECK(best->objective >= waiting->objective - 1e-9);
-  CHECK(monitor_plan(sc, best->plan, sc.truth).feasible);
-  CHECK(best->assignment == assignment_from_plan(sc, enc, best->plan));
+  CHECK(check_schedule(sc, best->plan, sc.truth).feasible);
+  CHECK(best->assignment == assignment_from_schedule(sc, enc, best->plan));
 }
 
 TEST_CASE("objective ceiling: the bound plus every exploration reward",
@@ -174,20 +175,21 @@ TEST_CASE("acceptance: feasible on the stocks, J_sat and J_exp no lower",
   po.encoder.alpha = 0;
   const PlanningResult r = plan_round(sc, sc.truth, omega, po);
   REQUIRE(r.satisfaction == Approx(1));
+  const std::optional<Schedule> plan = resolve(sc, r.plan);
+  REQUIRE(plan);
   std::optional<Acceptance> rule =
-      Acceptance::no_worse_than(sc, sc.truth, omega, r.plan);
+      Acceptance::no_worse_than(sc, sc.truth, omega, *plan);
   REQUIRE(rule);
   CHECK(rule->min_satisfaction() == Approx(1));
-  CHECK(rule->min_exploration() ==
-        Approx(exploration_value(sc, r.plan, omega)));
-  CHECK(rule->accepts(r.plan));
+  CHECK(rule->min_exploration() == Approx(exploration_value(sc, *plan, omega)));
+  CHECK(rule->accepts(*plan));
   // Waiting earns nothing: lower J_sat.
   CHECK_FALSE(rule->accepts(waiting_plan(sc)));
   // On half the stocks the plan overdraws: infeasible, and no rule from it.
   const Eigen::MatrixXd half = sc.truth * 0.5;
-  CHECK_FALSE(Acceptance(sc, half, omega, 0, 0).accepts(r.plan));
-  CHECK_FALSE(Acceptance::no_worse_than(sc, half, omega, r.plan));
+  CHECK_FALSE(Acceptance(sc, half, omega, 0, 0).accepts(*plan));
+  CHECK_FALSE(Acceptance::no_worse_than(sc, half, omega, *plan));
   // A floor above what the plan explores rejects it.
   rule->raise_exploration(rule->min_exploration() + 0.1);
-  CHECK_FALSE(rule->accepts(r.plan));
+  CHECK_FALSE(rule->accepts(*plan));
 }

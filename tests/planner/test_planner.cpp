@@ -32,6 +32,23 @@ using namespace catlas::testing;
 
 namespace {
 
+// The candidate generators and improvers work on schedules; these tests read
+// and write plan files' plans.
+std::vector<Plan> route_plans(const Scenario& sc, const Eigen::MatrixXd& stocks,
+                              const std::map<int, int>& starts) {
+  std::vector<Plan> out;
+  for (const Schedule& s : delivery_routes(sc, stocks, starts))
+    out.push_back(to_plan(sc, s));
+  return out;
+}
+
+Plan margin_plan(const Scenario& sc, const Plan& plan,
+                 const Eigen::MatrixXd& stocks, const Eigen::VectorXd& omega) {
+  const std::optional<Schedule> s = resolve(sc, plan);
+  REQUIRE(s);
+  return to_plan(sc, add_margin(sc, *s, stocks, omega));
+}
+
 // ---------------------------------------------------------------------------
 // The planner.
 
@@ -596,7 +613,7 @@ TEST_CASE("planner at the time limit with an incumbent", "[planner]") {
   Encoding enc =
       encode(sc, sc.truth, uniform_omega(sc), pure_satisfaction(false).encoder);
   const std::vector<double> waiting =
-      assignment_from_plan(sc, enc, waiting_plan(sc));
+      assignment_from_schedule(sc, enc, waiting_plan(sc));
   REQUIRE(enc.model.max_violation(waiting) <= 1e-6);
   for (bool heuristic : {false, true}) {
     INFO("heuristic_start = " << heuristic);
@@ -803,7 +820,7 @@ TEST_CASE("planner delivery route fetches the stock before the deadline",
                         "F[0,4] T(0, depot, {(carry,1)}, {(box,1)})");
   s.robots = R"([{"class": "C", "start": "c"}])";
   const Scenario sc = s.build();
-  auto plans = delivery_routes(sc, sc.truth, {{0, 4}});
+  auto plans = route_plans(sc, sc.truth, {{0, 4}});
   REQUIRE(plans.size() == 1);
   std::vector<std::string> at;
   for (const auto& step : plans[0].robots.at(0).timeline)
@@ -811,7 +828,7 @@ TEST_CASE("planner delivery route fetches the stock before the deadline",
   CHECK(at == std::vector<std::string>{"c", "b", "a", "b", "c"});
   CHECK(monitor_plan(sc, plans[0], sc.truth).feasible);
   // One step less and the store is out of reach: the robot waits.
-  auto late = delivery_routes(sc, sc.truth, {{0, 3}});
+  auto late = route_plans(sc, sc.truth, {{0, 3}});
   REQUIRE(late.size() == 1);
   CHECK(late[0].robots.at(0).timeline.at(1).state == "c");
 }
@@ -820,7 +837,7 @@ TEST_CASE("planner delivery routes of the case study are feasible plans",
           "[planner]") {
   const Scenario sc = load_scenario(std::string(CATLAS_SOURCE_DIR) +
                                     "/examples/planetary.json");
-  auto plans = delivery_routes(sc, sc.truth, {{0, 30}, {1, 30}, {2, 30}});
+  auto plans = route_plans(sc, sc.truth, {{0, 30}, {1, 30}, {2, 30}});
   // All tasks equal, then each task first.
   REQUIRE(plans.size() == 4);
   for (const Plan& p : plans) {
@@ -866,7 +883,7 @@ struct FixedFlows {
 };
 FixedFlows fixed_flows(const Scenario& sc, const Encoding& enc,
                        const std::map<int, int>& starts) {
-  auto plans = delivery_routes(sc, sc.truth, starts);
+  auto plans = route_plans(sc, sc.truth, starts);
   REQUIRE_FALSE(plans.empty());
   FixedFlows out{assignment_from_plan(sc, enc, plans[0]), enc.model, enc.model};
   REQUIRE_FALSE(out.values.empty());
@@ -906,7 +923,7 @@ TEST_CASE("planner delivery route lends a later task's load to a short task",
   const Scenario sc = relay_setup().build();
   // mid at 3, right at 4: the robot bound for right brings its 3 fuel
   // through b, is there at 3 and goes on to c.
-  auto plans = delivery_routes(sc, sc.truth, {{0, 3}, {1, 4}});
+  auto plans = route_plans(sc, sc.truth, {{0, 3}, {1, 4}});
   REQUIRE_FALSE(plans.empty());
   const std::vector<std::string> relay{"a", "b", "b", "b", "c"};
   for (const Plan& p : plans) {
@@ -916,7 +933,7 @@ TEST_CASE("planner delivery route lends a later task's load to a short task",
     CHECK(found);
   }
   // Both at 4: a robot at b at 4 cannot be at c by 4; no relay.
-  for (const Plan& p : delivery_routes(sc, sc.truth, {{0, 4}, {1, 4}}))
+  for (const Plan& p : route_plans(sc, sc.truth, {{0, 4}, {1, 4}}))
     for (const auto& rp : p.robots) CHECK(states_of(rp) != relay);
 }
 
@@ -1083,7 +1100,7 @@ TEST_CASE("planner margin tops up a delivery with stock nothing uses",
   REQUIRE(r.satisfaction == Approx(1));
   REQUIRE(fuel_at(r.plan, "c") == Approx(2));
   // No spare stock: nothing to add.
-  CHECK(fuel_at(add_margin(tight, r.plan, tight.truth, uniform_omega(tight)),
+  CHECK(fuel_at(margin_plan(tight, r.plan, tight.truth, uniform_omega(tight)),
                 "c") == Approx(2));
 
   // A belief with 2.6 spare at a: the margin takes it along (the simulator
@@ -1094,7 +1111,7 @@ TEST_CASE("planner margin tops up a delivery with stock nothing uses",
                           .build();
   Eigen::MatrixXd belief = sc.truth;
   belief(sc.find_resource("fuel"), sc.env.find_state("b")) = 1.6;
-  const Plan topped = add_margin(sc, r.plan, belief, uniform_omega(sc));
+  const Plan topped = margin_plan(sc, r.plan, belief, uniform_omega(sc));
   CHECK(fuel_at(topped, "b") == Approx(3));
   CHECK(fuel_at(topped, "c") == Approx(4.6));  // b has nothing spare
   const MonitorReport on_belief = monitor_plan(sc, topped, belief);
@@ -1107,8 +1124,8 @@ TEST_CASE("planner margin tops up a delivery with stock nothing uses",
   const Scenario small =
       carry_setup(R"({"fuel": 2.5})", kFuelWater, R"({"fuel": {"b": 3}})", spec)
           .build();
-  CHECK(fuel_at(add_margin(small, r.plan, belief, uniform_omega(small)), "c") ==
-        Approx(2.5));
+  CHECK(fuel_at(margin_plan(small, r.plan, belief, uniform_omega(small)),
+                "c") == Approx(2.5));
 }
 
 TEST_CASE("planner never hands on a solution CBC's preprocessing broke",
@@ -1159,7 +1176,7 @@ TEST_CASE("planner margin detours through spare stock when there is time",
   REQUIRE(monitor_plan(sc, hand, belief).satisfaction == Approx(1));
   REQUIRE(execute_plan(sc, hand).report.satisfaction < 1 - 1e-6);
 
-  const Plan m = add_margin(sc, hand, belief, uniform_omega(sc));
+  const Plan m = margin_plan(sc, hand, belief, uniform_omega(sc));
   std::vector<std::string> at;
   for (const auto& step : m.robots.at(0).timeline) at.push_back(step.state);
   CHECK(at == std::vector<std::string>{"a", "b", "d", "b", "c", "c"});
@@ -1177,7 +1194,7 @@ TEST_CASE("planner margin detours through spare stock when there is time",
   late.robots[0].carry = {Carry{2, "a", "b", {{"fuel", 2}}},
                           Carry{3, "b", "c", {{"fuel", 2}}}};
   REQUIRE(monitor_plan(sc, late, belief).feasible);
-  const Plan same = add_margin(sc, late, belief, uniform_omega(sc));
+  const Plan same = margin_plan(sc, late, belief, uniform_omega(sc));
   CHECK(same.robots.at(0).carry.back().amounts.at("fuel") == Approx(2));
   CHECK(same.robots.at(0).timeline.at(2).state == "a");
 }

@@ -13,6 +13,7 @@
 #include "catlas/loop.hpp"
 #include "catlas/render.hpp"
 #include "catlas/scenario.hpp"
+#include "plan/schedule.hpp"
 #include "planner/candidates.hpp"
 #include "temp_dir.hpp"
 
@@ -331,7 +332,7 @@ TEST_CASE("the map of tiny-line draws a hand-checked trajectory", "[render]") {
 
 TEST_CASE("the planetary map has one robot path per robot", "[render]") {
   const Scenario sc = load_scenario(example("planetary.json"));
-  const Plan plan = waiting_plan(sc);
+  const Plan plan = to_plan(sc, waiting_plan(sc));
   REQUIRE(plan.robots.size() == 9);
   MapLayers layers;
   layers.plan = plan;
@@ -363,7 +364,7 @@ TEST_CASE("map text is escaped and states without geometry get a layout",
   const Scenario sc = line_scenario("b<&>");
   MapLayers layers;
   layers.title = "t <&>";
-  Plan plan = waiting_plan(sc);
+  Plan plan = to_plan(sc, waiting_plan(sc));
   REQUIRE(plan.robots.size() == 2);
   plan.robots[1].id = "A.<2>";
   layers.plan = plan;
@@ -394,7 +395,7 @@ TEST_CASE("map text is escaped and states without geometry get a layout",
 
 TEST_CASE("a plan naming an unknown state is an input error", "[render]") {
   const Scenario sc = load_scenario(example("tiny-line.json"));
-  Plan plan = waiting_plan(sc);
+  Plan plan = to_plan(sc, waiting_plan(sc));
   REQUIRE(plan.robots.size() == 1);
   plan.robots[0].timeline[1] = PlanStep::at("q9");
   plan.robots[0].timeline[2] = PlanStep::edge("q1", "nowhere");
@@ -479,7 +480,7 @@ TEST_CASE("the run report writes its pictures and only its files", "[render]") {
   { std::ofstream(dir / "mine.txt") << "keep"; }
   const Scenario sc = line_scenario("b");
   nlohmann::json result = hand_result();
-  const Plan plan = waiting_plan(sc);
+  const Plan plan = to_plan(sc, waiting_plan(sc));
   Belief belief = make_prior(sc);
   write_run_report(dir.string(), sc, result, {Plan{}, plan}, &belief);
   std::set<std::string> files;
