@@ -4,7 +4,6 @@
 #include <functional>
 #include <limits>
 #include <optional>
-#include <queue>
 
 #include "planner/decoder.hpp"
 #include "planner/improve.hpp"
@@ -28,24 +27,20 @@ Distances all_pairs(const Environment& env) {
   d.time.assign(d.n * d.n, kUnreachable);
   d.next.assign(d.n * d.n, -1);
   for (int src = 0; src < d.n; ++src) {
-    // Dijkstra; record for each v the first edge of the path from src.
-    using Item = std::pair<int, int>;
-    std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
-    d.time[src * d.n + src] = 0;
-    queue.emplace(0, src);
-    while (!queue.empty()) {
-      auto [t, u] = queue.top();
-      queue.pop();
-      if (t > d.time[src * d.n + u]) continue;
-      for (int e : env.out_edges(u)) {
-        const Edge& ed = env.edge(e);
-        int nt = t + ed.weight;
-        if (nt < d.time[src * d.n + ed.to]) {
-          d.time[src * d.n + ed.to] = nt;
-          d.next[src * d.n + ed.to] = u == src ? e : d.next[src * d.n + u];
-          queue.emplace(nt, ed.to);
-        }
+    const ShortestPathTree tree = shortest_path_tree(env, {src});
+    int* first = &d.next[src * d.n];  // first edge of the tree's path to v
+    std::vector<int> chain;
+    for (int v = 0; v < d.n; ++v) {
+      if (tree.time[v] < 0) continue;
+      d.time[src * d.n + v] = tree.time[v];
+      // Up the tree to the source or to a state whose first edge is known.
+      for (int u = v; u != src && first[u] < 0; u = env.edge(tree.via[u]).from)
+        chain.push_back(u);
+      for (auto it = chain.rbegin(); it != chain.rend(); ++it) {
+        const int from = env.edge(tree.via[*it]).from;
+        first[*it] = from == src ? tree.via[*it] : first[from];
       }
+      chain.clear();
     }
   }
   return d;
