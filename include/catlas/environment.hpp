@@ -2,6 +2,7 @@
 // section 1.
 #pragma once
 
+#include <limits>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -121,6 +122,12 @@ class Environment {
   std::unordered_map<std::string, int> index_;
   std::unordered_map<long long, int> edge_index_;
 };
+
+/// The travel time of a state that cannot be reached: far beyond the horizon
+/// K of any plan catlas can build, and small enough that two of them add up
+/// without overflowing an int (algorithms that add travel times use it where
+/// shortest_times says -1).
+inline constexpr int kUnreachable = std::numeric_limits<int>::max() / 4;
 
 /// Shortest travel time (sum of weights) from any of `sources` to every
 /// state; -1 where unreachable. Dijkstra, O(E log Q).

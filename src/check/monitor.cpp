@@ -10,6 +10,8 @@
 #include <unordered_map>
 #include <utility>
 
+#include "catlas/tolerance.hpp"
+
 namespace catlas {
 
 std::string Violation::to_string() const {
@@ -22,12 +24,6 @@ std::string Violation::to_string() const {
 }
 
 namespace {
-
-constexpr double kTolerance = 1e-6;
-
-// Absolute tolerance scaled by max(1, |x|) (helper-context: feasibility
-// checks).
-double slack(double x) { return kTolerance * std::max(1.0, std::abs(x)); }
 
 std::string num(double x) {
   char buffer[32];
@@ -252,7 +248,7 @@ std::vector<Shipment> read_carries(const Scenario& sc, const Robot& robot,
                 ": amounts must be finite and non-negative");
       } else {
         if (!sc.resources[h].divisible &&
-            std::abs(a - std::round(a)) > slack(a))
+            std::abs(a - std::round(a)) > feasibility_slack(a))
           add(out, "monitor.indivisible", id, c.t,
               "carries " + num(a) + " of the indivisible resource " + name +
                   ": amounts must be integers");
@@ -274,13 +270,13 @@ std::vector<Shipment> read_carries(const Scenario& sc, const Robot& robot,
         " along " + edge_name(env, s.move.from, s.move.to);
     if (cap.uniform) {
       const double total = s.amounts.sum();
-      if (total > cap.total + slack(cap.total))
+      if (total > cap.total + feasibility_slack(cap.total))
         add(out, "monitor.capacity", id, s.move.t,
             "carries " + num(total) + " in total" + along +
                 ", above its capacity " + num(cap.total));
     } else {
       for (int h = 0; h < sc.num_resources(); ++h)
-        if (s.amounts[h] > cap.of(h) + slack(cap.of(h)))
+        if (s.amounts[h] > cap.of(h) + feasibility_slack(cap.of(h)))
           add(out, "monitor.capacity", id, s.move.t,
               "carries " + num(s.amounts[h]) + " of " + sc.resources[h].name +
                   along + ", above its capacity " + num(cap.of(h)) +
@@ -343,7 +339,7 @@ struct Signals {
     if (h < 0) return false;
     const Eigen::MatrixXd& s = stocks.at(std::min(t, horizon));
     for (int q : region)
-      if (s(h, q) < required - slack(required)) return false;
+      if (s(h, q) < required - feasibility_slack(required)) return false;
     return true;
   }
   /// Mean of the 1 + |rs| children of the task at t (docs/formulation.md 6).
@@ -414,8 +410,8 @@ std::vector<std::vector<int>> claims_by_time(
               std::to_string(c.t + info.at(c.task).task->duration) +
               "] must lie within [0, K] = [0, " + std::to_string(horizon) +
               "]");
-    } else if (!std::isfinite(c.credit) || c.credit < -kTolerance ||
-               c.credit > 1 + kTolerance) {
+    } else if (!std::isfinite(c.credit) || c.credit < -kFeasibilityTol ||
+               c.credit > 1 + kFeasibilityTol) {
       add(out, "monitor.claim_credit", "", c.t,
           what + " has credit " + num(c.credit) +
               ", expected a value in [0, 1]");
@@ -443,7 +439,7 @@ double pay_claim(const Scenario& sc, const Claim& claim, const TaskInfo& info,
                            " at t=" + std::to_string(claim.t);
   const double predicates = sig.task_predicates(info, claim.t);
   const double credit = std::clamp(claim.credit, 0.0, 1.0);
-  if (credit > predicates + kTolerance)
+  if (credit > predicates + kFeasibilityTol)
     add(out, "monitor.claim", "", claim.t,
         what + " but its predicates give only " + num(predicates));
   if (info.needs.empty()) return predicates;
@@ -455,7 +451,7 @@ double pay_claim(const Scenario& sc, const Claim& claim, const TaskInfo& info,
     for (int q : info.region) {
       const double left = h < 0 ? 0 : std::max(0.0, s(h, q));
       const double fraction =
-          left >= required - slack(required) ? 1 : left / required;
+          left >= required - feasibility_slack(required) ? 1 : left / required;
       if (fraction < payable) {
         payable = fraction;
         binding = (h < 0 ? std::string("?") : sc.resources[h].name) + " at " +
@@ -464,7 +460,7 @@ double pay_claim(const Scenario& sc, const Claim& claim, const TaskInfo& info,
       }
     }
   }
-  if (credit > payable + kTolerance)
+  if (credit > payable + kFeasibilityTol)
     add(out, "monitor.claim", "", claim.t,
         what + " but the stock can pay only " + num(payable) + " (" + binding +
             ")");
@@ -508,7 +504,7 @@ Replay replay(const Scenario& sc, const Plan& plan,
         const double want = ship->amounts[h];
         if (want <= 0) continue;
         const double left = std::max(0.0, s(h, u));
-        if (want > left + slack(left))
+        if (want > left + feasibility_slack(left))
           add(out, "monitor.overdraw", ship->robot, k,
               "picks up " + num(want) + " of " + sc.resources[h].name + " at " +
                   sc.env.state(u).id + " but only " + num(left) +
@@ -638,7 +634,7 @@ void check_declared_stocks(const Scenario& sc, const Plan& plan,
         add(out, "monitor.stocks", "", -1,
             what + " is " + num(a) + ", expected a non-negative amount");
       else if (h >= 0 && !sc.resources[h].divisible &&
-               std::abs(a - std::round(a)) > slack(a))
+               std::abs(a - std::round(a)) > feasibility_slack(a))
         add(out, "monitor.stocks", "", -1,
             what + " is " + num(a) + ", expected an integer (indivisible)");
     }
@@ -713,7 +709,7 @@ MonitorReport monitor_plan(const Scenario& scenario, const Plan& plan,
   Evaluator evaluator(info, sig, rep);
   report.satisfaction =
       std::clamp(evaluator.value(scenario.formula, 0), 0.0, 1.0);
-  report.satisfied = report.satisfaction >= 1 - 1e-9;
+  report.satisfied = report.satisfaction >= 1 - kZeroTol;
   report.claim_credit = rep.claim_credit;
   report.stocks = std::move(sig.stocks);
   report.feasible = out.empty();

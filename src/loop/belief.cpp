@@ -4,12 +4,11 @@
 #include <cmath>
 
 #include "catlas/error.hpp"
+#include "catlas/tolerance.hpp"
 
 namespace catlas {
 
 namespace {
-
-constexpr double kIntegerTolerance = 1e-6;
 
 double resource_weight(const Scenario& scenario, int h) {
   const auto& w = scenario.belief.weights;
@@ -65,7 +64,7 @@ Eigen::MatrixXd planning_stocks(const Scenario& scenario,
     if (scenario.resources.at(h).divisible) continue;
     for (int q = 0; q < stocks.cols(); ++q) {
       double x = stocks(h, q);
-      stocks(h, q) = std::floor(x + kIntegerTolerance * std::max(1.0, x));
+      stocks(h, q) = std::floor(x + feasibility_slack(x));
     }
   }
   return stocks;

@@ -6,14 +6,11 @@
 
 #include "catlas/error.hpp"
 #include "catlas/formula.hpp"
+#include "catlas/tolerance.hpp"
 
 namespace catlas {
 
 namespace {
-
-constexpr double kTolerance = 1e-6;
-
-double tolerance(double x) { return kTolerance * std::max(1.0, std::abs(x)); }
 
 int resolve_class(const Scenario& scenario, const RobotPlan& robot) {
   int g = scenario.find_class(robot.cls);
@@ -95,7 +92,8 @@ double task_value(const Scenario& scenario, const Task& task,
     int h = scenario.find_resource(name);
     CATLAS_CHECK(h >= 0, "task requests unknown resource " + name);
     bool holds = true;
-    for (int q : region) holds = holds && stock(h, q) >= need - tolerance(need);
+    for (int q : region)
+      holds = holds && stock(h, q) >= need - feasibility_slack(need);
     resources += holds ? 1 : 0;
   }
   return (capability + resources) / (1.0 + task.resources.size());
@@ -113,7 +111,7 @@ double payable_fraction(const Scenario& scenario, const Task& task,
     int h = scenario.find_resource(name);
     for (int q : region) {
       const double left = std::max(0.0, rest(h, q));
-      if (left < need - tolerance(need))
+      if (left < need - feasibility_slack(need))
         fraction = std::min(fraction, left / need);
     }
   }
@@ -224,7 +222,7 @@ void replay(const Scenario& scenario, Plan& executed) {
         int h = scenario.find_resource(name);
         double there = std::max(0.0, stock(h, d.from));
         if (!scenario.resources[h].divisible)
-          there = std::floor(there + tolerance(there));
+          there = std::floor(there + feasibility_slack(there));
         amount = std::max(0.0, std::min(amount, there));
         stock(h, d.from) = std::max(0.0, stock(h, d.from) - amount);
         if (d.arrival <= K) arrivals[d.arrival](h, d.to) += amount;

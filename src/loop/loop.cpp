@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "catlas/tolerance.hpp"
+
 namespace catlas {
 
 Executor simulator_executor(const Scenario& scenario, std::mt19937_64& rng) {
@@ -81,7 +83,8 @@ LoopResult run_loop(
       stable = change < options.tolerance ? stable + 1 : 0;
     }
     bool executed_as_planned =
-        std::abs(rec.satisfaction_executed - rec.satisfaction_planned) < 1e-6;
+        std::abs(rec.satisfaction_executed - rec.satisfaction_planned) <
+        kFeasibilityTol;
     result.iterations.push_back(std::move(rec));
     if (observer) observer(result.iterations.back());
     alpha *= options.decay;

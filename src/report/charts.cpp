@@ -7,6 +7,7 @@
 
 #include "catlas/error.hpp"
 #include "catlas/render.hpp"
+#include "catlas/tolerance.hpp"
 
 namespace catlas {
 
@@ -100,7 +101,7 @@ double nice_step(double range) {
 Axis make_axis(double lo, double hi, bool integers) {
   if (lo == hi) {
     const double pad =
-        integers ? 1 : (lo == 0 ? 1 : std::max(std::fabs(lo) * 0.1, 1e-9));
+        integers ? 1 : (lo == 0 ? 1 : std::max(std::fabs(lo) * 0.1, kZeroTol));
     if (lo == 0 && !integers) {
       hi = 1;
     } else {
@@ -111,8 +112,8 @@ Axis make_axis(double lo, double hi, bool integers) {
   Axis a;
   a.step = nice_step(hi - lo);
   if (integers) a.step = std::max(a.step, 1.0);
-  a.lo = std::floor(lo / a.step + 1e-9) * a.step;
-  a.hi = std::ceil(hi / a.step - 1e-9) * a.step;
+  a.lo = std::floor(lo / a.step + kZeroTol) * a.step;
+  a.hi = std::ceil(hi / a.step - kZeroTol) * a.step;
   a.decimals = std::max(0, -static_cast<int>(std::floor(std::log10(a.step))));
   return a;
 }

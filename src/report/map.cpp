@@ -11,6 +11,7 @@
 
 #include "catlas/error.hpp"
 #include "catlas/render.hpp"
+#include "catlas/tolerance.hpp"
 
 namespace catlas {
 namespace {
@@ -54,7 +55,7 @@ Point centroid(const std::vector<Point>& p) {
     my += u.y;
   }
   const double n = static_cast<double>(p.size());
-  if (std::fabs(a) < 1e-12) return {mx / n, my / n};
+  if (std::fabs(a) < kTieTol) return {mx / n, my / n};
   return {cx / (3 * a), cy / (3 * a)};
 }
 
@@ -106,7 +107,7 @@ double xy_spacing(const Environment& env) {
     const State& v = env.state(e.to);
     if (e.from == e.to || !u.xy || !v.xy) continue;
     const double d = std::hypot(u.xy->x - v.xy->x, u.xy->y - v.xy->y);
-    if (d > 1e-9) best = std::min(best, d);
+    if (d > kZeroTol) best = std::min(best, d);
   }
   return std::isfinite(best) ? best : 1.0;
 }
@@ -313,10 +314,10 @@ std::string render_map_svg(const Scenario& sc, const MapLayers& layers) {
   if (!sizes.empty()) {
     std::nth_element(sizes.begin(), sizes.begin() + sizes.size() / 2,
                      sizes.end());
-    cell_size = std::max(sizes[sizes.size() / 2], 1e-9);
+    cell_size = std::max(sizes[sizes.size() / 2], kZeroTol);
   }
-  const double world_w = std::max(max_x - min_x, 1e-9);
-  const double world_h = std::max(max_y - min_y, 1e-9);
+  const double world_w = std::max(max_x - min_x, kZeroTol);
+  const double world_h = std::max(max_y - min_y, kZeroTol);
   tf.scale = std::min({kMaxMapWidth / world_w, kMaxMapHeight / world_h,
                        kMaxCellPixels / cell_size});
   tf.min_x = min_x;

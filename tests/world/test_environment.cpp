@@ -1,4 +1,5 @@
 #include <catch2/catch.hpp>
+#include <limits>
 
 #include "catlas/environment.hpp"
 
@@ -21,4 +22,17 @@ TEST_CASE("shortest times and hop neighbourhoods", "[environment]") {
   CHECK(states_within_hops(env, 1, 0) == std::vector<int>{1});
   // undirected hops: q1 sees q0 (edge q0->q1) and q2 (edge q1->q2)
   CHECK(states_within_hops(env, 1, 1) == std::vector<int>{0, 1, 2});
+}
+
+TEST_CASE("the unreachable travel time survives a sum of two",
+          "[environment]") {
+  // Evaluated at compile time: an overflow would not compile.
+  constexpr long long two = static_cast<long long>(kUnreachable) + kUnreachable;
+  STATIC_REQUIRE(two <= std::numeric_limits<int>::max());
+  constexpr int sum = kUnreachable + kUnreachable;
+  STATIC_REQUIRE(sum > kUnreachable);
+  // Far beyond any travel time shortest_times reports on a small map.
+  Environment env({{"a", {}, {}, {}}, {"b", {}, {}, {}}}, {{0, 1, 1000}});
+  CHECK(shortest_times(env, {0})[1] < kUnreachable);
+  CHECK(shortest_times(env, {1})[0] == -1);
 }
