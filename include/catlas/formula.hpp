@@ -5,6 +5,7 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <utility>
 #include <variant>
 #include <vector>
@@ -108,6 +109,65 @@ inline bool Until::operator==(const Until& o) const {
 inline bool equal(const Formula& a, const Formula& b) {
   if (!a || !b) return !a && !b;
   return *a == *b;
+}
+
+/// Overloaded{lambdas...}: one visitor from several lambdas, for std::visit
+/// and traverse.
+template <class... Ts>
+struct Overloaded : Ts... {
+  using Ts::operator()...;
+};
+template <class... Ts>
+Overloaded(Ts...) -> Overloaded<Ts...>;
+
+/// Calls f(child) for each direct operand of `node`, in text order: the
+/// operands of ∧ and ∨, the operand of F and G, the left then the right
+/// operand of U; none for `true` and tasks.
+template <class F>
+void for_each_child(const FormulaNode& node, F&& f) {
+  std::visit(
+      [&](const auto& n) {
+        using N = std::decay_t<decltype(n)>;
+        if constexpr (std::is_same_v<N, And> || std::is_same_v<N, Or>) {
+          for (const Formula& o : n.operands) f(o);
+        } else if constexpr (std::is_same_v<N, Eventually> ||
+                             std::is_same_v<N, Always>) {
+          f(n.operand);
+        } else if constexpr (std::is_same_v<N, Until>) {
+          f(n.left);
+          f(n.right);
+        }
+      },
+      node.value);
+}
+
+/// Visits every node of `formula` depth-first, a node before its operands
+/// and operands in text order (so tasks come in text order, the order of
+/// their ids in a parsed formula): calls std::visit(visitor, node.value), so
+/// `visitor` takes every node kind (TrueFormula, Task, And, Or, Eventually,
+/// Always, Until; a generic lambda or an Overloaded with a `const auto&`
+/// fallback). If it returns bool, true means "do not descend into this
+/// node's operands" (Spot's formula::traverse convention). A null formula
+/// (or operand) is skipped.
+template <class V>
+void traverse(const Formula& formula, V&& visitor) {
+  if (!formula) return;
+  using R = decltype(std::visit(visitor, formula->value));
+  if constexpr (std::is_same_v<R, bool>) {
+    if (std::visit(visitor, formula->value)) return;
+  } else {
+    std::visit(visitor, formula->value);
+  }
+  for_each_child(*formula,
+                 [&](const Formula& child) { traverse(child, visitor); });
+}
+
+/// Calls f(task) for every task of `formula` (const Task&), in text order.
+template <class F>
+void for_each_task(const Formula& formula, F&& f) {
+  traverse(formula, [&](const auto& node) {
+    if constexpr (std::is_same_v<std::decay_t<decltype(node)>, Task>) f(node);
+  });
 }
 
 /// Small constructors for building formulas in code.

@@ -31,13 +31,6 @@ std::string num(double x) {
   return buffer;
 }
 
-template <class... Ts>
-struct Overloaded : Ts... {
-  using Ts::operator()...;
-};
-template <class... Ts>
-Overloaded(Ts...) -> Overloaded<Ts...>;
-
 void add(std::vector<Violation>& out, std::string id, std::string robot, int t,
          std::string message) {
   out.push_back(
@@ -296,26 +289,6 @@ struct TaskInfo {
   std::vector<std::pair<int, int>> caps;      ///< (capability index, cp)
   std::vector<std::pair<int, double>> needs;  ///< (resource index or -1, rs)
 };
-
-void collect_tasks(const Formula& f, std::vector<const Task*>& out) {
-  if (!f) return;
-  std::visit(
-      Overloaded{[](const TrueFormula&) {},
-                 [&](const Task& t) { out.push_back(&t); },
-                 [&](const And& a) {
-                   for (const auto& o : a.operands) collect_tasks(o, out);
-                 },
-                 [&](const Or& o) {
-                   for (const auto& x : o.operands) collect_tasks(x, out);
-                 },
-                 [&](const Eventually& e) { collect_tasks(e.operand, out); },
-                 [&](const Always& g) { collect_tasks(g.operand, out); },
-                 [&](const Until& u) {
-                   collect_tasks(u.left, out);
-                   collect_tasks(u.right, out);
-                 }},
-      f->value);
-}
 
 /// Robots per capability, state and time, and the replayed stocks: the
 /// signals the predicates read.
@@ -601,21 +574,19 @@ class Evaluator {
 
 std::map<int, TaskInfo> resolve_tasks(
     const Scenario& sc, std::map<std::string, int>& capability_index) {
-  std::vector<const Task*> list;
-  collect_tasks(sc.formula, list);
   std::map<int, TaskInfo> info;
-  for (const Task* task : list) {
+  for_each_task(sc.formula, [&](const Task& task) {
     TaskInfo ti;
-    ti.task = task;
-    ti.region = sc.env.states_with_label(task->label);
-    for (const auto& [name, count] : task->capabilities) {
+    ti.task = &task;
+    ti.region = sc.env.states_with_label(task.label);
+    for (const auto& [name, count] : task.capabilities) {
       auto it = capability_index.emplace(name, capability_index.size()).first;
       ti.caps.emplace_back(it->second, count);
     }
-    for (const auto& [name, amount] : task->resources)
+    for (const auto& [name, amount] : task.resources)
       ti.needs.emplace_back(sc.find_resource(name), amount);
-    info.emplace(task->id, std::move(ti));
-  }
+    info.emplace(task.id, std::move(ti));
+  });
   return info;
 }
 

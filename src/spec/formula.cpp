@@ -571,26 +571,6 @@ long long wide_bound(const Formula& f) {
       f->value);
 }
 
-void collect_tasks(const Formula& f, std::vector<const Task*>& out) {
-  CATLAS_CHECK(f != nullptr, "null formula");
-  std::visit(
-      [&](const auto& n) {
-        using N = std::decay_t<decltype(n)>;
-        if constexpr (std::is_same_v<N, Task>) {
-          out.push_back(&n);
-        } else if constexpr (std::is_same_v<N, And> || std::is_same_v<N, Or>) {
-          for (const Formula& o : n.operands) collect_tasks(o, out);
-        } else if constexpr (std::is_same_v<N, Eventually> ||
-                             std::is_same_v<N, Always>) {
-          collect_tasks(n.operand, out);
-        } else if constexpr (std::is_same_v<N, Until>) {
-          collect_tasks(n.left, out);
-          collect_tasks(n.right, out);
-        }
-      },
-      f->value);
-}
-
 }  // namespace
 
 Formula parse_formula(std::string_view text, const std::string& source) {
@@ -638,8 +618,9 @@ int bound(const Formula& f) {
 }
 
 std::vector<const Task*> tasks(const Formula& f) {
+  CATLAS_CHECK(f != nullptr, "null formula");
   std::vector<const Task*> out;
-  collect_tasks(f, out);
+  for_each_task(f, [&](const Task& task) { out.push_back(&task); });
   std::stable_sort(out.begin(), out.end(),
                    [](const Task* a, const Task* b) { return a->id < b->id; });
   return out;

@@ -621,3 +621,101 @@ TEST_CASE("nesting deeper than 1000 is rejected, not a crash", "[formula]") {
   Formula flat = parse_formula(repeat(task + " && ", 5000) + task);
   CHECK(std::get<And>(flat->value).operands.size() == 5001);
 }
+
+namespace {
+
+// One letter per node kind, for traversal orders.
+struct Kinds {
+  std::string& out;
+  void operator()(const TrueFormula&) const { out += "1"; }
+  void operator()(const Task& t) const { out += "T" + std::to_string(t.id); }
+  void operator()(const And&) const { out += "&"; }
+  void operator()(const Or&) const { out += "|"; }
+  void operator()(const Eventually&) const { out += "F"; }
+  void operator()(const Always&) const { out += "G"; }
+  void operator()(const Until&) const { out += "U"; }
+};
+
+}  // namespace
+
+TEST_CASE("traverse visits every node kind, parents first, in text order",
+          "[formula][traverse]") {
+  const Formula f = parse_formula(
+      "F[0,2] (T(0, a, {}) && true) || G[1,2] (T(0, b, {}) U[0,1] "
+      "(T(0, c, {}) || F[0,1] T(0, d, {})))");
+  std::string order;
+  traverse(f, Kinds{order});
+  CHECK(order == "|F&T01GUT1|T2FT3");
+
+  std::vector<int> ids;
+  for_each_task(f, [&](const Task& t) { ids.push_back(t.id); });
+  CHECK(ids == std::vector<int>{0, 1, 2, 3});
+  std::vector<const Task*> listed = tasks(f);
+  REQUIRE(listed.size() == 4);
+  CHECK(listed[2]->label == "c");
+
+  // Until: the left operand before the right one, also when ids say
+  // otherwise (a formula built in code).
+  const Formula until = make_formula(Until{{0, 1}, task(5, "x"), task(4, "y")});
+  std::string u;
+  traverse(until, Kinds{u});
+  CHECK(u == "UT5T4");
+  CHECK(tasks(until).front()->id == 4);  // tasks() sorts by id
+
+  // A single leaf, and the empty formula.
+  std::string leaf;
+  traverse(make_formula(TrueFormula{}), Kinds{leaf});
+  CHECK(leaf == "1");
+  std::string none;
+  traverse(Formula{}, Kinds{none});
+  CHECK(none.empty());
+}
+
+TEST_CASE("traverse prunes where the visitor returns true",
+          "[formula][traverse]") {
+  // Skip the operands of every F: only the tasks outside an F are reached.
+  const Formula f =
+      parse_formula("T(0, a, {}) && F[0,3] T(0, b, {}) && G[0,1] T(0, c, {})");
+  std::vector<std::string> labels;
+  int visited = 0;
+  traverse(f, Overloaded{[&](const Eventually&) {
+                           ++visited;
+                           return true;
+                         },
+                         [&](const Task& t) {
+                           ++visited;
+                           labels.push_back(t.label);
+                           return false;
+                         },
+                         [&](const auto&) {
+                           ++visited;
+                           return false;
+                         }});
+  CHECK(labels == std::vector<std::string>{"a", "c"});
+  CHECK(visited == 5);  // &&, a, F, G, c
+}
+
+TEST_CASE("traverse follows deep nesting", "[formula][traverse]") {
+  Formula f = task(0, "leaf");
+  for (int i = 0; i < 1000; ++i)
+    f = i % 2 ? f_op(0, 1, f) : and_op({f, make_formula(TrueFormula{})});
+  int nodes = 0;
+  int tasks_seen = 0;
+  traverse(f, [&](const auto& n) {
+    ++nodes;
+    if constexpr (std::is_same_v<std::decay_t<decltype(n)>, Task>) ++tasks_seen;
+  });
+  // 1000 operators, 500 `true`s and the task.
+  CHECK(nodes == 1501);
+  CHECK(tasks_seen == 1);
+
+  std::vector<std::string> children;
+  for_each_child(*parse_formula("T(0, a, {}) U[0,2] T(0, b, {})"),
+                 [&](const Formula& c) {
+                   children.push_back(std::get<Task>(c->value).label);
+                 });
+  CHECK(children == std::vector<std::string>{"a", "b"});
+  int leaf_children = 0;
+  for_each_child(*task(0, "x"), [&](const Formula&) { ++leaf_children; });
+  CHECK(leaf_children == 0);
+}
