@@ -26,8 +26,9 @@ struct Observation {
 /// What really happened when a plan was executed.
 struct Execution {
   /// The plan as executed: the same timelines; every carry holds what the
-  /// robot really took along; every claim (same order as the input plan's)
-  /// holds the credit really paid; stocks are the truth; status "executed";
+  /// robot really took along; every claim (in the input plan's order, a
+  /// repeat of an earlier claim for the same instance left out) holds the
+  /// credit really paid; stocks are the truth; status "executed";
   /// satisfaction is the J_sat achieved on the truth.
   Plan executed;
   /// monitor_plan(scenario, executed, scenario.truth): feasible by
@@ -40,14 +41,18 @@ struct Execution {
 /// Simulates `plan` against the ground truth R = scenario.truth.
 ///
 /// Robots follow their timelines. Stocks start at R and are replayed in time
-/// order; at each time k:
+/// order, by the monitor's own replay (the same events, order and
+/// tolerances; only the pickups differ, step 3); at each time k:
 ///  1. predicates are evaluated on s[·,·,k] (arrivals at k included);
 ///  2. the claims made at k are paid in task-id order (claim order among
 ///     equal ids): an instance of a resource-requesting task counts
 ///     c = min(claim clamped to [0,1], value of its predicates,
 ///     min(1, min_{q∈region, h∈rs} rest[h,q]/rs(h))) and consumes c·rs(h)
 ///     at every state of its region; a task without resources counts the
-///     value of its predicates (its executed claim is min(claim, value));
+///     value of its predicates (its executed claim is min(claim, value)); a
+///     claim repeating an earlier one for the same (task, k) pays nothing
+///     and is left out of the executed plan, as the monitor counts only the
+///     first;
 ///  3. departing robots, in scenario robot order and resource by resource,
 ///     take min(planned amount, what truly remains at the state), rounded
 ///     down to an integer for indivisible resources;
@@ -56,7 +61,9 @@ struct Execution {
 ///
 /// Throws InternalError when the plan's trajectories are infeasible (the
 /// executor assumes a plan the monitor accepts), when a carry does not name
-/// a known edge and resources, or when the monitor rejects the executed plan.
+/// a known edge and resources that the robot's timeline takes at its time,
+/// or when the monitor rejects the executed plan (e.g. a claim naming no
+/// task, or above the capacity).
 Execution execute_plan(const Scenario& scenario, const Plan& plan);
 
 /// The states a class-`cls` robot observes during `plan`: every state within

@@ -171,6 +171,57 @@ TEST_CASE("indivisible pickups are whole after partial consumption",
   CHECK(part.executed.robots[0].carry[0].amounts.at("rock") == Approx(0.5));
 }
 
+TEST_CASE("a repeated claim pays once and leaves the executed plan",
+          "[execution]") {
+  // 15 at a, 10 taken to b; the instance at t = 1 is claimed at 0.5 twice.
+  Scenario s = logistics(R"({"h1": {"a": 15}})", kSiteSpec);
+  Plan plan = delivery(10, 10);
+  plan.claims = {Claim{0, 1, 0.5}, Claim{0, 1, 0.5}};
+  // The monitor counts the first claim only (and reports the second).
+  MonitorReport planned = monitor_plan(s, plan, declared_stocks(s, plan));
+  CHECK_FALSE(planned.feasible);
+  REQUIRE(planned.violations.size() == 1);
+  CHECK(planned.violations[0].id == "monitor.claim_duplicate");
+  CHECK(planned.satisfaction == Approx(0.5));
+
+  // The executor pays like the monitor: once (it used to pay twice and
+  // throw, the monitor rejecting the repeat in the executed plan).
+  Execution ex = execute_plan(s, plan);
+  REQUIRE(ex.report.feasible);
+  REQUIRE(ex.executed.claims.size() == 1);
+  CHECK(ex.executed.claims[0].t == 1);
+  CHECK(ex.executed.claims[0].credit == Approx(0.5));
+  CHECK(ex.report.satisfaction == Approx(0.5));
+  const int b = s.env.find_state("b");
+  CHECK(ex.report.stocks.at(2)(0, b) == Approx(5.0));  // 0.5 * 10 consumed
+  // The same as executing the plan without the repeat.
+  plan.claims.pop_back();
+  Execution single = execute_plan(s, plan);
+  CHECK(single.report.satisfaction == ex.report.satisfaction);
+  CHECK(single.report.stocks.at(4) == ex.report.stocks.at(4));
+}
+
+TEST_CASE("the executor clamps a claim above 1 and rejects bad ones",
+          "[execution]") {
+  Scenario s = logistics(R"({"h1": {"a": 15}})", kSiteSpec);
+  Plan plan = delivery(10, 10);
+  plan.claims = {Claim{0, 1, 1.5}};
+  Execution ex = execute_plan(s, plan);
+  CHECK(ex.executed.claims[0].credit == 1.0);
+  CHECK(ex.report.satisfaction == Approx(1.0));
+  // A claim naming no task makes the executed plan infeasible.
+  plan.claims = {Claim{7, 1, 1.0}};
+  CHECK_THROWS_AS(execute_plan(s, plan), InternalError);
+  // So does a carry along an edge the timeline does not take then.
+  plan = delivery(10, 10);
+  plan.robots[0].carry[0].t = 1;
+  CHECK_THROWS_AS(execute_plan(s, plan), InternalError);
+  plan = delivery(10, 10);
+  plan.robots[0].carry[0].amounts = {{"h9", 1}};
+  CHECK_THROWS_WITH(execute_plan(s, plan),
+                    Catch::Contains("carries unknown resource 'h9'"));
+}
+
 TEST_CASE("execution rejects infeasible trajectories", "[execution]") {
   Scenario s = logistics(R"({"h1": {"a": 6}})", kSiteSpec);
   Plan plan = delivery(5, 10);

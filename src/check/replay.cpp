@@ -1,0 +1,547 @@
+// The monitor's replay (docs/formulation.md sections 3-6): resolving a plan
+// against the scenario and replaying its stocks and claims.
+#include "check/replay.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <unordered_map>
+
+#include "catlas/error.hpp"
+#include "catlas/formula.hpp"
+#include "catlas/tolerance.hpp"
+
+namespace catlas::check {
+
+std::string num(double x) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%g", x);
+  return buffer;
+}
+
+void add(std::vector<Violation>& out, std::string id, std::string robot, int t,
+         std::string message) {
+  out.push_back(
+      Violation{std::move(id), std::move(robot), t, std::move(message)});
+}
+
+namespace {
+
+// ---------------------------------------------------------------------------
+// Trajectories
+
+/// A timeline entry resolved to indices.
+struct Position {
+  bool known = false;  ///< every id resolved
+  bool on_edge = false;
+  int state = -1;
+  int from = -1;
+  int to = -1;
+  bool same_edge(const Position& o) const {
+    return on_edge && o.on_edge && from == o.from && to == o.to;
+  }
+};
+
+std::string edge_name(const Environment& env, int u, int v) {
+  return "(" + env.state(u).id + ", " + env.state(v).id + ")";
+}
+
+Position resolve(const Environment& env, const PlanStep& step,
+                 const std::string& robot, int k, std::vector<Violation>& out) {
+  Position p;
+  p.on_edge = step.on_edge();
+  auto lookup = [&](const std::string& id) {
+    int q = env.find_state(id);
+    if (q < 0)
+      add(out, "monitor.unknown_state", robot, k,
+          "timeline entry names the unknown state \"" + id + "\"");
+    return q;
+  };
+  if (p.on_edge) {
+    p.from = lookup(step.from);
+    p.to = lookup(step.to);
+    p.known = p.from >= 0 && p.to >= 0;
+  } else {
+    p.state = lookup(step.state);
+    p.known = p.state >= 0;
+  }
+  return p;
+}
+
+// Walks the timeline (helper-context "Timeline"): a robot at u at k taking
+// (u, v) of weight w shows the edge at k+1..k+w-1 and is at v at k+w.
+Trajectory read_timeline(const Environment& env, const Robot& robot,
+                         const RobotPlan& rp, int horizon,
+                         std::vector<Violation>& out) {
+  const std::string& id = robot.id;
+  const int len = std::min<int>(rp.timeline.size(), horizon + 1);
+  if (static_cast<int>(rp.timeline.size()) != horizon + 1)
+    add(out, "monitor.timeline_length", id, -1,
+        "timeline has " + std::to_string(rp.timeline.size()) +
+            " entries, expected K+1 = " + std::to_string(horizon + 1));
+  std::vector<Position> pos;
+  for (int k = 0; k < len; ++k)
+    pos.push_back(resolve(env, rp.timeline[k], id, k, out));
+
+  Trajectory traj;
+  traj.at.assign(horizon + 1, -1);
+  for (int k = 0; k < len; ++k)
+    if (pos[k].known && !pos[k].on_edge) traj.at[k] = pos[k].state;
+
+  if (len > 0 &&
+      !(pos[0].known && !pos[0].on_edge && pos[0].state == robot.start))
+    add(out, "monitor.timeline_start", id, 0,
+        "timeline must start at the robot's start state " +
+            env.state(robot.start).id);
+  if (len == horizon + 1 && rp.timeline[len - 1].on_edge())
+    add(out, "monitor.timeline_end", id, len - 1,
+        "the last timeline entry must be a state, not an edge");
+
+  int k = 0;
+  while (k + 1 < len) {
+    const Position& here = pos[k];
+    const Position& next = pos[k + 1];
+    if (!here.known || here.on_edge || !next.known) {
+      ++k;  // unusable entry (already reported): resynchronise
+      continue;
+    }
+    const int u = here.state;
+    if (!next.on_edge) {
+      const int v = next.state;
+      const int e = env.find_edge(u, v);
+      if (e < 0 && u == v) {
+        add(out, "monitor.no_self_loop", id, k,
+            "waits at " + env.state(u).id + " from t=" + std::to_string(k) +
+                " but the state has no self-loop");
+      } else if (e < 0) {
+        add(out, "monitor.no_edge", id, k,
+            "moves from " + env.state(u).id + " to " + env.state(v).id +
+                " but there is no edge " + edge_name(env, u, v));
+      } else if (env.edge(e).weight != 1) {
+        add(out, "monitor.travel_time", id, k,
+            "takes 1 step along " + edge_name(env, u, v) + " of weight " +
+                std::to_string(env.edge(e).weight));
+      } else {
+        traj.moves.push_back(Move{k, u, v, 1});
+      }
+      ++k;
+      continue;
+    }
+    if (next.from != u) {
+      add(out, "monitor.edge_mismatch", id, k + 1,
+          "is on edge " + edge_name(env, next.from, next.to) + " but was at " +
+              env.state(u).id + " at t=" + std::to_string(k));
+      ++k;
+      continue;
+    }
+    const int v = next.to;
+    const int e = env.find_edge(u, v);
+    if (e < 0)
+      add(out, "monitor.no_edge", id, k,
+          "moves along the non-existent edge " + edge_name(env, u, v));
+    int end = k + 1;
+    while (end < len && pos[end].same_edge(next)) ++end;
+    if (end >= len) break;  // ends on an edge: reported above
+    const Position& arrival = pos[end];
+    if (!arrival.known) {
+      k = end;
+      continue;
+    }
+    if (arrival.on_edge || arrival.state != v) {
+      add(out, "monitor.edge_mismatch", id, end,
+          "leaves edge " + edge_name(env, u, v) + " at t=" +
+              std::to_string(end) + " without arriving at " + env.state(v).id);
+    } else if (e >= 0 && end - k != env.edge(e).weight) {
+      add(out, "monitor.travel_time", id, k,
+          "takes " + std::to_string(end - k) + " steps along " +
+              edge_name(env, u, v) + " of weight " +
+              std::to_string(env.edge(e).weight));
+    } else if (e >= 0) {
+      traj.moves.push_back(Move{k, u, v, end - k});
+    }
+    k = end;
+  }
+  return traj;
+}
+
+// ---------------------------------------------------------------------------
+// Carried resources
+
+// Adds robot j's shipments to `plan.shipments` (its carries on the same
+// departure summed), and its carries that name no departure to
+// `plan.unplaced`.
+void read_carries(const Scenario& sc, int j, const RobotPlan& rp,
+                  const Trajectory& traj, ResolvedPlan& plan,
+                  std::vector<Violation>& out) {
+  const Environment& env = sc.env;
+  const Robot& robot = sc.robots[j];
+  const std::string& id = robot.id;
+  const size_t first = plan.shipments.size();
+  for (int i = 0; i < static_cast<int>(rp.carry.size()); ++i) {
+    const Carry& c = rp.carry[i];
+    const int u = env.find_state(c.from);
+    const int v = env.find_state(c.to);
+    if (u < 0 || v < 0) {
+      add(out, "monitor.unknown_state", id, c.t,
+          "carry names the unknown state \"" + (u < 0 ? c.from : c.to) + "\"");
+      plan.unplaced.push_back(UnplacedCarry{j, i});
+      continue;
+    }
+    if (u == v) {
+      add(out, "monitor.carry_self_loop", id, c.t,
+          "carry along the self-loop at " + c.from +
+              ": resources move only along edges between different states");
+      plan.unplaced.push_back(UnplacedCarry{j, i});
+      continue;
+    }
+    auto move = std::find_if(
+        traj.moves.begin(), traj.moves.end(),
+        [&](const Move& m) { return m.t == c.t && m.from == u && m.to == v; });
+    if (move == traj.moves.end()) {
+      add(out, "monitor.carry_departure", id, c.t,
+          "carries along " + edge_name(env, u, v) +
+              " from t=" + std::to_string(c.t) +
+              " but its timeline does not depart along that edge then");
+      plan.unplaced.push_back(UnplacedCarry{j, i});
+      continue;
+    }
+    Eigen::VectorXd amounts = Eigen::VectorXd::Zero(sc.num_resources());
+    for (const auto& [name, a] : c.amounts) {
+      const int h = sc.find_resource(name);
+      if (h < 0) {
+        add(out, "monitor.unknown_resource", id, c.t,
+            "carries the unknown resource \"" + name + "\"");
+      } else if (!std::isfinite(a) || a < 0) {
+        add(out, "monitor.carry_amount", id, c.t,
+            "carries " + num(a) + " of " + name +
+                ": amounts must be finite and non-negative");
+      } else {
+        if (!sc.resources[h].divisible &&
+            std::abs(a - std::round(a)) > feasibility_slack(a))
+          add(out, "monitor.indivisible", id, c.t,
+              "carries " + num(a) + " of the indivisible resource " + name +
+                  ": amounts must be integers");
+        amounts[h] += a;
+      }
+    }
+    auto same =
+        std::find_if(plan.shipments.begin() + first, plan.shipments.end(),
+                     [&](const Shipment& s) { return s.move.t == c.t; });
+    if (same == plan.shipments.end()) {
+      plan.shipments.push_back(Shipment{j, *move, amounts, {i}});
+    } else {
+      same->amounts += amounts;
+      same->carries.push_back(i);
+    }
+  }
+
+  const Capacity& cap = sc.classes[robot.cls].capacity;
+  for (size_t n = first; n < plan.shipments.size(); ++n) {
+    const Shipment& s = plan.shipments[n];
+    const std::string along =
+        " along " + edge_name(env, s.move.from, s.move.to);
+    if (cap.uniform) {
+      const double total = s.amounts.sum();
+      if (total > cap.total + feasibility_slack(cap.total))
+        add(out, "monitor.capacity", id, s.move.t,
+            "carries " + num(total) + " in total" + along +
+                ", above its capacity " + num(cap.total));
+    } else {
+      for (int h = 0; h < sc.num_resources(); ++h)
+        if (s.amounts[h] > cap.of(h) + feasibility_slack(cap.of(h)))
+          add(out, "monitor.capacity", id, s.move.t,
+              "carries " + num(s.amounts[h]) + " of " + sc.resources[h].name +
+                  along + ", above its capacity " + num(cap.of(h)) +
+                  " for that resource");
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------
+// Tasks, predicates and claims
+
+std::map<int, TaskInfo> resolve_tasks(
+    const Scenario& sc, std::map<std::string, int>& capability_index) {
+  std::map<int, TaskInfo> info;
+  for_each_task(sc.formula, [&](const Task& task) {
+    TaskInfo ti;
+    ti.task = &task;
+    ti.region = sc.env.states_with_label(task.label);
+    for (const auto& [name, count] : task.capabilities) {
+      auto it = capability_index.emplace(name, capability_index.size()).first;
+      ti.caps.emplace_back(it->second, count);
+    }
+    for (const auto& [name, amount] : task.resources)
+      ti.needs.emplace_back(sc.find_resource(name), amount);
+    info.emplace(task.id, std::move(ti));
+  });
+  return info;
+}
+
+Signals occupancy(const Scenario& sc, const ResolvedPlan& plan,
+                  const std::map<std::string, int>& capability_index) {
+  Signals sig;
+  sig.horizon = sc.horizon;
+  sig.num_states = sc.env.num_states();
+  sig.counts.assign(capability_index.size(),
+                    std::vector<int>((sc.horizon + 1) * sig.num_states, 0));
+  for (size_t j = 0; j < sc.robots.size(); ++j) {
+    if (plan.plan_robot[j] < 0) continue;
+    const Trajectory& traj = plan.trajectories[j];
+    const RobotClass& cls = sc.classes[sc.robots[j].cls];
+    for (const auto& [name, c] : capability_index) {
+      if (!cls.has(name)) continue;
+      for (int k = 0; k <= sc.horizon; ++k)
+        if (traj.at[k] >= 0) ++sig.counts[c][k * sig.num_states + traj.at[k]];
+    }
+  }
+  return sig;
+}
+
+// The claims to pay at each time, in task-id order (claim order among equal
+// ids); the status of every claim in `status`.
+std::vector<std::vector<int>> claims_by_time(
+    const Plan& plan, int horizon, const std::map<int, TaskInfo>& info,
+    PickupPolicy policy, std::vector<ClaimStatus>& status,
+    std::vector<Violation>& out) {
+  std::vector<std::vector<int>> by_time(horizon + 1);
+  std::map<std::pair<int, int>, int> seen;
+  for (int i = 0; i < static_cast<int>(plan.claims.size()); ++i) {
+    const Claim& c = plan.claims[i];
+    const std::string what = "claim " + std::to_string(i) + " (task " +
+                             std::to_string(c.task) +
+                             ", t=" + std::to_string(c.t) + ")";
+    if (!info.count(c.task)) {
+      add(out, "monitor.claim_task", "", c.t,
+          what +
+              " names no task of the formula (tasks are numbered from 0 "
+              "in text order, " +
+              std::to_string(info.size()) + " tasks)");
+    } else if (c.t < 0 || c.t + info.at(c.task).task->duration > horizon) {
+      add(out, "monitor.claim_time", "", c.t,
+          what + ": the instance [t, t+d] = [" + std::to_string(c.t) + ", " +
+              std::to_string(c.t + info.at(c.task).task->duration) +
+              "] must lie within [0, K] = [0, " + std::to_string(horizon) +
+              "]");
+    } else if (std::isnan(c.credit) ||
+               (policy == PickupPolicy::kStrict &&
+                (!std::isfinite(c.credit) || c.credit < -kFeasibilityTol ||
+                 c.credit > 1 + kFeasibilityTol))) {
+      add(out, "monitor.claim_credit", "", c.t,
+          what + " has credit " + num(c.credit) +
+              ", expected a value in [0, 1]");
+    } else if (!seen.emplace(std::make_pair(c.task, c.t), i).second) {
+      add(out, "monitor.claim_duplicate", "", c.t,
+          what + " repeats claim " + std::to_string(seen.at({c.task, c.t})) +
+              " for the same instance");
+      status[i] = ClaimStatus::kDuplicate;
+    } else {
+      by_time[c.t].push_back(i);
+      status[i] = ClaimStatus::kCounted;
+    }
+  }
+  for (auto& list : by_time)
+    std::stable_sort(list.begin(), list.end(), [&](int a, int b) {
+      return plan.claims[a].task < plan.claims[b].task;
+    });
+  return by_time;
+}
+
+struct Payment {
+  double paid = 0;     ///< min(credit, predicates, payable)
+  double counted = 0;  ///< what J_sat counts
+};
+
+// Pays one claim from the remaining stock `s`.
+Payment pay_claim(const Scenario& sc, const Claim& claim, const TaskInfo& info,
+                  const Signals& sig, Eigen::MatrixXd& s,
+                  std::vector<Violation>& out) {
+  const std::string what = "task " + std::to_string(claim.task) + " claims " +
+                           num(claim.credit) +
+                           " at t=" + std::to_string(claim.t);
+  const double predicates = sig.task_predicates(info, claim.t);
+  const double credit = std::clamp(claim.credit, 0.0, 1.0);
+  if (credit > predicates + kFeasibilityTol)
+    add(out, "monitor.claim", "", claim.t,
+        what + " but its predicates give only " + num(predicates));
+  if (info.needs.empty()) return {std::min(credit, predicates), predicates};
+
+  double payable = 1;
+  std::string binding;
+  for (const auto& [h, required] : info.needs) {
+    if (required <= 0) continue;
+    for (int q : info.region) {
+      const double left = h < 0 ? 0 : std::max(0.0, s(h, q));
+      const double fraction =
+          left >= required - feasibility_slack(required) ? 1 : left / required;
+      if (fraction < payable) {
+        payable = fraction;
+        binding = (h < 0 ? std::string("?") : sc.resources[h].name) + " at " +
+                  sc.env.state(q).id + ": " + num(left) + " left of " +
+                  num(required) + " needed";
+      }
+    }
+  }
+  if (credit > payable + kFeasibilityTol)
+    add(out, "monitor.claim", "", claim.t,
+        what + " but the stock can pay only " + num(payable) + " (" + binding +
+            ")");
+  const double counted = std::min({credit, predicates, payable});
+  for (const auto& [h, required] : info.needs)
+    if (h >= 0 && counted * required > 0)
+      for (int q : info.region)
+        s(h, q) = std::max(0.0, s(h, q) - counted * required);
+  return {counted, counted};
+}
+
+}  // namespace
+
+ResolvedPlan resolve_plan(const Scenario& sc, const Plan& plan,
+                          std::vector<Violation>& out) {
+  ResolvedPlan resolved;
+  resolved.plan = &plan;
+  // Match plan robots to scenario robots by id.
+  std::unordered_map<std::string, int> robot_index;
+  for (int j = 0; j < static_cast<int>(sc.robots.size()); ++j)
+    robot_index.emplace(sc.robots[j].id, j);
+  resolved.plan_robot.assign(sc.robots.size(), -1);
+  for (int i = 0; i < static_cast<int>(plan.robots.size()); ++i) {
+    const RobotPlan& rp = plan.robots[i];
+    auto it = robot_index.find(rp.id);
+    if (it == robot_index.end())
+      add(out, "monitor.unknown_robot", rp.id, -1,
+          "the plan names a robot the scenario does not have");
+    else if (resolved.plan_robot[it->second] >= 0)
+      add(out, "monitor.duplicate_robot", rp.id, -1,
+          "the plan lists this robot more than once");
+    else
+      resolved.plan_robot[it->second] = i;
+  }
+
+  resolved.trajectories.resize(sc.robots.size());
+  for (int j = 0; j < static_cast<int>(sc.robots.size()); ++j) {
+    const Robot& robot = sc.robots[j];
+    if (resolved.plan_robot[j] < 0) {
+      add(out, "monitor.missing_robot", robot.id, -1,
+          "the plan has no timeline for this robot");
+      continue;
+    }
+    const RobotPlan& rp = plan.robots[resolved.plan_robot[j]];
+    const std::string& cls = sc.classes[robot.cls].name;
+    if (rp.cls != cls)
+      add(out, "monitor.robot_class", robot.id, -1,
+          "plan gives class \"" + rp.cls + "\", the scenario " + cls);
+    const std::string& start = sc.env.state(robot.start).id;
+    if (rp.start != start)
+      add(out, "monitor.robot_start", robot.id, -1,
+          "plan gives start \"" + rp.start + "\", the scenario " + start);
+    resolved.trajectories[j] =
+        read_timeline(sc.env, robot, rp, sc.horizon, out);
+    read_carries(sc, j, rp, resolved.trajectories[j], resolved, out);
+  }
+  return resolved;
+}
+
+bool Signals::capability_holds(int c, int required,
+                               const std::vector<int>& region, int t) const {
+  if (required <= 0) return true;
+  if (t > horizon) return false;
+  for (int q : region)
+    if (counts[c][t * num_states + q] < required) return false;
+  return true;
+}
+
+bool Signals::resource_holds(int h, double required,
+                             const std::vector<int>& region, int t) const {
+  if (required <= 0) return true;
+  if (h < 0) return false;
+  const Eigen::MatrixXd& s = stocks.at(std::min(t, horizon));
+  for (int q : region)
+    if (s(h, q) < required - feasibility_slack(required)) return false;
+  return true;
+}
+
+double Signals::task_predicates(const TaskInfo& info, int t) const {
+  double capability = 1;
+  if (!info.caps.empty()) {
+    const int d = info.task->duration;
+    double sum = 0;
+    for (int tau = t; tau <= t + d; ++tau)
+      for (const auto& [c, required] : info.caps)
+        sum += capability_holds(c, required, info.region, tau) ? 1 : 0;
+    capability = sum / ((d + 1.0) * info.caps.size());
+  }
+  double total = capability;
+  for (const auto& [h, required] : info.needs)
+    total += resource_holds(h, required, info.region, t) ? 1 : 0;
+  return total / (1.0 + info.needs.size());
+}
+
+StockReplay replay_stocks(const Scenario& sc, const ResolvedPlan& resolved,
+                          const Eigen::MatrixXd& initial, PickupPolicy policy,
+                          std::vector<Violation>& out) {
+  CATLAS_CHECK(resolved.plan != nullptr, "replay of an unresolved plan");
+  CATLAS_CHECK(initial.rows() == sc.num_resources() &&
+                   initial.cols() == sc.env.num_states(),
+               "initial stocks must be H x Q");
+  const Plan& plan = *resolved.plan;
+  const int horizon = sc.horizon;
+  StockReplay rep;
+  std::map<std::string, int> capability_index;
+  rep.tasks = resolve_tasks(sc, capability_index);
+  rep.signals = occupancy(sc, resolved, capability_index);
+  Signals& sig = rep.signals;
+  rep.paid.assign(plan.claims.size(), 0.0);
+  rep.counted.assign(plan.claims.size(), 0.0);
+  rep.status.assign(plan.claims.size(), ClaimStatus::kInvalid);
+  const auto claims =
+      claims_by_time(plan, horizon, rep.tasks, policy, rep.status, out);
+  std::vector<std::vector<int>> departing(horizon + 1);
+  for (int i = 0; i < static_cast<int>(resolved.shipments.size()); ++i)
+    departing[resolved.shipments[i].move.t].push_back(i);
+  rep.taken.assign(resolved.shipments.size(),
+                   Eigen::VectorXd::Zero(sc.num_resources()));
+
+  const Eigen::MatrixXd zero =
+      Eigen::MatrixXd::Zero(initial.rows(), initial.cols());
+  std::vector<Eigen::MatrixXd> arriving(horizon + 1, zero);
+  Eigen::MatrixXd s = initial;
+  sig.stocks.assign(horizon + 1, zero);
+  for (int k = 0; k <= horizon; ++k) {
+    s += arriving[k];
+    sig.stocks[k] = s;         // (1) the predicates read s[., ., k]
+    for (int i : claims[k]) {  // (2) claims, in task-id order
+      const Claim& c = plan.claims[i];
+      const Payment pay = pay_claim(sc, c, rep.tasks.at(c.task), sig, s, out);
+      rep.paid[i] = pay.paid;
+      rep.counted[i] = pay.counted;
+      rep.credit[{c.task, k}] = pay.counted;
+    }
+    for (int i : departing[k]) {  // (3) pickups
+      const Shipment& ship = resolved.shipments[i];
+      const int u = ship.move.from;
+      for (int h = 0; h < sc.num_resources(); ++h) {
+        const double want = ship.amounts[h];
+        if (want <= 0) continue;
+        const double left = std::max(0.0, s(h, u));
+        double there = left;
+        if (policy == PickupPolicy::kStrict) {
+          if (want > left + feasibility_slack(left))
+            add(out, "monitor.overdraw", sc.robots[ship.robot].id, k,
+                "picks up " + num(want) + " of " + sc.resources[h].name +
+                    " at " + sc.env.state(u).id + " but only " + num(left) +
+                    " is left there");
+        } else if (!sc.resources[h].divisible) {
+          there = std::floor(left + feasibility_slack(left));
+        }
+        const double taken = std::min(want, there);
+        s(h, u) = std::max(0.0, s(h, u) - taken);
+        arriving[k + ship.move.weight](h, ship.move.to) += taken;  // (4)
+        rep.taken[i][h] = taken;
+      }
+    }
+  }
+  return rep;
+}
+
+}  // namespace catlas::check

@@ -1,0 +1,158 @@
+// The monitor's replay of a plan (docs/formulation.md sections 3-6): the
+// plan resolved against the scenario (timelines, carries) and its stocks and
+// claims replayed in time order. One replay serves the monitor (strict: what
+// a plan asks for and does not get is a violation) and the simulator
+// (clamping: a robot takes what is there). Private to the check stage and
+// its users; like the monitor it shares no code with the MILP encoder.
+#pragma once
+
+#include <Eigen/Core>
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "catlas/monitor.hpp"
+#include "catlas/plan.hpp"
+#include "catlas/scenario.hpp"
+
+namespace catlas::check {
+
+/// An amount as the monitor prints it ("%g").
+std::string num(double x);
+
+/// Appends Violation{id, robot, t, message} to `out`.
+void add(std::vector<Violation>& out, std::string id, std::string robot, int t,
+         std::string message);
+
+/// A move of a robot: at `from` at time t, at `to` at time t + weight.
+struct Move {
+  int t = 0;
+  int from = -1;
+  int to = -1;
+  int weight = 1;
+};
+
+/// A checked timeline: the state of the robot at every step (-1 while on an
+/// edge or where the entry is unusable) and its valid moves.
+struct Trajectory {
+  std::vector<int> at;
+  std::vector<Move> moves;
+};
+
+/// What one robot takes along one move: its carries departing then, summed.
+struct Shipment {
+  int robot = -1;  ///< scenario robot index
+  Move move;
+  Eigen::VectorXd amounts;   ///< by resource index (bad amounts left out)
+  std::vector<int> carries;  ///< the carries summed, indices into the
+                             ///< robot's RobotPlan::carry, ascending
+};
+
+/// A carry that names no departure of its robot's timeline (unknown state,
+/// self-loop, or the timeline does not leave along that edge then).
+struct UnplacedCarry {
+  int robot = -1;  ///< scenario robot index
+  int carry = -1;  ///< index into the robot's RobotPlan::carry
+};
+
+/// A plan resolved against the scenario.
+struct ResolvedPlan {
+  const Plan* plan = nullptr;  ///< the plan resolved (claims read from it)
+  /// By scenario robot: the index of its RobotPlan in plan->robots, -1 when
+  /// the plan has none.
+  std::vector<int> plan_robot;
+  /// By scenario robot: its checked timeline (empty when plan_robot is -1).
+  std::vector<Trajectory> trajectories;
+  /// In scenario robot order, then in the order of the robot's carries.
+  std::vector<Shipment> shipments;
+  std::vector<UnplacedCarry> unplaced;
+};
+
+/// Matches the plan's robots to the scenario's by id and reads their
+/// timelines and carries; every problem goes to `out` (monitor.unknown_robot,
+/// .duplicate_robot, .missing_robot, .robot_class, .robot_start, the
+/// timeline ids, the carry ids, .capacity). `plan` must outlive the result.
+ResolvedPlan resolve_plan(const Scenario& sc, const Plan& plan,
+                          std::vector<Violation>& out);
+
+/// A task resolved against the scenario.
+struct TaskInfo {
+  const Task* task = nullptr;
+  std::vector<int> region;                    ///< L^{-1}(π)
+  std::vector<std::pair<int, int>> caps;      ///< (capability index, cp)
+  std::vector<std::pair<int, double>> needs;  ///< (resource index or -1, rs)
+};
+
+/// Robots per capability, state and time, and the replayed stocks: the
+/// signals the predicates read.
+struct Signals {
+  int horizon = 0;
+  int num_states = 0;
+  std::vector<std::vector<int>> counts;  ///< [capability][t * Q + q]
+  std::vector<Eigen::MatrixXd> stocks;   ///< s[h, q, t], filled by the replay
+
+  bool capability_holds(int c, int required, const std::vector<int>& region,
+                        int t) const;
+  bool resource_holds(int h, double required, const std::vector<int>& region,
+                      int t) const;
+  /// Mean of the 1 + |rs| children of the task at t (docs/formulation.md 6).
+  double task_predicates(const TaskInfo& info, int t) const;
+};
+
+/// What a departing robot takes of what it planned to carry.
+enum class PickupPolicy {
+  /// The monitor's: min(planned, what remains); asking for more than
+  /// remains (beyond the feasibility slack) is a monitor.overdraw violation.
+  /// A claim outside [0, 1] (beyond the slack) is a monitor.claim_credit
+  /// violation and counts nothing.
+  kStrict,
+  /// The simulator's: min(planned, what remains), rounded down to an integer
+  /// for indivisible resources (an amount within the slack of the next
+  /// integer counts as it), never an overdraw. A claim outside [0, 1] is
+  /// clamped into it (a NaN counts nothing).
+  kClamp,
+};
+
+/// How the replay took a claim.
+enum class ClaimStatus {
+  kCounted,    ///< paid in the replay
+  kInvalid,    ///< names no task, its instance leaves [0, K], or its credit
+               ///< is bad (monitor.claim_task, .claim_time, .claim_credit)
+  kDuplicate,  ///< repeats an earlier counted claim for the same (task, t)
+               ///< (monitor.claim_duplicate)
+};
+
+/// The replayed plan.
+struct StockReplay {
+  std::map<int, TaskInfo> tasks;  ///< by task id
+  Signals signals;                ///< occupancy and the stocks s[., ., k]
+  /// By plan claim: how the replay took it.
+  std::vector<ClaimStatus> status;
+  /// By plan claim: min(claim clamped to [0,1], value of the predicates,
+  /// what the stock could pay), what the instance really got; 0 for a claim
+  /// not counted.
+  std::vector<double> paid;
+  /// By plan claim: the credit J_sat counts, `paid` except for a task
+  /// without resources, whose predicates count whatever it claims.
+  std::vector<double> counted;
+  /// (task id, t) -> counted, for the instances claimed.
+  std::map<std::pair<int, int>, double> credit;
+  /// By resolved.shipments index: the amounts really picked up.
+  std::vector<Eigen::VectorXd> taken;
+};
+
+/// Replays the stocks from `initial` (H×Q) in time order (docs/formulation.md
+/// section 4): at each k, (1) the arrivals at k join the stock, which the
+/// predicates read; (2) the claims made at k are paid in task-id order
+/// (claim order among equal ids), each consuming its credit times its
+/// request at every state of its region; (3) departing robots, in scenario
+/// robot order and resource by resource, pick up under `policy`; (4) what
+/// they take arrives at k + W(e). Problems with the claims (monitor.claim_*,
+/// monitor.claim: more credit than the predicates or the stock give) and
+/// overdraws go to `out` under either policy.
+StockReplay replay_stocks(const Scenario& sc, const ResolvedPlan& resolved,
+                          const Eigen::MatrixXd& initial, PickupPolicy policy,
+                          std::vector<Violation>& out);
+
+}  // namespace catlas::check
