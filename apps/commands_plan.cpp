@@ -1,8 +1,10 @@
 // `catlas plan SCENARIO ...`: plans one round and writes the plan file.
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 
+#include "catlas/loop.hpp"
 #include "catlas/planner.hpp"
 #include "catlas/scenario.hpp"
 #include "cli.hpp"
@@ -16,11 +18,11 @@ struct PlanCommandOptions {
   std::string stocks = "truth";
   std::string omega = "uniform";
   double alpha = 0;
-  double exploration_weight = -1;  // < 0: the scenario's
+  std::optional<double> exploration_weight;  // unset: the scenario's
   double travel_penalty = 0;
-  double time_limit = -1;  // < 0: the scenario's
-  double gap = -1;
-  int threads = 0;  // 0: the scenario's
+  std::optional<double> time_limit;  // unset: the scenario's
+  std::optional<double> gap;
+  std::optional<int> threads;
   std::string write_lp, write_mps;
   bool no_heuristic = false;
   bool verbose = false;
@@ -40,16 +42,14 @@ int run_plan(const PlanCommandOptions& o) {
   }
   Eigen::VectorXd omega =
       o.omega == "uniform" ? uniform_omega(sc) : load_omega(sc, o.omega);
-  PlannerOptions po;
+  PlannerOptions po = planner_options(sc);
   po.encoder.alpha = o.alpha;
-  po.encoder.exploration_weight = o.exploration_weight >= 0
-                                      ? o.exploration_weight
-                                      : sc.loop.exploration_weight;
+  if (o.exploration_weight)
+    po.encoder.exploration_weight = *o.exploration_weight;
   po.encoder.travel_penalty = o.travel_penalty;
-  po.solver.time_limit_s =
-      o.time_limit >= 0 ? o.time_limit : sc.solver.time_limit_s;
-  po.solver.mip_gap = o.gap >= 0 ? o.gap : sc.solver.mip_gap;
-  po.solver.threads = o.threads > 0 ? o.threads : sc.solver.threads;
+  if (o.time_limit) po.solver.time_limit_s = *o.time_limit;
+  if (o.gap) po.solver.mip_gap = *o.gap;
+  if (o.threads) po.solver.threads = *o.threads;
   po.solver.log = o.verbose;
   po.write_lp = o.write_lp;
   po.write_mps = o.write_mps;

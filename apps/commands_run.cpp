@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <random>
 #include <string>
 
@@ -23,11 +24,12 @@ struct RunCommandOptions {
   std::string output;
   std::string save_plans;
   std::string report;
-  long long seed = -1;
-  int max_iterations = -1;
-  double time_limit = -1;
-  int threads = 0;
-  double exploration_weight = -1;
+  // Unset: the scenario's setting.
+  std::optional<long long> seed;
+  std::optional<int> max_iterations;
+  std::optional<double> time_limit;
+  std::optional<int> threads;
+  std::optional<double> exploration_weight;
   bool oracle = false;
   bool quiet = false;
 };
@@ -67,23 +69,24 @@ int run_run(const RunCommandOptions& o) {
                        "cannot create the folder: " + ec.message());
   }
   LoopOptions lo = loop_options(sc);
-  if (o.max_iterations >= 0) lo.max_iterations = o.max_iterations;
-  if (o.time_limit >= 0) lo.planner.solver.time_limit_s = o.time_limit;
-  if (o.threads > 0) lo.planner.solver.threads = o.threads;
-  if (o.exploration_weight >= 0)
-    lo.planner.encoder.exploration_weight = o.exploration_weight;
+  if (o.seed) lo.settings.seed = static_cast<unsigned long long>(*o.seed);
+  if (o.max_iterations) lo.settings.max_iterations = *o.max_iterations;
+  if (o.exploration_weight)
+    lo.settings.exploration_weight = *o.exploration_weight;
+  if (o.time_limit) lo.planner.solver.time_limit_s = *o.time_limit;
+  if (o.threads) lo.planner.solver.threads = *o.threads;
   lo.oracle = o.oracle;
   g_interrupted = 0;
   auto previous = std::signal(SIGINT, on_sigint);
   lo.stop_requested = [] { return g_interrupted != 0; };
-  const unsigned long long seed =
-      o.seed >= 0 ? static_cast<unsigned long long>(o.seed) : sc.loop.seed;
+  const unsigned long long seed = lo.settings.seed;
   std::mt19937_64 rng(seed);
   const LoopResult result = run_loop(
       sc, lo, simulator_executor(sc, rng), [&](const IterationRecord& r) {
         std::signal(SIGINT, on_sigint);  // the solver may have taken it over
         if (!o.quiet)
-          std::cout << progress_line(r, lo.max_iterations) << std::endl;
+          std::cout << progress_line(r, lo.settings.max_iterations)
+                    << std::endl;
         if (!o.save_plans.empty()) {
           const std::string stem =
               (fs::path(o.save_plans) /

@@ -55,18 +55,29 @@ struct IterationRecord {
   Plan executed;           ///< what the executor reported
 };
 
-/// Loop settings (defaults from the scenario's `loop` and `solver`).
+/// How to run the loop.
 struct LoopOptions {
-  PlannerOptions planner;  ///< encoder.alpha is overwritten each round
-  double alpha = 1.0;
-  double decay = 0.8;
-  int max_iterations = 20;
-  int patience = 2;
-  double tolerance = 1e-6;
+  /// α0 (`alpha`), `decay`, `max_iterations`, `patience`, `tolerance` ε and
+  /// the exploration weight w, as a scenario's `loop` settings give them.
+  /// `seed` is not read by run_loop (the executor holds the random source);
+  /// the CLI seeds the simulator with it.
+  LoopSettings settings;
+  /// How each round is planned; run_loop sets encoder.alpha (the α of the
+  /// round) and encoder.exploration_weight (settings.exploration_weight)
+  /// every round.
+  PlannerOptions planner;
   bool oracle = false;  ///< finish with a round planned on the truth, α = 0
   /// Polled between iterations; true stops the loop (Ctrl-C).
   std::function<bool()> stop_requested;
 };
+
+/// The scenario's settings as planner options: the exploration weight
+/// `loop.exploration_weight` and the solver's `time_limit_s`, `mip_gap` and
+/// `threads` (the rest at PlannerOptions' defaults, α = 1).
+PlannerOptions planner_options(const Scenario& scenario);
+
+/// The scenario's settings as loop options: settings = scenario.loop,
+/// planner = planner_options(scenario).
 LoopOptions loop_options(const Scenario& scenario);
 
 struct LoopResult {

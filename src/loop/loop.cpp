@@ -18,17 +18,19 @@ Executor simulator_executor(const Scenario& scenario, std::mt19937_64& rng) {
   };
 }
 
+PlannerOptions planner_options(const Scenario& sc) {
+  PlannerOptions o;
+  o.encoder.exploration_weight = sc.loop.exploration_weight;
+  o.solver.time_limit_s = sc.solver.time_limit_s;
+  o.solver.mip_gap = sc.solver.mip_gap;
+  o.solver.threads = sc.solver.threads;
+  return o;
+}
+
 LoopOptions loop_options(const Scenario& sc) {
   LoopOptions o;
-  o.alpha = sc.loop.alpha;
-  o.decay = sc.loop.decay;
-  o.max_iterations = sc.loop.max_iterations;
-  o.patience = sc.loop.patience;
-  o.tolerance = sc.loop.tolerance;
-  o.planner.encoder.exploration_weight = sc.loop.exploration_weight;
-  o.planner.solver.time_limit_s = sc.solver.time_limit_s;
-  o.planner.solver.mip_gap = sc.solver.mip_gap;
-  o.planner.solver.threads = sc.solver.threads;
+  o.settings = sc.loop;
+  o.planner = planner_options(sc);
   return o;
 }
 
@@ -37,15 +39,17 @@ LoopResult run_loop(
     const std::function<void(const IterationRecord&)>& observer) {
   LoopResult result;
   result.belief = make_prior(sc);
-  double alpha = options.alpha;
+  const LoopSettings& settings = options.settings;
+  double alpha = settings.alpha;
   int stable = 0;
-  for (int i = 0; i < options.max_iterations; ++i) {
+  for (int i = 0; i < settings.max_iterations; ++i) {
     if (options.stop_requested && options.stop_requested()) {
       result.interrupted = true;
       break;
     }
     PlannerOptions po = options.planner;
     po.encoder.alpha = alpha;
+    po.encoder.exploration_weight = settings.exploration_weight;
     Eigen::MatrixXd stocks = planning_stocks(sc, result.belief);
     Eigen::VectorXd omega = uncertainty_map(sc, result.belief);
     PlanningResult planned = plan_round(sc, stocks, omega, po);
@@ -80,15 +84,15 @@ LoopResult run_loop(
     if (!result.iterations.empty()) {
       double change = std::abs(rec.satisfaction_planned -
                                result.iterations.back().satisfaction_planned);
-      stable = change < options.tolerance ? stable + 1 : 0;
+      stable = change < settings.tolerance ? stable + 1 : 0;
     }
     bool executed_as_planned =
         std::abs(rec.satisfaction_executed - rec.satisfaction_planned) <
         kFeasibilityTol;
     result.iterations.push_back(std::move(rec));
     if (observer) observer(result.iterations.back());
-    alpha *= options.decay;
-    if (stable >= options.patience && executed_as_planned) {
+    alpha *= settings.decay;
+    if (stable >= settings.patience && executed_as_planned) {
       result.converged = true;
       break;
     }
@@ -96,6 +100,7 @@ LoopResult run_loop(
   if (options.oracle && !result.interrupted) {
     PlannerOptions po = options.planner;
     po.encoder.alpha = 0;
+    po.encoder.exploration_weight = settings.exploration_weight;
     PlanningResult oracle = plan_round(sc, sc.truth, uniform_omega(sc), po);
     if (has_solution(oracle.solve.status)) {
       result.oracle_satisfaction = oracle.satisfaction;

@@ -82,7 +82,7 @@ TEST_CASE("loop with a custom executor and the oracle round", "[loop]") {
   const Scenario sc = parse_scenario(kLine, "loop.json");
   LoopOptions o = loop_options(sc);
   o.planner.solver.threads = 1;
-  o.max_iterations = 2;
+  o.settings.max_iterations = 2;
   o.oracle = true;
   int executed = 0;
   // A "real team" that reports nothing observed: the belief never moves.
@@ -133,4 +133,50 @@ TEST_CASE("loop on the paper's case study", "[loop][case-study]") {
   // The estimation error of every resource falls.
   for (const auto& [h, e0] : r.iterations.front().estimation_error)
     CHECK(r.iterations.back().estimation_error.at(h) < e0);
+}
+
+TEST_CASE("loop options hold the scenario's settings", "[loop]") {
+  Scenario sc = parse_scenario(kLine, "loop.json");
+  sc.loop.exploration_weight = 0.5;
+  sc.solver.time_limit_s = 12;
+  sc.solver.mip_gap = 0.02;
+  sc.solver.threads = 3;
+  const LoopOptions o = loop_options(sc);
+  CHECK(o.settings.alpha == 1.0);
+  CHECK(o.settings.decay == 0.8);
+  CHECK(o.settings.max_iterations == 6);
+  CHECK(o.settings.patience == 2);
+  CHECK(o.settings.seed == 7);
+  CHECK(o.settings.exploration_weight == 0.5);
+  CHECK(o.planner.encoder.exploration_weight == 0.5);
+  CHECK(o.planner.solver.time_limit_s == 12);
+  CHECK(o.planner.solver.mip_gap == 0.02);
+  CHECK(o.planner.solver.threads == 3);
+  CHECK_FALSE(o.oracle);
+  const PlannerOptions p = planner_options(sc);
+  CHECK(p.encoder.alpha == 1.0);
+  CHECK(p.solver.threads == 3);
+  CHECK(p.heuristic_start);
+}
+
+TEST_CASE("each round plans with the α schedule and the settings' weight",
+          "[loop]") {
+  const Scenario sc = parse_scenario(kLine, "loop.json");
+  LoopOptions o = loop_options(sc);
+  o.planner.solver.threads = 1;
+  o.settings.max_iterations = 2;
+  o.settings.alpha = 0.5;
+  o.settings.decay = 0.5;
+  o.settings.exploration_weight = 0.25;
+  o.planner.encoder.exploration_weight = 9;  // set by the loop every round
+  o.planner.encoder.alpha = 9;
+  std::mt19937_64 rng(1);
+  const LoopResult r = run_loop(sc, o, simulator_executor(sc, rng));
+  REQUIRE(r.iterations.size() == 2);
+  CHECK(r.iterations[0].alpha == 0.5);
+  CHECK(r.iterations[1].alpha == 0.25);
+  for (const IterationRecord& it : r.iterations) {
+    CHECK(it.plan.statistics.at("alpha") == it.alpha);
+    CHECK(it.plan.statistics.at("exploration_weight") == 0.25);
+  }
 }
