@@ -11,6 +11,10 @@ endif()
 option(CATLAS_WERROR "Treat warnings as errors" OFF)
 option(CATLAS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(CATLAS_BUILD_TESTS "Build the test suite" ON)
+# The Python module (python/, docs/python.md): AUTO builds it when
+# pybind11-dev and python3-dev are installed, ON requires them, OFF skips it.
+set(CATLAS_PYTHON AUTO CACHE STRING "Build the Python module: AUTO, ON or OFF")
+set_property(CACHE CATLAS_PYTHON PROPERTY STRINGS AUTO ON OFF)
 
 include(GNUInstallDirs)
 find_package(PkgConfig REQUIRED)
@@ -77,6 +81,10 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/catlasConfigVersion.cmake
 install(FILES ${PROJECT_BINARY_DIR}/catlasConfig.cmake
   ${PROJECT_BINARY_DIR}/catlasConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/catlas)
+
+if(NOT CATLAS_PYTHON STREQUAL "OFF")
+  add_subdirectory(python)
+endif()
 
 if(CATLAS_BUILD_TESTS)
   enable_testing()

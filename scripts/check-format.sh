@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Checks that the C++ sources under include/ src/ apps/ tests/ are formatted
-# with clang-format (.clang-format at the repo root). Exits 0 when clean,
+# Checks that the C++ sources under include/ src/ apps/ tests/ python/ are
+# formatted with clang-format (.clang-format at the repo root). Exits 0 when clean,
 # 1 listing the offending files, 77 (skipped) when clang-format is missing.
 # `bash scripts/check-format.sh --fix` reformats them in place instead.
 set -euo pipefail
@@ -10,7 +10,7 @@ if ! command -v clang-format >/dev/null 2>&1; then
   echo "format: SKIPPED: clang-format not found (bash scripts/setup.sh installs it)"
   exit 77
 fi
-mapfile -t files < <(find include src apps tests -type f \
+mapfile -t files < <(find include src apps tests python -type f \
   \( -name '*.cpp' -o -name '*.hpp' -o -name '*.h' \) | LC_ALL=C sort)
 if ((${#files[@]} == 0)); then
   echo "format: no sources found"

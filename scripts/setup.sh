@@ -7,6 +7,8 @@ packages=(
   coinor-libcbc-dev coinor-cbc
   libeigen3-dev nlohmann-json3-dev catch2 libcli11-dev libyaml-cpp-dev
   clang-format time
+  # The Python module (python/, docs/python.md), its tests and examples.
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
 )
 # `setup.sh --docs` also installs what scripts/render-docs.sh needs to turn
 # the SVG pictures into the PNG files under docs/img (not needed to build,

@@ -46,13 +46,15 @@ total_start=$(date +%s)
 stage "format check" bash scripts/check-format.sh
 
 stage "release configure" cmake -S . -B build -DCMAKE_BUILD_TYPE=Release \
-  -DCATLAS_WERROR=ON -DCATLAS_SANITIZE=OFF -DCATLAS_BUILD_TESTS=ON
+  -DCATLAS_WERROR=ON -DCATLAS_SANITIZE=OFF -DCATLAS_BUILD_TESTS=ON \
+  -DCATLAS_PYTHON=ON
 stage "release build" cmake --build build -j"${jobs}"
 stage "release ctest" run_ctest build
 
 stage "asan configure" cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug \
   -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" \
-  -DCATLAS_WERROR=ON -DCATLAS_SANITIZE=ON -DCATLAS_BUILD_TESTS=ON
+  -DCATLAS_WERROR=ON -DCATLAS_SANITIZE=ON -DCATLAS_BUILD_TESTS=ON \
+  -DCATLAS_PYTHON=ON
 stage "asan build" cmake --build build-asan -j"${jobs}"
 stage "asan ctest" run_ctest build-asan -LE slow
 

@@ -33,6 +33,18 @@ LoopOptions loop_options(const Scenario& sc) {
 LoopResult run_loop(
     const Scenario& sc, const LoopOptions& options, const Executor& execute,
     const std::function<void(const IterationRecord&)>& observer) {
+  return run_loop(sc, options,
+                  BeliefExecutor([&execute](const Plan& plan, int iteration,
+                                            const Belief&) {
+                    return execute(plan, iteration);
+                  }),
+                  observer);
+}
+
+LoopResult run_loop(
+    const Scenario& sc, const LoopOptions& options,
+    const BeliefExecutor& execute,
+    const std::function<void(const IterationRecord&)>& observer) {
   LoopResult result;
   result.belief = make_prior(sc);
   double alpha = options.alpha;
@@ -67,7 +79,7 @@ LoopResult run_loop(
     }
     rec.satisfaction_planned = planned.satisfaction;
     rec.exploration = planned.exploration;
-    ExecutionOutcome outcome = execute(planned.plan, i);
+    ExecutionOutcome outcome = execute(planned.plan, i, result.belief);
     rec.satisfaction_executed = outcome.satisfaction;
     rec.states_observed = outcome.states_observed;
     update_belief(result.belief, outcome.observations);

@@ -68,8 +68,8 @@ Eigen::MatrixXd load_stocks(const Scenario& sc, const std::string& path) {
       sc, parse_json_text(read_text_file(path), path, "stocks"), path);
 }
 
-Eigen::VectorXd load_omega(const Scenario& sc, const std::string& path) {
-  auto j = parse_json_text(read_text_file(path), path, "omega");
+Eigen::VectorXd omega_from_json(const Scenario& sc, const nlohmann::json& j,
+                                const std::string& path) {
   if (!j.is_object())
     fail("omega.type", path, "", "expected an object {state: weight}");
   Eigen::VectorXd omega = Eigen::VectorXd::Zero(sc.env.num_states());
@@ -94,6 +94,11 @@ Eigen::VectorXd load_omega(const Scenario& sc, const std::string& path) {
   if (omega.sum() <= 0)
     fail("omega.zero", path, "", "expected at least one positive weight");
   return omega / omega.sum();
+}
+
+Eigen::VectorXd load_omega(const Scenario& sc, const std::string& path) {
+  return omega_from_json(
+      sc, parse_json_text(read_text_file(path), path, "omega"), path);
 }
 
 nlohmann::json stocks_to_json(const Scenario& sc, const Eigen::MatrixXd& s) {

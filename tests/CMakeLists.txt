@@ -73,3 +73,33 @@ if(NOT CATLAS_SANITIZE)
       -P ${CMAKE_CURRENT_SOURCE_DIR}/install/run_install_test.cmake)
   set_tests_properties(install PROPERTIES LABELS install)
 endif()
+
+# The Python module's pytest suite (tests/python/, one ctest entry per file,
+# label python), run by the interpreter the module was built for, with the
+# module from the build tree (PYTHONPATH=<build>/python).
+if(TARGET catlas_python)
+  execute_process(
+    COMMAND ${Python3_EXECUTABLE} -c "import numpy, pytest"
+    RESULT_VARIABLE python_test_modules OUTPUT_QUIET ERROR_QUIET)
+  if(NOT python_test_modules STREQUAL "0")
+    message(FATAL_ERROR "catlas: the Python tests need numpy and pytest for "
+                        "${Python3_EXECUTABLE} (bash scripts/setup.sh)")
+  endif()
+  set(python_test_env
+    "PYTHONPATH=${PROJECT_BINARY_DIR}/python"
+    "PYTHONDONTWRITEBYTECODE=1"
+    "MPLBACKEND=Agg"
+    "CATLAS_CLI=$<TARGET_FILE:catlas_cli>"
+    "CATLAS_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  file(GLOB catlas_python_tests CONFIGURE_DEPENDS
+    ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+  foreach(test_file ${catlas_python_tests})
+    get_filename_component(test_name ${test_file} NAME_WE)
+    add_test(NAME python.${test_name}
+      COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+              ${test_file}
+      WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+    set_tests_properties(python.${test_name} PROPERTIES
+      LABELS python ENVIRONMENT "${python_test_env}")
+  endforeach()
+endif()

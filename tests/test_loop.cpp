@@ -103,6 +103,36 @@ TEST_CASE("loop with a custom executor and the oracle round", "[loop]") {
   CHECK(*r.oracle_satisfaction == Approx(1));
 }
 
+TEST_CASE("loop hands the executor the belief each round planned on",
+          "[loop]") {
+  const Scenario sc = parse_scenario(kLine, "loop.json");
+  LoopOptions o = loop_options(sc);
+  o.planner.solver.threads = 1;
+  o.max_iterations = 3;
+  o.patience = 10;
+  std::vector<Belief> seen;
+  // An exact reading of h1 at q1 of 4 + iteration: the next round's belief
+  // holds it (mean = reading, variance 0); the first round sees the prior.
+  BeliefExecutor team = [&](const Plan& plan, int iteration,
+                            const Belief& belief) {
+    seen.push_back(belief);
+    ExecutionOutcome out;
+    out.executed = plan;
+    out.observations.push_back(Observation{0, 1, 0, 4.0 + iteration, 0});
+    return out;
+  };
+  const LoopResult r = run_loop(sc, o, team);
+  REQUIRE(seen.size() == 3);
+  CHECK(seen[0].mean(0, 1) == 0);
+  CHECK(seen[0].variance(0, 1) == sc.belief.prior_variance);
+  CHECK(seen[1].mean(0, 1) == 4);
+  CHECK(seen[1].variance(0, 1) == 0);
+  CHECK(seen[2].mean(0, 1) == 5);
+  CHECK(r.belief.mean(0, 1) == 6);
+  // Only q1 was observed: q2 keeps the prior.
+  CHECK(seen[2].variance(0, 2) == sc.belief.prior_variance);
+}
+
 // The paper's case study (about 40 s in a Release build; the ctest entry
 // loop.case-study runs it, labelled slow, and the sanitizer run leaves it
 // out). The scenario allows 20 iterations; measured here: planned 1 from

@@ -1490,3 +1490,31 @@ TEST_CASE("planner margin detours through spare stock when there is time",
   CHECK(same.robots.at(0).carry.back().amounts.at("fuel") == Approx(2));
   CHECK(same.robots.at(0).timeline.at(2).state == "a");
 }
+
+TEST_CASE("planner omega_from_json normalises and names bad entries",
+          "[planner]") {
+  Setup setup;
+  setup.spec = "F[0,2] T(1, right, {(x,1)})";
+  const Scenario sc = setup.build();
+  const Eigen::VectorXd omega =
+      omega_from_json(sc, nlohmann::json{{"a", 1}, {"c", 3}}, "omega.json");
+  REQUIRE(omega.size() == 3);
+  CHECK(omega(0) == Approx(0.25));
+  CHECK(omega(1) == 0);
+  CHECK(omega(2) == Approx(0.75));
+  try {
+    omega_from_json(sc, nlohmann::json{{"a", 1}, {"zz", 1}, {"b", -1}},
+                    "omega.json");
+    FAIL("expected an InputError");
+  } catch (const InputError& e) {
+    REQUIRE(e.diagnostics().size() == 2);
+    CHECK(e.diagnostics()[0].id == "omega.type");
+    CHECK(e.diagnostics()[0].location.json_path == "/b");
+    CHECK(e.diagnostics()[1].id == "omega.unknown_state");
+    CHECK(e.diagnostics()[1].location.to_string() == "omega.json /zz");
+  }
+  CHECK_THROWS_AS(omega_from_json(sc, nlohmann::json{{"a", 0}}, "o"),
+                  InputError);
+  CHECK_THROWS_AS(omega_from_json(sc, nlohmann::json::array(), "o"),
+                  InputError);
+}

@@ -28,6 +28,10 @@ struct ExecutionOutcome {
 /// robot team is another.
 using Executor =
     std::function<ExecutionOutcome(const Plan& plan, int iteration)>;
+/// An Executor that also sees the belief the round planned on (before this
+/// round's observations are applied), e.g. to hand it to a user's simulator.
+using BeliefExecutor = std::function<ExecutionOutcome(
+    const Plan& plan, int iteration, const Belief& belief)>;
 
 /// The simulator of formulation.md sections 9-10 as an Executor: executes
 /// against scenario.truth and draws observations from `rng` (which must
@@ -85,6 +89,11 @@ struct LoopResult {
 LoopResult run_loop(
     const Scenario& scenario, const LoopOptions& options,
     const Executor& execute,
+    const std::function<void(const IterationRecord&)>& observer = {});
+/// Same, with an executor that is also given the current belief.
+LoopResult run_loop(
+    const Scenario& scenario, const LoopOptions& options,
+    const BeliefExecutor& execute,
     const std::function<void(const IterationRecord&)>& observer = {});
 
 /// The result file (README: "Result format"); timings included unless

@@ -81,9 +81,13 @@ Eigen::MatrixXd stocks_from_json(const Scenario& scenario,
                                  const std::string& file);
 /// Reads a stocks file (see stocks_from_json).
 Eigen::MatrixXd load_stocks(const Scenario& scenario, const std::string& path);
-/// Reads an uncertainty map `{"q1": 0.2, ...}` (missing states 0), normalised
-/// to sum 1. Throws InputError ("omega.*") on unknown states, negative
-/// weights or an all-zero map.
+/// An uncertainty map from JSON `{"q1": 0.2, ...}` (missing states 0),
+/// normalised to sum 1. Throws InputError ("omega.*", JSON path, in `file`) on
+/// unknown states, negative weights or an all-zero map.
+Eigen::VectorXd omega_from_json(const Scenario& scenario,
+                                const nlohmann::json& j,
+                                const std::string& file);
+/// Reads an uncertainty map file (see omega_from_json).
 Eigen::VectorXd load_omega(const Scenario& scenario, const std::string& path);
 
 /// Stocks as JSON in the format stocks_from_json reads (zero entries left out;

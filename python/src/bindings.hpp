@@ -1,0 +1,70 @@
+// Pieces shared by the files of the Python extension catlas._catlas
+// (docs/python.md): conversions between Python values and the library's
+// types, and one bind_* function per group of bindings.
+#pragma once
+
+#include <pybind11/pybind11.h>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "catlas/belief.hpp"
+#include "catlas/error.hpp"
+#include "catlas/plan.hpp"
+#include "catlas/scenario.hpp"
+
+namespace catlas::python {
+
+namespace py = pybind11;
+
+// A Python value (None, bool, int, float, str, list/tuple, dict with str
+// keys, numpy arrays and scalars) as JSON; anything else throws InputError
+// "python.json" at `where` (a pseudo file such as "<plan>") and `path`.
+nlohmann::json to_json_value(py::handle value, const std::string& where,
+                             const std::string& path = "");
+// JSON as Python values (dict, list, str, int, float, bool, None).
+py::object from_json_value(const nlohmann::json& j);
+
+// Whether `value` names a file: a str or an os.PathLike.
+bool is_path(py::handle value);
+// The file name of a str or os.PathLike.
+std::string path_text(py::handle value);
+
+// InputError "python.argument" for argument `name`: "<name>: message".
+[[noreturn]] void bad_argument(const std::string& name,
+                               const std::string& message);
+// The value of a float argument that must be finite and >= 0.
+double non_negative(py::handle value, const std::string& name);
+
+// Stocks H x Q from a Python argument: "truth", "zero", "plan" (the stocks
+// `plan` declares; only when `plan` is given), a file name, a dict
+// {resource: {state: amount}} or an array of shape (H, Q). With `validate`
+// the amounts are checked like a stocks file (>= 0, integer for
+// indivisible resources), else only for being finite.
+Eigen::MatrixXd stocks_argument(const Scenario& sc, py::handle value,
+                                const Plan* plan, bool validate = true);
+// Ω from a Python argument: "uniform", a file name, a dict {state: weight}
+// or an array of Q weights; normalised to sum 1.
+Eigen::VectorXd omega_argument(const Scenario& sc, py::handle value);
+
+// A plan from a Python argument: a catlas.Plan or a plan file name.
+Plan plan_argument(py::handle value, std::string* file = nullptr);
+
+// The belief handed to executors and kept by catlas.RunResult: the Kalman
+// filters' means and variances and the uncertainty map they give.
+struct BeliefView {
+  Belief belief;
+  Eigen::VectorXd omega;
+};
+BeliefView belief_view(const Scenario& sc, const Belief& belief);
+
+// Sets __module__ of a bound class to "catlas" (its public home).
+void public_module(py::handle cls);
+
+void bind_errors(py::module_& m);
+void bind_scenario(py::module_& m);
+void bind_plan(py::module_& m);
+void bind_run(py::module_& m);
+
+}  // namespace catlas::python

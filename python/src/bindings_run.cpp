@@ -1,0 +1,319 @@
+// catlas.run and catlas.RunResult: the iterative loop (catlas run).
+#include <pybind11/eigen.h>
+#include <pybind11/functional.h>
+#include <pybind11/numpy.h>
+#include <pybind11/stl.h>
+
+#include <memory>
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "bindings.hpp"
+#include "catlas/io.hpp"
+#include "catlas/loop.hpp"
+#include "catlas/render.hpp"
+#include "simulate.hpp"
+
+namespace catlas::python {
+
+namespace {
+
+// What catlas.run returns.
+struct RunOutcome {
+  std::shared_ptr<const Scenario> scenario;
+  unsigned long long seed = 0;
+  LoopResult result;
+  std::string stop_reason;
+
+  nlohmann::json json(bool timings = true) const {
+    return to_json(*scenario, seed, result, timings);
+  }
+};
+
+py::object record_dict(const Scenario& sc, unsigned long long seed,
+                       const IterationRecord& record) {
+  LoopResult one;
+  one.iterations.push_back(record);
+  return from_json_value(to_json(sc, seed, one)["iterations"][0]);
+}
+
+py::object plan_or_none(const Plan& plan) {
+  return plan.robots.empty() ? py::object(py::none()) : py::cast(plan);
+}
+
+// The state of one catlas.run call, shared by the loop's hooks (each runs
+// with the GIL taken back).
+struct RunHooks {
+  py::object executor;       // None: the built-in simulator
+  py::object on_iteration;   // None: no callback
+  bool stop = false;         // on_iteration returned False
+  bool interrupted = false;  // a KeyboardInterrupt arrived
+
+  // Runs the Python signal handlers of signals that arrived meanwhile (e.g.
+  // Ctrl-C during a solve): a KeyboardInterrupt becomes a stop request;
+  // any other exception a handler raises ends the run.
+  void poll_signals() {
+    if (PyErr_CheckSignals() == 0) return;
+    if (!PyErr_ExceptionMatches(PyExc_KeyboardInterrupt))
+      throw py::error_already_set();
+    PyErr_Clear();
+    interrupted = true;
+  }
+};
+
+RunOutcome run_call(const Scenario& sc, py::handle seed_arg,
+                    py::handle max_iterations, py::object executor,
+                    py::object on_iteration, py::handle time_limit,
+                    py::handle threads, py::handle exploration_weight,
+                    bool oracle) {
+  if (!executor.is_none() && !PyCallable_Check(executor.ptr()))
+    bad_argument("executor", "expected a callable executor(plan, belief)");
+  if (!on_iteration.is_none() && !PyCallable_Check(on_iteration.ptr()))
+    bad_argument("on_iteration", "expected a callable on_iteration(record)");
+  LoopOptions lo = loop_options(sc);
+  if (!max_iterations.is_none()) {
+    const long long n = max_iterations.cast<long long>();
+    if (n < 0) bad_argument("max_iterations", "expected a number >= 0");
+    lo.max_iterations = static_cast<int>(n);
+  }
+  if (!time_limit.is_none())
+    lo.planner.solver.time_limit_s = non_negative(time_limit, "time_limit");
+  if (!threads.is_none()) {
+    const long long n = threads.cast<long long>();
+    if (n < 1) bad_argument("threads", "expected a number >= 1");
+    lo.planner.solver.threads = static_cast<int>(n);
+  }
+  if (!exploration_weight.is_none())
+    lo.planner.encoder.exploration_weight =
+        non_negative(exploration_weight, "exploration_weight");
+  lo.oracle = oracle;
+  unsigned long long seed = sc.loop.seed;
+  if (!seed_arg.is_none()) {
+    const long long s = seed_arg.cast<long long>();
+    if (s < 0) bad_argument("seed", "expected a seed >= 0");
+    seed = static_cast<unsigned long long>(s);
+  }
+
+  RunHooks hooks{executor, on_iteration};
+  lo.stop_requested = [&hooks] {
+    py::gil_scoped_acquire gil;
+    hooks.poll_signals();
+    return hooks.stop || hooks.interrupted;
+  };
+  std::mt19937_64 rng(seed);
+  const Executor simulator = simulator_executor(sc, rng);
+  const BeliefExecutor execute = [&](const Plan& plan, int iteration,
+                                     const Belief& belief) {
+    if (hooks.executor.is_none()) return simulator(plan, iteration);
+    py::gil_scoped_acquire gil;
+    // A Ctrl-C during the solve stops the run after this iteration, not
+    // inside the user's executor.
+    hooks.poll_signals();
+    py::object returned =
+        hooks.executor(py::cast(plan), py::cast(belief_view(sc, belief)));
+    return outcome_from_python(sc, returned, plan);
+  };
+  const auto observer = [&](const IterationRecord& record) {
+    py::gil_scoped_acquire gil;
+    hooks.poll_signals();
+    if (hooks.on_iteration.is_none()) return;
+    try {
+      py::object returned = hooks.on_iteration(record_dict(sc, seed, record));
+      if (!returned.is_none()) {
+        const int truth = PyObject_IsTrue(returned.ptr());
+        if (truth < 0) throw py::error_already_set();
+        if (truth == 0) hooks.stop = true;
+      }
+    } catch (py::error_already_set& e) {
+      // Ctrl-C while the callback runs: the iteration is complete.
+      if (!e.matches(PyExc_KeyboardInterrupt)) throw;
+      hooks.interrupted = true;
+    }
+  };
+
+  RunOutcome out;
+  out.scenario = std::make_shared<const Scenario>(sc);
+  out.seed = seed;
+  {
+    py::gil_scoped_release release;
+    out.result = run_loop(sc, lo, execute, observer);
+  }
+  hooks.poll_signals();
+  const auto& its = out.result.iterations;
+  if (hooks.interrupted)
+    out.stop_reason = "interrupted";
+  else if (out.result.interrupted)
+    out.stop_reason = "stopped";
+  else if (out.result.converged)
+    out.stop_reason = "converged";
+  else if (!its.empty() && its.back().plan.robots.empty())
+    out.stop_reason = "no_plan";
+  else
+    out.stop_reason = "max_iterations";
+  if (hooks.interrupted) {
+    // KeyboardInterrupt, with the iterations done so far in .result.
+    out.result.interrupted = true;
+    const size_t done = its.size();
+    py::object error =
+        py::module_::import("builtins")
+            .attr("KeyboardInterrupt")(
+                "catlas.run stopped after " + std::to_string(done) +
+                (done == 1 ? " iteration" : " iterations"));
+    error.attr("result") = py::cast(std::move(out));
+    PyErr_SetObject(PyExc_KeyboardInterrupt, error.ptr());
+    throw py::error_already_set();
+  }
+  return out;
+}
+
+}  // namespace
+
+void bind_run(py::module_& m) {
+  py::class_<RunOutcome> result(
+      m, "RunResult",
+      "What catlas.run did: one record per iteration (as in catlas run's "
+      "result file), the plans, the final belief and the oracle round.");
+  public_module(result);
+  result
+      .def_property_readonly(
+          "iterations",
+          [](const RunOutcome& r) {
+            return from_json_value(r.json()["iterations"]);
+          },
+          "One dict per iteration, as in the result file: iteration, alpha, "
+          "status, satisfaction_planned, satisfaction_executed, exploration, "
+          "estimation_error {resource: error}, uncertainty_total, "
+          "states_observed, variables, constraints, solve_seconds, "
+          "build_seconds")
+      .def_property_readonly(
+          "converged", [](const RunOutcome& r) { return r.result.converged; })
+      .def_property_readonly(
+          "interrupted",
+          [](const RunOutcome& r) { return r.result.interrupted; },
+          "Stopped before convergence or the last iteration (Ctrl-C, or "
+          "on_iteration returned False)")
+      .def_readonly("stop_reason", &RunOutcome::stop_reason,
+                    "'converged', 'max_iterations', 'no_plan' (a round found "
+                    "no plan), 'stopped' (on_iteration returned False) or "
+                    "'interrupted' (KeyboardInterrupt)")
+      .def_readonly("seed", &RunOutcome::seed)
+      .def_property_readonly(
+          "oracle_satisfaction",
+          [](const RunOutcome& r) { return r.result.oracle_satisfaction; },
+          "J_sat of the round planned on the truth (oracle=True), else None")
+      .def_property_readonly(
+          "oracle_plan",
+          [](const RunOutcome& r) { return r.result.oracle_plan; })
+      .def_property_readonly(
+          "belief",
+          [](const RunOutcome& r) {
+            return belief_view(*r.scenario, r.result.belief);
+          },
+          "The final belief")
+      .def_property_readonly(
+          "plans",
+          [](const RunOutcome& r) {
+            py::list out;
+            for (const IterationRecord& it : r.result.iterations)
+              out.append(plan_or_none(it.plan));
+            return out;
+          },
+          "The plan of every iteration (None where a round found none)")
+      .def_property_readonly(
+          "executed",
+          [](const RunOutcome& r) {
+            py::list out;
+            for (const IterationRecord& it : r.result.iterations)
+              out.append(plan_or_none(it.executed));
+            return out;
+          },
+          "What the executor reported for every iteration")
+      .def_property_readonly(
+          "stocks",
+          [](const RunOutcome& r) {
+            const auto& its = r.result.iterations;
+            const py::ssize_t n = static_cast<py::ssize_t>(its.size());
+            const py::ssize_t H = r.scenario->num_resources();
+            const py::ssize_t Q = r.scenario->env.num_states();
+            py::array_t<double> out({n, H, Q});
+            auto view = out.mutable_unchecked<3>();
+            for (py::ssize_t i = 0; i < n; ++i)
+              for (py::ssize_t h = 0; h < H; ++h)
+                for (py::ssize_t q = 0; q < Q; ++q)
+                  view(i, h, q) = its[i].stocks(h, q);
+            return out;
+          },
+          "The stocks each round planned on, shape (iterations, resources, "
+          "states)")
+      .def_property_readonly(
+          "omega",
+          [](const RunOutcome& r) {
+            const auto& its = r.result.iterations;
+            const py::ssize_t n = static_cast<py::ssize_t>(its.size());
+            const py::ssize_t Q = r.scenario->env.num_states();
+            py::array_t<double> out({n, Q});
+            auto view = out.mutable_unchecked<2>();
+            for (py::ssize_t i = 0; i < n; ++i)
+              for (py::ssize_t q = 0; q < Q; ++q) view(i, q) = its[i].omega(q);
+            return out;
+          },
+          "The uncertainty map each round planned with, shape (iterations, "
+          "states)")
+      .def(
+          "to_dict",
+          [](const RunOutcome& r, bool timings) {
+            return from_json_value(r.json(timings));
+          },
+          py::kw_only(), py::arg("timings") = true,
+          "The result file's JSON (catlas run -o) as a dict")
+      .def(
+          "to_json",
+          [](const RunOutcome& r, bool timings) {
+            return r.json(timings).dump(2) + "\n";
+          },
+          py::kw_only(), py::arg("timings") = true,
+          "The text of the result file (catlas run -o)")
+      .def(
+          "save",
+          [](const RunOutcome& r, py::handle path) {
+            write_text_file(path_text(path), r.json().dump(2) + "\n");
+          },
+          py::arg("path"), "Writes the result file")
+      .def(
+          "report",
+          [](const RunOutcome& r, py::handle directory) {
+            std::vector<Plan> plans;
+            for (const IterationRecord& it : r.result.iterations)
+              plans.push_back(it.plan);
+            write_run_report(path_text(directory), *r.scenario, r.json(), plans,
+                             &r.result.belief);
+          },
+          py::arg("directory"),
+          "Writes the HTML report (catlas run --report DIR)")
+      .def("__len__",
+           [](const RunOutcome& r) { return r.result.iterations.size(); })
+      .def("__repr__", [](const RunOutcome& r) {
+        return "<catlas.RunResult " +
+               std::to_string(r.result.iterations.size()) + " iterations, " +
+               r.stop_reason + ">";
+      });
+
+  m.def("run", &run_call, py::arg("scenario"), py::kw_only(),
+        py::arg("seed") = py::none(), py::arg("max_iterations") = py::none(),
+        py::arg("executor") = py::none(), py::arg("on_iteration") = py::none(),
+        py::arg("time_limit") = py::none(), py::arg("threads") = py::none(),
+        py::arg("exploration_weight") = py::none(), py::arg("oracle") = false,
+        "The iterative loop (catlas run): plan on the belief, execute, "
+        "observe, update the belief, until the planned satisfaction "
+        "converges. executor(plan, belief) returns {'executed', "
+        "'observations', ...} (docs/python.md; default: the built-in "
+        "simulator against the truth, seeded by seed); on_iteration(record) "
+        "sees every iteration's record and stops the run by returning False. "
+        "Ctrl-C stops after the current iteration and raises "
+        "KeyboardInterrupt, the partial RunResult in its .result. Settings "
+        "default to the scenario's.");
+}
+
+}  // namespace catlas::python

@@ -1,0 +1,236 @@
+// catlas.Scenario and catlas.Belief.
+#include <pybind11/eigen.h>
+#include <pybind11/stl.h>
+
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include "bindings.hpp"
+
+namespace catlas::python {
+
+namespace {
+
+Scenario scenario_from_json(py::handle value, const std::string& file) {
+  if (py::isinstance<py::str>(value))
+    return parse_scenario(value.cast<std::string>(), file);
+  if (py::isinstance<py::dict>(value))
+    return parse_scenario(to_json_value(value, file).dump(2), file);
+  bad_argument("scenario", "expected the scenario as JSON text or a dict");
+}
+
+py::dict class_dict(const Scenario& sc, const RobotClass& c) {
+  py::dict out;
+  out["name"] = c.name;
+  out["capabilities"] = c.capabilities;
+  if (c.capacity.uniform) {
+    out["capacity"] = c.capacity.total;
+  } else {
+    py::dict per;
+    for (int h = 0; h < sc.num_resources(); ++h)
+      per[py::str(sc.resources[h].name)] = c.capacity.of(h);
+    out["capacity"] = per;
+  }
+  py::dict sigma;
+  for (int h = 0; h < sc.num_resources(); ++h)
+    sigma[py::str(sc.resources[h].name)] =
+        h < static_cast<int>(c.sensor.sigma.size()) ? c.sensor.sigma[h] : 0.0;
+  py::dict sensor;
+  sensor["sigma"] = sigma;
+  sensor["radius"] = c.sensor.radius;
+  out["sensor"] = sensor;
+  return out;
+}
+
+}  // namespace
+
+void bind_scenario(py::module_& m) {
+  py::class_<Scenario> scenario(
+      m, "Scenario",
+      "A validated planning problem: the environment (also from a LOMAP "
+      "file), resources, robot classes, robots, the ground truth, the CaTL "
+      "specification and the loop and solver settings. Arrays index "
+      "resources and states in the order of .resources and .states.");
+  public_module(scenario);
+  scenario
+      .def_static(
+          "load",
+          [](py::handle path) { return load_scenario(path_text(path)); },
+          py::arg("path"),
+          "Reads and validates a scenario JSON file (an environment given as "
+          "{\"lomap\": FILE} is read relative to it). Raises InputError.")
+      .def_static("from_json", &scenario_from_json, py::arg("scenario"),
+                  py::arg("file") = "<string>",
+                  "A scenario from JSON text or a dict; `file` names it in "
+                  "errors and anchors a relative LOMAP file name.")
+      .def_property_readonly("name", [](const Scenario& sc) { return sc.name; })
+      .def_property_readonly(
+          "file", [](const Scenario& sc) { return sc.file; },
+          "The file it was read from ('' if none)")
+      .def_property_readonly(
+          "states",
+          [](const Scenario& sc) {
+            std::vector<std::string> out;
+            for (const State& s : sc.env.states()) out.push_back(s.id);
+            return out;
+          },
+          "State ids, in index order (the columns of truth and stocks)")
+      .def_property_readonly(
+          "edges",
+          [](const Scenario& sc) {
+            std::vector<std::tuple<std::string, std::string, int>> out;
+            for (const Edge& e : sc.env.edges())
+              out.emplace_back(sc.env.state(e.from).id, sc.env.state(e.to).id,
+                               e.weight);
+            return out;
+          },
+          "Edges as (from, to, travel time); self-loops let robots wait")
+      .def_property_readonly(
+          "labels",
+          [](const Scenario& sc) {
+            py::dict out;
+            for (const State& s : sc.env.states())
+              if (!s.labels.empty()) out[py::str(s.id)] = s.labels;
+            return out;
+          },
+          "{state: [labels]} for the labelled states")
+      .def_property_readonly(
+          "resources",
+          [](const Scenario& sc) {
+            std::vector<std::string> out;
+            for (const Resource& r : sc.resources) out.push_back(r.name);
+            return out;
+          },
+          "Resource names, in index order (the rows of truth and stocks)")
+      .def_property_readonly(
+          "divisible",
+          [](const Scenario& sc) {
+            py::dict out;
+            for (const Resource& r : sc.resources)
+              out[py::str(r.name)] = r.divisible;
+            return out;
+          },
+          "{resource: whether it comes in real (True) or whole amounts}")
+      .def_property_readonly(
+          "classes",
+          [](const Scenario& sc) {
+            std::vector<std::string> out;
+            for (const RobotClass& c : sc.classes) out.push_back(c.name);
+            return out;
+          },
+          "Robot class names")
+      .def_property_readonly(
+          "class_info",
+          [](const Scenario& sc) {
+            py::list out;
+            for (const RobotClass& c : sc.classes)
+              out.append(class_dict(sc, c));
+            return out;
+          },
+          "Per class: {'name', 'capabilities', 'capacity' (a number, or "
+          "{resource: amount}), 'sensor': {'sigma': {resource: noise}, "
+          "'radius'}}")
+      .def_property_readonly(
+          "robots",
+          [](const Scenario& sc) {
+            std::vector<std::string> out;
+            for (const Robot& r : sc.robots) out.push_back(r.id);
+            return out;
+          },
+          "Robot ids ('<class>.<n>')")
+      .def_property_readonly(
+          "robot_info",
+          [](const Scenario& sc) {
+            py::list out;
+            for (const Robot& r : sc.robots) {
+              py::dict d;
+              d["id"] = r.id;
+              d["class"] = sc.classes[r.cls].name;
+              d["start"] = sc.env.state(r.start).id;
+              out.append(d);
+            }
+            return out;
+          },
+          "Per robot: {'id', 'class', 'start'}")
+      .def_property_readonly(
+          "specification", [](const Scenario& sc) { return sc.specification; },
+          "The CaTL formula text")
+      .def_property_readonly(
+          "horizon", [](const Scenario& sc) { return sc.horizon; },
+          "K = bound(formula), the last time step of a plan")
+      .def_property_readonly(
+          "truth", [](const Scenario& sc) { return Eigen::MatrixXd(sc.truth); },
+          "The ground truth R: a float64 array (resources, states), a copy")
+      .def_property_readonly(
+          "settings",
+          [](const Scenario& sc) {
+            py::dict loop, solver, belief;
+            loop["alpha"] = sc.loop.alpha;
+            loop["decay"] = sc.loop.decay;
+            loop["max_iterations"] = sc.loop.max_iterations;
+            loop["patience"] = sc.loop.patience;
+            loop["tolerance"] = sc.loop.tolerance;
+            loop["seed"] = sc.loop.seed;
+            loop["exploration_weight"] = sc.loop.exploration_weight;
+            solver["time_limit_s"] = sc.solver.time_limit_s;
+            solver["mip_gap"] = sc.solver.mip_gap;
+            solver["threads"] = sc.solver.threads;
+            belief["prior_mean"] = sc.belief.prior_mean;
+            belief["prior_variance"] = sc.belief.prior_variance;
+            belief["weights"] = sc.belief.weights;
+            py::dict out;
+            out["loop"] = loop;
+            out["solver"] = solver;
+            out["belief"] = belief;
+            return out;
+          },
+          "The scenario's 'loop', 'solver' and 'belief' settings (dicts)")
+      .def(
+          "with_truth",
+          [](const Scenario& sc, py::handle truth) {
+            Scenario out = sc;
+            out.truth = stocks_argument(sc, truth, nullptr);
+            return out;
+          },
+          py::arg("truth"),
+          "A copy with another ground truth (an array (resources, states), "
+          "a dict {resource: {state: amount}}, a stocks file, 'zero'), "
+          "checked like the scenario's own")
+      .def("__repr__", [](const Scenario& sc) {
+        return "<catlas.Scenario '" + sc.name +
+               "': " + std::to_string(sc.env.num_states()) + " states, " +
+               std::to_string(sc.num_resources()) + " resources, " +
+               std::to_string(sc.num_classes()) + " classes, " +
+               std::to_string(sc.robots.size()) + " robots, horizon " +
+               std::to_string(sc.horizon) + ">";
+      });
+
+  py::class_<BeliefView> belief(
+      m, "Belief",
+      "The planner's belief about the resources: one Kalman filter per "
+      "(resource, state). Arrays are float64 copies.");
+  public_module(belief);
+  belief
+      .def_property_readonly(
+          "mean",
+          [](const BeliefView& b) { return Eigen::MatrixXd(b.belief.mean); },
+          "Means, shape (resources, states)")
+      .def_property_readonly(
+          "variance",
+          [](const BeliefView& b) {
+            return Eigen::MatrixXd(b.belief.variance);
+          },
+          "Variances, shape (resources, states)")
+      .def_property_readonly(
+          "omega", [](const BeliefView& b) { return Eigen::VectorXd(b.omega); },
+          "The uncertainty map it gives, shape (states,), sums to 1")
+      .def("__repr__", [](const BeliefView& b) {
+        return "<catlas.Belief " + std::to_string(b.belief.mean.rows()) +
+               " x " + std::to_string(b.belief.mean.cols()) +
+               ", total variance " +
+               std::to_string(uncertainty_total(b.belief)) + ">";
+      });
+}
+
+}  // namespace catlas::python

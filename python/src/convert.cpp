@@ -1,0 +1,235 @@
+// Conversions between Python values and the library's types.
+#include <pybind11/numpy.h>
+
+#include <cmath>
+#include <optional>
+#include <string>
+
+#include "bindings.hpp"
+#include "catlas/io.hpp"
+#include "catlas/monitor.hpp"
+#include "catlas/planner.hpp"
+
+namespace catlas::python {
+
+namespace {
+
+std::string type_name(py::handle value) {
+  return py::str(py::type::handle_of(value).attr("__name__"));
+}
+
+std::string shape_text(const py::array& a) {
+  std::string out = "(";
+  for (py::ssize_t i = 0; i < a.ndim(); ++i) {
+    if (i > 0) out += ", ";
+    out += std::to_string(a.shape(i));
+  }
+  return out + (a.ndim() == 1 ? ",)" : ")");
+}
+
+// `value` as a float64 array; nullopt when it is no array-like of numbers
+// (numpy reads a plain number as a 0-d array: not one either).
+std::optional<py::array_t<double>> as_array(py::handle value) {
+  if (value.is_none() || py::isinstance<py::str>(value) ||
+      py::isinstance<py::dict>(value))
+    return std::nullopt;
+  auto a =
+      py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(
+          value);
+  if (!a || a.ndim() == 0) return std::nullopt;
+  return a;
+}
+
+}  // namespace
+
+nlohmann::json to_json_value(py::handle value, const std::string& where,
+                             const std::string& path) {
+  if (value.is_none()) return nullptr;
+  if (py::isinstance<py::bool_>(value)) return value.cast<bool>();
+  if (py::isinstance<py::int_>(value)) {
+    try {
+      return value.cast<long long>();
+    } catch (const py::cast_error&) {
+      throw InputError(
+          "python.json", SourceLocation{where, 0, 0, path},
+          "the integer " + std::string(py::str(value)) + " is out of range");
+    }
+  }
+  if (py::isinstance<py::float_>(value)) return value.cast<double>();
+  if (py::isinstance<py::str>(value)) return value.cast<std::string>();
+  if (py::isinstance<py::dict>(value)) {
+    nlohmann::json out = nlohmann::json::object();
+    for (auto item : value.cast<py::dict>()) {
+      if (!py::isinstance<py::str>(item.first))
+        throw InputError(
+            "python.json", SourceLocation{where, 0, 0, path},
+            "expected str keys, found a key of type " + type_name(item.first));
+      const std::string key = item.first.cast<std::string>();
+      out[key] =
+          to_json_value(item.second, where, path + json_pointer_key(key));
+    }
+    return out;
+  }
+  if (py::isinstance<py::list>(value) || py::isinstance<py::tuple>(value)) {
+    nlohmann::json out = nlohmann::json::array();
+    size_t i = 0;
+    for (auto item : value)
+      out.push_back(
+          to_json_value(item, where, path + "/" + std::to_string(i++)));
+    return out;
+  }
+  // numpy arrays and scalars: through their Python equivalents.
+  if (py::hasattr(value, "tolist") && py::hasattr(value, "dtype"))
+    return to_json_value(value.attr("tolist")(), where, path);
+  throw InputError("python.json", SourceLocation{where, 0, 0, path},
+                   "expected a JSON value (dict, list, str, number, bool or "
+                   "None), found " +
+                       type_name(value));
+}
+
+py::object from_json_value(const nlohmann::json& j) {
+  using Type = nlohmann::json::value_t;
+  switch (j.type()) {
+    case Type::boolean:
+      return py::bool_(j.get<bool>());
+    case Type::number_integer:
+      return py::int_(j.get<long long>());
+    case Type::number_unsigned:
+      return py::int_(j.get<unsigned long long>());
+    case Type::number_float:
+      return py::float_(j.get<double>());
+    case Type::string:
+      return py::str(j.get_ref<const std::string&>());
+    case Type::array: {
+      py::list out;
+      for (const auto& item : j) out.append(from_json_value(item));
+      return std::move(out);
+    }
+    case Type::object: {
+      py::dict out;
+      for (const auto& [key, item] : j.items())
+        out[py::str(key)] = from_json_value(item);
+      return std::move(out);
+    }
+    default:
+      return py::none();
+  }
+}
+
+bool is_path(py::handle value) {
+  if (py::isinstance<py::str>(value)) return true;
+  static const py::handle path_like =
+      py::object(py::module_::import("os").attr("PathLike")).release();
+  return py::isinstance(value, path_like);
+}
+
+std::string path_text(py::handle value) {
+  py::object path = py::module_::import("os").attr("fspath")(value);
+  if (!py::isinstance<py::str>(path))
+    throw InputError("python.argument", SourceLocation{},
+                     "expected a file name as str, found bytes");
+  return path.cast<std::string>();
+}
+
+void bad_argument(const std::string& name, const std::string& message) {
+  throw InputError("python.argument",
+                   SourceLocation{"<" + name + ">", 0, 0, {}}, message);
+}
+
+double non_negative(py::handle value, const std::string& name) {
+  if (!py::isinstance<py::float_>(value) && !py::isinstance<py::int_>(value) &&
+      !(py::hasattr(value, "dtype") && py::hasattr(value, "__float__")))
+    bad_argument(name, "expected a number >= 0, found " + type_name(value));
+  const double x = value.cast<double>();
+  if (!(x >= 0) || !std::isfinite(x))
+    bad_argument(
+        name, "expected a number >= 0, found " + std::string(py::str(value)));
+  return x;
+}
+
+Eigen::MatrixXd stocks_argument(const Scenario& sc, py::handle value,
+                                const Plan* plan, bool validate) {
+  const std::string where = "<stocks>";
+  const int H = sc.num_resources(), Q = sc.env.num_states();
+  if (py::isinstance<py::str>(value)) {
+    const std::string s = value.cast<std::string>();
+    if (s == "truth") return sc.truth;
+    if (s == "zero") return Eigen::MatrixXd::Zero(H, Q);
+    if (s == "plan") {
+      if (!plan)
+        throw InputError("stocks.type", SourceLocation{where, 0, 0, {}},
+                         "\"plan\" (the stocks a plan declares) needs a plan");
+      return declared_stocks(sc, *plan);
+    }
+  }
+  if (is_path(value)) return load_stocks(sc, path_text(value));
+  if (py::isinstance<py::dict>(value))
+    return stocks_from_json(sc, to_json_value(value, where), where);
+  const std::string expected =
+      "expected \"truth\", \"zero\"" + std::string(plan ? ", \"plan\"" : "") +
+      ", a stocks file, a dict {resource: {state: amount}} or an array of "
+      "shape (resources, states) = (" +
+      std::to_string(H) + ", " + std::to_string(Q) + ")";
+  const auto array = as_array(value);
+  if (!array)
+    throw InputError("stocks.type", SourceLocation{where, 0, 0, {}},
+                     expected + ", found " + type_name(value));
+  const py::array_t<double>& a = *array;
+  if (a.ndim() != 2 || a.shape(0) != H || a.shape(1) != Q)
+    throw InputError("stocks.shape", SourceLocation{where, 0, 0, {}},
+                     expected + ", found an array of shape " + shape_text(a));
+  Eigen::MatrixXd m(H, Q);
+  auto view = a.unchecked<2>();
+  for (int h = 0; h < H; ++h)
+    for (int q = 0; q < Q; ++q) m(h, q) = view(h, q);
+  if (validate) return stocks_from_json(sc, stocks_to_json(sc, m), where);
+  if (!m.allFinite())
+    throw InputError("stocks.type", SourceLocation{where, 0, 0, {}},
+                     "expected finite amounts, found NaN or infinity");
+  return m;
+}
+
+Eigen::VectorXd omega_argument(const Scenario& sc, py::handle value) {
+  const std::string where = "<omega>";
+  const int Q = sc.env.num_states();
+  if (py::isinstance<py::str>(value) && value.cast<std::string>() == "uniform")
+    return uniform_omega(sc);
+  if (is_path(value)) return load_omega(sc, path_text(value));
+  if (py::isinstance<py::dict>(value))
+    return omega_from_json(sc, to_json_value(value, where), where);
+  const std::string expected =
+      "expected \"uniform\", an uncertainty-map file, a dict {state: "
+      "weight} or an array of shape (states,) = (" +
+      std::to_string(Q) + ",)";
+  const auto array = as_array(value);
+  if (!array)
+    throw InputError("omega.type", SourceLocation{where, 0, 0, {}},
+                     expected + ", found " + type_name(value));
+  const py::array_t<double>& a = *array;
+  if (a.ndim() != 1 || a.shape(0) != Q)
+    throw InputError("omega.shape", SourceLocation{where, 0, 0, {}},
+                     expected + ", found an array of shape " + shape_text(a));
+  Eigen::VectorXd omega(Q);
+  auto view = a.unchecked<1>();
+  for (int q = 0; q < Q; ++q) omega(q) = view(q);
+  return omega_from_json(sc, omega_to_json(sc, omega), where);
+}
+
+Plan plan_argument(py::handle value, std::string* file) {
+  if (py::isinstance<Plan>(value)) return value.cast<Plan>();
+  if (is_path(value)) {
+    const std::string path = path_text(value);
+    if (file) *file = path;
+    return load_plan(path);
+  }
+  bad_argument("plan", "expected a catlas.Plan or a plan file name, found " +
+                           type_name(value));
+}
+
+BeliefView belief_view(const Scenario& sc, const Belief& belief) {
+  return BeliefView{belief, uncertainty_map(sc, belief)};
+}
+
+void public_module(py::handle cls) { cls.attr("__module__") = "catlas"; }
+
+}  // namespace catlas::python

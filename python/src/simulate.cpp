@@ -1,0 +1,259 @@
+// catlas.simulate, catlas.Random, and what executors return.
+#include "simulate.hpp"
+
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "catlas/execution.hpp"
+#include "catlas/io.hpp"
+#include "catlas/monitor.hpp"
+
+namespace catlas::python {
+
+namespace {
+
+const char* kWhere = "<executor>";
+
+[[noreturn]] void executor_error(const std::string& id, const std::string& path,
+                                 const std::string& message) {
+  throw InputError(id, SourceLocation{kWhere, 0, 0, path}, message);
+}
+
+std::string type_name(py::handle value) {
+  return py::str(py::type::handle_of(value).attr("__name__"));
+}
+
+// Violations that depend only on the stocks: a plan executed against other
+// stocks than it declares may have them.
+bool stock_dependent(const Violation& v) {
+  return v.id == "monitor.overdraw" || v.id == "monitor.claim";
+}
+
+// InputError listing the violations that make `plan` impossible to execute
+// (bad trajectories, carries, claims, names); `where` names the plan.
+void require_executable(const MonitorReport& report, const std::string& where,
+                        const std::string& path) {
+  std::vector<Diagnostic> problems;
+  for (const Violation& v : report.violations)
+    if (!stock_dependent(v))
+      problems.push_back(
+          Diagnostic{v.id,
+                     SourceLocation{where, 0, 0, path},
+                     "the plan cannot be executed: " + v.to_string(),
+                     {}});
+  if (!problems.empty()) throw InputError(std::move(problems));
+}
+
+double number(py::handle value, const std::string& path, double lo, double hi,
+              const std::string& expected) {
+  if (py::isinstance<py::bool_>(value) ||
+      !(py::isinstance<py::float_>(value) || py::isinstance<py::int_>(value) ||
+        (py::hasattr(value, "dtype") && py::hasattr(value, "__float__"))))
+    executor_error("executor.type", path,
+                   "expected " + expected + ", found " + type_name(value));
+  const double x = value.cast<double>();
+  if (!std::isfinite(x) || x < lo || x > hi)
+    executor_error(
+        "executor.value", path,
+        "expected " + expected + ", found " + std::string(py::str(value)));
+  return x;
+}
+
+std::string name(py::handle value, const std::string& path) {
+  if (!py::isinstance<py::str>(value))
+    executor_error("executor.type", path,
+                   "expected a name (str), found " + type_name(value));
+  return value.cast<std::string>();
+}
+
+Observation observation(const Scenario& sc, py::handle value,
+                        const std::string& path) {
+  if (!py::isinstance<py::dict>(value))
+    executor_error("executor.type", path,
+                   "expected an observation {\"class\", \"state\", "
+                   "\"resource\", \"value\", \"sigma\" (optional)}, found " +
+                       type_name(value));
+  py::dict d = value.cast<py::dict>();
+  for (auto item : d) {
+    const std::string key = py::str(item.first);
+    if (key != "class" && key != "state" && key != "resource" &&
+        key != "value" && key != "sigma")
+      executor_error("executor.unknown_key", path + json_pointer_key(key),
+                     "unknown key \"" + key +
+                         "\" (expected class, state, resource, value, sigma)");
+  }
+  for (const char* key : {"class", "state", "resource", "value"})
+    if (!d.contains(key))
+      executor_error("executor.missing_key", path,
+                     std::string("the observation has no \"") + key + "\"");
+  Observation o;
+  const std::string cls = name(d["class"], path + "/class");
+  o.cls = sc.find_class(cls);
+  if (o.cls < 0)
+    executor_error("executor.unknown_class", path + "/class",
+                   "unknown robot class \"" + cls + "\"");
+  const std::string state = name(d["state"], path + "/state");
+  o.state = sc.env.find_state(state);
+  if (o.state < 0)
+    executor_error("executor.unknown_state", path + "/state",
+                   "unknown state \"" + state + "\"");
+  const std::string resource = name(d["resource"], path + "/resource");
+  o.resource = sc.find_resource(resource);
+  if (o.resource < 0)
+    executor_error("executor.unknown_resource", path + "/resource",
+                   "unknown resource \"" + resource + "\"");
+  o.value = number(d["value"], path + "/value", -INFINITY, INFINITY,
+                   "a finite number");
+  const std::vector<double>& sigma = sc.classes[o.cls].sensor.sigma;
+  o.sigma = d.contains("sigma") ? number(d["sigma"], path + "/sigma", 0,
+                                         INFINITY, "a noise sigma >= 0")
+            : o.resource < static_cast<int>(sigma.size()) ? sigma[o.resource]
+                                                          : 0.0;
+  return o;
+}
+
+}  // namespace
+
+py::dict outcome_dict(const Scenario& sc, const ExecutionOutcome& outcome) {
+  py::list observations;
+  for (const Observation& o : outcome.observations) {
+    py::dict d;
+    d["class"] = sc.classes[o.cls].name;
+    d["state"] = sc.env.state(o.state).id;
+    d["resource"] = sc.resources[o.resource].name;
+    d["value"] = o.value;
+    d["sigma"] = o.sigma;
+    observations.append(d);
+  }
+  py::dict out;
+  out["executed"] = py::cast(outcome.executed);
+  out["satisfaction"] = outcome.satisfaction;
+  out["observations"] = observations;
+  out["states_observed"] = outcome.states_observed;
+  return out;
+}
+
+ExecutionOutcome outcome_from_python(const Scenario& sc, py::handle value,
+                                     const Plan& plan) {
+  if (!py::isinstance<py::dict>(value))
+    executor_error("executor.type", "",
+                   "expected the executor to return a dict {\"executed\": "
+                   "Plan, \"observations\": [...]}, found " +
+                       type_name(value));
+  py::dict d = value.cast<py::dict>();
+  for (auto item : d) {
+    const std::string key = py::str(item.first);
+    if (key != "executed" && key != "observations" && key != "satisfaction" &&
+        key != "states_observed")
+      executor_error("executor.unknown_key", json_pointer_key(key),
+                     "unknown key \"" + key +
+                         "\" (expected executed, observations, satisfaction, "
+                         "states_observed)");
+  }
+  ExecutionOutcome out;
+  if (d.contains("executed") && !d["executed"].is_none()) {
+    py::object executed = d["executed"];
+    if (py::isinstance<Plan>(executed))
+      out.executed = executed.cast<Plan>();
+    else if (py::isinstance<py::dict>(executed))
+      out.executed = plan_from_json(
+          to_json_value(executed, kWhere, "/executed"), "<executor>/executed");
+    else
+      executor_error("executor.type", "/executed",
+                     "expected a catlas.Plan or a plan dict, found " +
+                         type_name(executed));
+  } else {
+    out.executed = plan;
+  }
+  if (!d.contains("observations"))
+    executor_error("executor.missing_key", "",
+                   "the executor's result has no \"observations\" (a list, "
+                   "maybe empty)");
+  py::object observations = d["observations"];
+  if (!py::isinstance<py::list>(observations) &&
+      !py::isinstance<py::tuple>(observations))
+    executor_error(
+        "executor.type", "/observations",
+        "expected a list of observations, found " + type_name(observations));
+  size_t i = 0;
+  std::set<int> states;
+  for (auto item : observations) {
+    out.observations.push_back(
+        observation(sc, item, "/observations/" + std::to_string(i++)));
+    states.insert(out.observations.back().state);
+  }
+  const MonitorReport report =
+      monitor_plan(sc, out.executed, declared_stocks(sc, out.executed));
+  require_executable(report, kWhere, "/executed");
+  if (d.contains("satisfaction") && !d["satisfaction"].is_none()) {
+    out.satisfaction = number(d["satisfaction"], "/satisfaction", 0, 1,
+                              "a satisfaction in [0, 1]");
+  } else if (!report.feasible) {
+    executor_error("executor.satisfaction", "/executed",
+                   "the executed plan is infeasible on the stocks it declares "
+                   "(" +
+                       report.violations.front().to_string() +
+                       "): give \"satisfaction\" or declare the stocks "
+                       "really found");
+  } else {
+    out.satisfaction = report.satisfaction;
+  }
+  if (d.contains("states_observed") && !d["states_observed"].is_none()) {
+    out.states_observed =
+        static_cast<int>(number(d["states_observed"], "/states_observed", 0,
+                                sc.env.num_states(), "a number of states"));
+  } else {
+    out.states_observed = static_cast<int>(states.size());
+  }
+  return out;
+}
+
+void bind_simulate(py::module_& m) {
+  py::class_<Random> random(
+      m, "Random",
+      "The seeded generator (std::mt19937_64) the simulator draws its "
+      "measurement noise from; the same seed gives the same noise.");
+  public_module(random);
+  random
+      .def(py::init([](long long seed) {
+             if (seed < 0) bad_argument("seed", "expected a seed >= 0");
+             return Random{
+                 std::mt19937_64(static_cast<unsigned long long>(seed))};
+           }),
+           py::arg("seed"))
+      .def("__repr__", [](const Random&) { return "<catlas.Random>"; });
+
+  m.def(
+      "simulate",
+      [](const Scenario& sc, py::handle plan_arg, py::handle rng) {
+        const Plan plan = plan_argument(plan_arg);
+        std::mt19937_64 local;
+        std::mt19937_64* engine = &local;
+        if (py::isinstance<Random>(rng)) {
+          engine = &rng.cast<Random&>().engine;
+        } else if (py::isinstance<py::int_>(rng) &&
+                   !py::isinstance<py::bool_>(rng) &&
+                   rng.cast<long long>() >= 0) {
+          local.seed(rng.cast<unsigned long long>());
+        } else {
+          bad_argument("rng", "expected a catlas.Random or a seed >= 0");
+        }
+        require_executable(monitor_plan(sc, plan, declared_stocks(sc, plan)),
+                           "<plan>", "");
+        const Executor simulator = simulator_executor(sc, *engine);
+        return outcome_dict(sc, simulator(plan, 0));
+      },
+      py::arg("scenario"), py::arg("plan"), py::arg("rng"),
+      "The built-in simulator (what catlas.run uses by default): executes "
+      "the plan against scenario.truth and lets the robots' sensors observe "
+      "what they pass, with noise from rng (a catlas.Random, or a seed for a "
+      "fresh one). Returns what an executor returns: {'executed': Plan, "
+      "'satisfaction': float, 'observations': [{'class', 'state', "
+      "'resource', 'value', 'sigma'}], 'states_observed': int}.");
+}
+
+}  // namespace catlas::python
