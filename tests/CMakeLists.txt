@@ -63,6 +63,13 @@ set_tests_properties(format PROPERTIES LABELS format SKIP_RETURN_CODE 77)
 # Install the build into a temporary prefix and build tests/install/ against
 # it. Not in a sanitizer build: the consumer would need the sanitizer flags.
 if(NOT CATLAS_SANITIZE)
+  set(install_python_args "")
+  if(TARGET catlas_python)
+    set(install_python_args
+      -DPYTHON=${Python3_EXECUTABLE}
+      -DPYTHON_SITE_DIR=${CATLAS_PYTHON_INSTALL_DIR}
+      -DEXAMPLE=${PROJECT_SOURCE_DIR}/examples/tiny-line.json)
+  endif()
   add_test(NAME install
     COMMAND ${CMAKE_COMMAND}
       -DBUILD_DIR=${PROJECT_BINARY_DIR}
@@ -70,6 +77,7 @@ if(NOT CATLAS_SANITIZE)
       -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install-test
       -DGENERATOR=${CMAKE_GENERATOR}
       -DCXX=${CMAKE_CXX_COMPILER}
+      ${install_python_args}
       -P ${CMAKE_CURRENT_SOURCE_DIR}/install/run_install_test.cmake)
   set_tests_properties(install PROPERTIES LABELS install)
 endif()
@@ -91,6 +99,34 @@ if(TARGET catlas_python)
     "MPLBACKEND=Agg"
     "CATLAS_CLI=$<TARGET_FILE:catlas_cli>"
     "CATLAS_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  if(CATLAS_SANITIZE)
+    # The interpreter is not instrumented: the sanitizer runtime must come
+    # first (LD_PRELOAD), and libstdc++ with it, or ASan cannot intercept
+    # C++ exceptions thrown in the module. PYTHONMALLOC=malloc lets LSan see
+    # (and scan) every Python object; Python's own blocks that are
+    # unreachable at exit are no leak of catlas: conftest.py runs the leak
+    # check at the end of each file and fails on leaks allocated through
+    # the module (leak_check_at_exit=0 skips the check at exit).
+    foreach(runtime libasan.so libstdc++.so)
+      execute_process(
+        COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=${runtime}
+        OUTPUT_VARIABLE path OUTPUT_STRIP_TRAILING_WHITESPACE)
+      get_filename_component(path "${path}" REALPATH)
+      if(NOT EXISTS "${path}")
+        message(FATAL_ERROR "catlas: cannot find ${runtime} for the Python "
+                            "tests of the sanitizer build")
+      endif()
+      list(APPEND python_preload "${path}")
+    endforeach()
+    list(JOIN python_preload " " python_preload)
+    list(APPEND python_test_env
+      "LD_PRELOAD=${python_preload}"
+      "PYTHONMALLOC=malloc"
+      "CATLAS_LEAK_CHECK=1"
+      "ASAN_OPTIONS=detect_leaks=1:leak_check_at_exit=0"
+      "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp"
+      "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
+  endif()
   file(GLOB catlas_python_tests CONFIGURE_DEPENDS
     ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
   foreach(test_file ${catlas_python_tests})

@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 #include "catlas/belief.hpp"
@@ -34,6 +35,9 @@ std::string path_text(py::handle value);
 // InputError "python.argument" for argument `name`: "<name>: message".
 [[noreturn]] void bad_argument(const std::string& name,
                                const std::string& message);
+// The value of a real number (int, float, numpy scalar; not bool), or
+// nullopt for anything else.
+std::optional<double> real_number(py::handle value);
 // The value of a float argument that must be finite and >= 0.
 double non_negative(py::handle value, const std::string& name);
 
@@ -58,6 +62,9 @@ struct BeliefView {
   Eigen::VectorXd omega;
 };
 BeliefView belief_view(const Scenario& sc, const Belief& belief);
+
+// The name of value's type ("int", "numpy.ndarray"), for messages.
+std::string type_name(py::handle value);
 
 // Sets __module__ of a bound class to "catlas" (its public home).
 void public_module(py::handle cls);

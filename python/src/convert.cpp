@@ -14,10 +14,6 @@ namespace catlas::python {
 
 namespace {
 
-std::string type_name(py::handle value) {
-  return py::str(py::type::handle_of(value).attr("__name__"));
-}
-
 std::string shape_text(const py::array& a) {
   std::string out = "(";
   for (py::ssize_t i = 0; i < a.ndim(); ++i) {
@@ -136,15 +132,26 @@ void bad_argument(const std::string& name, const std::string& message) {
                    SourceLocation{"<" + name + ">", 0, 0, {}}, message);
 }
 
+std::optional<double> real_number(py::handle value) {
+  PyObject* o = value.ptr();
+  if (PyBool_Check(o) || PyComplex_Check(o) || !PyNumber_Check(o))
+    return std::nullopt;
+  const double x = PyFloat_AsDouble(o);  // int, float, numpy scalars
+  if (x == -1.0 && PyErr_Occurred()) {
+    PyErr_Clear();  // e.g. an array of several numbers
+    return std::nullopt;
+  }
+  return x;
+}
+
 double non_negative(py::handle value, const std::string& name) {
-  if (!py::isinstance<py::float_>(value) && !py::isinstance<py::int_>(value) &&
-      !(py::hasattr(value, "dtype") && py::hasattr(value, "__float__")))
+  const std::optional<double> x = real_number(value);
+  if (!x)
     bad_argument(name, "expected a number >= 0, found " + type_name(value));
-  const double x = value.cast<double>();
-  if (!(x >= 0) || !std::isfinite(x))
+  if (!(*x >= 0) || !std::isfinite(*x))
     bad_argument(
         name, "expected a number >= 0, found " + std::string(py::str(value)));
-  return x;
+  return *x;
 }
 
 Eigen::MatrixXd stocks_argument(const Scenario& sc, py::handle value,
@@ -228,6 +235,12 @@ Plan plan_argument(py::handle value, std::string* file) {
 
 BeliefView belief_view(const Scenario& sc, const Belief& belief) {
   return BeliefView{belief, uncertainty_map(sc, belief)};
+}
+
+std::string type_name(py::handle value) {
+  // tp_name, not type.__name__: looking an attribute up by a C string
+  // leaves the key in CPython's type cache (noise for leak tests).
+  return Py_TYPE(value.ptr())->tp_name;
 }
 
 void public_module(py::handle cls) { cls.attr("__module__") = "catlas"; }

@@ -23,10 +23,6 @@ const char* kWhere = "<executor>";
   throw InputError(id, SourceLocation{kWhere, 0, 0, path}, message);
 }
 
-std::string type_name(py::handle value) {
-  return py::str(py::type::handle_of(value).attr("__name__"));
-}
-
 // Violations that depend only on the stocks: a plan executed against other
 // stocks than it declares may have them.
 bool stock_dependent(const Violation& v) {
@@ -50,17 +46,15 @@ void require_executable(const MonitorReport& report, const std::string& where,
 
 double number(py::handle value, const std::string& path, double lo, double hi,
               const std::string& expected) {
-  if (py::isinstance<py::bool_>(value) ||
-      !(py::isinstance<py::float_>(value) || py::isinstance<py::int_>(value) ||
-        (py::hasattr(value, "dtype") && py::hasattr(value, "__float__"))))
+  const std::optional<double> x = real_number(value);
+  if (!x)
     executor_error("executor.type", path,
                    "expected " + expected + ", found " + type_name(value));
-  const double x = value.cast<double>();
-  if (!std::isfinite(x) || x < lo || x > hi)
+  if (!std::isfinite(*x) || *x < lo || *x > hi)
     executor_error(
         "executor.value", path,
         "expected " + expected + ", found " + std::string(py::str(value)));
-  return x;
+  return *x;
 }
 
 std::string name(py::handle value, const std::string& path) {

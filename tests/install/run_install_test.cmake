@@ -4,6 +4,9 @@
 #
 # Inputs (-D): BUILD_DIR (the catlas build), CONSUMER_DIR (tests/install),
 # WORK_DIR (scratch, wiped), GENERATOR, CXX (the compiler of the build).
+# With the Python module built, also PYTHON (its interpreter), PYTHON_SITE_DIR
+# (where it is installed, relative to the prefix) and EXAMPLE (a scenario
+# file): the installed module must import from there and plan.
 
 foreach(var BUILD_DIR CONSUMER_DIR WORK_DIR GENERATOR CXX)
   if(NOT DEFINED ${var})
@@ -49,3 +52,15 @@ if(NOT at GREATER -1)
 endif()
 run("build consumer" "${CMAKE_COMMAND}" --build "${consumer_build}")
 run("run consumer" "${consumer_build}/consumer")
+
+if(DEFINED PYTHON)
+  set(site "${prefix}/${PYTHON_SITE_DIR}")
+  if(NOT EXISTS "${site}/catlas/__init__.py")
+    message(FATAL_ERROR "install test: the Python package was not installed "
+                        "into ${site}/catlas")
+  endif()
+  run("import the installed Python module" "${CMAKE_COMMAND}" -E env
+      "PYTHONPATH=${site}" "${PYTHON}" -c
+      "import catlas, sys; assert catlas.__file__.startswith(sys.argv[1]), catlas.__file__; r = catlas.plan(catlas.Scenario.load(sys.argv[2])); assert r.satisfaction == 1, r"
+      "${site}/" "${EXAMPLE}")
+endif()

@@ -4,15 +4,15 @@ CATLAS_SOURCE_DIR=<the source tree>; docs/python.md)."""
 import json
 import os
 import pathlib
+import re
 import subprocess
 
 import pytest
 
 import catlas
 
-SOURCE_DIR = pathlib.Path(
-    os.environ.get("CATLAS_SOURCE_DIR",
-                   pathlib.Path(__file__).resolve().parents[2]))
+SOURCE_DIR = pathlib.Path(os.environ["CATLAS_SOURCE_DIR"]) if os.environ.get(
+    "CATLAS_SOURCE_DIR") else pathlib.Path(__file__).resolve().parents[2]
 
 
 def source(relative):
@@ -52,3 +52,49 @@ def tiny_line():
 def read_json(path):
     with open(path, encoding="utf-8") as f:
         return json.load(f)
+
+
+# The sanitizer build (CATLAS_LEAK_CHECK=1, see tests/CMakeLists.txt): after
+# the tests of a file, LeakSanitizer looks for unreachable blocks; those
+# allocated through the catlas module (a frame in _catlas*.so, which holds
+# the library too) fail the run. The interpreter's own unreachable blocks
+# (code objects and the like, there with or without catlas) are not ours.
+def lsan_report():
+    """Runs LeakSanitizer now; its report (stderr) as text."""
+    import ctypes
+    import gc
+    import sys
+    import tempfile
+    check = ctypes.CDLL(None).__lsan_do_recoverable_leak_check
+    check.restype = ctypes.c_int
+    gc.collect()
+    sys.stderr.flush()
+    saved = os.dup(2)
+    with tempfile.TemporaryFile(mode="w+") as report:
+        os.dup2(report.fileno(), 2)
+        try:
+            check()
+        finally:
+            os.dup2(saved, 2)
+            os.close(saved)
+        report.seek(0)
+        return report.read()
+
+
+def catlas_leaks(report):
+    """The leak records of a LeakSanitizer report with a frame in the
+    catlas module."""
+    records = re.split(r"\n(?=(?:Direct|Indirect) leak of )", report)
+    return [r.strip() for r in records
+            if r.lstrip().startswith(("Direct leak", "Indirect leak"))
+            and "_catlas" in r]
+
+
+def pytest_sessionfinish(session, exitstatus):
+    if os.environ.get("CATLAS_LEAK_CHECK") != "1":
+        return
+    leaks = catlas_leaks(lsan_report())
+    if leaks:
+        print("\nLeakSanitizer: memory leaked through the catlas module:\n\n"
+              + "\n\n".join(leaks), file=__import__("sys").stderr)
+        session.exitstatus = pytest.ExitCode.TESTS_FAILED
