@@ -38,6 +38,10 @@ std::string path_text(py::handle value);
 // The value of a real number (int, float, numpy scalar; not bool), or
 // nullopt for anything else.
 std::optional<double> real_number(py::handle value);
+// The value of an integer argument (int, numpy integer; not bool) in
+// [lo, hi].
+long long integer_argument(py::handle value, const std::string& name,
+                           long long lo, long long hi);
 // The value of a float argument that must be finite and >= 0.
 double non_negative(py::handle value, const std::string& name);
 

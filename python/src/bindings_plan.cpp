@@ -118,7 +118,8 @@ nlohmann::json result_json(py::handle result, std::string& file) {
 
 std::string render_call(const Scenario& sc, py::handle plan_arg,
                         py::handle stocks_arg, py::handle omega_arg,
-                        py::handle title, py::handle result) {
+                        const std::optional<std::string>& title,
+                        py::handle result) {
   if (!result.is_none()) {
     if (!plan_arg.is_none() || !omega_arg.is_none() ||
         !(py::isinstance<py::str>(stocks_arg) &&
@@ -131,7 +132,7 @@ std::string render_call(const Scenario& sc, py::handle plan_arg,
     return render_run_svg(j, file);
   }
   MapLayers layers;
-  if (!title.is_none()) layers.title = title.cast<std::string>();
+  if (title) layers.title = *title;
   if (!plan_arg.is_none())
     layers.plan = plan_argument(plan_arg, &layers.plan_file);
   if (stocks_arg.is_none() || (py::isinstance<py::str>(stocks_arg) &&

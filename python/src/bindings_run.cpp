@@ -4,6 +4,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
+#include <limits>
 #include <memory>
 #include <optional>
 #include <random>
@@ -73,28 +74,22 @@ RunOutcome run_call(const Scenario& sc, py::handle seed_arg,
   if (!on_iteration.is_none() && !PyCallable_Check(on_iteration.ptr()))
     bad_argument("on_iteration", "expected a callable on_iteration(record)");
   LoopOptions lo = loop_options(sc);
-  if (!max_iterations.is_none()) {
-    const long long n = max_iterations.cast<long long>();
-    if (n < 0) bad_argument("max_iterations", "expected a number >= 0");
-    lo.max_iterations = static_cast<int>(n);
-  }
+  if (!max_iterations.is_none())
+    lo.max_iterations = static_cast<int>(
+        integer_argument(max_iterations, "max_iterations", 0, 1000000));
   if (!time_limit.is_none())
     lo.planner.solver.time_limit_s = non_negative(time_limit, "time_limit");
-  if (!threads.is_none()) {
-    const long long n = threads.cast<long long>();
-    if (n < 1) bad_argument("threads", "expected a number >= 1");
-    lo.planner.solver.threads = static_cast<int>(n);
-  }
+  if (!threads.is_none())
+    lo.planner.solver.threads =
+        static_cast<int>(integer_argument(threads, "threads", 1, 1024));
   if (!exploration_weight.is_none())
     lo.planner.encoder.exploration_weight =
         non_negative(exploration_weight, "exploration_weight");
   lo.oracle = oracle;
   unsigned long long seed = sc.loop.seed;
-  if (!seed_arg.is_none()) {
-    const long long s = seed_arg.cast<long long>();
-    if (s < 0) bad_argument("seed", "expected a seed >= 0");
-    seed = static_cast<unsigned long long>(s);
-  }
+  if (!seed_arg.is_none())
+    seed = static_cast<unsigned long long>(integer_argument(
+        seed_arg, "seed", 0, std::numeric_limits<long long>::max()));
 
   RunHooks hooks{executor, on_iteration};
   lo.stop_requested = [&hooks] {

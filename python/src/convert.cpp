@@ -144,6 +144,22 @@ std::optional<double> real_number(py::handle value) {
   return x;
 }
 
+long long integer_argument(py::handle value, const std::string& name,
+                           long long lo, long long hi) {
+  const std::string expected = "expected an integer in [" + std::to_string(lo) +
+                               ", " + std::to_string(hi) + "], found ";
+  if (PyBool_Check(value.ptr()) || !PyIndex_Check(value.ptr()))
+    bad_argument(name, expected + type_name(value));
+  int overflow = 0;
+  py::object index =
+      py::reinterpret_steal<py::object>(PyNumber_Index(value.ptr()));
+  if (!index) throw py::error_already_set();
+  const long long x = PyLong_AsLongLongAndOverflow(index.ptr(), &overflow);
+  if (overflow != 0 || x < lo || x > hi)
+    bad_argument(name, expected + std::string(py::str(value)));
+  return x;
+}
+
 double non_negative(py::handle value, const std::string& name) {
   const std::optional<double> x = real_number(value);
   if (!x)

@@ -4,6 +4,7 @@
 #include <pybind11/stl.h>
 
 #include <cmath>
+#include <limits>
 #include <set>
 #include <string>
 #include <vector>
@@ -227,15 +228,11 @@ void bind_simulate(py::module_& m) {
         const Plan plan = plan_argument(plan_arg);
         std::mt19937_64 local;
         std::mt19937_64* engine = &local;
-        if (py::isinstance<Random>(rng)) {
+        if (py::isinstance<Random>(rng))
           engine = &rng.cast<Random&>().engine;
-        } else if (py::isinstance<py::int_>(rng) &&
-                   !py::isinstance<py::bool_>(rng) &&
-                   rng.cast<long long>() >= 0) {
-          local.seed(rng.cast<unsigned long long>());
-        } else {
-          bad_argument("rng", "expected a catlas.Random or a seed >= 0");
-        }
+        else
+          local.seed(static_cast<unsigned long long>(integer_argument(
+              rng, "rng", 0, std::numeric_limits<long long>::max())));
         require_executable(monitor_plan(sc, plan, declared_stocks(sc, plan)),
                            "<plan>", "");
         const Executor simulator = simulator_executor(sc, *engine);

@@ -81,20 +81,23 @@ def lsan_report():
         return report.read()
 
 
-def catlas_leaks(report):
-    """The leak records of a LeakSanitizer report with a frame in the
-    catlas module."""
+def leak_records(report):
+    """The leak records ("Direct leak of ...", "Indirect leak of ...", each
+    with its stack) of a LeakSanitizer report."""
     records = re.split(r"\n(?=(?:Direct|Indirect) leak of )", report)
     return [r.strip() for r in records
-            if r.lstrip().startswith(("Direct leak", "Indirect leak"))
-            and "_catlas" in r]
+            if r.lstrip().startswith(("Direct leak", "Indirect leak"))]
 
 
 def pytest_sessionfinish(session, exitstatus):
     if os.environ.get("CATLAS_LEAK_CHECK") != "1":
         return
-    leaks = catlas_leaks(lsan_report())
-    if leaks:
-        print("\nLeakSanitizer: memory leaked through the catlas module:\n\n"
-              + "\n\n".join(leaks), file=__import__("sys").stderr)
+    import sys
+    records = leak_records(lsan_report())
+    ours = [r for r in records if "_catlas" in r]
+    print(f"\nleak check: {len(records)} unreachable allocation sites, "
+          f"{len(ours)} through the catlas module", file=sys.stderr)
+    if ours:
+        print("LeakSanitizer: memory leaked through the catlas module:\n\n"
+              + "\n\n".join(ours), file=sys.stderr)
         session.exitstatus = pytest.ExitCode.TESTS_FAILED

@@ -253,3 +253,32 @@ def test_render_layers(planetary, oracle):
     with pytest.raises(catlas.InputError) as e:
         catlas.render(planetary, plan=oracle.plan, result={"iterations": []})
     assert e.value.id == "python.argument"
+
+
+def test_the_gil_is_released_while_planning(planetary):
+    """Another Python thread runs while catlas plans: with the GIL held it
+    could not count during the call. (A long switch interval: the counter
+    does not get the GIL between reading `before` and the call.)"""
+    import sys
+    import threading
+    count = [0]
+    stop = threading.Event()
+
+    def counter():
+        while not stop.is_set():
+            count[0] += 1
+    interval = sys.getswitchinterval()
+    sys.setswitchinterval(0.05)
+    thread = threading.Thread(target=counter)
+    thread.start()
+    try:
+        before = count[0]
+        r = catlas.plan(planetary, stocks="zero", alpha=1,
+                        exploration_weight=1, time_limit=10)
+        during = count[0] - before
+    finally:
+        stop.set()
+        thread.join()
+        sys.setswitchinterval(interval)
+    assert r.plan is not None
+    assert during > 1000, during

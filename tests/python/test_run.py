@@ -325,3 +325,26 @@ def test_result_files_and_pictures(case_study_run, planetary, cli, tmp_path,
     names = sorted(p.name for p in (tmp_path / "report").iterdir())
     assert "index.html" in names and "run.svg" in names
     assert "map-belief.svg" in names and "plan-3.svg" in names
+
+
+def test_integer_and_number_arguments(tiny_carry):
+    # numpy integers and floats are numbers; bools, strings and floats
+    # where an integer is expected are not.
+    res = catlas.run(tiny_carry, seed=np.int64(2), max_iterations=np.int32(1),
+                     time_limit=np.float32(5), threads=1)
+    assert res.seed == 2 and len(res) == 1
+    for kwargs, name in [(dict(seed=True), "<seed>"),
+                         (dict(seed="1"), "<seed>"),
+                         (dict(max_iterations=1.5), "<max_iterations>"),
+                         (dict(threads=0), "<threads>"),
+                         (dict(seed=2**70), "<seed>"),
+                         (dict(exploration_weight="w"),
+                          "<exploration_weight>")]:
+        with pytest.raises(catlas.InputError) as e:
+            catlas.run(tiny_carry, **kwargs)
+        assert e.value.id == "python.argument" and e.value.file == name
+    with pytest.raises(catlas.InputError) as e:
+        catlas.simulate(tiny_carry, catlas.plan(tiny_carry).plan, "seed")
+    assert e.value.file == "<rng>"
+    with pytest.raises(TypeError):
+        catlas.render(tiny_carry, title=3)
