@@ -32,6 +32,7 @@ err.set(xlabel="iteration", ylabel="estimation error")
 sat.legend()
 err.legend()
 fig.tight_layout()
+pathlib.Path(out).parent.mkdir(parents=True, exist_ok=True)
 fig.savefig(out, dpi=100)
 print(res.stop_reason, "after", len(res), "iterations; oracle",
       res.oracle_satisfaction, "; plot:", out)
