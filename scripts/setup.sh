@@ -9,6 +9,8 @@ packages=(
   clang-format time
   # the cluster test (tests/cluster/): a one-node Slurm for scripts/slurm/
   slurmctld slurmd slurm-client munge
+  # The Python module (python/, docs/python.md), its tests and examples.
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
 )
 # `setup.sh --docs` also installs what scripts/render-docs.sh needs to turn
 # the SVG pictures into the PNG files under docs/img (not needed to build,

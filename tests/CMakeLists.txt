@@ -74,6 +74,13 @@ set_tests_properties(architecture PROPERTIES LABELS format)
 # Install the build into a temporary prefix and build tests/install/ against
 # it. Not in a sanitizer build: the consumer would need the sanitizer flags.
 if(NOT CATLAS_SANITIZE)
+  set(install_python_args "")
+  if(TARGET catlas_python)
+    set(install_python_args
+      -DPYTHON=${Python3_EXECUTABLE}
+      -DPYTHON_SITE_DIR=${CATLAS_PYTHON_INSTALL_DIR}
+      -DEXAMPLE=${PROJECT_SOURCE_DIR}/examples/tiny-line.json)
+  endif()
   add_test(NAME install
     COMMAND ${CMAKE_COMMAND}
       -DBUILD_DIR=${PROJECT_BINARY_DIR}
@@ -81,6 +88,7 @@ if(NOT CATLAS_SANITIZE)
       -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install-test
       -DGENERATOR=${CMAKE_GENERATOR}
       -DCXX=${CMAKE_CXX_COMPILER}
+      ${install_python_args}
       -P ${CMAKE_CURRENT_SOURCE_DIR}/install/run_install_test.cmake)
   set_tests_properties(install PROPERTIES LABELS install)
 endif()
@@ -94,4 +102,62 @@ if(NOT CATLAS_SANITIZE)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/run_cluster_test.sh
       $<TARGET_FILE:catlas_cli>)
   set_tests_properties(cluster PROPERTIES LABELS cluster TIMEOUT 600)
+endif()
+
+# The Python module's pytest suite (tests/python/, one ctest entry per file,
+# label python), run by the interpreter the module was built for, with the
+# module from the build tree (PYTHONPATH=<build>/python).
+if(TARGET catlas_python)
+  execute_process(
+    COMMAND ${Python3_EXECUTABLE} -c "import numpy, pytest"
+    RESULT_VARIABLE python_test_modules OUTPUT_QUIET ERROR_QUIET)
+  if(NOT python_test_modules STREQUAL "0")
+    message(FATAL_ERROR "catlas: the Python tests need numpy and pytest for "
+                        "${Python3_EXECUTABLE} (bash scripts/setup.sh)")
+  endif()
+  set(python_test_env
+    "PYTHONPATH=${PROJECT_BINARY_DIR}/python"
+    "PYTHONDONTWRITEBYTECODE=1"
+    "MPLBACKEND=Agg"
+    "CATLAS_CLI=$<TARGET_FILE:catlas_cli>"
+    "CATLAS_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  if(CATLAS_SANITIZE)
+    # The interpreter is not instrumented: the sanitizer runtime must come
+    # first (LD_PRELOAD), and libstdc++ with it, or ASan cannot intercept
+    # C++ exceptions thrown in the module. PYTHONMALLOC=malloc lets LSan see
+    # (and scan) every Python object; Python's own blocks that are
+    # unreachable at exit are no leak of catlas: conftest.py runs the leak
+    # check at the end of each file and fails on leaks allocated through
+    # the module (leak_check_at_exit=0 skips the check at exit).
+    foreach(runtime libasan.so libstdc++.so)
+      execute_process(
+        COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=${runtime}
+        OUTPUT_VARIABLE path OUTPUT_STRIP_TRAILING_WHITESPACE)
+      get_filename_component(path "${path}" REALPATH)
+      if(NOT EXISTS "${path}")
+        message(FATAL_ERROR "catlas: cannot find ${runtime} for the Python "
+                            "tests of the sanitizer build")
+      endif()
+      list(APPEND python_preload "${path}")
+    endforeach()
+    list(JOIN python_preload " " python_preload)
+    list(APPEND python_test_env
+      "LD_PRELOAD=${python_preload}"
+      "PYTHONMALLOC=malloc"
+      "CATLAS_LEAK_CHECK=1"
+      "ASAN_OPTIONS=detect_leaks=1:leak_check_at_exit=0"
+      "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp"
+      "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
+  endif()
+  file(GLOB catlas_python_tests CONFIGURE_DEPENDS
+    ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+  foreach(test_file ${catlas_python_tests})
+    get_filename_component(test_name ${test_file} NAME_WE)
+    add_test(NAME python.${test_name}
+      COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+              ${test_file}
+      WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+    set_tests_properties(python.${test_name} PROPERTIES
+      LABELS python ENVIRONMENT "${python_test_env}")
+  endforeach()
 endif()
