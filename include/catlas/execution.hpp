@@ -47,8 +47,10 @@ struct Execution {
 ///  2. the claims made at k are paid in task-id order (claim order among
 ///     equal ids): an instance of a resource-requesting task counts
 ///     c = min(claim clamped to [0,1], value of its predicates,
-///     min(1, min_{q∈region, h∈rs} rest[h,q]/rs(h))) and consumes c·rs(h)
-///     at every state of its region; a task without resources counts the
+///     min(1, min_{q∈region, h∈rs} rest[h,q]/rs(h))), rounded down to the
+///     largest credit that consumes whole units of every indivisible h
+///     (whole_unit_credit), and consumes c·rs(h) at every state of its
+///     region; a task without resources counts the
 ///     value of its predicates (its executed claim is min(claim, value)); a
 ///     claim repeating an earlier one for the same (task, k) pays nothing
 ///     and is left out of the executed plan, as the monitor counts only the

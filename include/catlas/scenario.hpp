@@ -129,4 +129,14 @@ Scenario make_scenario(std::string name, Environment env,
                        std::vector<Robot> robots, Eigen::MatrixXd truth,
                        const std::string& specification);
 
+/// The rule for claims on indivisible resources (docs/formulation.md section
+/// 4, "Claims"): a claim with credit c consumes c·rs(h) of every requested h
+/// at every state of its region, and for an indivisible h that amount must
+/// be a whole number. Returns the largest credit c' ≤ `credit` (c' ≥ 0) for
+/// which c'·rs(h) is whole, within 1e-9, for every indivisible resource the
+/// task requests; `credit` itself when it requests none. Unknown resource
+/// names are ignored.
+double whole_unit_credit(const Scenario& scenario, const Task& task,
+                         double credit);
+
 }  // namespace catlas

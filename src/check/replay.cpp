@@ -354,7 +354,7 @@ struct Payment {
 
 // Pays one claim from the remaining stock `s`.
 Payment pay_claim(const Scenario& sc, const Claim& claim, const TaskInfo& info,
-                  const Signals& sig, Eigen::MatrixXd& s,
+                  const Signals& sig, PickupPolicy policy, Eigen::MatrixXd& s,
                   std::vector<Violation>& out) {
   const std::string what = "task " + std::to_string(claim.task) + " claims " +
                            num(claim.credit) +
@@ -386,7 +386,23 @@ Payment pay_claim(const Scenario& sc, const Claim& claim, const TaskInfo& info,
     add(out, "monitor.claim", "", claim.t,
         what + " but the stock can pay only " + num(payable) + " (" + binding +
             ")");
-  const double counted = std::min({credit, predicates, payable});
+  double counted = std::min({credit, predicates, payable});
+  if (policy == PickupPolicy::kClamp) {
+    // What the robots can pay in whole units of the indivisible resources.
+    counted = whole_unit_credit(sc, *info.task, counted);
+  } else {
+    for (const auto& [h, required] : info.needs) {
+      if (h < 0 || sc.resources[h].divisible || required <= 0) continue;
+      const double units = counted * required;
+      if (std::abs(units - std::round(units)) > kZeroTol * std::max(1.0, units))
+        add(out, "monitor.claim_units", "", claim.t,
+            what + ": it consumes " + num(units) + " of " +
+                sc.resources[h].name +
+                " at each state of its region, but that resource is "
+                "indivisible: the credit times the request " +
+                num(required) + " must be a whole number");
+    }
+  }
   for (const auto& [h, required] : info.needs)
     if (h >= 0 && counted * required > 0)
       for (int q : info.region)
@@ -512,7 +528,8 @@ StockReplay replay_stocks(const Scenario& sc, const ResolvedPlan& resolved,
     sig.stocks[k] = s;         // (1) the predicates read s[., ., k]
     for (int i : claims[k]) {  // (2) claims, in task-id order
       const Claim& c = plan.claims[i];
-      const Payment pay = pay_claim(sc, c, rep.tasks.at(c.task), sig, s, out);
+      const Payment pay =
+          pay_claim(sc, c, rep.tasks.at(c.task), sig, policy, s, out);
       rep.paid[i] = pay.paid;
       rep.counted[i] = pay.counted;
       rep.credit[{c.task, k}] = pay.counted;

@@ -178,6 +178,22 @@ void scale_cost_columns(const MilpModel& model, CoinModel& coin) {
     coin.value[k] *= coin.scale[coin.index[k]];
 }
 
+// CBC 2.10 asserts in OsiClpSolverInterface::crunch (during the search,
+// with preprocessing off) on models of fewer than 3 rows, e.g. a single
+// claim with its whole-units row. Such a model gets redundant rows that
+// repeat the bounds of its first column until it has 3.
+constexpr size_t kMinRows = 3;
+void pad_rows(CoinModel& coin) {
+  const int j = coin.index.front();
+  while (coin.row_lo.size() < kMinRows) {
+    coin.index.push_back(j);
+    coin.value.push_back(1.0);
+    coin.start.push_back(static_cast<CoinBigIndex>(coin.index.size()));
+    coin.row_lo.push_back(coin.col_lo[j]);
+    coin.row_hi.push_back(coin.col_hi[j]);
+  }
+}
+
 int no_op_callback(CbcModel*, int) { return 0; }
 
 // The caller's options and the driver arguments the backend adds to them
@@ -494,6 +510,7 @@ SolveResult CbcSolver::solve_model(const MilpModel& model,
     result.status = SolveStatus::kOptimal;
     result.values = coin.col_lo;
   } else {
+    pad_rows(coin);
     scale_cost_columns(model, coin);
     for (size_t j = 0; j < start.size(); ++j) start[j] /= coin.scale[j];
     result = run_cbc(model, coin, start, options);

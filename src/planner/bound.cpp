@@ -1,5 +1,6 @@
 // An upper bound on J_sat from the stocks alone (the resource bound).
 #include <algorithm>
+#include <cmath>
 #include <optional>
 
 #include "catlas/planner.hpp"
@@ -36,6 +37,15 @@ double group_bound(const Scenario& sc, const Eigen::MatrixXd& stocks,
           m.add_variable("zeta[" + std::to_string(i) + "," + name + "]",
                          VarType::kBinary, 0, 1, 0);
       mean.add(zeta[i][h], -1.0);
+      if (!sc.resources[h].divisible && amount > 0) {
+        // A claim consumes whole units of an indivisible resource.
+        const int units =
+            m.add_variable("units[" + std::to_string(i) + "," + name + "]",
+                           VarType::kInteger, 0, std::floor(amount + 1e-9), 0);
+        LinExpr whole;
+        whole.add(z[i], amount).add(units, -1.0);
+        m.add_row("units[" + std::to_string(i) + "," + name + "]", whole, 0, 0);
+      }
     }
     // z ≤ (1 + Σ_h ζ_h) / (1 + |rs|): the capability child is at most 1.
     m.add_row("value[" + std::to_string(i) + "]", mean, -kInf, 1.0);

@@ -145,8 +145,18 @@ Schedule decode_schedule(const Scenario& sc, const Encoding& enc,
   // Claims of resource-requesting task instances.
   auto all_tasks = tasks(sc.formula);
   for (const auto& inst : enc.instances) {
-    if (all_tasks.at(inst.task)->resources.empty()) continue;
+    const Task& task = *all_tasks.at(inst.task);
+    if (task.resources.empty()) continue;
     double z = clean(value_of(inst.value, values));
+    // The model makes z·rs(h) whole for an indivisible h (up to the solver's
+    // integrality tolerance): the credit written is exactly that multiple.
+    for (const auto& [name, amount] : task.resources) {
+      const int h = sc.find_resource(name);
+      if (amount <= 0 || sc.resources[h].divisible) continue;
+      const double units = z * amount;
+      if (std::abs(units - std::round(units)) <= 1e-6)
+        z = std::round(units) / amount;
+    }
     if (z > kTol)
       plan.claims.push_back(Claim{inst.task, inst.t, std::min(1.0, z)});
   }

@@ -47,6 +47,7 @@ Encoding Builder::build() {
   enc_.satisfaction = formula_value(sc_.formula.get(), 0);
   robot_flow_rows();
   resource_rows();
+  whole_unit_claims();
   exploration();
   objective();
   enc_.model.set_sense(Sense::kMaximize);

@@ -114,9 +114,16 @@ struct ClaimDerivation {
   std::vector<int> region;
   Value bound;  ///< the task's value bound
 };
+/// u = amount·claim: the whole units of an indivisible resource a claim
+/// consumes at each state of its region (an integer column).
+struct UnitsDerivation {
+  int var = kNoColumn;
+  int claim = kNoColumn;  ///< the claim column z_T(t)
+  double amount = 0;      ///< rs_T(h)
+};
 using Derivation =
     std::variant<MeanDerivation, MaxDerivation, CapabilityDerivation,
-                 ResourceDerivation, ClaimDerivation>;
+                 ResourceDerivation, ClaimDerivation, UnitsDerivation>;
 
 /// The column a derivation gives its value to.
 inline int column_of(const Derivation& d) {

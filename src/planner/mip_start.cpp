@@ -144,7 +144,7 @@ class StartBuilder {
             credit =
                 std::min(credit, (stock_(q, h, k) - used[q * H + h]) / amount);
         }
-        credit = std::max(0.0, credit);
+        credit = whole_unit_credit(sc_, task, std::max(0.0, credit));
         for (const auto& [name, amount] : task.resources) {
           if (amount <= 0) continue;
           int h = sc_.find_resource(name);
@@ -227,6 +227,9 @@ class StartBuilder {
   }
   double derive(const ClaimDerivation&) {
     return 0;  // not reached by the replay: no claim
+  }
+  double derive(const UnitsDerivation& d) {
+    return std::round(d.amount * eval(d.claim));
   }
 
   const Scenario& sc_;

@@ -1118,4 +1118,28 @@ Scenario make_scenario(std::string name, Environment env,
   return s;
 }
 
+double whole_unit_credit(const Scenario& sc, const Task& task, double credit) {
+  constexpr double kWhole = 1e-9;
+  auto whole = [&](double x) {
+    return std::abs(x - std::round(x)) <= kWhole * std::max(1.0, std::abs(x));
+  };
+  double c = std::max(0.0, credit);
+  // Each pass lowers c to the largest multiple of 1/rs(h) at or below it,
+  // resource by resource, until every amount is whole: the largest common
+  // point of those grids at or below the credit. The grids are finite, so
+  // this ends; a pass that finds no whole common point goes on down to 0.
+  for (int pass = 0; pass < 1000; ++pass) {
+    bool all_whole = true;
+    for (const auto& [name, amount] : task.resources) {
+      const int h = sc.find_resource(name);
+      if (h < 0 || sc.resources[h].divisible || amount <= 0) continue;
+      if (whole(c * amount)) continue;
+      all_whole = false;
+      c = std::min(c, std::floor(c * amount + kWhole) / amount);
+    }
+    if (all_whole) return c;
+  }
+  return 0;
+}
+
 }  // namespace catlas

@@ -94,8 +94,9 @@ TEST_CASE("strict pickups record overdraws, clamped ones take what is there",
 }
 
 TEST_CASE("clamped pickups of indivisible resources are whole", "[replay]") {
-  // 2 rocks at a; the task at a consumes half of its 3 at t = 0, leaving
-  // 0.5; A.1 then plans to take 2 rocks along at t = 1.
+  // 2 rocks at a; the task at a is paid 1/3 of its 3 rocks at t = 0 (half
+  // would consume 1.5 rocks, and rocks are indivisible), leaving 1; A.1
+  // then plans to take 2 rocks along at t = 1 and gets the one left.
   const char* spec = "F[0,2] T(1, base, {(x,1)}, {(rock,3)})";
   auto run = [&](bool divisible, PickupPolicy policy) {
     const Scenario s = depot(R"({"rock": {"a": 2}})", spec, divisible);
@@ -108,16 +109,22 @@ TEST_CASE("clamped pickups of indivisible resources are whole", "[replay]") {
     return replay(s, p, policy);
   };
   const Replayed whole = run(false, PickupPolicy::kClamp);
-  CHECK(whole.replay.paid[0] == Approx(0.5));
-  CHECK(whole.replay.taken[0][1] == 0);
+  CHECK(whole.replay.paid[0] == Approx(1.0 / 3));
+  CHECK(whole.replay.taken[0][1] == 1);
   // Only the claim is a problem: it asks for more than it gets.
   CHECK(ids(whole.violations) ==
         std::vector<std::string>{"monitor.claim", "monitor.claim"});
   const Replayed part = run(true, PickupPolicy::kClamp);
+  CHECK(part.replay.paid[0] == Approx(0.5));
   CHECK(part.replay.taken[0][1] == Approx(0.5));
+  // The monitor pays 0.5 as claimed (and says it is more than the stock and
+  // predicates give, and that 1.5 rocks are no whole number), then the
+  // pickup of 2 overdraws the 0.5 left.
   const Replayed strict = run(false, PickupPolicy::kStrict);
   CHECK(strict.replay.taken[0][1] == Approx(0.5));
-  CHECK(ids(strict.violations).back() == "monitor.overdraw");
+  CHECK(ids(strict.violations) ==
+        std::vector<std::string>{"monitor.claim", "monitor.claim",
+                                 "monitor.claim_units", "monitor.overdraw"});
 }
 
 TEST_CASE("the replay pays a repeated claim nothing", "[replay]") {

@@ -161,13 +161,17 @@ TEST_CASE("indivisible pickups are whole after partial consumption",
     p.stocks["rock"]["a"] = 3;
     return execute_plan(s, p);
   };
-  // t = 0: predicates (1 + [2 >= 3]) / 2 = 0.5, payable 2/3: credit 0.5
-  // consumes 1.5 rocks; 0.5 remains, which is no whole rock.
+  // t = 0: predicates (1 + [2 >= 3]) / 2 = 0.5, payable 2/3. Rocks are
+  // indivisible: the credit must consume whole rocks, so 0.5 (1.5 rocks) is
+  // rounded down to 1/3 (1 rock); 1 rock remains, and A.1 takes it.
   Execution whole = run(false);
-  CHECK(whole.executed.claims[0].credit == Approx(0.5));
-  CHECK(whole.executed.robots[0].carry[0].amounts.at("rock") == 0.0);
-  CHECK(whole.report.satisfaction == Approx(0.5));
+  CHECK(whole.executed.claims[0].credit == Approx(1.0 / 3));
+  CHECK(whole.executed.robots[0].carry[0].amounts.at("rock") == 1.0);
+  CHECK(whole.report.satisfaction == Approx(1.0 / 3));
+  CHECK(whole.report.feasible);
+  // Divisible: credit 0.5 consumes 1.5, and A.1 takes the 0.5 left.
   Execution part = run(true);
+  CHECK(part.executed.claims[0].credit == Approx(0.5));
   CHECK(part.executed.robots[0].carry[0].amounts.at("rock") == Approx(0.5));
 }
 

@@ -556,3 +556,24 @@ TEST_CASE("solver presolve off solves the same models", "[solver]") {
   REQUIRE(a.status == SolveStatus::kOptimal);
   CHECK(a.objective == Approx(15));
 }
+
+TEST_CASE("solver a model of two rows without presolve", "[solver]") {
+  // CBC 2.10 asserts in OsiClpSolverInterface::crunch on models of fewer
+  // than 3 rows with preprocessing off; the backend pads them. A claim z of
+  // credit at most 1/2 consuming 2·z whole units, 2 units in stock.
+  MilpModel m;
+  const int z = m.add_variable("z", VarType::kContinuous, 0, 0.5, 1);
+  const int u = m.add_variable("u", VarType::kInteger, 0, 2, 0);
+  LinExpr rest, units;
+  rest.add(z, -2);
+  units.add(z, 2).add(u, -1);
+  m.add_row("rest", rest, -2, kInf);
+  m.add_row("units", units, 0, 0);
+  m.set_sense(Sense::kMaximize);
+  SolverOptions o = quick();
+  o.presolve = Presolve::kOff;
+  SolveResult r = make_cbc_solver()->solve(m, o);
+  REQUIRE(r.status == SolveStatus::kOptimal);
+  CHECK(r.objective == Approx(0.5));
+  CHECK(r.values[u] == Approx(1));
+}

@@ -137,6 +137,10 @@ void check_layout(const Scenario& sc, const Encoding& enc) {
             std::string::npos);
       CHECK(ends_with(n, ",t=" + std::to_string(res->t) + "]"));
       CHECK(res->amount > 0);
+    } else if (const auto* units = std::get_if<UnitsDerivation>(&d)) {
+      CHECK(starts_with(n, "units["));
+      CHECK(model.variable(v).type == VarType::kInteger);
+      CHECK(units->amount > 0);
     } else {
       const auto& c = std::get<ClaimDerivation>(d);
       ++claims;

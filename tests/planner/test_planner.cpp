@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <functional>
 #include <map>
 #include <set>
@@ -84,8 +85,10 @@ PlanningResult check_round(const Scenario& sc, double expected,
 // The planner's J_sat (with and without the heuristic MIP start) equals the
 // brute force's, and the brute force's optimal plan is a valid assignment of
 // the model with that objective. Returns the brute-force optimum.
-double check_against_brute_force(const Scenario& sc) {
-  Best best = brute_force(sc);
+double check_against_brute_force(const Scenario& sc, bool claim_grid = false) {
+  BruteForceOptions search;
+  search.claim_grid = claim_grid;
+  Best best = brute_force(sc, 0, Eigen::VectorXd(), search);
   INFO("brute force scored " << best.plans << " plans");
   REQUIRE(best.plans < 100000);
   for (bool heuristic : {false, true}) {
@@ -1234,4 +1237,91 @@ TEST_CASE("planner omega_from_json normalises and names bad entries",
                   InputError);
   CHECK_THROWS_AS(omega_from_json(sc, nlohmann::json::array(), "o"),
                   InputError);
+}
+
+// ---------------------------------------------------------------------------
+// Indivisible resources: a claim consumes whole units (docs/formulation.md
+// section 4, "Claims").
+
+TEST_CASE("planner indivisible claim of a short stock pays whole units",
+          "[planner][indivisible]") {
+  // 2 boxes at the depot c, which asks for 3; the robot is there from 2 on.
+  // Predicates (1 + [2 >= 3]) / 2 = 1/2; the credit must be a multiple of
+  // 1/3 (whole boxes): 1/3. (Fractional use would allow 1/2.)
+  Setup s = carry_setup(R"({"box": 2})", kBox, R"({"box": {"c": 2}})",
+                        "F[2,3] T(0, depot, {(carry,1)}, {(box,3)})");
+  CHECK(check_against_brute_force(s.build(), true) == Approx(1.0 / 3));
+}
+
+TEST_CASE("planner indivisible requests of 2 to 4 share a partial stock",
+          "[planner][indivisible]") {
+  for (int request : {2, 3, 4}) {
+    for (int stock = 1; stock < request; ++stock) {
+      INFO("request " << request << ", stock " << stock);
+      const std::string rs = std::to_string(request);
+      // Two tasks at the depot share the stock there, one at 2 and one at 3:
+      // the first consumes what the second then lacks.
+      Setup s =
+          carry_setup(R"({"box": 2})", kBox,
+                      R"({"box": {"c": )" + std::to_string(stock) + "}}",
+                      "F[2,2] T(0, depot, {(carry,1)}, {(box," + rs +
+                          ")}) && F[3,3] T(0, depot, {(carry,1)}, {(box,1)})");
+      check_against_brute_force(s.build(), true);
+    }
+  }
+}
+
+TEST_CASE("planner two tasks on a 7-state map claim whole crates",
+          "[planner][indivisible]") {
+  // lab - q1 - ... - q5 - out; the mule waits at the lab, the gripper starts
+  // next to out. 2 crates at the lab, 1 at out. The lab task (t <= 1) wants
+  // 3 crates: the third is 6 steps away, so its resource predicate fails and
+  // its predicates give 1/2; whole crates make its credit 1/3 (1 crate), not
+  // 1/2 (1.5 crates). The out task gets its crate: J_sat = (1/3 + 1)/2.
+  Setup s;
+  s.states = R"([{"id": "lab", "labels": ["lab"]}, {"id": "q1"}, {"id": "q2"},
+                 {"id": "q3"}, {"id": "q4"}, {"id": "q5"},
+                 {"id": "out", "labels": ["out"]}])";
+  std::string edges = "[";
+  const char* ids[] = {"lab", "q1", "q2", "q3", "q4", "q5", "out"};
+  for (int i = 0; i < 7; ++i) {
+    if (i > 0) edges += ",";
+    edges += std::string(R"({"from": ")") + ids[i] + R"(", "to": ")" + ids[i] +
+             R"(", "weight": 1})";
+    if (i + 1 < 7)
+      edges += std::string(R"(,{"from": ")") + ids[i] + R"(", "to": ")" +
+               ids[i + 1] + R"(", "weight": 1},{"from": ")" + ids[i + 1] +
+               R"(", "to": ")" + ids[i] + R"(", "weight": 1})";
+  }
+  s.edges = edges + "]";
+  s.resources = R"([{"name": "crate", "divisible": false}])";
+  s.classes = R"([{"name": "mule", "capabilities": ["carry"], "capacity": 3},
+                  {"name": "hand", "capabilities": ["grip"], "capacity": 1}])";
+  s.robots = R"([{"class": "mule", "start": "lab"},
+                 {"class": "hand", "start": "q5"}])";
+  s.truth = R"({"crate": {"lab": 2, "out": 1}})";
+  s.spec =
+      "F[0,1] T(0, lab, {(carry,1)}, {(crate,3)}) && "
+      "F[4,6] T(0, out, {(grip,1)}, {(crate,1)})";
+  const Scenario sc = s.build();
+  for (bool start : {false, true}) {
+    INFO("constructive start " << start);
+    const PlanningResult r = check_round(sc, 2.0 / 3, pure_satisfaction(start));
+    for (const Claim& c : r.plan.claims)
+      if (c.task == 0) CHECK(c.credit * 3 == Approx(std::round(c.credit * 3)));
+  }
+  // The hand-written plan of half a claim: the monitor rejects it (1.5
+  // crates), and the executor pays it as 1/3.
+  Plan hand = to_plan(sc, waiting_plan(sc));
+  hand.claims = {Claim{0, 0, 0.5}};
+  const MonitorReport m = monitor_plan(sc, hand, sc.truth);
+  CHECK_FALSE(m.feasible);
+  bool units = false;
+  for (const Violation& v : m.violations)
+    units = units || v.id == "monitor.claim_units";
+  CHECK(units);
+  const Execution ex = execute_plan(sc, hand);
+  CHECK(ex.report.feasible);
+  REQUIRE(ex.executed.claims.size() == 1);
+  CHECK(ex.executed.claims[0].credit == Approx(1.0 / 3));
 }

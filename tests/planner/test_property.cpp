@@ -152,3 +152,8 @@ TEST_CASE("planner property: random formulas, divisible resources",
           "[planner][property]") {
   CHECK(check_random_instances(11, 80, false) >= 40);
 }
+
+TEST_CASE("planner property: random formulas, an indivisible resource",
+          "[planner][property]") {
+  CHECK(check_random_instances(12, 80, true) >= 40);
+}

@@ -1,6 +1,7 @@
 """catlas.plan, catlas.Plan (the plan file format), catlas.check and
 catlas.render: the oracle round of the case study, the argument forms, and
 agreement with the CLI on the same files."""
+import json
 import pickle
 import re
 
@@ -56,10 +57,24 @@ def test_plan_equals_the_cli_plan(planetary, cli, tmp_path):
     assert f"satisfaction: {r.satisfaction:g}" in printed.stdout
 
 
-def test_no_plan_in_no_time(planetary):
-    r = catlas.plan(planetary, stocks="zero", alpha=1, time_limit=0,
-                    heuristic=False)
-    assert r.status == "no_solution"
+STUCK = {
+    "name": "stuck",
+    "environment": {"states": [{"id": "a"}, {"id": "b", "labels": ["goal"]}],
+                    "edges": [{"from": "a", "to": "b", "weight": 1}]},
+    "resources": [],
+    "classes": [{"name": "A", "capabilities": ["x"], "capacity": 0}],
+    "robots": [{"class": "A", "start": "a"}],
+    "truth": {},
+    "specification": "F[0,3] T(0, goal, {(x,1)})",
+}
+
+
+def test_no_plan_when_the_model_is_infeasible():
+    # The robot reaches b at 1 and cannot move or wait there: no walk of
+    # length K = 3 exists, so the round has no plan.
+    sc = catlas.Scenario.from_json(json.dumps(STUCK))
+    r = catlas.plan(sc, stocks="truth", heuristic=False)
+    assert r.status == "infeasible"
     assert r.plan is None and r.satisfaction is None and not r
 
 

@@ -717,3 +717,31 @@ TEST_CASE("the other examples load", "[scenario]") {
   CHECK(carry.classes[1].capacity.of(0) == 0);
   CHECK(carry.num_classes() == 2);
 }
+
+TEST_CASE("whole_unit_credit: the largest credit consuming whole units",
+          "[scenario]") {
+  const Scenario sc = parse_scenario(
+      R"json({"name": "units", "environment": {"states": [{"id": "a",
+          "labels": ["site"]}], "edges": [{"from": "a", "to": "a",
+          "weight": 1}]},
+          "resources": [{"name": "crate", "divisible": false},
+                        {"name": "box", "divisible": false},
+                        {"name": "fuel", "divisible": true}],
+          "classes": [{"name": "A", "capabilities": ["x"], "capacity": 1}],
+          "robots": [{"class": "A", "start": "a"}],
+          "specification": "T(0, site, {(x,1)}, {(crate,3)}) && T(0, site, {(x,1)}, {(crate,2),(box,3)}) && T(0, site, {(x,1)}, {(crate,1.5),(fuel,2)}) && T(0, site, {(x,1)}, {(fuel,2)})"})json",
+      "units.json");
+  const std::vector<const Task*> t = tasks(sc.formula);
+  CHECK(whole_unit_credit(sc, *t[0], 0.5) == Approx(1.0 / 3));
+  CHECK(whole_unit_credit(sc, *t[0], 0.7) == Approx(2.0 / 3));
+  CHECK(whole_unit_credit(sc, *t[0], 2.0 / 3) == Approx(2.0 / 3));
+  CHECK(whole_unit_credit(sc, *t[0], 1.0) == 1.0);
+  CHECK(whole_unit_credit(sc, *t[0], 0.2) == 0.0);
+  CHECK(whole_unit_credit(sc, *t[0], -0.1) == 0.0);
+  // 2 crates and 3 boxes: 2c and 3c whole only at 0 and 1.
+  CHECK(whole_unit_credit(sc, *t[1], 0.9) == 0.0);
+  CHECK(whole_unit_credit(sc, *t[1], 1.0) == 1.0);
+  // 1.5 crates: 1.5 c whole at 0 and 2/3; fuel is divisible.
+  CHECK(whole_unit_credit(sc, *t[2], 0.9) == Approx(2.0 / 3));
+  CHECK(whole_unit_credit(sc, *t[3], 0.37) == 0.37);
+}

@@ -145,6 +145,13 @@ class Builder {
   /// is its claim: a column ≤ its bound that consumes rs_T(h)·z_T(t) from
   /// every state of the region at t (claims_on_stock_).
   Value encode_task(const Task& task, int t);
+  /// Whole units of indivisible resources (docs/formulation.md section 4,
+  /// "Claims"): for every claim z_T(t) and indivisible h with rs_T(h) > 0,
+  /// an integer u ∈ [0, ⌊rs_T(h)⌋] with rs_T(h)·z_T(t) − u = 0, unless the
+  /// stock already makes the consumption whole: some region state q has a
+  /// balance row stock[q,h,t] (an integer column s[q,h,t+1]) on which z_T(t)
+  /// is the only claim (every other term of that row is integer).
+  void whole_unit_claims();
   /// z of node at t: ⊤ 1, tasks encode_task, ∧ the mean, ∨ the max, F the
   /// max and G the mean over the window, U per docs/formulation.md section 6
   /// (max over s of mean(right at s, mean of left over [t, s))); memoised.

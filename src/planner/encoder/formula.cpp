@@ -297,6 +297,35 @@ Value Builder::encode_task(const Task& task, int t) {
   return z;
 }
 
+void Builder::whole_unit_claims() {
+  const std::vector<const Task*> all = tasks(sc_.formula);
+  std::vector<UnitsDerivation> units;  // added after the walk over claims
+  enc_.for_each_derivation<ClaimDerivation>([&](const ClaimDerivation& d) {
+    for (const auto& [res, amount] : all.at(d.task)->resources) {
+      const int h = sc_.find_resource(res);
+      if (amount <= 0 || sc_.resources[h].divisible) continue;
+      bool implied = false;
+      for (int q : d.region) {
+        if (d.t >= K_ || enc_.stock_columns_(q, h, d.t + 1) == kNoColumn)
+          continue;
+        auto it = claims_on_stock_.find({q, h, d.t});
+        implied =
+            implied || (it != claims_on_stock_.end() && it->second.size() == 1);
+      }
+      if (implied) continue;
+      const std::string name = "units[task=" + std::to_string(d.task) +
+                               ",t=" + std::to_string(d.t) + ",h=" + res + "]";
+      const int u = enc_.model.add_variable(name, VarType::kInteger, 0,
+                                            std::floor(amount + kEps));
+      LinExpr row;
+      row.add(d.var, amount).add(u, -1.0);
+      enc_.model.add_row(name, row, 0, 0);
+      units.push_back(UnitsDerivation{u, d.var, amount});
+    }
+  });
+  for (UnitsDerivation& d : units) enc_.derivations_.push_back(std::move(d));
+}
+
 // ---- the recursion ----------------------------------------------------------
 
 Value Builder::formula_value(const FormulaNode* node, int t) {
