@@ -11,6 +11,7 @@
 
 #include "catlas/tolerance.hpp"
 #include "check/replay.hpp"
+#include "check/schedule_monitor.hpp"
 
 namespace catlas {
 
@@ -131,6 +132,22 @@ void check_declared_stocks(const Scenario& sc, const Plan& plan,
   }
 }
 
+// Replays a resolved plan from `initial` (strict: what it asks for and does
+// not get is a violation) and scores it into `report`.
+void score(const Scenario& scenario, const check::ResolvedPlan& resolved,
+           const Eigen::MatrixXd& initial, MonitorReport& report) {
+  std::vector<Violation>& out = report.violations;
+  StockReplay rep = check::replay_stocks(scenario, resolved, initial,
+                                         check::PickupPolicy::kStrict, out);
+  Evaluator evaluator(rep);
+  report.satisfaction =
+      std::clamp(evaluator.value(scenario.formula, 0), 0.0, 1.0);
+  report.satisfied = report.satisfaction >= 1 - kZeroTol;
+  report.claim_credit = rep.counted;
+  report.stocks = std::move(rep.signals.stocks);
+  report.feasible = out.empty();
+}
+
 }  // namespace
 
 MonitorReport monitor_plan(const Scenario& scenario, const Plan& plan,
@@ -149,16 +166,26 @@ MonitorReport monitor_plan(const Scenario& scenario, const Plan& plan,
   check_declared_stocks(scenario, plan, out);
 
   const check::ResolvedPlan resolved = check::resolve_plan(scenario, plan, out);
-  StockReplay rep = check::replay_stocks(scenario, resolved, initial,
-                                         check::PickupPolicy::kStrict, out);
+  score(scenario, resolved, initial, report);
+  return report;
+}
 
-  Evaluator evaluator(rep);
-  report.satisfaction =
-      std::clamp(evaluator.value(scenario.formula, 0), 0.0, 1.0);
-  report.satisfied = report.satisfaction >= 1 - kZeroTol;
-  report.claim_credit = rep.counted;
-  report.stocks = std::move(rep.signals.stocks);
-  report.feasible = out.empty();
+MonitorReport monitor_schedule(const Scenario& scenario,
+                               const Schedule& schedule,
+                               const Eigen::MatrixXd& initial) {
+  CATLAS_CHECK(initial.rows() == scenario.num_resources() &&
+                   initial.cols() == scenario.env.num_states(),
+               "initial stocks must be H x Q");
+  MonitorReport report;
+  std::vector<Violation>& out = report.violations;
+  if (schedule.horizon != scenario.horizon)
+    add(out, "monitor.horizon", "", -1,
+        "plan horizon " + std::to_string(schedule.horizon) +
+            " differs from the scenario's K = " +
+            std::to_string(scenario.horizon));
+  const check::ResolvedPlan resolved =
+      check::resolve_schedule(scenario, schedule, out);
+  score(scenario, resolved, initial, report);
   return report;
 }
 

@@ -70,18 +70,16 @@ Position resolve(const Environment& env, const PlanStep& step,
 
 // Walks the timeline (helper-context "Timeline"): a robot at u at k taking
 // (u, v) of weight w shows the edge at k+1..k+w-1 and is at v at k+w.
+// `pos` holds the first min(size, K+1) entries of a timeline of `size`.
 Trajectory read_timeline(const Environment& env, const Robot& robot,
-                         const RobotPlan& rp, int horizon,
-                         std::vector<Violation>& out) {
+                         const std::vector<Position>& pos, size_t size,
+                         int horizon, std::vector<Violation>& out) {
   const std::string& id = robot.id;
-  const int len = std::min<int>(rp.timeline.size(), horizon + 1);
-  if (static_cast<int>(rp.timeline.size()) != horizon + 1)
+  const int len = static_cast<int>(pos.size());
+  if (static_cast<int>(size) != horizon + 1)
     add(out, "monitor.timeline_length", id, -1,
-        "timeline has " + std::to_string(rp.timeline.size()) +
+        "timeline has " + std::to_string(size) +
             " entries, expected K+1 = " + std::to_string(horizon + 1));
-  std::vector<Position> pos;
-  for (int k = 0; k < len; ++k)
-    pos.push_back(resolve(env, rp.timeline[k], id, k, out));
 
   Trajectory traj;
   traj.at.assign(horizon + 1, -1);
@@ -93,7 +91,7 @@ Trajectory read_timeline(const Environment& env, const Robot& robot,
     add(out, "monitor.timeline_start", id, 0,
         "timeline must start at the robot's start state " +
             env.state(robot.start).id);
-  if (len == horizon + 1 && rp.timeline[len - 1].on_edge())
+  if (len == horizon + 1 && pos[len - 1].on_edge)
     add(out, "monitor.timeline_end", id, len - 1,
         "the last timeline entry must be a state, not an edge");
 
@@ -167,15 +165,88 @@ Trajectory read_timeline(const Environment& env, const Robot& robot,
 // ---------------------------------------------------------------------------
 // Carried resources
 
-// Adds robot j's shipments to `plan.shipments` (its carries on the same
-// departure summed), and its carries that name no departure to
+// An amount of an indivisible resource h must be whole.
+void check_whole(const Scenario& sc, const std::string& robot, int t, int h,
+                 double a, std::vector<Violation>& out) {
+  if (!sc.resources[h].divisible &&
+      std::abs(a - std::round(a)) > feasibility_slack(a))
+    add(out, "monitor.indivisible", robot, t,
+        "carries " + num(a) + " of the indivisible resource " +
+            sc.resources[h].name + ": amounts must be integers");
+}
+
+// Places carry i of robot j (departing u at t towards v, amounts by resource
+// index) on a departure of its trajectory: summed into the robot's shipment
+// of that departure (shipments of robot j start at `first`), or unplaced.
+void place_carry(const Scenario& sc, int j, int i, int t, int u, int v,
+                 const Eigen::VectorXd& amounts, const Trajectory& traj,
+                 size_t first, ResolvedPlan& plan,
+                 std::vector<Violation>& out) {
+  const Environment& env = sc.env;
+  const std::string& id = sc.robots[j].id;
+  if (u == v) {
+    add(out, "monitor.carry_self_loop", id, t,
+        "carry along the self-loop at " + env.state(u).id +
+            ": resources move only along edges between different states");
+    plan.unplaced.push_back(UnplacedCarry{j, i});
+    return;
+  }
+  auto move = std::find_if(
+      traj.moves.begin(), traj.moves.end(),
+      [&](const Move& m) { return m.t == t && m.from == u && m.to == v; });
+  if (move == traj.moves.end()) {
+    add(out, "monitor.carry_departure", id, t,
+        "carries along " + edge_name(env, u, v) +
+            " from t=" + std::to_string(t) +
+            " but its timeline does not depart along that edge then");
+    plan.unplaced.push_back(UnplacedCarry{j, i});
+    return;
+  }
+  auto same = std::find_if(plan.shipments.begin() + first, plan.shipments.end(),
+                           [&](const Shipment& s) { return s.move.t == t; });
+  if (same == plan.shipments.end()) {
+    plan.shipments.push_back(Shipment{j, *move, amounts, {i}});
+  } else {
+    same->amounts += amounts;
+    same->carries.push_back(i);
+  }
+}
+
+// Robot j's shipments from `first` on within its capacity.
+void check_capacity(const Scenario& sc, int j, size_t first,
+                    const ResolvedPlan& plan, std::vector<Violation>& out) {
+  const Environment& env = sc.env;
+  const Robot& robot = sc.robots[j];
+  const Capacity& cap = sc.classes[robot.cls].capacity;
+  for (size_t n = first; n < plan.shipments.size(); ++n) {
+    const Shipment& s = plan.shipments[n];
+    const std::string along =
+        " along " + edge_name(env, s.move.from, s.move.to);
+    if (cap.uniform) {
+      const double total = s.amounts.sum();
+      if (total > cap.total + feasibility_slack(cap.total))
+        add(out, "monitor.capacity", robot.id, s.move.t,
+            "carries " + num(total) + " in total" + along +
+                ", above its capacity " + num(cap.total));
+    } else {
+      for (int h = 0; h < sc.num_resources(); ++h)
+        if (s.amounts[h] > cap.of(h) + feasibility_slack(cap.of(h)))
+          add(out, "monitor.capacity", robot.id, s.move.t,
+              "carries " + num(s.amounts[h]) + " of " + sc.resources[h].name +
+                  along + ", above its capacity " + num(cap.of(h)) +
+                  " for that resource");
+    }
+  }
+}
+
+// Adds robot j's carries (names) to `plan.shipments` (its carries on the
+// same departure summed), and those that name no departure to
 // `plan.unplaced`.
 void read_carries(const Scenario& sc, int j, const RobotPlan& rp,
                   const Trajectory& traj, ResolvedPlan& plan,
                   std::vector<Violation>& out) {
   const Environment& env = sc.env;
-  const Robot& robot = sc.robots[j];
-  const std::string& id = robot.id;
+  const std::string& id = sc.robots[j].id;
   const size_t first = plan.shipments.size();
   for (int i = 0; i < static_cast<int>(rp.carry.size()); ++i) {
     const Carry& c = rp.carry[i];
@@ -187,27 +258,16 @@ void read_carries(const Scenario& sc, int j, const RobotPlan& rp,
       plan.unplaced.push_back(UnplacedCarry{j, i});
       continue;
     }
-    if (u == v) {
-      add(out, "monitor.carry_self_loop", id, c.t,
-          "carry along the self-loop at " + c.from +
-              ": resources move only along edges between different states");
-      plan.unplaced.push_back(UnplacedCarry{j, i});
-      continue;
-    }
-    auto move = std::find_if(
-        traj.moves.begin(), traj.moves.end(),
-        [&](const Move& m) { return m.t == c.t && m.from == u && m.to == v; });
-    if (move == traj.moves.end()) {
-      add(out, "monitor.carry_departure", id, c.t,
-          "carries along " + edge_name(env, u, v) +
-              " from t=" + std::to_string(c.t) +
-              " but its timeline does not depart along that edge then");
-      plan.unplaced.push_back(UnplacedCarry{j, i});
-      continue;
-    }
     Eigen::VectorXd amounts = Eigen::VectorXd::Zero(sc.num_resources());
+    bool usable = u != v;  // a self-loop is reported by place_carry
+    if (usable)
+      usable =
+          std::any_of(traj.moves.begin(), traj.moves.end(), [&](const Move& m) {
+            return m.t == c.t && m.from == u && m.to == v;
+          });
     for (const auto& [name, a] : c.amounts) {
       const int h = sc.find_resource(name);
+      if (!usable) break;  // the placement reports it first
       if (h < 0) {
         add(out, "monitor.unknown_resource", id, c.t,
             "carries the unknown resource \"" + name + "\"");
@@ -216,45 +276,13 @@ void read_carries(const Scenario& sc, int j, const RobotPlan& rp,
             "carries " + num(a) + " of " + name +
                 ": amounts must be finite and non-negative");
       } else {
-        if (!sc.resources[h].divisible &&
-            std::abs(a - std::round(a)) > feasibility_slack(a))
-          add(out, "monitor.indivisible", id, c.t,
-              "carries " + num(a) + " of the indivisible resource " + name +
-                  ": amounts must be integers");
+        check_whole(sc, id, c.t, h, a, out);
         amounts[h] += a;
       }
     }
-    auto same =
-        std::find_if(plan.shipments.begin() + first, plan.shipments.end(),
-                     [&](const Shipment& s) { return s.move.t == c.t; });
-    if (same == plan.shipments.end()) {
-      plan.shipments.push_back(Shipment{j, *move, amounts, {i}});
-    } else {
-      same->amounts += amounts;
-      same->carries.push_back(i);
-    }
+    place_carry(sc, j, i, c.t, u, v, amounts, traj, first, plan, out);
   }
-
-  const Capacity& cap = sc.classes[robot.cls].capacity;
-  for (size_t n = first; n < plan.shipments.size(); ++n) {
-    const Shipment& s = plan.shipments[n];
-    const std::string along =
-        " along " + edge_name(env, s.move.from, s.move.to);
-    if (cap.uniform) {
-      const double total = s.amounts.sum();
-      if (total > cap.total + feasibility_slack(cap.total))
-        add(out, "monitor.capacity", id, s.move.t,
-            "carries " + num(total) + " in total" + along +
-                ", above its capacity " + num(cap.total));
-    } else {
-      for (int h = 0; h < sc.num_resources(); ++h)
-        if (s.amounts[h] > cap.of(h) + feasibility_slack(cap.of(h)))
-          add(out, "monitor.capacity", id, s.move.t,
-              "carries " + num(s.amounts[h]) + " of " + sc.resources[h].name +
-                  along + ", above its capacity " + num(cap.of(h)) +
-                  " for that resource");
-    }
-  }
+  check_capacity(sc, j, first, plan, out);
 }
 
 // ---------------------------------------------------------------------------
@@ -301,13 +329,13 @@ Signals occupancy(const Scenario& sc, const ResolvedPlan& plan,
 // The claims to pay at each time, in task-id order (claim order among equal
 // ids); the status of every claim in `status`.
 std::vector<std::vector<int>> claims_by_time(
-    const Plan& plan, int horizon, const std::map<int, TaskInfo>& info,
-    PickupPolicy policy, std::vector<ClaimStatus>& status,
-    std::vector<Violation>& out) {
+    const std::vector<Claim>& claims, int horizon,
+    const std::map<int, TaskInfo>& info, PickupPolicy policy,
+    std::vector<ClaimStatus>& status, std::vector<Violation>& out) {
   std::vector<std::vector<int>> by_time(horizon + 1);
   std::map<std::pair<int, int>, int> seen;
-  for (int i = 0; i < static_cast<int>(plan.claims.size()); ++i) {
-    const Claim& c = plan.claims[i];
+  for (int i = 0; i < static_cast<int>(claims.size()); ++i) {
+    const Claim& c = claims[i];
     const std::string what = "claim " + std::to_string(i) + " (task " +
                              std::to_string(c.task) +
                              ", t=" + std::to_string(c.t) + ")";
@@ -342,7 +370,7 @@ std::vector<std::vector<int>> claims_by_time(
   }
   for (auto& list : by_time)
     std::stable_sort(list.begin(), list.end(), [&](int a, int b) {
-      return plan.claims[a].task < plan.claims[b].task;
+      return claims[a].task < claims[b].task;
     });
   return by_time;
 }
@@ -416,6 +444,7 @@ ResolvedPlan resolve_plan(const Scenario& sc, const Plan& plan,
                           std::vector<Violation>& out) {
   ResolvedPlan resolved;
   resolved.plan = &plan;
+  resolved.claims = &plan.claims;
   // Match plan robots to scenario robots by id.
   std::unordered_map<std::string, int> robot_index;
   for (int j = 0; j < static_cast<int>(sc.robots.size()); ++j)
@@ -451,10 +480,69 @@ ResolvedPlan resolve_plan(const Scenario& sc, const Plan& plan,
     if (rp.start != start)
       add(out, "monitor.robot_start", robot.id, -1,
           "plan gives start \"" + rp.start + "\", the scenario " + start);
+    std::vector<Position> pos;
+    const int len = std::min<int>(rp.timeline.size(), sc.horizon + 1);
+    for (int k = 0; k < len; ++k)
+      pos.push_back(resolve(sc.env, rp.timeline[k], robot.id, k, out));
     resolved.trajectories[j] =
-        read_timeline(sc.env, robot, rp, sc.horizon, out);
+        read_timeline(sc.env, robot, pos, rp.timeline.size(), sc.horizon, out);
     read_carries(sc, j, rp, resolved.trajectories[j], resolved, out);
   }
+  return resolved;
+}
+
+ResolvedPlan resolve_schedule(const Scenario& sc, const Schedule& schedule,
+                              std::vector<Violation>& out) {
+  const Environment& env = sc.env;
+  ResolvedPlan resolved;
+  resolved.claims = &schedule.claims;
+  resolved.plan_robot.assign(sc.robots.size(), -1);
+  resolved.trajectories.resize(sc.robots.size());
+  for (int i = 0; i < static_cast<int>(schedule.robots.size()); ++i) {
+    const RobotRoute& route = schedule.robots[i];
+    const int j = route.robot;
+    CATLAS_CHECK(j >= 0 && j < static_cast<int>(sc.robots.size()) &&
+                     resolved.plan_robot[j] < 0,
+                 "resolve_schedule: a robot index out of range or twice");
+    resolved.plan_robot[j] = i;
+    std::vector<Position> pos;
+    const int len = std::min<int>(route.steps.size(), sc.horizon + 1);
+    for (int k = 0; k < len; ++k) {
+      const Step& step = route.steps[k];
+      Position p;
+      p.known = true;
+      p.on_edge = step.on_edge();
+      if (p.on_edge) {
+        p.from = env.edge(step.edge).from;
+        p.to = env.edge(step.edge).to;
+      } else {
+        p.state = step.state;
+      }
+      pos.push_back(p);
+    }
+    const Robot& robot = sc.robots[j];
+    resolved.trajectories[j] =
+        read_timeline(env, robot, pos, route.steps.size(), sc.horizon, out);
+    const size_t first = resolved.shipments.size();
+    for (int c = 0; c < static_cast<int>(route.shipments.size()); ++c) {
+      const catlas::Shipment& ship = route.shipments[c];
+      const Edge& ed = env.edge(ship.edge);
+      Eigen::VectorXd amounts = Eigen::VectorXd::Zero(sc.num_resources());
+      for (int h = 0; h < sc.num_resources(); ++h) {
+        const double a = ship.amounts.at(h);
+        if (a == 0) continue;
+        check_whole(sc, robot.id, ship.t, h, a, out);
+        amounts[h] = a;
+      }
+      place_carry(sc, j, c, ship.t, ed.from, ed.to, amounts,
+                  resolved.trajectories[j], first, resolved, out);
+    }
+    check_capacity(sc, j, first, resolved, out);
+  }
+  for (int j = 0; j < static_cast<int>(sc.robots.size()); ++j)
+    if (resolved.plan_robot[j] < 0)
+      add(out, "monitor.missing_robot", sc.robots[j].id, -1,
+          "the plan has no timeline for this robot");
   return resolved;
 }
 
@@ -496,22 +584,22 @@ double Signals::task_predicates(const TaskInfo& info, int t) const {
 StockReplay replay_stocks(const Scenario& sc, const ResolvedPlan& resolved,
                           const Eigen::MatrixXd& initial, PickupPolicy policy,
                           std::vector<Violation>& out) {
-  CATLAS_CHECK(resolved.plan != nullptr, "replay of an unresolved plan");
+  CATLAS_CHECK(resolved.claims != nullptr, "replay of an unresolved plan");
   CATLAS_CHECK(initial.rows() == sc.num_resources() &&
                    initial.cols() == sc.env.num_states(),
                "initial stocks must be H x Q");
-  const Plan& plan = *resolved.plan;
+  const std::vector<Claim>& plan_claims = *resolved.claims;
   const int horizon = sc.horizon;
   StockReplay rep;
   std::map<std::string, int> capability_index;
   rep.tasks = resolve_tasks(sc, capability_index);
   rep.signals = occupancy(sc, resolved, capability_index);
   Signals& sig = rep.signals;
-  rep.paid.assign(plan.claims.size(), 0.0);
-  rep.counted.assign(plan.claims.size(), 0.0);
-  rep.status.assign(plan.claims.size(), ClaimStatus::kInvalid);
+  rep.paid.assign(plan_claims.size(), 0.0);
+  rep.counted.assign(plan_claims.size(), 0.0);
+  rep.status.assign(plan_claims.size(), ClaimStatus::kInvalid);
   const auto claims =
-      claims_by_time(plan, horizon, rep.tasks, policy, rep.status, out);
+      claims_by_time(plan_claims, horizon, rep.tasks, policy, rep.status, out);
   std::vector<std::vector<int>> departing(horizon + 1);
   for (int i = 0; i < static_cast<int>(resolved.shipments.size()); ++i)
     departing[resolved.shipments[i].move.t].push_back(i);
@@ -527,7 +615,7 @@ StockReplay replay_stocks(const Scenario& sc, const ResolvedPlan& resolved,
     s += arriving[k];
     sig.stocks[k] = s;         // (1) the predicates read s[., ., k]
     for (int i : claims[k]) {  // (2) claims, in task-id order
-      const Claim& c = plan.claims[i];
+      const Claim& c = plan_claims[i];
       const Payment pay =
           pay_claim(sc, c, rep.tasks.at(c.task), sig, policy, s, out);
       rep.paid[i] = pay.paid;

@@ -15,6 +15,7 @@
 #include "catlas/monitor.hpp"
 #include "catlas/plan.hpp"
 #include "catlas/scenario.hpp"
+#include "plan/schedule.hpp"
 
 namespace catlas::check {
 
@@ -58,7 +59,8 @@ struct UnplacedCarry {
 
 /// A plan resolved against the scenario.
 struct ResolvedPlan {
-  const Plan* plan = nullptr;  ///< the plan resolved (claims read from it)
+  const Plan* plan = nullptr;  ///< the plan file's plan resolved, if any
+  const std::vector<Claim>* claims = nullptr;  ///< the claims replayed
   /// By scenario robot: the index of its RobotPlan in plan->robots, -1 when
   /// the plan has none.
   std::vector<int> plan_robot;
@@ -75,6 +77,13 @@ struct ResolvedPlan {
 /// timeline ids, the carry ids, .capacity). `plan` must outlive the result.
 ResolvedPlan resolve_plan(const Scenario& sc, const Plan& plan,
                           std::vector<Violation>& out);
+
+/// The same for a schedule (indices, nothing to look up): its timelines and
+/// shipments are checked as a plan file's are (the moves, the departures of
+/// the shipments, whole units, capacity). plan_robot[j] is the index of
+/// robot j's route. `schedule` must outlive the result.
+ResolvedPlan resolve_schedule(const Scenario& sc, const Schedule& schedule,
+                              std::vector<Violation>& out);
 
 /// A task resolved against the scenario.
 struct TaskInfo {

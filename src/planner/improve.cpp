@@ -1,6 +1,7 @@
 #include "planner/improve.hpp"
 
 #include "catlas/monitor.hpp"
+#include "check/schedule_monitor.hpp"
 #include "planner/decoder.hpp"
 
 namespace catlas {
@@ -10,11 +11,6 @@ namespace {
 constexpr double kFloorTolerance = 1e-9;
 
 }  // namespace
-
-MonitorReport check_schedule(const Scenario& scenario, const Schedule& plan,
-                             const Eigen::MatrixXd& stocks) {
-  return monitor_plan(scenario, to_plan(scenario, plan), stocks);
-}
 
 Acceptance::Acceptance(const Scenario& scenario, const Eigen::MatrixXd& stocks,
                        const Eigen::VectorXd& omega, double min_satisfaction,
@@ -28,7 +24,7 @@ Acceptance::Acceptance(const Scenario& scenario, const Eigen::MatrixXd& stocks,
 std::optional<Acceptance> Acceptance::no_worse_than(
     const Scenario& scenario, const Eigen::MatrixXd& stocks,
     const Eigen::VectorXd& omega, const Schedule& plan) {
-  const MonitorReport base = check_schedule(scenario, plan, stocks);
+  const MonitorReport base = monitor_schedule(scenario, plan, stocks);
   if (!base.feasible) return std::nullopt;
   return Acceptance(scenario, stocks, omega, base.satisfaction,
                     exploration_value(scenario, plan, omega));
@@ -38,7 +34,7 @@ bool Acceptance::accepts(const Schedule& plan) const {
   if (exploration_value(scenario_, plan, omega_) <
       min_exploration_ - kFloorTolerance)
     return false;
-  const MonitorReport r = check_schedule(scenario_, plan, stocks_);
+  const MonitorReport r = monitor_schedule(scenario_, plan, stocks_);
   return r.feasible && r.satisfaction >= min_satisfaction_ - kFloorTolerance;
 }
 

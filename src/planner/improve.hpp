@@ -7,6 +7,7 @@
 
 #include "catlas/monitor.hpp"
 #include "catlas/scenario.hpp"
+#include "check/schedule_monitor.hpp"
 #include "plan/schedule.hpp"
 
 namespace catlas {
@@ -64,9 +65,5 @@ Schedule improve_exploration(const Scenario& scenario, const Schedule& plan,
 Schedule add_margin(const Scenario& scenario, const Schedule& plan,
                     const Eigen::MatrixXd& stocks,
                     const Eigen::VectorXd& omega);
-
-/// The monitor's verdict on a schedule, with the initial stocks `stocks`.
-MonitorReport check_schedule(const Scenario& scenario, const Schedule& plan,
-                             const Eigen::MatrixXd& stocks);
 
 }  // namespace catlas

@@ -189,7 +189,7 @@ std::optional<Schedule> detour(MarginState& st, const Schedule& plan,
 Schedule add_margin(const Scenario& sc, const Schedule& plan,
                     const Eigen::MatrixXd& stocks,
                     const Eigen::VectorXd& omega) {
-  MarginState st{sc, check_schedule(sc, plan, stocks), {}, {}};
+  MarginState st{sc, monitor_schedule(sc, plan, stocks), {}, {}};
   if (!st.replay.feasible || st.replay.stocks.empty()) return plan;
   // A change is kept only if, on the planning stocks, the plan stays
   // feasible with no less satisfaction and no less exploration.

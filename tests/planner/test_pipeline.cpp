@@ -148,7 +148,7 @@ TEST_CASE("candidates carry their assignment and its objective",
       objective_ceiling(enc, std::nullopt), RoundBudget(10), *solver);
   REQUIRE(best);
   CHECK(best->objective >= waiting->objective - 1e-9);
-  CHECK(check_schedule(sc, best->plan, sc.truth).feasible);
+  CHECK(monitor_schedule(sc, best->plan, sc.truth).feasible);
   CHECK(best->assignment == assignment_from_schedule(sc, enc, best->plan));
 }
 

@@ -1,0 +1,21 @@
+// The monitor on the library's index-based plans: the same referee as
+// monitor_plan, without the names to look up (for the planner's improvers,
+// which check every trial).
+#pragma once
+
+#include <Eigen/Core>
+
+#include "catlas/monitor.hpp"
+#include "catlas/scenario.hpp"
+#include "plan/schedule.hpp"
+
+namespace catlas {
+
+/// monitor_plan for a schedule: every check of the plan file's (horizon,
+/// moves and travel times, shipments on departures, whole units, capacity,
+/// claims, overdraws) but the name lookups, with the same J_sat.
+MonitorReport monitor_schedule(const Scenario& scenario,
+                               const Schedule& schedule,
+                               const Eigen::MatrixXd& initial);
+
+}  // namespace catlas
