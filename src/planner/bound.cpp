@@ -4,6 +4,7 @@
 #include <optional>
 
 #include "catlas/planner.hpp"
+#include "catlas/tolerance.hpp"
 
 namespace catlas {
 namespace {
@@ -39,9 +40,9 @@ double group_bound(const Scenario& sc, const Eigen::MatrixXd& stocks,
       mean.add(zeta[i][h], -1.0);
       if (!sc.resources[h].divisible && amount > 0) {
         // A claim consumes whole units of an indivisible resource.
-        const int units =
-            m.add_variable("units[" + std::to_string(i) + "," + name + "]",
-                           VarType::kInteger, 0, std::floor(amount + 1e-9), 0);
+        const int units = m.add_variable(
+            "units[" + std::to_string(i) + "," + name + "]", VarType::kInteger,
+            0, std::floor(amount + kZeroTol), 0);
         LinExpr whole;
         whole.add(z[i], amount).add(units, -1.0);
         m.add_row("units[" + std::to_string(i) + "," + name + "]", whole, 0, 0);
@@ -68,7 +69,7 @@ double group_bound(const Scenario& sc, const Eigen::MatrixXd& stocks,
   SolveResult r = solver.solve(m, so);
   // The search is complete: its bound (≥ the best value) is the bound.
   if (r.status == SolveStatus::kOptimal)
-    return std::min(1.0, std::max(r.objective, r.best_bound) + 1e-7);
+    return std::min(1.0, std::max(r.objective, r.best_bound) + kSolverTol);
   return 1.0;  // no proof: the trivial bound
 }
 

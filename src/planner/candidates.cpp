@@ -7,6 +7,7 @@
 #include <limits>
 #include <string>
 
+#include "catlas/tolerance.hpp"
 #include "planner/decoder.hpp"
 
 namespace catlas {
@@ -33,7 +34,7 @@ std::optional<Candidate> make_candidate(const Scenario& sc, const Encoding& enc,
   std::vector<double> a = assignment_from_schedule(sc, enc, plan);
   // An empty assignment is a failure, except for a model without columns.
   if (static_cast<int>(a.size()) != enc.model.num_variables() ||
-      enc.model.max_violation(a) > 1e-6)
+      enc.model.max_violation(a) > kFeasibilityTol)
     return std::nullopt;
   const double objective = enc.model.objective_value(a);
   return Candidate{std::move(plan), std::move(a), objective};
@@ -77,7 +78,7 @@ std::vector<std::map<int, int>> staggered_starts(
     double credit = 0;
     for (const Claim& c : plan.claims)
       if (c.task == s) credit = std::max(credit, c.credit);
-    if (credit >= 1 - 1e-6) continue;
+    if (credit >= 1 - kFeasibilityTol) continue;
     std::vector<ShortestPathTree> from_s;
     for (int qs : sc.env.states_with_label(task_s.label))
       from_s.push_back(shortest_path_tree(sc.env, {qs}));
@@ -90,7 +91,7 @@ std::vector<std::map<int, int>> staggered_starts(
       int travel = 0;
       for (const ShortestPathTree& tree : from_s) {
         for (int qb : sc.env.states_with_label(by_id.at(b)->label))
-          travel = tree.time[qb] < 0 ? std::numeric_limits<int>::max() / 2
+          travel = tree.time[qb] < 0 ? kUnreachable
                                      : std::max(travel, tree.time[qb]);
       }
       const int t = std::min(window_s.b, window_b.b - travel);
@@ -113,13 +114,13 @@ std::optional<Candidate> best_candidate(
   std::optional<Candidate> best;
   auto consider = [&](Schedule plan) {
     std::optional<Candidate> c = make_candidate(sc, enc, std::move(plan));
-    if (c && (!best || c->objective > best->objective + 1e-9))
+    if (c && (!best || c->objective > best->objective + kZeroTol))
       best = std::move(c);
   };
   auto reached_ceiling = [&] {
     return best && ceiling - best->objective <=
-                       std::max(1e-9, options.solver.mip_gap *
-                                          std::abs(best->objective));
+                       std::max(kZeroTol, options.solver.mip_gap *
+                                              std::abs(best->objective));
   };
   const auto windows = eventually_windows(sc.formula);
   if (!windows.empty() && !enc.satisfaction.is_constant()) {

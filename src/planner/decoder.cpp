@@ -5,15 +5,15 @@
 #include <map>
 #include <string>
 
+#include "catlas/tolerance.hpp"
+
 namespace catlas {
 namespace {
-
-constexpr double kTol = 1e-7;
 
 /// Snaps solver noise: values within 1e-9 of an integer become that integer.
 double clean(double v) {
   double r = std::round(v);
-  return std::abs(v - r) < 1e-9 ? r : v;
+  return std::abs(v - r) < kZeroTol ? r : v;
 }
 
 }  // namespace
@@ -80,7 +80,7 @@ Schedule decode_schedule(const Scenario& sc, const Encoding& enc,
   // Split carried resources among the robots on each edge.
   std::map<std::pair<int, int>, std::vector<const ResourceFlow*>> flows;
   for (const ResourceFlow& f : enc.resource_flows())
-    if (values.at(f.var) > kTol) flows[{f.edge, f.k}].push_back(&f);
+    if (values.at(f.var) > kSolverTol) flows[{f.edge, f.k}].push_back(&f);
   for (auto& [key, list] : flows) {
     auto [e, k] = key;
     const Edge& ed = env.edge(e);
@@ -103,21 +103,21 @@ Schedule decode_schedule(const Scenario& sc, const Encoding& enc,
       const bool whole = !sc.resources[h].divisible;
       double left = whole ? std::round(values[f->var]) : clean(values[f->var]);
       for (int j : robots) {
-        if (left <= kTol) break;
+        if (left <= kSolverTol) break;
         int g = sc.robots[j].cls;
         const Capacity& cap = sc.classes[g].capacity;
         if (cap.uniform != f->uniform_group) continue;
         double room = cap.uniform ? budget[j] : effective_capacity(sc, g, h);
         double take = std::min(left, room);
-        if (whole) take = std::floor(take + 1e-9);
-        if (take <= kTol) continue;
+        if (whole) take = std::floor(take + kZeroTol);
+        if (take <= kSolverTol) continue;
         auto& amounts = load[j];
         amounts.resize(sc.num_resources(), 0.0);
         amounts[h] += take;
         if (cap.uniform) budget[j] -= take;
         left -= take;
       }
-      if (left > 1e-6 * std::max(1.0, values[f->var])) {
+      if (left > feasibility_slack(values[f->var])) {
         std::string flows_text;
         for (int g = 0; g < sc.num_classes(); ++g) {
           int var = enc.robot_flow(e, g, k);
@@ -154,10 +154,10 @@ Schedule decode_schedule(const Scenario& sc, const Encoding& enc,
       const int h = sc.find_resource(name);
       if (amount <= 0 || sc.resources[h].divisible) continue;
       const double units = z * amount;
-      if (std::abs(units - std::round(units)) <= 1e-6)
+      if (std::abs(units - std::round(units)) <= kFeasibilityTol)
         z = std::round(units) / amount;
     }
-    if (z > kTol)
+    if (z > kSolverTol)
       plan.claims.push_back(Claim{inst.task, inst.t, std::min(1.0, z)});
   }
   std::sort(plan.claims.begin(), plan.claims.end(),

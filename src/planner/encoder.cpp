@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <utility>
 
+#include "catlas/tolerance.hpp"
 #include "planner/encoder/builder.hpp"
 
 namespace catlas {
@@ -84,7 +85,7 @@ void fix_robot_flows(const Scenario& sc, const Encoding& enc,
       const int v = enc.robot_flow(f.edge, g, f.k);
       carried = v != kNoColumn && values[v] > 0.5 &&
                 sc.classes[g].capacity.uniform == f.uniform_group &&
-                effective_capacity(sc, g, f.resource) > encoder::kEps;
+                effective_capacity(sc, g, f.resource) > kZeroTol;
     }
     if (!carried) model.set_bounds(f.var, 0, 0);
   }

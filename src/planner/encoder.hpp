@@ -14,6 +14,7 @@
 #include "catlas/milp.hpp"
 #include "catlas/planner.hpp"
 #include "catlas/scenario.hpp"
+#include "catlas/tolerance.hpp"
 #include "plan/schedule.hpp"
 
 namespace catlas {
@@ -249,7 +250,7 @@ inline double effective_capacity(const Scenario& sc, int g, int h) {
   const Capacity& c = sc.classes.at(g).capacity;
   double kappa = c.of(h);
   if (!c.uniform && !sc.resources.at(h).divisible)
-    kappa = std::floor(kappa + 1e-9);
+    kappa = std::floor(kappa + kZeroTol);
   return kappa;
 }
 

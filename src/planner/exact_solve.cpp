@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "catlas/tolerance.hpp"
+
 namespace catlas {
 
 double objective_ceiling(const Encoding& enc, std::optional<double> bound) {
@@ -18,13 +20,13 @@ std::optional<SolveResult> proof_by_start(const Candidate& start,
                                           double travel_penalty) {
   const double obj = start.objective;
   if (travel_penalty != 0 ||
-      ceiling - obj > std::max(1e-9, mip_gap * std::abs(obj)))
+      ceiling - obj > std::max(kZeroTol, mip_gap * std::abs(obj)))
     return std::nullopt;
   SolveResult r;
   r.status = SolveStatus::kOptimal;
   r.objective = obj;
   r.best_bound = std::max(ceiling, obj);
-  r.gap = (r.best_bound - obj) / std::max(1e-9, std::abs(obj));
+  r.gap = (r.best_bound - obj) / std::max(kZeroTol, std::abs(obj));
   r.values = start.assignment;
   return r;
 }

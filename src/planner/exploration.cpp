@@ -5,13 +5,12 @@
 #include <limits>
 #include <optional>
 
+#include "catlas/tolerance.hpp"
 #include "planner/decoder.hpp"
 #include "planner/improve.hpp"
 
 namespace catlas {
 namespace {
-
-constexpr int kUnreachable = std::numeric_limits<int>::max() / 4;
 
 /// All-pairs shortest travel times with first hops for path recovery.
 struct Distances {
@@ -77,7 +76,7 @@ class Explorer {
         Schedule trial = plan;
         if (!excursion(trial, j, k0, k1)) continue;
         const double e = exploration_value(sc_, trial, omega_);
-        if (e <= rule->min_exploration() + 1e-12 || !rule->accepts(trial))
+        if (e <= rule->min_exploration() + kTieTol || !rule->accepts(trial))
           continue;
         plan = std::move(trial);
         rule->raise_exploration(e);
@@ -152,7 +151,7 @@ class Explorer {
             if (!local[o]) gain += omega_(o), local[o] = 1;
         }
         double ratio = gain / d;
-        if (gain > 1e-12 && ratio > best_ratio + 1e-12)
+        if (gain > kTieTol && ratio > best_ratio + kTieTol)
           best_ratio = ratio, best = v;
       }
       if (best < 0) break;

@@ -1,6 +1,7 @@
 #include "planner/improve.hpp"
 
 #include "catlas/monitor.hpp"
+#include "catlas/tolerance.hpp"
 #include "check/schedule_monitor.hpp"
 #include "planner/decoder.hpp"
 
@@ -8,7 +9,7 @@ namespace catlas {
 namespace {
 
 // Slack of the floors: solver-free changes reproduce values up to rounding.
-constexpr double kFloorTolerance = 1e-9;
+constexpr double kFloorTolerance = kZeroTol;
 
 }  // namespace
 

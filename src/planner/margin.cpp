@@ -5,13 +5,12 @@
 #include <set>
 
 #include "catlas/monitor.hpp"
+#include "catlas/tolerance.hpp"
 #include "planner/decoder.hpp"
 #include "planner/improve.hpp"
 
 namespace catlas {
 namespace {
-
-constexpr double kEps = 1e-9;
 
 // What the margin works with: the plan's replayed stocks on the belief, the
 // resources requested at each region state and what the margin already took.
@@ -75,8 +74,8 @@ void top_up(MarginState& st, Schedule& out) {
           for (size_t j = i; j <= last; ++j)
             room =
                 std::min(room, cap.of(h) - load_of(cap, carry[j].amounts, h));
-          if (!sc.resources[h].divisible) room = std::floor(room + kEps);
-          if (room <= kEps) continue;
+          if (!sc.resources[h].divisible) room = std::floor(room + kZeroTol);
+          if (room <= kZeroTol) continue;
           st.taken(h, u) += room;
           for (size_t j = i; j <= last; ++j) carry[j].amounts[h] += room;
         }
@@ -107,7 +106,7 @@ std::optional<Schedule> detour(MarginState& st, const Schedule& plan,
     for (size_t j = first + 1; j <= last; ++j)
       for (int h = 0; h < H; ++h) {
         const double a = rp.shipments[j].amounts[h];
-        if (a > 0 && a > rp.shipments[j - 1].amounts[h] + kEps) i = j;
+        if (a > 0 && a > rp.shipments[j - 1].amounts[h] + kZeroTol) i = j;
       }
     const int p = env.edge(rp.shipments[i].edge).from;
     const int tp = rp.shipments[i].t;
@@ -127,7 +126,7 @@ std::optional<Schedule> detour(MarginState& st, const Schedule& plan,
 
     const ShortestPathTree from_p = shortest_path_tree(env, {p});
     int best = -1;
-    double best_gain = kEps;
+    double best_gain = kZeroTol;
     std::vector<double> best_extra;
     for (int s = 0; s < env.num_states(); ++s) {
       if (s == p || s == r || !st.wanted[s].empty() || from_p.time[s] < 0 ||
@@ -140,13 +139,13 @@ std::optional<Schedule> detour(MarginState& st, const Schedule& plan,
       for (int h : st.wanted[r]) {
         double take =
             std::min(st.spare(h, s, ks), cap.of(h) - load_of(cap, carried, h));
-        if (!sc.resources[h].divisible) take = std::floor(take + kEps);
-        if (take <= kEps) continue;
+        if (!sc.resources[h].divisible) take = std::floor(take + kZeroTol);
+        if (take <= kZeroTol) continue;
         extra[h] = take;
         carried[h] += take;
         gain += take;
       }
-      if (gain <= best_gain + kEps) continue;
+      if (gain <= best_gain + kZeroTol) continue;
       // The way on to r, only for a candidate that would take more.
       const ShortestPathTree from_s = shortest_path_tree(env, {s});
       if (from_s.time[r] < 0 || ks + from_s.time[r] > tw) continue;

@@ -5,12 +5,10 @@
 #include <string>
 #include <utility>
 
+#include "catlas/tolerance.hpp"
+
 namespace catlas {
-namespace {
-
-constexpr double kEps = 1e-9;
-
-}  // namespace
+namespace {}  // namespace
 
 std::vector<double> spread_margin(const Scenario& sc, const Encoding& enc,
                                   const std::vector<double>& solution,
@@ -23,7 +21,7 @@ std::vector<double> spread_margin(const Scenario& sc, const Encoding& enc,
   // start time as a claim with credit, and true in the solution.
   std::set<std::pair<std::vector<int>, int>> claimed;
   enc.for_each_derivation<ClaimDerivation>([&](const ClaimDerivation& d) {
-    if (solution[d.var] > kEps) claimed.insert({d.region, d.t});
+    if (solution[d.var] > kZeroTol) claimed.insert({d.region, d.t});
   });
   struct Protected {
     int stock;  // s[q,h,t] column
@@ -59,7 +57,7 @@ std::vector<double> spread_margin(const Scenario& sc, const Encoding& enc,
     const int z = enc.satisfaction.var;
     LinExpr keep;
     keep.add(z, 1.0);
-    lp.add_row("margin_keeps_satisfaction", keep, solution[z] - 1e-9, kInf);
+    lp.add_row("margin_keeps_satisfaction", keep, solution[z] - kZeroTol, kInf);
     lp.set_objective_coef(z, 1e4);
   }
   lp.set_objective_offset(0);
@@ -82,7 +80,7 @@ std::vector<double> spread_margin(const Scenario& sc, const Encoding& enc,
   SolveResult r = solver.solve(lp, so);
   if (!has_solution(r.status)) return solution;
   r.values.resize(model.num_variables());
-  if (model.max_violation(r.values) > 1e-6) return solution;
+  if (model.max_violation(r.values) > kFeasibilityTol) return solution;
   return r.values;
 }
 

@@ -6,13 +6,12 @@
 #include <variant>
 
 #include "catlas/plan.hpp"
+#include "catlas/tolerance.hpp"
 #include "plan/schedule.hpp"
 #include "planner/encoder.hpp"
 
 namespace catlas {
 namespace {
-
-constexpr double kTol = 1e-7;
 
 class StartBuilder {
  public:
@@ -87,7 +86,7 @@ class StartBuilder {
       const bool uniform = sc_.classes[g].capacity.uniform;
       for (const Shipment& c : route.shipments) {
         for (int h = 0; h < static_cast<int>(c.amounts.size()); ++h) {
-          if (c.amounts[h] <= kTol) continue;
+          if (c.amounts[h] <= kSolverTol) continue;
           auto it = index.find({c.edge, h, c.t, uniform});
           if (it == index.end()) return false;
           vals_[it->second] += c.amounts[h];
@@ -156,7 +155,7 @@ class StartBuilder {
       for (int q = 0; q < Q; ++q)
         for (int h = 0; h < H; ++h)
           if (stock_(q, h, k) - out(q, h, k) - used[q * H + h] <
-              -kTol * std::max(1.0, stock_(q, h, k)))
+              -kSolverTol * std::max(1.0, stock_(q, h, k)))
             return false;
     }
     return true;
@@ -200,7 +199,7 @@ class StartBuilder {
     double best_value = -1;
     for (size_t i = 0; i < d.operands.size(); ++i) {
       double v = value(d.operands[i]);
-      if (v > best_value + 1e-12) best_value = v, best = i;
+      if (v > best_value + kTieTol) best_value = v, best = i;
     }
     for (size_t i = 0; i < d.operands.size(); ++i) {
       vals_[d.beta[i]] = i == best ? 1.0 : 0.0;
@@ -222,7 +221,7 @@ class StartBuilder {
     CATLAS_CHECK(d.t <= stocks_known_, "start: stock read before replay");
     double result = 1;
     for (int q : d.region)
-      if (stock_(q, d.resource, d.t) < d.amount - 1e-9) result = 0;
+      if (stock_(q, d.resource, d.t) < d.amount - kZeroTol) result = 0;
     return result;
   }
   double derive(const ClaimDerivation&) {

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "catlas/planner.hpp"
+#include "catlas/tolerance.hpp"
 #include "planner/budget.hpp"
 #include "planner/candidates.hpp"
 #include "planner/decoder.hpp"
@@ -45,7 +46,7 @@ std::optional<Candidate> start_of(const Scenario& sc,
   if (best && options.encoder.alpha * options.encoder.exploration_weight > 0) {
     std::optional<Candidate> explored = make_candidate(
         sc, enc, improve_exploration(sc, best->plan, stocks, omega));
-    if (explored && explored->objective > best->objective + 1e-9)
+    if (explored && explored->objective > best->objective + kZeroTol)
       best = std::move(explored);
   }
   return best;
@@ -61,7 +62,7 @@ MonitorReport verify(const Scenario& sc, const Plan& plan,
     for (const auto& v : check.violations) msg += "\n  " + v.to_string();
     throw InternalError(msg);
   }
-  if (check.satisfaction < milp_satisfaction - 1e-6)
+  if (check.satisfaction < milp_satisfaction - kFeasibilityTol)
     throw InternalError(
         "the monitor scores the plan " + std::to_string(check.satisfaction) +
         " but the MILP claims " + std::to_string(milp_satisfaction));

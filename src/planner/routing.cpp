@@ -5,12 +5,11 @@
 #include <map>
 #include <numeric>
 
+#include "catlas/tolerance.hpp"
 #include "planner/candidates.hpp"
 
 namespace catlas {
 namespace {
-
-constexpr double kEps = 1e-9;
 
 /// One region state of one task instance: where robots must be and stocks
 /// must arrive.
@@ -119,8 +118,8 @@ class RouteBuilder {
     for (int h = 0; h < sc_.num_resources(); ++h) {
       double left = cap.uniform ? room : cap.of(h) - r.load[h];
       double a = std::min({avail_(h, cell), slots_[s].need[h], left});
-      if (!sc_.resources[h].divisible) a = std::floor(a + kEps);
-      if (a <= kEps) continue;
+      if (!sc_.resources[h].divisible) a = std::floor(a + kZeroTol);
+      if (a <= kZeroTol) continue;
       take[h] = a;
       if (cap.uniform) room -= a;
     }
@@ -154,12 +153,12 @@ class RouteBuilder {
       for (int cell = 0; cell < env_.num_states(); ++cell) {
         bool any = false;
         for (int h = 0; h < sc_.num_resources(); ++h)
-          any = any || avail_(h, cell) > kEps;
+          any = any || avail_(h, cell) > kZeroTol;
         if (!any) continue;
         for (int s : targets) {
           std::vector<double> take = takeable(j, cell, s);
           double v = value(s, take);
-          if (v <= kEps) continue;
+          if (v <= kZeroTol) continue;
           std::vector<int> stops = r.stops;
           if (r.slot < 0) stops.push_back(slots_[s].state);
           const int base = r.slot < 0 ? route_time(r.stops) : route_time(stops);
@@ -170,7 +169,7 @@ class RouteBuilder {
             int time = route_time(trial);
             if (time > slots_[s].t) continue;
             double score = v / (1.0 + time - base);
-            if (score > best.score + kEps)
+            if (score > best.score + kZeroTol)
               best = Choice{j, cell, pos, s, score, take};
           }
         }
@@ -235,9 +234,9 @@ class RouteBuilder {
                                std::max(0.0, slot.request[h] - slot.lent[h]));
             v += lent[h] / slot.request[h];
           }
-          if (v <= kEps) continue;
+          if (v <= kZeroTol) continue;
           double score = v / (1.0 + std::max(0, arrive + rest - base));
-          if (score > best.score + kEps)
+          if (score > best.score + kZeroTol)
             best = Choice{j, pos, s, score, std::move(lent)};
         }
       }
@@ -297,7 +296,6 @@ class RouteBuilder {
     return plan;
   }
 
-  static constexpr int kUnreachable = 1 << 28;
   const Scenario& sc_;
   const Environment& env_;
   Eigen::MatrixXd avail_;

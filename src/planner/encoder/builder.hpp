@@ -21,8 +21,6 @@
 namespace catlas {
 namespace encoder {
 
-constexpr double kEps = 1e-9;
-
 /// The concatenation of `parts` in one allocation (model names are built
 /// for every column and row).
 template <class... Parts>

@@ -7,6 +7,7 @@
 #include <tuple>
 #include <vector>
 
+#include "catlas/tolerance.hpp"
 #include "planner/encoder/builder.hpp"
 
 namespace catlas {
@@ -126,7 +127,7 @@ void Builder::robot_flow_rows() {
 // ---- resources --------------------------------------------------------------
 
 bool Builder::can_carry(int g, int h) const {
-  return robots_in_class_[g] > 0 && sc_.classes[g].capacity.of(h) > kEps;
+  return robots_in_class_[g] > 0 && sc_.classes[g].capacity.of(h) > kZeroTol;
 }
 
 bool Builder::carrier_exists(int e, int h, int k) const {
@@ -168,7 +169,7 @@ void Builder::resource_reachability() {
   for (int h = 0; h < H; ++h) {
     for (int q = 0; q < Q; ++q) {
       total_stock_[h] += enc_.stocks(h, q);
-      if (enc_.stocks(h, q) > kEps) can_be_present_(h, q, 0) = 1;
+      if (enc_.stocks(h, q) > kZeroTol) can_be_present_(h, q, 0) = 1;
     }
     for (int k = 0; k < K_; ++k)
       for (int q = 0; q < Q; ++q) {
@@ -218,7 +219,7 @@ void Builder::create_resource_flows() {
             if (sc_.classes[g].capacity.uniform == uniform && can_carry(g, h) &&
                 enc_.robot_flow(e, g, k) != kNoColumn)
               cap += capacity(g, h) * robots_in_class_[g];
-          if (cap <= kEps) continue;
+          if (cap <= kZeroTol) continue;
           int var = enc_.model.add_variable(
               cat("r[e=", edge_name(e), ",h=", sc_.resources[h].name,
                   ",k=", std::to_string(k), uniform ? ",U]" : ",P]"),
@@ -316,7 +317,7 @@ void Builder::resource_rows() {
         if (v == kNoColumn || !sc_.classes[g].capacity.uniform) continue;
         double kappa = sc_.classes[g].capacity.total;
         fractional = fractional || kappa != std::floor(kappa);
-        whole.add(v, -std::floor(kappa + kEps));
+        whole.add(v, -std::floor(kappa + kZeroTol));
       }
       if (fractional && any_whole)
         enc_.model.add_row("capwhole" + tag + "]", whole, -kInf, 0);

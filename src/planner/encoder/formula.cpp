@@ -10,6 +10,7 @@
 #include <variant>
 #include <vector>
 
+#include "catlas/tolerance.hpp"
 #include "planner/encoder/builder.hpp"
 
 namespace catlas {
@@ -63,7 +64,7 @@ Value Builder::weighted_mean(const std::vector<std::pair<Value, double>>& parts,
   }
   if (num_vars == 0) return constant(c);
   if (num_vars == 1 && parts.size() == 1 &&
-      std::abs(parts[0].second - 1) < kEps)
+      std::abs(parts[0].second - 1) < kZeroTol)
     return parts[0].first;
   int z = enc_.model.add_variable(name, VarType::kContinuous, 0, 1);
   expr.add(z, 1.0);
@@ -87,9 +88,9 @@ Value Builder::max_of(std::vector<Value> operands, const std::string& name) {
       vars.push_back(v);
     }
   }
-  if (best >= 1 - kEps || vars.empty()) return constant(best);
-  if (vars.size() == 1 && best <= kEps) return vars[0];
-  if (best > kEps) vars.push_back(constant(best));
+  if (best >= 1 - kZeroTol || vars.empty()) return constant(best);
+  if (vars.size() == 1 && best <= kZeroTol) return vars[0];
+  if (best > kZeroTol) vars.push_back(constant(best));
   int z = enc_.model.add_variable(name, VarType::kContinuous, 0, 1);
   LinExpr zrow, pick;
   zrow.add(z, 1.0);
@@ -195,7 +196,7 @@ Value Builder::resource_predicate(const std::string& label, int h,
     const Value s = enc_.stock(q, h, t);
     if (!s.is_constant()) {
       all_constant = false;
-    } else if (s.constant < amount - kEps) {
+    } else if (s.constant < amount - kZeroTol) {
       possible = false;
     }
   }
@@ -252,7 +253,7 @@ Value Builder::encode_task(const Task& task, int t) {
     if (amount <= 0) continue;
     for (int q : region) {
       const Value s = enc_.stock(q, h, t);
-      if (s.is_constant() && s.constant < kEps) payable = false;
+      if (s.is_constant() && s.constant < kZeroTol) payable = false;
     }
   }
   std::string name =
@@ -266,7 +267,7 @@ Value Builder::encode_task(const Task& task, int t) {
     // A resource task's value is its claim: a column even when its bound
     // is constant, because the claim consumes what it is paid with.
     Value bound = weighted_mean(children, name + "/bound");
-    if (bound.is_constant() && bound.constant <= kEps) {
+    if (bound.is_constant() && bound.constant <= kZeroTol) {
       z = constant(0);
     } else {
       int var =
@@ -316,7 +317,7 @@ void Builder::whole_unit_claims() {
       const std::string name = "units[task=" + std::to_string(d.task) +
                                ",t=" + std::to_string(d.t) + ",h=" + res + "]";
       const int u = enc_.model.add_variable(name, VarType::kInteger, 0,
-                                            std::floor(amount + kEps));
+                                            std::floor(amount + kZeroTol));
       LinExpr row;
       row.add(d.var, amount).add(u, -1.0);
       enc_.model.add_row(name, row, 0, 0);
