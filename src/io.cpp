@@ -1,10 +1,12 @@
 #include "catlas/io.hpp"
 
+#include <cstdint>
 #include <cstdio>
 #include <fstream>
-#include <sstream>
 
 #include "catlas/error.hpp"
+#include "catlas/limits.hpp"
+#include "json_reader.hpp"
 
 namespace catlas {
 
@@ -27,13 +29,31 @@ std::string read_text_file(const std::string& path) {
   if (!in)
     throw InputError("io.read", SourceLocation{path, 0, 0, {}},
                      "cannot read the file");
-  std::ostringstream buf;
-  buf << in.rdbuf();
-  return buf.str();
+  // At most the limit: a device such as /dev/zero never ends.
+  const std::int64_t limit = input_limits().max_file_bytes;
+  std::string text;
+  char buffer[1 << 16];
+  while (in) {
+    in.read(buffer, sizeof buffer);
+    text.append(buffer, static_cast<size_t>(in.gcount()));
+    if (static_cast<std::int64_t>(text.size()) > limit) {
+      char mib[32];
+      std::snprintf(mib, sizeof mib, "%.6g",
+                    static_cast<double>(limit) / (1 << 20));
+      throw InputError("limit.file_size", SourceLocation{path, 0, 0, {}},
+                       std::string("the file is larger than the limit of ") +
+                           mib + " MiB (raise it with --max-file-size)");
+    }
+  }
+  if (in.bad())
+    throw InputError("io.read", SourceLocation{path, 0, 0, {}},
+                     "cannot read the file");
+  return text;
 }
 
 nlohmann::json parse_json_text(const std::string& text, const std::string& file,
                                const std::string& kind) {
+  json_reader::check_text(text, file);
   try {
     return nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {

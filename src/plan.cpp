@@ -1,11 +1,11 @@
 #include "catlas/plan.hpp"
 
+#include <climits>
 #include <cmath>
-#include <initializer_list>
-#include <limits>
 
 #include "catlas/error.hpp"
 #include "catlas/io.hpp"
+#include "json_reader.hpp"
 
 namespace catlas {
 
@@ -32,242 +32,196 @@ json step_json(const PlanStep& s) {
   return json{{"edge", json::array({s.from, s.to})}};
 }
 
-// JSON pointer reference token (RFC 6901 escaping).
-std::string token(const std::string& key) { return json_pointer_key(key); }
+using json_reader::Dialect;
+using json_reader::Field;
+using json_reader::index_path;
+using json_reader::key_path;
+using json_reader::Reader;
+using OrderedJson = json_reader::Json;
 
-std::string index_token(size_t i) { return "/" + std::to_string(i); }
+// The field readers of a plan (plan wording: "expected E, found string").
+void read_int(Reader& r, const OrderedJson& j, const std::string& path,
+              int& out) {
+  out = json_reader::read_integer(r, j, path, INT_MIN, INT_MAX).value_or(out);
+}
 
-const char* type_name(const json& j) { return j.type_name(); }
+void read_double(Reader& r, const OrderedJson& j, const std::string& path,
+                 double& out) {
+  if (!j.is_number()) return r.type_error(path, "a number", j);
+  out = j.get<double>();
+}
 
-// Reads JSON values into plan fields, collecting every problem found.
-class Reader {
- public:
-  explicit Reader(std::string file) : file_(std::move(file)) {}
+void read_text(Reader& r, const OrderedJson& j, const std::string& path,
+               std::string& out) {
+  out = json_reader::read_string(r, j, path).value_or(out);
+}
 
-  void error(std::string id, const std::string& path, std::string message) {
-    SourceLocation where;
-    where.file = file_;
-    where.json_path = path;
-    diagnostics_.push_back(
-        Diagnostic{std::move(id), std::move(where), std::move(message), {}});
+// A state id in a timeline: empty ids would read as "on an edge".
+void read_state_id(Reader& r, const OrderedJson& j, const std::string& path,
+                   std::string& out) {
+  read_text(r, j, path, out);
+  if (j.is_string() && out.empty())
+    r.error("plan.value", path, "expected a non-empty state id");
+}
+
+void read_amounts(Reader& r, const OrderedJson& j, const std::string& path,
+                  std::map<std::string, double>& out) {
+  if (!j.is_object())
+    return r.type_error(path, "an object of resource amounts", j);
+  for (const auto& item : j.items()) {
+    double a = 0;
+    read_double(r, item.value(), key_path(path, item.key()), a);
+    out[item.key()] = a;
   }
+}
 
-  // Checks that `j` is an object with all `required` keys and no key outside
-  // `required` and `optional`.
-  bool object(const json& j, const std::string& path, const char* what,
-              std::initializer_list<const char*> required,
-              std::initializer_list<const char*> optional) {
-    if (!j.is_object()) {
-      error("plan.type", path,
-            std::string("expected ") + what + " (a JSON object), found " +
-                type_name(j));
-      return false;
-    }
-    for (const char* key : required)
-      if (!j.contains(key))
-        error("plan.missing_key", path,
-              std::string(what) + " lacks the required key \"" + key + "\"");
-    for (const auto& item : j.items()) {
-      bool known = false;
-      for (const char* key : required) known = known || item.key() == key;
-      for (const char* key : optional) known = known || item.key() == key;
-      if (!known)
-        error("plan.unknown_key", path + token(item.key()),
-              std::string("unknown key \"") + item.key() + "\" in " + what +
-                  " (expected one of " + key_list(required, optional) + ")");
-    }
-    return true;
-  }
+// A member that reads into `target` with `read`.
+template <class T>
+Field field(const char* key, bool required, T& target,
+            void (*read)(Reader&, const OrderedJson&, const std::string&, T&),
+            Reader& r) {
+  return {key, required,
+          [&r, &target, read](const OrderedJson& v, const std::string& p) {
+            read(r, v, p, target);
+          }};
+}
 
-  bool array(const json& j, const std::string& path, const char* what) {
-    if (j.is_array()) return true;
-    error("plan.type", path,
-          std::string("expected ") + what + " (a JSON array), found " +
-              type_name(j));
-    return false;
-  }
-
-  void integer(const json& j, const std::string& path, int& out) {
-    if (j.is_number_integer()) {
-      bool fits =
-          j.is_number_unsigned()
-              ? j.get<unsigned long long>() <=
-                    static_cast<unsigned long long>(
-                        std::numeric_limits<int>::max())
-              : j.get<long long>() >= std::numeric_limits<int>::min() &&
-                    j.get<long long>() <= std::numeric_limits<int>::max();
-      if (fits) {
-        out = j.get<int>();
-        return;
-      }
-    }
-    error("plan.type", path,
-          std::string("expected an integer, found ") + describe(j));
-  }
-
-  void number(const json& j, const std::string& path, double& out) {
-    if (j.is_number()) {
-      out = j.get<double>();
-      return;
-    }
-    error("plan.type", path,
-          std::string("expected a number, found ") + describe(j));
-  }
-
-  void optional_number(const json& j, const std::string& path,
-                       std::optional<double>& out) {
-    if (j.is_null()) return;
-    double v = 0;
-    number(j, path, v);
-    out = v;
-  }
-
-  void string(const json& j, const std::string& path, std::string& out) {
-    if (j.is_string()) {
-      out = j.get<std::string>();
-      return;
-    }
-    error("plan.type", path,
-          std::string("expected a string, found ") + describe(j));
-  }
-
-  // A state id in a timeline: empty ids would read as "on an edge".
-  void state_id(const json& j, const std::string& path, std::string& out) {
-    string(j, path, out);
-    if (j.is_string() && out.empty())
-      error("plan.value", path, "expected a non-empty state id");
-  }
-
-  void amounts(const json& j, const std::string& path,
-               std::map<std::string, double>& out) {
-    if (!j.is_object()) {
-      error("plan.type", path,
-            std::string("expected an object of resource amounts, found ") +
-                type_name(j));
-      return;
-    }
-    for (const auto& item : j.items()) {
-      double a = 0;
-      number(item.value(), path + token(item.key()), a);
-      out[item.key()] = a;
-    }
-  }
-
-  const std::vector<Diagnostic>& diagnostics() const { return diagnostics_; }
-
- private:
-  static std::string key_list(std::initializer_list<const char*> a,
-                              std::initializer_list<const char*> b) {
-    std::string out;
-    for (auto list : {a, b})
-      for (const char* key : list) {
-        if (!out.empty()) out += ", ";
-        out += key;
-      }
-    return out;
-  }
-  static std::string describe(const json& j) {
-    if (j.is_number_float()) return "the number " + j.dump();
-    if (j.is_number_integer()) return "the out-of-range integer " + j.dump();
-    return type_name(j);
-  }
-
-  std::string file_;
-  std::vector<Diagnostic> diagnostics_;
-};
-
-PlanStep read_step(Reader& r, const json& j, const std::string& path) {
+PlanStep read_step(Reader& r, const OrderedJson& j, const std::string& path) {
   if (j.is_string()) {
     std::string q;
-    r.state_id(j, path, q);
+    read_state_id(r, j, path, q);
     return PlanStep::at(q);
   }
   if (!j.is_object()) {
-    r.error("plan.type", path,
-            std::string("expected a state id or {\"edge\": [from, to]}, "
-                        "found ") +
-                type_name(j));
+    r.type_error(path, "a state id or {\"edge\": [from, to]}", j);
     return PlanStep::at("?");
   }
-  if (!r.object(j, path, "a timeline edge entry", {"edge"}, {}) ||
-      !j.contains("edge"))
-    return PlanStep::at("?");
-  const json& e = j.at("edge");
+  const OrderedJson* edge = nullptr;
+  json_reader::read_object(
+      r, j, path,
+      {{"edge", true,
+        [&](const OrderedJson& v, const std::string&) { edge = &v; }}},
+      "a timeline edge entry");
+  if (!edge) return PlanStep::at("?");
+  const OrderedJson& e = *edge;
   if (!e.is_array() || e.size() != 2) {
     r.error("plan.type", path + "/edge",
             std::string("expected [from, to] (an array of two state ids), "
                         "found ") +
                 (e.is_array() ? "an array of " + std::to_string(e.size())
-                              : std::string(type_name(e))));
+                              : std::string(e.type_name())));
     return PlanStep::at("?");
   }
   std::string from, to;
-  r.state_id(e[0], path + "/edge/0", from);
-  r.state_id(e[1], path + "/edge/1", to);
+  read_state_id(r, e[0], path + "/edge/0", from);
+  read_state_id(r, e[1], path + "/edge/1", to);
   return PlanStep::edge(from, to);
 }
 
-Carry read_carry(Reader& r, const json& j, const std::string& path) {
+Carry read_carry(Reader& r, const OrderedJson& j, const std::string& path) {
   Carry c;
-  if (!r.object(j, path, "a carry entry", {"t", "from", "to", "amounts"}, {}))
-    return c;
-  if (j.contains("t")) r.integer(j.at("t"), path + "/t", c.t);
-  if (j.contains("from")) r.string(j.at("from"), path + "/from", c.from);
-  if (j.contains("to")) r.string(j.at("to"), path + "/to", c.to);
-  if (j.contains("amounts"))
-    r.amounts(j.at("amounts"), path + "/amounts", c.amounts);
+  json_reader::read_object(r, j, path,
+                           {field("t", true, c.t, read_int, r),
+                            field("from", true, c.from, read_text, r),
+                            field("to", true, c.to, read_text, r),
+                            field("amounts", true, c.amounts, read_amounts, r)},
+                           "a carry entry");
   return c;
 }
 
-RobotPlan read_robot(Reader& r, const json& j, const std::string& path) {
+RobotPlan read_robot(Reader& r, const OrderedJson& j, const std::string& path) {
   RobotPlan rp;
-  if (!r.object(j, path, "a robot", {"id", "class", "start", "timeline"},
-                {"carry"}))
-    return rp;
-  if (j.contains("id")) r.string(j.at("id"), path + "/id", rp.id);
-  if (j.contains("class")) r.string(j.at("class"), path + "/class", rp.cls);
-  if (j.contains("start")) r.string(j.at("start"), path + "/start", rp.start);
-  if (j.contains("timeline") &&
-      r.array(j.at("timeline"), path + "/timeline", "a timeline")) {
-    const json& tl = j.at("timeline");
-    for (size_t k = 0; k < tl.size(); ++k)
-      rp.timeline.push_back(
-          read_step(r, tl[k], path + "/timeline" + index_token(k)));
-  }
-  if (j.contains("carry") &&
-      r.array(j.at("carry"), path + "/carry", "a list of carry entries")) {
-    const json& cs = j.at("carry");
-    for (size_t i = 0; i < cs.size(); ++i)
-      rp.carry.push_back(
-          read_carry(r, cs[i], path + "/carry" + index_token(i)));
-  }
+  json_reader::read_object(
+      r, j, path,
+      {field("id", true, rp.id, read_text, r),
+       field("class", true, rp.cls, read_text, r),
+       field("start", true, rp.start, read_text, r),
+       {"timeline", true,
+        [&](const OrderedJson& v, const std::string& p) {
+          json_reader::read_array(
+              r, v, p,
+              [&](const OrderedJson& step, const std::string& sp) {
+                rp.timeline.push_back(read_step(r, step, sp));
+              },
+              "a timeline");
+        }},
+       {"carry", false,
+        [&](const OrderedJson& v, const std::string& p) {
+          json_reader::read_array(
+              r, v, p,
+              [&](const OrderedJson& c, const std::string& cp) {
+                rp.carry.push_back(read_carry(r, c, cp));
+              },
+              "a list of carry entries");
+        }}},
+      "a robot");
   return rp;
 }
 
-Claim read_claim(Reader& r, const json& j, const std::string& path) {
+Claim read_claim(Reader& r, const OrderedJson& j, const std::string& path) {
   Claim c;
-  if (!r.object(j, path, "a claim", {"task", "t", "credit"}, {})) return c;
-  if (j.contains("task")) r.integer(j.at("task"), path + "/task", c.task);
-  if (j.contains("t")) r.integer(j.at("t"), path + "/t", c.t);
-  if (j.contains("credit"))
-    r.number(j.at("credit"), path + "/credit", c.credit);
+  json_reader::read_object(r, j, path,
+                           {field("task", true, c.task, read_int, r),
+                            field("t", true, c.t, read_int, r),
+                            field("credit", true, c.credit, read_double, r)},
+                           "a claim");
   return c;
 }
 
-// 1-based line and column of the character at byte `offset` (0-based).
-std::pair<int, int> line_column(const std::string& text, size_t offset) {
-  offset = std::min(offset, text.size());
-  int line = 1;
-  int column = 1;
-  for (size_t i = 0; i < offset; ++i) {
-    if (text[i] == '\n') {
-      ++line;
-      column = 1;
-    } else {
-      ++column;
-    }
-  }
-  return {line, column};
+// An optional number: null leaves it unset.
+Field optional_number(const char* key, std::optional<double>& target,
+                      Reader& r) {
+  return {key, false,
+          [&r, &target](const OrderedJson& v, const std::string& p) {
+            if (v.is_null()) return;
+            double x = 0;
+            read_double(r, v, p, x);
+            target = x;
+          }};
+}
+
+Plan read_plan(Reader& r, const OrderedJson& j) {
+  Plan plan;
+  json_reader::read_object(
+      r, j, "",
+      {field("horizon", true, plan.horizon, read_int, r),
+       {"robots", true,
+        [&](const OrderedJson& v, const std::string& p) {
+          json_reader::read_array(
+              r, v, p,
+              [&](const OrderedJson& robot, const std::string& rp) {
+                plan.robots.push_back(read_robot(r, robot, rp));
+              },
+              "a list of robots");
+        }},
+       field("status", false, plan.status, read_text, r),
+       optional_number("satisfaction", plan.satisfaction, r),
+       optional_number("exploration", plan.exploration, r),
+       optional_number("objective", plan.objective, r),
+       {"claims", false,
+        [&](const OrderedJson& v, const std::string& p) {
+          json_reader::read_array(
+              r, v, p,
+              [&](const OrderedJson& claim, const std::string& cp) {
+                plan.claims.push_back(read_claim(r, claim, cp));
+              },
+              "a list of claims");
+        }},
+       {"stocks", false,
+        [&](const OrderedJson& v, const std::string& p) {
+          if (!v.is_object())
+            return r.type_error(p, "an object resource -> state -> amount", v);
+          for (const auto& item : v.items())
+            read_amounts(r, item.value(), key_path(p, item.key()),
+                         plan.stocks[item.key()]);
+        }},
+       {"statistics", false,
+        [&](const OrderedJson& v, const std::string&) {
+          plan.statistics = json(v);
+        }}},
+      "a plan");
+  r.throw_if_any();
+  return plan;
 }
 
 }  // namespace
@@ -309,69 +263,17 @@ json to_json(const Plan& plan) {
 }
 
 Plan plan_from_json(const json& j, const std::string& file) {
-  Reader r(file);
-  Plan plan;
-  if (r.object(j, "", "a plan", {"horizon", "robots"},
-               {"status", "satisfaction", "exploration", "objective", "claims",
-                "stocks", "statistics"})) {
-    if (j.contains("horizon"))
-      r.integer(j.at("horizon"), "/horizon", plan.horizon);
-    if (j.contains("status")) r.string(j.at("status"), "/status", plan.status);
-    if (j.contains("satisfaction"))
-      r.optional_number(j.at("satisfaction"), "/satisfaction",
-                        plan.satisfaction);
-    if (j.contains("exploration"))
-      r.optional_number(j.at("exploration"), "/exploration", plan.exploration);
-    if (j.contains("objective"))
-      r.optional_number(j.at("objective"), "/objective", plan.objective);
-    if (j.contains("robots") &&
-        r.array(j.at("robots"), "/robots", "a list of robots")) {
-      const json& robots = j.at("robots");
-      for (size_t i = 0; i < robots.size(); ++i)
-        plan.robots.push_back(
-            read_robot(r, robots[i], "/robots" + index_token(i)));
-    }
-    if (j.contains("claims") &&
-        r.array(j.at("claims"), "/claims", "a list of claims")) {
-      const json& claims = j.at("claims");
-      for (size_t i = 0; i < claims.size(); ++i)
-        plan.claims.push_back(
-            read_claim(r, claims[i], "/claims" + index_token(i)));
-    }
-    if (j.contains("stocks")) {
-      const json& stocks = j.at("stocks");
-      if (!stocks.is_object()) {
-        r.error("plan.type", "/stocks",
-                std::string("expected an object resource -> state -> amount, "
-                            "found ") +
-                    type_name(stocks));
-      } else {
-        for (const auto& item : stocks.items())
-          r.amounts(item.value(), "/stocks" + token(item.key()),
-                    plan.stocks[item.key()]);
-      }
-    }
-    if (j.contains("statistics")) plan.statistics = j.at("statistics");
-  }
-  if (!r.diagnostics().empty()) throw InputError(r.diagnostics());
-  return plan;
+  Reader r(file, "plan", Dialect::kPlan);
+  return read_plan(r, OrderedJson(j));
 }
 
 Plan load_plan(const std::string& path) {
-  const std::string text = read_text_file(path);
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::parse_error& e) {
-    // e.byte counts the characters read, the offending one included.
-    auto [line, column] = line_column(text, e.byte > 0 ? e.byte - 1 : 0);
-    std::string what = e.what();
-    auto pos = what.find("syntax error");
-    throw InputError("plan.json_syntax", SourceLocation{path, line, column, {}},
-                     "malformed JSON: " +
-                         (pos == std::string::npos ? what : what.substr(pos)));
-  }
-  return plan_from_json(j, path);
+  std::vector<Diagnostic> duplicates;
+  const OrderedJson j = json_reader::parse_text(
+      read_text_file(path), path, {"plan", "malformed JSON", false, true},
+      duplicates);
+  Reader r(path, "plan", Dialect::kPlan, std::move(duplicates));
+  return read_plan(r, j);
 }
 
 void save_plan(const Plan& plan, const std::string& path) {

@@ -3,96 +3,135 @@
 
 #include "catlas/io.hpp"
 #include "catlas/planner.hpp"
+#include "json_reader.hpp"
 
 namespace catlas {
 namespace {
 
-[[noreturn]] void fail(const std::string& id, const std::string& file,
-                       const std::string& path, const std::string& message) {
-  throw InputError(id, SourceLocation{file, 0, 0, path}, message);
+using json_reader::Dialect;
+using json_reader::key_path;
+using json_reader::Reader;
+using Json = json_reader::Json;
+
+const json_reader::TextFormat kStocksText{"stocks", "malformed JSON", false,
+                                          true};
+const json_reader::TextFormat kOmegaText{"omega", "malformed JSON", false,
+                                         true};
+
+// The ids of the states, for did-you-mean (made when first needed).
+class StateNames {
+ public:
+  explicit StateNames(const Scenario& sc) : sc_(sc) {}
+  const std::vector<std::string>& get() {
+    if (names_.empty())
+      for (const State& s : sc_.env.states()) names_.push_back(s.id);
+    return names_;
+  }
+
+ private:
+  const Scenario& sc_;
+  std::vector<std::string> names_;
+};
+
+// Index of state `id`, or -1 after "<kind>.unknown_state".
+int find_state(Reader& r, const Scenario& sc, StateNames& names,
+               const std::string& id, const std::string& path) {
+  const int q = sc.env.find_state(id);
+  if (q < 0)
+    r.error(r.kind() + ".unknown_state", path,
+            "unknown state " + json_reader::quote(Dialect::kStocks, id) +
+                r.did_you_mean(id, names.get()));
+  return q;
 }
 
-}  // namespace
-
-Eigen::MatrixXd stocks_from_json(const Scenario& sc, const nlohmann::json& j,
-                                 const std::string& file) {
+Eigen::MatrixXd read_stocks(Reader& r, const Scenario& sc, const Json& j) {
   Eigen::MatrixXd out =
       Eigen::MatrixXd::Zero(sc.num_resources(), sc.env.num_states());
-  if (!j.is_object())
-    fail("stocks.type", file, "",
-         "expected an object {resource: {state: amount}}");
-  std::vector<Diagnostic> problems;
-  auto problem = [&](const std::string& id, const std::string& path,
-                     const std::string& message) {
-    problems.push_back(
-        Diagnostic{id, SourceLocation{file, 0, 0, path}, message, {}});
-  };
+  if (!j.is_object()) {
+    r.error("stocks.type", "",
+            "expected an object {resource: {state: amount}}");
+    r.throw_if_any();
+  }
+  std::vector<std::string> resources;
+  for (const Resource& h : sc.resources) resources.push_back(h.name);
+  StateNames states(sc);
   for (const auto& [res, by_state] : j.items()) {
-    const std::string rpath = json_pointer_key(res);
-    int h = sc.find_resource(res);
+    const std::string rpath = key_path("", res);
+    const int h = sc.find_resource(res);
     if (h < 0) {
-      problem("stocks.unknown_resource", rpath,
-              "unknown resource \"" + res + "\"");
+      r.error("stocks.unknown_resource", rpath,
+              "unknown resource " + json_reader::quote(Dialect::kStocks, res) +
+                  r.did_you_mean(res, resources));
       continue;
     }
     if (!by_state.is_object()) {
-      problem("stocks.type", rpath, "expected an object {state: amount}");
+      r.error("stocks.type", rpath, "expected an object {state: amount}");
       continue;
     }
     for (const auto& [state, amount] : by_state.items()) {
-      const std::string path = rpath + json_pointer_key(state);
-      int q = sc.env.find_state(state);
-      if (q < 0) {
-        problem("stocks.unknown_state", path,
-                "unknown state \"" + state + "\"");
-      } else if (!amount.is_number()) {
-        problem("stocks.type", path, "expected a number");
-      } else if (amount.get<double>() < 0 ||
-                 !std::isfinite(amount.get<double>())) {
-        problem("stocks.negative", path, "expected an amount >= 0");
+      const std::string path = key_path(rpath, state);
+      const int q = find_state(r, sc, states, state, path);
+      if (q < 0) continue;
+      if (!amount.is_number()) {
+        r.error("stocks.type", path, "expected a number");
+      } else if (amount.get<double>() < 0) {
+        r.error("stocks.negative", path, "expected an amount >= 0");
+      } else if (!json_reader::check_magnitude(r, amount, path)) {
+        continue;
       } else if (!sc.resources[h].divisible &&
                  amount.get<double>() != std::floor(amount.get<double>())) {
-        problem("stocks.fractional", path,
+        r.error("stocks.fractional", path,
                 "expected an integer amount: \"" + res + "\" is indivisible");
       } else {
         out(h, q) = amount.get<double>();
       }
     }
   }
-  if (!problems.empty()) throw InputError(std::move(problems));
+  r.throw_if_any();
   return out;
 }
 
+}  // namespace
+
+Eigen::MatrixXd stocks_from_json(const Scenario& sc, const nlohmann::json& j,
+                                 const std::string& file) {
+  Reader r(file, "stocks", Dialect::kStocks);
+  return read_stocks(r, sc, Json(j));
+}
+
 Eigen::MatrixXd load_stocks(const Scenario& sc, const std::string& path) {
-  return stocks_from_json(
-      sc, parse_json_text(read_text_file(path), path, "stocks"), path);
+  std::vector<Diagnostic> duplicates;
+  const Json j = json_reader::parse_text(read_text_file(path), path,
+                                         kStocksText, duplicates);
+  Reader r(path, "stocks", Dialect::kStocks, std::move(duplicates));
+  return read_stocks(r, sc, j);
 }
 
 Eigen::VectorXd load_omega(const Scenario& sc, const std::string& path) {
-  auto j = parse_json_text(read_text_file(path), path, "omega");
-  if (!j.is_object())
-    fail("omega.type", path, "", "expected an object {state: weight}");
-  Eigen::VectorXd omega = Eigen::VectorXd::Zero(sc.env.num_states());
-  std::vector<Diagnostic> problems;
-  for (const auto& [state, w] : j.items()) {
-    const std::string p = json_pointer_key(state);
-    int q = sc.env.find_state(state);
-    if (q < 0) {
-      problems.push_back({"omega.unknown_state",
-                          {path, 0, 0, p},
-                          "unknown state \"" + state + "\"",
-                          {}});
-    } else if (!w.is_number() || w.get<double>() < 0 ||
-               !std::isfinite(w.get<double>())) {
-      problems.push_back(
-          {"omega.type", {path, 0, 0, p}, "expected a weight >= 0", {}});
-    } else {
-      omega(q) = w.get<double>();
-    }
+  std::vector<Diagnostic> duplicates;
+  const Json j = json_reader::parse_text(read_text_file(path), path, kOmegaText,
+                                         duplicates);
+  Reader r(path, "omega", Dialect::kStocks, std::move(duplicates));
+  if (!j.is_object()) {
+    r.error("omega.type", "", "expected an object {state: weight}");
+    r.throw_if_any();
   }
-  if (!problems.empty()) throw InputError(std::move(problems));
-  if (omega.sum() <= 0)
-    fail("omega.zero", path, "", "expected at least one positive weight");
+  Eigen::VectorXd omega = Eigen::VectorXd::Zero(sc.env.num_states());
+  StateNames states(sc);
+  for (const auto& [state, w] : j.items()) {
+    const std::string p = key_path("", state);
+    const int q = find_state(r, sc, states, state, p);
+    if (q < 0) continue;
+    if (!w.is_number() || w.get<double>() < 0)
+      r.error("omega.type", p, "expected a weight >= 0");
+    else if (json_reader::check_magnitude(r, w, p))
+      omega(q) = w.get<double>();
+  }
+  r.throw_if_any();
+  if (omega.sum() <= 0) {
+    r.error("omega.zero", "", "expected at least one positive weight");
+    r.throw_if_any();
+  }
   return omega / omega.sum();
 }
 

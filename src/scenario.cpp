@@ -14,7 +14,9 @@
 #include <unordered_map>
 
 #include "catlas/io.hpp"
+#include "catlas/limits.hpp"
 #include "catlas/lomap.hpp"
+#include "json_reader.hpp"
 
 namespace catlas {
 namespace {
@@ -25,284 +27,31 @@ constexpr long long kMaxInt = std::numeric_limits<int>::max();
 constexpr long long kMaxGridCells = 1000000;
 constexpr long long kMaxCount = 100000;
 
-// Optimal string alignment distance: insertions, deletions, substitutions
-// and adjacent transpositions each cost 1.
-int edit_distance(std::string_view a, std::string_view b) {
-  std::vector<std::vector<int>> d(a.size() + 1,
-                                  std::vector<int>(b.size() + 1, 0));
-  for (size_t i = 0; i <= a.size(); ++i) d[i][0] = static_cast<int>(i);
-  for (size_t j = 0; j <= b.size(); ++j) d[0][j] = static_cast<int>(j);
-  for (size_t i = 1; i <= a.size(); ++i)
-    for (size_t j = 1; j <= b.size(); ++j) {
-      int cost = a[i - 1] == b[j - 1] ? 0 : 1;
-      d[i][j] =
-          std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
-      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
-        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
-    }
-  return d[a.size()][b.size()];
-}
+using json_reader::Bound;
+using json_reader::Dialect;
+using json_reader::Field;
+using json_reader::integral;
+using json_reader::key_path;
+using json_reader::NameSet;
+using json_reader::quote;
+using json_reader::read_array;
+using json_reader::read_bool;
+using json_reader::read_integer;
+using json_reader::read_name;
+using json_reader::read_name_list;
+using json_reader::read_number;
+using json_reader::read_object;
+using json_reader::read_string;
+using json_reader::Reader;
+using json_reader::resolve;
+using json_reader::resolve_json;
+using json_reader::UniqueNames;
 
-// "; did you mean 'x'?" naming the closest candidate (first on ties), or ""
-// when there is none.
-std::string did_you_mean(std::string_view name,
-                         const std::vector<std::string>& candidates) {
-  const std::string* best = nullptr;
-  int best_distance = 0;
-  for (const auto& c : candidates) {
-    int d = edit_distance(name, c);
-    if (!best || d < best_distance) {
-      best = &c;
-      best_distance = d;
-    }
-  }
-  return best ? "; did you mean '" + *best + "'?" : "";
-}
-
-std::string quote(const std::string& s) { return "'" + s + "'"; }
-
-// JSON pointer of a member / an element.
-std::string key_path(const std::string& path, std::string_view key) {
-  return path + json_pointer_key(key);
-}
-std::string index_path(const std::string& path, size_t index) {
-  return path + "/" + std::to_string(index);
-}
-
-// "a number 2.5", "an object", ... for "got ..." in messages.
-std::string describe(const Json& j) {
-  std::string type = j.type_name();
-  if (j.is_null()) return "null";
-  std::string article = (type == "object" || type == "array") ? "an " : "a ";
-  if (j.is_structured()) return article + type;
-  return article + type + " " + j.dump();
-}
-
-// Collects the diagnostics of one scenario.
-struct Reader {
-  std::string file;
-  std::vector<Diagnostic> diagnostics;
-
-  void error(std::string id, std::string path, std::string message) {
-    diagnostics.push_back(
-        Diagnostic{std::move(id),
-                   SourceLocation{file, 0, 0, std::move(path)},
-                   std::move(message),
-                   {}});
-  }
-  void type_error(const std::string& path, const std::string& expected,
-                  const Json& j) {
-    error("scenario.type", path,
-          "expected " + expected + ", got " + describe(j));
-  }
-  size_t count() const { return diagnostics.size(); }
-};
-
-// ---------------------------------------------------------------------------
-// Typed value readers: each reports what it expected and returns nullopt on
-// failure.
-
-std::optional<std::string> read_string(Reader& r, const Json& j,
-                                       const std::string& path) {
-  if (!j.is_string()) {
-    r.type_error(path, "a string", j);
-    return std::nullopt;
-  }
-  return j.get<std::string>();
-}
-
-std::optional<std::string> read_name(Reader& r, const Json& j,
-                                     const std::string& path) {
-  auto s = read_string(r, j, path);
-  if (s && s->empty()) {
-    r.error("scenario.empty_name", path, "expected a non-empty name");
-    return std::nullopt;
-  }
-  return s;
-}
-
-std::optional<bool> read_bool(Reader& r, const Json& j,
-                              const std::string& path) {
-  if (!j.is_boolean()) {
-    r.type_error(path, "a boolean", j);
-    return std::nullopt;
-  }
-  return j.get<bool>();
-}
-
-// Allowed range of a number.
-struct Bound {
-  double lo = -kInf;
-  double hi = kInf;
-  bool lo_open = false;
-  std::string text() const {
-    auto num = [](double v) {
-      std::ostringstream os;
-      os << v;
-      return os.str();
-    };
-    if (hi < kInf) return "between " + num(lo) + " and " + num(hi);
-    return (lo_open ? "> " : ">= ") + num(lo);
-  }
-  bool contains(double v) const {
-    return (lo_open ? v > lo : v >= lo) && v <= hi;
-  }
-};
-
-std::optional<double> read_number(Reader& r, const Json& j,
-                                  const std::string& path, Bound bound = {},
-                                  const std::string& id = "scenario.range") {
-  if (!j.is_number() || !std::isfinite(j.get<double>())) {
-    r.type_error(path, "a number", j);
-    return std::nullopt;
-  }
-  double v = j.get<double>();
-  if (!bound.contains(v)) {
-    r.error(id, path,
-            "expected a number " + bound.text() + ", got " + j.dump());
-    return std::nullopt;
-  }
-  return v;
-}
-
-// The value of an integral JSON number (2 and 2.0 alike), else nullopt.
-std::optional<long long> integral(const Json& j) {
-  if (!j.is_number()) return std::nullopt;
-  double v = j.get<double>();
-  if (v != std::floor(v) || std::fabs(v) > 9e15) return std::nullopt;
-  return static_cast<long long>(v);
-}
-
-std::optional<int> read_integer(Reader& r, const Json& j,
-                                const std::string& path, long long lo,
-                                long long hi = kMaxInt,
-                                const std::string& id = "scenario.range",
-                                const std::string& noun = "an integer") {
-  if (!j.is_number()) {
-    r.type_error(path, "an integer", j);
-    return std::nullopt;
-  }
-  auto v = integral(j);
-  if (!v || *v < lo || *v > hi) {
-    std::string range = hi == kMaxInt ? ">= " + std::to_string(lo)
-                                      : "between " + std::to_string(lo) +
-                                            " and " + std::to_string(hi);
-    r.error(id, path, "expected " + noun + " " + range + ", got " + j.dump());
-    return std::nullopt;
-  }
-  return static_cast<int>(*v);
-}
-
-std::optional<Point> read_point(Reader& r, const Json& j,
-                                const std::string& path) {
-  if (!j.is_array() || j.size() != 2 || !j[0].is_number() ||
-      !j[1].is_number()) {
-    r.type_error(path, "a point [x, y]", j);
-    return std::nullopt;
-  }
-  return Point{j[0].get<double>(), j[1].get<double>()};
-}
-
-// One member of a JSON object: its key, whether it is required, and what to
-// do with its value (called with the value and its path).
-struct Field {
-  std::string key;
-  bool required = false;
-  std::function<void(const Json&, const std::string&)> read;
-};
-
-// Checks that `j` is an object with no unknown and no missing keys, then
-// reads the present members in the order of `fields`.
-bool read_object(Reader& r, const Json& j, const std::string& path,
-                 const std::vector<Field>& fields) {
-  if (!j.is_object()) {
-    r.type_error(path, "an object", j);
-    return false;
-  }
-  std::vector<std::string> keys;
-  for (const auto& f : fields) keys.push_back(f.key);
-  for (const auto& item : j.items())
-    if (std::find(keys.begin(), keys.end(), item.key()) == keys.end())
-      r.error(
-          "scenario.unknown_key", key_path(path, item.key()),
-          "unknown key " + quote(item.key()) + did_you_mean(item.key(), keys));
-  for (const auto& f : fields) {
-    auto it = j.find(f.key);
-    if (it == j.end()) {
-      if (f.required)
-        r.error("scenario.missing_key", path,
-                "missing required key " + quote(f.key));
-      continue;
-    }
-    f.read(*it, key_path(path, f.key));
-  }
-  return true;
-}
-
-void read_array(
-    Reader& r, const Json& j, const std::string& path,
-    const std::function<void(const Json&, const std::string&)>& each) {
-  if (!j.is_array()) {
-    r.type_error(path, "an array", j);
-    return;
-  }
-  for (size_t i = 0; i < j.size(); ++i) each(j[i], index_path(path, i));
-}
-
-// Remembers where each name was first declared; reports duplicates as
-// "scenario.duplicate_<kind>".
-class UniqueNames {
- public:
-  explicit UniqueNames(std::string kind) : kind_(std::move(kind)) {}
-  bool add(Reader& r, const std::string& name, const std::string& path) {
-    auto [it, fresh] = first_.emplace(name, path);
-    if (!fresh)
-      r.error("scenario.duplicate_" + kind_, path,
-              "duplicate " + kind_ + " " + quote(name) + " (first at " +
-                  it->second + ")");
-    return fresh;
-  }
-
- private:
-  std::string kind_;
-  std::unordered_map<std::string, std::string> first_;
-};
-
-// A list of distinct non-empty names ("labels", "capabilities").
-std::vector<std::string> read_name_list(Reader& r, const Json& j,
-                                        const std::string& path,
-                                        const std::string& kind) {
-  std::vector<std::string> out;
-  UniqueNames unique(kind);
-  read_array(r, j, path, [&](const Json& item, const std::string& p) {
-    if (auto name = read_name(r, item, p))
-      if (unique.add(r, *name, p)) out.push_back(*name);
-  });
-  return out;
-}
-
-// Index of `name` in `names`, or -1 after reporting "scenario.unknown_<kind>".
-int resolve(Reader& r, const std::string& name, const std::string& path,
-            const std::vector<std::string>& names, const std::string& kind) {
-  auto it = std::find(names.begin(), names.end(), name);
-  if (it != names.end()) return static_cast<int>(it - names.begin());
-  r.error("scenario.unknown_" + kind, path,
-          "unknown " + kind + " " + quote(name) + did_you_mean(name, names));
-  return -1;
-}
-
-// Names a later section may refer to; `known` is false when the section that
-// declares them failed (then references are not checked, to avoid cascades).
-struct NameSet {
-  std::vector<std::string> names;
-  bool known = false;
-};
-
-int resolve_json(Reader& r, const Json& j, const std::string& path,
-                 const NameSet& set, const std::string& kind) {
-  auto name = read_name(r, j, path);
-  if (!name || !set.known) return -1;
-  return resolve(r, *name, path, set.names, kind);
+std::optional<Point> read_xy(Reader& r, const Json& j,
+                             const std::string& path) {
+  auto p = json_reader::read_point(r, j, path);
+  if (!p) return std::nullopt;
+  return Point{p->first, p->second};
 }
 
 // ---------------------------------------------------------------------------
@@ -316,7 +65,7 @@ std::optional<Environment> read_explicit(Reader& r, const Json& states_json,
                                          NameSet& ids) {
   size_t before = r.count();
   std::vector<State> states;
-  ids = NameSet{{}, true};
+  ids = NameSet(true);
   UniqueNames unique_states("state");
   read_array(
       r, states_json, states_path, [&](const Json& j, const std::string& path) {
@@ -335,12 +84,12 @@ std::optional<Environment> read_explicit(Reader& r, const Json& states_json,
                       }},
                      {"xy", false,
                       [&](const Json& v, const std::string& p) {
-                        s.xy = read_point(r, v, p);
+                        s.xy = read_xy(r, v, p);
                       }},
                      {"shape", false, [&](const Json& v, const std::string& p) {
                         read_array(r, v, p,
                                    [&](const Json& pt, const std::string& pp) {
-                                     if (auto point = read_point(r, pt, pp))
+                                     if (auto point = read_xy(r, pt, pp))
                                        s.shape.push_back(*point);
                                    });
                       }}});
@@ -348,7 +97,7 @@ std::optional<Environment> read_explicit(Reader& r, const Json& states_json,
         if (!fresh) return;
         s.id = *id;
         states.push_back(s);
-        ids.names.push_back(s.id);
+        ids.add(s.id);
       });
 
   std::vector<Edge> edges;
@@ -374,15 +123,14 @@ std::optional<Environment> read_explicit(Reader& r, const Json& states_json,
         if (e.from < 0 || e.to < 0 || e.weight < 1) return;
         if (e.from == e.to && e.weight != 1)
           r.error("scenario.self_loop", key_path(path, "weight"),
-                  "a self-loop (waiting at " + quote(ids.names[e.from]) +
+                  "a self-loop (waiting at " + quote(ids[e.from]) +
                       ") must have weight 1, got " + std::to_string(e.weight));
         auto [it, fresh] =
             first_edge.emplace(std::make_pair(e.from, e.to), path);
         if (!fresh)
           r.error("scenario.duplicate_edge", path,
-                  "duplicate edge " + quote(ids.names[e.from]) + " -> " +
-                      quote(ids.names[e.to]) + " (first at " + it->second +
-                      ")");
+                  "duplicate edge " + quote(ids[e.from]) + " -> " +
+                      quote(ids[e.to]) + " (first at " + it->second + ")");
         edges.push_back(e);
       });
   if (r.count() != before) return std::nullopt;
@@ -532,18 +280,18 @@ std::optional<Environment> read_lomap_reference(Reader& r, const Json& j,
   if (!given) return std::nullopt;
   std::filesystem::path resolved(*given);
   if (resolved.is_relative())
-    resolved = std::filesystem::path(r.file).parent_path() / resolved;
+    resolved = std::filesystem::path(r.file()).parent_path() / resolved;
   try {
     return load_lomap(resolved.string());
   } catch (const InputError& e) {
     for (Diagnostic d : e.diagnostics()) {
       if (d.id == "io.read")
         d = Diagnostic{"io.read",
-                       SourceLocation{r.file, 0, 0, path},
+                       SourceLocation{r.file(), 0, 0, path},
                        "cannot read LOMAP file " + quote(*given) +
                            " (looked for " + resolved.string() + ")",
                        {}};
-      r.diagnostics.push_back(std::move(d));
+      r.diagnostics().push_back(std::move(d));
     }
     return std::nullopt;
   }
@@ -585,8 +333,8 @@ std::optional<Environment> read_environment(Reader& r, const Json& j,
   auto env = lomap ? read_lomap_reference(r, *lomap, key_path(path, "lomap"))
                    : read_grid(r, *grid, key_path(path, "grid"));
   if (env) {
-    names = NameSet{{}, true};
-    for (const auto& st : env->states()) names.names.push_back(st.id);
+    names = NameSet(true);
+    for (const auto& st : env->states()) names.add(st.id);
   }
   return env;
 }
@@ -601,7 +349,7 @@ std::optional<std::vector<double>> read_per_resource(Reader& r, const Json& j,
                                                      const NameSet& res,
                                                      double missing,
                                                      Bound bound) {
-  size_t n = res.names.size();
+  size_t n = res.size();
   if (j.is_number()) {
     auto v = read_number(r, j, path, bound);
     return v ? std::optional(std::vector<double>(n, *v)) : std::nullopt;
@@ -615,7 +363,7 @@ std::optional<std::vector<double>> read_per_resource(Reader& r, const Json& j,
     std::string p = key_path(path, item.key());
     auto v = read_number(r, item.value(), p, bound);
     if (!res.known) continue;
-    int h = resolve(r, item.key(), p, res.names, "resource");
+    int h = resolve(r, item.key(), p, res, "resource");
     if (h >= 0 && v) out[h] = *v;
   }
   return out;
@@ -654,13 +402,13 @@ void read_resources(Reader& r, Document& d, const Json& j,
     if (!fresh) return;
     res.name = *name;
     d.s.resources.push_back(res);
-    d.resources.names.push_back(res.name);
+    d.resources.add(res.name);
   });
 }
 
 void read_classes(Reader& r, Document& d, const Json& j,
                   const std::string& path) {
-  const size_t H = d.resources.names.size();
+  const size_t H = d.resources.size();
   UniqueNames unique("class");
   d.classes.known = true;
   read_array(r, j, path, [&](const Json& item, const std::string& p) {
@@ -706,7 +454,7 @@ void read_classes(Reader& r, Document& d, const Json& j,
     if (!fresh) return;
     g.name = *name;
     d.s.classes.push_back(g);
-    d.classes.names.push_back(g.name);
+    d.classes.add(g.name);
   });
 }
 
@@ -726,7 +474,7 @@ void read_robots(Reader& r, Document& d, const Json& j,
             e.start = resolve_json(r, v, vp, d.states, "state");
             if (e.start >= 0 && d.env_ok && d.s.env.out_edges(e.start).empty())
               r.error("scenario.stuck_start", vp,
-                      "state " + quote(d.states.names[e.start]) +
+                      "state " + quote(d.states[e.start]) +
                           " has no outgoing edge (not even a self-loop), so a "
                           "robot cannot start there");
           }},
@@ -753,7 +501,7 @@ void read_truth(Reader& r, Document& d, const Json& j,
   for (const auto& res : j.items()) {
     std::string rp = key_path(path, res.key());
     int h = d.resources.known
-                ? resolve(r, res.key(), rp, d.resources.names, "resource")
+                ? resolve(r, res.key(), rp, d.resources, "resource")
                 : -1;
     if (!res.value().is_object()) {
       r.type_error(rp, "an object {state: amount}", res.value());
@@ -762,8 +510,7 @@ void read_truth(Reader& r, Document& d, const Json& j,
     for (const auto& at : res.value().items()) {
       std::string ap = key_path(rp, at.key());
       auto amount = read_number(r, at.value(), ap);
-      int q = d.states.known ? resolve(r, at.key(), ap, d.states.names, "state")
-                             : -1;
+      int q = d.states.known ? resolve(r, at.key(), ap, d.states, "state") : -1;
       if (!amount) continue;
       if (*amount < 0) {
         r.error("scenario.truth_amount", ap,
@@ -789,12 +536,12 @@ void read_specification(Reader& r, Document& d, const Json& j,
   if (!text) return;
   d.s.specification = *text;
   try {
-    d.s.formula = parse_formula(*text, r.file);
+    d.s.formula = parse_formula(*text, r.file());
   } catch (const InputError& e) {
     for (Diagnostic diag : e.diagnostics()) {
-      diag.location.file = r.file;
+      diag.location.file = r.file();
       diag.location.json_path = path;
-      r.diagnostics.push_back(std::move(diag));
+      r.diagnostics().push_back(std::move(diag));
     }
     return;
   }
@@ -809,11 +556,12 @@ void read_specification(Reader& r, Document& d, const Json& j,
     auto report = [&](const std::string& kind, const std::string& name,
                       const std::string& problem,
                       const std::vector<std::string>& valid) {
-      r.diagnostics.push_back(Diagnostic{
-          "scenario.unknown_" + kind,
-          SourceLocation{r.file, task->line, task->column, path},
-          kind + " " + quote(name) + " " + problem + did_you_mean(name, valid),
-          {}});
+      r.diagnostics().push_back(
+          Diagnostic{"scenario.unknown_" + kind,
+                     SourceLocation{r.file(), task->line, task->column, path},
+                     kind + " " + quote(name) + " " + problem +
+                         r.did_you_mean(name, valid),
+                     {}});
     };
     if (d.env_ok &&
         std::find(labels.begin(), labels.end(), task->label) == labels.end())
@@ -826,7 +574,7 @@ void read_specification(Reader& r, Document& d, const Json& j,
     if (d.resources.known)
       for (const auto& [h, amount] : task->resources)
         if (d.s.find_resource(h) < 0)
-          report("resource", h, "is not declared", d.resources.names);
+          report("resource", h, "is not declared", d.resources.names());
   }
 }
 
@@ -903,8 +651,8 @@ void read_solver(Reader& r, SolverSettings& solver, const Json& j,
 // collected in `r` (including earlier ones) if there is any.
 Scenario read_document(Reader& r, const Json& doc) {
   Document d;
-  d.s.file = r.file;
-  d.s.name = std::filesystem::path(r.file).stem().string();
+  d.s.file = r.file();
+  d.s.name = std::filesystem::path(r.file()).stem().string();
   auto section =
       [&](void (*read)(Reader&, Document&, const Json&, const std::string&)) {
         return [&r, &d, read](const Json& v, const std::string& p) {
@@ -928,7 +676,7 @@ Scenario read_document(Reader& r, const Json& doc) {
                   read_resources(r, d, v, p);
                   d.s.truth = Eigen::MatrixXd::Zero(
                       d.s.num_resources(),
-                      static_cast<Eigen::Index>(d.states.names.size()));
+                      static_cast<Eigen::Index>(d.states.size()));
                   d.s.belief.weights.assign(d.s.resources.size(), 1.0);
                 }},
                {"classes", true, section(read_classes)},
@@ -943,99 +691,17 @@ Scenario read_document(Reader& r, const Json& doc) {
                {"solver", false, [&](const Json& v, const std::string& p) {
                   read_solver(r, d.s.solver, v, p);
                 }}});
-  if (!r.diagnostics.empty()) throw InputError(std::move(r.diagnostics));
+  if (!r.diagnostics().empty()) throw InputError(std::move(r.diagnostics()));
   return std::move(d.s);
-}
-
-// ---------------------------------------------------------------------------
-// JSON text.
-
-// The source line `line` (1-based) of `text` and a caret under `column`.
-std::string caret_context(const std::string& text, int line, int column) {
-  std::istringstream in(text);
-  std::string content;
-  for (int i = 0; i < line && std::getline(in, content);) ++i;
-  if (!content.empty() && content.back() == '\r') content.pop_back();
-  std::string pad;
-  for (int i = 0; i + 1 < column && i < static_cast<int>(content.size()); ++i)
-    pad += content[i] == '\t' ? '\t' : ' ';
-  return content + "\n" + pad + "^";
-}
-
-// Parses JSON text; reports syntax errors with line and column, and keys
-// given twice in one object (which the JSON library would silently merge).
-Json parse_json(Reader& r, const std::string& text) {
-  struct Frame {
-    bool object = false;
-    std::string path;
-    std::set<std::string> keys;
-    std::string key;  // current member (objects)
-    size_t next = 0;  // next element index (arrays)
-  };
-  std::vector<Frame> stack;
-  auto element_path = [&]() -> std::string {
-    if (stack.empty()) return "";
-    Frame& top = stack.back();
-    return top.object ? key_path(top.path, top.key)
-                      : index_path(top.path, top.next++);
-  };
-  using Event = Json::parse_event_t;
-  Json::parser_callback_t callback = [&](int, Event event, Json& parsed) {
-    switch (event) {
-      case Event::object_start:
-      case Event::array_start: {
-        std::string path = element_path();
-        stack.push_back(Frame{event == Event::object_start, path, {}, {}, 0});
-        break;
-      }
-      case Event::key: {
-        Frame& top = stack.back();
-        top.key = parsed.get<std::string>();
-        if (!top.keys.insert(top.key).second)
-          r.error("scenario.duplicate_key", key_path(top.path, top.key),
-                  "key " + quote(top.key) + " is given twice in this object");
-        break;
-      }
-      case Event::value:
-        if (!stack.empty() && !stack.back().object) element_path();
-        break;
-      case Event::object_end:
-      case Event::array_end:
-        stack.pop_back();
-        break;
-    }
-    return true;
-  };
-  try {
-    return Json::parse(text, callback);
-  } catch (const Json::parse_error& e) {
-    size_t pos = std::min<size_t>(e.byte > 0 ? e.byte - 1 : 0, text.size());
-    int line = 1 + static_cast<int>(
-                       std::count(text.begin(), text.begin() + pos, '\n'));
-    size_t line_start = text.rfind('\n', pos == 0 ? 0 : pos - 1);
-    line_start =
-        (line_start == std::string::npos || pos == 0) ? 0 : line_start + 1;
-    int column = static_cast<int>(pos - line_start) + 1;
-    std::string message = e.what();
-    size_t colon = message.find(": ");
-    if (colon != std::string::npos) message = message.substr(colon + 2);
-    r.diagnostics.push_back(Diagnostic{
-        "scenario.json_syntax", SourceLocation{r.file, line, column, ""},
-        "invalid JSON: " + message, caret_context(text, line, column)});
-  } catch (const Json::exception& e) {
-    std::string message = e.what();
-    size_t bracket = message.find("] ");
-    if (bracket != std::string::npos) message = message.substr(bracket + 2);
-    r.error("scenario.json_syntax", "", "invalid JSON: " + message);
-  }
-  throw InputError(std::move(r.diagnostics));
 }
 
 }  // namespace
 
 Scenario parse_scenario(const std::string& text, const std::string& file) {
-  Reader r{file, {}};
-  Json doc = parse_json(r, text);
+  std::vector<Diagnostic> duplicates;
+  Json doc = json_reader::parse_text(
+      text, file, {"scenario", "invalid JSON", true, true}, duplicates);
+  Reader r(file, "scenario", Dialect::kScenario, std::move(duplicates));
   return read_document(r, doc);
 }
 
@@ -1109,7 +775,7 @@ Scenario make_scenario(std::string name, Environment env,
           t[resources[h].name][env.state(q).id] = truth(h, q);
   }
   doc["specification"] = specification;
-  Reader r{"", {}};
+  Reader r("", "scenario", Dialect::kScenario);
   Scenario s = read_document(r, doc);
   for (size_t i = 0; i < robots.size(); ++i)
     CATLAS_CHECK(robots[i].id.empty() || robots[i].id == s.robots[i].id,

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <climits>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -20,6 +21,7 @@
 
 #include "catlas/io.hpp"
 #include "catlas/render.hpp"
+#include "json_reader.hpp"
 
 namespace catlas {
 namespace {
@@ -143,48 +145,6 @@ std::vector<int> parse_value_list(const std::string& text,
 std::string stem_of(const std::string& file) {
   return std::filesystem::path(file).stem().string();
 }
-
-// Field readers of a results line; a missing or mistyped field is an error.
-struct RecordReader {
-  const Json& j;
-  const SourceLocation& where;
-
-  [[noreturn]] void fail(const std::string& message) const {
-    throw InputError("sweep.results_record", where, message);
-  }
-  const Json* find(const char* key, bool required) const {
-    auto it = j.find(key);
-    if (it == j.end() || it->is_null()) {
-      if (required) fail(std::string("missing field '") + key + "'");
-      return nullptr;
-    }
-    return &*it;
-  }
-  std::string text(const char* key, bool required = true) const {
-    const Json* v = find(key, required);
-    if (v && !v->is_string())
-      fail(std::string("field '") + key + "' must be a string");
-    return v ? v->get<std::string>() : "";
-  }
-  std::optional<double> number(const char* key, bool required = true) const {
-    const Json* v = find(key, required);
-    if (v && !v->is_number())
-      fail(std::string("field '") + key + "' must be a number");
-    return v ? std::optional<double>(v->get<double>()) : std::nullopt;
-  }
-  int integer(const char* key, bool required = true) const {
-    const Json* v = find(key, required);
-    if (v && !v->is_number_integer())
-      fail(std::string("field '") + key + "' must be an integer");
-    return v ? v->get<int>() : 0;
-  }
-  bool boolean(const char* key) const {
-    const Json* v = find(key, true);
-    if (!v->is_boolean())
-      fail(std::string("field '") + key + "' must be true or false");
-    return v->get<bool>();
-  }
-};
 
 [[noreturn]] void result_error(const SweepCell& cell,
                                const std::string& message) {
@@ -486,33 +446,81 @@ Json record_to_json(const SweepRecord& r) {
 SweepRecord record_from_json(const Json& j, const SourceLocation& where) {
   if (!j.is_object())
     throw InputError("sweep.results_record", where, "expected a JSON object");
-  const RecordReader in{j, where};
+  using json_reader::Field;
+  using OrderedJson = json_reader::Json;
+  json_reader::Reader in(where.file, "sweep", json_reader::Dialect::kRecord);
+  in.set_line(where.line);
+  in.set_first_problem_only(true);
+  auto fail = [&](const std::string& message) {
+    in.error("sweep.results_record", "", message);
+  };
   SweepRecord r;
-  r.id = in.text("id");
-  if (r.id.empty()) in.fail("field 'id' must not be empty");
-  r.group = in.text("group");
-  const std::string status = in.text("status");
-  if (status != "ok" && status != "failed")
-    in.fail("field 'status' must be \"ok\" or \"failed\", got \"" + status +
-            "\"");
+  auto text = [&](const char* key, bool required, std::string& target) {
+    return Field{key, required,
+                 [&in, &target](const OrderedJson& v, const std::string& p) {
+                   target = json_reader::read_string(in, v, p).value_or("");
+                 }};
+  };
+  auto number = [&](const char* key, bool required, double& target) {
+    return Field{key, required,
+                 [&in, &target](const OrderedJson& v, const std::string& p) {
+                   target = json_reader::read_number(in, v, p,
+                                                     json_reader::Bound::any())
+                                .value_or(0);
+                 }};
+  };
+  auto optional_number = [&](const char* key, std::optional<double>& target) {
+    return Field{
+        key, false, [&in, &target](const OrderedJson& v, const std::string& p) {
+          target =
+              json_reader::read_number(in, v, p, json_reader::Bound::any());
+        }};
+  };
+  auto integer = [&](const char* key, bool required, int& target) {
+    return Field{key, required,
+                 [&in, &target](const OrderedJson& v, const std::string& p) {
+                   target =
+                       json_reader::read_integer(in, v, p, INT_MIN).value_or(0);
+                 }};
+  };
+  std::string status;
+  json_reader::read_object(
+      in, OrderedJson(j), "",
+      {{"id", true,
+        [&](const OrderedJson& v, const std::string& p) {
+          r.id = json_reader::read_string(in, v, p).value_or("");
+          if (r.id.empty()) fail("field 'id' must not be empty");
+        }},
+       text("group", true, r.group),
+       {"status", true,
+        [&](const OrderedJson& v, const std::string& p) {
+          status = json_reader::read_string(in, v, p).value_or("");
+          if (status != "ok" && status != "failed")
+            fail("field 'status' must be \"ok\" or \"failed\", got \"" +
+                 status + "\"");
+        }},
+       integer("exit_code", true, r.exit_code),
+       number("seconds", true, r.seconds),
+       integer("iterations", true, r.iterations),
+       {"converged", true,
+        [&](const OrderedJson& v, const std::string& p) {
+          r.converged = json_reader::read_bool(in, v, p).value_or(false);
+        }},
+       number("satisfaction_planned", true, r.satisfaction_planned),
+       number("satisfaction_executed", true, r.satisfaction_executed),
+       integer("n", false, r.n),
+       integer("m", false, r.m),
+       {"seed", false,
+        [&](const OrderedJson& v, const std::string&) {
+          if (!v.is_number_unsigned())
+            fail("field 'seed' must be a whole number");
+          r.seed = v.get<unsigned long long>();
+        }},
+       text("file", false, r.file),
+       text("error", false, r.error),
+       optional_number("solve_seconds", r.solve_seconds),
+       optional_number("oracle", r.oracle)});
   r.ok = status == "ok";
-  r.exit_code = in.integer("exit_code");
-  r.seconds = *in.number("seconds");
-  r.iterations = in.integer("iterations");
-  r.converged = in.boolean("converged");
-  r.satisfaction_planned = *in.number("satisfaction_planned");
-  r.satisfaction_executed = *in.number("satisfaction_executed");
-  r.n = in.integer("n", false);
-  r.m = in.integer("m", false);
-  if (const Json* seed = in.find("seed", false)) {
-    if (!seed->is_number_unsigned())
-      in.fail("field 'seed' must be a whole number");
-    r.seed = seed->get<unsigned long long>();
-  }
-  r.file = in.text("file", false);
-  r.error = in.text("error", false);
-  r.solve_seconds = in.number("solve_seconds", false);
-  r.oracle = in.number("oracle", false);
   return r;
 }
 

@@ -439,9 +439,10 @@ TEST_CASE("syntax errors name the position and what was expected",
         "spec:1:15: unexpected character '!' [formula.syntax]\n"
         "T(1, red, {}) ! true\n"
         "              ^");
+  // The context shows control characters as '?' (no raw bytes on a terminal).
   CHECK(error_of("true \x01") ==
         "spec:1:6: unexpected character byte 0x01 [formula.syntax]\n"
-        "true \x01\n"
+        "true ?\n"
         "     ^");
   CHECK(error_of("T(1, r\xC3\xA9"
                  "d, {})") ==

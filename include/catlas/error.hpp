@@ -32,6 +32,31 @@ struct SourceLocation {
   }
 };
 
+/// `text` with its control characters written as escapes (\n, \t, \u001b,
+/// ...), so that a diagnostic naming a key or a name that holds one stays
+/// on one line.
+inline std::string printable(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    const unsigned char u = static_cast<unsigned char>(c);
+    if (u >= 0x20 && u != 0x7f) {
+      out += c;
+    } else if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\t') {
+      out += "\\t";
+    } else if (c == '\r') {
+      out += "\\r";
+    } else {
+      static const char* kHex = "0123456789abcdef";
+      out += "\\u00";
+      out += kHex[u >> 4];
+      out += kHex[u & 15];
+    }
+  }
+  return out;
+}
+
 /// One problem in the user's input.
 struct Diagnostic {
   std::string id;  ///< stable identifier, e.g. "scenario.unknown_state"
@@ -39,11 +64,19 @@ struct Diagnostic {
   std::string message;      ///< what was expected / what is wrong
   std::string context;      ///< optional extra lines (e.g. source line + caret)
 
+  /// "location: message [id]", one line (control characters escaped), then
+  /// the context lines if any.
   std::string to_string() const {
-    std::string loc = location.to_string();
-    std::string out = loc.empty() ? message : loc + ": " + message;
+    std::string loc = printable(location.to_string());
+    std::string out =
+        loc.empty() ? printable(message) : loc + ": " + printable(message);
     out += " [" + id + "]";
-    if (!context.empty()) out += "\n" + context;
+    if (context.empty()) return out;
+    out += "\n";
+    for (char c : context)  // its lines as they are, other controls as '?'
+      out += static_cast<unsigned char>(c) < 0x20 && c != '\n' && c != '\t'
+                 ? '?'
+                 : c;
     return out;
   }
 };
