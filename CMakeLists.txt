@@ -11,19 +11,27 @@ endif()
 option(CATLAS_WERROR "Treat warnings as errors" OFF)
 option(CATLAS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(CATLAS_BUILD_TESTS "Build the test suite" ON)
+option(CATLAS_FUZZ "Build only the libFuzzer targets of tests/fuzz (clang)" OFF)
 
 include(GNUInstallDirs)
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(CBC REQUIRED IMPORTED_TARGET cbc)
 find_package(Eigen3 3.3 REQUIRED CONFIG)
 find_package(nlohmann_json 3.2 REQUIRED CONFIG)
 find_package(yaml-cpp REQUIRED CONFIG)
-find_package(CLI11 2 REQUIRED CONFIG)
 
 set(catlas_warnings -Wall -Wextra -Wpedantic -Wshadow)
 if(CATLAS_WERROR)
   list(APPEND catlas_warnings -Werror)
 endif()
+
+# The fuzz build (build-fuzz/, scripts/fuzz.sh) has the fuzz targets only.
+if(CATLAS_FUZZ)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CBC REQUIRED IMPORTED_TARGET cbc)
+find_package(CLI11 2 REQUIRED CONFIG)
 if(CATLAS_SANITIZE)
   # Everything (library, CLI, tests) is instrumented; libstdc++ assertions
   # catch out-of-range operator[] on std containers as well. GCC 12 gives

@@ -3,7 +3,10 @@
 # and an ASan+UBSan build (build-asan/), both with warnings as errors, each
 # followed by its ctest run (unit tests, CLI golden tests, format check, and
 # in build/ the install test and the slow case-study loop, which the
-# sanitizer run leaves out: ctest -LE slow). Exits non-zero on the first failure.
+# sanitizer run leaves out: ctest -LE slow), then the fuzz build (build-fuzz/,
+# clang, ASan+UBSan) replaying the seed corpora of tests/fuzz and running each
+# fuzz target FUZZ_SECONDS (default 30) seconds. Exits non-zero on the first
+# failure.
 # Run `bash scripts/setup.sh` first (the README's test command does).
 # JOBS (default 2) sets the build and ctest parallelism; KEEP_GOING=1 runs
 # the later stages after a failed one (the exit status is still non-zero).
@@ -55,6 +58,9 @@ stage "asan configure" cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug \
   -DCATLAS_WERROR=ON -DCATLAS_SANITIZE=ON -DCATLAS_BUILD_TESTS=ON
 stage "asan build" cmake --build build-asan -j"${jobs}"
 stage "asan ctest" run_ctest build-asan -LE slow
+
+stage "fuzz build, replay" bash scripts/fuzz.sh all 0
+stage "fuzz run" bash scripts/fuzz.sh all "${FUZZ_SECONDS:-30}"
 
 if ((${#failed[@]})); then
   echo "==> FAILED: ${failed[*]}; wall times:" >&2

@@ -13,7 +13,6 @@
 namespace catlas::json_reader {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Work (dynamic-programming cells) that did-you-mean may spend on one
 // document: about 20 ms. Suggestions stop when it is spent.

@@ -13,6 +13,7 @@
 #include <unordered_map>
 
 #include "catlas/io.hpp"
+#include "catlas/limits.hpp"
 
 namespace catlas {
 namespace {
@@ -201,6 +202,14 @@ std::optional<Environment> read_ts(Reader& r, const YAML::Node& root) {
   }
   if (!nodes || !edges) return std::nullopt;
 
+  if (nodes->size() > static_cast<size_t>(input_limits().max_states)) {
+    r.error("limit.states", *nodes,
+            "the environment has " + std::to_string(nodes->size()) +
+                " states, above the limit of " +
+                std::to_string(input_limits().max_states) +
+                " (raise it with --max-states)");
+    return std::nullopt;
+  }
   std::vector<State> states;
   std::unordered_map<std::string, int> file_index;
   for (const auto& kv : *nodes) {
@@ -271,6 +280,12 @@ std::optional<Environment> read_ts(Reader& r, const YAML::Node& root) {
             *v > std::numeric_limits<int>::max()) {
           r.error("lomap.weight", w,
                   "expected an integer weight >= 1, got " + text_of(w));
+          continue;
+        }
+        if (*v > kMaxEdgeWeight) {
+          r.error("lomap.weight", w,
+                  "an edge takes at most " + std::to_string(kMaxEdgeWeight) +
+                      " time steps, got " + text_of(w));
           continue;
         }
         weight = static_cast<int>(*v);

@@ -57,6 +57,31 @@ std::optional<Point> read_xy(Reader& r, const Json& j,
 // ---------------------------------------------------------------------------
 // Environment.
 
+// An edge's travel time: an integer in 1..kMaxEdgeWeight.
+std::optional<int> read_weight(Reader& r, const Json& j,
+                               const std::string& path) {
+  auto w = read_integer(r, j, path, 1, kMaxInt, "scenario.weight",
+                        "an integer weight");
+  if (w && *w > kMaxEdgeWeight) {
+    r.error("scenario.weight", path,
+            "an edge takes at most " + std::to_string(kMaxEdgeWeight) +
+                " time steps, got " + std::to_string(*w));
+    return std::nullopt;
+  }
+  return w;
+}
+
+// "limit.states" when an environment has more states than the limit.
+bool check_state_count(Reader& r, size_t count, const std::string& path) {
+  const int limit = input_limits().max_states;
+  if (count <= static_cast<size_t>(limit)) return true;
+  r.error("limit.states", path,
+          "the environment has " + std::to_string(count) +
+              " states, above the limit of " + std::to_string(limit) +
+              " (raise it with --max-states)");
+  return false;
+}
+
 // States and edges given one by one; `ids` gets the state ids.
 std::optional<Environment> read_explicit(Reader& r, const Json& states_json,
                                          const std::string& states_path,
@@ -66,6 +91,11 @@ std::optional<Environment> read_explicit(Reader& r, const Json& states_json,
   size_t before = r.count();
   std::vector<State> states;
   ids = NameSet(true);
+  if (states_json.is_array() &&
+      !check_state_count(r, states_json.size(), states_path)) {
+    ids.known = false;
+    return std::nullopt;
+  }
   UniqueNames unique_states("state");
   read_array(
       r, states_json, states_path, [&](const Json& j, const std::string& path) {
@@ -115,10 +145,7 @@ std::optional<Environment> read_explicit(Reader& r, const Json& states_json,
                         e.to = resolve_json(r, v, p, ids, "state");
                       }},
                      {"weight", true, [&](const Json& v, const std::string& p) {
-                        e.weight =
-                            read_integer(r, v, p, 1, kMaxInt, "scenario.weight",
-                                         "an integer weight")
-                                .value_or(0);
+                        e.weight = read_weight(r, v, p).value_or(0);
                       }}});
         if (e.from < 0 || e.to < 0 || e.weight < 1) return;
         if (e.from == e.to && e.weight != 1)
@@ -150,6 +177,7 @@ std::optional<Environment> read_grid(Reader& r, const Json& j,
   bool wait = true;
   std::vector<std::optional<Cell>> blocked;  // nullopt: malformed
   std::vector<std::pair<std::string, std::vector<Cell>>> labels;
+  std::set<std::pair<int, int>> blocked_set;
 
   // A cell [row, column] inside the grid (checked when the size is valid).
   auto read_cell = [&](const Json& v,
@@ -186,9 +214,7 @@ std::optional<Environment> read_grid(Reader& r, const Json& j,
            size_field("cols", cols),
            {"weight", false,
             [&](const Json& v, const std::string& p) {
-              weight = read_integer(r, v, p, 1, kMaxInt, "scenario.weight",
-                                    "an integer weight")
-                           .value_or(1);
+              weight = read_weight(r, v, p).value_or(1);
             }},
            {"wait", false,
             [&](const Json& v, const std::string& p) {
@@ -198,6 +224,8 @@ std::optional<Environment> read_grid(Reader& r, const Json& j,
             [&](const Json& v, const std::string& p) {
               read_array(r, v, p, [&](const Json& c, const std::string& cp) {
                 blocked.push_back(read_cell(c, cp));
+                if (blocked.back())
+                  blocked_set.emplace(blocked.back()->row, blocked.back()->col);
               });
             }},
            {"labels", false, [&](const Json& v, const std::string& p) {
@@ -211,12 +239,7 @@ std::optional<Environment> read_grid(Reader& r, const Json& j,
                 read_array(r, item.value(), lp,
                            [&](const Json& c, const std::string& cp) {
                              if (auto cell = read_cell(c, cp)) {
-                               bool is_blocked = false;
-                               for (const auto& b : blocked)
-                                 is_blocked =
-                                     is_blocked || (b && b->row == cell->row &&
-                                                    b->col == cell->col);
-                               if (is_blocked)
+                               if (blocked_set.count({cell->row, cell->col}))
                                  r.error("scenario.grid_cell", cp,
                                          "cell " + c.dump() +
                                              " is blocked, so it is not a "
@@ -237,8 +260,19 @@ std::optional<Environment> read_grid(Reader& r, const Json& j,
   if (r.count() != before) return std::nullopt;
 
   const int R = *rows, C = *cols;
+  if (!check_state_count(r, static_cast<size_t>(R) * C - blocked_set.size(),
+                         path))
+    return std::nullopt;
   std::vector<int> index(static_cast<size_t>(R) * C, 0);
   for (const auto& b : blocked) index[b->row * C + b->col] = -1;
+  // The labels of each cell, in the order they are given.
+  std::vector<std::vector<int>> cell_labels(static_cast<size_t>(R) * C);
+  for (size_t l = 0; l < labels.size(); ++l)
+    for (const auto& c : labels[l].second) {
+      auto& list = cell_labels[c.row * C + c.col];
+      if (list.empty() || list.back() != static_cast<int>(l))
+        list.push_back(static_cast<int>(l));
+    }
   std::vector<State> states;
   for (int row = 0; row < R; ++row)
     for (int col = 0; col < C; ++col) {
@@ -247,12 +281,10 @@ std::optional<Environment> read_grid(Reader& r, const Json& j,
       State s;
       s.id = "r" + std::to_string(row) + "c" + std::to_string(col);
       s.xy = Point{static_cast<double>(col), static_cast<double>(row)};
-      for (const auto& [label, cells] : labels)
-        for (const auto& c : cells)
-          if (c.row == row && c.col == col &&
-              std::find(s.labels.begin(), s.labels.end(), label) ==
-                  s.labels.end())
-            s.labels.push_back(label);
+      for (int l : cell_labels[row * C + col])
+        if (std::find(s.labels.begin(), s.labels.end(), labels[l].first) ==
+            s.labels.end())
+          s.labels.push_back(labels[l].first);
       states.push_back(std::move(s));
     }
   // Out-edges of each state in increasing order of the target: below, left,
@@ -485,6 +517,17 @@ void read_robots(Reader& r, Document& d, const Json& j,
           }}});
     entries.push_back(e);
   });
+  long long total = 0;
+  for (const auto& e : entries)
+    if (e.cls >= 0 && e.start >= 0) total += e.count;
+  if (total > input_limits().max_robots) {
+    r.error("limit.robots", path,
+            "the scenario has " + std::to_string(total) +
+                " robots, above the limit of " +
+                std::to_string(input_limits().max_robots) +
+                " (raise it with --max-robots)");
+    return;
+  }
   std::vector<int> numbered(d.s.classes.size(), 0);
   for (const auto& e : entries) {
     if (e.cls < 0 || e.start < 0) continue;
@@ -546,6 +589,12 @@ void read_specification(Reader& r, Document& d, const Json& j,
     return;
   }
   d.s.horizon = bound(d.s.formula);
+  if (d.s.horizon > input_limits().max_horizon)
+    r.error("limit.horizon", path,
+            "the specification's horizon K = " + std::to_string(d.s.horizon) +
+                " is above the limit of " +
+                std::to_string(input_limits().max_horizon) +
+                " time steps (raise it with --max-horizon)");
   std::vector<std::string> labels = d.s.env.labels(), capabilities;
   for (const auto& g : d.s.classes)
     for (const auto& c : g.capabilities)
