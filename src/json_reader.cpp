@@ -13,7 +13,6 @@
 namespace catlas::json_reader {
 namespace {
 
-
 // Work (dynamic-programming cells) that did-you-mean may spend on one
 // document: about 20 ms. Suggestions stop when it is spent.
 constexpr long long kSuggestionBudget = 20000000;
