@@ -1,7 +1,9 @@
 // Helpers shared by the subcommands.
 #include "cli.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -10,6 +12,7 @@
 
 #include "catlas/error.hpp"
 #include "catlas/io.hpp"
+#include "catlas/limits.hpp"
 
 namespace catlas::cli {
 
@@ -25,6 +28,91 @@ std::string format_number(double x, int max_digits) {
     if (std::strtod(buf, nullptr) == x) break;
   }
   return buf;
+}
+
+CLI::Validator finite_number(double lo, double hi, bool lo_open) {
+  hi = std::min(hi, kMaxMagnitude);
+  const std::string range = (lo_open ? "> " : ">= ") + format_number(lo) +
+                            " and <= " + format_number(hi);
+  return CLI::Validator(
+      [lo, hi, lo_open, range](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double v = std::strtod(text.c_str(), &end);
+        const bool number = !text.empty() && end && *end == '\0';
+        if (!number || !std::isfinite(v) || (lo_open ? v <= lo : v < lo) ||
+            v > hi)
+          return "expected a finite number " + range + ", got '" + text + "'";
+        return {};
+      },
+      "NUMBER");
+}
+
+void LimitOptions::apply() const {
+  InputLimits limits;
+  limits.max_file_bytes =
+      static_cast<std::int64_t>(std::llround(file_mib * (1 << 20)));
+  limits.max_json_depth = json_depth;
+  limits.max_horizon = horizon;
+  limits.max_states = states;
+  limits.max_robots = robots;
+  limits.max_memory_bytes = memory_mib * (1 << 20);
+  set_input_limits(limits);
+}
+
+std::vector<std::string> LimitOptions::given() const {
+  std::vector<std::string> out;
+  for (const auto& [name, option] : options)
+    if (option->count() > 0) {
+      out.push_back(name);
+      out.push_back(option->as<std::string>());
+    }
+  return out;
+}
+
+std::shared_ptr<LimitOptions> add_limit_options(CLI::App& app, bool memory) {
+  auto o = std::make_shared<LimitOptions>();
+  const InputLimits defaults;
+  o->file_mib = static_cast<double>(defaults.max_file_bytes) / (1 << 20);
+  o->json_depth = defaults.max_json_depth;
+  o->horizon = defaults.max_horizon;
+  o->states = defaults.max_states;
+  o->robots = defaults.max_robots;
+  CLI::Option_group* group =
+      app.add_option_group("Limits",
+                           "Input limits, checked before the work starts "
+                           "(docs/limits.md)");
+  auto add = [&](const char* name, auto& target, const std::string& help,
+                 CLI::Validator check) {
+    CLI::Option* option = group->add_option(name, target, help)
+                              ->check(check)
+                              ->capture_default_str();
+    o->options.emplace_back(name, option);
+    return option;
+  };
+  add("--max-file-size", o->file_mib, "Largest input file read, in MiB",
+      finite_number(0, 1 << 20, true))
+      ->type_name("MIB");
+  add("--max-json-depth", o->json_depth,
+      "Deepest nesting of arrays and objects in a JSON file",
+      CLI::Range(1, 10000));
+  add("--max-horizon", o->horizon, "Largest horizon K of a specification",
+      CLI::Range(1, kMaxHorizonCeiling));
+  add("--max-states", o->states, "Most states of an environment",
+      CLI::Range(1, 100000000));
+  add("--max-robots", o->robots, "Most robots of a scenario",
+      CLI::Range(1, 10000000));
+  if (memory) {
+    CLI::Option* option =
+        group
+            ->add_option("--max-memory", o->memory_mib,
+                         "Most memory the model of a round (or the monitor's "
+                         "replay) may be estimated to need, in MiB (default: "
+                         "half the physical memory)")
+            ->check(finite_number(0, 1e9, true))
+            ->type_name("MIB");
+    o->options.emplace_back("--max-memory", option);
+  }
+  return o;
 }
 
 void write_json_file(const std::string& path, const nlohmann::json& j) {

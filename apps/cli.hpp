@@ -6,10 +6,16 @@
 #include <CLI/CLI.hpp>
 #include <functional>
 #include <initializer_list>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace catlas::cli {
+
+// Most solver threads an option accepts.
+inline constexpr int kMaxThreads = 1024;
 
 // Exit codes of the tool.
 inline constexpr int kExitOk = 0;  // success (check: the plan is feasible)
@@ -40,6 +46,26 @@ void write_json_file(const std::string& path, const nlohmann::json& j);
 // of the user's input files: nothing the user gave is overwritten.
 void guard_output(const std::string& output,
                   std::initializer_list<std::string> inputs);
+
+// A validator of a real-number option: finite (no nan, no inf), within
+// [lo, hi] (lo excluded when `lo_open`), hi at most kMaxMagnitude.
+CLI::Validator finite_number(double lo, double hi, bool lo_open = false);
+
+// The options that raise or lower the input limits (catlas/limits.hpp),
+// in a "Limits" group; with `memory` also --max-memory. apply() sets them
+// for the process; given() lists the ones given, as arguments to pass on.
+struct LimitOptions {
+  double file_mib = 256;
+  int json_depth = 100;
+  int horizon = 100000;
+  int states = 1000000;
+  int robots = 10000;
+  double memory_mib = 0;  // 0: default_memory_limit()
+  std::vector<std::pair<std::string, const CLI::Option*>> options;
+  void apply() const;
+  std::vector<std::string> given() const;
+};
+std::shared_ptr<LimitOptions> add_limit_options(CLI::App& app, bool memory);
 
 // The shortest decimal text (at most `max_digits` significant digits) that
 // reads back as `x`; integers print without exponent or decimal point.

@@ -5,6 +5,7 @@
 #include <memory>
 #include <string>
 
+#include "catlas/limits.hpp"
 #include "catlas/monitor.hpp"
 #include "catlas/plan.hpp"
 #include "catlas/scenario.hpp"
@@ -21,6 +22,7 @@ struct CheckOptions {
 
 int run_check(const CheckOptions& options) {
   const Scenario scenario = load_scenario(options.scenario);
+  check_monitor_size(scenario);
   const Plan plan = load_plan(options.plan);
   const Eigen::MatrixXd initial = options.stocks == "plan"
                                       ? declared_stocks(scenario, plan)
@@ -57,7 +59,11 @@ Command add_check_command(CLI::App& parent) {
                   "plan declares")
       ->check(CLI::IsMember({"truth", "plan"}))
       ->capture_default_str();
-  return {app, [options] { return run_check(*options); }};
+  auto limits = add_limit_options(*app, true);
+  return {app, [options, limits] {
+            limits->apply();
+            return run_check(*options);
+          }};
 }
 
 }  // namespace catlas::cli

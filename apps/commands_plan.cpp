@@ -3,6 +3,7 @@
 #include <memory>
 #include <string>
 
+#include "catlas/limits.hpp"
 #include "catlas/planner.hpp"
 #include "catlas/scenario.hpp"
 #include "cli.hpp"
@@ -29,7 +30,16 @@ struct PlanCommandOptions {
 int run_plan(const PlanCommandOptions& o) {
   const Scenario sc = load_scenario(o.scenario);
   for (const std::string& out : {o.output, o.write_lp, o.write_mps})
-    guard_output(out, {o.scenario, o.stocks, o.omega});
+    guard_output(out, {o.scenario, sc.lomap_file, o.stocks, o.omega});
+  if (o.verbose) {
+    const ModelSizeEstimate m = estimate_model_size(sc);
+    std::cerr << "model estimate: " << format_number(m.columns, 3)
+              << " columns, " << format_number(m.rows, 3) << " rows, "
+              << format_number(m.nonzeros, 3) << " nonzeros, "
+              << format_number(m.bytes / (1 << 20), 4) << " MiB (limit "
+              << format_number(memory_limit() / (1 << 20), 4) << " MiB)\n";
+  }
+  check_model_size(sc);
   Eigen::MatrixXd stocks;
   if (o.stocks == "truth") {
     stocks = sc.truth;
@@ -100,26 +110,26 @@ Command add_plan_command(CLI::App& parent) {
                   "(normalised)")
       ->capture_default_str();
   app->add_option("--alpha", o->alpha, "Exploration weight alpha of this round")
-      ->check(CLI::NonNegativeNumber)
+      ->check(finite_number(0, kMaxMagnitude))
       ->capture_default_str();
   app->add_option(
          "--exploration-weight", o->exploration_weight,
          "w in J_sat + w*alpha*J_exp (default: the scenario's loop "
          "setting, 1 = the paper's equation, 0.001 = the paper's code)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(finite_number(0, kMaxMagnitude));
   app->add_option("--travel-penalty", o->travel_penalty,
                   "lambda: subtract lambda * travel time of every move")
-      ->check(CLI::NonNegativeNumber)
+      ->check(finite_number(0, kMaxMagnitude))
       ->capture_default_str();
   app->add_option(
          "--time-limit", o->time_limit,
          "Solver wall-clock limit in seconds (default: the scenario's)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(finite_number(0, kMaxMagnitude, true));
   app->add_option("--gap", o->gap, "Relative MIP gap (default: the scenario's)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(finite_number(0, kMaxMagnitude));
   app->add_option("--threads", o->threads,
                   "Solver threads (default: the scenario's)")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(1, kMaxThreads));
   app->add_option("--write-lp", o->write_lp,
                   "Also write the model as an LP file");
   app->add_option("--write-mps", o->write_mps,
@@ -128,7 +138,11 @@ Command add_plan_command(CLI::App& parent) {
       "--no-heuristic", o->no_heuristic,
       "Hand the plain model to CBC, without the constructive MIP start");
   app->add_flag("--verbose", o->verbose, "Show the solver log");
-  return {app, [o] { return run_plan(*o); }};
+  auto limits = add_limit_options(*app, true);
+  return {app, [o, limits] {
+            limits->apply();
+            return run_plan(*o);
+          }};
 }
 
 }  // namespace catlas::cli

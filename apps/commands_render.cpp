@@ -28,8 +28,9 @@ struct RenderOptions {
 };
 
 int run_render(const RenderOptions& o) {
-  guard_output(o.output, {o.scenario, o.input, o.stocks, o.omega});
   const Scenario sc = load_scenario(o.scenario);
+  guard_output(o.output,
+               {o.scenario, sc.lomap_file, o.input, o.stocks, o.omega});
   std::optional<Plan> plan;
   if (!o.input.empty()) {
     const nlohmann::json j =
@@ -101,7 +102,11 @@ Command add_render_command(CLI::App& parent) {
                   "{state: weight}");
   app->add_option("--title", o->title,
                   "Title of the map (default: the scenario's name)");
-  return {app, [o] { return run_render(*o); }};
+  auto limits = add_limit_options(*app, false);
+  return {app, [o, limits] {
+            limits->apply();
+            return run_render(*o);
+          }};
 }
 
 }  // namespace catlas::cli

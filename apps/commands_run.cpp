@@ -7,6 +7,7 @@
 #include <random>
 #include <string>
 
+#include "catlas/limits.hpp"
 #include "catlas/loop.hpp"
 #include "catlas/render.hpp"
 #include "catlas/scenario.hpp"
@@ -54,7 +55,8 @@ std::string progress_line(const IterationRecord& r, int max_iterations) {
 
 int run_run(const RunCommandOptions& o) {
   const Scenario sc = load_scenario(o.scenario);
-  guard_output(o.output, {o.scenario});
+  guard_output(o.output, {o.scenario, sc.lomap_file});
+  check_model_size(sc);
   namespace fs = std::filesystem;
   if (!o.report.empty() && fs::exists(o.report) && !fs::is_directory(o.report))
     throw InputError("cli.report_dir", SourceLocation{o.report, 0, 0, {}},
@@ -142,13 +144,13 @@ Command add_run_command(CLI::App& parent) {
       ->check(CLI::NonNegativeNumber);
   app->add_option("--time-limit", o->time_limit,
                   "Solver limit per round in seconds (default: the scenario's)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(finite_number(0, kMaxMagnitude, true));
   app->add_option("--threads", o->threads,
                   "Solver threads (default: the scenario's)")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(1, kMaxThreads));
   app->add_option("--exploration-weight", o->exploration_weight,
                   "w in J_sat + w*alpha*J_exp (default: the scenario's)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(finite_number(0, kMaxMagnitude));
   app->add_flag(
       "--oracle", o->oracle,
       "Finish with a round planned on the truth (alpha 0) as the reference");
@@ -160,7 +162,11 @@ Command add_run_command(CLI::App& parent) {
   app->add_option("--report", o->report,
                   "Write an HTML report (index.html, the run curves, maps "
                   "and every plan as SVG) into this folder");
-  return {app, [o] { return run_run(*o); }};
+  auto limits = add_limit_options(*app, true);
+  return {app, [o, limits] {
+            limits->apply();
+            return run_run(*o);
+          }};
 }
 
 }  // namespace catlas::cli

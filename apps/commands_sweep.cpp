@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "catlas/io.hpp"
+#include "catlas/limits.hpp"
 #include "catlas/scenario.hpp"
 #include "catlas/sweep.hpp"
 #include "cli.hpp"
@@ -288,7 +289,7 @@ double seconds_since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
-int run_sweep(const SweepCommandOptions& o) {
+int run_sweep(const SweepCommandOptions& o, const LimitOptions& limits) {
   if (o.output.empty())
     throw InputError("cli.sweep_output", SourceLocation{"-o", 0, 0, {}},
                      "expected -o DIR, the sweep's folder");
@@ -306,6 +307,15 @@ int run_sweep(const SweepCommandOptions& o) {
   if (o.exploration_weight >= 0)
     settings.exploration_weight = o.exploration_weight;
   settings.oracle = o.oracle;
+  // The limits go on to the workers; the memory limit is shared by them.
+  settings.extra_args = limits.given();
+  if (limits.memory_mib <= 0) {
+    char mib[32];
+    std::snprintf(mib, sizeof mib, "%.0f",
+                  std::max(1.0, memory_limit() / jobs / (1 << 20)));
+    settings.extra_args.insert(settings.extra_args.end(),
+                               {"--max-memory", mib});
+  }
   const std::vector<SweepCell> cells = shard_cells(all, shard);
 
   const std::string dir = o.output;
@@ -507,18 +517,18 @@ Command add_sweep_command(CLI::App& parent) {
       ->type_name("DIR");
   app->add_option("--time-limit", o->time_limit,
                   "Solver limit per round in seconds (default: the scenario's)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(finite_number(0, kMaxMagnitude, true));
   app->add_option("--exploration-weight", o->exploration_weight,
                   "w in J_sat + w*alpha*J_exp for every run (catlas run "
                   "--exploration-weight; default: the scenario's)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(finite_number(0, kMaxMagnitude));
   app->add_option("--max-iterations", o->max_iterations,
                   "Loop iterations per cell at most (default: the scenario's)")
       ->check(CLI::NonNegativeNumber);
   app->add_option("--threads", o->threads,
                   "Solver threads per worker (default: cores / jobs, at least "
                   "1)")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(1, kMaxThreads));
   app->add_flag("--oracle", o->oracle,
                 "Each run finishes with a round planned on the truth");
   app->add_flag("--quiet", o->quiet, "No progress lines; only the table");
@@ -539,8 +549,10 @@ Command add_sweep_command(CLI::App& parent) {
                     "The new folder for the merged results");
   merge->add_flag("--no-timings", m->no_timings,
                   "Leave the run times out of the table");
-  return {app, [o, m, merge] {
-            return merge->parsed() ? run_merge(*m) : run_sweep(*o);
+  auto limits = add_limit_options(*app, true);
+  return {app, [o, m, merge, limits] {
+            limits->apply();
+            return merge->parsed() ? run_merge(*m) : run_sweep(*o, *limits);
           }};
 }
 

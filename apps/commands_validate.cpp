@@ -127,7 +127,11 @@ Command add_validate_command(CLI::App& parent) {
   app->add_option("SCENARIO", *path, "Scenario JSON file")
       ->required()
       ->check(CLI::ExistingFile);
-  return {app, [path] { return run_validate(*path); }};
+  auto limits = add_limit_options(*app, false);
+  return {app, [path, limits] {
+            limits->apply();
+            return run_validate(*path);
+          }};
 }
 
 }  // namespace catlas::cli

@@ -23,7 +23,9 @@ ShortestPathTree shortest_path_tree(const Environment& env,
     if (d > tree.time[q]) continue;
     for (int e : env.out_edges(q)) {
       const Edge& ed = env.edge(e);
-      int nd = d + ed.weight;
+      const long long wide = static_cast<long long>(d) + ed.weight;
+      if (wide > kMaxTravelTime) continue;  // beyond any horizon: unreached
+      const int nd = static_cast<int>(wide);
       if (tree.time[ed.to] < 0 || nd < tree.time[ed.to]) {
         tree.time[ed.to] = nd;
         tree.via[ed.to] = e;

@@ -10,6 +10,8 @@
 #include <unordered_map>
 #include <utility>
 
+#include "catlas/io.hpp"
+
 namespace catlas {
 
 std::string Violation::to_string() const {
@@ -408,12 +410,13 @@ std::vector<std::vector<int>> claims_by_time(
               " names no task of the formula (tasks are numbered from 0 "
               "in text order, " +
               std::to_string(info.size()) + " tasks)");
-    } else if (c.t < 0 || c.t + info.at(c.task).task->duration > horizon) {
+    } else if (const long long end =  // wide: t may be INT_MAX
+               static_cast<long long>(c.t) + info.at(c.task).task->duration;
+               c.t < 0 || end > horizon) {
       add(out, "monitor.claim_time", "", c.t,
           what + ": the instance [t, t+d] = [" + std::to_string(c.t) + ", " +
-              std::to_string(c.t + info.at(c.task).task->duration) +
-              "] must lie within [0, K] = [0, " + std::to_string(horizon) +
-              "]");
+              std::to_string(end) + "] must lie within [0, K] = [0, " +
+              std::to_string(horizon) + "]");
     } else if (!std::isfinite(c.credit) || c.credit < -kTolerance ||
                c.credit > 1 + kTolerance) {
       add(out, "monitor.claim_credit", "", c.t,
@@ -726,20 +729,22 @@ Eigen::MatrixXd declared_stocks(const Scenario& scenario, const Plan& plan) {
   std::vector<Diagnostic> problems;
   auto problem = [&](std::string path, std::string message) {
     SourceLocation where;
+    where.file = plan.file;
     where.json_path = std::move(path);
     problems.push_back(
         Diagnostic{"plan.stocks", std::move(where), std::move(message), {}});
   };
   for (const auto& [name, by_state] : plan.stocks) {
     const int h = scenario.find_resource(name);
+    const std::string path = "/stocks" + json_pointer_key(name);
     if (h < 0) {
-      problem("/stocks/" + name, "unknown resource \"" + name + "\"");
+      problem(path, "unknown resource \"" + name + "\"");
       continue;
     }
     for (const auto& [state, a] : by_state) {
       const int q = scenario.env.find_state(state);
       if (q < 0)
-        problem("/stocks/" + name + "/" + state,
+        problem(path + json_pointer_key(state),
                 "unknown state \"" + state + "\"");
       else
         s(h, q) = a;

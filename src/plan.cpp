@@ -221,6 +221,7 @@ Plan read_plan(Reader& r, const OrderedJson& j) {
         }}},
       "a plan");
   r.throw_if_any();
+  plan.file = r.file();
   return plan;
 }
 

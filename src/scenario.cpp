@@ -307,12 +307,14 @@ std::optional<Environment> read_grid(Reader& r, const Json& j,
 }
 
 std::optional<Environment> read_lomap_reference(Reader& r, const Json& j,
-                                                const std::string& path) {
+                                                const std::string& path,
+                                                std::string& lomap_file) {
   auto given = read_name(r, j, path);
   if (!given) return std::nullopt;
   std::filesystem::path resolved(*given);
   if (resolved.is_relative())
     resolved = std::filesystem::path(r.file()).parent_path() / resolved;
+  lomap_file = resolved.string();
   try {
     return load_lomap(resolved.string());
   } catch (const InputError& e) {
@@ -333,7 +335,8 @@ std::optional<Environment> read_lomap_reference(Reader& r, const Json& j,
 // are wrong, so that references to states can still be checked).
 std::optional<Environment> read_environment(Reader& r, const Json& j,
                                             const std::string& path,
-                                            NameSet& names) {
+                                            NameSet& names,
+                                            std::string& lomap_file) {
   const Json *states = nullptr, *edges = nullptr, *lomap = nullptr,
              *grid = nullptr;
   auto keep = [](const Json*& target) {
@@ -362,7 +365,8 @@ std::optional<Environment> read_environment(Reader& r, const Json& j,
   if (states)
     return read_explicit(r, *states, key_path(path, "states"), *edges,
                          key_path(path, "edges"), names);
-  auto env = lomap ? read_lomap_reference(r, *lomap, key_path(path, "lomap"))
+  auto env = lomap ? read_lomap_reference(r, *lomap, key_path(path, "lomap"),
+                                          lomap_file)
                    : read_grid(r, *grid, key_path(path, "grid"));
   if (env) {
     names = NameSet(true);
@@ -708,38 +712,38 @@ Scenario read_document(Reader& r, const Json& doc) {
           read(r, d, v, p);
         };
       };
-  read_object(r, doc, "",
-              {{"name", false,
-                [&](const Json& v, const std::string& p) {
-                  d.s.name = read_string(r, v, p).value_or(d.s.name);
-                }},
-               {"environment", true,
-                [&](const Json& v, const std::string& p) {
-                  if (auto env = read_environment(r, v, p, d.states)) {
-                    d.s.env = std::move(*env);
-                    d.env_ok = true;
-                  }
-                }},
-               {"resources", true,
-                [&](const Json& v, const std::string& p) {
-                  read_resources(r, d, v, p);
-                  d.s.truth = Eigen::MatrixXd::Zero(
-                      d.s.num_resources(),
-                      static_cast<Eigen::Index>(d.states.size()));
-                  d.s.belief.weights.assign(d.s.resources.size(), 1.0);
-                }},
-               {"classes", true, section(read_classes)},
-               {"robots", true, section(read_robots)},
-               {"truth", false, section(read_truth)},
-               {"specification", true, section(read_specification)},
-               {"belief", false, section(read_belief)},
-               {"loop", false,
-                [&](const Json& v, const std::string& p) {
-                  read_loop(r, d.s.loop, v, p);
-                }},
-               {"solver", false, [&](const Json& v, const std::string& p) {
-                  read_solver(r, d.s.solver, v, p);
-                }}});
+  read_object(
+      r, doc, "",
+      {{"name", false,
+        [&](const Json& v, const std::string& p) {
+          d.s.name = read_string(r, v, p).value_or(d.s.name);
+        }},
+       {"environment", true,
+        [&](const Json& v, const std::string& p) {
+          if (auto env = read_environment(r, v, p, d.states, d.s.lomap_file)) {
+            d.s.env = std::move(*env);
+            d.env_ok = true;
+          }
+        }},
+       {"resources", true,
+        [&](const Json& v, const std::string& p) {
+          read_resources(r, d, v, p);
+          d.s.truth = Eigen::MatrixXd::Zero(
+              d.s.num_resources(), static_cast<Eigen::Index>(d.states.size()));
+          d.s.belief.weights.assign(d.s.resources.size(), 1.0);
+        }},
+       {"classes", true, section(read_classes)},
+       {"robots", true, section(read_robots)},
+       {"truth", false, section(read_truth)},
+       {"specification", true, section(read_specification)},
+       {"belief", false, section(read_belief)},
+       {"loop", false,
+        [&](const Json& v, const std::string& p) {
+          read_loop(r, d.s.loop, v, p);
+        }},
+       {"solver", false, [&](const Json& v, const std::string& p) {
+          read_solver(r, d.s.solver, v, p);
+        }}});
   if (!r.diagnostics().empty()) throw InputError(std::move(r.diagnostics()));
   return std::move(d.s);
 }

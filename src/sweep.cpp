@@ -373,6 +373,8 @@ std::vector<std::string> run_arguments(const std::string& dir,
     add("--exploration-weight", buf);
   }
   if (settings.oracle) args.push_back("--oracle");
+  args.insert(args.end(), settings.extra_args.begin(),
+              settings.extra_args.end());
   return args;
 }
 

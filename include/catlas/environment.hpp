@@ -121,8 +121,14 @@ class Environment {
   std::unordered_map<long long, int> edge_index_;
 };
 
+/// Travel times above this count as unreachable in shortest_times and
+/// shortest_path_tree (it exceeds every horizon catlas accepts, and keeps
+/// t + time within int).
+inline constexpr int kMaxTravelTime = 1 << 30;
+
 /// Shortest travel time (sum of weights) from any of `sources` to every
-/// state; -1 where unreachable. Dijkstra, O(E log Q).
+/// state; -1 where unreachable (or farther than kMaxTravelTime). Dijkstra,
+/// O(E log Q).
 std::vector<int> shortest_times(const Environment& env,
                                 const std::vector<int>& sources);
 

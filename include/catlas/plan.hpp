@@ -63,6 +63,7 @@ struct Plan {
   /// Initial stocks the plan relies on: resource -> state -> amount.
   std::map<std::string, std::map<std::string, double>> stocks;
   nlohmann::json statistics = nlohmann::json::object();  ///< solver figures
+  std::string file;  ///< path it was read from ("" if built in code)
 };
 
 /// Serialises a plan (stable key order, amounts printed exactly).

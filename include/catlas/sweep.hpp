@@ -80,6 +80,8 @@ struct SweepRunSettings {
   std::optional<double> exploration_weight;  ///< --exploration-weight
   int threads = 1;                           ///< --threads
   bool oracle = false;                       ///< --oracle
+  /// Passed on to every run as they are, last (the --max-* limits).
+  std::vector<std::string> extra_args;
 };
 
 /// The scenario a cell runs: DIR/cells/<id>.json when generated, else the

@@ -1,0 +1,207 @@
+// Size estimates made before anything is built (docs/limits.md): the
+// planner's model for one round and the monitor's replay.
+#include <algorithm>
+#include <cstdio>
+#include <string>
+#include <type_traits>
+#include <variant>
+
+#include "catlas/error.hpp"
+#include "catlas/limits.hpp"
+#include "catlas/scenario.hpp"
+
+namespace catlas {
+namespace {
+
+// Bytes per column, row and nonzero of a model through build, start and
+// solve: the model (about three copies: the encoding, the fixed-flow model
+// of the start, the copy without fixed columns handed to CBC, each column
+// and row with its name) and CBC's copies (Clp's row and column matrices,
+// the solvers CbcModel keeps). Fitted from below to the peak memory of the
+// README's benchmark (20 k to 2.9 M columns; the estimate is 1.3-2.5 times
+// the measured peak there, as it counts every column the reachability
+// pruning may remove).
+constexpr double kBytesPerColumn = 420;
+constexpr double kBytesPerRow = 420;
+constexpr double kBytesPerNonzero = 60;
+// The encoder's index arrays, per (state, resource, time) and per (edge,
+// class, time).
+constexpr double kBytesPerStock = 70;
+constexpr double kBytesPerFlowIndex = 6;
+// The process itself (CBC's tables, the scenario).
+constexpr double kBaseBytes = 32.0 * (1 << 20);
+
+// "300 MiB", "12.5 GiB".
+std::string mib(double bytes) {
+  char buf[48];
+  const double m = bytes / (1 << 20);
+  if (m < 10240)
+    std::snprintf(buf, sizeof buf, "%.0f MiB", m);
+  else
+    std::snprintf(buf, sizeof buf, "%.4g GiB", m / 1024);
+  return buf;
+}
+
+// What the formula adds: per node, the evaluation times (an interval of
+// [0, K]) times its columns, rows and nonzeros per evaluation.
+struct FormulaSize {
+  const Scenario& sc;
+  double columns = 0, rows = 0, nonzeros = 0;
+  double region_degree = 0;  // mean out-degree times classes, per state
+
+  void walk(const Formula& f, long long lo, long long hi) {
+    const long long K = sc.horizon;
+    lo = std::min(lo, K);
+    hi = std::min(hi, K);
+    const double times = static_cast<double>(hi - lo + 1);
+    std::visit(
+        [&](const auto& n) {
+          using N = std::decay_t<decltype(n)>;
+          if constexpr (std::is_same_v<N, Task>) {
+            const double region =
+                static_cast<double>(sc.env.states_with_label(n.label).size());
+            const double steps = n.duration + 1.0;
+            const double caps = static_cast<double>(n.capabilities.size());
+            const double res = static_cast<double>(n.resources.size());
+            columns += times * (1 + steps * caps + res);
+            rows += times * (1 + region * (steps * caps + res));
+            nonzeros += times * (2 + steps * caps + res +
+                                 region * steps * caps * (1 + region_degree) +
+                                 region * res * 3);
+          } else if constexpr (std::is_same_v<N, And> ||
+                               std::is_same_v<N, Or>) {
+            const double w = static_cast<double>(n.operands.size());
+            columns += times * (1 + 2 * w);
+            rows += times * (2 + w);
+            nonzeros += times * (1 + 5 * w);
+            for (const Formula& o : n.operands) walk(o, lo, hi);
+          } else if constexpr (std::is_same_v<N, Eventually> ||
+                               std::is_same_v<N, Always>) {
+            const double w = n.interval.b - n.interval.a + 1.0;
+            columns += times * (1 + 2 * w);
+            rows += times * (2 + w);
+            nonzeros += times * (1 + 5 * w);
+            walk(n.operand, lo + n.interval.a, hi + n.interval.b);
+          } else if constexpr (std::is_same_v<N, Until>) {
+            const double w = n.interval.b + 1.0;
+            columns += times * (1 + 3 * w);
+            rows += times * (2 + 2 * w);
+            nonzeros += times * (1 + 5 * w + w * w / 2);
+            walk(n.left, lo, hi + n.interval.b);
+            walk(n.right, lo + n.interval.a, hi + n.interval.b);
+          }
+        },
+        f->value);
+  }
+};
+
+}  // namespace
+
+ModelSizeEstimate estimate_model_size(const Scenario& sc) {
+  const double K = sc.horizon + 1.0;
+  const double Q = sc.env.num_states();
+  const double E = sc.env.num_edges();
+  const double H = sc.num_resources();
+  const double G = sc.num_classes();
+  double moving = 0;  // edges between different states
+  for (const Edge& e : sc.env.edges()) moving += e.from != e.to;
+  std::vector<char> has_robots(sc.classes.size(), 0);
+  for (const Robot& r : sc.robots) has_robots[r.cls] = 1;
+  double classes = 0;  // classes with robots
+  bool uniform = false, per_resource = false;
+  for (size_t g = 0; g < sc.classes.size(); ++g) {
+    if (!has_robots[g]) continue;
+    ++classes;
+    (sc.classes[g].capacity.uniform ? uniform : per_resource) = true;
+  }
+  const double groups = (uniform ? 1 : 0) + (per_resource ? 1 : 0);
+  const double degree = Q > 0 ? E / Q : 0;
+
+  ModelSizeEstimate m;
+  const double x = E * classes * K;             // robot flows
+  const double s = Q * H * K;                   // stocks
+  const double r = moving * H * K * groups;     // resource flows
+  const double capacity = moving * K * groups;  // capacity rows (per group)
+  m.columns = x + s + r + Q;                    // + exploration y[q]
+  m.rows = Q * classes * K + 2 * s + capacity * (per_resource ? H : 1) + Q;
+  m.nonzeros = 2 * x + 3 * s + 4 * r + capacity * classes * (1 + H) +
+               Q * degree * classes * K;  // exploration rows
+  if (sc.formula) {
+    FormulaSize f{sc, 0, 0, 0, degree * classes};
+    f.walk(sc.formula, 0, 0);
+    m.columns += f.columns;
+    m.rows += f.rows;
+    m.nonzeros += f.nonzeros;
+  }
+  m.bytes = kBaseBytes + kBytesPerColumn * m.columns + kBytesPerRow * m.rows +
+            kBytesPerNonzero * m.nonzeros + kBytesPerStock * s +
+            kBytesPerFlowIndex * E * G * K;
+  return m;
+}
+
+void check_model_size(const Scenario& scenario) {
+  const ModelSizeEstimate m = estimate_model_size(scenario);
+  const double limit = memory_limit();
+  if (m.bytes <= limit) return;
+  char size[160];
+  std::snprintf(size, sizeof size, "%.3g columns, %.3g rows and %.3g nonzeros",
+                m.columns, m.rows, m.nonzeros);
+  throw InputError("limit.memory", SourceLocation{scenario.file, 0, 0, {}},
+                   std::string("the model of a round is estimated at ") + size +
+                       " needing about " + mib(m.bytes) +
+                       ", above the memory limit of " + mib(limit) +
+                       " (raise it with --max-memory MiB)");
+}
+
+double estimate_monitor_bytes(const Scenario& sc) {
+  const double K = sc.horizon + 1.0;
+  const double Q = sc.env.num_states();
+  const double H = sc.num_resources();
+  double capabilities = 0, nodes = 0;
+  std::vector<std::string> seen;
+  for (const Task* t : tasks(sc.formula))
+    for (const auto& [c, n] : t->capabilities)
+      if (std::find(seen.begin(), seen.end(), c) == seen.end()) {
+        seen.push_back(c);
+        ++capabilities;
+      }
+  // Formula nodes, for the evaluator's memo (one value per node and time).
+  std::vector<const FormulaNode*> stack;
+  if (sc.formula) stack.push_back(sc.formula.get());
+  while (!stack.empty()) {
+    const FormulaNode* n = stack.back();
+    stack.pop_back();
+    ++nodes;
+    std::visit(
+        [&](const auto& v) {
+          using N = std::decay_t<decltype(v)>;
+          if constexpr (std::is_same_v<N, And> || std::is_same_v<N, Or>) {
+            for (const Formula& o : v.operands) stack.push_back(o.get());
+          } else if constexpr (std::is_same_v<N, Eventually> ||
+                               std::is_same_v<N, Always>) {
+            stack.push_back(v.operand.get());
+          } else if constexpr (std::is_same_v<N, Until>) {
+            stack.push_back(v.left.get());
+            stack.push_back(v.right.get());
+          }
+        },
+        n->value);
+  }
+  // Robot counts per capability, three stock matrices per step (replay,
+  // arrivals, report), the memo; per robot a position per step.
+  return kBaseBytes + K * (Q * (4 * capabilities + 24 * H) + 16 * nodes +
+                           8.0 * sc.robots.size());
+}
+
+void check_monitor_size(const Scenario& scenario) {
+  const double bytes = estimate_monitor_bytes(scenario);
+  const double limit = memory_limit();
+  if (bytes <= limit) return;
+  throw InputError("limit.memory", SourceLocation{scenario.file, 0, 0, {}},
+                   "checking a plan of this scenario is estimated to need "
+                   "about " +
+                       mib(bytes) + ", above the memory limit of " +
+                       mib(limit) + " (raise it with --max-memory MiB)");
+}
+
+}  // namespace catlas
