@@ -43,6 +43,14 @@ if [[ ! -f build-fuzz/CMakeCache.txt ]]; then
 fi
 cmake --build build-fuzz -j"${JOBS:-2}" >/dev/null
 
+# Longest input tried: YAML is slow to parse, so LOMAP inputs stay short.
+max_len_of() {
+  case $1 in
+    lomap) echo 8192 ;;
+    *) echo 65536 ;;
+  esac
+}
+
 dict_of() {
   case $1 in
     formula) echo tests/fuzz/formula.dict ;;
@@ -65,7 +73,7 @@ for t in "${selected[@]}"; do
     run=(-runs=0)
   fi
   "build-fuzz/fuzz_$t" "${run[@]}" -timeout=10 \
-    -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 \
+    -rss_limit_mb=2048 -max_len="$(max_len_of "$t")" -print_final_stats=1 \
     -dict="$(dict_of "$t")" -artifact_prefix="build-fuzz/artifacts/$t/" \
     "build-fuzz/corpus/$t" "tests/fuzz/corpus/$t" >"$log" 2>&1 || status=$?
   # The last status line: executions, coverage, corpus.

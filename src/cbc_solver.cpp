@@ -7,15 +7,18 @@
 
 #include <CbcModel.hpp>
 #include <CbcSolver.hpp>
+#include <ClpEventHandler.hpp>
 #include <CoinError.hpp>
 #include <CoinFinite.hpp>
 #include <CoinPackedMatrix.hpp>
 #include <OsiClpSolverInterface.hpp>
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <memory>
 #include <mutex>
 
 #include "catlas/solver.hpp"
@@ -180,10 +183,50 @@ void scale_cost_columns(const MilpModel& model, CoinModel& coin) {
 
 int no_op_callback(CbcModel*, int) { return 0; }
 
+using Clock = std::chrono::steady_clock;
+
+// When a solve must be over: CBC checks its time limit between
+// branch-and-bound nodes, but not inside Clp's simplex, so the root LP of a
+// large model (and the LPs of preprocessing and of the root cuts) ran for
+// minutes past it. `passed` is set once a simplex was stopped for it.
+struct Deadline {
+  Clock::time_point at;
+  std::atomic<bool> passed{false};
+};
+
+// Stops every simplex iteration loop once the deadline is over. Clp copies
+// the handler with the solver, so each solver CBC derives from the root one
+// (preprocessing, the search, its threads) carries a copy sharing the
+// deadline. A stopped LP looks unsolved (or infeasible) to CBC; run_cbc then
+// reports no solution, or the incumbent as feasible, never a proof.
+class DeadlineHandler : public ClpEventHandler {
+ public:
+  explicit DeadlineHandler(std::shared_ptr<Deadline> deadline)
+      : deadline_(std::move(deadline)) {}
+  int event(Event which) override {
+    if (which != endOfIteration) return -1;
+    if (deadline_->passed.load(std::memory_order_relaxed)) return 0;
+    if (Clock::now() < deadline_->at) return -1;
+    deadline_->passed.store(true);
+    return 0;  // Clp stops with status 5 ("stopped by event")
+  }
+  ClpEventHandler* clone() const override { return new DeadlineHandler(*this); }
+
+ private:
+  std::shared_ptr<Deadline> deadline_;
+};
+
+// How long after CBC's own time limit the deadline falls: CBC stops its
+// search at the limit by itself (and post-processes its incumbent with
+// working LPs); the deadline only cuts what CBC does not check.
+double deadline_grace(double time_limit_s) {
+  return std::max(0.5, 0.01 * time_limit_s);
+}
+
 // Runs CBC on `coin`; the caller fills objective, bound and gap.
 SolveResult run_cbc(const MilpModel& model, const CoinModel& coin,
                     const std::vector<double>& start,
-                    const SolverOptions& options) {
+                    const SolverOptions& options, Clock::time_point end) {
   const int n = model.num_variables();
   const int m = static_cast<int>(coin.row_lo.size());
   std::lock_guard<std::mutex> lock(solve_mutex());
@@ -195,6 +238,17 @@ SolveResult run_cbc(const MilpModel& model, const CoinModel& coin,
                           coin.index.data(), coin.start.data(), nullptr);
   solver.loadProblem(matrix, coin.col_lo.data(), coin.col_hi.data(),
                      coin.cost.data(), coin.row_lo.data(), coin.row_hi.data());
+  // CBC's limit: what is left of the solve's (preparing the model took
+  // some); the deadline a little after it.
+  const double seconds =
+      std::max(0.01, std::chrono::duration<double>(end - Clock::now()).count());
+  auto deadline = std::make_shared<Deadline>();
+  deadline->at =
+      end +
+      std::chrono::duration_cast<Clock::duration>(
+          std::chrono::duration<double>(deadline_grace(options.time_limit_s)));
+  const DeadlineHandler stop(deadline);
+  solver.getModelPtr()->passInEventHandler(&stop);
   for (int j = 0; j < n; ++j)
     if (model.variable(j).type != VarType::kContinuous) solver.setInteger(j);
   // The root LP by dual simplex: Clp's default for large models (an Idiot
@@ -223,15 +277,10 @@ SolveResult run_cbc(const MilpModel& model, const CoinModel& coin,
   if (!mip_start.empty()) cbc.setMIPStart(mip_start);
   int threads = std::max(1, options.threads);
   if (threads > 1 && options.deterministic) threads += 100;
-  std::vector<std::string> args = {"catlas",
-                                   "-log",
-                                   options.log ? "1" : "0",
-                                   "-timeMode",
-                                   "elapsed",
-                                   "-sec",
-                                   arg(options.time_limit_s),
-                                   "-ratioGap",
-                                   arg(options.mip_gap)};
+  std::vector<std::string> args = {
+      "catlas",     "-log",      options.log ? "1" : "0",
+      "-timeMode",  "elapsed",   "-sec",
+      arg(seconds), "-ratioGap", arg(options.mip_gap)};
   if (threads > 1) {
     args.push_back("-threads");
     args.push_back(std::to_string(threads));
@@ -248,7 +297,12 @@ SolveResult run_cbc(const MilpModel& model, const CoinModel& coin,
   const double* x = cbc.bestSolution();
   if (x && cbc.getNumCols() != n) x = nullptr;  // never seen; be safe
   int status = cbc.status(), secondary = cbc.secondaryStatus();
-  if (cbc.isContinuousUnbounded() || secondary == 7) {
+  if (deadline->passed) {
+    // LPs were cut short: what CBC concluded from them proves nothing.
+    result.status =
+        x ? SolveStatus::kFeasible : SolveStatus::kNoSolutionAtLimit;
+    result.message = "stopped at the time limit inside an LP";
+  } else if (cbc.isContinuousUnbounded() || secondary == 7) {
     result.status = SolveStatus::kUnbounded;
   } else if (!x && (cbc.isProvenInfeasible() || secondary == 1)) {
     // Secondary status 1 also reports an LP made infeasible by the cutoff of
@@ -266,7 +320,9 @@ SolveResult run_cbc(const MilpModel& model, const CoinModel& coin,
                      std::to_string(secondary) + " and no solution";
   }
   if (has_solution(result.status)) result.values.assign(x, x + n);
-  result.best_bound = from_coin(cbc.getBestPossibleObjValue());
+  // Minimised by CBC: an unknown bound is -infinity.
+  result.best_bound =
+      deadline->passed ? -kInf : from_coin(cbc.getBestPossibleObjValue());
   result.nodes = cbc.getNodeCount();
   return result;
 }
@@ -279,10 +335,15 @@ class CbcSolver : public MilpSolver {
   std::string name() const override { return "cbc"; }
   SolveResult solve(const MilpModel& model,
                     const SolverOptions& options) override {
-    auto begin = std::chrono::steady_clock::now();
+    const Clock::time_point begin = Clock::now();
+    CATLAS_CHECK(options.time_limit_s > 0, "bad solver time limit");
+    const double limit = std::min(options.time_limit_s, 1e9);  // fits a clock
+    const Clock::time_point end =
+        begin + std::chrono::duration_cast<Clock::duration>(
+                    std::chrono::duration<double>(limit));
     SolveResult result;
     try {
-      result = solve_without_fixed(model, options);
+      result = solve_without_fixed(model, options, end);
       // CBC's preprocessing can return a "solution" that breaks rows of the
       // model (log: "Postprocessed model is infeasible - possible tolerance
       // issue"). Every solution is checked here; a broken one is solved
@@ -292,7 +353,7 @@ class CbcSolver : public MilpSolver {
         SolverOptions again = options;
         again.extra_args.push_back("-preprocess");
         again.extra_args.push_back("off");
-        result = solve_without_fixed(model, again);
+        result = solve_without_fixed(model, again, end);
         if (has_solution(result.status) &&
             model.max_violation(result.values) > kSolutionTolerance) {
           const double violation = model.max_violation(result.values);
@@ -311,25 +372,29 @@ class CbcSolver : public MilpSolver {
       result.message = std::string("CBC: ") + e.what();
     }
     result.seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - begin)
-            .count();
+        std::chrono::duration<double>(Clock::now() - begin).count();
     return result;
   }
 
  private:
+  // `end`: when the solve must be over (begin + the time limit).
   static SolveResult solve_model(const MilpModel& model,
-                                 const SolverOptions& options);
+                                 const SolverOptions& options,
+                                 Clock::time_point end);
   static SolveResult solve_from_start(const MilpModel& model,
-                                      const SolverOptions& options);
+                                      const SolverOptions& options,
+                                      Clock::time_point end);
   static SolveResult solve_without_fixed(const MilpModel& model,
-                                         const SolverOptions& options);
+                                         const SolverOptions& options,
+                                         Clock::time_point end);
 };
 
 // Columns whose bounds fix them (lb == ub) are substituted out before CBC
 // sees the model: CBC's preprocessing aborted the process (an assertion in
 // OsiClpSolverInterface::crunch) on planner models with many fixed columns.
 SolveResult CbcSolver::solve_without_fixed(const MilpModel& model,
-                                           const SolverOptions& options) {
+                                           const SolverOptions& options,
+                                           Clock::time_point end) {
   const int n = model.num_variables();
   std::vector<int> new_index(n, -1);
   bool any_fixed = false;
@@ -338,7 +403,8 @@ SolveResult CbcSolver::solve_without_fixed(const MilpModel& model,
     any_fixed = any_fixed || v.lb == v.ub;
   }
   auto solve = [&](const MilpModel& m, const SolverOptions& o) {
-    return o.mip_start.empty() ? solve_model(m, o) : solve_from_start(m, o);
+    return o.mip_start.empty() ? solve_model(m, o, end)
+                               : solve_from_start(m, o, end);
   };
   if (!any_fixed) return solve(model, options);
   MilpModel reduced;
@@ -388,11 +454,12 @@ SolveResult CbcSolver::solve_without_fixed(const MilpModel& model,
 // within the gap, and if it stops at a limit without one the start is the
 // incumbent.
 SolveResult CbcSolver::solve_from_start(const MilpModel& model,
-                                        const SolverOptions& options) {
+                                        const SolverOptions& options,
+                                        Clock::time_point end) {
   const std::vector<double>& start = options.mip_start;
   SolverOptions inner = options;
   inner.mip_start.clear();
-  if (model.max_violation(start) > 1e-6) return solve_model(model, inner);
+  if (model.max_violation(start) > 1e-6) return solve_model(model, inner, end);
   const double sign = model.sense() == Sense::kMaximize ? -1.0 : 1.0;
   const double s = model.objective_value(start);
   const double delta = options.mip_gap * std::max(1e-6, std::abs(s));
@@ -407,7 +474,7 @@ SolveResult CbcSolver::solve_from_start(const MilpModel& model,
   inner.extra_args.insert(inner.extra_args.begin(),
                           {"-cutoff", arg(cutoff), "-feas", "off",
                            "-preprocess", "off", "-cuts", "off"});
-  SolveResult r = solve_model(model, inner);
+  SolveResult r = solve_model(model, inner, end);
   if (has_solution(r.status) && sign * r.objective < sign * s) return r;
   if (r.status == SolveStatus::kError || r.status == SolveStatus::kUnbounded)
     return r;
@@ -431,7 +498,8 @@ SolveResult CbcSolver::solve_from_start(const MilpModel& model,
 }
 
 SolveResult CbcSolver::solve_model(const MilpModel& model,
-                                   const SolverOptions& options) {
+                                   const SolverOptions& options,
+                                   Clock::time_point end) {
   const int n = model.num_variables();
   CATLAS_CHECK(options.mip_start.empty() ||
                    static_cast<int>(options.mip_start.size()) == n,
@@ -486,7 +554,7 @@ SolveResult CbcSolver::solve_model(const MilpModel& model,
   } else {
     scale_cost_columns(model, coin);
     for (size_t j = 0; j < start.size(); ++j) start[j] /= coin.scale[j];
-    result = run_cbc(model, coin, start, options);
+    result = run_cbc(model, coin, start, options, end);
     for (size_t j = 0; j < result.values.size(); ++j)
       result.values[j] *= coin.scale[j];
   }

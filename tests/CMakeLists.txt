@@ -17,12 +17,16 @@ target_compile_options(catlas_tests PRIVATE ${catlas_warnings})
 target_link_libraries(catlas_tests PRIVATE catlas::catlas Catch2::Catch2)
 target_compile_definitions(catlas_tests PRIVATE
   CATLAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-# Catch2 tests tagged [case-study] are slow (the paper's case study): they
-# are one ctest entry, labelled slow, which the sanitizer run leaves out.
+# Catch2 tests tagged [case-study] are slow (the paper's case study), and
+# so are those tagged [time-limit] (solves cut at their time limit, whose
+# timing an instrumented build would distort): each tag is one ctest entry,
+# labelled slow, which the sanitizer run leaves out.
 catch_discover_tests(catlas_tests TEST_LIST catlas_unit_tests
-  TEST_SPEC "~[case-study]" PROPERTIES LABELS unit)
+  TEST_SPEC "~[case-study]~[time-limit]" PROPERTIES LABELS unit)
 add_test(NAME loop.case-study COMMAND catlas_tests "[case-study]")
 set_tests_properties(loop.case-study PROPERTIES LABELS "unit;slow")
+add_test(NAME solver.time-limit COMMAND catlas_tests "[time-limit]")
+set_tests_properties(solver.time-limit PROPERTIES LABELS "unit;slow")
 if(catlas_test_env)
   # catch_discover_tests cannot pass a list-valued ENVIRONMENT through its
   # PROPERTIES (the list is split into separate arguments), so the discovered

@@ -1,9 +1,13 @@
 #include <catch2/catch.hpp>
+#include <chrono>
 #include <cmath>
 #include <random>
 #include <thread>
 
+#include "catlas/planner.hpp"
+#include "catlas/scenario.hpp"
 #include "catlas/solver.hpp"
+#include "catlas/sweep.hpp"
 
 using namespace catlas;
 
@@ -542,5 +546,32 @@ TEST_CASE("solves from several threads are serialised", "[solver]") {
   for (const auto& r : results) {
     CHECK(r.status == SolveStatus::kOptimal);
     CHECK(r.objective == Approx(21));
+  }
+}
+
+// CBC checks its time limit between nodes, not inside Clp's simplex nor in
+// its root cut loop: on this grid (the scalability study's 12 x 12 cell with
+// 10 robots per class, planned by CBC alone) the root LP takes about 9 s and
+// the root cuts 240 s more, whatever the limit. The solve must return within
+// the limit + max(2 s, 5 %), without claiming a proof (issue 17).
+TEST_CASE("the time limit holds inside CBC's root LP", "[time-limit]") {
+  const Scenario sc =
+      parse_scenario(scalability_scenario(12, 10, 0).dump(), "grid.json");
+  PlannerOptions o;
+  o.encoder.alpha = 0;
+  o.heuristic_start = false;
+  o.solver.threads = 1;
+  for (double limit : {1.0, 3.0}) {
+    o.solver.time_limit_s = limit;
+    const auto begin = std::chrono::steady_clock::now();
+    const PlanningResult r = plan_round(sc, sc.truth, uniform_omega(sc), o);
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - begin)
+            .count();
+    INFO("limit " << limit << " s: solve " << r.solve.seconds << " s, round "
+                  << wall << " s, status " << to_string(r.solve.status));
+    CHECK(r.solve.seconds <= limit + std::max(2.0, 0.05 * limit));
+    CHECK(r.solve.status != SolveStatus::kOptimal);
+    CHECK(r.solve.status != SolveStatus::kInfeasible);
   }
 }
