@@ -11,6 +11,7 @@
 #include <type_traits>
 
 #include "catlas/error.hpp"
+#include "catlas/limits.hpp"
 
 namespace catlas {
 namespace {
@@ -488,6 +489,10 @@ class Parser {
     else if (t.text.front() == '-')
       report(t, "formula.number",
              "expected a non-negative resource amount, found " + quote(t));
+    else if (value > kMaxMagnitude)
+      report(t, "formula.number",
+             "resource amount " + quote(t) +
+                 " is too large (at most 1e9, the range the solver takes)");
     else
       return value;
     return 0;

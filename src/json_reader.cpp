@@ -191,64 +191,141 @@ std::string caret_context(std::string_view text, int line, int column) {
   return shown + "\n" + pad + "^";
 }
 
+namespace {
+
+// Builds the document from nlohmann's SAX events, in linear time (its
+// callback parser rescans a parent array at the end of every object, and an
+// ordered object looks every key up in a list), and reports keys given twice
+// in one object (the last value counts, as for the parser).
+class DocumentBuilder {
+ public:
+  using number_integer_t = Json::number_integer_t;
+  using number_unsigned_t = Json::number_unsigned_t;
+  using number_float_t = Json::number_float_t;
+  using string_t = Json::string_t;
+  using binary_t = Json::binary_t;
+
+  DocumentBuilder(const std::string& file, const TextFormat& format,
+                  std::vector<Diagnostic>& diagnostics)
+      : file_(file), format_(format), diagnostics_(diagnostics) {}
+
+  Json& root() { return root_; }
+  // The parser's error, if any: the byte it was found at and its message.
+  bool failed = false;
+  bool syntax = false;
+  size_t byte = 0;
+  std::string message;
+
+  bool null() { return add(Json(nullptr)); }
+  bool boolean(bool v) { return add(Json(v)); }
+  bool number_integer(number_integer_t v) { return add(Json(v)); }
+  bool number_unsigned(number_unsigned_t v) { return add(Json(v)); }
+  bool number_float(number_float_t v, const string_t&) { return add(Json(v)); }
+  bool string(string_t& v) { return add(Json(std::move(v))); }
+  bool binary(binary_t& v) { return add(Json::binary(std::move(v))); }
+  bool start_object(std::size_t) { return open(Json::object()); }
+  bool key(string_t& k) {
+    Frame& top = stack_.back();
+    top.key = k;
+    top.duplicate = !top.keys.insert(k).second;
+    if (top.duplicate && format_.duplicate_keys)
+      diagnostics_.push_back(
+          Diagnostic{format_.kind + ".duplicate_key",
+                     SourceLocation{file_, 0, 0, path()},
+                     "key " + quote(k) + " is given twice in this object",
+                     {}});
+    return true;
+  }
+  bool end_object() {
+    stack_.pop_back();
+    return true;
+  }
+  bool start_array(std::size_t) { return open(Json::array()); }
+  bool end_array() {
+    stack_.pop_back();
+    return true;
+  }
+  bool parse_error(std::size_t, const std::string&,
+                   const nlohmann::detail::exception& e) {
+    failed = true;
+    message = e.what();
+    if (const auto* p = dynamic_cast<const Json::parse_error*>(&e)) {
+      syntax = true;
+      byte = p->byte;
+    }
+    return false;
+  }
+
+ private:
+  struct Frame {
+    Json* value = nullptr;
+    std::string key;  // objects: the member being read
+    bool duplicate = false;
+    std::unordered_set<std::string> keys;
+  };
+
+  // Where the next value goes: the root, the end of an array, or the
+  // current key of an object (appended unless the key is given again).
+  Json* place(Json value) {
+    if (stack_.empty()) {
+      root_ = std::move(value);
+      return &root_;
+    }
+    Frame& top = stack_.back();
+    if (top.value->is_array()) {
+      auto& array = top.value->get_ref<Json::array_t&>();
+      array.push_back(std::move(value));
+      return &array.back();
+    }
+    auto& object = top.value->get_ref<Json::object_t&>();
+    if (top.duplicate) {
+      Json& slot = (*top.value)[top.key];  // linear, but only for an error
+      slot = std::move(value);
+      return &slot;
+    }
+    object.Json::object_t::Container::emplace_back(top.key, std::move(value));
+    return &object.back().second;
+  }
+  bool add(Json value) {
+    place(std::move(value));
+    return true;
+  }
+  bool open(Json container) {
+    Json* at = place(std::move(container));
+    stack_.push_back(Frame{at, {}, false, {}});
+    return true;
+  }
+  // The JSON pointer of the current key.
+  std::string path() const {
+    std::string out;
+    for (const Frame& f : stack_)
+      out =
+          f.value->is_object()
+              ? key_path(out, f.key)
+              : index_path(out, f.value->size() > 0 ? f.value->size() - 1 : 0);
+    return out;
+  }
+
+  const std::string& file_;
+  const TextFormat& format_;
+  std::vector<Diagnostic>& diagnostics_;
+  Json root_;
+  std::vector<Frame> stack_;
+};
+
+}  // namespace
+
 Json parse_text(const std::string& text, const std::string& file,
                 const TextFormat& format,
                 std::vector<Diagnostic>& diagnostics) {
   check_text(text, file);
-  // The open arrays and objects while parsing: their member keys (objects)
-  // or next element index (arrays), for the paths of keys given twice.
-  struct Frame {
-    bool object = false;
-    std::string key;  // current member (objects)
-    size_t next = 0;  // next element index (arrays)
-    std::unordered_set<std::string> keys;
-  };
-  std::vector<Frame> stack;
-  auto path_of = [&](size_t depth) {  // path of the element being read
-    std::string path;
-    for (size_t i = 0; i < depth; ++i)
-      path = stack[i].object ? key_path(path, stack[i].key)
-                             : index_path(path, stack[i].next - 1);
-    return path;
-  };
-  auto advance = [&] {  // a new element of the innermost array starts
-    if (!stack.empty() && !stack.back().object) ++stack.back().next;
-  };
-  using Event = Json::parse_event_t;
-  Json::parser_callback_t callback = [&](int, Event event, Json& parsed) {
-    switch (event) {
-      case Event::object_start:
-      case Event::array_start:
-        advance();
-        stack.push_back(Frame{event == Event::object_start, {}, 0, {}});
-        break;
-      case Event::key: {
-        Frame& top = stack.back();
-        top.key = parsed.get<std::string>();
-        if (!top.keys.insert(top.key).second)
-          diagnostics.push_back(Diagnostic{
-              format.kind + ".duplicate_key",
-              SourceLocation{file, 0, 0, path_of(stack.size())},
-              "key " + quote(top.key) + " is given twice in this object",
-              {}});
-        break;
-      }
-      case Event::value:
-        advance();
-        break;
-      case Event::object_end:
-      case Event::array_end:
-        stack.pop_back();
-        break;
-    }
-    return true;
-  };
-  try {
-    if (!format.duplicate_keys) return Json::parse(text);
-    return Json::parse(text, callback);
-  } catch (const Json::parse_error& e) {
-    const auto [line, column] = line_column(text, e.byte > 0 ? e.byte - 1 : 0);
-    std::string message = e.what();
+  DocumentBuilder builder(file, format, diagnostics);
+  Json::sax_parse(text, &builder);
+  if (!builder.failed) return std::move(builder.root());
+  std::string message = builder.message;
+  if (builder.syntax) {
+    const auto [line, column] =
+        line_column(text, builder.byte > 0 ? builder.byte - 1 : 0);
     // nlohmann's message: "[json.exception.parse_error.101] parse error at
     // line 1, column 2: syntax error while parsing value - ..."; the tail.
     const size_t colon = message.find(": ");
@@ -257,8 +334,7 @@ Json parse_text(const std::string& text, const std::string& file,
         format.kind + ".json_syntax", SourceLocation{file, line, column, {}},
         format.syntax_wording + ": " + message,
         format.caret ? caret_context(text, line, column) : std::string()});
-  } catch (const Json::exception& e) {
-    std::string message = e.what();
+  } else {
     const size_t bracket = message.find("] ");
     if (bracket != std::string::npos) message = message.substr(bracket + 2);
     diagnostics.push_back(Diagnostic{format.kind + ".json_syntax",

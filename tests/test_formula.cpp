@@ -81,7 +81,8 @@ Formula random_formula(std::mt19937_64& rng, int depth, int& next_id) {
     for (int i = 0, n = pick(3); i < n; ++i)
       t.capabilities.emplace_back(names[i * 2 + pick(2)], pick(4));
     std::uniform_real_distribution<double> amount(0, 100);
-    const double special[] = {0, 15, 2.5, 0.1, 1e-7, 1e21, 1.0 / 3};
+    // 1e9: the largest amount the parser accepts (kMaxMagnitude).
+    const double special[] = {0, 15, 2.5, 0.1, 1e-7, 1e9, 1.0 / 3};
     for (int i = 0, n = pick(3); i < n; ++i)
       t.resources.emplace_back("h" + std::to_string(i),
                                pick(2) ? amount(rng) : special[pick(7)]);
@@ -551,6 +552,12 @@ TEST_CASE("bad numbers are rejected", "[formula]") {
         "[formula.number]\n"
         "T(1, red, {}, {(h1,1e999)})\n"
         "                   ^");
+  CHECK(error_of("T(1, red, {}, {(h1,1.5e9)})") ==
+        "spec:1:20: resource amount '1.5e9' is too large (at most 1e9, the "
+        "range the solver takes) [formula.number]\n"
+        "T(1, red, {}, {(h1,1.5e9)})\n"
+        "                   ^");
+  CHECK_NOTHROW(parse_formula("T(1, red, {}, {(h1,1e9)})"));
   CHECK(error_of("T(1, red, {}, {(h1,h2)})") ==
         "spec:1:20: expected a non-negative resource amount, found 'h2' "
         "[formula.syntax]\n"
