@@ -14,9 +14,6 @@
 
 namespace catlas::cli {
 
-// Most solver threads an option accepts.
-inline constexpr int kMaxThreads = 1024;
-
 // Exit codes of the tool.
 inline constexpr int kExitOk = 0;  // success (check: the plan is feasible)
 inline constexpr int kExitNo = 1;  // ran, answer is no (check: infeasible)

@@ -697,7 +697,15 @@ void read_solver(Reader& r, SolverSettings& solver, const Json& j,
       r, j, path,
       {number_field(r, "time_limit_s", solver.time_limit_s, {0, kInf, true}),
        number_field(r, "mip_gap", solver.mip_gap, {0}),
-       integer_field(r, "threads", solver.threads, 1)});
+       {"threads", false, [&](const Json& v, const std::string& p) {
+          auto threads = read_integer(r, v, p, 1);
+          if (threads && *threads > kMaxThreads)
+            r.error("scenario.range", p,
+                    "expected at most " + std::to_string(kMaxThreads) +
+                        " threads, got " + std::to_string(*threads));
+          else if (threads)
+            solver.threads = *threads;
+        }}});
 }
 
 // Reads a whole scenario document; throws InputError with every diagnostic

@@ -21,6 +21,9 @@ inline constexpr double kMaxMagnitude = 1e9;
 /// longer than every horizon is never travelled).
 inline constexpr int kMaxEdgeWeight = 1000000;
 
+/// Most solver threads a scenario or an option may ask for.
+inline constexpr int kMaxThreads = 1024;
+
 /// The largest value --max-horizon accepts: time arithmetic (t + d, k + W)
 /// stays within int.
 inline constexpr int kMaxHorizonCeiling = 100000000;

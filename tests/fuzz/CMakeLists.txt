@@ -1,6 +1,7 @@
 # libFuzzer targets (a clang build with -DCATLAS_FUZZ=ON; scripts/fuzz.sh
-# runs them, tests/fuzz/README.md says what each checks). Only the library
+# runs them). Only the library
 # sources the readers need are compiled, instrumented with ASan + UBSan.
+# docs/fuzzing.md describes the targets.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "CATLAS_FUZZ needs clang (CXX=clang++)")
 endif()

@@ -1,4 +1,4 @@
-// Shared checks of the fuzz targets (tests/fuzz/README.md): the contract of
+// Shared checks of the fuzz targets (docs/fuzzing.md): the contract of
 // every reader is "success, or an InputError whose every diagnostic is
 // located and prints as one line"; anything else aborts the run.
 #pragma once
