@@ -83,7 +83,8 @@ std::pair<int, int> line_column(std::string_view text, size_t offset) {
       ++line;
       line_start = i + 1;
     }
-  return {line, static_cast<int>(offset - line_start) + 1};
+  return {line,
+          static_cast<int>(std::min<size_t>(offset - line_start + 1, INT_MAX))};
 }
 
 // Whether a JSON number token (digits, sign, '.', exponent) overflows a
@@ -107,7 +108,11 @@ void check_text(std::string_view text, const std::string& file) {
   size_t line_start = 0;
   const size_t n = text.size();
   auto where = [&](size_t i) {
-    return SourceLocation{file, line, static_cast<int>(i - line_start) + 1, {}};
+    return SourceLocation{
+        file,
+        line,
+        static_cast<int>(std::min<size_t>(i - line_start + 1, INT_MAX)),
+        {}};
   };
   for (size_t i = 0; i < n; ++i) {
     const char c = text[i];

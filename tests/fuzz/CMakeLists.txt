@@ -7,7 +7,7 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
 endif()
 
 set(fuzz_flags -fsanitize=address,undefined -fno-sanitize-recover=undefined
-               -fno-omit-frame-pointer -g)
+               -fno-omit-frame-pointer -gline-tables-only)
 set(fuzz_sources
   environment.cpp formula.cpp io.cpp json_reader.cpp limits.cpp lomap.cpp
   monitor.cpp plan.cpp planner_inputs.cpp scenario.cpp)
