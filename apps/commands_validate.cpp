@@ -3,6 +3,7 @@
 #include <iostream>
 #include <memory>
 #include <string>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -49,10 +50,12 @@ void print_environment(const Environment& env) {
   if (env.num_edges() > 0)
     std::cout << ", weights " << min_weight << ".." << max_weight;
   std::cout << ")\n";
+  std::unordered_map<std::string, int> per_label;  // states per label
+  for (const State& s : env.states())
+    for (const std::string& label : s.labels) ++per_label[label];
   std::vector<std::string> labels;
   for (const auto& label : env.labels())
-    labels.push_back(label + ": " +
-                     std::to_string(env.states_with_label(label).size()));
+    labels.push_back(label + ": " + std::to_string(per_label[label]));
   std::cout << "labels: " << braced(labels) << " (states per label)\n";
 }
 

@@ -11,6 +11,7 @@
 #include <map>
 #include <optional>
 #include <unordered_map>
+#include <unordered_set>
 
 #include "catlas/io.hpp"
 #include "catlas/limits.hpp"
@@ -27,10 +28,30 @@ SourceLocation location(const std::string& file, const YAML::Mark& mark) {
 struct Reader {
   std::string file;
   std::vector<Diagnostic> diagnostics;
+  // Entries (labels, shape points, edges) that may still be read: aliases
+  // let a short file repeat a long list at every node, so the work is
+  // bounded by the size of the text (kEntriesPerByte).
+  long long entries_left = 0;
+  bool out_of_entries = false;
   void error(std::string id, const YAML::Node& at, std::string message) {
     diagnostics.push_back(Diagnostic{
         std::move(id), location(file, at.Mark()), std::move(message), {}});
   }
+  // Counts `n` entries; false (after one "lomap.aliases") when the budget is
+  // spent.
+  bool take(const YAML::Node& at, size_t n) {
+    entries_left -= static_cast<long long>(n);
+    if (entries_left >= 0) return true;
+    if (!out_of_entries)
+      error("lomap.aliases", at,
+            "through its aliases (*name) the file repeats more entries than "
+            "its size allows (" +
+                std::to_string(kEntriesPerByte) +
+                " per byte); write the lists out");
+    out_of_entries = true;
+    return false;
+  }
+  static constexpr long long kEntriesPerByte = 4;
 };
 
 std::string quote(const std::string& s) { return "'" + s + "'"; }
@@ -95,6 +116,8 @@ State read_node(Reader& r, const std::string& id, const YAML::Node& attrs) {
   }
   if (YAML::Node prop = attrs["prop"]; prop.IsDefined() && !prop.IsNull()) {
     std::vector<YAML::Node> items;
+    if ((prop.IsMap() || prop.IsSequence()) && !r.take(prop, prop.size()))
+      return s;
     if (prop.IsMap())
       for (const auto& kv : prop) items.push_back(kv.first);
     else if (prop.IsSequence())
@@ -103,13 +126,13 @@ State read_node(Reader& r, const std::string& id, const YAML::Node& attrs) {
       r.error("lomap.prop", prop,
               "node " + quote(id) +
                   ": expected a set of labels (!!set {label: null})");
+    std::unordered_set<std::string> seen;
     for (const auto& item : items) {
       if (!item.IsScalar() || item.Scalar().empty()) {
         r.error("lomap.prop", item,
                 "node " + quote(id) + ": expected a label name, got " +
                     text_of(item));
-      } else if (std::find(s.labels.begin(), s.labels.end(), item.Scalar()) ==
-                 s.labels.end()) {
+      } else if (seen.insert(item.Scalar()).second) {
         s.labels.push_back(item.Scalar());
       }
     }
@@ -123,6 +146,7 @@ State read_node(Reader& r, const std::string& id, const YAML::Node& attrs) {
                   text_of(c));
   }
   if (YAML::Node shape = attrs["shape"]; shape.IsDefined()) {
+    if (shape.IsSequence() && !r.take(shape, shape.size())) return s;
     bool ok = shape.IsSequence();
     if (ok)
       for (const auto& p : shape) {
@@ -249,6 +273,7 @@ std::optional<Environment> read_ts(Reader& r, const YAML::Node& root) {
                   std::to_string(it->second.second) + ")");
     }  // identical repetitions are one edge (LOMAP graphs are not multigraphs)
   };
+  if (!r.take(*edges, edges->size())) return std::nullopt;
   for (const auto& item : *edges) {
     if (!item.IsSequence() || item.size() < 2 || item.size() > 3) {
       r.error("lomap.edge", item, "expected an edge [from, to, {weight: W}]");
@@ -310,6 +335,8 @@ std::optional<Environment> read_ts(Reader& r, const YAML::Node& root) {
 
 Environment parse_lomap(const std::string& text, const std::string& file) {
   Reader r{file, {}};
+  r.entries_left =
+      Reader::kEntriesPerByte * static_cast<long long>(text.size()) + 1000;
   YAML::Node root;
   try {
     root = YAML::Load(text);

@@ -12,6 +12,7 @@
 #include <set>
 #include <sstream>
 #include <unordered_map>
+#include <unordered_set>
 
 #include "catlas/io.hpp"
 #include "catlas/limits.hpp"
@@ -69,6 +70,20 @@ std::optional<int> read_weight(Reader& r, const Json& j,
     return std::nullopt;
   }
   return w;
+}
+
+// "limit.memory" when per-resource arrays of `bytes` would not fit in the
+// memory limit (a short file can ask for many resources at many states).
+bool fits_memory(Reader& r, const std::string& path, const std::string& what,
+                 double bytes) {
+  if (bytes <= memory_limit()) return true;
+  r.error("limit.memory", path,
+          what + " would need " +
+              std::to_string(std::llround(bytes / (1 << 20))) +
+              " MiB, above the memory limit of " +
+              std::to_string(std::llround(memory_limit() / (1 << 20))) +
+              " MiB (raise it with --max-memory)");
+  return false;
 }
 
 // "limit.states" when an environment has more states than the limit.
@@ -446,6 +461,10 @@ void read_classes(Reader& r, Document& d, const Json& j,
                   const std::string& path) {
   const size_t H = d.resources.size();
   UniqueNames unique("class");
+  if (j.is_array() &&
+      !fits_memory(r, path, "the capacities and sensors of these classes",
+                   24.0 * j.size() * H))
+    return;
   d.classes.known = true;
   read_array(r, j, path, [&](const Json& item, const std::string& p) {
     RobotClass g;
@@ -599,12 +618,13 @@ void read_specification(Reader& r, Document& d, const Json& j,
                 " is above the limit of " +
                 std::to_string(input_limits().max_horizon) +
                 " time steps (raise it with --max-horizon)");
+  // Declared names in order (for did-you-mean) and as sets (to look up).
   std::vector<std::string> labels = d.s.env.labels(), capabilities;
+  const std::unordered_set<std::string> label_set(labels.begin(), labels.end());
+  std::unordered_set<std::string> capability_set;
   for (const auto& g : d.s.classes)
     for (const auto& c : g.capabilities)
-      if (std::find(capabilities.begin(), capabilities.end(), c) ==
-          capabilities.end())
-        capabilities.push_back(c);
+      if (capability_set.insert(c).second) capabilities.push_back(c);
   for (const Task* task : tasks(d.s.formula)) {
     auto report = [&](const std::string& kind, const std::string& name,
                       const std::string& problem,
@@ -616,13 +636,11 @@ void read_specification(Reader& r, Document& d, const Json& j,
                          r.did_you_mean(name, valid),
                      {}});
     };
-    if (d.env_ok &&
-        std::find(labels.begin(), labels.end(), task->label) == labels.end())
+    if (d.env_ok && !label_set.count(task->label))
       report("label", task->label, "is carried by no state", labels);
     if (d.classes.known)
       for (const auto& [c, n] : task->capabilities)
-        if (std::find(capabilities.begin(), capabilities.end(), c) ==
-            capabilities.end())
+        if (!capability_set.count(c))
           report("capability", c, "belongs to no class", capabilities);
     if (d.resources.known)
       for (const auto& [h, amount] : task->resources)
@@ -736,6 +754,11 @@ Scenario read_document(Reader& r, const Json& doc) {
        {"resources", true,
         [&](const Json& v, const std::string& p) {
           read_resources(r, d, v, p);
+          if (!fits_memory(r, p, "the truth of these resources at every state",
+                           8.0 * d.s.resources.size() * d.states.size())) {
+            d.resources.known = false;
+            d.s.resources.clear();
+          }
           d.s.truth = Eigen::MatrixXd::Zero(
               d.s.num_resources(), static_cast<Eigen::Index>(d.states.size()));
           d.s.belief.weights.assign(d.s.resources.size(), 1.0);

@@ -11,6 +11,7 @@
 #include "catlas/error.hpp"
 #include "catlas/io.hpp"
 #include "catlas/limits.hpp"
+#include "catlas/lomap.hpp"
 #include "catlas/monitor.hpp"
 #include "catlas/plan.hpp"
 #include "catlas/planner.hpp"
@@ -440,4 +441,64 @@ TEST_CASE("a claim at the largest int is a violation, not a crash",
   REQUIRE(r.violations.size() == 1);
   CHECK(r.violations[0].id == "monitor.claim_time");
   CHECK_THAT(r.violations[0].message, Catch::Contains("2147483648"));
+}
+
+TEST_CASE("LOMAP files cannot make the reader repeat work", "[limits]") {
+  // Found while writing the fuzz targets: a node with 50,000 labels took
+  // 16 s (each label looked up in a list), and an 85 kB file whose 3,000
+  // nodes alias one 3,000-label list ran for minutes.
+  std::string labels;
+  for (int i = 0; i < 50000; ++i)
+    labels += (i ? ", l" : "l") + std::to_string(i) + ": null";
+  const std::string many = "graph:\n  nodes:\n    q1: {prop: !!set {" + labels +
+                           "}}\n  edges: [[q1, q1]]\n";
+  auto begin = std::chrono::steady_clock::now();
+  const Environment env = parse_lomap(many, "many.yaml");
+  CHECK(env.state(0).labels.size() == 50000);
+  CHECK(env.labels().size() == 50000);
+  CHECK(seconds_since(begin) < 5);
+
+  std::string list, nodes;
+  for (int i = 0; i < 3000; ++i) {
+    list += (i ? ", l" : "l") + std::to_string(i);
+    nodes += "    q" + std::to_string(i) + ": {prop: *p}\n";
+  }
+  const std::string aliased = "labels: &p [" + list + "]\ngraph:\n  nodes:\n" +
+                              nodes + "  edges: [[q0, q0]]\n";
+  begin = std::chrono::steady_clock::now();
+  try {
+    parse_lomap(aliased, "alias.yaml");
+    FAIL("no error");
+  } catch (const InputError& e) {
+    CHECK(e.id() == "lomap.aliases");
+    CHECK(e.diagnostics()[0].location.line > 0);
+  }
+  CHECK(seconds_since(begin) < 5);
+  // A few aliases are fine.
+  CHECK_NOTHROW(
+      parse_lomap("props: &p [red, blue]\ngraph:\n  nodes:\n    a: {prop: *p}\n"
+                  "    b: {prop: *p}\n  edges: [[a, b], [b, a]]\n",
+                  "ok.yaml"));
+}
+
+TEST_CASE("per-resource arrays must fit in memory", "[limits]") {
+  // Found while writing the fuzz targets: a short scenario with 1,000
+  // resources on a 1000 x 1000 grid asked for an 8 GB truth matrix.
+  Json doc = line_scenario(3);
+  doc["environment"] = {{"grid", {{"rows", 1000}, {"cols", 1000}}}};
+  doc["robots"] = {{{"class", "a"}, {"start", "r0c0"}}};
+  doc["specification"] = "true";
+  doc["resources"] = Json::array();
+  for (int h = 0; h < 1000; ++h)
+    doc["resources"].push_back(
+        {{"name", "h" + std::to_string(h)}, {"divisible", true}});
+  InputLimits small;
+  small.max_memory_bytes = 1 << 30;
+  const LimitsScope scope(small);
+  const auto errors = scenario_errors(doc.dump());
+  REQUIRE(errors.size() == 1);
+  CHECK(errors[0].id == "limit.memory");
+  CHECK(errors[0].location.json_path == "/resources");
+  CHECK_THAT(errors[0].message,
+             Catch::Contains("7629 MiB") && Catch::Contains("--max-memory"));
 }

@@ -5,6 +5,7 @@
 #include <string>
 #include <string_view>
 #include <unordered_map>
+#include <unordered_set>
 #include <utility>
 #include <vector>
 
@@ -99,12 +100,10 @@ class Environment {
   /// Every label carried by some state, in order of first appearance.
   std::vector<std::string> labels() const {
     std::vector<std::string> out;
+    std::unordered_set<std::string_view> seen;
     for (const auto& s : states_)
-      for (const auto& l : s.labels) {
-        bool seen = false;
-        for (const auto& o : out) seen = seen || o == l;
-        if (!seen) out.push_back(l);
-      }
+      for (const auto& l : s.labels)
+        if (seen.insert(l).second) out.push_back(l);
     return out;
   }
 
