@@ -218,6 +218,10 @@ std::vector<Shipment> read_carries(const Scenario& sc, const Robot& robot,
   const Environment& env = sc.env;
   const std::string& id = robot.id;
   std::vector<Shipment> shipments;
+  // The move departing at each time, the shipment of each departure time.
+  std::unordered_map<int, size_t> move_at, shipment_at;
+  for (size_t i = 0; i < traj.moves.size(); ++i)
+    move_at.emplace(traj.moves[i].t, i);
   for (const Carry& c : rp.carry) {
     const int u = env.find_state(c.from);
     const int v = env.find_state(c.to);
@@ -232,10 +236,9 @@ std::vector<Shipment> read_carries(const Scenario& sc, const Robot& robot,
               ": resources move only along edges between different states");
       continue;
     }
-    auto move = std::find_if(
-        traj.moves.begin(), traj.moves.end(),
-        [&](const Move& m) { return m.t == c.t && m.from == u && m.to == v; });
-    if (move == traj.moves.end()) {
+    auto at = move_at.find(c.t);  // a timeline departs at most once at t
+    const Move* move = at == move_at.end() ? nullptr : &traj.moves[at->second];
+    if (!move || move->from != u || move->to != v) {
       add(out, "monitor.carry_departure", id, c.t,
           "carries along " + edge_name(env, u, v) +
               " from t=" + std::to_string(c.t) +
@@ -261,13 +264,11 @@ std::vector<Shipment> read_carries(const Scenario& sc, const Robot& robot,
         amounts[h] += a;
       }
     }
-    auto same =
-        std::find_if(shipments.begin(), shipments.end(),
-                     [&](const Shipment& s) { return s.move.t == c.t; });
-    if (same == shipments.end())
+    auto [same, fresh] = shipment_at.emplace(c.t, shipments.size());
+    if (fresh)
       shipments.push_back(Shipment{id, *move, amounts});
     else
-      same->amounts += amounts;
+      shipments[same->second].amounts += amounts;
   }
 
   const Capacity& cap = sc.classes[robot.cls].capacity;
