@@ -15,19 +15,27 @@ option(CATLAS_BUILD_TESTS "Build the test suite" ON)
 # pybind11-dev and python3-dev are installed, ON requires them, OFF skips it.
 set(CATLAS_PYTHON AUTO CACHE STRING "Build the Python module: AUTO, ON or OFF")
 set_property(CACHE CATLAS_PYTHON PROPERTY STRINGS AUTO ON OFF)
+option(CATLAS_FUZZ "Build only the libFuzzer targets of tests/fuzz (clang)" OFF)
 
 include(GNUInstallDirs)
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(CBC REQUIRED IMPORTED_TARGET cbc)
 find_package(Eigen3 3.3 REQUIRED CONFIG)
 find_package(nlohmann_json 3.2 REQUIRED CONFIG)
 find_package(yaml-cpp REQUIRED CONFIG)
-find_package(CLI11 2 REQUIRED CONFIG)
 
 set(catlas_warnings -Wall -Wextra -Wpedantic -Wshadow)
 if(CATLAS_WERROR)
   list(APPEND catlas_warnings -Werror)
 endif()
+
+# The fuzz build (build-fuzz/, scripts/fuzz.sh) has the fuzz targets only.
+if(CATLAS_FUZZ)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CBC REQUIRED IMPORTED_TARGET cbc)
+find_package(CLI11 2 REQUIRED CONFIG)
 if(CATLAS_SANITIZE)
   # Everything (library, CLI, tests) is instrumented; libstdc++ assertions
   # catch out-of-range operator[] on std containers as well. GCC 12 gives

@@ -4,7 +4,10 @@
 # followed by its ctest run (unit tests, CLI golden tests, format check, and
 # in build/ the install test, the cluster test (scripts/slurm/ on a one-node
 # Slurm it starts, tests/cluster/) and the slow case-study loop, which the
-# sanitizer run leaves out: ctest -LE slow). Exits non-zero on the first failure.
+# sanitizer run leaves out: ctest -LE slow), then the fuzz build (build-fuzz/,
+# clang, ASan+UBSan) replaying the seed corpora of tests/fuzz and running each
+# fuzz target FUZZ_SECONDS (default 30) seconds. Exits non-zero on the first
+# failure.
 # Run `bash scripts/setup.sh` first (the README's test command does).
 # JOBS (default 2) sets the build and ctest parallelism; KEEP_GOING=1 runs
 # the later stages after a failed one (the exit status is still non-zero).
@@ -58,6 +61,9 @@ stage "asan configure" cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug \
   -DCATLAS_PYTHON=ON
 stage "asan build" cmake --build build-asan -j"${jobs}"
 stage "asan ctest" run_ctest build-asan -LE slow
+
+stage "fuzz build, replay" bash scripts/fuzz.sh all 0
+stage "fuzz run" bash scripts/fuzz.sh all "${FUZZ_SECONDS:-30}"
 
 if ((${#failed[@]})); then
   echo "==> FAILED: ${failed[*]}; wall times:" >&2

@@ -7,6 +7,7 @@
 #include <string>
 #include <string_view>
 #include <unordered_map>
+#include <unordered_set>
 #include <utility>
 #include <vector>
 
@@ -101,12 +102,10 @@ class Environment {
   /// Every label carried by some state, in order of first appearance.
   std::vector<std::string> labels() const {
     std::vector<std::string> out;
+    std::unordered_set<std::string_view> seen;
     for (const auto& s : states_)
-      for (const auto& l : s.labels) {
-        bool seen = false;
-        for (const auto& o : out) seen = seen || o == l;
-        if (!seen) out.push_back(l);
-      }
+      for (const auto& l : s.labels)
+        if (seen.insert(l).second) out.push_back(l);
     return out;
   }
 
@@ -129,8 +128,14 @@ class Environment {
 /// shortest_times says -1).
 inline constexpr int kUnreachable = std::numeric_limits<int>::max() / 4;
 
+/// Travel times above this count as unreachable in shortest_times and
+/// shortest_path_tree (it exceeds every horizon catlas accepts, and keeps
+/// t + time within int).
+inline constexpr int kMaxTravelTime = 1 << 30;
+
 /// Shortest travel time (sum of weights) from any of `sources` to every
-/// state; -1 where unreachable. Dijkstra, O(E log Q).
+/// state; -1 where unreachable (or farther than kMaxTravelTime). Dijkstra,
+/// O(E log Q).
 std::vector<int> shortest_times(const Environment& env,
                                 const std::vector<int>& sources);
 

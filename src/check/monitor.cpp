@@ -9,6 +9,7 @@
 #include <unordered_map>
 #include <utility>
 
+#include "catlas/io.hpp"
 #include "catlas/tolerance.hpp"
 #include "check/replay.hpp"
 #include "check/schedule_monitor.hpp"
@@ -195,20 +196,22 @@ Eigen::MatrixXd declared_stocks(const Scenario& scenario, const Plan& plan) {
   std::vector<Diagnostic> problems;
   auto problem = [&](std::string path, std::string message) {
     SourceLocation where;
+    where.file = plan.file;
     where.json_path = std::move(path);
     problems.push_back(
         Diagnostic{"plan.stocks", std::move(where), std::move(message), {}});
   };
   for (const auto& [name, by_state] : plan.stocks) {
     const int h = scenario.find_resource(name);
+    const std::string path = "/stocks" + json_pointer_key(name);
     if (h < 0) {
-      problem("/stocks/" + name, "unknown resource \"" + name + "\"");
+      problem(path, "unknown resource \"" + name + "\"");
       continue;
     }
     for (const auto& [state, a] : by_state) {
       const int q = scenario.env.find_state(state);
       if (q < 0)
-        problem("/stocks/" + name + "/" + state,
+        problem(path + json_pointer_key(state),
                 "unknown state \"" + state + "\"");
       else
         s(h, q) = a;

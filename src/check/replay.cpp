@@ -175,13 +175,22 @@ void check_whole(const Scenario& sc, const std::string& robot, int t, int h,
             sc.resources[h].name + ": amounts must be integers");
 }
 
+// The move of `traj` departing at t (a timeline departs at most once at a
+// time; its moves are in time order), or null.
+const Move* departure(const Trajectory& traj, int t) {
+  auto it = std::lower_bound(traj.moves.begin(), traj.moves.end(), t,
+                             [](const Move& m, int k) { return m.t < k; });
+  return it != traj.moves.end() && it->t == t ? &*it : nullptr;
+}
+
 // Places carry i of robot j (departing u at t towards v, amounts by resource
 // index) on a departure of its trajectory: summed into the robot's shipment
-// of that departure (shipments of robot j start at `first`), or unplaced.
+// of that departure (`shipment_at`: the robot's shipment by departure time),
+// or unplaced.
 void place_carry(const Scenario& sc, int j, int i, int t, int u, int v,
                  const Eigen::VectorXd& amounts, const Trajectory& traj,
-                 size_t first, ResolvedPlan& plan,
-                 std::vector<Violation>& out) {
+                 std::unordered_map<int, size_t>& shipment_at,
+                 ResolvedPlan& plan, std::vector<Violation>& out) {
   const Environment& env = sc.env;
   const std::string& id = sc.robots[j].id;
   if (u == v) {
@@ -191,10 +200,8 @@ void place_carry(const Scenario& sc, int j, int i, int t, int u, int v,
     plan.unplaced.push_back(UnplacedCarry{j, i});
     return;
   }
-  auto move = std::find_if(
-      traj.moves.begin(), traj.moves.end(),
-      [&](const Move& m) { return m.t == t && m.from == u && m.to == v; });
-  if (move == traj.moves.end()) {
+  const Move* move = departure(traj, t);
+  if (!move || move->from != u || move->to != v) {
     add(out, "monitor.carry_departure", id, t,
         "carries along " + edge_name(env, u, v) +
             " from t=" + std::to_string(t) +
@@ -202,13 +209,12 @@ void place_carry(const Scenario& sc, int j, int i, int t, int u, int v,
     plan.unplaced.push_back(UnplacedCarry{j, i});
     return;
   }
-  auto same = std::find_if(plan.shipments.begin() + first, plan.shipments.end(),
-                           [&](const Shipment& s) { return s.move.t == t; });
-  if (same == plan.shipments.end()) {
+  auto [same, fresh] = shipment_at.emplace(t, plan.shipments.size());
+  if (fresh) {
     plan.shipments.push_back(Shipment{j, *move, amounts, {i}});
   } else {
-    same->amounts += amounts;
-    same->carries.push_back(i);
+    plan.shipments[same->second].amounts += amounts;
+    plan.shipments[same->second].carries.push_back(i);
   }
 }
 
@@ -248,6 +254,7 @@ void read_carries(const Scenario& sc, int j, const RobotPlan& rp,
   const Environment& env = sc.env;
   const std::string& id = sc.robots[j].id;
   const size_t first = plan.shipments.size();
+  std::unordered_map<int, size_t> shipment_at;  // departure time -> shipment
   for (int i = 0; i < static_cast<int>(rp.carry.size()); ++i) {
     const Carry& c = rp.carry[i];
     const int u = env.find_state(c.from);
@@ -259,12 +266,9 @@ void read_carries(const Scenario& sc, int j, const RobotPlan& rp,
       continue;
     }
     Eigen::VectorXd amounts = Eigen::VectorXd::Zero(sc.num_resources());
-    bool usable = u != v;  // a self-loop is reported by place_carry
-    if (usable)
-      usable =
-          std::any_of(traj.moves.begin(), traj.moves.end(), [&](const Move& m) {
-            return m.t == c.t && m.from == u && m.to == v;
-          });
+    const Move* move = departure(traj, c.t);
+    // A self-loop or a missing departure is reported by place_carry.
+    const bool usable = u != v && move && move->from == u && move->to == v;
     for (const auto& [name, a] : c.amounts) {
       const int h = sc.find_resource(name);
       if (!usable) break;  // the placement reports it first
@@ -280,7 +284,7 @@ void read_carries(const Scenario& sc, int j, const RobotPlan& rp,
         amounts[h] += a;
       }
     }
-    place_carry(sc, j, i, c.t, u, v, amounts, traj, first, plan, out);
+    place_carry(sc, j, i, c.t, u, v, amounts, traj, shipment_at, plan, out);
   }
   check_capacity(sc, j, first, plan, out);
 }
@@ -345,12 +349,13 @@ std::vector<std::vector<int>> claims_by_time(
               " names no task of the formula (tasks are numbered from 0 "
               "in text order, " +
               std::to_string(info.size()) + " tasks)");
-    } else if (c.t < 0 || c.t + info.at(c.task).task->duration > horizon) {
+    } else if (const long long end =  // wide: t may be INT_MAX
+               static_cast<long long>(c.t) + info.at(c.task).task->duration;
+               c.t < 0 || end > horizon) {
       add(out, "monitor.claim_time", "", c.t,
           what + ": the instance [t, t+d] = [" + std::to_string(c.t) + ", " +
-              std::to_string(c.t + info.at(c.task).task->duration) +
-              "] must lie within [0, K] = [0, " + std::to_string(horizon) +
-              "]");
+              std::to_string(end) + "] must lie within [0, K] = [0, " +
+              std::to_string(horizon) + "]");
     } else if (std::isnan(c.credit) ||
                (policy == PickupPolicy::kStrict &&
                 (!std::isfinite(c.credit) || c.credit < -kFeasibilityTol ||
@@ -524,6 +529,7 @@ ResolvedPlan resolve_schedule(const Scenario& sc, const Schedule& schedule,
     resolved.trajectories[j] =
         read_timeline(env, robot, pos, route.steps.size(), sc.horizon, out);
     const size_t first = resolved.shipments.size();
+    std::unordered_map<int, size_t> shipment_at;
     for (int c = 0; c < static_cast<int>(route.shipments.size()); ++c) {
       const catlas::Shipment& ship = route.shipments[c];
       const Edge& ed = env.edge(ship.edge);
@@ -535,7 +541,7 @@ ResolvedPlan resolve_schedule(const Scenario& sc, const Schedule& schedule,
         amounts[h] = a;
       }
       place_carry(sc, j, c, ship.t, ed.from, ed.to, amounts,
-                  resolved.trajectories[j], first, resolved, out);
+                  resolved.trajectories[j], shipment_at, resolved, out);
     }
     check_capacity(sc, j, first, resolved, out);
   }
