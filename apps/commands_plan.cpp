@@ -4,8 +4,8 @@
 #include <optional>
 #include <string>
 
-#include "catlas/loop.hpp"
 #include "catlas/limits.hpp"
+#include "catlas/loop.hpp"
 #include "catlas/planner.hpp"
 #include "catlas/scenario.hpp"
 #include "cli.hpp"

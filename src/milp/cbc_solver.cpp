@@ -250,8 +250,8 @@ double deadline_grace(double time_limit_s) {
 
 // Runs CBC on `coin`; the caller fills objective, bound and gap.
 SolveResult run_cbc(const MilpModel& model, const CoinModel& coin,
-                    const std::vector<double>& start,
-                    const CbcOptions& options, Clock::time_point end) {
+                    const std::vector<double>& start, const CbcOptions& options,
+                    Clock::time_point end) {
   const int n = model.num_variables();
   const int m = static_cast<int>(coin.row_lo.size());
   std::lock_guard<std::mutex> lock(solve_mutex());
@@ -497,8 +497,8 @@ SolveResult CbcSolver::solve_from_start(const MilpModel& model,
   // limit by 26 s (10 s: by 7.6 s) without improving on the start; without
   // them the overrun is 3-4 s (under 1 s) with the same result.
   inner.driver_args.insert(inner.driver_args.begin(),
-                          {"-cutoff", arg(cutoff), "-feas", "off",
-                           "-preprocess", "off", "-cuts", "off"});
+                           {"-cutoff", arg(cutoff), "-feas", "off",
+                            "-preprocess", "off", "-cuts", "off"});
   SolveResult r = solve_model(model, inner, end);
   if (has_solution(r.status) && sign * r.objective < sign * s) return r;
   if (r.status == SolveStatus::kError || r.status == SolveStatus::kUnbounded)

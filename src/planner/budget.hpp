@@ -13,9 +13,12 @@ inline double seconds_since(std::chrono::steady_clock::time_point t0) {
 }
 
 /// The round's time limit L (seconds), handed out once: every solve of a
-/// candidate generator and of an improver gets max(1, L/10); the exact solve
-/// gets max(1, L − the time the candidates took). The clock starts when the
-/// budget is made.
+/// candidate generator gets max(1, L/10); the exact solve gets max(1, L −
+/// the time the candidates took); an improver's solve max(1, L/10), but no
+/// more than half of what is left of L + grace (grace = max(2 s, 5 % of L),
+/// what a round may run past L), and at least 0.5 s. Past L no more
+/// candidates are made and, with a start, the exact solve is skipped. The
+/// clock starts when the budget is made.
 class RoundBudget {
  public:
   explicit RoundBudget(double limit_s)
@@ -27,7 +30,14 @@ class RoundBudget {
   /// One solve inside a candidate generator.
   double candidate_solve_s() const { return std::max(1.0, limit_s_ / 10); }
   /// One solve inside an improver.
-  double improver_solve_s() const { return std::max(1.0, limit_s_ / 10); }
+  double improver_solve_s() const {
+    const double left = limit_s_ + grace_s() - elapsed_s();
+    return std::max(0.5, std::min(std::max(1.0, limit_s_ / 10), left / 2));
+  }
+  /// How far past L a round may run: max(2 s, 5 % of L).
+  double grace_s() const { return std::max(2.0, 0.05 * limit_s_); }
+  /// Whether the limit L has passed.
+  bool expired() const { return elapsed_s() >= limit_s_; }
   /// The exact solve, after the candidates took `candidates_s`.
   double exact_solve_s(double candidates_s) const {
     return std::max(1.0, limit_s_ - candidates_s);

@@ -133,7 +133,7 @@ std::optional<Candidate> best_candidate(
       for (const auto& [task, t] : starts) eo.allowed_starts[task] = {t};
       Encoding easy = encode(sc, stocks, omega, eo);
       for (const Schedule& routes : delivery_routes(sc, stocks, starts)) {
-        if (reached_ceiling()) return;
+        if (reached_ceiling() || (best && budget.expired())) return;
         std::vector<double> flows = assignment_from_schedule(sc, easy, routes);
         if (!flows.empty())
           consider(plan_on_flows(sc, easy, flows, so, solver));
@@ -142,7 +142,7 @@ std::optional<Candidate> best_candidate(
     std::map<int, int> latest;
     for (const auto& [task, window] : windows) latest[task] = window.b;
     try_starts(latest);
-    if (best)
+    if (best && !budget.expired())
       for (const auto& starts : staggered_starts(sc, windows, best->plan))
         try_starts(starts);
   }

@@ -31,6 +31,17 @@ std::optional<SolveResult> proof_by_start(const Candidate& start,
   return r;
 }
 
+SolveResult start_as_incumbent(const Candidate& start, double ceiling) {
+  SolveResult r;
+  r.status = SolveStatus::kFeasible;
+  r.objective = start.objective;
+  r.best_bound = std::max(ceiling, start.objective);
+  r.gap =
+      (r.best_bound - r.objective) / std::max(kZeroTol, std::abs(r.objective));
+  r.values = start.assignment;
+  return r;
+}
+
 SolveResult solve_exact(const Encoding& enc,
                         const std::optional<Candidate>& start,
                         const SolverOptions& options, const RoundBudget& budget,

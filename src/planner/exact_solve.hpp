@@ -26,6 +26,10 @@ std::optional<SolveResult> proof_by_start(const Candidate& start,
                                           double ceiling, double mip_gap,
                                           double travel_penalty);
 
+/// The start as the round's result when there is no time left for the exact
+/// solve: status feasible, bound max(ceiling, its objective).
+SolveResult start_as_incumbent(const Candidate& start, double ceiling);
+
 /// Solves the whole model with `options`, warm-started with `start` when
 /// there is one (handed to the solver as a MIP start; else the options' own
 /// start, if any), in budget.exact_solve_s(candidates_s) seconds. Without any

@@ -133,10 +133,15 @@ PlanningResult plan_round(const Scenario& sc, const Eigen::MatrixXd& stocks,
     }
     out.heuristic_seconds = seconds_since(th);
   }
-  // Exact solve.
-  out.solve = proof ? *proof
-                    : solve_exact(enc, start, options.solver, budget,
-                                  out.heuristic_seconds, solver);
+  // Exact solve (with a start and no time left: the start).
+  if (proof) {
+    out.solve = *proof;
+  } else if (start && budget.expired()) {
+    out.solve = start_as_incumbent(*start, ceiling);
+  } else {
+    out.solve = solve_exact(enc, start, options.solver, budget,
+                            out.heuristic_seconds, solver);
+  }
   out.solve_seconds = out.solve.seconds + out.heuristic_seconds;
   out.plan.status = to_string(out.solve.status);
   if (!has_solution(out.solve.status)) return out;

@@ -3,7 +3,9 @@
 // improvers and the candidate generators' contract.
 #include <Eigen/Core>
 #include <catch2/catch.hpp>
+#include <chrono>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "catlas/monitor.hpp"
@@ -60,6 +62,26 @@ TEST_CASE("budget hands out the round's shares", "[planner][pipeline]") {
   CHECK(five.candidate_solve_s() == 1);  // at least one second each
   CHECK(five.exact_solve_s(4.5) == 1);
   CHECK(five.elapsed_s() >= 0);
+  CHECK_FALSE(five.expired());
+  CHECK(five.grace_s() == 2);
+  CHECK(RoundBudget(100).grace_s() == Approx(5));
+  // Past the limit: no time left but the grace, of which an improver's solve
+  // gets half, at least 0.5 s.
+  const RoundBudget gone(0.01);
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  CHECK(gone.expired());
+  CHECK(gone.improver_solve_s() <= 1.0 + 1e-9);
+  CHECK(gone.improver_solve_s() >= 0.5);
+}
+
+TEST_CASE("a start without time for the exact solve is the incumbent",
+          "[planner][pipeline]") {
+  const SolveResult r = start_as_incumbent(candidate_with(0.8), 1.0);
+  CHECK(r.status == SolveStatus::kFeasible);
+  CHECK(r.objective == 0.8);
+  CHECK(r.best_bound == 1.0);
+  CHECK(r.gap == Approx(0.25));
+  CHECK(r.values == std::vector<double>{1.0, 0.0, 2.0});
 }
 
 TEST_CASE("proof by the start: within the gap of the ceiling only",
