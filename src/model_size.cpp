@@ -85,7 +85,7 @@ struct FormulaSize {
           } else if constexpr (std::is_same_v<N, Until>) {
             const double w = n.interval.b + 1.0;
             columns += times * (1 + 3 * w);
-            rows += times * (2 + 2 * w);
+            rows += times * (2 + 3 * w);
             nonzeros += times * (1 + 5 * w + w * w / 2);
             walk(n.left, lo, hi + n.interval.b);
             walk(n.right, lo + n.interval.a, hi + n.interval.b);
