@@ -17,10 +17,10 @@ namespace {
 // solve: the model (about three copies: the encoding, the fixed-flow model
 // of the start, the copy without fixed columns handed to CBC, each column
 // and row with its name) and CBC's copies (Clp's row and column matrices,
-// the solvers CbcModel keeps). Fitted from below to the peak memory of the
-// README's benchmark (20 k to 2.9 M columns; the estimate is 1.3-2.5 times
-// the measured peak there, as it counts every column the reachability
-// pruning may remove).
+// the solvers CbcModel keeps). Fitted from above to the peak memory of the
+// benchmark's oracle rounds (20 k to 1.2 M columns; the estimate is 1.8-2.0
+// times the measured peak there, as it counts every column the
+// reachability pruning may remove).
 constexpr double kBytesPerColumn = 420;
 constexpr double kBytesPerRow = 420;
 constexpr double kBytesPerNonzero = 60;
