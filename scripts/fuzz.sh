@@ -10,7 +10,8 @@
 # run with a non-zero exit and leaves the input in
 # build-fuzz/artifacts/TARGET/ (replay it: build-fuzz/fuzz_TARGET FILE).
 # SECONDS = 0 only replays the corpora (the seeds and build-fuzz/corpus).
-# JOBS (default 2) sets the build parallelism.
+# FUZZ_SEED sets libFuzzer's random seed (default 0: a new one each run;
+# scripts/test.sh uses 1). JOBS (default 2) sets the build parallelism.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 targets=(formula scenario lomap plan stocks)
@@ -72,7 +73,7 @@ for t in "${selected[@]}"; do
     echo "fuzz: $t: replaying the corpus"
     run=(-runs=0)
   fi
-  "build-fuzz/fuzz_$t" "${run[@]}" -timeout=10 \
+  "build-fuzz/fuzz_$t" "${run[@]}" -seed="${FUZZ_SEED:-0}" -timeout=10 \
     -rss_limit_mb=2048 -max_len="$(max_len_of "$t")" -print_final_stats=1 \
     -dict="$(dict_of "$t")" -artifact_prefix="build-fuzz/artifacts/$t/" \
     "build-fuzz/corpus/$t" "tests/fuzz/corpus/$t" >"$log" 2>&1 || status=$?

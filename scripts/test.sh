@@ -60,7 +60,8 @@ stage "asan build" cmake --build build-asan -j"${jobs}"
 stage "asan ctest" run_ctest build-asan -LE slow
 
 stage "fuzz build, replay" bash scripts/fuzz.sh all 0
-stage "fuzz run" bash scripts/fuzz.sh all "${FUZZ_SECONDS:-30}"
+stage "fuzz run" env FUZZ_SEED="${FUZZ_SEED:-1}" \
+  bash scripts/fuzz.sh all "${FUZZ_SECONDS:-30}"
 
 if ((${#failed[@]})); then
   echo "==> FAILED: ${failed[*]}; wall times:" >&2
