@@ -7,7 +7,7 @@ packages=(
   coinor-libcbc-dev coinor-cbc
   libeigen3-dev nlohmann-json3-dev catch2 libcli11-dev libyaml-cpp-dev
   clang-format time
-  clang libfuzzer-14-dev
+  clang libfuzzer-14-dev libclang-rt-14-dev
 )
 # `setup.sh --docs` also installs what scripts/render-docs.sh needs to turn
 # the SVG pictures into the PNG files under docs/img (not needed to build,
