@@ -59,8 +59,7 @@ stage "asan configure" cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug \
 stage "asan build" cmake --build build-asan -j"${jobs}"
 stage "asan ctest" run_ctest build-asan -LE slow
 
-stage "fuzz build, replay" bash scripts/fuzz.sh all 0
-stage "fuzz run" env FUZZ_SEED="${FUZZ_SEED:-1}" \
+stage "fuzz build, replay, run" env FUZZ_SEED="${FUZZ_SEED:-1}" \
   bash scripts/fuzz.sh all "${FUZZ_SECONDS:-30}"
 
 if ((${#failed[@]})); then
