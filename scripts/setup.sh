@@ -12,7 +12,7 @@ packages=(
   # The Python module (python/, docs/python.md), its tests and examples.
   pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
   # the fuzz targets (tests/fuzz/): clang with libFuzzer
-  clang libfuzzer-14-dev
+  clang libfuzzer-14-dev libclang-rt-14-dev
 )
 # `setup.sh --docs` also installs what scripts/render-docs.sh needs to turn
 # the SVG pictures into the PNG files under docs/img (not needed to build,
