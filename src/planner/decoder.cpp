@@ -168,11 +168,6 @@ Schedule decode_schedule(const Scenario& sc, const Encoding& enc,
   return plan;
 }
 
-Plan decode(const Scenario& sc, const Encoding& enc,
-            const std::vector<double>& values) {
-  return to_plan(sc, decode_schedule(sc, enc, values));
-}
-
 double exploration_value(const Scenario& sc, const Schedule& schedule,
                          const Eigen::VectorXd& omega) {
   const Environment& env = sc.env;
@@ -182,27 +177,6 @@ double exploration_value(const Scenario& sc, const Schedule& schedule,
     for (int k = 0; k + 1 < static_cast<int>(route.steps.size()); ++k) {
       const int q = route.steps[k].state;
       if (q < 0) continue;
-      for (int o : states_within_hops(env, q, sc.classes[g].sensor.radius))
-        seen[o] = 1;
-    }
-  }
-  double total = 0;
-  for (int q = 0; q < env.num_states(); ++q)
-    if (seen[q]) total += omega(q);
-  return total;
-}
-
-double exploration_value(const Scenario& sc, const Plan& plan,
-                         const Eigen::VectorXd& omega) {
-  const Environment& env = sc.env;
-  std::vector<char> seen(env.num_states(), 0);
-  for (const auto& rp : plan.robots) {
-    int g = sc.find_class(rp.cls);
-    CATLAS_CHECK(g >= 0, "unknown class " + rp.cls);
-    for (int k = 0; k + 1 < static_cast<int>(rp.timeline.size()); ++k) {
-      if (rp.timeline[k].on_edge()) continue;
-      int q = env.find_state(rp.timeline[k].state);
-      CATLAS_CHECK(q >= 0, "unknown state " + rp.timeline[k].state);
       for (int o : states_within_hops(env, q, sc.classes[g].sensor.radius))
         seen[o] = 1;
     }

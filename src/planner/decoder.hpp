@@ -21,15 +21,9 @@ namespace catlas {
 /// The schedule's stocks are the encoding's.
 Schedule decode_schedule(const Scenario& scenario, const Encoding& encoding,
                          const std::vector<double>& values);
-/// decode_schedule as a plan file's plan.
-Plan decode(const Scenario& scenario, const Encoding& encoding,
-            const std::vector<double>& values);
 
 /// J_exp of a plan as section 7 counts it: Σ Ω(q) over the states q within
 /// ρ_g hops of a state occupied by a class-g robot at some k < K.
-double exploration_value(const Scenario& scenario, const Plan& plan,
-                         const Eigen::VectorXd& omega);
-/// The same on indices.
 double exploration_value(const Scenario& scenario, const Schedule& schedule,
                          const Eigen::VectorXd& omega);
 

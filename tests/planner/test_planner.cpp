@@ -468,7 +468,7 @@ TEST_CASE(
   INFO("exploration weight " << weight);
   Best best = brute_force(sc, weight, omega);
   REQUIRE(best.value == Approx(sat + weight * exp));
-  CHECK(exploration_value(sc, best.plan, omega) ==
+  CHECK(exploration_value(sc, *resolve(sc, best.plan), omega) ==
         Approx(observed_uncertainty(sc, best.plan, omega)));
   for (bool heuristic : {false, true}) {
     INFO("heuristic_start = " << heuristic);
