@@ -117,6 +117,12 @@ struct SweepRecord {
   double satisfaction_planned = 0;   ///< of the last iteration
   double satisfaction_executed = 0;  ///< of the last iteration
   std::optional<double> oracle;      ///< oracle satisfaction (--oracle)
+  /// Rounds of the run whose status is not "optimal" (absent in records
+  /// written before the field existed).
+  std::optional<int> unproven_rounds;
+  /// The largest relative gap over the run's rounds, +infinity when a round
+  /// has no bound (JSON null); absent with unproven_rounds.
+  std::optional<double> max_gap;
 };
 
 /// The ok record of a cell from its result file's JSON (README: "Result
@@ -174,6 +180,11 @@ struct SweepSummaryRow {
   double mean_iterations = 0;
   double mean_planned = 0;   ///< final planned satisfaction
   double mean_executed = 0;  ///< final executed satisfaction
+  /// Σ unproven_rounds over the ok cells that report it; NaN when none does.
+  double unproven_rounds = 0;
+  /// Largest max_gap over those cells (+infinity when a round had no bound);
+  /// NaN when none reports it.
+  double max_gap = 0;
 };
 
 /// Groups latest_records(records) by group: generated groups by (N, M)

@@ -173,6 +173,13 @@ std::string fixed(double v, int digits) {
   return buf;
 }
 
+/// A gap as a percentage ("1.5%", "inf" without a bound, "-" when unknown).
+std::string percent(double gap) {
+  if (std::isnan(gap)) return "-";
+  if (std::isinf(gap)) return "inf";
+  return fixed(100 * gap, 1) + "%";
+}
+
 std::string csv_number(double v) {
   if (std::isnan(v)) return "";
   char buf[40];
@@ -408,6 +415,19 @@ SweepRecord record_from_result(const SweepCell& cell, const Json& result,
                  it.value("build_seconds", 0.0);
     }
     if (timed) r.solve_seconds = total;
+    int unproven = 0;
+    double max_gap = 0;
+    for (const Json& it : *iterations) {
+      if (it.at("status").get<std::string>() != "optimal") ++unproven;
+      const auto gap = it.find("gap");
+      // The result file writes an infinite gap (no bound) as null.
+      const double g = gap == it.end() || gap->is_null()
+                           ? std::numeric_limits<double>::infinity()
+                           : gap->get<double>();
+      max_gap = std::max(max_gap, g);
+    }
+    r.unproven_rounds = unproven;
+    r.max_gap = max_gap;
     if (result.contains("oracle"))
       r.oracle = result.at("oracle").at("satisfaction").get<double>();
   } catch (const Json::exception& e) {
@@ -442,6 +462,9 @@ Json record_to_json(const SweepRecord& r) {
   if (!r.error.empty()) j["error"] = r.error;
   if (r.solve_seconds) j["solve_seconds"] = *r.solve_seconds;
   if (r.oracle) j["oracle"] = *r.oracle;
+  if (r.unproven_rounds) j["unproven_rounds"] = *r.unproven_rounds;
+  if (r.max_gap)
+    j["max_gap"] = std::isfinite(*r.max_gap) ? Json(*r.max_gap) : Json(nullptr);
   return j;
 }
 
@@ -521,7 +544,16 @@ SweepRecord record_from_json(const Json& j, const SourceLocation& where) {
        text("file", false, r.file),
        text("error", false, r.error),
        optional_number("solve_seconds", r.solve_seconds),
-       optional_number("oracle", r.oracle)});
+       optional_number("oracle", r.oracle),
+       {"unproven_rounds", false,
+        [&](const OrderedJson& v, const std::string& p) {
+          r.unproven_rounds = json_reader::read_integer(in, v, p, 0);
+        }},
+       optional_number("max_gap", r.max_gap)});
+  // Both are written together; max_gap null (read as absent) is a round
+  // without a bound, an infinite gap.
+  if (r.unproven_rounds && !r.max_gap)
+    r.max_gap = std::numeric_limits<double>::infinity();
   r.ok = status == "ok";
   return r;
 }
@@ -680,6 +712,15 @@ std::vector<SweepSummaryRow> summarize(
         mean([](const SweepRecord& r) { return r.satisfaction_planned; });
     row.mean_executed =
         mean([](const SweepRecord& r) { return r.satisfaction_executed; });
+    row.unproven_rounds = kNaN;
+    row.max_gap = kNaN;
+    for (const SweepRecord* r : cells) {
+      if (!r->unproven_rounds || !r->max_gap) continue;
+      if (std::isnan(row.unproven_rounds))
+        row.unproven_rounds = row.max_gap = 0;
+      row.unproven_rounds += *r->unproven_rounds;
+      row.max_gap = std::max(row.max_gap, *r->max_gap);
+    }
     row.max_seconds = cells.empty() ? kNaN : 0;
     for (const SweepRecord* r : cells)
       row.max_seconds = std::max(row.max_seconds, r->seconds);
@@ -697,14 +738,16 @@ std::vector<SweepSummaryRow> summarize(
 std::string summary_csv(const std::vector<SweepSummaryRow>& rows) {
   std::string out =
       "group,n,m,cells,failures,mean_seconds,max_seconds,mean_iterations,"
-      "mean_satisfaction_planned,mean_satisfaction_executed\n";
+      "mean_satisfaction_planned,mean_satisfaction_executed,unproven_rounds,"
+      "max_gap\n";
   for (const SweepSummaryRow& r : rows) {
     out += csv_text(r.group) + "," + (r.n > 0 ? std::to_string(r.n) : "") +
            "," + (r.m > 0 ? std::to_string(r.m) : "") + "," +
            std::to_string(r.cells) + "," + std::to_string(r.failures) + "," +
            csv_number(r.mean_seconds) + "," + csv_number(r.max_seconds) + "," +
            csv_number(r.mean_iterations) + "," + csv_number(r.mean_planned) +
-           "," + csv_number(r.mean_executed) + "\n";
+           "," + csv_number(r.mean_executed) + "," +
+           csv_number(r.unproven_rounds) + "," + csv_number(r.max_gap) + "\n";
   }
   return out;
 }
@@ -714,7 +757,8 @@ std::string summary_table(const std::vector<SweepSummaryRow>& rows,
   std::vector<std::vector<std::string>> table = {
       {"group", "N", "M", "cells", "failed"}};
   if (with_timings) table[0].insert(table[0].end(), {"mean s", "max s"});
-  table[0].insert(table[0].end(), {"iterations", "planned", "executed"});
+  table[0].insert(table[0].end(),
+                  {"iterations", "planned", "executed", "unproven", "max gap"});
   for (const SweepSummaryRow& r : rows) {
     std::vector<std::string> line = {
         r.group, r.n > 0 ? std::to_string(r.n) : "-",
@@ -725,7 +769,8 @@ std::string summary_table(const std::vector<SweepSummaryRow>& rows,
                   {fixed(r.mean_seconds, 1), fixed(r.max_seconds, 1)});
     line.insert(line.end(),
                 {fixed(r.mean_iterations, 2), fixed(r.mean_planned, 3),
-                 fixed(r.mean_executed, 3)});
+                 fixed(r.mean_executed, 3), fixed(r.unproven_rounds, 0),
+                 percent(r.max_gap)});
     table.push_back(std::move(line));
   }
   std::vector<size_t> width(table[0].size(), 0);

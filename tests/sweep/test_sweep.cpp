@@ -2,6 +2,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <set>
 #include <string>
 #include <vector>
@@ -267,11 +268,15 @@ TEST_CASE("a run's result file becomes an ok record", "[sweep]") {
                            {"converged", true},
                            {"interrupted", false},
                            {"iterations",
-                            {{{"satisfaction_planned", 0.5},
+                            {{{"status", "feasible"},
+                              {"gap", 0.125},
+                              {"satisfaction_planned", 0.5},
                               {"satisfaction_executed", 0.25},
                               {"solve_seconds", 1.5},
                               {"build_seconds", 0.25}},
-                             {{"satisfaction_planned", 1.0},
+                             {{"status", "optimal"},
+                              {"gap", 0.0},
+                              {"satisfaction_planned", 1.0},
                               {"satisfaction_executed", 0.75},
                               {"solve_seconds", 2.0},
                               {"build_seconds", 0.25}}}},
@@ -288,6 +293,33 @@ TEST_CASE("a run's result file becomes an ok record", "[sweep]") {
   CHECK(r.seconds == 7.5);
   CHECK(r.solve_seconds == Approx(4.0));
   CHECK(r.oracle == 1.0);
+  CHECK(r.unproven_rounds == 1);
+  CHECK(r.max_gap == 0.125);
+  // A round without a bound: its gap is null in the result file.
+  nlohmann::json no_bound = result;
+  no_bound["iterations"][1]["status"] = "no_solution";
+  no_bound["iterations"][1]["gap"] = nullptr;
+  const SweepRecord nb = record_from_result(cell, no_bound, 7.5);
+  CHECK(nb.unproven_rounds == 2);
+  REQUIRE(nb.max_gap);
+  CHECK(std::isinf(*nb.max_gap));
+  const SweepRecord back = record_from_json(
+      record_to_json(nb), SourceLocation{"results.jsonl", 1, 1, ""});
+  CHECK(back.unproven_rounds == 2);
+  REQUIRE(back.max_gap);
+  CHECK(std::isinf(*back.max_gap));
+  CHECK(record_to_json(nb).at("max_gap").is_null());
+  const SweepRecord r_back = record_from_json(
+      record_to_json(r), SourceLocation{"results.jsonl", 1, 1, ""});
+  CHECK(r_back.max_gap == 0.125);
+  // A record written before the fields existed has neither.
+  nlohmann::json old = record_to_json(r);
+  old.erase("unproven_rounds");
+  old.erase("max_gap");
+  const SweepRecord o =
+      record_from_json(old, SourceLocation{"results.jsonl", 1, 1, ""});
+  CHECK(!o.unproven_rounds);
+  CHECK(!o.max_gap);
   result["interrupted"] = true;
   CHECK(error_id([&] { record_from_result(cell, result, 1); }) ==
         "sweep.result");
@@ -382,10 +414,17 @@ TEST_CASE("latest records keep the last ok record of each cell", "[sweep]") {
 TEST_CASE("summary aggregates by N and M", "[sweep]") {
   SweepRecord file_cell = record("tiny", true, 0.5, 2, 1, 0.5);
   file_cell.group = "tiny";
+  SweepRecord proven = grid_record(5, 2, 0, true, 2, 3, 1, 0.5);
+  proven.unproven_rounds = 0;
+  proven.max_gap = 0.0005;
+  SweepRecord unproven = grid_record(5, 2, 1, true, 4, 5, 0.5, 0.5);
+  unproven.unproven_rounds = 2;
+  unproven.max_gap = 0.125;
+  SweepRecord no_bound = grid_record(6, 1, 0, true, 10, 2, 1, 1);
+  no_bound.unproven_rounds = 1;
+  no_bound.max_gap = std::numeric_limits<double>::infinity();
   const std::vector<SweepSummaryRow> rows = summarize({
-      grid_record(6, 1, 0, true, 10, 2, 1, 1), file_cell,
-      grid_record(5, 2, 0, true, 2, 3, 1, 0.5),
-      grid_record(5, 2, 1, true, 4, 5, 0.5, 0.5),
+      no_bound, file_cell, proven, unproven,
       grid_record(5, 2, 2, false, 100, 0, 0, 0), grid_record(5, 1, 0, false),
       grid_record(5, 2, 0, false, 50),  // superseded by the ok record above
   });
@@ -404,26 +443,37 @@ TEST_CASE("summary aggregates by N and M", "[sweep]") {
   CHECK(r.mean_iterations == Approx(4));
   CHECK(r.mean_planned == Approx(0.75));
   CHECK(r.mean_executed == Approx(0.5));
+  CHECK(r.unproven_rounds == 2);
+  CHECK(r.max_gap == 0.125);
   CHECK(rows[2].group == "n6-m1");
+  CHECK(std::isinf(rows[2].max_gap));
+  CHECK(std::isnan(rows[3].unproven_rounds));  // its record has no field
+  CHECK(std::isnan(rows[3].max_gap));
   CHECK(rows[3].group == "tiny");
   CHECK(rows[3].n == 0);
 
-  CHECK(summary_csv({rows[0], rows[1], rows[3]}) ==
+  CHECK(summary_csv(rows) ==
         "group,n,m,cells,failures,mean_seconds,max_seconds,mean_iterations,"
-        "mean_satisfaction_planned,mean_satisfaction_executed\n"
-        "n5-m1,5,1,1,1,,,,,\n"
-        "n5-m2,5,2,3,1,3,4,4,0.75,0.5\n"
-        "tiny,,,1,0,0.5,0.5,2,1,0.5\n");
-  CHECK(summary_table({rows[1], rows[3]}) ==
+        "mean_satisfaction_planned,mean_satisfaction_executed,unproven_rounds,"
+        "max_gap\n"
+        "n5-m1,5,1,1,1,,,,,,,\n"
+        "n5-m2,5,2,3,1,3,4,4,0.75,0.5,2,0.125\n"
+        "n6-m1,6,1,1,0,10,10,2,1,1,1,inf\n"
+        "tiny,,,1,0,0.5,0.5,2,1,0.5,,\n");
+  CHECK(summary_table({rows[1], rows[2], rows[3]}) ==
         "group  N  M  cells  failed  mean s  max s  iterations  planned  "
-        "executed\n"
+        "executed  unproven  max gap\n"
         "n5-m2  5  2      3       1     3.0    4.0        4.00    0.750     "
-        "0.500\n"
+        "0.500         2    12.5%\n"
+        "n6-m1  6  1      1       0    10.0   10.0        2.00    1.000     "
+        "1.000         1      inf\n"
         "tiny   -  -      1       0     0.5    0.5        2.00    1.000     "
-        "0.500\n");
+        "0.500         -        -\n");
   CHECK(summary_table({rows[0]}, false) ==
-        "group  N  M  cells  failed  iterations  planned  executed\n"
-        "n5-m1  5  1      1       1           -        -         -\n");
+        "group  N  M  cells  failed  iterations  planned  executed  unproven  "
+        "max gap\n"
+        "n5-m1  5  1      1       1           -        -         -         -  "
+        "      -\n");
 }
 
 TEST_CASE("merge joins shards and drops duplicate cells", "[sweep]") {
