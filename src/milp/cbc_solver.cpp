@@ -514,7 +514,9 @@ SolveResult CbcSolver::solve_from_start(const MilpModel& model,
     out.best_bound = s - sign * delta;
   } else {
     out.status = SolveStatus::kFeasible;
-    out.best_bound = std::isfinite(r.best_bound) ? r.best_bound : s;
+    // No bound from a search cut short is an unknown bound (infinite gap),
+    // not the start's objective, which would read as a proof.
+    out.best_bound = std::isfinite(r.best_bound) ? r.best_bound : -sign * kInf;
     if (sign * out.best_bound > sign * s) out.best_bound = s;
   }
   out.gap =

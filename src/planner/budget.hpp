@@ -14,15 +14,18 @@ inline double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 /// The round's time limit L (seconds), handed out once: every solve of a
 /// candidate generator gets max(1, L/10); the exact solve gets max(1, L −
-/// the time the candidates took); an improver's solve max(1, L/10), but no
+/// the time the round has taken so far: the build, the bound and the
+/// candidates); an improver's solve max(1, L/10), but no
 /// more than half of what is left of L + grace (grace = max(2 s, 5 % of L),
 /// what a round may run past L), and at least 0.5 s. Past L no more
 /// candidates are made and, with a start, the exact solve is skipped. The
 /// clock starts when the budget is made.
 class RoundBudget {
  public:
-  explicit RoundBudget(double limit_s)
-      : limit_s_(limit_s), start_(std::chrono::steady_clock::now()) {}
+  explicit RoundBudget(double limit_s,
+                       std::chrono::steady_clock::time_point start =
+                           std::chrono::steady_clock::now())
+      : limit_s_(limit_s), start_(start) {}
 
   double limit_s() const { return limit_s_; }
   /// Seconds since the budget was made.
@@ -38,10 +41,8 @@ class RoundBudget {
   double grace_s() const { return std::max(2.0, 0.05 * limit_s_); }
   /// Whether the limit L has passed.
   bool expired() const { return elapsed_s() >= limit_s_; }
-  /// The exact solve, after the candidates took `candidates_s`.
-  double exact_solve_s(double candidates_s) const {
-    return std::max(1.0, limit_s_ - candidates_s);
-  }
+  /// The exact solve: what is left of L, at least one second.
+  double exact_solve_s() const { return std::max(1.0, limit_s_ - elapsed_s()); }
 
  private:
   double limit_s_;

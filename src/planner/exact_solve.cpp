@@ -45,12 +45,18 @@ SolveResult start_as_incumbent(const Candidate& start, double ceiling) {
 SolveResult solve_exact(const Encoding& enc,
                         const std::optional<Candidate>& start,
                         const SolverOptions& options, const RoundBudget& budget,
-                        double candidates_s, MilpSolver& solver) {
+                        double ceiling, MilpSolver& solver) {
   SolverOptions so = options;
-  so.time_limit_s = budget.exact_solve_s(candidates_s);
+  so.time_limit_s = budget.exact_solve_s();
   if (start) so.mip_start = start->assignment;
   if (so.mip_start.empty()) so.presolve = Presolve::kOff;
-  return solver.solve(enc.model, so);
+  SolveResult r = solver.solve(enc.model, so);
+  if (has_solution(r.status) && !(r.best_bound <= ceiling)) {
+    r.best_bound = std::max(ceiling, r.objective);
+    r.gap = (r.best_bound - r.objective) /
+            std::max(kZeroTol, std::abs(r.objective));
+  }
+  return r;
 }
 
 }  // namespace catlas

@@ -32,12 +32,14 @@ SolveResult start_as_incumbent(const Candidate& start, double ceiling);
 
 /// Solves the whole model with `options`, warm-started with `start` when
 /// there is one (handed to the solver as a MIP start; else the options' own
-/// start, if any), in budget.exact_solve_s(candidates_s) seconds. Without any
-/// start the solver's presolve is off (Presolve::kOff; docs/cbc.md explains
+/// start, if any), in budget.exact_solve_s() seconds. A plan whose bound the
+/// solver does not know, or knows only above `ceiling` (a valid upper bound
+/// on the objective), reports max(ceiling, its objective) as its bound. Without
+/// any start the solver's presolve is off (Presolve::kOff; docs/cbc.md explains
 /// why).
 SolveResult solve_exact(const Encoding& encoding,
                         const std::optional<Candidate>& start,
                         const SolverOptions& options, const RoundBudget& budget,
-                        double candidates_s, MilpSolver& solver);
+                        double ceiling, MilpSolver& solver);
 
 }  // namespace catlas

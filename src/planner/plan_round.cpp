@@ -139,8 +139,8 @@ PlanningResult plan_round(const Scenario& sc, const Eigen::MatrixXd& stocks,
   } else if (start && budget.expired()) {
     out.solve = start_as_incumbent(*start, ceiling);
   } else {
-    out.solve = solve_exact(enc, start, options.solver, budget,
-                            out.heuristic_seconds, solver);
+    out.solve =
+        solve_exact(enc, start, options.solver, budget, ceiling, solver);
   }
   out.solve_seconds = out.solve.seconds + out.heuristic_seconds;
   out.plan.status = to_string(out.solve.status);

@@ -4,6 +4,8 @@
 #include <Eigen/Core>
 #include <catch2/catch.hpp>
 #include <chrono>
+#include <limits>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -12,6 +14,7 @@
 #include "catlas/planner.hpp"
 #include "catlas/scenario.hpp"
 #include "catlas/solver.hpp"
+#include "catlas/sweep.hpp"
 #include "planner/budget.hpp"
 #include "planner/candidates.hpp"
 #include "planner/decoder.hpp"
@@ -57,10 +60,16 @@ TEST_CASE("budget hands out the round's shares", "[planner][pipeline]") {
   CHECK(sixty.limit_s() == 60);
   CHECK(sixty.candidate_solve_s() == Approx(6));
   CHECK(sixty.improver_solve_s() == Approx(6));
-  CHECK(sixty.exact_solve_s(10) == Approx(50));
+  // The exact solve gets what is left of the limit (the build and the
+  // candidates count), at least one second.
+  const auto now = std::chrono::steady_clock::now();
+  CHECK(RoundBudget(60, now - std::chrono::seconds(10)).exact_solve_s() ==
+        Approx(50).margin(0.5));
+  CHECK(sixty.exact_solve_s() == Approx(60).margin(0.5));
   const RoundBudget five(5);
   CHECK(five.candidate_solve_s() == 1);  // at least one second each
-  CHECK(five.exact_solve_s(4.5) == 1);
+  CHECK(RoundBudget(5, now - std::chrono::milliseconds(4500)).exact_solve_s() ==
+        1);
   CHECK(five.elapsed_s() >= 0);
   CHECK_FALSE(five.expired());
   CHECK(five.grace_s() == 2);
@@ -120,25 +129,91 @@ TEST_CASE("exact solve: the start, the time share and the presolve",
   const Scenario sc = load_scenario(example("tiny-carry.json"));
   const Encoding enc =
       encode(sc, sc.truth, uniform_omega(sc), EncoderOptions{});
-  const RoundBudget budget(30);
+  // A round 4 s in (the build and the candidates count).
+  const auto now = std::chrono::steady_clock::now();
+  const RoundBudget budget(30, now - std::chrono::seconds(4));
   RecordingSolver solver;
   SolverOptions options;
   options.time_limit_s = 30;
 
-  solve_exact(enc, std::nullopt, options, budget, 4, solver);
+  solve_exact(enc, std::nullopt, options, budget, 1.0, solver);
   REQUIRE(solver.calls.size() == 1);
   CHECK(solver.calls[0].presolve == Presolve::kOff);
   CHECK(solver.calls[0].mip_start.empty());
-  CHECK(solver.calls[0].time_limit_s == Approx(26));
+  CHECK(solver.calls[0].time_limit_s == Approx(26).margin(0.5));
 
   std::optional<Candidate> start = make_candidate(sc, enc, waiting_plan(sc));
   REQUIRE(start);
-  solve_exact(enc, start, options, budget, 29.5, solver);
+  const RoundBudget late(30, now - std::chrono::milliseconds(29500));
+  solve_exact(enc, start, options, late, 1.0, solver);
   REQUIRE(solver.calls.size() == 2);
   CHECK(solver.calls[1].presolve == Presolve::kAuto);
   CHECK(solver.calls[1].mip_start == start->assignment);
   CHECK(solver.calls[1].time_limit_s == 1);
   CHECK(solver.columns == enc.model.num_variables());
+}
+
+/// A solver that finds a plan of objective 0.5 and knows no bound (a search
+/// cut at its time limit).
+class UnboundedSolver : public MilpSolver {
+ public:
+  std::string name() const override { return "no bound"; }
+  SolveResult solve(const MilpModel& model, const SolverOptions&) override {
+    SolveResult r;
+    r.status = SolveStatus::kFeasible;
+    r.values.assign(static_cast<size_t>(model.num_variables()), 0.0);
+    r.objective = 0.5;
+    r.best_bound = std::numeric_limits<double>::infinity();
+    r.gap = std::numeric_limits<double>::infinity();
+    return r;
+  }
+};
+
+TEST_CASE("exact solve: a plan without a bound reports the ceiling",
+          "[planner][pipeline]") {
+  const Scenario sc = load_scenario(example("tiny-carry.json"));
+  const Encoding enc =
+      encode(sc, sc.truth, uniform_omega(sc), EncoderOptions{});
+  UnboundedSolver solver;
+  const SolveResult r = solve_exact(enc, std::nullopt, SolverOptions{},
+                                    RoundBudget(10), 0.8, solver);
+  CHECK(r.status == SolveStatus::kFeasible);
+  CHECK(r.best_bound == 0.8);
+  CHECK(r.gap == Approx(0.6));
+  // A ceiling below the plan's objective (never valid) still keeps the
+  // bound at or above the objective.
+  const SolveResult low = solve_exact(enc, std::nullopt, SolverOptions{},
+                                      RoundBudget(10), 0.25, solver);
+  CHECK(low.best_bound == 0.5);
+  CHECK(low.gap == 0);
+}
+
+// A MIP start CBC cannot beat before its limit cuts the root LP (about 9 s
+// on this grid without the start's proof): the result is the start, feasible,
+// and its bound is unknown, never the start's own objective (which read as a
+// proof with gap 0).
+TEST_CASE("a start CBC stopped on reports no bound of its own",
+          "[time-limit]") {
+  const Scenario sc =
+      parse_scenario(scalability_scenario(12, 10, 0).dump(), "grid.json");
+  EncoderOptions eo;
+  eo.alpha = 0;
+  const Encoding enc = encode(sc, sc.truth, uniform_omega(sc), eo);
+  const std::optional<Candidate> start =
+      make_candidate(sc, enc, waiting_plan(sc));
+  REQUIRE(start);
+  SolverOptions so;
+  so.time_limit_s = 1;
+  so.threads = 1;
+  so.mip_start = start->assignment;
+  auto solver = make_cbc_solver();
+  const SolveResult r = solver->solve(enc.model, so);
+  INFO("status " << to_string(r.status) << ", objective " << r.objective
+                 << ", bound " << r.best_bound << ", " << r.seconds << " s");
+  REQUIRE(has_solution(r.status));
+  CHECK(r.status == SolveStatus::kFeasible);
+  CHECK(r.best_bound > r.objective + 1e-6);
+  CHECK(r.gap > 0);
 }
 
 TEST_CASE("candidates carry their assignment and its objective",
