@@ -461,7 +461,9 @@ SolveResult CbcSolver::solve_without_fixed(const MilpModel& model,
     reduced.add_row(r.name, expr, r.lo - constant, r.hi - constant);
   }
   SolveResult out = solve(reduced, o);
-  if (!out.values.empty()) {
+  // (A model whose columns are all fixed reduces to none: its solution is
+  // empty and still one.)
+  if (!out.values.empty() || has_solution(out.status)) {
     std::vector<double> full(n);
     for (int j = 0; j < n; ++j)
       full[j] =

@@ -254,6 +254,30 @@ TEST_CASE("models without rows or columns are solved directly", "[solver]") {
   }
 }
 
+TEST_CASE("a model whose columns are all fixed is solved", "[solver]") {
+  // Every column fixed by its bounds: the backend substitutes them all out
+  // and must still return the whole assignment (it returned none, and the
+  // check of the solution aborted; found by a fixed-flow candidate of an
+  // F G formula).
+  auto solver = make_cbc_solver();
+  MilpModel m;
+  m.set_sense(Sense::kMaximize);
+  const int x = m.add_variable("x", VarType::kInteger, 2, 2, 1);
+  const int y = m.add_variable("y", VarType::kContinuous, 0.5, 0.5, 3);
+  m.add_row("sum", LinExpr().add(x, 1).add(y, 1), -kInf, 4);
+  m.add_row("diff", LinExpr().add(x, 1).add(y, -1), 1, kInf);
+  SolveResult r;
+  REQUIRE_NOTHROW(r = solver->solve(m, quick()));
+  REQUIRE(r.status == SolveStatus::kOptimal);
+  CHECK(r.values == std::vector<double>{2, 0.5});
+  CHECK(r.objective == Approx(3.5));
+  // Fixed at values that break a row: infeasible, not a crash.
+  MilpModel bad = m;
+  bad.set_bounds(y, 3, 3);
+  REQUIRE_NOTHROW(r = solver->solve(bad, quick()));
+  CHECK(r.status == SolveStatus::kInfeasible);
+}
+
 TEST_CASE("time limit without an incumbent", "[solver]") {
   std::vector<double> planted;
   MilpModel m = market_split(planted);
