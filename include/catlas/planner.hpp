@@ -64,11 +64,32 @@ struct PlanningResult {
 ///   ζ_ih ∈ {0,1}, and ζ_ih = 0 where u_ih > S_h (a resource predicate needs
 ///   rs at every state of the region at once).
 /// For ∨ the max of the single-task bounds. It ignores travel, time and
-/// capacity, so no plan can beat it. nullopt for other shapes or without
-/// resource tasks.
+/// capacity, so no plan can beat it. For every other shape, formula_bound.
+/// nullopt for a flat formula without resource tasks. Its solves stop after
+/// `time_limit_s` seconds (keeping what they proved).
 std::optional<double> satisfaction_bound(const Scenario& scenario,
                                          const Eigen::MatrixXd& stocks,
-                                         MilpSolver& solver);
+                                         MilpSolver& solver,
+                                         double time_limit_s = 10);
+
+/// The formula bound, for any nesting of ∧, ∨, F, G and U: the optimum (or,
+/// when its search stops at `time_limit_s`, the proven bound) of the MILP that
+/// evaluates every instance (ψ, t) the formula reaches with the monitor's
+/// rules (∧ and G the mean, ∨ and F the max, U the max over the switch
+/// times of ½(z_ψ2(s) + mean_{r<s} z_ψ1(r))) and the predicates at their
+/// largest: a capability predicate (c, m) at τ is 1 when every region state
+/// has m robots with c whose earliest arrival is at most τ, else 0; a
+/// resource predicate is 1 when S_h ≥ rs(h)·|R|, else 0. A task without
+/// resources is its predicate value p; a task with resources is its claim
+/// c ∈ [0, p], with whole units of indivisible resources, and the claims of
+/// all instances share the stock totals, Σ c·rs(h)·|R| ≤ S_h. It ignores
+/// the robots' exclusivity, capacities and the stocks' travel, so no plan
+/// beats it. nullopt when the model would pass 20,000 columns or the search
+/// proves no bound.
+std::optional<double> formula_bound(const Scenario& scenario,
+                                    const Eigen::MatrixXd& stocks,
+                                    MilpSolver& solver,
+                                    double time_limit_s = 10);
 
 /// Plans one round on stocks B (H×Q) and uncertainty map Ω. Every plan is
 /// re-scored by the monitor against B: an infeasible plan, or a monitor

@@ -1,7 +1,13 @@
-// An upper bound on J_sat from the stocks alone (the resource bound).
+// Upper bounds on J_sat: the resource bound of a flat formula and the
+// formula bound of any shape (docs/planner.md, "Bounds").
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <optional>
+#include <string>
+#include <utility>
+#include <variant>
+#include <vector>
 
 #include "catlas/planner.hpp"
 #include "catlas/tolerance.hpp"
@@ -73,11 +79,290 @@ double group_bound(const Scenario& sc, const Eigen::MatrixXd& stocks,
   return 1.0;  // no proof: the trivial bound
 }
 
+/// A value of the formula bound's model: a constant or a column in [0, 1].
+struct Value {
+  int column = -1;
+  double constant = 0;
+  bool is_constant() const { return column < 0; }
+};
+
+/// The formula bound's model (see formula_bound): every evaluated instance
+/// (ψ, t) of the formula gets the value the monitor's rules give it, with the
+/// predicates replaced by what reachability and the stock totals allow.
+class FormulaBound {
+ public:
+  FormulaBound(const Scenario& sc, const Eigen::MatrixXd& stocks)
+      : sc_(sc), total_(stocks.rowwise().sum()), use_(sc.num_resources()) {
+    model_.set_sense(Sense::kMaximize);
+    // Earliest arrivals: one tree per robot start.
+    for (const Robot& r : sc.robots)
+      if (!trees_.count(r.start))
+        trees_.emplace(r.start, shortest_path_tree(sc.env, {r.start}));
+  }
+
+  /// The bound, or nullopt when the model grows past kMaxColumns or the
+  /// search proves nothing.
+  std::optional<double> solve(MilpSolver& solver, double time_limit_s) {
+    Value root;
+    if (!value(sc_.formula, 0, root)) return std::nullopt;
+    if (root.is_constant()) return std::min(1.0, root.constant + kSolverTol);
+    for (int h = 0; h < sc_.num_resources(); ++h)
+      if (!use_[h].terms.empty())
+        model_.add_row("consumed[" + sc_.resources[h].name + "]", use_[h],
+                       -kInf, total_(h));
+    model_.set_objective_coef(root.column, 1.0);
+    SolverOptions so;
+    so.time_limit_s = time_limit_s;
+    so.mip_gap = 0;
+    so.threads = 1;
+    const SolveResult r = solver.solve(model_, so);
+    double b = kInf;
+    if (r.status == SolveStatus::kOptimal)
+      b = std::max(r.objective, r.best_bound);
+    else if (has_solution(r.status) ||
+             r.status == SolveStatus::kNoSolutionAtLimit)
+      b = r.best_bound;  // an unfinished search: its bound still holds
+    if (!std::isfinite(b)) return std::nullopt;
+    return std::min(1.0, b + kSolverTol);
+  }
+
+  static constexpr int kMaxColumns = 20000;
+
+ private:
+  bool value(const Formula& f, int t, Value& out) {
+    const auto key = std::make_pair(f.get(), t);
+    auto it = memo_.find(key);
+    if (it != memo_.end()) {
+      out = it->second;
+      return true;
+    }
+    if (model_.num_variables() > kMaxColumns) return false;
+    const bool ok = std::visit(
+        Overloaded{
+            [&](const TrueFormula&) {
+              out = Value{-1, 1.0};
+              return true;
+            },
+            [&](const Task& task) { return task_value(task, t, out); },
+            [&](const And& a) {
+              // (An ∧ without operands, made only in code: 1, as the monitor.)
+              if (a.operands.empty()) {
+                out = Value{-1, 1.0};
+                return true;
+              }
+              std::vector<std::pair<Value, double>> parts;
+              for (const Formula& op : a.operands) {
+                Value v;
+                if (!value(op, t, v)) return false;
+                parts.emplace_back(v, 1.0 / a.operands.size());
+              }
+              out = mean(parts);
+              return true;
+            },
+            [&](const Or& o) {
+              std::vector<Value> ops;
+              for (const Formula& op : o.operands) {
+                Value v;
+                if (!value(op, t, v)) return false;
+                ops.push_back(v);
+              }
+              out = max(ops);
+              return true;
+            },
+            [&](const Eventually& e) {
+              std::vector<Value> ops;
+              for (int s = t + e.interval.a; s <= t + e.interval.b; ++s) {
+                Value v;
+                if (!value(e.operand, s, v)) return false;
+                ops.push_back(v);
+              }
+              out = max(ops);
+              return true;
+            },
+            [&](const Always& g) {
+              std::vector<std::pair<Value, double>> parts;
+              const double w = 1.0 / (g.interval.b - g.interval.a + 1);
+              for (int s = t + g.interval.a; s <= t + g.interval.b; ++s) {
+                Value v;
+                if (!value(g.operand, s, v)) return false;
+                parts.emplace_back(v, w);
+              }
+              out = mean(parts);
+              return true;
+            },
+            [&](const Until& u) {
+              std::vector<Value> windows;
+              for (int s = t + u.interval.a; s <= t + u.interval.b; ++s) {
+                std::vector<std::pair<Value, double>> parts;
+                Value right;
+                if (!value(u.right, s, right)) return false;
+                parts.emplace_back(right, 0.5);
+                if (s == t) parts.emplace_back(Value{-1, 1.0}, 0.5);
+                for (int r = t; r < s; ++r) {
+                  Value left;
+                  if (!value(u.left, r, left)) return false;
+                  parts.emplace_back(left, 0.5 / (s - t));
+                }
+                windows.push_back(mean(parts));
+              }
+              out = max(windows);
+              return true;
+            },
+        },
+        f->value);
+    if (ok) memo_.emplace(key, out);
+    return ok;
+  }
+
+  /// Capability predicate (c, m) at τ: every region state can host m robots
+  /// with c at τ (their earliest arrivals are at most τ).
+  bool capability_possible(const std::vector<int>& region,
+                           const std::string& capability, int m, int tau) {
+    if (m <= 0) return true;
+    for (int q : region) {
+      int n = 0;
+      for (const Robot& r : sc_.robots) {
+        if (!sc_.classes[r.cls].has(capability)) continue;
+        const int arrival = trees_.at(r.start).time[q];
+        if (arrival >= 0 && arrival <= tau) ++n;
+      }
+      if (n < m) return false;
+    }
+    return true;
+  }
+
+  bool task_value(const Task& task, int t, Value& out) {
+    const std::vector<int>& region = sc_.env.states_with_label(task.label);
+    // The predicate value with every predicate at its largest.
+    double cap = 1;
+    if (!task.capabilities.empty()) {
+      double held = 0;
+      for (int tau = t; tau <= t + task.duration; ++tau)
+        for (const auto& [c, m] : task.capabilities)
+          held += capability_possible(region, c, m, tau) ? 1 : 0;
+      cap = held / ((task.duration + 1) * task.capabilities.size());
+    }
+    double present = 0;
+    for (const auto& [name, amount] : task.resources) {
+      const int h = sc_.find_resource(name);
+      present += amount * region.size() <= total_(h) + kZeroTol ? 1 : 0;
+    }
+    const double p = (cap + present) / (1.0 + task.resources.size());
+    if (task.resources.empty()) {
+      out = Value{-1, p};
+      return true;
+    }
+    // A resource task is its claim: at most p, paid from the stock totals.
+    const std::string name =
+        "c[" + std::to_string(task.id) + "," + std::to_string(t) + "]";
+    out.column = model_.add_variable(name, VarType::kContinuous, 0, p, 0);
+    for (const auto& [rname, amount] : task.resources) {
+      const int h = sc_.find_resource(rname);
+      if (amount <= 0) continue;
+      use_[h].add(out.column, amount * region.size());
+      if (!sc_.resources[h].divisible) {
+        const int units =
+            model_.add_variable("units" + name + "," + rname, VarType::kInteger,
+                                0, std::floor(amount + kZeroTol), 0);
+        LinExpr whole;
+        whole.add(out.column, amount).add(units, -1.0);
+        model_.add_row("units" + name + "," + rname, whole, 0, 0);
+      }
+    }
+    return true;
+  }
+
+  /// z ≤ Σ w_i v_i (constants folded).
+  Value mean(const std::vector<std::pair<Value, double>>& parts) {
+    double c = 0;
+    LinExpr row;
+    for (const auto& [v, w] : parts) {
+      if (v.is_constant())
+        c += w * v.constant;
+      else
+        row.add(v.column, w);
+    }
+    if (row.terms.empty()) return Value{-1, c};
+    const std::string id = std::to_string(next_++);
+    const int z =
+        model_.add_variable("mean" + id, VarType::kContinuous, 0, 1, 0);
+    row.add(z, -1.0);
+    model_.add_row("mean" + id, row, -c, kInf);
+    return Value{z, 0};
+  }
+
+  /// z ≤ max_i v_i: z ≤ Σ u_i, u_i ≤ v_i, u_i ≤ β_i, Σ β_i ≤ 1.
+  Value max(const std::vector<Value>& ops) {
+    double b = 0;
+    std::vector<int> columns;
+    for (const Value& v : ops) {
+      if (v.is_constant())
+        b = std::max(b, v.constant);
+      else
+        columns.push_back(v.column);
+    }
+    if (columns.empty() || b >= 1 - kZeroTol) return Value{-1, b};
+    if (columns.size() == 1 && b <= 0) return Value{columns[0], 0};
+    const std::string id = std::to_string(next_++);
+    const int z =
+        model_.add_variable("max" + id, VarType::kContinuous, 0, 1, 0);
+    LinExpr sum, choose;
+    int i = 0;
+    sum.add(z, -1.0);
+    auto operand = [&](int v, double ub) {
+      const std::string op = id + "," + std::to_string(i++);
+      const int u =
+          model_.add_variable("u" + op, VarType::kContinuous, 0, ub, 0);
+      const int beta =
+          model_.add_variable("beta" + op, VarType::kBinary, 0, 1, 0);
+      sum.add(u, 1.0);
+      choose.add(beta, 1.0);
+      LinExpr by_beta;
+      by_beta.add(u, 1.0).add(beta, -1.0);
+      model_.add_row("u<=beta" + op, by_beta, -kInf, 0);
+      if (v >= 0) {
+        LinExpr by_v;
+        by_v.add(u, 1.0).add(v, -1.0);
+        model_.add_row("u<=v" + op, by_v, -kInf, 0);
+      }
+    };
+    for (int v : columns) operand(v, 1.0);
+    if (b > 0) operand(-1, b);
+    model_.add_row("max" + id, sum, 0, kInf);
+    model_.add_row("choose" + id, choose, -kInf, 1);
+    return Value{z, 0};
+  }
+
+  const Scenario& sc_;
+  Eigen::VectorXd total_;
+  std::vector<LinExpr> use_;
+  MilpModel model_;
+  std::map<int, ShortestPathTree> trees_;
+  std::map<std::pair<const FormulaNode*, int>, Value> memo_;
+  int next_ = 0;
+};
+
+/// Whether `f` is an ∧ or ∨ of F[a,b] T operands (or one such operand): the
+/// shape the resource bound reads.
+bool flat(const Formula& f) {
+  for (const Formula& op : top_level_operands(f))
+    if (!eventually_task(op)) return false;
+  return true;
+}
+
 }  // namespace
+
+std::optional<double> formula_bound(const Scenario& sc,
+                                    const Eigen::MatrixXd& stocks,
+                                    MilpSolver& solver, double time_limit_s) {
+  return FormulaBound(sc, stocks).solve(solver, time_limit_s);
+}
 
 std::optional<double> satisfaction_bound(const Scenario& sc,
                                          const Eigen::MatrixXd& stocks,
-                                         MilpSolver& solver) {
+                                         MilpSolver& solver,
+                                         double time_limit_s) {
+  if (!flat(sc.formula)) return formula_bound(sc, stocks, solver, time_limit_s);
   const std::vector<Formula> operands = top_level_operands(sc.formula);
   const bool mean = !std::holds_alternative<Or>(sc.formula->value);
   std::vector<const Task*> group;
@@ -88,7 +373,7 @@ std::optional<double> satisfaction_bound(const Scenario& sc,
   if (group.empty()) return std::nullopt;
   const int others = static_cast<int>(operands.size() - group.size());
   SolverOptions so;
-  so.time_limit_s = 10;
+  so.time_limit_s = time_limit_s;
   so.mip_gap = 0;
   if (mean) {
     double b = group_bound(sc, stocks, group, so, solver);

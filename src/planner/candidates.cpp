@@ -61,6 +61,67 @@ std::map<int, Interval> eventually_windows(const Formula& f) {
   return out;
 }
 
+namespace {
+
+/// Adds to `out` what `f` asks of its tasks under `demand`; false when a
+/// task occurs twice.
+bool add_demands(const Formula& f, TaskDemand demand, bool late_switch,
+                 std::map<int, TaskDemand>& out) {
+  const Interval& w = demand.first;
+  const int span = demand.span;
+  auto shifted = [](Interval i, int lo, int hi) {
+    return Interval{i.a + lo, i.b + hi};
+  };
+  return std::visit(
+      Overloaded{
+          [](const TrueFormula&) { return true; },
+          [&](const Task& task) { return out.emplace(task.id, demand).second; },
+          [&](const And& a) {
+            for (const Formula& op : a.operands)
+              if (!add_demands(op, demand, late_switch, out)) return false;
+            return true;
+          },
+          [&](const Or& o) {
+            for (const Formula& op : o.operands)
+              if (!add_demands(op, demand, late_switch, out)) return false;
+            return true;
+          },
+          [&](const Eventually& e) {
+            const int c = e.interval.a, d = e.interval.b;
+            if (span == 0)
+              return add_demands(e.operand, {shifted(w, c, d), 0}, late_switch,
+                                 out);
+            return add_demands(e.operand,
+                               {shifted(w, d, d), std::max(0, span - (d - c))},
+                               late_switch, out);
+          },
+          [&](const Always& g) {
+            const int c = g.interval.a, d = g.interval.b;
+            return add_demands(g.operand, {shifted(w, c, c), span + d - c},
+                               late_switch, out);
+          },
+          [&](const Until& u) {
+            // The switch after c steps: the earliest, or the latest.
+            const int c = late_switch ? u.interval.b : u.interval.a;
+            if (!add_demands(u.right, {shifted(w, c, c), span}, late_switch,
+                             out))
+              return false;
+            return c == 0 ||
+                   add_demands(u.left, {w, span + c - 1}, late_switch, out);
+          },
+      },
+      f->value);
+}
+
+}  // namespace
+
+std::optional<std::map<int, TaskDemand>> task_demands(const Formula& f,
+                                                      bool late_switch) {
+  std::map<int, TaskDemand> out;
+  if (!add_demands(f, TaskDemand{}, late_switch, out)) return std::nullopt;
+  return out;
+}
+
 std::vector<std::map<int, int>> staggered_starts(
     const Scenario& sc, const std::map<int, Interval>& windows,
     const Schedule& plan) {
@@ -123,28 +184,59 @@ std::optional<Candidate> best_candidate(
                                               std::abs(best->objective));
   };
   const auto windows = eventually_windows(sc.formula);
-  if (!windows.empty() && !enc.satisfaction.is_constant()) {
-    SolverOptions so = options.solver;
-    so.mip_start.clear();
-    so.time_limit_s = budget.candidate_solve_s();
-    auto try_starts = [&](const std::map<int, int>& starts) {
-      EncoderOptions eo = options.encoder;
-      eo.alpha = 0;
-      for (const auto& [task, t] : starts) eo.allowed_starts[task] = {t};
-      Encoding easy = encode(sc, stocks, omega, eo);
-      for (const Schedule& routes : delivery_routes(sc, stocks, starts)) {
-        if (reached_ceiling() || (best && budget.expired())) return;
-        std::vector<double> flows = assignment_from_schedule(sc, easy, routes);
-        if (!flows.empty())
-          consider(plan_on_flows(sc, easy, flows, so, solver));
-      }
-    };
+  // The demands of any shape; for a top-level ∧/∨ of F[a,b] T operands they
+  // are the windows themselves, and nothing more is tried.
+  std::optional<std::map<int, TaskDemand>> demands = task_demands(sc.formula);
+  if (demands) {
+    std::map<int, TaskDemand> flat;
+    for (const auto& [task, window] : windows) flat[task] = {window, 0};
+    if (*demands == flat) demands.reset();
+  }
+  SolverOptions so = options.solver;
+  so.mip_start.clear();
+  so.time_limit_s = budget.candidate_solve_s();
+  auto try_starts = [&](const std::map<int, int>& starts,
+                        const std::map<int, int>& spans) {
+    EncoderOptions eo = options.encoder;
+    eo.alpha = 0;
+    for (const auto& [task, t] : starts) {
+      const auto span = spans.find(task);
+      std::vector<int>& allowed = eo.allowed_starts[task];
+      for (int k = t; k <= t + (span == spans.end() ? 0 : span->second); ++k)
+        allowed.push_back(k);
+    }
+    Encoding easy = encode(sc, stocks, omega, eo);
+    for (const Schedule& routes : delivery_routes(sc, stocks, starts, spans)) {
+      if (reached_ceiling() || (best && budget.expired())) return;
+      std::vector<double> flows = assignment_from_schedule(sc, easy, routes);
+      if (!flows.empty()) consider(plan_on_flows(sc, easy, flows, so, solver));
+    }
+  };
+  if (!enc.satisfaction.is_constant() && !windows.empty()) {
     std::map<int, int> latest;
     for (const auto& [task, window] : windows) latest[task] = window.b;
-    try_starts(latest);
+    try_starts(latest, {});
     if (best && !budget.expired())
       for (const auto& starts : staggered_starts(sc, windows, best->plan))
-        try_starts(starts);
+        try_starts(starts, {});
+  }
+  // Other shapes: every task at the latest, then at the earliest end of its
+  // window (each a consistent witness of the formula).
+  auto try_demands = [&](const std::map<int, TaskDemand>& asked, bool latest) {
+    if (reached_ceiling() || (best && budget.expired())) return;
+    std::map<int, int> starts, spans;
+    for (const auto& [task, d] : asked) {
+      starts[task] = latest ? d.first.b : d.first.a;
+      spans[task] = d.span;
+    }
+    try_starts(starts, spans);
+  };
+  if (!enc.satisfaction.is_constant() && demands && !demands->empty()) {
+    try_demands(*demands, true);
+    try_demands(*demands, false);
+    // With an until: its switch at the latest time too.
+    const auto late = task_demands(sc.formula, true);
+    if (late && *late != *demands) try_demands(*late, true);
   }
   if (!best) consider(waiting_plan(sc));
   return best;

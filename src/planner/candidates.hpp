@@ -43,10 +43,38 @@ Schedule waiting_plan(const Scenario& scenario);
 /// variant (all tasks equal, then each task first), leaving out those that
 /// cannot be built. Robots are assigned to capabilities, pickups and relays
 /// inserted by value per unit of added travel time (docs/planner.md,
-/// "Delivery routes").
+/// "Delivery routes"). A task with a span L in `spans` (default 0) is served
+/// at every start in [t, t + L]: its robots stay until t + L + d and its
+/// stocks, (L + 1)·rs(h) at each region state, arrive by t.
 std::vector<Schedule> delivery_routes(const Scenario& scenario,
                                       const Eigen::MatrixXd& stocks,
-                                      const std::map<int, int>& starts);
+                                      const std::map<int, int>& starts,
+                                      const std::map<int, int>& spans = {});
+
+/// What a constructive plan asks of one task so that the formula holds: the
+/// task at every start in [s, s + span], for one first start s in `first`.
+struct TaskDemand {
+  Interval first;
+  int span = 0;
+  bool operator==(const TaskDemand& o) const {
+    return first == o.first && span == o.span;
+  }
+};
+
+/// The demands of every task of `formula` under any nesting of ∧, ∨, F, G
+/// and U, evaluated at 0 (docs/planner.md, "Starts for any formula"): ∧ and ∨
+/// pass their demand to every operand (∨ asks for all, as the top-level ∨
+/// of the delivery routes does); on a demand (first ∈ [l, h], span L),
+/// G[c,d] ψ asks ψ for ([l + c, h + c], L + d − c); F[c,d] ψ asks for
+/// ([l + c, h + d], 0) when L = 0 and ([l + d, h + d], max(0, L − (d − c)))
+/// otherwise (a ψ held over that block meets every window); ψ1 U[c,d] ψ2
+/// switches after c steps, asking ψ2 for ([l + c, h + c], L) and, when
+/// c > 0, ψ1 for ([l, h], L + c − 1) (with `late_switch`, after d steps
+/// instead). Taking the same end of every window (all latest, or all
+/// earliest) gives one consistent witness of the Boolean formula. nullopt
+/// when a task occurs twice.
+std::optional<std::map<int, TaskDemand>> task_demands(const Formula& formula,
+                                                      bool late_switch = false);
 
 /// For a formula whose top is F[a,b] T or an ∧/∨ of such operands, each of
 /// those tasks mapped to its window [a,b]; empty for other shapes.

@@ -20,9 +20,11 @@ namespace {
 std::optional<double> add_satisfaction_bound(const Scenario& sc,
                                              const Eigen::MatrixXd& stocks,
                                              Encoding& enc,
+                                             const RoundBudget& budget,
                                              MilpSolver& solver) {
   if (enc.satisfaction.is_constant()) return std::nullopt;
-  std::optional<double> bound = satisfaction_bound(sc, stocks, solver);
+  std::optional<double> bound =
+      satisfaction_bound(sc, stocks, solver, budget.candidate_solve_s());
   if (bound && *bound < 1) {
     LinExpr row;
     row.add(enc.satisfaction.var, 1.0);
@@ -114,7 +116,7 @@ PlanningResult plan_round(const Scenario& sc, const Eigen::MatrixXd& stocks,
   out.integers = enc.model.num_integer();
   // Bound.
   const std::optional<double> bound =
-      add_satisfaction_bound(sc, stocks, enc, solver);
+      add_satisfaction_bound(sc, stocks, enc, budget, solver);
   out.satisfaction_bound = bound.value_or(1.0);
   const double ceiling = objective_ceiling(enc, bound);
   if (!options.write_lp.empty()) write_lp(enc.model, options.write_lp);

@@ -308,7 +308,8 @@ class RouteBuilder {
 
 std::vector<Schedule> delivery_routes(const Scenario& sc,
                                       const Eigen::MatrixXd& stocks,
-                                      const std::map<int, int>& starts) {
+                                      const std::map<int, int>& starts,
+                                      const std::map<int, int>& spans) {
   std::vector<const Task*> chosen;
   for (const Task* task : tasks(sc.formula))
     if (starts.count(task->id)) chosen.push_back(task);
@@ -328,12 +329,14 @@ std::vector<Schedule> delivery_routes(const Scenario& sc,
     for (size_t i = 0; i < chosen.size(); ++i) {
       const Task& task = *chosen[i];
       const int t = starts.at(task.id);
+      const auto span_it = spans.find(task.id);
+      const int span = span_it == spans.end() ? 0 : span_it->second;
       for (int q : sc.env.states_with_label(task.label)) {
         Slot slot;
         slot.task = task.id;
         slot.state = q;
         slot.t = t;
-        slot.until = t + task.duration;
+        slot.until = t + span + task.duration;
         slot.weight = w[i];
         slot.capabilities = task.capabilities;
         slot.need.assign(sc.num_resources(), 0.0);
@@ -341,7 +344,8 @@ std::vector<Schedule> delivery_routes(const Scenario& sc,
         slot.lent.assign(sc.num_resources(), 0.0);
         for (const auto& [name, amount] : task.resources) {
           int h = sc.find_resource(name);
-          slot.need[h] = slot.request[h] = amount;
+          // Every instance of the span consumes rs(h) here.
+          slot.need[h] = slot.request[h] = amount * (span + 1);
         }
         slots.push_back(std::move(slot));
       }

@@ -797,21 +797,31 @@ TEST_CASE("planner resource bound by hand", "[planner]") {
                  R"({"h1": {"b": 8}})") == Approx(0.5).margin(1e-6));
   CHECK(bound_of("F[0,3] T(0, left, {(x,1)}, {(h1,10)})",
                  R"({"h1": {"b": 4}})") == Approx(0.4).margin(1e-6));
-  // ∨: the best single task; ∧ with an operand that is not F T: it counts 1.
+  // ∨: the best single task.
   CHECK(bound_of("F[0,3] T(0, left, {(x,1)}, {(h1,10)}) || "
                  "F[0,3] T(0, mid, {(x,1)}, {(h1,20)})",
                  R"({"h1": {"b": 8}})") == Approx(0.5).margin(1e-6));
+  // ∧ with an operand that is not F T: the formula bound. The robot starts
+  // at a and reaches mid (b) at 1 at the earliest, so G[0,1] at mid holds at
+  // most half the time: (0.4 + 0.5) / 2 (the resource bound counted the
+  // operand 1: 0.7).
   CHECK(bound_of("F[0,3] T(0, left, {(x,1)}, {(h1,10)}) && "
                  "G[0,1] T(0, mid, {(x,1)})",
-                 R"({"h1": {"b": 4}})") == Approx(0.7).margin(1e-6));
+                 R"({"h1": {"b": 4}})") == Approx(0.45).margin(1e-6));
   // Enough of everything: the bound is 1.
   CHECK(bound_of("F[0,3] T(0, left, {(x,1)}, {(h1,10),(h2,1)})",
                  R"({"h1": {"b": 10}, "h2": {"a": 1}})") ==
         Approx(1).margin(1e-6));
-  // Other shapes have none.
+  // Other shapes: the formula bound, here from the earliest arrival alone
+  // (right, c, at 2: one instance of three).
   Setup g;
   g.spec = "G[0,2] T(0, right, {(x,1)})";
   auto cbc = make_cbc_solver();
+  const auto held = satisfaction_bound(g.build(), g.build().truth, *cbc);
+  REQUIRE(held);
+  CHECK(*held == Approx(1.0 / 3).margin(1e-6));
+  // A flat formula without resource tasks has no resource bound.
+  g.spec = "F[0,2] T(0, right, {(x,1)})";
   CHECK_FALSE(satisfaction_bound(g.build(), g.build().truth, *cbc));
 }
 

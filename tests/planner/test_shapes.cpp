@@ -1,0 +1,151 @@
+// Formulas of any shape: the demands of the constructive start (task_demands)
+// and the formula bound, by hand, and the planner on the case study's map
+// with its tasks nested, regrouped and held (issue 11's cases).
+#include <Eigen/Core>
+#include <catch2/catch.hpp>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+#include <string>
+
+#include "catlas/formula.hpp"
+#include "catlas/monitor.hpp"
+#include "catlas/planner.hpp"
+#include "catlas/scenario.hpp"
+#include "catlas/solver.hpp"
+#include "planner/candidates.hpp"
+
+using namespace catlas;
+
+namespace {
+
+std::string example(const std::string& name) {
+  return std::string(CATLAS_SOURCE_DIR) + "/examples/" + name;
+}
+
+const char* kRed = "T(2, red, {(a,1),(b,1)}, {(h1,15),(h2,15)})";
+const char* kYellow = "T(1, yellow, {(c,2),(a,1),(b,1)}, {(h1,15),(h2,15)})";
+const char* kGreen = "T(1, green, {(c,1),(a,1),(b,1)}, {(h1,10),(h2,10)})";
+
+/// The case study (examples/planetary.json) with another specification.
+Scenario planetary_with(const std::string& spec) {
+  std::ifstream in(example("planetary.json"));
+  std::stringstream text;
+  text << in.rdbuf();
+  nlohmann::json j = nlohmann::json::parse(text.str());
+  j["specification"] = spec;
+  return parse_scenario(j.dump(), example("planetary.json"));
+}
+
+std::map<int, TaskDemand> demands_of(const std::string& spec,
+                                     bool late_switch = false) {
+  const std::optional<std::map<int, TaskDemand>> d =
+      task_demands(parse_formula(spec), late_switch);
+  REQUIRE(d);
+  return *d;
+}
+
+TaskDemand demand(int a, int b, int span) { return {Interval{a, b}, span}; }
+
+PlannerOptions exact(bool start) {
+  PlannerOptions o;
+  o.encoder.alpha = 0;
+  o.solver.threads = 1;
+  o.solver.time_limit_s = 30;
+  o.heuristic_start = start;
+  return o;
+}
+
+}  // namespace
+
+TEST_CASE("demands: windows through every operator", "[planner][shapes]") {
+  const std::string t0 = "T(0, x, {(a,1)}, {})";
+  const std::string t1 = "T(1, y, {(a,1)}, {})";
+  // A task at the top: at 0.
+  CHECK(demands_of(t0) == std::map<int, TaskDemand>{{0, demand(0, 0, 0)}});
+  // F[a,b] T and its equivalent F[a,b] G[0,0] T: one start in [a, b].
+  CHECK(demands_of("F[2,5] " + t0) ==
+        std::map<int, TaskDemand>{{0, demand(2, 5, 0)}});
+  CHECK(demands_of("F[2,5] G[0,0] " + t0) == demands_of("F[2,5] " + t0));
+  // Nested F: the windows add up.
+  CHECK(demands_of("F[1,2] F[3,4] " + t0) ==
+        std::map<int, TaskDemand>{{0, demand(4, 6, 0)}});
+  // F G: every start of a block of b − a + 1, the block's first in the
+  // shifted window.
+  CHECK(demands_of("F[0,30] G[1,3] " + t0) ==
+        std::map<int, TaskDemand>{{0, demand(1, 31, 2)}});
+  // G F: F under a block of 3 starts with a window of 2 steps: one start
+  // at the window's end of every instance covers all of them.
+  CHECK(demands_of("G[0,2] F[1,2] " + t0) ==
+        std::map<int, TaskDemand>{{0, demand(2, 2, 1)}});
+  CHECK(demands_of("G[0,1] F[0,4] " + t0) ==
+        std::map<int, TaskDemand>{{0, demand(4, 4, 0)}});
+  // ∧ and ∨ (regrouped or not) hand the demand to every operand.
+  CHECK(demands_of("(F[0,3] " + t0 + " && F[1,4] " + t1 + ")") ==
+        std::map<int, TaskDemand>{{0, demand(0, 3, 0)}, {1, demand(1, 4, 0)}});
+  CHECK(demands_of("F[0,9] (" + t0 + " || " + t1 + ")") ==
+        std::map<int, TaskDemand>{{0, demand(0, 9, 0)}, {1, demand(0, 9, 0)}});
+  // Until: the switch after a steps (or b with late_switch); the left side
+  // holds at every step before it.
+  CHECK(demands_of(t0 + " U[2,5] " + t1) ==
+        std::map<int, TaskDemand>{{0, demand(0, 0, 1)}, {1, demand(2, 2, 0)}});
+  CHECK(demands_of(t0 + " U[2,5] " + t1, true) ==
+        std::map<int, TaskDemand>{{0, demand(0, 0, 4)}, {1, demand(5, 5, 0)}});
+  CHECK(demands_of(t0 + " U[0,5] " + t1) ==
+        std::map<int, TaskDemand>{{1, demand(0, 0, 0)}});
+  // A formula without tasks asks nothing.
+  CHECK(demands_of("true").empty());
+}
+
+TEST_CASE("formula bound by hand", "[planner][shapes]") {
+  auto solver = make_cbc_solver();
+  // The red task held for 3 starts: each instance consumes 15 of h1 and h2
+  // (one state per region), the stock is 50 of each; yellow and green take
+  // 25, the red instances share the other 25: red ≤ (25/15)/3 = 5/9, and
+  // J_sat ≤ (5/9 + 1 + 1)/3 = 23/27.
+  const Scenario held =
+      planetary_with(std::string("F[0,30] G[0,2] ") + kRed + " && F[0,30] " +
+                     kYellow + " && F[0,30] " + kGreen);
+  const std::optional<double> b = formula_bound(held, held.truth, *solver);
+  REQUIRE(b);
+  CHECK(*b == Approx(23.0 / 27).margin(1e-6));
+  CHECK(satisfaction_bound(held, held.truth, *solver) == b);
+  // No robot reaches the red region at time 0: its capability part is 0,
+  // its resource predicates hold at most (1 + 1)/3; F[0,0] picks t = 0.
+  const Scenario now = planetary_with(std::string("F[0,0] G[0,0] ") + kRed);
+  const std::optional<double> b0 = formula_bound(now, now.truth, *solver);
+  REQUIRE(b0);
+  CHECK(*b0 == Approx(2.0 / 3).margin(1e-6));
+  // Stocks of zero: only the capability parts, 1/3 of each task.
+  const Eigen::MatrixXd none =
+      Eigen::MatrixXd::Zero(held.num_resources(), held.env.num_states());
+  const std::optional<double> bz = formula_bound(held, none, *solver);
+  REQUIRE(bz);
+  CHECK(*bz == Approx(0).margin(1e-6));
+}
+
+TEST_CASE("nested and regrouped case-study tasks are proven by the start",
+          "[planner][shapes]") {
+  // Each was "feasible" at a 60 s limit before the start saw nested shapes
+  // (0.79, 0.83, 0.22 and 0.67 of optima 1, 1, 1 and 23/27).
+  const std::string r = kRed, y = kYellow, g = kGreen;
+  const std::vector<std::pair<std::string, double>> cases = {
+      {"(F[0,30] " + r + " && F[0,30] " + y + ") && F[0,30] " + g, 1.0},
+      {"F[0,30] G[0,0] " + r + " && F[0,30] " + y + " && F[0,30] " + g, 1.0},
+      {"F[0,10] (F[0,20] " + r + " && F[0,20] " + y + ")", 1.0},
+      {"F[0,30] G[0,2] " + r + " && F[0,30] " + y + " && F[0,30] " + g,
+       23.0 / 27},
+  };
+  for (const auto& [spec, optimum] : cases) {
+    INFO(spec);
+    const Scenario sc = planetary_with(spec);
+    const PlanningResult res =
+        plan_round(sc, sc.truth, uniform_omega(sc), exact(true));
+    CHECK(res.solve.status == SolveStatus::kOptimal);
+    CHECK(res.satisfaction == Approx(optimum).margin(1e-6));
+    CHECK(res.plan.statistics.at("proven_by_start").get<bool>());
+    CHECK(monitor_plan(sc, res.plan, sc.truth).feasible);
+  }
+}
