@@ -88,8 +88,8 @@ int run_run(const RunCommandOptions& o) {
   lo.stop_requested = [] { return g_interrupted != 0; };
   const unsigned long long seed = lo.settings.seed;
   std::mt19937_64 rng(seed);
-  const LoopResult result = run_loop(
-      sc, lo, simulator_executor(sc, rng), [&](const IterationRecord& r) {
+  const LoopResult result =
+      run_loop(sc, lo, world_simulator(rng), [&](const IterationRecord& r) {
         std::signal(SIGINT, on_sigint);  // the solver may have taken it over
         if (!o.quiet)
           std::cout << progress_line(r, lo.settings.max_iterations)
@@ -111,6 +111,9 @@ int run_run(const RunCommandOptions& o) {
     std::cout << (result.converged ? "converged" : "not converged") << " after "
               << result.iterations.size() << " iterations";
     if (result.interrupted) std::cout << " (interrupted)";
+    if (!sc.dynamics.reset)
+      std::cout << " (the truth carries over: the loop runs its iteration "
+                   "budget)";
     std::cout << "\n";
     if (result.oracle_satisfaction)
       std::cout << "oracle satisfaction "

@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <map>
 #include <string>
+#include <vector>
 
 #include "catlas/scenario.hpp"
 
@@ -29,6 +30,12 @@ Belief make_prior(const Scenario& scenario);
 /// With P = 0 and σ > 0, K = 0 and nothing changes. Preconditions
 /// (checked): σ >= 0, P >= 0, (h, q) in range.
 void kalman_update(Belief& belief, int h, int q, double z, double sigma);
+
+/// The Kalman filter's predict step between two iterations (a random walk,
+/// docs/formulation.md section 11): μ stays, P[h, q] += process_variance[h]
+/// at every state q. An empty vector adds nothing. Preconditions (checked):
+/// one finite entry >= 0 per resource, or none.
+void predict(Belief& belief, const std::vector<double>& process_variance);
 
 /// The uncertainty map Ω(q) = Σ_h α_h P[h,q] / Σ_q' Σ_h α_h P[h,q'], with
 /// α_h = scenario.belief.weights[h] (1 for every h when the weights are

@@ -36,6 +36,11 @@ struct Execution {
   MonitorReport report;
   /// States observed by at least one robot (union over classes), ascending.
   std::vector<int> observed_states;
+  /// What the executed plan leaves after step K (H×Q): the truth less what
+  /// the claims consumed, with what the robots carried at the states they
+  /// dropped it (a plan's moves end by K, so nothing is on the way). Never
+  /// negative; a whole number for an indivisible resource.
+  Eigen::MatrixXd left;
 };
 
 /// Simulates `plan` against the ground truth R = scenario.truth.
@@ -88,6 +93,12 @@ std::vector<int> observed_states(const Scenario& scenario, const Plan& plan,
 /// is implementation-defined: results are reproducible with one standard
 /// library (libstdc++ here), not across libraries.
 std::vector<Observation> observe(const Scenario& scenario, const Plan& executed,
+                                 std::mt19937_64& rng);
+
+/// The same, measuring `stocks` (H×Q) instead of scenario.truth (the loop
+/// without reset measures what a round left, docs/formulation.md section 11).
+std::vector<Observation> observe(const Scenario& scenario, const Plan& executed,
+                                 const Eigen::MatrixXd& stocks,
                                  std::mt19937_64& rng);
 
 /// Applies kalman_update for every observation, in order.

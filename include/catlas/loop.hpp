@@ -22,6 +22,10 @@ struct ExecutionOutcome {
   double satisfaction = 0;                ///< J_sat achieved (on the truth)
   std::vector<Observation> observations;  ///< for the belief update
   int states_observed = 0;
+  /// What the executed plan left after step K (H×Q, Execution::left); empty
+  /// when the executor does not know. The loop without reset
+  /// (scenario.dynamics.reset false) carries it over as the next truth.
+  Eigen::MatrixXd left;
 };
 
 /// Executes a plan and reports observations. The simulator is one; a real
@@ -33,10 +37,24 @@ using Executor =
 using BeliefExecutor = std::function<ExecutionOutcome(
     const Plan& plan, int iteration, const Belief& belief)>;
 
+/// An executor that is also given the world the round runs in: the scenario
+/// with this iteration's truth, which changes between iterations when
+/// scenario.dynamics.reset is false (docs/formulation.md section 11).
+using WorldExecutor = std::function<ExecutionOutcome(
+    const Plan& plan, int iteration, const Belief& belief,
+    const Scenario& world)>;
+
 /// The simulator of docs/formulation.md sections 9-10 as an Executor: executes
 /// against scenario.truth and draws observations from `rng` (which must
-/// outlive the executor).
+/// outlive the executor). It does not report ExecutionOutcome::left, so it
+/// serves only scenarios whose truth resets; world_simulator serves all.
 Executor simulator_executor(const Scenario& scenario, std::mt19937_64& rng);
+
+/// The simulator as a WorldExecutor: executes against world.truth, reports
+/// what the plan left (ExecutionOutcome::left) and observes, with noise from
+/// `rng` (which must outlive it), world.truth when world.dynamics.reset is
+/// true (exactly simulator_executor) and what the plan left when it is false.
+WorldExecutor world_simulator(std::mt19937_64& rng);
 
 /// One iteration's figures.
 struct IterationRecord {
@@ -58,6 +76,8 @@ struct IterationRecord {
   double build_seconds = 0;
   int variables = 0;
   int constraints = 0;
+  /// Per resource name: Σ_q R[h, q], the true amount before this iteration.
+  std::map<std::string, double> truth_total;
   Eigen::MatrixXd stocks;  ///< the stocks this round planned on
   Eigen::VectorXd omega;   ///< the uncertainty map this round planned with
   Plan plan;               ///< the plan of this round
@@ -102,6 +122,17 @@ struct LoopResult {
 /// Stops at max_iterations, when stop_requested() is true, or when the
 /// planned satisfaction changed by less than `tolerance` for `patience`
 /// consecutive iterations and the executed satisfaction equals the planned one.
+/// Without reset (scenario.dynamics.reset false) the world changes between
+/// iterations: the truth carries over (ExecutionOutcome::left plus
+/// dynamics.production; an executor that does not report `left` is an
+/// InputError `loop.dynamics`), and the loop never converges: it stops at
+/// max_iterations (or a stop request, or a round without a plan). After every
+/// iteration the belief gets the predict step with dynamics.process_variance.
+LoopResult run_loop(
+    const Scenario& scenario, const LoopOptions& options,
+    const WorldExecutor& execute,
+    const std::function<void(const IterationRecord&)>& observer = {});
+/// Same, with an executor that is not given the world.
 LoopResult run_loop(
     const Scenario& scenario, const LoopOptions& options,
     const Executor& execute,

@@ -83,6 +83,27 @@ struct SolverSettings {
   int threads = 2;
 };
 
+// --- dynamics (issue 13 part 2) ---
+/// How the world changes between iterations of the loop (docs/formulation.md
+/// section 11, "Dynamics"; the scenario's `dynamics` key).
+struct DynamicsSettings {
+  /// true (default, the paper's Remark): every iteration starts from `truth`.
+  /// false: the truth carries over, what an iteration consumed stays consumed
+  /// and what it moved stays moved, and `production` is added.
+  bool reset = true;
+  /// Π[h, q], added to the truth after every iteration (only with reset
+  /// false): H×Q, >= 0, whole numbers for indivisible resources; empty when
+  /// nothing is produced.
+  Eigen::MatrixXd production;
+  /// Q_h, added to the belief's variance of resource h at every state after
+  /// every iteration (the Kalman filter's predict step), by resource index,
+  /// >= 0; empty for 0 everywhere (the filter without process noise).
+  std::vector<double> process_variance;
+  /// Whether anything differs from the defaults.
+  bool given() const;
+};
+// --- end dynamics ---
+
 /// A validated planning problem.
 struct Scenario {
   std::string name;
@@ -99,6 +120,7 @@ struct Scenario {
   BeliefSettings belief;
   LoopSettings loop;
   SolverSettings solver;
+  DynamicsSettings dynamics;  ///< between iterations (default: none)
 
   int find_resource(const std::string& resource) const {
     for (int h = 0; h < static_cast<int>(resources.size()); ++h)

@@ -98,10 +98,12 @@ RunOutcome run_call(const Scenario& sc, py::handle seed_arg,
     return hooks.stop || hooks.interrupted;
   };
   std::mt19937_64 rng(seed);
-  const Executor simulator = simulator_executor(sc, rng);
-  const BeliefExecutor execute = [&](const Plan& plan, int iteration,
-                                     const Belief& belief) {
-    if (hooks.executor.is_none()) return simulator(plan, iteration);
+  const WorldExecutor simulator = world_simulator(rng);
+  const WorldExecutor execute = [&](const Plan& plan, int iteration,
+                                    const Belief& belief,
+                                    const Scenario& world) {
+    if (hooks.executor.is_none())
+      return simulator(plan, iteration, belief, world);
     py::gil_scoped_acquire gil;
     // A Ctrl-C during the solve stops the run after this iteration, not
     // inside the user's executor.

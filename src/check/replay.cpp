@@ -652,6 +652,7 @@ StockReplay replay_stocks(const Scenario& sc, const ResolvedPlan& resolved,
       }
     }
   }
+  rep.final_stocks = s;
   return rep;
 }
 

@@ -149,6 +149,9 @@ struct StockReplay {
   std::map<std::pair<int, int>, double> credit;
   /// By resolved.shipments index: the amounts really picked up.
   std::vector<Eigen::VectorXd> taken;
+  /// The stocks after the last step K (its claims paid, its pickups made):
+  /// what the plan leaves at every state, H×Q.
+  Eigen::MatrixXd final_stocks;
 };
 
 /// Replays the stocks from `initial` (H×Q) in time order (docs/formulation.md

@@ -46,6 +46,18 @@ void kalman_update(Belief& belief, int h, int q, double z, double sigma) {
   p *= 1 - gain;
 }
 
+void predict(Belief& belief, const std::vector<double>& process_variance) {
+  if (process_variance.empty()) return;
+  CATLAS_CHECK(static_cast<Eigen::Index>(process_variance.size()) ==
+                   belief.variance.rows(),
+               "process variance does not match the resources");
+  for (size_t h = 0; h < process_variance.size(); ++h) {
+    const double q = process_variance[h];
+    CATLAS_CHECK(std::isfinite(q) && q >= 0, "bad process variance");
+    belief.variance.row(static_cast<Eigen::Index>(h)).array() += q;
+  }
+}
+
 Eigen::VectorXd uncertainty_map(const Scenario& scenario,
                                 const Belief& belief) {
   const int Q = static_cast<int>(belief.variance.cols());

@@ -61,8 +61,8 @@ std::map<std::string, std::map<std::string, double>> stocks_by_name(
 
 /// Replays the plan against the truth with the monitor's replay, clamping
 /// (check/replay.hpp), and writes into `executed` the amounts really carried
-/// and the credit really paid.
-void replay(const Scenario& scenario, Plan& executed) {
+/// and the credit really paid; returns what the plan leaves after step K.
+Eigen::MatrixXd replay(const Scenario& scenario, Plan& executed) {
   std::vector<Violation> problems;  // the monitor judges the executed plan
   const check::ResolvedPlan resolved =
       check::resolve_plan(scenario, executed, problems);
@@ -106,6 +106,19 @@ void replay(const Scenario& scenario, Plan& executed) {
     claims.back().credit = rep.paid[i];
   }
   executed.claims = std::move(claims);
+  return rep.final_stocks;
+}
+
+/// The stocks left, cleaned of rounding: never negative, whole numbers for
+/// indivisible resources (claims and pickups move whole units of them, up to
+/// rounding error).
+Eigen::MatrixXd clean_stocks(const Scenario& scenario, Eigen::MatrixXd stocks) {
+  stocks = stocks.cwiseMax(0.0);
+  for (int h = 0; h < stocks.rows(); ++h)
+    if (!scenario.resources.at(h).divisible)
+      for (int q = 0; q < stocks.cols(); ++q)
+        stocks(h, q) = std::max(0.0, std::round(stocks(h, q)));
+  return stocks;
 }
 
 }  // namespace
@@ -129,7 +142,7 @@ Execution execute_plan(const Scenario& scenario, const Plan& plan) {
   executed.exploration.reset();
   executed.objective.reset();
   executed.stocks = stocks_by_name(scenario, scenario.truth);
-  replay(scenario, executed);
+  out.left = clean_stocks(scenario, replay(scenario, executed));
 
   out.report = monitor_plan(scenario, executed, scenario.truth);
   if (!out.report.feasible)
@@ -168,6 +181,15 @@ std::vector<int> observed_states(const Scenario& scenario, const Plan& plan,
 
 std::vector<Observation> observe(const Scenario& scenario, const Plan& executed,
                                  std::mt19937_64& rng) {
+  return observe(scenario, executed, scenario.truth, rng);
+}
+
+std::vector<Observation> observe(const Scenario& scenario, const Plan& executed,
+                                 const Eigen::MatrixXd& stocks,
+                                 std::mt19937_64& rng) {
+  CATLAS_CHECK(stocks.rows() == scenario.num_resources() &&
+                   stocks.cols() == scenario.env.num_states(),
+               "observed stocks must be H x Q");
   const int H = scenario.num_resources();
   std::normal_distribution<double> noise(0.0, 1.0);
   std::vector<Observation> out;
@@ -179,7 +201,7 @@ std::vector<Observation> observe(const Scenario& scenario, const Plan& executed,
       for (int h = 0; h < H; ++h) {
         const double s = sigma.empty() ? 0.0 : sigma[h];
         const double epsilon = noise(rng);
-        const double truth = scenario.truth(h, q);
+        const double truth = stocks(h, q);
         out.push_back(
             Observation{g, q, h, truth == 0 ? 0.0 : truth + s * epsilon, s});
       }

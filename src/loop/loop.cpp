@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "catlas/error.hpp"
 #include "catlas/tolerance.hpp"
 
 namespace catlas {
@@ -14,6 +15,22 @@ Executor simulator_executor(const Scenario& scenario, std::mt19937_64& rng) {
     out.observations = observe(scenario, ex.executed, rng);
     out.states_observed = static_cast<int>(ex.observed_states.size());
     out.executed = std::move(ex.executed);
+    return out;
+  };
+}
+
+WorldExecutor world_simulator(std::mt19937_64& rng) {
+  return [&rng](const Plan& plan, int, const Belief&, const Scenario& world) {
+    Execution ex = execute_plan(world, plan);
+    ExecutionOutcome out;
+    out.satisfaction = ex.report.satisfaction;
+    // Without reset the robots report what they leave: the next truth,
+    // before production (docs/formulation.md section 11).
+    out.observations = observe(
+        world, ex.executed, world.dynamics.reset ? world.truth : ex.left, rng);
+    out.states_observed = static_cast<int>(ex.observed_states.size());
+    out.executed = std::move(ex.executed);
+    out.left = std::move(ex.left);
     return out;
   };
 }
@@ -49,9 +66,50 @@ LoopResult run_loop(
     const Scenario& sc, const LoopOptions& options,
     const BeliefExecutor& execute,
     const std::function<void(const IterationRecord&)>& observer) {
+  return run_loop(
+      sc, options,
+      WorldExecutor([&execute](const Plan& plan, int iteration,
+                               const Belief& belief, const Scenario&) {
+        return execute(plan, iteration, belief);
+      }),
+      observer);
+}
+
+namespace {
+
+std::map<std::string, double> totals(const Scenario& world) {
+  std::map<std::string, double> out;
+  for (int h = 0; h < world.num_resources(); ++h)
+    out[world.resources[h].name] = world.truth.row(h).sum();
+  return out;
+}
+
+// The truth of the next iteration without reset: what the round left plus
+// the production (docs/formulation.md section 11).
+Eigen::MatrixXd carried_over(const Scenario& world,
+                             const ExecutionOutcome& outcome) {
+  if (outcome.left.rows() != world.truth.rows() ||
+      outcome.left.cols() != world.truth.cols())
+    throw InputError(
+        "loop.dynamics", SourceLocation{world.file, 0, 0, "/dynamics/reset"},
+        "the truth carries over between iterations (\"reset\": false), but "
+        "the executor did not report what the plan left (H x Q stocks)");
+  Eigen::MatrixXd next = outcome.left.cwiseMax(0.0);
+  if (world.dynamics.production.size() > 0) next += world.dynamics.production;
+  return next;
+}
+
+}  // namespace
+
+LoopResult run_loop(
+    const Scenario& sc, const LoopOptions& options,
+    const WorldExecutor& execute,
+    const std::function<void(const IterationRecord&)>& observer) {
   LoopResult result;
   result.belief = make_prior(sc);
   const LoopSettings& settings = options.settings;
+  const bool reset = sc.dynamics.reset;
+  Scenario world = sc;  // its truth is the truth of the current iteration
   double alpha = settings.alpha;
   int stable = 0;
   for (int i = 0; i < settings.max_iterations; ++i) {
@@ -75,11 +133,12 @@ LoopResult run_loop(
     rec.solve_seconds = planned.solve_seconds;
     rec.variables = planned.variables;
     rec.constraints = planned.rows;
+    rec.truth_total = totals(world);
     rec.stocks = stocks;
     rec.omega = omega;
     if (!has_solution(planned.solve.status)) {
       // No plan this round: nothing is executed or observed.
-      rec.estimation_error = estimation_error(sc, result.belief);
+      rec.estimation_error = estimation_error(world, result.belief);
       rec.uncertainty_total = uncertainty_total(result.belief);
       result.iterations.push_back(rec);
       if (observer) observer(result.iterations.back());
@@ -87,12 +146,15 @@ LoopResult run_loop(
     }
     rec.satisfaction_planned = planned.satisfaction;
     rec.exploration = planned.exploration;
-    ExecutionOutcome outcome = execute(planned.plan, i, result.belief);
+    ExecutionOutcome outcome = execute(planned.plan, i, result.belief, world);
     rec.satisfaction_executed = outcome.satisfaction;
     rec.states_observed = outcome.states_observed;
     update_belief(result.belief, outcome.observations);
-    rec.estimation_error = estimation_error(sc, result.belief);
+    if (!reset) world.truth = carried_over(world, outcome);
+    // Against the truth the next iteration faces (the same truth with reset).
+    rec.estimation_error = estimation_error(world, result.belief);
     rec.uncertainty_total = uncertainty_total(result.belief);
+    predict(result.belief, sc.dynamics.process_variance);
     rec.plan = std::move(planned.plan);
     rec.executed = std::move(outcome.executed);
     if (!result.iterations.empty()) {
@@ -106,7 +168,9 @@ LoopResult run_loop(
     result.iterations.push_back(std::move(rec));
     if (observer) observer(result.iterations.back());
     alpha *= settings.decay;
-    if (stable >= settings.patience && executed_as_planned) {
+    // Without reset the world changes: a stable plan on it says nothing about
+    // the next iteration, so the loop runs its iteration budget.
+    if (reset && stable >= settings.patience && executed_as_planned) {
       result.converged = true;
       break;
     }
@@ -148,6 +212,7 @@ nlohmann::json to_json(const Scenario& sc, unsigned long long seed,
         {"estimation_error", r.estimation_error},
         {"uncertainty_total", r.uncertainty_total},
         {"states_observed", r.states_observed},
+        {"truth_total", r.truth_total},
         {"variables", r.variables},
         {"constraints", r.constraints},
     };

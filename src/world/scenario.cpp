@@ -726,6 +726,71 @@ void read_solver(Reader& r, SolverSettings& solver, const Json& j,
         }}});
 }
 
+// --- dynamics (issue 13 part 2) ---
+// "dynamics": {"reset": bool, "production": {resource: {state: amount}},
+// "process_variance": {resource: variance} or one number}.
+void read_dynamics(Reader& r, Document& d, const Json& j,
+                   const std::string& path) {
+  DynamicsSettings& dyn = d.s.dynamics;
+  std::string production_path;
+  bool produces = false;
+  read_object(
+      r, j, path,
+      {{"reset", false,
+        [&](const Json& v, const std::string& p) {
+          dyn.reset = read_bool(r, v, p).value_or(dyn.reset);
+        }},
+       {"production", false,
+        [&](const Json& v, const std::string& p) {
+          production_path = p;
+          if (!v.is_object()) return r.type_error(p, "an object", v);
+          dyn.production = Eigen::MatrixXd::Zero(
+              d.s.num_resources(), static_cast<Eigen::Index>(d.states.size()));
+          for (const auto& res : v.items()) {
+            const std::string rp = key_path(p, res.key());
+            const int h = d.resources.known ? resolve(r, res.key(), rp,
+                                                      d.resources, "resource")
+                                            : -1;
+            if (!res.value().is_object()) {
+              r.type_error(rp, "an object {state: amount}", res.value());
+              continue;
+            }
+            for (const auto& at : res.value().items()) {
+              const std::string ap = key_path(rp, at.key());
+              auto amount = read_number(r, at.value(), ap);
+              const int q = d.states.known
+                                ? resolve(r, at.key(), ap, d.states, "state")
+                                : -1;
+              if (!amount) continue;
+              if (*amount < 0) {
+                r.error("scenario.production", ap,
+                        "expected an amount >= 0 per iteration, got " +
+                            at.value().dump());
+              } else if (h >= 0 && !d.s.resources[h].divisible &&
+                         *amount != std::floor(*amount)) {
+                r.error("scenario.production", ap,
+                        "resource " + quote(res.key()) +
+                            " is indivisible: expected a whole amount per "
+                            "iteration, got " +
+                            at.value().dump());
+              } else if (h >= 0 && q >= 0) {
+                dyn.production(h, q) = *amount;
+                produces = produces || *amount > 0;
+              }
+            }
+          }
+        }},
+       {"process_variance", false, [&](const Json& v, const std::string& p) {
+          if (auto q = read_per_resource(r, v, p, d.resources, 0, {0}))
+            dyn.process_variance = *q;
+        }}});
+  if (produces && dyn.reset)
+    r.error("scenario.dynamics", production_path,
+            "production needs \"reset\": false (with reset the truth starts "
+            "afresh every iteration)");
+}
+// --- end dynamics ---
+
 // Reads a whole scenario document; throws InputError with every diagnostic
 // collected in `r` (including earlier ones) if there is any.
 Scenario read_document(Reader& r, const Json& doc) {
@@ -772,9 +837,11 @@ Scenario read_document(Reader& r, const Json& doc) {
         [&](const Json& v, const std::string& p) {
           read_loop(r, d.s.loop, v, p);
         }},
-       {"solver", false, [&](const Json& v, const std::string& p) {
+       {"solver", false,
+        [&](const Json& v, const std::string& p) {
           read_solver(r, d.s.solver, v, p);
-        }}});
+        }},
+       {"dynamics", false, section(read_dynamics)}});
   if (!r.diagnostics().empty()) throw InputError(std::move(r.diagnostics()));
   return std::move(d.s);
 }
@@ -866,6 +933,14 @@ Scenario make_scenario(std::string name, Environment env,
                  "robot ids are '<class>.<n>' in order: expected " +
                      s.robots[i].id + ", got " + robots[i].id);
   return s;
+}
+
+bool DynamicsSettings::given() const {
+  if (!reset) return true;
+  if (production.size() > 0 && production.maxCoeff() > 0) return true;
+  for (double q : process_variance)
+    if (q > 0) return true;
+  return false;
 }
 
 double whole_unit_credit(const Scenario& sc, const Task& task, double credit) {

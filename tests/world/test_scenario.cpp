@@ -745,3 +745,115 @@ TEST_CASE("whole_unit_credit: the largest credit consuming whole units",
   CHECK(whole_unit_credit(sc, *t[2], 0.9) == Approx(2.0 / 3));
   CHECK(whole_unit_credit(sc, *t[3], 0.37) == 0.37);
 }
+
+// --- dynamics (issue 13 part 2) ---
+TEST_CASE("dynamics: defaults and a full section", "[scenario][dynamics]") {
+  const Scenario plain = parse(base());
+  CHECK(plain.dynamics.reset);
+  CHECK(plain.dynamics.production.size() == 0);
+  CHECK(plain.dynamics.process_variance.empty());
+  CHECK_FALSE(plain.dynamics.given());
+  Json doc = base();
+  doc["dynamics"] = Json::parse(R"J({"reset": false,
+      "production": {"h1": {"q2": 0.5, "q1": 0}, "box": {"q12": 2}},
+      "process_variance": {"h1": 0.05}})J");
+  const Scenario sc = parse(doc);
+  CHECK_FALSE(sc.dynamics.reset);
+  REQUIRE(sc.dynamics.production.rows() == 2);
+  REQUIRE(sc.dynamics.production.cols() == 3);
+  CHECK(sc.dynamics.production(0, 1) == 0.5);
+  CHECK(sc.dynamics.production(1, 2) == 2);
+  CHECK(sc.dynamics.production.sum() == 2.5);
+  CHECK(sc.dynamics.process_variance == std::vector<double>{0.05, 0});
+  CHECK(sc.dynamics.given());
+  doc["dynamics"] = {{"process_variance", 0.1}};  // one number: every resource
+  const Scenario uniform = parse(doc);
+  CHECK(uniform.dynamics.reset);
+  CHECK(uniform.dynamics.process_variance == std::vector<double>{0.1, 0.1});
+  CHECK(uniform.dynamics.given());
+  doc["dynamics"] = {{"reset", false}};
+  CHECK(parse(doc).dynamics.given());
+}
+
+TEST_CASE("dynamics: bad values are located errors", "[scenario][dynamics]") {
+  auto with = [](const char* dynamics) {
+    Json doc = base();
+    doc["dynamics"] = Json::parse(dynamics);
+    return errors_of(doc);
+  };
+  check_single(with(R"({"reset": false, "production": {"h1": {"q2": -1}}})"),
+               "scenario.production", "/dynamics/production/h1/q2",
+               "expected an amount >= 0 per iteration, got -1");
+  check_single(
+      with(R"({"reset": false, "production": {"box": {"q2": 0.5}}})"),
+      "scenario.production", "/dynamics/production/box/q2",
+      "resource 'box' is indivisible: expected a whole amount per iteration, "
+      "got 0.5");
+  check_single(with(R"({"reset": false, "production": {"h2": {"q2": 1}}})"),
+               "scenario.unknown_resource", "/dynamics/production/h2",
+               "unknown resource 'h2'; did you mean 'h1'?");
+  check_single(with(R"({"reset": false, "production": {"h1": {"q3": 1}}})"),
+               "scenario.unknown_state", "/dynamics/production/h1/q3",
+               "unknown state 'q3'; did you mean 'q1'?");
+  check_single(with(R"({"production": {"h1": {"q2": 1}}})"),
+               "scenario.dynamics", "/dynamics/production",
+               "production needs \"reset\": false (with reset the truth "
+               "starts afresh every iteration)");
+  check_single(with(R"({"reset": false, "production": [1]})"), "scenario.type",
+               "/dynamics/production", "expected an object, got an array");
+  check_single(with(R"({"reset": false, "production": {"h1": 2}})"),
+               "scenario.type", "/dynamics/production/h1",
+               "expected an object {state: amount}, got a number 2");
+  // Production 0 with reset is harmless: nothing is produced.
+  Json doc = base();
+  doc["dynamics"] = Json::parse(R"({"production": {"h1": {"q2": 0}}})");
+  CHECK_FALSE(parse(doc).dynamics.given());
+
+  auto pv = with(R"({"process_variance": {"h1": -0.5}})");
+  REQUIRE(pv.size() == 1);
+  CHECK(pv[0].id == "scenario.range");
+  CHECK(pv[0].location.json_path == "/dynamics/process_variance/h1");
+  pv = with(R"({"process_variance": -1})");
+  REQUIRE(pv.size() == 1);
+  CHECK(pv[0].id == "scenario.range");
+  CHECK(pv[0].location.json_path == "/dynamics/process_variance");
+  pv = with(R"({"process_variance": {"h3": 1}})");
+  REQUIRE(pv.size() == 1);
+  CHECK(pv[0].id == "scenario.unknown_resource");
+  CHECK(pv[0].message == "unknown resource 'h3'; did you mean 'h1'?");
+  pv = with(R"({"process_variance": "much"})");
+  REQUIRE(pv.size() == 1);
+  CHECK(pv[0].id == "scenario.type");
+  pv = with(R"({"reset": "no"})");
+  REQUIRE(pv.size() == 1);
+  CHECK(pv[0].id == "scenario.type");
+  CHECK(pv[0].location.json_path == "/dynamics/reset");
+  pv = with(R"({"rest": false})");
+  REQUIRE(pv.size() == 1);
+  CHECK(pv[0].id == "scenario.unknown_key");
+  CHECK(pv[0].message == "unknown key 'rest'; did you mean 'reset'?");
+  pv = with(R"({"process_variance": {"h1": 2e9}})");
+  REQUIRE(pv.size() == 1);
+  CHECK(pv[0].id == "limit.number");
+  // A huge number no double holds, and the JSON spelling of nan, are refused
+  // by the reader before the section is read.
+  Json ok = base();
+  std::string text = ok.dump();
+  text.insert(text.size() - 1,
+              R"(,"dynamics": {"process_variance": {"h1": 1e999}})");
+  auto huge = errors_of_text(text);
+  REQUIRE(huge.size() == 1);
+  CHECK(huge[0].id == "limit.number");
+  text = ok.dump();
+  text.insert(text.size() - 1,
+              R"(,"dynamics": {"process_variance": {"h1": NaN}})");
+  auto nan = errors_of_text(text);
+  REQUIRE(nan.size() == 1);
+  CHECK(nan[0].id == "scenario.json_syntax");
+  // Every problem at once.
+  auto many = with(
+      R"({"reset": false, "production": {"h1": {"q2": -1, "q9": 1}},
+          "process_variance": {"box": -1}})");
+  CHECK(many.size() == 3);
+}
+// --- end dynamics ---
