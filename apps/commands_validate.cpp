@@ -107,6 +107,36 @@ void print_robots(const Scenario& s) {
   }
 }
 
+// --- dynamics (issue 13 part 2): printed only when given ---
+void print_dynamics(const Scenario& s) {
+  const DynamicsSettings& d = s.dynamics;
+  if (!d.given()) return;
+  std::cout << "dynamics: "
+            << (d.reset ? "the truth resets before every iteration"
+                        : "the truth carries over between iterations")
+            << (d.reset ? " (reset true)\n" : " (reset false)\n");
+  std::cout << "  production per iteration:";
+  bool any = false;
+  for (int h = 0; h < d.production.rows(); ++h) {
+    std::string at;
+    for (int q = 0; q < d.production.cols(); ++q)
+      if (d.production(h, q) > 0)
+        at += (at.empty() ? "" : ", ") + s.env.state(q).id + " " +
+              format_number(d.production(h, q));
+    if (at.empty()) continue;
+    std::cout << (any ? ";" : "") << " " << s.resources[h].name << " "
+              << format_number(d.production.row(h).sum()) << " (" << at << ")";
+    any = true;
+  }
+  std::cout << (any ? "" : " none") << "\n";
+  std::cout << "  process variance per iteration: "
+            << (d.process_variance.empty()
+                    ? std::string("0")
+                    : per_resource(s, d.process_variance))
+            << "\n";
+}
+// --- end dynamics ---
+
 int run_validate(const std::string& path) {
   const Scenario s = load_scenario(path);
   std::cout << "scenario: " << s.name << "\n";
@@ -114,6 +144,7 @@ int run_validate(const std::string& path) {
   print_resources(s);
   print_classes(s);
   print_robots(s);
+  print_dynamics(s);
   std::cout << "formula: " << to_string(s.formula) << "\n";
   std::cout << "tasks: " << tasks(s.formula).size() << "\n";
   std::cout << "horizon: K = " << s.horizon << "\n";

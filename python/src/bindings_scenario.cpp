@@ -186,6 +186,29 @@ void bind_scenario(py::module_& m) {
             return out;
           },
           "The scenario's 'loop', 'solver' and 'belief' settings (dicts)")
+      // --- dynamics (issue 13 part 2) ---
+      .def_property_readonly(
+          "dynamics",
+          [](const Scenario& sc) {
+            const DynamicsSettings& d = sc.dynamics;
+            py::dict out;
+            out["reset"] = d.reset;
+            out["production"] =
+                d.production.size() > 0
+                    ? Eigen::MatrixXd(d.production)
+                    : Eigen::MatrixXd(Eigen::MatrixXd::Zero(
+                          sc.num_resources(), sc.env.num_states()));
+            std::vector<double> q = d.process_variance;
+            q.resize(sc.resources.size(), 0.0);
+            out["process_variance"] = q;
+            return out;
+          },
+          "The scenario's 'dynamics': {'reset': bool, 'production': a "
+          "float64 array (resources, states) added to the truth after every "
+          "iteration without reset, 'process_variance': per resource, added "
+          "to the belief's variance after every iteration}; the truth "
+          "property stays the truth of the first iteration")
+      // --- end dynamics ---
       .def(
           "with_truth",
           [](const Scenario& sc, py::handle truth) {

@@ -24,6 +24,7 @@ struct RunRow {
   std::string status;
   double planned = 0, executed = 0;
   std::map<std::string, double> errors;
+  std::map<std::string, double> truth_total;  // optional (dynamics)
 };
 
 // What the pictures and the report use of a result file.
@@ -34,6 +35,7 @@ struct RunData {
   std::vector<RunRow> rows;
   std::vector<std::string> resources;  // every estimation_error key, sorted
   std::optional<double> oracle;
+  bool truth_changes = false;  // some truth_total differs between iterations
 };
 
 std::string type_name(const json& j) {
@@ -90,6 +92,9 @@ class ResultReader {
     for (const RunRow& r : out.rows)
       for (const auto& e : r.errors) seen[e.first] = true;
     for (const auto& s : seen) out.resources.push_back(s.first);
+    for (const RunRow& r : out.rows)
+      if (r.truth_total != out.rows.front().truth_total)
+        out.truth_changes = true;
     return out;
   }
 
@@ -122,6 +127,19 @@ class ResultReader {
           r.errors[h] = v.get<double>();
         else
           error(path + "/estimation_error" + json_pointer_key(h),
+                "expected a number, found " + type_name(v));
+      }
+    // --- dynamics: the true amounts before the iteration (optional) ---
+    const json* t = member(it, "truth_total", path, false);
+    if (t && !t->is_object())
+      error(path + "/truth_total",
+            "expected an object {resource: amount}, found " + type_name(*t));
+    if (t && t->is_object())
+      for (const auto& [h, v] : t->items()) {
+        if (v.is_number())
+          r.truth_total[h] = v.get<double>();
+        else
+          error(path + "/truth_total" + json_pointer_key(h),
                 "expected a number, found " + type_name(v));
       }
     return r;
@@ -199,7 +217,26 @@ std::vector<ChartPanel> run_panels(const RunData& run) {
     }
     err.series.push_back(s);
   }
-  return {sat, err};
+  if (!run.truth_changes) return {sat, err};
+  // --- dynamics: only when the truth changes between iterations ---
+  ChartPanel truth{"True amount before each iteration",
+                   "iteration",
+                   "total of each resource",
+                   {}};
+  truth.y_min = 0;
+  std::map<std::string, bool> names;
+  for (const RunRow& r : run.rows)
+    for (const auto& e : r.truth_total) names[e.first] = true;
+  for (const auto& [h, unused] : names) {
+    ChartSeries s{h, {}, {}};
+    for (const RunRow& r : run.rows) {
+      auto it = r.truth_total.find(h);
+      s.x.push_back(r.iteration);
+      s.y.push_back(it == r.truth_total.end() ? NAN : it->second);
+    }
+    truth.series.push_back(s);
+  }
+  return {sat, err, truth};
 }
 
 std::string fixed(std::optional<double> v, int digits) {

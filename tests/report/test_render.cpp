@@ -445,6 +445,31 @@ TEST_CASE("render_run_svg reads what the loop writes", "[render]") {
   CHECK(count(svg, "<g class=\"panel\"") == 2);
 }
 
+// --- dynamics (issue 13 part 2) ---
+TEST_CASE("the run curves show the truth only when it changes",
+          "[render][dynamics]") {
+  nlohmann::json j = hand_result();
+  for (auto& it : j["iterations"]) it["truth_total"] = {{"h1", 6}, {"h2", 2}};
+  CHECK(count(render_run_svg(j), "<g class=\"panel\"") == 2);  // constant
+  j["iterations"][1]["truth_total"]["h1"] = 3;
+  j["iterations"][2]["truth_total"]["h1"] = 4.5;
+  const std::string svg = render_run_svg(j);
+  CHECK(xml_error(svg).empty());
+  CHECK(count(svg, "<g class=\"panel\"") == 3);
+  CHECK(count(svg, "True amount before each iteration") == 1);
+  CHECK(count(svg, "<g class=\"series\" data-name=\"h1\"") == 2);
+  j["iterations"][2]["truth_total"]["h2"] = "lots";
+  try {
+    render_run_svg(j, "r.json");
+    FAIL("no InputError");
+  } catch (const InputError& e) {
+    REQUIRE(e.diagnostics().size() == 1);
+    CHECK(e.diagnostics()[0].location.json_path ==
+          "/iterations/2/truth_total/h2");
+  }
+}
+// --- end dynamics ---
+
 TEST_CASE("a malformed result is an input error with the JSON path",
           "[render]") {
   nlohmann::json j = hand_result();

@@ -1,0 +1,61 @@
+"""Resource dynamics between iterations (the scenario's "dynamics"): the
+Scenario's accessors, catlas.run with the truth carried over, and a user's
+executor, which cannot carry it."""
+import numpy as np
+import pytest
+
+import catlas
+from conftest import read_json, source
+
+TIMINGS = ("solve_seconds", "build_seconds")
+
+
+@pytest.fixture(scope="module")
+def dynamic():
+    return catlas.Scenario.load(source("examples/planetary-dynamics.json"))
+
+
+def test_dynamics_accessor_and_truth(dynamic, planetary):
+    d = dynamic.dynamics
+    assert d["reset"] is False
+    assert d["production"].shape == (2, 97)
+    q9 = dynamic.states.index("q9")
+    q80 = dynamic.states.index("q80")
+    assert d["production"][0, q9] == 4 and d["production"][1, q80] == 4
+    assert d["production"].sum() == 16
+    assert d["process_variance"] == [0.5, 0.5]
+    # The truth accessor is the truth of the first iteration, as before.
+    assert np.array_equal(dynamic.truth, planetary.truth)
+    # A copy with another truth keeps the dynamics.
+    other = dynamic.with_truth("zero")
+    assert other.dynamics["reset"] is False
+    assert other.dynamics["production"].sum() == 16
+    plain = planetary.dynamics
+    assert plain["reset"] is True
+    assert plain["production"].sum() == 0
+    assert plain["process_variance"] == [0, 0]
+
+
+def test_run_carries_the_truth_like_the_cli(dynamic, cli, tmp_path):
+    res = catlas.run(dynamic, seed=1, max_iterations=3)
+    totals = [it["truth_total"] for it in res.iterations]
+    assert totals[0] == {"h1": 50, "h2": 50}
+    assert totals[1] == {"h1": 58, "h2": 58}  # nothing consumed, 8 produced
+    assert totals[2]["h1"] < 58
+    assert res.to_dict()["converged"] is False
+    out = tmp_path / "result.json"
+    printed = cli("run", "examples/planetary-dynamics.json", "--seed", "1",
+                  "--max-iterations", "3", "--quiet", "-o", out)
+    assert printed.returncode == 0, printed.stderr
+    expected = read_json(out)["iterations"]
+    strip = lambda rs: [{k: v for k, v in r.items() if k not in TIMINGS}
+                        for r in rs]
+    assert strip(res.iterations) == strip(expected)
+
+
+def test_a_user_executor_cannot_carry_the_truth(dynamic):
+    def team(plan, belief):
+        return {"executed": plan, "observations": []}
+    with pytest.raises(catlas.InputError) as e:
+        catlas.run(dynamic, seed=1, max_iterations=2, executor=team)
+    assert e.value.id == "loop.dynamics"
