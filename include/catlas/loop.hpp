@@ -53,7 +53,9 @@ Executor simulator_executor(const Scenario& scenario, std::mt19937_64& rng);
 /// The simulator as a WorldExecutor: executes against world.truth, reports
 /// what the plan left (ExecutionOutcome::left) and observes, with noise from
 /// `rng` (which must outlive it), world.truth when world.dynamics.reset is
-/// true (exactly simulator_executor) and what the plan left when it is false.
+/// true (exactly simulator_executor) and what the plan left when it is false;
+/// then a reading of 0, which is exact (presence is perfect), is reported
+/// with σ = 0, so the filter knows a pile it saw consumed is gone.
 WorldExecutor world_simulator(std::mt19937_64& rng);
 
 /// One iteration's figures.

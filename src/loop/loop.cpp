@@ -28,6 +28,12 @@ WorldExecutor world_simulator(std::mt19937_64& rng) {
     // before production (docs/formulation.md section 11).
     out.observations = observe(
         world, ex.executed, world.dynamics.reset ? world.truth : ex.left, rng);
+    // A reading of 0 is exact (presence is perfect): without reset it goes
+    // to the filter as exact, so a pile seen consumed is known to be gone
+    // (with reset the filter weighs it with σ, as it always has).
+    if (!world.dynamics.reset)
+      for (Observation& o : out.observations)
+        if (o.value == 0) o.sigma = 0;
     out.states_observed = static_cast<int>(ex.observed_states.size());
     out.executed = std::move(ex.executed);
     out.left = std::move(ex.left);

@@ -253,6 +253,17 @@ std::string iteration_table(const RunData& run) {
       "<th>exploration</th>";
   for (const auto& h : run.resources)
     out += "<th>error " + xml_escape(h) + "</th>";
+  // --- dynamics: the true amounts, when they change ---
+  std::vector<std::string> truth_names;
+  if (run.truth_changes) {
+    std::map<std::string, bool> names;
+    for (const RunRow& r : run.rows)
+      for (const auto& e : r.truth_total) names[e.first] = true;
+    for (const auto& [h, unused] : names) {
+      truth_names.push_back(h);
+      out += "<th>truth " + xml_escape(h) + "</th>";
+    }
+  }
   out += "<th>solve s</th></tr>\n";
   for (const RunRow& r : run.rows) {
     out += "<tr><td>" + fixed(r.iteration, 0) + "</td><td>" +
@@ -267,6 +278,15 @@ std::string iteration_table(const RunData& run) {
                                         : std::optional<double>(it->second),
                    2) +
              "</td>";
+    }
+    for (const auto& h : truth_names) {
+      auto it = r.truth_total.find(h);
+      out +=
+          "<td>" +
+          fixed(it == r.truth_total.end() ? std::nullopt
+                                          : std::optional<double>(it->second),
+                2) +
+          "</td>";
     }
     out += "<td>" + fixed(r.solve_seconds, 2) + "</td></tr>\n";
   }

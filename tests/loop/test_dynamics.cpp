@@ -208,3 +208,43 @@ TEST_CASE("without reset the executor must report what the plan left",
     CHECK(e.diagnostics()[0].location.json_path == "/dynamics/reset");
   }
 }
+
+TEST_CASE("without reset a reading of 0 reaches the filter as exact",
+          "[loop][dynamics]") {
+  Json doc = carry_world();
+  doc["classes"][0]["sensor"] = {{"sigma", {{"h1", 0.5}}}, {"radius", 1}};
+  for (bool reset : {false, true}) {
+    INFO("reset " << reset);
+    doc["dynamics"] = {{"reset", reset}};
+    const Scenario sc = scenario_of(doc);
+    std::mt19937_64 rng(5);
+    const WorldExecutor simulator = world_simulator(rng);
+    std::vector<ExecutionOutcome> outcomes;
+    std::vector<Eigen::MatrixXd> truths;
+    const WorldExecutor spy = [&](const Plan& plan, int i, const Belief& b,
+                                  const Scenario& world) {
+      truths.push_back(world.truth);
+      outcomes.push_back(simulator(plan, i, b, world));
+      return outcomes.back();
+    };
+    LoopOptions o = loop_options(sc);
+    o.planner.solver.threads = 1;
+    run_loop(sc, o, spy);
+    REQUIRE(outcomes.size() == 3);
+    int zeros = 0;
+    for (size_t i = 0; i < outcomes.size(); ++i) {
+      const Eigen::MatrixXd& seen = reset ? truths[i] : outcomes[i].left;
+      for (const Observation& ob : outcomes[i].observations) {
+        // z = 0 exactly where the observed stock is 0 (and only there).
+        CHECK((ob.value == 0) == (seen(ob.resource, ob.state) == 0));
+        if (ob.value == 0) {
+          ++zeros;
+          CHECK(ob.sigma == (reset ? 0.5 : 0.0));
+        } else {
+          CHECK(ob.sigma == 0.5);
+        }
+      }
+    }
+    CHECK(zeros > 0);  // base (and far) hold nothing
+  }
+}
