@@ -182,8 +182,8 @@ void bind_run(py::module_& m) {
           "One dict per iteration, as in the result file: iteration, alpha, "
           "status, satisfaction_planned, satisfaction_executed, exploration, "
           "estimation_error {resource: error}, uncertainty_total, "
-          "states_observed, variables, constraints, solve_seconds, "
-          "build_seconds")
+          "states_observed, truth_total {resource: amount}, variables, "
+          "constraints, solve_seconds, build_seconds")
       .def_property_readonly(
           "converged", [](const RunOutcome& r) { return r.result.converged; })
       .def_property_readonly(
