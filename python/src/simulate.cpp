@@ -1,6 +1,7 @@
 // catlas.simulate, catlas.Random, and what executors return.
 #include "simulate.hpp"
 
+#include <pybind11/eigen.h>
 #include <pybind11/stl.h>
 
 #include <cmath>
@@ -129,6 +130,9 @@ py::dict outcome_dict(const Scenario& sc, const ExecutionOutcome& outcome) {
   out["satisfaction"] = outcome.satisfaction;
   out["observations"] = observations;
   out["states_observed"] = outcome.states_observed;
+  // Dynamics: what the plan left, for a scenario whose truth carries over.
+  if (!sc.dynamics.reset && outcome.left.size() > 0)
+    out["left"] = Eigen::MatrixXd(outcome.left);
   return out;
 }
 
@@ -143,11 +147,11 @@ ExecutionOutcome outcome_from_python(const Scenario& sc, py::handle value,
   for (auto item : d) {
     const std::string key = py::str(item.first);
     if (key != "executed" && key != "observations" && key != "satisfaction" &&
-        key != "states_observed")
+        key != "states_observed" && key != "left")
       executor_error("executor.unknown_key", json_pointer_key(key),
                      "unknown key \"" + key +
                          "\" (expected executed, observations, satisfaction, "
-                         "states_observed)");
+                         "states_observed, left)");
   }
   ExecutionOutcome out;
   if (d.contains("executed") && !d["executed"].is_none()) {
@@ -197,6 +201,15 @@ ExecutionOutcome outcome_from_python(const Scenario& sc, py::handle value,
   } else {
     out.satisfaction = report.satisfaction;
   }
+  // Dynamics: what the plan left (the loop carries it over without reset).
+  if (d.contains("left") && !d["left"].is_none()) {
+    if (py::isinstance<py::str>(d["left"]))
+      executor_error("executor.type", "/left",
+                     "expected what the plan left, an array (resources, "
+                     "states) or a dict {resource: {state: amount}}, found a "
+                     "str");
+    out.left = stocks_argument(sc, d["left"], nullptr);
+  }
   if (d.contains("states_observed") && !d["states_observed"].is_none()) {
     out.states_observed =
         static_cast<int>(number(d["states_observed"], "/states_observed", 0,
@@ -235,6 +248,9 @@ void bind_simulate(py::module_& m) {
               rng, "rng", 0, std::numeric_limits<long long>::max())));
         require_executable(monitor_plan(sc, plan, declared_stocks(sc, plan)),
                            "<plan>", "");
+        if (!sc.dynamics.reset)  // the simulator of the loop without reset
+          return outcome_dict(
+              sc, world_simulator(*engine)(plan, 0, make_prior(sc), sc));
         const Executor simulator = simulator_executor(sc, *engine);
         return outcome_dict(sc, simulator(plan, 0));
       },
@@ -244,7 +260,10 @@ void bind_simulate(py::module_& m) {
       "what they pass, with noise from rng (a catlas.Random, or a seed for a "
       "fresh one). Returns what an executor returns: {'executed': Plan, "
       "'satisfaction': float, 'observations': [{'class', 'state', "
-      "'resource', 'value', 'sigma'}], 'states_observed': int}.");
+      "'resource', 'value', 'sigma'}], 'states_observed': int}; for a "
+      "scenario whose truth carries over (dynamics reset false) also "
+      "'left', what the plan left (an array (resources, states)), and the "
+      "robots observe that, a reading of 0 as exact.");
 }
 
 }  // namespace catlas::python

@@ -53,9 +53,40 @@ def test_run_carries_the_truth_like_the_cli(dynamic, cli, tmp_path):
     assert strip(res.iterations) == strip(expected)
 
 
-def test_a_user_executor_cannot_carry_the_truth(dynamic):
+def test_a_user_executor_must_report_what_is_left(dynamic):
     def team(plan, belief):
         return {"executed": plan, "observations": []}
     with pytest.raises(catlas.InputError) as e:
         catlas.run(dynamic, seed=1, max_iterations=2, executor=team)
     assert e.value.id == "loop.dynamics"
+
+    def bad(plan, belief):
+        return {"executed": plan, "observations": [], "left": "truth"}
+    with pytest.raises(catlas.InputError) as e:
+        catlas.run(dynamic, seed=1, max_iterations=1, executor=bad)
+    assert e.value.id == "executor.type"
+
+
+def test_an_executor_on_its_own_world_is_the_built_in_run(dynamic):
+    """simulate on a scenario without reset also returns 'left'; an executor
+    that keeps its world (left + production, like the loop) is the default
+    run, iteration by iteration."""
+    production = dynamic.dynamics["production"]
+    rng = catlas.Random(1)
+    world = {"scenario": dynamic}
+
+    def team(plan, belief):
+        out = catlas.simulate(world["scenario"], plan, rng)
+        assert out["left"].shape == (2, 97)
+        assert (out["left"] >= 0).all()
+        world["scenario"] = dynamic.with_truth(out["left"] + production)
+        return out
+    mine = catlas.run(dynamic, seed=1, max_iterations=3, executor=team)
+    built_in = catlas.run(dynamic, seed=1, max_iterations=3)
+    strip = lambda rs: [{k: v for k, v in r.items() if k not in TIMINGS}
+                        for r in rs]
+    assert strip(mine.iterations) == strip(built_in.iterations)
+    # A scenario whose truth resets gets no 'left' (as before).
+    plan = built_in.plans[1]
+    planetary = catlas.Scenario.load(source("examples/planetary.json"))
+    assert "left" not in catlas.simulate(planetary, plan, 1)
