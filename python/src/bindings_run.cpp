@@ -98,10 +98,12 @@ RunOutcome run_call(const Scenario& sc, py::handle seed_arg,
     return hooks.stop || hooks.interrupted;
   };
   std::mt19937_64 rng(seed);
-  const Executor simulator = simulator_executor(sc, rng);
-  const BeliefExecutor execute = [&](const Plan& plan, int iteration,
-                                     const Belief& belief) {
-    if (hooks.executor.is_none()) return simulator(plan, iteration);
+  const WorldExecutor simulator = world_simulator(rng);
+  const WorldExecutor execute = [&](const Plan& plan, int iteration,
+                                    const Belief& belief,
+                                    const Scenario& world) {
+    if (hooks.executor.is_none())
+      return simulator(plan, iteration, belief, world);
     py::gil_scoped_acquire gil;
     // A Ctrl-C during the solve stops the run after this iteration, not
     // inside the user's executor.
@@ -180,8 +182,8 @@ void bind_run(py::module_& m) {
           "One dict per iteration, as in the result file: iteration, alpha, "
           "status, satisfaction_planned, satisfaction_executed, exploration, "
           "estimation_error {resource: error}, uncertainty_total, "
-          "states_observed, variables, constraints, solve_seconds, "
-          "build_seconds")
+          "states_observed, truth_total {resource: amount}, variables, "
+          "constraints, solve_seconds, build_seconds")
       .def_property_readonly(
           "converged", [](const RunOutcome& r) { return r.result.converged; })
       .def_property_readonly(

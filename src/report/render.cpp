@@ -24,6 +24,7 @@ struct RunRow {
   std::string status;
   double planned = 0, executed = 0;
   std::map<std::string, double> errors;
+  std::map<std::string, double> truth_total;  // optional (dynamics)
 };
 
 // What the pictures and the report use of a result file.
@@ -34,6 +35,7 @@ struct RunData {
   std::vector<RunRow> rows;
   std::vector<std::string> resources;  // every estimation_error key, sorted
   std::optional<double> oracle;
+  bool truth_changes = false;  // some truth_total differs between iterations
 };
 
 std::string type_name(const json& j) {
@@ -90,6 +92,9 @@ class ResultReader {
     for (const RunRow& r : out.rows)
       for (const auto& e : r.errors) seen[e.first] = true;
     for (const auto& s : seen) out.resources.push_back(s.first);
+    for (const RunRow& r : out.rows)
+      if (r.truth_total != out.rows.front().truth_total)
+        out.truth_changes = true;
     return out;
   }
 
@@ -122,6 +127,19 @@ class ResultReader {
           r.errors[h] = v.get<double>();
         else
           error(path + "/estimation_error" + json_pointer_key(h),
+                "expected a number, found " + type_name(v));
+      }
+    // --- dynamics: the true amounts before the iteration (optional) ---
+    const json* t = member(it, "truth_total", path, false);
+    if (t && !t->is_object())
+      error(path + "/truth_total",
+            "expected an object {resource: amount}, found " + type_name(*t));
+    if (t && t->is_object())
+      for (const auto& [h, v] : t->items()) {
+        if (v.is_number())
+          r.truth_total[h] = v.get<double>();
+        else
+          error(path + "/truth_total" + json_pointer_key(h),
                 "expected a number, found " + type_name(v));
       }
     return r;
@@ -199,7 +217,26 @@ std::vector<ChartPanel> run_panels(const RunData& run) {
     }
     err.series.push_back(s);
   }
-  return {sat, err};
+  if (!run.truth_changes) return {sat, err};
+  // --- dynamics: only when the truth changes between iterations ---
+  ChartPanel truth{"True amount before each iteration",
+                   "iteration",
+                   "total of each resource",
+                   {}};
+  truth.y_min = 0;
+  std::map<std::string, bool> names;
+  for (const RunRow& r : run.rows)
+    for (const auto& e : r.truth_total) names[e.first] = true;
+  for (const auto& [h, unused] : names) {
+    ChartSeries s{h, {}, {}};
+    for (const RunRow& r : run.rows) {
+      auto it = r.truth_total.find(h);
+      s.x.push_back(r.iteration);
+      s.y.push_back(it == r.truth_total.end() ? NAN : it->second);
+    }
+    truth.series.push_back(s);
+  }
+  return {sat, err, truth};
 }
 
 std::string fixed(std::optional<double> v, int digits) {
@@ -216,6 +253,17 @@ std::string iteration_table(const RunData& run) {
       "<th>exploration</th>";
   for (const auto& h : run.resources)
     out += "<th>error " + xml_escape(h) + "</th>";
+  // --- dynamics: the true amounts, when they change ---
+  std::vector<std::string> truth_names;
+  if (run.truth_changes) {
+    std::map<std::string, bool> names;
+    for (const RunRow& r : run.rows)
+      for (const auto& e : r.truth_total) names[e.first] = true;
+    for (const auto& [h, unused] : names) {
+      truth_names.push_back(h);
+      out += "<th>truth " + xml_escape(h) + "</th>";
+    }
+  }
   out += "<th>solve s</th></tr>\n";
   for (const RunRow& r : run.rows) {
     out += "<tr><td>" + fixed(r.iteration, 0) + "</td><td>" +
@@ -230,6 +278,15 @@ std::string iteration_table(const RunData& run) {
                                         : std::optional<double>(it->second),
                    2) +
              "</td>";
+    }
+    for (const auto& h : truth_names) {
+      auto it = r.truth_total.find(h);
+      out +=
+          "<td>" +
+          fixed(it == r.truth_total.end() ? std::nullopt
+                                          : std::optional<double>(it->second),
+                2) +
+          "</td>";
     }
     out += "<td>" + fixed(r.solve_seconds, 2) + "</td></tr>\n";
   }
