@@ -99,6 +99,18 @@ struct Scenario {
   BeliefSettings belief;
   LoopSettings loop;
   SolverSettings solver;
+  // ---- exchange states (issue 13) ----
+  /// The designated exchange states of the `exchange` key, by state index
+  /// (docs/scenario-format.md, "exchange"); empty when the key is absent,
+  /// which designates every state.
+  std::vector<char> exchange_states;
+  /// Robots may pick up, put down or hand over resources at q.
+  bool exchanges_at(int q) const {
+    return exchange_states.empty() || exchange_states[q] != 0;
+  }
+  /// The scenario designates exchange states (some state may not be one).
+  bool exchange_restricted() const { return !exchange_states.empty(); }
+  // ---- end exchange states ----
 
   int find_resource(const std::string& resource) const {
     for (int h = 0; h < static_cast<int>(resources.size()); ++h)

@@ -587,6 +587,90 @@ double Signals::task_predicates(const TaskInfo& info, int t) const {
   return total / (1.0 + info.needs.size());
 }
 
+// ---- exchange states (issue 13) ---------------------------------------------
+namespace {
+
+// A load on board of a robot at a state that is not an exchange state.
+struct Load {
+  int state = -1;
+  Eigen::VectorXd amounts;
+};
+using OnBoard = std::vector<std::map<int, Load>>;  // [k] robot -> load
+
+std::string amounts_text(const Scenario& sc, const Eigen::VectorXd& v) {
+  std::string text;
+  for (int h = 0; h < sc.num_resources(); ++h)
+    if (v[h] > 0)
+      text +=
+          (text.empty() ? "" : ", ") + num(v[h]) + " " + sc.resources[h].name;
+  return text.empty() ? "nothing" : text;
+}
+
+// A robot departing a state that is not an exchange state takes along what
+// it brought there at k, no more: under kStrict, planning other amounts is a
+// monitor.exchange_state violation; under kClamp it takes min(planned,
+// brought) and the stock is never touched.
+void take_on_board(const Scenario& sc, const Shipment& ship, int k,
+                   PickupPolicy policy, OnBoard& on_board,
+                   std::vector<Violation>& out, Eigen::VectorXd& taken) {
+  const int H = sc.num_resources();
+  auto it = on_board[k].find(ship.robot);
+  Eigen::VectorXd brought =
+      it == on_board[k].end() ? Eigen::VectorXd::Zero(H) : it->second.amounts;
+  bool differs = false;
+  for (int h = 0; h < H; ++h) {
+    taken[h] = std::min(std::max(0.0, ship.amounts[h]), brought[h]);
+    const double slack = feasibility_slack(brought[h]);
+    differs = differs || std::abs(ship.amounts[h] - brought[h]) > slack;
+  }
+  if (policy == PickupPolicy::kStrict && differs)
+    add(out, "monitor.exchange_state", sc.robots[ship.robot].id, k,
+        "leaves " + sc.env.state(ship.move.from).id + " with " +
+            amounts_text(sc, ship.amounts) + " but brought " +
+            amounts_text(sc, brought) + "; " + sc.env.state(ship.move.from).id +
+            " is not an exchange state, so the load cannot change there");
+  if (it != on_board[k].end()) on_board[k].erase(it);
+}
+
+// What is still on board at k after the departures belongs to robots that
+// stay at a state that is not an exchange state: under kStrict a load that
+// stops there before K is a monitor.exchange_state violation (it can
+// neither become stock nor wait on board). Under either policy it is lost to
+// the replay.
+void leave_on_board(const Scenario& sc, int k, PickupPolicy policy,
+                    OnBoard& on_board, std::vector<Violation>& out) {
+  for (const auto& [robot, load] : on_board[k]) {
+    bool loaded = false;
+    for (int h = 0; h < sc.num_resources(); ++h)
+      loaded = loaded || load.amounts[h] > feasibility_slack(0);
+    if (policy == PickupPolicy::kStrict && loaded && k < sc.horizon)
+      add(out, "monitor.exchange_state", sc.robots[robot].id, k,
+          "brings " + amounts_text(sc, load.amounts) + " to " +
+              sc.env.state(load.state).id +
+              " and does not carry it on at once; " +
+              sc.env.state(load.state).id +
+              " is not an exchange state, so the load cannot stay there");
+  }
+  on_board[k].clear();
+}
+
+// What a move takes arrives at k + W: into the stock at an exchange state,
+// on board of its robot elsewhere.
+void deliver(const Scenario& sc, const Shipment& ship,
+             const Eigen::VectorXd& taken,
+             std::vector<Eigen::MatrixXd>& arriving, OnBoard& on_board) {
+  const int at = ship.move.t + ship.move.weight, v = ship.move.to;
+  if (sc.exchanges_at(v)) {
+    arriving[at].col(v) += taken;
+    return;
+  }
+  auto [it, fresh] = on_board[at].emplace(ship.robot, Load{v, taken});
+  if (!fresh) it->second.amounts += taken;
+}
+
+}  // namespace
+// ---- end exchange states ----------------------------------------------------
+
 StockReplay replay_stocks(const Scenario& sc, const ResolvedPlan& resolved,
                           const Eigen::MatrixXd& initial, PickupPolicy policy,
                           std::vector<Violation>& out) {
@@ -615,6 +699,11 @@ StockReplay replay_stocks(const Scenario& sc, const ResolvedPlan& resolved,
   const Eigen::MatrixXd zero =
       Eigen::MatrixXd::Zero(initial.rows(), initial.cols());
   std::vector<Eigen::MatrixXd> arriving(horizon + 1, zero);
+  // Exchange states (docs/formulation.md section 4, "Exchange states"): what
+  // a robot brings to a state that is not one stays on board, by robot, and
+  // can only leave with that robot at the same step.
+  const bool restricted = sc.exchange_restricted();
+  OnBoard on_board(restricted ? horizon + 1 : 0);
   Eigen::MatrixXd s = initial;
   sig.stocks.assign(horizon + 1, zero);
   for (int k = 0; k <= horizon; ++k) {
@@ -631,6 +720,10 @@ StockReplay replay_stocks(const Scenario& sc, const ResolvedPlan& resolved,
     for (int i : departing[k]) {  // (3) pickups
       const Shipment& ship = resolved.shipments[i];
       const int u = ship.move.from;
+      if (!sc.exchanges_at(u)) {
+        take_on_board(sc, ship, k, policy, on_board, out, rep.taken[i]);
+        continue;
+      }
       for (int h = 0; h < sc.num_resources(); ++h) {
         const double want = ship.amounts[h];
         if (want <= 0) continue;
@@ -647,8 +740,17 @@ StockReplay replay_stocks(const Scenario& sc, const ResolvedPlan& resolved,
         }
         const double taken = std::min(want, there);
         s(h, u) = std::max(0.0, s(h, u) - taken);
-        arriving[k + ship.move.weight](h, ship.move.to) += taken;  // (4)
         rep.taken[i][h] = taken;
+      }
+    }
+    if (restricted) {
+      leave_on_board(sc, k, policy, on_board, out);
+      for (int i : departing[k])  // (4) arrivals: stock or on board
+        deliver(sc, resolved.shipments[i], rep.taken[i], arriving, on_board);
+    } else {
+      for (int i : departing[k]) {  // (4)
+        const Shipment& ship = resolved.shipments[i];
+        arriving[k + ship.move.weight].col(ship.move.to) += rep.taken[i];
       }
     }
   }

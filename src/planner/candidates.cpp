@@ -8,6 +8,7 @@
 #include <string>
 
 #include "catlas/tolerance.hpp"
+#include "check/schedule_monitor.hpp"
 #include "planner/decoder.hpp"
 
 namespace catlas {
@@ -35,6 +36,12 @@ std::optional<Candidate> make_candidate(const Scenario& sc, const Encoding& enc,
   // An empty assignment is a failure, except for a model without columns.
   if (static_cast<int>(a.size()) != enc.model.num_variables() ||
       enc.model.max_violation(a) > kFeasibilityTol)
+    return std::nullopt;
+  // With exchange states the class-level model can hold a plan the robots
+  // cannot carry out one by one (docs/formulation.md section 12): the
+  // monitor is the referee of every candidate then.
+  if (sc.exchange_restricted() &&
+      !monitor_schedule(sc, plan, enc.stocks).feasible)
     return std::nullopt;
   const double objective = enc.model.objective_value(a);
   return Candidate{std::move(plan), std::move(a), objective};

@@ -16,6 +16,78 @@ double clean(double v) {
   return std::abs(v - r) < kZeroTol ? r : v;
 }
 
+// ---- exchange states (issue 13) ---------------------------------------------
+// At a state q that is not an exchange state, the robots there at k leave
+// with what they brought (docs/formulation.md section 12): robots are
+// matched to the departing robot flows so that, edge by edge, the loads they
+// bring add up to the resource flows. Moving edges with a flow come first;
+// each slot takes a loaded robot whose load still fits what the edge's flow
+// has left, else an empty one; the other edges take empty robots first. The
+// class-level model only balances the totals at q, so a match can fail (two
+// loads merged onto one robot); the monitor then rejects the plan and the
+// planner falls back on its start (plan_round).
+template <class Depart, class Ship>
+void pass_through(const Scenario& sc, const Encoding& enc,
+                  const std::vector<double>& values, int q, int k,
+                  std::vector<int>& robots,
+                  const std::map<int, std::vector<double>>& brought,
+                  const std::map<std::pair<int, int>,
+                                 std::vector<const ResourceFlow*>>& flows,
+                  Depart depart, Ship ship) {
+  const Environment& env = sc.env;
+  const int H = sc.num_resources();
+  auto load_of = [&](int j) -> const std::vector<double>* {
+    auto it = brought.find(j);
+    if (it == brought.end()) return nullptr;
+    for (double a : it->second)
+      if (a > kSolverTol) return &it->second;
+    return nullptr;
+  };
+  std::vector<int> order;  // moving edges with a flow, then the others
+  for (int e : env.out_edges(q))
+    if (flows.count({e, k})) order.push_back(e);
+  for (int e : env.out_edges(q))
+    if (!flows.count({e, k})) order.push_back(e);
+  for (int e : order) {
+    std::vector<double> left(H, 0.0);  // per group is not needed: one class
+    if (auto it = flows.find({e, k}); it != flows.end())
+      for (const ResourceFlow* f : it->second)
+        left[f->resource] += values[f->var];
+    const bool moving = env.edge(e).from != env.edge(e).to;
+    for (int g = 0; g < sc.num_classes(); ++g) {
+      int var = enc.robot_flow(e, g, k);
+      if (var == kNoColumn) continue;
+      long m = std::lround(values.at(var));
+      auto fits = [&](const std::vector<double>* load) {
+        if (!load || !moving) return false;
+        for (int h = 0; h < H; ++h)
+          if ((*load)[h] > left[h] + feasibility_slack(left[h])) return false;
+        return true;
+      };
+      // Pass 0: loaded robots that fit; 1: empty robots; 2: any.
+      for (int pass = 0; pass < 3 && m > 0; ++pass)
+        for (size_t i = 0; i < robots.size() && m > 0; ++i) {
+          int j = robots[i];
+          if (j < 0 || sc.robots[j].cls != g) continue;
+          const std::vector<double>* load = load_of(j);
+          if ((pass == 0 && !fits(load)) || (pass == 1 && load)) continue;
+          robots[i] = -1;
+          --m;
+          depart(j, q, e, k);
+          if (load && moving) {
+            for (int h = 0; h < H; ++h) left[h] -= (*load)[h];
+            ship(j, e, k, *load);
+          }
+        }
+      if (m != 0)
+        throw InternalError("decode: flow of class " + sc.classes[g].name +
+                            " leaving " + env.state(q).id + " at k=" +
+                            std::to_string(k) + " exceeds the robots there");
+    }
+  }
+}
+// ---- end exchange states ----------------------------------------------------
+
 }  // namespace
 
 Schedule decode_schedule(const Scenario& sc, const Encoding& enc,
@@ -35,54 +107,33 @@ Schedule decode_schedule(const Scenario& sc, const Encoding& enc,
   for (int j = 0; j < num_robots; ++j) free[0][sc.robots[j].start].push_back(j);
   // departures[(e,k)] = robots taking e at k.
   std::map<std::pair<int, int>, std::vector<int>> departures;
-  for (int k = 0; k < K; ++k) {
-    for (auto& [q, robots] : free[k]) {
-      std::sort(robots.begin(), robots.end());
-      for (int e : env.out_edges(q)) {
-        const Edge& ed = env.edge(e);
-        for (int g = 0; g < sc.num_classes(); ++g) {
-          int var = enc.robot_flow(e, g, k);
-          if (var == kNoColumn) continue;
-          long m = std::lround(values.at(var));
-          // Take m robots of class g from the free list.
-          for (size_t i = 0; i < robots.size() && m > 0; ++i) {
-            int j = robots[i];
-            if (j < 0 || sc.robots[j].cls != g) continue;
-            robots[i] = -1;
-            --m;
-            plan.robots[j].steps[k] = Step::at(q);
-            write_path(plan.robots[j], env, k, {e});
-            free[k + ed.weight][ed.to].push_back(j);
-            departures[{e, k}].push_back(j);
-          }
-          if (m != 0)
-            throw InternalError("decode: flow of class " + sc.classes[g].name +
-                                " leaving " + env.state(q).id +
-                                " at k=" + std::to_string(k) +
-                                " exceeds the robots there");
-        }
-      }
-      for (int j : robots)
-        if (j >= 0)
-          throw InternalError("decode: robot " + sc.robots[j].id + " at " +
-                              env.state(q).id + " at k=" + std::to_string(k) +
-                              " has no departing flow");
-    }
-  }
-  for (auto& [q, robots] : free[K])
-    for (int j : robots) plan.robots[j].steps[K] = Step::at(q);
-  for (int j = 0; j < num_robots; ++j)
-    for (int k = 0; k <= K; ++k)
-      if (plan.robots[j].steps[k] == Step{})
-        throw InternalError("decode: robot " + sc.robots[j].id +
-                            " has no position at k=" + std::to_string(k));
-
-  // Split carried resources among the robots on each edge.
+  // Resource flows above the tolerance, by (e, k).
   std::map<std::pair<int, int>, std::vector<const ResourceFlow*>> flows;
   for (const ResourceFlow& f : enc.resource_flows())
     if (values.at(f.var) > kSolverTol) flows[{f.edge, f.k}].push_back(&f);
-  for (auto& [key, list] : flows) {
-    auto [e, k] = key;
+  // What each robot brings to a state at k (robot -> amounts), kept only
+  // where exchange states restrict the loads (docs/formulation.md 12).
+  const bool restricted = sc.exchange_restricted();
+  std::vector<std::map<int, std::vector<double>>> brought(K + 1);
+  auto ship = [&](int j, int e, int k, std::vector<double> amounts) {
+    for (double& a : amounts) a = clean(a);
+    if (restricted) brought[k + env.edge(e).weight][j] = amounts;
+    plan.robots[j].shipments.push_back(Shipment{k, e, std::move(amounts)});
+  };
+  auto depart = [&](int j, int q, int e, int k) {
+    const Edge& ed = env.edge(e);
+    plan.robots[j].steps[k] = Step::at(q);
+    write_path(plan.robots[j], env, k, {e});
+    free[k + ed.weight][ed.to].push_back(j);
+    departures[{e, k}].push_back(j);
+  };
+  auto flow_error = [&](int g, int q, int k) {
+    return InternalError("decode: flow of class " + sc.classes[g].name +
+                         " leaving " + env.state(q).id + " at k=" +
+                         std::to_string(k) + " exceeds the robots there");
+  };
+  // Split carried resources among the robots that took e at k.
+  auto split = [&](int e, int k, std::vector<const ResourceFlow*> list) {
     const Edge& ed = env.edge(e);
     const auto& robots = departures[{e, k}];
     std::map<int, std::vector<double>> load;  // robot -> amounts
@@ -132,11 +183,48 @@ Schedule decode_schedule(const Scenario& sc, const Encoding& enc,
             " exceeds the robots' capacity (robot flows:" + flows_text + ")");
       }
     }
-    for (auto& [j, amounts] : load) {
-      for (double& a : amounts) a = clean(a);
-      plan.robots[j].shipments.push_back(Shipment{k, e, std::move(amounts)});
+    for (auto& [j, amounts] : load) ship(j, e, k, std::move(amounts));
+  };
+  for (int k = 0; k < K; ++k) {
+    for (auto& [q, robots] : free[k]) {
+      std::sort(robots.begin(), robots.end());
+      if (restricted && !sc.exchanges_at(q)) {
+        pass_through(sc, enc, values, q, k, robots, brought[k], flows, depart,
+                     ship);
+      } else {
+        for (int e : env.out_edges(q))
+          for (int g = 0; g < sc.num_classes(); ++g) {
+            int var = enc.robot_flow(e, g, k);
+            if (var == kNoColumn) continue;
+            long m = std::lround(values.at(var));
+            // Take m robots of class g from the free list.
+            for (size_t i = 0; i < robots.size() && m > 0; ++i) {
+              int j = robots[i];
+              if (j < 0 || sc.robots[j].cls != g) continue;
+              robots[i] = -1;
+              --m;
+              depart(j, q, e, k);
+            }
+            if (m != 0) throw flow_error(g, q, k);
+          }
+        for (int e : env.out_edges(q))
+          if (auto it = flows.find({e, k}); it != flows.end())
+            split(e, k, it->second);
+      }
+      for (int j : robots)
+        if (j >= 0)
+          throw InternalError("decode: robot " + sc.robots[j].id + " at " +
+                              env.state(q).id + " at k=" + std::to_string(k) +
+                              " has no departing flow");
     }
   }
+  for (auto& [q, robots] : free[K])
+    for (int j : robots) plan.robots[j].steps[K] = Step::at(q);
+  for (int j = 0; j < num_robots; ++j)
+    for (int k = 0; k <= K; ++k)
+      if (plan.robots[j].steps[k] == Step{})
+        throw InternalError("decode: robot " + sc.robots[j].id +
+                            " has no position at k=" + std::to_string(k));
   for (auto& route : plan.robots)
     std::stable_sort(
         route.shipments.begin(), route.shipments.end(),

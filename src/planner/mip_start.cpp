@@ -118,9 +118,12 @@ class StartBuilder {
     for (int k = 0; k <= K_; ++k) {
       for (int q = 0; q < Q; ++q)
         for (int h = 0; h < H; ++h) {
+          // Flows pass a state that is not an exchange state by.
+          const double moved = sc_.exchanges_at(q) && k > 0
+                                   ? in(q, h, k) - out(q, h, k - 1)
+                                   : 0.0;
           double s = k == 0 ? enc_.stocks(h, q)
-                            : stock_(q, h, k - 1) - out(q, h, k - 1) -
-                                  used[q * H + h] + in(q, h, k);
+                            : stock_(q, h, k - 1) - used[q * H + h] + moved;
           stock_(q, h, k) = std::max(0.0, s);
           const Value column = enc_.stock(q, h, k);
           if (!column.is_constant()) {
@@ -153,10 +156,20 @@ class StartBuilder {
         done_[d->var] = 1;
       }
       for (int q = 0; q < Q; ++q)
-        for (int h = 0; h < H; ++h)
+        for (int h = 0; h < H; ++h) {
+          if (!sc_.exchanges_at(q)) {  // pass[q,h,k]
+            if (k < K_ && std::abs(out(q, h, k) - in(q, h, k)) >
+                              kSolverTol * std::max(1.0, in(q, h, k)))
+              return false;
+            if (stock_(q, h, k) - used[q * H + h] <
+                -kSolverTol * std::max(1.0, stock_(q, h, k)))
+              return false;
+            continue;
+          }
           if (stock_(q, h, k) - out(q, h, k) - used[q * H + h] <
               -kSolverTol * std::max(1.0, stock_(q, h, k)))
             return false;
+        }
     }
     return true;
   }

@@ -69,6 +69,27 @@ MonitorReport verify(const Scenario& sc, const Plan& plan,
   return check;
 }
 
+// ---- exchange states (issue 13) ---------------------------------------------
+/// With exchange states the class-level model balances the loads at a state
+/// that is not one only in total; a decoded plan whose robots would have to
+/// hand loads over there (docs/formulation.md section 12) is replaced by the
+/// start, which the monitor accepted (make_candidate), and the round is
+/// reported as the start's (status feasible). Without a start the plan is
+/// kept and verify reports it.
+void fall_back_on_start(const Scenario& sc, const Eigen::MatrixXd& stocks,
+                        const Encoding& enc,
+                        const std::optional<Candidate>& start, Schedule& plan,
+                        PlanningResult& out) {
+  const MonitorReport check = monitor_schedule(sc, plan, stocks);
+  if (check.feasible || !start) return;
+  for (const Violation& v : check.violations)
+    if (v.id != "monitor.exchange_state") return;
+  plan = start->plan;
+  out.milp_satisfaction = value_of(enc.satisfaction, start->assignment);
+  out.solve.status = SolveStatus::kFeasible;
+}
+// ---- end exchange states ----------------------------------------------------
+
 /// The plan file's figures of the round.
 void report(const PlannerOptions& options, bool proven_by_start,
             PlanningResult& out) {
@@ -152,9 +173,11 @@ PlanningResult plan_round(const Scenario& sc, const Eigen::MatrixXd& stocks,
   lp_options.time_limit_s = budget.improver_solve_s();
   const std::vector<double> spread =
       spread_margin(sc, enc, out.solve.values, lp_options, solver);
-  const Schedule plan =
+  Schedule plan =
       add_margin(sc, decode_schedule(sc, enc, spread), stocks, omega);
   out.margin_seconds = seconds_since(tm);
+  if (sc.exchange_restricted())
+    fall_back_on_start(sc, stocks, enc, start, plan, out);
   // Verify and report: the plan file's plan, checked by the referee.
   out.plan = to_plan(sc, plan);
   out.check = verify(sc, out.plan, stocks, out.milp_satisfaction);

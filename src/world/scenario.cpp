@@ -728,6 +728,59 @@ void read_solver(Reader& r, SolverSettings& solver, const Json& j,
 
 // Reads a whole scenario document; throws InputError with every diagnostic
 // collected in `r` (including earlier ones) if there is any.
+// ---- exchange states (issue 13) ---------------------------------------------
+// "exchange": {"states": [...], "labels": [...]}: the designated states are
+// the union of the states named and the states carrying a label named. An
+// object that designates no state at all is an error (remove the key to
+// allow exchanges everywhere).
+void read_exchange(Reader& r, Document& d, const Json& j,
+                   const std::string& path) {
+  const bool env_known = d.env_ok && d.states.known;
+  std::vector<char> designated(d.states.size(), 0);
+  bool named_any = false;
+  std::vector<std::string> labels;
+  std::unordered_set<std::string> label_set;
+  if (env_known) {
+    labels = d.s.env.labels();
+    label_set.insert(labels.begin(), labels.end());
+  }
+  const bool ok = read_object(
+      r, j, path,
+      {{"states", false,
+        [&](const Json& v, const std::string& p) {
+          read_array(r, v, p, [&](const Json& item, const std::string& ip) {
+            named_any = true;
+            if (!env_known) return;
+            int q = resolve_json(r, item, ip, d.states, "state");
+            if (q >= 0) designated[q] = 1;
+          });
+        }},
+       {"labels", false, [&](const Json& v, const std::string& p) {
+          read_array(r, v, p, [&](const Json& item, const std::string& ip) {
+            named_any = true;
+            auto label = read_string(r, item, ip);
+            if (!label || !env_known) return;
+            if (!label_set.count(*label)) {
+              r.error("scenario.unknown_label", ip,
+                      "label " + quote(*label) + " is carried by no state" +
+                          r.did_you_mean(*label, labels));
+              return;
+            }
+            for (int q : d.s.env.states_with_label(*label)) designated[q] = 1;
+          });
+        }}});
+  if (!ok) return;
+  if (!named_any) {
+    r.error("scenario.exchange_empty", path,
+            "the exchange key designates no state (give \"states\" or "
+            "\"labels\", or leave the key out to allow exchanges at every "
+            "state)");
+    return;
+  }
+  if (env_known) d.s.exchange_states = std::move(designated);
+}
+// ---- end exchange states ----------------------------------------------------
+
 Scenario read_document(Reader& r, const Json& doc) {
   Document d;
   d.s.file = r.file();
@@ -772,9 +825,11 @@ Scenario read_document(Reader& r, const Json& doc) {
         [&](const Json& v, const std::string& p) {
           read_loop(r, d.s.loop, v, p);
         }},
-       {"solver", false, [&](const Json& v, const std::string& p) {
+       {"solver", false,
+        [&](const Json& v, const std::string& p) {
           read_solver(r, d.s.solver, v, p);
-        }}});
+        }},
+       {"exchange", false, section(read_exchange)}});
   if (!r.diagnostics().empty()) throw InputError(std::move(r.diagnostics()));
   return std::move(d.s);
 }

@@ -110,6 +110,12 @@ class Builder {
   /// Σ_g ⌊κ_g⌋ x[e,g,k]; per-resource cap[e,k,h]: r[e,h,k] ≤ Σ_g κ_{g,h}
   /// x[e,g,k].
   void resource_rows();
+  /// At a state q that is not an exchange state (docs/formulation.md section
+  /// 4, "Exchange states"), for k < K, pass[q,h,k]: Σ_out r[·,h,k] −
+  /// Σ_in r[·,h,k−W] = 0 (what arrives at k leaves at k, nothing else
+  /// leaves); the rest and stock rows of q then leave out the flows.
+  void pass_through_row(int q, int h, int k, const std::vector<int>& out,
+                        const std::vector<int>& in);
 
   // ---- formula (formula.cpp) ------------------------------------------------
   /// Records in evaluated_instances_ the (task, t) instances the formula

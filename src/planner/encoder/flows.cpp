@@ -230,6 +230,19 @@ void Builder::create_resource_flows() {
   }
 }
 
+// ---- exchange states (issue 13) ---------------------------------------------
+void Builder::pass_through_row(int q, int h, int k, const std::vector<int>& out,
+                               const std::vector<int>& in) {
+  if (k >= K_ || (out.empty() && in.empty())) return;
+  LinExpr expr;
+  for (int v : out) expr.add(v, 1.0);
+  for (int v : in) expr.add(v, -1.0);
+  enc_.model.add_row(cat("pass[q=", qid(q), ",h=", sc_.resources[h].name,
+                         ",k=", std::to_string(k), "]"),
+                     expr, 0, 0);
+}
+// ---- end exchange states ----------------------------------------------------
+
 VarType Builder::type_of(int h) const {
   return sc_.resources[h].divisible ? VarType::kContinuous : VarType::kInteger;
 }
@@ -263,7 +276,12 @@ void Builder::resource_rows() {
         LinExpr rest;  // s[k] - out(k) - use(k)
         double c = add_stock(rest, q, h, k, 1.0);
         bool has_outflow = false;
-        for (int v : out(q, h, k)) rest.add(v, -1.0), has_outflow = true;
+        // At a state that is not an exchange state the flows pass through
+        // and never touch the stock (docs/formulation.md section 4).
+        const bool exchange = sc_.exchanges_at(q);
+        if (!exchange) pass_through_row(q, h, k, out(q, h, k), in(q, h, k));
+        if (exchange)
+          for (int v : out(q, h, k)) rest.add(v, -1.0), has_outflow = true;
         if (auto it = claims_on_stock_.find({q, h, k});
             it != claims_on_stock_.end())
           for (auto [v, coef] : it->second)
@@ -279,7 +297,8 @@ void Builder::resource_rows() {
           for (auto& term : bal.terms) term.second = -term.second;
           double cc = -c;
           cc += add_stock(bal, q, h, k + 1, 1.0);
-          for (int v : in(q, h, k + 1)) bal.add(v, -1.0);
+          if (exchange)
+            for (int v : in(q, h, k + 1)) bal.add(v, -1.0);
           enc_.model.add_row(cat("stock", tag), bal, -cc, -cc);
         }
         if (has_outflow) enc_.model.add_row(cat("rest", tag), rest, -c, kInf);
