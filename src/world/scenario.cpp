@@ -744,6 +744,7 @@ void read_exchange(Reader& r, Document& d, const Json& j,
     labels = d.s.env.labels();
     label_set.insert(labels.begin(), labels.end());
   }
+  const size_t problems_before = r.diagnostics().size();
   const bool ok = read_object(
       r, j, path,
       {{"states", false,
@@ -770,7 +771,8 @@ void read_exchange(Reader& r, Document& d, const Json& j,
           });
         }}});
   if (!ok) return;
-  if (!named_any) {
+  // (A misspelt key is reported as such, not as an empty object too.)
+  if (!named_any && r.diagnostics().size() == problems_before) {
     r.error("scenario.exchange_empty", path,
             "the exchange key designates no state (give \"states\" or "
             "\"labels\", or leave the key out to allow exchanges at every "

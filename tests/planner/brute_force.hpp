@@ -49,6 +49,8 @@ struct Setup {
   std::string robots = R"([{"class": "A", "start": "a"}])";
   std::string truth = "{}";
   std::string spec;
+  /// The "exchange" object of the scenario, or "" for none.
+  std::string exchange;
 
   Scenario build() const {
     return parse_scenario(
@@ -56,7 +58,8 @@ struct Setup {
             R"(, "edges": )" + edges + R"(}, "resources": )" + resources +
             R"(, "classes": )" + classes + R"(, "robots": )" + robots +
             R"(, "truth": )" + truth + R"(, "specification": ")" + spec +
-            R"("})",
+            R"(")" + (exchange.empty() ? "" : R"(, "exchange": )" + exchange) +
+            "}",
         "test.json");
   }
 };
@@ -268,6 +271,9 @@ class BruteForce {
   // what the earlier departures brought, minus what they took.
   int available(size_t d, int h) const {
     const Departure& dep = departures_[d];
+    // At a state that is not an exchange state a robot leaves with exactly
+    // what it brought there at that step (docs/formulation.md section 4).
+    if (!sc_.exchanges_at(dep.move.from)) return brought(d, h);
     double s = sc_.truth(h, dep.move.from);
     for (size_t i = 0; i < d; ++i) {
       const Move& m = departures_[i].move;
@@ -278,8 +284,41 @@ class BruteForce {
     return static_cast<int>(std::max(0.0, s) + 1e-9);
   }
 
+  // What departure d's robot brought to its state at its time.
+  int brought(size_t d, int h) const {
+    const Departure& dep = departures_[d];
+    for (size_t i = 0; i < d; ++i) {
+      const Move& m = departures_[i].move;
+      int w = sc_.env.edge(sc_.env.find_edge(m.from, m.to)).weight;
+      if (departures_[i].robot == dep.robot && m.to == dep.move.from &&
+          m.t + w == dep.move.t)
+        return amounts_[i][h];
+    }
+    return 0;
+  }
+
+  // Every load that reaches a state that is not an exchange state before K
+  // goes on along a move of its robot at once.
+  bool loads_pass_through() const {
+    for (size_t i = 0; i < departures_.size(); ++i) {
+      const Move& m = departures_[i].move;
+      const int w = sc_.env.edge(sc_.env.find_edge(m.from, m.to)).weight;
+      if (sc_.exchanges_at(m.to) || m.t + w >= sc_.horizon) continue;
+      bool loaded = false;
+      for (int a : amounts_[i]) loaded = loaded || a > 0;
+      if (!loaded) continue;
+      bool goes_on = false;
+      for (const Departure& next : departures_)
+        goes_on = goes_on || (next.robot == departures_[i].robot &&
+                              next.move.from == m.to && next.move.t == m.t + w);
+      if (!goes_on) return false;
+    }
+    return true;
+  }
+
   void choose_carry(size_t d) {
     if (d == departures_.size()) {
+      if (!loads_pass_through()) return;
       for (auto& rp : plan_.robots) rp.carry.clear();
       double carried = 0;
       for (size_t i = 0; i < departures_.size(); ++i) {
@@ -309,7 +348,8 @@ class BruteForce {
       int most =
           std::min(available(d, h),
                    static_cast<int>((cap.uniform ? budget : cap.of(h)) + 1e-9));
-      for (int a = 0; a <= most; ++a) {
+      const int least = sc_.exchanges_at(departures_[d].move.from) ? 0 : most;
+      for (int a = least; a <= most; ++a) {
         amounts_[d][h] = a;
         resource(h + 1, budget - a);
       }

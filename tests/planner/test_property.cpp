@@ -73,8 +73,24 @@ class Generator {
   /// A scenario for `spec`: a carrier of class A (capability x) at a, and
   /// sometimes a robot of class B (capability y, carrying nothing) at c; an
   /// indivisible box and a divisible fuel at random states.
-  Scenario scenario(const std::string& spec, bool indivisible_box) {
+  Scenario scenario(const std::string& spec, bool indivisible_box,
+                    bool exchange = false) {
     Setup s;
+    if (exchange) {  // a random non-empty set of exchange states
+      static const char* names[] = {"a", "b", "c"};
+      static const char* labels[] = {"left", "mid", "right"};
+      const int mask = pick(1, 6);  // never all three
+      std::string states, by_label;
+      for (int i = 0; i < 3; ++i) {
+        if (!(mask & (1 << i))) continue;
+        const bool as_label = chance(0.5);
+        std::string& list = as_label ? by_label : states;
+        list += std::string(list.empty() ? "" : ", ") + "\"" +
+                (as_label ? labels[i] : names[i]) + "\"";
+      }
+      s.exchange =
+          "{\"states\": [" + states + "], \"labels\": [" + by_label + "]}";
+    }
     s.spec = spec;
     s.resources = std::string(R"([{"name": "box", "divisible": )") +
                   (indivisible_box ? "false" : "true") +
@@ -111,7 +127,7 @@ PlannerOptions exact(bool start) {
 /// Runs `cases` random instances; returns how many were checked (brute
 /// force complete within its budget).
 int check_random_instances(unsigned long long seed, int cases,
-                           bool indivisible_box) {
+                           bool indivisible_box, bool exchange = false) {
   Generator gen(seed);
   auto solver = make_cbc_solver();
   int checked = 0;
@@ -122,7 +138,7 @@ int check_random_instances(unsigned long long seed, int cases,
       spec = gen.formula(gen.pick(1, 2));
       f = parse_formula(spec);
     } while (bound(f) > 4);
-    const Scenario sc = gen.scenario(spec, indivisible_box);
+    const Scenario sc = gen.scenario(spec, indivisible_box, exchange);
     BruteForceOptions search;
     search.claim_grid = true;
     search.max_plans = 60000;
@@ -131,7 +147,8 @@ int check_random_instances(unsigned long long seed, int cases,
     ++checked;
     INFO("case " << i << ": " << spec << " (horizon " << sc.horizon << ", "
                  << sc.robots.size() << " robots, box "
-                 << (indivisible_box ? "indivisible" : "divisible") << ")");
+                 << (indivisible_box ? "indivisible" : "divisible")
+                 << (exchange ? ", exchange states " : "") << ")");
     if (auto b = satisfaction_bound(sc, sc.truth, *solver))
       CHECK(*b >= best.satisfaction - 1e-6);
     for (bool start : {false, true}) {
@@ -156,4 +173,10 @@ TEST_CASE("planner property: random formulas, divisible resources",
 TEST_CASE("planner property: random formulas, an indivisible resource",
           "[planner][property]") {
   CHECK(check_random_instances(12, 80, true) >= 40);
+}
+
+TEST_CASE("planner property: random formulas, exchange states",
+          "[planner][property]") {
+  CHECK(check_random_instances(13, 80, false, true) >= 40);
+  CHECK(check_random_instances(14, 40, true, true) >= 20);
 }

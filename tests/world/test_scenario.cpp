@@ -745,3 +745,69 @@ TEST_CASE("whole_unit_credit: the largest credit consuming whole units",
   CHECK(whole_unit_credit(sc, *t[2], 0.9) == Approx(2.0 / 3));
   CHECK(whole_unit_credit(sc, *t[3], 0.37) == 0.37);
 }
+
+// ---- exchange states (issue 13) ---------------------------------------------
+
+TEST_CASE("exchange: states and labels designate their union",
+          "[scenario][exchange]") {
+  Scenario all = parse(base());
+  CHECK_FALSE(all.exchange_restricted());
+  for (int q = 0; q < 3; ++q) CHECK(all.exchanges_at(q));
+  Json doc = base();
+  doc["exchange"] = Json::parse(R"({"states": ["q2"], "labels": ["goal"]})");
+  Scenario s = parse(doc);
+  CHECK(s.exchange_restricted());
+  CHECK_FALSE(s.exchanges_at(0));
+  CHECK(s.exchanges_at(1));
+  CHECK(s.exchanges_at(2));
+  doc["exchange"] = Json::parse(R"({"labels": ["home"]})");
+  s = parse(doc);
+  CHECK(s.exchanges_at(0));
+  CHECK_FALSE(s.exchanges_at(1));
+  CHECK(s.exchanges_at(2));
+  // Naming a state twice, or by name and by label, is the same.
+  doc["exchange"] = Json::parse(R"({"states": ["q1", "q1"], "labels": []})");
+  s = parse(doc);
+  CHECK(s.exchanges_at(0));
+  CHECK_FALSE(s.exchanges_at(1));
+  CHECK_FALSE(s.exchanges_at(2));
+}
+
+TEST_CASE("exchange: unknown names and an empty object are located errors",
+          "[scenario][exchange]") {
+  Json doc = base();
+  doc["exchange"] = Json::parse(R"({"states": ["q1", "q122"]})");
+  check_single(errors_of(doc), "scenario.unknown_state", "/exchange/states/1",
+               "unknown state 'q122'; did you mean 'q12'?");
+  doc["exchange"] = Json::parse(R"({"labels": ["gaol"]})");
+  check_single(errors_of(doc), "scenario.unknown_label", "/exchange/labels/0",
+               "label 'gaol' is carried by no state; did you mean 'goal'?");
+  doc["exchange"] = Json::parse(R"({"state": ["q1"]})");
+  check_single(errors_of(doc), "scenario.unknown_key", "/exchange/state",
+               "unknown key 'state'; did you mean 'states'?");
+  for (const char* empty :
+       {"{}", R"({"states": []})", R"({"states": [], "labels": []})"}) {
+    INFO(empty);
+    doc["exchange"] = Json::parse(empty);
+    const auto errors = errors_of(doc);
+    REQUIRE(errors.size() == 1);
+    CHECK(errors[0].id == "scenario.exchange_empty");
+    CHECK(errors[0].location.json_path == "/exchange");
+  }
+  doc["exchange"] = Json::parse(R"({"states": "q1"})");
+  REQUIRE(errors_of(doc).size() == 1);
+  CHECK(errors_of(doc)[0].id == "scenario.type");
+  CHECK(errors_of(doc)[0].location.json_path == "/exchange/states");
+  doc["exchange"] = Json::parse(R"({"labels": [3]})");
+  CHECK(errors_of(doc).at(0).location.json_path == "/exchange/labels/0");
+}
+
+TEST_CASE("exchange: the key does not hide other errors",
+          "[scenario][exchange]") {
+  Json doc = base();
+  doc["exchange"] = Json::parse(R"({"states": ["q9"]})");
+  doc["robots"][0]["class"] = "c";
+  const auto errors = errors_of(doc);
+  CHECK(errors.size() == 2);
+}
+// ---- end exchange states ----------------------------------------------------
