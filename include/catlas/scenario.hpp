@@ -108,8 +108,13 @@ struct Scenario {
   bool exchanges_at(int q) const {
     return exchange_states.empty() || exchange_states[q] != 0;
   }
-  /// The scenario designates exchange states (some state may not be one).
-  bool exchange_restricted() const { return !exchange_states.empty(); }
+  /// Some state is not an exchange state (the key is given and does not
+  /// name every state); set by the reader with exchange_states.
+  bool exchange_limited = false;
+  /// Exchanges are restricted somewhere: only then do the monitor, the
+  /// model and the planner apply the rule (with every state named they do
+  /// exactly what they do without the key).
+  bool exchange_restricted() const { return exchange_limited; }
   // ---- end exchange states ----
 
   int find_resource(const std::string& resource) const {

@@ -49,14 +49,14 @@ void pass_through(const Scenario& sc, const Encoding& enc,
   for (int e : env.out_edges(q))
     if (!flows.count({e, k})) order.push_back(e);
   for (int e : order) {
-    std::vector<double> left(H, 0.0);  // per group is not needed: one class
-    if (auto it = flows.find({e, k}); it != flows.end())
-      for (const ResourceFlow* f : it->second)
-        left[f->resource] += values[f->var];
     const bool moving = env.edge(e).from != env.edge(e).to;
     for (int g = 0; g < sc.num_classes(); ++g) {
       int var = enc.robot_flow(e, g, k);
       if (var == kNoColumn) continue;
+      std::vector<double> left(H, 0.0);  // the class's flows on e at k
+      if (auto it = flows.find({e, k}); it != flows.end())
+        for (const ResourceFlow* f : it->second)
+          if (f->cls == g) left[f->resource] += values[f->var];
       long m = std::lround(values.at(var));
       auto fits = [&](const std::vector<double>* load) {
         if (!load || !moving) return false;
@@ -157,7 +157,8 @@ Schedule decode_schedule(const Scenario& sc, const Encoding& enc,
         if (left <= kSolverTol) break;
         int g = sc.robots[j].cls;
         const Capacity& cap = sc.classes[g].capacity;
-        if (cap.uniform != f->uniform_group) continue;
+        if (cap.uniform != f->uniform_group || (f->cls >= 0 && f->cls != g))
+          continue;
         double room = cap.uniform ? budget[j] : effective_capacity(sc, g, h);
         double take = std::min(left, room);
         if (whole) take = std::floor(take + kZeroTol);

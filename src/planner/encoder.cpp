@@ -85,6 +85,7 @@ void fix_robot_flows(const Scenario& sc, const Encoding& enc,
       const int v = enc.robot_flow(f.edge, g, f.k);
       carried = v != kNoColumn && values[v] > 0.5 &&
                 sc.classes[g].capacity.uniform == f.uniform_group &&
+                (f.cls < 0 || f.cls == g) &&
                 effective_capacity(sc, g, f.resource) > kZeroTol;
     }
     if (!carried) model.set_bounds(f.var, 0, 0);

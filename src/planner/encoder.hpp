@@ -73,6 +73,9 @@ struct ResourceFlow {
   int edge, resource, k, var;
   bool uniform_group;  ///< carried by uniform-capacity classes (else
                        ///< per-resource)
+  /// With exchange states (docs/formulation.md section 4) one flow per
+  /// class: the class that carries it; -1 for a carrier group's flow.
+  int cls = -1;
 };
 
 /// How an auxiliary column of the formula encoding takes its value from the

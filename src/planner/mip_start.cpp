@@ -76,9 +76,9 @@ class StartBuilder {
   }
 
   bool resource_flows() {
-    std::map<std::tuple<int, int, int, bool>, int> index;
+    std::map<std::tuple<int, int, int, bool, int>, int> index;
     for (const ResourceFlow& f : enc_.resource_flows()) {
-      index[{f.edge, f.resource, f.k, f.uniform_group}] = f.var;
+      index[{f.edge, f.resource, f.k, f.uniform_group, f.cls}] = f.var;
       done_[f.var] = 1;
     }
     for (const RobotRoute& route : schedule_.robots) {
@@ -87,7 +87,8 @@ class StartBuilder {
       for (const Shipment& c : route.shipments) {
         for (int h = 0; h < static_cast<int>(c.amounts.size()); ++h) {
           if (c.amounts[h] <= kSolverTol) continue;
-          auto it = index.find({c.edge, h, c.t, uniform});
+          auto it = index.find(
+              {c.edge, h, c.t, uniform, sc_.exchange_restricted() ? g : -1});
           if (it == index.end()) return false;
           vals_[it->second] += c.amounts[h];
         }

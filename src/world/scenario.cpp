@@ -779,7 +779,10 @@ void read_exchange(Reader& r, Document& d, const Json& j,
             "state)");
     return;
   }
-  if (env_known) d.s.exchange_states = std::move(designated);
+  if (!env_known) return;
+  d.s.exchange_limited =
+      std::find(designated.begin(), designated.end(), 0) != designated.end();
+  d.s.exchange_states = std::move(designated);
 }
 // ---- end exchange states ----------------------------------------------------
 

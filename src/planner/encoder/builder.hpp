@@ -113,9 +113,15 @@ class Builder {
   /// At a state q that is not an exchange state (docs/formulation.md section
   /// 4, "Exchange states"), for k < K, pass[q,h,k]: Σ_out r[·,h,k] −
   /// Σ_in r[·,h,k−W] = 0 (what arrives at k leaves at k, nothing else
-  /// leaves); the rest and stock rows of q then leave out the flows.
-  void pass_through_row(int q, int h, int k, const std::vector<int>& out,
+  /// leaves), per class g (the flows are per class then); the rest and
+  /// stock rows of q leave out the flows.
+  void pass_through_row(int q, int h, int k, int g, const std::vector<int>& out,
                         const std::vector<int>& in);
+  void class_resource_flows(int e, int h, int k);
+  /// With exchange states, the resource flows of (e, h, k) are one column
+  /// per class g that can carry h and has a column x[e,g,k]
+  /// (r[e,h,k,g] ∈ [0, min(Σ_q B[h,q], κ'_g(h)·N_g)]), so that a load
+  /// passing a state that is not an exchange state stays with its class.
 
   // ---- formula (formula.cpp) ------------------------------------------------
   /// Records in evaluated_instances_ the (task, t) instances the formula

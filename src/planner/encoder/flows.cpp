@@ -212,6 +212,10 @@ void Builder::create_resource_flows() {
         if (!stock_matters(h, ed.from, k) ||
             !reaches_request_(h, ed.to, k + ed.weight))
           continue;
+        if (sc_.exchange_restricted()) {  // one flow per class
+          class_resource_flows(e, h, k);
+          continue;
+        }
         for (int group = 0; group < 2; ++group) {
           bool uniform = group == 0;
           double cap = 0;
@@ -231,14 +235,29 @@ void Builder::create_resource_flows() {
 }
 
 // ---- exchange states (issue 13) ---------------------------------------------
-void Builder::pass_through_row(int q, int h, int k, const std::vector<int>& out,
+void Builder::class_resource_flows(int e, int h, int k) {
+  for (int g = 0; g < sc_.num_classes(); ++g) {
+    if (!can_carry(g, h) || enc_.robot_flow(e, g, k) == kNoColumn) continue;
+    const double cap = capacity(g, h) * robots_in_class_[g];
+    if (cap <= kZeroTol) continue;
+    const bool uniform = sc_.classes[g].capacity.uniform;
+    int var = enc_.model.add_variable(
+        cat("r[e=", edge_name(e), ",h=", sc_.resources[h].name,
+            ",k=", std::to_string(k), ",g=", sc_.classes[g].name, "]"),
+        type_of(h), 0, std::min(total_stock_[h], cap));
+    enc_.resource_flows_.push_back({e, h, k, var, uniform, g});
+  }
+}
+
+void Builder::pass_through_row(int q, int h, int k, int g,
+                               const std::vector<int>& out,
                                const std::vector<int>& in) {
   if (k >= K_ || (out.empty() && in.empty())) return;
   LinExpr expr;
   for (int v : out) expr.add(v, 1.0);
   for (int v : in) expr.add(v, -1.0);
-  enc_.model.add_row(cat("pass[q=", qid(q), ",h=", sc_.resources[h].name,
-                         ",k=", std::to_string(k), "]"),
+  enc_.model.add_row(cat("pass[q=", qid(q), ",h=", sc_.resources[h].name, ",k=",
+                         std::to_string(k), ",g=", sc_.classes[g].name, "]"),
                      expr, 0, 0);
 }
 // ---- end exchange states ----------------------------------------------------
@@ -265,6 +284,10 @@ void Builder::resource_rows() {
   const int Q = env_.num_states(), H = sc_.num_resources();
   // Outflows and inflows per (q, h, k).
   StepTable<std::vector<int>> out(Q, H, K_, {}), in(Q, H, K_, {});
+  // By column: the class of a per-class flow (exchange states), else -1.
+  std::map<int, int> flow_class;
+  for (const ResourceFlow& f : enc_.resource_flows_)
+    if (f.cls >= 0) flow_class[f.var] = f.cls;
   for (const ResourceFlow& f : enc_.resource_flows_) {
     const Edge& ed = env_.edge(f.edge);
     out(ed.from, f.resource, f.k).push_back(f.var);
@@ -279,7 +302,17 @@ void Builder::resource_rows() {
         // At a state that is not an exchange state the flows pass through
         // and never touch the stock (docs/formulation.md section 4).
         const bool exchange = sc_.exchanges_at(q);
-        if (!exchange) pass_through_row(q, h, k, out(q, h, k), in(q, h, k));
+        if (!exchange)
+          for (int g = 0; g < sc_.num_classes(); ++g) {
+            auto of_class = [&](const std::vector<int>& vars) {
+              std::vector<int> mine;
+              for (int v : vars)
+                if (flow_class.at(v) == g) mine.push_back(v);
+              return mine;
+            };
+            pass_through_row(q, h, k, g, of_class(out(q, h, k)),
+                             of_class(in(q, h, k)));
+          }
         if (exchange)
           for (int v : out(q, h, k)) rest.add(v, -1.0), has_outflow = true;
         if (auto it = claims_on_stock_.find({q, h, k});
@@ -304,20 +337,26 @@ void Builder::resource_rows() {
         if (has_outflow) enc_.model.add_row(cat("rest", tag), rest, -c, kInf);
       }
   // Capacity per (edge, time, group).
-  std::map<std::tuple<int, int, bool>, std::vector<const ResourceFlow*>> groups;
+  std::map<std::tuple<int, int, bool, int>, std::vector<const ResourceFlow*>>
+      groups;
   for (const ResourceFlow& f : enc_.resource_flows_)
-    groups[{f.edge, f.k, f.uniform_group}].push_back(&f);
+    groups[{f.edge, f.k, f.uniform_group, f.cls}].push_back(&f);
   for (const auto& [key, flows] : groups) {
-    auto [e, k, uniform] = key;
-    auto robots = [&](LinExpr& expr, int h) {
+    auto [e, k, uniform, cls] = key;
+    // The classes of the group (of a per-class flow: that class).
+    auto in_group = [&, uniform = uniform, cls = cls](int g) {
+      return cls < 0 ? sc_.classes[g].capacity.uniform == uniform : g == cls;
+    };
+    auto robots = [&, e = e, k = k](LinExpr& expr, int h) {
       for (int g = 0; g < sc_.num_classes(); ++g) {
         int v = enc_.robot_flow(e, g, k);
-        if (v != kNoColumn && sc_.classes[g].capacity.uniform == uniform &&
-            can_carry(g, h))
+        if (v != kNoColumn && in_group(g) && can_carry(g, h))
           expr.add(v, -capacity(g, h));
       }
     };
-    const std::string tag = cat("[e=", edge_name(e), ",k=", std::to_string(k));
+    const std::string tag =
+        cat("[e=", edge_name(e), ",k=", std::to_string(k),
+            cls < 0 ? "" : cat(",g=", sc_.classes[cls].name));
     if (uniform) {
       LinExpr expr;
       for (const ResourceFlow* f : flows) expr.add(f->var, 1.0);
@@ -333,7 +372,8 @@ void Builder::resource_rows() {
         }
       for (int g = 0; g < sc_.num_classes(); ++g) {
         int v = enc_.robot_flow(e, g, k);
-        if (v == kNoColumn || !sc_.classes[g].capacity.uniform) continue;
+        if (v == kNoColumn || !sc_.classes[g].capacity.uniform || !in_group(g))
+          continue;
         double kappa = sc_.classes[g].capacity.total;
         fractional = fractional || kappa != std::floor(kappa);
         whole.add(v, -std::floor(kappa + kZeroTol));
