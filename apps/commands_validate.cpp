@@ -107,6 +107,18 @@ void print_robots(const Scenario& s) {
   }
 }
 
+// ---- exchange states (issue 13): only with the key, so that the summary of
+// a scenario without it stays as it was.
+void print_exchange(const Scenario& s) {
+  if (s.exchange_states.empty()) return;
+  std::vector<std::string> ids;
+  for (int q = 0; q < s.env.num_states(); ++q)
+    if (s.exchanges_at(q)) ids.push_back(s.env.state(q).id);
+  std::cout << "exchange states: " << ids.size() << " of " << s.env.num_states()
+            << " " << braced(ids) << "\n";
+}
+// ---- end exchange states
+
 int run_validate(const std::string& path) {
   const Scenario s = load_scenario(path);
   std::cout << "scenario: " << s.name << "\n";
@@ -114,6 +126,7 @@ int run_validate(const std::string& path) {
   print_resources(s);
   print_classes(s);
   print_robots(s);
+  print_exchange(s);
   std::cout << "formula: " << to_string(s.formula) << "\n";
   std::cout << "tasks: " << tasks(s.formula).size() << "\n";
   std::cout << "horizon: K = " << s.horizon << "\n";
