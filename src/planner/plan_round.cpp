@@ -72,18 +72,19 @@ MonitorReport verify(const Scenario& sc, const Plan& plan,
 // ---- exchange states (issue 13) ---------------------------------------------
 /// With exchange states the class-level model balances the loads at a state
 /// that is not one only in total; a decoded plan whose robots would have to
-/// hand loads over there (docs/formulation.md section 12) is replaced by the
-/// start, which the monitor accepted (make_candidate), and the round is
-/// reported as the start's (status feasible). Without a start the plan is
-/// kept and verify reports it.
+/// hand loads over there (docs/formulation.md section 12) breaks the rule or
+/// cannot pay its claims. Such a plan (infeasible for the monitor, or below
+/// the MILP's J_sat) is replaced by the start, which the monitor accepted
+/// (make_candidate), and the round is reported as the start's (status
+/// feasible). Without a start the plan is kept and verify reports it.
 void fall_back_on_start(const Scenario& sc, const Eigen::MatrixXd& stocks,
                         const Encoding& enc,
                         const std::optional<Candidate>& start, Schedule& plan,
                         PlanningResult& out) {
   const MonitorReport check = monitor_schedule(sc, plan, stocks);
-  if (check.feasible || !start) return;
-  for (const Violation& v : check.violations)
-    if (v.id != "monitor.exchange_state") return;
+  if (!start || (check.feasible &&
+                 check.satisfaction >= out.milp_satisfaction - kFeasibilityTol))
+    return;
   plan = start->plan;
   out.milp_satisfaction = value_of(enc.satisfaction, start->assignment);
   out.solve.status = SolveStatus::kFeasible;

@@ -151,6 +151,8 @@ class RouteBuilder {
         std::iota(targets.begin(), targets.end(), 0);
       }
       for (int cell = 0; cell < env_.num_states(); ++cell) {
+        // Nothing can be picked up where exchanges are not allowed.
+        if (!sc_.exchanges_at(cell)) continue;
         bool any = false;
         for (int h = 0; h < sc_.num_resources(); ++h)
           any = any || avail_(h, cell) > kZeroTol;
@@ -209,7 +211,9 @@ class RouteBuilder {
     const int R = sc_.num_resources();
     for (int s = 0; s < static_cast<int>(slots_.size()); ++s) {
       const Slot& slot = slots_[s];
-      if (env_.self_loop(slot.state) < 0) continue;
+      // A relay puts the load down at the slot's state: an exchange state.
+      if (env_.self_loop(slot.state) < 0 || !sc_.exchanges_at(slot.state))
+        continue;
       for (int j = 0; j < static_cast<int>(routes_.size()); ++j) {
         const Route& r = routes_[j];
         if (r.hold >= 0 || r.slot < 0 || r.slot == s) continue;

@@ -194,3 +194,86 @@ TEST_CASE("exchange planner: the case study with every state named",
   CHECK(execute_plan(most, c.plan).report.satisfaction ==
         Approx(a.satisfaction).margin(1e-6));
 }
+
+TEST_CASE("exchange planner: the greedy routes pick up at exchange states only",
+          "[planner][exchange]") {
+  // d - a - b - c: 5 of h1 at b (not an exchange state) and 5 at d; the
+  // carrier at a must bring 5 to c by t = 4. Only the detour through d can:
+  // the constructive start finds it, so the bound proves it optimal without
+  // a search.
+  Setup s = stock_at_b("F[0,4] T(0, right, {(x,1)}, {(h1,5)})",
+                       R"({"states": ["a", "d"], "labels": ["right"]})");
+  s.states =
+      R"([{"id": "a", "labels": ["left"]}, {"id": "b", "labels": ["mid"]},
+                 {"id": "c", "labels": ["right"]}, {"id": "d"}])";
+  s.edges = std::string(testing::kLineEdges)
+                .substr(0, std::string(testing::kLineEdges).rfind(']')) +
+            R"(, {"from": "a", "to": "d", "weight": 1},
+                 {"from": "d", "to": "a", "weight": 1},
+                 {"from": "d", "to": "d", "weight": 1}])";
+  s.truth = R"({"h1": {"b": 5, "d": 5}})";
+  const Scenario sc = s.build();
+  const PlanningResult r = plan_on_truth(sc, true);
+  CHECK(r.satisfaction == Approx(1));
+  CHECK(r.plan.statistics.at("proven_by_start") == true);
+  REQUIRE_FALSE(r.plan.robots[0].carry.empty());
+  CHECK(r.plan.robots[0].carry.front().from == "d");
+}
+
+namespace {
+
+// A star around b (not an exchange state): a, d, c, e each joined to b,
+// weight 1 both ways, waits everywhere. Two carriers of one class, A.1 at a
+// with the 3 of h1 there and A.2 at d with the 2 there, both through b at
+// t = 1. `spec` decides where they must be at t = 2.
+Scenario star(const std::string& spec) {
+  Setup s;
+  s.states = R"([{"id": "a"}, {"id": "b"}, {"id": "c", "labels": ["right"]},
+                 {"id": "d"}, {"id": "e", "labels": ["other"]}])";
+  s.edges = "[";
+  for (const char* q : {"a", "b", "c", "d", "e"})
+    s.edges += std::string(R"({"from": ")") + q + R"(", "to": ")" + q +
+               R"(", "weight": 1}, )";
+  for (const char* q : {"a", "c", "d", "e"})
+    s.edges += std::string(R"({"from": "b", "to": ")") + q +
+               R"(", "weight": 1}, {"from": ")" + q +
+               R"(", "to": "b", "weight": 1}, )";
+  s.edges = s.edges.substr(0, s.edges.size() - 2) + "]";
+  s.resources = R"([{"name": "h1", "divisible": true}])";
+  s.classes = R"([{"name": "A", "capabilities": ["x"], "capacity": 5}])";
+  s.robots = R"([{"class": "A", "start": "a"}, {"class": "A", "start": "d"}])";
+  s.truth = R"({"h1": {"a": 3, "d": 2}})";
+  s.spec = spec;
+  s.exchange = R"({"states": ["a", "d"], "labels": ["right", "other"]})";
+  return s.build();
+}
+
+}  // namespace
+
+TEST_CASE("exchange planner: two robots of one class cross a closed state",
+          "[planner][exchange]") {
+  // Each load goes its own way: the decoder matches the robots to the
+  // class's flows (3 to c, 2 to e).
+  const Scenario apart = star(
+      "F[2,2] T(0, right, {}, {(h1,3)}) && F[2,2] T(0, other, {}, {(h1,2)})");
+  for (bool start : {false, true}) {
+    INFO("constructive start " << start);
+    const PlanningResult r = plan_on_truth(apart, start);
+    CHECK(r.satisfaction == Approx(1));
+    CHECK(r.solve.status == SolveStatus::kOptimal);
+  }
+  // Both loads would have to go to c on one robot while the other is at e:
+  // the class-level rows allow it (J_sat 1), the robots cannot (merging
+  // loads at b is a handover). The round falls back on its monitor-checked
+  // start and never reports a plan that breaks the rule.
+  const Scenario merge =
+      star("F[2,2] T(0, right, {}, {(h1,5)}) && F[2,2] T(0, other, {(x,1)})");
+  const double best = testing::brute_force(merge).satisfaction;
+  CHECK(best == Approx(0.75));
+  const PlanningResult r = plan_on_truth(merge, true);
+  INFO("merge: " << to_string(r.solve.status) << " " << r.satisfaction
+                 << " milp " << r.milp_satisfaction);
+  CHECK(r.satisfaction <= best + 1e-9);
+  if (r.solve.status == SolveStatus::kOptimal)
+    CHECK(r.satisfaction == Approx(best));
+}
