@@ -24,6 +24,7 @@ constexpr double kTitleHeight = 34;
 constexpr double kLegendWidth = 200;
 constexpr double kLegendRow = 18;
 constexpr char kImpassable[] = "#b5835a";
+constexpr char kExchangeColor[] = "#222222";  // outline of exchange states
 constexpr char kOmegaColor[] = "#4b2a8a";
 constexpr double kOmegaOpacity = 0.7;
 
@@ -357,6 +358,8 @@ std::string render_map_svg(const Scenario& sc, const MapLayers& layers) {
     std::string tip = s.id;
     for (const auto& l : s.labels) tip += " " + l;
     if (impassable) tip += " (no edges)";
+    const bool exchange = sc.exchange_restricted() && sc.exchanges_at(q);
+    if (exchange) tip += " (exchange state)";
     if (layers.omega) tip += ", omega " + amount_text((*layers.omega)(q));
     for (int h = 0; h < nh && layers.stocks; ++h)
       if ((*layers.stocks)(h, q) != 0)
@@ -373,6 +376,14 @@ std::string render_map_svg(const Scenario& sc, const MapLayers& layers) {
               kOmegaColor + "\" fill-opacity=\"" +
               svg_number(kOmegaOpacity * (*layers.omega)(q) / omega_max) +
               "\" pointer-events=\"none\"/>\n";
+    // Exchange states (issue 13): outlined, only where the rule is in force.
+    if (exchange)
+      body += "<polygon class=\"exchange\" points=\"" + points +
+              "\" fill=\"none\" "
+              "stroke=\"" +
+              kExchangeColor +
+              "\" stroke-width=\"2.5\" "
+              "pointer-events=\"none\"/>\n";
   }
 
   // Edges: one line per pair of states (an arrow when one-way), the weight
@@ -496,6 +507,7 @@ std::string render_map_svg(const Scenario& sc, const MapLayers& layers) {
       legend.swatch(label_color(labels[i], static_cast<int>(i)), labels[i]);
     if (any_impassable) legend.swatch(kImpassable, "no edges (impassable)");
   }
+  if (sc.exchange_restricted()) legend.stroke(kExchangeColor, "exchange state");
   if (stock_max > 0) {
     legend.heading(layers.stocks_caption);
     for (int h = 0; h < nh; ++h)

@@ -147,3 +147,13 @@ TEST_CASE("exchange: the executor picks up nothing at a non-exchange state",
   // Capability 1, resource predicate 0 (3 < 5): the claim counts 1/2.
   CHECK(ex.report.satisfaction == Approx(0.5));
 }
+
+TEST_CASE("exchange: the executor refuses a plan that drops a load",
+          "[execution][exchange]") {
+  const Scenario sc =
+      line(R"({"h1": {"a": 5}})", "F[0,3] T(0, mid, {}, {(h1,5)})");
+  // Puts its 5 down at b (not an exchange state): the plan breaks the rule
+  // whatever the truth, so there is no executed plan the monitor accepts.
+  const Plan p = one_robot({"a", "b", "b", "b"}, {carry(0, "a", "b", 5)});
+  CHECK_THROWS_AS(execute_plan(sc, p), InternalError);
+}

@@ -505,3 +505,19 @@ TEST_CASE("the run report writes its pictures and only its files", "[render]") {
               "<path class=\"robot\"") == 2);
   fs::remove_all(dir);
 }
+
+TEST_CASE("the map outlines the exchange states only with the rule in force",
+          "[render][exchange]") {
+  const Scenario plain = load_scenario(example("tiny-carry.json"));
+  const Scenario sc = load_scenario(std::string(CATLAS_SOURCE_DIR) +
+                                    "/tests/cli/data/tiny-carry-exchange.json");
+  const std::string without = render_map_svg(plain, MapLayers{});
+  CHECK(count(without, "class=\"exchange\"") == 0);
+  CHECK(count(without, "exchange state") == 0);
+  const std::string svg = render_map_svg(sc, MapLayers{});
+  INFO(svg);
+  CHECK(xml_error(svg).empty());
+  CHECK(count(svg, "<polygon class=\"exchange\"") == 2);  // q1 and q4
+  CHECK(count(svg, ">exchange state<") == 1);             // the legend
+  CHECK(count(svg, "q4 depot (exchange state)") == 1);
+}
