@@ -114,7 +114,13 @@ ModelSizeEstimate estimate_model_size(const Scenario& sc) {
     ++classes;
     (sc.classes[g].capacity.uniform ? uniform : per_resource) = true;
   }
-  const double groups = (uniform ? 1 : 0) + (per_resource ? 1 : 0);
+  // With exchange states in force the flows are per class (and so are the
+  // pass rows, one per closed state, resource, class and step).
+  const double groups = sc.exchange_restricted()
+                            ? classes
+                            : (uniform ? 1 : 0) + (per_resource ? 1 : 0);
+  double closed = 0;
+  for (int q = 0; q < sc.env.num_states(); ++q) closed += !sc.exchanges_at(q);
   const double degree = Q > 0 ? E / Q : 0;
 
   ModelSizeEstimate m;
@@ -123,7 +129,8 @@ ModelSizeEstimate estimate_model_size(const Scenario& sc) {
   const double r = moving * H * K * groups;     // resource flows
   const double capacity = moving * K * groups;  // capacity rows (per group)
   m.columns = x + s + r + Q;                    // + exploration y[q]
-  m.rows = Q * classes * K + 2 * s + capacity * (per_resource ? H : 1) + Q;
+  m.rows = Q * classes * K + 2 * s + capacity * (per_resource ? H : 1) + Q +
+           closed * H * classes * K;
   m.nonzeros = 2 * x + 3 * s + 4 * r + capacity * classes * (1 + H) +
                Q * degree * classes * K;  // exploration rows
   if (sc.formula) {

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "catlas/execution.hpp"
+#include "catlas/limits.hpp"
 #include "catlas/monitor.hpp"
 #include "catlas/plan.hpp"
 #include "catlas/planner.hpp"
@@ -190,6 +191,12 @@ TEST_CASE("exchange planner: the case study with every state named",
   REQUIRE(most.exchange_restricted());
   const PlanningResult c = plan_round(most, most.truth, uniform_omega(most), o);
   CHECK(c.satisfaction == Approx(a.satisfaction).margin(1e-6));
+  // The model-size estimate of the limits counts the per-class flows and
+  // the pass rows.
+  CHECK(c.variables > a.variables);
+  const ModelSizeEstimate size = estimate_model_size(most);
+  CHECK(size.columns >= c.variables);
+  CHECK(size.rows >= c.rows);
   CHECK(monitor_plan(most, c.plan, most.truth).feasible);
   CHECK(execute_plan(most, c.plan).report.satisfaction ==
         Approx(a.satisfaction).margin(1e-6));
