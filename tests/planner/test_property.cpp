@@ -180,3 +180,43 @@ TEST_CASE("planner property: random formulas, exchange states",
   CHECK(check_random_instances(13, 80, false, true) >= 40);
   CHECK(check_random_instances(14, 40, true, true) >= 20);
 }
+
+TEST_CASE("planner property: exchange states with several carriers of a class",
+          "[planner][property][exchange]") {
+  // Two or three carriers of class A (the class-level rows balance their
+  // loads at a closed state only in total): no round throws, and every plan
+  // reported keeps the rule (the monitor accepts it) and carries its
+  // monitor's value.
+  Generator gen(15);
+  auto solver = make_cbc_solver();
+  int fallbacks = 0;
+  for (int i = 0; i < 200; ++i) {
+    std::string spec;
+    do {
+      spec = gen.formula(gen.pick(1, 2));
+    } while (bound(parse_formula(spec)) > 6);
+    Scenario sc = gen.scenario(spec, gen.chance(0.5), true);
+    const int carriers = gen.pick(2, 3);
+    const int start = sc.robots[0].start;
+    for (int n = 1; n < carriers; ++n)
+      sc.robots.push_back(Robot{"A." + std::to_string(n + 1), 0,
+                                n == 1 ? start : sc.env.num_states() - 1});
+    // (A.1 stays first: the robots of one class in id order.)
+    std::stable_sort(
+        sc.robots.begin(), sc.robots.end(),
+        [](const Robot& a, const Robot& b) { return a.cls < b.cls; });
+    INFO("case " << i << ": " << spec << ", " << carriers << " carriers");
+    for (bool with_start : {false, true}) {
+      INFO("constructive start " << with_start);
+      PlanningResult r;
+      REQUIRE_NOTHROW(r = plan_round(sc, sc.truth, uniform_omega(sc),
+                                     exact(with_start), *solver));
+      REQUIRE(has_solution(r.solve.status));
+      const MonitorReport check = monitor_plan(sc, r.plan, sc.truth);
+      CHECK(check.feasible);
+      CHECK(check.satisfaction == Approx(r.satisfaction).margin(1e-9));
+      fallbacks += r.solve.status == SolveStatus::kFeasible;
+    }
+  }
+  WARN("rounds that fell back on their start: " << fallbacks);
+}
