@@ -1,5 +1,7 @@
 // One planning round as a pipeline (docs/planner.md, "The round"):
 // build → bound → best candidate → exact solve → improve → verify → report.
+#include <algorithm>
+#include <cmath>
 #include <optional>
 #include <string>
 
@@ -76,18 +78,27 @@ MonitorReport verify(const Scenario& sc, const Plan& plan,
 /// cannot pay its claims. Such a plan (infeasible for the monitor, or below
 /// the MILP's J_sat) is replaced by the start, which the monitor accepted
 /// (make_candidate), and the round is reported as the start's (status
-/// feasible). Without a start the plan is kept and verify reports it.
+/// feasible, the start's objective); without a start, the waiting plan's.
+/// Without either the plan is kept and verify reports it.
 void fall_back_on_start(const Scenario& sc, const Eigen::MatrixXd& stocks,
                         const Encoding& enc,
                         const std::optional<Candidate>& start, Schedule& plan,
                         PlanningResult& out) {
   const MonitorReport check = monitor_schedule(sc, plan, stocks);
-  if (!start || (check.feasible &&
-                 check.satisfaction >= out.milp_satisfaction - kFeasibilityTol))
+  if (check.feasible &&
+      check.satisfaction >= out.milp_satisfaction - kFeasibilityTol)
     return;
-  plan = start->plan;
-  out.milp_satisfaction = value_of(enc.satisfaction, start->assignment);
+  // Without a start (no constructive start asked for): the waiting plan.
+  const std::optional<Candidate> fallback =
+      start ? start : make_candidate(sc, enc, waiting_plan(sc));
+  if (!fallback) return;
+  plan = fallback->plan;
+  out.milp_satisfaction = value_of(enc.satisfaction, fallback->assignment);
   out.solve.status = SolveStatus::kFeasible;
+  out.solve.objective = fallback->objective;
+  out.solve.values = fallback->assignment;
+  out.solve.gap = (out.solve.best_bound - fallback->objective) /
+                  std::max(kZeroTol, std::abs(fallback->objective));
 }
 // ---- end exchange states ----------------------------------------------------
 

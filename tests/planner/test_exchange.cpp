@@ -283,4 +283,15 @@ TEST_CASE("exchange planner: two robots of one class cross a closed state",
   CHECK(r.satisfaction <= best + 1e-9);
   if (r.solve.status == SolveStatus::kOptimal)
     CHECK(r.satisfaction == Approx(best));
+  // The figures reported are the plan's, not the model's promise.
+  CHECK(r.milp_satisfaction == Approx(r.satisfaction).margin(1e-6));
+  CHECK(r.plan.objective.value() <= r.satisfaction + 1e-6);
+  // Without a constructive start the round falls back on the waiting plan.
+  PlanningResult w;
+  REQUIRE_NOTHROW(w = plan_round(merge, merge.truth, uniform_omega(merge),
+                                 exact_options(false)));
+  CHECK(monitor_plan(merge, w.plan, merge.truth).feasible);
+  CHECK(w.satisfaction <= best + 1e-9);
+  CHECK(w.milp_satisfaction == Approx(w.satisfaction).margin(1e-6));
+  CHECK(w.solve.status == SolveStatus::kFeasible);  // the fallback
 }
