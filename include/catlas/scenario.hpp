@@ -121,6 +121,23 @@ struct Scenario {
   LoopSettings loop;
   SolverSettings solver;
   DynamicsSettings dynamics;  ///< between iterations (default: none)
+  // ---- exchange states (issue 13) ----
+  /// The designated exchange states of the `exchange` key, by state index
+  /// (docs/scenario-format.md, "exchange"); empty when the key is absent,
+  /// which designates every state.
+  std::vector<char> exchange_states;
+  /// Robots may pick up, put down or hand over resources at q.
+  bool exchanges_at(int q) const {
+    return exchange_states.empty() || exchange_states[q] != 0;
+  }
+  /// Some state is not an exchange state (the key is given and does not
+  /// name every state); set by the reader with exchange_states.
+  bool exchange_limited = false;
+  /// Exchanges are restricted somewhere: only then do the monitor, the
+  /// model and the planner apply the rule (with every state named they do
+  /// exactly what they do without the key).
+  bool exchange_restricted() const { return exchange_limited; }
+  // ---- end exchange states ----
 
   int find_resource(const std::string& resource) const {
     for (int h = 0; h < static_cast<int>(resources.size()); ++h)

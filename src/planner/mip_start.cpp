@@ -76,9 +76,9 @@ class StartBuilder {
   }
 
   bool resource_flows() {
-    std::map<std::tuple<int, int, int, bool>, int> index;
+    std::map<std::tuple<int, int, int, bool, int>, int> index;
     for (const ResourceFlow& f : enc_.resource_flows()) {
-      index[{f.edge, f.resource, f.k, f.uniform_group}] = f.var;
+      index[{f.edge, f.resource, f.k, f.uniform_group, f.cls}] = f.var;
       done_[f.var] = 1;
     }
     for (const RobotRoute& route : schedule_.robots) {
@@ -87,7 +87,8 @@ class StartBuilder {
       for (const Shipment& c : route.shipments) {
         for (int h = 0; h < static_cast<int>(c.amounts.size()); ++h) {
           if (c.amounts[h] <= kSolverTol) continue;
-          auto it = index.find({c.edge, h, c.t, uniform});
+          auto it = index.find(
+              {c.edge, h, c.t, uniform, sc_.exchange_restricted() ? g : -1});
           if (it == index.end()) return false;
           vals_[it->second] += c.amounts[h];
         }
@@ -118,9 +119,12 @@ class StartBuilder {
     for (int k = 0; k <= K_; ++k) {
       for (int q = 0; q < Q; ++q)
         for (int h = 0; h < H; ++h) {
+          // Flows pass a state that is not an exchange state by.
+          const double moved = sc_.exchanges_at(q) && k > 0
+                                   ? in(q, h, k) - out(q, h, k - 1)
+                                   : 0.0;
           double s = k == 0 ? enc_.stocks(h, q)
-                            : stock_(q, h, k - 1) - out(q, h, k - 1) -
-                                  used[q * H + h] + in(q, h, k);
+                            : stock_(q, h, k - 1) - used[q * H + h] + moved;
           stock_(q, h, k) = std::max(0.0, s);
           const Value column = enc_.stock(q, h, k);
           if (!column.is_constant()) {
@@ -153,10 +157,20 @@ class StartBuilder {
         done_[d->var] = 1;
       }
       for (int q = 0; q < Q; ++q)
-        for (int h = 0; h < H; ++h)
+        for (int h = 0; h < H; ++h) {
+          if (!sc_.exchanges_at(q)) {  // pass[q,h,k]
+            if (k < K_ && std::abs(out(q, h, k) - in(q, h, k)) >
+                              kSolverTol * std::max(1.0, in(q, h, k)))
+              return false;
+            if (stock_(q, h, k) - used[q * H + h] <
+                -kSolverTol * std::max(1.0, stock_(q, h, k)))
+              return false;
+            continue;
+          }
           if (stock_(q, h, k) - out(q, h, k) - used[q * H + h] <
               -kSolverTol * std::max(1.0, stock_(q, h, k)))
             return false;
+        }
     }
     return true;
   }

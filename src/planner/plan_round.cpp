@@ -1,5 +1,7 @@
 // One planning round as a pipeline (docs/planner.md, "The round"):
 // build → bound → best candidate → exact solve → improve → verify → report.
+#include <algorithm>
+#include <cmath>
 #include <optional>
 #include <string>
 
@@ -70,6 +72,37 @@ MonitorReport verify(const Scenario& sc, const Plan& plan,
         " but the MILP claims " + std::to_string(milp_satisfaction));
   return check;
 }
+
+// ---- exchange states (issue 13) ---------------------------------------------
+/// With exchange states the class-level model balances the loads at a state
+/// that is not one only in total; a decoded plan whose robots would have to
+/// hand loads over there (docs/formulation.md section 12) breaks the rule or
+/// cannot pay its claims. Such a plan (infeasible for the monitor, or below
+/// the MILP's J_sat) is replaced by the start, which the monitor accepted
+/// (make_candidate), and the round is reported as the start's (status
+/// feasible, the start's objective); without a start, the waiting plan's.
+/// Without either the plan is kept and verify reports it.
+void fall_back_on_start(const Scenario& sc, const Eigen::MatrixXd& stocks,
+                        const Encoding& enc,
+                        const std::optional<Candidate>& start, Schedule& plan,
+                        PlanningResult& out) {
+  const MonitorReport check = monitor_schedule(sc, plan, stocks);
+  if (check.feasible &&
+      check.satisfaction >= out.milp_satisfaction - kFeasibilityTol)
+    return;
+  // Without a start (no constructive start asked for): the waiting plan.
+  const std::optional<Candidate> fallback =
+      start ? start : make_candidate(sc, enc, waiting_plan(sc));
+  if (!fallback) return;
+  plan = fallback->plan;
+  out.milp_satisfaction = value_of(enc.satisfaction, fallback->assignment);
+  out.solve.status = SolveStatus::kFeasible;
+  out.solve.objective = fallback->objective;
+  out.solve.values = fallback->assignment;
+  out.solve.gap = (out.solve.best_bound - fallback->objective) /
+                  std::max(kZeroTol, std::abs(fallback->objective));
+}
+// ---- end exchange states ----------------------------------------------------
 
 /// The plan file's figures of the round.
 void report(const PlannerOptions& options, bool proven_by_start,
@@ -154,9 +187,11 @@ PlanningResult plan_round(const Scenario& sc, const Eigen::MatrixXd& stocks,
   lp_options.time_limit_s = budget.improver_solve_s();
   const std::vector<double> spread =
       spread_margin(sc, enc, out.solve.values, lp_options, solver);
-  const Schedule plan =
+  Schedule plan =
       add_margin(sc, decode_schedule(sc, enc, spread), stocks, omega);
   out.margin_seconds = seconds_since(tm);
+  if (sc.exchange_restricted())
+    fall_back_on_start(sc, stocks, enc, start, plan, out);
   // Verify and report: the plan file's plan, checked by the referee.
   out.plan = to_plan(sc, plan);
   out.check = verify(sc, out.plan, stocks, out.milp_satisfaction);
