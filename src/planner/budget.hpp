@@ -41,8 +41,12 @@ class RoundBudget {
   double grace_s() const { return std::max(2.0, 0.05 * limit_s_); }
   /// Whether the limit L has passed.
   bool expired() const { return elapsed_s() >= limit_s_; }
-  /// The exact solve: what is left of L, at least one second.
-  double exact_solve_s() const { return std::max(1.0, limit_s_ - elapsed_s()); }
+  /// The exact solve: what is left of L less half the grace (kept for what
+  /// follows the solve: CBC's own wind-down, the margin LP, decoding and the
+  /// checks), at least one second.
+  double exact_solve_s() const {
+    return std::max(1.0, limit_s_ - grace_s() / 2 - elapsed_s());
+  }
 
  private:
   double limit_s_;

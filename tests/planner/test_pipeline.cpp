@@ -61,11 +61,12 @@ TEST_CASE("budget hands out the round's shares", "[planner][pipeline]") {
   CHECK(sixty.candidate_solve_s() == Approx(6));
   CHECK(sixty.improver_solve_s() == Approx(6));
   // The exact solve gets what is left of the limit (the build and the
-  // candidates count), at least one second.
+  // candidates count) less half the grace (1.5 s of 60 s, kept for what
+  // follows the solve), at least one second.
   const auto now = std::chrono::steady_clock::now();
   CHECK(RoundBudget(60, now - std::chrono::seconds(10)).exact_solve_s() ==
-        Approx(50).margin(0.5));
-  CHECK(sixty.exact_solve_s() == Approx(60).margin(0.5));
+        Approx(48.5).margin(0.5));
+  CHECK(sixty.exact_solve_s() == Approx(58.5).margin(0.5));
   const RoundBudget five(5);
   CHECK(five.candidate_solve_s() == 1);  // at least one second each
   CHECK(RoundBudget(5, now - std::chrono::milliseconds(4500)).exact_solve_s() ==
@@ -140,7 +141,7 @@ TEST_CASE("exact solve: the start, the time share and the presolve",
   REQUIRE(solver.calls.size() == 1);
   CHECK(solver.calls[0].presolve == Presolve::kOff);
   CHECK(solver.calls[0].mip_start.empty());
-  CHECK(solver.calls[0].time_limit_s == Approx(26).margin(0.5));
+  CHECK(solver.calls[0].time_limit_s == Approx(30 - 4 - 1).margin(0.5));
 
   std::optional<Candidate> start = make_candidate(sc, enc, waiting_plan(sc));
   REQUIRE(start);
