@@ -84,8 +84,8 @@ std::optional<double> satisfaction_bound(const Scenario& scenario,
 /// c ∈ [0, p], with whole units of indivisible resources, and the claims of
 /// all instances share the stock totals, Σ c·rs(h)·|R| ≤ S_h. It ignores
 /// the robots' exclusivity, capacities and the stocks' travel, so no plan
-/// beats it. nullopt when the model would pass 20,000 columns or the search
-/// proves no bound.
+/// beats it. nullopt when the model would pass 20,000 columns or 2·10⁶
+/// lookups of instance values, or the search proves no bound.
 std::optional<double> formula_bound(const Scenario& scenario,
                                     const Eigen::MatrixXd& stocks,
                                     MilpSolver& solver,

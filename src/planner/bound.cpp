@@ -127,9 +127,14 @@ class FormulaBound {
   }
 
   static constexpr int kMaxColumns = 20000;
+  /// Values (ψ, t) looked up at most (constants need no column, so the
+  /// columns alone do not bound the work).
+  static constexpr int kMaxEvaluations = 2000000;
 
  private:
   bool value(const Formula& f, int t, Value& out) {
+    // Every lookup counts: windows of windows repeat them.
+    if (++evaluations_ > kMaxEvaluations) return false;
     const auto key = std::make_pair(f.get(), t);
     auto it = memo_.find(key);
     if (it != memo_.end()) {
@@ -214,21 +219,34 @@ class FormulaBound {
     return ok;
   }
 
-  /// Capability predicate (c, m) at τ: every region state can host m robots
-  /// with c at τ (their earliest arrivals are at most τ).
-  bool capability_possible(const std::vector<int>& region,
-                           const std::string& capability, int m, int tau) {
-    if (m <= 0) return true;
-    for (int q : region) {
-      int n = 0;
+  /// The first τ at which the capability predicate (c, m) of `task` can
+  /// hold: every region state can host m robots with c by then (their m-th
+  /// earliest arrival); kUnreachable when some state never can. Computed
+  /// once per task and capability.
+  int capability_from(const Task& task, const std::string& capability, int m) {
+    if (m <= 0) return 0;
+    const auto key = std::make_pair(task.id, capability);
+    auto it = earliest_.find(key);
+    if (it != earliest_.end()) return it->second;
+    int from = 0;
+    std::vector<int> arrivals;
+    for (int q : sc_.env.states_with_label(task.label)) {
+      arrivals.clear();
       for (const Robot& r : sc_.robots) {
         if (!sc_.classes[r.cls].has(capability)) continue;
         const int arrival = trees_.at(r.start).time[q];
-        if (arrival >= 0 && arrival <= tau) ++n;
+        if (arrival >= 0) arrivals.push_back(arrival);
       }
-      if (n < m) return false;
+      if (static_cast<int>(arrivals.size()) < m) {
+        from = kUnreachable;
+        break;
+      }
+      std::nth_element(arrivals.begin(), arrivals.begin() + (m - 1),
+                       arrivals.end());
+      from = std::max(from, arrivals[m - 1]);
     }
-    return true;
+    earliest_.emplace(key, from);
+    return from;
   }
 
   bool task_value(const Task& task, int t, Value& out) {
@@ -239,7 +257,7 @@ class FormulaBound {
       double held = 0;
       for (int tau = t; tau <= t + task.duration; ++tau)
         for (const auto& [c, m] : task.capabilities)
-          held += capability_possible(region, c, m, tau) ? 1 : 0;
+          held += tau >= capability_from(task, c, m) ? 1 : 0;
       cap = held / ((task.duration + 1) * task.capabilities.size());
     }
     double present = 0;
@@ -339,6 +357,8 @@ class FormulaBound {
   MilpModel model_;
   std::map<int, ShortestPathTree> trees_;
   std::map<std::pair<const FormulaNode*, int>, Value> memo_;
+  std::map<std::pair<int, std::string>, int> earliest_;
+  int evaluations_ = 0;
   int next_ = 0;
 };
 

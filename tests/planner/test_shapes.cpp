@@ -126,6 +126,21 @@ TEST_CASE("formula bound by hand", "[planner][shapes]") {
   CHECK(*bz == Approx(0).margin(1e-6));
 }
 
+TEST_CASE("formula bound gives up on windows of long windows",
+          "[planner][shapes]") {
+  auto solver = make_cbc_solver();
+  // 3,001 F windows of 3,001 steps under a G: 9·10⁶ lookups of constant
+  // values, past the bound's budget of 2·10⁶: no bound rather than a wait.
+  const Scenario big = planetary_with("G[0,3000] F[0,3000] T(0, red, {(a,1)})");
+  CHECK_FALSE(formula_bound(big, big.truth, *solver));
+  // Short windows of the same shape are bounded: a's robots reach red at
+  // some time, so F holds at every instance.
+  const Scenario small = planetary_with("G[0,30] F[0,30] T(0, red, {(a,1)})");
+  const std::optional<double> b = formula_bound(small, small.truth, *solver);
+  REQUIRE(b);
+  CHECK(*b == Approx(1).margin(1e-6));
+}
+
 TEST_CASE("nested and regrouped case-study tasks are proven by the start",
           "[planner][shapes]") {
   // Each was "feasible" at a 60 s limit before the start saw nested shapes
