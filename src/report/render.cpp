@@ -117,32 +117,31 @@ class ResultReader {
       else
         error(path + "/status", "expected a string, found " + type_name(*s));
     }
-    const json* e = member(it, "estimation_error", path, true);
-    if (e && !e->is_object())
-      error(path + "/estimation_error",
-            "expected an object {resource: error}, found " + type_name(*e));
-    if (e && e->is_object())
-      for (const auto& [h, v] : e->items()) {
-        if (v.is_number())
-          r.errors[h] = v.get<double>();
-        else
-          error(path + "/estimation_error" + json_pointer_key(h),
-                "expected a number, found " + type_name(v));
-      }
-    // --- dynamics: the true amounts before the iteration (optional) ---
-    const json* t = member(it, "truth_total", path, false);
-    if (t && !t->is_object())
-      error(path + "/truth_total",
-            "expected an object {resource: amount}, found " + type_name(*t));
-    if (t && t->is_object())
-      for (const auto& [h, v] : t->items()) {
-        if (v.is_number())
-          r.truth_total[h] = v.get<double>();
-        else
-          error(path + "/truth_total" + json_pointer_key(h),
-                "expected a number, found " + type_name(v));
-      }
+    per_resource(it, "estimation_error", path, true, "error", r.errors);
+    // The true amounts before the iteration (optional; dynamics).
+    per_resource(it, "truth_total", path, false, "amount", r.truth_total);
     return r;
+  }
+
+  /// An object {resource: number} under `key` of `it`, into `out`.
+  void per_resource(const json& it, const char* key, const std::string& path,
+                    bool required, const char* what,
+                    std::map<std::string, double>& out) {
+    const json* m = member(it, key, path, required);
+    if (!m) return;
+    const std::string at = path + "/" + key;
+    if (!m->is_object()) {
+      error(at, std::string("expected an object {resource: ") + what +
+                    "}, found " + type_name(*m));
+      return;
+    }
+    for (const auto& [h, v] : m->items()) {
+      if (v.is_number())
+        out[h] = v.get<double>();
+      else
+        error(at + json_pointer_key(h),
+              "expected a number, found " + type_name(v));
+    }
   }
 
   const json* member(const json& obj, const std::string& key,

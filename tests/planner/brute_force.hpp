@@ -64,6 +64,18 @@ struct Setup {
   }
 };
 
+/// The planner as the brute-force comparisons call it: J_sat alone (α = 0),
+/// one thread, MIP gap 0, with or without the constructive start.
+inline PlannerOptions exact_planner(bool start, double time_limit_s = 20) {
+  PlannerOptions o;
+  o.encoder.alpha = 0;
+  o.solver.threads = 1;
+  o.solver.time_limit_s = time_limit_s;
+  o.solver.mip_gap = 0;
+  o.heuristic_start = start;
+  return o;
+}
+
 // ---------------------------------------------------------------------------
 // Brute force. It shares nothing with the encoder: it enumerates plans and
 // lets the executor (against a truth equal to the stocks) and the monitor

@@ -17,24 +17,15 @@
 #include "planner/brute_force.hpp"
 
 using namespace catlas;
+using catlas::testing::exact_planner;
 using catlas::testing::Setup;
 
 namespace {
 
-PlannerOptions exact_options(bool start) {
-  PlannerOptions o;
-  o.encoder.alpha = 0;
-  o.solver.threads = 1;
-  o.solver.time_limit_s = 20;
-  o.solver.mip_gap = 0;
-  o.heuristic_start = start;
-  return o;
-}
-
 PlanningResult plan_on_truth(const Scenario& sc, bool start) {
   PlanningResult r;
   REQUIRE_NOTHROW(
-      r = plan_round(sc, sc.truth, uniform_omega(sc), exact_options(start)));
+      r = plan_round(sc, sc.truth, uniform_omega(sc), exact_planner(start)));
   REQUIRE(has_solution(r.solve.status));
   const MonitorReport check = monitor_plan(sc, r.plan, sc.truth);
   REQUIRE(check.feasible);
@@ -163,7 +154,7 @@ TEST_CASE("exchange planner: the case study with every state named",
   const Scenario named = parse_scenario(doc.dump(), path);
   REQUIRE(named.exchange_states.size() == plain.exchange_states.size() + 97);
   REQUIRE_FALSE(named.exchange_restricted());  // every state named
-  PlannerOptions o = exact_options(true);
+  PlannerOptions o = exact_planner(true);
   o.solver.time_limit_s = 60;
   o.solver.mip_gap = 1e-3;
   const PlanningResult a =
@@ -289,7 +280,7 @@ TEST_CASE("exchange planner: two robots of one class cross a closed state",
   // Without a constructive start the round falls back on the waiting plan.
   PlanningResult w;
   REQUIRE_NOTHROW(w = plan_round(merge, merge.truth, uniform_omega(merge),
-                                 exact_options(false)));
+                                 exact_planner(false)));
   CHECK(monitor_plan(merge, w.plan, merge.truth).feasible);
   CHECK(w.satisfaction <= best + 1e-9);
   CHECK(w.milp_satisfaction == Approx(w.satisfaction).margin(1e-6));

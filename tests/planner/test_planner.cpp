@@ -54,13 +54,7 @@ Plan margin_plan(const Scenario& sc, const Plan& plan,
 // The planner.
 
 PlannerOptions pure_satisfaction(bool heuristic) {
-  PlannerOptions o;
-  o.encoder.alpha = 0;
-  o.solver.threads = 1;
-  o.solver.time_limit_s = 10;
-  o.solver.mip_gap = 0;
-  o.heuristic_start = heuristic;
-  return o;
+  return exact_planner(heuristic, 10);
 }
 
 // Plans `sc` on its truth and checks the result: the monitor finds the plan

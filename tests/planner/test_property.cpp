@@ -114,16 +114,6 @@ class Generator {
   std::mt19937_64 rng_;
 };
 
-PlannerOptions exact(bool start) {
-  PlannerOptions o;
-  o.encoder.alpha = 0;
-  o.solver.threads = 1;
-  o.solver.time_limit_s = 20;
-  o.solver.mip_gap = 0;
-  o.heuristic_start = start;
-  return o;
-}
-
 /// Runs `cases` random instances; returns how many were checked (brute
 /// force complete within its budget).
 int check_random_instances(unsigned long long seed, int cases,
@@ -153,8 +143,8 @@ int check_random_instances(unsigned long long seed, int cases,
       CHECK(*b >= best.satisfaction - 1e-6);
     for (bool start : {false, true}) {
       INFO("constructive start " << start);
-      const PlanningResult r =
-          plan_round(sc, sc.truth, uniform_omega(sc), exact(start), *solver);
+      const PlanningResult r = plan_round(sc, sc.truth, uniform_omega(sc),
+                                          exact_planner(start), *solver);
       REQUIRE(r.solve.status == SolveStatus::kOptimal);
       CHECK(monitor_plan(sc, r.plan, sc.truth).feasible);
       CHECK(r.satisfaction == Approx(best.satisfaction).margin(1e-6));
@@ -210,7 +200,7 @@ TEST_CASE("planner property: exchange states with several carriers of a class",
       INFO("constructive start " << with_start);
       PlanningResult r;
       REQUIRE_NOTHROW(r = plan_round(sc, sc.truth, uniform_omega(sc),
-                                     exact(with_start), *solver));
+                                     exact_planner(with_start), *solver));
       REQUIRE(has_solution(r.solve.status));
       const MonitorReport check = monitor_plan(sc, r.plan, sc.truth);
       CHECK(check.feasible);
