@@ -49,6 +49,7 @@ class Environment {
     out_.resize(states_.size());
     in_.resize(states_.size());
     self_loop_.assign(states_.size(), -1);
+    index_.reserve(states_.size());
     for (int q = 0; q < num_states(); ++q) {
       bool fresh = index_.emplace(states_[q].id, q).second;
       CATLAS_CHECK(fresh, "duplicate state id " + states_[q].id);
@@ -61,7 +62,6 @@ class Environment {
       out_[ed.from].push_back(e);
       in_[ed.to].push_back(e);
       if (ed.from == ed.to) self_loop_[ed.from] = e;
-      edge_index_.emplace(key(ed.from, ed.to), e);
     }
   }
 
@@ -77,10 +77,13 @@ class Environment {
     auto it = index_.find(std::string(id));
     return it == index_.end() ? -1 : it->second;
   }
-  /// Index of the edge (from, to), or -1 (the first one if several).
+  /// Index of the edge (from, to), or -1 (the first one if several). A scan
+  /// of from's out-edges: degrees are small, and a hash of every edge cost
+  /// more to build than all lookups (a 1000 x 1000 grid).
   int find_edge(int from, int to) const {
-    auto it = edge_index_.find(key(from, to));
-    return it == edge_index_.end() ? -1 : it->second;
+    for (int e : out_.at(from))
+      if (edges_[e].to == to) return e;
+    return -1;
   }
   /// Edges leaving / entering q (self-loop included).
   const std::vector<int>& out_edges(int q) const { return out_.at(q); }
@@ -110,16 +113,12 @@ class Environment {
   }
 
  private:
-  static long long key(int from, int to) {
-    return (static_cast<long long>(from) << 32) | static_cast<unsigned>(to);
-  }
   std::vector<State> states_;
   std::vector<Edge> edges_;
   std::vector<std::vector<int>> out_;
   std::vector<std::vector<int>> in_;
   std::vector<int> self_loop_;
   std::unordered_map<std::string, int> index_;
-  std::unordered_map<long long, int> edge_index_;
 };
 
 /// The travel time of a state that cannot be reached: far beyond the horizon
