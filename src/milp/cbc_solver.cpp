@@ -1,5 +1,5 @@
 // The CBC backend, driven through CBC's command-line driver (CbcMain1), which
-// solves much better than a bare CbcModel::branchAndBound (cbc-notes.md).
+// solves much better than a bare CbcModel::branchAndBound (docs/cbc.md).
 #include <unistd.h>
 #ifdef __GLIBC__
 #include <malloc.h>
