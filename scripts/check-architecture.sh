@@ -96,4 +96,13 @@ done < <(find include src apps tests -type f \( -name '*.cpp' -o -name '*.hpp' \
 if ((status == 0)); then
   echo "architecture: ${checked} cross-stage includes, all downward"
 fi
+
+# The project stands alone: no file refers to the reference material it was
+# first described in, which a clone does not have.
+outside='\.\./shared|cbc-notes\.md|code-review\.md'
+if grep -rnE "${outside}" include src apps tests docs examples python cmake \
+    README.md CMakeLists.txt scripts --exclude=check-architecture.sh; then
+  echo "architecture: the lines above refer to files outside the repository"
+  status=1
+fi
 exit "${status}"
