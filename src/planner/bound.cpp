@@ -11,6 +11,8 @@
 
 #include "catlas/planner.hpp"
 #include "catlas/tolerance.hpp"
+#include "planner/encoder.hpp"
+#include "planner/encoder/operators.hpp"
 
 namespace catlas {
 namespace {
@@ -79,13 +81,6 @@ double group_bound(const Scenario& sc, const Eigen::MatrixXd& stocks,
   return 1.0;  // no proof: the trivial bound
 }
 
-/// A value of the formula bound's model: a constant or a column in [0, 1].
-struct Value {
-  int column = -1;
-  double constant = 0;
-  bool is_constant() const { return column < 0; }
-};
-
 /// The formula bound's model (see formula_bound): every evaluated instance
 /// (ψ, t) of the formula gets the value the monitor's rules give it, with the
 /// predicates replaced by what reachability and the stock totals allow.
@@ -110,7 +105,7 @@ class FormulaBound {
       if (!use_[h].terms.empty())
         model_.add_row("consumed[" + sc_.resources[h].name + "]", use_[h],
                        -kInf, total_(h));
-    model_.set_objective_coef(root.column, 1.0);
+    model_.set_objective_coef(root.var, 1.0);
     SolverOptions so;
     so.time_limit_s = time_limit_s;
     so.mip_gap = 0;
@@ -145,14 +140,14 @@ class FormulaBound {
     const bool ok = std::visit(
         Overloaded{
             [&](const TrueFormula&) {
-              out = Value{-1, 1.0};
+              out = Value{kNoColumn, 1.0};
               return true;
             },
             [&](const Task& task) { return task_value(task, t, out); },
             [&](const And& a) {
               // (An ∧ without operands, made only in code: 1, as the monitor.)
               if (a.operands.empty()) {
-                out = Value{-1, 1.0};
+                out = Value{kNoColumn, 1.0};
                 return true;
               }
               std::vector<std::pair<Value, double>> parts;
@@ -202,7 +197,7 @@ class FormulaBound {
                 Value right;
                 if (!value(u.right, s, right)) return false;
                 parts.emplace_back(right, 0.5);
-                if (s == t) parts.emplace_back(Value{-1, 1.0}, 0.5);
+                if (s == t) parts.emplace_back(Value{kNoColumn, 1.0}, 0.5);
                 for (int r = t; r < s; ++r) {
                   Value left;
                   if (!value(u.left, r, left)) return false;
@@ -267,88 +262,35 @@ class FormulaBound {
     }
     const double p = (cap + present) / (1.0 + task.resources.size());
     if (task.resources.empty()) {
-      out = Value{-1, p};
+      out = Value{kNoColumn, p};
       return true;
     }
     // A resource task is its claim: at most p, paid from the stock totals.
     const std::string name =
         "c[" + std::to_string(task.id) + "," + std::to_string(t) + "]";
-    out.column = model_.add_variable(name, VarType::kContinuous, 0, p, 0);
+    out.var = model_.add_variable(name, VarType::kContinuous, 0, p, 0);
     for (const auto& [rname, amount] : task.resources) {
       const int h = sc_.find_resource(rname);
       if (amount <= 0) continue;
-      use_[h].add(out.column, amount * region.size());
+      use_[h].add(out.var, amount * region.size());
       if (!sc_.resources[h].divisible) {
         const int units =
             model_.add_variable("units" + name + "," + rname, VarType::kInteger,
                                 0, std::floor(amount + kZeroTol), 0);
         LinExpr whole;
-        whole.add(out.column, amount).add(units, -1.0);
+        whole.add(out.var, amount).add(units, -1.0);
         model_.add_row("units" + name + "," + rname, whole, 0, 0);
       }
     }
     return true;
   }
 
-  /// z ≤ Σ w_i v_i (constants folded).
+  /// z ≤ Σ w_i v_i and z ≤ max_i v_i, as the encoder writes them.
   Value mean(const std::vector<std::pair<Value, double>>& parts) {
-    double c = 0;
-    LinExpr row;
-    for (const auto& [v, w] : parts) {
-      if (v.is_constant())
-        c += w * v.constant;
-      else
-        row.add(v.column, w);
-    }
-    if (row.terms.empty()) return Value{-1, c};
-    const std::string id = std::to_string(next_++);
-    const int z =
-        model_.add_variable("mean" + id, VarType::kContinuous, 0, 1, 0);
-    row.add(z, -1.0);
-    model_.add_row("mean" + id, row, -c, kInf);
-    return Value{z, 0};
+    return emit_mean(model_, parts, "mean" + std::to_string(next_++)).value;
   }
-
-  /// z ≤ max_i v_i: z ≤ Σ u_i, u_i ≤ v_i, u_i ≤ β_i, Σ β_i ≤ 1.
   Value max(const std::vector<Value>& ops) {
-    double b = 0;
-    std::vector<int> columns;
-    for (const Value& v : ops) {
-      if (v.is_constant())
-        b = std::max(b, v.constant);
-      else
-        columns.push_back(v.column);
-    }
-    if (columns.empty() || b >= 1 - kZeroTol) return Value{-1, b};
-    if (columns.size() == 1 && b <= 0) return Value{columns[0], 0};
-    const std::string id = std::to_string(next_++);
-    const int z =
-        model_.add_variable("max" + id, VarType::kContinuous, 0, 1, 0);
-    LinExpr sum, choose;
-    int i = 0;
-    sum.add(z, -1.0);
-    auto operand = [&](int v, double ub) {
-      const std::string op = id + "," + std::to_string(i++);
-      const int u =
-          model_.add_variable("u" + op, VarType::kContinuous, 0, ub, 0);
-      const int beta =
-          model_.add_variable("beta" + op, VarType::kBinary, 0, 1, 0);
-      sum.add(u, 1.0);
-      choose.add(beta, 1.0);
-      LinExpr by_beta;
-      by_beta.add(u, 1.0).add(beta, -1.0);
-      model_.add_row("u<=beta" + op, by_beta, -kInf, 0);
-      if (v >= 0) {
-        LinExpr by_v;
-        by_v.add(u, 1.0).add(v, -1.0);
-        model_.add_row("u<=v" + op, by_v, -kInf, 0);
-      }
-    };
-    for (int v : columns) operand(v, 1.0);
-    if (b > 0) operand(-1, b);
-    model_.add_row("max" + id, sum, 0, kInf);
-    model_.add_row("choose" + id, choose, -kInf, 1);
-    return Value{z, 0};
+    return emit_max(model_, ops, "max" + std::to_string(next_++)).value;
   }
 
   const Scenario& sc_;

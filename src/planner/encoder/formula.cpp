@@ -12,6 +12,7 @@
 
 #include "catlas/tolerance.hpp"
 #include "planner/encoder/builder.hpp"
+#include "planner/encoder/operators.hpp"
 
 namespace catlas {
 namespace encoder {
@@ -51,74 +52,28 @@ bool Builder::instance_allowed(int task, int t) const {
 
 Value Builder::weighted_mean(const std::vector<std::pair<Value, double>>& parts,
                              const std::string& name) {
-  double c = 0;
-  LinExpr expr;
-  int num_vars = 0;
-  for (const auto& [v, w] : parts) {
-    if (v.is_constant()) {
-      c += w * v.constant;
-    } else {
-      expr.add(v.var, -w);
-      ++num_vars;
-    }
-  }
-  if (num_vars == 0) return constant(c);
-  if (num_vars == 1 && parts.size() == 1 &&
-      std::abs(parts[0].second - 1) < kZeroTol)
-    return parts[0].first;
-  int z = enc_.model.add_variable(name, VarType::kContinuous, 0, 1);
-  expr.add(z, 1.0);
-  enc_.model.add_row(name, expr, -kInf, c);
+  const Emitted e = emit_mean(enc_.model, parts, name);
+  if (!e.fresh) return e.value;
   MeanDerivation d;
-  d.var = z;
-  d.constant = c;
+  d.var = e.value.var;
+  d.constant = e.constant;
   for (const auto& [v, w] : parts)
     if (!v.is_constant()) d.operands.emplace_back(v, w);
   enc_.derivations_.push_back(std::move(d));
-  return Value{z, 0};
+  return e.value;
 }
 
 Value Builder::max_of(std::vector<Value> operands, const std::string& name) {
-  double best = 0;
-  std::vector<Value> vars;
-  for (const Value& v : operands) {
-    if (v.is_constant()) {
-      best = std::max(best, v.constant);
-    } else {
-      vars.push_back(v);
-    }
-  }
-  if (best >= 1 - kZeroTol || vars.empty()) return constant(best);
-  if (vars.size() == 1 && best <= kZeroTol) return vars[0];
-  if (best > kZeroTol) vars.push_back(constant(best));
-  int z = enc_.model.add_variable(name, VarType::kContinuous, 0, 1);
-  LinExpr zrow, pick;
-  zrow.add(z, 1.0);
+  MaxColumns columns;
+  const Emitted e = emit_max(enc_.model, operands, name, &columns);
+  if (!e.fresh) return e.value;
   MaxDerivation d;
-  d.var = z;
-  for (size_t i = 0; i < vars.size(); ++i) {
-    std::string suffix = name + "#" + std::to_string(i);
-    int beta = enc_.model.add_variable("beta" + suffix, VarType::kBinary, 0, 1);
-    double ub = vars[i].is_constant() ? vars[i].constant : 1.0;
-    int u = enc_.model.add_variable("u" + suffix, VarType::kContinuous, 0, ub);
-    if (!vars[i].is_constant()) {
-      LinExpr le;
-      le.add(u, 1.0).add(vars[i].var, -1.0);
-      enc_.model.add_row("u_le_v" + suffix, le, -kInf, 0);
-    }
-    LinExpr lb;
-    lb.add(u, 1.0).add(beta, -1.0);
-    enc_.model.add_row("u_le_beta" + suffix, lb, -kInf, 0);
-    zrow.add(u, -1.0);
-    pick.add(beta, 1.0);
-    d.operands.push_back(vars[i]);
-    d.beta.push_back(beta);
-    d.u.push_back(u);
-  }
+  d.var = e.value.var;
+  d.operands = std::move(columns.operands);
+  d.beta = std::move(columns.beta);
+  d.u = std::move(columns.u);
   enc_.derivations_.push_back(std::move(d));
-  enc_.model.add_row(name, zrow, -kInf, 0);
-  enc_.model.add_row("pick" + name, pick, -kInf, 1);
-  return Value{z, 0};
+  return e.value;
 }
 
 // ---- predicates -------------------------------------------------------------
