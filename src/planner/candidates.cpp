@@ -6,6 +6,8 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "catlas/tolerance.hpp"
 #include "check/schedule_monitor.hpp"
@@ -229,6 +231,9 @@ std::optional<Candidate> best_candidate(
   }
   // Other shapes: every task at the latest, then at the earliest end of its
   // window (each a consistent witness of the formula).
+  // (A variant equal to one tried already, e.g. windows of one step, is
+  // not built again.)
+  std::vector<std::pair<std::map<int, int>, std::map<int, int>>> tried;
   auto try_demands = [&](const std::map<int, TaskDemand>& asked, bool latest) {
     if (reached_ceiling() || (best && budget.expired())) return;
     std::map<int, int> starts, spans;
@@ -236,7 +241,10 @@ std::optional<Candidate> best_candidate(
       starts[task] = latest ? d.first.b : d.first.a;
       spans[task] = d.span;
     }
-    try_starts(starts, spans);
+    auto variant = std::make_pair(std::move(starts), std::move(spans));
+    if (std::find(tried.begin(), tried.end(), variant) != tried.end()) return;
+    try_starts(variant.first, variant.second);
+    tried.push_back(std::move(variant));
   };
   if (!enc.satisfaction.is_constant() && demands && !demands->empty()) {
     try_demands(*demands, true);
