@@ -408,16 +408,13 @@ SweepRecord record_from_result(const SweepCell& cell, const Json& result,
     }
     bool timed = !iterations->empty();
     double total = 0;
+    int unproven = 0;
+    double max_gap = 0;
     for (const Json& it : *iterations) {
       timed = timed && it.contains("solve_seconds");
       if (timed)
         total += it.at("solve_seconds").get<double>() +
                  it.value("build_seconds", 0.0);
-    }
-    if (timed) r.solve_seconds = total;
-    int unproven = 0;
-    double max_gap = 0;
-    for (const Json& it : *iterations) {
       if (it.at("status").get<std::string>() != "optimal") ++unproven;
       const auto gap = it.find("gap");
       // The result file writes an infinite gap (no bound) as null.
@@ -426,6 +423,7 @@ SweepRecord record_from_result(const SweepCell& cell, const Json& result,
                            : gap->get<double>();
       max_gap = std::max(max_gap, g);
     }
+    if (timed) r.solve_seconds = total;
     r.unproven_rounds = unproven;
     r.max_gap = max_gap;
     if (result.contains("oracle"))
