@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "catlas/tolerance.hpp"
+#include "planner/exploration_bound.hpp"
 
 namespace catlas {
 
@@ -13,6 +14,14 @@ double objective_ceiling(const Encoding& enc, std::optional<double> bound) {
   enc.for_each_exploration_column(
       [&](int y) { ceiling += enc.model.variable(y).obj; });
   return ceiling;
+}
+
+double objective_ceiling(const Scenario& scenario, const Encoding& enc,
+                         std::optional<double> bound) {
+  const double satisfaction = enc.satisfaction.is_constant()
+                                  ? enc.satisfaction.constant
+                                  : bound.value_or(1.0);
+  return satisfaction + exploration_ceiling(scenario, enc);
 }
 
 std::optional<SolveResult> proof_by_start(const Candidate& start,

@@ -17,6 +17,12 @@ namespace catlas {
 /// coefficient of every exploration column y[q] at 1.
 double objective_ceiling(const Encoding& encoding, std::optional<double> bound);
 
+/// The same with the exploration part bounded by what the robots can observe
+/// (exploration_ceiling, exploration_bound.hpp): never above the ceiling
+/// above, below it when the robots' steps cannot see every rewarded state.
+double objective_ceiling(const Scenario& scenario, const Encoding& encoding,
+                         std::optional<double> bound);
+
 /// The proof by the start: when the travel penalty is 0 and the start's
 /// objective s is within the relative gap of `ceiling`
 /// (ceiling − s ≤ max(1e-9, gap·|s|)), the start is optimal as CBC would

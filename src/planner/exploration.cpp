@@ -1,5 +1,5 @@
-// The exploration improver: idle stretches turned into greedy walks through
-// uncertain states.
+// The exploration improvers: idle stretches, then any window of a route with
+// slack, turned into greedy walks through uncertain states.
 #include <algorithm>
 #include <functional>
 #include <limits>
@@ -67,20 +67,41 @@ class Explorer {
             states_within_hops(env_, q, sc.classes[g].sensor.radius));
   }
 
-  Schedule run(Schedule plan) {
+  /// The idle-stretch pass: each maximal wait of each robot (longest
+  /// first) replaced once by a ratio walk.
+  Schedule run_stretches(Schedule plan) const {
     std::optional<Acceptance> rule =
         Acceptance::no_worse_than(sc_, stocks_, omega_, plan);
     if (!rule) return plan;
     for (size_t j = 0; j < plan.robots.size(); ++j) {
       for (auto [k0, k1] : idle_stretches(plan.robots[j])) {
         Schedule trial = plan;
-        if (!excursion(trial, j, k0, k1)) continue;
+        if (!walk(trial, j, Window{k0, k1, k1 == K_, 0}, Strategy::kRatio))
+          continue;
         const double e = exploration_value(sc_, trial, omega_);
         if (e <= rule->min_exploration() + kTieTol || !rule->accepts(trial))
           continue;
         plan = std::move(trial);
         rule->raise_exploration(e);
       }
+    }
+    return plan;
+  }
+
+  /// The window search: passes over the robots, each change the best walk
+  /// of the first window (most slack first) that raises J_exp and passes
+  /// the rule, until a pass changes nothing.
+  Schedule run_windows(Schedule plan) const {
+    std::optional<Acceptance> rule =
+        Acceptance::no_worse_than(sc_, stocks_, omega_, plan);
+    if (!rule) return plan;
+    for (int pass = 0; pass < kPasses; ++pass) {
+      bool improved = false;
+      for (size_t j = 0; j < plan.robots.size(); ++j)
+        for (int n = 0; n < kChangesPerRobot && improve_robot(plan, j, *rule);
+             ++n)
+          improved = true;
+      if (!improved) break;
     }
     return plan;
   }
@@ -106,6 +127,85 @@ class Explorer {
     return out;
   }
 
+  // Passes over all robots, and accepted changes per robot and pass.
+  static constexpr int kPasses = 4;
+  static constexpr int kChangesPerRobot = 12;
+  // Walk strategies: most Ω per unit of time, or most Ω per target.
+  enum class Strategy { kRatio, kGain };
+
+  struct Window {
+    int k0 = 0, k1 = 0;  ///< the robot is at states at both
+    bool open = false;   ///< k1 = K: end at any state where it can wait
+    int slack = 0;       ///< time beyond the shortest way from k0's to k1's
+  };
+
+  /// One accepted change of robot j's route: the first window (most slack
+  /// first) whose walk raises J_exp and passes the rule.
+  bool improve_robot(Schedule& plan, size_t j, Acceptance& rule) const {
+    for (const Window& w : windows(plan.robots[j]))
+      for (Strategy s : {Strategy::kRatio, Strategy::kGain}) {
+        Schedule trial = plan;
+        if (!walk(trial, j, w, s)) continue;
+        const double e = exploration_value(sc_, trial, omega_);
+        if (e <= rule.min_exploration() + kTieTol || !rule.accepts(trial))
+          continue;
+        plan = std::move(trial);
+        rule.raise_exploration(e);
+        return true;
+      }
+    return false;
+  }
+
+  /// The windows a walk may replace: between two of the route's events
+  /// (k = 0, K, the ends of its waits, its shipments' departures and
+  /// arrivals) and inside every wait (to or from each of its steps), with no
+  /// shipment departing inside and at least two steps of slack.
+  std::vector<Window> windows(const RobotRoute& rp) const {
+    const size_t steps = static_cast<size_t>(std::max(K_, 0)) + 1;
+    std::vector<char> ships(steps, 0), event(steps, 0);
+    for (const Shipment& sh : rp.shipments) {
+      if (sh.t >= 0 && sh.t <= K_) ships[sh.t] = 1, event[sh.t] = 1;
+      const int arrive = sh.t + env_.edge(sh.edge).weight;
+      if (arrive <= K_) event[arrive] = 1;
+    }
+    event.front() = 1;
+    event.back() = 1;
+    std::vector<std::pair<int, int>> pairs;
+    for (int k = 0; k <= K_;) {
+      const int q = state_at(rp, k);
+      int end = k;
+      while (q >= 0 && end + 1 <= K_ && state_at(rp, end + 1) == q) ++end;
+      if (q >= 0 && end > k) {
+        event[k] = event[end] = 1;
+        for (int m = k + 1; m < end; ++m)
+          pairs.emplace_back(k, m), pairs.emplace_back(m, end);
+      }
+      k = end + 1;
+    }
+    for (int a = 0; a <= K_; ++a)
+      for (int b = a + 1; b <= K_; ++b)
+        if (event[a] && event[b]) pairs.emplace_back(a, b);
+    std::sort(pairs.begin(), pairs.end());
+    pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+    std::vector<int> ship_before(K_ + 2, 0);  // shipments departing before k
+    for (int k = 0; k <= K_; ++k)
+      ship_before[k + 1] = ship_before[k] + ships[k];
+    std::vector<Window> out;
+    for (auto [a, b] : pairs) {
+      const int qa = state_at(rp, a), qb = state_at(rp, b);
+      if (qa < 0 || qb < 0 || ship_before[b] - ship_before[a] > 0) continue;
+      Window w{a, b, b == K_, 0};
+      const int need = w.open ? wait_dist_[qa] : dist_.at(qa, qb);
+      if (need >= kUnreachable) continue;
+      w.slack = b - a - need;
+      if (w.slack >= 2) out.push_back(w);
+    }
+    std::stable_sort(
+        out.begin(), out.end(),
+        [](const Window& x, const Window& y) { return x.slack > y.slack; });
+    return out;
+  }
+
   /// States observed by the plan without robot j's steps in [k0, k1).
   std::vector<char> observed_without(const Schedule& plan, size_t j, int k0,
                                      int k1) const {
@@ -123,51 +223,59 @@ class Explorer {
     return seen;
   }
 
-  /// Replaces robot j's wait at q over [k0, k1] by a greedy walk.
-  bool excursion(Schedule& plan, size_t j, int k0, int k1) const {
+  /// Replaces robot j's steps over window w by a greedy walk from its state
+  /// at k0 that is back at its state at k1 (or, open, ends where it can
+  /// wait) and waits there until k1. False when there is no walk.
+  bool walk(Schedule& plan, size_t j, const Window& w,
+            Strategy strategy) const {
     RobotRoute& rp = plan.robots[j];
     const int g = sc_.robots[rp.robot].cls;
-    const int home = state_at(rp, k0);
-    const bool open = k1 == K_;
-    std::vector<char> seen = observed_without(plan, j, k0, k1);
+    const int home = state_at(rp, w.k0);
+    const int goal = w.open ? -1 : state_at(rp, w.k1);
+    const int k1 = w.k1;
+    std::vector<char> seen = observed_without(plan, j, w.k0, w.k1);
     for (int o : sight_[g][home]) seen[o] = 1;
     std::vector<int> path_edges;
-    int at = home, t = k0;
+    int at = home, t = w.k0;
+    std::vector<int> mark(env_.num_states(), 0);
+    int stamp = 0;
     while (true) {
       int best = -1;
-      double best_ratio = 0;
+      double best_score = 0;
       for (int v = 0; v < env_.num_states(); ++v) {
         int d = dist_.at(at, v);
         if (v == at || d >= kUnreachable) continue;
-        int back = open ? wait_dist_[v] : dist_.at(v, home);
+        int back = w.open ? wait_dist_[v] : dist_.at(v, goal);
         if (back >= kUnreachable || t + d + back > k1) continue;
         // Gain along the shortest path to v.
         double gain = 0;
-        std::vector<char> local = seen;
+        ++stamp;
         for (int u = at; u != v;) {
           int e = dist_.next[u * dist_.n + v];
           u = env_.edge(e).to;
           for (int o : sight_[g][u])
-            if (!local[o]) gain += omega_(o), local[o] = 1;
+            if (!seen[o] && mark[o] != stamp)
+              gain += omega_(o), mark[o] = stamp;
         }
-        double ratio = gain / d;
-        if (gain > kTieTol && ratio > best_ratio + kTieTol)
-          best_ratio = ratio, best = v;
+        double score = strategy == Strategy::kRatio ? gain / d : gain;
+        if (gain > kTieTol && score > best_score + kTieTol)
+          best_score = score, best = v;
       }
       if (best < 0) break;
       go(at, best, t, path_edges, seen, g);
     }
-    int target = home;
-    if (open) {  // end at the nearest state where the robot can wait
+    int target = goal;
+    if (w.open) {  // end at the nearest state where the robot can wait
       int best_wait = kUnreachable;
-      for (int w = 0; w < env_.num_states(); ++w)
-        if (env_.self_loop(w) >= 0 && dist_.at(at, w) < best_wait)
-          best_wait = dist_.at(at, w), target = w;
+      for (int q = 0; q < env_.num_states(); ++q)
+        if (env_.self_loop(q) >= 0 && dist_.at(at, q) < best_wait)
+          best_wait = dist_.at(at, q), target = q;
     }
     if (target != at) go(at, target, t, path_edges, seen, g);
     if (path_edges.empty() || t > k1) return false;
+    if (t < k1 && env_.self_loop(at) < 0) return false;  // cannot wait there
     // Write the walk into the steps, then wait at its end until k1.
-    stay(rp, write_path(rp, env_, k0, path_edges), k1);
+    stay(rp, write_path(rp, env_, w.k0, path_edges), k1);
     return true;
   }
 
@@ -198,7 +306,13 @@ class Explorer {
 Schedule improve_exploration(const Scenario& scenario, const Schedule& plan,
                              const Eigen::MatrixXd& stocks,
                              const Eigen::VectorXd& omega) {
-  return Explorer(scenario, stocks, omega).run(plan);
+  return Explorer(scenario, stocks, omega).run_stretches(plan);
+}
+
+Schedule explore_windows(const Scenario& scenario, const Schedule& plan,
+                         const Eigen::MatrixXd& stocks,
+                         const Eigen::VectorXd& omega) {
+  return Explorer(scenario, stocks, omega).run_windows(plan);
 }
 
 }  // namespace catlas

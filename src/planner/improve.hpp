@@ -56,6 +56,26 @@ Schedule improve_exploration(const Scenario& scenario, const Schedule& plan,
                              const Eigen::MatrixXd& stocks,
                              const Eigen::VectorXd& omega);
 
+/// Exploration window search, for a start that is not yet within the gap of
+/// the ceiling: passes over the robots until one changes nothing; in each,
+/// for each robot, repeatedly the first window of its route (most slack
+/// first) whose walk raises J_exp and that Acceptance::no_worse_than(plan)
+/// accepts. A window is a pair of steps at states with no shipment departing
+/// between them and at least two steps more than the shortest way from the
+/// first's state to the second's (or, ending at K, to a state where the robot
+/// can wait): between two of the route's events (0, K, the ends of its
+/// waits, its shipments' departures and arrivals) and from the start or to
+/// the end of a wait from or to each of its steps (a robot that has to be at
+/// a region for part of a wait is free for the rest). The walk goes from the
+/// first state, greedily by Ω per unit of time or by Ω per target, and is at
+/// the second state by the second step (the shortest way back always fits),
+/// waiting there. Returns `plan` unchanged when the monitor finds it
+/// infeasible on the stocks. (docs/planner.md, "Exploration: the start and
+/// the bound".)
+Schedule explore_windows(const Scenario& scenario, const Schedule& plan,
+                         const Eigen::MatrixXd& stocks,
+                         const Eigen::VectorXd& omega);
+
 /// Margin improver, against a belief that over-estimates: top-ups (chains of
 /// carries ending at a region take along spare stock of what is requested
 /// there), then detours through spare stock where a robot has time, each

@@ -52,6 +52,17 @@ std::optional<Candidate> start_of(const Scenario& sc,
         sc, enc, improve_exploration(sc, best->plan, stocks, omega));
     if (explored && explored->objective > best->objective + kZeroTol)
       best = std::move(explored);
+    // ---- exploration windows (issue 12): a start not yet within the gap
+    // of the ceiling gets the window search.
+    if (ceiling - best->objective >
+        std::max(kZeroTol,
+                 options.solver.mip_gap * std::abs(best->objective))) {
+      std::optional<Candidate> windows = make_candidate(
+          sc, enc, explore_windows(sc, best->plan, stocks, omega));
+      if (windows && windows->objective > best->objective + kZeroTol)
+        best = std::move(windows);
+    }
+    // ---- end exploration windows ----
   }
   return best;
 }
@@ -151,7 +162,7 @@ PlanningResult plan_round(const Scenario& sc, const Eigen::MatrixXd& stocks,
   const std::optional<double> bound =
       add_satisfaction_bound(sc, stocks, enc, budget, solver);
   out.satisfaction_bound = bound.value_or(1.0);
-  const double ceiling = objective_ceiling(enc, bound);
+  const double ceiling = objective_ceiling(sc, enc, bound);
   if (!options.write_lp.empty()) write_lp(enc.model, options.write_lp);
   if (!options.write_mps.empty()) write_mps(enc.model, options.write_mps);
   // Best candidate, and the proof by it.
