@@ -130,6 +130,8 @@ class Explorer {
   // Passes over all robots, and accepted changes per robot and pass.
   static constexpr int kPasses = 4;
   static constexpr int kChangesPerRobot = 12;
+  // The longest wait a detour earlier in the route may take from a later one.
+  static constexpr int kMaxShift = 6;
   // Walk strategies: most Ω per unit of time, or most Ω per target.
   enum class Strategy { kRatio, kGain };
 
@@ -153,7 +155,53 @@ class Explorer {
         rule.raise_exploration(e);
         return true;
       }
+    return shift_detour(plan, j, rule);
+  }
+
+  /// A detour from an earlier state paid for by a later wait: the robot
+  /// waits Δ steps at its state of step k0 (everything it does from k0 to
+  /// the start s of a later wait, shipments included, Δ steps later; the
+  /// wait Δ shorter), and the Δ steps become a walk back to that state.
+  bool shift_detour(Schedule& plan, size_t j, Acceptance& rule) const {
+    const RobotRoute& rp = plan.robots[j];
+    for (int s = 1; s < K_; ++s) {
+      const int b = state_at(rp, s);
+      if (b < 0 || state_at(rp, s - 1) == b) continue;  // a wait starts at s
+      int e = s;
+      while (e + 1 <= K_ && state_at(rp, e + 1) == b) ++e;
+      const int room = std::min(e - s, kMaxShift);
+      if (room < 2) continue;
+      for (int k0 = s - 1; k0 >= 0; --k0) {
+        const int a = state_at(rp, k0);
+        if (a < 0 || env_.self_loop(a) < 0) continue;
+        for (int delta = room; delta >= 2; --delta) {
+          Schedule trial = plan;
+          shift(trial.robots[j], k0, s, delta);
+          if (!walk(trial, j, Window{k0, k0 + delta, false, 0},
+                    Strategy::kRatio))
+            continue;
+          const double gain = exploration_value(sc_, trial, omega_);
+          if (gain <= rule.min_exploration() + kTieTol || !rule.accepts(trial))
+            continue;
+          plan = std::move(trial);
+          rule.raise_exploration(gain);
+          return true;
+        }
+      }
+    }
     return false;
+  }
+
+  /// Robot route rp waits `delta` steps at its state of step k0; its steps
+  /// and shipments from k0 up to s (the start of a wait at least delta long)
+  /// happen delta steps later.
+  static void shift(RobotRoute& rp, int k0, int s, int delta) {
+    const std::vector<Step> old = rp.steps;
+    for (int k = k0 + 1; k <= k0 + delta; ++k) rp.steps[k] = old[k0];
+    for (int k = k0 + delta + 1; k <= s + delta; ++k)
+      rp.steps[k] = old[k - delta];
+    for (Shipment& sh : rp.shipments)
+      if (sh.t >= k0 && sh.t < s) sh.t += delta;
   }
 
   /// The windows a walk may replace: between two of the route's events
@@ -194,11 +242,15 @@ class Explorer {
     for (auto [a, b] : pairs) {
       const int qa = state_at(rp, a), qb = state_at(rp, b);
       if (qa < 0 || qb < 0 || ship_before[b] - ship_before[a] > 0) continue;
-      Window w{a, b, b == K_, 0};
-      const int need = w.open ? wait_dist_[qa] : dist_.at(qa, qb);
-      if (need >= kUnreachable) continue;
-      w.slack = b - a - need;
-      if (w.slack >= 2) out.push_back(w);
+      // Ending at K: back at the same state, or (open) anywhere it can wait.
+      for (bool open : {false, true}) {
+        if (open && b != K_) continue;
+        Window w{a, b, open, 0};
+        const int need = open ? wait_dist_[qa] : dist_.at(qa, qb);
+        if (need >= kUnreachable) continue;
+        w.slack = b - a - need;
+        if (w.slack >= 2) out.push_back(w);
+      }
     }
     std::stable_sort(
         out.begin(), out.end(),

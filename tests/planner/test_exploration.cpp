@@ -1,0 +1,282 @@
+// Exploration at weight 1: the window search and the shifted detours of the
+// start, and the bound on J_exp (the robots' steps observe so many states),
+// checked against the brute force and against CBC's proven optima.
+#include <Eigen/Core>
+#include <catch2/catch.hpp>
+#include <optional>
+#include <random>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "catlas/monitor.hpp"
+#include "catlas/planner.hpp"
+#include "catlas/scenario.hpp"
+#include "catlas/stocks.hpp"
+#include "planner/brute_force.hpp"
+#include "planner/decoder.hpp"
+#include "planner/encoder.hpp"
+#include "planner/exact_solve.hpp"
+#include "planner/exploration_bound.hpp"
+#include "planner/improve.hpp"
+
+using namespace catlas;
+using namespace catlas::testing;
+
+namespace {
+
+/// Edges both ways of weight 1 for each pair, and a self-loop at each state.
+std::string edges_of(
+    const std::vector<std::string>& states,
+    const std::vector<std::pair<std::string, std::string>>& pairs) {
+  std::string out = "[";
+  auto edge = [&](const std::string& u, const std::string& v) {
+    if (out.size() > 1) out += ", ";
+    out += R"({"from": ")" + u + R"(", "to": ")" + v + R"(", "weight": 1})";
+  };
+  for (const std::string& q : states) edge(q, q);
+  for (const auto& [u, v] : pairs) edge(u, v), edge(v, u);
+  return out + "]";
+}
+
+std::string states_of(const std::vector<std::string>& states,
+                      const std::string& home) {
+  std::string out = "[";
+  for (const std::string& q : states) {
+    if (out.size() > 1) out += ", ";
+    out += R"({"id": ")" + q + R"(")" +
+           (q == home ? R"(, "labels": ["home"]})" : "}");
+  }
+  return out + "]";
+}
+
+Eigen::VectorXd omega_of(const Scenario& sc,
+                         const std::vector<std::pair<std::string, double>>& v) {
+  Eigen::VectorXd omega = Eigen::VectorXd::Zero(sc.env.num_states());
+  for (const auto& [q, w] : v) omega(sc.env.find_state(q)) = w;
+  return omega;
+}
+
+PlannerOptions at_weight_one(bool start) {
+  PlannerOptions o = exact_planner(start, 20);
+  o.encoder.alpha = 1;
+  o.encoder.exploration_weight = 1;
+  return o;
+}
+
+/// The line s0 - s1 - s2 - s3 - s4 with "home" at `home`.
+Setup line_setup(const std::string& home) {
+  const std::vector<std::string> q = {"s0", "s1", "s2", "s3", "s4"};
+  Setup s;
+  s.states = states_of(q, home);
+  s.edges =
+      edges_of(q, {{"s0", "s1"}, {"s1", "s2"}, {"s2", "s3"}, {"s3", "s4"}});
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("exploration capacity: the states a robot's steps can observe",
+          "[planner][exploration]") {
+  Setup s = line_setup("s0");
+  s.classes = R"([{"name": "A", "capabilities": ["x"], "capacity": 0},
+                  {"name": "B", "capabilities": ["y"], "capacity": 0,
+                   "sensor": {"radius": 1}}])";
+  s.robots =
+      R"([{"class": "A", "start": "s0"}, {"class": "B", "start": "s2"}])";
+  s.spec = "F[0,3] T(0, home, {(x,1)})";
+  const Scenario sc = s.build();
+  // Radius 0: its start, then one state per step (k = 1, 2 < K = 3).
+  CHECK(observation_capacity(sc, 0, 3) == 3);
+  // Radius 1 at s2: s1..s3, then one new state per step on a line.
+  CHECK(observation_capacity(sc, 1, 3) == 5);
+  // Never more than the states there are.
+  CHECK(observation_capacity(sc, 1, 40) == 5);
+  CHECK(observation_capacity(sc, 0, 0) == 1);
+}
+
+TEST_CASE(
+    "exploration ceiling: below every reward when the robot cannot see all "
+    "it can reach, and above the brute force's optimum",
+    "[planner][exploration]") {
+  // A star: c at the centre, four arms of two states; one robot of radius 0
+  // at c, home at c (satisfied at k = 0), K = 3: it sees c and two more.
+  const std::vector<std::string> q = {"c",  "a1", "a2", "b1", "b2",
+                                      "c1", "c2", "d1", "d2"};
+  Setup s;
+  s.states = states_of(q, "c");
+  s.edges = edges_of(q, {{"c", "a1"},
+                         {"a1", "a2"},
+                         {"c", "b1"},
+                         {"b1", "b2"},
+                         {"c", "c1"},
+                         {"c1", "c2"},
+                         {"c", "d1"},
+                         {"d1", "d2"}});
+  s.robots = R"([{"class": "A", "start": "c"}])";
+  s.spec = "F[0,3] T(0, home, {(x,1)})";
+  const Scenario sc = s.build();
+  const Eigen::VectorXd omega = omega_of(sc, {{"c", 0.1},
+                                              {"a1", 0.05},
+                                              {"a2", 0.05},
+                                              {"b1", 0.3},
+                                              {"c1", 0.2},
+                                              {"c2", 0.1},
+                                              {"d1", 0.1},
+                                              {"d2", 0.1}});
+  EncoderOptions eo;
+  eo.alpha = 1;
+  eo.exploration_weight = 1;
+  const Encoding enc = encode(sc, sc.truth, omega, eo);
+  const double every_reward = objective_ceiling(enc, std::nullopt);
+  const double ceiling = objective_ceiling(sc, enc, std::nullopt);
+  CHECK(every_reward == Approx(2.0));
+  CHECK(ceiling == Approx(1.6));  // 1 + the three largest: 0.3, 0.2, 0.1
+  const Best best = brute_force(sc, 1.0, omega);
+  CHECK(best.value == Approx(1.4));  // c, then c1 and c2 (or b1 and back)
+  CHECK(ceiling >= best.value - 1e-9);
+  // The planner reaches it.
+  const PlanningResult r = plan_round(sc, sc.truth, omega, at_weight_one(true));
+  REQUIRE(r.solve.status == SolveStatus::kOptimal);
+  CHECK(r.solve.objective == Approx(best.value).margin(1e-6));
+  CHECK(r.solve.best_bound <= ceiling + 1e-9);
+}
+
+TEST_CASE(
+    "exploration ceiling is never below the optimum (brute force and CBC, "
+    "random grids)",
+    "[planner][exploration]") {
+  // 3×3 grid, two robots of radius 0 at random states, home at a random
+  // state, K = 3, random Ω: the capacity (3 per robot) is below what they can
+  // reach in most cases.
+  std::vector<std::string> q;
+  std::vector<std::pair<std::string, std::string>> pairs;
+  for (int i = 0; i < 9; ++i) q.push_back("g" + std::to_string(i));
+  for (int i = 0; i < 9; ++i) {
+    if (i % 3 < 2) pairs.emplace_back(q[i], q[i + 1]);
+    if (i < 6) pairs.emplace_back(q[i], q[i + 3]);
+  }
+  int tighter = 0;
+  for (unsigned seed = 1; seed <= 6; ++seed) {
+    std::mt19937 rng(seed);
+    std::uniform_int_distribution<int> pick(0, 8);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    Setup s;
+    s.states = states_of(q, q[pick(rng)]);
+    s.edges = edges_of(q, pairs);
+    s.classes = R"([{"name": "A", "capabilities": ["x"], "capacity": 0},
+                    {"name": "B", "capabilities": ["y"], "capacity": 0}])";
+    s.robots = R"([{"class": "A", "start": ")" + q[pick(rng)] +
+               R"("}, {"class": "B", "start": ")" + q[pick(rng)] + R"("}])";
+    s.spec = "F[1,3] T(0, home, {(x,1),(y,1)})";
+    const Scenario sc = s.build();
+    Eigen::VectorXd omega(9);
+    for (int i = 0; i < 9; ++i) omega(i) = unit(rng);
+    omega /= omega.sum();
+    INFO("seed " << seed);
+    EncoderOptions eo;
+    eo.alpha = 1;
+    eo.exploration_weight = 1;
+    const Encoding enc = encode(sc, sc.truth, omega, eo);
+    const double every_reward = objective_ceiling(enc, std::nullopt);
+    const double ceiling = objective_ceiling(sc, enc, std::nullopt);
+    const Best best = brute_force(sc, 1.0, omega);
+    CHECK(ceiling >= best.value - 1e-9);
+    CHECK(ceiling <= every_reward + 1e-12);
+    if (ceiling < every_reward - 1e-6) ++tighter;
+    // CBC without the start, gap 0: its proven optimum is below it too.
+    const PlanningResult r =
+        plan_round(sc, sc.truth, omega, at_weight_one(false));
+    REQUIRE(r.solve.status == SolveStatus::kOptimal);
+    CHECK(r.solve.objective == Approx(best.value).margin(1e-6));
+    CHECK(ceiling >= r.solve.objective - 1e-9);
+    // With the start, the same optimum.
+    const PlanningResult h =
+        plan_round(sc, sc.truth, omega, at_weight_one(true));
+    REQUIRE(h.solve.status == SolveStatus::kOptimal);
+    CHECK(h.solve.objective == Approx(best.value).margin(1e-6));
+  }
+  CHECK(tighter >= 3);
+}
+
+TEST_CASE(
+    "exploration windows: a robot due home at K walks out and back in the "
+    "time before",
+    "[planner][exploration]") {
+  Setup s = line_setup("s2");
+  s.robots = R"([{"class": "A", "start": "s2"}])";
+  s.spec = "F[4,4] T(0, home, {(x,1)})";  // at s2 at k = 4 = K
+  const Scenario sc = s.build();
+  const Eigen::VectorXd omega = omega_of(
+      sc, {{"s0", 0.05}, {"s1", 0.05}, {"s2", 0.1}, {"s3", 0.4}, {"s4", 0.4}});
+  const Schedule waiting = waiting_plan(sc);
+  REQUIRE(monitor_schedule(sc, waiting, sc.truth).satisfaction == Approx(1));
+  // The idle-stretch pass ends its walk where it can wait, away from home:
+  // the monitor refuses it.
+  CHECK(exploration_value(sc, improve_exploration(sc, waiting, sc.truth, omega),
+                          omega) == Approx(0.1));
+  // The window search walks s2 s3 s4 s3 s2.
+  const Schedule walked = explore_windows(sc, waiting, sc.truth, omega);
+  const MonitorReport check = monitor_schedule(sc, walked, sc.truth);
+  REQUIRE(check.feasible);
+  CHECK(check.satisfaction == Approx(1));
+  CHECK(exploration_value(sc, walked, omega) == Approx(0.9));
+  CHECK(brute_force(sc, 1.0, omega).value == Approx(1.9));
+  const PlanningResult r = plan_round(sc, sc.truth, omega, at_weight_one(true));
+  REQUIRE(r.solve.status == SolveStatus::kOptimal);
+  CHECK(r.solve.objective == Approx(1.9).margin(1e-6));
+}
+
+TEST_CASE(
+    "exploration windows: a detour early in a carrying route, paid for by "
+    "its wait at the end",
+    "[planner][exploration]") {
+  // s0 - s1 - s2 - s3 - s4 and x off s1. The robot carries the box from s0
+  // to the goal s4, due there at 6, arriving at 4: the two spare steps are
+  // at the end, the uncertainty at x.
+  const std::vector<std::string> q = {"s0", "s1", "s2", "s3", "s4", "x"};
+  Setup s;
+  s.states = states_of(q, "s4");
+  s.edges = edges_of(
+      q, {{"s0", "s1"}, {"s1", "s2"}, {"s2", "s3"}, {"s3", "s4"}, {"s1", "x"}});
+  s.resources = R"([{"name": "box", "divisible": false}])";
+  s.classes = R"([{"name": "A", "capabilities": ["x"], "capacity": 1}])";
+  s.robots = R"([{"class": "A", "start": "s0"}])";
+  s.truth = R"({"box": {"s0": 1}})";
+  s.spec = "F[6,6] T(0, home, {(x,1)}, {(box,1)})";
+  const Scenario sc = s.build();
+  const Environment& env = sc.env;
+  Schedule plan;
+  plan.horizon = sc.horizon;
+  plan.stocks = sc.truth;
+  RobotRoute route = start_route(sc, 0);
+  std::vector<int> path;
+  for (int i = 0; i < 4; ++i) {
+    const int e = env.find_edge(env.find_state(q[i]), env.find_state(q[i + 1]));
+    path.push_back(e);
+    route.shipments.push_back(Shipment{i, e, {1.0}});
+  }
+  append_path(route, env, path);
+  wait_until(route, sc.horizon);
+  plan.robots.push_back(route);
+  plan.claims.push_back(Claim{0, 6, 1.0});
+  const Eigen::VectorXd omega = omega_of(sc, {{"s0", 0.1},
+                                              {"s1", 0.1},
+                                              {"s2", 0.1},
+                                              {"s3", 0.1},
+                                              {"s4", 0.1},
+                                              {"x", 0.5}});
+  const MonitorReport before = monitor_schedule(sc, plan, sc.truth);
+  REQUIRE(before.feasible);
+  REQUIRE(before.satisfaction == Approx(1));
+  REQUIRE(exploration_value(sc, plan, omega) == Approx(0.5));
+  // Every window before the goal holds a shipment; the wait at s4 reaches
+  // nothing new. The detour s1 x s1 takes the wait's two steps.
+  const Schedule walked = explore_windows(sc, plan, sc.truth, omega);
+  const MonitorReport after = monitor_schedule(sc, walked, sc.truth);
+  REQUIRE(after.feasible);
+  CHECK(after.satisfaction == Approx(1));
+  CHECK(exploration_value(sc, walked, omega) == Approx(0.9));
+  CHECK(walked.robots[0].state_at(2) == env.find_state("x"));
+  CHECK(brute_force(sc, 1.0, omega).value == Approx(1.9));
+}
