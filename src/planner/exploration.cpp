@@ -1,6 +1,7 @@
 // The exploration improvers: idle stretches, then any window of a route with
 // slack, turned into greedy walks through uncertain states.
 #include <algorithm>
+#include <chrono>
 #include <functional>
 #include <limits>
 #include <optional>
@@ -91,7 +92,10 @@ class Explorer {
   /// The window search: passes over the robots, each change the best walk
   /// of the first window (most slack first) that raises J_exp and passes
   /// the rule, until a pass changes nothing.
-  Schedule run_windows(Schedule plan) const {
+  Schedule run_windows(Schedule plan, double time_limit_s) {
+    deadline_ = std::chrono::steady_clock::now() +
+                std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                    std::chrono::duration<double>(time_limit_s));
     std::optional<Acceptance> rule =
         Acceptance::no_worse_than(sc_, stocks_, omega_, plan);
     if (!rule) return plan;
@@ -146,6 +150,7 @@ class Explorer {
   bool improve_robot(Schedule& plan, size_t j, Acceptance& rule) const {
     for (const Window& w : windows(plan.robots[j]))
       for (Strategy s : {Strategy::kRatio, Strategy::kGain}) {
+        if (past_deadline()) return false;
         Schedule trial = plan;
         if (!walk(trial, j, w, s)) continue;
         const double e = exploration_value(sc_, trial, omega_);
@@ -175,6 +180,7 @@ class Explorer {
         const int a = state_at(rp, k0);
         if (a < 0 || env_.self_loop(a) < 0) continue;
         for (int delta = room; delta >= 2; --delta) {
+          if (past_deadline()) return false;
           Schedule trial = plan;
           shift(trial.robots[j], k0, s, delta);
           if (!walk(trial, j, Window{k0, k0 + delta, false, 0},
@@ -343,6 +349,10 @@ class Explorer {
     }
   }
 
+  bool past_deadline() const {
+    return std::chrono::steady_clock::now() >= deadline_;
+  }
+
   const Scenario& sc_;
   const Environment& env_;
   const Eigen::MatrixXd& stocks_;
@@ -351,6 +361,8 @@ class Explorer {
   Distances dist_;
   std::vector<int> wait_dist_;
   std::vector<std::vector<std::vector<int>>> sight_;
+  std::chrono::steady_clock::time_point deadline_ =
+      std::chrono::steady_clock::time_point::max();
 };
 
 }  // namespace
@@ -363,8 +375,8 @@ Schedule improve_exploration(const Scenario& scenario, const Schedule& plan,
 
 Schedule explore_windows(const Scenario& scenario, const Schedule& plan,
                          const Eigen::MatrixXd& stocks,
-                         const Eigen::VectorXd& omega) {
-  return Explorer(scenario, stocks, omega).run_windows(plan);
+                         const Eigen::VectorXd& omega, double time_limit_s) {
+  return Explorer(scenario, stocks, omega).run_windows(plan, time_limit_s);
 }
 
 }  // namespace catlas

@@ -69,12 +69,15 @@ Schedule improve_exploration(const Scenario& scenario, const Schedule& plan,
 /// a region for part of a wait is free for the rest). The walk goes from the
 /// first state, greedily by Ω per unit of time or by Ω per target, and is at
 /// the second state by the second step (the shortest way back always fits),
-/// waiting there. Returns `plan` unchanged when the monitor finds it
-/// infeasible on the stocks. (docs/planner.md, "Exploration: the start and
-/// the bound".)
+/// waiting there. When no window helps, a shifted detour: a later wait gives
+/// Δ ≤ 6 of its steps to an earlier step k0 (everything from k0 to the wait,
+/// shipments included, Δ later) and the Δ steps become a walk back to k0's
+/// state. Stops after `time_limit_s` seconds with what it has. Returns
+/// `plan` unchanged when the monitor finds it infeasible on the stocks.
+/// (docs/planner.md, "Exploration: the start and the bound".)
 Schedule explore_windows(const Scenario& scenario, const Schedule& plan,
                          const Eigen::MatrixXd& stocks,
-                         const Eigen::VectorXd& omega);
+                         const Eigen::VectorXd& omega, double time_limit_s);
 
 /// Margin improver, against a belief that over-estimates: top-ups (chains of
 /// carries ending at a region take along spare stock of what is requested

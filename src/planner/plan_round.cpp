@@ -57,8 +57,10 @@ std::optional<Candidate> start_of(const Scenario& sc,
     if (ceiling - best->objective >
         std::max(kZeroTol,
                  options.solver.mip_gap * std::abs(best->objective))) {
-      std::optional<Candidate> windows = make_candidate(
-          sc, enc, explore_windows(sc, best->plan, stocks, omega));
+      std::optional<Candidate> windows =
+          make_candidate(sc, enc,
+                         explore_windows(sc, best->plan, stocks, omega,
+                                         budget.candidate_solve_s()));
       if (windows && windows->objective > best->objective + kZeroTol)
         best = std::move(windows);
     }

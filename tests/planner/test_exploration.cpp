@@ -216,7 +216,7 @@ TEST_CASE(
   CHECK(exploration_value(sc, improve_exploration(sc, waiting, sc.truth, omega),
                           omega) == Approx(0.1));
   // The window search walks s2 s3 s4 s3 s2.
-  const Schedule walked = explore_windows(sc, waiting, sc.truth, omega);
+  const Schedule walked = explore_windows(sc, waiting, sc.truth, omega, 10);
   const MonitorReport check = monitor_schedule(sc, walked, sc.truth);
   REQUIRE(check.feasible);
   CHECK(check.satisfaction == Approx(1));
@@ -272,7 +272,7 @@ TEST_CASE(
   REQUIRE(exploration_value(sc, plan, omega) == Approx(0.5));
   // Every window before the goal holds a shipment; the wait at s4 reaches
   // nothing new. The detour s1 x s1 takes the wait's two steps.
-  const Schedule walked = explore_windows(sc, plan, sc.truth, omega);
+  const Schedule walked = explore_windows(sc, plan, sc.truth, omega, 10);
   const MonitorReport after = monitor_schedule(sc, walked, sc.truth);
   REQUIRE(after.feasible);
   CHECK(after.satisfaction == Approx(1));
