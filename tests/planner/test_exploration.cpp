@@ -222,6 +222,9 @@ TEST_CASE(
   CHECK(check.satisfaction == Approx(1));
   CHECK(exploration_value(sc, walked, omega) == Approx(0.9));
   CHECK(brute_force(sc, 1.0, omega).value == Approx(1.9));
+  // Without time it changes nothing.
+  CHECK(exploration_value(sc, explore_windows(sc, waiting, sc.truth, omega, 0),
+                          omega) == Approx(0.1));
   const PlanningResult r = plan_round(sc, sc.truth, omega, at_weight_one(true));
   REQUIRE(r.solve.status == SolveStatus::kOptimal);
   CHECK(r.solve.objective == Approx(1.9).margin(1e-6));
