@@ -283,3 +283,36 @@ TEST_CASE(
   CHECK(walked.robots[0].state_at(2) == env.find_state("x"));
   CHECK(brute_force(sc, 1.0, omega).value == Approx(1.9));
 }
+
+TEST_CASE(
+    "exploration at weight 1: case-study rounds proven optimal by the start",
+    "[planner][exploration]") {
+  // Rounds 1 (α = 0.8, the belief pays for 0.751) and 3 (α = 0.512) of the
+  // case study's loop at weight 1, seed 1, replayed: before the window
+  // search their starts explored 0.319 and 0.173 and the rounds stopped
+  // `feasible` at the 10 s limit (gaps 1.5 % and 0.4 %); now the start
+  // observes every rewarded state (round 1 with a window back at its state
+  // at K) and meets the ceiling.
+  auto [dir, alpha, explored] = GENERATE(table<std::string, double, double>(
+      {{"weight-one-round1", 0.8, 0.3385},
+       {"weight-one-round3", 0.512, 0.1804}}));
+  INFO(dir);
+  const std::string data =
+      std::string(CATLAS_SOURCE_DIR) + "/tests/data/" + dir;
+  const Scenario sc = load_scenario(std::string(CATLAS_SOURCE_DIR) +
+                                    "/examples/planetary.json");
+  PlannerOptions o;
+  o.encoder.alpha = alpha;
+  o.encoder.exploration_weight = 1;
+  o.solver.threads = 1;
+  o.solver.time_limit_s = 10;
+  o.solver.mip_gap = 0.001;
+  PlanningResult r;
+  REQUIRE_NOTHROW(r = plan_round(sc, load_stocks(sc, data + "/stocks.json"),
+                                 load_omega(sc, data + "/omega.json"), o));
+  REQUIRE(r.solve.status == SolveStatus::kOptimal);
+  CHECK(r.plan.statistics.at("proven_by_start").get<bool>());
+  CHECK(r.solve.gap <= 1e-3);
+  CHECK(r.exploration >= explored);
+  CHECK(r.satisfaction >= r.satisfaction_bound - 1e-6);
+}
