@@ -42,15 +42,46 @@ SolveResult start_as_incumbent(const Candidate& start, double ceiling) {
   return r;
 }
 
+// ---- the start beside CBC (issue 11, item 3) --------------------------------
+// The start is not handed to CBC: as a cutoff it switched off CBC's cuts and
+// feasibility pump, and even with them on the cutoff alone slowed the search
+// (docs/cbc.md, "The round's start stays beside CBC"). CBC solves the model as
+// without a start; the start replaces a result that is no better.
+SolveResult start_beside(SolveResult r, const Candidate& start, double mip_gap,
+                         double ceiling) {
+  if (r.status == SolveStatus::kUnbounded) return r;
+  if (has_solution(r.status) && r.objective >= start.objective) return r;
+  SolveResult out;
+  out.values = start.assignment;
+  out.objective = start.objective;
+  out.nodes = r.nodes;
+  out.seconds = r.seconds;
+  out.message = r.message;
+  // CBC's bound holds for every plan; a finished search proved the start too
+  // (it is no worse than CBC's optimum).
+  const bool known =
+      has_solution(r.status) || r.status == SolveStatus::kNoSolutionAtLimit;
+  out.best_bound = known && r.best_bound <= ceiling ? r.best_bound : ceiling;
+  out.best_bound = std::max(out.best_bound, out.objective);
+  out.gap = (out.best_bound - out.objective) /
+            std::max(kZeroTol, std::abs(out.objective));
+  out.status = r.status == SolveStatus::kOptimal || out.gap <= mip_gap
+                   ? SolveStatus::kOptimal
+                   : SolveStatus::kFeasible;
+  return out;
+}
+// ---- end the start beside CBC -----------------------------------------------
+
 SolveResult solve_exact(const Encoding& enc,
                         const std::optional<Candidate>& start,
                         const SolverOptions& options, const RoundBudget& budget,
                         double ceiling, MilpSolver& solver) {
   SolverOptions so = options;
   so.time_limit_s = budget.exact_solve_s();
-  if (start) so.mip_start = start->assignment;
+  if (start) so.mip_start.clear();  // the start stays beside CBC
   if (so.mip_start.empty()) so.presolve = Presolve::kOff;
   SolveResult r = solver.solve(enc.model, so);
+  if (start) r = start_beside(std::move(r), *start, so.mip_gap, ceiling);
   if (has_solution(r.status) && !(r.best_bound <= ceiling)) {
     r.best_bound = std::max(ceiling, r.objective);
     r.gap = (r.best_bound - r.objective) /

@@ -30,13 +30,15 @@ std::optional<SolveResult> proof_by_start(const Candidate& start,
 /// solve: status feasible, bound max(ceiling, its objective).
 SolveResult start_as_incumbent(const Candidate& start, double ceiling);
 
-/// Solves the whole model with `options`, warm-started with `start` when
-/// there is one (handed to the solver as a MIP start; else the options' own
-/// start, if any), in budget.exact_solve_s() seconds. A plan whose bound the
-/// solver does not know, or knows only above `ceiling` (a valid upper bound
-/// on the objective), reports max(ceiling, its objective) as its bound. Without
-/// any start the solver's presolve is off (Presolve::kOff; docs/cbc.md explains
-/// why).
+/// Solves the whole model with `options` in budget.exact_solve_s() seconds.
+/// A `start` is not handed to the solver (the model is solved as without one,
+/// presolve off: Presolve::kOff; docs/cbc.md explains why); it replaces a
+/// result that is no better: the start with the solver's bound, optimal when
+/// the solver finished its search or that bound is within the gap. Without a
+/// `start` the options' own start, if any, goes to the solver. A plan whose
+/// bound the solver does not know, or knows only above `ceiling` (a valid
+/// upper bound on the objective), reports max(ceiling, its objective) as its
+/// bound.
 SolveResult solve_exact(const Encoding& encoding,
                         const std::optional<Candidate>& start,
                         const SolverOptions& options, const RoundBudget& budget,

@@ -148,8 +148,9 @@ TEST_CASE("exact solve: the start, the time share and the presolve",
   const RoundBudget late(30, now - std::chrono::milliseconds(29500));
   solve_exact(enc, start, options, late, 1.0, solver);
   REQUIRE(solver.calls.size() == 2);
-  CHECK(solver.calls[1].presolve == Presolve::kAuto);
-  CHECK(solver.calls[1].mip_start == start->assignment);
+  // The start stays beside the solver: CBC's full machinery, as without it.
+  CHECK(solver.calls[1].presolve == Presolve::kOff);
+  CHECK(solver.calls[1].mip_start.empty());
   CHECK(solver.calls[1].time_limit_s == 1);
   CHECK(solver.columns == enc.model.num_variables());
 }
@@ -187,6 +188,85 @@ TEST_CASE("exact solve: a plan without a bound reports the ceiling",
                                       RoundBudget(10), 0.25, solver);
   CHECK(low.best_bound == 0.5);
   CHECK(low.gap == 0);
+}
+
+/// A solver that returns a fixed result (objective, bound, status), its
+/// values all 0.
+class FixedSolver : public MilpSolver {
+ public:
+  explicit FixedSolver(SolveResult r) : r_(std::move(r)) {}
+  std::string name() const override { return "fixed"; }
+  SolveResult solve(const MilpModel& model, const SolverOptions&) override {
+    SolveResult r = r_;
+    if (has_solution(r.status))
+      r.values.assign(static_cast<size_t>(model.num_variables()), 0.0);
+    return r;
+  }
+
+ private:
+  SolveResult r_;
+};
+
+SolveResult fixed(SolveStatus status, double objective, double bound) {
+  SolveResult r;
+  r.status = status;
+  r.objective = objective;
+  r.best_bound = bound;
+  r.nodes = 7;
+  return r;
+}
+
+TEST_CASE("exact solve: the start replaces a result that is no better",
+          "[planner][pipeline]") {
+  const Scenario sc = load_scenario(example("tiny-carry.json"));
+  const Encoding enc =
+      encode(sc, sc.truth, uniform_omega(sc), EncoderOptions{});
+  std::optional<Candidate> start = make_candidate(sc, enc, waiting_plan(sc));
+  REQUIRE(start);
+  start->objective = 0.5;  // as if it were a plan of 0.5
+  const double ceiling = 0.9;
+  auto run = [&](const SolveResult& r) {
+    FixedSolver solver(r);
+    return solve_exact(enc, start, SolverOptions{}, RoundBudget(10), ceiling,
+                       solver);
+  };
+  SECTION("a better plan of the solver is kept") {
+    const SolveResult r = run(fixed(SolveStatus::kFeasible, 0.6, 0.8));
+    CHECK(r.objective == 0.6);
+    CHECK(r.status == SolveStatus::kFeasible);
+  }
+  SECTION("a worse plan at the limit: the start, with the solver's bound") {
+    const SolveResult r = run(fixed(SolveStatus::kFeasible, 0.4, 0.8));
+    CHECK(r.status == SolveStatus::kFeasible);
+    CHECK(r.objective == 0.5);
+    CHECK(r.values == start->assignment);
+    CHECK(r.best_bound == 0.8);
+    CHECK(r.gap == Approx(0.6));
+    CHECK(r.nodes == 7);
+  }
+  SECTION("no plan at the limit: the start, bounded by the ceiling") {
+    const SolveResult r = run(fixed(SolveStatus::kNoSolutionAtLimit, 0,
+                                    std::numeric_limits<double>::infinity()));
+    CHECK(r.status == SolveStatus::kFeasible);
+    CHECK(r.objective == 0.5);
+    CHECK(r.best_bound == ceiling);
+  }
+  SECTION("the solver's finished search proves a better start") {
+    const SolveResult r = run(fixed(SolveStatus::kOptimal, 0.4998, 0.5003));
+    CHECK(r.status == SolveStatus::kOptimal);
+    CHECK(r.values == start->assignment);
+    CHECK(r.best_bound == 0.5003);
+  }
+  SECTION("a bound within the gap of the start is a proof") {
+    const SolveResult r = run(fixed(SolveStatus::kFeasible, 0.3, 0.5002));
+    CHECK(r.status == SolveStatus::kOptimal);
+    CHECK(r.objective == 0.5);
+  }
+  SECTION("a solver error still leaves the start, not proven") {
+    const SolveResult r = run(fixed(SolveStatus::kError, 0, 0));
+    CHECK(r.status == SolveStatus::kFeasible);
+    CHECK(r.best_bound == ceiling);
+  }
 }
 
 // A MIP start CBC cannot beat before its limit cuts the root LP (about 9 s
