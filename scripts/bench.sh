@@ -6,7 +6,10 @@
 #   2. a round whose belief cannot pay for every task (tests/data/relay-round),
 #      and every round of the case study's loop, replayed from the belief and
 #      uncertainty map the loop planned on (catlas run --save-plans);
-#   3. with SCALE=1, past the paper: oracle rounds of generated grids up to
+#   3. the shape suite (tests/data/shapes/cases.tsv): missions of every shape
+#      with their optima, with the start and with CBC alone (SHAPES_ONLY=1:
+#      this section alone);
+#   4. with SCALE=1, past the paper: oracle rounds of generated grids up to
 #      30x30 with 90 robots.
 # Usage: bash scripts/bench.sh [TIME_LIMIT]   (default 60 s per round)
 # BASELINE=PATH runs every round also with the catlas binary at PATH (e.g. a
@@ -43,7 +46,7 @@ bench_round() {
     label=${entry%%|*}
     bin=${entry#*|}
     out=$(/usr/bin/time -f 'peak_kb: %M' "${bin}" plan "$@" "${extra[@]}" \
-            --threads 2 --time-limit "${limit}" -o "${work}/plan.json" 2>&1 || true)
+            --threads "${round_threads:-2}" --time-limit "${limit}" -o "${work}/plan.json" 2>&1 || true)
     get() { grep -m1 "^$1:" <<<"${out}" | awk '{print $2}'; }
     printf '%-26s %-6s %-9s %-9s %-6s %-6s %-8s %-8s %-6s %-8s %-8s %-7s\n' \
       "${name}" "${label}" "${start}" "$(get status)" "$(get satisfaction)" \
@@ -51,6 +54,58 @@ bench_round() {
       "$(get build_seconds)" "$(get solve_seconds)" "$(( $(get peak_kb) / 1024 ))"
   done
 }
+
+# The shape suite (tests/data/shapes/cases.tsv): every case once with the
+# start and once with --no-heuristic, one thread; `opt` says whether the
+# proven J_sat equals the kept optimum (within the gap 0.001), `slower`
+# whether the start took more than 10 % + 0.5 s longer than CBC alone.
+shape_suite() {
+  local bin=${1:-build/catlas} name shape check args optimum how line
+  printf '%-26s %-46s %-7s | %-11s %-8s %-8s %-8s | %-11s %-8s %-8s %-8s | %-3s %-6s\n' \
+    case shape optimum status J_sat bound solve_s status J_sat bound solve_s opt slower
+  while IFS=$'\t' read -r name shape check args optimum how; do
+    [[ -z ${name} || ${name} == \#* ]] && continue
+    read -r -a argv <<<"${args}"
+    line=()
+    for start in heuristic plain; do
+      local extra=()
+      [[ ${start} == plain ]] && extra=(--no-heuristic)
+      out=$("${bin}" plan "tests/data/shapes/${name}.json" "${argv[@]}" "${extra[@]}" \
+              --threads 1 --time-limit "${limit}" 2>&1 || true)
+      get() { grep -m1 "^$1:" <<<"${out}" | awk '{print $2}'; }
+      line+=("$(get status)" "$(get satisfaction)" "$(get best_bound)" "$(get solve_seconds)")
+    done
+    local opt slower
+    opt=$(awk -v st="${line[0]}" -v j="${line[1]}" -v o="${optimum}" 'BEGIN {
+      split(o, f, "/"); v = (2 in f) ? f[1] / f[2] : f[1];
+      print (st == "optimal" && j != "" && j <= v + 1e-6 && j >= v * 0.999 - 1e-6) ? "yes" : "no" }')
+    slower=$(awk -v a="${line[3]}" -v b="${line[7]}" 'BEGIN { print (a > 1.1 * b + 0.5) ? "SLOWER" : "-" }')
+    printf '%-26s %-46s %-7s | %-11s %-8s %-8s %-8s | %-11s %-8s %-8s %-8s | %-3s %-6s\n' \
+      "${name}" "${shape:0:46}" "${optimum}" "${line[@]}" "${opt}" "${slower}"
+  done < tests/data/shapes/cases.tsv
+}
+
+# Untils of resource tasks on the case study's map (tests/data/until), which
+# the start does not prove: with the start and CBC alone, one thread.
+until_rounds() {
+  echo
+  echo "== untils of resource tasks the start does not prove (tests/data/until), one thread"
+  header
+  round_threads=1
+  for f in tests/data/until/*.json; do
+    for start in heuristic plain; do
+      bench_round "$(basename "${f}" .json)" "${start}" "${f}" --stocks truth --alpha 0
+    done
+  done
+  round_threads=2
+}
+
+if [[ ${SHAPES_ONLY:-0} == 1 ]]; then
+  echo "== the shape suite (tests/data/shapes): with the start | CBC alone (--no-heuristic)"
+  shape_suite
+  until_rounds
+  exit 0
+fi
 
 echo "== single rounds, with and without the constructive start"
 header
@@ -92,6 +147,12 @@ for i in 0 1 2 3 4 5 6 7; do
     --omega "${work}/loop/iteration-${i}-omega.json" --alpha "${alpha}"
   alpha=$(awk -v a="${alpha}" 'BEGIN { printf "%.10g", a * 0.8 }')
 done
+
+echo
+echo "== the shape suite (tests/data/shapes): with the start | CBC alone (--no-heuristic)"
+shape_suite
+
+until_rounds
 
 if [[ ${SCALE:-0} == 1 ]]; then
   echo
