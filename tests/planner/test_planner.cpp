@@ -6,6 +6,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <map>
 #include <set>
 #include <string>
@@ -591,16 +592,28 @@ TEST_CASE("planner at the time limit without an incumbent", "[planner]") {
     ScriptedSolver solver([](const MilpModel&, const SolverOptions&) {
       SolveResult r;
       r.status = SolveStatus::kNoSolutionAtLimit;
+      r.best_bound = std::numeric_limits<double>::infinity();  // unknown
       return r;
     });
     PlanningResult r;
     REQUIRE_NOTHROW(r = plan_round(sc, sc.truth, uniform_omega(sc),
                                    pure_satisfaction(heuristic), solver));
     CHECK(solver.calls >= 1);
-    CHECK(r.solve.status == SolveStatus::kNoSolutionAtLimit);
-    CHECK(r.plan.status == "no_solution");
-    CHECK(r.plan.robots.empty());
     CHECK(r.satisfaction == 0);
+    if (heuristic) {
+      // The start (here the waiting plan: the heuristic's models found
+      // nothing) stays beside the solver and is the round's plan, unproven.
+      CHECK(r.solve.status == SolveStatus::kFeasible);
+      CHECK(r.plan.status == "feasible");
+      CHECK(r.solve.best_bound == Approx(r.satisfaction_bound));
+      REQUIRE(r.plan.robots.size() == 1);
+      CHECK(r.plan.robots[0].timeline ==
+            std::vector<PlanStep>(4, PlanStep::at("a")));
+    } else {
+      CHECK(r.solve.status == SolveStatus::kNoSolutionAtLimit);
+      CHECK(r.plan.status == "no_solution");
+      CHECK(r.plan.robots.empty());
+    }
   }
 }
 
@@ -639,13 +652,10 @@ TEST_CASE("planner at the time limit with an incumbent", "[planner]") {
     CHECK(r.plan.status == "feasible");
     REQUIRE(r.check.feasible);
     CHECK(monitor_plan(sc, r.plan, sc.truth).feasible);
-    if (heuristic) {
-      // The heuristic's models gave nothing: the start is the waiting plan.
-      CHECK(r.heuristic_satisfaction == 0);
-      CHECK(start == waiting);
-    } else {
-      CHECK(start.empty());
-    }
+    // The start is never handed to the solver (it stays beside it).
+    CHECK(start.empty());
+    // The heuristic's models gave nothing: the start is the waiting plan.
+    if (heuristic) CHECK(r.heuristic_satisfaction == 0);
     CHECK(r.satisfaction == 0);
     CHECK(r.milp_satisfaction == 0);
     REQUIRE(r.plan.robots.size() == 1);
