@@ -47,6 +47,7 @@ SolveResult start_as_incumbent(const Candidate& start, double ceiling) {
 // feasibility pump, and even with them on the cutoff alone slowed the search
 // (docs/cbc.md, "The round's start stays beside CBC"). CBC solves the model as
 // without a start; the start replaces a result that is no better.
+namespace {
 SolveResult start_beside(SolveResult r, const Candidate& start, double mip_gap,
                          double ceiling) {
   if (r.status == SolveStatus::kUnbounded) return r;
@@ -70,6 +71,7 @@ SolveResult start_beside(SolveResult r, const Candidate& start, double mip_gap,
                    : SolveStatus::kFeasible;
   return out;
 }
+}  // namespace
 // ---- end the start beside CBC -----------------------------------------------
 
 SolveResult solve_exact(const Encoding& enc,
