@@ -47,6 +47,17 @@ CLI::Validator finite_number(double lo, double hi, bool lo_open) {
       "NUMBER");
 }
 
+CLI::Validator risk_level() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        const double v = std::strtod(text.c_str(), nullptr);
+        if (v >= 0.5)
+          return "expected a risk level >= 0 and < 0.5, got '" + text + "'";
+        return {};
+      },
+      "EPS");
+}
+
 void LimitOptions::apply() const {
   InputLimits limits;
   limits.max_file_bytes =

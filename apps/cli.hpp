@@ -47,6 +47,8 @@ void guard_output(const std::string& output,
 // A validator of a real-number option: finite (no nan, no inf), within
 // [lo, hi] (lo excluded when `lo_open`), hi at most kMaxMagnitude.
 CLI::Validator finite_number(double lo, double hi, bool lo_open = false);
+// A validator of a risk level ε: below 0.5 (with finite_number(0, 0.5)).
+CLI::Validator risk_level();
 
 // The options that raise or lower the input limits (catlas/limits.hpp),
 // in a "Limits" group; with `memory` also --max-memory. apply() sets them

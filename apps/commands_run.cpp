@@ -34,6 +34,8 @@ struct RunCommandOptions {
   std::optional<double> exploration_weight;
   bool oracle = false;
   bool quiet = false;
+  std::optional<double> risk;  // unset: the scenario's loop.risk
+  std::string repair = "on";
 };
 
 std::string fixed(double v, int digits) {
@@ -51,7 +53,13 @@ std::string progress_line(const IterationRecord& r, int max_iterations) {
                      fixed(r.exploration, 2) + "  error";
   for (const auto& [h, e] : r.estimation_error)
     line += " " + h + " " + fixed(e, 2);
+  if (r.risk > 0)
+    line += "  (mean " + fixed(r.satisfaction_planned_mean, 3) + ")";
   line += "  solve " + fixed(r.solve_seconds, 1) + "s";
+  for (const RepairRecord& x : r.repairs)
+    line += "  repair t=" + std::to_string(x.time) + " " +
+            fixed(x.satisfaction_before, 3) + "->" +
+            fixed(x.satisfaction_after, 3);
   if (r.status == "feasible" && std::isfinite(r.gap)) {
     line += "  (feasible, gap " + fixed(100 * r.gap, 1) + "%)";
   } else if (r.status != "optimal") {
@@ -82,14 +90,18 @@ int run_run(const RunCommandOptions& o) {
     lo.settings.exploration_weight = *o.exploration_weight;
   if (o.time_limit) lo.planner.solver.time_limit_s = *o.time_limit;
   if (o.threads) lo.planner.solver.threads = *o.threads;
+  if (o.risk) lo.settings.risk = *o.risk;
   lo.oracle = o.oracle;
+  lo.repair = o.repair == "on";
   g_interrupted = 0;
   auto previous = std::signal(SIGINT, on_sigint);
   lo.stop_requested = [] { return g_interrupted != 0; };
   const unsigned long long seed = lo.settings.seed;
   std::mt19937_64 rng(seed);
+  const WorldExecutor executor =
+      lo.repair ? repairing_simulator(rng, lo) : world_simulator(rng);
   const LoopResult result =
-      run_loop(sc, lo, world_simulator(rng), [&](const IterationRecord& r) {
+      run_loop(sc, lo, executor, [&](const IterationRecord& r) {
         std::signal(SIGINT, on_sigint);  // the solver may have taken it over
         if (!o.quiet)
           std::cout << progress_line(r, lo.settings.max_iterations)
@@ -162,6 +174,18 @@ Command add_run_command(CLI::App& parent) {
   app->add_option("--exploration-weight", o->exploration_weight,
                   "w in J_sat + w*alpha*J_exp (default: the scenario's)")
       ->check(finite_number(0, kMaxMagnitude));
+  app->add_option("--risk", o->risk,
+                  "Plan on the stock each state holds with probability >= "
+                  "1 - EPS under the belief, 0 <= EPS < 0.5 (default: the "
+                  "scenario's loop.risk, 0 = the mean)")
+      ->check(finite_number(0, 0.5))
+      ->check(risk_level())
+      ->type_name("EPS");
+  app->add_option("--repair", o->repair,
+                  "Replan the rest of the horizon when a pickup finds less "
+                  "than the plan expected")
+      ->check(CLI::IsMember({"on", "off"}))
+      ->capture_default_str();
   app->add_flag(
       "--oracle", o->oracle,
       "Finish with a round planned on the truth (alpha 0) as the reference");

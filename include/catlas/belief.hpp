@@ -48,6 +48,23 @@ Eigen::VectorXd uncertainty_map(const Scenario& scenario, const Belief& belief);
 /// next integer counts as that integer).
 Eigen::MatrixXd planning_stocks(const Scenario& scenario, const Belief& belief);
 
+// --- risk-aware stocks (issue 14) ---
+/// Φ⁻¹(p), the standard normal's p-quantile, for p in (0, 1) (checked):
+/// Acklam's rational approximation refined by one Halley step on std::erfc,
+/// accurate to about 1e-15 relative.
+double normal_quantile(double p);
+
+/// Whether `risk` is an allowed risk level ε: finite, 0 <= ε < 0.5.
+inline bool valid_risk(double risk) { return risk >= 0 && risk < 0.5; }
+
+/// The chance-constrained stocks: per (h, q), the amount the belief holds
+/// with probability at least 1 − ε, max(0, μ − Φ⁻¹(1 − ε)·√P), rounded down
+/// to an integer for indivisible resources (as planning_stocks). ε = 0 is
+/// planning_stocks itself (the mean). Precondition (checked): valid_risk(ε).
+Eigen::MatrixXd risk_stocks(const Scenario& scenario, const Belief& belief,
+                            double risk);
+// --- end risk-aware stocks ---
+
 /// Per resource name: the mean of |R[h,q] − μ[h,q]| over the states where
 /// the truth R[h,q] > 0 (0 when the resource lies nowhere).
 std::map<std::string, double> estimation_error(const Scenario& scenario,

@@ -16,6 +16,68 @@
 
 namespace catlas {
 
+// --- repair during execution (issue 14) ---
+/// One repair (docs/formulation.md section 11, "Repair"): a pickup found less
+/// than the plan expected, and the robots replanned the rest of the horizon
+/// from where they stood.
+struct RepairRecord {
+  int time = 0;  ///< k: the robots replanned [k, K] from their states at k
+  /// The trigger: the first pickup (departure time, robot, state, resource)
+  /// that found less than the plan expected, and the amounts.
+  int trigger_time = 0;
+  std::string robot;
+  std::string state;
+  std::string resource;
+  double expected = 0;  ///< what the plan took there
+  double found = 0;     ///< what the robot really took
+  /// J_sat on the truth of finishing the plan without this repair, and of
+  /// the plan repaired (prefix executed + replanned suffix, monitor-scored).
+  double satisfaction_before = 0;
+  double satisfaction_after = 0;
+  /// J_sat the repair round planned for the rest of the mission (its
+  /// formula over [k, K], on the stocks it planned on).
+  double satisfaction_planned = 0;
+  std::string status;  ///< the repair round's solver status
+  double solve_seconds = 0;
+};
+
+/// A plan executed with repairs.
+struct RepairedPlan {
+  Plan plan;  ///< the plan the robots finally followed (planned amounts)
+  std::vector<RepairRecord> repairs;
+};
+
+/// How repairs are made: the planner options of the round (α and w as the
+/// round had them), its risk level ε and at most `max_repairs` repairs.
+struct RepairOptions {
+  PlannerOptions planner;
+  double risk = 0;
+  int max_repairs = 5;
+};
+
+/// Executes `plan` against world.truth and repairs it: at the first pickup
+/// that takes less than the plan expected (departure time t), the robots
+/// replan at the first time k >= t at which every robot stands at a state
+/// and no claimed task instance is still running (k < K). What they know
+/// then: `belief` updated (on a copy) with the observations of the executed
+/// prefix (drawn from `rng`), its risk stocks (ε), plus the prefix's known
+/// net changes (pickups, drops, consumption), and at the short pile what the
+/// robot found. The repair round is plan_round on a scenario whose robots
+/// start at their states at k and whose formula is the rest of the mission
+/// over [k, K] (tasks whose window is still open after k and that the prefix
+/// did not fully pay, windows shifted by k); the repaired plan is the
+/// executed prefix's trajectories with the new suffix appended (waiting at
+/// the end when the rest is shorter) and is scored by the monitor on the
+/// whole horizon. Repeats while pickups fall short (a later k each time, at
+/// most options.max_repairs). No repair is made for a formula that is not an
+/// ∧ / ∨ of `F[a,b] T` operands, with exchange states, when the stocks carry
+/// over (dynamics.reset false), or when no such k exists; then the plan is
+/// returned unchanged. Deterministic for a given rng state.
+RepairedPlan repair_plan(const Scenario& world, const Plan& plan,
+                         const Belief& belief, const RepairOptions& options,
+                         std::mt19937_64& rng);
+// --- end repair during execution ---
+
 /// What came back from executing one plan.
 struct ExecutionOutcome {
   Plan executed;                          ///< what really happened
@@ -26,6 +88,8 @@ struct ExecutionOutcome {
   /// when the executor does not know. The loop without reset
   /// (scenario.dynamics.reset false) carries it over as the next truth.
   Eigen::MatrixXd left;
+  /// The repairs made during execution (issue 14; empty without repair).
+  std::vector<RepairRecord> repairs;
 };
 
 /// Executes a plan and reports observations. The simulator is one; a real
@@ -84,6 +148,13 @@ struct IterationRecord {
   Eigen::VectorXd omega;   ///< the uncertainty map this round planned with
   Plan plan;               ///< the plan of this round
   Plan executed;           ///< what the executor reported
+  // --- risk-aware stocks and repair (issue 14) ---
+  /// ε of the round, and J_sat of the plan on the belief mean
+  /// (planning_stocks; satisfaction_planned is on the risk stocks).
+  double risk = 0;
+  double satisfaction_planned_mean = 0;
+  std::vector<RepairRecord> repairs;  ///< made while executing this plan
+  // --- end risk-aware stocks and repair ---
 };
 
 /// How to run the loop.
@@ -100,7 +171,18 @@ struct LoopOptions {
   bool oracle = false;  ///< finish with a round planned on the truth, α = 0
   /// Polled between iterations; true stops the loop (Ctrl-C).
   std::function<bool()> stop_requested;
+  /// Whether the result records repairs (the executor makes them, e.g.
+  /// repairing_simulator): to_json then writes every iteration's `repairs`.
+  bool repair = false;
 };
+
+/// world_simulator with repair during execution: the plan is first repaired
+/// against world.truth (repair_plan with the belief the round planned on,
+/// the planner options of `loop` with the iteration's α = α0·decay^i and w,
+/// and its risk level), then executed and observed as world_simulator does;
+/// ExecutionOutcome::repairs lists the repairs. `loop` is copied.
+WorldExecutor repairing_simulator(std::mt19937_64& rng, const LoopOptions& loop,
+                                  int max_repairs = 5);
 
 /// The scenario's settings as planner options: the exploration weight
 /// `loop.exploration_weight` and the solver's `time_limit_s`, `mip_gap` and
@@ -117,7 +199,8 @@ struct LoopResult {
   bool interrupted = false;
   std::optional<double> oracle_satisfaction;
   std::optional<Plan> oracle_plan;
-  Belief belief;  ///< final belief
+  Belief belief;        ///< final belief
+  bool repair = false;  ///< LoopOptions::repair: the records list repairs
 };
 
 /// Runs the loop. `observer` (may be empty) is called after every iteration.

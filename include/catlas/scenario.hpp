@@ -74,6 +74,11 @@ struct LoopSettings {
   double tolerance = 1e-6;  ///< ε
   unsigned long long seed = 1;
   double exploration_weight = 1.0;  ///< w in J_sat + w·α·J_exp
+  // --- risk-aware stocks (issue 14) ---
+  /// ε: plan on the stock each state holds with probability >= 1 − ε under
+  /// the belief (risk_stocks); 0 plans on the mean. 0 <= ε < 0.5.
+  double risk = 0;
+  // --- end risk-aware stocks ---
 };
 
 /// MILP solver settings.

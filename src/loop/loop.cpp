@@ -112,6 +112,9 @@ LoopResult run_loop(
     const WorldExecutor& execute,
     const std::function<void(const IterationRecord&)>& observer) {
   LoopResult result;
+  result.repair = options.repair;
+  CATLAS_CHECK(valid_risk(options.settings.risk),
+               "risk level outside [0, 0.5)");
   result.belief = make_prior(sc);
   const LoopSettings& settings = options.settings;
   const bool reset = sc.dynamics.reset;
@@ -126,7 +129,7 @@ LoopResult run_loop(
     PlannerOptions po = options.planner;
     po.encoder.alpha = alpha;
     po.encoder.exploration_weight = settings.exploration_weight;
-    Eigen::MatrixXd stocks = planning_stocks(sc, result.belief);
+    Eigen::MatrixXd stocks = risk_stocks(sc, result.belief, settings.risk);
     Eigen::VectorXd omega = uncertainty_map(sc, result.belief);
     PlanningResult planned = plan_round(sc, stocks, omega, po);
     IterationRecord rec;
@@ -152,8 +155,15 @@ LoopResult run_loop(
     }
     rec.satisfaction_planned = planned.satisfaction;
     rec.exploration = planned.exploration;
+    rec.risk = settings.risk;
+    rec.satisfaction_planned_mean =
+        settings.risk == 0
+            ? planned.satisfaction
+            : monitor_plan(sc, planned.plan, planning_stocks(sc, result.belief))
+                  .satisfaction;
     ExecutionOutcome outcome = execute(planned.plan, i, result.belief, world);
     rec.satisfaction_executed = outcome.satisfaction;
+    rec.repairs = std::move(outcome.repairs);
     rec.states_observed = outcome.states_observed;
     update_belief(result.belief, outcome.observations);
     if (!reset) world.truth = carried_over(world, outcome);
@@ -225,6 +235,33 @@ nlohmann::json to_json(const Scenario& sc, unsigned long long seed,
     if (with_timings) {
       it["solve_seconds"] = r.solve_seconds;
       it["build_seconds"] = r.build_seconds;
+    }
+    // risk-aware stocks and repair (issue 14): only when in use, so that
+    // results without them are what they were.
+    if (r.risk > 0) {
+      it["risk"] = r.risk;
+      it["satisfaction_planned_mean"] = r.satisfaction_planned_mean;
+    }
+    if (result.repair) {
+      nlohmann::json repairs = nlohmann::json::array();
+      for (const RepairRecord& x : r.repairs) {
+        nlohmann::json one = {
+            {"time", x.time},
+            {"trigger",
+             {{"time", x.trigger_time},
+              {"robot", x.robot},
+              {"state", x.state},
+              {"resource", x.resource},
+              {"expected", x.expected},
+              {"found", x.found}}},
+            {"status", x.status},
+            {"satisfaction_before", x.satisfaction_before},
+            {"satisfaction_after", x.satisfaction_after},
+            {"satisfaction_planned_rest", x.satisfaction_planned}};
+        if (with_timings) one["solve_seconds"] = x.solve_seconds;
+        repairs.push_back(std::move(one));
+      }
+      it["repairs"] = std::move(repairs);
     }
     iterations.push_back(std::move(it));
   }

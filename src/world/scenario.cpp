@@ -706,7 +706,16 @@ void read_loop(Reader& r, LoopSettings& loop, const Json& j,
           else if (auto s = read_integer(r, v, p, 0))
             loop.seed = static_cast<unsigned long long>(*s);
         }},
-       number_field(r, "exploration_weight", loop.exploration_weight, {0})});
+       number_field(r, "exploration_weight", loop.exploration_weight, {0}),
+       // risk-aware stocks (issue 14): 0 <= ε < 0.5
+       {"risk", false, [&](const Json& v, const std::string& p) {
+          auto risk = read_number(r, v, p, {0, 0.5});
+          if (risk && *risk >= 0.5)
+            r.error("scenario.range", p,
+                    "expected a risk level >= 0 and < 0.5, got 0.5");
+          else if (risk)
+            loop.risk = *risk;
+        }}});
 }
 
 void read_solver(Reader& r, SolverSettings& solver, const Json& j,
