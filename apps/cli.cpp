@@ -55,7 +55,7 @@ CLI::Validator risk_level() {
           return "expected a risk level >= 0 and < 0.5, got '" + text + "'";
         return {};
       },
-      "EPS");
+      "");
 }
 
 void LimitOptions::apply() const {

@@ -27,12 +27,15 @@ struct PlanCommandOptions {
   std::string write_lp, write_mps;
   bool no_heuristic = false;
   bool verbose = false;
+  double risk = 0;                 // ε of the risk-aware stocks
+  std::string variance = "prior";  // with --risk: prior or FILE
 };
 
 int run_plan(const PlanCommandOptions& o) {
   const Scenario sc = load_scenario(o.scenario);
   for (const std::string& out : {o.output, o.write_lp, o.write_mps})
-    guard_output(out, {o.scenario, sc.lomap_file, o.stocks, o.omega});
+    guard_output(out,
+                 {o.scenario, sc.lomap_file, o.stocks, o.omega, o.variance});
   if (o.verbose) {
     const ModelSizeEstimate m = estimate_model_size(sc);
     std::cerr << "model estimate: " << format_number(m.columns, 3)
@@ -49,6 +52,17 @@ int run_plan(const PlanCommandOptions& o) {
     stocks = Eigen::MatrixXd::Zero(sc.num_resources(), sc.env.num_states());
   } else {
     stocks = load_stocks(sc, o.stocks);
+  }
+  // Risk-aware stocks (issue 14): the stocks are the belief's mean, its
+  // variance the scenario's prior or a file in the stocks format.
+  const Eigen::MatrixXd mean_stocks = stocks;
+  if (o.risk > 0) {
+    Belief belief{stocks,
+                  o.variance == "prior"
+                      ? Eigen::MatrixXd::Constant(stocks.rows(), stocks.cols(),
+                                                  sc.belief.prior_variance)
+                      : load_stocks(sc, o.variance)};
+    stocks = risk_stocks(sc, belief, o.risk);
   }
   Eigen::VectorXd omega =
       o.omega == "uniform" ? uniform_omega(sc) : load_omega(sc, o.omega);
@@ -67,8 +81,13 @@ int run_plan(const PlanCommandOptions& o) {
   const PlanningResult r = plan_round(sc, stocks, omega, po);
   std::cout << "status: " << to_string(r.solve.status) << "\n";
   if (has_solution(r.solve.status)) {
-    std::cout << "satisfaction: " << format_number(r.satisfaction, 6) << "\n"
-              << "exploration: " << format_number(r.exploration, 6) << "\n"
+    std::cout << "satisfaction: " << format_number(r.satisfaction, 6) << "\n";
+    if (o.risk > 0)
+      std::cout << "satisfaction_mean: "
+                << format_number(
+                       monitor_plan(sc, r.plan, mean_stocks).satisfaction, 6)
+                << "\n";
+    std::cout << "exploration: " << format_number(r.exploration, 6) << "\n"
               << "objective: " << format_number(r.solve.objective, 6) << "\n"
               << "best_bound: " << format_number(r.solve.best_bound, 6) << "\n";
   }
@@ -104,6 +123,19 @@ Command add_plan_command(CLI::App& parent) {
   app->add_option("--stocks", o->stocks,
                   "Stocks the plan may rely on: truth (the oracle), zero, or a "
                   "JSON file {resource: {state: amount}}")
+      ->capture_default_str();
+  app->add_option("--risk", o->risk,
+                  "Plan on the stock each state holds with probability >= "
+                  "1 - EPS, the stocks being the mean of a normal belief "
+                  "(0 <= EPS < 0.5; 0 = the stocks as given)")
+      ->check(finite_number(0, 0.5))
+      ->check(risk_level())
+      ->type_name("EPS")
+      ->capture_default_str();
+  app->add_option("--variance", o->variance,
+                  "With --risk: the belief's variance, prior (the scenario's "
+                  "prior_variance everywhere) or a JSON file {resource: "
+                  "{state: variance}}")
       ->capture_default_str();
   app->add_option("--omega", o->omega,
                   "Uncertainty map: uniform, or a JSON file {state: weight} "

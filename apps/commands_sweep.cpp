@@ -51,6 +51,8 @@ struct SweepCommandOptions {
   bool quiet = false;
   bool no_timings = false;
   bool restart = false;
+  double risk = -1;  // unset: the scenario's loop.risk
+  std::string repair = "off";
 };
 
 struct MergeCommandOptions {
@@ -198,6 +200,8 @@ void check_settings(const std::string& dir, const SweepRunSettings& s) {
                       {"oracle", s.oracle}};
   if (s.time_limit) j["time_limit"] = *s.time_limit;
   if (s.exploration_weight) j["exploration_weight"] = *s.exploration_weight;
+  if (s.risk) j["risk"] = *s.risk;
+  if (s.repair) j["repair"] = true;
   if (s.max_iterations) j["max_iterations"] = *s.max_iterations;
   const std::string path = (fs::path(dir) / "sweep.json").string();
   if (fs::exists(path)) {
@@ -208,7 +212,7 @@ void check_settings(const std::string& dir, const SweepRunSettings& s) {
                        "this folder was started with other settings (" +
                            before.dump() + ", now " + j.dump() +
                            "); give the same --time-limit/--max-iterations/"
-                           "--exploration-weight/--oracle, use "
+                           "--exploration-weight/--oracle/--risk/--repair, use "
                            "a new folder, or --restart");
     return;
   }
@@ -307,6 +311,8 @@ int run_sweep(const SweepCommandOptions& o, const LimitOptions& limits) {
   if (o.exploration_weight >= 0)
     settings.exploration_weight = o.exploration_weight;
   settings.oracle = o.oracle;
+  if (o.risk >= 0) settings.risk = o.risk;
+  settings.repair = o.repair == "on";
   // The limits go on to the workers; the memory limit is shared by them.
   settings.extra_args = limits.given();
   if (limits.memory_mib <= 0) {
@@ -525,6 +531,16 @@ Command add_sweep_command(CLI::App& parent) {
                   "w in J_sat + w*alpha*J_exp for every run (catlas run "
                   "--exploration-weight; default: the scenario's)")
       ->check(finite_number(0, kMaxMagnitude));
+  app->add_option("--risk", o->risk,
+                  "Plan every run on the risk-aware stocks, 0 <= EPS < 0.5 "
+                  "(catlas run --risk; default: the scenario's)")
+      ->check(finite_number(0, 0.5))
+      ->check(risk_level())
+      ->type_name("EPS");
+  app->add_option("--repair", o->repair,
+                  "Repair during execution in every run (catlas run --repair)")
+      ->check(CLI::IsMember({"on", "off"}))
+      ->capture_default_str();
   app->add_option("--max-iterations", o->max_iterations,
                   "Loop iterations per cell at most (default: the scenario's)")
       ->check(CLI::NonNegativeNumber);

@@ -206,7 +206,8 @@ struct LoopResult {
 /// Runs the loop. `observer` (may be empty) is called after every iteration.
 /// Stops at max_iterations, when stop_requested() is true, or when the
 /// planned satisfaction changed by less than `tolerance` for `patience`
-/// consecutive iterations and the executed satisfaction equals the planned one.
+/// consecutive iterations and the executed satisfaction is no lower than the
+/// planned one (equal when planned on the mean without repair).
 /// Without reset (scenario.dynamics.reset false) the world changes between
 /// iterations: the truth carries over (ExecutionOutcome::left plus
 /// dynamics.production; an executor that does not report `left` is an

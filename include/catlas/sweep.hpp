@@ -80,6 +80,10 @@ struct SweepRunSettings {
   std::optional<double> exploration_weight;  ///< --exploration-weight
   int threads = 1;                           ///< --threads
   bool oracle = false;                       ///< --oracle
+  std::optional<double> risk;                ///< --risk (issue 14)
+  /// --repair on|off: a sweep's runs repair only when asked (catlas run's
+  /// default is on; every cell gets `--repair off` unless this is set).
+  bool repair = false;
   /// Passed on to every run as they are, last (the --max-* limits).
   std::vector<std::string> extra_args;
 };

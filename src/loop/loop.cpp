@@ -178,9 +178,11 @@ LoopResult run_loop(
                                result.iterations.back().satisfaction_planned);
       stable = change < settings.tolerance ? stable + 1 : 0;
     }
+    // At least as planned: a plan on the risk stocks (or repaired) may
+    // achieve more than it planned; on the mean without repair executed is
+    // never above planned, so this is "equal" there.
     bool executed_as_planned =
-        std::abs(rec.satisfaction_executed - rec.satisfaction_planned) <
-        kFeasibilityTol;
+        rec.satisfaction_executed > rec.satisfaction_planned - kFeasibilityTol;
     result.iterations.push_back(std::move(rec));
     if (observer) observer(result.iterations.back());
     alpha *= settings.decay;

@@ -380,6 +380,12 @@ std::vector<std::string> run_arguments(const std::string& dir,
     add("--exploration-weight", buf);
   }
   if (settings.oracle) args.push_back("--oracle");
+  if (settings.risk) {
+    char buf[40];
+    std::snprintf(buf, sizeof buf, "%.17g", *settings.risk);
+    add("--risk", buf);
+  }
+  add("--repair", settings.repair ? "on" : "off");
   args.insert(args.end(), settings.extra_args.begin(),
               settings.extra_args.end());
   return args;

@@ -246,18 +246,27 @@ TEST_CASE("a cell runs as catlas run with the sweep's settings", "[sweep]") {
   CHECK(run_arguments("out", cell, settings) ==
         std::vector<std::string>{"run", "out/cells/n3-m1-s0.json", "-o",
                                  "out/cells/n3-m1-s0.result.json", "--quiet",
-                                 "--threads", "3", "--seed", "0"});
+                                 "--threads", "3", "--seed", "0", "--repair",
+                                 "off"});
   settings.time_limit = 2.5;
   settings.max_iterations = 4;
   settings.exploration_weight = 0.001;
   settings.oracle = true;
   const SweepCell file = file_cells({"ex/tiny-line.json"}, std::nullopt)[0];
   CHECK(run_arguments("out", file, settings) ==
-        std::vector<std::string>{"run", "ex/tiny-line.json", "-o",
-                                 "out/cells/tiny-line.result.json", "--quiet",
-                                 "--threads", "3", "--time-limit", "2.5",
-                                 "--max-iterations", "4",
-                                 "--exploration-weight", "0.001", "--oracle"});
+        std::vector<std::string>{
+            "run", "ex/tiny-line.json", "-o", "out/cells/tiny-line.result.json",
+            "--quiet", "--threads", "3", "--time-limit", "2.5",
+            "--max-iterations", "4", "--exploration-weight", "0.001",
+            "--oracle", "--repair", "off"});
+  settings.risk = 0.2;
+  settings.repair = true;
+  CHECK(run_arguments("out", file, settings) ==
+        std::vector<std::string>{
+            "run", "ex/tiny-line.json", "-o", "out/cells/tiny-line.result.json",
+            "--quiet", "--threads", "3", "--time-limit", "2.5",
+            "--max-iterations", "4", "--exploration-weight", "0.001",
+            "--oracle", "--risk", "0.20000000000000001", "--repair", "on"});
   CHECK(cell_log_path("out", file) == "out/cells/tiny-line.log");
 }
 
