@@ -39,6 +39,12 @@ struct RepairRecord {
   double satisfaction_planned = 0;
   std::string status;  ///< the repair round's solver status
   double solve_seconds = 0;
+  /// J_sat the robots expect (on what they know at k) from going on with the
+  /// plan and from the repaired plan; the repair is taken only when the
+  /// second is higher (`accepted`), else the plan goes on unchanged.
+  double expected_before = 0;
+  double expected_after = 0;
+  bool accepted = false;
 };
 
 /// A plan executed with repairs.
@@ -75,7 +81,7 @@ struct RepairOptions {
 /// returned unchanged. Deterministic for a given rng state.
 RepairedPlan repair_plan(const Scenario& world, const Plan& plan,
                          const Belief& belief, const RepairOptions& options,
-                         std::mt19937_64& rng);
+                         const std::mt19937_64& rng);
 // --- end repair during execution ---
 
 /// What came back from executing one plan.

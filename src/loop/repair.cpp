@@ -205,16 +205,36 @@ std::optional<Plan> concatenate(const Scenario& world, const Plan& plan, int k,
 
 RepairedPlan repair_plan(const Scenario& world, const Plan& plan,
                          const Belief& belief, const RepairOptions& options,
-                         std::mt19937_64& rng) {
+                         const std::mt19937_64& rng) {
   RepairedPlan out;
   out.plan = plan;
   if (!world.dynamics.reset || world.exchange_restricted()) return out;
+  // The piles found short so far: their initial amount is known exactly
+  // (what was found plus what the plan's own events there took before).
+  std::vector<std::pair<int, int>> known_piles;
+  // The robots' view of the initial stocks: `base` with the piles found
+  // short set to what they are.
+  auto view = [&](const Eigen::MatrixXd& base) {
+    Eigen::MatrixXd v = base;
+    for (const auto& [h, q] : known_piles) v(h, q) = world.truth(h, q);
+    return v;
+  };
+  auto expect = [&](const Eigen::MatrixXd& initial, const Plan& p) {
+    Scenario believed = world;
+    believed.truth = initial;
+    return execute_plan(believed, p).report.satisfaction;
+  };
   int from = 0;
-  for (int n = 0; n < options.max_repairs; ++n) {
+  int made = 0;
+  while (made < options.max_repairs) {
     const Execution ex = execute_plan(world, out.plan);
     const std::optional<Shortfall> short_pickup =
         first_shortfall(world, out.plan, ex.executed, from);
     if (!short_pickup) break;
+    from = short_pickup->t + 1;
+    if (short_pickup->state >= 0)
+      for (int h : short_pickup->resources)
+        known_piles.emplace_back(h, short_pickup->state);
     const int k = repair_time(world, out.plan, short_pickup->t);
     if (k < 0) break;
     const std::optional<Plan> prefix = prefix_plan(world, out.plan, k);
@@ -226,16 +246,17 @@ RepairedPlan repair_plan(const Scenario& world, const Plan& plan,
     if (!rest) break;
 
     // What the robots know at k: the belief with the prefix's observations,
-    // its risk stocks, the known net changes of the prefix, and at the short
-    // pile what they found.
+    // its risk stocks, the known net changes of the prefix, and the piles
+    // found short as they are.
+    // (Drawn from a copy of rng: the loop's random stream, and so the
+    // observations the executor reports, do not depend on the repairs.)
     Belief known = belief;
-    update_belief(known, observe(world, pre.executed, rng));
-    Belief now{
-        risk_stocks(world, known, options.risk) + (pre.left - world.truth),
-        Eigen::MatrixXd::Zero(world.truth.rows(), world.truth.cols())};
-    if (short_pickup->state >= 0)
-      for (int h : short_pickup->resources)
-        now.mean(h, short_pickup->state) = pre.left(h, short_pickup->state);
+    std::mt19937_64 sensing = rng;
+    update_belief(known, observe(world, pre.executed, sensing));
+    const Eigen::MatrixXd known_view =
+        view(risk_stocks(world, known, options.risk));
+    Belief now{known_view + (pre.left - world.truth),
+               Eigen::MatrixXd::Zero(world.truth.rows(), world.truth.cols())};
     const Eigen::MatrixXd stocks = planning_stocks(world, now);
 
     Scenario rest_world = world;
@@ -261,18 +282,29 @@ RepairedPlan repair_plan(const Scenario& world, const Plan& plan,
     rec.expected = short_pickup->expected;
     rec.found = short_pickup->found;
     rec.satisfaction_before = ex.report.satisfaction;
+    rec.satisfaction_after = ex.report.satisfaction;
     rec.status = to_string(round.solve.status);
     rec.solve_seconds = round.solve_seconds;
-    if (!has_solution(round.solve.status)) break;
-    std::optional<Plan> repaired =
-        concatenate(world, out.plan, k, round.plan, original_id);
-    if (!repaired) break;
-    rec.satisfaction_planned = round.satisfaction;
-    rec.satisfaction_after = execute_plan(world, *repaired).report.satisfaction;
-    repaired->status = "repaired";
-    out.plan = std::move(*repaired);
+    ++made;
+    std::optional<Plan> repaired;
+    if (has_solution(round.solve.status)) {
+      rec.satisfaction_planned = round.satisfaction;
+      repaired = concatenate(world, out.plan, k, round.plan, original_id);
+    }
+    // Taken when the robots expect more from it than from going on.
+    if (repaired) {
+      rec.expected_before = expect(known_view, out.plan);
+      rec.expected_after = expect(known_view, *repaired);
+      rec.accepted = rec.expected_after >= rec.expected_before - 1e-9;
+    }
+    if (rec.accepted) {
+      rec.satisfaction_after =
+          execute_plan(world, *repaired).report.satisfaction;
+      repaired->status = "repaired";
+      out.plan = std::move(*repaired);
+      from = k;
+    }
     out.repairs.push_back(std::move(rec));
-    from = k + 1;
   }
   return out;
 }
