@@ -81,7 +81,7 @@ done
 
 echo
 echo "== the case study's rounds (loop with --time-limit ${limit}, replayed)"
-build/catlas run examples/planetary.json --max-iterations 8 --quiet \
+build/catlas run examples/planetary.json --max-iterations 8 --quiet --repair off \
   --time-limit "${limit}" --save-plans "${work}/loop" -o "${work}/result.json"
 header
 alpha=1

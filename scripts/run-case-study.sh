@@ -14,7 +14,8 @@ build_catlas
 # then an oracle round (planned on the truth) as the reference.
 mkdir -p out
 build/catlas validate examples/planetary.json > /dev/null
-build/catlas run examples/planetary.json --max-iterations 10 --oracle \
+# The paper's loop, without repair during execution (README, "Risk and repair").
+build/catlas run examples/planetary.json --max-iterations 10 --oracle --repair off \
   --save-plans out/planetary-plans --report out/planetary-report \
   -o out/planetary-result.json "$@"
 echo "run-case-study: open out/planetary-report/index.html in a browser"

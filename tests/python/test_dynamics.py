@@ -45,7 +45,8 @@ def test_run_carries_the_truth_like_the_cli(dynamic, cli, tmp_path):
     assert res.to_dict()["converged"] is False
     out = tmp_path / "result.json"
     printed = cli("run", "examples/planetary-dynamics.json", "--seed", "1",
-                  "--max-iterations", "3", "--quiet", "-o", out)
+                  "--max-iterations", "3", "--quiet", "--repair", "off",
+                  "-o", out)
     assert printed.returncode == 0, printed.stderr
     expected = read_json(out)["iterations"]
     strip = lambda rs: [{k: v for k, v in r.items() if k not in TIMINGS}

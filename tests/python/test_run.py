@@ -27,7 +27,8 @@ def case_study_run(planetary):
 def test_run_equals_the_cli_run(case_study_run, cli, tmp_path):
     out = tmp_path / "result.json"
     printed = cli("run", "examples/planetary.json", "--seed", "1",
-                  "--max-iterations", "4", "--oracle", "--quiet", "-o", out)
+                  "--max-iterations", "4", "--oracle", "--quiet",
+                  "--repair", "off", "-o", out)
     assert printed.returncode == 0, printed.stderr
     expected = read_json(out)
     got = case_study_run.to_dict()
