@@ -57,9 +57,10 @@ std::string progress_line(const IterationRecord& r, int max_iterations) {
     line += "  (mean " + fixed(r.satisfaction_planned_mean, 3) + ")";
   line += "  solve " + fixed(r.solve_seconds, 1) + "s";
   for (const RepairRecord& x : r.repairs)
-    line += "  repair t=" + std::to_string(x.time) + " " +
-            fixed(x.satisfaction_before, 3) + "->" +
-            fixed(x.satisfaction_after, 3);
+    line += "  repair t=" + std::to_string(x.time) +
+            (x.accepted ? " " + fixed(x.satisfaction_before, 3) + "->" +
+                              fixed(x.satisfaction_after, 3)
+                        : std::string(" declined"));
   if (r.status == "feasible" && std::isfinite(r.gap)) {
     line += "  (feasible, gap " + fixed(100 * r.gap, 1) + "%)";
   } else if (r.status != "optimal") {
