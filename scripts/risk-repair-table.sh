@@ -44,14 +44,15 @@ import json, sys
 out, weights, risks, seeds = sys.argv[1], *(a.split() for a in sys.argv[2:])
 tol = 1e-6
 print("| w | ε | repair | first iteration with planned 1 (from 0; mean, min–max) | "
-      "executed < planned | mean executed J_sat | repairs | converged | "
+      "executed < planned | mean executed J_sat | repairs taken / tried | "
+      "converged | "
       "total solve s |")
 print("|---|---|---|---|---|---|---|---|---|")
 for w in weights:
     for eps in risks:
         for repair in ("off", "on"):
-            first, below, iters, executed, solve, conv, repairs = \
-                [], 0, 0, 0.0, 0.0, 0, 0
+            first, below, iters, executed, solve, conv, repairs, taken = \
+                [], 0, 0, 0.0, 0.0, 0, 0, 0
             for s in seeds:
                 d = json.load(open(f"{out}/w{w}-eps{eps}-repair{repair}-s{s}.json"))
                 conv += bool(d["converged"])
@@ -67,6 +68,7 @@ for w in weights:
                     solve += i.get("solve_seconds", 0)
                     for r in i.get("repairs", []):
                         repairs += 1
+                        taken += bool(r.get("accepted"))
                         solve += r.get("solve_seconds", 0)
             reached = [x for x in first if x is not None]
             to_one = (f"{sum(reached) / len(reached):.2f} "
@@ -74,6 +76,6 @@ for w in weights:
             if len(reached) < len(first):
                 to_one += f", {len(first) - len(reached)} never"
             print(f"| {w} | {eps} | {repair} | {to_one} | {below} of {iters} | "
-                  f"{executed / iters:.3f} | {repairs} | {conv} of {len(seeds)} | "
+                  f"{executed / iters:.3f} | {taken} / {repairs} | {conv} of {len(seeds)} | "
                   f"{solve:.1f} |")
 EOF
