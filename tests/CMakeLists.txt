@@ -65,6 +65,13 @@ foreach(case_file ${catlas_cli_cases})
   endif()
 endforeach()
 
+# Every Catch2 case is a ctest entry: a name CMake cannot hold in a list
+# would make catch_discover_tests drop the cases after it silently.
+add_test(NAME test-discovery
+  COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-test-discovery.sh
+    ${PROJECT_BINARY_DIR} $<TARGET_FILE:catlas_tests>)
+set_tests_properties(test-discovery PROPERTIES LABELS format)
+
 # clang-format check of include/ src/ apps/ tests/ (skipped without clang-format).
 add_test(NAME format
   COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-format.sh)

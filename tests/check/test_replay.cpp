@@ -181,7 +181,7 @@ TEST_CASE("a task without resources counts its predicates, pays its claim",
   CHECK(monitor_plan(s, p, s.truth).claim_credit == std::vector<double>{1.0});
 }
 
-TEST_CASE("carries on the same departure are one shipment; others unplaced",
+TEST_CASE("carries on the same departure are one shipment, others unplaced",
           "[replay]") {
   const Scenario s = depot(R"({"h1": {"a": 9}})", "F[0,2] T(0, site, {(x,1)})");
   Plan p;

@@ -102,7 +102,7 @@ TEST_CASE("risk stocks: mean minus z sigma, clamped, floored", "[risk]") {
   CHECK(!valid_risk(std::nan("")));
 }
 
-TEST_CASE("scenario loop.risk must lie in [0, 0.5)", "[risk]") {
+TEST_CASE("scenario loop.risk must lie in 0 <= risk < 0.5", "[risk]") {
   auto with_risk = [](const std::string& value) {
     std::string text = kPiles;
     const std::string key = "\"exploration_weight\": 0}";
