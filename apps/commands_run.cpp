@@ -94,6 +94,11 @@ int run_run(const RunCommandOptions& o) {
   if (o.risk) lo.settings.risk = *o.risk;
   lo.oracle = o.oracle;
   lo.repair = o.repair == "on";
+  if (lo.repair)
+    if (const auto why = repair_unsupported(sc))
+      std::cerr << "catlas run: no repair during execution for " << o.scenario
+                << ": " << *why
+                << " (plans run as made; --repair off silences this)\n";
   g_interrupted = 0;
   auto previous = std::signal(SIGINT, on_sigint);
   lo.stop_requested = [] { return g_interrupted != 0; };

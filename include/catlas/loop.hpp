@@ -79,6 +79,11 @@ struct RepairOptions {
 /// ∧ / ∨ of `F[a,b] T` operands, with exchange states, when the stocks carry
 /// over (dynamics.reset false), or when no such k exists; then the plan is
 /// returned unchanged. Deterministic for a given rng state.
+/// Why repair_plan makes no repair for `world` whatever happens (exchange
+/// states, stocks that carry over, a formula not an ∧ / ∨ of `F[a,b] T`
+/// operands), or nullopt when it can repair.
+std::optional<std::string> repair_unsupported(const Scenario& world);
+
 RepairedPlan repair_plan(const Scenario& world, const Plan& plan,
                          const Belief& belief, const RepairOptions& options,
                          const std::mt19937_64& rng);

@@ -203,12 +203,28 @@ std::optional<Plan> concatenate(const Scenario& world, const Plan& plan, int k,
 
 }  // namespace
 
+std::optional<std::string> repair_unsupported(const Scenario& world) {
+  if (world.exchange_restricted())
+    return std::string("the scenario has exchange states");
+  if (!world.dynamics.reset)
+    return std::string(
+        "the resources carry over between iterations (dynamics.reset false)");
+  if (!world.formula) return std::nullopt;
+  for (const Formula& op : top_level_operands(world.formula))
+    if (!std::holds_alternative<TrueFormula>(op->value) &&
+        !eventually_task(op, nullptr))
+      return std::string(
+          "the mission is not a conjunction or disjunction of F[a,b] T "
+          "operands");
+  return std::nullopt;
+}
+
 RepairedPlan repair_plan(const Scenario& world, const Plan& plan,
                          const Belief& belief, const RepairOptions& options,
                          const std::mt19937_64& rng) {
   RepairedPlan out;
   out.plan = plan;
-  if (!world.dynamics.reset || world.exchange_restricted()) return out;
+  if (repair_unsupported(world)) return out;
   // The piles found short so far: their initial amount is known exactly
   // (what was found plus what the plan's own events there took before).
   std::vector<std::pair<int, int>> known_piles;

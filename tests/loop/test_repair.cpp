@@ -242,3 +242,32 @@ TEST_CASE("the loop with repair: recorded, deterministic, off unchanged",
           it["satisfaction_planned"].get<double>() - 1e-6);
   }
 }
+
+TEST_CASE("repair says when it cannot repair a scenario", "[repair]") {
+  Scenario sc = parse_scenario(kPiles, "piles.json");
+  CHECK_FALSE(repair_unsupported(sc).has_value());
+  // Another shape: no repair, said, and repair_plan leaves the plan as is.
+  std::string g = kPiles;
+  const std::string f = "F[0,4] T(0, goal, {(a,1)}, {(h,3)})";
+  g.replace(g.find(f), f.size(), "G[3,4] T(0, goal, {(a,1)}, {(h,3)})");
+  const Scenario held = parse_scenario(g, "held.json");
+  const auto why = repair_unsupported(held);
+  REQUIRE(why.has_value());
+  CHECK(why->find("F[a,b] T") != std::string::npos);
+  const int Q = held.env.num_states();
+  Belief b{Eigen::MatrixXd::Zero(1, Q), Eigen::MatrixXd::Constant(1, Q, 1)};
+  b.mean(0, held.env.find_state("p1")) = 4;
+  const PlannerOptions po = quiet_planner(held);
+  const PlanningResult planned =
+      plan_round(held, planning_stocks(held, b), uniform_omega(held), po);
+  RepairOptions ro;
+  ro.planner = po;
+  const RepairedPlan same =
+      repair_plan(held, planned.plan, b, ro, std::mt19937_64(1));
+  CHECK(same.repairs.empty());
+  CHECK(to_json(same.plan) == to_json(planned.plan));
+  // Stocks that carry over.
+  sc.dynamics.reset = false;
+  REQUIRE(repair_unsupported(sc).has_value());
+  CHECK(repair_unsupported(sc)->find("dynamics.reset") != std::string::npos);
+}
