@@ -33,9 +33,10 @@ struct RunOutcome {
   }
 };
 
-py::object record_dict(const Scenario& sc, unsigned long long seed,
+py::object record_dict(const Scenario& sc, unsigned long long seed, bool repair,
                        const IterationRecord& record) {
   LoopResult one;
+  one.repair = repair;
   one.iterations.push_back(record);
   return from_json_value(to_json(sc, seed, one)["iterations"][0]);
 }
@@ -68,7 +69,7 @@ RunOutcome run_call(const Scenario& sc, py::handle seed_arg,
                     py::handle max_iterations, py::object executor,
                     py::object on_iteration, py::handle time_limit,
                     py::handle threads, py::handle exploration_weight,
-                    bool oracle) {
+                    bool oracle, py::handle risk, py::handle repair) {
   if (!executor.is_none() && !PyCallable_Check(executor.ptr()))
     bad_argument("executor", "expected a callable executor(plan, belief)");
   if (!on_iteration.is_none() && !PyCallable_Check(on_iteration.ptr()))
@@ -86,6 +87,32 @@ RunOutcome run_call(const Scenario& sc, py::handle seed_arg,
     lo.settings.exploration_weight =
         non_negative(exploration_weight, "exploration_weight");
   lo.oracle = oracle;
+  if (!risk.is_none()) {
+    const std::optional<double> eps = real_number(risk);
+    if (!eps || !valid_risk(*eps))
+      bad_argument("risk", "expected a number in [0, 0.5), found " +
+                               std::string(py::str(risk)));
+    lo.settings.risk = *eps;
+  }
+  // Repair during execution (catlas run --repair): on by default with the
+  // built-in simulator, which it needs; a Python executor runs plans as made.
+  if (!repair.is_none() && !PyBool_Check(repair.ptr()))
+    bad_argument("repair",
+                 "expected True or False, found " + type_name(repair));
+  lo.repair = repair.is_none() ? executor.is_none() : repair.ptr() == Py_True;
+  if (lo.repair && !executor.is_none())
+    bad_argument("repair",
+                 "repair during execution needs the built-in simulator; "
+                 "pass repair=False with an executor");
+  if (lo.repair)
+    if (const auto why = repair_unsupported(sc)) {
+      const std::string msg =
+          "catlas.run: no repair during execution: " + *why +
+          " (plans run as made; repair=False silences "
+          "this)";
+      if (PyErr_WarnEx(PyExc_UserWarning, msg.c_str(), 1) != 0)
+        throw py::error_already_set();
+    }
   unsigned long long seed = sc.loop.seed;
   if (!seed_arg.is_none())
     seed = static_cast<unsigned long long>(integer_argument(
@@ -98,7 +125,8 @@ RunOutcome run_call(const Scenario& sc, py::handle seed_arg,
     return hooks.stop || hooks.interrupted;
   };
   std::mt19937_64 rng(seed);
-  const WorldExecutor simulator = world_simulator(rng);
+  const WorldExecutor simulator =
+      lo.repair ? repairing_simulator(rng, lo) : world_simulator(rng);
   const WorldExecutor execute = [&](const Plan& plan, int iteration,
                                     const Belief& belief,
                                     const Scenario& world) {
@@ -117,7 +145,8 @@ RunOutcome run_call(const Scenario& sc, py::handle seed_arg,
     hooks.poll_signals();
     if (hooks.on_iteration.is_none()) return;
     try {
-      py::object returned = hooks.on_iteration(record_dict(sc, seed, record));
+      py::object returned =
+          hooks.on_iteration(record_dict(sc, seed, lo.repair, record));
       if (!returned.is_none()) {
         const int truth = PyObject_IsTrue(returned.ptr());
         if (truth < 0) throw py::error_already_set();
@@ -302,6 +331,7 @@ void bind_run(py::module_& m) {
         py::arg("executor") = py::none(), py::arg("on_iteration") = py::none(),
         py::arg("time_limit") = py::none(), py::arg("threads") = py::none(),
         py::arg("exploration_weight") = py::none(), py::arg("oracle") = false,
+        py::arg("risk") = py::none(), py::arg("repair") = py::none(),
         "The iterative loop (catlas run): plan on the belief, execute, "
         "observe, update the belief, until the planned satisfaction "
         "converges. executor(plan, belief) returns {'executed', "
@@ -309,8 +339,11 @@ void bind_run(py::module_& m) {
         "simulator against the truth, seeded by seed); on_iteration(record) "
         "sees every iteration's record and stops the run by returning False. "
         "Ctrl-C stops after the current iteration and raises "
-        "KeyboardInterrupt, the partial RunResult in its .result. Settings "
-        "default to the scenario's.");
+        "KeyboardInterrupt, the partial RunResult in its .result. risk: the "
+        "risk level of the planning stocks (catlas run --risk); repair: "
+        "repair during execution (catlas run --repair; default True with "
+        "the built-in simulator, which it needs). Settings default to the "
+        "scenario's.");
 }
 
 }  // namespace catlas::python

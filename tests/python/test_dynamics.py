@@ -37,7 +37,9 @@ def test_dynamics_accessor_and_truth(dynamic, planetary):
 
 
 def test_run_carries_the_truth_like_the_cli(dynamic, cli, tmp_path):
-    res = catlas.run(dynamic, seed=1, max_iterations=3)
+    with pytest.warns(UserWarning, match="dynamics.reset false"):
+        catlas.run(dynamic, seed=1, max_iterations=1)  # repair: on, said
+    res = catlas.run(dynamic, seed=1, max_iterations=3, repair=False)
     totals = [it["truth_total"] for it in res.iterations]
     assert totals[0] == {"h1": 50, "h2": 50}
     assert totals[1] == {"h1": 58, "h2": 58}  # nothing consumed, 8 produced
@@ -83,7 +85,7 @@ def test_an_executor_on_its_own_world_is_the_built_in_run(dynamic):
         world["scenario"] = dynamic.with_truth(out["left"] + production)
         return out
     mine = catlas.run(dynamic, seed=1, max_iterations=3, executor=team)
-    built_in = catlas.run(dynamic, seed=1, max_iterations=3)
+    built_in = catlas.run(dynamic, seed=1, max_iterations=3, repair=False)
     strip = lambda rs: [{k: v for k, v in r.items() if k not in TIMINGS}
                         for r in rs]
     assert strip(mine.iterations) == strip(built_in.iterations)

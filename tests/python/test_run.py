@@ -21,7 +21,8 @@ def without_timings(records):
 @pytest.fixture(scope="module")
 def case_study_run(planetary):
     """The case study, seed 1, four iterations and the oracle round."""
-    return catlas.run(planetary, seed=1, max_iterations=4, oracle=True)
+    return catlas.run(planetary, seed=1, max_iterations=4, oracle=True,
+                      repair=False)
 
 
 def test_run_equals_the_cli_run(case_study_run, cli, tmp_path):
@@ -349,3 +350,41 @@ def test_integer_and_number_arguments(tiny_carry):
     assert e.value.file == "<rng>"
     with pytest.raises(TypeError):
         catlas.render(tiny_carry, title=3)
+
+
+def test_run_with_repair_equals_the_cli(planetary, cli, tmp_path):
+    """Repair is on by default, as in catlas run."""
+    res = catlas.run(planetary, seed=4, max_iterations=3)
+    out = tmp_path / "result.json"
+    printed = cli("run", "examples/planetary.json", "--seed", "4",
+                  "--max-iterations", "3", "--quiet", "-o", out)
+    assert printed.returncode == 0, printed.stderr
+    assert without_timings(res.iterations) == without_timings(
+        read_json(out)["iterations"])
+    assert all("repairs" in it for it in res.iterations)
+
+
+def test_run_with_risk_equals_the_cli(planetary, cli, tmp_path):
+    res = catlas.run(planetary, seed=2, max_iterations=2, risk=0.2)
+    out = tmp_path / "result.json"
+    printed = cli("run", "examples/planetary.json", "--seed", "2",
+                  "--max-iterations", "2", "--quiet", "--risk", "0.2",
+                  "-o", out)
+    assert printed.returncode == 0, printed.stderr
+    assert without_timings(res.iterations) == without_timings(
+        read_json(out)["iterations"])
+    assert all(it["risk"] == 0.2 for it in res.iterations)
+    assert all("repairs" in it for it in res.iterations)
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    ({"risk": 0.5}, "expected a number in [0, 0.5)"),
+    ({"risk": "low"}, "expected a number in [0, 0.5)"),
+    ({"repair": 1}, "expected True or False"),
+    ({"repair": True, "executor": lambda plan, belief: None},
+     "needs the built-in simulator"),
+])
+def test_run_refuses_bad_risk_and_repair(planetary, kwargs, message):
+    with pytest.raises(catlas.InputError) as e:
+        catlas.run(planetary, max_iterations=1, **kwargs)
+    assert message in str(e.value)
