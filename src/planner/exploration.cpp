@@ -168,12 +168,43 @@ class Explorer {
   /// the start s of a later wait, shipments included, Δ steps later; the
   /// wait Δ shorter), and the Δ steps become a walk back to that state.
   bool shift_detour(Schedule& plan, size_t j, Acceptance& rule) const {
+    if (shift_detour_from(plan, plan, j, rule, -1)) return true;
+    // A loop of the route (out from a state and back, no shipment of the
+    // robot departing inside) counts as a wait there: flattened into one,
+    // its steps may pay for a detour earlier in the route.
     const RobotRoute& rp = plan.robots[j];
+    std::vector<char> ships(static_cast<size_t>(std::max(K_, 0)) + 1, 0);
+    for (const Shipment& sh : rp.shipments)
+      if (sh.t >= 0 && sh.t <= K_) ships[sh.t] = 1;
+    for (int s = 1; s < K_; ++s) {
+      const int b = state_at(rp, s);
+      if (b < 0 || env_.self_loop(b) < 0 || ships[s]) continue;
+      for (int e = s + 2; e <= K_ && !ships[e - 1]; ++e) {
+        if (state_at(rp, e) != b) continue;
+        bool moves = false;
+        for (int k = s + 1; k < e; ++k) moves = moves || state_at(rp, k) != b;
+        if (!moves) continue;  // already a wait
+        Schedule flat = plan;
+        stay(flat.robots[j], s, e);
+        if (shift_detour_from(plan, flat, j, rule, s)) return true;
+        if (past_deadline()) return false;
+      }
+    }
+    return false;
+  }
+
+  /// The detours of base (plan with robot j's route, perhaps with a loop
+  /// flattened into a wait at `only`, then only that wait), the first one
+  /// accepted written into plan.
+  bool shift_detour_from(Schedule& plan, const Schedule& base, size_t j,
+                         Acceptance& rule, int only) const {
+    const RobotRoute& rp = base.robots[j];
     for (int s = 1; s < K_; ++s) {
       const int b = state_at(rp, s);
       if (b < 0 || state_at(rp, s - 1) == b) continue;  // a wait starts at s
       int e = s;
       while (e + 1 <= K_ && state_at(rp, e + 1) == b) ++e;
+      if (only >= 0 && (only < s || only > e)) continue;
       const int room = std::min(e - s, kMaxShift);
       if (room < 2) continue;
       for (int k0 = s - 1; k0 >= 0; --k0) {
@@ -181,7 +212,7 @@ class Explorer {
         if (a < 0 || env_.self_loop(a) < 0) continue;
         for (int delta = room; delta >= 2; --delta) {
           if (past_deadline()) return false;
-          Schedule trial = plan;
+          Schedule trial = base;
           shift(trial.robots[j], k0, s, delta);
           if (!walk(trial, j, Window{k0, k0 + delta, false, 0},
                     Strategy::kRatio))

@@ -285,6 +285,62 @@ TEST_CASE(
 }
 
 TEST_CASE(
+    "exploration windows: a loop late in a route pays for a detour early in "
+    "it",
+    "[planner][exploration]") {
+  // As above, but the robot spends its two spare steps on a loop s4 s3 s4
+  // after arriving, which sees nothing new: no window helps and there is no
+  // wait to take the steps from, until the loop counts as one.
+  const std::vector<std::string> q = {"s0", "s1", "s2", "s3", "s4", "x"};
+  Setup s;
+  s.states = states_of(q, "s4");
+  s.edges = edges_of(
+      q, {{"s0", "s1"}, {"s1", "s2"}, {"s2", "s3"}, {"s3", "s4"}, {"s1", "x"}});
+  s.resources = R"([{"name": "box", "divisible": false}])";
+  s.classes = R"([{"name": "A", "capabilities": ["x"], "capacity": 1}])";
+  s.robots = R"([{"class": "A", "start": "s0"}])";
+  s.truth = R"({"box": {"s0": 1}})";
+  s.spec = "F[6,6] T(0, home, {(x,1)}, {(box,1)})";
+  const Scenario sc = s.build();
+  const Environment& env = sc.env;
+  Schedule plan;
+  plan.horizon = sc.horizon;
+  plan.stocks = sc.truth;
+  RobotRoute route = start_route(sc, 0);
+  std::vector<int> path;
+  for (int i = 0; i < 4; ++i) {
+    const int e = env.find_edge(env.find_state(q[i]), env.find_state(q[i + 1]));
+    path.push_back(e);
+    route.shipments.push_back(Shipment{i, e, {1.0}});
+  }
+  const int s3 = env.find_state("s3"), s4 = env.find_state("s4");
+  path.push_back(env.find_edge(s4, s3));
+  path.push_back(env.find_edge(s3, s4));
+  append_path(route, env, path);
+  plan.robots.push_back(route);
+  plan.claims.push_back(Claim{0, 6, 1.0});
+  REQUIRE(plan.robots[0].state_at(5) == s3);
+  const Eigen::VectorXd omega = omega_of(sc, {{"s0", 0.1},
+                                              {"s1", 0.1},
+                                              {"s2", 0.1},
+                                              {"s3", 0.1},
+                                              {"s4", 0.1},
+                                              {"x", 0.5}});
+  const MonitorReport before = monitor_schedule(sc, plan, sc.truth);
+  REQUIRE(before.feasible);
+  REQUIRE(before.satisfaction == Approx(1));
+  REQUIRE(exploration_value(sc, plan, omega) == Approx(0.5));
+  const Schedule walked = explore_windows(sc, plan, sc.truth, omega, 10);
+  const MonitorReport after = monitor_schedule(sc, walked, sc.truth);
+  REQUIRE(after.feasible);
+  CHECK(after.satisfaction == Approx(1));
+  CHECK(exploration_value(sc, walked, omega) == Approx(0.9));
+  CHECK(walked.robots[0].state_at(2) == env.find_state("x"));
+  CHECK(walked.robots[0].state_at(6) == s4);
+  CHECK(brute_force(sc, 1.0, omega).value == Approx(1.9));
+}
+
+TEST_CASE(
     "exploration at weight 1: case-study rounds proven optimal by the start",
     "[planner][exploration]") {
   // Rounds 1 (α = 0.8, the belief pays for 0.751) and 3 (α = 0.512) of the
