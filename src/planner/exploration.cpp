@@ -198,34 +198,51 @@ class Explorer {
   /// accepted written into plan.
   bool shift_detour_from(Schedule& plan, const Schedule& base, size_t j,
                          Acceptance& rule, int only) const {
-    const RobotRoute& rp = base.robots[j];
-    for (int s = 1; s < K_; ++s) {
-      const int b = state_at(rp, s);
-      if (b < 0 || state_at(rp, s - 1) == b) continue;  // a wait starts at s
-      int e = s;
-      while (e + 1 <= K_ && state_at(rp, e + 1) == b) ++e;
-      if (only >= 0 && (only < s || only > e)) continue;
-      const int room = std::min(e - s, kMaxShift);
-      if (room < 2) continue;
-      for (int k0 = s - 1; k0 >= 0; --k0) {
-        const int a = state_at(rp, k0);
-        if (a < 0 || env_.self_loop(a) < 0) continue;
-        for (int delta = room; delta >= 2; --delta) {
-          if (past_deadline()) return false;
-          Schedule trial = base;
-          shift(trial.robots[j], k0, s, delta);
-          if (!walk(trial, j, Window{k0, k0 + delta, false, 0},
-                    Strategy::kRatio))
-            continue;
-          const double gain = exploration_value(sc_, trial, omega_);
-          if (gain <= rule.min_exploration() + kTieTol || !rule.accepts(trial))
-            continue;
-          plan = std::move(trial);
-          rule.raise_exploration(gain);
-          return true;
+    // First detours back at their state (m = 0), then detours that rejoin
+    // the route m steps later (the robot's steps k0 … k0 + m replaced by a
+    // walk of Δ + m steps, no shipment of it departing in between).
+    for (bool rejoin : {false, true}) {
+      const RobotRoute& rp = base.robots[j];
+      for (int s = 1; s < K_; ++s) {
+        const int b = state_at(rp, s);
+        if (b < 0 || state_at(rp, s - 1) == b) continue;  // a wait starts at s
+        int e = s;
+        while (e + 1 <= K_ && state_at(rp, e + 1) == b) ++e;
+        if (only >= 0 && (only < s || only > e)) continue;
+        const int room = std::min(e - s, kMaxShift);
+        if (room < 2) continue;
+        for (int k0 = s - 1; k0 >= 0; --k0) {
+          const int a = state_at(rp, k0);
+          if (a < 0 || (!rejoin && env_.self_loop(a) < 0)) continue;
+          for (int m = rejoin ? 1 : 0; m <= (rejoin ? s - k0 : 0); ++m) {
+            if (m > 0 && departs(rp, k0 + m - 1)) break;
+            if (state_at(rp, k0 + m) < 0) continue;
+            for (int delta = room; delta >= 2; --delta) {
+              if (past_deadline()) return false;
+              Schedule trial = base;
+              shift(trial.robots[j], k0, s, delta);
+              if (!walk(trial, j, Window{k0, k0 + delta + m, false, 0},
+                        Strategy::kRatio))
+                continue;
+              const double gain = exploration_value(sc_, trial, omega_);
+              if (gain <= rule.min_exploration() + kTieTol ||
+                  !rule.accepts(trial))
+                continue;
+              plan = std::move(trial);
+              rule.raise_exploration(gain);
+              return true;
+            }
+          }
         }
       }
     }
+    return false;
+  }
+
+  /// Whether a shipment of route rp departs at step k.
+  static bool departs(const RobotRoute& rp, int k) {
+    for (const Shipment& sh : rp.shipments)
+      if (sh.t == k) return true;
     return false;
   }
 

@@ -341,6 +341,76 @@ TEST_CASE(
 }
 
 TEST_CASE(
+    "exploration windows: a detour that rejoins the route a step later, paid "
+    "for by the wait at its end",
+    "[planner][exploration]") {
+  // s0 - s1 - s2 - s3 - s4 and the bypass s0 - x - y - s1; the robot cannot
+  // wait at s0, s1, x or y. It walks empty to s1, carries the box from s1
+  // to the goal s4, due at 6, arriving at 4. No detour from a state back to
+  // it sees x or y in two steps; s0 x y s1 instead of s0 s1 sees both.
+  const std::vector<std::string> q = {"s0", "s1", "s2", "s3", "s4", "x", "y"};
+  Setup s;
+  s.states = states_of(q, "s4");
+  std::string edges = "[";
+  auto edge = [&](const std::string& u, const std::string& v) {
+    if (edges.size() > 1) edges += ", ";
+    edges += R"({"from": ")" + u + R"(", "to": ")" + v + R"(", "weight": 1})";
+  };
+  for (const char* w : {"s2", "s3", "s4"}) edge(w, w);
+  for (auto [u, v] :
+       std::vector<std::pair<std::string, std::string>>{{"s0", "s1"},
+                                                        {"s1", "s2"},
+                                                        {"s2", "s3"},
+                                                        {"s3", "s4"},
+                                                        {"s0", "x"},
+                                                        {"x", "y"},
+                                                        {"y", "s1"}})
+    edge(u, v), edge(v, u);
+  s.edges = edges + "]";
+  s.resources = R"([{"name": "box", "divisible": false}])";
+  s.classes = R"([{"name": "A", "capabilities": ["x"], "capacity": 1}])";
+  s.robots = R"([{"class": "A", "start": "s0"}])";
+  s.truth = R"({"box": {"s1": 1}})";
+  s.spec = "F[6,6] T(0, home, {(x,1)}, {(box,1)})";
+  const Scenario sc = s.build();
+  const Environment& env = sc.env;
+  Schedule plan;
+  plan.horizon = sc.horizon;
+  plan.stocks = sc.truth;
+  RobotRoute route = start_route(sc, 0);
+  std::vector<int> path;
+  for (int i = 0; i < 4; ++i) {
+    const int e = env.find_edge(env.find_state(q[i]), env.find_state(q[i + 1]));
+    path.push_back(e);
+    if (i > 0) route.shipments.push_back(Shipment{i, e, {1.0}});
+  }
+  append_path(route, env, path);
+  wait_until(route, sc.horizon);
+  plan.robots.push_back(route);
+  plan.claims.push_back(Claim{0, 6, 1.0});
+  const Eigen::VectorXd omega = omega_of(sc, {{"s0", 0.08},
+                                              {"s1", 0.08},
+                                              {"s2", 0.08},
+                                              {"s3", 0.08},
+                                              {"s4", 0.08},
+                                              {"x", 0.3},
+                                              {"y", 0.3}});
+  const MonitorReport before = monitor_schedule(sc, plan, sc.truth);
+  REQUIRE(before.feasible);
+  REQUIRE(before.satisfaction == Approx(1));
+  REQUIRE(exploration_value(sc, plan, omega) == Approx(0.4));
+  const Schedule walked = explore_windows(sc, plan, sc.truth, omega, 10);
+  const MonitorReport after = monitor_schedule(sc, walked, sc.truth);
+  REQUIRE(after.feasible);
+  CHECK(after.satisfaction == Approx(1));
+  // s0 x y s1 s2 s3 at k < K: all but the goal, the optimum.
+  CHECK(exploration_value(sc, walked, omega) == Approx(0.92));
+  CHECK(walked.robots[0].state_at(1) == env.find_state("x"));
+  CHECK(walked.robots[0].state_at(2) == env.find_state("y"));
+  CHECK(brute_force(sc, 1.0, omega).value == Approx(1.92));
+}
+
+TEST_CASE(
     "exploration at weight 1: case-study rounds proven optimal by the start",
     "[planner][exploration]") {
   // Rounds 1 (α = 0.8, the belief pays for 0.751) and 3 (α = 0.512) of the
