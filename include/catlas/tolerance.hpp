@@ -35,4 +35,17 @@ inline double feasibility_slack(double x) {
   return kFeasibilityTol * std::max(1.0, std::abs(x));
 }
 
+/// The relative gap of an objective below a bound, as CBC states it:
+/// (bound − objective) / max(kZeroTol, |objective|).
+inline double relative_gap(double bound, double objective) {
+  return (bound - objective) / std::max(kZeroTol, std::abs(objective));
+}
+
+/// Whether an objective is within the relative gap `mip_gap` of a bound:
+/// bound − objective ≤ max(kZeroTol, mip_gap·|objective|).
+inline bool within_gap(double bound, double objective, double mip_gap) {
+  return !(bound - objective >
+           std::max(kZeroTol, mip_gap * std::abs(objective)));
+}
+
 }  // namespace catlas

@@ -188,9 +188,7 @@ std::optional<Candidate> best_candidate(
       best = std::move(c);
   };
   auto reached_ceiling = [&] {
-    return best && ceiling - best->objective <=
-                       std::max(kZeroTol, options.solver.mip_gap *
-                                              std::abs(best->objective));
+    return best && within_gap(ceiling, best->objective, options.solver.mip_gap);
   };
   const auto windows = eventually_windows(sc.formula);
   // The demands of any shape; for a top-level ∧/∨ of F[a,b] T operands they

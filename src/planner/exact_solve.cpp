@@ -28,14 +28,13 @@ std::optional<SolveResult> proof_by_start(const Candidate& start,
                                           double ceiling, double mip_gap,
                                           double travel_penalty) {
   const double obj = start.objective;
-  if (travel_penalty != 0 ||
-      ceiling - obj > std::max(kZeroTol, mip_gap * std::abs(obj)))
+  if (travel_penalty != 0 || !within_gap(ceiling, obj, mip_gap))
     return std::nullopt;
   SolveResult r;
   r.status = SolveStatus::kOptimal;
   r.objective = obj;
   r.best_bound = std::max(ceiling, obj);
-  r.gap = (r.best_bound - obj) / std::max(kZeroTol, std::abs(obj));
+  r.gap = relative_gap(r.best_bound, obj);
   r.values = start.assignment;
   return r;
 }
@@ -45,8 +44,7 @@ SolveResult start_as_incumbent(const Candidate& start, double ceiling) {
   r.status = SolveStatus::kFeasible;
   r.objective = start.objective;
   r.best_bound = std::max(ceiling, start.objective);
-  r.gap =
-      (r.best_bound - r.objective) / std::max(kZeroTol, std::abs(r.objective));
+  r.gap = relative_gap(r.best_bound, r.objective);
   r.values = start.assignment;
   return r;
 }
@@ -73,8 +71,7 @@ SolveResult start_beside(SolveResult r, const Candidate& start, double mip_gap,
       has_solution(r.status) || r.status == SolveStatus::kNoSolutionAtLimit;
   out.best_bound = known && r.best_bound <= ceiling ? r.best_bound : ceiling;
   out.best_bound = std::max(out.best_bound, out.objective);
-  out.gap = (out.best_bound - out.objective) /
-            std::max(kZeroTol, std::abs(out.objective));
+  out.gap = relative_gap(out.best_bound, out.objective);
   out.status = r.status == SolveStatus::kOptimal || out.gap <= mip_gap
                    ? SolveStatus::kOptimal
                    : SolveStatus::kFeasible;
@@ -95,8 +92,7 @@ SolveResult solve_exact(const Encoding& enc,
   if (start) r = start_beside(std::move(r), *start, so.mip_gap, ceiling);
   if (has_solution(r.status) && !(r.best_bound <= ceiling)) {
     r.best_bound = std::max(ceiling, r.objective);
-    r.gap = (r.best_bound - r.objective) /
-            std::max(kZeroTol, std::abs(r.objective));
+    r.gap = relative_gap(r.best_bound, r.objective);
   }
   return r;
 }

@@ -54,9 +54,7 @@ std::optional<Candidate> start_of(const Scenario& sc,
       best = std::move(explored);
     // ---- exploration windows (issue 12): a start not yet within the gap
     // of the ceiling gets the window search.
-    if (ceiling - best->objective >
-        std::max(kZeroTol,
-                 options.solver.mip_gap * std::abs(best->objective))) {
+    if (!within_gap(ceiling, best->objective, options.solver.mip_gap)) {
       std::optional<Candidate> windows =
           make_candidate(sc, enc,
                          explore_windows(sc, best->plan, stocks, omega,
@@ -112,8 +110,7 @@ void fall_back_on_start(const Scenario& sc, const Eigen::MatrixXd& stocks,
   out.solve.status = SolveStatus::kFeasible;
   out.solve.objective = fallback->objective;
   out.solve.values = fallback->assignment;
-  out.solve.gap = (out.solve.best_bound - fallback->objective) /
-                  std::max(kZeroTol, std::abs(fallback->objective));
+  out.solve.gap = relative_gap(out.solve.best_bound, fallback->objective);
 }
 // ---- end exchange states ----------------------------------------------------
 
