@@ -200,6 +200,12 @@ WorldExecutor repairing_simulator(std::mt19937_64& rng, const LoopOptions& loop,
 /// `threads` (the rest at PlannerOptions' defaults, α = 1).
 PlannerOptions planner_options(const Scenario& scenario);
 
+/// The planner options of the loop's round `iteration` (from 0): the loop's
+/// planner options with α = settings.alpha·decay^iteration and the loop's
+/// exploration weight. run_loop plans each round with them; an executor that
+/// replans (repairing_simulator) uses the same.
+PlannerOptions round_planner_options(const LoopOptions& loop, int iteration);
+
 /// The scenario's settings as loop options: settings = scenario.loop,
 /// planner = planner_options(scenario).
 LoopOptions loop_options(const Scenario& scenario);

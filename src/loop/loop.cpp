@@ -57,6 +57,15 @@ LoopOptions loop_options(const Scenario& sc) {
   return o;
 }
 
+PlannerOptions round_planner_options(const LoopOptions& loop, int iteration) {
+  PlannerOptions po = loop.planner;
+  double alpha = loop.settings.alpha;
+  for (int i = 0; i < iteration; ++i) alpha *= loop.settings.decay;
+  po.encoder.alpha = alpha;
+  po.encoder.exploration_weight = loop.settings.exploration_weight;
+  return po;
+}
+
 LoopResult run_loop(
     const Scenario& sc, const LoopOptions& options, const Executor& execute,
     const std::function<void(const IterationRecord&)>& observer) {
@@ -119,22 +128,19 @@ LoopResult run_loop(
   const LoopSettings& settings = options.settings;
   const bool reset = sc.dynamics.reset;
   Scenario world = sc;  // its truth is the truth of the current iteration
-  double alpha = settings.alpha;
   int stable = 0;
   for (int i = 0; i < settings.max_iterations; ++i) {
     if (options.stop_requested && options.stop_requested()) {
       result.interrupted = true;
       break;
     }
-    PlannerOptions po = options.planner;
-    po.encoder.alpha = alpha;
-    po.encoder.exploration_weight = settings.exploration_weight;
+    const PlannerOptions po = round_planner_options(options, i);
     Eigen::MatrixXd stocks = risk_stocks(sc, result.belief, settings.risk);
     Eigen::VectorXd omega = uncertainty_map(sc, result.belief);
     PlanningResult planned = plan_round(sc, stocks, omega, po);
     IterationRecord rec;
     rec.iteration = i;
-    rec.alpha = alpha;
+    rec.alpha = po.encoder.alpha;
     rec.status = to_string(planned.solve.status);
     rec.best_bound = planned.solve.best_bound;
     rec.gap = planned.solve.gap;
@@ -185,7 +191,6 @@ LoopResult run_loop(
         rec.satisfaction_executed > rec.satisfaction_planned - kFeasibilityTol;
     result.iterations.push_back(std::move(rec));
     if (observer) observer(result.iterations.back());
-    alpha *= settings.decay;
     // Without reset the world changes: a stable plan on it says nothing about
     // the next iteration, so the loop runs its iteration budget.
     if (reset && stable >= settings.patience && executed_as_planned) {

@@ -327,23 +327,19 @@ RepairedPlan repair_plan(const Scenario& world, const Plan& plan,
 
 WorldExecutor repairing_simulator(std::mt19937_64& rng, const LoopOptions& loop,
                                   int max_repairs) {
-  return [&rng, loop, max_repairs](const Plan& plan, int iteration,
-                                   const Belief& belief,
-                                   const Scenario& world) {
-    RepairOptions ro;
-    ro.planner = loop.planner;
-    double alpha = loop.settings.alpha;  // as run_loop computes it
-    for (int i = 0; i < iteration; ++i) alpha *= loop.settings.decay;
-    ro.planner.encoder.alpha = alpha;
-    ro.planner.encoder.exploration_weight = loop.settings.exploration_weight;
-    ro.risk = loop.settings.risk;
-    ro.max_repairs = max_repairs;
-    RepairedPlan repaired = repair_plan(world, plan, belief, ro, rng);
-    ExecutionOutcome out =
-        world_simulator(rng)(repaired.plan, iteration, belief, world);
-    out.repairs = std::move(repaired.repairs);
-    return out;
-  };
+  return
+      [&rng, loop, max_repairs](const Plan& plan, int iteration,
+                                const Belief& belief, const Scenario& world) {
+        RepairOptions ro;
+        ro.planner = round_planner_options(loop, iteration);
+        ro.risk = loop.settings.risk;
+        ro.max_repairs = max_repairs;
+        RepairedPlan repaired = repair_plan(world, plan, belief, ro, rng);
+        ExecutionOutcome out =
+            world_simulator(rng)(repaired.plan, iteration, belief, world);
+        out.repairs = std::move(repaired.repairs);
+        return out;
+      };
 }
 
 }  // namespace catlas
