@@ -74,6 +74,55 @@ Setup line_setup(const std::string& home) {
   return s;
 }
 
+/// s0 - s1 - s2 - s3 - s4 and x off s1 (self-loops everywhere): one robot of
+/// class A carries the box from s0 to the goal s4, due there at 6.
+Scenario carrying_line() {
+  const std::vector<std::string> q = {"s0", "s1", "s2", "s3", "s4", "x"};
+  Setup s;
+  s.states = states_of(q, "s4");
+  s.edges = edges_of(
+      q, {{"s0", "s1"}, {"s1", "s2"}, {"s2", "s3"}, {"s3", "s4"}, {"s1", "x"}});
+  s.resources = R"([{"name": "box", "divisible": false}])";
+  s.classes = R"([{"name": "A", "capabilities": ["x"], "capacity": 1}])";
+  s.robots = R"([{"class": "A", "start": "s0"}])";
+  s.truth = R"({"box": {"s0": 1}})";
+  s.spec = "F[6,6] T(0, home, {(x,1)}, {(box,1)})";
+  return s.build();
+}
+
+/// On carrying_line(): the robot carries the box s0 s1 s2 s3 s4 (arriving at
+/// 4), then moves along `tail` (edges), then waits; the claim at 6.
+Schedule carrying_plan(const Scenario& sc, const std::vector<int>& tail) {
+  const Environment& env = sc.env;
+  const std::vector<std::string> q = {"s0", "s1", "s2", "s3", "s4"};
+  Schedule plan;
+  plan.horizon = sc.horizon;
+  plan.stocks = sc.truth;
+  RobotRoute route = start_route(sc, 0);
+  std::vector<int> path;
+  for (int i = 0; i < 4; ++i) {
+    const int e = env.find_edge(env.find_state(q[i]), env.find_state(q[i + 1]));
+    path.push_back(e);
+    route.shipments.push_back(Shipment{i, e, {1.0}});
+  }
+  path.insert(path.end(), tail.begin(), tail.end());
+  append_path(route, env, path);
+  wait_until(route, sc.horizon);
+  plan.robots.push_back(route);
+  plan.claims.push_back(Claim{0, 6, 1.0});
+  return plan;
+}
+
+/// Ω on carrying_line(): 0.1 on the line, 0.5 at x.
+Eigen::VectorXd carrying_omega(const Scenario& sc) {
+  return omega_of(sc, {{"s0", 0.1},
+                       {"s1", 0.1},
+                       {"s2", 0.1},
+                       {"s3", 0.1},
+                       {"s4", 0.1},
+                       {"x", 0.5}});
+}
+
 }  // namespace
 
 TEST_CASE("exploration capacity: the states a robot's steps can observe",
@@ -234,41 +283,13 @@ TEST_CASE(
     "exploration windows: a detour early in a carrying route, paid for by "
     "its wait at the end",
     "[planner][exploration]") {
-  // s0 - s1 - s2 - s3 - s4 and x off s1. The robot carries the box from s0
-  // to the goal s4, due there at 6, arriving at 4: the two spare steps are
-  // at the end, the uncertainty at x.
-  const std::vector<std::string> q = {"s0", "s1", "s2", "s3", "s4", "x"};
-  Setup s;
-  s.states = states_of(q, "s4");
-  s.edges = edges_of(
-      q, {{"s0", "s1"}, {"s1", "s2"}, {"s2", "s3"}, {"s3", "s4"}, {"s1", "x"}});
-  s.resources = R"([{"name": "box", "divisible": false}])";
-  s.classes = R"([{"name": "A", "capabilities": ["x"], "capacity": 1}])";
-  s.robots = R"([{"class": "A", "start": "s0"}])";
-  s.truth = R"({"box": {"s0": 1}})";
-  s.spec = "F[6,6] T(0, home, {(x,1)}, {(box,1)})";
-  const Scenario sc = s.build();
+  // carrying_line(): the robot carries the box from s0 to the goal s4, due
+  // there at 6, arriving at 4: the two spare steps are at the end, the
+  // uncertainty at x.
+  const Scenario sc = carrying_line();
   const Environment& env = sc.env;
-  Schedule plan;
-  plan.horizon = sc.horizon;
-  plan.stocks = sc.truth;
-  RobotRoute route = start_route(sc, 0);
-  std::vector<int> path;
-  for (int i = 0; i < 4; ++i) {
-    const int e = env.find_edge(env.find_state(q[i]), env.find_state(q[i + 1]));
-    path.push_back(e);
-    route.shipments.push_back(Shipment{i, e, {1.0}});
-  }
-  append_path(route, env, path);
-  wait_until(route, sc.horizon);
-  plan.robots.push_back(route);
-  plan.claims.push_back(Claim{0, 6, 1.0});
-  const Eigen::VectorXd omega = omega_of(sc, {{"s0", 0.1},
-                                              {"s1", 0.1},
-                                              {"s2", 0.1},
-                                              {"s3", 0.1},
-                                              {"s4", 0.1},
-                                              {"x", 0.5}});
+  const Schedule plan = carrying_plan(sc, {});
+  const Eigen::VectorXd omega = carrying_omega(sc);
   const MonitorReport before = monitor_schedule(sc, plan, sc.truth);
   REQUIRE(before.feasible);
   REQUIRE(before.satisfaction == Approx(1));
@@ -291,41 +312,13 @@ TEST_CASE(
   // As above, but the robot spends its two spare steps on a loop s4 s3 s4
   // after arriving, which sees nothing new: no window helps and there is no
   // wait to take the steps from, until the loop counts as one.
-  const std::vector<std::string> q = {"s0", "s1", "s2", "s3", "s4", "x"};
-  Setup s;
-  s.states = states_of(q, "s4");
-  s.edges = edges_of(
-      q, {{"s0", "s1"}, {"s1", "s2"}, {"s2", "s3"}, {"s3", "s4"}, {"s1", "x"}});
-  s.resources = R"([{"name": "box", "divisible": false}])";
-  s.classes = R"([{"name": "A", "capabilities": ["x"], "capacity": 1}])";
-  s.robots = R"([{"class": "A", "start": "s0"}])";
-  s.truth = R"({"box": {"s0": 1}})";
-  s.spec = "F[6,6] T(0, home, {(x,1)}, {(box,1)})";
-  const Scenario sc = s.build();
+  const Scenario sc = carrying_line();
   const Environment& env = sc.env;
-  Schedule plan;
-  plan.horizon = sc.horizon;
-  plan.stocks = sc.truth;
-  RobotRoute route = start_route(sc, 0);
-  std::vector<int> path;
-  for (int i = 0; i < 4; ++i) {
-    const int e = env.find_edge(env.find_state(q[i]), env.find_state(q[i + 1]));
-    path.push_back(e);
-    route.shipments.push_back(Shipment{i, e, {1.0}});
-  }
   const int s3 = env.find_state("s3"), s4 = env.find_state("s4");
-  path.push_back(env.find_edge(s4, s3));
-  path.push_back(env.find_edge(s3, s4));
-  append_path(route, env, path);
-  plan.robots.push_back(route);
-  plan.claims.push_back(Claim{0, 6, 1.0});
+  const Schedule plan =
+      carrying_plan(sc, {env.find_edge(s4, s3), env.find_edge(s3, s4)});
   REQUIRE(plan.robots[0].state_at(5) == s3);
-  const Eigen::VectorXd omega = omega_of(sc, {{"s0", 0.1},
-                                              {"s1", 0.1},
-                                              {"s2", 0.1},
-                                              {"s3", 0.1},
-                                              {"s4", 0.1},
-                                              {"x", 0.5}});
+  const Eigen::VectorXd omega = carrying_omega(sc);
   const MonitorReport before = monitor_schedule(sc, plan, sc.truth);
   REQUIRE(before.feasible);
   REQUIRE(before.satisfaction == Approx(1));
