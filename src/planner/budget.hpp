@@ -13,7 +13,8 @@ inline double seconds_since(std::chrono::steady_clock::time_point t0) {
 }
 
 /// The round's time limit L (seconds), handed out once: every solve of a
-/// candidate generator gets max(1, L/10); the exact solve gets max(1, L −
+/// candidate generator gets max(1, L/10), the earlier-starts search
+/// max(1, L/4) in all; the exact solve gets max(1, L −
 /// the time the round has taken so far: the build, the bound and the
 /// candidates); an improver's solve max(1, L/10), but no
 /// more than half of what is left of L + grace (grace = max(2 s, 5 % of L),
@@ -32,6 +33,9 @@ class RoundBudget {
   double elapsed_s() const { return seconds_since(start_); }
   /// One solve inside a candidate generator.
   double candidate_solve_s() const { return std::max(1.0, limit_s_ / 10); }
+  /// The earlier-starts search of the start, all its solves and walks:
+  /// max(1, L/4).
+  double start_search_s() const { return std::max(1.0, limit_s_ / 4); }
   /// One solve inside an improver.
   double improver_solve_s() const {
     const double left = limit_s_ + grace_s() - elapsed_s();

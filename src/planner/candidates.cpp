@@ -3,7 +3,11 @@
 #include "planner/candidates.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <functional>
 #include <limits>
 #include <string>
 #include <utility>
@@ -12,6 +16,7 @@
 #include "catlas/tolerance.hpp"
 #include "check/schedule_monitor.hpp"
 #include "planner/decoder.hpp"
+#include "planner/improve.hpp"
 
 namespace catlas {
 namespace {
@@ -27,6 +32,17 @@ Schedule plan_on_flows(const Scenario& sc, const Encoding& enc,
   SolveResult r = solver.solve(fixed, so);
   if (!has_solution(r.status)) return {};
   return decode_schedule(sc, enc, r.values);
+}
+
+/// FNV-1a over the values' bytes: equal assignments, equal hashes.
+size_t hash_of(const std::vector<double>& values) {
+  uint64_t h = 1469598103934665603ull;
+  for (double v : values) {
+    unsigned char bytes[sizeof(double)];
+    std::memcpy(bytes, &v, sizeof v);
+    for (unsigned char b : bytes) h = (h ^ b) * 1099511628211ull;
+  }
+  return static_cast<size_t>(h);
 }
 
 }  // namespace
@@ -176,6 +192,34 @@ std::vector<std::map<int, int>> staggered_starts(
   return out;
 }
 
+void start_candidates(const Scenario& sc, const Eigen::MatrixXd& stocks,
+                      const Eigen::VectorXd& omega, const Encoding& enc,
+                      const PlannerOptions& options,
+                      const std::map<int, int>& starts,
+                      const std::map<int, int>& spans,
+                      const RoundBudget& budget, MilpSolver& solver,
+                      const std::function<bool(Candidate)>& take) {
+  SolverOptions so = options.solver;
+  so.mip_start.clear();
+  so.time_limit_s = budget.candidate_solve_s();
+  EncoderOptions eo = options.encoder;
+  eo.alpha = 0;
+  for (const auto& [task, t] : starts) {
+    const auto span = spans.find(task);
+    std::vector<int>& allowed = eo.allowed_starts[task];
+    for (int k = t; k <= t + (span == spans.end() ? 0 : span->second); ++k)
+      allowed.push_back(k);
+  }
+  Encoding easy = encode(sc, stocks, omega, eo);
+  for (const Schedule& routes : delivery_routes(sc, stocks, starts, spans)) {
+    std::vector<double> flows = assignment_from_schedule(sc, easy, routes);
+    if (flows.empty()) continue;
+    std::optional<Candidate> c =
+        make_candidate(sc, enc, plan_on_flows(sc, easy, flows, so, solver));
+    if (c && !take(std::move(*c))) return;
+  }
+}
+
 std::optional<Candidate> best_candidate(
     const Scenario& sc, const Eigen::MatrixXd& stocks,
     const Eigen::VectorXd& omega, const Encoding& enc,
@@ -199,25 +243,15 @@ std::optional<Candidate> best_candidate(
     for (const auto& [task, window] : windows) flat[task] = {window, 0};
     if (*demands == flat) demands.reset();
   }
-  SolverOptions so = options.solver;
-  so.mip_start.clear();
-  so.time_limit_s = budget.candidate_solve_s();
   auto try_starts = [&](const std::map<int, int>& starts,
                         const std::map<int, int>& spans) {
-    EncoderOptions eo = options.encoder;
-    eo.alpha = 0;
-    for (const auto& [task, t] : starts) {
-      const auto span = spans.find(task);
-      std::vector<int>& allowed = eo.allowed_starts[task];
-      for (int k = t; k <= t + (span == spans.end() ? 0 : span->second); ++k)
-        allowed.push_back(k);
-    }
-    Encoding easy = encode(sc, stocks, omega, eo);
-    for (const Schedule& routes : delivery_routes(sc, stocks, starts, spans)) {
-      if (reached_ceiling() || (best && budget.expired())) return;
-      std::vector<double> flows = assignment_from_schedule(sc, easy, routes);
-      if (!flows.empty()) consider(plan_on_flows(sc, easy, flows, so, solver));
-    }
+    if (reached_ceiling() || (best && budget.expired())) return;
+    start_candidates(sc, stocks, omega, enc, options, starts, spans, budget,
+                     solver, [&](Candidate c) {
+                       if (!best || c.objective > best->objective + kZeroTol)
+                         best = std::move(c);
+                       return !reached_ceiling() && !budget.expired();
+                     });
   };
   if (!enc.satisfaction.is_constant() && !windows.empty()) {
     std::map<int, int> latest;
@@ -252,6 +286,88 @@ std::optional<Candidate> best_candidate(
     if (late && *late != *demands) try_demands(*late, true);
   }
   if (!best) consider(waiting_plan(sc));
+  return best;
+}
+
+std::map<int, TaskDemand> start_demands(const Formula& formula) {
+  std::map<int, TaskDemand> out;
+  const auto windows = eventually_windows(formula);
+  for (const auto& [task, window] : windows) out[task] = {window, 0};
+  if (!out.empty()) return out;
+  return task_demands(formula).value_or(std::map<int, TaskDemand>{});
+}
+
+std::map<int, int> earlier_starts(const std::map<int, TaskDemand>& demands,
+                                  int delta) {
+  std::map<int, int> out;
+  for (const auto& [task, d] : demands)
+    out[task] = std::max(d.first.a, d.first.b - delta);
+  return out;
+}
+
+Candidate explored(const Scenario& sc, const Eigen::MatrixXd& stocks,
+                   const Eigen::VectorXd& omega, const Encoding& enc,
+                   Candidate c, double ceiling, double mip_gap,
+                   double time_limit_s) {
+  std::optional<Candidate> stretched =
+      make_candidate(sc, enc, improve_exploration(sc, c.plan, stocks, omega));
+  if (stretched && stretched->objective > c.objective + kZeroTol)
+    c = std::move(*stretched);
+  if (within_gap(ceiling, c.objective, mip_gap)) return c;
+  std::optional<Candidate> windows = make_candidate(
+      sc, enc, explore_windows(sc, c.plan, stocks, omega, time_limit_s));
+  if (windows && windows->objective > c.objective + kZeroTol)
+    c = std::move(*windows);
+  return c;
+}
+
+Candidate search_earlier_starts(const Scenario& sc,
+                                const Eigen::MatrixXd& stocks,
+                                const Eigen::VectorXd& omega,
+                                const Encoding& enc,
+                                const PlannerOptions& options, Candidate best,
+                                double ceiling, double time_limit_s,
+                                const RoundBudget& budget, MilpSolver& solver) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const double gap = options.solver.mip_gap;
+  auto left = [&] { return time_limit_s - seconds_since(t0); };
+  const std::map<int, TaskDemand> demands = start_demands(sc.formula);
+  int longest = 0;
+  for (const auto& [task, d] : demands)
+    longest = std::max(longest, d.first.b - d.first.a);
+  std::map<int, int> spans;
+  for (const auto& [task, d] : demands) spans[task] = d.span;
+  std::vector<std::map<int, int>> tried{earlier_starts(demands, 0)};
+  std::vector<size_t> seen;  // hashes of the raw candidates explored already
+  auto try_variant = [&](const std::map<int, int>& starts) {
+    if (std::find(tried.begin(), tried.end(), starts) != tried.end()) return;
+    tried.push_back(starts);
+    start_candidates(sc, stocks, omega, enc, options, starts, spans, budget,
+                     solver, [&](Candidate c) {
+                       const size_t h = hash_of(c.assignment);
+                       if (std::find(seen.begin(), seen.end(), h) != seen.end())
+                         return left() > 0;
+                       seen.push_back(h);
+                       c = explored(sc, stocks, omega, enc, std::move(c),
+                                    ceiling, gap, std::max(0.0, left()));
+                       if (c.objective > best.objective + kZeroTol)
+                         best = std::move(c);
+                       return !within_gap(ceiling, best.objective, gap) &&
+                              left() > 0;
+                     });
+  };
+  const std::map<int, int> latest = earlier_starts(demands, 0);
+  for (int delta = 1; delta <= longest; ++delta) {
+    if (within_gap(ceiling, best.objective, gap) || left() <= 0) break;
+    try_variant(earlier_starts(demands, delta));
+    if (demands.size() < 2) continue;
+    for (const auto& [task, d] : demands) {
+      if (within_gap(ceiling, best.objective, gap) || left() <= 0) break;
+      std::map<int, int> starts = latest;
+      starts[task] = std::max(d.first.a, d.first.b - delta);
+      try_variant(starts);
+    }
+  }
   return best;
 }
 

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <functional>
 #include <limits>
 #include <map>
 #include <optional>
@@ -89,6 +90,19 @@ std::vector<std::map<int, int>> staggered_starts(
     const Scenario& scenario, const std::map<int, Interval>& windows,
     const Schedule& plan);
 
+/// The candidates of one start variant: the delivery routes for `starts`
+/// (and `spans`, as in delivery_routes), each completed by the easy model
+/// (α = 0, the tasks' starts fixed to [t, t + span], the robot flows fixed
+/// to the routes') solved by `solver` within budget.candidate_solve_s(),
+/// handed in turn to `take` while it returns true.
+void start_candidates(const Scenario& scenario, const Eigen::MatrixXd& stocks,
+                      const Eigen::VectorXd& omega, const Encoding& encoding,
+                      const PlannerOptions& options,
+                      const std::map<int, int>& starts,
+                      const std::map<int, int>& spans,
+                      const RoundBudget& budget, MilpSolver& solver,
+                      const std::function<bool(Candidate)>& take);
+
 /// The best candidate for `encoding` by objective, from the generators in
 /// turn: for the latest starts and then each staggered variant, the
 /// delivery routes with the rest of the easy model for those starts solved
@@ -100,5 +114,40 @@ std::optional<Candidate> best_candidate(
     const Eigen::VectorXd& omega, const Encoding& encoding,
     const PlannerOptions& options, double ceiling, const RoundBudget& budget,
     MilpSolver& solver);
+
+/// The tasks' demands that the start variants move: the windows of
+/// eventually_windows (span 0) for a top-level ∧/∨ of F[a,b] T operands,
+/// otherwise task_demands(formula); empty when neither applies.
+std::map<int, TaskDemand> start_demands(const Formula& formula);
+
+/// Every task of `demands` δ steps before the latest start of its window,
+/// but not before its earliest: task → max(a, b − δ).
+std::map<int, int> earlier_starts(const std::map<int, TaskDemand>& demands,
+                                  int delta);
+
+/// `candidate` after the exploration improvers: improve_exploration, then
+/// (unless already within the solver's gap of `ceiling`) explore_windows
+/// for at most `time_limit_s`; each kept only when its objective is
+/// higher.
+Candidate explored(const Scenario& scenario, const Eigen::MatrixXd& stocks,
+                   const Eigen::VectorXd& omega, const Encoding& encoding,
+                   Candidate candidate, double ceiling, double mip_gap,
+                   double time_limit_s);
+
+/// The earlier-starts search (docs/planner.md, "Earlier starts"), for a
+/// start whose exploration is what keeps it from the ceiling: for δ = 1, 2,
+/// … up to the longest window, the candidates of start_candidates for
+/// earlier_starts(start_demands(formula), δ), each explored (the windows
+/// search getting what is left of `time_limit_s`); returns the best by
+/// objective, `best` when none beats it. Stops when one is within the
+/// solver's gap of `ceiling` or after `time_limit_s`. Doing the tasks
+/// earlier frees the end of the horizon, where a robot may walk anywhere.
+Candidate search_earlier_starts(const Scenario& scenario,
+                                const Eigen::MatrixXd& stocks,
+                                const Eigen::VectorXd& omega,
+                                const Encoding& encoding,
+                                const PlannerOptions& options, Candidate best,
+                                double ceiling, double time_limit_s,
+                                const RoundBudget& budget, MilpSolver& solver);
 
 }  // namespace catlas

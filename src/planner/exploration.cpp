@@ -136,8 +136,11 @@ class Explorer {
   static constexpr int kChangesPerRobot = 12;
   // The longest wait a detour earlier in the route may take from a later one.
   static constexpr int kMaxShift = 6;
-  // Walk strategies: most Ω per unit of time, or most Ω per target.
-  enum class Strategy { kRatio, kGain };
+  // Walk strategies: most Ω per unit of time, or most Ω per target (both
+  // greedy, to a target along a shortest path), or the beam over walks.
+  enum class Strategy { kRatio, kGain, kBeam };
+  // Partial walks kept per arrival time by the beam.
+  static constexpr int kBeamWidth = 48;
 
   struct Window {
     int k0 = 0, k1 = 0;  ///< the robot is at states at both
@@ -149,7 +152,7 @@ class Explorer {
   /// first) whose walk raises J_exp and passes the rule.
   bool improve_robot(Schedule& plan, size_t j, Acceptance& rule) const {
     for (const Window& w : windows(plan.robots[j]))
-      for (Strategy s : {Strategy::kRatio, Strategy::kGain}) {
+      for (Strategy s : {Strategy::kRatio, Strategy::kGain, Strategy::kBeam}) {
         if (past_deadline()) return false;
         Schedule trial = plan;
         if (!walk(trial, j, w, s)) continue;
@@ -334,6 +337,7 @@ class Explorer {
   /// wait) and waits there until k1. False when there is no walk.
   bool walk(Schedule& plan, size_t j, const Window& w,
             Strategy strategy) const {
+    if (strategy == Strategy::kBeam) return beam_walk(plan, j, w);
     RobotRoute& rp = plan.robots[j];
     const int g = sc_.robots[rp.robot].cls;
     const int home = state_at(rp, w.k0);
@@ -382,6 +386,88 @@ class Explorer {
     if (t < k1 && env_.self_loop(at) < 0) return false;  // cannot wait there
     // Write the walk into the steps, then wait at its end until k1.
     stay(rp, write_path(rp, env_, w.k0, path_edges), k1);
+    return true;
+  }
+
+  /// A partial walk of the beam: where and when it is, the Ω it has gained
+  /// and the states it observed that no other step does (sorted), and how
+  /// it got there (the arena index of its parent and the edge taken).
+  struct BeamNode {
+    int at = -1, t = 0;
+    double gain = 0;
+    int parent = -1, edge = -1;
+    std::vector<int> gained;
+  };
+
+  /// The beam walk over window w of robot j: partial walks by arrival time
+  /// (edges other than self-loops; only those that can still reach k1's
+  /// state, or a state where the robot can wait, by k1), at each time the
+  /// kBeamWidth of most gain (one per state and observed set) expanded; the
+  /// complete walk of most gain written as in walk(). Observations count at
+  /// steps before K only. False when no walk gains.
+  bool beam_walk(Schedule& plan, size_t j, const Window& w) const {
+    RobotRoute& rp = plan.robots[j];
+    const int g = sc_.robots[rp.robot].cls;
+    const int home = state_at(rp, w.k0);
+    const int goal = w.open ? -1 : state_at(rp, w.k1);
+    std::vector<char> seen = observed_without(plan, j, w.k0, w.k1);
+    if (w.k0 < K_)
+      for (int o : sight_[g][home]) seen[o] = 1;
+    std::vector<BeamNode> arena{BeamNode{home, w.k0, 0, -1, -1, {}}};
+    std::vector<std::vector<int>> by_time(w.k1 - w.k0 + 1);
+    by_time[0].push_back(0);
+    int best = -1;
+    double best_gain = kTieTol;
+    for (int dt = 0; dt <= w.k1 - w.k0; ++dt) {
+      std::vector<int>& level = by_time[dt];
+      std::stable_sort(level.begin(), level.end(), [&](int x, int y) {
+        return arena[x].gain > arena[y].gain;
+      });
+      std::vector<int> kept;
+      for (int id : level) {
+        if (static_cast<int>(kept.size()) >= kBeamWidth) break;
+        bool same = false;
+        for (int k : kept)
+          same = same || (arena[k].at == arena[id].at &&
+                          arena[k].gained == arena[id].gained);
+        if (!same) kept.push_back(id);
+      }
+      for (int id : kept) {
+        const int at = arena[id].at, t = arena[id].t;
+        const bool can_end =
+            w.open ? (t == w.k1 || env_.self_loop(at) >= 0)
+                   : (at == goal && (t == w.k1 || env_.self_loop(at) >= 0));
+        if (can_end && id > 0 && arena[id].gain > best_gain + kTieTol)
+          best = id, best_gain = arena[id].gain;
+        for (int e : env_.out_edges(at)) {
+          const Edge& edge = env_.edge(e);
+          if (edge.to == edge.from) continue;
+          const int t2 = t + edge.weight;
+          const int back =
+              w.open ? wait_dist_[edge.to] : dist_.at(edge.to, goal);
+          if (back >= kUnreachable || t2 + back > w.k1) continue;
+          BeamNode child{edge.to, t2, arena[id].gain, id, e, arena[id].gained};
+          if (t2 < K_)
+            for (int o : sight_[g][edge.to]) {
+              auto it =
+                  std::lower_bound(child.gained.begin(), child.gained.end(), o);
+              if (seen[o] || (it != child.gained.end() && *it == o)) continue;
+              child.gained.insert(it, o);
+              child.gain += omega_(o);
+            }
+          by_time[t2 - w.k0].push_back(static_cast<int>(arena.size()));
+          arena.push_back(std::move(child));
+        }
+      }
+      // Only the parents and edges of expanded walks are needed from here.
+      for (int id : level) std::vector<int>().swap(arena[id].gained);
+    }
+    if (best < 0) return false;
+    std::vector<int> path_edges;
+    for (int id = best; arena[id].parent >= 0; id = arena[id].parent)
+      path_edges.push_back(arena[id].edge);
+    std::reverse(path_edges.begin(), path_edges.end());
+    stay(rp, write_path(rp, env_, w.k0, path_edges), w.k1);
     return true;
   }
 

@@ -35,35 +35,28 @@ std::optional<double> add_satisfaction_bound(const Scenario& sc,
   return bound;
 }
 
-/// The start of the exact solve: the best candidate, then the exploration
-/// improver on it when exploration has weight (kept if its objective is
-/// higher).
-std::optional<Candidate> start_of(const Scenario& sc,
-                                  const Eigen::MatrixXd& stocks,
-                                  const Eigen::VectorXd& omega,
-                                  const Encoding& enc,
-                                  const PlannerOptions& options, double ceiling,
-                                  const RoundBudget& budget,
-                                  MilpSolver& solver) {
+/// The start of the exact solve: the best candidate, then, when exploration
+/// has weight, the exploration improvers on it and, if its satisfaction is
+/// at the bound but the start is not yet within the gap of the ceiling, the
+/// earlier-starts search (kept if their objective is higher).
+std::optional<Candidate> start_of(
+    const Scenario& sc, const Eigen::MatrixXd& stocks,
+    const Eigen::VectorXd& omega, const Encoding& enc,
+    const PlannerOptions& options, double ceiling, std::optional<double> bound,
+    const RoundBudget& budget, MilpSolver& solver) {
   std::optional<Candidate> best =
       best_candidate(sc, stocks, omega, enc, options, ceiling, budget, solver);
-  if (best && options.encoder.alpha * options.encoder.exploration_weight > 0) {
-    std::optional<Candidate> explored = make_candidate(
-        sc, enc, improve_exploration(sc, best->plan, stocks, omega));
-    if (explored && explored->objective > best->objective + kZeroTol)
-      best = std::move(explored);
-    // ---- exploration windows (issue 12): a start not yet within the gap
-    // of the ceiling gets the window search.
-    if (!within_gap(ceiling, best->objective, options.solver.mip_gap)) {
-      std::optional<Candidate> windows =
-          make_candidate(sc, enc,
-                         explore_windows(sc, best->plan, stocks, omega,
-                                         budget.candidate_solve_s()));
-      if (windows && windows->objective > best->objective + kZeroTol)
-        best = std::move(windows);
-    }
-    // ---- end exploration windows ----
-  }
+  if (!best || options.encoder.alpha * options.encoder.exploration_weight <= 0)
+    return best;
+  const double gap = options.solver.mip_gap;
+  best = explored(sc, stocks, omega, enc, std::move(*best), ceiling, gap,
+                  budget.candidate_solve_s());
+  const double satisfaction = value_of(enc.satisfaction, best->assignment);
+  if (!within_gap(ceiling, best->objective, gap) &&
+      satisfaction >= bound.value_or(1.0) - kFeasibilityTol)
+    best =
+        search_earlier_starts(sc, stocks, omega, enc, options, std::move(*best),
+                              ceiling, budget.start_search_s(), budget, solver);
   return best;
 }
 
@@ -169,7 +162,8 @@ PlanningResult plan_round(const Scenario& sc, const Eigen::MatrixXd& stocks,
   std::optional<SolveResult> proof;
   if (options.heuristic_start) {
     auto th = std::chrono::steady_clock::now();
-    start = start_of(sc, stocks, omega, enc, options, ceiling, budget, solver);
+    start = start_of(sc, stocks, omega, enc, options, ceiling, bound, budget,
+                     solver);
     if (start) {
       out.heuristic_satisfaction =
           value_of(enc.satisfaction, start->assignment);

@@ -3,6 +3,7 @@
 // checked against the brute force and against CBC's proven optima.
 #include <Eigen/Core>
 #include <catch2/catch.hpp>
+#include <map>
 #include <optional>
 #include <random>
 #include <string>
@@ -14,6 +15,7 @@
 #include "catlas/scenario.hpp"
 #include "catlas/stocks.hpp"
 #include "planner/brute_force.hpp"
+#include "planner/candidates.hpp"
 #include "planner/decoder.hpp"
 #include "planner/encoder.hpp"
 #include "planner/exact_solve.hpp"
@@ -434,4 +436,113 @@ TEST_CASE(
   CHECK(r.solve.gap <= 1e-3);
   CHECK(r.exploration >= explored);
   CHECK(r.satisfaction >= r.satisfaction_bound - 1e-6);
+}
+
+TEST_CASE("earlier starts: every task, or one, δ steps before its latest start",
+          "[planner][exploration]") {
+  // Flat: the windows themselves.
+  const Formula flat = parse_formula(
+      "F[2,9] T(1, a, {(x,1)}, {}) && F[4,6] T(1, b, {(x,1)}, {})");
+  const std::map<int, TaskDemand> demands = start_demands(flat);
+  REQUIRE(demands.size() == 2);
+  CHECK(demands.at(0) == TaskDemand{{2, 9}, 0});
+  CHECK(demands.at(1) == TaskDemand{{4, 6}, 0});
+  CHECK(earlier_starts(demands, 0) == std::map<int, int>{{0, 9}, {1, 6}});
+  CHECK(earlier_starts(demands, 3) == std::map<int, int>{{0, 6}, {1, 4}});
+  CHECK(earlier_starts(demands, 8) == std::map<int, int>{{0, 2}, {1, 4}});
+  // Nested: the demands of task_demands (F[0,4] G[0,2] T: a first start
+  // in [0, 4], held 2 steps more).
+  const Formula nested = parse_formula("F[0,4] G[0,2] T(1, a, {(x,1)}, {})");
+  const std::map<int, TaskDemand> held = start_demands(nested);
+  REQUIRE(held.size() == 1);
+  CHECK(held.at(0) == TaskDemand{{0, 4}, 2});
+  CHECK(earlier_starts(held, 1) == std::map<int, int>{{0, 3}});
+  CHECK(earlier_starts(held, 7) == std::map<int, int>{{0, 0}});
+}
+
+TEST_CASE(
+    "exploration at weight 1: the earlier-starts search reaches the ceiling "
+    "of a grid round",
+    "[planner][exploration]") {
+  // Round 1 of the sweep's 7x7 cell with one robot per class (seed 0) at
+  // weight 1, replayed. With both tasks at their latest start the explored
+  // start misses states (1.788 of 1.8) and CBC does not close the gap in
+  // 10 s; task 1 three steps earlier leaves the robots the end of the
+  // horizon, and the start observes every state: the ceiling, a proof.
+  const std::string data =
+      std::string(CATLAS_SOURCE_DIR) + "/tests/data/weight-one-grid7";
+  const Scenario sc = load_scenario(data + "/scenario.json");
+  const Eigen::MatrixXd stocks = load_stocks(sc, data + "/stocks.json");
+  const Eigen::VectorXd omega = load_omega(sc, data + "/omega.json");
+  PlannerOptions o;
+  o.encoder.alpha = 0.8;
+  o.encoder.exploration_weight = 1;
+  o.solver.threads = 1;
+  o.solver.time_limit_s = 10;
+  o.solver.mip_gap = 0.001;
+  SECTION("the search, after the latest starts explored") {
+    const Encoding enc = encode(sc, stocks, omega, o.encoder);
+    const double ceiling = objective_ceiling(sc, enc, std::nullopt);
+    CHECK(ceiling == Approx(1.8));
+    auto solver = make_cbc_solver();
+    const RoundBudget budget(100);
+    std::optional<Candidate> best =
+        best_candidate(sc, stocks, omega, enc, o, ceiling, budget, *solver);
+    REQUIRE(best);
+    const Candidate latest =
+        explored(sc, stocks, omega, enc, *best, ceiling, 0.001, 10);
+    CHECK_FALSE(within_gap(ceiling, latest.objective, 0.001));
+    const Candidate found = search_earlier_starts(
+        sc, stocks, omega, enc, o, latest, ceiling, 10, budget, *solver);
+    CHECK(within_gap(ceiling, found.objective, 0.001));
+    CHECK(found.assignment == assignment_from_schedule(sc, enc, found.plan));
+    const MonitorReport check = monitor_schedule(sc, found.plan, stocks);
+    CHECK(check.feasible);
+    CHECK(check.satisfaction == Approx(1));
+    CHECK(exploration_value(sc, found.plan, omega) == Approx(1));
+  }
+  SECTION("the round") {
+    PlanningResult r;
+    REQUIRE_NOTHROW(r = plan_round(sc, stocks, omega, o));
+    REQUIRE(r.solve.status == SolveStatus::kOptimal);
+    CHECK(r.plan.statistics.at("proven_by_start").get<bool>());
+    CHECK(r.solve.objective == Approx(1.8));
+    CHECK(r.satisfaction == Approx(1));
+  }
+}
+
+TEST_CASE(
+    "exploration windows: the beam walk finds the loop the greedy walks miss",
+    "[planner][exploration]") {
+  // home h with the dead end a (Ω 0.45) and the loop h b1 b2 b3 b4 h (Ω
+  // 0.05, 0.3, 0.3, 0.05); the robot must be home at 5. Both greedy walks
+  // take a first (most Ω per step and per target) and then see only b1 or
+  // b4: 0.5. The loop sees 0.7, and only the beam, which keeps partial walks
+  // by their gain so far, finds it.
+  const std::vector<std::string> q = {"h", "a", "b1", "b2", "b3", "b4"};
+  Setup s;
+  s.states = states_of(q, "h");
+  s.edges = edges_of(q, {{"h", "a"},
+                         {"h", "b1"},
+                         {"b1", "b2"},
+                         {"b2", "b3"},
+                         {"b3", "b4"},
+                         {"b4", "h"}});
+  s.classes = R"([{"name": "A", "capabilities": ["x"], "capacity": 1}])";
+  s.robots = R"([{"class": "A", "start": "h"}])";
+  s.spec = "F[5,5] T(0, home, {(x,1)}, {})";
+  const Scenario sc = s.build();
+  REQUIRE(sc.horizon == 5);
+  const Eigen::VectorXd omega = omega_of(
+      sc, {{"a", 0.45}, {"b1", 0.05}, {"b2", 0.3}, {"b3", 0.3}, {"b4", 0.05}});
+  Schedule plan = waiting_plan(sc);
+  plan.claims.push_back(Claim{0, 5, 1.0});
+  REQUIRE(monitor_schedule(sc, plan, sc.truth).satisfaction == Approx(1));
+  const Schedule walked = explore_windows(sc, plan, sc.truth, omega, 10);
+  const MonitorReport after = monitor_schedule(sc, walked, sc.truth);
+  REQUIRE(after.feasible);
+  CHECK(after.satisfaction == Approx(1));
+  CHECK(exploration_value(sc, walked, omega) == Approx(0.7));
+  // The loop is the best any plan can do.
+  CHECK(brute_force(sc, 1.0, omega).value == Approx(1.7));
 }
