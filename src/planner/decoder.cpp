@@ -276,4 +276,32 @@ double exploration_value(const Scenario& sc, const Schedule& schedule,
   return total;
 }
 
+SightTable sight_table(const Scenario& sc) {
+  SightTable sight(sc.num_classes());
+  for (int g = 0; g < sc.num_classes(); ++g)
+    for (int q = 0; q < sc.env.num_states(); ++q)
+      sight[g].push_back(
+          states_within_hops(sc.env, q, sc.classes[g].sensor.radius));
+  return sight;
+}
+
+double exploration_value(const Schedule& schedule, const Scenario& sc,
+                         const SightTable& sight,
+                         const Eigen::VectorXd& omega) {
+  std::vector<char> seen(sc.env.num_states(), 0);
+  for (const RobotRoute& route : schedule.robots) {
+    const auto& from = sight[sc.robots.at(route.robot).cls];
+    for (int k = 0; k + 1 < static_cast<int>(route.steps.size()); ++k) {
+      const int q = route.steps[k].state;
+      if (q >= 0)
+        for (int o : from[q]) seen[o] = 1;
+    }
+  }
+  // Summed in state order, as exploration_value does: the same value.
+  double total = 0;
+  for (int q = 0; q < sc.env.num_states(); ++q)
+    if (seen[q]) total += omega(q);
+  return total;
+}
+
 }  // namespace catlas

@@ -27,4 +27,14 @@ Schedule decode_schedule(const Scenario& scenario, const Encoding& encoding,
 double exploration_value(const Scenario& scenario, const Schedule& schedule,
                          const Eigen::VectorXd& omega);
 
+/// What a robot of each class observes from each state: sight[g][q] =
+/// states_within_hops(q, ρ_g).
+using SightTable = std::vector<std::vector<std::vector<int>>>;
+SightTable sight_table(const Scenario& scenario);
+
+/// exploration_value with the observed states looked up in `sight` (made
+/// once by sight_table) instead of searched at every step.
+double exploration_value(const Schedule& schedule, const Scenario& scenario,
+                         const SightTable& sight, const Eigen::VectorXd& omega);
+
 }  // namespace catlas

@@ -55,17 +55,13 @@ class Explorer {
         stocks_(stocks),
         omega_(omega),
         K_(sc.horizon),
-        dist_(all_pairs(sc.env)) {
+        dist_(all_pairs(sc.env)),
+        sight_(sight_table(sc)) {
     wait_dist_.assign(env_.num_states(), kUnreachable);
     for (int v = 0; v < env_.num_states(); ++v)
       for (int w = 0; w < env_.num_states(); ++w)
         if (env_.self_loop(w) >= 0)
           wait_dist_[v] = std::min(wait_dist_[v], dist_.at(v, w));
-    sight_.resize(sc.num_classes());
-    for (int g = 0; g < sc.num_classes(); ++g)
-      for (int q = 0; q < env_.num_states(); ++q)
-        sight_[g].push_back(
-            states_within_hops(env_, q, sc.classes[g].sensor.radius));
   }
 
   /// The idle-stretch pass: each maximal wait of each robot (longest
@@ -79,7 +75,7 @@ class Explorer {
         Schedule trial = plan;
         if (!walk(trial, j, Window{k0, k1, k1 == K_, 0}, Strategy::kRatio))
           continue;
-        const double e = exploration_value(sc_, trial, omega_);
+        const double e = exploration_value(trial, sc_, sight_, omega_);
         if (e <= rule->min_exploration() + kTieTol || !rule->accepts(trial))
           continue;
         plan = std::move(trial);
@@ -156,7 +152,7 @@ class Explorer {
         if (past_deadline()) return false;
         Schedule trial = plan;
         if (!walk(trial, j, w, s)) continue;
-        const double e = exploration_value(sc_, trial, omega_);
+        const double e = exploration_value(trial, sc_, sight_, omega_);
         if (e <= rule.min_exploration() + kTieTol || !rule.accepts(trial))
           continue;
         plan = std::move(trial);
@@ -227,7 +223,7 @@ class Explorer {
               if (!walk(trial, j, Window{k0, k0 + delta + m, false, 0},
                         Strategy::kRatio))
                 continue;
-              const double gain = exploration_value(sc_, trial, omega_);
+              const double gain = exploration_value(trial, sc_, sight_, omega_);
               if (gain <= rule.min_exploration() + kTieTol ||
                   !rule.accepts(trial))
                 continue;
@@ -494,7 +490,7 @@ class Explorer {
   const int K_;
   Distances dist_;
   std::vector<int> wait_dist_;
-  std::vector<std::vector<std::vector<int>>> sight_;
+  SightTable sight_;
   std::chrono::steady_clock::time_point deadline_ =
       std::chrono::steady_clock::time_point::max();
 };

@@ -19,6 +19,7 @@ Acceptance::Acceptance(const Scenario& scenario, const Eigen::MatrixXd& stocks,
     : scenario_(scenario),
       stocks_(stocks),
       omega_(omega),
+      sight_(sight_table(scenario)),
       min_satisfaction_(min_satisfaction),
       min_exploration_(min_exploration) {}
 
@@ -32,7 +33,7 @@ std::optional<Acceptance> Acceptance::no_worse_than(
 }
 
 bool Acceptance::accepts(const Schedule& plan) const {
-  if (exploration_value(scenario_, plan, omega_) <
+  if (exploration_value(plan, scenario_, sight_, omega_) <
       min_exploration_ - kFloorTolerance)
     return false;
   const MonitorReport r = monitor_schedule(scenario_, plan, stocks_);

@@ -9,6 +9,7 @@
 #include "catlas/scenario.hpp"
 #include "check/schedule_monitor.hpp"
 #include "plan/schedule.hpp"
+#include "planner/decoder.hpp"
 
 namespace catlas {
 
@@ -42,6 +43,7 @@ class Acceptance {
   const Scenario& scenario_;
   const Eigen::MatrixXd& stocks_;
   const Eigen::VectorXd& omega_;
+  SightTable sight_;
   double min_satisfaction_;
   double min_exploration_;
 };

@@ -546,3 +546,36 @@ TEST_CASE(
   // The loop is the best any plan can do.
   CHECK(brute_force(sc, 1.0, omega).value == Approx(1.7));
 }
+
+TEST_CASE("exploration value: the sight table gives the hop search's value",
+          "[planner][exploration]") {
+  // The case study (sensors of radius 0 and 1) and a round's plan: every
+  // robot's prefix of its route, so that states drop out one by one.
+  const Scenario sc = load_scenario(std::string(CATLAS_SOURCE_DIR) +
+                                    "/examples/planetary.json");
+  const std::string data =
+      std::string(CATLAS_SOURCE_DIR) + "/tests/data/weight-one-round1";
+  const Eigen::VectorXd omega = load_omega(sc, data + "/omega.json");
+  PlannerOptions o;
+  o.encoder.alpha = 0.8;
+  o.encoder.exploration_weight = 1;
+  o.solver.threads = 1;
+  o.solver.time_limit_s = 10;
+  const PlanningResult r =
+      plan_round(sc, load_stocks(sc, data + "/stocks.json"), omega, o);
+  REQUIRE(has_solution(r.solve.status));
+  const std::optional<Schedule> resolved = resolve(sc, r.plan);
+  REQUIRE(resolved);
+  const Schedule& full = *resolved;
+  const SightTable sight = sight_table(sc);
+  REQUIRE(sight.size() == static_cast<size_t>(sc.num_classes()));
+  for (int cut : {1, 2, 5, 10, sc.horizon + 1}) {
+    Schedule plan = full;
+    for (RobotRoute& route : plan.robots)
+      if (static_cast<int>(route.steps.size()) > cut) route.steps.resize(cut);
+    INFO("steps kept " << cut);
+    CHECK(exploration_value(plan, sc, sight, omega) ==
+          exploration_value(sc, plan, omega));
+  }
+  CHECK(exploration_value(full, sc, sight, omega) == Approx(r.exploration));
+}
