@@ -356,6 +356,9 @@ Candidate search_earlier_starts(const Scenario& sc,
                               left() > 0;
                      });
   };
+  // The window search on `best` first goes on where its own share cut it.
+  best = explored(sc, stocks, omega, enc, std::move(best), ceiling, gap,
+                  std::max(0.0, left()));
   const std::map<int, int> latest = earlier_starts(demands, 0);
   for (int delta = 1; delta <= longest; ++delta) {
     if (within_gap(ceiling, best.objective, gap) || left() <= 0) break;

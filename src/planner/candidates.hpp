@@ -135,7 +135,9 @@ Candidate explored(const Scenario& scenario, const Eigen::MatrixXd& stocks,
                    double time_limit_s);
 
 /// The earlier-starts search (docs/planner.md, "Earlier starts"), for a
-/// start whose exploration is what keeps it from the ceiling: for δ = 1, 2,
+/// start whose exploration is what keeps it from the ceiling: `best`
+/// explored again (the window search going on where its share cut it), then
+/// for δ = 1, 2,
 /// … up to the longest window, the candidates of start_candidates for
 /// earlier_starts(start_demands(formula), δ), each explored (the windows
 /// search getting what is left of `time_limit_s`); returns the best by

@@ -545,6 +545,22 @@ TEST_CASE(
   CHECK(exploration_value(sc, walked, omega) == Approx(0.7));
   // The loop is the best any plan can do.
   CHECK(brute_force(sc, 1.0, omega).value == Approx(1.7));
+
+  // The earlier-starts search first goes on with the window search on the
+  // start it is given (here the waiting plan, as if the window search had
+  // been cut at once): with a window of one step there is no earlier start,
+  // and the loop comes from that alone.
+  PlannerOptions o = at_weight_one(true);
+  const Encoding enc = encode(sc, sc.truth, omega, o.encoder);
+  const std::optional<Candidate> waiting = make_candidate(sc, enc, plan);
+  REQUIRE(waiting);
+  const double ceiling = objective_ceiling(sc, enc, std::nullopt);
+  auto solver = make_cbc_solver();
+  const Candidate found =
+      search_earlier_starts(sc, sc.truth, omega, enc, o, *waiting, ceiling, 10,
+                            RoundBudget(10), *solver);
+  CHECK(found.objective == Approx(1.7));
+  CHECK(exploration_value(sc, found.plan, omega) == Approx(0.7));
 }
 
 TEST_CASE("exploration value: the sight table gives the hop search's value",
