@@ -2,6 +2,7 @@
 // is possible: the satisfaction bound is never below the brute-force
 // optimum, and the planner's proven optimum equals it, with and without its
 // constructive start.
+#include <Eigen/Core>
 #include <catch2/catch.hpp>
 #include <random>
 #include <sstream>
@@ -74,8 +75,9 @@ class Generator {
   /// sometimes a robot of class B (capability y, carrying nothing) at c; an
   /// indivisible box and a divisible fuel at random states.
   Scenario scenario(const std::string& spec, bool indivisible_box,
-                    bool exchange = false) {
+                    bool exchange = false, const char* edges = kLineEdges) {
     Setup s;
+    s.edges = edges;
     if (exchange) {  // a random non-empty set of exchange states
       static const char* names[] = {"a", "b", "c"};
       static const char* labels[] = {"left", "mid", "right"};
@@ -113,6 +115,14 @@ class Generator {
  private:
   std::mt19937_64 rng_;
 };
+
+/// The line a - b - c with b → c taking 2 steps, c → b and a → c 3, no
+/// self-loop at b (a robot cannot wait there).
+const char* const kSlowLineEdges = R"([
+    {"from": "a", "to": "a", "weight": 1}, {"from": "c", "to": "c", "weight": 1},
+    {"from": "a", "to": "b", "weight": 1}, {"from": "b", "to": "a", "weight": 1},
+    {"from": "b", "to": "c", "weight": 2}, {"from": "c", "to": "b", "weight": 3},
+    {"from": "a", "to": "c", "weight": 3}])";
 
 /// Runs `cases` random instances; returns how many were checked (brute
 /// force complete within its budget).
@@ -209,4 +219,48 @@ TEST_CASE("planner property: exchange states with several carriers of a class",
     }
   }
   WARN("rounds that fell back on their start: " << fallbacks);
+}
+
+TEST_CASE("planner property: random formulas at exploration weight 1",
+          "[planner][property][exploration]") {
+  // The paper's objective J_sat + α·J_exp with α = 1 and a random Ω, on
+  // the line and on the line with slow edges and a state without a
+  // self-loop: the planner's proven optimum (with the exploration start:
+  // the window search, the beam, the earlier-starts search) equals the brute
+  // force's, and its plan is one the monitor accepts.
+  Generator gen(16);
+  auto solver = make_cbc_solver();
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> weight(0.0, 1.0);
+  int checked = 0;
+  for (int i = 0; i < 80; ++i) {
+    std::string spec;
+    do {
+      spec = gen.formula(gen.pick(1, 2));
+    } while (bound(parse_formula(spec)) > 4);
+    const bool slow = gen.chance(0.5);
+    const Scenario sc = gen.scenario(spec, gen.chance(0.5), false,
+                                     slow ? kSlowLineEdges : kLineEdges);
+    Eigen::VectorXd omega(sc.env.num_states());
+    for (int q = 0; q < omega.size(); ++q) omega(q) = weight(rng);
+    omega /= omega.sum();
+    BruteForceOptions search;
+    search.claim_grid = true;
+    search.max_plans = 60000;
+    const Best best = brute_force(sc, 1.0, omega, search);
+    if (!best.complete) continue;
+    ++checked;
+    INFO("case " << i << ": " << spec << " (horizon " << sc.horizon << ", "
+                 << sc.robots.size() << " robots"
+                 << (slow ? ", slow edges" : "") << ")");
+    PlannerOptions o = exact_planner(true);
+    o.encoder.alpha = 1;
+    o.encoder.exploration_weight = 1;
+    const PlanningResult r = plan_round(sc, sc.truth, omega, o, *solver);
+    REQUIRE(r.solve.status == SolveStatus::kOptimal);
+    CHECK(monitor_plan(sc, r.plan, sc.truth).feasible);
+    CHECK(r.solve.objective == Approx(best.value).margin(1e-6));
+    CHECK(r.satisfaction + r.exploration == Approx(best.value).margin(1e-6));
+  }
+  CHECK(checked >= 40);
 }
