@@ -70,6 +70,7 @@ class Explorer {
     std::optional<Acceptance> rule =
         Acceptance::no_worse_than(sc_, stocks_, omega_, plan);
     if (!rule) return plan;
+    rule->use_sight(sight_);
     for (size_t j = 0; j < plan.robots.size(); ++j) {
       for (auto [k0, k1] : idle_stretches(plan.robots[j])) {
         Schedule trial = plan;
@@ -95,6 +96,7 @@ class Explorer {
     std::optional<Acceptance> rule =
         Acceptance::no_worse_than(sc_, stocks_, omega_, plan);
     if (!rule) return plan;
+    rule->use_sight(sight_);
     for (int pass = 0; pass < kPasses; ++pass) {
       bool improved = false;
       for (size_t j = 0; j < plan.robots.size(); ++j)

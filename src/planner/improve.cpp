@@ -19,7 +19,6 @@ Acceptance::Acceptance(const Scenario& scenario, const Eigen::MatrixXd& stocks,
     : scenario_(scenario),
       stocks_(stocks),
       omega_(omega),
-      sight_(sight_table(scenario)),
       min_satisfaction_(min_satisfaction),
       min_exploration_(min_exploration) {}
 
@@ -33,9 +32,10 @@ std::optional<Acceptance> Acceptance::no_worse_than(
 }
 
 bool Acceptance::accepts(const Schedule& plan) const {
-  if (exploration_value(plan, scenario_, sight_, omega_) <
-      min_exploration_ - kFloorTolerance)
-    return false;
+  const double exploration =
+      sight_ ? exploration_value(plan, scenario_, *sight_, omega_)
+             : exploration_value(scenario_, plan, omega_);
+  if (exploration < min_exploration_ - kFloorTolerance) return false;
   const MonitorReport r = monitor_schedule(scenario_, plan, stocks_);
   return r.feasible && r.satisfaction >= min_satisfaction_ - kFloorTolerance;
 }

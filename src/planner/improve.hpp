@@ -30,6 +30,9 @@ class Acceptance {
                                                  const Schedule& plan);
 
   bool accepts(const Schedule& plan) const;
+  /// J_exp of the plans to accept from `sight` (sight_table; it must outlive
+  /// the rule) instead of a hop search at every step: the same values.
+  void use_sight(const SightTable& sight) { sight_ = &sight; }
   double min_satisfaction() const { return min_satisfaction_; }
   double min_exploration() const { return min_exploration_; }
   /// A local search keeps what it gained: later changes must keep it too.
@@ -43,7 +46,7 @@ class Acceptance {
   const Scenario& scenario_;
   const Eigen::MatrixXd& stocks_;
   const Eigen::VectorXd& omega_;
-  SightTable sight_;
+  const SightTable* sight_ = nullptr;
   double min_satisfaction_;
   double min_exploration_;
 };
