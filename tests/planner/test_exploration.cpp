@@ -502,6 +502,10 @@ TEST_CASE(
     CHECK(exploration_value(sc, found.plan, omega) == Approx(1));
   }
   SECTION("the round") {
+    // (40 s: the search's share, 10 s, leaves room on a loaded or sanitized
+    // build; it needs 0.7 s on one free core, and the round stops at the
+    // proof.)
+    o.solver.time_limit_s = 40;
     PlanningResult r;
     REQUIRE_NOTHROW(r = plan_round(sc, stocks, omega, o));
     REQUIRE(r.solve.status == SolveStatus::kOptimal);
