@@ -290,11 +290,12 @@ std::optional<Candidate> best_candidate(
 }
 
 std::map<int, TaskDemand> start_demands(const Formula& formula) {
+  if (std::optional<std::map<int, TaskDemand>> d = task_demands(formula))
+    return *d;
   std::map<int, TaskDemand> out;
-  const auto windows = eventually_windows(formula);
-  for (const auto& [task, window] : windows) out[task] = {window, 0};
-  if (!out.empty()) return out;
-  return task_demands(formula).value_or(std::map<int, TaskDemand>{});
+  for (const auto& [task, window] : eventually_windows(formula))
+    out[task] = {window, 0};
+  return out;
 }
 
 std::map<int, int> earlier_starts(const std::map<int, TaskDemand>& demands,

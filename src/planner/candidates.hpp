@@ -115,9 +115,10 @@ std::optional<Candidate> best_candidate(
     const PlannerOptions& options, double ceiling, const RoundBudget& budget,
     MilpSolver& solver);
 
-/// The tasks' demands that the start variants move: the windows of
-/// eventually_windows (span 0) for a top-level ∧/∨ of F[a,b] T operands,
-/// otherwise task_demands(formula); empty when neither applies.
+/// The tasks' demands that the start variants move: task_demands(formula)
+/// (for a top-level ∧/∨ of F[a,b] T operands, their windows with span 0),
+/// or, when a task occurs twice, the windows of eventually_windows; empty
+/// when neither applies.
 std::map<int, TaskDemand> start_demands(const Formula& formula);
 
 /// Every task of `demands` δ steps before the latest start of its window,

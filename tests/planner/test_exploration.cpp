@@ -458,6 +458,13 @@ TEST_CASE("earlier starts: every task, or one, δ steps before its latest start"
   CHECK(held.at(0) == TaskDemand{{0, 4}, 2});
   CHECK(earlier_starts(held, 1) == std::map<int, int>{{0, 3}});
   CHECK(earlier_starts(held, 7) == std::map<int, int>{{0, 0}});
+  // Mixed: an F operand beside a G one; both tasks are moved.
+  const Formula mixed = parse_formula(
+      "F[2,6] T(1, a, {(x,1)}, {}) && G[1,3] T(1, b, {(x,1)}, {})");
+  const std::map<int, TaskDemand> both = start_demands(mixed);
+  REQUIRE(both.size() == 2);
+  CHECK(both.at(0) == TaskDemand{{2, 6}, 0});
+  CHECK(both.at(1) == TaskDemand{{1, 1}, 2});
 }
 
 TEST_CASE(
