@@ -105,12 +105,11 @@ class Explorer {
           improved = true;
       if (!improved) break;
     }
+    kick(plan, *rule);
     return plan;
   }
 
  private:
-  static int state_at(const RobotRoute& rp, int k) { return rp.state_at(k); }
-
   /// Maximal [k0, k1] with the robot at one state throughout, k1 > k0 + 1.
   std::vector<std::pair<int, int>> idle_stretches(const RobotRoute& rp) const {
     std::vector<std::pair<int, int>> out;
@@ -132,6 +131,8 @@ class Explorer {
   // Passes over all robots, and accepted changes per robot and pass.
   static constexpr int kPasses = 4;
   static constexpr int kChangesPerRobot = 12;
+  // Windows per robot undone by the kicks.
+  static constexpr int kKicks = 6;
   // The longest wait a detour earlier in the route may take from a later one.
   static constexpr int kMaxShift = 6;
   // Walk strategies: most Ω per unit of time, or most Ω per target (both
@@ -480,6 +481,74 @@ class Explorer {
       for (int o : sight_[g][at]) seen[o] = 1;
     }
   }
+
+  /// The passes of run_windows on `plan` under `rule`, robot `last` after
+  /// the others in each pass.
+  void local_search(Schedule& plan, Acceptance& rule, size_t last) const {
+    for (int pass = 0; pass < kPasses; ++pass) {
+      bool improved = false;
+      for (size_t i = 0; i <= plan.robots.size(); ++i) {
+        const size_t j = i == plan.robots.size() ? last : i;
+        if (i < plan.robots.size() && i == last) continue;
+        for (int n = 0; n < kChangesPerRobot && improve_robot(plan, j, rule);
+             ++n)
+          improved = true;
+      }
+      if (!improved || past_deadline()) break;
+    }
+  }
+
+  /// Robot j's steps over window w replaced by a shortest path from its
+  /// state at k0 to its state at k1 (open: it stays at k0's state), then a
+  /// wait until k1. False when that cannot be written.
+  bool straight(Schedule& plan, size_t j, const Window& w) const {
+    RobotRoute& rp = plan.robots[j];
+    const int home = state_at(rp, w.k0);
+    const int goal = w.open ? home : state_at(rp, w.k1);
+    std::vector<int> edges;
+    for (int at = home; at != goal;) {
+      const int e = dist_.next[at * dist_.n + goal];
+      if (e < 0) return false;
+      edges.push_back(e);
+      at = env_.edge(e).to;
+    }
+    const int t = write_path(rp, env_, w.k0, edges);
+    if (t > w.k1 || (t < w.k1 && env_.self_loop(goal) < 0)) return false;
+    stay(rp, t, w.k1);
+    return true;
+  }
+
+  /// The kicks, once the passes change nothing: for each robot j and each of
+  /// its kKicks windows of most slack, its walk there is undone (straight),
+  /// the others' routes searched again with j's last (a rule whose floors
+  /// are the kicked plan's own), and the result kept when its J_exp is
+  /// above the plan's and `rule` accepts it. Other robots can then take what
+  /// j saw there, and j goes elsewhere.
+  void kick(Schedule& plan, Acceptance& rule) const {
+    for (size_t j = 0; j < plan.robots.size(); ++j) {
+      const std::vector<Window> ws = windows(plan.robots[j]);
+      int tried = 0;
+      for (const Window& w : ws) {
+        if (past_deadline()) return;
+        if (++tried > kKicks) break;
+        Schedule trial = plan;
+        if (!straight(trial, j, w)) continue;
+        std::optional<Acceptance> r2 =
+            Acceptance::no_worse_than(sc_, stocks_, omega_, trial);
+        if (!r2 || r2->min_satisfaction() < rule.min_satisfaction() - kTieTol)
+          continue;
+        r2->use_sight(sight_);
+        local_search(trial, *r2, j);
+        const double e = exploration_value(trial, sc_, sight_, omega_);
+        if (e > rule.min_exploration() + kTieTol && rule.accepts(trial)) {
+          plan = std::move(trial);
+          rule.raise_exploration(e);
+        }
+      }
+    }
+  }
+
+  static int state_at(const RobotRoute& rp, int k) { return rp.state_at(k); }
 
   bool past_deadline() const {
     return std::chrono::steady_clock::now() >= deadline_;

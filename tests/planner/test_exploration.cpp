@@ -472,10 +472,9 @@ TEST_CASE(
     "of a grid round",
     "[planner][exploration]") {
   // Round 1 of the sweep's 7x7 cell with one robot per class (seed 0) at
-  // weight 1, replayed. With both tasks at their latest start the explored
-  // start misses states (1.788 of 1.8) and CBC does not close the gap in
-  // 10 s; task 1 three steps earlier leaves the robots the end of the
-  // horizon, and the start observes every state: the ceiling, a proof.
+  // weight 1, replayed: the start observes every state, the ceiling, a
+  // proof (before the earlier-starts search and the kicks it stopped at
+  // 1.788 of 1.8, and CBC did not close the gap in 10 s).
   const std::string data =
       std::string(CATLAS_SOURCE_DIR) + "/tests/data/weight-one-grid7";
   const Scenario sc = load_scenario(data + "/scenario.json");
@@ -487,39 +486,61 @@ TEST_CASE(
   o.solver.threads = 1;
   o.solver.time_limit_s = 10;
   o.solver.mip_gap = 0.001;
-  SECTION("the search, after the latest starts explored") {
-    const Encoding enc = encode(sc, stocks, omega, o.encoder);
-    const double ceiling = objective_ceiling(sc, enc, std::nullopt);
-    CHECK(ceiling == Approx(1.8));
-    auto solver = make_cbc_solver();
-    const RoundBudget budget(100);
-    std::optional<Candidate> best =
-        best_candidate(sc, stocks, omega, enc, o, ceiling, budget, *solver);
-    REQUIRE(best);
-    const Candidate latest =
-        explored(sc, stocks, omega, enc, *best, ceiling, 0.001, 10);
-    CHECK_FALSE(within_gap(ceiling, latest.objective, 0.001));
-    const Candidate found = search_earlier_starts(
-        sc, stocks, omega, enc, o, latest, ceiling, 10, budget, *solver);
-    CHECK(within_gap(ceiling, found.objective, 0.001));
-    CHECK(found.assignment == assignment_from_schedule(sc, enc, found.plan));
-    const MonitorReport check = monitor_schedule(sc, found.plan, stocks);
-    CHECK(check.feasible);
-    CHECK(check.satisfaction == Approx(1));
-    CHECK(exploration_value(sc, found.plan, omega) == Approx(1));
-  }
-  SECTION("the round") {
-    // (40 s: the search's share, 10 s, leaves room on a loaded or sanitized
-    // build; it needs 0.7 s on one free core, and the round stops at the
-    // proof.)
-    o.solver.time_limit_s = 40;
-    PlanningResult r;
-    REQUIRE_NOTHROW(r = plan_round(sc, stocks, omega, o));
-    REQUIRE(r.solve.status == SolveStatus::kOptimal);
-    CHECK(r.plan.statistics.at("proven_by_start").get<bool>());
-    CHECK(r.solve.objective == Approx(1.8));
-    CHECK(r.satisfaction == Approx(1));
-  }
+  // (40 s: the search's share, 10 s, leaves room on a loaded or sanitized
+  // build; the round stops at the proof.)
+  o.solver.time_limit_s = 40;
+  PlanningResult r;
+  REQUIRE_NOTHROW(r = plan_round(sc, stocks, omega, o));
+  REQUIRE(r.solve.status == SolveStatus::kOptimal);
+  CHECK(r.plan.statistics.at("proven_by_start").get<bool>());
+  CHECK(r.solve.objective == Approx(1.8));
+  CHECK(r.satisfaction == Approx(1));
+}
+
+TEST_CASE(
+    "exploration at weight 1: the earlier-starts search pays a claim early "
+    "to free the robot",
+    "[planner][exploration]") {
+  // h - x - y; the robot at h, the box already at h; F[0,3] T(0, home,
+  // {(x,1)}, {(box,1)}) and Ω only at y. At the latest start the claim at 3
+  // holds the robot at h then, and no walk from h reaches y and is back by
+  // 3: the explored start sees nothing. Paid at 0 the robot walks x, y and
+  // sees y at step 2: the ceiling 1 + α.
+  const std::vector<std::string> q = {"h", "x", "y"};
+  Setup s;
+  s.states = states_of(q, "h");
+  s.edges = edges_of(q, {{"h", "x"}, {"x", "y"}});
+  s.resources = R"([{"name": "box", "divisible": false}])";
+  s.classes = R"([{"name": "A", "capabilities": ["x"], "capacity": 1}])";
+  s.robots = R"([{"class": "A", "start": "h"}])";
+  s.truth = R"({"box": {"h": 1}})";
+  s.spec = "F[0,3] T(0, home, {(x,1)}, {(box,1)})";
+  const Scenario sc = s.build();
+  REQUIRE(sc.horizon == 3);
+  const Eigen::VectorXd omega = omega_of(sc, {{"y", 1.0}});
+  PlannerOptions o = at_weight_one(true);
+  o.solver.mip_gap = 0.001;
+  const Encoding enc = encode(sc, sc.truth, omega, o.encoder);
+  const double ceiling = objective_ceiling(sc, enc, std::nullopt);
+  REQUIRE(ceiling == Approx(2));
+  auto solver = make_cbc_solver();
+  const RoundBudget budget(20);
+  std::optional<Candidate> best =
+      best_candidate(sc, sc.truth, omega, enc, o, ceiling, budget, *solver);
+  REQUIRE(best);
+  const Candidate latest =
+      explored(sc, sc.truth, omega, enc, *best, ceiling, 0.001, 10);
+  CHECK(latest.objective == Approx(1));
+  const Candidate found = search_earlier_starts(
+      sc, sc.truth, omega, enc, o, latest, ceiling, 10, budget, *solver);
+  CHECK(found.objective == Approx(2));
+  CHECK(found.assignment == assignment_from_schedule(sc, enc, found.plan));
+  const MonitorReport check = monitor_schedule(sc, found.plan, sc.truth);
+  CHECK(check.feasible);
+  CHECK(check.satisfaction == Approx(1));
+  CHECK(found.plan.robots[0].state_at(2) == sc.env.find_state("y"));
+  // The brute force agrees that 2 is the optimum.
+  CHECK(brute_force(sc, 1.0, omega).value == Approx(2));
 }
 
 TEST_CASE(
@@ -605,4 +626,31 @@ TEST_CASE("exploration value: the sight table gives the hop search's value",
           exploration_value(sc, plan, omega));
   }
   CHECK(exploration_value(full, sc, sight, omega) == Approx(r.exploration));
+}
+
+TEST_CASE(
+    "exploration windows: the kicks reach the ceiling of a grid round the "
+    "passes leave short",
+    "[planner][exploration]") {
+  // Round 1 of the sweep's 7x7 cell with one robot per class, seed 2, at
+  // weight 1, replayed. Without the kicks the start stops at 1.7912 of 1.8
+  // whatever the time (one state unseen, every robot's route a local
+  // optimum of the passes); undoing one walk and searching the others again
+  // observes all 49 states, and the round is proven by its start.
+  const std::string data =
+      std::string(CATLAS_SOURCE_DIR) + "/tests/data/weight-one-grid7-s2";
+  const Scenario sc = load_scenario(data + "/scenario.json");
+  PlannerOptions o;
+  o.encoder.alpha = 0.8;
+  o.encoder.exploration_weight = 1;
+  o.solver.threads = 1;
+  o.solver.time_limit_s = 40;  // the round stops at the proof (0.1 s)
+  o.solver.mip_gap = 0.001;
+  PlanningResult r;
+  REQUIRE_NOTHROW(r = plan_round(sc, load_stocks(sc, data + "/stocks.json"),
+                                 load_omega(sc, data + "/omega.json"), o));
+  REQUIRE(r.solve.status == SolveStatus::kOptimal);
+  CHECK(r.plan.statistics.at("proven_by_start").get<bool>());
+  CHECK(r.solve.objective == Approx(1.8));
+  CHECK(r.satisfaction == Approx(1));
 }
