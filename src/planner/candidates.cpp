@@ -309,14 +309,14 @@ std::map<int, int> earlier_starts(const std::map<int, TaskDemand>& demands,
 Candidate explored(const Scenario& sc, const Eigen::MatrixXd& stocks,
                    const Eigen::VectorXd& omega, const Encoding& enc,
                    Candidate c, double ceiling, double mip_gap,
-                   double time_limit_s) {
+                   double time_limit_s, bool kicks) {
   std::optional<Candidate> stretched =
       make_candidate(sc, enc, improve_exploration(sc, c.plan, stocks, omega));
   if (stretched && stretched->objective > c.objective + kZeroTol)
     c = std::move(*stretched);
   if (within_gap(ceiling, c.objective, mip_gap)) return c;
   std::optional<Candidate> windows = make_candidate(
-      sc, enc, explore_windows(sc, c.plan, stocks, omega, time_limit_s));
+      sc, enc, explore_windows(sc, c.plan, stocks, omega, time_limit_s, kicks));
   if (windows && windows->objective > c.objective + kZeroTol)
     c = std::move(*windows);
   return c;
@@ -350,16 +350,18 @@ Candidate search_earlier_starts(const Scenario& sc,
                          return left() > 0;
                        seen.push_back(h);
                        c = explored(sc, stocks, omega, enc, std::move(c),
-                                    ceiling, gap, std::max(0.0, left()));
+                                    ceiling, gap, std::max(0.0, left()),
+                                    /*kicks=*/true);
                        if (c.objective > best.objective + kZeroTol)
                          best = std::move(c);
                        return !within_gap(ceiling, best.objective, gap) &&
                               left() > 0;
                      });
   };
-  // The window search on `best` first goes on where its own share cut it.
+  // The window search on `best` first goes on where its own share cut it,
+  // with the kicks.
   best = explored(sc, stocks, omega, enc, std::move(best), ceiling, gap,
-                  std::max(0.0, left()));
+                  std::max(0.0, left()), /*kicks=*/true);
   const std::map<int, int> latest = earlier_starts(demands, 0);
   for (int delta = 1; delta <= longest; ++delta) {
     if (within_gap(ceiling, best.objective, gap) || left() <= 0) break;

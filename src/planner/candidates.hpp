@@ -128,16 +128,17 @@ std::map<int, int> earlier_starts(const std::map<int, TaskDemand>& demands,
 
 /// `candidate` after the exploration improvers: improve_exploration, then
 /// (unless already within the solver's gap of `ceiling`) explore_windows
-/// for at most `time_limit_s`; each kept only when its objective is
-/// higher.
+/// for at most `time_limit_s` (with its kicks when `kicks`); each kept only
+/// when its objective is higher.
 Candidate explored(const Scenario& scenario, const Eigen::MatrixXd& stocks,
                    const Eigen::VectorXd& omega, const Encoding& encoding,
                    Candidate candidate, double ceiling, double mip_gap,
-                   double time_limit_s);
+                   double time_limit_s, bool kicks = false);
 
 /// The earlier-starts search (docs/planner.md, "Earlier starts"), for a
 /// start whose exploration is what keeps it from the ceiling: `best`
-/// explored again (the window search going on where its share cut it), then
+/// explored again, with the kicks (the window search going on where its
+/// share cut it), then
 /// for δ = 1, 2,
 /// … up to the longest window, the candidates of start_candidates for
 /// earlier_starts(start_demands(formula), δ), each explored (the windows

@@ -89,7 +89,7 @@ class Explorer {
   /// The window search: passes over the robots, each change the best walk
   /// of the first window (most slack first) that raises J_exp and passes
   /// the rule, until a pass changes nothing.
-  Schedule run_windows(Schedule plan, double time_limit_s) {
+  Schedule run_windows(Schedule plan, double time_limit_s, bool kicks) {
     deadline_ = std::chrono::steady_clock::now() +
                 std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                     std::chrono::duration<double>(time_limit_s));
@@ -105,7 +105,7 @@ class Explorer {
           improved = true;
       if (!improved) break;
     }
-    kick(plan, *rule);
+    if (kicks) kick(plan, *rule);
     return plan;
   }
 
@@ -576,8 +576,10 @@ Schedule improve_exploration(const Scenario& scenario, const Schedule& plan,
 
 Schedule explore_windows(const Scenario& scenario, const Schedule& plan,
                          const Eigen::MatrixXd& stocks,
-                         const Eigen::VectorXd& omega, double time_limit_s) {
-  return Explorer(scenario, stocks, omega).run_windows(plan, time_limit_s);
+                         const Eigen::VectorXd& omega, double time_limit_s,
+                         bool kicks) {
+  return Explorer(scenario, stocks, omega)
+      .run_windows(plan, time_limit_s, kicks);
 }
 
 }  // namespace catlas

@@ -80,9 +80,14 @@ Schedule improve_exploration(const Scenario& scenario, const Schedule& plan,
 /// state. Stops after `time_limit_s` seconds with what it has. Returns
 /// `plan` unchanged when the monitor finds it infeasible on the stocks.
 /// (docs/planner.md, "Exploration: the start and the bound".)
+/// With `kicks`, once a pass changes nothing: for each robot, its walk in
+/// each of its 6 windows of most slack undone (a shortest path, then a
+/// wait), the other robots' routes searched again with it last, and the
+/// result kept when its J_exp is higher and the rule accepts it.
 Schedule explore_windows(const Scenario& scenario, const Schedule& plan,
                          const Eigen::MatrixXd& stocks,
-                         const Eigen::VectorXd& omega, double time_limit_s);
+                         const Eigen::VectorXd& omega, double time_limit_s,
+                         bool kicks = false);
 
 /// Margin improver, against a belief that over-estimates: top-ups (chains of
 /// carries ending at a region take along spare stock of what is requested
