@@ -467,10 +467,8 @@ TEST_CASE("earlier starts: every task, or one, δ steps before its latest start"
   CHECK(both.at(1) == TaskDemand{{1, 1}, 2});
 }
 
-TEST_CASE(
-    "exploration at weight 1: the earlier-starts search reaches the ceiling "
-    "of a grid round",
-    "[planner][exploration]") {
+TEST_CASE("exploration at weight 1: a grid round proven by its start",
+          "[planner][exploration]") {
   // Round 1 of the sweep's 7x7 cell with one robot per class (seed 0) at
   // weight 1, replayed: the start observes every state, the ceiling, a
   // proof (before the earlier-starts search and the kicks it stopped at
