@@ -135,17 +135,17 @@ Candidate explored(const Scenario& scenario, const Eigen::MatrixXd& stocks,
                    Candidate candidate, double ceiling, double mip_gap,
                    double time_limit_s, bool kicks = false);
 
-/// The earlier-starts search (docs/planner.md, "Earlier starts"), for a
-/// start whose exploration is what keeps it from the ceiling: `best`
-/// explored again, with the kicks (the window search going on where its
-/// share cut it), then
-/// for δ = 1, 2,
-/// … up to the longest window, the candidates of start_candidates for
-/// earlier_starts(start_demands(formula), δ), each explored (the windows
-/// search getting what is left of `time_limit_s`); returns the best by
-/// objective, `best` when none beats it. Stops when one is within the
-/// solver's gap of `ceiling` or after `time_limit_s`. Doing the tasks
-/// earlier frees the end of the horizon, where a robot may walk anywhere.
+/// The earlier-starts search (docs/planner.md, "Earlier starts and the beam
+/// walk"), for a start whose exploration is what keeps it from the ceiling:
+/// `best` explored again with the kicks (the window search going on where
+/// its share cut it); then for δ = 1, 2, … up to the longest window, every
+/// task at earlier_starts(start_demands(formula), δ), then each task alone
+/// δ steps earlier (the others at their latest), the candidates of
+/// start_candidates for each, each explored with the kicks (the window
+/// search getting what is left of `time_limit_s`). Returns the best by
+/// objective, `best` when none beats it; stops when one is within the
+/// solver's gap of `ceiling` or after `time_limit_s`. Doing a task earlier
+/// frees the end of the horizon, where a robot may walk anywhere.
 Candidate search_earlier_starts(const Scenario& scenario,
                                 const Eigen::MatrixXd& stocks,
                                 const Eigen::VectorXd& omega,
