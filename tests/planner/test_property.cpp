@@ -71,6 +71,16 @@ class Generator {
     }
   }
 
+  /// A formula of depth 1 or 2 whose horizon is at most `max_bound` (drawn
+  /// again until it is).
+  std::string formula_within(int max_bound) {
+    std::string spec;
+    do {
+      spec = formula(pick(1, 2));
+    } while (bound(parse_formula(spec)) > max_bound);
+    return spec;
+  }
+
   /// A scenario for `spec`: a carrier of class A (capability x) at a, and
   /// sometimes a robot of class B (capability y, carrying nothing) at c; an
   /// indivisible box and a divisible fuel at random states.
@@ -132,12 +142,8 @@ int check_random_instances(unsigned long long seed, int cases,
   auto solver = make_cbc_solver();
   int checked = 0;
   for (int i = 0; i < cases; ++i) {
-    std::string spec;
-    Formula f;
-    do {  // horizons up to 4 keep the brute force small
-      spec = gen.formula(gen.pick(1, 2));
-      f = parse_formula(spec);
-    } while (bound(f) > 4);
+    // Horizons up to 4 keep the brute force small.
+    const std::string spec = gen.formula_within(4);
     const Scenario sc = gen.scenario(spec, indivisible_box, exchange);
     BruteForceOptions search;
     search.claim_grid = true;
@@ -191,10 +197,7 @@ TEST_CASE("planner property: exchange states with several carriers of a class",
   auto solver = make_cbc_solver();
   int fallbacks = 0;
   for (int i = 0; i < 200; ++i) {
-    std::string spec;
-    do {
-      spec = gen.formula(gen.pick(1, 2));
-    } while (bound(parse_formula(spec)) > 6);
+    const std::string spec = gen.formula_within(6);
     Scenario sc = gen.scenario(spec, gen.chance(0.5), true);
     const int carriers = gen.pick(2, 3);
     const int start = sc.robots[0].start;
@@ -234,10 +237,7 @@ TEST_CASE("planner property: random formulas at exploration weight 1",
   std::uniform_real_distribution<double> weight(0.0, 1.0);
   int checked = 0;
   for (int i = 0; i < 80; ++i) {
-    std::string spec;
-    do {
-      spec = gen.formula(gen.pick(1, 2));
-    } while (bound(parse_formula(spec)) > 4);
+    const std::string spec = gen.formula_within(4);
     const bool slow = gen.chance(0.5);
     const Scenario sc = gen.scenario(spec, gen.chance(0.5), false,
                                      slow ? kSlowLineEdges : kLineEdges);
