@@ -62,6 +62,11 @@ class Explorer {
       for (int w = 0; w < env_.num_states(); ++w)
         if (env_.self_loop(w) >= 0)
           wait_dist_[v] = std::min(wait_dist_[v], dist_.at(v, w));
+    for (const Task* task : tasks(sc.formula)) {
+      if (task->id >= static_cast<int>(tasks_.size()))
+        tasks_.resize(task->id + 1, nullptr);
+      tasks_[task->id] = task;
+    }
   }
 
   /// The idle-stretch pass: each maximal wait of each robot (longest
@@ -105,7 +110,11 @@ class Explorer {
           improved = true;
       if (!improved) break;
     }
-    if (kicks) kick(plan, *rule);
+    if (kicks) {
+      if (reroute(plan, *rule))
+        local_search(plan, *rule, plan.robots.size() - 1);
+      kick(plan, *rule);
+    }
     return plan;
   }
 
@@ -140,6 +149,9 @@ class Explorer {
   enum class Strategy { kRatio, kGain, kBeam };
   // Partial walks kept per arrival time by the beam.
   static constexpr int kBeamWidth = 48;
+  // The reroutes' beam, and the most stops a rerouted stretch may have.
+  static constexpr int kRerouteWidth = 256;
+  static constexpr int kMaxStops = 4;
 
   struct Window {
     int k0 = 0, k1 = 0;  ///< the robot is at states at both
@@ -388,33 +400,128 @@ class Explorer {
     return true;
   }
 
-  /// A partial walk of the beam: where and when it is, the Ω it has gained
-  /// and the states it observed that no other step does (sorted), and how
-  /// it got there (the arena index of its parent and the edge taken).
+  /// A state where robot j's shipments in a window change the stock: `net`
+  /// (by resource) is what the robot leaves there, negative where it takes;
+  /// a stop that leaves anything must be done by `latest`, the last step
+  /// the route arrived there.
+  struct Stop {
+    int q = -1;
+    std::vector<double> net;
+    int latest = 0;
+  };
+
+  /// A partial walk of the beam: where and when it is, the stops done (a
+  /// bit per stop), the Ω it has gained and the states it observed that no
+  /// other step does (sorted), and how it got there (the arena index of its
+  /// parent and the edge taken; -1 for a stop done where the parent is).
   struct BeamNode {
     int at = -1, t = 0;
+    unsigned done = 0;
     double gain = 0;
     int parent = -1, edge = -1;
     std::vector<int> gained;
+    size_t key = 0;  ///< hash of (at, done, gained)
   };
+
+  static size_t beam_key(const BeamNode& n) {
+    size_t h = std::hash<int>()(n.at) * 31 + n.done;
+    for (int o : n.gained) h = h * 1000003u ^ static_cast<size_t>(o);
+    return h;
+  }
+
+  /// What the robot carries after the stops in `done`: minus their nets.
+  std::vector<double> cargo(const std::vector<Stop>& stops,
+                            unsigned done) const {
+    std::vector<double> c(sc_.resources.size(), 0.0);
+    for (size_t s = 0; s < stops.size(); ++s)
+      if (done >> s & 1u)
+        for (size_t h = 0; h < c.size(); ++h) c[h] -= stops[s].net[h];
+    return c;
+  }
+
+  /// Whether robot class g can do stop s at step t after the stops `done`:
+  /// it carries what it leaves, can take along what it takes, in time.
+  bool can_do(const std::vector<Stop>& stops, unsigned done, size_t s, int t,
+              int g) const {
+    const Capacity& cap = sc_.classes[g].capacity;
+    std::vector<double> c = cargo(stops, done | 1u << s);
+    double sum = 0;
+    bool leaves = false;
+    for (size_t h = 0; h < c.size(); ++h) {
+      if (c[h] < -kFeasibilityTol) return false;
+      if (!cap.uniform && c[h] > cap.of(static_cast<int>(h)) + kFeasibilityTol)
+        return false;
+      sum += c[h];
+      leaves = leaves || stops[s].net[h] > kFeasibilityTol;
+    }
+    if (cap.uniform && sum > cap.total + kFeasibilityTol) return false;
+    return !leaves || t <= stops[s].latest;
+  }
 
   /// The beam walk over window w of robot j: partial walks by arrival time
   /// (edges other than self-loops; only those that can still reach k1's
   /// state, or a state where the robot can wait, by k1), at each time the
-  /// kBeamWidth of most gain (one per state and observed set) expanded; the
-  /// complete walk of most gain written as in walk(). Observations count at
-  /// steps before K only. False when no walk gains.
-  bool beam_walk(Schedule& plan, size_t j, const Window& w) const {
+  /// `width` of most gain (one per state, stops done and observed set)
+  /// expanded; the complete walk (every stop done) of most gain written as
+  /// in walk(). A stop is done on arrival at its state (or at k0's), when
+  /// the robot can carry the load it then has; the robot's shipments
+  /// departing in [k0, k1) are replaced by the walk's moves with a load.
+  /// Observations count at steps before K only. False when no walk gains.
+  bool beam_walk(Schedule& plan, size_t j, const Window& w,
+                 const std::vector<Stop>& stops = {},
+                 int width = kBeamWidth) const {
     RobotRoute& rp = plan.robots[j];
     const int g = sc_.robots[rp.robot].cls;
     const int home = state_at(rp, w.k0);
     const int goal = w.open ? -1 : state_at(rp, w.k1);
+    const unsigned all = (1u << stops.size()) - 1u;
+    // Time still needed from `at` with the stops `done`: the stops left in
+    // any order, bounded below by the nearest way through them.
+    auto need = [&](int at, unsigned done) {
+      int best = kUnreachable;
+      std::vector<int> left;
+      for (size_t s = 0; s < stops.size(); ++s)
+        if (!(done >> s & 1u)) left.push_back(static_cast<int>(s));
+      std::sort(left.begin(), left.end());
+      do {
+        int t = 0, q = at;
+        for (int s : left) {
+          t += dist_.at(q, stops[s].q);
+          q = stops[s].q;
+          if (t >= kUnreachable) break;
+        }
+        const int back = w.open ? wait_dist_[q] : dist_.at(q, goal);
+        if (t < kUnreachable && back < kUnreachable)
+          best = std::min(best, t + back);
+      } while (std::next_permutation(left.begin(), left.end()));
+      return best;
+    };
     std::vector<char> seen = observed_without(plan, j, w.k0, w.k1);
     if (w.k0 < K_)
       for (int o : sight_[g][home]) seen[o] = 1;
-    std::vector<BeamNode> arena{BeamNode{home, w.k0, 0, -1, -1, {}}};
+    std::vector<BeamNode> arena{BeamNode{home, w.k0, 0, 0, -1, -1, {}, 0}};
+    arena[0].key = beam_key(arena[0]);
     std::vector<std::vector<int>> by_time(w.k1 - w.k0 + 1);
     by_time[0].push_back(0);
+    // The stops that can be done on arrival at the nodes of `level`, each
+    // as a child node added to it.
+    auto arrive = [&](std::vector<int>& level) {
+      for (size_t at = 0; at < level.size(); ++at) {
+        const int n = level[at];
+        for (size_t s = 0; s < stops.size(); ++s) {
+          if (arena[n].done >> s & 1u || stops[s].q != arena[n].at ||
+              !can_do(stops, arena[n].done, s, arena[n].t, g))
+            continue;
+          BeamNode child{arena[n].at,    arena[n].t, arena[n].done | 1u << s,
+                         arena[n].gain,  n,          -1,
+                         arena[n].gained};
+          child.key = beam_key(child);
+          level.push_back(static_cast<int>(arena.size()));
+          arena.push_back(std::move(child));
+        }
+      }
+    };
+    if (!stops.empty()) arrive(by_time[0]);
     int best = -1;
     double best_gain = kTieTol;
     for (int dt = 0; dt <= w.k1 - w.k0; ++dt) {
@@ -424,28 +531,33 @@ class Explorer {
       });
       std::vector<int> kept;
       for (int id : level) {
-        if (static_cast<int>(kept.size()) >= kBeamWidth) break;
+        if (static_cast<int>(kept.size()) >= width) break;
         bool same = false;
         for (int k : kept)
-          same = same || (arena[k].at == arena[id].at &&
+          same = same || (arena[k].key == arena[id].key &&
+                          arena[k].at == arena[id].at &&
+                          arena[k].done == arena[id].done &&
                           arena[k].gained == arena[id].gained);
         if (!same) kept.push_back(id);
       }
       for (int id : kept) {
         const int at = arena[id].at, t = arena[id].t;
         const bool can_end =
-            w.open ? (t == w.k1 || env_.self_loop(at) >= 0)
-                   : (at == goal && (t == w.k1 || env_.self_loop(at) >= 0));
+            arena[id].done == all &&
+            (w.open ? (t == w.k1 || env_.self_loop(at) >= 0)
+                    : (at == goal && (t == w.k1 || env_.self_loop(at) >= 0)));
         if (can_end && id > 0 && arena[id].gain > best_gain + kTieTol)
           best = id, best_gain = arena[id].gain;
         for (int e : env_.out_edges(at)) {
           const Edge& edge = env_.edge(e);
           if (edge.to == edge.from) continue;
           const int t2 = t + edge.weight;
-          const int back =
-              w.open ? wait_dist_[edge.to] : dist_.at(edge.to, goal);
+          const int back = stops.empty() ? (w.open ? wait_dist_[edge.to]
+                                                   : dist_.at(edge.to, goal))
+                                         : need(edge.to, arena[id].done);
           if (back >= kUnreachable || t2 + back > w.k1) continue;
-          BeamNode child{edge.to, t2, arena[id].gain, id, e, arena[id].gained};
+          BeamNode child{edge.to, t2, arena[id].done,  arena[id].gain,
+                         id,      e,  arena[id].gained};
           if (t2 < K_)
             for (int o : sight_[g][edge.to]) {
               auto it =
@@ -454,20 +566,157 @@ class Explorer {
               child.gained.insert(it, o);
               child.gain += omega_(o);
             }
-          by_time[t2 - w.k0].push_back(static_cast<int>(arena.size()));
+          child.key = beam_key(child);
+          std::vector<int>& next = by_time[t2 - w.k0];
+          const size_t from = next.size();
+          next.push_back(static_cast<int>(arena.size()));
           arena.push_back(std::move(child));
+          if (!stops.empty()) {
+            std::vector<int> added(next.begin() + from, next.end());
+            arrive(added);
+            next.insert(next.end(), added.begin() + 1, added.end());
+          }
         }
       }
       // Only the parents and edges of expanded walks are needed from here.
       for (int id : level) std::vector<int>().swap(arena[id].gained);
     }
     if (best < 0) return false;
+    // The moves back from the best walk's end, each with the load it had.
     std::vector<int> path_edges;
+    std::vector<std::pair<int, unsigned>>
+        moves;  // (arena node, its parent's done)
     for (int id = best; arena[id].parent >= 0; id = arena[id].parent)
-      path_edges.push_back(arena[id].edge);
+      if (arena[id].edge >= 0) {
+        path_edges.push_back(arena[id].edge);
+        moves.emplace_back(id, arena[arena[id].parent].done);
+      }
     std::reverse(path_edges.begin(), path_edges.end());
+    std::reverse(moves.begin(), moves.end());
     stay(rp, write_path(rp, env_, w.k0, path_edges), w.k1);
+    {
+      auto& sh = rp.shipments;
+      sh.erase(std::remove_if(sh.begin(), sh.end(),
+                              [&](const Shipment& s) {
+                                return s.t >= w.k0 && s.t < w.k1;
+                              }),
+               sh.end());
+      for (auto [id, done] : moves) {
+        std::vector<double> load = cargo(stops, done);
+        bool any = false;
+        for (double& a : load) {
+          if (a < kFeasibilityTol) a = 0;
+          any = any || a > 0;
+        }
+        const int e = arena[id].edge;
+        if (any)
+          sh.push_back(Shipment{arena[id].t - env_.edge(e).weight, e, load});
+      }
+      std::stable_sort(
+          sh.begin(), sh.end(),
+          [](const Shipment& a, const Shipment& b) { return a.t < b.t; });
+    }
     return true;
+  }
+
+  /// The steps robot j must keep, sorted: every step at which it stands in
+  /// the region of a task claimed (with credit) at t, during the task's
+  /// steps t … t + d.
+  std::vector<int> anchors(const Schedule& plan, size_t j) const {
+    const RobotRoute& rp = plan.robots[j];
+    std::vector<int> out;
+    for (const Claim& c : plan.claims) {
+      if (c.credit <= kZeroTol || c.task < 0 ||
+          c.task >= static_cast<int>(tasks_.size()) || !tasks_[c.task])
+        continue;
+      const Task& task = *tasks_[c.task];
+      const std::vector<int> region = env_.states_with_label(task.label);
+      for (int k = std::max(c.t, 0); k <= std::min(c.t + task.duration, K_);
+           ++k)
+        if (std::find(region.begin(), region.end(), state_at(rp, k)) !=
+            region.end())
+          out.push_back(k);
+    }
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+    return out;
+  }
+
+  /// The stops of robot j's shipments departing in [k0, k1): by state, what
+  /// they leave minus what they take. nullopt when one arrives after k1 or
+  /// there are more than kMaxStops.
+  std::optional<std::vector<Stop>> stops_of(const RobotRoute& rp, int k0,
+                                            int k1) const {
+    const size_t nh = sc_.resources.size();
+    std::vector<Stop> out;
+    auto at = [&](int q) -> Stop& {
+      for (Stop& s : out)
+        if (s.q == q) return s;
+      out.push_back(Stop{q, std::vector<double>(nh, 0.0), k0});
+      return out.back();
+    };
+    for (const Shipment& sh : rp.shipments) {
+      if (sh.t < k0 || sh.t >= k1) continue;
+      const Edge& e = env_.edge(sh.edge);
+      const int arrival = sh.t + e.weight;
+      if (arrival > k1) return std::nullopt;
+      for (size_t h = 0; h < nh && h < sh.amounts.size(); ++h) {
+        at(e.from).net[h] -= sh.amounts[h];
+        at(e.to).net[h] += sh.amounts[h];
+      }
+      Stop& to = at(e.to);
+      to.latest = std::max(to.latest, arrival);
+    }
+    out.erase(std::remove_if(out.begin(), out.end(),
+                             [](const Stop& s) {
+                               for (double a : s.net)
+                                 if (std::abs(a) > kFeasibilityTol)
+                                   return false;
+                               return true;
+                             }),
+              out.end());
+    if (out.size() > kMaxStops) return std::nullopt;
+    return out;
+  }
+
+  /// The reroutes: for each robot and each stretch between consecutive
+  /// anchors, a beam walk (kRerouteWidth wide) that does the stretch's
+  /// stops in any order and at any time (a stop that leaves resources by
+  /// the last step the route left them there); kept when J_exp rises and
+  /// `rule` accepts it. Moving a pickup or the order of two frees the rest
+  /// of the stretch, which the window search, bound to the shipments'
+  /// times, cannot. Whether anything changed.
+  bool reroute(Schedule& plan, Acceptance& rule) const {
+    bool changed = false;
+    for (size_t j = 0; j < plan.robots.size(); ++j) {
+      std::vector<int> cuts = anchors(plan, j);
+      const bool kept_at_K = std::binary_search(cuts.begin(), cuts.end(), K_);
+      cuts.insert(cuts.begin(), 0);
+      cuts.push_back(K_);
+      cuts.erase(std::unique(cuts.begin(), cuts.end()), cuts.end());
+      for (size_t i = 0; i + 1 < cuts.size(); ++i) {
+        const int k0 = cuts[i], k1 = cuts[i + 1];
+        const RobotRoute& rp = plan.robots[j];
+        if (k1 - k0 < 2 || state_at(rp, k0) < 0) continue;
+        std::optional<std::vector<Stop>> st = stops_of(rp, k0, k1);
+        if (!st) continue;
+        for (bool open : {false, true}) {
+          if (open ? (k1 != K_ || kept_at_K) : state_at(rp, k1) < 0) continue;
+          if (past_deadline()) return changed;
+          Schedule trial = plan;
+          if (!beam_walk(trial, j, Window{k0, k1, open, 0}, *st, kRerouteWidth))
+            continue;
+          const double e = exploration_value(trial, sc_, sight_, omega_);
+          if (e <= rule.min_exploration() + kTieTol || !rule.accepts(trial))
+            continue;
+          plan = std::move(trial);
+          rule.raise_exploration(e);
+          changed = true;
+          break;
+        }
+      }
+    }
+    return changed;
   }
 
   /// Moves from `at` to v along a shortest path, marking what it sees.
@@ -562,6 +811,7 @@ class Explorer {
   Distances dist_;
   std::vector<int> wait_dist_;
   SightTable sight_;
+  std::vector<const Task*> tasks_;  ///< the formula's tasks by id
   std::chrono::steady_clock::time_point deadline_ =
       std::chrono::steady_clock::time_point::max();
 };

@@ -593,6 +593,86 @@ TEST_CASE(
   CHECK(exploration_value(sc, found.plan, omega) == Approx(0.7));
 }
 
+TEST_CASE(
+    "exploration windows: the reroute moves a pickup earlier to free the "
+    "robot",
+    "[planner][exploration]") {
+  // p - h - d - y; the robot at h, the box at p; F[5,5] T(0, home, {(x,1)},
+  // {(box,1)}) at d, Ω only at y. The plan waits at h, fetches the box at 2
+  // and is at d at 4: every window between its events has one step of
+  // slack, and y (two steps there and back from d) is out of reach. Fetched
+  // at once, the box is at d at 3, and the robot sees y at 4 and is back at
+  // 5: what the brute force finds best.
+  const std::vector<std::string> q = {"p", "h", "d", "y"};
+  Setup s;
+  s.states = states_of(q, "d");
+  s.edges = edges_of(q, {{"p", "h"}, {"h", "d"}, {"d", "y"}});
+  s.resources = R"([{"name": "box", "divisible": false}])";
+  s.classes = R"([{"name": "A", "capabilities": ["x"], "capacity": 1}])";
+  s.robots = R"([{"class": "A", "start": "h"}])";
+  s.truth = R"({"box": {"p": 1}})";
+  s.spec = "F[5,5] T(0, home, {(x,1)}, {(box,1)})";
+  const Scenario sc = s.build();
+  REQUIRE(sc.horizon == 5);
+  const Eigen::VectorXd omega = omega_of(sc, {{"y", 0.5}});
+  auto state = [&](const char* id) { return sc.env.find_state(id); };
+  auto edge = [&](const char* u, const char* v) {
+    for (int e : sc.env.out_edges(state(u)))
+      if (sc.env.edge(e).to == state(v)) return e;
+    return -1;
+  };
+  Schedule plan;
+  plan.horizon = 5;
+  RobotRoute route = start_route(sc, 0);
+  wait_until(route, 1);
+  append_path(route, sc.env, {edge("h", "p"), edge("p", "h"), edge("h", "d")});
+  wait_until(route, 5);
+  route.shipments = {Shipment{2, edge("p", "h"), {1.0}},
+                     Shipment{3, edge("h", "d"), {1.0}}};
+  plan.robots.push_back(route);
+  plan.claims.push_back(Claim{0, 5, 1.0});
+  const MonitorReport before = monitor_schedule(sc, plan, sc.truth);
+  REQUIRE(before.feasible);
+  REQUIRE(before.satisfaction == Approx(1));
+  // The passes alone change nothing.
+  CHECK(exploration_value(sc, explore_windows(sc, plan, sc.truth, omega, 10),
+                          omega) == Approx(0));
+  const Schedule rerouted =
+      explore_windows(sc, plan, sc.truth, omega, 10, /*kicks=*/true);
+  const MonitorReport after = monitor_schedule(sc, rerouted, sc.truth);
+  REQUIRE(after.feasible);
+  CHECK(after.satisfaction == Approx(1));
+  CHECK(exploration_value(sc, rerouted, omega) == Approx(0.5));
+  CHECK(rerouted.robots[0].state_at(1) == state("p"));
+  CHECK(rerouted.robots[0].state_at(4) == state("y"));
+  CHECK(brute_force(sc, 1.0, omega).value == Approx(1.5));
+}
+
+TEST_CASE("exploration at weight 1: an 8x8 grid round proven by its start",
+          "[planner][exploration]") {
+  // Round 1 of the sweep's 8x8 cell with one robot per class (seed 0) at
+  // weight 1, replayed. The passes and the kicks stop one state short
+  // (1.7957 of 1.8) whatever the time, and CBC does not move in 300 s:
+  // every robot's pickups are held at their times. The reroute fetches the
+  // h1 pile six steps earlier, and the start observes all 64 states.
+  const std::string data =
+      std::string(CATLAS_SOURCE_DIR) + "/tests/data/weight-one-grid8";
+  const Scenario sc = load_scenario(data + "/scenario.json");
+  PlannerOptions o;
+  o.encoder.alpha = 0.8;
+  o.encoder.exploration_weight = 1;
+  o.solver.threads = 1;
+  o.solver.time_limit_s = 40;  // the round stops at the proof (2.5 s)
+  o.solver.mip_gap = 0.001;
+  PlanningResult r;
+  REQUIRE_NOTHROW(r = plan_round(sc, load_stocks(sc, data + "/stocks.json"),
+                                 load_omega(sc, data + "/omega.json"), o));
+  REQUIRE(r.solve.status == SolveStatus::kOptimal);
+  CHECK(r.plan.statistics.at("proven_by_start").get<bool>());
+  CHECK(r.solve.objective == Approx(1.8));
+  CHECK(r.satisfaction == Approx(1));
+}
+
 TEST_CASE("exploration value: the sight table gives the hop search's value",
           "[planner][exploration]") {
   // The case study (sensors of radius 0 and 1) and a round's plan: every
