@@ -111,7 +111,7 @@ class Explorer {
       if (!improved) break;
     }
     if (kicks) {
-      if (reroute(plan, *rule))
+      for (int round = 0; round < kReroutes && reroute(plan, *rule); ++round)
         local_search(plan, *rule, plan.robots.size() - 1);
       kick(plan, *rule);
     }
@@ -152,6 +152,8 @@ class Explorer {
   // The reroutes' beam, and the most stops a rerouted stretch may have.
   static constexpr int kRerouteWidth = 256;
   static constexpr int kMaxStops = 4;
+  // Rounds of reroutes (each followed by the passes) while one changes.
+  static constexpr int kReroutes = 4;
 
   struct Window {
     int k0 = 0, k1 = 0;  ///< the robot is at states at both
@@ -401,13 +403,16 @@ class Explorer {
   }
 
   /// A state where robot j's shipments in a window change the stock: `net`
-  /// (by resource) is what the robot leaves there, negative where it takes;
-  /// a stop that leaves anything must be done by `latest`, the last step
-  /// the route arrived there.
+  /// (by resource) is what the robot leaves there, negative where it takes.
+  /// A stop that leaves anything must be done by `latest`, the last step the
+  /// route arrived there; one that takes more than the state holds at the
+  /// start (what another robot brings) not before `earliest`, the first step
+  /// the route left it.
   struct Stop {
     int q = -1;
     std::vector<double> net;
     int latest = 0;
+    int earliest = 0;
   };
 
   /// A partial walk of the beam: where and when it is, the stops done (a
@@ -455,7 +460,7 @@ class Explorer {
       leaves = leaves || stops[s].net[h] > kFeasibilityTol;
     }
     if (cap.uniform && sum > cap.total + kFeasibilityTol) return false;
-    return !leaves || t <= stops[s].latest;
+    return (!leaves || t <= stops[s].latest) && t >= stops[s].earliest;
   }
 
   /// The beam walk over window w of robot j: partial walks by arrival time
@@ -652,7 +657,7 @@ class Explorer {
     auto at = [&](int q) -> Stop& {
       for (Stop& s : out)
         if (s.q == q) return s;
-      out.push_back(Stop{q, std::vector<double>(nh, 0.0), k0});
+      out.push_back(Stop{q, std::vector<double>(nh, 0.0), k0, k1});
       return out.back();
     };
     for (const Shipment& sh : rp.shipments) {
@@ -666,6 +671,16 @@ class Explorer {
       }
       Stop& to = at(e.to);
       to.latest = std::max(to.latest, arrival);
+      Stop& from = at(e.from);
+      from.earliest = std::min(from.earliest, sh.t);
+    }
+    for (Stop& s : out) {
+      bool brought = false;  // takes what is not there at the start
+      for (size_t h = 0; h < nh; ++h)
+        brought =
+            brought || -s.net[h] > stocks_(static_cast<Eigen::Index>(h), s.q) +
+                                       kFeasibilityTol;
+      if (!brought) s.earliest = k0;
     }
     out.erase(std::remove_if(out.begin(), out.end(),
                              [](const Stop& s) {
@@ -680,12 +695,12 @@ class Explorer {
   }
 
   /// The reroutes: for each robot and each stretch between consecutive
-  /// anchors, a beam walk (kRerouteWidth wide) that does the stretch's
-  /// stops in any order and at any time (a stop that leaves resources by
-  /// the last step the route left them there); kept when J_exp rises and
-  /// `rule` accepts it. Moving a pickup or the order of two frees the rest
-  /// of the stretch, which the window search, bound to the shipments'
-  /// times, cannot. Whether anything changed.
+  /// anchors (and 0 and K), a beam walk (kRerouteWidth wide) that does the
+  /// stretch's stops in any order and at any time the Stop allows; kept
+  /// when J_exp does not fall, the route changed and `rule` accepts it.
+  /// Moving a pickup or the order of two frees the rest of the stretch,
+  /// which the window search, bound to the shipments' times, cannot.
+  /// Whether anything changed.
   bool reroute(Schedule& plan, Acceptance& rule) const {
     bool changed = false;
     for (size_t j = 0; j < plan.robots.size(); ++j) {
@@ -703,14 +718,19 @@ class Explorer {
         for (bool open : {false, true}) {
           if (open ? (k1 != K_ || kept_at_K) : state_at(rp, k1) < 0) continue;
           if (past_deadline()) return changed;
+          if (past_deadline()) return changed;
           Schedule trial = plan;
           if (!beam_walk(trial, j, Window{k0, k1, open, 0}, *st, kRerouteWidth))
             continue;
           const double e = exploration_value(trial, sc_, sight_, omega_);
-          if (e <= rule.min_exploration() + kTieTol || !rule.accepts(trial))
+          // A walk that gains as much as the old one, elsewhere, is kept
+          // too: it frees states for the other robots.
+          if (e < rule.min_exploration() - kTieTol ||
+              trial.robots[j].steps == plan.robots[j].steps ||
+              !rule.accepts(trial))
             continue;
           plan = std::move(trial);
-          rule.raise_exploration(e);
+          rule.raise_exploration(std::max(e, rule.min_exploration()));
           changed = true;
           break;
         }

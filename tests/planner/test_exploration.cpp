@@ -653,8 +653,8 @@ TEST_CASE("exploration at weight 1: an 8x8 grid round proven by its start",
   // Round 1 of the sweep's 8x8 cell with one robot per class (seed 0) at
   // weight 1, replayed. The passes and the kicks stop one state short
   // (1.7957 of 1.8) whatever the time, and CBC does not move in 300 s:
-  // every robot's pickups are held at their times. The reroute fetches the
-  // h1 pile six steps earlier, and the start observes all 64 states.
+  // every robot's pickups are held at their times. The reroute moves them,
+  // and the start observes all 64 states.
   const std::string data =
       std::string(CATLAS_SOURCE_DIR) + "/tests/data/weight-one-grid8";
   const Scenario sc = load_scenario(data + "/scenario.json");
@@ -662,7 +662,9 @@ TEST_CASE("exploration at weight 1: an 8x8 grid round proven by its start",
   o.encoder.alpha = 0.8;
   o.encoder.exploration_weight = 1;
   o.solver.threads = 1;
-  o.solver.time_limit_s = 40;  // the round stops at the proof (2.5 s)
+  // The round stops at the proof (2.5-3.5 s here); the search's share of
+  // 120 s, 30 s, leaves room on a sanitized build.
+  o.solver.time_limit_s = 120;
   o.solver.mip_gap = 0.001;
   PlanningResult r;
   REQUIRE_NOTHROW(r = plan_round(sc, load_stocks(sc, data + "/stocks.json"),
