@@ -718,7 +718,6 @@ class Explorer {
         for (bool open : {false, true}) {
           if (open ? (k1 != K_ || kept_at_K) : state_at(rp, k1) < 0) continue;
           if (past_deadline()) return changed;
-          if (past_deadline()) return changed;
           Schedule trial = plan;
           if (!beam_walk(trial, j, Window{k0, k1, open, 0}, *st, kRerouteWidth))
             continue;
