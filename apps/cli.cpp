@@ -13,8 +13,19 @@
 #include "catlas/error.hpp"
 #include "catlas/io.hpp"
 #include "catlas/limits.hpp"
+#include "catlas/scenario.hpp"
 
 namespace catlas::cli {
+
+void print_robots_without_walk(const Scenario& sc, const std::string& prefix,
+                               std::ostream& out) {
+  for (int j : robots_without_walk(sc))
+    out << prefix << ": robot '" << sc.robots[j].id << "' starts at '"
+        << sc.env.state(sc.robots[j].start).id
+        << "', from which no walk is at a state at step K = " << sc.horizon
+        << " (a robot waits only on a self-loop; docs/formulation.md section "
+           "3), so no round has a plan\n";
+}
 
 std::string format_number(double x, int max_digits) {
   if (std::isfinite(x) && x == std::round(x) && std::fabs(x) < 1e15) {

@@ -8,9 +8,12 @@
 #include <initializer_list>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <ostream>
 #include <string>
 #include <utility>
 #include <vector>
+
+#include "catlas/scenario.hpp"
 
 namespace catlas::cli {
 
@@ -65,6 +68,11 @@ struct LimitOptions {
   std::vector<std::string> given() const;
 };
 std::shared_ptr<LimitOptions> add_limit_options(CLI::App& app, bool memory);
+
+// One line per robot of robots_without_walk, each "<prefix>: robot ... starts
+// at ..., from which no walk is at a state at step K = ...", to `out`.
+void print_robots_without_walk(const Scenario& scenario,
+                               const std::string& prefix, std::ostream& out);
 
 // The shortest decimal text (at most `max_digits` significant digits) that
 // reads back as `x`; integers print without exponent or decimal point.

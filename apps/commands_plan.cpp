@@ -80,6 +80,8 @@ int run_plan(const PlanCommandOptions& o) {
   po.heuristic_start = !o.no_heuristic;
   const PlanningResult r = plan_round(sc, stocks, omega, po);
   std::cout << "status: " << to_string(r.solve.status) << "\n";
+  if (r.solve.status == SolveStatus::kInfeasible)
+    print_robots_without_walk(sc, "reason", std::cout);
   if (has_solution(r.solve.status)) {
     std::cout << "satisfaction: " << format_number(r.satisfaction, 6) << "\n";
     if (o.risk > 0)

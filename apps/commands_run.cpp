@@ -99,6 +99,7 @@ int run_run(const RunCommandOptions& o) {
       std::cerr << "catlas run: no repair during execution for " << o.scenario
                 << ": " << *why
                 << " (plans run as made; --repair off silences this)\n";
+  print_robots_without_walk(sc, "catlas run: warning", std::cerr);
   g_interrupted = 0;
   auto previous = std::signal(SIGINT, on_sigint);
   lo.stop_requested = [] { return g_interrupted != 0; };

@@ -160,6 +160,7 @@ int run_validate(const std::string& path) {
   std::cout << "formula: " << to_string(s.formula) << "\n";
   std::cout << "tasks: " << tasks(s.formula).size() << "\n";
   std::cout << "horizon: K = " << s.horizon << "\n";
+  print_robots_without_walk(s, "warning", std::cout);
   std::cout << "valid: yes\n";
   return kExitOk;
 }

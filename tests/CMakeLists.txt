@@ -65,6 +65,14 @@ foreach(case_file ${catlas_cli_cases})
   endif()
 endforeach()
 
+# catlas plan on an infeasible round names the robot that makes it so (the
+# output has timings, so a pattern instead of a golden file).
+add_test(NAME cli.plan-no-walk-reason
+  COMMAND $<TARGET_FILE:catlas_cli> plan tests/cli/data/no-walk.json
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.plan-no-walk-reason PROPERTIES LABELS cli
+  PASS_REGULAR_EXPRESSION "status: infeasible\nreason: robot 'A\\.1' starts at 'b', from which no walk is at a state at step K = 1")
+
 # Every Catch2 case is a ctest entry: a name CMake cannot hold in a list
 # would make catch_discover_tests drop the cases after it silently.
 add_test(NAME test-discovery

@@ -159,4 +159,14 @@ ShortestPathTree shortest_path_tree(const Environment& env,
 std::vector<int> states_within_hops(const Environment& env, int source,
                                     int max_hops);
 
+/// Whether some walk from `start` is at a state (not on an edge) at step k,
+/// waiting only on self-loops: true when a state with a self-loop is
+/// reachable by k; otherwise the steps at which walks are at states are
+/// followed exactly up to k (the states reached at each step). Returns
+/// std::nullopt instead of deciding when that would take more than
+/// `max_work` edge visits. A robot whose start fails this for the horizon K
+/// makes every round infeasible (docs/formulation.md section 3).
+std::optional<bool> at_a_state_at(const Environment& env, int start, int k,
+                                  long long max_work = 20000000);
+
 }  // namespace catlas

@@ -1,6 +1,8 @@
 #include "catlas/environment.hpp"
 
+#include <algorithm>
 #include <functional>
+#include <map>
 #include <queue>
 #include <utility>
 
@@ -72,6 +74,34 @@ std::vector<int> states_within_hops(const Environment& env, int source,
   for (int q = 0; q < env.num_states(); ++q)
     if (hops[q] >= 0) out.push_back(q);
   return out;
+}
+
+std::optional<bool> at_a_state_at(const Environment& env, int start, int k,
+                                  long long max_work) {
+  CATLAS_CHECK(start >= 0 && start < env.num_states() && k >= 0,
+               "at_a_state_at: bad start or step");
+  if (k == 0) return true;
+  const std::vector<int> time = shortest_times(env, {start});
+  for (int q = 0; q < env.num_states(); ++q)
+    if (time[q] >= 0 && time[q] <= k && env.self_loop(q) >= 0) return true;
+  // No wait on the way: follow the steps at which walks are at states.
+  std::map<int, std::vector<int>> at{{0, {start}}};
+  long long work = 0;
+  while (!at.empty() && at.begin()->first < k) {
+    auto first = at.begin();
+    const int t = first->first;
+    std::vector<int> now = std::move(first->second);
+    at.erase(first);
+    std::sort(now.begin(), now.end());
+    now.erase(std::unique(now.begin(), now.end()), now.end());
+    for (int q : now)
+      for (int e : env.out_edges(q)) {
+        if (++work > max_work) return std::nullopt;
+        const Edge& ed = env.edge(e);
+        if (ed.weight <= k - t) at[t + ed.weight].push_back(ed.to);
+      }
+  }
+  return !at.empty() && at.begin()->first == k;
 }
 
 }  // namespace catlas

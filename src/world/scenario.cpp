@@ -1035,4 +1035,20 @@ double whole_unit_credit(const Scenario& sc, const Task& task, double credit) {
   return 0;
 }
 
+std::vector<int> robots_without_walk(const Scenario& sc) {
+  std::map<int, bool> stuck;  // by start state
+  std::vector<int> out;
+  for (int j = 0; j < static_cast<int>(sc.robots.size()); ++j) {
+    const int start = sc.robots[j].start;
+    auto it = stuck.find(start);
+    if (it == stuck.end())
+      it = stuck
+               .emplace(start, at_a_state_at(sc.env, start, sc.horizon) ==
+                                   std::optional<bool>(false))
+               .first;
+    if (it->second) out.push_back(j);
+  }
+  return out;
+}
+
 }  // namespace catlas

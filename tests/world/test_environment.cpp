@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 #include <limits>
+#include <optional>
 
 #include "catlas/environment.hpp"
 
@@ -35,4 +36,25 @@ TEST_CASE("the unreachable travel time survives a sum of two",
   Environment env({{"a", {}, {}, {}}, {"b", {}, {}, {}}}, {{0, 1, 1000}});
   CHECK(shortest_times(env, {0})[1] < kUnreachable);
   CHECK(shortest_times(env, {1})[0] == -1);
+}
+
+TEST_CASE("a walk that is at a state at step k", "[environment]") {
+  // q0 -> q1 (w2), q1 -> q0 (w3), no self-loops: walks are at a state at
+  // steps 0, 2, 5, 7, 10, 12, ... only. With a self-loop at q1 (q2 -> q1
+  // and q1's loop, a second graph) every step from 2 on is reachable.
+  Environment bare({{"q0", {}, {}, {}}, {"q1", {}, {}, {}}},
+                   {{0, 1, 2}, {1, 0, 3}});
+  for (int k : {0, 2, 5, 7, 10, 12, 15})
+    CHECK(at_a_state_at(bare, 0, k) == std::optional<bool>(true));
+  for (int k : {1, 3, 4, 6, 8, 9, 11, 13})
+    CHECK(at_a_state_at(bare, 0, k) == std::optional<bool>(false));
+  CHECK(at_a_state_at(bare, 1, 3) == std::optional<bool>(true));
+  CHECK(at_a_state_at(bare, 1, 2) == std::optional<bool>(false));
+  // Too much work to decide: no answer rather than a guess.
+  CHECK(at_a_state_at(bare, 0, 1000, 10) == std::nullopt);
+  Environment waits({{"q0", {}, {}, {}}, {"q1", {}, {}, {}}},
+                    {{0, 1, 2}, {1, 0, 3}, {1, 1, 1}});
+  CHECK(at_a_state_at(waits, 0, 1) == std::optional<bool>(false));
+  for (int k = 2; k <= 9; ++k)
+    CHECK(at_a_state_at(waits, 0, k) == std::optional<bool>(true));
 }

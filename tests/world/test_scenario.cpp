@@ -923,3 +923,24 @@ TEST_CASE("exchange: the key does not hide other errors",
   CHECK(errors.size() == 2);
 }
 // ---- end exchange states ----------------------------------------------------
+
+TEST_CASE("robots whose start has no walk that is at a state at K",
+          "[scenario]") {
+  // Without q2 -> q12, a robot at q2 (no self-loop) leaves only along
+  // q2 -> q1 (weight 2): it is on the edge at step 1 and at q1 from step 2.
+  Json doc = base();
+  auto& edges = doc["environment"]["edges"];
+  for (size_t i = 0; i < edges.size(); ++i)
+    if (edges[i]["from"] == "q2" && edges[i]["to"] == "q12") {
+      edges.erase(i);
+      break;
+    }
+  doc["specification"] = "F[0,1] T(0, goal, {(a,1)})";
+  const Scenario k1 = parse(doc);
+  REQUIRE(k1.horizon == 1);
+  // a.1, a.2 at q1, b.1 at q2, a.3 at q12: only b.1.
+  CHECK(robots_without_walk(k1) == std::vector<int>{2});
+  doc["specification"] = "F[0,2] T(0, goal, {(a,1)})";
+  CHECK(robots_without_walk(parse(doc)).empty());
+  CHECK(robots_without_walk(parse(base())).empty());
+}
