@@ -80,7 +80,7 @@ std::optional<bool> at_a_state_at(const Environment& env, int start, int k,
                                   long long max_work) {
   CATLAS_CHECK(start >= 0 && start < env.num_states() && k >= 0,
                "at_a_state_at: bad start or step");
-  if (k == 0) return true;
+  if (k == 0 || env.self_loop(start) >= 0) return true;
   const std::vector<int> time = shortest_times(env, {start});
   for (int q = 0; q < env.num_states(); ++q)
     if (time[q] >= 0 && time[q] <= k && env.self_loop(q) >= 0) return true;
