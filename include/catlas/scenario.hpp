@@ -187,8 +187,8 @@ double whole_unit_credit(const Scenario& scenario, const Task& task,
 /// The robots (indices, ascending) whose start has no walk that is at a state
 /// at step K (at_a_state_at with its default work limit; a robot whose check
 /// hits the limit is not listed). With one of them every round is infeasible
-/// (docs/formulation.md section 3): `catlas validate` warns of them and
-/// `catlas plan` and `catlas run` name them when a round is infeasible.
+/// (docs/formulation.md section 3): `catlas validate` and `catlas run` (before
+/// its loop) warn of them, `catlas plan` names them with an infeasible status.
 std::vector<int> robots_without_walk(const Scenario& scenario);
 
 }  // namespace catlas
