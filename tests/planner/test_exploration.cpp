@@ -662,9 +662,10 @@ TEST_CASE("exploration at weight 1: an 8x8 grid round proven by its start",
   o.encoder.alpha = 0.8;
   o.encoder.exploration_weight = 1;
   o.solver.threads = 1;
-  // The round stops at the proof (2.5-3.5 s here); the search's share of
-  // 120 s, 30 s, leaves room on a sanitized build.
-  o.solver.time_limit_s = 120;
+  // The round stops at the proof (2.5 s on the release build, 25 s on the
+  // sanitized one); the search's share of 240 s, 60 s, leaves room for a
+  // slower machine.
+  o.solver.time_limit_s = 240;
   o.solver.mip_gap = 0.001;
   PlanningResult r;
   REQUIRE_NOTHROW(r = plan_round(sc, load_stocks(sc, data + "/stocks.json"),
