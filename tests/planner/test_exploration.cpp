@@ -66,6 +66,28 @@ PlannerOptions at_weight_one(bool start) {
   return o;
 }
 
+/// Replays the saved round in tests/data/<dir> (scenario, stocks, Ω) at
+/// weight 1 and α = 0.8 on one thread, gap 0.001, within `time_limit_s`,
+/// and checks that its start proves it at the ceiling 1.8 with J_sat 1.
+void check_round_proven_by_start(const std::string& dir, double time_limit_s) {
+  const std::string data =
+      std::string(CATLAS_SOURCE_DIR) + "/tests/data/" + dir;
+  const Scenario sc = load_scenario(data + "/scenario.json");
+  PlannerOptions o;
+  o.encoder.alpha = 0.8;
+  o.encoder.exploration_weight = 1;
+  o.solver.threads = 1;
+  o.solver.time_limit_s = time_limit_s;
+  o.solver.mip_gap = 0.001;
+  PlanningResult r;
+  REQUIRE_NOTHROW(r = plan_round(sc, load_stocks(sc, data + "/stocks.json"),
+                                 load_omega(sc, data + "/omega.json"), o));
+  REQUIRE(r.solve.status == SolveStatus::kOptimal);
+  CHECK(r.plan.statistics.at("proven_by_start").get<bool>());
+  CHECK(r.solve.objective == Approx(1.8));
+  CHECK(r.satisfaction == Approx(1));
+}
+
 /// The line s0 - s1 - s2 - s3 - s4 with "home" at `home`.
 Setup line_setup(const std::string& home) {
   const std::vector<std::string> q = {"s0", "s1", "s2", "s3", "s4"};
@@ -473,26 +495,9 @@ TEST_CASE("exploration at weight 1: a grid round proven by its start",
   // weight 1, replayed: the start observes every state, the ceiling, a
   // proof (before the earlier-starts search and the kicks it stopped at
   // 1.788 of 1.8, and CBC did not close the gap in 10 s).
-  const std::string data =
-      std::string(CATLAS_SOURCE_DIR) + "/tests/data/weight-one-grid7";
-  const Scenario sc = load_scenario(data + "/scenario.json");
-  const Eigen::MatrixXd stocks = load_stocks(sc, data + "/stocks.json");
-  const Eigen::VectorXd omega = load_omega(sc, data + "/omega.json");
-  PlannerOptions o;
-  o.encoder.alpha = 0.8;
-  o.encoder.exploration_weight = 1;
-  o.solver.threads = 1;
-  o.solver.time_limit_s = 10;
-  o.solver.mip_gap = 0.001;
   // (40 s: the search's share, 10 s, leaves room on a loaded or sanitized
   // build; the round stops at the proof.)
-  o.solver.time_limit_s = 40;
-  PlanningResult r;
-  REQUIRE_NOTHROW(r = plan_round(sc, stocks, omega, o));
-  REQUIRE(r.solve.status == SolveStatus::kOptimal);
-  CHECK(r.plan.statistics.at("proven_by_start").get<bool>());
-  CHECK(r.solve.objective == Approx(1.8));
-  CHECK(r.satisfaction == Approx(1));
+  check_round_proven_by_start("weight-one-grid7", 40);
 }
 
 TEST_CASE(
@@ -655,25 +660,10 @@ TEST_CASE("exploration at weight 1: an 8x8 grid round proven by its start",
   // (1.7957 of 1.8) whatever the time, and CBC does not move in 300 s:
   // every robot's pickups are held at their times. The reroute moves them,
   // and the start observes all 64 states.
-  const std::string data =
-      std::string(CATLAS_SOURCE_DIR) + "/tests/data/weight-one-grid8";
-  const Scenario sc = load_scenario(data + "/scenario.json");
-  PlannerOptions o;
-  o.encoder.alpha = 0.8;
-  o.encoder.exploration_weight = 1;
-  o.solver.threads = 1;
   // The round stops at the proof (2.5 s on the release build, 25 s on the
   // sanitized one); the search's share of 240 s, 60 s, leaves room for a
   // slower machine.
-  o.solver.time_limit_s = 240;
-  o.solver.mip_gap = 0.001;
-  PlanningResult r;
-  REQUIRE_NOTHROW(r = plan_round(sc, load_stocks(sc, data + "/stocks.json"),
-                                 load_omega(sc, data + "/omega.json"), o));
-  REQUIRE(r.solve.status == SolveStatus::kOptimal);
-  CHECK(r.plan.statistics.at("proven_by_start").get<bool>());
-  CHECK(r.solve.objective == Approx(1.8));
-  CHECK(r.satisfaction == Approx(1));
+  check_round_proven_by_start("weight-one-grid8", 240);
 }
 
 TEST_CASE("exploration value: the sight table gives the hop search's value",
@@ -718,20 +708,5 @@ TEST_CASE(
   // whatever the time (one state unseen, every robot's route a local
   // optimum of the passes); undoing one walk and searching the others again
   // observes all 49 states, and the round is proven by its start.
-  const std::string data =
-      std::string(CATLAS_SOURCE_DIR) + "/tests/data/weight-one-grid7-s2";
-  const Scenario sc = load_scenario(data + "/scenario.json");
-  PlannerOptions o;
-  o.encoder.alpha = 0.8;
-  o.encoder.exploration_weight = 1;
-  o.solver.threads = 1;
-  o.solver.time_limit_s = 40;  // the round stops at the proof (0.1 s)
-  o.solver.mip_gap = 0.001;
-  PlanningResult r;
-  REQUIRE_NOTHROW(r = plan_round(sc, load_stocks(sc, data + "/stocks.json"),
-                                 load_omega(sc, data + "/omega.json"), o));
-  REQUIRE(r.solve.status == SolveStatus::kOptimal);
-  CHECK(r.plan.statistics.at("proven_by_start").get<bool>());
-  CHECK(r.solve.objective == Approx(1.8));
-  CHECK(r.satisfaction == Approx(1));
+  check_round_proven_by_start("weight-one-grid7-s2", 40);  // 0.1 s
 }
