@@ -331,7 +331,8 @@ Candidate search_earlier_starts(const Scenario& sc,
                                 const RoundBudget& budget, MilpSolver& solver) {
   const auto t0 = std::chrono::steady_clock::now();
   const double gap = options.solver.mip_gap;
-  auto left = [&] { return time_limit_s - seconds_since(t0); };
+  // The starts get two thirds of the time, the exact route search the rest.
+  auto left = [&] { return time_limit_s * 2 / 3 - seconds_since(t0); };
   const std::map<int, TaskDemand> demands = start_demands(sc.formula);
   int longest = 0;
   for (const auto& [task, d] : demands)
@@ -373,6 +374,14 @@ Candidate search_earlier_starts(const Scenario& sc,
       starts[task] = std::max(d.first.a, d.first.b - delta);
       try_variant(starts);
     }
+  }
+  // What the starts left: the exact route search on the best.
+  const double rest = time_limit_s - seconds_since(t0);
+  if (!within_gap(ceiling, best.objective, gap) && rest > 0) {
+    std::optional<Candidate> routed = make_candidate(
+        sc, enc, explore_routes(sc, best.plan, stocks, omega, rest));
+    if (routed && routed->objective > best.objective + kZeroTol)
+      best = std::move(*routed);
   }
   return best;
 }

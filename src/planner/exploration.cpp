@@ -5,6 +5,7 @@
 #include <functional>
 #include <limits>
 #include <optional>
+#include <set>
 
 #include "catlas/tolerance.hpp"
 #include "planner/decoder.hpp"
@@ -118,6 +119,28 @@ class Explorer {
     return plan;
   }
 
+  /// Rounds of the exact route sweeps (exact_routes), each followed by the
+  /// window search's passes, while a round changes the plan and for at most
+  /// `time_limit_s` seconds.
+  Schedule run_routes(Schedule plan, double time_limit_s) {
+    deadline_ = std::chrono::steady_clock::now() +
+                std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                    std::chrono::duration<double>(time_limit_s));
+    std::optional<Acceptance> rule =
+        Acceptance::no_worse_than(sc_, stocks_, omega_, plan);
+    if (!rule) return plan;
+    rule->use_sight(sight_);
+    if (K_ > kRouteMaxHorizon) return plan;
+    prepare_routes();
+    tabu_.assign(plan.robots.size(), {});
+    for (int round = 0; round < kRouteRounds && !past_deadline(); ++round) {
+      const bool slid = slide_claims(plan, *rule);
+      if (!exact_routes(plan, *rule) && !slid) break;
+      local_search(plan, *rule, plan.robots.size() - 1);
+    }
+    return plan;
+  }
+
  private:
   /// Maximal [k0, k1] with the robot at one state throughout, k1 > k0 + 1.
   std::vector<std::pair<int, int>> idle_stretches(const RobotRoute& rp) const {
@@ -154,6 +177,14 @@ class Explorer {
   static constexpr int kMaxStops = 4;
   // Rounds of reroutes (each followed by the passes) while one changes.
   static constexpr int kReroutes = 4;
+  // The exact route search: nodes per robot, and sweeps over the robots.
+  static constexpr long kRouteNodes = 300000;
+  static constexpr int kRouteSweeps = 10;
+  // Rounds of route sweeps and passes.
+  static constexpr int kRouteRounds = 8;
+  // The longest horizon the route search (one level of recursion a step)
+  // takes on.
+  static constexpr int kRouteMaxHorizon = 500;
 
   struct Window {
     int k0 = 0, k1 = 0;  ///< the robot is at states at both
@@ -404,10 +435,11 @@ class Explorer {
 
   /// A state where robot j's shipments in a window change the stock: `net`
   /// (by resource) is what the robot leaves there, negative where it takes.
-  /// A stop that leaves anything must be done by `latest`, the last step the
-  /// route arrived there; one that takes more than the state holds at the
-  /// start (what another robot brings) not before `earliest`, the first step
-  /// the route left it.
+  /// A stop that leaves anything must be done by `latest`: the last step the
+  /// route arrived there, or later while the plan's stock there, less what
+  /// the stop leaves, stays non-negative; one that takes anything not before
+  /// `earliest`: the first step the route left it, or earlier while the
+  /// stock there already holds what it takes.
   struct Stop {
     int q = -1;
     std::vector<double> net;
@@ -647,11 +679,55 @@ class Explorer {
     return out;
   }
 
+  /// The stocks (H×Q) the plan leaves after each step k = 0..K: the stocks
+  /// relied on, each arrival added at its step, each claim's credit times
+  /// its request taken at every state of its region, each shipment taken
+  /// whole at its departure.
+  std::vector<Eigen::MatrixXd> leftovers(const Schedule& plan) const {
+    const Eigen::Index nh = static_cast<Eigen::Index>(sc_.resources.size());
+    const Eigen::MatrixXd zero = Eigen::MatrixXd::Zero(nh, env_.num_states());
+    std::vector<Eigen::MatrixXd> arriving(K_ + 1, zero), out(K_ + 1);
+    std::vector<std::vector<const Claim*>> claims(K_ + 1);
+    for (const Claim& c : plan.claims)
+      if (c.t >= 0 && c.t <= K_ && c.credit > 0) claims[c.t].push_back(&c);
+    std::vector<std::vector<const Shipment*>> departing(K_ + 1);
+    for (const RobotRoute& rp : plan.robots)
+      for (const Shipment& sh : rp.shipments)
+        if (sh.t >= 0 && sh.t <= K_) departing[sh.t].push_back(&sh);
+    Eigen::MatrixXd s = stocks_;
+    for (int k = 0; k <= K_; ++k) {
+      s += arriving[k];
+      for (const Claim* c : claims[k]) {
+        if (c->task < 0 || c->task >= static_cast<int>(tasks_.size()) ||
+            !tasks_[c->task])
+          continue;
+        const Task& task = *tasks_[c->task];
+        for (const auto& [name, amount] : task.resources)
+          for (Eigen::Index h = 0; h < nh; ++h)
+            if (sc_.resources[h].name == name)
+              for (int q : env_.states_with_label(task.label))
+                s(h, q) -= c->credit * amount;
+      }
+      for (const Shipment* sh : departing[k]) {
+        const Edge& e = env_.edge(sh->edge);
+        for (Eigen::Index h = 0;
+             h < nh && h < static_cast<Eigen::Index>(sh->amounts.size()); ++h) {
+          s(h, e.from) -= sh->amounts[h];
+          if (k + e.weight <= K_)
+            arriving[k + e.weight](h, e.to) += sh->amounts[h];
+        }
+      }
+      out[k] = s;
+    }
+    return out;
+  }
+
   /// The stops of robot j's shipments departing in [k0, k1): by state, what
-  /// they leave minus what they take. nullopt when one arrives after k1 or
-  /// there are more than kMaxStops.
-  std::optional<std::vector<Stop>> stops_of(const RobotRoute& rp, int k0,
-                                            int k1) const {
+  /// they leave minus what they take, `left` the plan's leftovers. nullopt
+  /// when one arrives after k1 or there are more than kMaxStops.
+  std::optional<std::vector<Stop>> stops_of(
+      const RobotRoute& rp, int k0, int k1,
+      const std::vector<Eigen::MatrixXd>& left) const {
     const size_t nh = sc_.resources.size();
     std::vector<Stop> out;
     auto at = [&](int q) -> Stop& {
@@ -674,13 +750,21 @@ class Explorer {
       Stop& from = at(e.from);
       from.earliest = std::min(from.earliest, sh.t);
     }
+    // A stop may leave later while what it leaves is not needed there (the
+    // stock left after each step stays above it), and take earlier while
+    // what it takes is already there.
     for (Stop& s : out) {
-      bool brought = false;  // takes what is not there at the start
-      for (size_t h = 0; h < nh; ++h)
-        brought =
-            brought || -s.net[h] > stocks_(static_cast<Eigen::Index>(h), s.q) +
-                                       kFeasibilityTol;
-      if (!brought) s.earliest = k0;
+      auto spare = [&](int k, bool leaves) {
+        for (size_t h = 0; h < nh; ++h) {
+          const double a = leaves ? s.net[h] : -s.net[h];
+          if (a > kFeasibilityTol && left[k](static_cast<Eigen::Index>(h),
+                                             s.q) < a - feasibility_slack(a))
+            return false;
+        }
+        return true;
+      };
+      while (s.latest < k1 && spare(s.latest, true)) ++s.latest;
+      while (s.earliest > k0 && spare(s.earliest - 1, false)) --s.earliest;
     }
     out.erase(std::remove_if(out.begin(), out.end(),
                              [](const Stop& s) {
@@ -713,7 +797,8 @@ class Explorer {
         const int k0 = cuts[i], k1 = cuts[i + 1];
         const RobotRoute& rp = plan.robots[j];
         if (k1 - k0 < 2 || state_at(rp, k0) < 0) continue;
-        std::optional<std::vector<Stop>> st = stops_of(rp, k0, k1);
+        std::optional<std::vector<Stop>> st =
+            stops_of(rp, k0, k1, leftovers(plan));
         if (!st) continue;
         for (bool open : {false, true}) {
           if (open ? (k1 != K_ || kept_at_K) : state_at(rp, k1) < 0) continue;
@@ -737,6 +822,419 @@ class Explorer {
     }
     return changed;
   }
+
+  // ---- the exact route ------------------------------------------------------
+  /// A stretch of robot j's route for the exact route search: from its
+  /// state at k0 to `goal` at k1 (-1: anywhere, only for k1 = K) doing
+  /// `stops`, or `kept` as the route has it (its observations `kept_sees`).
+  /// `reach`: the states from which a walk over it can observe (at a step
+  /// before K).
+  struct Stretch {
+    int k0 = 0, k1 = 0, goal = -1;
+    bool kept = false;
+    std::vector<Stop> stops;
+    std::vector<int> kept_sees;
+    std::vector<char> reach;
+  };
+
+  /// A move of the searched walk: stretch, edge, departure step and the
+  /// stretch's stops done before it.
+  struct Move {
+    size_t part = 0;
+    int edge = -1, t = 0;
+    unsigned done = 0;
+  };
+
+  /// The depth-first search for one robot's whole route with the others'
+  /// fixed: over the stretches in order, at each step every edge out of the
+  /// robot's state (self-loops too) that leaves time to do the stretch's
+  /// stops left and reach its goal by k1, and each stop where it stands that
+  /// can_do allows. A branch is cut when its gain plus what it could still
+  /// observe cannot beat the best walk: the Ω of the states not yet observed
+  /// that some state the walk can still stand on sees (within the current
+  /// stretch's ellipse dist(at, p) + dist(p, goal) ≤ k1 − t, or any later
+  /// stretch's), at most the ⌊δ_g·(K − 1 − t)⌋ largest of them.
+  class RouteSearch {
+   public:
+    RouteSearch(const Explorer& ex, int g, std::vector<Stretch> parts,
+                std::vector<char> seen, double floor,
+                const std::set<size_t>& tabu, long max_nodes)
+        : ex_(ex),
+          g_(g),
+          parts_(std::move(parts)),
+          seen_(std::move(seen)),
+          count_(ex.env_.num_states(), 0),
+          best_(floor - kZeroTol),
+          floor_(floor),
+          tabu_(tabu),
+          max_nodes_(max_nodes) {
+      later_.assign(parts_.size(), std::vector<char>(ex_.env_.num_states(), 0));
+      for (size_t i = parts_.size(); i-- > 1;) {
+        later_[i - 1] = later_[i];
+        for (int p = 0; p < ex_.env_.num_states(); ++p)
+          later_[i - 1][p] = later_[i - 1][p] || parts_[i].reach[p];
+      }
+      for (int o = 0; o < ex_.env_.num_states(); ++o)
+        if (!seen_[o] && ex_.omega_(o) > kTieTol) open_.push_back(o);
+    }
+
+    /// Runs the search from `start` at step 0; the best walk's moves, or
+    /// nullopt when none beats the floor.
+    std::optional<std::vector<Move>> run(int start) {
+      if (ex_.K_ > 0) observe(start, +1);
+      enter(0, start);
+      if (!found_) return std::nullopt;
+      return best_moves_;
+    }
+
+   private:
+    const Explorer& ex_;
+    int g_;
+    std::vector<Stretch> parts_;
+    std::vector<char> seen_;
+    std::vector<int> count_;  ///< times the walk observes each state
+    std::vector<std::vector<char>> later_;  ///< reach of the stretches after i
+    std::vector<int> open_;  ///< states with Ω that no other robot observes
+    double gain_ = 0, best_;
+    double floor_;                  ///< the Ω the route observes now
+    const std::set<size_t>& tabu_;  ///< walks not to return as good as it
+    bool found_ = false;
+    long nodes_ = 0, max_nodes_;
+    bool stopped_ = false;
+    std::vector<Move> moves_, best_moves_;
+
+    void observe(int q, int sign) {
+      for (int o : ex_.sight_[g_][q]) {
+        if (seen_[o]) continue;
+        if (sign > 0 && count_[o]++ == 0) gain_ += ex_.omega_(o);
+        if (sign < 0 && --count_[o] == 0) gain_ -= ex_.omega_(o);
+      }
+    }
+
+    /// Stretch i from its start `at`: kept (its observations, then the
+    /// next) or searched.
+    void enter(size_t i, int at) {
+      const Stretch& s = parts_[i];
+      if (!s.kept) return step(s.k0, at, i, 0);
+      for (int q : s.kept_sees) observe(q, +1);
+      finish(i, s.goal);
+      for (int q : s.kept_sees) observe(q, -1);
+    }
+
+    /// The end of stretch i at `at`: the next stretch, or a complete walk.
+    void finish(size_t i, int at) {
+      if (i + 1 < parts_.size()) return enter(i + 1, at);
+      if (gain_ > best_ + kTieTol &&
+          (gain_ > floor_ + kZeroTol || !tabu_.count(walk_hash(moves_)))) {
+        best_ = gain_;
+        best_moves_ = moves_;
+        found_ = true;
+      }
+    }
+
+    /// Time still needed from `at` in stretch s with the stops `done`.
+    int need(const Stretch& s, int at, unsigned done) const {
+      std::vector<int> left;
+      for (size_t k = 0; k < s.stops.size(); ++k)
+        if (!(done >> k & 1u)) left.push_back(static_cast<int>(k));
+      int best = kUnreachable;
+      do {
+        int t = 0, q = at;
+        for (int k : left) {
+          t += ex_.dist_.at(q, s.stops[k].q);
+          q = s.stops[k].q;
+          if (t >= kUnreachable) break;
+        }
+        const int back = s.goal < 0 ? 0 : ex_.dist_.at(q, s.goal);
+        if (t < kUnreachable && back < kUnreachable)
+          best = std::min(best, t + back);
+      } while (std::next_permutation(left.begin(), left.end()));
+      return best;
+    }
+
+    /// What the walk could still observe from `at` at step t of stretch i.
+    double potential(int t, int at, size_t i) const {
+      const Stretch& s = parts_[i];
+      const int K = ex_.K_;
+      std::vector<double> values;
+      for (int o : open_) {
+        if (count_[o] > 0) continue;
+        bool can = false;
+        for (int p : ex_.seers_[g_][o]) {
+          if (later_[i][p]) can = true;
+          const int d = ex_.dist_.at(at, p);
+          if (!can && d < kUnreachable && t + d < K &&
+              (s.goal < 0 || (ex_.dist_.at(p, s.goal) < kUnreachable &&
+                              t + d + ex_.dist_.at(p, s.goal) <= s.k1)))
+            can = true;
+          if (can) break;
+        }
+        if (can) values.push_back(ex_.omega_(o));
+      }
+      const double cap =
+          std::floor(ex_.fresh_per_step_[g_] * std::max(0, K - 1 - t) + 1e-9);
+      if (values.size() > cap) {
+        const size_t n = static_cast<size_t>(cap);
+        std::nth_element(values.begin(), values.begin() + n, values.end(),
+                         std::greater<double>());
+        values.resize(n);
+      }
+      double sum = 0;
+      for (double v : values) sum += v;
+      return sum;
+    }
+
+    void step(int t, int at, size_t i, unsigned done) {
+      if (stopped_) return;
+      if (++nodes_ > max_nodes_ ||
+          ((nodes_ & 1023) == 0 && ex_.past_deadline())) {
+        stopped_ = true;
+        return;
+      }
+      const Stretch& s = parts_[i];
+      // A stop where the robot stands (at most one per state), done or not.
+      for (size_t k = 0; k < s.stops.size(); ++k)
+        if (!(done >> k & 1u) && s.stops[k].q == at &&
+            ex_.can_do(s.stops, done, k, t, g_))
+          step(t, at, i, done | 1u << k);
+      const unsigned all = (1u << s.stops.size()) - 1u;
+      if (t == s.k1) {
+        if (done == all && (s.goal < 0 || at == s.goal)) finish(i, at);
+        return;
+      }
+      if (gain_ + potential(t, at, i) <= best_ + kTieTol) return;
+      // Edges that keep the stretch possible, most fresh Ω first.
+      std::vector<std::pair<double, int>> next;
+      for (int e : ex_.env_.out_edges(at)) {
+        const Edge& ed = ex_.env_.edge(e);
+        const int t2 = t + ed.weight;
+        if (t2 > s.k1 || t2 + need(s, ed.to, done) > s.k1) continue;
+        double fresh = 0;
+        if (t2 < ex_.K_)
+          for (int o : ex_.sight_[g_][ed.to])
+            if (!seen_[o] && count_[o] == 0) fresh += ex_.omega_(o);
+        // Waits after moves of no gain.
+        next.emplace_back(ed.from == ed.to ? fresh - 1 : fresh, e);
+      }
+      std::stable_sort(next.begin(), next.end(), [](auto a, auto b) {
+        return a.first > b.first + kTieTol;
+      });
+      for (auto [score, e] : next) {
+        const Edge& ed = ex_.env_.edge(e);
+        const int t2 = t + ed.weight;
+        if (t2 < ex_.K_) observe(ed.to, +1);
+        moves_.push_back(Move{i, e, t, done});
+        step(t2, ed.to, i, done);
+        moves_.pop_back();
+        if (t2 < ex_.K_) observe(ed.to, -1);
+        if (stopped_) return;
+      }
+    }
+  };
+
+  /// Each claim moved to the latest step at which `rule` still accepts the
+  /// plan (the robots already stand in its region then, and the stock is
+  /// still there): the steps before it become free for the route search.
+  /// Whether a claim moved.
+  bool slide_claims(Schedule& plan, const Acceptance& rule) const {
+    bool moved = false;
+    for (size_t c = 0; c < plan.claims.size(); ++c) {
+      const Claim claim = plan.claims[c];
+      if (claim.credit <= kZeroTol || claim.task < 0 ||
+          claim.task >= static_cast<int>(tasks_.size()) || !tasks_[claim.task])
+        continue;
+      for (int t = K_ - tasks_[claim.task]->duration; t > claim.t; --t) {
+        if (past_deadline()) return moved;
+        plan.claims[c].t = t;
+        if (rule.accepts(plan)) {
+          moved = true;
+          break;
+        }
+        plan.claims[c] = claim;
+      }
+    }
+    return moved;
+  }
+
+  /// What the route search reads besides the window search's tables: who
+  /// sees each state (seers_) and δ_g (fresh_per_step_).
+  void prepare_routes() {
+    if (!seers_.empty()) return;
+    seers_.resize(sight_.size());
+    fresh_per_step_.assign(sight_.size(), 0.0);
+    for (size_t g = 0; g < sight_.size(); ++g) {
+      seers_[g].resize(env_.num_states());
+      for (int p = 0; p < env_.num_states(); ++p)
+        for (int o : sight_[g][p]) seers_[g][o].push_back(p);
+      std::vector<int> from, fresh;
+      for (int e = 0; e < env_.num_edges(); ++e) {
+        const Edge& ed = env_.edge(e);
+        if (ed.from == ed.to) continue;
+        from = sight_[g][ed.from];
+        std::vector<int> to = sight_[g][ed.to];
+        std::sort(from.begin(), from.end());
+        std::sort(to.begin(), to.end());
+        fresh.clear();
+        std::set_difference(to.begin(), to.end(), from.begin(), from.end(),
+                            std::back_inserter(fresh));
+        fresh_per_step_[g] = std::max(
+            fresh_per_step_[g], static_cast<double>(fresh.size()) / ed.weight);
+      }
+    }
+  }
+
+  /// The moves of route rp that depart in the searched stretches of
+  /// `parts` (edge and step), as the search writes them.
+  std::vector<Move> route_moves(const RobotRoute& rp,
+                                const std::vector<Stretch>& parts) const {
+    std::vector<Move> out;
+    for (size_t i = 0; i < parts.size(); ++i) {
+      if (parts[i].kept) continue;
+      for (int k = parts[i].k0; k < parts[i].k1; ++k) {
+        const int q = state_at(rp, k);
+        if (q < 0) continue;
+        const Step& next = rp.steps[k + 1];
+        int e = next.on_edge() ? next.edge : -1;
+        if (e < 0)
+          for (int x : env_.out_edges(q))
+            if (env_.edge(x).to == next.state && env_.edge(x).weight == 1)
+              e = x;
+        out.push_back(Move{i, e, k, 0});
+      }
+    }
+    return out;
+  }
+
+  /// A hash of a walk's moves (edge and step).
+  static size_t walk_hash(const std::vector<Move>& moves) {
+    size_t h = 1469598103934665603ull;
+    for (const Move& m : moves)
+      h = (h ^ (static_cast<size_t>(m.edge) * 1000003u + m.t)) *
+          1099511628211ull;
+    return h;
+  }
+
+  /// The exact route search for robot j (the others fixed): its route cut at
+  /// its anchors (as reroute cuts it), each stretch with its stops searched
+  /// (kept when stops_of cannot say them), at most kRouteNodes nodes; the
+  /// best walk that observes more than the route does (its own Ω: what no
+  /// other robot observes) written into `plan` with its shipments. False
+  /// when none is found.
+  bool exact_route(Schedule& plan, size_t j) const {
+    RobotRoute& rp = plan.robots[j];
+    const int g = sc_.robots[rp.robot].cls;
+    std::vector<int> cuts = anchors(plan, j);
+    const bool kept_at_K = std::binary_search(cuts.begin(), cuts.end(), K_);
+    cuts.insert(cuts.begin(), 0);
+    cuts.push_back(K_);
+    cuts.erase(std::unique(cuts.begin(), cuts.end()), cuts.end());
+    const std::vector<Eigen::MatrixXd> left = leftovers(plan);
+    std::vector<Stretch> parts;
+    for (size_t i = 0; i + 1 < cuts.size(); ++i) {
+      Stretch s;
+      s.k0 = cuts[i];
+      s.k1 = cuts[i + 1];
+      s.goal = state_at(rp, s.k1);
+      std::optional<std::vector<Stop>> st = stops_of(rp, s.k0, s.k1, left);
+      const bool open = s.k1 == K_ && !kept_at_K;
+      s.kept = !st || state_at(rp, s.k0) < 0 || (s.goal < 0 && !open);
+      s.reach.assign(env_.num_states(), 0);
+      if (s.kept) {
+        for (int k = s.k0 + 1; k <= s.k1 && k < K_; ++k)
+          if (state_at(rp, k) >= 0) {
+            s.kept_sees.push_back(state_at(rp, k));
+            s.reach[state_at(rp, k)] = 1;
+          }
+        if (s.goal < 0) return false;  // ends on an edge: cannot follow
+      } else {
+        s.stops = std::move(*st);
+        if (open) s.goal = -1;
+        const int from = state_at(rp, s.k0);
+        for (int p = 0; p < env_.num_states(); ++p) {
+          const int d = dist_.at(from, p);
+          if (d >= kUnreachable || s.k0 + d >= K_) continue;
+          const int back = s.goal < 0 ? 0 : dist_.at(p, s.goal);
+          s.reach[p] = back < kUnreachable && s.k0 + d + back <= s.k1;
+        }
+      }
+      parts.push_back(std::move(s));
+    }
+    if (parts.empty()) return false;
+    // The floor: the Ω the route observes alone now (a walk as good as it
+    // is kept too: the sweeps move sideways).
+    std::vector<char> seen = observed_without(plan, j, 0, K_ + 1);
+    std::vector<char> own(env_.num_states(), 0);
+    for (int k = 0; k < K_; ++k)
+      if (state_at(rp, k) >= 0)
+        for (int o : sight_[g][state_at(rp, k)]) own[o] = !seen[o];
+    double floor = 0;
+    for (int o = 0; o < env_.num_states(); ++o)
+      if (own[o]) floor += omega_(o);
+    std::set<size_t>& tabu = tabu_[j];
+    tabu.insert(walk_hash(route_moves(rp, parts)));
+    RouteSearch search(*this, g, parts, std::move(seen), floor, tabu,
+                       kRouteNodes);
+    std::optional<std::vector<Move>> moves = search.run(state_at(rp, 0));
+    if (moves) tabu.insert(walk_hash(*moves));
+    if (!moves) return false;
+    for (size_t i = 0; i < parts.size(); ++i) {
+      const Stretch& s = parts[i];
+      if (s.kept) continue;
+      std::vector<int> edges;
+      for (const Move& m : *moves)
+        if (m.part == i) edges.push_back(m.edge);
+      if (write_path(rp, env_, s.k0, edges) != s.k1) return false;
+      auto& sh = rp.shipments;
+      sh.erase(std::remove_if(sh.begin(), sh.end(),
+                              [&](const Shipment& x) {
+                                return x.t >= s.k0 && x.t < s.k1;
+                              }),
+               sh.end());
+      for (const Move& m : *moves) {
+        if (m.part != i) continue;
+        std::vector<double> load = cargo(s.stops, m.done);
+        bool any = false;
+        for (double& a : load) {
+          if (a < kFeasibilityTol) a = 0;
+          any = any || a > 0;
+        }
+        if (any && env_.edge(m.edge).from != env_.edge(m.edge).to)
+          sh.push_back(Shipment{m.t, m.edge, load});
+      }
+    }
+    std::stable_sort(
+        rp.shipments.begin(), rp.shipments.end(),
+        [](const Shipment& a, const Shipment& b) { return a.t < b.t; });
+    return true;
+  }
+
+  /// Sweeps of the exact route search over the robots (at most
+  /// kRouteSweeps, while one changes a route): a walk is kept when J_exp
+  /// does not fall, the route changed and `rule` accepts it. Whether
+  /// anything changed.
+  bool exact_routes(Schedule& plan, Acceptance& rule) const {
+    bool changed = false;
+    for (int sweep = 0; sweep < kRouteSweeps; ++sweep) {
+      if (rule.min_exploration() >= omega_.sum() - kZeroTol) break;
+      bool moved = false;
+      for (size_t j = 0; j < plan.robots.size(); ++j) {
+        if (past_deadline()) return changed;
+        Schedule trial = plan;
+        if (!exact_route(trial, j)) continue;
+        const double e = exploration_value(trial, sc_, sight_, omega_);
+        if (e < rule.min_exploration() - kTieTol ||
+            trial.robots[j].steps == plan.robots[j].steps ||
+            !rule.accepts(trial))
+          continue;
+        plan = std::move(trial);
+        rule.raise_exploration(std::max(e, rule.min_exploration()));
+        moved = changed = true;
+      }
+      if (!moved) break;
+    }
+    return changed;
+  }
+  // ---- end the exact route --------------------------------------------------
 
   /// Moves from `at` to v along a shortest path, marking what it sees.
   void go(int& at, int v, int& t, std::vector<int>& edges,
@@ -830,7 +1328,13 @@ class Explorer {
   Distances dist_;
   std::vector<int> wait_dist_;
   SightTable sight_;
+  /// seers_[g][o]: the states from which a class-g robot observes o.
+  std::vector<std::vector<std::vector<int>>> seers_;
+  /// δ_g: the most states a class-g robot newly observes per unit of travel.
+  std::vector<double> fresh_per_step_;
   std::vector<const Task*> tasks_;  ///< the formula's tasks by id
+  /// By robot: the walks the exact route sweeps have written or left.
+  mutable std::vector<std::set<size_t>> tabu_;
   std::chrono::steady_clock::time_point deadline_ =
       std::chrono::steady_clock::time_point::max();
 };
@@ -849,6 +1353,12 @@ Schedule explore_windows(const Scenario& scenario, const Schedule& plan,
                          bool kicks) {
   return Explorer(scenario, stocks, omega)
       .run_windows(plan, time_limit_s, kicks);
+}
+
+Schedule explore_routes(const Scenario& scenario, const Schedule& plan,
+                        const Eigen::MatrixXd& stocks,
+                        const Eigen::VectorXd& omega, double time_limit_s) {
+  return Explorer(scenario, stocks, omega).run_routes(plan, time_limit_s);
 }
 
 }  // namespace catlas

@@ -89,6 +89,16 @@ Schedule explore_windows(const Scenario& scenario, const Schedule& plan,
                          const Eigen::VectorXd& omega, double time_limit_s,
                          bool kicks = false);
 
+/// The exact route search (docs/planner.md, "The exact route"): sweeps over
+/// the robots, each robot's whole route searched again depth-first with the
+/// others' fixed (its anchors kept, the stops of each stretch between them in
+/// any order), the best walk kept when J_exp does not fall, the route
+/// changed and the monitor accepts the plan; then the window search's
+/// passes. Stops after `time_limit_s` seconds with what it has.
+Schedule explore_routes(const Scenario& scenario, const Schedule& plan,
+                        const Eigen::MatrixXd& stocks,
+                        const Eigen::VectorXd& omega, double time_limit_s);
+
 /// Margin improver, against a belief that over-estimates: top-ups (chains of
 /// carries ending at a region take along spare stock of what is requested
 /// there), then detours through spare stock where a robot has time, each

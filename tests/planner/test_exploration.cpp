@@ -653,6 +653,114 @@ TEST_CASE(
   CHECK(brute_force(sc, 1.0, omega).value == Approx(1.5));
 }
 
+TEST_CASE("exploration windows: a drop may wait while its stock is not needed",
+          "[planner][exploration]") {
+  // y - p - d (p without a self-loop); the robot and the box at p, F[4,4]
+  // T(0, home, {(x,1)}, {(box,1)}) at d, Ω only at y. The plan carries the
+  // box to d at once and waits there: y is out of reach of every window
+  // (two steps there and two back from d in three), and the robot cannot
+  // wait at p for a detour. The box is not needed at d before the claim at
+  // 4, so the stop that leaves it may be as late as 4: the reroute and the
+  // route search walk p y p d with it and see y, the brute force's optimum.
+  const std::vector<std::string> q = {"y", "p", "d"};
+  Setup s;
+  s.states = states_of(q, "d");
+  s.edges = edges_of({"y", "d"}, {{"y", "p"}, {"p", "d"}});
+  s.resources = R"([{"name": "box", "divisible": false}])";
+  s.classes = R"([{"name": "A", "capabilities": ["x"], "capacity": 1}])";
+  s.robots = R"([{"class": "A", "start": "p"}])";
+  s.truth = R"({"box": {"p": 1}})";
+  s.spec = "F[4,4] T(0, home, {(x,1)}, {(box,1)})";
+  const Scenario sc = s.build();
+  REQUIRE(sc.horizon == 4);
+  const Eigen::VectorXd omega = omega_of(sc, {{"y", 0.5}});
+  const int p = sc.env.find_state("p"), d = sc.env.find_state("d");
+  const int to_d = sc.env.find_edge(p, d);
+  Schedule plan;
+  plan.horizon = 4;
+  RobotRoute route = start_route(sc, 0);
+  append_path(route, sc.env, {to_d});
+  wait_until(route, 4);
+  route.shipments = {Shipment{0, to_d, {1.0}}};
+  plan.robots.push_back(route);
+  plan.claims.push_back(Claim{0, 4, 1.0});
+  REQUIRE(monitor_schedule(sc, plan, sc.truth).satisfaction == Approx(1));
+  CHECK(exploration_value(sc, explore_windows(sc, plan, sc.truth, omega, 10),
+                          omega) == Approx(0));
+  for (const Schedule& moved :
+       {explore_windows(sc, plan, sc.truth, omega, 10, /*kicks=*/true),
+        explore_routes(sc, plan, sc.truth, omega, 10)}) {
+    const MonitorReport after = monitor_schedule(sc, moved, sc.truth);
+    REQUIRE(after.feasible);
+    CHECK(after.satisfaction == Approx(1));
+    CHECK(exploration_value(sc, moved, omega) == Approx(0.5));
+    CHECK(moved.robots[0].state_at(1) == sc.env.find_state("y"));
+  }
+  CHECK(brute_force(sc, 1.0, omega).value == Approx(1.5));
+}
+
+TEST_CASE(
+    "exploration routes: the exact route search plans the stretches together",
+    "[planner][exploration]") {
+  // b2 - b1 - h - a; the robot at home h at 4 and at 6 (two tasks), Ω 0.3 at
+  // a and 0.25 at b2. Taking a in the first stretch (more Ω) leaves the
+  // second (two steps) nothing to see; the route search, over both
+  // stretches at once from the waiting plan, sees b2 in the first and a in
+  // the second: 0.55, the brute force's optimum.
+  const std::vector<std::string> q = {"b2", "b1", "h", "a"};
+  Setup s;
+  s.states = states_of(q, "h");
+  s.edges = edges_of(q, {{"b2", "b1"}, {"b1", "h"}, {"h", "a"}});
+  s.classes = R"([{"name": "A", "capabilities": ["x"], "capacity": 1}])";
+  s.robots = R"([{"class": "A", "start": "h"}])";
+  s.spec = "F[4,4] T(0, home, {(x,1)}, {}) && F[6,6] T(0, home, {(x,1)}, {})";
+  const Scenario sc = s.build();
+  REQUIRE(sc.horizon == 6);
+  const Eigen::VectorXd omega = omega_of(sc, {{"a", 0.3}, {"b2", 0.25}});
+  Schedule plan = waiting_plan(sc);
+  plan.claims = {Claim{0, 4, 1.0}, Claim{1, 6, 1.0}};
+  REQUIRE(monitor_schedule(sc, plan, sc.truth).satisfaction == Approx(1));
+  const Schedule routed = explore_routes(sc, plan, sc.truth, omega, 10);
+  const MonitorReport after = monitor_schedule(sc, routed, sc.truth);
+  REQUIRE(after.feasible);
+  CHECK(after.satisfaction == Approx(1));
+  CHECK(exploration_value(sc, routed, omega) == Approx(0.55));
+  CHECK(routed.robots[0].state_at(2) == sc.env.find_state("b2"));
+  CHECK(routed.robots[0].state_at(5) == sc.env.find_state("a"));
+  CHECK(brute_force(sc, 1.0, omega).value == Approx(1.55));
+}
+
+TEST_CASE(
+    "exploration routes: a claim slides to the latest step the plan allows",
+    "[planner][exploration]") {
+  // h - m - b; the robot waits at home h, F[2,4] T(0, home, {(x,1)}, {})
+  // claimed at 2, Ω only at b (two steps away). Held at h at 2, no walk
+  // reaches b; claimed at 4 (the robot is home then too), h m b m h does.
+  const std::vector<std::string> q = {"h", "m", "b"};
+  Setup s;
+  s.states = states_of(q, "h");
+  s.edges = edges_of(q, {{"h", "m"}, {"m", "b"}});
+  s.classes = R"([{"name": "A", "capabilities": ["x"], "capacity": 1}])";
+  s.robots = R"([{"class": "A", "start": "h"}])";
+  s.spec = "F[2,4] T(0, home, {(x,1)}, {})";
+  const Scenario sc = s.build();
+  REQUIRE(sc.horizon == 4);
+  const Eigen::VectorXd omega = omega_of(sc, {{"b", 0.5}});
+  Schedule plan = waiting_plan(sc);
+  plan.claims = {Claim{0, 2, 1.0}};
+  REQUIRE(monitor_schedule(sc, plan, sc.truth).satisfaction == Approx(1));
+  CHECK(exploration_value(sc, explore_windows(sc, plan, sc.truth, omega, 10),
+                          omega) == Approx(0));
+  const Schedule routed = explore_routes(sc, plan, sc.truth, omega, 10);
+  const MonitorReport after = monitor_schedule(sc, routed, sc.truth);
+  REQUIRE(after.feasible);
+  CHECK(after.satisfaction == Approx(1));
+  REQUIRE(routed.claims.size() == 1);
+  CHECK(routed.claims[0].t == 4);
+  CHECK(exploration_value(sc, routed, omega) == Approx(0.5));
+  CHECK(brute_force(sc, 1.0, omega).value == Approx(1.5));
+}
+
 TEST_CASE("exploration at weight 1: an 8x8 grid round proven by its start",
           "[planner][exploration]") {
   // Round 1 of the sweep's 8x8 cell with one robot per class (seed 0) at
