@@ -142,10 +142,12 @@ Candidate explored(const Scenario& scenario, const Eigen::MatrixXd& stocks,
 /// task at earlier_starts(start_demands(formula), δ), then each task alone
 /// δ steps earlier (the others at their latest), the candidates of
 /// start_candidates for each, each explored with the kicks (the window
-/// search getting what is left of `time_limit_s`). Returns the best by
-/// objective, `best` when none beats it; stops when one is within the
-/// solver's gap of `ceiling` or after `time_limit_s`. Doing a task earlier
-/// frees the end of the horizon, where a robot may walk anywhere.
+/// search getting what is left of two thirds of `time_limit_s`); then, if
+/// the best is not within the solver's gap of `ceiling`, explore_routes on it
+/// for the rest of `time_limit_s`. Returns the best by objective, `best` when
+/// none beats it; the variants stop when one is within the gap or after two
+/// thirds of `time_limit_s`. Doing a task earlier frees the end of the
+/// horizon, where a robot may walk anywhere.
 Candidate search_earlier_starts(const Scenario& scenario,
                                 const Eigen::MatrixXd& stocks,
                                 const Eigen::VectorXd& omega,
