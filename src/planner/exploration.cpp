@@ -679,55 +679,49 @@ class Explorer {
     return out;
   }
 
-  /// The stocks (H×Q) the plan leaves after each step k = 0..K: the stocks
-  /// relied on, each arrival added at its step, each claim's credit times
-  /// its request taken at every state of its region, each shipment taken
-  /// whole at its departure.
-  std::vector<Eigen::MatrixXd> leftovers(const Schedule& plan) const {
-    const Eigen::Index nh = static_cast<Eigen::Index>(sc_.resources.size());
-    const Eigen::MatrixXd zero = Eigen::MatrixXd::Zero(nh, env_.num_states());
-    std::vector<Eigen::MatrixXd> arriving(K_ + 1, zero), out(K_ + 1);
-    std::vector<std::vector<const Claim*>> claims(K_ + 1);
-    for (const Claim& c : plan.claims)
-      if (c.t >= 0 && c.t <= K_ && c.credit > 0) claims[c.t].push_back(&c);
-    std::vector<std::vector<const Shipment*>> departing(K_ + 1);
+  /// The stock of each resource the plan leaves at state q after each step
+  /// k = 0..K (out[k][h]): the stock relied on, each arrival added at its
+  /// step, each claim's credit times its request taken where q is in its
+  /// region, each shipment taken whole at its departure.
+  std::vector<std::vector<double>> leftovers_at(const Schedule& plan,
+                                                int q) const {
+    const size_t nh = sc_.resources.size();
+    std::vector<std::vector<double>> out(K_ + 1, std::vector<double>(nh, 0));
     for (const RobotRoute& rp : plan.robots)
-      for (const Shipment& sh : rp.shipments)
-        if (sh.t >= 0 && sh.t <= K_) departing[sh.t].push_back(&sh);
-    Eigen::MatrixXd s = stocks_;
-    for (int k = 0; k <= K_; ++k) {
-      s += arriving[k];
-      for (const Claim* c : claims[k]) {
-        if (c->task < 0 || c->task >= static_cast<int>(tasks_.size()) ||
-            !tasks_[c->task])
-          continue;
-        const Task& task = *tasks_[c->task];
-        for (const auto& [name, amount] : task.resources)
-          for (Eigen::Index h = 0; h < nh; ++h)
-            if (sc_.resources[h].name == name)
-              for (int q : env_.states_with_label(task.label))
-                s(h, q) -= c->credit * amount;
-      }
-      for (const Shipment* sh : departing[k]) {
-        const Edge& e = env_.edge(sh->edge);
-        for (Eigen::Index h = 0;
-             h < nh && h < static_cast<Eigen::Index>(sh->amounts.size()); ++h) {
-          s(h, e.from) -= sh->amounts[h];
-          if (k + e.weight <= K_)
-            arriving[k + e.weight](h, e.to) += sh->amounts[h];
+      for (const Shipment& sh : rp.shipments) {
+        const Edge& e = env_.edge(sh.edge);
+        for (size_t h = 0; h < nh && h < sh.amounts.size(); ++h) {
+          if (e.from == q && sh.t >= 0 && sh.t <= K_)
+            out[sh.t][h] -= sh.amounts[h];
+          if (e.to == q && sh.t >= 0 && sh.t + e.weight <= K_)
+            out[sh.t + e.weight][h] += sh.amounts[h];
         }
       }
-      out[k] = s;
+    for (const Claim& c : plan.claims) {
+      if (c.t < 0 || c.t > K_ || c.credit <= 0 || c.task < 0 ||
+          c.task >= static_cast<int>(tasks_.size()) || !tasks_[c.task])
+        continue;
+      const Task& task = *tasks_[c.task];
+      const std::vector<int> region = env_.states_with_label(task.label);
+      if (std::find(region.begin(), region.end(), q) == region.end()) continue;
+      for (const auto& [name, amount] : task.resources)
+        for (size_t h = 0; h < nh; ++h)
+          if (sc_.resources[h].name == name) out[c.t][h] -= c.credit * amount;
+    }
+    for (size_t h = 0; h < nh; ++h) {
+      double level = stocks_(static_cast<Eigen::Index>(h), q);
+      for (int k = 0; k <= K_; ++k) out[k][h] = level += out[k][h];
     }
     return out;
   }
 
   /// The stops of robot j's shipments departing in [k0, k1): by state, what
-  /// they leave minus what they take, `left` the plan's leftovers. nullopt
-  /// when one arrives after k1 or there are more than kMaxStops.
-  std::optional<std::vector<Stop>> stops_of(
-      const RobotRoute& rp, int k0, int k1,
-      const std::vector<Eigen::MatrixXd>& left) const {
+  /// they leave minus what they take, their times from the stock `plan`
+  /// leaves there. nullopt when one arrives after k1 or there are more than
+  /// kMaxStops.
+  std::optional<std::vector<Stop>> stops_of(const Schedule& plan, size_t j,
+                                            int k0, int k1) const {
+    const RobotRoute& rp = plan.robots[j];
     const size_t nh = sc_.resources.size();
     std::vector<Stop> out;
     auto at = [&](int q) -> Stop& {
@@ -754,11 +748,11 @@ class Explorer {
     // stock left after each step stays above it), and take earlier while
     // what it takes is already there.
     for (Stop& s : out) {
+      const std::vector<std::vector<double>> left = leftovers_at(plan, s.q);
       auto spare = [&](int k, bool leaves) {
         for (size_t h = 0; h < nh; ++h) {
           const double a = leaves ? s.net[h] : -s.net[h];
-          if (a > kFeasibilityTol && left[k](static_cast<Eigen::Index>(h),
-                                             s.q) < a - feasibility_slack(a))
+          if (a > kFeasibilityTol && left[k][h] < a - feasibility_slack(a))
             return false;
         }
         return true;
@@ -797,8 +791,7 @@ class Explorer {
         const int k0 = cuts[i], k1 = cuts[i + 1];
         const RobotRoute& rp = plan.robots[j];
         if (k1 - k0 < 2 || state_at(rp, k0) < 0) continue;
-        std::optional<std::vector<Stop>> st =
-            stops_of(rp, k0, k1, leftovers(plan));
+        std::optional<std::vector<Stop>> st = stops_of(plan, j, k0, k1);
         if (!st) continue;
         for (bool open : {false, true}) {
           if (open ? (k1 != K_ || kept_at_K) : state_at(rp, k1) < 0) continue;
@@ -1128,14 +1121,13 @@ class Explorer {
     cuts.insert(cuts.begin(), 0);
     cuts.push_back(K_);
     cuts.erase(std::unique(cuts.begin(), cuts.end()), cuts.end());
-    const std::vector<Eigen::MatrixXd> left = leftovers(plan);
     std::vector<Stretch> parts;
     for (size_t i = 0; i + 1 < cuts.size(); ++i) {
       Stretch s;
       s.k0 = cuts[i];
       s.k1 = cuts[i + 1];
       s.goal = state_at(rp, s.k1);
-      std::optional<std::vector<Stop>> st = stops_of(rp, s.k0, s.k1, left);
+      std::optional<std::vector<Stop>> st = stops_of(plan, j, s.k0, s.k1);
       const bool open = s.k1 == K_ && !kept_at_K;
       s.kept = !st || state_at(rp, s.k0) < 0 || (s.goal < 0 && !open);
       s.reach.assign(env_.num_states(), 0);
