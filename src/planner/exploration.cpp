@@ -96,13 +96,8 @@ class Explorer {
   /// of the first window (most slack first) that raises J_exp and passes
   /// the rule, until a pass changes nothing.
   Schedule run_windows(Schedule plan, double time_limit_s, bool kicks) {
-    deadline_ = std::chrono::steady_clock::now() +
-                std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                    std::chrono::duration<double>(time_limit_s));
-    std::optional<Acceptance> rule =
-        Acceptance::no_worse_than(sc_, stocks_, omega_, plan);
+    std::optional<Acceptance> rule = start_search(plan, time_limit_s);
     if (!rule) return plan;
-    rule->use_sight(sight_);
     for (int pass = 0; pass < kPasses; ++pass) {
       bool improved = false;
       for (size_t j = 0; j < plan.robots.size(); ++j)
@@ -123,14 +118,8 @@ class Explorer {
   /// window search's passes, while a round changes the plan and for at most
   /// `time_limit_s` seconds.
   Schedule run_routes(Schedule plan, double time_limit_s) {
-    deadline_ = std::chrono::steady_clock::now() +
-                std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                    std::chrono::duration<double>(time_limit_s));
-    std::optional<Acceptance> rule =
-        Acceptance::no_worse_than(sc_, stocks_, omega_, plan);
-    if (!rule) return plan;
-    rule->use_sight(sight_);
-    if (K_ > kRouteMaxHorizon) return plan;
+    std::optional<Acceptance> rule = start_search(plan, time_limit_s);
+    if (!rule || K_ > kRouteMaxHorizon) return plan;
     prepare_routes();
     tabu_.assign(plan.robots.size(), {});
     for (int round = 0; round < kRouteRounds && !past_deadline(); ++round) {
@@ -142,6 +131,20 @@ class Explorer {
   }
 
  private:
+  /// The deadline `time_limit_s` from now, and the rule of a search from
+  /// `plan` (its floors, J_exp by the sight table); nullopt when the monitor
+  /// finds `plan` infeasible.
+  std::optional<Acceptance> start_search(const Schedule& plan,
+                                         double time_limit_s) {
+    deadline_ = std::chrono::steady_clock::now() +
+                std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                    std::chrono::duration<double>(time_limit_s));
+    std::optional<Acceptance> rule =
+        Acceptance::no_worse_than(sc_, stocks_, omega_, plan);
+    if (rule) rule->use_sight(sight_);
+    return rule;
+  }
+
   /// Maximal [k0, k1] with the robot at one state throughout, k1 > k0 + 1.
   std::vector<std::pair<int, int>> idle_stretches(const RobotRoute& rp) const {
     std::vector<std::pair<int, int>> out;
@@ -447,6 +450,14 @@ class Explorer {
     int earliest = 0;
   };
 
+  /// A move of a walk that does stops: its stretch (the exact route's; 0 for
+  /// the beam), edge, departure step and the stretch's stops done before it.
+  struct Move {
+    size_t part = 0;
+    int edge = -1, t = 0;
+    unsigned done = 0;
+  };
+
   /// A partial walk of the beam: where and when it is, the stops done (a
   /// bit per stop), the Ω it has gained and the states it observed that no
   /// other step does (sorted), and how it got there (the arena index of its
@@ -466,6 +477,29 @@ class Explorer {
     return h;
   }
 
+  /// The least time from `at` through the stops not in `done` (in any
+  /// order) and then `back(q)` from the last one q; kUnreachable when none.
+  template <class Back>
+  int time_through(const std::vector<Stop>& stops, unsigned done, int at,
+                   Back back) const {
+    std::vector<int> left;
+    for (size_t s = 0; s < stops.size(); ++s)
+      if (!(done >> s & 1u)) left.push_back(static_cast<int>(s));
+    int best = kUnreachable;
+    do {
+      int t = 0, q = at;
+      for (int s : left) {
+        t += dist_.at(q, stops[s].q);
+        q = stops[s].q;
+        if (t >= kUnreachable) break;
+      }
+      const int rest = back(q);
+      if (t < kUnreachable && rest < kUnreachable)
+        best = std::min(best, t + rest);
+    } while (std::next_permutation(left.begin(), left.end()));
+    return best;
+  }
+
   /// What the robot carries after the stops in `done`: minus their nets.
   std::vector<double> cargo(const std::vector<Stop>& stops,
                             unsigned done) const {
@@ -474,6 +508,33 @@ class Explorer {
       if (done >> s & 1u)
         for (size_t h = 0; h < c.size(); ++h) c[h] -= stops[s].net[h];
     return c;
+  }
+
+  /// Route rp's shipments departing in [k0, k1) replaced by those of the
+  /// walk's `moves` that carry a load (what the robot has after the stops
+  /// done before each, cargo), none along a self-loop (a waiting robot's load
+  /// lies in the state's stock); the shipments sorted by departure.
+  void rewrite_shipments(RobotRoute& rp, int k0, int k1,
+                         const std::vector<Stop>& stops,
+                         const std::vector<Move>& moves) const {
+    auto& sh = rp.shipments;
+    sh.erase(std::remove_if(
+                 sh.begin(), sh.end(),
+                 [&](const Shipment& x) { return x.t >= k0 && x.t < k1; }),
+             sh.end());
+    for (const Move& m : moves) {
+      std::vector<double> load = cargo(stops, m.done);
+      bool any = false;
+      for (double& a : load) {
+        if (a < kFeasibilityTol) a = 0;
+        any = any || a > 0;
+      }
+      if (any && env_.edge(m.edge).from != env_.edge(m.edge).to)
+        sh.push_back(Shipment{m.t, m.edge, load});
+    }
+    std::stable_sort(
+        sh.begin(), sh.end(),
+        [](const Shipment& a, const Shipment& b) { return a.t < b.t; });
   }
 
   /// Whether robot class g can do stop s at step t after the stops `done`:
@@ -512,26 +573,11 @@ class Explorer {
     const int home = state_at(rp, w.k0);
     const int goal = w.open ? -1 : state_at(rp, w.k1);
     const unsigned all = (1u << stops.size()) - 1u;
-    // Time still needed from `at` with the stops `done`: the stops left in
-    // any order, bounded below by the nearest way through them.
+    // Time still needed from `at` with the stops `done`.
     auto need = [&](int at, unsigned done) {
-      int best = kUnreachable;
-      std::vector<int> left;
-      for (size_t s = 0; s < stops.size(); ++s)
-        if (!(done >> s & 1u)) left.push_back(static_cast<int>(s));
-      std::sort(left.begin(), left.end());
-      do {
-        int t = 0, q = at;
-        for (int s : left) {
-          t += dist_.at(q, stops[s].q);
-          q = stops[s].q;
-          if (t >= kUnreachable) break;
-        }
-        const int back = w.open ? wait_dist_[q] : dist_.at(q, goal);
-        if (t < kUnreachable && back < kUnreachable)
-          best = std::min(best, t + back);
-      } while (std::next_permutation(left.begin(), left.end()));
-      return best;
+      return time_through(stops, done, at, [&](int q) {
+        return w.open ? wait_dist_[q] : dist_.at(q, goal);
+      });
     };
     std::vector<char> seen = observed_without(plan, j, w.k0, w.k1);
     if (w.k0 < K_)
@@ -621,38 +667,18 @@ class Explorer {
     if (best < 0) return false;
     // The moves back from the best walk's end, each with the load it had.
     std::vector<int> path_edges;
-    std::vector<std::pair<int, unsigned>>
-        moves;  // (arena node, its parent's done)
+    std::vector<Move> moves;
     for (int id = best; arena[id].parent >= 0; id = arena[id].parent)
       if (arena[id].edge >= 0) {
-        path_edges.push_back(arena[id].edge);
-        moves.emplace_back(id, arena[arena[id].parent].done);
+        const int e = arena[id].edge;
+        path_edges.push_back(e);
+        moves.push_back(Move{0, e, arena[id].t - env_.edge(e).weight,
+                             arena[arena[id].parent].done});
       }
     std::reverse(path_edges.begin(), path_edges.end());
     std::reverse(moves.begin(), moves.end());
     stay(rp, write_path(rp, env_, w.k0, path_edges), w.k1);
-    {
-      auto& sh = rp.shipments;
-      sh.erase(std::remove_if(sh.begin(), sh.end(),
-                              [&](const Shipment& s) {
-                                return s.t >= w.k0 && s.t < w.k1;
-                              }),
-               sh.end());
-      for (auto [id, done] : moves) {
-        std::vector<double> load = cargo(stops, done);
-        bool any = false;
-        for (double& a : load) {
-          if (a < kFeasibilityTol) a = 0;
-          any = any || a > 0;
-        }
-        const int e = arena[id].edge;
-        if (any)
-          sh.push_back(Shipment{arena[id].t - env_.edge(e).weight, e, load});
-      }
-      std::stable_sort(
-          sh.begin(), sh.end(),
-          [](const Shipment& a, const Shipment& b) { return a.t < b.t; });
-    }
+    rewrite_shipments(rp, w.k0, w.k1, stops, moves);
     return true;
   }
 
@@ -830,14 +856,6 @@ class Explorer {
     std::vector<char> reach;
   };
 
-  /// A move of the searched walk: stretch, edge, departure step and the
-  /// stretch's stops done before it.
-  struct Move {
-    size_t part = 0;
-    int edge = -1, t = 0;
-    unsigned done = 0;
-  };
-
   /// The depth-first search for one robot's whole route with the others'
   /// fixed: over the stretches in order, at each step every edge out of the
   /// robot's state (self-loops too) that leaves time to do the stretch's
@@ -927,22 +945,9 @@ class Explorer {
 
     /// Time still needed from `at` in stretch s with the stops `done`.
     int need(const Stretch& s, int at, unsigned done) const {
-      std::vector<int> left;
-      for (size_t k = 0; k < s.stops.size(); ++k)
-        if (!(done >> k & 1u)) left.push_back(static_cast<int>(k));
-      int best = kUnreachable;
-      do {
-        int t = 0, q = at;
-        for (int k : left) {
-          t += ex_.dist_.at(q, s.stops[k].q);
-          q = s.stops[k].q;
-          if (t >= kUnreachable) break;
-        }
-        const int back = s.goal < 0 ? 0 : ex_.dist_.at(q, s.goal);
-        if (t < kUnreachable && back < kUnreachable)
-          best = std::min(best, t + back);
-      } while (std::next_permutation(left.begin(), left.end()));
-      return best;
+      return ex_.time_through(s.stops, done, at, [&](int q) {
+        return s.goal < 0 ? 0 : ex_.dist_.at(q, s.goal);
+      });
     }
 
     /// What the walk could still observe from `at` at step t of stretch i.
@@ -1172,31 +1177,13 @@ class Explorer {
     for (size_t i = 0; i < parts.size(); ++i) {
       const Stretch& s = parts[i];
       if (s.kept) continue;
+      std::vector<Move> mine;
       std::vector<int> edges;
       for (const Move& m : *moves)
-        if (m.part == i) edges.push_back(m.edge);
+        if (m.part == i) mine.push_back(m), edges.push_back(m.edge);
       if (write_path(rp, env_, s.k0, edges) != s.k1) return false;
-      auto& sh = rp.shipments;
-      sh.erase(std::remove_if(sh.begin(), sh.end(),
-                              [&](const Shipment& x) {
-                                return x.t >= s.k0 && x.t < s.k1;
-                              }),
-               sh.end());
-      for (const Move& m : *moves) {
-        if (m.part != i) continue;
-        std::vector<double> load = cargo(s.stops, m.done);
-        bool any = false;
-        for (double& a : load) {
-          if (a < kFeasibilityTol) a = 0;
-          any = any || a > 0;
-        }
-        if (any && env_.edge(m.edge).from != env_.edge(m.edge).to)
-          sh.push_back(Shipment{m.t, m.edge, load});
-      }
+      rewrite_shipments(rp, s.k0, s.k1, s.stops, mine);
     }
-    std::stable_sort(
-        rp.shipments.begin(), rp.shipments.end(),
-        [](const Shipment& a, const Shipment& b) { return a.t < b.t; });
     return true;
   }
 
