@@ -23,6 +23,7 @@
 #include "catlas/plan.hpp"
 #include "catlas/planner.hpp"
 #include "catlas/scenario.hpp"
+#include "catlas/stocks.hpp"
 
 namespace catlas::testing {
 
@@ -63,6 +64,31 @@ struct Setup {
         "test.json");
   }
 };
+
+/// A round of the case study's scenario (or `scenario` in `dir_name`),
+/// replayed from the stocks and uncertainty map saved in tests/data/dir_name
+/// at α `alpha` and weight `exploration_weight`, one thread, gap 0.001.
+inline PlanningResult replay_round(const std::string& dir_name,
+                                   const std::string& scenario, double alpha,
+                                   double time_limit_s,
+                                   double exploration_weight = 0.001) {
+  const std::string dir =
+      std::string(CATLAS_SOURCE_DIR) + "/tests/data/" + dir_name + "/";
+  const Scenario sc =
+      load_scenario(scenario.empty() ? std::string(CATLAS_SOURCE_DIR) +
+                                           "/examples/planetary.json"
+                                     : dir + scenario);
+  PlannerOptions o;
+  o.encoder.alpha = alpha;
+  o.encoder.exploration_weight = exploration_weight;
+  o.solver.threads = 1;
+  o.solver.time_limit_s = time_limit_s;
+  o.solver.mip_gap = 0.001;
+  PlanningResult r;
+  REQUIRE_NOTHROW(r = plan_round(sc, load_stocks(sc, dir + "stocks.json"),
+                                 load_omega(sc, dir + "omega.json"), o));
+  return r;
+}
 
 /// The planner as the brute-force comparisons call it: J_sat alone (α = 0),
 /// one thread, MIP gap 0, with or without the constructive start.

@@ -52,6 +52,18 @@ std::string states_of(const std::vector<std::string>& states,
   return out + "]";
 }
 
+/// One robot of class A (capability x, capacity 1) at `start`, on the states
+/// `q` ("home" at `home`) joined by `edges` (a JSON array).
+Setup one_robot(const std::vector<std::string>& q, const std::string& home,
+                const std::string& start, const std::string& edges) {
+  Setup s;
+  s.states = states_of(q, home);
+  s.edges = edges;
+  s.classes = R"([{"name": "A", "capabilities": ["x"], "capacity": 1}])";
+  s.robots = R"([{"class": "A", "start": ")" + start + R"("}])";
+  return s;
+}
+
 Eigen::VectorXd omega_of(const Scenario& sc,
                          const std::vector<std::pair<std::string, double>>& v) {
   Eigen::VectorXd omega = Eigen::VectorXd::Zero(sc.env.num_states());
@@ -70,18 +82,8 @@ PlannerOptions at_weight_one(bool start) {
 /// weight 1 and α = 0.8 on one thread, gap 0.001, within `time_limit_s`,
 /// and checks that its start proves it at the ceiling 1.8 with J_sat 1.
 void check_round_proven_by_start(const std::string& dir, double time_limit_s) {
-  const std::string data =
-      std::string(CATLAS_SOURCE_DIR) + "/tests/data/" + dir;
-  const Scenario sc = load_scenario(data + "/scenario.json");
-  PlannerOptions o;
-  o.encoder.alpha = 0.8;
-  o.encoder.exploration_weight = 1;
-  o.solver.threads = 1;
-  o.solver.time_limit_s = time_limit_s;
-  o.solver.mip_gap = 0.001;
-  PlanningResult r;
-  REQUIRE_NOTHROW(r = plan_round(sc, load_stocks(sc, data + "/stocks.json"),
-                                 load_omega(sc, data + "/omega.json"), o));
+  const PlanningResult r =
+      replay_round(dir, "scenario.json", 0.8, time_limit_s, 1);
   REQUIRE(r.solve.status == SolveStatus::kOptimal);
   CHECK(r.plan.statistics.at("proven_by_start").get<bool>());
   CHECK(r.solve.objective == Approx(1.8));
@@ -102,13 +104,13 @@ Setup line_setup(const std::string& home) {
 /// class A carries the box from s0 to the goal s4, due there at 6.
 Scenario carrying_line() {
   const std::vector<std::string> q = {"s0", "s1", "s2", "s3", "s4", "x"};
-  Setup s;
-  s.states = states_of(q, "s4");
-  s.edges = edges_of(
-      q, {{"s0", "s1"}, {"s1", "s2"}, {"s2", "s3"}, {"s3", "s4"}, {"s1", "x"}});
+  Setup s = one_robot(q, "s4", "s0",
+                      edges_of(q, {{"s0", "s1"},
+                                   {"s1", "s2"},
+                                   {"s2", "s3"},
+                                   {"s3", "s4"},
+                                   {"s1", "x"}}));
   s.resources = R"([{"name": "box", "divisible": false}])";
-  s.classes = R"([{"name": "A", "capabilities": ["x"], "capacity": 1}])";
-  s.robots = R"([{"class": "A", "start": "s0"}])";
   s.truth = R"({"box": {"s0": 1}})";
   s.spec = "F[6,6] T(0, home, {(x,1)}, {(box,1)})";
   return s.build();
@@ -510,12 +512,8 @@ TEST_CASE(
   // 3: the explored start sees nothing. Paid at 0 the robot walks x, y and
   // sees y at step 2: the ceiling 1 + α.
   const std::vector<std::string> q = {"h", "x", "y"};
-  Setup s;
-  s.states = states_of(q, "h");
-  s.edges = edges_of(q, {{"h", "x"}, {"x", "y"}});
+  Setup s = one_robot(q, "h", "h", edges_of(q, {{"h", "x"}, {"x", "y"}}));
   s.resources = R"([{"name": "box", "divisible": false}])";
-  s.classes = R"([{"name": "A", "capabilities": ["x"], "capacity": 1}])";
-  s.robots = R"([{"class": "A", "start": "h"}])";
   s.truth = R"({"box": {"h": 1}})";
   s.spec = "F[0,3] T(0, home, {(x,1)}, {(box,1)})";
   const Scenario sc = s.build();
@@ -555,16 +553,13 @@ TEST_CASE(
   // b4: 0.5. The loop sees 0.7, and only the beam, which keeps partial walks
   // by their gain so far, finds it.
   const std::vector<std::string> q = {"h", "a", "b1", "b2", "b3", "b4"};
-  Setup s;
-  s.states = states_of(q, "h");
-  s.edges = edges_of(q, {{"h", "a"},
-                         {"h", "b1"},
-                         {"b1", "b2"},
-                         {"b2", "b3"},
-                         {"b3", "b4"},
-                         {"b4", "h"}});
-  s.classes = R"([{"name": "A", "capabilities": ["x"], "capacity": 1}])";
-  s.robots = R"([{"class": "A", "start": "h"}])";
+  Setup s = one_robot(q, "h", "h",
+                      edges_of(q, {{"h", "a"},
+                                   {"h", "b1"},
+                                   {"b1", "b2"},
+                                   {"b2", "b3"},
+                                   {"b3", "b4"},
+                                   {"b4", "h"}}));
   s.spec = "F[5,5] T(0, home, {(x,1)}, {})";
   const Scenario sc = s.build();
   REQUIRE(sc.horizon == 5);
@@ -609,12 +604,9 @@ TEST_CASE(
   // at once, the box is at d at 3, and the robot sees y at 4 and is back at
   // 5: what the brute force finds best.
   const std::vector<std::string> q = {"p", "h", "d", "y"};
-  Setup s;
-  s.states = states_of(q, "d");
-  s.edges = edges_of(q, {{"p", "h"}, {"h", "d"}, {"d", "y"}});
+  Setup s =
+      one_robot(q, "d", "h", edges_of(q, {{"p", "h"}, {"h", "d"}, {"d", "y"}}));
   s.resources = R"([{"name": "box", "divisible": false}])";
-  s.classes = R"([{"name": "A", "capabilities": ["x"], "capacity": 1}])";
-  s.robots = R"([{"class": "A", "start": "h"}])";
   s.truth = R"({"box": {"p": 1}})";
   s.spec = "F[5,5] T(0, home, {(x,1)}, {(box,1)})";
   const Scenario sc = s.build();
@@ -663,12 +655,9 @@ TEST_CASE("exploration windows: a drop may wait while its stock is not needed",
   // 4, so the stop that leaves it may be as late as 4: the reroute and the
   // route search walk p y p d with it and see y, the brute force's optimum.
   const std::vector<std::string> q = {"y", "p", "d"};
-  Setup s;
-  s.states = states_of(q, "d");
-  s.edges = edges_of({"y", "d"}, {{"y", "p"}, {"p", "d"}});
+  Setup s =
+      one_robot(q, "d", "p", edges_of({"y", "d"}, {{"y", "p"}, {"p", "d"}}));
   s.resources = R"([{"name": "box", "divisible": false}])";
-  s.classes = R"([{"name": "A", "capabilities": ["x"], "capacity": 1}])";
-  s.robots = R"([{"class": "A", "start": "p"}])";
   s.truth = R"({"box": {"p": 1}})";
   s.spec = "F[4,4] T(0, home, {(x,1)}, {(box,1)})";
   const Scenario sc = s.build();
@@ -708,11 +697,8 @@ TEST_CASE(
   // stretches at once from the waiting plan, sees b2 in the first and a in
   // the second: 0.55, the brute force's optimum.
   const std::vector<std::string> q = {"b2", "b1", "h", "a"};
-  Setup s;
-  s.states = states_of(q, "h");
-  s.edges = edges_of(q, {{"b2", "b1"}, {"b1", "h"}, {"h", "a"}});
-  s.classes = R"([{"name": "A", "capabilities": ["x"], "capacity": 1}])";
-  s.robots = R"([{"class": "A", "start": "h"}])";
+  Setup s = one_robot(q, "h", "h",
+                      edges_of(q, {{"b2", "b1"}, {"b1", "h"}, {"h", "a"}}));
   s.spec = "F[4,4] T(0, home, {(x,1)}, {}) && F[6,6] T(0, home, {(x,1)}, {})";
   const Scenario sc = s.build();
   REQUIRE(sc.horizon == 6);
@@ -737,11 +723,7 @@ TEST_CASE(
   // claimed at 2, Ω only at b (two steps away). Held at h at 2, no walk
   // reaches b; claimed at 4 (the robot is home then too), h m b m h does.
   const std::vector<std::string> q = {"h", "m", "b"};
-  Setup s;
-  s.states = states_of(q, "h");
-  s.edges = edges_of(q, {{"h", "m"}, {"m", "b"}});
-  s.classes = R"([{"name": "A", "capabilities": ["x"], "capacity": 1}])";
-  s.robots = R"([{"class": "A", "start": "h"}])";
+  Setup s = one_robot(q, "h", "h", edges_of(q, {{"h", "m"}, {"m", "b"}}));
   s.spec = "F[2,4] T(0, home, {(x,1)}, {})";
   const Scenario sc = s.build();
   REQUIRE(sc.horizon == 4);

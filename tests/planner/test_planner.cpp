@@ -910,29 +910,6 @@ FixedFlows fixed_flows(const Scenario& sc, const Encoding& enc,
   return out;
 }
 
-// A round of the case study's scenario (or `scenario` in `dir`), replayed
-// from the stocks and uncertainty map saved in `dir` (tests/data/...).
-PlanningResult replay_round(const std::string& dir_name,
-                            const std::string& scenario, double alpha,
-                            double time_limit_s) {
-  const std::string dir =
-      std::string(CATLAS_SOURCE_DIR) + "/tests/data/" + dir_name + "/";
-  const Scenario sc =
-      load_scenario(scenario.empty() ? std::string(CATLAS_SOURCE_DIR) +
-                                           "/examples/planetary.json"
-                                     : dir + scenario);
-  PlannerOptions o;
-  o.encoder.alpha = alpha;
-  o.encoder.exploration_weight = 0.001;
-  o.solver.threads = 1;
-  o.solver.time_limit_s = time_limit_s;
-  o.solver.mip_gap = 0.001;
-  PlanningResult r;
-  REQUIRE_NOTHROW(r = plan_round(sc, load_stocks(sc, dir + "stocks.json"),
-                                 load_omega(sc, dir + "omega.json"), o));
-  return r;
-}
-
 }  // namespace
 
 TEST_CASE("planner delivery route lends a later task's load to a short task",
