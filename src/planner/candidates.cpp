@@ -198,7 +198,8 @@ void start_candidates(const Scenario& sc, const Eigen::MatrixXd& stocks,
                       const std::map<int, int>& starts,
                       const std::map<int, int>& spans,
                       const RoundBudget& budget, MilpSolver& solver,
-                      const std::function<bool(Candidate)>& take) {
+                      const std::function<bool(Candidate)>& take,
+                      bool couriers) {
   SolverOptions so = options.solver;
   so.mip_start.clear();
   so.time_limit_s = budget.candidate_solve_s();
@@ -211,7 +212,9 @@ void start_candidates(const Scenario& sc, const Eigen::MatrixXd& stocks,
       allowed.push_back(k);
   }
   Encoding easy = encode(sc, stocks, omega, eo);
-  for (const Schedule& routes : delivery_routes(sc, stocks, starts, spans)) {
+  for (const Schedule& routes :
+       couriers ? courier_routes(sc, stocks, starts, spans)
+                : delivery_routes(sc, stocks, starts, spans)) {
     std::vector<double> flows = assignment_from_schedule(sc, easy, routes);
     if (flows.empty()) continue;
     std::optional<Candidate> c =
@@ -322,6 +325,12 @@ Candidate explored(const Scenario& sc, const Eigen::MatrixXd& stocks,
   return c;
 }
 
+namespace {
+/// How many of the earlier-starts search's candidates the exact route search
+/// starts from.
+constexpr int kRouteStarts = 4;
+}  // namespace
+
 Candidate search_earlier_starts(const Scenario& sc,
                                 const Eigen::MatrixXd& stocks,
                                 const Eigen::VectorXd& omega,
@@ -339,47 +348,69 @@ Candidate search_earlier_starts(const Scenario& sc,
     longest = std::max(longest, d.first.b - d.first.a);
   std::map<int, int> spans;
   for (const auto& [task, d] : demands) spans[task] = d.span;
-  std::vector<std::map<int, int>> tried{earlier_starts(demands, 0)};
+  const std::map<int, int> latest = earlier_starts(demands, 0);
+  // Tried already: (starts, with couriers); the greedy at the latest starts
+  // made `best`.
+  std::vector<std::pair<std::map<int, int>, bool>> tried{{latest, false}};
   std::vector<size_t> seen;  // hashes of the raw candidates explored already
-  auto try_variant = [&](const std::map<int, int>& starts) {
-    if (std::find(tried.begin(), tried.end(), starts) != tried.end()) return;
-    tried.push_back(starts);
-    start_candidates(sc, stocks, omega, enc, options, starts, spans, budget,
-                     solver, [&](Candidate c) {
-                       const size_t h = hash_of(c.assignment);
-                       if (std::find(seen.begin(), seen.end(), h) != seen.end())
-                         return left() > 0;
-                       seen.push_back(h);
-                       c = explored(sc, stocks, omega, enc, std::move(c),
-                                    ceiling, gap, std::max(0.0, left()),
-                                    /*kicks=*/true);
-                       if (c.objective > best.objective + kZeroTol)
-                         best = std::move(c);
-                       return !within_gap(ceiling, best.objective, gap) &&
-                              left() > 0;
-                     });
+  // The explored candidates of most J_exp... by objective, best first: the
+  // route search's starting points.
+  std::vector<Candidate> pool;
+  auto keep = [&](const Candidate& c) {
+    auto at = std::find_if(pool.begin(), pool.end(), [&](const Candidate& o) {
+      return c.objective > o.objective + kZeroTol;
+    });
+    if (at - pool.begin() < kRouteStarts) pool.insert(at, c);
+    if (static_cast<int>(pool.size()) > kRouteStarts) pool.pop_back();
+  };
+  auto try_variant = [&](const std::map<int, int>& starts, bool couriers) {
+    if (within_gap(ceiling, best.objective, gap) || left() <= 0) return;
+    auto key = std::make_pair(starts, couriers);
+    if (std::find(tried.begin(), tried.end(), key) != tried.end()) return;
+    tried.push_back(std::move(key));
+    start_candidates(
+        sc, stocks, omega, enc, options, starts, spans, budget, solver,
+        [&](Candidate c) {
+          const size_t h = hash_of(c.assignment);
+          if (std::find(seen.begin(), seen.end(), h) != seen.end())
+            return left() > 0;
+          seen.push_back(h);
+          c = explored(sc, stocks, omega, enc, std::move(c), ceiling, gap,
+                       std::max(0.0, left()), /*kicks=*/true);
+          keep(c);
+          if (c.objective > best.objective + kZeroTol) best = std::move(c);
+          return !within_gap(ceiling, best.objective, gap) && left() > 0;
+        },
+        couriers);
   };
   // The window search on `best` first goes on where its own share cut it,
   // with the kicks.
   best = explored(sc, stocks, omega, enc, std::move(best), ceiling, gap,
                   std::max(0.0, left()), /*kicks=*/true);
-  const std::map<int, int> latest = earlier_starts(demands, 0);
+  keep(best);
+  // Then the same starts with the pickups handed to other robots, then
+  // earlier starts, each with the greedy's routes and then with couriers.
+  try_variant(latest, true);
   for (int delta = 1; delta <= longest; ++delta) {
     if (within_gap(ceiling, best.objective, gap) || left() <= 0) break;
-    try_variant(earlier_starts(demands, delta));
+    for (bool couriers : {false, true})
+      try_variant(earlier_starts(demands, delta), couriers);
     if (demands.size() < 2) continue;
     for (const auto& [task, d] : demands) {
-      if (within_gap(ceiling, best.objective, gap) || left() <= 0) break;
       std::map<int, int> starts = latest;
       starts[task] = std::max(d.first.a, d.first.b - delta);
-      try_variant(starts);
+      for (bool couriers : {false, true}) try_variant(starts, couriers);
     }
   }
-  // What the starts left: the exact route search on the best.
-  const double rest = time_limit_s - seconds_since(t0);
-  if (!within_gap(ceiling, best.objective, gap) && rest > 0) {
+  // What the starts left: the exact route search from the best few, each
+  // getting an equal part of what is left.
+  for (size_t i = 0; i < pool.size(); ++i) {
+    const double rest = time_limit_s - seconds_since(t0);
+    if (within_gap(ceiling, best.objective, gap) || rest <= 0) break;
     std::optional<Candidate> routed = make_candidate(
-        sc, enc, explore_routes(sc, best.plan, stocks, omega, rest));
+        sc, enc,
+        explore_routes(sc, pool[i].plan, stocks, omega,
+                       rest / static_cast<double>(pool.size() - i)));
     if (routed && routed->objective > best.objective + kZeroTol)
       best = std::move(*routed);
   }

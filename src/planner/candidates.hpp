@@ -52,6 +52,19 @@ std::vector<Schedule> delivery_routes(const Scenario& scenario,
                                       const std::map<int, int>& starts,
                                       const std::map<int, int>& spans = {});
 
+/// Delivery routes with one pickup handed to another robot (docs/planner.md,
+/// "Couriers"): for each pickup of delivery_routes' first variant (all tasks
+/// equal) and each other robot, the same greedy after that robot has first
+/// taken, for the same slot, what it can carry of the stock there. A robot
+/// bound for another slot takes it through the slot's state (due there by the
+/// slot's start: it drops the load there) on the way to its own; one without
+/// a slot gets that slot. Variants whose courier pickup cannot be made on
+/// time are left out.
+std::vector<Schedule> courier_routes(const Scenario& scenario,
+                                     const Eigen::MatrixXd& stocks,
+                                     const std::map<int, int>& starts,
+                                     const std::map<int, int>& spans = {});
+
 /// What a constructive plan asks of one task so that the formula holds: the
 /// task at every start in [s, s + span], for one first start s in `first`.
 struct TaskDemand {
@@ -91,7 +104,8 @@ std::vector<std::map<int, int>> staggered_starts(
     const Schedule& plan);
 
 /// The candidates of one start variant: the delivery routes for `starts`
-/// (and `spans`, as in delivery_routes), each completed by the easy model
+/// (and `spans`, as in delivery_routes; with `couriers`, courier_routes
+/// instead), each completed by the easy model
 /// (α = 0, the tasks' starts fixed to [t, t + span], the robot flows fixed
 /// to the routes') solved by `solver` within budget.candidate_solve_s(),
 /// handed in turn to `take` while it returns true.
@@ -101,7 +115,8 @@ void start_candidates(const Scenario& scenario, const Eigen::MatrixXd& stocks,
                       const std::map<int, int>& starts,
                       const std::map<int, int>& spans,
                       const RoundBudget& budget, MilpSolver& solver,
-                      const std::function<bool(Candidate)>& take);
+                      const std::function<bool(Candidate)>& take,
+                      bool couriers = false);
 
 /// The best candidate for `encoding` by objective, from the generators in
 /// turn: for the latest starts and then each staggered variant, the
@@ -138,16 +153,20 @@ Candidate explored(const Scenario& scenario, const Eigen::MatrixXd& stocks,
 /// The earlier-starts search (docs/planner.md, "Earlier starts and the beam
 /// walk"), for a start whose exploration is what keeps it from the ceiling:
 /// `best` explored again with the kicks (the window search going on where
-/// its share cut it); then for δ = 1, 2, … up to the longest window, every
-/// task at earlier_starts(start_demands(formula), δ), then each task alone
-/// δ steps earlier (the others at their latest), the candidates of
-/// start_candidates for each, each explored with the kicks (the window
-/// search getting what is left of two thirds of `time_limit_s`); then, if
-/// the best is not within the solver's gap of `ceiling`, explore_routes on it
-/// for the rest of `time_limit_s`. Returns the best by objective, `best` when
-/// none beats it; the variants stop when one is within the gap or after two
-/// thirds of `time_limit_s`. Doing a task earlier frees the end of the
-/// horizon, where a robot may walk anywhere.
+/// its share cut it); then the courier routes of the latest starts; then for
+/// δ = 1, 2, … up to the longest window, every task at
+/// earlier_starts(start_demands(formula), δ), then each task alone δ steps
+/// earlier (the others at their latest), each with the greedy's and then the
+/// courier routes: the candidates of start_candidates, each explored with
+/// the kicks (the window search getting what is left of two thirds of
+/// `time_limit_s`). Then, while the best is not within the solver's gap of
+/// `ceiling`, explore_routes from each of the (at most 4) explored
+/// candidates of highest objective in turn, best first, each for an equal
+/// part of what is left of `time_limit_s`. Returns the best by objective,
+/// `best` when none beats it; the variants stop when one is within the gap
+/// or after two thirds of `time_limit_s`. Doing a task earlier frees the end
+/// of the horizon, where a robot may walk anywhere; handing a pickup to
+/// another robot frees the one that made it.
 Candidate search_earlier_starts(const Scenario& scenario,
                                 const Eigen::MatrixXd& stocks,
                                 const Eigen::VectorXd& omega,

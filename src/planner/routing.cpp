@@ -4,6 +4,7 @@
 #include <cmath>
 #include <map>
 #include <numeric>
+#include <optional>
 
 #include "catlas/tolerance.hpp"
 #include "planner/candidates.hpp"
@@ -27,8 +28,11 @@ struct Slot {
 
 struct Route {
   std::vector<int> stops;  ///< states: start, pickups..., destination
-  int slot = -1;           ///< destination slot, -1 while unassigned
-  bool stays = false;      ///< assigned for its capabilities
+  /// By stop: the step the robot must be there by (a courier's drop at
+  /// another slot's state), kUnreachable for none.
+  std::vector<int> due;
+  int slot = -1;       ///< destination slot, -1 while unassigned
+  bool stays = false;  ///< assigned for its capabilities
   std::vector<double> load;
   /// By stop: what the robot picks up there (empty vector: nothing).
   std::vector<std::vector<double>> picked;
@@ -36,29 +40,55 @@ struct Route {
   /// load to the slot there and takes the rest on); -1 for none.
   int hold = -1;
   int hold_until = 0;
+  bool courier = false;  ///< carries for a slot other than its own
+};
+
+/// One pickup of a plan's delivery routes: robot `robot` takes stock at
+/// `state` for the slot with index `slot`.
+struct RoutePickup {
+  int robot = -1, state = -1, slot = -1;
 };
 
 class RouteBuilder {
  public:
   RouteBuilder(const Scenario& sc, const Eigen::MatrixXd& stocks,
-               std::vector<Slot> slots)
-      : sc_(sc), env_(sc.env), avail_(stocks), slots_(std::move(slots)) {
+               std::vector<Slot> slots,
+               std::optional<RoutePickup> courier = std::nullopt)
+      : sc_(sc),
+        env_(sc.env),
+        avail_(stocks),
+        slots_(std::move(slots)),
+        courier_(courier) {
     for (const Robot& r : sc_.robots) {
       Route route;
       route.stops = {r.start};
+      route.due = {kUnreachable};
       route.load.assign(sc_.num_resources(), 0.0);
       route.picked.resize(1);
       routes_.push_back(std::move(route));
     }
   }
 
+  /// The routes' timelines; empty (no robots) when they do not fit the
+  /// horizon or the courier's pickup cannot be made.
   Schedule build() {
     assign_capabilities();
+    if (courier_ && !insert_courier()) return Schedule{};
     while (insert_best_pickup()) {
     }
     while (insert_best_relay()) {
     }
     return timelines();
+  }
+
+  /// The pickups made, in robot order (after build()).
+  std::vector<RoutePickup> pickups() const {
+    std::vector<RoutePickup> out;
+    for (int j = 0; j < static_cast<int>(routes_.size()); ++j)
+      for (size_t i = 0; i < routes_[j].stops.size(); ++i)
+        if (!routes_[j].picked[i].empty())
+          out.push_back({j, routes_[j].stops[i], routes_[j].slot});
+    return out;
   }
 
  private:
@@ -78,6 +108,23 @@ class RouteBuilder {
     for (size_t i = 1; i < stops.size(); ++i)
       total = std::min(kUnreachable, total + dist(stops[i - 1], stops[i]));
     return total;
+  }
+  /// Whether every stop with a due step is reached by it.
+  bool on_time(const std::vector<int>& stops, const std::vector<int>& due) {
+    int total = 0;
+    for (size_t i = 1; i < stops.size(); ++i) {
+      total = std::min(kUnreachable, total + dist(stops[i - 1], stops[i]));
+      if (total > due[i]) return false;
+    }
+    return true;
+  }
+  /// Puts `state` (picking up `take`, empty for nothing) into route r at
+  /// position `pos`, due by `due`.
+  static void insert_stop(Route& r, int pos, int state, int due,
+                          std::vector<double> take) {
+    r.stops.insert(r.stops.begin() + pos, state);
+    r.due.insert(r.due.begin() + pos, due);
+    r.picked.insert(r.picked.begin() + pos, std::move(take));
   }
 
   /// Every capability count of every slot, scarcest first, gets the nearest
@@ -99,6 +146,7 @@ class RouteBuilder {
           routes_[best].slot = s;
           routes_[best].stays = true;
           routes_[best].stops.push_back(slot.state);
+          routes_[best].due.push_back(kUnreachable);
           routes_[best].picked.emplace_back();
           // The robot counts for every capability of its class here.
           for (auto& [c, n] : slot.capabilities)
@@ -161,15 +209,18 @@ class RouteBuilder {
           std::vector<double> take = takeable(j, cell, s);
           double v = value(s, take);
           if (v <= kZeroTol) continue;
-          std::vector<int> stops = r.stops;
+          std::vector<int> stops = r.stops, due = r.due;
           if (r.slot < 0) stops.push_back(slots_[s].state);
+          if (r.slot < 0) due.push_back(kUnreachable);
           const int base = r.slot < 0 ? route_time(r.stops) : route_time(stops);
           // Insert before the destination (the last stop).
           for (int pos = 1; pos < static_cast<int>(stops.size()); ++pos) {
-            std::vector<int> trial = stops;
+            std::vector<int> trial = stops, trial_due = due;
             trial.insert(trial.begin() + pos, cell);
+            trial_due.insert(trial_due.begin() + pos, kUnreachable);
             int time = route_time(trial);
             if (time > slots_[s].t) continue;
+            if (r.courier && !on_time(trial, trial_due)) continue;
             double score = v / (1.0 + time - base);
             if (score > best.score + kZeroTol)
               best = Choice{j, cell, pos, s, score, take};
@@ -182,14 +233,65 @@ class RouteBuilder {
     if (r.slot < 0) {
       r.slot = best.slot;
       r.stops.push_back(slots_[best.slot].state);
+      r.due.push_back(kUnreachable);
       r.picked.emplace_back();
     }
-    r.stops.insert(r.stops.begin() + best.pos, best.cell);
-    r.picked.insert(r.picked.begin() + best.pos, best.take);
+    insert_stop(r, best.pos, best.cell, kUnreachable, best.take);
     for (int h = 0; h < sc_.num_resources(); ++h) {
       avail_(h, best.cell) -= best.take[h];
       slots_[best.slot].need[h] -= best.take[h];
       r.load[h] += best.take[h];
+    }
+    return true;
+  }
+
+  /// The courier's pickup (courier_: robot j takes stock at a state for slot
+  /// s) made before the greedy's: what j can take there for s (false when
+  /// nothing), at the positions of least travel time that keep j on time. A
+  /// robot bound for another slot then goes on through s's state, due there
+  /// by s's start, to its own slot; a robot without one gets s as its
+  /// destination.
+  bool insert_courier() {
+    const RoutePickup c = *courier_;
+    Route& r = routes_[c.robot];
+    std::vector<double> take = takeable(c.robot, c.state, c.slot);
+    if (value(c.slot, take) <= kZeroTol) return false;
+    if (r.slot < 0) {
+      r.slot = c.slot;
+      r.stops.push_back(slots_[c.slot].state);
+      r.due.push_back(kUnreachable);
+      r.picked.emplace_back();
+    }
+    const bool own = r.slot == c.slot;
+    const int n = static_cast<int>(r.stops.size());
+    int best_time = kUnreachable, best_pos = -1, best_drop = -1;
+    for (int pos = 1; pos < n; ++pos) {
+      std::vector<int> stops = r.stops, due = r.due;
+      stops.insert(stops.begin() + pos, c.state);
+      due.insert(due.begin() + pos, kUnreachable);
+      // The drop goes after the pickup, before the destination (now at n).
+      for (int drop = pos + 1; drop <= (own ? pos + 1 : n); ++drop) {
+        std::vector<int> trial = stops, trial_due = due;
+        if (!own) {
+          trial.insert(trial.begin() + drop, slots_[c.slot].state);
+          trial_due.insert(trial_due.begin() + drop, slots_[c.slot].t);
+        }
+        const int time = route_time(trial);
+        if (time > slots_[r.slot].t || !on_time(trial, trial_due)) continue;
+        if (time < best_time)
+          best_time = time, best_pos = pos, best_drop = drop;
+      }
+    }
+    if (best_pos < 0) return false;
+    insert_stop(r, best_pos, c.state, kUnreachable, take);
+    if (!own) {
+      insert_stop(r, best_drop, slots_[c.slot].state, slots_[c.slot].t, {});
+      r.courier = true;
+    }
+    for (int h = 0; h < sc_.num_resources(); ++h) {
+      avail_(h, c.state) -= take[h];
+      slots_[c.slot].need[h] -= take[h];
+      r.load[h] += take[h];
     }
     return true;
   }
@@ -216,7 +318,7 @@ class RouteBuilder {
         continue;
       for (int j = 0; j < static_cast<int>(routes_.size()); ++j) {
         const Route& r = routes_[j];
-        if (r.hold >= 0 || r.slot < 0 || r.slot == s) continue;
+        if (r.hold >= 0 || r.slot < 0 || r.slot == s || r.courier) continue;
         const Slot& dest = slots_[r.slot];
         if (dest.t <= slot.t || env_.self_loop(r.stops.back()) < 0) continue;
         const int base = route_time(r.stops);
@@ -247,8 +349,7 @@ class RouteBuilder {
     }
     if (best.robot < 0) return false;
     Route& r = routes_[best.robot];
-    r.stops.insert(r.stops.begin() + best.pos, slots_[best.slot].state);
-    r.picked.insert(r.picked.begin() + best.pos, std::vector<double>{});
+    insert_stop(r, best.pos, slots_[best.slot].state, kUnreachable, {});
     r.hold = best.pos;
     r.hold_until = slots_[best.slot].t;
     for (int h = 0; h < R; ++h) slots_[best.slot].lent[h] += best.lent[h];
@@ -306,7 +407,55 @@ class RouteBuilder {
   std::vector<Slot> slots_;
   std::vector<Route> routes_;
   std::map<int, ShortestPathTree> trees_;
+  std::optional<RoutePickup> courier_;
 };
+
+/// The slots of the tasks `chosen` at `starts` (and `spans`), task i with
+/// priority weights[i], the first ones first.
+std::vector<Slot> make_slots(const Scenario& sc,
+                             const std::vector<const Task*>& chosen,
+                             const std::map<int, int>& starts,
+                             const std::map<int, int>& spans,
+                             const std::vector<double>& weights) {
+  std::vector<Slot> slots;
+  for (size_t i = 0; i < chosen.size(); ++i) {
+    const Task& task = *chosen[i];
+    const int t = starts.at(task.id);
+    const auto span_it = spans.find(task.id);
+    const int span = span_it == spans.end() ? 0 : span_it->second;
+    for (int q : sc.env.states_with_label(task.label)) {
+      Slot slot;
+      slot.task = task.id;
+      slot.state = q;
+      slot.t = t;
+      slot.until = t + span + task.duration;
+      slot.weight = weights[i];
+      slot.capabilities = task.capabilities;
+      slot.need.assign(sc.num_resources(), 0.0);
+      slot.request.assign(sc.num_resources(), 0.0);
+      slot.lent.assign(sc.num_resources(), 0.0);
+      for (const auto& [name, amount] : task.resources) {
+        int h = sc.find_resource(name);
+        // Every instance of the span consumes rs(h) here.
+        slot.need[h] = slot.request[h] = amount * (span + 1);
+      }
+      slots.push_back(std::move(slot));
+    }
+  }
+  // The task the weights put first gets its robots and stocks first.
+  std::stable_sort(
+      slots.begin(), slots.end(),
+      [](const Slot& a, const Slot& b) { return a.weight > b.weight; });
+  return slots;
+}
+
+std::vector<const Task*> tasks_at(const Scenario& sc,
+                                  const std::map<int, int>& starts) {
+  std::vector<const Task*> chosen;
+  for (const Task* task : tasks(sc.formula))
+    if (starts.count(task->id)) chosen.push_back(task);
+  return chosen;
+}
 
 }  // namespace
 
@@ -314,9 +463,7 @@ std::vector<Schedule> delivery_routes(const Scenario& sc,
                                       const Eigen::MatrixXd& stocks,
                                       const std::map<int, int>& starts,
                                       const std::map<int, int>& spans) {
-  std::vector<const Task*> chosen;
-  for (const Task* task : tasks(sc.formula))
-    if (starts.count(task->id)) chosen.push_back(task);
+  const std::vector<const Task*> chosen = tasks_at(sc, starts);
   // Variants: every task equally important, then each task first in turn
   // (the greedy then serves it before the others).
   std::vector<std::vector<double>> weights(
@@ -329,38 +476,32 @@ std::vector<Schedule> delivery_routes(const Scenario& sc,
     }
   std::vector<Schedule> out;
   for (const auto& w : weights) {
-    std::vector<Slot> slots;
-    for (size_t i = 0; i < chosen.size(); ++i) {
-      const Task& task = *chosen[i];
-      const int t = starts.at(task.id);
-      const auto span_it = spans.find(task.id);
-      const int span = span_it == spans.end() ? 0 : span_it->second;
-      for (int q : sc.env.states_with_label(task.label)) {
-        Slot slot;
-        slot.task = task.id;
-        slot.state = q;
-        slot.t = t;
-        slot.until = t + span + task.duration;
-        slot.weight = w[i];
-        slot.capabilities = task.capabilities;
-        slot.need.assign(sc.num_resources(), 0.0);
-        slot.request.assign(sc.num_resources(), 0.0);
-        slot.lent.assign(sc.num_resources(), 0.0);
-        for (const auto& [name, amount] : task.resources) {
-          int h = sc.find_resource(name);
-          // Every instance of the span consumes rs(h) here.
-          slot.need[h] = slot.request[h] = amount * (span + 1);
-        }
-        slots.push_back(std::move(slot));
-      }
-    }
-    // The task this variant puts first gets its robots and stocks first.
-    std::stable_sort(
-        slots.begin(), slots.end(),
-        [](const Slot& a, const Slot& b) { return a.weight > b.weight; });
-    Schedule plan = RouteBuilder(sc, stocks, std::move(slots)).build();
+    Schedule plan =
+        RouteBuilder(sc, stocks, make_slots(sc, chosen, starts, spans, w))
+            .build();
     if (!plan.robots.empty()) out.push_back(std::move(plan));
   }
+  return out;
+}
+
+std::vector<Schedule> courier_routes(const Scenario& sc,
+                                     const Eigen::MatrixXd& stocks,
+                                     const std::map<int, int>& starts,
+                                     const std::map<int, int>& spans) {
+  const std::vector<const Task*> chosen = tasks_at(sc, starts);
+  const std::vector<Slot> slots = make_slots(
+      sc, chosen, starts, spans, std::vector<double>(chosen.size(), 1.0));
+  RouteBuilder greedy(sc, stocks, slots);
+  greedy.build();
+  std::vector<Schedule> out;
+  for (const RoutePickup& p : greedy.pickups())
+    for (int j = 0; j < static_cast<int>(sc.robots.size()); ++j) {
+      if (j == p.robot) continue;
+      Schedule plan =
+          RouteBuilder(sc, stocks, slots, RoutePickup{j, p.state, p.slot})
+              .build();
+      if (!plan.robots.empty()) out.push_back(std::move(plan));
+    }
   return out;
 }
 

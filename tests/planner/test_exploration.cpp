@@ -79,14 +79,15 @@ PlannerOptions at_weight_one(bool start) {
 }
 
 /// Replays the saved round in tests/data/<dir> (scenario, stocks, Ω) at
-/// weight 1 and α = 0.8 on one thread, gap 0.001, within `time_limit_s`,
-/// and checks that its start proves it at the ceiling 1.8 with J_sat 1.
-void check_round_proven_by_start(const std::string& dir, double time_limit_s) {
+/// weight 1 and α `alpha` on one thread, gap 0.001, within `time_limit_s`,
+/// and checks that its start proves it at the ceiling 1 + α with J_sat 1.
+void check_round_proven_by_start(const std::string& dir, double time_limit_s,
+                                 double alpha = 0.8) {
   const PlanningResult r =
-      replay_round(dir, "scenario.json", 0.8, time_limit_s, 1);
+      replay_round(dir, "scenario.json", alpha, time_limit_s, 1);
   REQUIRE(r.solve.status == SolveStatus::kOptimal);
   CHECK(r.plan.statistics.at("proven_by_start").get<bool>());
-  CHECK(r.solve.objective == Approx(1.8));
+  CHECK(r.solve.objective == Approx(1 + alpha));
   CHECK(r.satisfaction == Approx(1));
 }
 
@@ -544,6 +545,75 @@ TEST_CASE(
   CHECK(brute_force(sc, 1.0, omega).value == Approx(2));
 }
 
+TEST_CASE("exploration at weight 1: a courier takes the other robot's pickup",
+          "[planner][exploration]") {
+  // l - m - r - v - w; X (capability x) at l, Y (capability y) at r, the box
+  // at m; at 4 X must be at l (left) and Y at r (right) with the box there;
+  // Ω 0.5 at v and at w. The greedy routes give the pickup to Y, whose task
+  // wants the box: to m and back leaves Y time for v, not w (1.5). X can
+  // fetch it on its way, l m r m l, dropping it at r, while Y walks r v w v
+  // r: the ceiling 2, which the brute force confirms.
+  const std::vector<std::string> q = {"l", "m", "r", "v", "w"};
+  Setup s;
+  s.states = R"([{"id": "l", "labels": ["left"]}, {"id": "m"},
+                 {"id": "r", "labels": ["right"]}, {"id": "v"}, {"id": "w"}])";
+  s.edges = edges_of(q, {{"l", "m"}, {"m", "r"}, {"r", "v"}, {"v", "w"}});
+  s.resources = R"([{"name": "box", "divisible": false}])";
+  s.classes = R"([{"name": "X", "capabilities": ["x"], "capacity": 1},
+                  {"name": "Y", "capabilities": ["y"], "capacity": 1}])";
+  s.robots = R"([{"class": "X", "start": "l"}, {"class": "Y", "start": "r"}])";
+  s.truth = R"({"box": {"m": 1}})";
+  s.spec =
+      "F[4,4] T(0, left, {(x,1)}) && F[4,4] T(0, right, {(y,1)}, {(box,1)})";
+  const Scenario sc = s.build();
+  REQUIRE(sc.horizon == 4);
+  const Eigen::VectorXd omega = omega_of(sc, {{"v", 0.5}, {"w", 0.5}});
+  const std::map<int, int> starts{{0, 4}, {1, 4}};
+
+  // The greedy's routes: Y fetches the box, X waits at l.
+  const std::vector<Schedule> greedy = delivery_routes(sc, sc.truth, starts);
+  REQUIRE_FALSE(greedy.empty());
+  const int m = sc.env.find_state("m"), r = sc.env.find_state("r"),
+            l = sc.env.find_state("l");
+  CHECK(greedy[0].robots[1].state_at(1) == m);
+  CHECK(greedy[0].robots[0].state_at(1) == l);
+  // The courier's: X takes the box through r, due there by 4, and is back at
+  // l by 4; Y stays at r.
+  const std::vector<Schedule> couriers = courier_routes(sc, sc.truth, starts);
+  REQUIRE(couriers.size() == 1);
+  const Schedule& c = couriers[0];
+  CHECK(c.robots[0].state_at(1) == m);
+  CHECK(c.robots[0].state_at(2) == r);
+  CHECK(c.robots[0].state_at(4) == l);
+  for (int k = 0; k <= 4; ++k) CHECK(c.robots[1].state_at(k) == r);
+
+  PlannerOptions o = at_weight_one(true);
+  o.solver.mip_gap = 0.001;
+  const Encoding enc = encode(sc, sc.truth, omega, o.encoder);
+  const double ceiling = objective_ceiling(sc, enc, std::nullopt);
+  REQUIRE(ceiling == Approx(2));
+  auto solver = make_cbc_solver();
+  const RoundBudget budget(20);
+  std::optional<Candidate> best =
+      best_candidate(sc, sc.truth, omega, enc, o, ceiling, budget, *solver);
+  REQUIRE(best);
+  // Without the courier the searches keep Y's pickup: 1.5.
+  const Candidate latest =
+      explored(sc, sc.truth, omega, enc, *best, ceiling, 0.001, 10, true);
+  CHECK(latest.objective == Approx(1.5));
+  CHECK(exploration_value(sc,
+                          explore_routes(sc, latest.plan, sc.truth, omega, 10),
+                          omega) == Approx(0.5));
+  const Candidate found = search_earlier_starts(
+      sc, sc.truth, omega, enc, o, latest, ceiling, 10, budget, *solver);
+  CHECK(found.objective == Approx(2));
+  const MonitorReport check = monitor_schedule(sc, found.plan, sc.truth);
+  CHECK(check.feasible);
+  CHECK(check.satisfaction == Approx(1));
+  CHECK(found.plan.robots[1].state_at(2) == sc.env.find_state("w"));
+  CHECK(brute_force(sc, 1.0, omega).value == Approx(2));
+}
+
 TEST_CASE(
     "exploration windows: the beam walk finds the loop the greedy walks miss",
     "[planner][exploration]") {
@@ -754,6 +824,18 @@ TEST_CASE("exploration at weight 1: an 8x8 grid round proven by its start",
   // sanitized one); the search's share of 240 s, 60 s, leaves room for a
   // slower machine.
   check_round_proven_by_start("weight-one-grid8", 240);
+}
+
+TEST_CASE("exploration at weight 1: an 8x8 grid round proven by a courier",
+          "[planner][exploration]") {
+  // Round 3 (α = 0.64) of a loop of the sweep's 8x8 cell with one robot per
+  // class, seed 2, replayed. b fetched both piles of h2 for its own task in
+  // every start the greedy made, and the searches stopped at 63 of 64 states
+  // (gap 0.31 %, CBC at the 60 s limit with 0 nodes). With c, bound for the
+  // other task, as the courier of the pile at r6c3 (handed to b on the way),
+  // the exact route observes all 64: proven by the start in 2.5 s on the
+  // release build; 240 s leaves the search 60 s.
+  check_round_proven_by_start("weight-one-grid8-s2", 240, 0.64);
 }
 
 TEST_CASE("exploration value: the sight table gives the hop search's value",
