@@ -14,7 +14,7 @@ inline double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 /// The round's time limit L (seconds), handed out once: every solve of a
 /// candidate generator gets max(1, L/10), the earlier-starts search
-/// max(1, L/4) in all; the exact solve gets max(1, L −
+/// max(1, L/2) in all; the exact solve gets max(1, L −
 /// the time the round has taken so far: the build, the bound and the
 /// candidates); an improver's solve max(1, L/10), but no
 /// more than half of what is left of L + grace (grace = max(2 s, 5 % of L),
@@ -34,8 +34,10 @@ class RoundBudget {
   /// One solve inside a candidate generator.
   double candidate_solve_s() const { return std::max(1.0, limit_s_ / 10); }
   /// The earlier-starts search of the start, all its solves and walks:
-  /// max(1, L/4).
-  double start_search_s() const { return std::max(1.0, limit_s_ / 4); }
+  /// max(1, L/2). (It runs only when exploration is all that keeps the start
+  /// from the ceiling, where CBC's bound is that ceiling and its search
+  /// rarely moves.)
+  double start_search_s() const { return std::max(1.0, limit_s_ / 2); }
   /// One solve inside an improver.
   double improver_solve_s() const {
     const double left = limit_s_ + grace_s() - elapsed_s();

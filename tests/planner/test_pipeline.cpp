@@ -60,6 +60,8 @@ TEST_CASE("budget hands out the round's shares", "[planner][pipeline]") {
   CHECK(sixty.limit_s() == 60);
   CHECK(sixty.candidate_solve_s() == Approx(6));
   CHECK(sixty.improver_solve_s() == Approx(6));
+  CHECK(sixty.start_search_s() == Approx(30));
+  CHECK(RoundBudget(1).start_search_s() == 1);
   // The exact solve gets what is left of the limit (the build and the
   // candidates count) less half the grace (1.5 s of 60 s, kept for what
   // follows the solve), at least one second.
