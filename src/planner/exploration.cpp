@@ -1269,11 +1269,14 @@ class Explorer {
   /// are the kicked plan's own), and the result kept when its J_exp is
   /// above the plan's and `rule` accepts it. Other robots can then take what
   /// j saw there, and j goes elsewhere.
+  /// A kept kick can change robot j's route too (the local search moves
+  /// every robot), so j's windows are made again from the new plan after it.
   void kick(Schedule& plan, Acceptance& rule) const {
     for (size_t j = 0; j < plan.robots.size(); ++j) {
-      const std::vector<Window> ws = windows(plan.robots[j]);
+      std::vector<Window> ws = windows(plan.robots[j]);
       int tried = 0;
-      for (const Window& w : ws) {
+      for (size_t i = 0; i < ws.size(); ++i) {
+        const Window w = ws[i];
         if (past_deadline()) return;
         if (++tried > kKicks) break;
         Schedule trial = plan;
@@ -1288,6 +1291,8 @@ class Explorer {
         if (e > rule.min_exploration() + kTieTol && rule.accepts(trial)) {
           plan = std::move(trial);
           rule.raise_exploration(e);
+          ws = windows(plan.robots[j]);
+          i = static_cast<size_t>(-1);  // from the first window again
         }
       }
     }

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "catlas/monitor.hpp"
+#include "catlas/plan.hpp"
 #include "catlas/planner.hpp"
 #include "catlas/scenario.hpp"
 #include "catlas/stocks.hpp"
@@ -612,6 +613,36 @@ TEST_CASE("exploration at weight 1: a courier takes the other robot's pickup",
   CHECK(check.satisfaction == Approx(1));
   CHECK(found.plan.robots[1].state_at(2) == sc.env.find_state("w"));
   CHECK(brute_force(sc, 1.0, omega).value == Approx(2));
+}
+
+TEST_CASE("exploration windows: a kept kick makes the robot's windows again",
+          "[planner][exploration]") {
+  // A repair round of the case study's loop at weight 1 (the rest of the
+  // mission from the robots' states then), and a courier start that the
+  // earlier-starts search handed to the window search there. A kick that is
+  // kept moves the kicked robot too (the local search moves every robot);
+  // its next window, made for the old route, began where the new route is
+  // on an edge, and the kick wrote a path from there (an internal check, or
+  // a state read off an edge as an index far out of range). The windows are
+  // now made again from the new plan.
+  const std::string dir =
+      std::string(CATLAS_SOURCE_DIR) + "/tests/data/kick-windows/";
+  const Scenario sc = load_scenario(dir + "scenario.json");
+  const Eigen::MatrixXd stocks = load_stocks(sc, dir + "stocks.json");
+  const Eigen::VectorXd omega = load_omega(sc, dir + "omega.json");
+  const std::optional<Schedule> start =
+      resolve(sc, load_plan(dir + "plan.json"));
+  REQUIRE(start);
+  const MonitorReport before = monitor_schedule(sc, *start, stocks);
+  REQUIRE(before.feasible);
+  Schedule walked;
+  REQUIRE_NOTHROW(walked = explore_windows(sc, *start, stocks, omega, 60,
+                                           /*kicks=*/true));
+  const MonitorReport after = monitor_schedule(sc, walked, stocks);
+  CHECK(after.feasible);
+  CHECK(after.satisfaction >= before.satisfaction - 1e-9);
+  CHECK(exploration_value(sc, walked, omega) >
+        exploration_value(sc, *start, omega) + 1e-6);
 }
 
 TEST_CASE(
