@@ -353,8 +353,8 @@ Candidate search_earlier_starts(const Scenario& sc,
   // made `best`.
   std::vector<std::pair<std::map<int, int>, bool>> tried{{latest, false}};
   std::vector<size_t> seen;  // hashes of the raw candidates explored already
-  // The explored candidates of most J_exp... by objective, best first: the
-  // route search's starting points.
+  // The explored candidates of highest objective (at most kRouteStarts, best
+  // first): the exact route search's starting points.
   std::vector<Candidate> pool;
   auto keep = [&](const Candidate& c) {
     auto at = std::find_if(pool.begin(), pool.end(), [&](const Candidate& o) {
