@@ -7,6 +7,7 @@
 #include <optional>
 #include <set>
 
+#include "catlas/limits.hpp"
 #include "catlas/tolerance.hpp"
 #include "planner/decoder.hpp"
 #include "planner/improve.hpp"
@@ -1325,9 +1326,15 @@ class Explorer {
 
 }  // namespace
 
+bool explorer_fits(const Scenario& scenario) {
+  const double q = scenario.env.num_states();
+  return kExplorerBytesPerPair * q * q <= memory_limit() / 4;
+}
+
 Schedule improve_exploration(const Scenario& scenario, const Schedule& plan,
                              const Eigen::MatrixXd& stocks,
                              const Eigen::VectorXd& omega) {
+  if (!explorer_fits(scenario)) return plan;
   return Explorer(scenario, stocks, omega).run_stretches(plan);
 }
 
@@ -1335,6 +1342,7 @@ Schedule explore_windows(const Scenario& scenario, const Schedule& plan,
                          const Eigen::MatrixXd& stocks,
                          const Eigen::VectorXd& omega, double time_limit_s,
                          bool kicks) {
+  if (!explorer_fits(scenario)) return plan;
   return Explorer(scenario, stocks, omega)
       .run_windows(plan, time_limit_s, kicks);
 }
@@ -1342,6 +1350,7 @@ Schedule explore_windows(const Scenario& scenario, const Schedule& plan,
 Schedule explore_routes(const Scenario& scenario, const Schedule& plan,
                         const Eigen::MatrixXd& stocks,
                         const Eigen::VectorXd& omega, double time_limit_s) {
+  if (!explorer_fits(scenario)) return plan;
   return Explorer(scenario, stocks, omega).run_routes(plan, time_limit_s);
 }
 

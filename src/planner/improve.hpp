@@ -89,6 +89,16 @@ Schedule explore_windows(const Scenario& scenario, const Schedule& plan,
                          const Eigen::VectorXd& omega, double time_limit_s,
                          bool kicks = false);
 
+/// The exploration improvers' tables: a travel time and a first edge for
+/// every ordered pair of states.
+inline constexpr double kExplorerBytesPerPair = 8;
+
+/// Whether those tables, kExplorerBytesPerPair·Q² bytes, fit in a quarter of
+/// memory_limit() (--max-memory). When they do not (about 19 000 states at a
+/// 12 GiB limit), improve_exploration, explore_windows and explore_routes
+/// return the plan they are given: the start keeps its greedy routes.
+bool explorer_fits(const Scenario& scenario);
+
 /// The exact route search (docs/planner.md, "The exact route"): sweeps over
 /// the robots, each robot's whole route searched again depth-first with the
 /// others' fixed (its anchors kept, the stops of each stretch between them in

@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "catlas/limits.hpp"
 #include "catlas/monitor.hpp"
 #include "catlas/plan.hpp"
 #include "catlas/planner.hpp"
@@ -643,6 +644,44 @@ TEST_CASE("exploration windows: a kept kick makes the robot's windows again",
   CHECK(after.satisfaction >= before.satisfaction - 1e-9);
   CHECK(exploration_value(sc, walked, omega) >
         exploration_value(sc, *start, omega) + 1e-6);
+}
+
+TEST_CASE(
+    "exploration improvers: none when their tables do not fit the memory "
+    "limit",
+    "[planner][exploration]") {
+  // A 15x15 grid (225 states): the improvers' tables take 8·225² = 405 000
+  // bytes. The robot must be home (r0c0) at 4; Ω only at r0c2. Under the
+  // default limit the window search and the exact route walk it there and
+  // back; under a limit of 1 MiB (a quarter of it, 262 144 bytes, is below
+  // the tables) they return the plan they are given.
+  const Scenario sc = parse_scenario(
+      R"json({"name": "fits", "environment": {"grid": {"rows": 15, "cols": 15,
+          "labels": {"home": [[0, 0]]}, "wait": true, "weight": 1}},
+          "resources": [], "classes": [{"name": "A", "capabilities": ["x"],
+          "capacity": 0}], "robots": [{"class": "A", "start": "r0c0"}],
+          "truth": {}, "specification": "F[4,4] T(0, home, {(x,1)})"})json",
+      "fits.json");
+  REQUIRE(sc.env.num_states() == 225);
+  const Eigen::VectorXd omega = omega_of(sc, {{"r0c2", 1.0}});
+  const Schedule plan = waiting_plan(sc);
+  REQUIRE(exploration_value(sc, plan, omega) == Approx(0));
+  CHECK(explorer_fits(sc));
+  CHECK(exploration_value(sc, explore_windows(sc, plan, sc.truth, omega, 10),
+                          omega) == Approx(1));
+  CHECK(exploration_value(sc, explore_routes(sc, plan, sc.truth, omega, 10),
+                          omega) == Approx(1));
+  const InputLimits saved = input_limits();
+  InputLimits small = saved;
+  small.max_memory_bytes = 1 << 20;
+  set_input_limits(small);
+  const bool fits = explorer_fits(sc);
+  const Schedule windowed = explore_windows(sc, plan, sc.truth, omega, 10);
+  const Schedule routed = explore_routes(sc, plan, sc.truth, omega, 10);
+  set_input_limits(saved);
+  CHECK_FALSE(fits);
+  CHECK(exploration_value(sc, windowed, omega) == Approx(0));
+  CHECK(exploration_value(sc, routed, omega) == Approx(0));
 }
 
 TEST_CASE(
