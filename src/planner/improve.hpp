@@ -94,7 +94,7 @@ Schedule explore_windows(const Scenario& scenario, const Schedule& plan,
 inline constexpr double kExplorerBytesPerPair = 8;
 
 /// Whether those tables, kExplorerBytesPerPair·Q² bytes, fit in a quarter of
-/// memory_limit() (--max-memory). When they do not (about 19 000 states at a
+/// memory_limit() (--max-memory). When they do not (about 20 000 states at a
 /// 12 GiB limit), improve_exploration, explore_windows and explore_routes
 /// return the plan they are given: the start keeps its greedy routes.
 bool explorer_fits(const Scenario& scenario);
