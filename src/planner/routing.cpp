@@ -230,19 +230,28 @@ class RouteBuilder {
     }
     if (best.robot < 0) return false;
     Route& r = routes_[best.robot];
-    if (r.slot < 0) {
-      r.slot = best.slot;
-      r.stops.push_back(slots_[best.slot].state);
-      r.due.push_back(kUnreachable);
-      r.picked.emplace_back();
-    }
+    if (r.slot < 0) bind(r, best.slot);
     insert_stop(r, best.pos, best.cell, kUnreachable, best.take);
-    for (int h = 0; h < sc_.num_resources(); ++h) {
-      avail_(h, best.cell) -= best.take[h];
-      slots_[best.slot].need[h] -= best.take[h];
-      r.load[h] += best.take[h];
-    }
+    take_stock(r, best.cell, best.slot, best.take);
     return true;
+  }
+
+  /// Route r, without a slot, bound for slot s: s's state becomes its
+  /// destination.
+  void bind(Route& r, int s) {
+    r.slot = s;
+    r.stops.push_back(slots_[s].state);
+    r.due.push_back(kUnreachable);
+    r.picked.emplace_back();
+  }
+
+  /// Route r takes `take` of the stock at `cell` for slot s.
+  void take_stock(Route& r, int cell, int s, const std::vector<double>& take) {
+    for (int h = 0; h < sc_.num_resources(); ++h) {
+      avail_(h, cell) -= take[h];
+      slots_[s].need[h] -= take[h];
+      r.load[h] += take[h];
+    }
   }
 
   /// The courier's pickup (courier_: robot j takes stock at a state for slot
@@ -256,12 +265,7 @@ class RouteBuilder {
     Route& r = routes_[c.robot];
     std::vector<double> take = takeable(c.robot, c.state, c.slot);
     if (value(c.slot, take) <= kZeroTol) return false;
-    if (r.slot < 0) {
-      r.slot = c.slot;
-      r.stops.push_back(slots_[c.slot].state);
-      r.due.push_back(kUnreachable);
-      r.picked.emplace_back();
-    }
+    if (r.slot < 0) bind(r, c.slot);
     const bool own = r.slot == c.slot;
     const int n = static_cast<int>(r.stops.size());
     int best_time = kUnreachable, best_pos = -1, best_drop = -1;
@@ -288,11 +292,7 @@ class RouteBuilder {
       insert_stop(r, best_drop, slots_[c.slot].state, slots_[c.slot].t, {});
       r.courier = true;
     }
-    for (int h = 0; h < sc_.num_resources(); ++h) {
-      avail_(h, c.state) -= take[h];
-      slots_[c.slot].need[h] -= take[h];
-      r.load[h] += take[h];
-    }
+    take_stock(r, c.state, c.slot, take);
     return true;
   }
 

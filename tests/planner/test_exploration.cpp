@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <catch2/catch.hpp>
 #include <map>
+#include <memory>
 #include <optional>
 #include <random>
 #include <string>
@@ -78,6 +79,34 @@ PlannerOptions at_weight_one(bool start) {
   o.encoder.alpha = 1;
   o.encoder.exploration_weight = 1;
   return o;
+}
+
+/// `sc`'s round at weight 1 (α = 1, gap 0.001) as the earlier-starts search
+/// is handed it: the encoding, its ceiling, a solver, a 20 s budget and the
+/// best candidate of the greedy's starts (required to exist).
+struct WeightOneRound {
+  PlannerOptions options;
+  Encoding enc;
+  double ceiling = 0;
+  std::unique_ptr<MilpSolver> solver;
+  RoundBudget budget{20};
+  Candidate best;
+};
+
+WeightOneRound weight_one_round(const Scenario& sc,
+                                const Eigen::VectorXd& omega) {
+  WeightOneRound setup;
+  setup.options = at_weight_one(true);
+  setup.options.solver.mip_gap = 0.001;
+  setup.enc = encode(sc, sc.truth, omega, setup.options.encoder);
+  setup.ceiling = objective_ceiling(sc, setup.enc, std::nullopt);
+  setup.solver = make_cbc_solver();
+  std::optional<Candidate> best =
+      best_candidate(sc, sc.truth, omega, setup.enc, setup.options,
+                     setup.ceiling, setup.budget, *setup.solver);
+  REQUIRE(best);
+  setup.best = std::move(*best);
+  return setup;
 }
 
 /// Replays the saved round in tests/data/<dir> (scenario, stocks, Ω) at
@@ -522,23 +551,17 @@ TEST_CASE(
   const Scenario sc = s.build();
   REQUIRE(sc.horizon == 3);
   const Eigen::VectorXd omega = omega_of(sc, {{"y", 1.0}});
-  PlannerOptions o = at_weight_one(true);
-  o.solver.mip_gap = 0.001;
-  const Encoding enc = encode(sc, sc.truth, omega, o.encoder);
-  const double ceiling = objective_ceiling(sc, enc, std::nullopt);
-  REQUIRE(ceiling == Approx(2));
-  auto solver = make_cbc_solver();
-  const RoundBudget budget(20);
-  std::optional<Candidate> best =
-      best_candidate(sc, sc.truth, omega, enc, o, ceiling, budget, *solver);
-  REQUIRE(best);
-  const Candidate latest =
-      explored(sc, sc.truth, omega, enc, *best, ceiling, 0.001, 10);
+  WeightOneRound setup = weight_one_round(sc, omega);
+  REQUIRE(setup.ceiling == Approx(2));
+  const Candidate latest = explored(sc, sc.truth, omega, setup.enc, setup.best,
+                                    setup.ceiling, 0.001, 10);
   CHECK(latest.objective == Approx(1));
   const Candidate found = search_earlier_starts(
-      sc, sc.truth, omega, enc, o, latest, ceiling, 10, budget, *solver);
+      sc, sc.truth, omega, setup.enc, setup.options, latest, setup.ceiling, 10,
+      setup.budget, *setup.solver);
   CHECK(found.objective == Approx(2));
-  CHECK(found.assignment == assignment_from_schedule(sc, enc, found.plan));
+  CHECK(found.assignment ==
+        assignment_from_schedule(sc, setup.enc, found.plan));
   const MonitorReport check = monitor_schedule(sc, found.plan, sc.truth);
   CHECK(check.feasible);
   CHECK(check.satisfaction == Approx(1));
@@ -589,25 +612,18 @@ TEST_CASE("exploration at weight 1: a courier takes the other robot's pickup",
   CHECK(c.robots[0].state_at(4) == l);
   for (int k = 0; k <= 4; ++k) CHECK(c.robots[1].state_at(k) == r);
 
-  PlannerOptions o = at_weight_one(true);
-  o.solver.mip_gap = 0.001;
-  const Encoding enc = encode(sc, sc.truth, omega, o.encoder);
-  const double ceiling = objective_ceiling(sc, enc, std::nullopt);
-  REQUIRE(ceiling == Approx(2));
-  auto solver = make_cbc_solver();
-  const RoundBudget budget(20);
-  std::optional<Candidate> best =
-      best_candidate(sc, sc.truth, omega, enc, o, ceiling, budget, *solver);
-  REQUIRE(best);
+  WeightOneRound setup = weight_one_round(sc, omega);
+  REQUIRE(setup.ceiling == Approx(2));
   // Without the courier the searches keep Y's pickup: 1.5.
-  const Candidate latest =
-      explored(sc, sc.truth, omega, enc, *best, ceiling, 0.001, 10, true);
+  const Candidate latest = explored(sc, sc.truth, omega, setup.enc, setup.best,
+                                    setup.ceiling, 0.001, 10, true);
   CHECK(latest.objective == Approx(1.5));
   CHECK(exploration_value(sc,
                           explore_routes(sc, latest.plan, sc.truth, omega, 10),
                           omega) == Approx(0.5));
   const Candidate found = search_earlier_starts(
-      sc, sc.truth, omega, enc, o, latest, ceiling, 10, budget, *solver);
+      sc, sc.truth, omega, setup.enc, setup.options, latest, setup.ceiling, 10,
+      setup.budget, *setup.solver);
   CHECK(found.objective == Approx(2));
   const MonitorReport check = monitor_schedule(sc, found.plan, sc.truth);
   CHECK(check.feasible);
