@@ -29,6 +29,7 @@ struct PlanCommandOptions {
   bool verbose = false;
   double risk = 0;                 // ε of the risk-aware stocks
   std::string variance = "prior";  // with --risk: prior or FILE
+  std::string isolate;             // empty: the scenario's solver.isolate
 };
 
 int run_plan(const PlanCommandOptions& o) {
@@ -74,12 +75,14 @@ int run_plan(const PlanCommandOptions& o) {
   if (o.time_limit) po.solver.time_limit_s = *o.time_limit;
   if (o.gap) po.solver.mip_gap = *o.gap;
   if (o.threads) po.solver.threads = *o.threads;
+  if (!o.isolate.empty()) po.solver.isolate = o.isolate == "on";
   po.solver.log = o.verbose;
   po.write_lp = o.write_lp;
   po.write_mps = o.write_mps;
   po.heuristic_start = !o.no_heuristic;
   const PlanningResult r = plan_round(sc, stocks, omega, po);
-  std::cout << "status: " << to_string(r.solve.status) << "\n";
+  std::cout << "status: " << r.plan.status << "\n";
+  if (!r.reason.empty()) std::cout << "reason: " << r.reason << "\n";
   if (r.solve.status == SolveStatus::kInfeasible)
     print_robots_without_walk(sc, "reason", std::cout);
   if (has_solution(r.solve.status)) {
@@ -164,6 +167,11 @@ Command add_plan_command(CLI::App& parent) {
   app->add_option("--threads", o->threads,
                   "Solver threads (default: the scenario's)")
       ->check(CLI::Range(1, kMaxThreads));
+  app->add_option("--isolate", o->isolate,
+                  "Solve in a child process, so that a crash inside the "
+                  "solver fails the solve, not catlas (default: the "
+                  "scenario's solver.isolate, on)")
+      ->check(CLI::IsMember({"on", "off"}));
   app->add_option("--write-lp", o->write_lp,
                   "Also write the model as an LP file");
   app->add_option("--write-mps", o->write_mps,

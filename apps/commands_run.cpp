@@ -36,6 +36,7 @@ struct RunCommandOptions {
   bool quiet = false;
   std::optional<double> risk;  // unset: the scenario's loop.risk
   std::string repair = "on";
+  std::string isolate;  // empty: the scenario's solver.isolate
 };
 
 std::string fixed(double v, int digits) {
@@ -91,6 +92,7 @@ int run_run(const RunCommandOptions& o) {
     lo.settings.exploration_weight = *o.exploration_weight;
   if (o.time_limit) lo.planner.solver.time_limit_s = *o.time_limit;
   if (o.threads) lo.planner.solver.threads = *o.threads;
+  if (!o.isolate.empty()) lo.planner.solver.isolate = o.isolate == "on";
   if (o.risk) lo.settings.risk = *o.risk;
   lo.oracle = o.oracle;
   lo.repair = o.repair == "on";
@@ -193,6 +195,11 @@ Command add_run_command(CLI::App& parent) {
                   "than the plan expected")
       ->check(CLI::IsMember({"on", "off"}))
       ->capture_default_str();
+  app->add_option("--isolate", o->isolate,
+                  "Solve in a child process, so that a crash inside the "
+                  "solver fails that round's solve, not the run (default: "
+                  "the scenario's solver.isolate, on)")
+      ->check(CLI::IsMember({"on", "off"}));
   app->add_flag(
       "--oracle", o->oracle,
       "Finish with a round planned on the truth (alpha 0) as the reference");

@@ -53,6 +53,7 @@ struct SweepCommandOptions {
   bool restart = false;
   double risk = -1;  // unset: the scenario's loop.risk
   std::string repair = "off";
+  std::string isolate;  // empty: each scenario's solver.isolate
 };
 
 struct MergeCommandOptions {
@@ -315,6 +316,10 @@ int run_sweep(const SweepCommandOptions& o, const LimitOptions& limits) {
   settings.repair = o.repair == "on";
   // The limits go on to the workers; the memory limit is shared by them.
   settings.extra_args = limits.given();
+  // Isolation changes no result, only what a crash in the solver costs.
+  if (!o.isolate.empty())
+    settings.extra_args.insert(settings.extra_args.end(),
+                               {"--isolate", o.isolate});
   if (limits.memory_mib <= 0) {
     char mib[32];
     std::snprintf(mib, sizeof mib, "%.0f",
@@ -541,6 +546,10 @@ Command add_sweep_command(CLI::App& parent) {
                   "Repair during execution in every run (catlas run --repair)")
       ->check(CLI::IsMember({"on", "off"}))
       ->capture_default_str();
+  app->add_option("--isolate", o->isolate,
+                  "Every run solves in child processes (catlas run "
+                  "--isolate; default: the scenario's solver.isolate, on)")
+      ->check(CLI::IsMember({"on", "off"}));
   app->add_option("--max-iterations", o->max_iterations,
                   "Loop iterations per cell at most (default: the scenario's)")
       ->check(CLI::NonNegativeNumber);

@@ -73,6 +73,13 @@ add_test(NAME cli.plan-no-walk-reason
 set_tests_properties(cli.plan-no-walk-reason PROPERTIES LABELS cli
   PASS_REGULAR_EXPRESSION "status: infeasible\nreason: robot 'A\\.1' starts at 'b', from which no walk is at a state at step K = 1")
 
+# A solver that crashes inside its solves (the test hook of docs/cbc.md)
+# fails those solves: plan, run and a sweep cell go on.
+add_test(NAME cli.solver-fault
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/solver_fault.sh
+    $<TARGET_FILE:catlas_cli> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.solver-fault PROPERTIES LABELS cli)
+
 # Every Catch2 case is a ctest entry: a name CMake cannot hold in a list
 # would make catch_discover_tests drop the cases after it silently.
 add_test(NAME test-discovery

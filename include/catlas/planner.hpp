@@ -36,9 +36,16 @@ struct PlannerOptions {
   bool heuristic_start = true;
 };
 
-/// What a round produced. `plan` is set when solve.status has a solution.
+/// What a round produced. `plan` is set when solve.status has a solution;
+/// `plan.status` is the round's status: the solve's (to_string), or
+/// "solver_failed" when the exact solve failed and the round fell back on
+/// its start or the waiting plan (solve.status then kFeasible; without
+/// either there is no plan).
 struct PlanningResult {
   Plan plan;
+  /// Why the round's status is not the solve's: the solver's reason for
+  /// failing (empty otherwise).
+  std::string reason;
   SolveResult solve;
   MonitorReport check;           ///< the monitor's verdict on `plan`
   double milp_satisfaction = 0;  ///< z_φ(0) in the solver's solution
@@ -99,7 +106,8 @@ PlanningResult plan_round(const Scenario& scenario,
                           const Eigen::VectorXd& omega,
                           const PlannerOptions& options, MilpSolver& solver);
 
-/// Same with a CBC solver.
+/// Same with make_solver(options.solver): CBC, each solve in a child process
+/// unless options.solver.isolate is false.
 PlanningResult plan_round(const Scenario& scenario,
                           const Eigen::MatrixXd& stocks,
                           const Eigen::VectorXd& omega,

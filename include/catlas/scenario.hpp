@@ -86,6 +86,9 @@ struct SolverSettings {
   double time_limit_s = 60;
   double mip_gap = 0.001;
   int threads = 2;
+  /// Each solve in a child process, so that a crash inside the solver fails
+  /// that solve, not the run (SolverOptions::isolate).
+  bool isolate = true;
 };
 
 // --- dynamics (issue 13 part 2) ---

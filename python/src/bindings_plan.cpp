@@ -23,6 +23,7 @@ namespace {
 // What catlas.plan returns.
 struct PlanOutcome {
   std::string status;
+  std::string reason;
   std::optional<double> satisfaction, exploration, objective, best_bound, gap;
   long long nodes = 0;
   double solve_seconds = 0, build_seconds = 0;
@@ -75,7 +76,8 @@ PlanOutcome plan_call(const Scenario& sc, py::handle stocks_arg,
     r = plan_round(sc, stocks, omega, po);
   }
   PlanOutcome out;
-  out.status = to_string(r.solve.status);
+  out.status = r.plan.status;
+  out.reason = r.reason;
   out.nodes = r.solve.nodes;
   out.solve_seconds = r.solve_seconds;
   out.build_seconds = r.build_seconds;
@@ -279,7 +281,12 @@ void bind_plan(py::module_& m) {
   outcome
       .def_readonly("status", &PlanOutcome::status,
                     "'optimal', 'feasible' (a plan, at the time limit), "
-                    "'infeasible', 'no_solution', 'unbounded' or 'error'")
+                    "'infeasible', 'no_solution', 'unbounded' or "
+                    "'solver_failed' (the solver failed; the plan, if any, "
+                    "is the round's start or the waiting plan)")
+      .def_readonly("reason", &PlanOutcome::reason,
+                    "Why the status is 'solver_failed' (the solver's "
+                    "reason), else ''")
       .def_readonly("plan", &PlanOutcome::plan, "The plan, None if none")
       .def_readonly("satisfaction", &PlanOutcome::satisfaction,
                     "J_sat of the plan (the monitor's), None without a plan")

@@ -47,6 +47,7 @@ PlannerOptions planner_options(const Scenario& sc) {
   o.solver.time_limit_s = sc.solver.time_limit_s;
   o.solver.mip_gap = sc.solver.mip_gap;
   o.solver.threads = sc.solver.threads;
+  o.solver.isolate = sc.solver.isolate;
   return o;
 }
 
@@ -141,7 +142,7 @@ LoopResult run_loop(
     IterationRecord rec;
     rec.iteration = i;
     rec.alpha = po.encoder.alpha;
-    rec.status = to_string(planned.solve.status);
+    rec.status = planned.plan.status;
     rec.best_bound = planned.solve.best_bound;
     rec.gap = planned.solve.gap;
     rec.build_seconds = planned.build_seconds;
@@ -184,6 +185,9 @@ LoopResult run_loop(
                                result.iterations.back().satisfaction_planned);
       stable = change < settings.tolerance ? stable + 1 : 0;
     }
+    // A round whose solver failed planned on a fallback: no sign of
+    // convergence.
+    if (!planned.reason.empty()) stable = 0;
     // At least as planned: a plan on the risk stocks (or repaired) may
     // achieve more than it planned; on the mean without repair executed is
     // never above planned, so this is "equal" there.

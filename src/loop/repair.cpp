@@ -299,7 +299,7 @@ RepairedPlan repair_plan(const Scenario& world, const Plan& plan,
     rec.found = short_pickup->found;
     rec.satisfaction_before = ex.report.satisfaction;
     rec.satisfaction_after = ex.report.satisfaction;
-    rec.status = to_string(round.solve.status);
+    rec.status = round.plan.status;
     rec.solve_seconds = round.solve_seconds;
     ++made;
     std::optional<Plan> repaired;

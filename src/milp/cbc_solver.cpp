@@ -25,24 +25,6 @@
 
 namespace catlas {
 
-const char* to_string(SolveStatus s) {
-  switch (s) {
-    case SolveStatus::kOptimal:
-      return "optimal";
-    case SolveStatus::kFeasible:
-      return "feasible";
-    case SolveStatus::kInfeasible:
-      return "infeasible";
-    case SolveStatus::kUnbounded:
-      return "unbounded";
-    case SolveStatus::kNoSolutionAtLimit:
-      return "no_solution";
-    case SolveStatus::kError:
-      return "error";
-  }
-  return "error";
-}
-
 namespace {
 
 constexpr double kIntegerSnap = 1e-6;
@@ -197,7 +179,24 @@ void pad_rows(CoinModel& coin) {
   }
 }
 
-int no_op_callback(CbcModel*, int) { return 0; }
+// CBC's preprocessing can leave fewer than kMinRows rows, and the search on
+// such a model trips the same assertion in crunch (Clp's issue 288: its
+// asserts fail on problems of less than 3 rows; seen on a repair round of
+// examples/tiny-carry.json whose 28 rows preprocess to 2). The callback is
+// called with 3 just before the search on the preprocessed model: there it
+// refuses the search (a non-zero return ends the driver), and the solve is
+// run again without preprocessing, on the padded model. Solves are
+// serialised by solve_mutex(), so one flag serves them all.
+bool preprocessed_too_small = false;
+
+int driver_callback(CbcModel* model, int where_from) {
+  if (where_from == 3 && model->solver() &&
+      model->solver()->getNumRows() < static_cast<int>(kMinRows)) {
+    preprocessed_too_small = true;
+    return 1;
+  }
+  return 0;
+}
 
 // The caller's options and the driver arguments the backend adds to them
 // (placed before "-solve"): the only place catlas names CBC's flags.
@@ -249,9 +248,11 @@ double deadline_grace(double time_limit_s) {
 }
 
 // Runs CBC on `coin`; the caller fills objective, bound and gap.
+// `too_small`: set (and the result empty) when the search was refused on a
+// preprocessed model of fewer than kMinRows rows (driver_callback).
 SolveResult run_cbc(const MilpModel& model, const CoinModel& coin,
                     const std::vector<double>& start, const CbcOptions& options,
-                    Clock::time_point end) {
+                    Clock::time_point end, bool& too_small) {
   const int n = model.num_variables();
   const int m = static_cast<int>(coin.row_lo.size());
   std::lock_guard<std::mutex> lock(solve_mutex());
@@ -317,8 +318,13 @@ SolveResult run_cbc(const MilpModel& model, const CoinModel& coin,
   std::vector<const char*> argv;
   for (const auto& a : args) argv.push_back(a.c_str());
   // The driver calls the callback on pure LPs: it must not be null.
-  CbcMain1(static_cast<int>(argv.size()), argv.data(), cbc, no_op_callback,
+  preprocessed_too_small = false;
+  CbcMain1(static_cast<int>(argv.size()), argv.data(), cbc, driver_callback,
            data);
+  if (preprocessed_too_small) {
+    too_small = true;
+    return result;
+  }
 
   const double* x = cbc.bestSolution();
   if (x && cbc.getNumCols() != n) x = nullptr;  // never seen; be safe
@@ -341,7 +347,7 @@ SolveResult run_cbc(const MilpModel& model, const CoinModel& coin,
   } else if (status == 1 || status == 5) {
     result.status = SolveStatus::kNoSolutionAtLimit;
   } else {
-    result.status = SolveStatus::kError;
+    result.status = SolveStatus::kSolverFailed;
     result.message = "CBC stopped with status " + std::to_string(status) + "/" +
                      std::to_string(secondary) + " and no solution";
   }
@@ -503,7 +509,8 @@ SolveResult CbcSolver::solve_from_start(const MilpModel& model,
                             "-preprocess", "off", "-cuts", "off"});
   SolveResult r = solve_model(model, inner, end);
   if (has_solution(r.status) && sign * r.objective < sign * s) return r;
-  if (r.status == SolveStatus::kError || r.status == SolveStatus::kUnbounded)
+  if (r.status == SolveStatus::kSolverFailed ||
+      r.status == SolveStatus::kUnbounded)
     return r;
   SolveResult out;
   out.values = start;
@@ -584,7 +591,19 @@ SolveResult CbcSolver::solve_model(const MilpModel& model,
     pad_rows(coin);
     scale_cost_columns(model, coin);
     for (size_t j = 0; j < start.size(); ++j) start[j] /= coin.scale[j];
-    result = run_cbc(model, coin, start, options, end);
+    bool too_small = false;
+    result = run_cbc(model, coin, start, options, end, too_small);
+    if (too_small) {
+      CbcOptions plain = options;
+      plain.driver_args.insert(plain.driver_args.begin(),
+                               {"-preprocess", "off"});
+      too_small = false;
+      result = run_cbc(model, coin, start, plain, end, too_small);
+      if (too_small) {
+        result = SolveResult{};
+        result.message = "CBC reduced the model to fewer than 3 rows";
+      }
+    }
     for (size_t j = 0; j < result.values.size(); ++j)
       result.values[j] *= coin.scale[j];
   }

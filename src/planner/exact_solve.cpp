@@ -89,6 +89,8 @@ SolveResult solve_exact(const Encoding& enc,
   if (start) so.mip_start.clear();  // the start stays beside CBC
   if (so.mip_start.empty()) so.presolve = Presolve::kOff;
   SolveResult r = solver.solve(enc.model, so);
+  // A failed solve is the caller's to handle (plan_round falls back).
+  if (r.status == SolveStatus::kSolverFailed) return r;
   if (start) r = start_beside(std::move(r), *start, so.mip_gap, ceiling);
   if (has_solution(r.status) && !(r.best_bound <= ceiling)) {
     r.best_bound = std::max(ceiling, r.objective);

@@ -107,11 +107,57 @@ void fall_back_on_start(const Scenario& sc, const Eigen::MatrixXd& stocks,
 }
 // ---- end exchange states ----------------------------------------------------
 
+/// Counts the solves of a round that failed (kSolverFailed) and keeps the
+/// first reason: a failed candidate or bound solve costs that candidate or
+/// bound, and the round says so in its statistics.
+class FailureRecorder : public MilpSolver {
+ public:
+  explicit FailureRecorder(MilpSolver& inner) : inner_(inner) {}
+  std::string name() const override { return inner_.name(); }
+  SolveResult solve(const MilpModel& model,
+                    const SolverOptions& options) override {
+    SolveResult r = inner_.solve(model, options);
+    if (r.status == SolveStatus::kSolverFailed) {
+      if (failures_ == 0) first_ = r.message;
+      ++failures_;
+    }
+    return r;
+  }
+  int failures() const { return failures_; }
+  const std::string& first() const { return first_; }
+
+ private:
+  MilpSolver& inner_;
+  int failures_ = 0;
+  std::string first_;
+};
+
+/// The exact solve failed: the round goes on with the start, else the
+/// waiting plan, as a feasible incumbent, and is reported as
+/// `solver_failed` with the solver's reason. false when there is neither.
+bool fall_back_on_failure(const Scenario& sc, const Encoding& enc,
+                          const std::optional<Candidate>& start, double ceiling,
+                          PlanningResult& out) {
+  out.reason =
+      out.solve.message.empty() ? "the solver failed" : out.solve.message;
+  const std::optional<Candidate> fallback =
+      start ? start : make_candidate(sc, enc, waiting_plan(sc));
+  if (!fallback) return false;
+  const long long nodes = out.solve.nodes;
+  const double seconds = out.solve.seconds;
+  out.solve = start_as_incumbent(*fallback, ceiling);
+  out.solve.nodes = nodes;
+  out.solve.seconds = seconds;
+  out.solve.message = out.reason;
+  return true;
+}
+
 /// The plan file's figures of the round.
 void report(const PlannerOptions& options, bool proven_by_start,
-            PlanningResult& out) {
+            const FailureRecorder& failures, PlanningResult& out) {
   out.satisfaction = out.check.satisfaction;
-  out.plan.status = to_string(out.solve.status);
+  out.plan.status =
+      out.reason.empty() ? to_string(out.solve.status) : "solver_failed";
   out.plan.satisfaction = out.satisfaction;
   out.plan.exploration = out.exploration;
   out.plan.objective = out.solve.objective;
@@ -133,15 +179,20 @@ void report(const PlannerOptions& options, bool proven_by_start,
       {"satisfaction_bound", out.satisfaction_bound},
       {"alpha", options.encoder.alpha},
       {"exploration_weight", options.encoder.exploration_weight},
+      {"solver_failures", failures.failures()},
   };
+  if (!out.reason.empty()) out.plan.statistics["reason"] = out.reason;
+  if (failures.failures() > 0)
+    out.plan.statistics["solver_failure"] = failures.first();
 }
 
 }  // namespace
 
 PlanningResult plan_round(const Scenario& sc, const Eigen::MatrixXd& stocks,
                           const Eigen::VectorXd& omega,
-                          const PlannerOptions& options, MilpSolver& solver) {
+                          const PlannerOptions& options, MilpSolver& backend) {
   PlanningResult out;
+  FailureRecorder solver(backend);
   const RoundBudget budget(options.solver.time_limit_s);
   // Build.
   auto t0 = std::chrono::steady_clock::now();
@@ -182,6 +233,11 @@ PlanningResult plan_round(const Scenario& sc, const Eigen::MatrixXd& stocks,
         solve_exact(enc, start, options.solver, budget, ceiling, solver);
   }
   out.solve_seconds = out.solve.seconds + out.heuristic_seconds;
+  if (out.solve.status == SolveStatus::kSolverFailed &&
+      !fall_back_on_failure(sc, enc, start, ceiling, out)) {
+    out.plan.status = "solver_failed";
+    return out;
+  }
   out.plan.status = to_string(out.solve.status);
   if (!has_solution(out.solve.status)) return out;
   out.milp_satisfaction = value_of(enc.satisfaction, out.solve.values);
@@ -200,14 +256,14 @@ PlanningResult plan_round(const Scenario& sc, const Eigen::MatrixXd& stocks,
   out.plan = to_plan(sc, plan);
   out.check = verify(sc, out.plan, stocks, out.milp_satisfaction);
   out.exploration = exploration_value(sc, plan, omega);
-  report(options, proof.has_value(), out);
+  report(options, proof.has_value(), solver, out);
   return out;
 }
 
 PlanningResult plan_round(const Scenario& sc, const Eigen::MatrixXd& stocks,
                           const Eigen::VectorXd& omega,
                           const PlannerOptions& options) {
-  auto solver = make_cbc_solver();
+  auto solver = make_solver(options.solver);
   return plan_round(sc, stocks, omega, options, *solver);
 }
 

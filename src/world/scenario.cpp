@@ -724,7 +724,8 @@ void read_solver(Reader& r, SolverSettings& solver, const Json& j,
       r, j, path,
       {number_field(r, "time_limit_s", solver.time_limit_s, {0, kInf, true}),
        number_field(r, "mip_gap", solver.mip_gap, {0}),
-       {"threads", false, [&](const Json& v, const std::string& p) {
+       {"threads", false,
+        [&](const Json& v, const std::string& p) {
           auto threads = read_integer(r, v, p, 1);
           if (threads && *threads > kMaxThreads)
             r.error("scenario.range", p,
@@ -732,6 +733,9 @@ void read_solver(Reader& r, SolverSettings& solver, const Json& j,
                         " threads, got " + std::to_string(*threads));
           else if (threads)
             solver.threads = *threads;
+        }},
+       {"isolate", false, [&](const Json& v, const std::string& p) {
+          solver.isolate = read_bool(r, v, p).value_or(solver.isolate);
         }}});
 }
 

@@ -4,6 +4,7 @@
 
 #include "catlas/loop.hpp"
 #include "catlas/scenario.hpp"
+#include "scoped_env.hpp"
 
 using namespace catlas;
 
@@ -227,4 +228,22 @@ TEST_CASE("each round plans with the α schedule and the settings' weight",
     CHECK(it.plan.statistics.at("alpha") == it.alpha);
     CHECK(it.plan.statistics.at("exploration_weight") == 0.25);
   }
+}
+
+TEST_CASE("the loop goes on through rounds whose solver crashes", "[loop]") {
+  const Scenario sc = parse_scenario(kLine, "loop.json");
+  const LoopResult clean = run(sc, 7);
+  catlas_test::ScopedEnv fault("CATLAS_TEST_SOLVER_FAULT", "abort");
+  const LoopResult r = run(sc, 7);
+  // Every round fell back on a plan the monitor accepted and was executed;
+  // a failed round is no sign of convergence, so the budget runs out.
+  REQUIRE(r.iterations.size() == 6);
+  CHECK_FALSE(r.converged);
+  int failed = 0;
+  for (const IterationRecord& it : r.iterations) {
+    failed += it.status == "solver_failed";
+    CHECK(it.satisfaction_executed <= it.satisfaction_planned + 1e-9);
+  }
+  CHECK(failed >= 1);
+  CHECK(clean.converged);
 }

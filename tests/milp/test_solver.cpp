@@ -1,6 +1,10 @@
 #include <catch2/catch.hpp>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <optional>
 #include <random>
 #include <thread>
 
@@ -8,8 +12,10 @@
 #include "catlas/scenario.hpp"
 #include "catlas/solver.hpp"
 #include "catlas/sweep.hpp"
+#include "scoped_env.hpp"
 
 using namespace catlas;
+using catlas_test::ScopedEnv;
 
 namespace {
 
@@ -126,6 +132,36 @@ void add_rows(MilpModel& m, const std::vector<RowData>& rows) {
   }
 }
 
+// A model saved as JSON (tests/data/milp): columns [name, C|I|B, lb, ub,
+// cost] and rows [name, lo, hi, [[column, coefficient], ...]], null for an
+// infinite bound.
+MilpModel model_from_file(const std::string& name) {
+  std::ifstream in(std::string(CATLAS_SOURCE_DIR) + "/tests/data/milp/" + name);
+  REQUIRE(in);
+  const nlohmann::json j = nlohmann::json::parse(in);
+  const auto bound = [](const nlohmann::json& v, double inf) {
+    return v.is_null() ? inf : v.get<double>();
+  };
+  MilpModel m;
+  m.set_sense(j.at("sense") == "max" ? Sense::kMaximize : Sense::kMinimize);
+  m.set_objective_offset(j.at("offset").get<double>());
+  for (const auto& c : j.at("columns")) {
+    const std::string type = c.at(1);
+    m.add_variable(c.at(0),
+                   type == "C"   ? VarType::kContinuous
+                   : type == "B" ? VarType::kBinary
+                                 : VarType::kInteger,
+                   bound(c.at(2), -kInf), bound(c.at(3), kInf),
+                   c.at(4).get<double>());
+  }
+  for (const auto& r : j.at("rows")) {
+    LinExpr e;
+    for (const auto& t : r.at(3)) e.add(t.at(0), t.at(1).get<double>());
+    m.add_row(r.at(0), e, bound(r.at(1), -kInf), bound(r.at(2), kInf));
+  }
+  return m;
+}
+
 }  // namespace
 
 TEST_CASE("status names", "[solver]") {
@@ -135,7 +171,8 @@ TEST_CASE("status names", "[solver]") {
   CHECK(std::string(to_string(SolveStatus::kUnbounded)) == "unbounded");
   CHECK(std::string(to_string(SolveStatus::kNoSolutionAtLimit)) ==
         "no_solution");
-  CHECK(std::string(to_string(SolveStatus::kError)) == "error");
+  CHECK(std::string(to_string(SolveStatus::kSolverFailed)) == "solver_failed");
+  CHECK(SolveStatus::kError == SolveStatus::kSolverFailed);
   CHECK(make_cbc_solver()->name() == "cbc");
 }
 
@@ -604,6 +641,120 @@ TEST_CASE("solver a model of two rows without presolve", "[solver]") {
   REQUIRE(r.status == SolveStatus::kOptimal);
   CHECK(r.objective == Approx(0.5));
   CHECK(r.values[u] == Approx(1));
+}
+
+TEST_CASE("solver a model CBC preprocesses to two rows", "[solver]") {
+  // A repair round's fixed-flow model of examples/tiny-carry.json: CBC's
+  // preprocessing leaves 2 rows, and its search on them aborted the process
+  // in OsiClpSolverInterface::crunch (catlas run tiny-carry.json --seed 0).
+  // In the caller's process, as a crash would kill the test.
+  const MilpModel m = model_from_file("crunch-after-preprocessing.json");
+  const SolveResult r = make_cbc_solver()->solve(m, quick());
+  REQUIRE(r.status == SolveStatus::kOptimal);
+  CHECK(r.objective == Approx(0.5));
+  CHECK(m.max_violation(r.values) < 1e-9);
+}
+
+TEST_CASE("isolated solves give the caller's results", "[solver]") {
+  SolverOptions o = quick();
+  auto isolated = make_isolated_solver(make_cbc_solver());
+  CHECK(isolated->name() == "cbc");
+  for (const MilpModel& m : {knapsack(VarType::kBinary), assignment()}) {
+    const SolveResult a = make_cbc_solver()->solve(m, o);
+    const SolveResult b = isolated->solve(m, o);
+    CHECK(b.status == a.status);
+    CHECK(b.values == a.values);
+    CHECK(b.objective == a.objective);
+    CHECK(b.best_bound == a.best_bound);
+    CHECK(b.nodes == a.nodes);
+  }
+  // Statuses without a solution and messages come back too.
+  MilpModel infeasible = knapsack(VarType::kBinary);
+  LinExpr all;
+  for (int j = 0; j < 4; ++j) all.add(j, 1);
+  infeasible.add_row("too_many", all, 5, kInf);
+  CHECK(isolated->solve(infeasible, o).status == SolveStatus::kInfeasible);
+  std::vector<double> planted;
+  SolverOptions short_limit = o;
+  short_limit.time_limit_s = 0.2;
+  const SolveResult cut = isolated->solve(market_split(planted), short_limit);
+  CHECK(cut.status == SolveStatus::kNoSolutionAtLimit);
+}
+
+TEST_CASE("a fault inside an isolated solver fails the solve, not the caller",
+          "[solver]") {
+  SolverOptions o = quick();
+  for (const char* kind : {"abort", "segv", "throw", "exit"}) {
+    ScopedEnv fault("CATLAS_TEST_SOLVER_FAULT", kind);
+    auto solver = make_solver(o);
+    const SolveResult r = solver->solve(knapsack(VarType::kBinary), o);
+    INFO(kind << ": " << r.message);
+    CHECK(r.status == SolveStatus::kSolverFailed);
+    CHECK(r.values.empty());
+    CHECK(r.message.find(std::string(kind) == "throw" ? "threw" : "solver") !=
+          std::string::npos);
+  }
+  {
+    ScopedEnv fault("CATLAS_TEST_SOLVER_FAULT", "abort");
+    const SolveResult r = make_solver(o)->solve(knapsack(VarType::kBinary), o);
+    // The signal and the solver's last words are the reason.
+    CHECK(r.message.find("signal 6") != std::string::npos);
+    CHECK(r.message.find("injected solver fault at solve") !=
+          std::string::npos);
+  }
+  {  // Only the second solve (counted across the isolated children).
+    ScopedEnv fault("CATLAS_TEST_SOLVER_FAULT", "segv@2");
+    auto solver = make_solver(o);
+    CHECK(solver->solve(knapsack(VarType::kBinary), o).status ==
+          SolveStatus::kOptimal);
+    CHECK(solver->solve(knapsack(VarType::kBinary), o).status ==
+          SolveStatus::kSolverFailed);
+    CHECK(solver->solve(knapsack(VarType::kBinary), o).status ==
+          SolveStatus::kOptimal);
+  }
+  {  // In the caller's process an exception is still contained.
+    ScopedEnv fault("CATLAS_TEST_SOLVER_FAULT", "throw");
+    SolverOptions here = o;
+    here.isolate = false;
+    const SolveResult r =
+        make_solver(here)->solve(knapsack(VarType::kBinary), here);
+    CHECK(r.status == SolveStatus::kSolverFailed);
+  }
+  {  // A bad hook is an input error naming the variable.
+    ScopedEnv fault("CATLAS_TEST_SOLVER_FAULT", "explode@x");
+    CHECK_THROWS_WITH(make_solver(o),
+                      Catch::Contains("CATLAS_TEST_SOLVER_FAULT") &&
+                          Catch::Contains("solver.fault_hook"));
+  }
+}
+
+TEST_CASE("an isolated solve that hangs is stopped past its limit",
+          "[solver]") {
+  ScopedEnv fault("CATLAS_TEST_SOLVER_FAULT", "hang");
+  SolverOptions o = quick();
+  o.time_limit_s = 0.5;
+  const auto begin = std::chrono::steady_clock::now();
+  const SolveResult r = make_solver(o)->solve(knapsack(VarType::kBinary), o);
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - begin)
+          .count();
+  CHECK(r.status == SolveStatus::kNoSolutionAtLimit);
+  CHECK(r.message.find("time limit") != std::string::npos);
+  // Killed at the limit + 2 s; allow for a loaded machine's scheduling.
+  CHECK(wall >= 2.5);
+  CHECK(wall < 30);
+}
+
+TEST_CASE("an isolated solve stops on request", "[solver]") {
+  ScopedEnv fault("CATLAS_TEST_SOLVER_FAULT", "hang");
+  SolverOptions o = quick();
+  const auto begin = std::chrono::steady_clock::now();
+  o.stop_requested = [begin] {
+    return std::chrono::steady_clock::now() - begin > std::chrono::seconds(1);
+  };
+  const SolveResult r = make_solver(o)->solve(knapsack(VarType::kBinary), o);
+  CHECK(r.status == SolveStatus::kNoSolutionAtLimit);
+  CHECK(r.message.find("stopped on request") != std::string::npos);
 }
 
 // CBC checks its time limit between nodes, not inside Clp's simplex nor in

@@ -10,6 +10,7 @@
 #include <thread>
 #include <vector>
 
+#include "catlas/loop.hpp"
 #include "catlas/monitor.hpp"
 #include "catlas/planner.hpp"
 #include "catlas/scenario.hpp"
@@ -21,6 +22,7 @@
 #include "planner/encoder.hpp"
 #include "planner/exact_solve.hpp"
 #include "planner/improve.hpp"
+#include "scoped_env.hpp"
 
 using namespace catlas;
 
@@ -264,10 +266,12 @@ TEST_CASE("exact solve: the start replaces a result that is no better",
     CHECK(r.status == SolveStatus::kOptimal);
     CHECK(r.objective == 0.5);
   }
-  SECTION("a solver error still leaves the start, not proven") {
-    const SolveResult r = run(fixed(SolveStatus::kError, 0, 0));
-    CHECK(r.status == SolveStatus::kFeasible);
-    CHECK(r.best_bound == ceiling);
+  SECTION("a failed solve is the round's to handle (plan_round falls back)") {
+    SolveResult failed = fixed(SolveStatus::kSolverFailed, 0, 0);
+    failed.message = "the solver crashed";
+    const SolveResult r = run(failed);
+    CHECK(r.status == SolveStatus::kSolverFailed);
+    CHECK(r.message == "the solver crashed");
   }
 }
 
@@ -372,4 +376,27 @@ TEST_CASE("acceptance: feasible on the stocks, J_sat and J_exp no lower",
   // A floor above what the plan explores rejects it.
   rule->raise_exploration(rule->min_exploration() + 0.1);
   CHECK_FALSE(rule->accepts(*plan));
+}
+
+TEST_CASE("a round whose solver crashes falls back and says why", "[planner]") {
+  // Every solve aborts inside the solver (the fault hook): the bound, the
+  // candidates' and the exact solve fail, the round goes on with its start
+  // (or, without one, the waiting plan), and the monitor accepts the plan.
+  const Scenario sc = load_scenario(std::string(CATLAS_SOURCE_DIR) +
+                                    "/examples/tiny-carry.json");
+  catlas_test::ScopedEnv fault("CATLAS_TEST_SOLVER_FAULT", "abort");
+  for (const bool start : {true, false}) {
+    PlannerOptions o = planner_options(sc);
+    o.heuristic_start = start;
+    o.solver.time_limit_s = 10;
+    const PlanningResult r = plan_round(sc, sc.truth, uniform_omega(sc), o);
+    INFO("start " << start << ": " << r.plan.status << ", " << r.reason);
+    CHECK(r.plan.status == "solver_failed");
+    CHECK(r.reason.find("the solver crashed (signal 6") == 0);
+    REQUIRE(has_solution(r.solve.status));
+    CHECK(r.check.feasible);
+    CHECK(r.plan.statistics.at("reason") == r.reason);
+    CHECK(r.plan.statistics.at("solver_failures").get<int>() >= 1);
+    CHECK(monitor_plan(sc, r.plan, sc.truth).feasible);
+  }
 }

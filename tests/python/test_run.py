@@ -388,3 +388,22 @@ def test_run_refuses_bad_risk_and_repair(planetary, kwargs, message):
     with pytest.raises(catlas.InputError) as e:
         catlas.run(planetary, max_iterations=1, **kwargs)
     assert message in str(e.value)
+
+
+def test_a_solver_fault_fails_the_round_not_python(tiny_carry, monkeypatch):
+    """A crash inside the solver (the test hook of docs/cbc.md) fails that
+    round's solves: plan reports solver_failed with the reason, run goes on
+    to the end, and the interpreter lives."""
+    monkeypatch.setenv("CATLAS_TEST_SOLVER_FAULT", "abort")
+    planned = catlas.plan(tiny_carry, stocks="truth")
+    assert planned.status == "solver_failed"
+    assert "signal 6" in planned.reason
+    assert isinstance(planned.plan, catlas.Plan)  # the round's start
+    assert catlas.check(tiny_carry, planned.plan).feasible
+    monkeypatch.setenv("CATLAS_TEST_SOLVER_FAULT", "segv@2-")
+    res = catlas.run(tiny_carry, seed=0)
+    statuses = [it["status"] for it in res.iterations]
+    assert len(statuses) == 5 and "solver_failed" in statuses
+    assert not res.converged
+    monkeypatch.delenv("CATLAS_TEST_SOLVER_FAULT")
+    assert catlas.plan(tiny_carry, stocks="truth").status == "optimal"
