@@ -9,6 +9,7 @@
 #include <random>
 #include <string>
 
+#include "catlas/io.hpp"
 #include "catlas/limits.hpp"
 #include "catlas/loop.hpp"
 #include "catlas/render.hpp"
@@ -37,6 +38,7 @@ struct RunCommandOptions {
   std::optional<double> risk;  // unset: the scenario's loop.risk
   std::string repair = "on";
   std::string isolate;  // empty: the scenario's solver.isolate
+  std::string resume;   // a result file of a run to go on with
 };
 
 std::string fixed(double v, int digits) {
@@ -70,7 +72,71 @@ std::string progress_line(const IterationRecord& r, int max_iterations) {
   return line;
 }
 
-int run_run(const RunCommandOptions& o) {
+// FNV-1a of a file's bytes, as text: a resumed run checks that the scenario
+// is the one the run began with.
+std::string content_hash(const std::string& path) {
+  uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : read_text_file(path)) h = (h ^ c) * 1099511628211ull;
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "fnv1a64:%016llx",
+                static_cast<unsigned long long>(h));
+  return buf;
+}
+
+// The file to resume: its JSON and its settings (scenario first).
+struct Journal {
+  nlohmann::json file;
+  nlohmann::json settings;
+};
+
+Journal read_journal(const std::string& path) {
+  Journal j;
+  j.file = parse_json_text(read_text_file(path), path, "resume");
+  const nlohmann::json* settings = nullptr;
+  if (j.file.is_object() && j.file.contains("resume") &&
+      j.file["resume"].is_object() && j.file["resume"].contains("settings"))
+    settings = &j.file["resume"]["settings"];
+  if (!settings) {
+    if (j.file.is_object() && j.file.contains("iterations"))
+      throw InputError("resume.finished", SourceLocation{path, 0, 0, {}},
+                       "nothing to resume: the run of this result file "
+                       "ended (it has no \"resume\" object)");
+    throw InputError("resume.missing", SourceLocation{path, 0, 0, {}},
+                     "expected a result file of catlas run -o, with its "
+                     "\"resume\" object");
+  }
+  j.settings = *settings;
+  if (!j.settings.is_object() || !j.settings.contains("scenario") ||
+      !j.settings["scenario"].is_string())
+    throw InputError("resume.settings",
+                     SourceLocation{path, 0, 0, "/resume/settings/scenario"},
+                     "expected the scenario file the run began with");
+  return j;
+}
+
+int run_run(const RunCommandOptions& given) {
+  RunCommandOptions o = given;
+  std::optional<Journal> journal;
+  if (!o.resume.empty()) {
+    // The run's own settings: the command line names only outputs.
+    if (o.seed || o.max_iterations || o.time_limit || o.threads ||
+        o.exploration_weight || o.risk || o.oracle || o.repair != "on")
+      throw InputError("cli.resume_options", SourceLocation{o.resume, 0, 0, {}},
+                       "--resume goes on with the settings of the run it "
+                       "continues: give only -o, --save-plans, --report, "
+                       "--isolate and --quiet with it");
+    journal = read_journal(o.resume);
+    const std::string scenario = journal->settings["scenario"];
+    if (!o.scenario.empty() && o.scenario != scenario)
+      throw InputError("resume.scenario", SourceLocation{o.resume, 0, 0, {}},
+                       "the run began with the scenario '" + scenario +
+                           "', not '" + o.scenario + "'");
+    o.scenario = scenario;
+    if (o.output.empty()) o.output = o.resume;
+  } else if (o.scenario.empty()) {
+    throw InputError("cli.missing_scenario", SourceLocation{},
+                     "give a SCENARIO file, or --resume RESULT");
+  }
   const Scenario sc = load_scenario(o.scenario);
   guard_output(o.output, {o.scenario, sc.lomap_file});
   check_model_size(sc);
@@ -86,17 +152,31 @@ int run_run(const RunCommandOptions& o) {
                        "cannot create the folder: " + ec.message());
   }
   LoopOptions lo = loop_options(sc);
-  if (o.seed) lo.settings.seed = static_cast<unsigned long long>(*o.seed);
-  if (o.max_iterations) lo.settings.max_iterations = *o.max_iterations;
-  if (o.exploration_weight)
-    lo.settings.exploration_weight = *o.exploration_weight;
-  if (o.time_limit) lo.planner.solver.time_limit_s = *o.time_limit;
-  if (o.threads) lo.planner.solver.threads = *o.threads;
-  if (!o.isolate.empty()) lo.planner.solver.isolate = o.isolate == "on";
-  if (o.risk) lo.settings.risk = *o.risk;
-  lo.oracle = o.oracle;
-  lo.repair = o.repair == "on";
-  if (lo.repair)
+  std::optional<LoopState> state;
+  if (journal) {
+    apply_loop_settings(journal->settings, o.resume, lo);
+    // Isolation changes no result: a resume may choose it.
+    if (!o.isolate.empty()) lo.planner.solver.isolate = o.isolate == "on";
+    if (journal->settings.value("scenario_hash", "") !=
+        content_hash(o.scenario))
+      throw InputError(
+          "resume.scenario", SourceLocation{o.resume, 0, 0, {}},
+          "the scenario '" + o.scenario + "' changed since the run began");
+    state = read_loop_state(sc, journal->file, o.resume);
+    lo.resume = &state->result;
+  } else {
+    if (o.seed) lo.settings.seed = static_cast<unsigned long long>(*o.seed);
+    if (o.max_iterations) lo.settings.max_iterations = *o.max_iterations;
+    if (o.exploration_weight)
+      lo.settings.exploration_weight = *o.exploration_weight;
+    if (o.time_limit) lo.planner.solver.time_limit_s = *o.time_limit;
+    if (o.threads) lo.planner.solver.threads = *o.threads;
+    if (!o.isolate.empty()) lo.planner.solver.isolate = o.isolate == "on";
+    if (o.risk) lo.settings.risk = *o.risk;
+    lo.oracle = o.oracle;
+    lo.repair = o.repair == "on";
+  }
+  if (lo.repair && !journal)
     if (const auto why = repair_unsupported(sc))
       std::cerr << "catlas run: no repair during execution for " << o.scenario
                 << ": " << *why
@@ -107,8 +187,23 @@ int run_run(const RunCommandOptions& o) {
   lo.stop_requested = [] { return g_interrupted != 0; };
   const unsigned long long seed = lo.settings.seed;
   std::mt19937_64 rng(seed);
+  if (state) rng = state->rng;
+  // The journal: after every iteration the result so far, with what the
+  // loop needs to go on (catlas run --resume).
+  nlohmann::json settings = loop_settings_to_json(lo);
+  settings["scenario"] = o.scenario;
+  settings["scenario_hash"] = content_hash(o.scenario);
+  lo.on_progress = [&](const LoopResult& so_far) {
+    if (o.output.empty()) return;
+    nlohmann::json j = to_json(sc, seed, so_far);
+    j["resume"] = loop_state_to_json(sc, so_far, rng, settings);
+    write_json_file(o.output, j);
+  };
   const WorldExecutor executor =
       lo.repair ? repairing_simulator(rng, lo) : world_simulator(rng);
+  if (state && !o.quiet)
+    std::cout << "resuming " << o.resume << " after "
+              << state->result.iterations.size() << " iterations\n";
   const LoopResult result =
       run_loop(sc, lo, executor, [&](const IterationRecord& r) {
         std::signal(SIGINT, on_sigint);  // the solver may have taken it over
@@ -142,7 +237,11 @@ int run_run(const RunCommandOptions& o) {
   }
   const nlohmann::json result_json = to_json(sc, seed, result);
   if (!o.output.empty()) {
-    write_json_file(o.output, result_json);
+    // An interrupted run keeps what --resume needs.
+    nlohmann::json out = result_json;
+    if (result.interrupted)
+      out["resume"] = loop_state_to_json(sc, result, rng, settings);
+    write_json_file(o.output, out);
     if (!o.quiet) std::cout << "result: " << o.output << "\n";
   }
   if (!o.report.empty()) {
@@ -164,10 +263,18 @@ Command add_run_command(CLI::App& parent) {
       "Run the iterative loop: plan on the belief, execute against the truth, "
       "observe, update the belief, replan");
   auto o = std::make_shared<RunCommandOptions>();
-  app->add_option("SCENARIO", o->scenario, "Scenario JSON file")
-      ->required()
+  app->add_option("SCENARIO", o->scenario,
+                  "Scenario JSON file (with --resume: the run's, if given)")
       ->check(CLI::ExistingFile);
-  app->add_option("-o,--output", o->output, "Write the result JSON here");
+  app->add_option("-o,--output", o->output,
+                  "Write the result JSON here, after every iteration (with "
+                  "what --resume needs until the run ends)");
+  app->add_option("--resume", o->resume,
+                  "Go on with the run whose result file this is (killed or "
+                  "interrupted), with its settings, to the result it would "
+                  "have had; writes there unless -o is given")
+      ->check(CLI::ExistingFile)
+      ->type_name("RESULT");
   app->add_option("--seed", o->seed,
                   "Random seed (default: the scenario's loop.seed)")
       ->check(CLI::NonNegativeNumber);

@@ -156,10 +156,11 @@ void make_folder(const std::string& dir) {
                          (ec ? ": " + ec.message() : std::string()));
 }
 
-// Starts `program args...` with stdout and stderr into `log` and stdin from
-// /dev/null; returns the pid, or -1 with `error` set.
+// Starts `program args...` with stdout and stderr into `log` (appended to
+// with `append`, else replaced) and stdin from /dev/null; returns the pid,
+// or -1 with `error` set.
 pid_t spawn(const std::string& program, const std::vector<std::string>& args,
-            const std::string& log, std::string& error) {
+            const std::string& log, std::string& error, bool append = false) {
   std::vector<std::string> words = {program};
   words.insert(words.end(), args.begin(), args.end());
   std::vector<char*> argv;
@@ -168,8 +169,9 @@ pid_t spawn(const std::string& program, const std::vector<std::string>& args,
   posix_spawn_file_actions_t files;
   posix_spawn_file_actions_init(&files);
   posix_spawn_file_actions_addopen(&files, 0, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&files, 1, log.c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(
+      &files, 1, log.c_str(),
+      O_WRONLY | O_CREAT | (append ? O_APPEND : O_TRUNC), 0644);
   posix_spawn_file_actions_adddup2(&files, 1, 2);
   posix_spawnattr_t attributes;
   posix_spawnattr_init(&attributes);
@@ -278,7 +280,22 @@ struct Worker {
   SweepCell cell;
   pid_t pid = -1;
   Clock::time_point start;
+  bool retried = false;  ///< resumed in isolation after a crash
 };
+
+// Whether a cell's result file is the journal of a run that did not end
+// (catlas run writes a "resume" object until the run ends).
+bool resumable(const std::string& result) {
+  std::error_code ec;
+  if (!std::filesystem::exists(result, ec)) return false;
+  try {
+    const nlohmann::json j =
+        parse_json_text(read_text_file(result), result, "result");
+    return j.is_object() && j.contains("resume");
+  } catch (const InputError&) {
+    return false;
+  }
+}
 
 // Stops and reaps the workers still running when the sweep loop is left by
 // an exception (e.g. a results line that cannot be written).
@@ -316,10 +333,10 @@ int run_sweep(const SweepCommandOptions& o, const LimitOptions& limits) {
   settings.repair = o.repair == "on";
   // The limits go on to the workers; the memory limit is shared by them.
   settings.extra_args = limits.given();
-  // Isolation changes no result, only what a crash in the solver costs.
-  if (!o.isolate.empty())
-    settings.extra_args.insert(settings.extra_args.end(),
-                               {"--isolate", o.isolate});
+  // Isolation changes no result, only what a crash in the solver costs. By
+  // default the workers solve in their own process (isolation costs each
+  // run about 30 ms of CPU, a third of a small grid cell's) and a worker
+  // that dies by a signal is resumed once, in isolation.
   if (limits.memory_mib <= 0) {
     char mib[32];
     std::snprintf(mib, sizeof mib, "%.0f",
@@ -327,6 +344,10 @@ int run_sweep(const SweepCommandOptions& o, const LimitOptions& limits) {
     settings.extra_args.insert(settings.extra_args.end(),
                                {"--max-memory", mib});
   }
+  const std::vector<std::string> limit_args = settings.extra_args;
+  settings.extra_args.insert(
+      settings.extra_args.end(),
+      {"--isolate", o.isolate.empty() ? "off" : o.isolate});
   const std::vector<SweepCell> cells = shard_cells(all, shard);
 
   const std::string dir = o.output;
@@ -384,20 +405,34 @@ int run_sweep(const SweepCommandOptions& o, const LimitOptions& limits) {
                                    std::ceil(static_cast<double>(left) / jobs));
     std::cerr << line << std::endl;
   };
-  auto start = [&](const SweepCell& cell) {
-    if (cell.generated())
-      write_text_file(
-          cell_scenario_path(dir, cell),
-          scalability_scenario(cell.n, cell.m, *cell.seed).dump(2) + "\n");
-    std::error_code ec;
-    fs::remove(cell_result_path(dir, cell), ec);
+  // A cell runs from its start, or goes on from the journal an earlier
+  // attempt left (catlas run --resume); `retry`: after a crash, in
+  // isolation.
+  auto start = [&](const SweepCell& cell, bool retry) {
+    const std::string result = cell_result_path(dir, cell);
+    std::vector<std::string> args;
+    if (resumable(result)) {
+      args = {"run", "--resume", result, "--quiet"};
+      args.insert(args.end(), limit_args.begin(), limit_args.end());
+      args.insert(args.end(),
+                  {"--isolate", retry || o.isolate == "on" ? "on" : "off"});
+    } else {
+      if (cell.generated())
+        write_text_file(
+            cell_scenario_path(dir, cell),
+            scalability_scenario(cell.n, cell.m, *cell.seed).dump(2) + "\n");
+      std::error_code ec;
+      fs::remove(result, ec);
+      args = run_arguments(dir, cell, settings);
+      if (retry) args.back() = "on";  // the --isolate value, last
+    }
     std::string error;
-    const pid_t pid = spawn(program, run_arguments(dir, cell, settings),
-                            cell_log_path(dir, cell), error);
+    const pid_t pid =
+        spawn(program, args, cell_log_path(dir, cell), error, retry);
     if (pid < 0)
       report(failed_record(cell, -1, error, 0));
     else
-      running.push_back({cell, pid, Clock::now()});
+      running.push_back({cell, pid, Clock::now(), retry});
   };
   auto finish = [&](const Worker& w, int status) {
     const double seconds = seconds_since(w.start);
@@ -417,6 +452,15 @@ int run_sweep(const SweepCommandOptions& o, const LimitOptions& limits) {
       } catch (const InputError& e) {
         report(failed_record(w.cell, code, e.what(), seconds));
       }
+      return;
+    }
+    // A crash (inside the solver, most likely): once more, in isolation,
+    // from where the journal has the run.
+    if (!exited && !w.retried && o.isolate != "off") {
+      std::cerr << "sweep: " << w.cell.id << " killed by signal "
+                << WTERMSIG(status) << "; resuming it in isolation (see " << log
+                << ")" << std::endl;
+      start(w.cell, true);
       return;
     }
     report(failed_record(
@@ -439,7 +483,7 @@ int run_sweep(const SweepCommandOptions& o, const LimitOptions& limits) {
     }
     while (!g_stop && running.size() < static_cast<size_t>(jobs) &&
            next < to_run.size())
-      start(to_run[next++]);
+      start(to_run[next++], false);
     if (running.empty()) break;
     int status = 0;
     const pid_t pid = ::waitpid(-1, &status, WNOHANG);

@@ -80,6 +80,13 @@ add_test(NAME cli.solver-fault
     $<TARGET_FILE:catlas_cli> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.solver-fault PROPERTIES LABELS cli)
 
+# A run killed with SIGKILL or Ctrl-C and resumed (catlas run --resume)
+# ends with the result of the run never stopped.
+add_test(NAME cli.resume
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/resume.sh
+    $<TARGET_FILE:catlas_cli> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.resume PROPERTIES LABELS cli)
+
 # Every Catch2 case is a ctest entry: a name CMake cannot hold in a list
 # would make catch_discover_tests drop the cases after it silently.
 add_test(NAME test-discovery

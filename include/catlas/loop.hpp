@@ -59,6 +59,9 @@ struct RepairOptions {
   PlannerOptions planner;
   double risk = 0;
   int max_repairs = 5;
+  /// Solves the repair rounds (not owned); null: make_solver(planner.solver)
+  /// for each.
+  MilpSolver* solver = nullptr;
 };
 
 /// Executes `plan` against world.truth and repairs it: at the first pickup
@@ -168,6 +171,8 @@ struct IterationRecord {
   // --- end risk-aware stocks and repair ---
 };
 
+struct LoopResult;
+
 /// How to run the loop.
 struct LoopOptions {
   /// α0 (`alpha`), `decay`, `max_iterations`, `patience`, `tolerance` ε and
@@ -185,6 +190,16 @@ struct LoopOptions {
   /// Whether the result records repairs (the executor makes them, e.g.
   /// repairing_simulator): to_json then writes every iteration's `repairs`.
   bool repair = false;
+  /// Go on from this result of a loop that stopped before its end (as
+  /// `on_progress` reported it, or read_loop_state read it back): its
+  /// iterations stay, and the loop continues with its belief, truth and
+  /// count of stable iterations. With the executor's random source where it
+  /// was then (read_loop_state), the result is the one of a loop that never
+  /// stopped. Not owned; may be null.
+  const LoopResult* resume = nullptr;
+  /// Called after every iteration with the result so far (for a journal:
+  /// write_loop_state).
+  std::function<void(const LoopResult&)> on_progress;
 };
 
 /// world_simulator with repair during execution: the plan is first repaired
@@ -218,6 +233,14 @@ struct LoopResult {
   std::optional<Plan> oracle_plan;
   Belief belief;        ///< final belief
   bool repair = false;  ///< LoopOptions::repair: the records list repairs
+  /// Why the loop stopped: "converged", "max_iterations", "interrupted"
+  /// (stop_requested), "no_plan" (a round found none); empty while it runs.
+  std::string stop_reason;
+  /// The truth the next iteration would face (the scenario's with reset).
+  Eigen::MatrixXd truth;
+  /// Consecutive iterations whose planned J_sat changed by less than the
+  /// tolerance (the convergence test's count).
+  int stable = 0;
 };
 
 /// Runs the loop. `observer` (may be empty) is called after every iteration.
@@ -250,5 +273,39 @@ LoopResult run_loop(
 /// `with_timings` is false (for byte-comparisons).
 nlohmann::json to_json(const Scenario& scenario, unsigned long long seed,
                        const LoopResult& result, bool with_timings = true);
+
+/// Every setting of a run (LoopOptions: the loop's settings, the solver's
+/// time limit, gap, threads and isolation, repair and oracle) as the journal
+/// of catlas run keeps it.
+nlohmann::json loop_settings_to_json(const LoopOptions& options);
+/// Sets those settings back from that JSON; InputError `resume.settings`
+/// (in `file`, at /resume/settings) when one is missing or out of range.
+void apply_loop_settings(const nlohmann::json& settings,
+                         const std::string& file, LoopOptions& options);
+
+/// A loop that has not ended, as a journal can keep it: the result so far
+/// and the random source of its executor.
+struct LoopState {
+  LoopResult result;
+  std::mt19937_64 rng;
+};
+
+/// The `resume` object of a result file written while the loop runs
+/// (README, "Result format"): what run_loop needs to go on
+/// besides the result file's iterations (every round's plans, stocks and
+/// Ω, the belief, the truth, the count of stable iterations, the random
+/// source's state), plus `settings` (the caller's, kept as given, for a
+/// resume to compare). Numbers are written so that they read back exactly.
+nlohmann::json loop_state_to_json(const Scenario& scenario,
+                                  const LoopResult& so_far,
+                                  const std::mt19937_64& rng,
+                                  nlohmann::json settings);
+
+/// Reads a result file with a `resume` object back into the loop's state:
+/// to_json(scenario, seed, state.result) gives the file's iterations again.
+/// InputError `resume.*` (located in `file`) when the file is not such a
+/// result of this scenario.
+LoopState read_loop_state(const Scenario& scenario, const nlohmann::json& file,
+                          const std::string& file_name);
 
 }  // namespace catlas

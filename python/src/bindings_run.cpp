@@ -69,7 +69,8 @@ RunOutcome run_call(const Scenario& sc, py::handle seed_arg,
                     py::handle max_iterations, py::object executor,
                     py::object on_iteration, py::handle time_limit,
                     py::handle threads, py::handle exploration_weight,
-                    bool oracle, py::handle risk, py::handle repair) {
+                    bool oracle, py::handle risk, py::handle repair,
+                    py::handle journal, py::handle resume) {
   if (!executor.is_none() && !PyCallable_Check(executor.ptr()))
     bad_argument("executor", "expected a callable executor(plan, belief)");
   if (!on_iteration.is_none() && !PyCallable_Check(on_iteration.ptr()))
@@ -113,11 +114,42 @@ RunOutcome run_call(const Scenario& sc, py::handle seed_arg,
       if (PyErr_WarnEx(PyExc_UserWarning, msg.c_str(), 1) != 0)
         throw py::error_already_set();
     }
-  unsigned long long seed = sc.loop.seed;
+  unsigned long long seed = lo.settings.seed;
   if (!seed_arg.is_none())
     seed = static_cast<unsigned long long>(integer_argument(
         seed_arg, "seed", 0, std::numeric_limits<long long>::max()));
 
+  // A journal (catlas run -o) and a resume from one (catlas run --resume):
+  // the resumed run takes the journal's settings, and needs the built-in
+  // simulator, whose random source the journal keeps.
+  const std::string journal_path = journal.is_none() ? "" : path_text(journal);
+  std::optional<LoopState> state;
+  if (!resume.is_none()) {
+    if (!seed_arg.is_none() || !max_iterations.is_none() ||
+        !time_limit.is_none() || !threads.is_none() ||
+        !exploration_weight.is_none() || oracle || !risk.is_none() ||
+        !repair.is_none())
+      bad_argument("resume",
+                   "a resumed run goes on with the settings of its journal: "
+                   "leave out seed, max_iterations, time_limit, threads, "
+                   "exploration_weight, oracle, risk and repair");
+    if (!executor.is_none())
+      bad_argument("resume",
+                   "a resumed run needs the built-in simulator (the journal "
+                   "keeps its random source); pass no executor");
+    const std::string path = path_text(resume);
+    const nlohmann::json file =
+        parse_json_text(read_text_file(path), path, "resume");
+    if (!file.is_object() || !file.contains("resume") ||
+        !file["resume"].is_object() || !file["resume"].contains("settings"))
+      throw InputError("resume.finished", SourceLocation{path, 0, 0, {}},
+                       "nothing to resume: the file has no \"resume\" "
+                       "object (the run ended, or it is no journal)");
+    apply_loop_settings(file["resume"]["settings"], path, lo);
+    seed = lo.settings.seed;
+    state = read_loop_state(sc, file, path);
+    lo.resume = &state->result;
+  }
   RunHooks hooks{executor, on_iteration};
   lo.stop_requested = [&hooks] {
     py::gil_scoped_acquire gil;
@@ -125,6 +157,17 @@ RunOutcome run_call(const Scenario& sc, py::handle seed_arg,
     return hooks.stop || hooks.interrupted;
   };
   std::mt19937_64 rng(seed);
+  if (state) rng = state->rng;
+  if (!journal_path.empty()) {
+    nlohmann::json settings = loop_settings_to_json(lo);
+    settings["scenario"] = sc.name;
+    lo.on_progress = [&sc, &rng, seed, journal_path,
+                      settings](const LoopResult& so_far) {
+      nlohmann::json j = to_json(sc, seed, so_far);
+      j["resume"] = loop_state_to_json(sc, so_far, rng, settings);
+      write_text_file(journal_path, j.dump(2) + "\n");
+    };
+  }
   const WorldExecutor simulator =
       lo.repair ? repairing_simulator(rng, lo) : world_simulator(rng);
   const WorldExecutor execute = [&](const Plan& plan, int iteration,
@@ -332,6 +375,7 @@ void bind_run(py::module_& m) {
         py::arg("time_limit") = py::none(), py::arg("threads") = py::none(),
         py::arg("exploration_weight") = py::none(), py::arg("oracle") = false,
         py::arg("risk") = py::none(), py::arg("repair") = py::none(),
+        py::arg("journal") = py::none(), py::arg("resume") = py::none(),
         "The iterative loop (catlas run): plan on the belief, execute, "
         "observe, update the belief, until the planned satisfaction "
         "converges. executor(plan, belief) returns {'executed', "
@@ -342,8 +386,11 @@ void bind_run(py::module_& m) {
         "KeyboardInterrupt, the partial RunResult in its .result. risk: the "
         "risk level of the planning stocks (catlas run --risk); repair: "
         "repair during execution (catlas run --repair; default True with "
-        "the built-in simulator, which it needs). Settings default to the "
-        "scenario's.");
+        "the built-in simulator, which it needs). journal: a path written "
+        "after every iteration, as catlas run -o does (with what resume "
+        "needs until the run ends); resume: a journal's path, to go on with "
+        "that run and its settings (catlas run --resume). Settings default "
+        "to the scenario's.");
 }
 
 }  // namespace catlas::python

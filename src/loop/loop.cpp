@@ -1,9 +1,12 @@
 #include "catlas/loop.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <sstream>
 
 #include "catlas/error.hpp"
 #include "catlas/tolerance.hpp"
+#include "io/json_reader.hpp"
 
 namespace catlas {
 
@@ -121,24 +124,43 @@ LoopResult run_loop(
     const Scenario& sc, const LoopOptions& options,
     const WorldExecutor& execute,
     const std::function<void(const IterationRecord&)>& observer) {
-  LoopResult result;
-  result.repair = options.repair;
-  CATLAS_CHECK(valid_risk(options.settings.risk),
-               "risk level outside [0, 0.5)");
-  result.belief = make_prior(sc);
   const LoopSettings& settings = options.settings;
   const bool reset = sc.dynamics.reset;
+  CATLAS_CHECK(valid_risk(settings.risk), "risk level outside [0, 0.5)");
+  LoopResult result;
+  if (options.resume) {
+    result = *options.resume;
+    result.interrupted = false;
+    if (result.stop_reason == "interrupted") result.stop_reason.clear();
+  } else {
+    result.belief = make_prior(sc);
+    result.truth = sc.truth;
+  }
+  result.repair = options.repair;
   Scenario world = sc;  // its truth is the truth of the current iteration
-  int stable = 0;
-  for (int i = 0; i < settings.max_iterations; ++i) {
+  if (result.truth.size() > 0) world.truth = result.truth;
+  result.truth = world.truth;
+  // One solver for every round: with isolation, one child process serves
+  // them all (docs/cbc.md).
+  const std::unique_ptr<MilpSolver> solver =
+      make_solver(options.planner.solver);
+  // Records the iteration just made and tells the journal.
+  const auto done = [&](IterationRecord rec) {
+    result.iterations.push_back(std::move(rec));
+    result.truth = world.truth;
+    if (observer) observer(result.iterations.back());
+  };
+  for (int i = static_cast<int>(result.iterations.size());
+       result.stop_reason.empty() && i < settings.max_iterations; ++i) {
     if (options.stop_requested && options.stop_requested()) {
       result.interrupted = true;
+      result.stop_reason = "interrupted";
       break;
     }
     const PlannerOptions po = round_planner_options(options, i);
     Eigen::MatrixXd stocks = risk_stocks(sc, result.belief, settings.risk);
     Eigen::VectorXd omega = uncertainty_map(sc, result.belief);
-    PlanningResult planned = plan_round(sc, stocks, omega, po);
+    PlanningResult planned = plan_round(sc, stocks, omega, po, *solver);
     IterationRecord rec;
     rec.iteration = i;
     rec.alpha = po.encoder.alpha;
@@ -156,8 +178,9 @@ LoopResult run_loop(
       // No plan this round: nothing is executed or observed.
       rec.estimation_error = estimation_error(world, result.belief);
       rec.uncertainty_total = uncertainty_total(result.belief);
-      result.iterations.push_back(rec);
-      if (observer) observer(result.iterations.back());
+      result.stop_reason = "no_plan";
+      done(std::move(rec));
+      if (options.on_progress) options.on_progress(result);
       break;
     }
     rec.satisfaction_planned = planned.satisfaction;
@@ -183,30 +206,35 @@ LoopResult run_loop(
     if (!result.iterations.empty()) {
       double change = std::abs(rec.satisfaction_planned -
                                result.iterations.back().satisfaction_planned);
-      stable = change < settings.tolerance ? stable + 1 : 0;
+      result.stable = change < settings.tolerance ? result.stable + 1 : 0;
     }
     // A round whose solver failed planned on a fallback: no sign of
     // convergence.
-    if (!planned.reason.empty()) stable = 0;
+    if (!planned.reason.empty()) result.stable = 0;
     // At least as planned: a plan on the risk stocks (or repaired) may
     // achieve more than it planned; on the mean without repair executed is
     // never above planned, so this is "equal" there.
     bool executed_as_planned =
         rec.satisfaction_executed > rec.satisfaction_planned - kFeasibilityTol;
-    result.iterations.push_back(std::move(rec));
-    if (observer) observer(result.iterations.back());
+    done(std::move(rec));
     // Without reset the world changes: a stable plan on it says nothing about
     // the next iteration, so the loop runs its iteration budget.
-    if (reset && stable >= settings.patience && executed_as_planned) {
+    if (reset && result.stable >= settings.patience && executed_as_planned) {
       result.converged = true;
-      break;
+      result.stop_reason = "converged";
+    } else if (i + 1 >= settings.max_iterations) {
+      result.stop_reason = "max_iterations";
     }
+    if (options.on_progress) options.on_progress(result);
   }
+  if (result.stop_reason.empty())  // no iteration to make
+    result.stop_reason = result.converged ? "converged" : "max_iterations";
   if (options.oracle && !result.interrupted) {
     PlannerOptions po = options.planner;
     po.encoder.alpha = 0;
     po.encoder.exploration_weight = settings.exploration_weight;
-    PlanningResult oracle = plan_round(sc, sc.truth, uniform_omega(sc), po);
+    PlanningResult oracle =
+        plan_round(sc, sc.truth, uniform_omega(sc), po, *solver);
     if (has_solution(oracle.solve.status)) {
       result.oracle_satisfaction = oracle.satisfaction;
       result.oracle_plan = std::move(oracle.plan);
@@ -284,9 +312,347 @@ nlohmann::json to_json(const Scenario& sc, unsigned long long seed,
                         {"converged", result.converged},
                         {"interrupted", result.interrupted},
                         {"iterations", std::move(iterations)}};
+  if (!result.stop_reason.empty()) out["stop_reason"] = result.stop_reason;
   if (result.oracle_satisfaction)
     out["oracle"] = {{"satisfaction", *result.oracle_satisfaction}};
   return out;
+}
+
+}  // namespace catlas
+
+// ---- the loop's state in a journal ------------------------------------------
+
+namespace catlas {
+namespace {
+
+using json_reader::Reader;
+using OJson = json_reader::Json;
+
+nlohmann::json matrix_json(const Eigen::MatrixXd& m) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (Eigen::Index i = 0; i < m.rows(); ++i) {
+    nlohmann::json row = nlohmann::json::array();
+    for (Eigen::Index j = 0; j < m.cols(); ++j) row.push_back(m(i, j));
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+std::string rng_text(const std::mt19937_64& rng) {
+  std::ostringstream out;
+  out << rng;
+  return out.str();
+}
+
+/// Reads the state's parts, collecting every problem (ids "resume.*").
+class StateReader {
+ public:
+  StateReader(const Scenario& sc, const std::string& file)
+      : sc_(sc), r_(file, "resume", json_reader::Dialect::kRecord) {}
+
+  LoopState read(const OJson& root) {
+    LoopState out;
+    if (!root.is_object()) {
+      r_.type_error("", "a result object (catlas run -o)", root);
+      r_.throw_if_any();
+    }
+    const OJson* resume = member(root, "resume", "");
+    const OJson* iterations = member(root, "iterations", "");
+    if (!resume || !iterations) {
+      if (!resume)
+        r_.error("resume.finished", "",
+                 "the run is not resumable: the file has no \"resume\" "
+                 "object (the run ended, or it was written without one)");
+      r_.throw_if_any();
+    }
+    const std::string rp = "/resume";
+    out.result.converged = boolean(root, "converged", "");
+    if (const OJson* s = member(root, "stop_reason", "", false))
+      if (auto text = json_reader::read_string(r_, *s, "/stop_reason"))
+        out.result.stop_reason = *text;
+    const int H = sc_.num_resources(), Q = sc_.env.num_states();
+    out.result.belief.mean = matrix(*resume, "mean", rp, H, Q);
+    out.result.belief.variance = matrix(*resume, "variance", rp, H, Q);
+    out.result.truth = matrix(*resume, "truth", rp, H, Q);
+    if (const OJson* s = member(*resume, "stable", rp))
+      out.result.stable =
+          json_reader::read_integer(r_, *s, rp + "/stable", 0).value_or(0);
+    if (const OJson* g = member(*resume, "rng", rp)) {
+      std::istringstream in(g->is_string() ? g->get<std::string>() : "");
+      in >> out.rng;
+      if (!g->is_string() || in.fail())
+        r_.error("resume.rng", rp + "/rng",
+                 "expected the state of the run's random source, as written");
+    }
+    const OJson* rounds = member(*resume, "rounds", rp);
+    if (!iterations->is_array())
+      r_.type_error("/iterations", "an array", *iterations);
+    if (rounds && !rounds->is_array())
+      r_.type_error(rp + "/rounds", "an array", *rounds);
+    r_.throw_if_any();
+    if (rounds->size() != iterations->size())
+      r_.error("resume.rounds", rp + "/rounds",
+               "expected one round per iteration (" +
+                   std::to_string(iterations->size()) + "), found " +
+                   std::to_string(rounds->size()));
+    r_.throw_if_any();
+    for (size_t i = 0; i < iterations->size(); ++i) {
+      IterationRecord rec =
+          iteration((*iterations)[i], "/iterations/" + std::to_string(i));
+      round((*rounds)[i], rp + "/rounds/" + std::to_string(i), rec);
+      if (rec.iteration != static_cast<int>(i))
+        r_.error("resume.iteration", "/iterations/" + std::to_string(i),
+                 "expected iteration " + std::to_string(i));
+      out.result.iterations.push_back(std::move(rec));
+    }
+    r_.throw_if_any();
+    return out;
+  }
+
+ private:
+  const OJson* member(const OJson& j, const std::string& key,
+                      const std::string& path, bool required = true) {
+    if (j.is_object()) {
+      const auto it = j.find(key);
+      if (it != j.end() && !it->is_null()) return &*it;
+    }
+    if (required)
+      r_.error("resume.missing", path,
+               "expected the member '" + key + "' (as catlas run writes it)");
+    return nullptr;
+  }
+  double number(const OJson& j, const std::string& key, const std::string& path,
+                double absent = 0, bool required = true) {
+    const OJson* v = member(j, key, path, required);
+    if (!v) return absent;
+    return json_reader::read_number(r_, *v, path + "/" + key,
+                                    json_reader::Bound::any())
+        .value_or(0);
+  }
+  bool boolean(const OJson& j, const std::string& key,
+               const std::string& path) {
+    const OJson* v = member(j, key, path);
+    return v ? json_reader::read_bool(r_, *v, path + "/" + key).value_or(false)
+             : false;
+  }
+  std::string text(const OJson& j, const std::string& key,
+                   const std::string& path) {
+    const OJson* v = member(j, key, path);
+    return v ? json_reader::read_string(r_, *v, path + "/" + key).value_or("")
+             : "";
+  }
+  std::map<std::string, double> table(const OJson& j, const std::string& key,
+                                      const std::string& path) {
+    std::map<std::string, double> out;
+    const OJson* v = member(j, key, path);
+    if (!v) return out;
+    if (!v->is_object()) {
+      r_.type_error(path + "/" + key, "an object", *v);
+      return out;
+    }
+    for (auto it = v->begin(); it != v->end(); ++it)
+      out[it.key()] = json_reader::read_number(
+                          r_, it.value(), path + "/" + key + "/" + it.key(),
+                          json_reader::Bound::any())
+                          .value_or(0);
+    return out;
+  }
+  // A number, or null for an infinite bound or gap.
+  double bound(const OJson& j, const std::string& key,
+               const std::string& path) {
+    if (j.is_object() && j.contains(key) && j.at(key).is_null()) return kInf;
+    return number(j, key, path);
+  }
+  Eigen::MatrixXd matrix(const OJson& j, const std::string& key,
+                         const std::string& path, Eigen::Index rows,
+                         Eigen::Index cols) {
+    Eigen::MatrixXd m = Eigen::MatrixXd::Zero(rows, cols);
+    const OJson* v = member(j, key, path);
+    if (!v) return m;
+    const std::string p = path + "/" + key;
+    const bool shaped =
+        v->is_array() && static_cast<Eigen::Index>(v->size()) == rows &&
+        std::all_of(v->begin(), v->end(), [&](const OJson& row) {
+          return row.is_array() &&
+                 static_cast<Eigen::Index>(row.size()) == cols;
+        });
+    if (!shaped) {
+      r_.error("resume.shape", p,
+               "expected " + std::to_string(rows) + " rows of " +
+                   std::to_string(cols) +
+                   " numbers (resources x states of the scenario)");
+      return m;
+    }
+    for (Eigen::Index i = 0; i < rows; ++i)
+      for (Eigen::Index c = 0; c < cols; ++c)
+        m(i, c) = json_reader::read_number(
+                      r_, (*v)[i][c],
+                      p + "/" + std::to_string(i) + "/" + std::to_string(c),
+                      json_reader::Bound::any())
+                      .value_or(0);
+    return m;
+  }
+
+  IterationRecord iteration(const OJson& j, const std::string& p) {
+    IterationRecord rec;
+    if (!j.is_object()) {
+      r_.type_error(p, "an iteration record", j);
+      return rec;
+    }
+    rec.iteration = static_cast<int>(number(j, "iteration", p));
+    rec.alpha = number(j, "alpha", p);
+    rec.status = text(j, "status", p);
+    rec.best_bound = bound(j, "best_bound", p);
+    rec.gap = bound(j, "gap", p);
+    rec.satisfaction_planned = number(j, "satisfaction_planned", p);
+    rec.satisfaction_executed = number(j, "satisfaction_executed", p);
+    rec.exploration = number(j, "exploration", p);
+    rec.estimation_error = table(j, "estimation_error", p);
+    rec.uncertainty_total = number(j, "uncertainty_total", p);
+    rec.states_observed = static_cast<int>(number(j, "states_observed", p));
+    rec.truth_total = table(j, "truth_total", p);
+    rec.variables = static_cast<int>(number(j, "variables", p));
+    rec.constraints = static_cast<int>(number(j, "constraints", p));
+    rec.solve_seconds = number(j, "solve_seconds", p, 0, false);
+    rec.build_seconds = number(j, "build_seconds", p, 0, false);
+    rec.risk = number(j, "risk", p, 0, false);
+    rec.satisfaction_planned_mean =
+        j.contains("satisfaction_planned_mean")
+            ? number(j, "satisfaction_planned_mean", p)
+            : rec.satisfaction_planned;
+    if (const OJson* list = member(j, "repairs", p, false)) {
+      if (!list->is_array()) r_.type_error(p + "/repairs", "an array", *list);
+      for (size_t k = 0; list->is_array() && k < list->size(); ++k)
+        rec.repairs.push_back(
+            repair((*list)[k], p + "/repairs/" + std::to_string(k)));
+    }
+    return rec;
+  }
+
+  RepairRecord repair(const OJson& j, const std::string& p) {
+    RepairRecord x;
+    x.time = static_cast<int>(number(j, "time", p));
+    if (const OJson* t = member(j, "trigger", p)) {
+      const std::string tp = p + "/trigger";
+      x.trigger_time = static_cast<int>(number(*t, "time", tp));
+      x.robot = text(*t, "robot", tp);
+      x.state = text(*t, "state", tp);
+      x.resource = text(*t, "resource", tp);
+      x.expected = number(*t, "expected", tp);
+      x.found = number(*t, "found", tp);
+    }
+    x.status = text(j, "status", p);
+    x.accepted = boolean(j, "accepted", p);
+    x.expected_before = number(j, "expected_before", p);
+    x.expected_after = number(j, "expected_after", p);
+    x.satisfaction_before = number(j, "satisfaction_before", p);
+    x.satisfaction_after = number(j, "satisfaction_after", p);
+    x.satisfaction_planned = number(j, "satisfaction_planned_rest", p);
+    x.solve_seconds = number(j, "solve_seconds", p, 0, false);
+    return x;
+  }
+
+  void round(const OJson& j, const std::string& p, IterationRecord& rec) {
+    if (!j.is_object()) return r_.type_error(p, "an object", j);
+    const int H = sc_.num_resources(), Q = sc_.env.num_states();
+    rec.stocks = matrix(j, "stocks", p, H, Q);
+    const Eigen::MatrixXd omega = matrix(j, "omega", p, 1, Q);
+    rec.omega = omega.row(0).transpose();
+    for (auto [key, plan] :
+         {std::pair{"plan", &rec.plan}, std::pair{"executed", &rec.executed}}) {
+      const OJson* v = member(j, key, p, false);
+      if (!v) continue;
+      try {
+        *plan = plan_from_json(nlohmann::json::parse(v->dump()),
+                               r_.file() + " " + p + "/" + key);
+      } catch (const InputError& e) {
+        for (const Diagnostic& d : e.diagnostics())
+          r_.diagnostics().push_back(d);
+      }
+    }
+  }
+
+  const Scenario& sc_;
+  Reader r_;
+};
+
+}  // namespace
+
+nlohmann::json loop_settings_to_json(const LoopOptions& lo) {
+  const LoopSettings& s = lo.settings;
+  const SolverOptions& so = lo.planner.solver;
+  return {{"seed", s.seed},
+          {"max_iterations", s.max_iterations},
+          {"alpha", s.alpha},
+          {"decay", s.decay},
+          {"patience", s.patience},
+          {"tolerance", s.tolerance},
+          {"exploration_weight", s.exploration_weight},
+          {"risk", s.risk},
+          {"time_limit_s", so.time_limit_s},
+          {"mip_gap", so.mip_gap},
+          {"threads", so.threads},
+          {"isolate", so.isolate},
+          {"repair", lo.repair},
+          {"oracle", lo.oracle}};
+}
+
+void apply_loop_settings(const nlohmann::json& j, const std::string& file,
+                         LoopOptions& lo) {
+  try {
+    LoopSettings& s = lo.settings;
+    SolverOptions& so = lo.planner.solver;
+    s.seed = j.at("seed").get<unsigned long long>();
+    s.max_iterations = j.at("max_iterations").get<int>();
+    s.alpha = j.at("alpha").get<double>();
+    s.decay = j.at("decay").get<double>();
+    s.patience = j.at("patience").get<int>();
+    s.tolerance = j.at("tolerance").get<double>();
+    s.exploration_weight = j.at("exploration_weight").get<double>();
+    s.risk = j.at("risk").get<double>();
+    so.time_limit_s = j.at("time_limit_s").get<double>();
+    so.mip_gap = j.at("mip_gap").get<double>();
+    so.threads = j.at("threads").get<int>();
+    so.isolate = j.at("isolate").get<bool>();
+    lo.repair = j.at("repair").get<bool>();
+    lo.oracle = j.at("oracle").get<bool>();
+    if (!valid_risk(s.risk) || !(so.time_limit_s > 0) || so.threads < 1 ||
+        so.threads > 1024 || s.max_iterations < 0 || s.patience < 0 ||
+        !(so.mip_gap >= 0) || !std::isfinite(s.alpha) ||
+        !std::isfinite(s.decay) || !(s.exploration_weight >= 0))
+      throw std::out_of_range("a setting is out of its range");
+  } catch (const std::exception& e) {
+    throw InputError("resume.settings",
+                     SourceLocation{file, 0, 0, "/resume/settings"},
+                     std::string("expected the settings catlas run wrote (") +
+                         e.what() + ")");
+  }
+}
+
+nlohmann::json loop_state_to_json(const Scenario& sc, const LoopResult& so_far,
+                                  const std::mt19937_64& rng,
+                                  nlohmann::json settings) {
+  nlohmann::json rounds = nlohmann::json::array();
+  for (const IterationRecord& r : so_far.iterations) {
+    nlohmann::json round = {{"stocks", matrix_json(r.stocks)},
+                            {"omega", matrix_json(r.omega.transpose())}};
+    if (!r.plan.robots.empty()) round["plan"] = to_json(r.plan);
+    if (!r.executed.robots.empty()) round["executed"] = to_json(r.executed);
+    rounds.push_back(std::move(round));
+  }
+  (void)sc;
+  return {{"settings", std::move(settings)},
+          {"rng", rng_text(rng)},
+          {"stable", so_far.stable},
+          {"mean", matrix_json(so_far.belief.mean)},
+          {"variance", matrix_json(so_far.belief.variance)},
+          {"truth", matrix_json(so_far.truth)},
+          {"rounds", std::move(rounds)}};
+}
+
+LoopState read_loop_state(const Scenario& sc, const nlohmann::json& file,
+                          const std::string& file_name) {
+  return StateReader(sc, file_name).read(OJson::parse(file.dump()));
 }
 
 }  // namespace catlas

@@ -285,8 +285,12 @@ RepairedPlan repair_plan(const Scenario& world, const Plan& plan,
       CATLAS_CHECK(r != nullptr, "plan lacks robot " + robot.id);
       robot.start = world.env.find_state(r->timeline[k].state);
     }
-    const PlanningResult round = plan_round(
-        rest_world, stocks, uncertainty_map(world, known), options.planner);
+    const PlanningResult round =
+        options.solver
+            ? plan_round(rest_world, stocks, uncertainty_map(world, known),
+                         options.planner, *options.solver)
+            : plan_round(rest_world, stocks, uncertainty_map(world, known),
+                         options.planner);
     RepairRecord rec;
     rec.time = k;
     rec.trigger_time = short_pickup->t;
@@ -327,19 +331,23 @@ RepairedPlan repair_plan(const Scenario& world, const Plan& plan,
 
 WorldExecutor repairing_simulator(std::mt19937_64& rng, const LoopOptions& loop,
                                   int max_repairs) {
-  return
-      [&rng, loop, max_repairs](const Plan& plan, int iteration,
-                                const Belief& belief, const Scenario& world) {
-        RepairOptions ro;
-        ro.planner = round_planner_options(loop, iteration);
-        ro.risk = loop.settings.risk;
-        ro.max_repairs = max_repairs;
-        RepairedPlan repaired = repair_plan(world, plan, belief, ro, rng);
-        ExecutionOutcome out =
-            world_simulator(rng)(repaired.plan, iteration, belief, world);
-        out.repairs = std::move(repaired.repairs);
-        return out;
-      };
+  // One solver for every repair round of the run (with isolation, one
+  // child process serves them).
+  std::shared_ptr<MilpSolver> solver = make_solver(loop.planner.solver);
+  return [&rng, loop, max_repairs, solver](const Plan& plan, int iteration,
+                                           const Belief& belief,
+                                           const Scenario& world) {
+    RepairOptions ro;
+    ro.planner = round_planner_options(loop, iteration);
+    ro.risk = loop.settings.risk;
+    ro.max_repairs = max_repairs;
+    ro.solver = solver.get();
+    RepairedPlan repaired = repair_plan(world, plan, belief, ro, rng);
+    ExecutionOutcome out =
+        world_simulator(rng)(repaired.plan, iteration, belief, world);
+    out.repairs = std::move(repaired.repairs);
+    return out;
+  };
 }
 
 }  // namespace catlas

@@ -1,25 +1,32 @@
-// Solves in a child process (docs/cbc.md, "Faults are contained"): the
-// child is a fork of the caller, so it has the model without copying it; it
-// runs the inner backend and writes the result into a pipe. A child that
-// dies (an assertion, abort, segfault), exits without a result or overruns
-// its time limit makes a failed solve, never a dead caller.
+// Solves in a child process (docs/cbc.md, "Faults are contained"). The
+// child, a fork of the caller made at the first solve, stays and serves the
+// solver's later solves: each model and its options go to it through a
+// socket, the result comes back through it, and what the solver prints
+// through a pipe. A child that dies (an assertion, abort, segfault), exits
+// without a result or overruns its time limit makes that solve a failed
+// one, never a dead caller; the next solve starts a new child.
+#include <dirent.h>
 #include <fcntl.h>
 #include <poll.h>
-#ifdef __linux__
-#include <sys/prctl.h>
-#endif
 #include <signal.h>
+#include <sys/socket.h>
 #include <sys/types.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#ifdef __linux__
+#include <sys/prctl.h>
+#endif
 
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <exception>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -30,34 +37,33 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// ---- the result on the wire -------------------------------------------------
+// ---- bytes on the wire ------------------------------------------------------
 
-void put_bytes(std::string& out, const void* data, size_t n) {
-  out.append(static_cast<const char*>(data), n);
-}
-template <class T>
-void put(std::string& out, const T& v) {
-  put_bytes(out, &v, sizeof v);
-}
-
-std::string encode(const SolveResult& r) {
-  std::string out;
-  put(out, static_cast<int32_t>(r.status));
-  put(out, r.objective);
-  put(out, r.best_bound);
-  put(out, r.gap);
-  put(out, static_cast<int64_t>(r.nodes));
-  put(out, r.seconds);
-  put(out, static_cast<uint64_t>(r.message.size()));
-  put_bytes(out, r.message.data(), r.message.size());
-  put(out, static_cast<uint64_t>(r.values.size()));
-  put_bytes(out, r.values.data(), r.values.size() * sizeof(double));
-  return out;
-}
-
-class Cursor {
+class Writer {
  public:
-  explicit Cursor(const std::string& s) : s_(s) {}
+  template <class T>
+  void put(const T& v) {
+    bytes_.append(reinterpret_cast<const char*>(&v), sizeof v);
+  }
+  void put_string(const std::string& s) {
+    put(static_cast<uint64_t>(s.size()));
+    bytes_.append(s);
+  }
+  template <class T>
+  void put_vector(const std::vector<T>& v) {
+    put(static_cast<uint64_t>(v.size()));
+    bytes_.append(reinterpret_cast<const char*>(v.data()),
+                  v.size() * sizeof(T));
+  }
+  std::string& bytes() { return bytes_; }
+
+ private:
+  std::string bytes_;
+};
+
+class Reader {
+ public:
+  explicit Reader(const std::string& s) : s_(s) {}
   template <class T>
   bool get(T& v) {
     if (s_.size() - pos_ < sizeof v) return false;
@@ -65,10 +71,20 @@ class Cursor {
     pos_ += sizeof v;
     return true;
   }
-  bool get_bytes(void* data, uint64_t n) {
-    if (s_.size() - pos_ < n) return false;
-    std::memcpy(data, s_.data() + pos_, n);
+  bool get_string(std::string& out) {
+    uint64_t n = 0;
+    if (!get(n) || s_.size() - pos_ < n) return false;
+    out.assign(s_.data() + pos_, n);
     pos_ += n;
+    return true;
+  }
+  template <class T>
+  bool get_vector(std::vector<T>& out) {
+    uint64_t n = 0;
+    if (!get(n) || (s_.size() - pos_) / sizeof(T) < n) return false;
+    out.resize(n);
+    std::memcpy(out.data(), s_.data() + pos_, n * sizeof(T));
+    pos_ += n * sizeof(T);
     return true;
   }
   bool at_end() const { return pos_ == s_.size(); }
@@ -78,33 +94,127 @@ class Cursor {
   size_t pos_ = 0;
 };
 
-bool decode(const std::string& bytes, int num_variables, SolveResult& r) {
-  Cursor c(bytes);
+/// A message: its length, then its bytes.
+std::string framed(std::string body) {
+  const uint64_t n = body.size();
+  std::string out(reinterpret_cast<const char*>(&n), sizeof n);
+  out += body;
+  return out;
+}
+
+std::string encode_request(const MilpModel& model, const SolverOptions& o) {
+  Writer w;
+  w.put(o.time_limit_s);
+  w.put(o.mip_gap);
+  w.put(static_cast<int32_t>(o.threads));
+  w.put(static_cast<uint8_t>(o.log));
+  w.put(static_cast<uint8_t>(o.deterministic));
+  w.put(static_cast<int32_t>(o.presolve));
+  w.put_vector(o.mip_start);
+  w.put(static_cast<int32_t>(model.sense()));
+  w.put(model.objective_offset());
+  w.put(static_cast<uint64_t>(model.num_variables()));
+  for (const Variable& v : model.variables()) {
+    w.put_string(v.name);
+    w.put(static_cast<int32_t>(v.type));
+    w.put(v.lb);
+    w.put(v.ub);
+    w.put(v.obj);
+  }
+  w.put(static_cast<uint64_t>(model.num_rows()));
+  for (const Row& r : model.rows()) {
+    w.put_string(r.name);
+    w.put(r.lo);
+    w.put(r.hi);
+    w.put_vector(r.index);
+    w.put_vector(r.coef);
+  }
+  return framed(std::move(w.bytes()));
+}
+
+bool decode_request(const std::string& bytes, MilpModel& model,
+                    SolverOptions& o) {
+  Reader r(bytes);
+  int32_t threads = 0, presolve = 0, sense = 0;
+  uint8_t log = 0, deterministic = 0;
+  double offset = 0;
+  uint64_t n = 0;
+  if (!r.get(o.time_limit_s) || !r.get(o.mip_gap) || !r.get(threads) ||
+      !r.get(log) || !r.get(deterministic) || !r.get(presolve) ||
+      !r.get_vector(o.mip_start) || !r.get(sense) || !r.get(offset) ||
+      !r.get(n))
+    return false;
+  o.threads = threads;
+  o.log = log != 0;
+  o.deterministic = deterministic != 0;
+  o.presolve = static_cast<Presolve>(presolve);
+  o.isolate = false;
+  model.set_sense(static_cast<Sense>(sense));
+  model.set_objective_offset(offset);
+  for (uint64_t j = 0; j < n; ++j) {
+    Variable v;
+    int32_t type = 0;
+    if (!r.get_string(v.name) || !r.get(type) || !r.get(v.lb) || !r.get(v.ub) ||
+        !r.get(v.obj))
+      return false;
+    model.add_variable(std::move(v.name), static_cast<VarType>(type), v.lb,
+                       v.ub, v.obj);
+  }
+  if (!r.get(n)) return false;
+  for (uint64_t i = 0; i < n; ++i) {
+    std::string name;
+    double lo = 0, hi = 0;
+    std::vector<int> index;
+    std::vector<double> coef;
+    if (!r.get_string(name) || !r.get(lo) || !r.get(hi) ||
+        !r.get_vector(index) || !r.get_vector(coef) ||
+        index.size() != coef.size())
+      return false;
+    LinExpr e;
+    e.terms.reserve(index.size());
+    for (size_t k = 0; k < index.size(); ++k)
+      e.terms.emplace_back(index[k], coef[k]);
+    model.add_row(std::move(name), e, lo, hi);
+  }
+  return r.at_end();
+}
+
+std::string encode_result(const SolveResult& s) {
+  Writer w;
+  w.put(static_cast<int32_t>(s.status));
+  w.put(s.objective);
+  w.put(s.best_bound);
+  w.put(s.gap);
+  w.put(static_cast<int64_t>(s.nodes));
+  w.put(s.seconds);
+  w.put_string(s.message);
+  w.put_vector(s.values);
+  return framed(std::move(w.bytes()));
+}
+
+bool decode_result(const std::string& bytes, int num_variables,
+                   SolveResult& s) {
+  Reader r(bytes);
   int32_t status = 0;
   int64_t nodes = 0;
-  uint64_t length = 0;
-  if (!c.get(status) || !c.get(r.objective) || !c.get(r.best_bound) ||
-      !c.get(r.gap) || !c.get(nodes) || !c.get(r.seconds) || !c.get(length))
+  if (!r.get(status) || !r.get(s.objective) || !r.get(s.best_bound) ||
+      !r.get(s.gap) || !r.get(nodes) || !r.get(s.seconds) ||
+      !r.get_string(s.message) || !r.get_vector(s.values) || !r.at_end())
     return false;
   if (status < 0 || status > static_cast<int32_t>(SolveStatus::kSolverFailed))
     return false;
-  r.status = static_cast<SolveStatus>(status);
-  r.nodes = nodes;
-  if (length > bytes.size()) return false;
-  r.message.resize(length);
-  if (!c.get_bytes(r.message.data(), length) || !c.get(length)) return false;
-  if (length != 0 && length != static_cast<uint64_t>(num_variables))
+  if (!s.values.empty() &&
+      s.values.size() != static_cast<size_t>(num_variables))
     return false;
-  r.values.resize(length);
-  return c.get_bytes(r.values.data(), length * sizeof(double)) && c.at_end();
+  s.status = static_cast<SolveStatus>(status);
+  s.nodes = nodes;
+  return true;
 }
 
-// ---- the child --------------------------------------------------------------
-
-bool write_all(int fd, const std::string& bytes) {
+bool write_all(int fd, const char* data, size_t size) {
   size_t done = 0;
-  while (done < bytes.size()) {
-    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+  while (done < size) {
+    const ssize_t n = ::write(fd, data + done, size - done);
     if (n < 0 && errno == EINTR) continue;
     if (n <= 0) return false;
     done += static_cast<size_t>(n);
@@ -112,11 +222,50 @@ bool write_all(int fd, const std::string& bytes) {
   return true;
 }
 
-[[noreturn]] void run_child(MilpSolver& inner, const MilpModel& model,
-                            const SolverOptions& options, int result_fd,
-                            int output_fd) {
+/// Reads one framed message; false at the end of the stream or on an error.
+bool read_message(int fd, std::string& body) {
+  uint64_t n = 0;
+  size_t got = 0;
+  char* p = reinterpret_cast<char*>(&n);
+  while (got < sizeof n) {
+    const ssize_t k = ::read(fd, p + got, sizeof n - got);
+    if (k < 0 && errno == EINTR) continue;
+    if (k <= 0) return false;
+    got += static_cast<size_t>(k);
+  }
+  body.resize(n);
+  got = 0;
+  while (got < n) {
+    const ssize_t k = ::read(fd, body.data() + got, n - got);
+    if (k < 0 && errno == EINTR) continue;
+    if (k <= 0) return false;
+    got += static_cast<size_t>(k);
+  }
+  return true;
+}
+
+// ---- the child --------------------------------------------------------------
+
+SolveResult solve_catching(MilpSolver& inner, const MilpModel& model,
+                           const SolverOptions& options) {
+  try {
+    return inner.solve(model, options);
+  } catch (const std::exception& e) {
+    SolveResult r;
+    r.status = SolveStatus::kSolverFailed;
+    r.message = std::string("the solver threw: ") + e.what();
+    return r;
+  } catch (...) {
+    SolveResult r;
+    r.status = SolveStatus::kSolverFailed;
+    r.message = "the solver threw an unknown exception";
+    return r;
+  }
+}
+
+[[noreturn]] void serve(MilpSolver& inner, int channel_fd, int output_fd) {
 #ifdef __linux__
-  // A caller killed outright (SIGKILL) takes its solve with it.
+  // A caller killed outright (SIGKILL) takes its solver with it.
   ::prctl(PR_SET_PDEATHSIG, SIGKILL);
 #endif
   // The caller's handlers of fatal signals (a test framework's, Python's
@@ -125,40 +274,52 @@ bool write_all(int fd, const std::string& bytes) {
   for (int sig : {SIGABRT, SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGTERM, SIGPIPE})
     ::signal(sig, SIG_DFL);
   ::signal(SIGINT, SIG_IGN);
-  // What the solver prints (both streams) goes to the parent, which shows
-  // it with the solver's log on and keeps its end as the reason of a crash.
+  // What the solver prints (both streams) goes to the caller, which shows
+  // it with the solver's log on and quotes its end as a crash's reason.
   ::dup2(output_fd, 1);
   ::dup2(output_fd, 2);
   ::close(output_fd);
-  SolveResult r;
-  try {
-    r = inner.solve(model, options);
-  } catch (const std::exception& e) {
-    r = SolveResult{};
-    r.status = SolveStatus::kSolverFailed;
-    r.message = std::string("the solver threw: ") + e.what();
-  } catch (...) {
-    r = SolveResult{};
-    r.status = SolveStatus::kSolverFailed;
-    r.message = "the solver threw an unknown exception";
+  // Nothing else of the caller's stays open here: a socket of another
+  // solver's child kept open by this one would never end for that child.
+  if (DIR* dir = ::opendir("/proc/self/fd")) {
+    std::vector<int> open;
+    while (const dirent* e = ::readdir(dir)) {
+      const int fd = std::atoi(e->d_name);
+      if (fd > 2 && fd != channel_fd && fd != ::dirfd(dir)) open.push_back(fd);
+    }
+    ::closedir(dir);
+    for (int fd : open) ::close(fd);
   }
-  const bool sent = write_all(result_fd, encode(r));
-  // No destructors, no atexit handlers, no buffered output of the parent's.
-  ::_exit(sent ? 0 : 3);
+  std::string request;
+  // Until the caller closes the requests (or dies).
+  while (read_message(channel_fd, request)) {
+    MilpModel model;
+    SolverOptions options;
+    SolveResult r;
+    if (decode_request(request, model, options)) {
+      r = solve_catching(inner, model, options);
+    } else {
+      r.status = SolveStatus::kSolverFailed;
+      r.message = "the solver's process received a broken request";
+    }
+    std::fflush(nullptr);
+    const std::string reply = encode_result(r);
+    if (!write_all(channel_fd, reply.data(), reply.size())) break;
+  }
+  // No destructors, no atexit handlers, no buffered output of the caller's.
+  ::_exit(0);
 }
 
-// ---- the parent -------------------------------------------------------------
+// ---- the caller -------------------------------------------------------------
 
-/// The last `kKeep` bytes of what the child printed.
+/// What is kept of the solver's output: its last `kKeep` bytes.
 constexpr size_t kKeep = 4096;
 
-std::string last_line(const std::string& output) {
-  std::string text = output;
+std::string last_line(std::string text) {
   while (!text.empty() && (text.back() == '\n' || text.back() == '\r'))
     text.pop_back();
   const size_t cut = text.find_last_of('\n');
-  if (cut != std::string::npos) text = text.substr(cut + 1);
-  return text;
+  return cut == std::string::npos ? text : text.substr(cut + 1);
 }
 
 std::string signal_name(int sig) {
@@ -176,46 +337,94 @@ SolveResult failed(std::string message) {
 
 class IsolatedSolver : public MilpSolver {
  public:
+  // The child is made at once: a fork of a small process is cheaper, and
+  // so is every later write of the caller's to memory the two then share
+  // (copied on write).
   explicit IsolatedSolver(std::unique_ptr<MilpSolver> inner)
-      : inner_(std::move(inner)) {}
+      : inner_(std::move(inner)) {
+    start_child();
+  }
+  // The child is idle between solves: it is killed, not asked to stop (a
+  // child that another fork kept from seeing its socket close would be
+  // waited for forever).
+  ~IsolatedSolver() override { stop_child(true); }
+  IsolatedSolver(const IsolatedSolver&) = delete;
+  IsolatedSolver& operator=(const IsolatedSolver&) = delete;
+
   std::string name() const override { return inner_->name(); }
 
   SolveResult solve(const MilpModel& model,
                     const SolverOptions& options) override {
+    std::lock_guard<std::mutex> lock(mutex_);
     const Clock::time_point begin = Clock::now();
-    SolveResult r = solve_in_child(model, options, begin);
+    SolveResult r = (pid_ > 0 || start_child())
+                        ? solve_in_child(model, options, begin)
+                        : solve_catching(*inner_, model, options);
     r.seconds = std::chrono::duration<double>(Clock::now() - begin).count();
     return r;
   }
 
  private:
+  /// Forks the serving child; false (the solve then runs here) when the
+  /// socket, the pipe or the child cannot be made.
+  bool start_child() {
+    int channel[2], output[2];
+    if (::socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, channel) != 0)
+      return false;
+    if (::pipe2(output, O_CLOEXEC) != 0) {
+      close_all({channel[0], channel[1]});
+      return false;
+    }
+    std::fflush(nullptr);  // the child must not write the caller's buffers
+    const pid_t pid = ::fork();
+    if (pid < 0) {
+      close_all({channel[0], channel[1], output[0], output[1]});
+      return false;
+    }
+    if (pid == 0) {
+      close_all({channel[0], output[0]});
+      serve(*inner_, channel[1], output[1]);
+    }
+    close_all({channel[1], output[1]});
+    // The caller never blocks on the child: it polls both with a deadline.
+    ::fcntl(channel[0], F_SETFL, ::fcntl(channel[0], F_GETFL) | O_NONBLOCK);
+    ::fcntl(output[0], F_SETFL, ::fcntl(output[0], F_GETFL) | O_NONBLOCK);
+    pid_ = pid;
+    channel_fd_ = channel[0];
+    output_fd_ = output[0];
+    return true;
+  }
+
+  static void close_all(std::initializer_list<int> fds) {
+    for (int fd : fds)
+      if (fd >= 0) ::close(fd);
+  }
+
+  /// Ends the child (killed when `kill`, else told to stop by closing its
+  /// socket) and returns how it ended (waitpid's status).
+  int stop_child(bool kill) {
+    if (pid_ <= 0) return 0;
+    if (kill) ::kill(pid_, SIGKILL);
+    close_all({channel_fd_, output_fd_});
+    channel_fd_ = output_fd_ = -1;
+    int status = 0;
+    while (::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
+    }
+    pid_ = -1;
+    return status;
+  }
+
+  void keep_output(const char* data, size_t n, bool show) {
+    if (show) write_all(2, data, n);
+    output_.append(data, n);
+    if (output_.size() > 2 * kKeep) output_.erase(0, output_.size() - kKeep);
+  }
+
   SolveResult solve_in_child(const MilpModel& model,
                              const SolverOptions& options,
                              Clock::time_point begin) {
-    int result_pipe[2];
-    int output_pipe[2];
-    if (::pipe2(result_pipe, O_CLOEXEC) != 0)
-      return inner_->solve(model, options);  // no pipe: solve here
-    if (::pipe2(output_pipe, O_CLOEXEC) != 0) {
-      ::close(result_pipe[0]);
-      ::close(result_pipe[1]);
-      return inner_->solve(model, options);
-    }
-    std::fflush(nullptr);  // the child must not write the parent's buffers
-    const pid_t pid = ::fork();
-    if (pid < 0) {  // no child (out of processes or memory): solve here
-      for (int fd :
-           {result_pipe[0], result_pipe[1], output_pipe[0], output_pipe[1]})
-        ::close(fd);
-      return inner_->solve(model, options);
-    }
-    if (pid == 0) {
-      ::close(result_pipe[0]);
-      ::close(output_pipe[0]);
-      run_child(*inner_, model, options, result_pipe[1], output_pipe[1]);
-    }
-    ::close(result_pipe[1]);
-    ::close(output_pipe[1]);
+    output_.clear();
+    const std::string request = encode_request(model, options);
     // The safety net: the solver stops at its time limit by itself; a child
     // still running well after it is stopped.
     const double limit = std::min(options.time_limit_s, 1e9);
@@ -223,62 +432,74 @@ class IsolatedSolver : public MilpSolver {
         begin +
         std::chrono::duration_cast<Clock::duration>(
             std::chrono::duration<double>(limit + std::max(2.0, 0.05 * limit)));
-    std::string result, output;
-    bool killed = false, stopped = false;
-    pollfd fds[2] = {{result_pipe[0], POLLIN, 0}, {output_pipe[0], POLLIN, 0}};
-    int open = 2;
+    std::string reply;
+    uint64_t expected = 0;
+    bool have_length = false, stopped = false, timed_out = false;
+    size_t sent = 0;
     char buf[65536];
-    while (open > 0) {
-      int wait_ms = 100;  // the stop request is looked at this often
-      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
-                            kill_at - Clock::now())
-                            .count();
-      wait_ms = static_cast<int>(
-          std::max<long long>(0, std::min<long long>(wait_ms, left)));
+    for (;;) {
+      if (have_length && reply.size() == sizeof expected + expected) break;
+      const bool sending = sent < request.size();
+      pollfd fds[2] = {
+          {channel_fd_, static_cast<short>(POLLIN | (sending ? POLLOUT : 0)),
+           0},
+          {output_fd_, POLLIN, 0}};
+      const long long left =
+          std::chrono::duration_cast<std::chrono::milliseconds>(kill_at -
+                                                                Clock::now())
+              .count();
+      // The stop request is looked at every 0.1 s.
+      const int wait_ms = static_cast<int>(std::clamp<long long>(left, 0, 100));
       const int ready = ::poll(fds, 2, wait_ms);
       if (ready < 0 && errno != EINTR) break;
-      for (int k = 0; k < 2 && ready > 0; ++k) {
-        if (fds[k].fd < 0 || !(fds[k].revents & (POLLIN | POLLHUP | POLLERR)))
-          continue;
-        const ssize_t n = ::read(fds[k].fd, buf, sizeof buf);
-        if (n < 0 && errno == EINTR) continue;
-        if (n <= 0) {
-          ::close(fds[k].fd);
-          fds[k].fd = -1;
-          --open;
-          continue;
-        }
-        if (k == 0) {
-          result.append(buf, static_cast<size_t>(n));
-        } else {
-          if (options.log) {
-            ssize_t off = 0;
-            while (off < n) {
-              const ssize_t w =
-                  ::write(2, buf + off, static_cast<size_t>(n - off));
-              if (w <= 0) break;
-              off += w;
-            }
+      bool ended = false;
+      if (ready > 0 && sending && (fds[0].revents & POLLOUT)) {
+        // MSG_NOSIGNAL: a child gone is an error here, not a SIGPIPE.
+        const ssize_t n = ::send(channel_fd_, request.data() + sent,
+                                 request.size() - sent, MSG_NOSIGNAL);
+        if (n > 0)
+          sent += static_cast<size_t>(n);
+        else if (n < 0 && errno != EINTR && errno != EAGAIN)
+          ended = true;
+      }
+      if (ready > 0 && (fds[1].revents & (POLLIN | POLLHUP | POLLERR))) {
+        const ssize_t n = ::read(output_fd_, buf, sizeof buf);
+        if (n > 0) keep_output(buf, static_cast<size_t>(n), options.log);
+      }
+      if (ready > 0 && (fds[0].revents & (POLLIN | POLLHUP | POLLERR))) {
+        const ssize_t n = ::read(channel_fd_, buf, sizeof buf);
+        if (n > 0) {
+          reply.append(buf, static_cast<size_t>(n));
+          if (!have_length && reply.size() >= sizeof expected) {
+            std::memcpy(&expected, reply.data(), sizeof expected);
+            have_length = true;
           }
-          output.append(buf, static_cast<size_t>(n));
-          if (output.size() > 2 * kKeep) output.erase(0, output.size() - kKeep);
+        } else if (n == 0 || (errno != EINTR && errno != EAGAIN)) {
+          ended = true;  // the child is gone
         }
       }
-      if (open == 0) break;
-      if (!killed && options.stop_requested && options.stop_requested()) {
-        ::kill(pid, SIGKILL);
-        killed = stopped = true;
-      } else if (!killed && Clock::now() >= kill_at) {
-        ::kill(pid, SIGKILL);
-        killed = true;
+      if (ended) break;
+      if (options.stop_requested && options.stop_requested()) {
+        stopped = true;
+        break;
+      }
+      if (Clock::now() >= kill_at) {
+        timed_out = true;
+        break;
       }
     }
-    for (const pollfd& p : fds)
-      if (p.fd >= 0) ::close(p.fd);
-    int wstatus = 0;
-    while (::waitpid(pid, &wstatus, 0) < 0 && errno == EINTR) {
+    const bool complete =
+        have_length && reply.size() == sizeof expected + expected;
+    if (complete && !stopped && !timed_out) {
+      SolveResult r;
+      if (decode_result(reply.substr(sizeof expected), model.num_variables(),
+                        r))
+        return r;
+      stop_child(true);
+      return failed("the solver's process sent a broken result");
     }
-    if (killed) {
+    if (stopped || timed_out) {
+      stop_child(true);
       SolveResult r;
       r.status = SolveStatus::kNoSolutionAtLimit;
       r.best_bound = model.sense() == Sense::kMaximize ? kInf : -kInf;
@@ -288,23 +509,33 @@ class IsolatedSolver : public MilpSolver {
                       : "the solver ran past its time limit and was stopped";
       return r;
     }
-    const std::string said = last_line(output);
+    // The child died (or its socket broke): drain what it printed (its end
+    // of the pipe is closed, so this ends), reap it.
+    for (;;) {
+      pollfd out = {output_fd_, POLLIN, 0};
+      if (::poll(&out, 1, 2000) <= 0) break;
+      const ssize_t n = ::read(output_fd_, buf, sizeof buf);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) break;
+      keep_output(buf, static_cast<size_t>(n), options.log);
+    }
+    const std::string said = last_line(output_);
     const std::string tail = said.empty() ? "" : ": " + said;
-    if (WIFSIGNALED(wstatus))
-      return failed("the solver crashed (" + signal_name(WTERMSIG(wstatus)) +
+    const int status = stop_child(true);
+    if (WIFSIGNALED(status) && WTERMSIG(status) != SIGKILL)
+      return failed("the solver crashed (" + signal_name(WTERMSIG(status)) +
                     ")" + tail);
-    if (!WIFEXITED(wstatus) || WEXITSTATUS(wstatus) != 0)
-      return failed(
-          "the solver's process exited with status " +
-          std::to_string(WIFEXITED(wstatus) ? WEXITSTATUS(wstatus) : -1) +
-          tail);
-    SolveResult r;
-    if (!decode(result, model.num_variables(), r))
-      return failed("the solver's process sent a broken result" + tail);
-    return r;
+    if (WIFEXITED(status))
+      return failed("the solver's process exited with status " +
+                    std::to_string(WEXITSTATUS(status)) + tail);
+    return failed("the solver's process ended without a result" + tail);
   }
 
   std::unique_ptr<MilpSolver> inner_;
+  std::mutex mutex_;
+  pid_t pid_ = -1;
+  int channel_fd_ = -1, output_fd_ = -1;
+  std::string output_;
 };
 
 }  // namespace

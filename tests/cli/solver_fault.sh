@@ -33,12 +33,29 @@ assert len(statuses) == 5, statuses
 assert "solver_failed" in statuses, statuses
 PY
 
-# sweep: the cell finishes (its runs are catlas run processes).
-out=$(CATLAS_TEST_SOLVER_FAULT=abort "${catlas}" sweep examples/tiny-carry.json \
-  --seeds 1 -j 1 -o "${work}/sweep" 2>&1) || fail "sweep exited $?: ${out}"
+# sweep: its workers solve in their own process; one that dies is resumed
+# in isolation, and the cells finish.
+out=$(CATLAS_TEST_SOLVER_FAULT=abort@4 "${catlas}" sweep \
+  examples/tiny-carry.json --seeds 2 -j 1 -o "${work}/sweep" 2>&1) ||
+  fail "sweep exited $?: ${out}"
+grep -q 'tiny-carry-s0 killed by signal 6; resuming it in isolation' \
+  <<<"${out}" || fail "sweep retry: ${out}"
 python3 - "${work}/sweep/results.jsonl" <<'PY' || fail "sweep records: ${out}"
 import json, sys
 records = [json.loads(line) for line in open(sys.argv[1])]
-assert len(records) == 1 and records[0]["status"] == "ok", records
+assert len(records) == 2, records
+assert all(r["status"] == "ok" for r in records), records
 PY
+# Every run isolated (--isolate on): no worker dies.
+out=$(CATLAS_TEST_SOLVER_FAULT=abort "${catlas}" sweep examples/tiny-carry.json \
+  --seeds 1 -j 1 --isolate on -o "${work}/sweep-on" 2>&1) ||
+  fail "sweep --isolate on exited $?: ${out}"
+grep -q 'resuming' <<<"${out}" && fail "an isolated worker died: ${out}"
+# Without isolation at all (--isolate off) the cell fails, and says so.
+rc=0
+out=$(CATLAS_TEST_SOLVER_FAULT=abort "${catlas}" sweep examples/tiny-carry.json \
+  --seeds 1 -j 1 --isolate off -o "${work}/sweep-off" 2>&1) || rc=$?
+[[ ${rc} == 1 ]] || fail "sweep --isolate off exited ${rc}: ${out}"
+grep -q 'killed by signal 6' "${work}/sweep-off/results.jsonl" ||
+  fail "sweep --isolate off record"
 echo "solver faults contained in plan, run and sweep"

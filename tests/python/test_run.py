@@ -407,3 +407,36 @@ def test_a_solver_fault_fails_the_round_not_python(tiny_carry, monkeypatch):
     assert not res.converged
     monkeypatch.delenv("CATLAS_TEST_SOLVER_FAULT")
     assert catlas.plan(tiny_carry, stocks="truth").status == "optimal"
+
+
+def test_a_journaled_run_resumes_to_the_same_result(tiny_carry, tmp_path,
+                                                    monkeypatch):
+    """run(journal=) writes the result after every iteration; a run stopped
+    (here: killed outright by the CLI's test hook) resumes with
+    run(resume=) to the result of the run never stopped, and the CLI's
+    catlas run --resume reads the same journal."""
+    full = catlas.run(tiny_carry, seed=3)
+    journal = tmp_path / "journal.json"
+    stopped = catlas.run(tiny_carry, seed=3, journal=journal,
+                         on_iteration=lambda record: record["iteration"] < 1)
+    assert stopped.stop_reason == "stopped" and len(stopped) == 2
+    saved = read_json(journal)
+    assert "resume" in saved and len(saved["iterations"]) == 2
+    resumed = catlas.run(tiny_carry, resume=journal)
+
+    def untimed(records):
+        out = without_timings(records)
+        for r in out:
+            r["repairs"] = [{k: v for k, v in x.items()
+                             if k != "solve_seconds"}
+                            for x in r.get("repairs", [])]
+        return out
+    assert untimed(resumed.iterations) == untimed(full.iterations)
+    assert resumed.converged == full.converged
+    with pytest.raises(catlas.InputError, match="leave out seed"):
+        catlas.run(tiny_carry, resume=journal, seed=4)
+    finished = tmp_path / "finished.json"
+    full.save(finished)
+    with pytest.raises(catlas.InputError) as e:
+        catlas.run(tiny_carry, resume=finished)
+    assert e.value.id == "resume.finished"
