@@ -151,6 +151,8 @@ void print_exchange(const Scenario& s) {
 int run_validate(const std::string& path) {
   const Scenario s = load_scenario(path);
   std::cout << "scenario: " << s.name << "\n";
+  if (!s.description.empty())
+    std::cout << "description: " << s.description << "\n";
   print_environment(s.env);
   print_resources(s);
   print_classes(s);

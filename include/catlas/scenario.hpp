@@ -112,8 +112,9 @@ struct DynamicsSettings {
 /// A validated planning problem.
 struct Scenario {
   std::string name;
-  std::string file;        ///< path it was read from ("" if built in code)
-  std::string lomap_file;  ///< the LOMAP file of the environment, if any
+  std::string description;  ///< the file's "description" ("" if none)
+  std::string file;         ///< path it was read from ("" if built in code)
+  std::string lomap_file;   ///< the LOMAP file of the environment, if any
   Environment env;
   std::vector<Resource> resources;
   std::vector<RobotClass> classes;

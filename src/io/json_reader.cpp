@@ -18,6 +18,9 @@ namespace {
 constexpr long long kSuggestionBudget = 20000000;
 // Names longer than this get no suggestion.
 constexpr size_t kMaxSuggestedLength = 256;
+// A name and a candidate that starts with it (or that it starts with) are
+// close when the shorter has at least this many characters.
+constexpr size_t kMinPrefixLength = 3;
 
 // Characters shown left and right of the caret in a source line.
 constexpr int kContextHalfWidth = 40;
@@ -47,6 +50,13 @@ int edit_distance(std::string_view a, std::string_view b) {
     std::swap(previous, current);
   }
   return previous[n];
+}
+
+// The largest edit distance at which a candidate still counts as close to
+// `name`: a third of its length, at least 1 ('strat' -> 'start', 'q13' ->
+// 'q1'; not '_comment' -> 'name').
+int close_distance(std::string_view name) {
+  return std::max(1, static_cast<int>(name.size() / 3));
 }
 
 // "string", "number", ... as the plan reader always named them; numbers
@@ -194,6 +204,136 @@ std::string caret_context(std::string_view text, int line, int column) {
   for (int i = 0; i + 1 < caret && i < static_cast<int>(shown.size()); ++i)
     pad += shown[i] == '\t' ? '\t' : ' ';
   return shown + "\n" + pad + "^";
+}
+
+namespace {
+
+bool is_space(char c) {
+  return c == ' ' || c == '\t' || c == '\n' || c == '\r';
+}
+
+// The end of the JSON string whose opening quote is at `i`: just past its
+// closing quote.
+size_t string_end(std::string_view text, size_t i) {
+  for (++i; i < text.size() && text[i] != '"'; ++i)
+    if (text[i] == '\\') ++i;
+  return std::min(text.size(), i + 1);
+}
+
+// The end of the JSON value that starts at `i` (valid text).
+size_t value_end(std::string_view text, size_t i) {
+  if (i >= text.size()) return i;
+  if (text[i] == '"') return string_end(text, i);
+  if (text[i] == '{' || text[i] == '[') {
+    int depth = 0;
+    for (; i < text.size(); ++i) {
+      const char c = text[i];
+      if (c == '"') {
+        i = string_end(text, i) - 1;
+      } else if (c == '{' || c == '[') {
+        ++depth;
+      } else if (c == '}' || c == ']') {
+        if (--depth == 0) return i + 1;
+      }
+    }
+    return i;
+  }
+  while (i < text.size() && !is_space(text[i]) && text[i] != ',' &&
+         text[i] != '}' && text[i] != ']')
+    ++i;
+  return i;
+}
+
+size_t skip_space(std::string_view text, size_t i) {
+  while (i < text.size() && is_space(text[i])) ++i;
+  return i;
+}
+
+// The offset of the value at `pointer` in `text`, if it is there.
+std::optional<size_t> value_offset(std::string_view text,
+                                   std::string_view pointer) {
+  size_t at = skip_space(text, 0);
+  while (!pointer.empty()) {
+    if (pointer.front() != '/') return std::nullopt;
+    pointer.remove_prefix(1);
+    const size_t slash = pointer.find('/');
+    const std::string token = last_key(std::string(pointer.substr(0, slash)));
+    pointer = slash == std::string_view::npos ? std::string_view()
+                                              : pointer.substr(slash);
+    if (at >= text.size()) return std::nullopt;
+    std::optional<size_t> found;
+    if (text[at] == '{') {
+      size_t i = skip_space(text, at + 1);
+      while (i < text.size() && text[i] == '"') {
+        const size_t key_end = string_end(text, i);
+        const std::string key =
+            Json::parse(text.substr(i, key_end - i)).get<std::string>();
+        i = skip_space(text, key_end);  // at ':'
+        i = skip_space(text, i + 1);
+        if (key == token) found = i;  // the last of equal keys counts
+        i = skip_space(text, value_end(text, i));
+        if (i < text.size() && text[i] == ',') i = skip_space(text, i + 1);
+      }
+    } else if (text[at] == '[') {
+      char* end = nullptr;
+      const unsigned long long wanted = std::strtoull(token.c_str(), &end, 10);
+      if (token.empty() || *end != '\0') return std::nullopt;
+      size_t i = skip_space(text, at + 1);
+      for (unsigned long long k = 0; i < text.size() && text[i] != ']'; ++k) {
+        if (k == wanted) {
+          found = i;
+          break;
+        }
+        i = skip_space(text, value_end(text, i));
+        if (i < text.size() && text[i] == ',') i = skip_space(text, i + 1);
+      }
+    }
+    if (!found) return std::nullopt;
+    at = *found;
+  }
+  return at;
+}
+
+}  // namespace
+
+std::optional<std::pair<int, int>> string_position(std::string_view text,
+                                                   std::string_view pointer,
+                                                   size_t index) {
+  const std::optional<size_t> at = value_offset(text, pointer);
+  if (!at || *at >= text.size() || text[*at] != '"') return std::nullopt;
+  // Walk the string as written, counting the bytes it decodes to.
+  size_t i = *at + 1;
+  size_t decoded = 0;
+  auto hex = [&](size_t from) {
+    return std::strtoul(std::string(text.substr(from, 4)).c_str(), nullptr, 16);
+  };
+  while (i < text.size() && text[i] != '"' && decoded < index) {
+    if (text[i] != '\\') {
+      ++i;
+      ++decoded;
+      continue;
+    }
+    if (i + 1 < text.size() && text[i + 1] == 'u' && i + 6 <= text.size()) {
+      unsigned long code = hex(i + 2);
+      size_t written = 6;
+      if (code >= 0xD800 && code < 0xDC00 && i + 12 <= text.size() &&
+          text[i + 6] == '\\' && text[i + 7] == 'u') {
+        code = 0x10000;  // a surrogate pair: four bytes of UTF-8
+        written = 12;
+      }
+      const size_t bytes = code < 0x80      ? 1
+                           : code < 0x800   ? 2
+                           : code < 0x10000 ? 3
+                                            : 4;
+      if (decoded + bytes > index) break;  // inside this character
+      i += written;
+      decoded += bytes;
+    } else {
+      i += 2;
+      ++decoded;
+    }
+  }
+  return line_column(text, i);
 }
 
 namespace {
@@ -429,20 +569,31 @@ void Reader::throw_if_any() {
 std::string Reader::did_you_mean(std::string_view name,
                                  const std::vector<std::string>& candidates) {
   if (name.size() > kMaxSuggestedLength) return "";
+  const int most = close_distance(name);
   const std::string* best = nullptr;
   int best_distance = 0;
   for (const auto& c : candidates) {
     const int gap =
         std::abs(static_cast<int>(c.size()) - static_cast<int>(name.size()));
     if (best && gap >= best_distance) continue;  // cannot be closer
-    const long long cost =
-        static_cast<long long>(name.size() + 1) * (c.size() + 1);
-    if (cost > suggestion_budget_) {
-      suggestion_budget_ = 0;  // spent: no more (possibly worse) guesses
-      return "";
+    // One is the start of the other ("spec", "specification"): as far
+    // apart as their lengths, and close whatever that is.
+    const bool prefix = std::min(name.size(), c.size()) >= kMinPrefixLength &&
+                        (c.compare(0, name.size(), name) == 0 ||
+                         name.compare(0, c.size(), c) == 0);
+    int d = gap;
+    if (!prefix) {
+      if (gap > most) continue;  // cannot be close
+      const long long cost =
+          static_cast<long long>(name.size() + 1) * (c.size() + 1);
+      if (cost > suggestion_budget_) {
+        suggestion_budget_ = 0;  // spent: no more (possibly worse) guesses
+        return "";
+      }
+      suggestion_budget_ -= cost;
+      d = edit_distance(name, c);
+      if (d > most) continue;
     }
-    suggestion_budget_ -= cost;
-    const int d = edit_distance(name, c);
     if (!best || d < best_distance) {
       best = &c;
       best_distance = d;

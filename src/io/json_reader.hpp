@@ -59,6 +59,16 @@ Json parse_text(const std::string& text, const std::string& file,
 /// to a window of about 80 characters around the column.
 std::string caret_context(std::string_view text, int line, int column);
 
+/// Where byte `index` of the string value at JSON pointer `pointer` lies in
+/// `text` (a document that parse_text read): its 1-based line and column,
+/// the escapes counted as written (a backslash-n takes two columns, a
+/// backslash-u escape six).
+/// Of a key given twice, the last value (the one the parser keeps). nullopt
+/// when `pointer` names no string of `text`.
+std::optional<std::pair<int, int>> string_position(std::string_view text,
+                                                   std::string_view pointer,
+                                                   size_t index);
+
 // ---------------------------------------------------------------------------
 // Wording.
 
@@ -113,9 +123,12 @@ class Reader {
   void throw_if_any();
 
   /// "; did you mean 'x'?" naming the candidate closest to `name` in edit
-  /// distance (the first on ties), or "" when there is none or the
-  /// document's budget for suggestions is spent (so that thousands of
-  /// unknown names against thousands of candidates stay fast).
+  /// distance (the first on ties) among the close ones: within a third of
+  /// the name's length (at least 1), or starting with the name or the name
+  /// with it (3 characters at least: 'spec' -> 'specification'). "" when
+  /// none is close, or when the document's budget for suggestions is spent
+  /// (so that thousands of unknown names against thousands of candidates
+  /// stay fast).
   std::string did_you_mean(std::string_view name,
                            const std::vector<std::string>& candidates);
 

@@ -11,6 +11,8 @@
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
+#include <string_view>
+#include <tuple>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -430,6 +432,7 @@ struct Document {
   Scenario s;
   bool env_ok = false;  // s.env holds the valid environment
   NameSet states, resources, classes;
+  std::string_view text;  // the file's text ("" when built in code)
 };
 
 void read_resources(Reader& r, Document& d, const Json& j,
@@ -601,12 +604,29 @@ void read_specification(Reader& r, Document& d, const Json& j,
   auto text = read_string(r, j, path);
   if (!text) return;
   d.s.specification = *text;
+  // A position in the formula as a position in the file: the line of the
+  // specification string, its column plus the offset inside it (so that an
+  // editor jumps there); in the formula when there is no file text.
+  auto in_file = [&](int line, int column) -> std::pair<int, int> {
+    if (d.text.empty() || line < 1 || column < 1) return {line, column};
+    size_t offset = 0;
+    for (int l = 1; l < line; ++l) {
+      offset = text->find('\n', offset);
+      if (offset == std::string::npos) return {line, column};
+      ++offset;
+    }
+    const auto at =
+        json_reader::string_position(d.text, path, offset + (column - 1));
+    return at ? *at : std::make_pair(line, column);
+  };
   try {
     d.s.formula = parse_formula(*text, r.file());
   } catch (const InputError& e) {
     for (Diagnostic diag : e.diagnostics()) {
       diag.location.file = r.file();
       diag.location.json_path = path;
+      std::tie(diag.location.line, diag.location.column) =
+          in_file(diag.location.line, diag.location.column);
       r.diagnostics().push_back(std::move(diag));
     }
     return;
@@ -629,9 +649,10 @@ void read_specification(Reader& r, Document& d, const Json& j,
     auto report = [&](const std::string& kind, const std::string& name,
                       const std::string& problem,
                       const std::vector<std::string>& valid) {
+      const auto [line, column] = in_file(task->line, task->column);
       r.diagnostics().push_back(
           Diagnostic{"scenario.unknown_" + kind,
-                     SourceLocation{r.file(), task->line, task->column, path},
+                     SourceLocation{r.file(), line, column, path},
                      kind + " " + quote(name) + " " + problem +
                          r.did_you_mean(name, valid),
                      {}});
@@ -860,8 +881,9 @@ void read_exchange(Reader& r, Document& d, const Json& j,
 }
 // ---- end exchange states ----------------------------------------------------
 
-Scenario read_document(Reader& r, const Json& doc) {
+Scenario read_document(Reader& r, const Json& doc, std::string_view text = {}) {
   Document d;
+  d.text = text;
   d.s.file = r.file();
   d.s.name = std::filesystem::path(r.file()).stem().string();
   auto section =
@@ -872,9 +894,15 @@ Scenario read_document(Reader& r, const Json& doc) {
       };
   read_object(
       r, doc, "",
-      {{"name", false,
+      {{"$schema", false,
+        [&](const Json& v, const std::string& p) { read_string(r, v, p); }},
+       {"name", false,
         [&](const Json& v, const std::string& p) {
           d.s.name = read_string(r, v, p).value_or(d.s.name);
+        }},
+       {"description", false,
+        [&](const Json& v, const std::string& p) {
+          d.s.description = read_string(r, v, p).value_or("");
         }},
        {"environment", true,
         [&](const Json& v, const std::string& p) {
@@ -921,7 +949,7 @@ Scenario parse_scenario(const std::string& text, const std::string& file) {
   Json doc = json_reader::parse_text(
       text, file, {"scenario", "invalid JSON", true, true}, duplicates);
   Reader r(file, "scenario", Dialect::kScenario, std::move(duplicates));
-  return read_document(r, doc);
+  return read_document(r, doc, text);
 }
 
 Scenario load_scenario(const std::string& path) {

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -59,6 +60,17 @@ std::vector<Diagnostic> errors_of_text(const std::string& text,
 }
 std::vector<Diagnostic> errors_of(const Json& doc) {
   return errors_of_text(doc.dump(2));
+}
+
+// The 1-based line and column of the first `needle` in `text`.
+std::pair<int, int> position_of(const std::string& text,
+                                const std::string& needle) {
+  const size_t at = text.find(needle);
+  REQUIRE(at != std::string::npos);
+  const size_t line_start = text.rfind('\n', at) + 1;  // npos + 1 == 0
+  const int line =
+      1 + static_cast<int>(std::count(text.begin(), text.begin() + at, '\n'));
+  return {line, static_cast<int>(at - line_start) + 1};
 }
 
 // Exactly one diagnostic, with this id, JSON path and message.
@@ -299,6 +311,59 @@ TEST_CASE("missing and unknown keys", "[scenario]") {
                "unknown key 'max_iteration'; did you mean 'max_iterations'?");
 }
 
+TEST_CASE("did you mean only when close", "[scenario]") {
+  // The start of a key suggests the key.
+  Json doc = base();
+  doc["spec"] = doc["specification"];
+  doc.erase("specification");
+  auto errors = errors_of(doc);
+  REQUIRE(errors.size() == 2);
+  CHECK(errors[0].message ==
+        "unknown key 'spec'; did you mean 'specification'?");
+  CHECK(errors[1].message == "missing required key 'specification'");
+  // A key like no other suggests nothing.
+  doc = base();
+  doc["_comment"] = "a note";
+  check_single(errors_of(doc), "scenario.unknown_key", "/_comment",
+               "unknown key '_comment'");
+  doc = base();
+  doc["robots"][0]["start"] = "depot";
+  check_single(errors_of(doc), "scenario.unknown_state", "/robots/0/start",
+               "unknown state 'depot'");
+  doc = base();
+  doc["classes"][0]["sensor"] = {{"range", 1}};
+  check_single(errors_of(doc), "scenario.unknown_key",
+               "/classes/0/sensor/range", "unknown key 'range'");
+  // Close ones still do: one edit in a short name, two in a long one.
+  doc = base();
+  doc["robots"][0]["start"] = "q22";
+  check_single(errors_of(doc), "scenario.unknown_state", "/robots/0/start",
+               "unknown state 'q22'; did you mean 'q2'?");
+  doc = base();
+  doc["enviromnent"] = doc["environment"];
+  doc.erase("environment");
+  errors = errors_of(doc);
+  REQUIRE(errors.size() >= 1);
+  CHECK(errors[0].message ==
+        "unknown key 'enviromnent'; did you mean 'environment'?");
+}
+
+TEST_CASE("a scenario may name its schema and describe itself", "[scenario]") {
+  Json doc = base();
+  doc["$schema"] = "catlas-scenario.schema.json";
+  doc["description"] = "three states, two classes";
+  const Scenario s = parse(doc);
+  CHECK(s.description == "three states, two classes");
+  CHECK(parse(base()).description.empty());
+  doc["description"] = 3;
+  check_single(errors_of(doc), "scenario.type", "/description",
+               "expected a string, got a number 3");
+  doc = base();
+  doc["$schema"] = false;
+  check_single(errors_of(doc), "scenario.type", "/$schema",
+               "expected a string, got a boolean false");
+}
+
 TEST_CASE("unknown names suggest the closest valid one", "[scenario]") {
   Json doc = base();
   doc["robots"][2]["start"] = "q122";
@@ -335,21 +400,25 @@ TEST_CASE("the formula must name existing labels, capabilities and resources",
   doc["specification"] =
       "F[0,4] T(1, goal, {(a,1)}) &&\n  F[0,2] T(0, gaol, {(camra,1)}, "
       "{(h3,1)})";
-  auto errors = errors_of(doc);
+  const std::string text = doc.dump(2);
+  auto errors = errors_of_text(text);
   REQUIRE(errors.size() == 3);
+  // Where the task starts, in the file: its line, and its column in the
+  // line as written (the "\n" before it counts two columns).
+  const auto [line, column] = position_of(text, "T(0, gaol");
   for (const auto& e : errors) {
     CHECK(e.location.file == "dir/s.json");
     CHECK(e.location.json_path == "/specification");
-    CHECK(e.location.line == 2);
-    CHECK(e.location.column == 10);  // where the task starts
+    CHECK(e.location.line == line);
+    CHECK(e.location.column == column);
   }
   CHECK(errors[0].id == "scenario.unknown_label");
   CHECK(errors[0].message ==
         "label 'gaol' is carried by no state; did you mean 'goal'?");
   CHECK(errors[0].to_string() ==
-        "dir/s.json:2:10 /specification: label 'gaol' is carried by no state; "
-        "did "
-        "you mean 'goal'? [scenario.unknown_label]");
+        "dir/s.json:" + std::to_string(line) + ":" + std::to_string(column) +
+            " /specification: label 'gaol' is carried by no state; did you "
+            "mean 'goal'? [scenario.unknown_label]");
   CHECK(errors[1].id == "scenario.unknown_capability");
   CHECK(errors[1].message ==
         "capability 'camra' belongs to no class; did you mean 'camera'?");
@@ -361,16 +430,50 @@ TEST_CASE("the formula must name existing labels, capabilities and resources",
 TEST_CASE("formula syntax errors keep their position and caret", "[scenario]") {
   Json doc = base();
   doc["specification"] = "F[0,4] T(1, goal, {(a,1)}";
-  auto errors = errors_of(doc);
+  const std::string text = doc.dump(2);
+  auto errors = errors_of_text(text);
   REQUIRE(errors.size() == 1);
   CHECK(errors[0].id.rfind("formula.", 0) == 0);
   CHECK(errors[0].location.file == "dir/s.json");
   CHECK(errors[0].location.json_path == "/specification");
-  CHECK(errors[0].location.line == 1);
-  CHECK(errors[0].location.column > 1);
-  CHECK(errors[0].context.find("F[0,4] T(1, goal, {(a,1)}\n") == 0);
-  CHECK(errors[0].context.back() == '^');
-  CHECK(errors[0].to_string().rfind("dir/s.json:1:", 0) == 0);
+  // The formula ends early: the error is at the string's closing quote.
+  const auto [line, column] = position_of(text, "(a,1)}\"");
+  CHECK(errors[0].location.line == line);
+  CHECK(errors[0].location.column == column + 6);
+  // The context shows the formula with a caret below the problem.
+  CHECK(errors[0].context ==
+        "F[0,4] T(1, goal, {(a,1)}\n" + std::string(25, ' ') + "^");
+  CHECK(errors[0].to_string().rfind("dir/s.json:" + std::to_string(line) + ":",
+                                    0) == 0);
+}
+
+TEST_CASE("formula positions point into the file, escapes as written",
+          "[scenario]") {
+  // The specification on line 3, after escapes that decode to fewer bytes
+  // than they are written with: a backslash-u escape of 'g', a tab and a
+  // newline.
+  const std::string spec =
+      R"S("F[0,4]\tT(1, \u0067oal, {(a,1)}) &&\n F[0,2] T(0, gaol, {(a,1)})")S";
+  Json doc = base();
+  doc.erase("specification");
+  std::string text = doc.dump();
+  text.insert(text.size() - 1, ",\n\n  \"specification\": " + spec + "\n");
+  const auto errors = errors_of_text(text);
+  REQUIRE(errors.size() == 1);
+  CHECK(errors[0].id == "scenario.unknown_label");
+  const auto [line, column] = position_of(text, "T(0, gaol");
+  CHECK(line == 3);
+  CHECK(errors[0].location.line == 3);
+  CHECK(errors[0].location.column == column);
+  // A key given twice: the position of the value the parser keeps.
+  Json twice = base();
+  std::string two = twice.dump();
+  two.insert(two.size() - 1,
+             R"S(, "specification": "F[0,4] T(1, gaol, {(a,1)})")S");
+  const auto again = errors_of_text(two);
+  REQUIRE(again.size() == 2);  // the duplicate key and the unknown label
+  CHECK(again[1].id == "scenario.unknown_label");
+  CHECK(again[1].location.column == position_of(two, "T(1, gaol").second);
 }
 
 TEST_CASE("duplicate states, resources, classes and edges", "[scenario]") {
