@@ -2,10 +2,12 @@
 #include "cli.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -139,6 +141,55 @@ std::shared_ptr<LimitOptions> add_limit_options(CLI::App& app, bool memory) {
 
 void write_json_file(const std::string& path, const nlohmann::json& j) {
   write_text_file(path, j.dump(2) + "\n");
+}
+
+namespace {
+
+// 0 when a new file can be created at `path` (which is created and removed
+// again), else the errno of the attempt. A file already there is left alone.
+int probe_new_file(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::exists(path, ec)) return 0;
+  errno = 0;
+  std::FILE* f = std::fopen(path.c_str(), "wbx");
+  if (!f) return errno != 0 ? errno : EACCES;
+  std::fclose(f);
+  std::remove(path.c_str());
+  return 0;
+}
+
+}  // namespace
+
+void check_output_file(const std::string& path, const std::string& option) {
+  if (path.empty()) return;
+  std::error_code ec;
+  // The file is written as PATH.tmp, then renamed into place.
+  const int error = std::filesystem::is_directory(path, ec)
+                        ? EISDIR
+                        : probe_new_file(path + ".tmp");
+  if (error != 0)
+    throw InputError("cli.output", SourceLocation{path, 0, 0, {}},
+                     "cannot write the file given with " + option + ": " +
+                         std::strerror(error));
+}
+
+void check_output_folder(const std::string& dir, const std::string& option,
+                         const std::string& id) {
+  namespace fs = std::filesystem;
+  if (dir.empty()) return;
+  std::error_code ec;
+  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
+    throw InputError(id, SourceLocation{dir, 0, 0, {}},
+                     "expected a folder for " + option + ", found a file");
+  fs::create_directories(dir, ec);
+  int error = ec ? ec.value() : 0;
+  if (error == 0 && !fs::is_directory(dir, ec)) error = ENOTDIR;
+  if (error == 0)
+    error = probe_new_file((fs::path(dir) / ".catlas-write-test").string());
+  if (error != 0)
+    throw InputError(id, SourceLocation{dir, 0, 0, {}},
+                     "cannot write into the folder given with " + option +
+                         ": " + std::strerror(error));
 }
 
 void guard_output(const std::string& output,

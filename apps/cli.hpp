@@ -47,6 +47,18 @@ void write_json_file(const std::string& path, const nlohmann::json& j);
 void guard_output(const std::string& output,
                   std::initializer_list<std::string> inputs);
 
+// Checks, before the work starts, that an output file given with `option`
+// can be written where `path` says (its folder exists and takes a new file;
+// `path` is not a folder): InputError "cli.output" with the OS's reason
+// ("No such file or directory") otherwise. Nothing when `path` is empty.
+void check_output_file(const std::string& path, const std::string& option);
+
+// Creates the output folder given with `option` (and its parents) and checks
+// that it takes a new file: InputError `id` with the OS's reason otherwise,
+// "expected a folder for <option>, found a file" when it is a file.
+void check_output_folder(const std::string& dir, const std::string& option,
+                         const std::string& id);
+
 // A validator of a real-number option: finite (no nan, no inf), within
 // [lo, hi] (lo excluded when `lo_open`), hi at most kMaxMagnitude.
 CLI::Validator finite_number(double lo, double hi, bool lo_open = false);

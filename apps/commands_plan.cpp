@@ -36,6 +36,9 @@ int run_plan(const PlanCommandOptions& o) {
   for (const std::string& out : {o.output, o.write_lp, o.write_mps})
     guard_output(out,
                  {o.scenario, sc.lomap_file, o.stocks, o.omega, o.variance});
+  check_output_file(o.output, "-o");
+  check_output_file(o.write_lp, "--write-lp");
+  check_output_file(o.write_mps, "--write-mps");
   if (o.verbose) {
     const ModelSizeEstimate m = estimate_model_size(sc);
     std::cerr << "model estimate: " << format_number(m.columns, 3)

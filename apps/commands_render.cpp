@@ -31,6 +31,7 @@ int run_render(const RenderOptions& o) {
   const Scenario sc = load_scenario(o.scenario);
   guard_output(o.output,
                {o.scenario, sc.lomap_file, o.input, o.stocks, o.omega});
+  check_output_file(o.output, "-o");
   std::optional<Plan> plan;
   if (!o.input.empty()) {
     const nlohmann::json j =

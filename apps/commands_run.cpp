@@ -74,16 +74,10 @@ int run_run(const RunCommandOptions& o) {
   guard_output(o.output, {o.scenario, sc.lomap_file});
   check_model_size(sc);
   namespace fs = std::filesystem;
-  if (!o.report.empty() && fs::exists(o.report) && !fs::is_directory(o.report))
-    throw InputError("cli.report_dir", SourceLocation{o.report, 0, 0, {}},
-                     "expected a folder for the report, found a file");
-  if (!o.save_plans.empty()) {
-    std::error_code ec;
-    fs::create_directories(o.save_plans, ec);
-    if (ec || !fs::is_directory(o.save_plans))
-      throw InputError("cli.save_plans", SourceLocation{o.save_plans, 0, 0, {}},
-                       "cannot create the folder: " + ec.message());
-  }
+  // Every output before the work, not after a long run.
+  check_output_file(o.output, "-o");
+  check_output_folder(o.report, "--report", "cli.report_dir");
+  check_output_folder(o.save_plans, "--save-plans", "cli.save_plans");
   LoopOptions lo = loop_options(sc);
   if (o.seed) lo.settings.seed = static_cast<unsigned long long>(*o.seed);
   if (o.max_iterations) lo.settings.max_iterations = *o.max_iterations;

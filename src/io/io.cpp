@@ -1,7 +1,9 @@
 #include "catlas/io.hpp"
 
+#include <cerrno>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 
 #include "catlas/error.hpp"
@@ -80,24 +82,22 @@ nlohmann::json parse_json_text(const std::string& text, const std::string& file,
 
 void write_text_file(const std::string& path, const std::string& text) {
   const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out)
-      throw InputError("io.write", SourceLocation{path, 0, 0, {}},
-                       "cannot write the file");
-    out << text;
-    out.flush();
-    if (!out) {
-      std::remove(tmp.c_str());
-      throw InputError("io.write", SourceLocation{path, 0, 0, {}},
-                       "cannot write the file");
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+  // The OS's reason ("No such file or directory") after what failed.
+  auto fail = [&](int error) {
     std::remove(tmp.c_str());
-    throw InputError("io.write", SourceLocation{path, 0, 0, {}},
-                     "cannot write the file");
-  }
+    throw InputError(
+        "io.write", SourceLocation{path, 0, 0, {}},
+        "cannot write the file" +
+            (error != 0 ? ": " + std::string(std::strerror(error)) : ""));
+  };
+  errno = 0;
+  std::FILE* out = std::fopen(tmp.c_str(), "wb");
+  if (!out) fail(errno);
+  const bool written =
+      std::fwrite(text.data(), 1, text.size(), out) == text.size();
+  const int write_error = errno;
+  if (std::fclose(out) != 0 || !written) fail(written ? errno : write_error);
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) fail(errno);
 }
 
 }  // namespace catlas

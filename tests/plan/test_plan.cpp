@@ -196,6 +196,9 @@ TEST_CASE("plan files are saved atomically and read back", "[plan]") {
     CHECK(e.id() == "io.write");
     CHECK(e.diagnostics()[0].location.file == nowhere);
     CHECK(std::string(e.what()).find(nowhere) != std::string::npos);
+    // With the system's reason.
+    CHECK(e.diagnostics()[0].message ==
+          "cannot write the file: No such file or directory");
   }
   CHECK_FALSE(fs::exists(dir.path / "missing"));
 }
