@@ -44,23 +44,34 @@ std::string fixed(double v, int digits) {
   return buf;
 }
 
-std::string progress_line(const IterationRecord& r, int max_iterations) {
-  std::string line = "iter " + std::to_string(r.iteration + 1) + "/" +
-                     std::to_string(max_iterations) + "  alpha " +
+// One line per iteration. The iteration is numbered as in the result file,
+// the saved plans and the report (from 0); the budget is on the line
+// before the first.
+std::string progress_line(const IterationRecord& r) {
+  std::string line = "iter " + std::to_string(r.iteration) + "  alpha " +
                      fixed(r.alpha, 3) + "  planned " +
                      fixed(r.satisfaction_planned, 3) + "  executed " +
                      fixed(r.satisfaction_executed, 3) + "  explored " +
-                     fixed(r.exploration, 2) + "  error";
-  for (const auto& [h, e] : r.estimation_error)
-    line += " " + h + " " + fixed(e, 2);
+                     fixed(r.exploration, 2);
+  if (!r.estimation_error.empty()) {  // none without resources
+    line += "  error";
+    for (const auto& [h, e] : r.estimation_error)
+      line += " " + h + " " + fixed(e, 2);
+  }
   if (r.risk > 0)
     line += "  (mean " + fixed(r.satisfaction_planned_mean, 3) + ")";
   line += "  solve " + fixed(r.solve_seconds, 1) + "s";
-  for (const RepairRecord& x : r.repairs)
-    line += "  repair t=" + std::to_string(x.time) +
-            (x.accepted ? " " + fixed(x.satisfaction_before, 3) + "->" +
-                              fixed(x.satisfaction_after, 3)
-                        : std::string(" declined"));
+  // What the robots expected, on what they knew at t, from going on with the
+  // plan and from the repaired one: the decision's figures.
+  for (const RepairRecord& x : r.repairs) {
+    line += "  repair t=" + std::to_string(x.time);
+    if (x.status != "optimal" && x.status != "feasible") {
+      line += " no plan (" + x.status + ")";
+      continue;
+    }
+    line += " expected " + fixed(x.expected_before, 3) + "->" +
+            fixed(x.expected_after, 3) + (x.accepted ? "" : " declined");
+  }
   if (r.status == "feasible" && std::isfinite(r.gap)) {
     line += "  (feasible, gap " + fixed(100 * r.gap, 1) + "%)";
   } else if (r.status != "optimal") {
@@ -101,12 +112,15 @@ int run_run(const RunCommandOptions& o) {
   std::mt19937_64 rng(seed);
   const WorldExecutor executor =
       lo.repair ? repairing_simulator(rng, lo) : world_simulator(rng);
+  if (!o.quiet)
+    std::cout << "iterations: at most " << lo.settings.max_iterations
+              << ", numbered 0 to " << lo.settings.max_iterations - 1
+              << " (as in the result file, the saved plans and the report)"
+              << std::endl;
   const LoopResult result =
       run_loop(sc, lo, executor, [&](const IterationRecord& r) {
         std::signal(SIGINT, on_sigint);  // the solver may have taken it over
-        if (!o.quiet)
-          std::cout << progress_line(r, lo.settings.max_iterations)
-                    << std::endl;
+        if (!o.quiet) std::cout << progress_line(r) << std::endl;
         if (!o.save_plans.empty()) {
           const std::string stem =
               (fs::path(o.save_plans) /
