@@ -81,6 +81,10 @@ install(TARGETS catlas EXPORT catlasTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS catlas_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/catlas DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# The documentation and the examples that `catlas --help` names.
+install(FILES README.md LICENSE CITATION.cff
+  DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(DIRECTORY docs examples DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(EXPORT catlasTargets NAMESPACE catlas:: FILE catlasTargets.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/catlas)
 include(CMakePackageConfigHelpers)

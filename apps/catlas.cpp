@@ -41,6 +41,16 @@ int run(int argc, char** argv) {
       catlas::cli::add_render_command(app),
       catlas::cli::add_sweep_command(app),
   };
+  // After the subcommands, which would inherit it.
+  app.footer(
+      "Documentation: README.md and docs/ (in the sources; installed in\n"
+      "share/doc/catlas under the install prefix), among them\n"
+      "docs/scenario-format.md (scenario files; catlas schema prints their "
+      "JSON\nSchema), docs/formula-grammar.md (the CaTL formulas) and "
+      "docs/plan-format.md\n(plan files).\n"
+      "Examples: examples/ beside them, e.g. the paper's case study:\n"
+      "  catlas run examples/planetary.json --report out/report\n"
+      "Every command has --help.");
 
   if (argc > 1 && argv[1][0] != '-' && !is_command(commands, argv[1])) {
     // CLI11 would only say "A subcommand is required".

@@ -520,9 +520,11 @@ Command add_sweep_command(CLI::App& parent) {
                   "Run shard I of N: the cells whose index modulo N is I-1 "
                   "(default 1/1)")
       ->type_name("I/N");
+  // Required, but not marked so for CLI11, which would then ask for it in
+  // `sweep merge` too: run_sweep checks it.
   app->add_option("-o,--output", o->output,
-                  "The sweep's folder: results.jsonl, cells/, summary.csv, "
-                  "summary.svg")
+                  "REQUIRED: the sweep's folder: results.jsonl, cells/, "
+                  "summary.csv, summary.svg")
       ->type_name("DIR");
   app->add_option("--time-limit", o->time_limit,
                   "Solver limit per round in seconds (default: the scenario's)")
@@ -565,7 +567,9 @@ Command add_sweep_command(CLI::App& parent) {
       ->required()
       ->check(CLI::ExistingDirectory);
   merge->add_option("-o,--output", m->output,
-                    "The new folder for the merged results");
+                    "The new folder for the merged results")
+      ->type_name("DIR")
+      ->required();
   merge->add_flag("--no-timings", m->no_timings,
                   "Leave the run times out of the table");
   auto limits = add_limit_options(*app, true);
