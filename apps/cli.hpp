@@ -38,6 +38,7 @@ Command add_plan_command(CLI::App& parent);
 Command add_run_command(CLI::App& parent);
 Command add_render_command(CLI::App& parent);
 Command add_sweep_command(CLI::App& parent);
+Command add_schema_command(CLI::App& parent);
 
 // Writes JSON (2-space indent) through a temporary file and a rename.
 void write_json_file(const std::string& path, const nlohmann::json& j);

@@ -566,8 +566,9 @@ Command add_sweep_command(CLI::App& parent) {
   merge->add_option("DIR", m->dirs, "Sweep folders to join")
       ->required()
       ->check(CLI::ExistingDirectory);
-  merge->add_option("-o,--output", m->output,
-                    "The new folder for the merged results")
+  merge
+      ->add_option("-o,--output", m->output,
+                   "The new folder for the merged results")
       ->type_name("DIR")
       ->required();
   merge->add_flag("--no-timings", m->no_timings,

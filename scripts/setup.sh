@@ -11,6 +11,8 @@ packages=(
   slurmctld slurmd slurm-client munge
   # The Python module (python/, docs/python.md), its tests and examples.
   pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
+  # the schema test (tests/schema/): `catlas schema` against the reader
+  python3-jsonschema
   # the fuzz targets (tests/fuzz/): clang with libFuzzer
   clang libfuzzer-14-dev libclang-rt-14-dev
 )

@@ -73,6 +73,23 @@ add_test(NAME cli.plan-no-walk-reason
 set_tests_properties(cli.plan-no-walk-reason PROPERTIES LABELS cli
   PASS_REGULAR_EXPRESSION "status: infeasible\nreason: robot 'A\\.1' starts at 'b', from which no walk is at a state at step K = 1")
 
+# The JSON Schema of scenarios (catlas schema) against the reader: every
+# example and every scenario the reader accepts validates, and mutations
+# made from the schema are refused by both (tests/schema/check_schema.py,
+# with Debian's python3-jsonschema).
+set(catlas_schema_python "${Python3_EXECUTABLE}")
+if(NOT catlas_schema_python)
+  find_program(catlas_schema_python NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+endif()
+add_test(NAME schema
+  COMMAND ${catlas_schema_python} ${CMAKE_CURRENT_SOURCE_DIR}/schema/check_schema.py
+    $<TARGET_FILE:catlas_cli> ${PROJECT_SOURCE_DIR}
+    ${CMAKE_CURRENT_BINARY_DIR}/schema)
+set_tests_properties(schema PROPERTIES LABELS schema)
+if(catlas_test_env)
+  set_tests_properties(schema PROPERTIES ENVIRONMENT "${catlas_test_env}")
+endif()
+
 # Every Catch2 case is a ctest entry: a name CMake cannot hold in a list
 # would make catch_discover_tests drop the cases after it silently.
 add_test(NAME test-discovery

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -166,6 +167,13 @@ Scenario load_scenario(const std::string& path);
 /// Same, from JSON text; `file` names it in messages and anchors relative
 /// paths (a "lomap" environment file is relative to the scenario file).
 Scenario parse_scenario(const std::string& text, const std::string& file);
+
+/// The JSON Schema (draft 2020-12) of scenario files (`catlas schema`),
+/// generated from the tables the reader reads them with: every key, which
+/// are required, the types and ranges, no other key. What it cannot say
+/// (names declared elsewhere in the file, the formula) only the reader
+/// checks.
+nlohmann::ordered_json scenario_schema();
 
 /// Builds a scenario from parts (used by the sweep generator and tests);
 /// validates like the file reader.

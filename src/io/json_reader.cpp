@@ -811,6 +811,94 @@ bool read_object(Reader& r, const Json& j, const std::string& path,
 }
 
 // ---------------------------------------------------------------------------
+// JSON Schema.
+
+namespace {
+
+Json described(Json schema, const std::string& description) {
+  if (!description.empty()) schema["description"] = description;
+  return schema;
+}
+
+}  // namespace
+
+Json number_schema(const Bound& bound, const std::string& description) {
+  Json s = {{"type", "number"}};
+  const double lo =
+      bound.magnitude ? std::max(bound.lo, -kMaxMagnitude) : bound.lo;
+  const double hi =
+      bound.magnitude ? std::min(bound.hi, kMaxMagnitude) : bound.hi;
+  if (std::isfinite(lo)) s[bound.lo_open ? "exclusiveMinimum" : "minimum"] = lo;
+  if (std::isfinite(hi)) s["maximum"] = hi;
+  return described(std::move(s), description);
+}
+
+Json integer_schema(long long lo, long long hi,
+                    const std::string& description) {
+  return described({{"type", "integer"}, {"minimum", lo}, {"maximum", hi}},
+                   description);
+}
+
+Json string_schema(const std::string& description) {
+  return described({{"type", "string"}}, description);
+}
+
+Json name_schema(const std::string& description) {
+  return described({{"type", "string"}, {"minLength", 1}}, description);
+}
+
+Json boolean_schema(const std::string& description) {
+  return described({{"type", "boolean"}}, description);
+}
+
+Json point_schema(const std::string& description) {
+  const Json coordinate = number_schema(Bound{});
+  return described({{"type", "array"},
+                    {"prefixItems", Json::array({coordinate, coordinate})},
+                    {"minItems", 2},
+                    {"maxItems", 2}},
+                   description);
+}
+
+Json array_schema(Json items, const std::string& description) {
+  return described({{"type", "array"}, {"items", std::move(items)}},
+                   description);
+}
+
+Json name_list_schema(const std::string& description) {
+  Json s = array_schema(name_schema());
+  s["uniqueItems"] = true;
+  return described(std::move(s), description);
+}
+
+Json map_schema(Json values, const std::string& description) {
+  return described({{"type", "object"},
+                    {"propertyNames", {{"minLength", 1}}},
+                    {"additionalProperties", std::move(values)}},
+                   description);
+}
+
+Json any_of_schema(std::vector<Json> alternatives,
+                   const std::string& description) {
+  return described({{"anyOf", std::move(alternatives)}}, description);
+}
+
+Json object_schema(const std::vector<Field>& fields,
+                   const std::string& description) {
+  Json properties = Json::object();
+  Json required = Json::array();
+  for (const Field& f : fields) {
+    CATLAS_CHECK(f.schema != nullptr, "field '" + f.key + "' has no schema");
+    properties[f.key] = f.schema();
+    if (f.required) required.push_back(f.key);
+  }
+  Json s = {{"type", "object"}, {"properties", std::move(properties)}};
+  if (!required.empty()) s["required"] = std::move(required);
+  s["additionalProperties"] = false;
+  return described(std::move(s), description);
+}
+
+// ---------------------------------------------------------------------------
 // Names.
 
 void NameSet::add(const std::string& name) {

@@ -200,12 +200,23 @@ bool read_array(
     const std::function<void(const Json&, const std::string&)>& each,
     const std::string& what = {});
 
-/// One member of a JSON object: its key, whether it is required, and what to
-/// do with its value (called with the value and its path).
+/// One member of a JSON object: its key, whether it is required, what to do
+/// with its value (called with the value and its path) and, for the formats
+/// that publish one (scenarios: `catlas schema`), the JSON Schema of the
+/// value (called only to write the schema).
 struct Field {
+  using Reading = std::function<void(const Json&, const std::string&)>;
+  using Schema = std::function<Json()>;
+  Field(std::string k, bool is_required, Reading reading, Schema of = {})
+      : key(std::move(k)),
+        required(is_required),
+        read(std::move(reading)),
+        schema(std::move(of)) {}
+
   std::string key;
   bool required = false;
-  std::function<void(const Json&, const std::string&)> read;
+  Reading read;
+  Schema schema;
 };
 
 /// Checks that `j` is an object without unknown and missing keys, then reads
@@ -214,6 +225,34 @@ struct Field {
 bool read_object(Reader& r, const Json& j, const std::string& path,
                  const std::vector<Field>& fields,
                  const std::string& what = {});
+
+// ---------------------------------------------------------------------------
+// JSON Schema (draft 2020-12) of what the readers above accept, for the
+// tables of a format that publishes one. Each takes an optional description.
+
+/// A number within `bound` (and ±kMaxMagnitude when the bound says so).
+Json number_schema(const Bound& bound, const std::string& description = {});
+/// An integer in [lo, hi] (2.0 counts, as in read_integer of scenarios).
+Json integer_schema(long long lo, long long hi = INT_MAX,
+                    const std::string& description = {});
+Json string_schema(const std::string& description = {});
+/// A non-empty string (read_name).
+Json name_schema(const std::string& description = {});
+Json boolean_schema(const std::string& description = {});
+/// [x, y] (read_point).
+Json point_schema(const std::string& description = {});
+Json array_schema(Json items, const std::string& description = {});
+/// Distinct non-empty names (read_name_list).
+Json name_list_schema(const std::string& description = {});
+/// An object {name: value} whose keys are names.
+Json map_schema(Json values, const std::string& description = {});
+/// One of the alternatives (`anyOf`).
+Json any_of_schema(std::vector<Json> alternatives,
+                   const std::string& description = {});
+/// The object read_object reads with `fields`: their schemas, the required
+/// ones, no other key. Every field must have a schema.
+Json object_schema(const std::vector<Field>& fields,
+                   const std::string& description = {});
 
 // ---------------------------------------------------------------------------
 // Names.

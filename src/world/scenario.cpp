@@ -99,6 +99,88 @@ bool check_state_count(Reader& r, size_t count, const std::string& path) {
   return false;
 }
 
+// The JSON Schema of the object that `fields(r, entry)` reads: the table of
+// the reader itself, built on a throwaway entry whose readers are never
+// called.
+template <typename Entry>
+Json table_schema(std::vector<Field> (*fields)(Reader&, Entry&),
+                  const std::string& description) {
+  Reader r("", "scenario", Dialect::kScenario);
+  Entry entry{};
+  return json_reader::object_schema(fields(r, entry), description);
+}
+
+// A state entry of the explicit form.
+struct StateEntry {
+  State s;
+  std::optional<std::string> id;
+  bool fresh = false;  // its id is new
+  UniqueNames* unique = nullptr;
+};
+
+std::vector<Field> state_fields(Reader& r, StateEntry& e) {
+  return {{"id", true,
+           [&r, &e](const Json& v, const std::string& p) {
+             e.id = read_name(r, v, p);
+             e.fresh = e.id && e.unique->add(r, *e.id, p);
+           },
+           [] { return json_reader::name_schema("state id, unique"); }},
+          {"labels", false,
+           [&r, &e](const Json& v, const std::string& p) {
+             e.s.labels = read_name_list(r, v, p, "label");
+           },
+           [] {
+             return json_reader::name_list_schema(
+                 "L(q): the labels of the state (regions of the formula)");
+           }},
+          {"xy", false,
+           [&r, &e](const Json& v, const std::string& p) {
+             e.s.xy = read_xy(r, v, p);
+           },
+           [] { return json_reader::point_schema("position for drawing"); }},
+          {"shape", false,
+           [&r, &e](const Json& v, const std::string& p) {
+             read_array(r, v, p, [&](const Json& pt, const std::string& pp) {
+               if (auto point = read_xy(r, pt, pp)) e.s.shape.push_back(*point);
+             });
+           },
+           [] {
+             return json_reader::array_schema(json_reader::point_schema(),
+                                              "polygon for drawing");
+           }}};
+}
+
+// An edge entry of the explicit form; `ids` are the states' ids.
+struct EdgeEntry {
+  Edge e{-1, -1, 0};
+  const NameSet* ids = nullptr;
+};
+
+Json weight_schema(const std::string& description) {
+  return json_reader::integer_schema(1, kMaxEdgeWeight, description);
+}
+
+std::vector<Field> edge_fields(Reader& r, EdgeEntry& x) {
+  return {
+      {"from", true,
+       [&r, &x](const Json& v, const std::string& p) {
+         x.e.from = resolve_json(r, v, p, *x.ids, "state");
+       },
+       [] { return json_reader::name_schema("a state id"); }},
+      {"to", true,
+       [&r, &x](const Json& v, const std::string& p) {
+         x.e.to = resolve_json(r, v, p, *x.ids, "state");
+       },
+       [] { return json_reader::name_schema("a state id"); }},
+      {"weight", true,
+       [&r, &x](const Json& v, const std::string& p) {
+         x.e.weight = read_weight(r, v, p).value_or(0);
+       },
+       [] {
+         return weight_schema("travel time W(e) in steps; 1 for a self-loop");
+       }}};
+}
+
 // States and edges given one by one; `ids` gets the state ids.
 std::optional<Environment> read_explicit(Reader& r, const Json& states_json,
                                          const std::string& states_path,
@@ -114,56 +196,26 @@ std::optional<Environment> read_explicit(Reader& r, const Json& states_json,
     return std::nullopt;
   }
   UniqueNames unique_states("state");
-  read_array(
-      r, states_json, states_path, [&](const Json& j, const std::string& path) {
-        State s;
-        std::optional<std::string> id;
-        bool fresh = false;
-        read_object(r, j, path,
-                    {{"id", true,
-                      [&](const Json& v, const std::string& p) {
-                        id = read_name(r, v, p);
-                        fresh = id && unique_states.add(r, *id, p);
-                      }},
-                     {"labels", false,
-                      [&](const Json& v, const std::string& p) {
-                        s.labels = read_name_list(r, v, p, "label");
-                      }},
-                     {"xy", false,
-                      [&](const Json& v, const std::string& p) {
-                        s.xy = read_xy(r, v, p);
-                      }},
-                     {"shape", false, [&](const Json& v, const std::string& p) {
-                        read_array(r, v, p,
-                                   [&](const Json& pt, const std::string& pp) {
-                                     if (auto point = read_xy(r, pt, pp))
-                                       s.shape.push_back(*point);
-                                   });
-                      }}});
-        if (!id) ids.known = false;
-        if (!fresh) return;
-        s.id = *id;
-        states.push_back(s);
-        ids.add(s.id);
-      });
+  read_array(r, states_json, states_path,
+             [&](const Json& j, const std::string& path) {
+               StateEntry e;
+               e.unique = &unique_states;
+               read_object(r, j, path, state_fields(r, e));
+               if (!e.id) ids.known = false;
+               if (!e.fresh) return;
+               e.s.id = *e.id;
+               states.push_back(e.s);
+               ids.add(e.s.id);
+             });
 
   std::vector<Edge> edges;
   std::map<std::pair<int, int>, std::string> first_edge;
   read_array(
       r, edges_json, edges_path, [&](const Json& j, const std::string& path) {
-        Edge e{-1, -1, 0};
-        read_object(r, j, path,
-                    {{"from", true,
-                      [&](const Json& v, const std::string& p) {
-                        e.from = resolve_json(r, v, p, ids, "state");
-                      }},
-                     {"to", true,
-                      [&](const Json& v, const std::string& p) {
-                        e.to = resolve_json(r, v, p, ids, "state");
-                      }},
-                     {"weight", true, [&](const Json& v, const std::string& p) {
-                        e.weight = read_weight(r, v, p).value_or(0);
-                      }}});
+        EdgeEntry x;
+        x.ids = &ids;
+        read_object(r, j, path, edge_fields(r, x));
+        const Edge& e = x.e;
         if (e.from < 0 || e.to < 0 || e.weight < 1) return;
         if (e.from == e.to && e.weight != 1)
           r.error("scenario.self_loop", key_path(path, "weight"),
@@ -186,89 +238,135 @@ struct Cell {
   int col = 0;
 };
 
-std::optional<Environment> read_grid(Reader& r, const Json& j,
-                                     const std::string& path) {
-  size_t before = r.count();
+// The grid form's members as read.
+struct GridEntry {
   std::optional<int> rows, cols;
   int weight = 1;
   bool wait = true;
   std::vector<std::optional<Cell>> blocked;  // nullopt: malformed
   std::vector<std::pair<std::string, std::vector<Cell>>> labels;
   std::set<std::pair<int, int>> blocked_set;
+};
 
-  // A cell [row, column] inside the grid (checked when the size is valid).
-  auto read_cell = [&](const Json& v,
-                       const std::string& p) -> std::optional<Cell> {
-    std::optional<long long> row, col;
-    if (v.is_array() && v.size() == 2) {
-      row = integral(v[0]);
-      col = integral(v[1]);
-    }
-    if (!row || !col) {
-      r.type_error(p, "a cell [row, column] of integers", v);
-      return std::nullopt;
-    }
-    if (rows && cols &&
-        (*row < 0 || *row >= *rows || *col < 0 || *col >= *cols)) {
-      r.error("scenario.grid_cell", p,
-              "cell " + v.dump() + " is outside the " + std::to_string(*rows) +
-                  " x " + std::to_string(*cols) + " grid (rows 0.." +
-                  std::to_string(*rows - 1) + ", columns 0.." +
-                  std::to_string(*cols - 1) + ")");
-      return std::nullopt;
-    }
-    return Cell{static_cast<int>(*row), static_cast<int>(*col)};
-  };
-  auto size_field = [&](const char* key, std::optional<int>& target) {
-    return Field{key, true, [&](const Json& v, const std::string& p) {
-                   target = read_integer(r, v, p, 1, kMaxGridCells,
-                                         "scenario.grid_size");
-                 }};
-  };
-  if (!read_object(
-          r, j, path,
-          {size_field("rows", rows),
-           size_field("cols", cols),
-           {"weight", false,
-            [&](const Json& v, const std::string& p) {
-              weight = read_weight(r, v, p).value_or(1);
-            }},
-           {"wait", false,
-            [&](const Json& v, const std::string& p) {
-              wait = read_bool(r, v, p).value_or(true);
-            }},
-           {"blocked", false,
-            [&](const Json& v, const std::string& p) {
-              read_array(r, v, p, [&](const Json& c, const std::string& cp) {
-                blocked.push_back(read_cell(c, cp));
-                if (blocked.back())
-                  blocked_set.emplace(blocked.back()->row, blocked.back()->col);
-              });
-            }},
-           {"labels", false, [&](const Json& v, const std::string& p) {
-              if (!v.is_object()) return r.type_error(p, "an object", v);
-              for (const auto& item : v.items()) {
-                std::string lp = key_path(p, item.key());
-                if (item.key().empty())
-                  r.error("scenario.empty_name", lp,
-                          "expected a non-empty label");
-                std::vector<Cell> cells;
-                read_array(r, item.value(), lp,
-                           [&](const Json& c, const std::string& cp) {
-                             if (auto cell = read_cell(c, cp)) {
-                               if (blocked_set.count({cell->row, cell->col}))
-                                 r.error("scenario.grid_cell", cp,
-                                         "cell " + c.dump() +
-                                             " is blocked, so it is not a "
-                                             "state and cannot carry a label");
-                               else
-                                 cells.push_back(*cell);
-                             }
-                           });
-                labels.emplace_back(item.key(), cells);
-              }
-            }}}))
+// A cell [row, column] inside the grid (checked when the size is valid).
+std::optional<Cell> read_cell(Reader& r, const GridEntry& g, const Json& v,
+                              const std::string& p) {
+  std::optional<long long> row, col;
+  if (v.is_array() && v.size() == 2) {
+    row = integral(v[0]);
+    col = integral(v[1]);
+  }
+  if (!row || !col) {
+    r.type_error(p, "a cell [row, column] of integers", v);
     return std::nullopt;
+  }
+  if (g.rows && g.cols &&
+      (*row < 0 || *row >= *g.rows || *col < 0 || *col >= *g.cols)) {
+    r.error("scenario.grid_cell", p,
+            "cell " + v.dump() + " is outside the " + std::to_string(*g.rows) +
+                " x " + std::to_string(*g.cols) + " grid (rows 0.." +
+                std::to_string(*g.rows - 1) + ", columns 0.." +
+                std::to_string(*g.cols - 1) + ")");
+    return std::nullopt;
+  }
+  return Cell{static_cast<int>(*row), static_cast<int>(*col)};
+}
+
+Json cell_schema() {
+  const Json index = json_reader::integer_schema(0, kMaxGridCells - 1);
+  return {{"type", "array"},
+          {"prefixItems", Json::array({index, index})},
+          {"minItems", 2},
+          {"maxItems", 2},
+          {"description", "a cell [row, column], row 0 at the bottom"}};
+}
+
+std::vector<Field> grid_fields(Reader& r, GridEntry& g) {
+  auto size_field = [&r](const char* key, std::optional<int>& target) {
+    return Field{
+        key, true,
+        [&r, &target](const Json& v, const std::string& p) {
+          target =
+              read_integer(r, v, p, 1, kMaxGridCells, "scenario.grid_size");
+        },
+        [] {
+          return json_reader::integer_schema(
+              1, kMaxGridCells, "grid size (at most 1 000 000 cells in all)");
+        }};
+  };
+  return {
+      size_field("rows", g.rows),
+      size_field("cols", g.cols),
+      {"weight", false,
+       [&r, &g](const Json& v, const std::string& p) {
+         g.weight = read_weight(r, v, p).value_or(1);
+       },
+       [] {
+         return weight_schema("travel time of every move between neighbours");
+       }},
+      {"wait", false,
+       [&r, &g](const Json& v, const std::string& p) {
+         g.wait = read_bool(r, v, p).value_or(true);
+       },
+       [] {
+         return json_reader::boolean_schema(
+             "add a weight-1 self-loop at every cell (default true)");
+       }},
+      {"blocked", false,
+       [&r, &g](const Json& v, const std::string& p) {
+         read_array(r, v, p, [&](const Json& c, const std::string& cp) {
+           g.blocked.push_back(read_cell(r, g, c, cp));
+           if (g.blocked.back())
+             g.blocked_set.emplace(g.blocked.back()->row,
+                                   g.blocked.back()->col);
+         });
+       },
+       [] {
+         return json_reader::array_schema(cell_schema(),
+                                          "cells that are not states");
+       }},
+      {"labels", false,
+       [&r, &g](const Json& v, const std::string& p) {
+         if (!v.is_object()) return r.type_error(p, "an object", v);
+         for (const auto& item : v.items()) {
+           std::string lp = key_path(p, item.key());
+           if (item.key().empty())
+             r.error("scenario.empty_name", lp, "expected a non-empty label");
+           std::vector<Cell> cells;
+           read_array(r, item.value(), lp,
+                      [&](const Json& c, const std::string& cp) {
+                        if (auto cell = read_cell(r, g, c, cp)) {
+                          if (g.blocked_set.count({cell->row, cell->col}))
+                            r.error("scenario.grid_cell", cp,
+                                    "cell " + c.dump() +
+                                        " is blocked, so it is not a state "
+                                        "and cannot carry a label");
+                          else
+                            cells.push_back(*cell);
+                        }
+                      });
+           g.labels.emplace_back(item.key(), cells);
+         }
+       },
+       [] {
+         return json_reader::map_schema(
+             json_reader::array_schema(cell_schema()),
+             "labelled cells: {label: [[row, column], ...]}");
+       }}};
+}
+
+std::optional<Environment> read_grid(Reader& r, const Json& j,
+                                     const std::string& path) {
+  size_t before = r.count();
+  GridEntry g;
+  if (!read_object(r, j, path, grid_fields(r, g))) return std::nullopt;
+  const std::optional<int>& rows = g.rows;
+  const std::optional<int>& cols = g.cols;
+  const int weight = g.weight;
+  const bool wait = g.wait;
+  const auto& blocked = g.blocked;
+  const auto& labels = g.labels;
+  const auto& blocked_set = g.blocked_set;
   if (rows && cols && static_cast<long long>(*rows) * *cols > kMaxGridCells)
     r.error("scenario.grid_size", path,
             "a grid has at most " + std::to_string(kMaxGridCells) +
@@ -348,24 +446,63 @@ std::optional<Environment> read_lomap_reference(Reader& r, const Json& j,
   }
 }
 
+// The environment's members, kept to be read once the form is known.
+struct EnvironmentEntry {
+  const Json *states = nullptr, *edges = nullptr, *lomap = nullptr,
+             *grid = nullptr;
+};
+
+std::vector<Field> environment_fields(Reader&, EnvironmentEntry& e) {
+  auto keep = [](const Json*& target) {
+    return [&target](const Json& v, const std::string&) { target = &v; };
+  };
+  return {{"states", false, keep(e.states),
+           [] {
+             return json_reader::array_schema(
+                 table_schema(&state_fields, "a state"),
+                 "the states, numbered in the order given (with 'edges')");
+           }},
+          {"edges", false, keep(e.edges),
+           [] {
+             return json_reader::array_schema(
+                 table_schema(&edge_fields, "a directed edge"),
+                 "the directed edges (with 'states'); a robot waits only on a "
+                 "self-loop");
+           }},
+          {"lomap", false, keep(e.lomap),
+           [] {
+             return json_reader::name_schema(
+                 "a LOMAP Ts YAML file, relative to the scenario's folder");
+           }},
+          {"grid", false, keep(e.grid), [] {
+             return table_schema(&grid_fields,
+                                 "a grid of cells, each connected to its four "
+                                 "neighbours");
+           }}};
+}
+
+Json environment_schema() {
+  Json s = table_schema(&environment_fields,
+                        "the transition system: states and edges, a LOMAP "
+                        "file or a grid (exactly one)");
+  // Exactly one form (scenario.environment).
+  s["oneOf"] = Json::array({{{"required", {"states", "edges"}}},
+                            {{"required", {"lomap"}}},
+                            {{"required", {"grid"}}}});
+  return s;
+}
+
 // The environment, and in `names` its state ids (also when only the edges
 // are wrong, so that references to states can still be checked).
 std::optional<Environment> read_environment(Reader& r, const Json& j,
                                             const std::string& path,
                                             NameSet& names,
                                             std::string& lomap_file) {
-  const Json *states = nullptr, *edges = nullptr, *lomap = nullptr,
-             *grid = nullptr;
-  auto keep = [](const Json*& target) {
-    return [&target](const Json& v, const std::string&) { target = &v; };
-  };
+  EnvironmentEntry e;
   size_t before = r.count();
-  if (!read_object(r, j, path,
-                   {{"states", false, keep(states)},
-                    {"edges", false, keep(edges)},
-                    {"lomap", false, keep(lomap)},
-                    {"grid", false, keep(grid)}}))
-    return std::nullopt;
+  if (!read_object(r, j, path, environment_fields(r, e))) return std::nullopt;
+  const Json *states = e.states, *edges = e.edges, *lomap = e.lomap,
+             *grid = e.grid;
   int kinds = (states || edges) + (lomap != nullptr) + (grid != nullptr);
   if (kinds != 1) {
     r.error("scenario.environment", path,
@@ -422,10 +559,13 @@ std::optional<std::vector<double>> read_per_resource(Reader& r, const Json& j,
   return out;
 }
 
+struct Document;
+
 struct RobotEntry {
   int cls = -1;
   int start = -1;
   int count = 1;
+  const Document* d = nullptr;  // the classes and states to resolve in
 };
 
 struct Document {
@@ -435,29 +575,129 @@ struct Document {
   std::string_view text;  // the file's text ("" when built in code)
 };
 
+// What read_per_resource reads within `bound`: one number, or an object
+// {resource: number}.
+Json per_resource_schema(const Bound& bound, const std::string& description) {
+  const Json number = json_reader::number_schema(bound);
+  return json_reader::any_of_schema({number, json_reader::map_schema(number)},
+                                    description);
+}
+
+// A resource entry.
+struct ResourceEntry {
+  Resource res;
+  std::optional<std::string> name;
+  bool fresh = false;  // its name is new
+  UniqueNames* unique = nullptr;
+};
+
+std::vector<Field> resource_fields(Reader& r, ResourceEntry& e) {
+  return {{"name", true,
+           [&r, &e](const Json& v, const std::string& p) {
+             e.name = read_name(r, v, p);
+             e.fresh = e.name && e.unique->add(r, *e.name, p);
+           },
+           [] { return json_reader::name_schema("resource name, unique"); }},
+          {"divisible", true,
+           [&r, &e](const Json& v, const std::string& p) {
+             e.res.divisible = read_bool(r, v, p).value_or(true);
+           },
+           [] {
+             return json_reader::boolean_schema(
+                 "true: real amounts; false: whole amounts only");
+           }}};
+}
+
 void read_resources(Reader& r, Document& d, const Json& j,
                     const std::string& path) {
   UniqueNames unique("resource");
   d.resources.known = true;
   read_array(r, j, path, [&](const Json& item, const std::string& p) {
-    Resource res;
-    std::optional<std::string> name;
-    bool fresh = false;
-    read_object(r, item, p,
-                {{"name", true,
-                  [&](const Json& v, const std::string& vp) {
-                    name = read_name(r, v, vp);
-                    fresh = name && unique.add(r, *name, vp);
-                  }},
-                 {"divisible", true, [&](const Json& v, const std::string& vp) {
-                    res.divisible = read_bool(r, v, vp).value_or(true);
-                  }}});
-    if (!name) d.resources.known = false;
-    if (!fresh) return;
-    res.name = *name;
-    d.s.resources.push_back(res);
-    d.resources.add(res.name);
+    ResourceEntry e;
+    e.unique = &unique;
+    read_object(r, item, p, resource_fields(r, e));
+    if (!e.name) d.resources.known = false;
+    if (!e.fresh) return;
+    e.res.name = *e.name;
+    d.s.resources.push_back(e.res);
+    d.resources.add(e.res.name);
   });
+}
+
+// Capacities and sensor noise: numbers >= 0.
+const Bound kNonNegative{0};
+
+// A class entry; `resources` are the declared resources.
+struct ClassEntry {
+  RobotClass g;
+  std::optional<std::string> name;
+  bool fresh = false;  // its name is new
+  UniqueNames* unique = nullptr;
+  const NameSet* resources = nullptr;
+};
+
+std::vector<Field> sensor_fields(Reader& r, ClassEntry& e) {
+  return {{"sigma", false,
+           [&r, &e](const Json& v, const std::string& p) {
+             if (auto sigma =
+                     read_per_resource(r, v, p, *e.resources, 0, kNonNegative))
+               e.g.sensor.sigma = *sigma;
+           },
+           [] {
+             return per_resource_schema(
+                 kNonNegative,
+                 "measurement standard deviation per resource (0 = exact, "
+                 "the default)");
+           }},
+          {"radius", false,
+           [&r, &e](const Json& v, const std::string& p) {
+             e.g.sensor.radius = read_integer(r, v, p, 0).value_or(0);
+           },
+           [] {
+             return json_reader::integer_schema(
+                 0, INT_MAX,
+                 "sensing radius in hops, either direction (0 = only its "
+                 "own state)");
+           }}};
+}
+
+std::vector<Field> class_fields(Reader& r, ClassEntry& e) {
+  return {{"name", true,
+           [&r, &e](const Json& v, const std::string& p) {
+             e.name = read_name(r, v, p);
+             e.fresh = e.name && e.unique->add(r, *e.name, p);
+           },
+           [] { return json_reader::name_schema("class name, unique"); }},
+          {"capabilities", true,
+           [&r, &e](const Json& v, const std::string& p) {
+             e.g.capabilities = read_name_list(r, v, p, "capability");
+           },
+           [] {
+             return json_reader::name_list_schema(
+                 "the capabilities of the class's robots");
+           }},
+          {"capacity", true,
+           [&r, &e](const Json& v, const std::string& p) {
+             if (v.is_number()) {
+               e.g.capacity.total =
+                   read_number(r, v, p, kNonNegative).value_or(0);
+             } else if (auto per = read_per_resource(r, v, p, *e.resources, 0,
+                                                     kNonNegative)) {
+               e.g.capacity.uniform = false;
+               e.g.capacity.per_resource = *per;
+             }
+           },
+           [] {
+             return per_resource_schema(
+                 kNonNegative,
+                 "storage of one robot: one budget shared by all resources, or "
+                 "{resource: bound} (a resource not named: 0)");
+           }},
+          {"sensor", false,
+           [&r, &e](const Json& v, const std::string& p) {
+             read_object(r, v, p, sensor_fields(r, e));
+           },
+           [] { return table_schema(&sensor_fields, "the robots' sensor"); }}};
 }
 
 void read_classes(Reader& r, Document& d, const Json& j,
@@ -470,50 +710,49 @@ void read_classes(Reader& r, Document& d, const Json& j,
     return;
   d.classes.known = true;
   read_array(r, j, path, [&](const Json& item, const std::string& p) {
-    RobotClass g;
-    g.sensor.sigma.assign(H, 0.0);
-    std::optional<std::string> name;
-    bool fresh = false;
-    read_object(
-        r, item, p,
-        {{"name", true,
-          [&](const Json& v, const std::string& vp) {
-            name = read_name(r, v, vp);
-            fresh = name && unique.add(r, *name, vp);
-          }},
-         {"capabilities", true,
-          [&](const Json& v, const std::string& vp) {
-            g.capabilities = read_name_list(r, v, vp, "capability");
-          }},
-         {"capacity", true,
-          [&](const Json& v, const std::string& vp) {
-            if (v.is_number()) {
-              g.capacity.total = read_number(r, v, vp, {0}).value_or(0);
-            } else if (auto per =
-                           read_per_resource(r, v, vp, d.resources, 0, {0})) {
-              g.capacity.uniform = false;
-              g.capacity.per_resource = *per;
-            }
-          }},
-         {"sensor", false, [&](const Json& v, const std::string& vp) {
-            read_object(
-                r, v, vp,
-                {{"sigma", false,
-                  [&](const Json& s, const std::string& sp) {
-                    if (auto sigma =
-                            read_per_resource(r, s, sp, d.resources, 0, {0}))
-                      g.sensor.sigma = *sigma;
-                  }},
-                 {"radius", false, [&](const Json& s, const std::string& sp) {
-                    g.sensor.radius = read_integer(r, s, sp, 0).value_or(0);
-                  }}});
-          }}});
-    if (!name) d.classes.known = false;
-    if (!fresh) return;
-    g.name = *name;
-    d.s.classes.push_back(g);
-    d.classes.add(g.name);
+    ClassEntry e;
+    e.g.sensor.sigma.assign(H, 0.0);
+    e.unique = &unique;
+    e.resources = &d.resources;
+    read_object(r, item, p, class_fields(r, e));
+    if (!e.name) d.classes.known = false;
+    if (!e.fresh) return;
+    e.g.name = *e.name;
+    d.s.classes.push_back(e.g);
+    d.classes.add(e.g.name);
   });
+}
+
+std::vector<Field> robot_fields(Reader& r, RobotEntry& e) {
+  return {
+      {"class", true,
+       [&r, &e](const Json& v, const std::string& p) {
+         e.cls = resolve_json(r, v, p, e.d->classes, "class");
+       },
+       [] { return json_reader::name_schema("a class name"); }},
+      {"start", true,
+       [&r, &e](const Json& v, const std::string& p) {
+         const Document& d = *e.d;
+         e.start = resolve_json(r, v, p, d.states, "state");
+         if (e.start >= 0 && d.env_ok && d.s.env.out_edges(e.start).empty())
+           r.error("scenario.stuck_start", p,
+                   "state " + quote(d.states[e.start]) +
+                       " has no outgoing edge (not even a self-loop), so "
+                       "a robot cannot start there");
+       },
+       [] {
+         return json_reader::name_schema("the state id where the robots start");
+       }},
+      {"count", false,
+       [&r, &e](const Json& v, const std::string& p) {
+         e.count = read_integer(r, v, p, 1, kMaxCount, "scenario.count",
+                                "an integer count")
+                       .value_or(0);
+       },
+       [] {
+         return json_reader::integer_schema(
+             1, kMaxCount, "number of identical robots (default 1)");
+       }}};
 }
 
 void read_robots(Reader& r, Document& d, const Json& j,
@@ -521,26 +760,8 @@ void read_robots(Reader& r, Document& d, const Json& j,
   std::vector<RobotEntry> entries;
   read_array(r, j, path, [&](const Json& item, const std::string& p) {
     RobotEntry e;
-    read_object(
-        r, item, p,
-        {{"class", true,
-          [&](const Json& v, const std::string& vp) {
-            e.cls = resolve_json(r, v, vp, d.classes, "class");
-          }},
-         {"start", true,
-          [&](const Json& v, const std::string& vp) {
-            e.start = resolve_json(r, v, vp, d.states, "state");
-            if (e.start >= 0 && d.env_ok && d.s.env.out_edges(e.start).empty())
-              r.error("scenario.stuck_start", vp,
-                      "state " + quote(d.states[e.start]) +
-                          " has no outgoing edge (not even a self-loop), so a "
-                          "robot cannot start there");
-          }},
-         {"count", false, [&](const Json& v, const std::string& vp) {
-            e.count = read_integer(r, v, vp, 1, kMaxCount, "scenario.count",
-                                   "an integer count")
-                          .value_or(0);
-          }}});
+    e.d = &d;
+    read_object(r, item, p, robot_fields(r, e));
     entries.push_back(e);
   });
   long long total = 0;
@@ -581,7 +802,7 @@ void read_truth(Reader& r, Document& d, const Json& j,
       auto amount = read_number(r, at.value(), ap);
       int q = d.states.known ? resolve(r, at.key(), ap, d.states, "state") : -1;
       if (!amount) continue;
-      if (*amount < 0) {
+      if (!kNonNegative.contains(*amount)) {
         r.error("scenario.truth_amount", ap,
                 "expected an amount >= 0, got " + at.value().dump());
       } else if (h >= 0 && !d.s.resources[h].divisible &&
@@ -670,274 +891,476 @@ void read_specification(Reader& r, Document& d, const Json& j,
   }
 }
 
-void read_belief(Reader& r, Document& d, const Json& j,
-                 const std::string& path) {
-  BeliefSettings& b = d.s.belief;
-  read_object(
-      r, j, path,
-      {{"prior_mean", false,
-        [&](const Json& v, const std::string& p) {
-          b.prior_mean = read_number(r, v, p).value_or(b.prior_mean);
-        }},
-       {"prior_variance", false,
-        [&](const Json& v, const std::string& p) {
-          b.prior_variance =
-              read_number(r, v, p, {0, kInf, true}).value_or(b.prior_variance);
-        }},
-       {"weights", false, [&](const Json& v, const std::string& p) {
-          if (!v.is_object())
-            return r.type_error(p, "an object {resource: weight}", v);
-          if (auto w = read_per_resource(r, v, p, d.resources, 1, {0})) {
-            b.weights = *w;
-            bool positive = b.weights.empty();
-            for (double x : b.weights) positive = positive || x > 0;
-            if (!positive)
-              r.error("scenario.range", p,
-                      "expected at least one positive weight");
-          }
-        }}});
+// {resource: {state: amount >= 0}} (truth, production).
+Json amounts_schema(const std::string& description) {
+  return json_reader::map_schema(
+      json_reader::map_schema(json_reader::number_schema(kNonNegative)),
+      description);
 }
 
-// A member that sets a number / an integer in a settings struct.
-Field number_field(Reader& r, const char* key, double& target, Bound bound) {
+const Bound kPositive{0, kInf, true};
+
+std::vector<Field> belief_fields(Reader& r, Document& d) {
+  BeliefSettings& b = d.s.belief;
+  return {{"prior_mean", false,
+           [&r, &b](const Json& v, const std::string& p) {
+             b.prior_mean = read_number(r, v, p).value_or(b.prior_mean);
+           },
+           [] {
+             return json_reader::number_schema(
+                 Bound{}, "prior mean of every (state, resource) filter (0)");
+           }},
+          {"prior_variance", false,
+           [&r, &b](const Json& v, const std::string& p) {
+             b.prior_variance =
+                 read_number(r, v, p, kPositive).value_or(b.prior_variance);
+           },
+           [] {
+             return json_reader::number_schema(kPositive,
+                                               "prior variance P0 (3.0)");
+           }},
+          {"weights", false,
+           [&r, &d](const Json& v, const std::string& p) {
+             std::vector<double>& weights = d.s.belief.weights;
+             if (!v.is_object())
+               return r.type_error(p, "an object {resource: weight}", v);
+             if (auto w =
+                     read_per_resource(r, v, p, d.resources, 1, kNonNegative)) {
+               weights = *w;
+               bool positive = weights.empty();
+               for (double x : weights) positive = positive || x > 0;
+               if (!positive)
+                 r.error("scenario.range", p,
+                         "expected at least one positive weight");
+             }
+           },
+           [] {
+             return json_reader::map_schema(
+                 json_reader::number_schema(kNonNegative),
+                 "the weight of each resource in the uncertainty map (1 for a "
+                 "resource not named); at least one positive");
+           }}};
+}
+
+void read_belief(Reader& r, Document& d, const Json& j,
+                 const std::string& path) {
+  read_object(r, j, path, belief_fields(r, d));
+}
+
+// A member that sets a number / an integer in a settings struct, within its
+// range (the schema says the same range).
+Field number_field(Reader& r, const char* key, double& target, Bound bound,
+                   const char* description) {
   return {key, false,
           [&r, &target, bound](const Json& v, const std::string& p) {
             target = read_number(r, v, p, bound).value_or(target);
+          },
+          [bound, description] {
+            return json_reader::number_schema(bound, description);
           }};
 }
-Field integer_field(Reader& r, const char* key, int& target, long long lo) {
-  return {key, false, [&r, &target, lo](const Json& v, const std::string& p) {
+Field integer_field(Reader& r, const char* key, int& target, long long lo,
+                    const char* description) {
+  return {key, false,
+          [&r, &target, lo](const Json& v, const std::string& p) {
             target = read_integer(r, v, p, lo).value_or(target);
+          },
+          [lo, description] {
+            return json_reader::integer_schema(lo, INT_MAX, description);
           }};
+}
+
+// A risk level: 0 <= ε < 0.5 (the bound takes 0.5, the reader refuses it).
+const Bound kRisk{0, 0.5};
+
+std::vector<Field> loop_fields(Reader& r, LoopSettings& loop) {
+  return {
+      number_field(r, "alpha", loop.alpha, {0},
+                   "initial exploration weight alpha0 (1.0)"),
+      number_field(r, "decay", loop.decay, {0, 1},
+                   "alpha *= decay after every iteration (0.8)"),
+      integer_field(r, "max_iterations", loop.max_iterations, 1,
+                    "iteration limit (20)"),
+      integer_field(r, "patience", loop.patience, 1,
+                    "stop when the planned satisfaction changed by less than "
+                    "tolerance this many times in a row (2)"),
+      number_field(r, "tolerance", loop.tolerance, {0},
+                   "the convergence tolerance (1e-6)"),
+      {"seed", false,
+       [&r, &loop](const Json& v, const std::string& p) {
+         if (v.is_number_unsigned())
+           loop.seed = v.get<unsigned long long>();
+         else if (auto s = read_integer(r, v, p, 0))
+           loop.seed = static_cast<unsigned long long>(*s);
+       },
+       [] {
+         return Json{{"type", "integer"},
+                     {"minimum", 0},
+                     {"maximum", std::numeric_limits<std::uint64_t>::max()},
+                     {"description", "seed of the measurement noise (1)"}};
+       }},
+      number_field(r, "exploration_weight", loop.exploration_weight, {0},
+                   "w in J_sat + w*alpha*J_exp (1.0; the paper's code uses "
+                   "0.001)"),
+      // risk-aware stocks (issue 14): 0 <= ε < 0.5
+      {"risk", false,
+       [&r, &loop](const Json& v, const std::string& p) {
+         auto risk = read_number(r, v, p, kRisk);
+         if (risk && *risk >= kRisk.hi)
+           r.error("scenario.range", p,
+                   "expected a risk level >= 0 and < 0.5, got 0.5");
+         else if (risk)
+           loop.risk = *risk;
+       },
+       [] {
+         Json s = json_reader::number_schema(
+             kRisk,
+             "plan on the stock each state holds with probability at least "
+             "1 - risk under the belief, 0 <= risk < 0.5 (0: the mean)");
+         s.erase("maximum");
+         s["exclusiveMaximum"] = kRisk.hi;
+         return s;
+       }}};
 }
 
 void read_loop(Reader& r, LoopSettings& loop, const Json& j,
                const std::string& path) {
-  read_object(
-      r, j, path,
-      {number_field(r, "alpha", loop.alpha, {0}),
-       number_field(r, "decay", loop.decay, {0, 1}),
-       integer_field(r, "max_iterations", loop.max_iterations, 1),
-       integer_field(r, "patience", loop.patience, 1),
-       number_field(r, "tolerance", loop.tolerance, {0}),
-       {"seed", false,
-        [&](const Json& v, const std::string& p) {
-          if (v.is_number_unsigned())
-            loop.seed = v.get<unsigned long long>();
-          else if (auto s = read_integer(r, v, p, 0))
-            loop.seed = static_cast<unsigned long long>(*s);
-        }},
-       number_field(r, "exploration_weight", loop.exploration_weight, {0}),
-       // risk-aware stocks (issue 14): 0 <= ε < 0.5
-       {"risk", false, [&](const Json& v, const std::string& p) {
-          auto risk = read_number(r, v, p, {0, 0.5});
-          if (risk && *risk >= 0.5)
-            r.error("scenario.range", p,
-                    "expected a risk level >= 0 and < 0.5, got 0.5");
-          else if (risk)
-            loop.risk = *risk;
-        }}});
+  read_object(r, j, path, loop_fields(r, loop));
+}
+
+std::vector<Field> solver_fields(Reader& r, SolverSettings& solver) {
+  return {number_field(r, "time_limit_s", solver.time_limit_s, kPositive,
+                       "time limit per MILP, seconds (60)"),
+          number_field(r, "mip_gap", solver.mip_gap, {0},
+                       "relative optimality gap (0.001)"),
+          {"threads", false,
+           [&r, &solver](const Json& v, const std::string& p) {
+             auto threads = read_integer(r, v, p, 1);
+             if (threads && *threads > kMaxThreads)
+               r.error("scenario.range", p,
+                       "expected at most " + std::to_string(kMaxThreads) +
+                           " threads, got " + std::to_string(*threads));
+             else if (threads)
+               solver.threads = *threads;
+           },
+           [] {
+             return json_reader::integer_schema(1, kMaxThreads,
+                                                "solver threads (2)");
+           }}};
 }
 
 void read_solver(Reader& r, SolverSettings& solver, const Json& j,
                  const std::string& path) {
-  read_object(
-      r, j, path,
-      {number_field(r, "time_limit_s", solver.time_limit_s, {0, kInf, true}),
-       number_field(r, "mip_gap", solver.mip_gap, {0}),
-       {"threads", false, [&](const Json& v, const std::string& p) {
-          auto threads = read_integer(r, v, p, 1);
-          if (threads && *threads > kMaxThreads)
-            r.error("scenario.range", p,
-                    "expected at most " + std::to_string(kMaxThreads) +
-                        " threads, got " + std::to_string(*threads));
-          else if (threads)
-            solver.threads = *threads;
-        }}});
+  read_object(r, j, path, solver_fields(r, solver));
 }
 
 // --- dynamics (issue 13 part 2) ---
 // "dynamics": {"reset": bool, "production": {resource: {state: amount}},
 // "process_variance": {resource: variance} or one number}.
+struct DynamicsEntry {
+  Document* d = nullptr;
+  std::string production_path;
+  bool produces = false;  // some amount is positive
+};
+
+std::vector<Field> dynamics_fields(Reader& r, DynamicsEntry& e) {
+  return {
+      {"reset", false,
+       [&r, &e](const Json& v, const std::string& p) {
+         DynamicsSettings& dyn = e.d->s.dynamics;
+         dyn.reset = read_bool(r, v, p).value_or(dyn.reset);
+       },
+       [] {
+         return json_reader::boolean_schema(
+             "true (default): every iteration starts from the truth; false: "
+             "the truth carries over");
+       }},
+      {"production", false,
+       [&r, &e](const Json& v, const std::string& p) {
+         Document& d = *e.d;
+         DynamicsSettings& dyn = d.s.dynamics;
+         e.production_path = p;
+         if (!v.is_object()) return r.type_error(p, "an object", v);
+         dyn.production = Eigen::MatrixXd::Zero(
+             d.s.num_resources(), static_cast<Eigen::Index>(d.states.size()));
+         for (const auto& res : v.items()) {
+           const std::string rp = key_path(p, res.key());
+           const int h = d.resources.known ? resolve(r, res.key(), rp,
+                                                     d.resources, "resource")
+                                           : -1;
+           if (!res.value().is_object()) {
+             r.type_error(rp, "an object {state: amount}", res.value());
+             continue;
+           }
+           for (const auto& at : res.value().items()) {
+             const std::string ap = key_path(rp, at.key());
+             auto amount = read_number(r, at.value(), ap);
+             const int q = d.states.known
+                               ? resolve(r, at.key(), ap, d.states, "state")
+                               : -1;
+             if (!amount) continue;
+             if (!kNonNegative.contains(*amount)) {
+               r.error("scenario.production", ap,
+                       "expected an amount >= 0 per iteration, got " +
+                           at.value().dump());
+             } else if (h >= 0 && !d.s.resources[h].divisible &&
+                        *amount != std::floor(*amount)) {
+               r.error("scenario.production", ap,
+                       "resource " + quote(res.key()) +
+                           " is indivisible: expected a whole amount per "
+                           "iteration, got " +
+                           at.value().dump());
+             } else if (h >= 0 && q >= 0) {
+               dyn.production(h, q) = *amount;
+               e.produces = e.produces || *amount > 0;
+             }
+           }
+         }
+       },
+       [] {
+         return amounts_schema(
+             "added to the truth after every iteration (needs reset false): "
+             "{resource: {state: amount}}");
+       }},
+      {"process_variance", false,
+       [&r, &e](const Json& v, const std::string& p) {
+         if (auto q =
+                 read_per_resource(r, v, p, e.d->resources, 0, kNonNegative))
+           e.d->s.dynamics.process_variance = *q;
+       },
+       [] {
+         return per_resource_schema(
+             kNonNegative,
+             "added to the belief's variance at every state after every "
+             "iteration: one number, or {resource: variance}");
+       }}};
+}
+
 void read_dynamics(Reader& r, Document& d, const Json& j,
                    const std::string& path) {
-  DynamicsSettings& dyn = d.s.dynamics;
-  std::string production_path;
-  bool produces = false;
-  read_object(
-      r, j, path,
-      {{"reset", false,
-        [&](const Json& v, const std::string& p) {
-          dyn.reset = read_bool(r, v, p).value_or(dyn.reset);
-        }},
-       {"production", false,
-        [&](const Json& v, const std::string& p) {
-          production_path = p;
-          if (!v.is_object()) return r.type_error(p, "an object", v);
-          dyn.production = Eigen::MatrixXd::Zero(
-              d.s.num_resources(), static_cast<Eigen::Index>(d.states.size()));
-          for (const auto& res : v.items()) {
-            const std::string rp = key_path(p, res.key());
-            const int h = d.resources.known ? resolve(r, res.key(), rp,
-                                                      d.resources, "resource")
-                                            : -1;
-            if (!res.value().is_object()) {
-              r.type_error(rp, "an object {state: amount}", res.value());
-              continue;
-            }
-            for (const auto& at : res.value().items()) {
-              const std::string ap = key_path(rp, at.key());
-              auto amount = read_number(r, at.value(), ap);
-              const int q = d.states.known
-                                ? resolve(r, at.key(), ap, d.states, "state")
-                                : -1;
-              if (!amount) continue;
-              if (*amount < 0) {
-                r.error("scenario.production", ap,
-                        "expected an amount >= 0 per iteration, got " +
-                            at.value().dump());
-              } else if (h >= 0 && !d.s.resources[h].divisible &&
-                         *amount != std::floor(*amount)) {
-                r.error("scenario.production", ap,
-                        "resource " + quote(res.key()) +
-                            " is indivisible: expected a whole amount per "
-                            "iteration, got " +
-                            at.value().dump());
-              } else if (h >= 0 && q >= 0) {
-                dyn.production(h, q) = *amount;
-                produces = produces || *amount > 0;
-              }
-            }
-          }
-        }},
-       {"process_variance", false, [&](const Json& v, const std::string& p) {
-          if (auto q = read_per_resource(r, v, p, d.resources, 0, {0}))
-            dyn.process_variance = *q;
-        }}});
-  if (produces && dyn.reset)
-    r.error("scenario.dynamics", production_path,
+  DynamicsEntry e;
+  e.d = &d;
+  read_object(r, j, path, dynamics_fields(r, e));
+  if (e.produces && d.s.dynamics.reset)
+    r.error("scenario.dynamics", e.production_path,
             "production needs \"reset\": false (with reset the truth starts "
             "afresh every iteration)");
 }
 // --- end dynamics ---
 
-// Reads a whole scenario document; throws InputError with every diagnostic
-// collected in `r` (including earlier ones) if there is any.
 // ---- exchange states (issue 13) ---------------------------------------------
 // "exchange": {"states": [...], "labels": [...]}: the designated states are
 // the union of the states named and the states carrying a label named. An
 // object that designates no state at all is an error (remove the key to
 // allow exchanges everywhere).
-void read_exchange(Reader& r, Document& d, const Json& j,
-                   const std::string& path) {
-  const bool env_known = d.env_ok && d.states.known;
-  std::vector<char> designated(d.states.size(), 0);
+struct ExchangeEntry {
+  const Document* d = nullptr;
+  bool env_known = false;
+  std::vector<char> designated;
   bool named_any = false;
   std::vector<std::string> labels;
   std::unordered_set<std::string> label_set;
-  if (env_known) {
-    labels = d.s.env.labels();
-    label_set.insert(labels.begin(), labels.end());
+};
+
+std::vector<Field> exchange_fields(Reader& r, ExchangeEntry& e) {
+  return {{"states", false,
+           [&r, &e](const Json& v, const std::string& p) {
+             read_array(r, v, p, [&](const Json& item, const std::string& ip) {
+               e.named_any = true;
+               if (!e.env_known) return;
+               int q = resolve_json(r, item, ip, e.d->states, "state");
+               if (q >= 0) e.designated[q] = 1;
+             });
+           },
+           [] {
+             return json_reader::array_schema(json_reader::name_schema(),
+                                              "exchange states by id");
+           }},
+          {"labels", false,
+           [&r, &e](const Json& v, const std::string& p) {
+             read_array(r, v, p, [&](const Json& item, const std::string& ip) {
+               e.named_any = true;
+               auto label = read_string(r, item, ip);
+               if (!label || !e.env_known) return;
+               if (!e.label_set.count(*label)) {
+                 r.error("scenario.unknown_label", ip,
+                         "label " + quote(*label) + " is carried by no state" +
+                             r.did_you_mean(*label, e.labels));
+                 return;
+               }
+               for (int q : e.d->s.env.states_with_label(*label))
+                 e.designated[q] = 1;
+             });
+           },
+           [] {
+             return json_reader::array_schema(
+                 json_reader::string_schema(),
+                 "every state carrying one of these labels is an exchange "
+                 "state");
+           }}};
+}
+
+Json exchange_schema() {
+  Json s = table_schema(&exchange_fields,
+                        "the states where robots may exchange resources: the "
+                        "union of the states and labels named (leave the key "
+                        "out for every state)");
+  // Some state or label is named (scenario.exchange_empty).
+  s["anyOf"] = Json::array({{{"required", {"states"}},
+                             {"properties", {{"states", {{"minItems", 1}}}}}},
+                            {{"required", {"labels"}},
+                             {"properties", {{"labels", {{"minItems", 1}}}}}}});
+  return s;
+}
+
+void read_exchange(Reader& r, Document& d, const Json& j,
+                   const std::string& path) {
+  ExchangeEntry e;
+  e.d = &d;
+  e.env_known = d.env_ok && d.states.known;
+  e.designated.assign(d.states.size(), 0);
+  if (e.env_known) {
+    e.labels = d.s.env.labels();
+    e.label_set.insert(e.labels.begin(), e.labels.end());
   }
   const size_t problems_before = r.diagnostics().size();
-  const bool ok = read_object(
-      r, j, path,
-      {{"states", false,
-        [&](const Json& v, const std::string& p) {
-          read_array(r, v, p, [&](const Json& item, const std::string& ip) {
-            named_any = true;
-            if (!env_known) return;
-            int q = resolve_json(r, item, ip, d.states, "state");
-            if (q >= 0) designated[q] = 1;
-          });
-        }},
-       {"labels", false, [&](const Json& v, const std::string& p) {
-          read_array(r, v, p, [&](const Json& item, const std::string& ip) {
-            named_any = true;
-            auto label = read_string(r, item, ip);
-            if (!label || !env_known) return;
-            if (!label_set.count(*label)) {
-              r.error("scenario.unknown_label", ip,
-                      "label " + quote(*label) + " is carried by no state" +
-                          r.did_you_mean(*label, labels));
-              return;
-            }
-            for (int q : d.s.env.states_with_label(*label)) designated[q] = 1;
-          });
-        }}});
+  const bool ok = read_object(r, j, path, exchange_fields(r, e));
   if (!ok) return;
   // (A misspelt key is reported as such, not as an empty object too.)
-  if (!named_any && r.diagnostics().size() == problems_before) {
+  if (!e.named_any && r.diagnostics().size() == problems_before) {
     r.error("scenario.exchange_empty", path,
             "the exchange key designates no state (give \"states\" or "
             "\"labels\", or leave the key out to allow exchanges at every "
             "state)");
     return;
   }
-  if (!env_known) return;
-  d.s.exchange_limited =
-      std::find(designated.begin(), designated.end(), 0) != designated.end();
-  d.s.exchange_states = std::move(designated);
+  if (!e.env_known) return;
+  d.s.exchange_limited = std::find(e.designated.begin(), e.designated.end(),
+                                   0) != e.designated.end();
+  d.s.exchange_states = std::move(e.designated);
 }
 // ---- end exchange states ----------------------------------------------------
 
+// The members of a scenario document.
+std::vector<Field> document_fields(Reader& r, Document& d) {
+  auto section = [&r, &d](void (*read)(Reader&, Document&, const Json&,
+                                       const std::string&)) {
+    return [&r, &d, read](const Json& v, const std::string& p) {
+      read(r, d, v, p);
+    };
+  };
+  return {
+      {"$schema", false,
+       [&r](const Json& v, const std::string& p) { read_string(r, v, p); },
+       [] {
+         return json_reader::string_schema(
+             "the JSON Schema of the file, for editors (catlas schema); "
+             "catlas does not read it");
+       }},
+      {"name", false,
+       [&r, &d](const Json& v, const std::string& p) {
+         d.s.name = read_string(r, v, p).value_or(d.s.name);
+       },
+       [] {
+         return json_reader::string_schema(
+             "name used in reports (default: the file name without folder "
+             "and extension)");
+       }},
+      {"description", false,
+       [&r, &d](const Json& v, const std::string& p) {
+         d.s.description = read_string(r, v, p).value_or("");
+       },
+       [] {
+         return json_reader::string_schema("what the scenario is, in words");
+       }},
+      {"environment", true,
+       [&r, &d](const Json& v, const std::string& p) {
+         if (auto env = read_environment(r, v, p, d.states, d.s.lomap_file)) {
+           d.s.env = std::move(*env);
+           d.env_ok = true;
+         }
+       },
+       &environment_schema},
+      {"resources", true,
+       [&r, &d](const Json& v, const std::string& p) {
+         read_resources(r, d, v, p);
+         if (!fits_memory(r, p, "the truth of these resources at every state",
+                          8.0 * d.s.resources.size() * d.states.size())) {
+           d.resources.known = false;
+           d.s.resources.clear();
+         }
+         d.s.truth = Eigen::MatrixXd::Zero(
+             d.s.num_resources(), static_cast<Eigen::Index>(d.states.size()));
+         d.s.belief.weights.assign(d.s.resources.size(), 1.0);
+       },
+       [] {
+         return json_reader::array_schema(
+             table_schema(&resource_fields, "a resource type"),
+             "the resource types, in the order of the truth's rows (may be "
+             "empty)");
+       }},
+      {"classes", true, section(read_classes),
+       [] {
+         return json_reader::array_schema(
+             table_schema(&class_fields, "a robot class"), "robot classes");
+       }},
+      {"robots", true, section(read_robots),
+       [] {
+         return json_reader::array_schema(
+             table_schema(&robot_fields, "robots of one class at one start"),
+             "the robots, named <class>.<n> in file order");
+       }},
+      {"truth", false, section(read_truth),
+       [] {
+         return amounts_schema(
+             "the hidden ground truth {resource: {state: amount}}, 0 where "
+             "not given; only the simulator sees it");
+       }},
+      {"specification", true, section(read_specification),
+       [] {
+         Json s = json_reader::string_schema(
+             "the CaTL formula (docs/formula-grammar.md), e.g. F[0,30] T(2, "
+             "red, {(a,1)}, {(h1,15)})");
+         s["minLength"] = 1;
+         return s;
+       }},
+      {"belief", false, section(read_belief),
+       [] {
+         return table_schema(&belief_fields,
+                             "the Kalman filter's prior and the weights of "
+                             "the uncertainty map");
+       }},
+      {"loop", false,
+       [&r, &d](const Json& v, const std::string& p) {
+         read_loop(r, d.s.loop, v, p);
+       },
+       [] {
+         return table_schema(&loop_fields,
+                             "the iterative plan / execute / observe loop");
+       }},
+      {"solver", false,
+       [&r, &d](const Json& v, const std::string& p) {
+         read_solver(r, d.s.solver, v, p);
+       },
+       [] { return table_schema(&solver_fields, "MILP solver settings"); }},
+      {"dynamics", false, section(read_dynamics),
+       [] {
+         return table_schema(&dynamics_fields,
+                             "how the world changes between iterations "
+                             "(default: the truth resets)");
+       }},
+      {"exchange", false, section(read_exchange), &exchange_schema}};
+}
+
+// Reads a whole scenario document; throws InputError with every diagnostic
+// collected in `r` (including earlier ones) if there is any. `text` is the
+// file's text ("" when built in code), to locate formula errors in it.
 Scenario read_document(Reader& r, const Json& doc, std::string_view text = {}) {
   Document d;
   d.text = text;
   d.s.file = r.file();
   d.s.name = std::filesystem::path(r.file()).stem().string();
-  auto section =
-      [&](void (*read)(Reader&, Document&, const Json&, const std::string&)) {
-        return [&r, &d, read](const Json& v, const std::string& p) {
-          read(r, d, v, p);
-        };
-      };
-  read_object(
-      r, doc, "",
-      {{"$schema", false,
-        [&](const Json& v, const std::string& p) { read_string(r, v, p); }},
-       {"name", false,
-        [&](const Json& v, const std::string& p) {
-          d.s.name = read_string(r, v, p).value_or(d.s.name);
-        }},
-       {"description", false,
-        [&](const Json& v, const std::string& p) {
-          d.s.description = read_string(r, v, p).value_or("");
-        }},
-       {"environment", true,
-        [&](const Json& v, const std::string& p) {
-          if (auto env = read_environment(r, v, p, d.states, d.s.lomap_file)) {
-            d.s.env = std::move(*env);
-            d.env_ok = true;
-          }
-        }},
-       {"resources", true,
-        [&](const Json& v, const std::string& p) {
-          read_resources(r, d, v, p);
-          if (!fits_memory(r, p, "the truth of these resources at every state",
-                           8.0 * d.s.resources.size() * d.states.size())) {
-            d.resources.known = false;
-            d.s.resources.clear();
-          }
-          d.s.truth = Eigen::MatrixXd::Zero(
-              d.s.num_resources(), static_cast<Eigen::Index>(d.states.size()));
-          d.s.belief.weights.assign(d.s.resources.size(), 1.0);
-        }},
-       {"classes", true, section(read_classes)},
-       {"robots", true, section(read_robots)},
-       {"truth", false, section(read_truth)},
-       {"specification", true, section(read_specification)},
-       {"belief", false, section(read_belief)},
-       {"loop", false,
-        [&](const Json& v, const std::string& p) {
-          read_loop(r, d.s.loop, v, p);
-        }},
-       {"solver", false,
-        [&](const Json& v, const std::string& p) {
-          read_solver(r, d.s.solver, v, p);
-        }},
-       {"dynamics", false, section(read_dynamics)},
-       {"exchange", false, section(read_exchange)}});
+  read_object(r, doc, "", document_fields(r, d));
   if (!r.diagnostics().empty()) throw InputError(std::move(r.diagnostics()));
   return std::move(d.s);
 }
@@ -954,6 +1377,18 @@ Scenario parse_scenario(const std::string& text, const std::string& file) {
 
 Scenario load_scenario(const std::string& path) {
   return parse_scenario(read_text_file(path), path);
+}
+
+nlohmann::ordered_json scenario_schema() {
+  Json s = {{"$schema", "https://json-schema.org/draft/2020-12/schema"},
+            {"title", "catlas scenario"}};
+  Json body = table_schema(&document_fields,
+                           "A scenario of catlas: the environment, the "
+                           "resources, the robot classes and robots, the "
+                           "hidden truth, the CaTL specification and the "
+                           "settings (docs/scenario-format.md).");
+  for (auto& item : body.items()) s[item.key()] = item.value();
+  return s;
 }
 
 Scenario make_scenario(std::string name, Environment env,
