@@ -66,6 +66,9 @@ void bind_scenario(py::module_& m) {
                   "errors and anchors a relative LOMAP file name.")
       .def_property_readonly("name", [](const Scenario& sc) { return sc.name; })
       .def_property_readonly(
+          "description", [](const Scenario& sc) { return sc.description; },
+          "The scenario's \"description\" ('' if none)")
+      .def_property_readonly(
           "file", [](const Scenario& sc) { return sc.file; },
           "The file it was read from ('' if none)")
       .def_property_readonly(

@@ -13,6 +13,7 @@ from conftest import SOURCE_DIR, source
 def test_case_study_properties(planetary):
     sc = planetary
     assert sc.name == "planetary"
+    assert sc.description == ""
     assert sc.file.endswith("planetary.json")
     # The LOMAP map: 10 x 15 cells, of which the obstacles are left out.
     assert len(sc.states) == 97 and sc.states[0] == "q1"
@@ -139,3 +140,13 @@ def test_bad_lomap_file_names_the_yaml(tmp_path):
         catlas.Scenario.load(tmp_path / "s.json")
     assert e.value.id.startswith("lomap.")
     assert "map.yaml" in e.value.location
+
+
+def test_description_and_schema_keys():
+    document = json.loads(pathlib.Path(source("examples/tiny-line.json"))
+                          .read_text())
+    text = json.dumps({**document, "$schema": "scenario.schema.json",
+                       "description": "three states, one robot"})
+    assert catlas.Scenario.from_json(text).description == \
+        "three states, one robot"
+
