@@ -52,6 +52,23 @@ endif()
 # src/ are private: the library and its tests include them, nothing installs
 # them.
 file(GLOB_RECURSE catlas_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
+# The viewer's style sheet and script (src/report/viewer.css, viewer.js) are
+# embedded in the library as string constants; editing them re-runs CMake.
+set(catlas_viewer_assets
+  ${PROJECT_SOURCE_DIR}/src/report/viewer.css
+  ${PROJECT_SOURCE_DIR}/src/report/viewer.js)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+  ${catlas_viewer_assets} ${PROJECT_SOURCE_DIR}/src/report/viewer_assets.cpp.in)
+file(READ ${PROJECT_SOURCE_DIR}/src/report/viewer.css catlas_viewer_css)
+file(READ ${PROJECT_SOURCE_DIR}/src/report/viewer.js catlas_viewer_js)
+foreach(asset catlas_viewer_css catlas_viewer_js)
+  if(${asset} MATCHES "\\)catlas_(css|js)\"")
+    message(FATAL_ERROR "catlas: ${asset} holds the raw string's delimiter")
+  endif()
+endforeach()
+configure_file(${PROJECT_SOURCE_DIR}/src/report/viewer_assets.cpp.in
+  ${PROJECT_BINARY_DIR}/generated/viewer_assets.cpp @ONLY)
+list(APPEND catlas_sources ${PROJECT_BINARY_DIR}/generated/viewer_assets.cpp)
 add_library(catlas ${catlas_sources})
 add_library(catlas::catlas ALIAS catlas)
 target_include_directories(catlas PUBLIC

@@ -146,7 +146,9 @@ int run_run(const RunCommandOptions& o) {
   if (!o.report.empty()) {
     std::vector<Plan> plans;
     for (const IterationRecord& r : result.iterations) plans.push_back(r.plan);
-    write_run_report(o.report, sc, result_json, plans, &result.belief);
+    const ViewerInput viewer =
+        run_viewer_input(sc, result_json, result.iterations);
+    write_run_report(o.report, sc, result_json, plans, &result.belief, &viewer);
     if (!o.quiet)
       std::cout << "report: " << (fs::path(o.report) / "index.html").string()
                 << "\n";
@@ -203,7 +205,8 @@ Command add_run_command(CLI::App& parent) {
       "into this folder (catlas plan --stocks/--omega replays a round)");
   app->add_option("--report", o->report,
                   "Write an HTML report (index.html, the run curves, maps "
-                  "and every plan as SVG) into this folder");
+                  "and every plan as SVG, and viewer.html, the plans over "
+                  "time) into this folder");
   auto limits = add_limit_options(*app, true);
   return {app, [o, limits] {
             limits->apply();

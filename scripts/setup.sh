@@ -11,6 +11,9 @@ packages=(
   slurmctld slurmd slurm-client munge
   # The Python module (python/, docs/python.md), its tests and examples.
   pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
+  # the viewer's browser tests (tests/python/test_viewer.py): headless
+  # Chromium driven by Selenium
+  chromium chromium-driver python3-selenium
   # the fuzz targets (tests/fuzz/): clang with libFuzzer
   clang libfuzzer-14-dev libclang-rt-14-dev
 )

@@ -673,7 +673,7 @@ void deliver(const Scenario& sc, const Shipment& ship,
 
 StockReplay replay_stocks(const Scenario& sc, const ResolvedPlan& resolved,
                           const Eigen::MatrixXd& initial, PickupPolicy policy,
-                          std::vector<Violation>& out) {
+                          std::vector<Violation>& out, bool record_after) {
   CATLAS_CHECK(resolved.claims != nullptr, "replay of an unresolved plan");
   CATLAS_CHECK(initial.rows() == sc.num_resources() &&
                    initial.cols() == sc.env.num_states(),
@@ -743,6 +743,7 @@ StockReplay replay_stocks(const Scenario& sc, const ResolvedPlan& resolved,
         rep.taken[i][h] = taken;
       }
     }
+    if (record_after) rep.after.push_back(s);
     if (restricted) {
       leave_on_board(sc, k, policy, on_board, out);
       for (int i : departing[k])  // (4) arrivals: stock or on board

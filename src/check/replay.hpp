@@ -152,6 +152,10 @@ struct StockReplay {
   /// The stocks after the last step K (its claims paid, its pickups made):
   /// what the plan leaves at every state, H×Q.
   Eigen::MatrixXd final_stocks;
+  /// after[k]: the stocks after the events of step k (arrivals, claims,
+  /// pickups), H×Q, k = 0..K (after[K] = final_stocks); filled only when
+  /// replay_stocks is asked to record them (the viewer's stocks).
+  std::vector<Eigen::MatrixXd> after;
 };
 
 /// Replays the stocks from `initial` (H×Q) in time order (docs/formulation.md
@@ -162,9 +166,11 @@ struct StockReplay {
 /// robot order and resource by resource, pick up under `policy`; (4) what
 /// they take arrives at k + W(e). Problems with the claims (monitor.claim_*,
 /// monitor.claim: more credit than the predicates or the stock give) and
-/// overdraws go to `out` under either policy.
+/// overdraws go to `out` under either policy. With `record_after` the
+/// stocks after every step are kept in StockReplay::after.
 StockReplay replay_stocks(const Scenario& sc, const ResolvedPlan& resolved,
                           const Eigen::MatrixXd& initial, PickupPolicy policy,
-                          std::vector<Violation>& out);
+                          std::vector<Violation>& out,
+                          bool record_after = false);
 
 }  // namespace catlas::check

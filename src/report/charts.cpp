@@ -8,6 +8,7 @@
 #include "catlas/error.hpp"
 #include "catlas/render.hpp"
 #include "catlas/tolerance.hpp"
+#include "report/map_geometry.hpp"
 
 namespace catlas {
 
@@ -134,8 +135,11 @@ struct Range {
   }
 };
 
+// A legend entry: a 24 px line, 5 px, the name (12 px font), then a gap of
+// 16 px before the next entry on the row.
+constexpr double kLegendGap = 16;
 double legend_entry_width(const std::string& name) {
-  return 34 + 6.5 * static_cast<double>(name.size());
+  return 29 + report::text_width(name, 12) + kLegendGap;
 }
 
 // Legend rows needed for the panel's series within the plot width.
@@ -145,7 +149,7 @@ int legend_rows(const ChartPanel& panel) {
   double x = 0;
   for (const auto& s : panel.series) {
     const double w = legend_entry_width(s.name);
-    if (x > 0 && x + w > width) {
+    if (x > 0 && x + w - kLegendGap > width) {
       ++rows;
       x = 0;
     }
@@ -256,7 +260,7 @@ std::string render_panel(const ChartPanel& panel) {
     const std::string color =
         s.color.empty() ? palette_color(static_cast<int>(k)) : s.color;
     const double w = legend_entry_width(s.name);
-    if (lx > left && lx + w > right) {
+    if (lx > left && lx + w - kLegendGap > right) {
       lx = left;
       ly += kLegendRow;
     }

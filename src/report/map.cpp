@@ -1,5 +1,5 @@
 // The environment map as SVG: cells, edges, labels, stocks, Ω and robot
-// trajectories.
+// trajectories, or the robots, stocks and claims at one time step.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -12,136 +12,33 @@
 #include "catlas/error.hpp"
 #include "catlas/render.hpp"
 #include "catlas/tolerance.hpp"
+#include "report/frames.hpp"
+#include "report/map_geometry.hpp"
 
 namespace catlas {
 namespace {
 
-constexpr double kMaxMapWidth = 760;
-constexpr double kMaxMapHeight = 560;
-constexpr double kMaxCellPixels = 70;
-constexpr double kPad = 16;
-constexpr double kTitleHeight = 34;
+using report::amount_text;
+using report::Box;
+using report::kPad;
+using report::kTitleHeight;
+using report::MapGeometry;
+using report::points_attribute;
+using report::resource_color;
+using report::text_width;
+using report::Transform;
+constexpr auto& text = report::svg_text;
+constexpr auto& rect = report::svg_rect;
+
 constexpr double kLegendWidth = 200;
 constexpr double kLegendRow = 18;
 constexpr char kImpassable[] = "#b5835a";
 constexpr char kExchangeColor[] = "#222222";  // outline of exchange states
 constexpr char kOmegaColor[] = "#4b2a8a";
 constexpr double kOmegaOpacity = 0.7;
-
-// A state's drawing: polygon and centre in world coordinates (y up).
-struct Cell {
-  std::vector<Point> polygon;
-  Point center;
-};
-
-std::vector<Point> square(Point c, double side) {
-  const double h = side / 2;
-  return {{c.x - h, c.y - h},
-          {c.x + h, c.y - h},
-          {c.x + h, c.y + h},
-          {c.x - h, c.y + h}};
-}
-
-// Area centroid of a polygon; the vertex mean when it is degenerate.
-Point centroid(const std::vector<Point>& p) {
-  double a = 0, cx = 0, cy = 0, mx = 0, my = 0;
-  for (size_t i = 0; i < p.size(); ++i) {
-    const Point& u = p[i];
-    const Point& v = p[(i + 1) % p.size()];
-    const double cross = u.x * v.y - v.x * u.y;
-    a += cross;
-    cx += (u.x + v.x) * cross;
-    cy += (u.y + v.y) * cross;
-    mx += u.x;
-    my += u.y;
-  }
-  const double n = static_cast<double>(p.size());
-  if (std::fabs(a) < kTieTol) return {mx / n, my / n};
-  return {cx / (3 * a), cy / (3 * a)};
-}
-
-// Breadth-first layers (edges taken both ways) from the first state of each
-// component: x = layer, y = position within the layer; components side by
-// side.
-std::vector<Point> layered_layout(const Environment& env) {
-  const int n = env.num_states();
-  std::vector<std::vector<int>> adjacent(n);
-  for (const Edge& e : env.edges()) {
-    if (e.from == e.to) continue;
-    adjacent[e.from].push_back(e.to);
-    adjacent[e.to].push_back(e.from);
-  }
-  std::vector<Point> out(n);
-  std::vector<bool> seen(n, false);
-  double column = 0;
-  for (int s = 0; s < n; ++s) {
-    if (seen[s]) continue;
-    std::vector<std::vector<int>> layers{{s}};
-    seen[s] = true;
-    while (true) {
-      std::vector<int> next;
-      for (int q : layers.back())
-        for (int r : adjacent[q])
-          if (!seen[r]) {
-            seen[r] = true;
-            next.push_back(r);
-          }
-      if (next.empty()) break;
-      layers.push_back(std::move(next));
-    }
-    for (size_t l = 0; l < layers.size(); ++l)
-      for (size_t i = 0; i < layers[l].size(); ++i)
-        out[layers[l][i]] = {
-            column + static_cast<double>(l),
-            static_cast<double>(i) - (layers[l].size() - 1) / 2.0};
-    column += static_cast<double>(layers.size()) + 1;
-  }
-  return out;
-}
-
-// The side of the square drawn around an `xy`: the shortest distance
-// between the positions of two states joined by an edge (1 if none).
-double xy_spacing(const Environment& env) {
-  double best = INFINITY;
-  for (const Edge& e : env.edges()) {
-    const State& u = env.state(e.from);
-    const State& v = env.state(e.to);
-    if (e.from == e.to || !u.xy || !v.xy) continue;
-    const double d = std::hypot(u.xy->x - v.xy->x, u.xy->y - v.xy->y);
-    if (d > kZeroTol) best = std::min(best, d);
-  }
-  return std::isfinite(best) ? best : 1.0;
-}
-
-std::vector<Cell> layout_cells(const Environment& env) {
-  bool placed = true;
-  for (const State& s : env.states())
-    placed = placed && (!s.shape.empty() || s.xy);
-  std::vector<Cell> cells(env.num_states());
-  if (!placed) {
-    const std::vector<Point> at = layered_layout(env);
-    for (int q = 0; q < env.num_states(); ++q)
-      cells[q] = {square(at[q], 0.6), at[q]};
-    return cells;
-  }
-  const double side = xy_spacing(env);
-  for (int q = 0; q < env.num_states(); ++q) {
-    const State& s = env.state(q);
-    if (!s.shape.empty())
-      cells[q] = {s.shape, centroid(s.shape)};
-    else
-      cells[q] = {square(*s.xy, side), *s.xy};
-  }
-  return cells;
-}
-
-// World (y up) to pixels (y down).
-struct Transform {
-  double min_x = 0, max_y = 0, scale = 1, left = 0, top = 0;
-  Point operator()(Point p) const {
-    return {left + (p.x - min_x) * scale, top + (max_y - p.y) * scale};
-  }
-};
+constexpr double kIdFont = 8;       // state ids
+constexpr double kAmountFont = 8;   // amounts in the cells
+constexpr double kAmountLine = 10;  // their line height
 
 // Light tint of a label's colour: the colour itself when the label is a
 // colour name (the LOMAP maps use red, yellow, green, white), else a
@@ -161,84 +58,17 @@ std::string label_color(const std::string& label, int index) {
   return kTints[index % 10];
 }
 
-std::string resource_color(int h) { return palette_color(9 - h); }
-
-std::string amount_text(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g", v + 0.0);
-  return buf;
-}
-
-std::string points_attribute(const std::vector<Point>& polygon,
-                             const Transform& tf) {
-  std::string out;
-  for (const Point& p : polygon) {
-    const Point s = tf(p);
-    out += (out.empty() ? "" : " ") + svg_number(s.x) + "," + svg_number(s.y);
-  }
-  return out;
-}
-
-// Pixel bounding box of a cell.
-struct Box {
-  double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
-  double w() const { return x1 - x0; }
-  double h() const { return y1 - y0; }
-};
-Box pixel_box(const Cell& c, const Transform& tf) {
-  Box b;
-  for (const Point& p : c.polygon) {
-    const Point s = tf(p);
-    b.x0 = std::min(b.x0, s.x);
-    b.y0 = std::min(b.y0, s.y);
-    b.x1 = std::max(b.x1, s.x);
-    b.y1 = std::max(b.y1, s.y);
-  }
-  return b;
-}
-
-std::string text(double x, double y, const std::string& content,
-                 const std::string& attributes) {
-  return "<text x=\"" + svg_number(x) + "\" y=\"" + svg_number(y) + "\"" +
-         (attributes.empty() ? "" : " " + attributes) + ">" +
-         xml_escape(content) + "</text>\n";
-}
-
-std::string rect(double x, double y, double w, double h,
-                 const std::string& attributes) {
-  return "<rect x=\"" + svg_number(x) + "\" y=\"" + svg_number(y) +
-         "\" width=\"" + svg_number(w) + "\" height=\"" + svg_number(h) +
-         "\" " + attributes + "/>\n";
-}
-
 // The states a robot visits, in order (consecutive repeats merged), as
-// indices; unknown names are added to `problems`.
-std::vector<int> robot_route(const Environment& env, const RobotPlan& rp,
-                             const std::string& path, const std::string& file,
-                             std::vector<Diagnostic>& problems) {
-  auto resolve = [&](const std::string& id, const std::string& where) {
-    const int q = env.find_state(id);
-    if (q < 0)
-      problems.push_back({"render.plan",
-                          SourceLocation{file, 0, 0, path + where},
-                          "unknown state \"" + id + "\" in robot " + rp.id,
-                          {}});
-    return q;
-  };
+// indices (the plan's states are known: report::check_plan_states).
+std::vector<int> robot_route(const Environment& env, const RobotPlan& rp) {
   std::vector<int> route;
-  for (size_t k = 0; k < rp.timeline.size(); ++k) {
-    const PlanStep& step = rp.timeline[k];
-    const std::string where = "/timeline/" + std::to_string(k);
-    if (step.on_edge()) {
-      resolve(step.from, where);
-      resolve(step.to, where);
-      continue;
-    }
-    const int q = resolve(step.state, where);
+  for (const PlanStep& step : rp.timeline) {
+    if (step.on_edge()) continue;
+    const int q = env.find_state(step.state);
     if (q >= 0 && (route.empty() || route.back() != q)) route.push_back(q);
   }
   if (rp.timeline.empty()) {
-    const int q = resolve(rp.start, "/start");
+    const int q = env.find_state(rp.start);
     if (q >= 0) route.push_back(q);
   }
   return route;
@@ -247,17 +77,21 @@ std::vector<int> robot_route(const Environment& env, const RobotPlan& rp,
 struct Legend {
   std::string svg;
   double x = 0, y = 0;
+  std::vector<std::string> lines;  // every text, for the legend's width
   void heading(const std::string& s) {
+    lines.push_back(s);
     y += 6;
     svg += text(x, y + 12, s, "font-weight=\"bold\"");
     y += kLegendRow;
   }
   void swatch(const std::string& fill, const std::string& s) {
+    lines.push_back(s);
     svg += rect(x, y + 2, 14, 12, "fill=\"" + fill + "\" stroke=\"#555\"");
     svg += text(x + 20, y + 12, s, "");
     y += kLegendRow;
   }
   void stroke(const std::string& color, const std::string& s) {
+    lines.push_back(s);
     svg += "<line x1=\"" + svg_number(x) + "\" y1=\"" + svg_number(y + 8) +
            "\" x2=\"" + svg_number(x + 14) + "\" y2=\"" + svg_number(y + 8) +
            "\" stroke=\"" + color + "\" stroke-width=\"3\"/>\n";
@@ -268,7 +102,10 @@ struct Legend {
 
 }  // namespace
 
-std::string render_map_svg(const Scenario& sc, const MapLayers& layers) {
+namespace report {
+
+std::string map_svg(const Scenario& sc, const MapLayers& layers,
+                    bool tooltips) {
   const Environment& env = sc.env;
   const int nq = env.num_states();
   const int nh = sc.num_resources();
@@ -279,54 +116,46 @@ std::string render_map_svg(const Scenario& sc, const MapLayers& layers) {
     CATLAS_CHECK(layers.omega->size() == nq,
                  "render_map_svg: omega must have one entry per state");
 
-  // Trajectories first: a bad plan throws before anything is drawn.
-  std::vector<std::vector<int>> routes;
-  if (layers.plan) {
-    std::vector<Diagnostic> problems;
-    for (size_t j = 0; j < layers.plan->robots.size(); ++j)
-      routes.push_back(robot_route(env, layers.plan->robots[j],
-                                   "/robots/" + std::to_string(j),
-                                   layers.plan_file, problems));
-    if (!problems.empty()) throw InputError(std::move(problems));
+  // The plan first: a bad plan throws before anything is drawn.
+  if (layers.plan) check_plan_states(env, *layers.plan, layers.plan_file);
+  std::optional<PlanFrames> frames;
+  int now = 0;
+  if (layers.time) {
+    now = *layers.time;
+    if (!layers.plan)
+      throw InputError("render.time", SourceLocation{},
+                       "a picture at a time step needs a plan");
+    if (now < 0 || now > sc.horizon)
+      throw InputError("render.time", SourceLocation{},
+                       "time " + std::to_string(now) +
+                           " is outside the plan's horizon [0, " +
+                           std::to_string(sc.horizon) + "]");
+    frames = plan_frames(
+        sc, *layers.plan,
+        layers.stocks ? *layers.stocks : Eigen::MatrixXd::Zero(nh, nq),
+        layers.plan_file);
+  }
+  // The stocks drawn: the layer's, or the replay's at the time step (its
+  // bars scaled to the largest amount at any step, so frames compare).
+  const Eigen::MatrixXd* stocks = layers.stocks ? &*layers.stocks : nullptr;
+  double stock_max = 0;
+  if (frames) {
+    stocks = &frames->stocks[now];
+    for (const Eigen::MatrixXd& s : frames->stocks)
+      for (int h = 0; h < nh; ++h)
+        for (int q = 0; q < nq; ++q)
+          if (std::isfinite(s(h, q))) stock_max = std::max(stock_max, s(h, q));
+  } else if (stocks) {
+    for (int h = 0; h < nh; ++h)
+      for (int q = 0; q < nq; ++q)
+        if (std::isfinite((*stocks)(h, q)))
+          stock_max = std::max(stock_max, (*stocks)(h, q));
   }
 
-  // Geometry and scale.
-  const std::vector<Cell> cells = layout_cells(env);
-  Transform tf;
-  double min_x = INFINITY, max_x = -INFINITY, min_y = INFINITY,
-         max_y = -INFINITY;
-  std::vector<double> sizes;
-  for (const Cell& c : cells) {
-    double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
-    for (const Point& p : c.polygon) {
-      x0 = std::min(x0, p.x);
-      x1 = std::max(x1, p.x);
-      y0 = std::min(y0, p.y);
-      y1 = std::max(y1, p.y);
-    }
-    min_x = std::min(min_x, x0);
-    max_x = std::max(max_x, x1);
-    min_y = std::min(min_y, y0);
-    max_y = std::max(max_y, y1);
-    sizes.push_back(std::max(x1 - x0, y1 - y0));
-  }
-  if (cells.empty()) min_x = min_y = 0, max_x = max_y = 1;
-  double cell_size = 1;
-  if (!sizes.empty()) {
-    std::nth_element(sizes.begin(), sizes.begin() + sizes.size() / 2,
-                     sizes.end());
-    cell_size = std::max(sizes[sizes.size() / 2], kZeroTol);
-  }
-  const double world_w = std::max(max_x - min_x, kZeroTol);
-  const double world_h = std::max(max_y - min_y, kZeroTol);
-  tf.scale = std::min({kMaxMapWidth / world_w, kMaxMapHeight / world_h,
-                       kMaxCellPixels / cell_size});
-  tf.min_x = min_x;
-  tf.max_y = max_y;
-  tf.left = kPad;
-  tf.top = kTitleHeight;
-  const double map_w = world_w * tf.scale, map_h = world_h * tf.scale;
-  const double cell_px = cell_size * tf.scale;
+  const MapGeometry geo = map_geometry(env);
+  const Transform& tf = geo.tf;
+  const double map_w = geo.area.w(), map_h = geo.area.h();
+  const double cell_px = geo.cell_px;
 
   std::string body;
   // Cells: label colour (or impassable), then Ω shading.
@@ -361,15 +190,15 @@ std::string render_map_svg(const Scenario& sc, const MapLayers& layers) {
     const bool exchange = sc.exchange_restricted() && sc.exchanges_at(q);
     if (exchange) tip += " (exchange state)";
     if (layers.omega) tip += ", omega " + amount_text((*layers.omega)(q));
-    for (int h = 0; h < nh && layers.stocks; ++h)
-      if ((*layers.stocks)(h, q) != 0)
-        tip += ", " + sc.resources[h].name + " " +
-               amount_text((*layers.stocks)(h, q));
-    const std::string points = points_attribute(cells[q].polygon, tf);
+    for (int h = 0; h < nh && stocks; ++h)
+      if ((*stocks)(h, q) != 0)
+        tip += ", " + sc.resources[h].name + " " + amount_text((*stocks)(h, q));
+    const std::string points = points_attribute(geo.cells[q].polygon, tf);
     body += "<polygon class=\"state\" data-state=\"" + xml_escape(s.id) +
             "\" points=\"" + points + "\" fill=\"" + fill +
-            "\" stroke=\"#999\" stroke-width=\"0.8\"><title>" +
-            xml_escape(tip) + "</title></polygon>\n";
+            "\" stroke=\"#999\" stroke-width=\"0.8\"" +
+            (tooltips ? "><title>" + xml_escape(tip) + "</title></polygon>\n"
+                      : "/>\n");
     if (omega_max > 0 && !impassable && std::isfinite((*layers.omega)(q)) &&
         (*layers.omega)(q) > 0)
       body += "<polygon class=\"omega\" points=\"" + points + "\" fill=\"" +
@@ -386,6 +215,23 @@ std::string render_map_svg(const Scenario& sc, const MapLayers& layers) {
               "pointer-events=\"none\"/>\n";
   }
 
+  // The regions of the claims running at the time step, with their credit.
+  std::vector<const ClaimFrames*> running;
+  if (frames)
+    for (const ClaimFrames& c : frames->claims)
+      if (c.valid && c.t <= now && now <= c.t + c.duration)
+        running.push_back(&c);
+  for (const ClaimFrames* c : running) {
+    const std::string color = palette_color(c->task);
+    for (int q : c->region)
+      body += "<polygon class=\"claim\" data-task=\"" +
+              std::to_string(c->task) + "\" points=\"" +
+              points_attribute(geo.cells[q].polygon, tf) + "\" fill=\"" +
+              color + "\" fill-opacity=\"0.18\" stroke=\"" + color +
+              "\" stroke-width=\"2.5\" stroke-dasharray=\"5 3\" "
+              "pointer-events=\"none\"/>\n";
+  }
+
   // Edges: one line per pair of states (an arrow when one-way), the weight
   // when above 1 and there is room.
   body +=
@@ -399,7 +245,7 @@ std::string render_map_svg(const Scenario& sc, const MapLayers& layers) {
                                   std::max(e.from, e.to)};
     if (!drawn.insert(key).second) continue;
     const bool two_way = env.find_edge(e.to, e.from) >= 0;
-    const Point a = tf(cells[e.from].center), b = tf(cells[e.to].center);
+    const Point a = geo.center(e.from), b = geo.center(e.to);
     body += "<line class=\"edge\" x1=\"" + svg_number(a.x) + "\" y1=\"" +
             svg_number(a.y) + "\" x2=\"" + svg_number(b.x) + "\" y2=\"" +
             svg_number(b.y) + "\" stroke=\"#7a8a99\" stroke-width=\"1\"" +
@@ -410,71 +256,126 @@ std::string render_map_svg(const Scenario& sc, const MapLayers& layers) {
                "font-size=\"8\" fill=\"#56677a\" text-anchor=\"middle\"");
   }
 
-  // State dots and ids.
+  // State dots and ids (an id only where it fits its cell).
   for (int q = 0; q < nq; ++q) {
-    const Point c = tf(cells[q].center);
+    const Point c = geo.center(q);
     if (!env.out_edges(q).empty() || !env.in_edges(q).empty())
       body += "<circle cx=\"" + svg_number(c.x) + "\" cy=\"" + svg_number(c.y) +
               "\" r=\"2\" fill=\"#1f5fbf\"/>\n";
-    if (cell_px >= 26) {
-      const Box b = pixel_box(cells[q], tf);
+    const Box b = geo.box(q);
+    if (cell_px >= 26 && b.h() >= 12 &&
+        text_width(env.state(q).id, kIdFont) <= b.w() - 3)
       body += text(b.x0 + 2, b.y0 + 9, env.state(q).id,
                    "font-size=\"8\" fill=\"#555\"");
-    }
   }
 
-  // Stocks: one bar per resource in the lower half of the cell, the
-  // amounts as text when there is room.
-  double stock_max = 0;
-  if (layers.stocks)
+  // Stocks: one bar per resource at the bottom of the cell and, when they
+  // fit, the amounts one per line between the id and the bars. Every cell
+  // keeps room for as many lines as the fullest cell needs, so that a full
+  // bar has the same height in cells of one size.
+  int lines = 0;
+  for (int q = 0; q < nq && stocks; ++q) {
+    int n = 0;
     for (int h = 0; h < nh; ++h)
-      for (int q = 0; q < nq; ++q)
-        if (std::isfinite((*layers.stocks)(h, q)))
-          stock_max = std::max(stock_max, (*layers.stocks)(h, q));
+      n += std::isfinite((*stocks)(h, q)) && std::fabs((*stocks)(h, q)) >= 5e-4;
+    lines = std::max(lines, n);
+  }
   for (int q = 0; q < nq && stock_max > 0; ++q) {
-    const Box b = pixel_box(cells[q], tf);
-    const double inset = 0.14 * std::min(b.w(), b.h());
+    const Box b = geo.box(q);
+    const double inset = 0.12 * std::min(b.w(), b.h());
     const double x0 = b.x0 + inset, w = b.w() - 2 * inset;
-    const double base = b.y1 - inset, full = (b.h() - 2 * inset) * 0.5;
+    const double base = b.y1 - inset;
+    // The amounts' band: below the id (top 11 px), `lines` lines.
+    const double band_top = b.y0 + 11;
+    const double band_bottom = band_top + kAmountLine * lines;
+    double full = (b.h() - 2 * inset) * 0.5;
+    bool amounts = cell_px >= 40 && nh <= 3 && lines > 0;
+    if (amounts) {
+      const double room = base - band_bottom - 1;
+      amounts = room >= 0.25 * (b.h() - 2 * inset);
+      if (amounts) full = std::min(full, room);
+    }
     int line = 0;
+    std::string labels_svg;
     for (int h = 0; h < nh; ++h) {
-      const double v = (*layers.stocks)(h, q);
+      const double v = (*stocks)(h, q);
       if (!std::isfinite(v) || std::fabs(v) < 5e-4) continue;
       const double bar = std::max(v, 0.0) / stock_max * full;
       if (bar > 0)
         body += rect(x0 + w * h / nh, base - bar, w / nh * 0.85, bar,
                      "class=\"stock\" fill=\"" + resource_color(h) +
                          "\" stroke=\"#333\" stroke-width=\"0.4\"");
-      if (cell_px >= 40 && nh <= 3)
-        body += text(x0, b.y0 + inset + 12 + 9 * line++,
-                     sc.resources[h].name + " " + amount_text(v),
-                     "font-size=\"8\" fill=\"#222\"");
+      const std::string label = sc.resources[h].name + " " + amount_text(v);
+      if (!amounts || text_width(label, kAmountFont) > b.w() - 2 * inset) {
+        amounts = false;  // all of a cell's amounts, or none
+        continue;
+      }
+      labels_svg += text(x0, band_top + kAmountLine * line++ + 7.5, label,
+                         "class=\"amount\" font-size=\"8\" fill=\"#222\"");
     }
+    if (amounts) body += labels_svg;
   }
 
-  // Robot trajectories, offset a little per robot so shared edges show.
   Legend legend;
   legend.x = kPad + map_w + 24;
   legend.y = kTitleHeight;
-  if (layers.plan) {
+  if (frames) {
+    // The robots where they are at the time step, with what they carry.
+    const std::vector<std::vector<Point>> at = robot_pixels(geo, *frames);
+    const double r = robot_radius(geo);
+    for (size_t f = 0; f < frames->robots.size(); ++f) {
+      const RobotFrames& rf = frames->robots[f];
+      const Robot& robot = sc.robots[rf.robot];
+      const FramePosition& p = rf.at[now];
+      if (!p.known()) continue;
+      const Point c = at[f][now];
+      const bool loaded = rf.load[now].sum() > kZeroTol;
+      std::string where = p.state >= 0 ? "at " + env.state(p.state).id
+                                       : "on " + env.state(p.from).id + "->" +
+                                             env.state(p.to).id;
+      body +=
+          "<circle class=\"robot\" data-robot=\"" + xml_escape(robot.id) +
+          "\" cx=\"" + svg_number(c.x) + "\" cy=\"" + svg_number(c.y) +
+          "\" r=\"" + svg_number(r) + "\" fill=\"" + palette_color(robot.cls) +
+          "\" stroke=\"" + (loaded ? "#111" : "white") + "\" stroke-width=\"" +
+          (loaded ? "1.6" : "1") + "\"><title>" +
+          xml_escape(robot.id + " (" + sc.classes[robot.cls].name + ") " +
+                     where + ", carries " + amounts_text(sc, rf.load[now])) +
+          "</title></circle>\n";
+    }
+    legend.heading("Robots at t = " + std::to_string(now));
+    for (int g = 0; g < sc.num_classes(); ++g)
+      legend.swatch(palette_color(g), "class " + sc.classes[g].name);
+    legend.stroke("#111", "outlined: carrying");
+    if (!running.empty()) {
+      legend.heading("Claims running");
+      for (const ClaimFrames* c : running)
+        legend.swatch(palette_color(c->task),
+                      "task " + std::to_string(c->task) + " " + c->label +
+                          " (t=" + std::to_string(c->t) +
+                          "): " + amount_text(c->counted));
+    }
+  } else if (layers.plan) {
+    // Robot trajectories, offset a little per robot so shared edges show.
     const auto& robots = layers.plan->robots;
     const double n = static_cast<double>(robots.size());
     const double step = std::min(3.0, 0.4 * cell_px / std::max(n, 1.0));
     std::string paths, marks;
     for (size_t j = 0; j < robots.size(); ++j) {
       const RobotPlan& rp = robots[j];
+      const std::vector<int> route = robot_route(env, rp);
       const int g = sc.find_class(rp.cls);
       const std::string color = g >= 0 ? palette_color(g) : "#333333";
       const double off = (static_cast<double>(j) - (n - 1) / 2) * step;
       std::string d, tip = rp.id + ":";
       Point first, last;
-      for (size_t i = 0; i < routes[j].size(); ++i) {
-        const Point p = tf(cells[routes[j][i]].center);
+      for (size_t i = 0; i < route.size(); ++i) {
+        const Point p = geo.center(route[i]);
         last = {p.x + off, p.y + off};
         if (i == 0) first = last;
         d += (i == 0 ? "M" : " L") + svg_number(last.x) + " " +
              svg_number(last.y);
-        tip += (i == 0 ? " " : " -> ") + env.state(routes[j][i]).id;
+        tip += (i == 0 ? " " : " -> ") + env.state(route[i]).id;
       }
       paths += "<path class=\"robot\" data-robot=\"" + xml_escape(rp.id) +
                "\" data-class=\"" + xml_escape(rp.cls) + "\" d=\"" + d +
@@ -482,7 +383,7 @@ std::string render_map_svg(const Scenario& sc, const MapLayers& layers) {
                "\" stroke-width=\"2.2\" stroke-opacity=\"0.85\" "
                "stroke-linejoin=\"round\" stroke-linecap=\"round\"><title>" +
                xml_escape(tip) + "</title></path>\n";
-      if (routes[j].empty()) continue;
+      if (route.empty()) continue;
       marks += "<circle class=\"robot-start\" cx=\"" + svg_number(first.x) +
                "\" cy=\"" + svg_number(first.y) + "\" r=\"4\" fill=\"" + color +
                "\" stroke=\"white\" stroke-width=\"1\"/>\n";
@@ -509,7 +410,9 @@ std::string render_map_svg(const Scenario& sc, const MapLayers& layers) {
   }
   if (sc.exchange_restricted()) legend.stroke(kExchangeColor, "exchange state");
   if (stock_max > 0) {
-    legend.heading(layers.stocks_caption);
+    legend.heading(frames ? layers.stocks_caption +
+                                " at t = " + std::to_string(now)
+                          : layers.stocks_caption);
     for (int h = 0; h < nh; ++h)
       legend.swatch(resource_color(h), sc.resources[h].name);
     legend.svg +=
@@ -535,9 +438,13 @@ std::string render_map_svg(const Scenario& sc, const MapLayers& layers) {
     legend.y += kLegendRow;
   }
 
-  const double width = kPad + map_w + 24 + kLegendWidth;
+  double legend_w = kLegendWidth;
+  for (const std::string& line : legend.lines)
+    legend_w = std::max(legend_w, text_width(line, 12) + 24);
+  const double width = kPad + map_w + 24 + legend_w;
   const double height = std::max(kTitleHeight + map_h, legend.y) + kPad;
-  const std::string title = layers.title.empty() ? sc.name : layers.title;
+  std::string title = layers.title.empty() ? sc.name : layers.title;
+  if (frames && layers.title.empty()) title += " at t = " + std::to_string(now);
   return "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
          "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" +
          svg_number(width) + "\" height=\"" + svg_number(height) +
@@ -547,6 +454,12 @@ std::string render_map_svg(const Scenario& sc, const MapLayers& layers) {
          text(kPad, 22, title, "font-size=\"15\" font-weight=\"bold\"") +
          "<g class=\"map\">\n" + body + "</g>\n<g class=\"legend\">\n" +
          legend.svg + "</g>\n</svg>\n";
+}
+
+}  // namespace report
+
+std::string render_map_svg(const Scenario& sc, const MapLayers& layers) {
+  return report::map_svg(sc, layers, true);
 }
 
 }  // namespace catlas

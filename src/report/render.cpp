@@ -308,7 +308,7 @@ std::string render_run_svg(const nlohmann::json& result,
 void write_run_report(const std::string& dir, const Scenario& sc,
                       const nlohmann::json& result,
                       const std::vector<Plan>& plans,
-                      const Belief* final_belief) {
+                      const Belief* final_belief, const ViewerInput* viewer) {
   namespace fs = std::filesystem;
   const RunData run = ResultReader("").read(result);
   std::error_code ec;
@@ -354,6 +354,15 @@ void write_run_report(const std::string& dir, const Scenario& sc,
         figure(name, "Trajectories planned in iteration " + std::to_string(i));
   }
 
+  std::string viewer_link;
+  if (viewer) {
+    write("viewer.html", render_viewer_html(sc, *viewer));
+    viewer_link =
+        "<p><a href=\"viewer.html\">Open the viewer</a>: every "
+        "iteration's plan and executed plan over time (robots, loads, "
+        "stocks, claims), one page with its script inline.</p>\n";
+  }
+
   std::string summary = std::to_string(run.rows.size()) + " iterations";
   if (run.converged)
     summary += *run.converged ? ", converged" : ", not converged";
@@ -374,8 +383,8 @@ void write_run_report(const std::string& dir, const Scenario& sc,
           "img { max-width: 100%; border: 1px solid #ddd; }\n"
           "figure { margin: 1em 0; }\n"
           "</style>\n</head>\n<body>\n<h1>catlas run: " +
-          xml_escape(name) + "</h1>\n<p>" + summary +
-          "</p>\n<h2>Curves</h2>\n" +
+          xml_escape(name) + "</h1>\n<p>" + summary + "</p>\n" + viewer_link +
+          "<h2>Curves</h2>\n" +
           figure("run.svg", "Satisfaction and estimation error per iteration") +
           "<h2>Iterations</h2>\n" + iteration_table(run) + "<h2>Maps</h2>\n" +
           maps + (trajectories.empty() ? "" : "<h2>Trajectories</h2>\n") +

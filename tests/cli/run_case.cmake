@@ -6,7 +6,8 @@
 #                                             relative to the source dir)
 #   exit: 0
 #   files: out/a.svg out/b.html   (optional: files the command must write;
-#                                  removed before the run)
+#                                  removed before the run, their folders
+#                                  created)
 # tests/cli/<name>.out: the expected stdout, then, if anything was written to
 # stderr, a line "--- stderr ---" and the expected stderr.
 #
@@ -51,6 +52,8 @@ endif()
 separate_arguments(args UNIX_COMMAND "${args_text}")
 foreach(f IN LISTS expected_files)
   file(REMOVE "${SOURCE_DIR}/${f}")
+  get_filename_component(folder "${SOURCE_DIR}/${f}" DIRECTORY)
+  file(MAKE_DIRECTORY "${folder}")
 endforeach()
 
 # Run it.
