@@ -119,8 +119,22 @@ nlohmann::json result_json(py::handle result, std::string& file) {
 std::string render_call(const Scenario& sc, py::handle plan_arg,
                         py::handle stocks_arg, py::handle omega_arg,
                         const std::optional<std::string>& title,
-                        py::handle result) {
+                        py::handle result, bool html,
+                        const std::optional<int>& time) {
+  if (html && time)
+    bad_argument("time", "draws an SVG frame; the viewer has its slider");
+  if (html && !result.is_none()) {
+    // The viewer of a run: the RunResult has its plans.
+    if (!plan_arg.is_none() || !omega_arg.is_none())
+      bad_argument("result", "plan and omega do not apply to a run's viewer");
+    if (!py::hasattr(result, "_viewer_html"))
+      bad_argument("result",
+                   "the viewer of a run needs the catlas.RunResult itself "
+                   "(it holds the plans)");
+    return result.attr("_viewer_html")(title).cast<std::string>();
+  }
   if (!result.is_none()) {
+    if (time) bad_argument("time", "applies to a plan, not to a run's curves");
     if (!plan_arg.is_none() || !omega_arg.is_none() ||
         !(py::isinstance<py::str>(stocks_arg) &&
           stocks_arg.cast<std::string>() == "truth"))
@@ -149,6 +163,24 @@ std::string render_call(const Scenario& sc, py::handle plan_arg,
     }
   }
   if (!omega_arg.is_none()) layers.omega = omega_argument(sc, omega_arg);
+  if ((html || time) && !layers.plan)
+    bad_argument("plan", html ? "the viewer needs a plan (or result=)"
+                              : "a frame at a time step needs a plan");
+  if ((html || time) && !layers.stocks)
+    bad_argument("stocks",
+                 "a plan over time is replayed from stocks: 'truth', 'plan' "
+                 "or given ones");
+  if (html) {
+    ViewerInput input;
+    if (title) input.title = *title;
+    ViewerIteration it;
+    it.label = "plan";
+    it.planned = ViewerPlan{*layers.plan, *layers.stocks, layers.plan_file};
+    it.omega = layers.omega;
+    input.iterations.push_back(std::move(it));
+    return render_viewer_html(sc, input);
+  }
+  layers.time = time;
   return render_map_svg(sc, layers);
 }
 
@@ -326,11 +358,15 @@ void bind_plan(py::module_& m) {
   m.def("render", &render_call, py::arg("scenario"), py::kw_only(),
         py::arg("plan") = py::none(), py::arg("stocks") = "truth",
         py::arg("omega") = py::none(), py::arg("title") = py::none(),
-        py::arg("result") = py::none(),
+        py::arg("result") = py::none(), py::arg("html") = false,
+        py::arg("time") = py::none(),
         "The SVG text of the map (catlas render): the stocks ('truth', "
         "'plan', None, or given), an uncertainty map (omega) and a plan's "
-        "trajectories; or, with result= (a RunResult, its dict or a result "
-        "file), the run's curves.");
+        "trajectories, or with time=K the plan's frame at step K; or, with "
+        "result= (a RunResult, its dict or a result file), the run's curves. "
+        "html=True: the HTML text of the viewer (catlas render -o "
+        "view.html) of the plan, replayed from the stocks, or of the run "
+        "(result= a RunResult).");
   bind_simulate(m);
 }
 

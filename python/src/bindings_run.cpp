@@ -313,11 +313,37 @@ void bind_run(py::module_& m) {
             std::vector<Plan> plans;
             for (const IterationRecord& it : r.result.iterations)
               plans.push_back(it.plan);
-            write_run_report(path_text(directory), *r.scenario, r.json(), plans,
-                             &r.result.belief);
+            const nlohmann::json record = r.json();
+            const ViewerInput viewer =
+                run_viewer_input(*r.scenario, record, r.result.iterations);
+            write_run_report(path_text(directory), *r.scenario, record, plans,
+                             &r.result.belief, &viewer);
           },
           py::arg("directory"),
-          "Writes the HTML report (catlas run --report DIR)")
+          "Writes the HTML report (catlas run --report DIR), with its "
+          "viewer")
+      .def(
+          "_viewer_html",
+          [](const RunOutcome& r, const std::optional<std::string>& title) {
+            return render_viewer_html(
+                *r.scenario,
+                run_viewer_input(*r.scenario, r.json(), r.result.iterations,
+                                 title.value_or("")));
+          },
+          py::arg("title") = py::none())
+      .def(
+          "_repr_html_",
+          [](const RunOutcome& r) {
+            // The viewer in an iframe: its script runs apart from the
+            // notebook's page.
+            const std::string page = render_viewer_html(
+                *r.scenario,
+                run_viewer_input(*r.scenario, r.json(), r.result.iterations));
+            return "<iframe srcdoc=\"" + xml_escape(page) +
+                   "\" style=\"width:100%;height:760px;border:0\" "
+                   "sandbox=\"allow-scripts\"></iframe>";
+          },
+          "The viewer, for notebooks")
       .def("__len__",
            [](const RunOutcome& r) { return r.result.iterations.size(); })
       .def("__repr__", [](const RunOutcome& r) {

@@ -114,7 +114,7 @@ PlanFrames plan_frames(const Scenario& sc, const Plan& plan,
 }
 
 double robot_radius(const MapGeometry& geo) {
-  return std::clamp(0.16 * geo.cell_px, 2.0, 7.0);
+  return std::clamp(0.18 * geo.cell_px, 2.8, 7.0);
 }
 
 std::vector<std::vector<Point>> robot_pixels(const MapGeometry& geo,

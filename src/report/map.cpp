@@ -105,7 +105,8 @@ struct Legend {
 namespace report {
 
 std::string map_svg(const Scenario& sc, const MapLayers& layers,
-                    bool tooltips) {
+                    bool viewer_base) {
+  const bool tooltips = !viewer_base;
   const Environment& env = sc.env;
   const int nq = env.num_states();
   const int nh = sc.num_resources();
@@ -259,7 +260,8 @@ std::string map_svg(const Scenario& sc, const MapLayers& layers,
   // State dots and ids (an id only where it fits its cell).
   for (int q = 0; q < nq; ++q) {
     const Point c = geo.center(q);
-    if (!env.out_edges(q).empty() || !env.in_edges(q).empty())
+    if ((!env.out_edges(q).empty() || !env.in_edges(q).empty()) &&
+        (!viewer_base || cell_px >= 16))
       body += "<circle cx=\"" + svg_number(c.x) + "\" cy=\"" + svg_number(c.y) +
               "\" r=\"2\" fill=\"#1f5fbf\"/>\n";
     const Box b = geo.box(q);
@@ -459,7 +461,7 @@ std::string map_svg(const Scenario& sc, const MapLayers& layers,
 }  // namespace report
 
 std::string render_map_svg(const Scenario& sc, const MapLayers& layers) {
-  return report::map_svg(sc, layers, true);
+  return report::map_svg(sc, layers, false);
 }
 
 }  // namespace catlas

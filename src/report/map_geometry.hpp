@@ -87,8 +87,10 @@ std::string resource_color(int h);
 /// An amount as drawn ("%.3g").
 std::string amount_text(double v);
 
-/// render_map_svg, with the cells' tooltips (`<title>`) left out when
-/// `tooltips` is false (the viewer's base map: its script shows its own).
-std::string map_svg(const Scenario& sc, const MapLayers& layers, bool tooltips);
+/// render_map_svg; for the viewer's base map (`viewer_base`) without the
+/// cells' tooltips (its script shows its own) and, where the cells are
+/// smaller than 16 px, without the dots at the states' centres.
+std::string map_svg(const Scenario& sc, const MapLayers& layers,
+                    bool viewer_base);
 
 }  // namespace catlas::report

@@ -289,7 +289,7 @@ std::string render_viewer_html(const Scenario& sc, const ViewerInput& input) {
   // The base map: the SVG map without layers and without tooltips.
   MapLayers base_layers;
   base_layers.title = input.title.empty() ? sc.name : input.title;
-  std::string base = report::map_svg(sc, base_layers, false);
+  std::string base = report::map_svg(sc, base_layers, true);
   base.erase(0, base.find("<svg"));
   base.insert(4, " id=\"base\"");
   const size_t open_end = base.find('>');

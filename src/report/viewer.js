@@ -423,5 +423,6 @@
     pause: function () { setPlaying(false); },
     seek: function (time) { t = Math.max(0, Math.min(K, time)); draw(t); }
   };
+  window.catlasViewer.readyAt = performance.now();
   document.documentElement.setAttribute("data-ready", "true");
 })();

@@ -270,6 +270,32 @@ def test_render_layers(planetary, oracle):
     assert e.value.id == "python.argument"
 
 
+def test_render_html_and_frames_equal_the_cli(cli, tmp_path, monkeypatch,
+                                            tiny_carry):
+    monkeypatch.chdir(SOURCE_DIR)
+    plan = "tests/cli/data/plan-tiny-carry.json"
+    for extra, kwargs, name in (
+            (["--stocks", "plan"], {"stocks": "plan", "html": True},
+             "view.html"),
+            (["--stocks", "plan", "--time", "2"], {"stocks": "plan", "time": 2},
+             "frame.svg")):
+        out = tmp_path / name
+        printed = cli("render", "examples/tiny-carry.json", plan, *extra,
+                      "-o", out)
+        assert printed.returncode == 0, printed.stderr
+        assert catlas.render(tiny_carry, plan=plan, **kwargs) == \
+            out.read_text(encoding="utf-8")
+    frame = catlas.render(tiny_carry, plan=plan, stocks="plan", time=2)
+    assert re.findall(r'<circle class="robot" data-robot="([^"]+)"', frame) \
+        == ["carrier.1", "scout.1"]
+    for kwargs in ({"html": True}, {"time": 1},
+                   {"plan": plan, "html": True, "time": 1},
+                   {"plan": plan, "html": True, "stocks": None},
+                   {"plan": plan, "time": 99}):
+        with pytest.raises(catlas.InputError):
+            catlas.render(tiny_carry, **kwargs)
+
+
 def test_the_gil_is_released_while_planning(planetary):
     """Another Python thread runs while catlas plans: with the GIL held it
     could not count during the call. (A long switch interval: the counter

@@ -2,6 +2,7 @@
 `catlas run`, custom executors, on_iteration, KeyboardInterrupt, the result
 and its arrays."""
 import os
+import re
 import signal
 import threading
 
@@ -327,6 +328,25 @@ def test_result_files_and_pictures(case_study_run, planetary, cli, tmp_path,
     names = sorted(p.name for p in (tmp_path / "report").iterdir())
     assert "index.html" in names and "run.svg" in names
     assert "map-belief.svg" in names and "plan-3.svg" in names
+
+
+def test_the_viewer_of_a_run(case_study_run, planetary, tmp_path):
+    page = catlas.render(planetary, result=case_study_run, html=True)
+    assert page.startswith("<!DOCTYPE html>")
+    assert page.count('<select id="iteration">') == 1
+    assert len(re.findall(r'<option value="\d+"( selected)?>iteration \d+<',
+                          page)) == len(case_study_run)
+    case_study_run.report(tmp_path / "report")
+    assert (tmp_path / "report" / "viewer.html").read_text(
+        encoding="utf-8") == page
+    assert '<a href="viewer.html">' in (tmp_path / "report" /
+                                         "index.html").read_text()
+    # In a notebook: the page in a sandboxed iframe, its text escaped.
+    cell = case_study_run._repr_html_()
+    assert cell.startswith('<iframe srcdoc="&lt;!DOCTYPE html&gt;')
+    assert 'sandbox="allow-scripts"' in cell and "<script" not in cell
+    with pytest.raises(catlas.InputError):
+        catlas.render(planetary, result=case_study_run.to_dict(), html=True)
 
 
 def test_integer_and_number_arguments(tiny_carry):

@@ -1,0 +1,421 @@
+"""The viewer (catlas render -o view.html, docs/render.md "The viewer") in a
+real browser, headless Chromium (browser.py): what the page shows at each
+time step agrees with the plan files and with the monitor's replay
+(catlas.check), it plays, it draws, it needs no network, and a 60x60 grid
+with 180 robots loads and plays fast. Skipped only when Chromium is not
+installed (scripts/setup.sh installs it)."""
+import json
+import math
+import pathlib
+import random
+import re
+import time
+
+import numpy as np
+import pytest
+
+import browser as chromium
+import catlas
+from conftest import read_json, source
+
+pytestmark = pytest.mark.skipif(
+    not chromium.available(),
+    reason=f"no Chromium at {chromium.CHROMIUM} (bash scripts/setup.sh)")
+
+
+@pytest.fixture(scope="module")
+def browser():
+    b = chromium.Browser()
+    yield b
+    b.close()
+
+
+# ---------------------------------------------------------------------------
+# What the page should show, from the plan file and the monitor's replay
+
+
+def weights(sc):
+    return {(u, v): w for u, v, w in sc.edges}
+
+
+def expected_position(entry):
+    if isinstance(entry, str):
+        return {"state": entry, "edge": None}
+    u, v = entry["edge"]
+    return {"state": None, "edge": f"{u}->{v}"}
+
+
+def expected_load(sc, robot, k, w):
+    """What the robot carries away from k: the carries departed at or
+    before k that have not arrived by k (docs/render.md)."""
+    load = {}
+    for c in robot.get("carry", []):
+        if c["t"] <= k < c["t"] + w[(c["from"], c["to"])]:
+            for h, a in c["amounts"].items():
+                load[h] = load.get(h, 0) + a
+    return {h: a for h, a in load.items() if abs(a) > 1e-12}
+
+
+def expected_stocks(sc, plan, replay, k, w):
+    """The stocks after the events of step k < K: the monitor's stocks at
+    k + 1 (arrivals included) less what arrives at k + 1."""
+    after = np.array(replay.stocks[k + 1])
+    for robot in plan["robots"]:
+        for c in robot.get("carry", []):
+            if c["t"] + w[(c["from"], c["to"])] == k + 1:
+                for h, a in c["amounts"].items():
+                    after[sc.resources.index(h),
+                          sc.states.index(c["to"])] -= a
+    return after
+
+
+def assert_page_shows(browser, sc, plan, replay, times, ghosts=None):
+    """At each time: every robot's data-state / data-edge and data-load as
+    the plan file says, and every state's stocks as the replay says (a
+    state without an element holds nothing). `ghosts`: the other plan,
+    drawn as rings, checked for its positions."""
+    assert replay.feasible, replay.violations
+    w = weights(sc)
+    for k in times:
+        browser.set_time(k)
+        page = browser.state()
+        assert page["time"] == k
+        assert set(page["robots"]) == {r["id"] for r in plan["robots"]}
+        for robot in plan["robots"]:
+            shown = page["robots"][robot["id"]]
+            where = expected_position(robot["timeline"][k])
+            assert (shown["state"], shown["edge"]) == (
+                where["state"], where["edge"]), (robot["id"], k)
+            load = expected_load(sc, robot, k, w)
+            assert shown["load"].keys() == load.keys(), (robot["id"], k)
+            for h, a in load.items():
+                assert shown["load"][h] == pytest.approx(a, abs=1e-9)
+        stocks = expected_stocks(sc, plan, replay, k, w)
+        for q, state in enumerate(sc.states):
+            if state not in page["stocks"]:
+                assert np.allclose(stocks[:, q], 0, atol=1e-9), (state, k)
+                continue
+            shown = page["stocks"][state]
+            assert list(shown) == sc.resources
+            for h, name in enumerate(sc.resources):
+                assert shown[name] == pytest.approx(stocks[h, q], abs=1e-9), (
+                    state, name, k)
+        if ghosts is not None:
+            assert set(page["ghosts"]) == {r["id"] for r in ghosts["robots"]}
+            for robot in ghosts["robots"]:
+                shown = page["ghosts"][robot["id"]]
+                where = expected_position(robot["timeline"][k])
+                assert (shown["state"], shown["edge"]) == (
+                    where["state"], where["edge"])
+    assert browser.errors() == []
+
+
+def some_times(horizon):
+    """Steps 0, 1, a few inside and K - 1 (the stocks after step K are what
+    the plan leaves; the monitor's stocks end at K)."""
+    return sorted({0, 1, horizon // 4, horizon // 3, horizon // 2,
+                   (2 * horizon) // 3, horizon - 2, horizon - 1})
+
+
+# ---------------------------------------------------------------------------
+# A plan
+
+
+def test_the_viewer_of_a_plan_shows_the_plan_and_the_replay(
+        browser, tiny_carry, planetary, tmp_path):
+    # tiny-carry: a weight-2 edge, two resources, a claim consuming them.
+    plan = catlas.Plan.load(source("tests/cli/data/plan-tiny-carry.json"))
+    page = tmp_path / "tiny.html"
+    page.write_text(catlas.render(tiny_carry, plan=plan, stocks="plan",
+                                  html=True), encoding="utf-8")
+    browser.open(page)
+    assert browser.js("return document.getElementById('iteration')") is None
+    replay = catlas.check(tiny_carry, plan, stocks="plan")
+    assert_page_shows(browser, tiny_carry, plan.to_dict(), replay,
+                      range(tiny_carry.horizon))
+    # The claim at 4 is highlighted with its credit then, and only then.
+    browser.set_time(4)
+    assert browser.js("return document.querySelectorAll("
+                      "'polygon.claim[data-task=\"0\"]').length") == 1
+    assert browser.js("return document.querySelector('text.credit')"
+                      ".textContent") == "1"
+    browser.set_time(5)
+    assert browser.js("return document.querySelectorAll("
+                      "'polygon.claim').length") == 0
+
+    # The case study's oracle plan on the truth: edges of weight 2 to 5.
+    oracle = catlas.plan(planetary, stocks="truth", threads=1).plan
+    page = tmp_path / "oracle.html"
+    page.write_text(catlas.render(planetary, plan=oracle, html=True),
+                    encoding="utf-8")
+    browser.open(page)
+    replay = catlas.check(planetary, oracle)  # on the truth, as the page
+    shown = [0]
+    def edges_seen():
+        return sum(1 for r in browser.state()["robots"].values()
+                   if r["edge"])
+    for k in range(planetary.horizon):
+        browser.set_time(k)
+        shown.append(edges_seen())
+    assert max(shown) > 0  # robots travel along edges at some steps
+    assert_page_shows(browser, planetary, oracle.to_dict(), replay,
+                      range(planetary.horizon))
+
+
+# ---------------------------------------------------------------------------
+# A run: the case study, three iterations
+
+
+@pytest.fixture(scope="module")
+def case_study(cli, tmp_path_factory):
+    out = tmp_path_factory.mktemp("case-study")
+    done = cli("run", "examples/planetary.json", "--seed", "1",
+               "--max-iterations", "3", "--threads", "1", "--quiet",
+               "--save-plans", out / "plans", "--report", out / "report",
+               "-o", out / "result.json")
+    assert done.returncode == 0, done.stderr
+    return out
+
+
+def test_the_viewer_of_the_case_study_run_shows_every_iteration(
+        browser, planetary, case_study, cli):
+    index = (case_study / "report" / "index.html").read_text()
+    assert '<a href="viewer.html">' in index
+    browser.open(case_study / "report" / "viewer.html")
+    result = read_json(case_study / "result.json")
+    options = browser.js("return Array.from(document.querySelectorAll("
+                         "'#iteration option')).map(o => o.value)")
+    assert options == [str(i) for i in range(len(result["iterations"]))]
+    # The last iteration is shown first.
+    assert browser.js("return document.getElementById('iteration').value") \
+        == options[-1]
+    for i in (len(options) - 1, 1):
+        browser.select("iteration", i)
+        plans = {}
+        for name, suffix in (("executed", "executed"), ("planned", "plan")):
+            path = case_study / "plans" / f"iteration-{i}-{suffix}.json"
+            plans[name] = read_json(path)
+        for layer, other in (("executed", "planned"), ("planned", "executed")):
+            browser.select("layer", layer)
+            replay = catlas.check(planetary, catlas.Plan.from_dict(
+                plans[layer]), stocks="plan")
+            assert_page_shows(browser, planetary, plans[layer], replay,
+                              some_times(planetary.horizon),
+                              ghosts=plans[other])
+        # The iteration's figures, its belief and Ω are there.
+        figures = browser.js("return document.getElementById('figures')"
+                             ".textContent")
+        record = result["iterations"][i]
+        assert f"{record['satisfaction_planned']:.3f}".rstrip("0") in figures
+        data = browser.js("return JSON.parse(document.getElementById("
+                          "'catlas-data').textContent).iterations[arguments[0]]",
+                          i)
+        omega = read_json(case_study / "plans" / f"iteration-{i}-omega.json")
+        for q, state in enumerate(planetary.states):
+            assert data["omega"][q] == pytest.approx(omega.get(state, 0),
+                                                     abs=1e-12)
+        assert data["belief"] is not None
+
+    # catlas render RESULT --plans DIR writes the same page data.
+    view = case_study / "render.html"
+    done = cli("render", "examples/planetary.json", case_study / "result.json",
+               "--plans", case_study / "plans", "-o", view)
+    assert done.returncode == 0, done.stderr
+    def data(path):
+        text = pathlib.Path(path).read_text(encoding="utf-8")
+        m = re.search(r'<script type="application/json" id="catlas-data">'
+                      r"(.*?)</script>", text, re.S)
+        return json.loads(m.group(1))
+    from_files, from_run = data(view), data(case_study / "report" /
+                                            "viewer.html")
+    for a, b in zip(from_files["iterations"], from_run["iterations"]):
+        assert a["layers"] == b["layers"]
+        assert a["partings"] == b["partings"]
+
+
+def test_the_viewer_plays_draws_and_needs_no_network(browser, case_study):
+    page = case_study / "report" / "viewer.html"
+    text = page.read_text(encoding="utf-8")
+    # Nothing to fetch: the only URL is the SVG namespace.
+    assert re.findall(r"https?://[^\s\"'<>]*", text) == [
+        u for u in re.findall(r"https?://[^\s\"'<>]*", text)
+        if u == "http://www.w3.org/2000/svg"]
+    driver = browser.driver
+    driver.execute_cdp_cmd("Network.enable", {})
+    driver.execute_cdp_cmd("Network.emulateNetworkConditions", {
+        "offline": True, "latency": 0, "downloadThroughput": 0,
+        "uploadThroughput": 0})
+    try:
+        browser.open(page)
+        assert browser.js("return performance.getEntriesByType('resource')"
+                          ".length") == 0
+        assert browser.js("return navigator.onLine") is False
+        assert len(browser.state()["robots"]) == 9
+        # Play for a second: the time advances (4 steps/s), then pause.
+        browser.select("speed", 4)
+        browser.set_time(0)
+        browser.js("document.getElementById('play').click()")
+        time.sleep(1.0)
+        playing = browser.js("return window.catlasViewer.time")
+        browser.js("document.getElementById('play').click()")
+        assert browser.js("return window.catlasViewer.playing") is False
+        assert 1.5 <= playing <= 8, playing
+        paused = browser.js("return window.catlasViewer.time")
+        time.sleep(0.3)
+        assert browser.js("return window.catlasViewer.time") == paused
+        assert int(browser.js("return document.getElementById('time').value")) \
+            == math.floor(paused)
+        # A screenshot that is not blank: the map's colours and the robots'.
+        browser.select("iteration", 2)
+        browser.set_time(20)
+        png = driver.get_screenshot_as_png()
+        counts = colour_counts(png)
+        assert counts["non-white"] > 0.05, counts
+        for name in ("class a", "class b", "class c", "crater"):
+            assert counts[name] >= 20, counts
+        assert browser.errors() == []
+    finally:
+        driver.execute_cdp_cmd("Network.emulateNetworkConditions", {
+            "offline": False, "latency": 0, "downloadThroughput": -1,
+            "uploadThroughput": -1})
+
+
+def colour_counts(png):
+    """The share of pixels that are not white, and the pixels near each
+    class colour (the robots) and near the craters' brown."""
+    import io
+    from PIL import Image
+    image = np.asarray(Image.open(io.BytesIO(png)).convert("RGB"),
+                       dtype=np.int32)
+    pixels = image.reshape(-1, 3)
+    def near(hex_colour):
+        rgb = np.array([int(hex_colour[i:i + 2], 16) for i in (1, 3, 5)])
+        return int((np.abs(pixels - rgb).sum(axis=1) < 30).sum())
+    white = (pixels.min(axis=1) > 245).mean()
+    return {"non-white": 1 - white, "class a": near("#1f77b4"),
+            "class b": near("#ff7f0e"), "class c": near("#2ca02c"),
+            "crater": near("#b5835a")}
+
+
+# ---------------------------------------------------------------------------
+# A 60x60 grid with 180 robots
+
+
+def grid_scenario(n=60, m=60, horizon=70, seed=3):
+    """The scalability study's scenario (docs/sweep.md), n x n, m robots per
+    class, with a mission of `horizon` steps."""
+    rng = random.Random(seed)
+    cells = [(r, c) for r in range(n) for c in range(n)]
+    truth = {"h1": {}, "h2": {}}
+    for h in truth:
+        for r, c in rng.sample(cells, 40):
+            truth[h][f"r{r}c{c}"] = rng.randint(1, 20)
+    return catlas.Scenario.from_json({
+        "name": f"grid-{n}x{n}-m{m}",
+        "environment": {"grid": {"rows": n, "cols": n, "weight": 1,
+                                 "wait": True, "labels": {
+                                     "BottomRight": [[0, n - 1]],
+                                     "TopRight": [[n - 1, n - 1]]}}},
+        "resources": [{"name": "h1", "divisible": True},
+                      {"name": "h2", "divisible": True}],
+        "classes": [{"name": g, "capabilities": [g], "capacity": 50}
+                    for g in ("a", "b", "c")],
+        "robots": [{"class": "a", "start": "r0c0", "count": m},
+                   {"class": "b", "start": f"r{n - 1}c0", "count": m},
+                   {"class": "c", "start": f"r{(n - 1) // 2}c0", "count": m}],
+        "truth": truth,
+        "specification": f"F[0,{horizon}] T(1, BottomRight, {{(a,{m})}}, "
+                         f"{{(h1,10)}}) && F[0,{horizon}] T(1, TopRight, "
+                         f"{{(b,{m})}}, {{(h2,10)}})",
+    })
+
+
+def walking_plan(sc, seed=5):
+    """Every robot walks at random, every step to a neighbour, and takes
+    along up to 5 of each resource lying where it leaves (replayed as the
+    monitor does: arrivals, then pickups in robot order)."""
+    rng = random.Random(seed)
+    out = {}
+    for u, v, _ in sc.edges:
+        if u != v:
+            out.setdefault(u, []).append(v)
+    truth = sc.truth
+    stock = {(h, q): truth[i, j] for i, h in enumerate(sc.resources)
+             for j, q in enumerate(sc.states) if truth[i, j] > 0}
+    info = sc.robot_info
+    at = [r["start"] for r in info]
+    robots = [{"id": r["id"], "class": r["class"], "start": r["start"],
+               "timeline": [r["start"]], "carry": []} for r in info]
+    arriving = {}
+    for k in range(sc.horizon):
+        for (h, q), a in arriving.pop(k, {}).items():
+            stock[(h, q)] = stock.get((h, q), 0) + a
+        for j, robot in enumerate(robots):
+            nxt = rng.choice(out[at[j]])
+            amounts = {}
+            for h in sc.resources:
+                a = min(5, stock.get((h, at[j]), 0))
+                if a > 0:
+                    stock[(h, at[j])] -= a
+                    amounts[h] = a
+                    arrival = arriving.setdefault(k + 1, {})
+                    arrival[(h, nxt)] = arrival.get((h, nxt), 0) + a
+            if amounts:
+                robot["carry"].append({"t": k, "from": at[j], "to": nxt,
+                                       "amounts": amounts})
+            robot["timeline"].append(nxt)
+            at[j] = nxt
+    return catlas.Plan.from_dict({"horizon": sc.horizon, "robots": robots})
+
+
+def test_a_60x60_grid_with_180_robots_loads_fast_and_plays_smoothly(
+        browser, tmp_path):
+    sc = grid_scenario()
+    plan = walking_plan(sc)
+    replay = catlas.check(sc, plan)
+    assert replay.feasible, replay.violations[:3]
+    assert len(plan.robots) == 180
+    page = tmp_path / "grid.html"
+    page.write_text(catlas.render(sc, plan=plan, html=True), encoding="utf-8")
+    # A small page first, so that the browser itself is warm.
+    tiny = catlas.Scenario.load(source("examples/tiny-carry.json"))
+    warm = tmp_path / "warm.html"
+    warm.write_text(catlas.render(tiny, plan=catlas.Plan.load(source(
+        "tests/cli/data/plan-tiny-carry.json")), html=True), encoding="utf-8")
+    browser.open(warm)
+    started = time.monotonic()
+    browser.open(page)
+    wall = time.monotonic() - started
+    ready = browser.js("return window.catlasViewer.readyAt")
+    assert ready < 2000, f"ready {ready:.0f} ms after navigation start"
+    assert len(browser.state()["robots"]) == 180
+    # Play at 8 steps/s for two seconds; record the animation frames.
+    browser.select("speed", 8)
+    browser.js("""window.__frames = [];
+      (function frame(ts) { window.__frames.push(ts);
+        if (window.__frames.length < 100000) requestAnimationFrame(frame);
+      })(performance.now());
+      window.catlasViewer.stats.frames = 0;
+      window.catlasViewer.stats.drawMs = 0;
+      window.catlasViewer.play();""")
+    time.sleep(2.0)
+    stats = browser.js("""window.catlasViewer.pause();
+      const f = window.__frames, gaps = [];
+      for (let i = 1; i < f.length; ++i) gaps.push(f[i] - f[i - 1]);
+      gaps.sort((a, b) => a - b);
+      const s = window.catlasViewer.stats;
+      return {frames: s.frames, draw_ms: s.drawMs / Math.max(1, s.frames),
+              median_gap_ms: gaps[gaps.length >> 1],
+              p95_gap_ms: gaps[Math.floor(gaps.length * 0.95)],
+              span_ms: f[f.length - 1] - f[0],
+              time: window.catlasViewer.time};""")
+    fps = 1000 * stats["frames"] / max(stats["span_ms"], 1)
+    print(f"\n60x60 grid, 180 robots, K={sc.horizon}: page "
+          f"{page.stat().st_size / 1e6:.1f} MB, ready {ready:.0f} ms "
+          f"(load {wall:.2f} s wall), {fps:.0f} frames/s, median frame "
+          f"{stats['median_gap_ms']:.1f} ms, p95 {stats['p95_gap_ms']:.1f} ms,"
+          f" draw {stats['draw_ms']:.2f} ms a frame")
+    assert stats["time"] > 8  # it played: 2 s at 8 steps/s
+    assert stats["median_gap_ms"] < 34, stats  # at least 30 frames/s
+    assert stats["draw_ms"] < 8, stats
+    assert browser.errors() == []
