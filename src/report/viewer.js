@@ -74,7 +74,7 @@
   var iterSelect = $("iteration"), layerSelect = $("layer");
   var t = 0, playing = false, lastTs = null, step = -1;
   var it = null, main = null, other = null;
-  var robotEls = [], ghostEls = [], stockEls = [];
+  var robotEls = [], ghostEls = [], stockEls = [], partMarks = [];
   var stats = { frames: 0, drawMs: 0, maxDrawMs: 0, started: 0 };
 
   function layerNames() {
@@ -123,6 +123,7 @@
     robotEls = [];
     ghostEls = [];
     stockEls = [];
+    partMarks = [];
     if (main) main.robots.forEach(function (r) { robotEls.push(gRobots.appendChild(robotElement(r, false))); });
     if (other) other.robots.forEach(function (r) { ghostEls.push(gGhosts.appendChild(robotElement(r, true))); });
     data.stock_cells.forEach(function (cell) {
@@ -161,6 +162,8 @@
       el("path", {d: "M" + -s + " " + -s + "L" + s + " " + s + "M" + -s + " " + s + "L" + s + " " + -s,
                   stroke: "#d62728", "stroke-width": 2.2}, m);
       m.part = p;
+      m.style.display = "none";  // shown once the robot has parted
+      partMarks.push(m);
       var tick = document.createElement("span");
       tick.style.left = (K > 0 ? 100 * p.t / K : 0) + "%";
       tick.title = p.robot + " parts at t=" + p.t;
@@ -193,6 +196,7 @@
 
   // What changes only with the time step: attributes, stocks, claims.
   function drawStep(k) {
+    partMarks.forEach(function (m) { m.style.display = k >= m.part.t ? "" : "none"; });
     robotEls.forEach(function (e) {
       var r = e.robot, load = r.loads[k];
       setPositionAttributes(e, r.pos[k]);

@@ -58,6 +58,10 @@ class Browser:
                 "return document.documentElement.getAttribute('data-ready')")
             == "true")
 
+    def load(self, path):
+        """Loads a file (an SVG picture, say) without waiting for a viewer."""
+        self.driver.get(pathlib.Path(path).resolve().as_uri())
+
     def errors(self):
         """The console's errors since the last call."""
         return [e for e in self.driver.get_log("browser")

@@ -298,6 +298,84 @@ def colour_counts(png):
 
 
 # ---------------------------------------------------------------------------
+# The static pictures, measured with the browser's own fonts
+
+
+BOXES = """
+  const box = (e) => { const b = e.getBBox(); return [b.x, b.y, b.x + b.width,
+                                                      b.y + b.height]; };
+  return Array.from(document.querySelectorAll(arguments[0])).map((e) => ({
+    box: box(e), text: e.textContent,
+    panel: e.closest('g.panel') ? Array.from(document.querySelectorAll(
+        'g.panel')).indexOf(e.closest('g.panel')) : -1}));"""
+
+
+def overlap(a, b, margin=0.0):
+    return (a[0] < b[2] - margin and b[0] < a[2] - margin
+            and a[1] < b[3] - margin and b[1] < a[3] - margin)
+
+
+def test_static_pictures_keep_their_texts_apart_and_inside_the_map(
+        browser, case_study, tmp_path):
+    report = case_study / "report"
+    # The run curves: legend entries of one row keep a gap.
+    browser.load(report / "run.svg")
+    entries = browser.js(BOXES, "g.legend-entry")
+    assert len(entries) >= 4
+    for i, a in enumerate(entries):
+        for b in entries[i + 1:]:
+            if a["panel"] != b["panel"]:
+                continue
+            grown = [a["box"][0] - 4, a["box"][1], a["box"][2] + 4,
+                     a["box"][3]]
+            assert not overlap(grown, b["box"]), (a, b)
+    # The truth's map: the amounts of a state (h1 and h2 at q73) apart,
+    # and off the bars.
+    browser.load(report / "map-truth.svg")
+    amounts = browser.js(BOXES, "text.amount")
+    bars = browser.js(BOXES, "rect.stock")
+    assert len(amounts) >= 10
+    for i, a in enumerate(amounts):
+        for b in amounts[i + 1:]:
+            assert not overlap(a["box"], b["box"]), (a, b)
+        for bar in bars:
+            assert not overlap(a["box"], bar["box"], margin=0.5), (a, bar)
+    # Degenerate shapes: everything drawn lies within the cells' extent.
+    sc = catlas.Scenario.from_json({
+        "name": "degenerate",
+        "environment": {"states": [
+            {"id": "a", "shape": [[0, 0], [1, 0], [1, 1], [0, 1]],
+             "labels": ["site"]},
+            {"id": "b", "shape": [[1, 0], [2, 0], [2, 1], [1, 1]]},
+            {"id": "point", "shape": [[2.6, 1.2]]},
+            {"id": "line", "shape": [[0, -0.4], [2, -0.4]]},
+            {"id": "bowtie", "shape": [[-0.8, 0], [-0.2, 1], [-0.2, 0],
+                                       [-0.8, 1.05]]}],
+            "edges": [{"from": "a", "to": "b", "weight": 2},
+                      {"from": "b", "to": "point", "weight": 1},
+                      {"from": "a", "to": "line", "weight": 1},
+                      {"from": "a", "to": "bowtie", "weight": 1}]},
+        "resources": [{"name": "h1", "divisible": True},
+                      {"name": "h2", "divisible": True}],
+        "classes": [{"name": "A", "capabilities": ["x"], "capacity": 10}],
+        "robots": [{"class": "A", "start": "a"}],
+        "truth": {"h1": {"point": 3, "line": 4, "bowtie": 2},
+                  "h2": {"point": 1, "line": 2.5, "bowtie": 1}},
+        "specification": "F[0,3] T(0, site, {(x,1)}, {})"})
+    page = tmp_path / "degenerate.svg"
+    page.write_text(catlas.render(sc), encoding="utf-8")
+    browser.load(page)
+    cells = [c["box"] for c in browser.js(BOXES, "g.map polygon.state")]
+    assert len(cells) == 5 and all(c[2] - c[0] > 1 for c in cells)
+    area = [min(c[0] for c in cells), min(c[1] for c in cells),
+            max(c[2] for c in cells), max(c[3] for c in cells)]
+    for e in browser.js(BOXES, "g.map > *:not(defs)"):
+        x0, y0, x1, y1 = e["box"]
+        assert (x0 >= area[0] - 0.5 and y0 >= area[1] - 0.5
+                and x1 <= area[2] + 0.5 and y1 <= area[3] + 0.5), (e, area)
+
+
+# ---------------------------------------------------------------------------
 # A 60x60 grid with 180 robots
 
 
