@@ -111,7 +111,7 @@
                   width: data.radius * 1.3, height: data.radius * 1.3, fill: "#333",
                   stroke: "white", "stroke-width": 0.6, display: "none"}, g);
     }
-    g.robot = r;
+    g.vRobot = r;
     return g;
   }
 
@@ -128,7 +128,7 @@
     if (other) other.robots.forEach(function (r) { ghostEls.push(gGhosts.appendChild(robotElement(r, true))); });
     data.stock_cells.forEach(function (cell) {
       var g = el("g", {"class": "stock", "data-state-stock": stateName(cell.q)}, gStocks);
-      g.cell = cell;
+      g.vCell = cell;
       g.bars = cell.bars.map(function (b, h) {
         return el("rect", {x: b[0], width: b[1], y: cell.base, height: 0,
                            fill: data.resources[h].color, stroke: "#333", "stroke-width": 0.4}, g);
@@ -161,7 +161,7 @@
       var s = data.radius + 3;
       el("path", {d: "M" + -s + " " + -s + "L" + s + " " + s + "M" + -s + " " + s + "L" + s + " " + -s,
                   stroke: "#d62728", "stroke-width": 2.2}, m);
-      m.part = p;
+      m.vPart = p;
       m.style.display = "none";  // shown once the robot has parted
       partMarks.push(m);
       var tick = document.createElement("span");
@@ -196,9 +196,9 @@
 
   // What changes only with the time step: attributes, stocks, claims.
   function drawStep(k) {
-    partMarks.forEach(function (m) { m.style.display = k >= m.part.t ? "" : "none"; });
+    partMarks.forEach(function (m) { m.style.display = k >= m.vPart.t ? "" : "none"; });
     robotEls.forEach(function (e) {
-      var r = e.robot, load = r.loads[k];
+      var r = e.vRobot, load = r.loads[k];
       setPositionAttributes(e, r.pos[k]);
       e.setAttribute("data-load", JSON.stringify(amounts(load, false)));
       var carrying = false, top = 0;
@@ -210,19 +210,19 @@
       e.style.display = r.pos[k] === null ? "none" : "";
     });
     ghostEls.forEach(function (e) {
-      var r = e.robot;
+      var r = e.vRobot;
       setPositionAttributes(e, r.pos[k]);
       e.setAttribute("data-load", JSON.stringify(amounts(r.loads[k], false)));
       e.style.display = r.pos[k] === null ? "none" : "";
     });
     stockEls.forEach(function (g) {
-      var q = g.cell.q, series = main && main.stockAt[q];
+      var q = g.vCell.q, series = main && main.stockAt[q];
       var v = series ? series[k] : zero;
       g.setAttribute("data-stocks", JSON.stringify(amounts(v, true)));
       var line = 0;
       for (var h = 0; h < H; ++h) {
-        var bar = data.stock_max > 0 ? Math.max(v[h], 0) / data.stock_max * g.cell.full : 0;
-        g.bars[h].setAttribute("y", g.cell.base - bar);
+        var bar = data.stock_max > 0 ? Math.max(v[h], 0) / data.stock_max * g.vCell.full : 0;
+        g.bars[h].setAttribute("y", g.vCell.base - bar);
         g.bars[h].setAttribute("height", bar);
         if (g.labels) g.labels[h].textContent = "";
         if (g.labels && Math.abs(v[h]) >= 5e-4)
@@ -263,7 +263,7 @@
 
   function placeAll(els, k, f) {
     for (var i = 0; i < els.length; ++i) {
-      var xy = els[i].robot.xy, k1 = Math.min(k + 1, K);
+      var xy = els[i].vRobot.xy, k1 = Math.min(k + 1, K);
       var x = xy[2 * k] + (xy[2 * k1] - xy[2 * k]) * f;
       var y = xy[2 * k + 1] + (xy[2 * k1 + 1] - xy[2 * k + 1]) * f;
       els[i].setAttribute("transform", "translate(" + x.toFixed(1) + " " + y.toFixed(1) + ")");
@@ -375,11 +375,11 @@
   }
   function showTip(target, ev) {
     var text = "";
-    if (target.robot && target.classList.contains("robot")) text = robotText(target.robot, main, other);
-    else if (target.robot) text = robotText(target.robot, other, main);
-    else if (target.cell) text = stateText(target.cell.q);
-    else if (target.part) text = target.part.robot + " parts from the plan at t=" + target.part.t + ":\n" + target.part.what;
-    else if (target.stateIndex !== undefined) text = stateText(target.stateIndex);
+    if (target.vRobot && target.classList.contains("robot")) text = robotText(target.vRobot, main, other);
+    else if (target.vRobot) text = robotText(target.vRobot, other, main);
+    else if (target.vCell) text = stateText(target.vCell.q);
+    else if (target.vPart) text = target.vPart.robot + " parts from the plan at t=" + target.vPart.t + ":\n" + target.vPart.what;
+    else if (target.vState !== undefined) text = stateText(target.vState);
     tip.textContent = text;
     tip.style.display = text ? "block" : "none";
     if (ev) {
@@ -387,10 +387,12 @@
       tip.style.top = ev.clientY + 12 + "px";
     }
   }
-  statePolys.forEach(function (p, q) { p.stateIndex = q; });
+  statePolys.forEach(function (p, q) { p.vState = q; });
+  // Elements carry what they show as expandos named v*: no DOM property
+  // (Element.part is one) has such a name.
   function hover(ev) {
     var e = ev.target;
-    while (e && e !== document && !(e.robot || e.cell || e.part || e.stateIndex !== undefined)) e = e.parentNode;
+    while (e && e !== document && !(e.vRobot || e.vCell || e.vPart || e.vState !== undefined)) e = e.parentNode;
     tipTarget = e && e !== document ? e : null;
     if (tipTarget) showTip(tipTarget, ev);
     else tip.style.display = "none";

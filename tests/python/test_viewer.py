@@ -142,6 +142,21 @@ def test_the_viewer_of_a_plan_shows_the_plan_and_the_replay(
     browser.set_time(5)
     assert browser.js("return document.querySelectorAll("
                       "'polygon.claim').length") == 0
+    # Hovering a robot or a stock shows its numbers at the step.
+    from selenium.webdriver.common.action_chains import ActionChains
+    browser.set_time(2)
+    robot = browser.driver.find_element("css selector",
+                                        '[data-robot="carrier.1"] circle')
+    ActionChains(browser.driver).move_to_element(robot).perform()
+    tip = browser.js("return document.getElementById('tooltip').textContent")
+    assert "carrier.1" in tip and "on q2->q3" in tip
+    assert "carries 2 box, 1.5 fuel" in tip
+    # q3's fuel (the second bar) waits for the scout, who leaves at 3.
+    stock = browser.driver.find_element(
+        "css selector", '[data-state-stock="q3"] rect:nth-of-type(2)')
+    ActionChains(browser.driver).move_to_element(stock).perform()
+    tip = browser.js("return document.getElementById('tooltip').textContent")
+    assert tip.splitlines() == ["q3", "stocks: 0.5 fuel"]
 
     # The case study's oracle plan on the truth: edges of weight 2 to 5.
     oracle = catlas.plan(planetary, stocks="truth", threads=1).plan
