@@ -13,6 +13,9 @@ packages=(
   pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
   # the schema test (tests/schema/): `catlas schema` against the reader
   python3-jsonschema
+  # the viewer's browser tests (tests/python/test_viewer.py): headless
+  # Chromium driven by Selenium
+  chromium chromium-driver python3-selenium
   # the fuzz targets (tests/fuzz/): clang with libFuzzer
   clang libfuzzer-14-dev libclang-rt-14-dev
 )
