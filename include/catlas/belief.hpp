@@ -51,7 +51,9 @@ Eigen::MatrixXd planning_stocks(const Scenario& scenario, const Belief& belief);
 // --- risk-aware stocks (issue 14) ---
 /// Φ⁻¹(p), the standard normal's p-quantile, for p in (0, 1) (checked):
 /// Acklam's rational approximation refined by one Halley step on std::erfc,
-/// accurate to about 1e-15 relative.
+/// accurate to about 1e-15 relative; below the smallest normal double
+/// (p < 2.2e-308, down to the smallest subnormal 4.9e-324) the approximation
+/// alone, accurate to about 2e-9 relative.
 double normal_quantile(double p);
 
 /// Whether `risk` is an allowed risk level ε: finite, 0 <= ε < 0.5.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "catlas/error.hpp"
 #include "catlas/tolerance.hpp"
@@ -113,7 +114,10 @@ double normal_quantile(double p) {
     x = -(((((c[0] * q + c[1]) * q + c[2]) * q + c[3]) * q + c[4]) * q + c[5]) /
         ((((d[0] * q + d[1]) * q + d[2]) * q + d[3]) * q + 1);
   }
-  // One Halley step on Φ(x) − p, Φ(x) = erfc(−x/√2)/2.
+  // One Halley step on Φ(x) − p, Φ(x) = erfc(−x/√2)/2, where it is
+  // well-defined: below the smallest normal double erfc holds too few digits
+  // to refine with, and exp(x²/2) overflows from p ≈ 1e-309 down (x < −37.7).
+  if (p < std::numeric_limits<double>::min()) return x;
   const double e = 0.5 * std::erfc(-x / std::sqrt(2.0)) - p;
   const double u = e * std::sqrt(2 * M_PI) * std::exp(x * x / 2);
   return x - u / (1 + x * u / 2);
@@ -123,7 +127,8 @@ Eigen::MatrixXd risk_stocks(const Scenario& scenario, const Belief& belief,
                             double risk) {
   CATLAS_CHECK(valid_risk(risk), "risk level outside [0, 0.5)");
   if (risk == 0) return planning_stocks(scenario, belief);
-  const double z = normal_quantile(1 - risk);
+  // Φ⁻¹(1 − ε) = −Φ⁻¹(ε): 1 − ε would round to 1 below ε ≈ 1.1e-16.
+  const double z = -normal_quantile(risk);
   Belief quantile = belief;
   quantile.mean = belief.mean - z * belief.variance.cwiseMax(0.0).cwiseSqrt();
   return planning_stocks(scenario, quantile);

@@ -69,6 +69,36 @@ TEST_CASE("normal_quantile matches tabulated values", "[risk]") {
           Approx(p).epsilon(1e-13));
 }
 
+TEST_CASE("normal_quantile and the risk stocks reach the smallest risk",
+          "[risk]") {
+  // Reference values by bisection on erfc at 50 digits.
+  CHECK(normal_quantile(1e-300) ==
+        Approx(-37.047096299361199237).epsilon(1e-14));
+  CHECK(normal_quantile(2.2250738585072014e-308) ==
+        Approx(-37.51937934714449982).epsilon(1e-14));
+  // Subnormal p: the approximation alone (no Halley step).
+  CHECK(normal_quantile(1e-310) ==
+        Approx(-37.663060331949523651).epsilon(3e-9));
+  CHECK(normal_quantile(9.99988671826831e-321) ==
+        Approx(-38.269125348134019894).epsilon(3e-9));
+  CHECK(normal_quantile(4.9406564584124654e-324) ==
+        Approx(-38.467405617144346251).epsilon(3e-9));
+  // Every ε that passes valid_risk has its stocks: 1 − ε rounds to 1 below
+  // 1.1e-16, where the quantile's own check stopped catlas before.
+  Scenario sc = parse_scenario(kPiles, "piles.json");
+  const int Q = sc.env.num_states();
+  Belief b{Eigen::MatrixXd::Zero(1, Q), Eigen::MatrixXd::Zero(1, Q)};
+  b.mean(0, 1) = 100;
+  b.variance(0, 1) = 1;
+  for (double eps : {1e-17, 1e-300, 1e-320, 4.9406564584124654e-324}) {
+    REQUIRE(valid_risk(eps));
+    const Eigen::MatrixXd s = risk_stocks(sc, b, eps);
+    CHECK(s(0, 1) == Approx(100 + normal_quantile(eps)).epsilon(1e-12));
+  }
+  CHECK(risk_stocks(sc, b, 4.9406564584124654e-324)(0, 1) ==
+        Approx(100 - 38.467405617144346).epsilon(1e-8));
+}
+
 TEST_CASE("risk stocks: mean minus z sigma, clamped, floored", "[risk]") {
   Scenario sc = parse_scenario(kPiles, "piles.json");
   sc.resources.push_back(Resource{"box", false});
