@@ -25,8 +25,9 @@ Belief make_prior(const Scenario& scenario);
 
 /// One scalar Kalman update of entry (h, q) with measurement `z` of standard
 /// deviation `sigma` (no process noise): K = P/(P+σ²), μ += K(z − μ),
-/// P *= (1 − K). An exact measurement (σ = 0) sets μ = z and P = 0, also
-/// when P is already 0 (the measurement wins: there is no K to compute).
+/// P *= (1 − K). An exact measurement (σ = 0, or σ so small that σ²
+/// underflows to 0: below about 1.5e-154) sets μ = z and P = 0, also when P
+/// is already 0 (the measurement wins: there is no K to compute).
 /// With P = 0 and σ > 0, K = 0 and nothing changes. Preconditions
 /// (checked): σ >= 0, P >= 0, (h, q) in range.
 void kalman_update(Belief& belief, int h, int q, double z, double sigma);

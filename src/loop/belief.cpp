@@ -37,12 +37,16 @@ void kalman_update(Belief& belief, int h, int q, double z, double sigma) {
   double& mu = belief.mean(h, q);
   double& p = belief.variance(h, q);
   CATLAS_CHECK(p >= 0, "negative variance");
-  if (sigma == 0) {
+  // σ² = 0 also where σ > 0 but its square underflows (σ below about
+  // 1.5e-154): the measurement is exact, as its limit (K → 1) is, and
+  // P/(P + σ²) would be 0/0 at P = 0.
+  const double noise_variance = sigma * sigma;
+  if (noise_variance == 0) {
     mu = z;
     p = 0;
     return;
   }
-  const double gain = p / (p + sigma * sigma);
+  const double gain = p / (p + noise_variance);
   mu += gain * (z - mu);
   p *= 1 - gain;
 }

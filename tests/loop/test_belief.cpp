@@ -66,6 +66,27 @@ TEST_CASE("kalman update with an exact measurement", "[belief]") {
   CHECK(b.variance(0, 0) == 0.0);
 }
 
+TEST_CASE("kalman update with a sigma whose square underflows", "[belief]") {
+  const double sigma = 1e-200;  // σ² = 0 in double
+  REQUIRE(sigma * sigma == 0.0);
+  Belief b{Eigen::MatrixXd::Constant(1, 1, 2.0),
+           Eigen::MatrixXd::Constant(1, 1, 3.0)};
+  // P > 0: K = 1, as for σ = 0.
+  kalman_update(b, 0, 0, 7.5, sigma);
+  CHECK(b.mean(0, 0) == 7.5);
+  CHECK(b.variance(0, 0) == 0.0);
+  // P = 0: P/(P + σ²) was 0/0 and the belief NaN; the measurement is exact.
+  kalman_update(b, 0, 0, 8.0, sigma);
+  CHECK(b.mean(0, 0) == 8.0);
+  CHECK(b.variance(0, 0) == 0.0);
+  // The smallest σ whose square does not underflow is an ordinary update.
+  const double small = 1e-150;
+  Belief c{Eigen::MatrixXd::Constant(1, 1, 2.0),
+           Eigen::MatrixXd::Constant(1, 1, 0.0)};
+  kalman_update(c, 0, 0, 8.0, small);
+  CHECK(c.mean(0, 0) == 2.0);  // P = 0, σ > 0: K = 0
+}
+
 TEST_CASE("variance never grows under random updates", "[belief]") {
   std::mt19937_64 rng(42);
   std::uniform_real_distribution<double> value(-5.0, 20.0);

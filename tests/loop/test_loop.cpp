@@ -55,6 +55,21 @@ TEST_CASE("loop explores first then satisfies the task", "[loop]") {
   CHECK(r.belief.variance(0, 2) < 3.0);  // q2 observed: variance fell
 }
 
+TEST_CASE("loop with a sensor sigma whose square underflows", "[loop]") {
+  // σ = 1e-200: σ² is 0, the second observation of q2 (P = 0 by then) made
+  // the belief NaN and the monitor refused the plan (internal error).
+  std::string text = kLine;
+  const std::string key = "{\"h1\": 0.5}";
+  text.replace(text.find(key), key.size(), "{\"h1\": 1e-200}");
+  const Scenario sc = parse_scenario(text, "loop.json");
+  const LoopResult r = run(sc, 7);
+  REQUIRE(r.iterations.size() >= 2);
+  CHECK(r.belief.mean.allFinite());
+  CHECK(r.belief.mean(0, 2) == Approx(6));  // observed exactly
+  CHECK(r.belief.variance(0, 2) == 0);
+  CHECK(r.iterations.back().satisfaction_executed == Approx(1));
+}
+
 TEST_CASE("loop records each round's bound and gap", "[loop]") {
   const Scenario sc = parse_scenario(kLine, "loop.json");
   const LoopResult r = run(sc, 7);
