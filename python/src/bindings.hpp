@@ -21,7 +21,9 @@ namespace py = pybind11;
 
 // A Python value (None, bool, int, float, str, list/tuple, dict with str
 // keys, numpy arrays and scalars) as JSON; anything else throws InputError
-// "python.json" at `where` (a pseudo file such as "<plan>") and `path`.
+// "python.json" at `where` (a pseudo file such as "<plan>") and `path`, and
+// so does a dict or list that contains itself; dicts and lists nested deeper
+// than input_limits().max_json_depth throw "limit.json_depth".
 nlohmann::json to_json_value(py::handle value, const std::string& where,
                              const std::string& path = "");
 // JSON as Python values (dict, list, str, int, float, bool, None).
@@ -29,8 +31,9 @@ py::object from_json_value(const nlohmann::json& j);
 
 // Whether `value` names a file: a str or an os.PathLike.
 bool is_path(py::handle value);
-// The file name of a str or os.PathLike.
-std::string path_text(py::handle value);
+// The file name of a str or os.PathLike; InputError "python.argument" at
+// <name> for bytes or an empty name.
+std::string path_text(py::handle value, const std::string& name);
 
 // InputError "python.argument" for argument `name`: "<name>: message".
 [[noreturn]] void bad_argument(const std::string& name,
@@ -42,7 +45,11 @@ std::optional<double> real_number(py::handle value);
 // [lo, hi].
 long long integer_argument(py::handle value, const std::string& name,
                            long long lo, long long hi);
-// The value of a float argument that must be finite and >= 0.
+// The value of a real-number argument that must be finite and within
+// [lo, hi] ((lo, hi] when lo_open), the ranges of the CLI's options.
+double number_argument(py::handle value, const std::string& name, double lo,
+                       double hi, bool lo_open = false);
+// number_argument in [0, kMaxMagnitude] (the CLI's weights and gaps).
 double non_negative(py::handle value, const std::string& name);
 
 // Stocks H x Q from a Python argument: "truth", "zero", "plan" (the stocks

@@ -11,6 +11,7 @@
 #include "bindings.hpp"
 #include "catlas/execution.hpp"
 #include "catlas/io.hpp"
+#include "catlas/limits.hpp"
 #include "catlas/monitor.hpp"
 #include "catlas/planner.hpp"
 #include "catlas/render.hpp"
@@ -33,8 +34,14 @@ struct PlanOutcome {
 
 std::string plan_text(const Plan& plan) { return to_json(plan).dump(2) + "\n"; }
 
+// Text given in Python without a file name is located at "<string>".
+std::string text_name(const std::string& file) {
+  return file.empty() ? "<string>" : file;
+}
+
 Plan plan_from_text(const std::string& text, const std::string& file) {
-  return plan_from_json(parse_json_text(text, file, "plan"), file);
+  const std::string name = text_name(file);
+  return plan_from_json(parse_json_text(text, name, "plan"), name);
 }
 
 std::string number_text(double x) {
@@ -43,30 +50,28 @@ std::string number_text(double x) {
 }
 
 PlanOutcome plan_call(const Scenario& sc, py::handle stocks_arg,
-                      py::handle omega_arg, double alpha,
+                      py::handle omega_arg, py::handle alpha,
                       py::handle exploration_weight, py::handle time_limit,
-                      int threads, py::handle gap, double travel_penalty,
-                      bool heuristic, bool verbose) {
+                      py::handle threads, py::handle gap,
+                      py::handle travel_penalty, bool heuristic, bool verbose) {
   const Eigen::MatrixXd stocks = stocks_argument(sc, stocks_arg, nullptr);
   const Eigen::VectorXd omega = omega_argument(sc, omega_arg);
-  if (!(alpha >= 0) || !std::isfinite(alpha))
-    bad_argument("alpha", "expected a number >= 0");
-  if (!(travel_penalty >= 0) || !std::isfinite(travel_penalty))
-    bad_argument("travel_penalty", "expected a number >= 0");
-  if (threads < 1) bad_argument("threads", "expected a number >= 1");
+  // The ranges of catlas plan's options (docs/limits.md).
   PlannerOptions po;
-  po.encoder.alpha = alpha;
+  po.encoder.alpha = non_negative(alpha, "alpha");
   po.encoder.exploration_weight =
       exploration_weight.is_none()
           ? sc.loop.exploration_weight
           : non_negative(exploration_weight, "exploration_weight");
-  po.encoder.travel_penalty = travel_penalty;
-  po.solver.time_limit_s = time_limit.is_none()
-                               ? sc.solver.time_limit_s
-                               : non_negative(time_limit, "time_limit");
+  po.encoder.travel_penalty = non_negative(travel_penalty, "travel_penalty");
+  po.solver.time_limit_s =
+      time_limit.is_none()
+          ? sc.solver.time_limit_s
+          : number_argument(time_limit, "time_limit", 0, kMaxMagnitude, true);
   po.solver.mip_gap =
       gap.is_none() ? sc.solver.mip_gap : non_negative(gap, "gap");
-  po.solver.threads = threads;
+  po.solver.threads =
+      static_cast<int>(integer_argument(threads, "threads", 1, kMaxThreads));
   po.solver.log = verbose;
   po.heuristic_start = heuristic;
   PlanningResult r;
@@ -104,12 +109,12 @@ MonitorReport check_call(const Scenario& sc, py::handle plan_arg,
 
 // The result-file JSON of a catlas.RunResult, a dict or a result file.
 nlohmann::json result_json(py::handle result, std::string& file) {
+  file = "<result>";
   if (py::hasattr(result, "to_dict") && py::hasattr(result, "iterations"))
-    return to_json_value(result.attr("to_dict")(), "<result>");
-  if (py::isinstance<py::dict>(result))
-    return to_json_value(result, "<result>");
+    return to_json_value(result.attr("to_dict")(), file);
+  if (py::isinstance<py::dict>(result)) return to_json_value(result, file);
   if (is_path(result)) {
-    file = path_text(result);
+    file = path_text(result, "result");
     return parse_json_text(read_text_file(file), file, "render");
   }
   bad_argument("result",
@@ -133,8 +138,10 @@ std::string render_call(const Scenario& sc, py::handle plan_arg,
   }
   MapLayers layers;
   if (title) layers.title = *title;
-  if (!plan_arg.is_none())
+  if (!plan_arg.is_none()) {
+    layers.plan_file = "<plan>";  // a file's name replaces it
     layers.plan = plan_argument(plan_arg, &layers.plan_file);
+  }
   if (stocks_arg.is_none() || (py::isinstance<py::str>(stocks_arg) &&
                                stocks_arg.cast<std::string>() == "none")) {
     // no stocks drawn
@@ -172,11 +179,14 @@ void bind_plan(py::module_& m) {
           },
           py::arg("plan"), "A plan from a dict in the plan-file format")
       .def_static(
-          "load", [](py::handle path) { return load_plan(path_text(path)); },
+          "load",
+          [](py::handle path) { return load_plan(path_text(path, "path")); },
           py::arg("path"), "Reads a plan file")
       .def(
           "save",
-          [](const Plan& p, py::handle path) { save_plan(p, path_text(path)); },
+          [](const Plan& p, py::handle path) {
+            save_plan(p, path_text(path, "path"));
+          },
           py::arg("path"),
           "Writes the plan file (through a temporary file and a rename)")
       .def("to_json", &plan_text,

@@ -13,6 +13,7 @@
 
 #include "bindings.hpp"
 #include "catlas/io.hpp"
+#include "catlas/limits.hpp"
 #include "catlas/loop.hpp"
 #include "catlas/render.hpp"
 #include "simulate.hpp"
@@ -79,10 +80,11 @@ RunOutcome run_call(const Scenario& sc, py::handle seed_arg,
     lo.settings.max_iterations = static_cast<int>(
         integer_argument(max_iterations, "max_iterations", 0, 1000000));
   if (!time_limit.is_none())
-    lo.planner.solver.time_limit_s = non_negative(time_limit, "time_limit");
+    lo.planner.solver.time_limit_s =
+        number_argument(time_limit, "time_limit", 0, kMaxMagnitude, true);
   if (!threads.is_none())
     lo.planner.solver.threads =
-        static_cast<int>(integer_argument(threads, "threads", 1, 1024));
+        static_cast<int>(integer_argument(threads, "threads", 1, kMaxThreads));
   if (!exploration_weight.is_none())
     lo.settings.exploration_weight =
         non_negative(exploration_weight, "exploration_weight");
@@ -304,7 +306,7 @@ void bind_run(py::module_& m) {
       .def(
           "save",
           [](const RunOutcome& r, py::handle path) {
-            write_text_file(path_text(path), r.json().dump(2) + "\n");
+            write_text_file(path_text(path, "path"), r.json().dump(2) + "\n");
           },
           py::arg("path"), "Writes the result file")
       .def(
@@ -313,8 +315,8 @@ void bind_run(py::module_& m) {
             std::vector<Plan> plans;
             for (const IterationRecord& it : r.result.iterations)
               plans.push_back(it.plan);
-            write_run_report(path_text(directory), *r.scenario, r.json(), plans,
-                             &r.result.belief);
+            write_run_report(path_text(directory, "directory"), *r.scenario,
+                             r.json(), plans, &r.result.belief);
           },
           py::arg("directory"),
           "Writes the HTML report (catlas run --report DIR)")

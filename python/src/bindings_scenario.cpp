@@ -12,7 +12,10 @@ namespace catlas::python {
 
 namespace {
 
-Scenario scenario_from_json(py::handle value, const std::string& file) {
+Scenario scenario_from_json(py::handle value, const std::string& given) {
+  // Text or a dict given without a file name is located at "<string>" (a
+  // relative LOMAP file is read from the working folder either way).
+  const std::string file = given.empty() ? "<string>" : given;
   if (py::isinstance<py::str>(value))
     return parse_scenario(value.cast<std::string>(), file);
   if (py::isinstance<py::dict>(value))
@@ -56,7 +59,9 @@ void bind_scenario(py::module_& m) {
   scenario
       .def_static(
           "load",
-          [](py::handle path) { return load_scenario(path_text(path)); },
+          [](py::handle path) {
+            return load_scenario(path_text(path, "path"));
+          },
           py::arg("path"),
           "Reads and validates a scenario JSON file (an environment given as "
           "{\"lomap\": FILE} is read relative to it). Raises InputError.")

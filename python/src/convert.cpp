@@ -2,17 +2,32 @@
 #include <pybind11/numpy.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "bindings.hpp"
 #include "catlas/io.hpp"
+#include "catlas/limits.hpp"
 #include "catlas/monitor.hpp"
 #include "catlas/planner.hpp"
 
 namespace catlas::python {
 
 namespace {
+
+// 0, 1e+09, 0.5: the shortest text that reads back as x.
+std::string number_text(double x) {
+  char buf[40];
+  for (int digits = 1; digits <= 17; ++digits) {
+    std::snprintf(buf, sizeof buf, "%.*g", digits, x);
+    if (std::strtod(buf, nullptr) == x) break;
+  }
+  return buf;
+}
 
 std::string shape_text(const py::array& a) {
   std::string out = "(";
@@ -38,49 +53,101 @@ std::optional<py::array_t<double>> as_array(py::handle value) {
 
 }  // namespace
 
+namespace {
+
+// One conversion of a Python value to JSON: containers nested at most
+// input_limits().max_json_depth deep (the JSON reader's limit), and none
+// that holds itself, so that the recursion stays on the C stack.
+class JsonConversion {
+ public:
+  explicit JsonConversion(const std::string& where)
+      : where_(where), max_depth_(input_limits().max_json_depth) {}
+
+  nlohmann::json convert(py::handle value, const std::string& path) {
+    if (value.is_none()) return nullptr;
+    if (py::isinstance<py::bool_>(value)) return value.cast<bool>();
+    if (py::isinstance<py::int_>(value)) {
+      try {
+        return value.cast<long long>();
+      } catch (const py::cast_error&) {
+        fail("python.json", path,
+             "the integer " + std::string(py::str(value)) + " is out of range");
+      }
+    }
+    if (py::isinstance<py::float_>(value)) return value.cast<double>();
+    if (py::isinstance<py::str>(value)) return value.cast<std::string>();
+    const bool dict = py::isinstance<py::dict>(value);
+    if (dict || py::isinstance<py::list>(value) ||
+        py::isinstance<py::tuple>(value)) {
+      const Enter enter(*this, value, path);
+      if (dict) {
+        nlohmann::json out = nlohmann::json::object();
+        for (auto item : value.cast<py::dict>()) {
+          if (!py::isinstance<py::str>(item.first))
+            fail("python.json", path,
+                 "expected str keys, found a key of type " +
+                     type_name(item.first));
+          const std::string key = item.first.cast<std::string>();
+          out[key] = convert(item.second, path + json_pointer_key(key));
+        }
+        return out;
+      }
+      nlohmann::json out = nlohmann::json::array();
+      size_t i = 0;
+      for (auto item : value)
+        out.push_back(convert(item, path + "/" + std::to_string(i++)));
+      return out;
+    }
+    // numpy arrays and scalars: through their Python equivalents.
+    if (py::hasattr(value, "tolist") && py::hasattr(value, "dtype"))
+      return convert(value.attr("tolist")(), path);
+    fail("python.json", path,
+         "expected a JSON value (dict, list, str, number, bool or None), "
+         "found " +
+             type_name(value));
+  }
+
+ private:
+  // A container being converted, for as long as it is.
+  class Enter {
+   public:
+    Enter(JsonConversion& c, py::handle value, const std::string& path)
+        : c_(c) {
+      for (const auto& [open, open_path] : c_.open_)
+        if (open == value.ptr())
+          c_.fail("python.json", path,
+                  "a cycle: this " + type_name(value) +
+                      " contains itself (it is the one at " +
+                      (open_path.empty() ? "the top" : open_path) + ")");
+      if (static_cast<int>(c_.open_.size()) >= c_.max_depth_)
+        c_.fail("limit.json_depth", path,
+                "arrays and objects nest deeper than the limit of " +
+                    std::to_string(c_.max_depth_) + " levels");
+      c_.open_.emplace_back(value.ptr(), path);
+    }
+    ~Enter() { c_.open_.pop_back(); }
+    Enter(const Enter&) = delete;
+    Enter& operator=(const Enter&) = delete;
+
+   private:
+    JsonConversion& c_;
+  };
+
+  [[noreturn]] void fail(const std::string& id, const std::string& path,
+                         const std::string& message) const {
+    throw InputError(id, SourceLocation{where_, 0, 0, path}, message);
+  }
+
+  const std::string& where_;
+  const int max_depth_;
+  std::vector<std::pair<PyObject*, std::string>> open_;
+};
+
+}  // namespace
+
 nlohmann::json to_json_value(py::handle value, const std::string& where,
                              const std::string& path) {
-  if (value.is_none()) return nullptr;
-  if (py::isinstance<py::bool_>(value)) return value.cast<bool>();
-  if (py::isinstance<py::int_>(value)) {
-    try {
-      return value.cast<long long>();
-    } catch (const py::cast_error&) {
-      throw InputError(
-          "python.json", SourceLocation{where, 0, 0, path},
-          "the integer " + std::string(py::str(value)) + " is out of range");
-    }
-  }
-  if (py::isinstance<py::float_>(value)) return value.cast<double>();
-  if (py::isinstance<py::str>(value)) return value.cast<std::string>();
-  if (py::isinstance<py::dict>(value)) {
-    nlohmann::json out = nlohmann::json::object();
-    for (auto item : value.cast<py::dict>()) {
-      if (!py::isinstance<py::str>(item.first))
-        throw InputError(
-            "python.json", SourceLocation{where, 0, 0, path},
-            "expected str keys, found a key of type " + type_name(item.first));
-      const std::string key = item.first.cast<std::string>();
-      out[key] =
-          to_json_value(item.second, where, path + json_pointer_key(key));
-    }
-    return out;
-  }
-  if (py::isinstance<py::list>(value) || py::isinstance<py::tuple>(value)) {
-    nlohmann::json out = nlohmann::json::array();
-    size_t i = 0;
-    for (auto item : value)
-      out.push_back(
-          to_json_value(item, where, path + "/" + std::to_string(i++)));
-    return out;
-  }
-  // numpy arrays and scalars: through their Python equivalents.
-  if (py::hasattr(value, "tolist") && py::hasattr(value, "dtype"))
-    return to_json_value(value.attr("tolist")(), where, path);
-  throw InputError("python.json", SourceLocation{where, 0, 0, path},
-                   "expected a JSON value (dict, list, str, number, bool or "
-                   "None), found " +
-                       type_name(value));
+  return JsonConversion(where).convert(value, path);
 }
 
 py::object from_json_value(const nlohmann::json& j) {
@@ -119,12 +186,13 @@ bool is_path(py::handle value) {
   return py::isinstance(value, path_like);
 }
 
-std::string path_text(py::handle value) {
+std::string path_text(py::handle value, const std::string& name) {
   py::object path = py::module_::import("os").attr("fspath")(value);
   if (!py::isinstance<py::str>(path))
-    throw InputError("python.argument", SourceLocation{},
-                     "expected a file name as str, found bytes");
-  return path.cast<std::string>();
+    bad_argument(name, "expected a file name as str, found " + type_name(path));
+  std::string text = path.cast<std::string>();
+  if (text.empty()) bad_argument(name, "expected a file name, found ''");
+  return text;
 }
 
 void bad_argument(const std::string& name, const std::string& message) {
@@ -160,14 +228,20 @@ long long integer_argument(py::handle value, const std::string& name,
   return x;
 }
 
-double non_negative(py::handle value, const std::string& name) {
+double number_argument(py::handle value, const std::string& name, double lo,
+                       double hi, bool lo_open) {
+  const std::string expected =
+      "expected a number " + std::string(lo_open ? "> " : ">= ") +
+      number_text(lo) + " and <= " + number_text(hi) + ", found ";
   const std::optional<double> x = real_number(value);
-  if (!x)
-    bad_argument(name, "expected a number >= 0, found " + type_name(value));
-  if (!(*x >= 0) || !std::isfinite(*x))
-    bad_argument(
-        name, "expected a number >= 0, found " + std::string(py::str(value)));
+  if (!x) bad_argument(name, expected + type_name(value));
+  if (!std::isfinite(*x) || (lo_open ? !(*x > lo) : !(*x >= lo)) || *x > hi)
+    bad_argument(name, expected + std::string(py::str(value)));
   return *x;
+}
+
+double non_negative(py::handle value, const std::string& name) {
+  return number_argument(value, name, 0, kMaxMagnitude);
 }
 
 Eigen::MatrixXd stocks_argument(const Scenario& sc, py::handle value,
@@ -182,10 +256,13 @@ Eigen::MatrixXd stocks_argument(const Scenario& sc, py::handle value,
       if (!plan)
         throw InputError("stocks.type", SourceLocation{where, 0, 0, {}},
                          "\"plan\" (the stocks a plan declares) needs a plan");
-      return declared_stocks(sc, *plan);
+      if (!plan->file.empty()) return declared_stocks(sc, *plan);
+      Plan named = *plan;  // a plan made in Python: located at <plan>
+      named.file = "<plan>";
+      return declared_stocks(sc, named);
     }
   }
-  if (is_path(value)) return load_stocks(sc, path_text(value));
+  if (is_path(value)) return load_stocks(sc, path_text(value, "stocks"));
   if (py::isinstance<py::dict>(value))
     return stocks_from_json(sc, to_json_value(value, where), where);
   const std::string expected =
@@ -217,7 +294,7 @@ Eigen::VectorXd omega_argument(const Scenario& sc, py::handle value) {
   const int Q = sc.env.num_states();
   if (py::isinstance<py::str>(value) && value.cast<std::string>() == "uniform")
     return uniform_omega(sc);
-  if (is_path(value)) return load_omega(sc, path_text(value));
+  if (is_path(value)) return load_omega(sc, path_text(value, "omega"));
   if (py::isinstance<py::dict>(value))
     return omega_from_json(sc, to_json_value(value, where), where);
   const std::string expected =
@@ -241,7 +318,7 @@ Eigen::VectorXd omega_argument(const Scenario& sc, py::handle value) {
 Plan plan_argument(py::handle value, std::string* file) {
   if (py::isinstance<Plan>(value)) return value.cast<Plan>();
   if (is_path(value)) {
-    const std::string path = path_text(value);
+    const std::string path = path_text(value, "plan");
     if (file) *file = path;
     return load_plan(path);
   }
