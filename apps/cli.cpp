@@ -69,6 +69,15 @@ CLI::Validator risk_level() {
       "");
 }
 
+CLI::Validator file_name() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        if (text.empty()) return "expected a file name, got ''";
+        return {};
+      },
+      "");
+}
+
 void LimitOptions::apply() const {
   InputLimits limits;
   limits.max_file_bytes =

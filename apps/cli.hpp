@@ -52,6 +52,9 @@ void guard_output(const std::string& output,
 CLI::Validator finite_number(double lo, double hi, bool lo_open = false);
 // A validator of a risk level ε: below 0.5 (with finite_number(0, 0.5)).
 CLI::Validator risk_level();
+// A validator of an option that names a file or a folder: not empty (an
+// empty name is no file to read, and no file to write either).
+CLI::Validator file_name();
 
 // The options that raise or lower the input limits (catlas/limits.hpp),
 // in a "Limits" group; with `memory` also --max-memory. apply() sets them

@@ -121,10 +121,12 @@ Command add_plan_command(CLI::App& parent) {
   app->add_option("SCENARIO", o->scenario, "Scenario JSON file")
       ->required()
       ->check(CLI::ExistingFile);
-  app->add_option("-o,--output", o->output, "Write the plan file here");
+  app->add_option("-o,--output", o->output, "Write the plan file here")
+      ->check(file_name());
   app->add_option("--stocks", o->stocks,
                   "Stocks the plan may rely on: truth (the oracle), zero, or a "
                   "JSON file {resource: {state: amount}}")
+      ->check(file_name())
       ->capture_default_str();
   app->add_option("--risk", o->risk,
                   "Plan on the stock each state holds with probability >= "
@@ -138,10 +140,12 @@ Command add_plan_command(CLI::App& parent) {
                   "With --risk: the belief's variance, prior (the scenario's "
                   "prior_variance everywhere) or a JSON file {resource: "
                   "{state: variance}}")
+      ->check(file_name())
       ->capture_default_str();
   app->add_option("--omega", o->omega,
                   "Uncertainty map: uniform, or a JSON file {state: weight} "
                   "(normalised)")
+      ->check(file_name())
       ->capture_default_str();
   app->add_option("--alpha", o->alpha, "Exploration weight alpha of this round")
       ->check(finite_number(0, kMaxMagnitude))
@@ -165,9 +169,11 @@ Command add_plan_command(CLI::App& parent) {
                   "Solver threads (default: the scenario's)")
       ->check(CLI::Range(1, kMaxThreads));
   app->add_option("--write-lp", o->write_lp,
-                  "Also write the model as an LP file");
+                  "Also write the model as an LP file")
+      ->check(file_name());
   app->add_option("--write-mps", o->write_mps,
-                  "Also write the model as an MPS file");
+                  "Also write the model as an MPS file")
+      ->check(file_name());
   app->add_flag(
       "--no-heuristic", o->no_heuristic,
       "Hand the plain model to CBC, without the constructive MIP start");

@@ -64,7 +64,8 @@ int run_render(const RenderOptions& o) {
     layers.stocks_caption = "truth";
   } else if (stocks == "plan") {
     if (!plan)
-      throw InputError("cli.render_option", SourceLocation{},
+      throw InputError("cli.render_option",
+                       SourceLocation{"--stocks", 0, 0, {}},
                        "--stocks plan needs a plan file");
     layers.stocks = declared_stocks(sc, *plan);
     layers.stocks_caption = "the plan's stocks";
@@ -92,14 +93,18 @@ Command add_render_command(CLI::App& parent) {
                   "A plan file (draws its trajectories on the map) or a "
                   "result file of catlas run (draws the curves)")
       ->check(CLI::ExistingFile);
-  app->add_option("-o,--output", o->output, "Write the SVG here")->required();
+  app->add_option("-o,--output", o->output, "Write the SVG here")
+      ->required()
+      ->check(file_name());
   app->add_option("--stocks", o->stocks,
                   "Stocks drawn on the map: truth (default), plan (the plan's "
                   "declared stocks), none, or a JSON file {resource: {state: "
-                  "amount}}");
+                  "amount}}")
+      ->check(file_name());
   app->add_option("--omega", o->omega,
                   "Shade the map by an uncertainty map: a JSON file "
-                  "{state: weight}");
+                  "{state: weight}")
+      ->check(file_name());
   app->add_option("--title", o->title,
                   "Title of the map (default: the scenario's name)");
   auto limits = add_limit_options(*app, false);

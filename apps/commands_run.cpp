@@ -165,7 +165,8 @@ Command add_run_command(CLI::App& parent) {
   app->add_option("SCENARIO", o->scenario, "Scenario JSON file")
       ->required()
       ->check(CLI::ExistingFile);
-  app->add_option("-o,--output", o->output, "Write the result JSON here");
+  app->add_option("-o,--output", o->output, "Write the result JSON here")
+      ->check(file_name());
   app->add_option("--seed", o->seed,
                   "Random seed (default: the scenario's loop.seed)")
       ->check(CLI::NonNegativeNumber);
@@ -198,12 +199,14 @@ Command add_run_command(CLI::App& parent) {
       "Finish with a round planned on the truth (alpha 0) as the reference");
   app->add_flag("--quiet", o->quiet, "No progress lines");
   app->add_option(
-      "--save-plans", o->save_plans,
-      "Write every round's stocks, uncertainty map, plan and executed plan "
-      "into this folder (catlas plan --stocks/--omega replays a round)");
+         "--save-plans", o->save_plans,
+         "Write every round's stocks, uncertainty map, plan and executed plan "
+         "into this folder (catlas plan --stocks/--omega replays a round)")
+      ->check(file_name());
   app->add_option("--report", o->report,
                   "Write an HTML report (index.html, the run curves, maps "
-                  "and every plan as SVG) into this folder");
+                  "and every plan as SVG) into this folder")
+      ->check(file_name());
   auto limits = add_limit_options(*app, true);
   return {app, [o, limits] {
             limits->apply();

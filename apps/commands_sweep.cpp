@@ -192,9 +192,8 @@ pid_t spawn(const std::string& program, const std::vector<std::string>& args,
   return pid;
 }
 
-// DIR/sweep.json: the run settings a folder was started with. A restart with
-// other settings would mix results, so it is refused.
-void check_settings(const std::string& dir, const SweepRunSettings& s) {
+// The run settings that make results comparable (DIR/sweep.json).
+nlohmann::json settings_json(const SweepRunSettings& s) {
   nlohmann::json j = {{"time_limit", nullptr},
                       {"max_iterations", nullptr},
                       {"oracle", s.oracle}};
@@ -203,6 +202,13 @@ void check_settings(const std::string& dir, const SweepRunSettings& s) {
   if (s.risk) j["risk"] = *s.risk;
   if (s.repair) j["repair"] = true;
   if (s.max_iterations) j["max_iterations"] = *s.max_iterations;
+  return j;
+}
+
+// DIR/sweep.json: the run settings a folder was started with. A restart with
+// other settings would mix results, so it is refused.
+void check_settings(const std::string& dir, const SweepRunSettings& s) {
+  const nlohmann::json j = settings_json(s);
   const std::string path = (fs::path(dir) / "sweep.json").string();
   if (fs::exists(path)) {
     const nlohmann::json before =
@@ -253,13 +259,20 @@ std::vector<SweepCell> command_cells(const SweepCommandOptions& o) {
         "--grid and --robots go together (e.g. --grid "
         "N=5,6,7,8 --robots M=1,2,3,4,5)");
   if (o.grid.empty() && o.scenarios.empty())
-    throw InputError("cli.sweep_cells", SourceLocation{},
+    throw InputError("cli.sweep_cells", SourceLocation{"SCENARIO", 0, 0, {}},
                      "nothing to run: expected --grid N=... --robots M=... "
                      "and/or scenario files");
+  std::vector<int> sizes, robots;
+  if (!o.grid.empty()) {
+    sizes = parse_grid_sizes(o.grid);
+    robots = parse_robot_counts(o.robots);
+  }
+  // Counted before any cell is made (99 x 1000 x 10^6 cells ended in
+  // std::bad_alloc).
+  check_sweep_size(sizes.size(), robots.size(), o.scenarios.size(), seeds);
   std::vector<SweepCell> cells;
   if (!o.grid.empty())
-    cells = scalability_cells(parse_grid_sizes(o.grid),
-                              parse_robot_counts(o.robots), seeds.value_or(1));
+    cells = scalability_cells(sizes, robots, seeds.value_or(1));
   std::vector<Diagnostic> problems;
   for (const std::string& file : o.scenarios) try {
       load_scenario(file);
@@ -268,9 +281,7 @@ std::vector<SweepCell> command_cells(const SweepCommandOptions& o) {
                       e.diagnostics().end());
     }
   if (!problems.empty()) throw InputError(std::move(problems));
-  for (SweepCell& c : file_cells(o.scenarios, seeds))
-    cells.push_back(std::move(c));
-  return cells;
+  return join_cells(std::move(cells), file_cells(o.scenarios, seeds));
 }
 
 struct Worker {
@@ -337,8 +348,9 @@ int run_sweep(const SweepCommandOptions& o, const LimitOptions& limits) {
   // A shard without cells (more shards than cells) still leaves an (empty)
   // results file, so that `sweep merge` of every shard's folder works.
   if (!fs::exists(results)) write_text_file(results, "");
-  const std::vector<SweepCell> to_run =
-      remaining_cells(cells, read_results(results));
+  const std::vector<SweepRecord> earlier = read_results(results);
+  check_records_match(all, earlier, results);
+  const std::vector<SweepCell> to_run = remaining_cells(cells, earlier);
   const int done_before = static_cast<int>(cells.size() - to_run.size());
   if (!o.quiet)
     std::cerr << "sweep: " << count_text(cells.size(), "cell")
@@ -465,6 +477,45 @@ int run_sweep(const SweepCommandOptions& o, const LimitOptions& limits) {
   return left == 0 ? kExitOk : kExitNo;
 }
 
+// The settings the folders to merge were run with: each sweep folder's
+// sweep.json, or a merged folder's merge.json "settings" (null, unknown, in
+// a folder merged by an older catlas). Folders run with other settings than
+// the first are refused, as `catlas sweep` refuses to mix them in one
+// folder; the settings (null when none is known) go to the new merge.json.
+nlohmann::json merged_settings(const std::vector<std::string>& dirs) {
+  nlohmann::json first;
+  std::string first_path;
+  for (const std::string& dir : dirs) {
+    const fs::path sweep = fs::path(dir) / "sweep.json";
+    const fs::path merge = fs::path(dir) / "merge.json";
+    nlohmann::json settings;
+    std::string path;
+    if (fs::exists(sweep)) {
+      path = sweep.string();
+      settings = parse_json_text(read_text_file(path), path, "sweep");
+    } else if (fs::exists(merge)) {
+      path = merge.string();
+      const nlohmann::json j =
+          parse_json_text(read_text_file(path), path, "sweep");
+      if (j.is_object() && j.contains("settings")) settings = j["settings"];
+    }
+    if (settings.is_null()) continue;
+    if (first.is_null()) {
+      first = settings;
+      first_path = path;
+    } else if (settings != first) {
+      throw InputError("cli.sweep_settings", SourceLocation{path, 0, 0, {}},
+                       "this folder was run with other settings (" +
+                           settings.dump() + ") than " + first_path + " (" +
+                           first.dump() +
+                           "); merge only the shards of one sweep, run with "
+                           "the same --time-limit/--max-iterations/"
+                           "--exploration-weight/--oracle/--risk/--repair");
+    }
+  }
+  return first;
+}
+
 int run_merge(const MergeCommandOptions& o) {
   if (o.output.empty())
     throw InputError("cli.sweep_output", SourceLocation{"-o", 0, 0, {}},
@@ -483,11 +534,13 @@ int run_merge(const MergeCommandOptions& o) {
                      "this folder holds a sweep's results; merge into a new "
                      "folder (or one an earlier merge wrote)");
   const std::vector<SweepRecord> records = merge_results(o.dirs);
+  const nlohmann::json settings = merged_settings(o.dirs);
   make_folder(o.output);
   std::string lines;
   for (const SweepRecord& r : records) lines += record_to_json(r).dump() + "\n";
   write_text_file((out / "results.jsonl").string(), lines);
-  write_json_file((out / "merge.json").string(), {{"merged_from", o.dirs}});
+  write_json_file((out / "merge.json").string(),
+                  {{"merged_from", o.dirs}, {"settings", settings}});
   write_summary(o.output, records, !o.no_timings, false);
   return kExitOk;
 }
@@ -523,6 +576,7 @@ Command add_sweep_command(CLI::App& parent) {
   app->add_option("-o,--output", o->output,
                   "The sweep's folder: results.jsonl, cells/, summary.csv, "
                   "summary.svg")
+      ->check(file_name())
       ->type_name("DIR");
   app->add_option("--time-limit", o->time_limit,
                   "Solver limit per round in seconds (default: the scenario's)")
@@ -564,8 +618,10 @@ Command add_sweep_command(CLI::App& parent) {
   merge->add_option("DIR", m->dirs, "Sweep folders to join")
       ->required()
       ->check(CLI::ExistingDirectory);
-  merge->add_option("-o,--output", m->output,
-                    "The new folder for the merged results");
+  merge
+      ->add_option("-o,--output", m->output,
+                   "The new folder for the merged results")
+      ->check(file_name());
   merge->add_flag("--no-timings", m->no_timings,
                   "Leave the run times out of the table");
   auto limits = add_limit_options(*app, true);

@@ -73,6 +73,18 @@ add_test(NAME cli.plan-no-walk-reason
 set_tests_properties(cli.plan-no-walk-reason PROPERTIES LABELS cli
   PASS_REGULAR_EXPRESSION "status: infeasible\nreason: robot 'A\\.1' starts at 'b', from which no walk is at a state at step K = 1")
 
+# File and folder options given as '' (an argument the golden cases cannot
+# hold) are refused, naming the option.
+add_test(NAME cli.empty-names
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/empty-names.sh
+    $<TARGET_FILE:catlas_cli>
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.empty-names PROPERTIES LABELS cli)
+if(catlas_test_env)
+  set_tests_properties(cli.empty-names PROPERTIES
+    ENVIRONMENT "${catlas_test_env}")
+endif()
+
 # Every Catch2 case is a ctest entry: a name CMake cannot hold in a list
 # would make catch_discover_tests drop the cases after it silently.
 add_test(NAME test-discovery

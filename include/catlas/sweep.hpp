@@ -56,18 +56,37 @@ struct Shard {
 /// Parses "I/N" with 1 <= I <= N; InputError "cli.sweep_shard" otherwise.
 Shard parse_shard(const std::string& text);
 
+/// Most cells one sweep may have, generated and files together: each is a
+/// worker process and a line of results.jsonl, and the list of cells is made
+/// before the first one runs.
+inline constexpr long long kMaxSweepCells = 1000000;
+
+/// Throws InputError "limit.sweep_cells" (at the options that multiply) when
+/// grid_sizes × robot_counts × seeds grid cells plus files × seeds file cells
+/// (× 1 without seeds; the grid's seeds default to 1) exceed
+/// kMaxSweepCells. Counted before anything is made.
+void check_sweep_size(size_t grid_sizes, size_t robot_counts, size_t files,
+                      std::optional<int> seeds);
+
 /// The cells of a grid sweep in their fixed order: for each N (as given),
-/// each M (as given), seeds 0..seeds-1.
+/// each M (as given), seeds 0..seeds-1. check_sweep_size first.
 std::vector<SweepCell> scalability_cells(const std::vector<int>& sizes,
                                          const std::vector<int>& robots,
                                          int seeds);
 
 /// The cells of user scenario files, in the order given: one per file (its
 /// own loop.seed, id = stem), or with `seeds` one per file and seed
-/// 0..seeds-1 (id "<stem>-s<k>"). InputError "cli.sweep_duplicate_id" when
-/// two files have the same stem.
+/// 0..seeds-1 (id "<stem>-s<k>"). check_sweep_size first; InputError
+/// "cli.sweep_duplicate_id" when two files have the same stem.
 std::vector<SweepCell> file_cells(const std::vector<std::string>& files,
                                   std::optional<int> seeds);
+
+/// The cells of a sweep: the generated ones, then the files'. InputError
+/// "cli.sweep_duplicate_id" at the file when a file's cell has the id or
+/// the group of a generated cell (n5-m1-s0.json next to --grid N=5
+/// --robots M=1): the two would share their files and summary row.
+std::vector<SweepCell> join_cells(std::vector<SweepCell> generated,
+                                  const std::vector<SweepCell>& files);
 
 /// The cells of one shard: cells[i] with i % shard.count == shard.index - 1.
 std::vector<SweepCell> shard_cells(const std::vector<SweepCell>& cells,
@@ -159,6 +178,14 @@ void append_result(const std::string& path, const SweepRecord& record);
 /// record, else the last failed one.
 std::vector<SweepRecord> latest_records(
     const std::vector<SweepRecord>& records);
+
+/// Throws InputError "cli.sweep_duplicate_id" at `results` when a record
+/// has the id of one of `cells` but not its kind (a generated cell's record
+/// from a scenario file of that name, or the reverse): resuming would take
+/// the one for the other.
+void check_records_match(const std::vector<SweepCell>& cells,
+                         const std::vector<SweepRecord>& records,
+                         const std::string& results);
 
 /// The cells still to run: those without an ok record (failed ones are
 /// retried).

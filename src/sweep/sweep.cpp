@@ -277,9 +277,45 @@ Shard parse_shard(const std::string& text) {
   return Shard{static_cast<int>(*index), static_cast<int>(*count)};
 }
 
+void check_sweep_size(size_t grid_sizes, size_t robot_counts, size_t files,
+                      std::optional<int> seeds) {
+  // In double: 99 x 1000 x 10^6 and more stay exact enough to compare.
+  const double per_file = seeds ? *seeds : 1;
+  const double grid = static_cast<double>(grid_sizes) *
+                      static_cast<double>(robot_counts) * per_file;
+  const double total = grid + static_cast<double>(files) * per_file;
+  if (total <= static_cast<double>(kMaxSweepCells)) return;
+  auto count = [](double v) {
+    char buf[40];
+    std::snprintf(buf, sizeof buf, "%.0f", v);
+    return std::string(buf);
+  };
+  std::string parts, options;
+  auto add = [&](const std::string& part, const std::string& option) {
+    parts += (parts.empty() ? "" : " x ") + part;
+    options += (options.empty() ? "" : ", ") + option;
+  };
+  if (grid > 0) {
+    add(count(static_cast<double>(grid_sizes)) + " grid sides", "--grid");
+    add(count(static_cast<double>(robot_counts)) + " robot counts", "--robots");
+  }
+  if (files > 0 && grid > 0) parts += " + ";
+  if (files > 0) {
+    parts += count(static_cast<double>(files)) + " files";
+    if (grid == 0) options = "SCENARIO";
+  }
+  if (seeds) add(count(*seeds) + " seeds", "--seeds");
+  throw InputError("limit.sweep_cells", SourceLocation{options, 0, 0, {}},
+                   "the sweep would have " + count(total) + " cells (" + parts +
+                       "), above the limit of " +
+                       count(static_cast<double>(kMaxSweepCells)) +
+                       " cells of one sweep");
+}
+
 std::vector<SweepCell> scalability_cells(const std::vector<int>& sizes,
                                          const std::vector<int>& robots,
                                          int seeds) {
+  check_sweep_size(sizes.size(), robots.size(), 0, seeds);
   std::vector<SweepCell> cells;
   for (int n : sizes)
     for (int m : robots)
@@ -297,6 +333,7 @@ std::vector<SweepCell> scalability_cells(const std::vector<int>& sizes,
 
 std::vector<SweepCell> file_cells(const std::vector<std::string>& files,
                                   std::optional<int> seeds) {
+  check_sweep_size(0, 0, files.size(), seeds);
   std::vector<Diagnostic> problems;
   std::map<std::string, std::string> first_file;
   std::vector<SweepCell> cells;
@@ -327,6 +364,32 @@ std::vector<SweepCell> file_cells(const std::vector<std::string>& files,
   }
   if (!problems.empty()) throw InputError(std::move(problems));
   return cells;
+}
+
+std::vector<SweepCell> join_cells(std::vector<SweepCell> generated,
+                                  const std::vector<SweepCell>& files) {
+  std::set<std::string> ids, groups;
+  for (const SweepCell& c : generated) {
+    ids.insert(c.id);
+    groups.insert(c.group);
+  }
+  std::vector<Diagnostic> problems;
+  std::set<std::string> reported;  // one problem per file
+  for (const SweepCell& c : files) {
+    const bool id = ids.count(c.id) > 0, group = groups.count(c.group) > 0;
+    if ((!id && !group) || !reported.insert(c.file).second) continue;
+    problems.push_back(
+        {"cli.sweep_duplicate_id",
+         SourceLocation{c.file, 0, 0, {}},
+         "its " + std::string(id ? "cell '" + c.id : "group '" + c.group) +
+             "' has the name of a generated " + (id ? "cell" : "group") +
+             " of --grid/--robots; the two would share their files and "
+             "summary row, so rename the file",
+         {}});
+  }
+  if (!problems.empty()) throw InputError(std::move(problems));
+  generated.insert(generated.end(), files.begin(), files.end());
+  return generated;
 }
 
 std::vector<SweepCell> shard_cells(const std::vector<SweepCell>& cells,
@@ -575,6 +638,16 @@ std::vector<SweepRecord> read_results(const std::string& path) {
     begin = end + 1;
     if (content.find_first_not_of(" \t\r") == std::string::npos) continue;
     const SourceLocation where{path, line, 0, {}};
+    // The input limits first (nesting, numbers), as for every JSON file:
+    // a line nested a million deep overflowed the stack in the parser.
+    try {
+      json_reader::check_text(content, path);
+    } catch (const InputError& e) {
+      Diagnostic d = e.diagnostics().front();
+      d.location.line = line;
+      problems.push_back(std::move(d));
+      continue;
+    }
     const Json j = Json::parse(content, nullptr, false);
     if (j.is_discarded()) {
       problems.push_back({"sweep.results_syntax",
@@ -638,6 +711,27 @@ std::vector<SweepRecord> latest_records(
       out[it->second] = r;
   }
   return out;
+}
+
+void check_records_match(const std::vector<SweepCell>& cells,
+                         const std::vector<SweepRecord>& records,
+                         const std::string& results) {
+  std::map<std::string, const SweepCell*> by_id;
+  for (const SweepCell& c : cells) by_id.emplace(c.id, &c);
+  for (const SweepRecord& r : records) {
+    const auto it = by_id.find(r.id);
+    if (it == by_id.end() || (r.n > 0) == it->second->generated()) continue;
+    const SweepCell& c = *it->second;
+    throw InputError(
+        "cli.sweep_duplicate_id", SourceLocation{results, 0, 0, {}},
+        "the cell '" + r.id + "' of this folder was " +
+            (r.n > 0 ? "generated by --grid/--robots"
+                     : "run from the scenario file " + r.file) +
+            ", now it is " +
+            (c.generated() ? "generated by --grid/--robots"
+                           : "the scenario file " + c.file) +
+            "; use a new folder (or --restart), or rename the file");
+  }
 }
 
 std::vector<SweepCell> remaining_cells(

@@ -3,8 +3,11 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <numeric>
+#include <optional>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "catlas/io.hpp"
@@ -515,4 +518,92 @@ TEST_CASE("summary picture has one line per N, none for files only",
   CHECK_THAT(svg, Catch::Contains("Run time") && Catch::Contains("Iterations"));
   CHECK_THAT(svg, Catch::Contains("N = 5") && Catch::Contains("N = 7"));
   CHECK_THAT(svg, !Catch::Contains("tiny"));
+}
+
+TEST_CASE("results.jsonl lines are read within the JSON depth limit",
+          "[sweep]") {
+  // A line nested a million deep overflowed the parser's stack (SIGSEGV in
+  // sweep merge and on resume).
+  TempDir dir;
+  const std::string path = dir.file("results.jsonl");
+  const std::string good = record_to_json(record("x", true)).dump();
+  const std::string deep =
+      "{\"id\": " + std::string(1000000, '[') + std::string(1000000, ']') + "}";
+  write_text_file(path, good + "\n" + deep + "\n" + good + "\n");
+  try {
+    read_results(path);
+    FAIL("no error");
+  } catch (const InputError& e) {
+    REQUIRE(e.diagnostics().size() == 1);
+    CHECK(e.id() == "limit.json_depth");
+    CHECK(e.diagnostics()[0].location.file == path);
+    CHECK(e.diagnostics()[0].location.line == 2);
+    CHECK(e.diagnostics()[0].location.column == 8 + 99);  // the 100th [
+  }
+  CHECK(error_id([&] { merge_results({dir.path.string()}); }) ==
+        "limit.json_depth");
+}
+
+TEST_CASE("a sweep's cells are counted before they are made", "[sweep]") {
+  // 99 grid sides x 1000 robot counts x 10^6 seeds, each option within its
+  // range: 9.9e10 cells ended in std::bad_alloc.
+  std::vector<int> sizes(99), robots(1000);
+  std::iota(sizes.begin(), sizes.end(), 2);
+  std::iota(robots.begin(), robots.end(), 1);
+  try {
+    scalability_cells(sizes, robots, 1000000);
+    FAIL("no error");
+  } catch (const InputError& e) {
+    CHECK(e.id() == "limit.sweep_cells");
+    CHECK(e.diagnostics()[0].location.file == "--grid, --robots, --seeds");
+    CHECK_THAT(e.what(), Catch::Contains("99000000000 cells") &&
+                             Catch::Contains("limit of 1000000"));
+  }
+  CHECK(error_id([] {
+          file_cells(std::vector<std::string>(2, "a.json"), 600000);
+        }) == "limit.sweep_cells");
+  CHECK(error_id([] { check_sweep_size(10, 1000, 1, 100); }) ==
+        "limit.sweep_cells");  // 10^6 grid cells + 100 file cells
+  CHECK(error_id([] { check_sweep_size(10, 100, 0, 1000); }) == "no error");
+  CHECK(error_id([] { check_sweep_size(0, 0, 3, std::nullopt); }) ==
+        "no error");
+}
+
+TEST_CASE("a scenario file may not take a generated cell's name", "[sweep]") {
+  // n5-m1-s0.json next to --grid N=5 --robots M=1: both cells wrote
+  // cells/n5-m1-s0.result.json and one vanished from the summary.
+  const auto grid = scalability_cells({5}, {1}, 2);
+  for (const auto& [file, seeds] :
+       std::vector<std::pair<std::string, std::optional<int>>>{
+           {"x/n5-m1-s0.json", std::nullopt},  // a generated cell's id
+           {"x/n5-m1.json", 1},                // n5-m1-s0 with --seeds
+           {"x/n5-m1.json", std::nullopt}}) {  // a generated group
+    INFO(file);
+    try {
+      join_cells(grid, file_cells({file}, seeds));
+      FAIL("no error");
+    } catch (const InputError& e) {
+      REQUIRE(e.diagnostics().size() == 1);
+      CHECK(e.id() == "cli.sweep_duplicate_id");
+      CHECK(e.diagnostics()[0].location.file == file);
+    }
+  }
+  const auto joined =
+      join_cells(grid, file_cells({"x/n5-m2.json", "y/tiny.json"}, 1));
+  CHECK(ids(joined) == std::vector<std::string>{"n5-m1-s0", "n5-m1-s1",
+                                                "n5-m2-s0", "tiny-s0"});
+  // A folder whose results.jsonl has the name for the other kind of cell.
+  SweepRecord from_file = record("n5-m1-s0", true);
+  from_file.group = "n5-m1-s0";
+  from_file.file = "x/n5-m1-s0.json";
+  CHECK(error_id([&] { check_records_match(grid, {from_file}, "r.jsonl"); }) ==
+        "cli.sweep_duplicate_id");
+  const auto files = file_cells({"x/n5-m1-s0.json"}, std::nullopt);
+  CHECK(error_id([&] {
+          check_records_match(files, {grid_record(5, 1, 0, true)}, "r.jsonl");
+        }) == "cli.sweep_duplicate_id");
+  CHECK(error_id([&] {
+          check_records_match(grid, {grid_record(5, 1, 0, true)}, "r.jsonl");
+          check_records_match(files, {from_file}, "r.jsonl");
+        }) == "no error");
 }
