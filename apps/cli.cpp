@@ -150,16 +150,54 @@ void write_json_file(const std::string& path, const nlohmann::json& j) {
   write_text_file(path, j.dump(2) + "\n");
 }
 
+namespace {
+
+// Whether `path` names the same existing file as one of `inputs`.
+template <typename Inputs>
+bool is_input(const std::string& path, const Inputs& inputs) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (path.empty() || !fs::exists(path, ec)) return false;
+  for (const std::string& input : inputs)
+    if (!input.empty() && fs::exists(input, ec) &&
+        fs::equivalent(path, input, ec))
+      return true;
+  return false;
+}
+
+}  // namespace
+
 void guard_output(const std::string& output,
                   std::initializer_list<std::string> inputs) {
-  namespace fs = std::filesystem;
-  if (output.empty() || !fs::exists(output)) return;
-  for (const std::string& input : inputs) {
-    std::error_code ec;
-    if (!input.empty() && fs::exists(input) &&
-        fs::equivalent(output, input, ec))
-      throw InputError("cli.overwrite_input", SourceLocation{output, 0, 0, {}},
+  if (output.empty()) return;
+  for (const std::string& path : {output, output + ".tmp"})
+    if (is_input(path, inputs))
+      throw InputError("cli.overwrite_input", SourceLocation{path, 0, 0, {}},
                        "refusing to overwrite an input file with output");
+}
+
+void guard_folder_output(const std::string& option, const std::string& dir,
+                         const std::function<bool(const std::string&)>& writes,
+                         const std::vector<std::string>& inputs) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (dir.empty() || !fs::is_directory(dir, ec)) return;  // nothing in it yet
+  for (const std::string& input : inputs) {
+    if (input.empty()) continue;
+    std::string name = fs::path(input).filename().string();
+    const std::string tmp = ".tmp";
+    const bool temporary =
+        name.size() > tmp.size() &&
+        name.compare(name.size() - tmp.size(), tmp.size(), tmp) == 0;
+    const std::string written =
+        temporary ? name.substr(0, name.size() - tmp.size()) : name;
+    const std::string path = (fs::path(dir) / name).string();
+    if (is_input(path, inputs) && writes(written))
+      throw InputError("cli.overwrite_input", SourceLocation{path, 0, 0, {}},
+                       "refusing to overwrite an input file with output (" +
+                           option + " writes " + written + " into " + dir +
+                           (temporary ? ", through " + name : std::string()) +
+                           ")");
   }
 }
 

@@ -44,8 +44,17 @@ void write_json_file(const std::string& path, const nlohmann::json& j);
 
 // Refuses (InputError "cli.overwrite_input") to write `output` when it is one
 // of the user's input files: nothing the user gave is overwritten.
+// The temporary file of a write (output + ".tmp") counts as written too.
 void guard_output(const std::string& output,
                   std::initializer_list<std::string> inputs);
+
+// The same for the files an option (`option`, e.g. "--report") writes into
+// the folder `dir`: refuses when one of `inputs` is in that folder under a
+// name for which `writes(name)` is true (or that name + ".tmp"); `writes`
+// is asked only about inputs in the folder. Checked before any work starts.
+void guard_folder_output(const std::string& option, const std::string& dir,
+                         const std::function<bool(const std::string&)>& writes,
+                         const std::vector<std::string>& inputs);
 
 // A validator of a real-number option: finite (no nan, no inf), within
 // [lo, hi] (lo excluded when `lo_open`), hi at most kMaxMagnitude.

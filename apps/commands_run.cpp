@@ -38,6 +38,32 @@ struct RunCommandOptions {
   std::string repair = "on";
 };
 
+// The files --save-plans writes for iteration k:
+// iteration-<k>-{stocks,omega,plan,executed}.json.
+constexpr const char* kSavedKinds[] = {"stocks", "omega", "plan", "executed"};
+
+std::string saved_file(int iteration, const std::string& kind) {
+  return "iteration-" + std::to_string(iteration) + "-" + kind + ".json";
+}
+
+// Whether --save-plans writes a file `name` in a run of at most `iterations`
+// iterations.
+bool is_saved_file(const std::string& name, int iterations) {
+  const std::string prefix = "iteration-";
+  if (name.compare(0, prefix.size(), prefix) != 0) return false;
+  const size_t dash = name.find('-', prefix.size());
+  if (dash == std::string::npos) return false;
+  const std::string digits = name.substr(prefix.size(), dash - prefix.size());
+  if (digits.empty() || digits.size() > 9 ||
+      (digits.size() > 1 && digits[0] == '0') ||
+      digits.find_first_not_of("0123456789") != std::string::npos)
+    return false;
+  const int k = std::stoi(digits);
+  for (const char* kind : kSavedKinds)
+    if (k < iterations && name == saved_file(k, kind)) return true;
+  return false;
+}
+
 std::string fixed(double v, int digits) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.*f", digits, v);
@@ -72,6 +98,18 @@ std::string progress_line(const IterationRecord& r, int max_iterations) {
 int run_run(const RunCommandOptions& o) {
   const Scenario sc = load_scenario(o.scenario);
   guard_output(o.output, {o.scenario, sc.lomap_file});
+  // The folders' files too: a scenario named iteration-0-plan.json in the
+  // --save-plans folder, or index.html in the --report folder, was replaced.
+  const int iterations = o.max_iterations.value_or(sc.loop.max_iterations);
+  guard_folder_output(
+      "--save-plans", o.save_plans,
+      [&](const std::string& name) { return is_saved_file(name, iterations); },
+      {o.scenario, sc.lomap_file});
+  guard_folder_output("--report", o.report,
+                      [&](const std::string& name) {
+                        return is_run_report_file(name, iterations);
+                      },
+                      {o.scenario, sc.lomap_file});
   check_model_size(sc);
   namespace fs = std::filesystem;
   if (!o.report.empty() && fs::exists(o.report) && !fs::is_directory(o.report))
@@ -114,15 +152,15 @@ int run_run(const RunCommandOptions& o) {
           std::cout << progress_line(r, lo.settings.max_iterations)
                     << std::endl;
         if (!o.save_plans.empty()) {
-          const std::string stem =
-              (fs::path(o.save_plans) /
-               ("iteration-" + std::to_string(r.iteration)))
-                  .string();
-          write_json_file(stem + "-stocks.json", stocks_to_json(sc, r.stocks));
-          write_json_file(stem + "-omega.json", omega_to_json(sc, r.omega));
-          if (!r.plan.robots.empty()) save_plan(r.plan, stem + "-plan.json");
+          auto path = [&](const char* kind) {
+            return (fs::path(o.save_plans) / saved_file(r.iteration, kind))
+                .string();
+          };
+          write_json_file(path("stocks"), stocks_to_json(sc, r.stocks));
+          write_json_file(path("omega"), omega_to_json(sc, r.omega));
+          if (!r.plan.robots.empty()) save_plan(r.plan, path("plan"));
           if (!r.executed.robots.empty())
-            save_plan(r.executed, stem + "-executed.json");
+            save_plan(r.executed, path("executed"));
         }
       });
   std::signal(SIGINT, previous);

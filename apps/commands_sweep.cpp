@@ -336,6 +336,27 @@ int run_sweep(const SweepCommandOptions& o, const LimitOptions& limits) {
   const std::vector<SweepCell> cells = shard_cells(all, shard);
 
   const std::string dir = o.output;
+  // A scenario file in the folder under a name the sweep writes (sweep.json,
+  // summary.csv, ...; a cell's .json, .result.json or .log in cells/) would
+  // be replaced or removed.
+  guard_folder_output(
+      "-o", dir,
+      [](const std::string& name) {
+        return name == "results.jsonl" || name == "sweep.json" ||
+               name == "summary.csv" || name == "summary.svg" ||
+               name == ".lock";
+      },
+      o.scenarios);
+  guard_folder_output(
+      "-o", (fs::path(dir) / "cells").string(),
+      [&](const std::string& name) {
+        for (const SweepCell& c : all)
+          if ((c.generated() && name == c.id + ".json") ||
+              name == c.id + ".result.json" || name == c.id + ".log")
+            return true;
+        return false;
+      },
+      o.scenarios);
   make_folder((fs::path(dir) / "cells").string());
   const FolderLock lock(dir);
   const std::string results = (fs::path(dir) / "results.jsonl").string();

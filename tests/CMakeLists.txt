@@ -85,6 +85,18 @@ if(catlas_test_env)
     ENVIRONMENT "${catlas_test_env}")
 endif()
 
+# catlas run --save-plans/--report into a folder that holds an input under a
+# name they write: refused, the input unchanged (in a temporary folder).
+add_test(NAME cli.outputs-over-inputs
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/outputs-over-inputs.sh
+    $<TARGET_FILE:catlas_cli>
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.outputs-over-inputs PROPERTIES LABELS cli)
+if(catlas_test_env)
+  set_tests_properties(cli.outputs-over-inputs PROPERTIES
+    ENVIRONMENT "${catlas_test_env}")
+endif()
+
 # Every Catch2 case is a ctest entry: a name CMake cannot hold in a list
 # would make catch_discover_tests drop the cases after it silently.
 add_test(NAME test-discovery

@@ -88,6 +88,12 @@ void write_run_report(const std::string& dir, const Scenario& sc,
                       const std::vector<Plan>& plans,
                       const Belief* final_belief);
 
+/// Whether write_run_report may write a file `name` into its folder for a run
+/// of at most `iterations` iterations (index.html, run.svg, map-truth.svg,
+/// map-belief.svg, plan-<i>.svg with i < iterations), so that a caller can
+/// refuse a folder holding an input under one of these names beforehand.
+bool is_run_report_file(const std::string& name, int iterations);
+
 /// `text` with & < > " ' replaced by XML entities (for SVG and HTML).
 std::string xml_escape(std::string_view text);
 

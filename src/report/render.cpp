@@ -305,6 +305,23 @@ std::string render_run_svg(const nlohmann::json& result,
   return render_charts_svg(run_panels(ResultReader(file).read(result)));
 }
 
+bool is_run_report_file(const std::string& name, int iterations) {
+  if (name == "index.html" || name == "run.svg" || name == "map-truth.svg" ||
+      name == "map-belief.svg")
+    return true;
+  const std::string prefix = "plan-", suffix = ".svg";
+  if (name.size() <= prefix.size() + suffix.size() ||
+      name.compare(0, prefix.size(), prefix) != 0 ||
+      name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0)
+    return false;
+  const std::string digits =
+      name.substr(prefix.size(), name.size() - prefix.size() - suffix.size());
+  if (digits.size() > 9 || (digits.size() > 1 && digits[0] == '0') ||
+      digits.find_first_not_of("0123456789") != std::string::npos)
+    return false;
+  return std::stoi(digits) < iterations;
+}
+
 void write_run_report(const std::string& dir, const Scenario& sc,
                       const nlohmann::json& result,
                       const std::vector<Plan>& plans,

@@ -528,6 +528,14 @@ TEST_CASE("the run report writes its pictures and only its files", "[render]") {
     CHECK(xml_error(read_text_file((dir / f).string())).empty());
   CHECK(count(read_text_file((dir / "plan-1.svg").string()),
               "<path class=\"robot\"") == 2);
+  // is_run_report_file names exactly these (for a run of two iterations).
+  for (const std::string& f : files)
+    CHECK(is_run_report_file(f, 2) == (f != "mine.txt"));
+  CHECK(!is_run_report_file("plan-2.svg", 2));
+  CHECK(is_run_report_file("plan-2.svg", 3));
+  for (const char* other : {"plan-.svg", "plan-01.svg", "plan-x.svg",
+                            "plan-1.svg.tmp", "index.htm", "plan-1"})
+    CHECK(!is_run_report_file(other, 100));
   fs::remove_all(dir);
 }
 
