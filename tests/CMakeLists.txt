@@ -147,6 +147,13 @@ if(NOT CATLAS_SANITIZE)
   set_tests_properties(cluster PROPERTIES LABELS cluster TIMEOUT 600)
 endif()
 
+# scripts/slurm/submit.sh refuses bad arguments before anything is queued
+# (a stand-in sbatch, no cluster needed).
+add_test(NAME slurm.submit-refusals
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/submit_refusals.sh
+    $<TARGET_FILE:catlas_cli>)
+set_tests_properties(slurm.submit-refusals PROPERTIES LABELS cli)
+
 # The Python module's pytest suite (tests/python/, one ctest entry per file,
 # label python), run by the interpreter the module was built for, with the
 # module from the build tree (PYTHONPATH=<build>/python).

@@ -19,7 +19,10 @@
 # SWEEP-ARGS are catlas sweep's cell and solver options (--grid, --robots,
 # --seeds, scenario files, --time-limit, --max-iterations,
 # --exploration-weight, --oracle, --quiet); --shard, -j and --threads are
-# set per task. Other sbatch settings come from Slurm's SBATCH_*
+# set per task, --restart is refused. The arguments of submit.sh itself are
+# checked before anything is queued: --shards 1..10^6 and --cpus-per-task
+# 1..1024 (what catlas sweep takes), DIR without a '%' (Slurm would expand
+# it in the log file names). Other sbatch settings come from Slurm's SBATCH_*
 # environment variables (SBATCH_QOS, SBATCH_CONSTRAINT, ...). The catlas
 # binary is $CATLAS, else `catlas` from PATH, resolved now and passed to the
 # jobs. Running the same command again resumes: finished cells are kept.
@@ -31,6 +34,12 @@ die() {
   exit 2
 }
 need_value() { (($# >= 2)) || die "$1 needs a value"; }
+# whole NAME VALUE MAX: VALUE is a whole number in 1..MAX (the range catlas
+# sweep takes), else the script stops here, before anything is queued.
+whole() {
+  [[ $2 =~ ^[1-9][0-9]{0,6}$ ]] && (($2 <= $3)) ||
+    die "$1: expected a whole number in 1..$3, got '$2'"
+}
 
 shards=4
 cpus=1
@@ -50,19 +59,27 @@ while (($#)); do
     --partition | --account) need_value "$@"; both_options+=("$1=$2"); shift 2 ;;
     --partition=* | --account=*) both_options+=("$1"); shift ;;
     --wait) wait=1; shift ;;
+    --wait=*) die "--wait takes no value: give --wait" ;;
     -o | --output) need_value "$@"; dir=$2; shift 2 ;;
     --output=*) dir=${1#*=}; shift ;;
+    -o?*) dir=${1#-o}; shift ;;
     --shard* | -j* | --jobs* | --threads*)
       die "$1: set per array task (shard I/N, -j = --cpus-per-task, --threads 1); give --shards and --cpus-per-task" ;;
-    --restart) die "--restart would wipe a shard each time its task is requeued; use a new -o DIR" ;;
+    --restart | --restart=*) die "--restart would wipe a shard each time its task is requeued; use a new -o DIR" ;;
     merge) die "the merge job is submitted with the sweep; to merge by hand: catlas sweep merge DIR/shards/* -o DIR" ;;
     -h | --help) sed -n '2,/^set -euo/p' "${BASH_SOURCE[0]}" | sed '$d; s/^# \{0,1\}//'; exit 0 ;;
     *) sweep_args+=("$1"); shift ;;
   esac
 done
 [[ -n ${dir} ]] || die "expected -o DIR, the folder of the merged results (shards go to DIR/shards/)"
-[[ ${shards} =~ ^[1-9][0-9]*$ ]] || die "--shards: expected a whole number >= 1, got '${shards}'"
-[[ ${cpus} =~ ^[1-9][0-9]*$ ]] || die "--cpus-per-task: expected a whole number >= 1, got '${cpus}'"
+whole --shards "${shards}" 1000000      # catlas sweep --shard I/N: N <= 10^6
+whole --cpus-per-task "${cpus}" 1024   # catlas sweep -j: at most 1024
+# Slurm expands %A, %a, %j, ... in the log file names (--output), and DIR,
+# made absolute, is part of them.
+absolute=${dir}
+[[ ${dir} == /* ]] || absolute="${PWD}/${dir}"
+[[ ${absolute} != *%* ]] ||
+  die "DIR ${absolute} has a '%', which Slurm would expand in the log file names (${dir}/slurm/sweep-%A_%a.out); give a folder without one"
 ((${#sweep_args[@]})) || die "expected the sweep's cells (e.g. --grid N=5,6,7,8 --robots M=1-5 --seeds 5)"
 command -v sbatch >/dev/null || die "sbatch not found: run this where Slurm's client commands are"
 catlas=${CATLAS:-$(command -v catlas || true)}
