@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace catlas {
 
@@ -36,9 +37,18 @@ inline double feasibility_slack(double x) {
 }
 
 /// The relative gap of an objective below a bound, as CBC states it:
-/// (bound − objective) / max(kZeroTol, |objective|).
+/// (bound − objective) / |objective|; 0 when the two are within kZeroTol of
+/// each other, and +infinity when the objective is (within kZeroTol) 0 and
+/// the bound is not: no relative gap can be stated there (dividing by
+/// kZeroTol made it 1e9 times the bound). Plan and result files write an
+/// infinite gap as null.
 inline double relative_gap(double bound, double objective) {
-  return (bound - objective) / std::max(kZeroTol, std::abs(objective));
+  const double difference = bound - objective;
+  if (std::isnan(difference)) return std::numeric_limits<double>::infinity();
+  if (difference <= kZeroTol) return 0;
+  if (std::abs(objective) < kZeroTol)
+    return std::numeric_limits<double>::infinity();
+  return difference / std::abs(objective);
 }
 
 /// Whether an objective is within the relative gap `mip_gap` of a bound:

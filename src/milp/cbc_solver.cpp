@@ -22,6 +22,7 @@
 #include <mutex>
 
 #include "catlas/solver.hpp"
+#include "catlas/tolerance.hpp"
 
 namespace catlas {
 
@@ -521,8 +522,7 @@ SolveResult CbcSolver::solve_from_start(const MilpModel& model,
     out.best_bound = std::isfinite(r.best_bound) ? r.best_bound : -sign * kInf;
     if (sign * out.best_bound > sign * s) out.best_bound = s;
   }
-  out.gap =
-      std::abs(out.objective - out.best_bound) / std::max(1e-10, std::abs(s));
+  out.gap = relative_gap(-sign * out.best_bound, -sign * out.objective);
   return out;
 }
 
@@ -615,8 +615,8 @@ SolveResult CbcSolver::solve_model(const MilpModel& model,
   result.objective = model.objective_value(result.values);
   result.best_bound = coin.row_lo.empty() ? result.objective
                                           : sign * result.best_bound + offset;
-  result.gap = std::abs(result.objective - result.best_bound) /
-               std::max(1e-10, std::abs(result.objective));
+  result.gap =
+      relative_gap(-sign * result.best_bound, -sign * result.objective);
   return result;
 }
 

@@ -107,6 +107,10 @@ void fall_back_on_start(const Scenario& sc, const Eigen::MatrixXd& stocks,
 }
 // ---- end exchange states ----------------------------------------------------
 
+nlohmann::json finite_or_null(double x) {
+  return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr);
+}
+
 /// The plan file's figures of the round.
 void report(const PlannerOptions& options, bool proven_by_start,
             PlanningResult& out) {
@@ -118,8 +122,10 @@ void report(const PlannerOptions& options, bool proven_by_start,
   out.plan.statistics = {
       {"milp_satisfaction", out.milp_satisfaction},
       {"objective", out.solve.objective},
-      {"best_bound", out.solve.best_bound},
-      {"gap", out.solve.gap},
+      // A relative gap that cannot be stated (an objective of 0 below its
+      // bound) is infinite: null, as in result files (docs/plan-format.md).
+      {"best_bound", finite_or_null(out.solve.best_bound)},
+      {"gap", finite_or_null(out.solve.gap)},
       {"nodes", out.solve.nodes},
       {"variables", out.variables},
       {"constraints", out.rows},

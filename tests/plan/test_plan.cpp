@@ -4,6 +4,7 @@
 #include <string>
 
 #include "catlas/error.hpp"
+#include "catlas/io.hpp"
 #include "catlas/plan.hpp"
 #include "temp_dir.hpp"
 
@@ -105,6 +106,21 @@ TEST_CASE("plan JSON round trip keeps every field exactly", "[plan]") {
   const json j = to_json(p);
   require_equal(plan_from_json(j, "<memory>"), p);
   CHECK(to_json(plan_from_json(json::parse(j.dump()), "<text>")) == j);
+}
+
+TEST_CASE("a plan's gap without a relative gap is null and reads back",
+          "[plan]") {
+  // An unproven round whose objective is 0 below its bound has no relative
+  // gap (docs/plan-format.md): the planner writes null, as result files do.
+  Plan p = sample();
+  p.statistics = {{"best_bound", 1.0}, {"gap", nullptr}, {"objective", 0.0}};
+  TempDir dir;
+  const std::string path = dir.file("plan.json");
+  save_plan(p, path);
+  CHECK_THAT(read_text_file(path), Catch::Contains("\"gap\": null"));
+  const Plan back = load_plan(path);
+  require_equal(back, p);
+  CHECK(back.statistics.at("gap").is_null());
 }
 
 TEST_CASE("plan JSON layout follows the plan format", "[plan]") {

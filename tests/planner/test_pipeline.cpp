@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <catch2/catch.hpp>
 #include <chrono>
+#include <cmath>
 #include <limits>
 #include <optional>
 #include <string>
@@ -15,6 +16,7 @@
 #include "catlas/scenario.hpp"
 #include "catlas/solver.hpp"
 #include "catlas/sweep.hpp"
+#include "catlas/tolerance.hpp"
 #include "planner/budget.hpp"
 #include "planner/candidates.hpp"
 #include "planner/decoder.hpp"
@@ -216,6 +218,36 @@ SolveResult fixed(SolveStatus status, double objective, double bound) {
   r.best_bound = bound;
   r.nodes = 7;
   return r;
+}
+
+TEST_CASE("a plan of objective 0 below a bound has no relative gap",
+          "[planner][pipeline]") {
+  // (bound - 0) / kZeroTol made the gap 1e9 x the bound: a plan file said
+  // "gap": 999999999.9999999 for objective 0 under the ceiling 1.
+  const Scenario sc = load_scenario(example("tiny-carry.json"));
+  const Encoding enc =
+      encode(sc, sc.truth, uniform_omega(sc), EncoderOptions{});
+  // The waiting plan (objective 0) as the start, CBC stopped without a plan:
+  // the start, bounded by the ceiling.
+  std::optional<Candidate> start = make_candidate(sc, enc, waiting_plan(sc));
+  REQUIRE(start);
+  start->objective = 0;
+  FixedSolver solver(fixed(SolveStatus::kNoSolutionAtLimit, 0,
+                           std::numeric_limits<double>::infinity()));
+  const SolveResult r =
+      solve_exact(enc, start, SolverOptions{}, RoundBudget(10), 1.0, solver);
+  CHECK(r.status == SolveStatus::kFeasible);
+  CHECK(r.best_bound == 1);
+  CHECK(std::isinf(r.gap));
+  // No time left for the exact solve: the start is the incumbent.
+  CHECK(std::isinf(start_as_incumbent(*start, 1.0).gap));
+  // The one definition, also CBC's backend's (either sense).
+  CHECK(relative_gap(1, 0) == std::numeric_limits<double>::infinity());
+  CHECK(relative_gap(1, 1e-10) == std::numeric_limits<double>::infinity());
+  CHECK(relative_gap(5e-10, 0) == 0);  // within kZeroTol: no gap
+  CHECK(relative_gap(0, 0) == 0);
+  CHECK(relative_gap(0.8, 0.5) == Approx(0.6));
+  CHECK(relative_gap(-0.4, -0.5) == Approx(0.2));
 }
 
 TEST_CASE("exact solve: the start replaces a result that is no better",
