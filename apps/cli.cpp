@@ -100,6 +100,20 @@ std::vector<std::string> LimitOptions::given() const {
   return out;
 }
 
+LimitOptions LimitOptions::with(const LimitOptions& sub) const {
+  LimitOptions out = *this;
+  for (const auto& [name, option] : sub.options) {
+    if (option->count() == 0) continue;
+    if (name == "--max-file-size") out.file_mib = sub.file_mib;
+    if (name == "--max-json-depth") out.json_depth = sub.json_depth;
+    if (name == "--max-horizon") out.horizon = sub.horizon;
+    if (name == "--max-states") out.states = sub.states;
+    if (name == "--max-robots") out.robots = sub.robots;
+    if (name == "--max-memory") out.memory_mib = sub.memory_mib;
+  }
+  return out;
+}
+
 std::shared_ptr<LimitOptions> add_limit_options(CLI::App& app, bool memory) {
   auto o = std::make_shared<LimitOptions>();
   const InputLimits defaults;

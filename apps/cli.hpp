@@ -78,6 +78,9 @@ struct LimitOptions {
   std::vector<std::pair<std::string, const CLI::Option*>> options;
   void apply() const;
   std::vector<std::string> given() const;
+  // These limits with those given to `sub` (a subcommand's own Limits
+  // options, e.g. `sweep merge`) in their place.
+  LimitOptions with(const LimitOptions& sub) const;
 };
 std::shared_ptr<LimitOptions> add_limit_options(CLI::App& app, bool memory);
 

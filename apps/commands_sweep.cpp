@@ -646,9 +646,17 @@ Command add_sweep_command(CLI::App& parent) {
   merge->add_flag("--no-timings", m->no_timings,
                   "Leave the run times out of the table");
   auto limits = add_limit_options(*app, true);
-  return {app, [o, m, merge, limits] {
+  // merge reads files too: its own Limits options (sweep merge DIR
+  // --max-json-depth N was "Directory does not exist: N"), or the sweep's
+  // given before `merge`.
+  auto merge_limits = add_limit_options(*merge, false);
+  return {app, [o, m, merge, limits, merge_limits] {
+            if (merge->parsed()) {
+              limits->with(*merge_limits).apply();
+              return run_merge(*m);
+            }
             limits->apply();
-            return merge->parsed() ? run_merge(*m) : run_sweep(*o, *limits);
+            return run_sweep(*o, *limits);
           }};
 }
 
