@@ -211,9 +211,14 @@ ExecutionOutcome outcome_from_python(const Scenario& sc, py::handle value,
     out.left = stocks_argument(sc, d["left"], nullptr);
   }
   if (d.contains("states_observed") && !d["states_observed"].is_none()) {
-    out.states_observed =
-        static_cast<int>(number(d["states_observed"], "/states_observed", 0,
-                                sc.env.num_states(), "a number of states"));
+    const double count =
+        number(d["states_observed"], "/states_observed", 0, sc.env.num_states(),
+               "a whole number of states");
+    if (count != std::floor(count))  // 2.7 was taken as 2
+      executor_error("executor.value", "/states_observed",
+                     "expected a whole number of states, found " +
+                         std::string(py::str(d["states_observed"])));
+    out.states_observed = static_cast<int>(count);
   } else {
     out.states_observed = static_cast<int>(states.size());
   }

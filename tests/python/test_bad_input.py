@@ -170,3 +170,14 @@ def test_tiny_risk_and_tiny_sigma(tiny_carry):
     assert res.belief.mean[0, state] == 2
     assert res.belief.variance[0, state] == 0
     assert np.isfinite(res.belief.mean).all()
+
+
+def test_executor_states_observed_must_be_whole(tiny_carry):
+    # 2.7 was taken as 2 without a word.
+    def executor(plan, belief):
+        return {"observations": [], "states_observed": 2.7}
+    with pytest.raises(catlas.InputError) as e:
+        catlas.run(tiny_carry, max_iterations=1, repair=False,
+                   executor=executor)
+    assert e.value.id == "executor.value"
+    assert e.value.location == "<executor> /states_observed"
