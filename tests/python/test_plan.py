@@ -273,7 +273,10 @@ def test_render_layers(planetary, oracle):
 def test_the_gil_is_released_while_planning(planetary):
     """Another Python thread runs while catlas plans: with the GIL held it
     could not count during the call. (A long switch interval: the counter
-    does not get the GIL between reading `before` and the call.)"""
+    does not get the GIL between reading `before` and the call. The round
+    on the truth takes about 0.1 s; the round on zero stocks is proven by
+    its start in 4 ms, too short a window for the counter on a loaded
+    machine.)"""
     import sys
     import threading
     count = [0]
@@ -288,7 +291,7 @@ def test_the_gil_is_released_while_planning(planetary):
     thread.start()
     try:
         before = count[0]
-        r = catlas.plan(planetary, stocks="zero", alpha=1,
+        r = catlas.plan(planetary, stocks="truth", alpha=1,
                         exploration_weight=1, time_limit=10)
         during = count[0] - before
     finally:
