@@ -71,6 +71,15 @@ CLI::Validator risk_level() {
       "");
 }
 
+CLI::Validator file_name() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        if (text.empty()) return "expected a file name, got ''";
+        return {};
+      },
+      "");
+}
+
 void LimitOptions::apply() const {
   InputLimits limits;
   limits.max_file_bytes =
@@ -90,6 +99,20 @@ std::vector<std::string> LimitOptions::given() const {
       out.push_back(name);
       out.push_back(option->as<std::string>());
     }
+  return out;
+}
+
+LimitOptions LimitOptions::with(const LimitOptions& sub) const {
+  LimitOptions out = *this;
+  for (const auto& [name, option] : sub.options) {
+    if (option->count() == 0) continue;
+    if (name == "--max-file-size") out.file_mib = sub.file_mib;
+    if (name == "--max-json-depth") out.json_depth = sub.json_depth;
+    if (name == "--max-horizon") out.horizon = sub.horizon;
+    if (name == "--max-states") out.states = sub.states;
+    if (name == "--max-robots") out.robots = sub.robots;
+    if (name == "--max-memory") out.memory_mib = sub.memory_mib;
+  }
   return out;
 }
 
@@ -158,6 +181,19 @@ int probe_new_file(const std::string& path) {
   return 0;
 }
 
+// Whether `path` names the same existing file as one of `inputs`.
+template <typename Inputs>
+bool is_input(const std::string& path, const Inputs& inputs) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (path.empty() || !fs::exists(path, ec)) return false;
+  for (const std::string& input : inputs)
+    if (!input.empty() && fs::exists(input, ec) &&
+        fs::equivalent(path, input, ec))
+      return true;
+  return false;
+}
+
 }  // namespace
 
 void check_output_file(const std::string& path, const std::string& option) {
@@ -194,14 +230,35 @@ void check_output_folder(const std::string& dir, const std::string& option,
 
 void guard_output(const std::string& output,
                   std::initializer_list<std::string> inputs) {
-  namespace fs = std::filesystem;
-  if (output.empty() || !fs::exists(output)) return;
-  for (const std::string& input : inputs) {
-    std::error_code ec;
-    if (!input.empty() && fs::exists(input) &&
-        fs::equivalent(output, input, ec))
-      throw InputError("cli.overwrite_input", SourceLocation{output, 0, 0, {}},
+  if (output.empty()) return;
+  for (const std::string& path : {output, output + ".tmp"})
+    if (is_input(path, inputs))
+      throw InputError("cli.overwrite_input", SourceLocation{path, 0, 0, {}},
                        "refusing to overwrite an input file with output");
+}
+
+void guard_folder_output(const std::string& option, const std::string& dir,
+                         const std::function<bool(const std::string&)>& writes,
+                         const std::vector<std::string>& inputs) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (dir.empty() || !fs::is_directory(dir, ec)) return;  // nothing in it yet
+  for (const std::string& input : inputs) {
+    if (input.empty()) continue;
+    std::string name = fs::path(input).filename().string();
+    const std::string tmp = ".tmp";
+    const bool temporary =
+        name.size() > tmp.size() &&
+        name.compare(name.size() - tmp.size(), tmp.size(), tmp) == 0;
+    const std::string written =
+        temporary ? name.substr(0, name.size() - tmp.size()) : name;
+    const std::string path = (fs::path(dir) / name).string();
+    if (is_input(path, inputs) && writes(written))
+      throw InputError("cli.overwrite_input", SourceLocation{path, 0, 0, {}},
+                       "refusing to overwrite an input file with output (" +
+                           option + " writes " + written + " into " + dir +
+                           (temporary ? ", through " + name : std::string()) +
+                           ")");
   }
 }
 

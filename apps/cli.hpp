@@ -45,6 +45,7 @@ void write_json_file(const std::string& path, const nlohmann::json& j);
 
 // Refuses (InputError "cli.overwrite_input") to write `output` when it is one
 // of the user's input files: nothing the user gave is overwritten.
+// The temporary file of a write (output + ".tmp") counts as written too.
 void guard_output(const std::string& output,
                   std::initializer_list<std::string> inputs);
 
@@ -59,12 +60,22 @@ void check_output_file(const std::string& path, const std::string& option);
 // "expected a folder for <option>, found a file" when it is a file.
 void check_output_folder(const std::string& dir, const std::string& option,
                          const std::string& id);
+// The same for the files an option (`option`, e.g. "--report") writes into
+// the folder `dir`: refuses when one of `inputs` is in that folder under a
+// name for which `writes(name)` is true (or that name + ".tmp"); `writes`
+// is asked only about inputs in the folder. Checked before any work starts.
+void guard_folder_output(const std::string& option, const std::string& dir,
+                         const std::function<bool(const std::string&)>& writes,
+                         const std::vector<std::string>& inputs);
 
 // A validator of a real-number option: finite (no nan, no inf), within
 // [lo, hi] (lo excluded when `lo_open`), hi at most kMaxMagnitude.
 CLI::Validator finite_number(double lo, double hi, bool lo_open = false);
 // A validator of a risk level ε: below 0.5 (with finite_number(0, 0.5)).
 CLI::Validator risk_level();
+// A validator of an option that names a file or a folder: not empty (an
+// empty name is no file to read, and no file to write either).
+CLI::Validator file_name();
 
 // The options that raise or lower the input limits (catlas/limits.hpp),
 // in a "Limits" group; with `memory` also --max-memory. apply() sets them
@@ -79,6 +90,9 @@ struct LimitOptions {
   std::vector<std::pair<std::string, const CLI::Option*>> options;
   void apply() const;
   std::vector<std::string> given() const;
+  // These limits with those given to `sub` (a subcommand's own Limits
+  // options, e.g. `sweep merge`) in their place.
+  LimitOptions with(const LimitOptions& sub) const;
 };
 std::shared_ptr<LimitOptions> add_limit_options(CLI::App& app, bool memory);
 

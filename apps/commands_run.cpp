@@ -41,6 +41,32 @@ struct RunCommandOptions {
   std::string resume;   // a result file of a run to go on with
 };
 
+// The files --save-plans writes for iteration k:
+// iteration-<k>-{stocks,omega,plan,executed}.json.
+constexpr const char* kSavedKinds[] = {"stocks", "omega", "plan", "executed"};
+
+std::string saved_file(int iteration, const std::string& kind) {
+  return "iteration-" + std::to_string(iteration) + "-" + kind + ".json";
+}
+
+// Whether --save-plans writes a file `name` in a run of at most `iterations`
+// iterations.
+bool is_saved_file(const std::string& name, int iterations) {
+  const std::string prefix = "iteration-";
+  if (name.compare(0, prefix.size(), prefix) != 0) return false;
+  const size_t dash = name.find('-', prefix.size());
+  if (dash == std::string::npos) return false;
+  const std::string digits = name.substr(prefix.size(), dash - prefix.size());
+  if (digits.empty() || digits.size() > 9 ||
+      (digits.size() > 1 && digits[0] == '0') ||
+      digits.find_first_not_of("0123456789") != std::string::npos)
+    return false;
+  const int k = std::stoi(digits);
+  for (const char* kind : kSavedKinds)
+    if (k < iterations && name == saved_file(k, kind)) return true;
+  return false;
+}
+
 std::string fixed(double v, int digits) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.*f", digits, v);
@@ -150,6 +176,18 @@ int run_run(const RunCommandOptions& given) {
   }
   const Scenario sc = load_scenario(o.scenario);
   guard_output(o.output, {o.scenario, sc.lomap_file});
+  // The folders' files too: a scenario named iteration-0-plan.json in the
+  // --save-plans folder, or index.html in the --report folder, was replaced.
+  const int iterations = o.max_iterations.value_or(sc.loop.max_iterations);
+  guard_folder_output(
+      "--save-plans", o.save_plans,
+      [&](const std::string& name) { return is_saved_file(name, iterations); },
+      {o.scenario, sc.lomap_file});
+  guard_folder_output("--report", o.report,
+                      [&](const std::string& name) {
+                        return is_run_report_file(name, iterations);
+                      },
+                      {o.scenario, sc.lomap_file});
   check_model_size(sc);
   namespace fs = std::filesystem;
   // Every output before the work, not after a long run.
@@ -219,15 +257,15 @@ int run_run(const RunCommandOptions& given) {
         std::signal(SIGINT, on_sigint);  // the solver may have taken it over
         if (!o.quiet) std::cout << progress_line(r) << std::endl;
         if (!o.save_plans.empty()) {
-          const std::string stem =
-              (fs::path(o.save_plans) /
-               ("iteration-" + std::to_string(r.iteration)))
-                  .string();
-          write_json_file(stem + "-stocks.json", stocks_to_json(sc, r.stocks));
-          write_json_file(stem + "-omega.json", omega_to_json(sc, r.omega));
-          if (!r.plan.robots.empty()) save_plan(r.plan, stem + "-plan.json");
+          auto path = [&](const char* kind) {
+            return (fs::path(o.save_plans) / saved_file(r.iteration, kind))
+                .string();
+          };
+          write_json_file(path("stocks"), stocks_to_json(sc, r.stocks));
+          write_json_file(path("omega"), omega_to_json(sc, r.omega));
+          if (!r.plan.robots.empty()) save_plan(r.plan, path("plan"));
           if (!r.executed.robots.empty())
-            save_plan(r.executed, stem + "-executed.json");
+            save_plan(r.executed, path("executed"));
         }
       });
   std::signal(SIGINT, previous);
@@ -278,7 +316,8 @@ Command add_run_command(CLI::App& parent) {
       ->check(CLI::ExistingFile);
   app->add_option("-o,--output", o->output,
                   "Write the result JSON here, after every iteration (with "
-                  "what --resume needs until the run ends)");
+                  "what --resume needs until the run ends)")
+      ->check(file_name());
   app->add_option("--resume", o->resume,
                   "Go on with the run whose result file this is (killed or "
                   "interrupted), with its settings, to the result it would "
@@ -322,13 +361,15 @@ Command add_run_command(CLI::App& parent) {
       "Finish with a round planned on the truth (alpha 0) as the reference");
   app->add_flag("--quiet", o->quiet, "No progress lines");
   app->add_option(
-      "--save-plans", o->save_plans,
-      "Write every round's stocks, uncertainty map, plan and executed plan "
-      "into this folder (catlas plan --stocks/--omega replays a round)");
+         "--save-plans", o->save_plans,
+         "Write every round's stocks, uncertainty map, plan and executed plan "
+         "into this folder (catlas plan --stocks/--omega replays a round)")
+      ->check(file_name());
   app->add_option("--report", o->report,
                   "Write an HTML report (index.html, the run curves, maps "
                   "and every plan as SVG, and viewer.html, the plans over "
-                  "time) into this folder");
+                  "time) into this folder")
+      ->check(file_name());
   auto limits = add_limit_options(*app, true);
   return {app, [o, limits] {
             limits->apply();

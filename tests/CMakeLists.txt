@@ -104,6 +104,30 @@ if(catlas_test_env)
   set_tests_properties(schema PROPERTIES ENVIRONMENT "${catlas_test_env}")
 endif()
 
+# File and folder options given as '' (an argument the golden cases cannot
+# hold) are refused, naming the option.
+add_test(NAME cli.empty-names
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/empty-names.sh
+    $<TARGET_FILE:catlas_cli>
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.empty-names PROPERTIES LABELS cli)
+if(catlas_test_env)
+  set_tests_properties(cli.empty-names PROPERTIES
+    ENVIRONMENT "${catlas_test_env}")
+endif()
+
+# catlas run --save-plans/--report into a folder that holds an input under a
+# name they write: refused, the input unchanged (in a temporary folder).
+add_test(NAME cli.outputs-over-inputs
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/outputs-over-inputs.sh
+    $<TARGET_FILE:catlas_cli>
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.outputs-over-inputs PROPERTIES LABELS cli)
+if(catlas_test_env)
+  set_tests_properties(cli.outputs-over-inputs PROPERTIES
+    ENVIRONMENT "${catlas_test_env}")
+endif()
+
 # Every Catch2 case is a ctest entry: a name CMake cannot hold in a list
 # would make catch_discover_tests drop the cases after it silently.
 add_test(NAME test-discovery
@@ -153,6 +177,13 @@ if(NOT CATLAS_SANITIZE)
       $<TARGET_FILE:catlas_cli>)
   set_tests_properties(cluster PROPERTIES LABELS cluster TIMEOUT 600)
 endif()
+
+# scripts/slurm/submit.sh refuses bad arguments before anything is queued
+# (a stand-in sbatch, no cluster needed).
+add_test(NAME slurm.submit-refusals
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/submit_refusals.sh
+    $<TARGET_FILE:catlas_cli>)
+set_tests_properties(slurm.submit-refusals PROPERTIES LABELS cli)
 
 # The Python module's pytest suite (tests/python/, one ctest entry per file,
 # label python), run by the interpreter the module was built for, with the

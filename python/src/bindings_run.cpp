@@ -13,6 +13,7 @@
 
 #include "bindings.hpp"
 #include "catlas/io.hpp"
+#include "catlas/limits.hpp"
 #include "catlas/loop.hpp"
 #include "catlas/render.hpp"
 #include "simulate.hpp"
@@ -80,10 +81,11 @@ RunOutcome run_call(const Scenario& sc, py::handle seed_arg,
     lo.settings.max_iterations = static_cast<int>(
         integer_argument(max_iterations, "max_iterations", 0, 1000000));
   if (!time_limit.is_none())
-    lo.planner.solver.time_limit_s = non_negative(time_limit, "time_limit");
+    lo.planner.solver.time_limit_s =
+        number_argument(time_limit, "time_limit", 0, kMaxMagnitude, true);
   if (!threads.is_none())
     lo.planner.solver.threads =
-        static_cast<int>(integer_argument(threads, "threads", 1, 1024));
+        static_cast<int>(integer_argument(threads, "threads", 1, kMaxThreads));
   if (!exploration_weight.is_none())
     lo.settings.exploration_weight =
         non_negative(exploration_weight, "exploration_weight");
@@ -122,7 +124,8 @@ RunOutcome run_call(const Scenario& sc, py::handle seed_arg,
   // A journal (catlas run -o) and a resume from one (catlas run --resume):
   // the resumed run takes the journal's settings, and needs the built-in
   // simulator, whose random source the journal keeps.
-  const std::string journal_path = journal.is_none() ? "" : path_text(journal);
+  const std::string journal_path =
+      journal.is_none() ? "" : path_text(journal, "journal");
   std::optional<LoopState> state;
   if (!resume.is_none()) {
     if (!seed_arg.is_none() || !max_iterations.is_none() ||
@@ -137,7 +140,7 @@ RunOutcome run_call(const Scenario& sc, py::handle seed_arg,
       bad_argument("resume",
                    "a resumed run needs the built-in simulator (the journal "
                    "keeps its random source); pass no executor");
-    const std::string path = path_text(resume);
+    const std::string path = path_text(resume, "resume");
     const nlohmann::json file =
         parse_json_text(read_text_file(path), path, "resume");
     if (!file.is_object() || !file.contains("resume") ||
@@ -347,7 +350,7 @@ void bind_run(py::module_& m) {
       .def(
           "save",
           [](const RunOutcome& r, py::handle path) {
-            write_text_file(path_text(path), r.json().dump(2) + "\n");
+            write_text_file(path_text(path, "path"), r.json().dump(2) + "\n");
           },
           py::arg("path"), "Writes the result file")
       .def(
@@ -359,8 +362,8 @@ void bind_run(py::module_& m) {
             const nlohmann::json record = r.json();
             const ViewerInput viewer =
                 run_viewer_input(*r.scenario, record, r.result.iterations);
-            write_run_report(path_text(directory), *r.scenario, record, plans,
-                             &r.result.belief, &viewer);
+            write_run_report(path_text(directory, "directory"), *r.scenario,
+                             record, plans, &r.result.belief, &viewer);
           },
           py::arg("directory"),
           "Writes the HTML report (catlas run --report DIR), with its "
