@@ -265,10 +265,8 @@ SolveResult run_cbc(const MilpModel& model, const CoinModel& coin,
                           coin.index.data(), coin.start.data(), nullptr);
   solver.loadProblem(matrix, coin.col_lo.data(), coin.col_hi.data(),
                      coin.cost.data(), coin.row_lo.data(), coin.row_hi.data());
-  // CBC's limit: what is left of the solve's (preparing the model took
-  // some); the deadline a little after it.
-  const double seconds =
-      std::max(0.01, std::chrono::duration<double>(end - Clock::now()).count());
+  // The deadline a little after the solve's end; CBC's own limit is set
+  // just before it starts (loading the model takes some of the time).
   auto deadline = std::make_shared<Deadline>();
   deadline->at =
       end +
@@ -302,6 +300,9 @@ SolveResult run_cbc(const MilpModel& model, const CoinModel& coin,
   CbcModel cbc(solver);
   CbcMain0(cbc, data);
   if (!mip_start.empty()) cbc.setMIPStart(mip_start);
+  // CBC's limit: what is left of the solve's.
+  const double seconds =
+      std::max(0.01, std::chrono::duration<double>(end - Clock::now()).count());
   int threads = std::max(1, options.threads);
   if (threads > 1 && options.deterministic) threads += 100;
   std::vector<std::string> args = {

@@ -102,8 +102,11 @@ std::string framed(std::string body) {
   return out;
 }
 
+// The request: when it was sent (the steady clock is the machine's, shared by
+// the two processes), the options, the model.
 std::string encode_request(const MilpModel& model, const SolverOptions& o) {
   Writer w;
+  w.put(static_cast<int64_t>(Clock::now().time_since_epoch().count()));
   w.put(o.time_limit_s);
   w.put(o.mip_gap);
   w.put(static_cast<int32_t>(o.threads));
@@ -133,17 +136,19 @@ std::string encode_request(const MilpModel& model, const SolverOptions& o) {
 }
 
 bool decode_request(const std::string& bytes, MilpModel& model,
-                    SolverOptions& o) {
+                    SolverOptions& o, Clock::time_point& sent_at) {
   Reader r(bytes);
   int32_t threads = 0, presolve = 0, sense = 0;
   uint8_t log = 0, deterministic = 0;
   double offset = 0;
   uint64_t n = 0;
-  if (!r.get(o.time_limit_s) || !r.get(o.mip_gap) || !r.get(threads) ||
-      !r.get(log) || !r.get(deterministic) || !r.get(presolve) ||
-      !r.get_vector(o.mip_start) || !r.get(sense) || !r.get(offset) ||
-      !r.get(n))
+  int64_t sent = 0;
+  if (!r.get(sent) || !r.get(o.time_limit_s) || !r.get(o.mip_gap) ||
+      !r.get(threads) || !r.get(log) || !r.get(deterministic) ||
+      !r.get(presolve) || !r.get_vector(o.mip_start) || !r.get(sense) ||
+      !r.get(offset) || !r.get(n))
     return false;
+  sent_at = Clock::time_point(Clock::duration(sent));
   o.threads = threads;
   o.log = log != 0;
   o.deterministic = deterministic != 0;
@@ -263,7 +268,10 @@ SolveResult solve_catching(MilpSolver& inner, const MilpModel& model,
   }
 }
 
-[[noreturn]] void serve(MilpSolver& inner, int channel_fd, int output_fd) {
+/// The child's first steps: it dies with its caller, takes the default
+/// action on fatal signals, ignores Ctrl-C, prints into `output_fd` and
+/// keeps no other descriptor of the caller's but `channel_fd`.
+void enter_child(int channel_fd, int output_fd) {
 #ifdef __linux__
   // A caller killed outright (SIGKILL) takes its solver with it.
   ::prctl(PR_SET_PDEATHSIG, SIGKILL);
@@ -290,13 +298,23 @@ SolveResult solve_catching(MilpSolver& inner, const MilpModel& model,
     ::closedir(dir);
     for (int fd : open) ::close(fd);
   }
+}
+
+/// The serving child: one request after the other until the caller closes
+/// the socket (or dies).
+[[noreturn]] void serve(MilpSolver& inner, int channel_fd) {
   std::string request;
-  // Until the caller closes the requests (or dies).
   while (read_message(channel_fd, request)) {
     MilpModel model;
     SolverOptions options;
+    Clock::time_point sent;
     SolveResult r;
-    if (decode_request(request, model, options)) {
+    if (decode_request(request, model, options, sent)) {
+      // The time the model took to come here counts against its limit.
+      const double transfer =
+          std::chrono::duration<double>(Clock::now() - sent).count();
+      options.time_limit_s =
+          std::max(1e-3, options.time_limit_s - std::max(0.0, transfer));
       r = solve_catching(inner, model, options);
     } else {
       r.status = SolveStatus::kSolverFailed;
@@ -307,6 +325,17 @@ SolveResult solve_catching(MilpSolver& inner, const MilpModel& model,
     if (!write_all(channel_fd, reply.data(), reply.size())) break;
   }
   // No destructors, no atexit handlers, no buffered output of the caller's.
+  ::_exit(0);
+}
+
+/// A child made for one solve of a model it already has (a fork shares the
+/// caller's memory until either writes to it).
+[[noreturn]] void solve_once(MilpSolver& inner, const MilpModel& model,
+                             const SolverOptions& options, int channel_fd) {
+  const SolveResult r = solve_catching(inner, model, options);
+  std::fflush(nullptr);
+  const std::string reply = encode_result(r);
+  write_all(channel_fd, reply.data(), reply.size());
   ::_exit(0);
 }
 
@@ -335,19 +364,40 @@ SolveResult failed(std::string message) {
   return r;
 }
 
+/// A child process and the caller's ends of its socket and output pipe.
+struct Child {
+  pid_t pid = -1;
+  int channel = -1, output = -1;
+};
+
+/// Models with at least this many nonzeros go to a child forked for the
+/// solve, which has the model (shared with the caller until written to)
+/// without a copy through the socket: sending a model of 2·10⁷ nonzeros and
+/// building it again took seconds and doubled its memory.
+constexpr size_t kOneShotNonzeros = 1000000;
+
+size_t nonzeros(const MilpModel& model) {
+  size_t n = 0;
+  for (const Row& r : model.rows()) n += r.index.size();
+  return n;
+}
+
 class IsolatedSolver : public MilpSolver {
  public:
-  // The child is made at once: a fork of a small process is cheaper, and
-  // so is every later write of the caller's to memory the two then share
-  // (copied on write).
+  // The serving child is made at once: a fork of a small process is
+  // cheaper, and so is every later write of the caller's to memory the two
+  // then share (copied on write).
   explicit IsolatedSolver(std::unique_ptr<MilpSolver> inner)
       : inner_(std::move(inner)) {
-    start_child();
+    start_child(server_, nullptr, nullptr);
   }
   // The child is idle between solves: it is killed, not asked to stop (a
   // child that another fork kept from seeing its socket close would be
   // waited for forever).
-  ~IsolatedSolver() override { stop_child(true); }
+  ~IsolatedSolver() override {
+    stop_child(server_, true);
+    reap(true);
+  }
   IsolatedSolver(const IsolatedSolver&) = delete;
   IsolatedSolver& operator=(const IsolatedSolver&) = delete;
 
@@ -356,18 +406,36 @@ class IsolatedSolver : public MilpSolver {
   SolveResult solve(const MilpModel& model,
                     const SolverOptions& options) override {
     std::lock_guard<std::mutex> lock(mutex_);
+    reap(false);
     const Clock::time_point begin = Clock::now();
-    SolveResult r = (pid_ > 0 || start_child())
-                        ? solve_in_child(model, options, begin)
-                        : solve_catching(*inner_, model, options);
+    SolveResult r;
+    if (nonzeros(model) >= kOneShotNonzeros) {
+      Child once;
+      r = start_child(once, &model, &options)
+              ? talk(once, {}, model, options, begin)
+              : solve_catching(*inner_, model, options);
+      // A large child takes a while to hand its memory back: it is reaped
+      // later, not waited for here.
+      if (once.pid > 0) {
+        ::kill(once.pid, SIGKILL);
+        close_all({once.channel, once.output});
+        exited_.push_back(once.pid);
+      }
+    } else if (server_.pid > 0 || start_child(server_, nullptr, nullptr)) {
+      r = talk(server_, encode_request(model, options), model, options, begin);
+    } else {
+      r = solve_catching(*inner_, model, options);
+    }
     r.seconds = std::chrono::duration<double>(Clock::now() - begin).count();
     return r;
   }
 
  private:
-  /// Forks the serving child; false (the solve then runs here) when the
-  /// socket, the pipe or the child cannot be made.
-  bool start_child() {
+  /// Forks a child: with a model, one that solves it and exits, else the
+  /// serving child. false (the solve then runs here) when the socket, the
+  /// pipe or the child cannot be made.
+  bool start_child(Child& c, const MilpModel* model,
+                   const SolverOptions* options) {
     int channel[2], output[2];
     if (::socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, channel) != 0)
       return false;
@@ -383,15 +451,17 @@ class IsolatedSolver : public MilpSolver {
     }
     if (pid == 0) {
       close_all({channel[0], output[0]});
-      serve(*inner_, channel[1], output[1]);
+      enter_child(channel[1], output[1]);
+      if (model) solve_once(*inner_, *model, *options, channel[1]);
+      serve(*inner_, channel[1]);
     }
     close_all({channel[1], output[1]});
     // The caller never blocks on the child: it polls both with a deadline.
     ::fcntl(channel[0], F_SETFL, ::fcntl(channel[0], F_GETFL) | O_NONBLOCK);
     ::fcntl(output[0], F_SETFL, ::fcntl(output[0], F_GETFL) | O_NONBLOCK);
-    pid_ = pid;
-    channel_fd_ = channel[0];
-    output_fd_ = output[0];
+    c.pid = pid;
+    c.channel = channel[0];
+    c.output = output[0];
     return true;
   }
 
@@ -402,16 +472,31 @@ class IsolatedSolver : public MilpSolver {
 
   /// Ends the child (killed when `kill`, else told to stop by closing its
   /// socket) and returns how it ended (waitpid's status).
-  int stop_child(bool kill) {
-    if (pid_ <= 0) return 0;
-    if (kill) ::kill(pid_, SIGKILL);
-    close_all({channel_fd_, output_fd_});
-    channel_fd_ = output_fd_ = -1;
+  static int stop_child(Child& c, bool kill) {
+    if (c.pid <= 0) return 0;
+    if (kill) ::kill(c.pid, SIGKILL);
+    close_all({c.channel, c.output});
+    c.channel = c.output = -1;
     int status = 0;
-    while (::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
+    while (::waitpid(c.pid, &status, 0) < 0 && errno == EINTR) {
     }
-    pid_ = -1;
+    c.pid = -1;
     return status;
+  }
+
+  /// Reaps the one-shot children killed after their solve (waiting for
+  /// them when `wait`).
+  void reap(bool wait) {
+    std::vector<pid_t> left;
+    for (pid_t pid : exited_) {
+      int status = 0;
+      pid_t r;
+      while ((r = ::waitpid(pid, &status, wait ? 0 : WNOHANG)) < 0 &&
+             errno == EINTR) {
+      }
+      if (r == 0) left.push_back(pid);
+    }
+    exited_ = std::move(left);
   }
 
   void keep_output(const char* data, size_t n, bool show) {
@@ -420,11 +505,12 @@ class IsolatedSolver : public MilpSolver {
     if (output_.size() > 2 * kKeep) output_.erase(0, output_.size() - kKeep);
   }
 
-  SolveResult solve_in_child(const MilpModel& model,
-                             const SolverOptions& options,
-                             Clock::time_point begin) {
+  /// Sends `request` (nothing for a one-shot child), reads the result and
+  /// what the child prints; a child that dies, overruns or is stopped on
+  /// request is ended and its solve reported as failed or stopped.
+  SolveResult talk(Child& c, const std::string& request, const MilpModel& model,
+                   const SolverOptions& options, Clock::time_point begin) {
     output_.clear();
-    const std::string request = encode_request(model, options);
     // The safety net: the solver stops at its time limit by itself; a child
     // still running well after it is stopped.
     const double limit = std::min(options.time_limit_s, 1e9);
@@ -441,9 +527,8 @@ class IsolatedSolver : public MilpSolver {
       if (have_length && reply.size() == sizeof expected + expected) break;
       const bool sending = sent < request.size();
       pollfd fds[2] = {
-          {channel_fd_, static_cast<short>(POLLIN | (sending ? POLLOUT : 0)),
-           0},
-          {output_fd_, POLLIN, 0}};
+          {c.channel, static_cast<short>(POLLIN | (sending ? POLLOUT : 0)), 0},
+          {c.output, POLLIN, 0}};
       const long long left =
           std::chrono::duration_cast<std::chrono::milliseconds>(kill_at -
                                                                 Clock::now())
@@ -455,7 +540,7 @@ class IsolatedSolver : public MilpSolver {
       bool ended = false;
       if (ready > 0 && sending && (fds[0].revents & POLLOUT)) {
         // MSG_NOSIGNAL: a child gone is an error here, not a SIGPIPE.
-        const ssize_t n = ::send(channel_fd_, request.data() + sent,
+        const ssize_t n = ::send(c.channel, request.data() + sent,
                                  request.size() - sent, MSG_NOSIGNAL);
         if (n > 0)
           sent += static_cast<size_t>(n);
@@ -463,11 +548,11 @@ class IsolatedSolver : public MilpSolver {
           ended = true;
       }
       if (ready > 0 && (fds[1].revents & (POLLIN | POLLHUP | POLLERR))) {
-        const ssize_t n = ::read(output_fd_, buf, sizeof buf);
+        const ssize_t n = ::read(c.output, buf, sizeof buf);
         if (n > 0) keep_output(buf, static_cast<size_t>(n), options.log);
       }
       if (ready > 0 && (fds[0].revents & (POLLIN | POLLHUP | POLLERR))) {
-        const ssize_t n = ::read(channel_fd_, buf, sizeof buf);
+        const ssize_t n = ::read(c.channel, buf, sizeof buf);
         if (n > 0) {
           reply.append(buf, static_cast<size_t>(n));
           if (!have_length && reply.size() >= sizeof expected) {
@@ -495,11 +580,11 @@ class IsolatedSolver : public MilpSolver {
       if (decode_result(reply.substr(sizeof expected), model.num_variables(),
                         r))
         return r;
-      stop_child(true);
+      stop_child(c, true);
       return failed("the solver's process sent a broken result");
     }
     if (stopped || timed_out) {
-      stop_child(true);
+      stop_child(c, true);
       SolveResult r;
       r.status = SolveStatus::kNoSolutionAtLimit;
       r.best_bound = model.sense() == Sense::kMaximize ? kInf : -kInf;
@@ -512,16 +597,16 @@ class IsolatedSolver : public MilpSolver {
     // The child died (or its socket broke): drain what it printed (its end
     // of the pipe is closed, so this ends), reap it.
     for (;;) {
-      pollfd out = {output_fd_, POLLIN, 0};
+      pollfd out = {c.output, POLLIN, 0};
       if (::poll(&out, 1, 2000) <= 0) break;
-      const ssize_t n = ::read(output_fd_, buf, sizeof buf);
+      const ssize_t n = ::read(c.output, buf, sizeof buf);
       if (n < 0 && errno == EINTR) continue;
       if (n <= 0) break;
       keep_output(buf, static_cast<size_t>(n), options.log);
     }
     const std::string said = last_line(output_);
     const std::string tail = said.empty() ? "" : ": " + said;
-    const int status = stop_child(true);
+    const int status = stop_child(c, true);
     if (WIFSIGNALED(status) && WTERMSIG(status) != SIGKILL)
       return failed("the solver crashed (" + signal_name(WTERMSIG(status)) +
                     ")" + tail);
@@ -533,8 +618,8 @@ class IsolatedSolver : public MilpSolver {
 
   std::unique_ptr<MilpSolver> inner_;
   std::mutex mutex_;
-  pid_t pid_ = -1;
-  int channel_fd_ = -1, output_fd_ = -1;
+  Child server_;
+  std::vector<pid_t> exited_;  ///< one-shot children not yet reaped
   std::string output_;
 };
 

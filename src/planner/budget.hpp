@@ -3,6 +3,10 @@
 
 #include <algorithm>
 #include <chrono>
+#include <functional>
+#include <utility>
+
+#include "planner/deadline.hpp"
 
 namespace catlas {
 
@@ -15,8 +19,8 @@ inline double seconds_since(std::chrono::steady_clock::time_point t0) {
 /// The round's time limit L (seconds), handed out once: every solve of a
 /// candidate generator gets max(1, L/10), the earlier-starts search
 /// max(1, L/2) in all; the exact solve gets max(1, L −
-/// the time the round has taken so far: the build, the bound and the
-/// candidates); an improver's solve max(1, L/10), but no
+/// the time the round has taken so far (the build, the bound and the
+/// candidates) − grace); an improver's solve max(1, L/10), but no
 /// more than half of what is left of L + grace (grace = max(2 s, 5 % of L),
 /// what a round may run past L), and at least 0.5 s. Past L no more
 /// candidates are made and, with a start, the exact solve is skipped. The
@@ -25,8 +29,18 @@ class RoundBudget {
  public:
   explicit RoundBudget(double limit_s,
                        std::chrono::steady_clock::time_point start =
-                           std::chrono::steady_clock::now())
-      : limit_s_(limit_s), start_(start) {}
+                           std::chrono::steady_clock::now(),
+                       std::function<bool()> stop = {})
+      : limit_s_(limit_s),
+        start_(start),
+        end_(Deadline(start, std::move(stop)).earlier_by(-limit_s)) {}
+
+  /// L after the start (and the stop request): the build and the searches
+  /// stop there.
+  const Deadline& end() const { return end_; }
+  /// L + grace after the start: past it the improvers after the exact
+  /// solve are left out.
+  Deadline hard_end() const { return end_.earlier_by(-grace_s()); }
 
   double limit_s() const { return limit_s_; }
   /// Seconds since the budget was made.
@@ -45,18 +59,27 @@ class RoundBudget {
   }
   /// How far past L a round may run: max(2 s, 5 % of L).
   double grace_s() const { return std::max(2.0, 0.05 * limit_s_); }
-  /// Whether the limit L has passed.
-  bool expired() const { return elapsed_s() >= limit_s_; }
-  /// The exact solve: what is left of L less half the grace (kept for what
-  /// follows the solve: CBC's own wind-down, the margin LP, decoding and the
-  /// checks), at least one second.
+  /// Whether the limit L has passed (or a stop was requested).
+  bool expired() const { return end_.passed(); }
+  /// Seconds left of L (0 once it has passed).
+  double left_s() const { return end_.left_s(); }
+  /// A stage's share, but no more than what is left of L (at least
+  /// `floor` seconds, the least a solve is given).
+  double capped(double share, double floor = 0.05) const {
+    return std::max(floor, std::min(share, left_s()));
+  }
+  /// The exact solve: what is left of L less the grace (kept for what
+  /// follows the solve: CBC's own wind-down, which took 1.8 s on a model of
+  /// 5.6·10⁶ columns, handing its result back, the margin LP, decoding and
+  /// the checks), at least one second.
   double exact_solve_s() const {
-    return std::max(1.0, limit_s_ - grace_s() / 2 - elapsed_s());
+    return std::max(1.0, limit_s_ - grace_s() - elapsed_s());
   }
 
  private:
   double limit_s_;
   std::chrono::steady_clock::time_point start_;
+  Deadline end_;
 };
 
 }  // namespace catlas

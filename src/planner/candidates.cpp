@@ -202,7 +202,6 @@ void start_candidates(const Scenario& sc, const Eigen::MatrixXd& stocks,
                       bool couriers) {
   SolverOptions so = options.solver;
   so.mip_start.clear();
-  so.time_limit_s = budget.candidate_solve_s();
   EncoderOptions eo = options.encoder;
   eo.alpha = 0;
   for (const auto& [task, t] : starts) {
@@ -211,12 +210,21 @@ void start_candidates(const Scenario& sc, const Eigen::MatrixXd& stocks,
     for (int k = t; k <= t + (span == spans.end() ? 0 : span->second); ++k)
       allowed.push_back(k);
   }
-  Encoding easy = encode(sc, stocks, omega, eo);
+  // Within the round's limit: a build cut by it gives no candidate.
+  std::optional<Encoding> built;
+  try {
+    built = encode(sc, stocks, omega, eo, budget.end());
+  } catch (const DeadlinePassed&) {
+    return;
+  }
+  const Encoding& easy = *built;
   for (const Schedule& routes :
        couriers ? courier_routes(sc, stocks, starts, spans)
                 : delivery_routes(sc, stocks, starts, spans)) {
+    if (budget.expired()) return;
     std::vector<double> flows = assignment_from_schedule(sc, easy, routes);
     if (flows.empty()) continue;
+    so.time_limit_s = budget.capped(budget.candidate_solve_s());
     std::optional<Candidate> c =
         make_candidate(sc, enc, plan_on_flows(sc, easy, flows, so, solver));
     if (c && !take(std::move(*c))) return;
@@ -246,9 +254,11 @@ std::optional<Candidate> best_candidate(
     for (const auto& [task, window] : windows) flat[task] = {window, 0};
     if (*demands == flat) demands.reset();
   }
+  // Past the round's limit no more candidates are made (the waiting plan is
+  // there when none was).
   auto try_starts = [&](const std::map<int, int>& starts,
                         const std::map<int, int>& spans) {
-    if (reached_ceiling() || (best && budget.expired())) return;
+    if (reached_ceiling() || budget.expired()) return;
     start_candidates(sc, stocks, omega, enc, options, starts, spans, budget,
                      solver, [&](Candidate c) {
                        if (!best || c.objective > best->objective + kZeroTol)
@@ -270,7 +280,7 @@ std::optional<Candidate> best_candidate(
   // not built again.)
   std::vector<std::pair<std::map<int, int>, std::map<int, int>>> tried;
   auto try_demands = [&](const std::map<int, TaskDemand>& asked, bool latest) {
-    if (reached_ceiling() || (best && budget.expired())) return;
+    if (reached_ceiling() || budget.expired()) return;
     std::map<int, int> starts, spans;
     for (const auto& [task, d] : asked) {
       starts[task] = latest ? d.first.b : d.first.a;

@@ -20,8 +20,9 @@ std::string fmt(double v) {
 }
 
 Builder::Builder(const Scenario& sc, const Eigen::MatrixXd& stocks,
-                 const Eigen::VectorXd& omega, const EncoderOptions& options)
-    : sc_(sc), env_(sc.env), K_(sc.horizon) {
+                 const Eigen::VectorXd& omega, const EncoderOptions& options,
+                 const Deadline& deadline)
+    : sc_(sc), env_(sc.env), K_(sc.horizon), deadline_(deadline) {
   enc_.horizon_ = K_;
   enc_.num_states_ = env_.num_states();
   enc_.num_edges_ = env_.num_edges();
@@ -40,16 +41,22 @@ Builder::Builder(const Scenario& sc, const Eigen::MatrixXd& stocks,
 
 Encoding Builder::build() {
   collect_instance_times(sc_.formula.get(), 0);
+  check_deadline();
   robot_reachability();
   reserve_model();
   create_robot_flows();
+  check_deadline();
   resource_reachability();
   create_resource_flows();
+  check_deadline();
   enc_.satisfaction = formula_value(sc_.formula.get(), 0);
+  check_deadline();
   robot_flow_rows();
   resource_rows();
+  check_deadline();
   whole_unit_claims();
   exploration();
+  check_deadline();
   objective();
   enc_.model.set_sense(Sense::kMaximize);
   return std::move(enc_);
@@ -67,8 +74,9 @@ const std::string& Builder::edge_name(int e) {
 }  // namespace encoder
 
 Encoding encode(const Scenario& scenario, const Eigen::MatrixXd& stocks,
-                const Eigen::VectorXd& omega, const EncoderOptions& options) {
-  return encoder::Builder(scenario, stocks, omega, options).build();
+                const Eigen::VectorXd& omega, const EncoderOptions& options,
+                const Deadline& deadline) {
+  return encoder::Builder(scenario, stocks, omega, options, deadline).build();
 }
 
 void fix_robot_flows(const Scenario& sc, const Encoding& enc,

@@ -16,6 +16,7 @@
 #include "catlas/scenario.hpp"
 #include "catlas/tolerance.hpp"
 #include "plan/schedule.hpp"
+#include "planner/deadline.hpp"
 
 namespace catlas {
 
@@ -242,8 +243,10 @@ class Encoding {
 /// Exploration: y[q] ≤ Σ_g Σ_{hops(q',q) ≤ ρ_g} Σ_{k<K} n[q',g,k], y ∈ [0,1].
 /// Objective: max z_φ(0) + w·α·Σ_q Ω(q)·y[q] − λ·Σ W(e)·x[e,g,k].
 /// The families are built in src/planner/encoder/ (builder.hpp lists them).
+/// With a `deadline`, the build stops when it passes (DeadlinePassed).
 Encoding encode(const Scenario& scenario, const Eigen::MatrixXd& stocks,
-                const Eigen::VectorXd& omega, const EncoderOptions& options);
+                const Eigen::VectorXd& omega, const EncoderOptions& options,
+                const Deadline& deadline = {});
 
 /// κ a class-g robot contributes for resource h in capacity rows: the
 /// scenario's κ, floored for the per-resource capacity of an indivisible

@@ -48,15 +48,17 @@ std::optional<Candidate> start_of(
       best_candidate(sc, stocks, omega, enc, options, ceiling, budget, solver);
   if (!best || options.encoder.alpha * options.encoder.exploration_weight <= 0)
     return best;
+  // Each search gets its share, but no more than is left of the round.
+  if (budget.expired()) return best;
   const double gap = options.solver.mip_gap;
   best = explored(sc, stocks, omega, enc, std::move(*best), ceiling, gap,
-                  budget.candidate_solve_s());
+                  budget.capped(budget.candidate_solve_s(), 0));
   const double satisfaction = value_of(enc.satisfaction, best->assignment);
-  if (!within_gap(ceiling, best->objective, gap) &&
+  if (!budget.expired() && !within_gap(ceiling, best->objective, gap) &&
       satisfaction >= bound.value_or(1.0) - kFeasibilityTol)
-    best =
-        search_earlier_starts(sc, stocks, omega, enc, options, std::move(*best),
-                              ceiling, budget.start_search_s(), budget, solver);
+    best = search_earlier_starts(
+        sc, stocks, omega, enc, options, std::move(*best), ceiling,
+        budget.capped(budget.start_search_s(), 0), budget, solver);
   return best;
 }
 
@@ -156,12 +158,48 @@ nlohmann::json finite_or_null(double x) {
   return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr);
 }
 
+/// The round's limit passed during `stage` (the build): the plan is the
+/// waiting plan, scored by the monitor, `feasible` with the reason; without
+/// a plan the monitor accepts, `no_solution`.
+void cut_short(const Scenario& sc, const Eigen::MatrixXd& stocks,
+               const Eigen::VectorXd& omega, const std::string& stage,
+               PlanningResult& out) {
+  out.reason = "the time limit passed while " + stage;
+  const Schedule wait = waiting_plan(sc);
+  Plan plan = to_plan(sc, wait);
+  MonitorReport check = monitor_plan(sc, plan, stocks);
+  out.solve = SolveResult{};
+  out.solve.message = out.reason;
+  out.solve.best_bound = kInf;
+  out.solve.gap = kInf;
+  if (!check.feasible) {
+    out.solve.status = SolveStatus::kNoSolutionAtLimit;
+    out.plan.status = to_string(out.solve.status);
+    out.plan.statistics = {{"reason", out.reason}};
+    return;
+  }
+  out.solve.status = SolveStatus::kFeasible;
+  out.exploration = exploration_value(sc, wait, omega);
+  out.satisfaction = out.milp_satisfaction = check.satisfaction;
+  out.solve.objective = check.satisfaction;
+  out.plan = std::move(plan);
+  out.check = std::move(check);
+  out.plan.status = to_string(out.solve.status);
+  out.plan.satisfaction = out.satisfaction;
+  out.plan.exploration = out.exploration;
+  out.plan.objective = out.solve.objective;
+  out.plan.statistics = {{"reason", out.reason},
+                         {"build_seconds", out.build_seconds},
+                         {"best_bound", nullptr},
+                         {"gap", nullptr}};
+}
+
 /// The plan file's figures of the round.
 void report(const PlannerOptions& options, bool proven_by_start,
-            const FailureRecorder& failures, PlanningResult& out) {
+            bool failed_over, bool late, const FailureRecorder& failures,
+            PlanningResult& out) {
   out.satisfaction = out.check.satisfaction;
-  out.plan.status =
-      out.reason.empty() ? to_string(out.solve.status) : "solver_failed";
+  out.plan.status = failed_over ? "solver_failed" : to_string(out.solve.status);
   out.plan.satisfaction = out.satisfaction;
   out.plan.exploration = out.exploration;
   out.plan.objective = out.solve.objective;
@@ -188,6 +226,8 @@ void report(const PlannerOptions& options, bool proven_by_start,
       {"solver_failures", failures.failures()},
   };
   if (!out.reason.empty()) out.plan.statistics["reason"] = out.reason;
+  // Past the limit and grace after the exact solve: no margin improvers.
+  if (late) out.plan.statistics["margin_skipped"] = true;
   if (failures.failures() > 0)
     out.plan.statistics["solver_failure"] = failures.first();
 }
@@ -199,10 +239,20 @@ PlanningResult plan_round(const Scenario& sc, const Eigen::MatrixXd& stocks,
                           const PlannerOptions& options, MilpSolver& backend) {
   PlanningResult out;
   FailureRecorder solver(backend);
-  const RoundBudget budget(options.solver.time_limit_s);
-  // Build.
+  const RoundBudget budget(options.solver.time_limit_s,
+                           std::chrono::steady_clock::now(),
+                           options.solver.stop_requested);
+  // Build (within the round's limit).
   auto t0 = std::chrono::steady_clock::now();
-  Encoding enc = encode(sc, stocks, omega, options.encoder);
+  std::optional<Encoding> built;
+  try {
+    built = encode(sc, stocks, omega, options.encoder, budget.end());
+  } catch (const DeadlinePassed& stage) {
+    out.build_seconds = seconds_since(t0);
+    cut_short(sc, stocks, omega, stage.what(), out);
+    return out;
+  }
+  Encoding& enc = *built;
   out.build_seconds = seconds_since(t0);
   out.variables = enc.model.num_variables();
   out.rows = enc.model.num_rows();
@@ -239,22 +289,28 @@ PlanningResult plan_round(const Scenario& sc, const Eigen::MatrixXd& stocks,
         solve_exact(enc, start, options.solver, budget, ceiling, solver);
   }
   out.solve_seconds = out.solve.seconds + out.heuristic_seconds;
-  if (out.solve.status == SolveStatus::kSolverFailed &&
-      !fall_back_on_failure(sc, enc, start, ceiling, out)) {
+  const bool failed_over = out.solve.status == SolveStatus::kSolverFailed;
+  if (failed_over && !fall_back_on_failure(sc, enc, start, ceiling, out)) {
     out.plan.status = "solver_failed";
     return out;
   }
   out.plan.status = to_string(out.solve.status);
   if (!has_solution(out.solve.status)) return out;
   out.milp_satisfaction = value_of(enc.satisfaction, out.solve.values);
-  // Improve: the margin LP on the model, then the plan-level margin.
+  // Improve: the margin LP on the model, then the plan-level margin; left
+  // out when the round is past its limit and grace.
   auto tm = std::chrono::steady_clock::now();
-  SolverOptions lp_options = options.solver;
-  lp_options.time_limit_s = budget.improver_solve_s();
-  const std::vector<double> spread =
-      spread_margin(sc, enc, out.solve.values, lp_options, solver);
-  Schedule plan =
-      add_margin(sc, decode_schedule(sc, enc, spread), stocks, omega);
+  Schedule plan;
+  const bool late = budget.hard_end().passed();
+  if (late) {
+    plan = decode_schedule(sc, enc, out.solve.values);
+  } else {
+    SolverOptions lp_options = options.solver;
+    lp_options.time_limit_s = budget.improver_solve_s();
+    const std::vector<double> spread =
+        spread_margin(sc, enc, out.solve.values, lp_options, solver);
+    plan = add_margin(sc, decode_schedule(sc, enc, spread), stocks, omega);
+  }
   out.margin_seconds = seconds_since(tm);
   if (sc.exchange_restricted())
     fall_back_on_start(sc, stocks, enc, start, plan, out);
@@ -262,7 +318,7 @@ PlanningResult plan_round(const Scenario& sc, const Eigen::MatrixXd& stocks,
   out.plan = to_plan(sc, plan);
   out.check = verify(sc, out.plan, stocks, out.milp_satisfaction);
   out.exploration = exploration_value(sc, plan, omega);
-  report(options, proof.has_value(), solver, out);
+  report(options, proof.has_value(), failed_over, late, solver, out);
   return out;
 }
 

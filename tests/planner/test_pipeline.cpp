@@ -67,12 +67,12 @@ TEST_CASE("budget hands out the round's shares", "[planner][pipeline]") {
   CHECK(sixty.start_search_s() == Approx(30));
   CHECK(RoundBudget(1).start_search_s() == 1);
   // The exact solve gets what is left of the limit (the build and the
-  // candidates count) less half the grace (1.5 s of 60 s, kept for what
-  // follows the solve), at least one second.
+  // candidates count) less the grace (3 s of 60 s, kept for what follows
+  // the solve), at least one second.
   const auto now = std::chrono::steady_clock::now();
   CHECK(RoundBudget(60, now - std::chrono::seconds(10)).exact_solve_s() ==
-        Approx(48.5).margin(0.5));
-  CHECK(sixty.exact_solve_s() == Approx(58.5).margin(0.5));
+        Approx(47).margin(0.5));
+  CHECK(sixty.exact_solve_s() == Approx(57).margin(0.5));
   const RoundBudget five(5);
   CHECK(five.candidate_solve_s() == 1);  // at least one second each
   CHECK(RoundBudget(5, now - std::chrono::milliseconds(4500)).exact_solve_s() ==
@@ -147,7 +147,7 @@ TEST_CASE("exact solve: the start, the time share and the presolve",
   REQUIRE(solver.calls.size() == 1);
   CHECK(solver.calls[0].presolve == Presolve::kOff);
   CHECK(solver.calls[0].mip_start.empty());
-  CHECK(solver.calls[0].time_limit_s == Approx(30 - 4 - 1).margin(0.5));
+  CHECK(solver.calls[0].time_limit_s == Approx(30 - 4 - 2).margin(0.5));
 
   std::optional<Candidate> start = make_candidate(sc, enc, waiting_plan(sc));
   REQUIRE(start);
@@ -429,6 +429,53 @@ TEST_CASE("a round whose solver crashes falls back and says why", "[planner]") {
     CHECK(r.check.feasible);
     CHECK(r.plan.statistics.at("reason") == r.reason);
     CHECK(r.plan.statistics.at("solver_failures").get<int>() >= 1);
+    CHECK(monitor_plan(sc, r.plan, sc.truth).feasible);
+  }
+}
+
+TEST_CASE("a round whose build passes its deadline returns the waiting plan",
+          "[planner][pipeline]") {
+  // The round's deadline has a stop request: asked at once, the build stops
+  // at its first look and the round gives the waiting plan, scored by the
+  // monitor, feasible, with the reason (whatever the machine's speed).
+  const Scenario sc = load_scenario(std::string(CATLAS_SOURCE_DIR) +
+                                    "/examples/tiny-carry.json");
+  PlannerOptions o = planner_options(sc);
+  o.solver.stop_requested = [] { return true; };
+  const PlanningResult r = plan_round(sc, sc.truth, uniform_omega(sc), o);
+  CHECK(r.plan.status == "feasible");
+  CHECK(r.reason == "the time limit passed while building the model");
+  CHECK(r.plan.statistics.at("reason") == r.reason);
+  REQUIRE(has_solution(r.solve.status));
+  CHECK(r.variables == 0);  // no model
+  CHECK(r.check.feasible);
+  const MonitorReport again = monitor_plan(sc, r.plan, sc.truth);
+  CHECK(again.feasible);
+  CHECK(r.satisfaction == again.satisfaction);
+  for (const RobotPlan& robot : r.plan.robots)
+    for (const PlanStep& e : robot.timeline)
+      CHECK(e.state == robot.timeline.front().state);  // it waits
+}
+
+// The time limit covers the whole round: the build, the start search and
+// the exact solve of a 5.6·10⁶-column model within L + max(2 s, 5 %).
+TEST_CASE("a large round returns within its time limit and grace",
+          "[time-limit]") {
+  const Scenario sc =
+      parse_scenario(scalability_scenario(40, 40, 0).dump(), "grid.json");
+  PlannerOptions o = planner_options(sc);
+  o.solver.threads = 1;
+  for (double limit : {2.0, 8.0}) {
+    o.solver.time_limit_s = limit;
+    const auto begin = std::chrono::steady_clock::now();
+    const PlanningResult r = plan_round(sc, sc.truth, uniform_omega(sc), o);
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - begin)
+            .count();
+    INFO("limit " << limit << ": " << wall << " s, " << r.plan.status << " "
+                  << r.reason);
+    CHECK(wall <= limit + std::max(2.0, 0.05 * limit));
+    REQUIRE(has_solution(r.solve.status));
     CHECK(monitor_plan(sc, r.plan, sc.truth).feasible);
   }
 }

@@ -16,6 +16,7 @@
 #include "catlas/formula.hpp"
 #include "catlas/milp.hpp"
 #include "catlas/scenario.hpp"
+#include "planner/deadline.hpp"
 #include "planner/encoder.hpp"
 
 namespace catlas {
@@ -44,10 +45,18 @@ std::string fmt(double v);
 class Builder {
  public:
   Builder(const Scenario& sc, const Eigen::MatrixXd& stocks,
-          const Eigen::VectorXd& omega, const EncoderOptions& options);
+          const Eigen::VectorXd& omega, const EncoderOptions& options,
+          const Deadline& deadline = {});
+  /// The encoding; throws DeadlinePassed when the deadline passes first.
   Encoding build();
 
  private:
+  /// Throws DeadlinePassed once the deadline has passed (looked at between
+  /// the families and in their outer loops).
+  void check_deadline() const {
+    if (deadline_.passed()) throw DeadlinePassed("building the model");
+  }
+
   // ---- names (encoder.cpp) ------------------------------------------------
   const std::string& qid(int q) const { return env_.state(q).id; }
   /// "from>to" of edge e.
@@ -179,6 +188,7 @@ class Builder {
   const Scenario& sc_;
   const Environment& env_;
   const int K_;  ///< the horizon
+  Deadline deadline_;
   Encoding enc_;
   std::vector<int> robots_in_class_;  ///< N_g
   StepTable<char> reaches_horizon_;   ///< (q, 0, k)

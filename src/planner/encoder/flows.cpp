@@ -69,6 +69,7 @@ void Builder::create_robot_flows() {
   enc_.robot_flows_ = StepTable<int>(E, G, K_, kNoColumn);
   for (int e = 0; e < E; ++e) {
     const Edge& ed = env_.edge(e);
+    if (e % 256 == 0) check_deadline();
     for (int g = 0; g < G; ++g) {
       if (robots_in_class_[g] == 0) continue;
       for (int k = 0; k + ed.weight <= K_; ++k) {
@@ -105,7 +106,8 @@ void Builder::robot_flow_rows() {
   for (const Robot& r : sc_.robots) ++eta[r.cls * Q + r.start];
   for (int g = 0; g < G; ++g) {
     if (robots_in_class_[g] == 0) continue;
-    for (int q = 0; q < Q; ++q)
+    for (int q = 0; q < Q; ++q) {
+      if (q % 256 == 0) check_deadline();
       for (int k = 0; k < K_; ++k) {
         LinExpr expr;
         add_occupancy(expr, q, g, k, 1.0);
@@ -121,6 +123,7 @@ void Builder::robot_flow_rows() {
                                ",k=", std::to_string(k), "]"),
                            expr, rhs, rhs);
       }
+    }
   }
 }
 
@@ -294,7 +297,8 @@ void Builder::resource_rows() {
     in(ed.to, f.resource, f.k + ed.weight).push_back(f.var);
   }
   for (int h = 0; h < H; ++h)
-    for (int q = 0; q < Q; ++q)
+    for (int q = 0; q < Q; ++q) {
+      if (q % 256 == 0) check_deadline();
       for (int k = 0; k <= K_; ++k) {
         LinExpr rest;  // s[k] - out(k) - use(k)
         double c = add_stock(rest, q, h, k, 1.0);
@@ -336,6 +340,7 @@ void Builder::resource_rows() {
         }
         if (has_outflow) enc_.model.add_row(cat("rest", tag), rest, -c, kInf);
       }
+    }
   // Capacity per (edge, time, group).
   std::map<std::tuple<int, int, bool, int>, std::vector<const ResourceFlow*>>
       groups;
