@@ -128,6 +128,18 @@ if(catlas_test_env)
     ENVIRONMENT "${catlas_test_env}")
 endif()
 
+# The soak: every shipped example x 20 seeds x repair x risk x weight, with
+# short limits: no signal, no internal error, no failed solve, and every
+# saved plan re-scored by catlas check (a few minutes; Release only, labelled
+# slow so that the sanitizer run leaves it out).
+if(NOT CATLAS_SANITIZE)
+  add_test(NAME soak
+    COMMAND ${catlas_schema_python} ${CMAKE_CURRENT_SOURCE_DIR}/soak/soak.py
+      $<TARGET_FILE:catlas_cli> ${PROJECT_SOURCE_DIR}
+      ${CMAKE_CURRENT_BINARY_DIR}/soak 2)
+  set_tests_properties(soak PROPERTIES LABELS "soak;slow" TIMEOUT 900)
+endif()
+
 # Every Catch2 case is a ctest entry: a name CMake cannot hold in a list
 # would make catch_discover_tests drop the cases after it silently.
 add_test(NAME test-discovery

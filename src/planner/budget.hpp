@@ -72,9 +72,14 @@ class RoundBudget {
   /// follows the solve: CBC's own wind-down, which took 1.8 s on a model of
   /// 5.6·10⁶ columns, handing its result back, the margin LP, decoding and
   /// the checks), at least one second.
-  double exact_solve_s() const {
-    return std::max(1.0, limit_s_ - grace_s() - elapsed_s());
+  /// A model of `columns` columns also keeps kWindDownPerColumn seconds a
+  /// column: CBC's wind-down past its limit grows with the model (1.8 s at
+  /// 5.6·10⁶ columns, 3.1 s at 9.7·10⁶).
+  double exact_solve_s(long long columns = 0) const {
+    const double wind_down = kWindDownPerColumn * static_cast<double>(columns);
+    return std::max(1.0, limit_s_ - grace_s() - wind_down - elapsed_s());
   }
+  static constexpr double kWindDownPerColumn = 0.35e-6;
 
  private:
   double limit_s_;

@@ -85,7 +85,7 @@ SolveResult solve_exact(const Encoding& enc,
                         const SolverOptions& options, const RoundBudget& budget,
                         double ceiling, MilpSolver& solver) {
   SolverOptions so = options;
-  so.time_limit_s = budget.exact_solve_s();
+  so.time_limit_s = budget.exact_solve_s(enc.model.num_variables());
   if (start) so.mip_start.clear();  // the start stays beside CBC
   if (so.mip_start.empty()) so.presolve = Presolve::kOff;
   SolveResult r = solver.solve(enc.model, so);
