@@ -30,6 +30,7 @@ struct PlanCommandOptions {
   double risk = 0;                 // ε of the risk-aware stocks
   std::string variance = "prior";  // with --risk: prior or FILE
   std::string isolate;             // empty: the scenario's solver.isolate
+  std::string solver;              // empty: the scenario's solver.backend
 };
 
 int run_plan(const PlanCommandOptions& o) {
@@ -79,6 +80,7 @@ int run_plan(const PlanCommandOptions& o) {
   if (o.gap) po.solver.mip_gap = *o.gap;
   if (o.threads) po.solver.threads = *o.threads;
   if (!o.isolate.empty()) po.solver.isolate = o.isolate == "on";
+  if (!o.solver.empty()) po.solver.backend = o.solver;
   po.solver.log = o.verbose;
   po.write_lp = o.write_lp;
   po.write_mps = o.write_mps;
@@ -174,6 +176,11 @@ Command add_plan_command(CLI::App& parent) {
   app->add_option("--threads", o->threads,
                   "Solver threads (default: the scenario's)")
       ->check(CLI::Range(1, kMaxThreads));
+  app->add_option("--solver", o->solver,
+                  "The solver backend: cbc (CBC's library) or cbc-program "
+                  "(CBC's program through MPS files) (default: the "
+                  "scenario's solver.backend, cbc)")
+      ->check(CLI::IsMember({"cbc", "cbc-program"}));
   app->add_option("--isolate", o->isolate,
                   "Solve in a child process, so that a crash inside the "
                   "solver fails the solve, not catlas (default: the "

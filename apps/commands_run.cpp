@@ -38,6 +38,7 @@ struct RunCommandOptions {
   std::optional<double> risk;  // unset: the scenario's loop.risk
   std::string repair = "on";
   std::string isolate;  // empty: the scenario's solver.isolate
+  std::string solver;   // empty: the scenario's solver.backend
   std::string resume;   // a result file of a run to go on with
 };
 
@@ -157,7 +158,8 @@ int run_run(const RunCommandOptions& given) {
   if (!o.resume.empty()) {
     // The run's own settings: the command line names only outputs.
     if (o.seed || o.max_iterations || o.time_limit || o.threads ||
-        o.exploration_weight || o.risk || o.oracle || o.repair != "on")
+        o.exploration_weight || o.risk || o.oracle || o.repair != "on" ||
+        !o.solver.empty())
       throw InputError("cli.resume_options", SourceLocation{o.resume, 0, 0, {}},
                        "--resume goes on with the settings of the run it "
                        "continues: give only -o, --save-plans, --report, "
@@ -215,6 +217,7 @@ int run_run(const RunCommandOptions& given) {
     if (o.time_limit) lo.planner.solver.time_limit_s = *o.time_limit;
     if (o.threads) lo.planner.solver.threads = *o.threads;
     if (!o.isolate.empty()) lo.planner.solver.isolate = o.isolate == "on";
+    if (!o.solver.empty()) lo.planner.solver.backend = o.solver;
     if (o.risk) lo.settings.risk = *o.risk;
     lo.oracle = o.oracle;
     lo.repair = o.repair == "on";
@@ -351,6 +354,11 @@ Command add_run_command(CLI::App& parent) {
                   "than the plan expected")
       ->check(CLI::IsMember({"on", "off"}))
       ->capture_default_str();
+  app->add_option("--solver", o->solver,
+                  "The solver backend: cbc (CBC's library) or cbc-program "
+                  "(CBC's program through MPS files) (default: the "
+                  "scenario's solver.backend, cbc)")
+      ->check(CLI::IsMember({"cbc", "cbc-program"}));
   app->add_option("--isolate", o->isolate,
                   "Solve in a child process, so that a crash inside the "
                   "solver fails that round's solve, not the run (default: "

@@ -90,6 +90,8 @@ struct SolverSettings {
   /// Each solve in a child process, so that a crash inside the solver fails
   /// that solve, not the run (SolverOptions::isolate).
   bool isolate = true;
+  /// The solver backend's id ("cbc", "cbc-program"; SolverOptions::backend).
+  std::string backend = "cbc";
 };
 
 // --- dynamics (issue 13 part 2) ---

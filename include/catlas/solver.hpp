@@ -1,9 +1,11 @@
 // The solver interface (CBC behind it; no Coin header here).
 #pragma once
 
+#include <chrono>
 #include <functional>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "catlas/milp.hpp"
@@ -38,6 +40,8 @@ enum class Presolve {
 };
 
 struct SolverOptions {
+  /// make_solver: the backend's id ("cbc", "cbc-program"; available_solvers).
+  std::string backend = "cbc";
   double time_limit_s = 60;  ///< wall-clock seconds
   double mip_gap = 1e-3;     ///< relative gap
   int threads = 1;
@@ -64,19 +68,65 @@ struct SolveResult {
   std::string message;         ///< why, when the solver failed or stopped early
 };
 
-/// A MILP solver backend.
+/// A MILP solver: a backend (SolverBackend), or a wrapper around one (the
+/// isolation of make_isolated_solver, a test's recorder).
 class MilpSolver {
  public:
   virtual ~MilpSolver() = default;
+  /// The backend's id (what make_backend takes).
   virtual std::string name() const = 0;
   virtual SolveResult solve(const MilpModel& model,
                             const SolverOptions& options) = 0;
 };
 
+/// A solver backend. `solve` is the same for every backend (Drake's
+/// SolverBase::Solve around DoSolve): it checks the options (time limit > 0,
+/// gap >= 0, a start of the model's size), substitutes the fixed columns
+/// (lb = ub) out of the model, hands the rest to `do_solve`, and checks what
+/// comes back: a solution breaking a bound, row or integrality by more than
+/// 1e-5 is solved again with Presolve::kOff, and if that one breaks the
+/// model too the solve fails (kSolverFailed), so that no broken solution is
+/// handed on. An exception out of `do_solve` fails the solve with its
+/// message; `seconds` is the solve's wall time.
+class SolverBackend : public MilpSolver {
+ public:
+  SolveResult solve(const MilpModel& model, const SolverOptions& options) final;
+
+ protected:
+  using Clock = std::chrono::steady_clock;
+  /// Solves `model` (no fixed column; `options.mip_start` of its size or
+  /// empty) by `end` (the solve's start + its time limit): status, values
+  /// (one per column), objective and bound in the model's terms (offset
+  /// included), gap (relative_gap of docs/cbc.md) and nodes.
+  virtual SolveResult do_solve(const MilpModel& model,
+                               const SolverOptions& options,
+                               Clock::time_point end) = 0;
+  /// For do_solve: integer columns within 1e-6 of an integer are snapped to
+  /// it, and the objective is computed from the model.
+  static void snap_and_score(const MilpModel& model, SolveResult& result);
+};
+
 /// COIN-OR CBC through its driver (CbcMain1), in the caller's process.
 /// Solves are serialised by a process-wide mutex: CBC's driver keeps global
-/// state.
+/// state. Id "cbc".
 std::unique_ptr<MilpSolver> make_cbc_solver();
+
+/// A command-line solver through model files: the model is written as MPS
+/// (write_mps) into a temporary folder, `program` (CBC's `cbc`, by default
+/// found on PATH) solves it with its time limit and gap, and its solution
+/// file is read back. It proves no bound of its own (an optimum's bound is
+/// its objective; a stop at the limit has an unknown bound) and takes no
+/// start. Id "cbc-program".
+std::unique_ptr<MilpSolver> make_cbc_program_solver(
+    std::string program = "cbc");
+
+/// The ids of the backends this build can make: "cbc", and "cbc-program"
+/// when the `cbc` program is on PATH.
+std::vector<std::string> available_solvers();
+
+/// The backend of that id; InputError "solver.unknown" naming the
+/// available ones for any other.
+std::unique_ptr<MilpSolver> make_backend(std::string_view id);
 
 /// `inner` with every solve run in a child process (a fork of the caller,
 /// which shares the model without copying it; the result comes back through
@@ -89,10 +139,10 @@ std::unique_ptr<MilpSolver> make_cbc_solver();
 std::unique_ptr<MilpSolver> make_isolated_solver(
     std::unique_ptr<MilpSolver> inner);
 
-/// The solver catlas plans with: CBC, isolated (make_isolated_solver) when
-/// `options.isolate`. For tests only, the environment variable
-/// CATLAS_TEST_SOLVER_FAULT makes solves fail on purpose inside the solver
-/// (docs/cbc.md, "The fault hook").
+/// The solver catlas plans with: make_backend(options.backend), isolated
+/// (make_isolated_solver) when `options.isolate`. For tests only, the
+/// environment variable CATLAS_TEST_SOLVER_FAULT makes solves fail on purpose
+/// inside the solver (docs/cbc.md, "The fault hook").
 std::unique_ptr<MilpSolver> make_solver(const SolverOptions& options);
 
 }  // namespace catlas

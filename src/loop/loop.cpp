@@ -51,6 +51,7 @@ PlannerOptions planner_options(const Scenario& sc) {
   o.solver.mip_gap = sc.solver.mip_gap;
   o.solver.threads = sc.solver.threads;
   o.solver.isolate = sc.solver.isolate;
+  o.solver.backend = sc.solver.backend;
   return o;
 }
 
@@ -593,6 +594,7 @@ nlohmann::json loop_settings_to_json(const LoopOptions& lo) {
           {"mip_gap", so.mip_gap},
           {"threads", so.threads},
           {"isolate", so.isolate},
+          {"backend", so.backend},
           {"repair", lo.repair},
           {"oracle", lo.oracle}};
 }
@@ -614,6 +616,7 @@ void apply_loop_settings(const nlohmann::json& j, const std::string& file,
     so.mip_gap = j.at("mip_gap").get<double>();
     so.threads = j.at("threads").get<int>();
     so.isolate = j.at("isolate").get<bool>();
+    so.backend = j.value("backend", std::string("cbc"));
     lo.repair = j.at("repair").get<bool>();
     lo.oracle = j.at("oracle").get<bool>();
     if (!valid_risk(s.risk) || !(so.time_limit_s > 0) || so.threads < 1 ||

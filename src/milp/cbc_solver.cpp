@@ -361,52 +361,23 @@ SolveResult run_cbc(const MilpModel& model, const CoinModel& coin,
   return result;
 }
 
-// Largest row or bound violation accepted in a solution CBC returns.
-constexpr double kSolutionTolerance = 1e-5;
-
-class CbcSolver : public MilpSolver {
+class CbcSolver : public SolverBackend {
  public:
   std::string name() const override { return "cbc"; }
-  SolveResult solve(const MilpModel& model,
-                    const SolverOptions& options) override {
-    const Clock::time_point begin = Clock::now();
-    CATLAS_CHECK(options.time_limit_s > 0, "bad solver time limit");
-    const double limit = std::min(options.time_limit_s, 1e9);  // fits a clock
-    const Clock::time_point end =
-        begin + std::chrono::duration_cast<Clock::duration>(
-                    std::chrono::duration<double>(limit));
-    SolveResult result;
+
+ protected:
+  SolveResult do_solve(const MilpModel& model, const SolverOptions& options,
+                       Clock::time_point end) override {
     try {
-      result = solve_without_fixed(model, CbcOptions(options), end);
-      // CBC's preprocessing can return a "solution" that breaks rows of the
-      // model (log: "Postprocessed model is infeasible - possible tolerance
-      // issue"). Every solution is checked here; a broken one is solved
-      // again without preprocessing, and never handed on.
-      if (has_solution(result.status) &&
-          model.max_violation(result.values) > kSolutionTolerance) {
-        SolverOptions no_presolve = options;
-        no_presolve.presolve = Presolve::kOff;
-        result = solve_without_fixed(model, CbcOptions(no_presolve), end);
-        if (has_solution(result.status) &&
-            model.max_violation(result.values) > kSolutionTolerance) {
-          const double violation = model.max_violation(result.values);
-          result = SolveResult{};
-          result.message =
-              "CBC returned a solution that violates the model by " +
-              std::to_string(violation) + ", also without preprocessing";
-        }
-      }
+      const CbcOptions o(options);
+      return o.mip_start.empty() ? solve_model(model, o, end)
+                                 : solve_from_start(model, o, end);
     } catch (const CoinError& e) {
-      result = SolveResult{};
+      SolveResult result;
       result.message =
           "CBC: " + e.className() + "::" + e.methodName() + ": " + e.message();
-    } catch (const std::exception& e) {
-      result = SolveResult{};
-      result.message = std::string("CBC: ") + e.what();
+      return result;
     }
-    result.seconds =
-        std::chrono::duration<double>(Clock::now() - begin).count();
-    return result;
   }
 
  private:
@@ -417,69 +388,7 @@ class CbcSolver : public MilpSolver {
   static SolveResult solve_from_start(const MilpModel& model,
                                       const CbcOptions& options,
                                       Clock::time_point end);
-  static SolveResult solve_without_fixed(const MilpModel& model,
-                                         const CbcOptions& options,
-                                         Clock::time_point end);
 };
-
-// Columns whose bounds fix them (lb == ub) are substituted out before CBC
-// sees the model: CBC's preprocessing aborted the process (an assertion in
-// OsiClpSolverInterface::crunch) on planner models with many fixed columns.
-SolveResult CbcSolver::solve_without_fixed(const MilpModel& model,
-                                           const CbcOptions& options,
-                                           Clock::time_point end) {
-  const int n = model.num_variables();
-  std::vector<int> new_index(n, -1);
-  bool any_fixed = false;
-  for (int j = 0; j < n; ++j) {
-    const Variable& v = model.variable(j);
-    any_fixed = any_fixed || v.lb == v.ub;
-  }
-  auto solve = [&](const MilpModel& m, const CbcOptions& o) {
-    return o.mip_start.empty() ? solve_model(m, o, end)
-                               : solve_from_start(m, o, end);
-  };
-  if (!any_fixed) return solve(model, options);
-  MilpModel reduced;
-  reduced.set_sense(model.sense());
-  double offset = model.objective_offset();
-  CbcOptions o = options;
-  o.mip_start.clear();
-  for (int j = 0; j < n; ++j) {
-    const Variable& v = model.variable(j);
-    if (v.lb == v.ub) {
-      offset += v.obj * v.lb;
-      continue;
-    }
-    new_index[j] = reduced.add_variable(v.name, v.type, v.lb, v.ub, v.obj);
-    if (!options.mip_start.empty()) o.mip_start.push_back(options.mip_start[j]);
-  }
-  reduced.set_objective_offset(offset);
-  for (const Row& r : model.rows()) {
-    LinExpr expr;
-    double constant = 0;
-    for (size_t i = 0; i < r.index.size(); ++i) {
-      int j = r.index[i];
-      if (new_index[j] >= 0) {
-        expr.add(new_index[j], r.coef[i]);
-      } else {
-        constant += r.coef[i] * model.variable(j).lb;
-      }
-    }
-    reduced.add_row(r.name, expr, r.lo - constant, r.hi - constant);
-  }
-  SolveResult out = solve(reduced, o);
-  // (A model whose columns are all fixed reduces to none: its solution is
-  // empty and still one.)
-  if (!out.values.empty() || has_solution(out.status)) {
-    std::vector<double> full(n);
-    for (int j = 0; j < n; ++j)
-      full[j] =
-          new_index[j] >= 0 ? out.values[new_index[j]] : model.variable(j).lb;
-    out.values = std::move(full);
-  }
-  return out;
-}
 
 // A feasible MIP start is handed to CBC as an objective cutoff, not through
 // CBC's MIP-start mechanism: on the planner's models that mechanism can spend
@@ -625,14 +534,7 @@ SolveResult CbcSolver::solve_model(const MilpModel& model,
     result.gap = kInf;
     return result;
   }
-  // Integer columns are snapped to the nearest integer when within 1e-6.
-  for (int j = 0; j < n; ++j) {
-    double& x = result.values[j];
-    if (model.variable(j).type != VarType::kContinuous &&
-        std::abs(x - std::round(x)) <= kIntegerSnap)
-      x = std::round(x) + 0.0;  // + 0.0 turns -0 into 0
-  }
-  result.objective = model.objective_value(result.values);
+  snap_and_score(model, result);
   result.best_bound = coin.row_lo.empty() ? result.objective
                                           : sign * result.best_bound + offset;
   result.gap =

@@ -223,6 +223,7 @@ void report(const PlannerOptions& options, bool proven_by_start,
       {"satisfaction_bound", out.satisfaction_bound},
       {"alpha", options.encoder.alpha},
       {"exploration_weight", options.encoder.exploration_weight},
+      {"solver", failures.name()},
       {"solver_failures", failures.failures()},
   };
   if (!out.reason.empty()) out.plan.statistics["reason"] = out.reason;

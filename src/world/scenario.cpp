@@ -1047,6 +1047,26 @@ std::vector<Field> solver_fields(Reader& r, SolverSettings& solver) {
              return json_reader::integer_schema(1, kMaxThreads,
                                                 "solver threads (2)");
            }},
+          {"backend", false,
+           [&r, &solver](const Json& v, const std::string& p) {
+             const std::optional<std::string> id = read_string(r, v, p);
+             if (!id) return;
+             if (*id != "cbc" && *id != "cbc-program")
+               r.error("scenario.range", p,
+                       "expected a solver: \"cbc\" (CBC's library) or "
+                       "\"cbc-program\" (CBC's program through MPS files), "
+                       "got \"" +
+                           printable(*id) + "\"");
+             else
+               solver.backend = *id;
+           },
+           [] {
+             json_reader::Json schema = json_reader::string_schema(
+                 "the solver backend: cbc (CBC's library, default) or "
+                 "cbc-program (CBC's program through MPS files)");
+             schema["enum"] = {"cbc", "cbc-program"};
+             return schema;
+           }},
           {"isolate", false,
            [&r, &solver](const Json& v, const std::string& p) {
              solver.isolate = read_bool(r, v, p).value_or(solver.isolate);

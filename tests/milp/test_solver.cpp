@@ -176,8 +176,10 @@ TEST_CASE("status names", "[solver]") {
   CHECK(make_cbc_solver()->name() == "cbc");
 }
 
-TEST_CASE("knapsack: integer optimum and LP relaxation", "[solver]") {
-  auto solver = make_cbc_solver();
+TEST_CASE("knapsack: integer optimum and LP relaxation", "[solver][backends]") {
+  const std::string id = GENERATE(from_range(available_solvers()));
+  INFO("backend " << id);
+  auto solver = make_backend(id);
   SolveResult r = solver->solve(knapsack(VarType::kBinary), quick());
   REQUIRE(r.status == SolveStatus::kOptimal);
   CHECK(r.objective == Approx(21));
@@ -196,18 +198,23 @@ TEST_CASE("knapsack: integer optimum and LP relaxation", "[solver]") {
   CHECK(5 * lp.values[0] + 4 * lp.values[3] == Approx(1));
 }
 
-TEST_CASE("objective offset is added to objective and bound", "[solver]") {
+TEST_CASE("objective offset is added to objective and bound",
+          "[solver][backends]") {
+  const std::string id = GENERATE(from_range(available_solvers()));
+  INFO("backend " << id);
   MilpModel m = knapsack(VarType::kBinary);
   m.set_objective_offset(-4.5);
-  SolveResult r = make_cbc_solver()->solve(m, quick());
+  SolveResult r = make_backend(id)->solve(m, quick());
   REQUIRE(r.status == SolveStatus::kOptimal);
   CHECK(r.objective == Approx(16.5));
   CHECK(r.best_bound == Approx(16.5));
 }
 
-TEST_CASE("assignment: minimise cost", "[solver]") {
+TEST_CASE("assignment: minimise cost", "[solver][backends]") {
+  const std::string id = GENERATE(from_range(available_solvers()));
+  INFO("backend " << id);
   MilpModel m = assignment();
-  SolveResult r = make_cbc_solver()->solve(m, quick());
+  SolveResult r = make_backend(id)->solve(m, quick());
   REQUIRE(r.status == SolveStatus::kOptimal);
   // 0->1, 1->0, 2->2 costs 1 + 2 + 2 = 5; every other permutation >= 6.
   CHECK(r.objective == Approx(15));
@@ -215,8 +222,10 @@ TEST_CASE("assignment: minimise cost", "[solver]") {
   CHECK(m.max_violation(r.values) < 1e-9);
 }
 
-TEST_CASE("infeasible models", "[solver]") {
-  auto solver = make_cbc_solver();
+TEST_CASE("infeasible models", "[solver][backends]") {
+  const std::string id = GENERATE(from_range(available_solvers()));
+  INFO("backend " << id);
+  auto solver = make_backend(id);
   MilpModel lp;  // x + y >= 3 with x, y <= 1
   int x = lp.add_variable("x", VarType::kContinuous, 0, 1, 1);
   int y = lp.add_variable("y", VarType::kContinuous, 0, 1, 1);
@@ -240,8 +249,10 @@ TEST_CASE("infeasible models", "[solver]") {
   CHECK(solver->solve(no_integer, quick()).status == SolveStatus::kInfeasible);
 }
 
-TEST_CASE("unbounded models", "[solver]") {
-  auto solver = make_cbc_solver();
+TEST_CASE("unbounded models", "[solver][backends]") {
+  const std::string id = GENERATE(from_range(available_solvers()));
+  INFO("backend " << id);
+  auto solver = make_backend(id);
   for (VarType type : {VarType::kContinuous, VarType::kInteger}) {
     MilpModel m;  // max x + y with x - y <= 1: the ray (1, 1)
     int x = m.add_variable("x", type, 0, kInf, 1);
@@ -260,8 +271,11 @@ TEST_CASE("unbounded models", "[solver]") {
   CHECK(solver->solve(lone, quick()).status == SolveStatus::kInfeasible);
 }
 
-TEST_CASE("models without rows or columns are solved directly", "[solver]") {
-  auto solver = make_cbc_solver();
+TEST_CASE("models without rows or columns are solved directly",
+          "[solver][backends]") {
+  const std::string id = GENERATE(from_range(available_solvers()));
+  INFO("backend " << id);
+  auto solver = make_backend(id);
   MilpModel none;
   none.set_objective_offset(3);
   SolveResult r = solver->solve(none, quick());
@@ -291,12 +305,15 @@ TEST_CASE("models without rows or columns are solved directly", "[solver]") {
   }
 }
 
-TEST_CASE("a model whose columns are all fixed is solved", "[solver]") {
+TEST_CASE("a model whose columns are all fixed is solved",
+          "[solver][backends]") {
+  const std::string id = GENERATE(from_range(available_solvers()));
+  INFO("backend " << id);
   // Every column fixed by its bounds: the backend substitutes them all out
   // and must still return the whole assignment (it returned none, and the
   // check of the solution aborted; found by a fixed-flow candidate of an
   // F G formula).
-  auto solver = make_cbc_solver();
+  auto solver = make_backend(id);
   MilpModel m;
   m.set_sense(Sense::kMaximize);
   const int x = m.add_variable("x", VarType::kInteger, 2, 2, 1);
@@ -315,12 +332,14 @@ TEST_CASE("a model whose columns are all fixed is solved", "[solver]") {
   CHECK(r.status == SolveStatus::kInfeasible);
 }
 
-TEST_CASE("time limit without an incumbent", "[solver]") {
+TEST_CASE("time limit without an incumbent", "[solver][backends]") {
+  const std::string id = GENERATE(from_range(available_solvers()));
+  INFO("backend " << id);
   std::vector<double> planted;
   MilpModel m = market_split(planted);
   SolverOptions o;
   o.time_limit_s = 0.05;
-  SolveResult r = make_cbc_solver()->solve(m, o);
+  SolveResult r = make_backend(id)->solve(m, o);
   CHECK(r.status == SolveStatus::kNoSolutionAtLimit);
   CHECK(r.values.empty());
   CHECK(r.seconds < 1.5);
