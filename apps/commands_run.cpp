@@ -47,42 +47,6 @@ std::string fixed(double v, int digits) {
   return buf;
 }
 
-// One line per iteration. The iteration is numbered as in the result file,
-// the saved plans and the report (from 0); the budget is on the line
-// before the first.
-std::string progress_line(const IterationRecord& r) {
-  std::string line = "iter " + std::to_string(r.iteration) + "  alpha " +
-                     fixed(r.alpha, 3) + "  planned " +
-                     fixed(r.satisfaction_planned, 3) + "  executed " +
-                     fixed(r.satisfaction_executed, 3) + "  explored " +
-                     fixed(r.exploration, 2);
-  if (!r.estimation_error.empty()) {  // none without resources
-    line += "  error";
-    for (const auto& [h, e] : r.estimation_error)
-      line += " " + h + " " + fixed(e, 2);
-  }
-  if (r.risk > 0)
-    line += "  (mean " + fixed(r.satisfaction_planned_mean, 3) + ")";
-  line += "  solve " + fixed(r.solve_seconds, 1) + "s";
-  // What the robots expected, on what they knew at t, from going on with the
-  // plan and from the repaired one: the decision's figures.
-  for (const RepairRecord& x : r.repairs) {
-    line += "  repair t=" + std::to_string(x.time);
-    if (x.status != "optimal" && x.status != "feasible") {
-      line += " no plan (" + x.status + ")";
-      continue;
-    }
-    line += " expected " + fixed(x.expected_before, 3) + "->" +
-            fixed(x.expected_after, 3) + (x.accepted ? "" : " declined");
-  }
-  if (r.status == "feasible" && std::isfinite(r.gap)) {
-    line += "  (feasible, gap " + fixed(100 * r.gap, 1) + "%)";
-  } else if (r.status != "optimal") {
-    line += "  (" + r.status + ")";
-  }
-  return line;
-}
-
 // FNV-1a of a file's bytes, as text: a resumed run checks that the scenario
 // is the one the run began with.
 std::string content_hash(const std::string& path) {

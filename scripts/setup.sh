@@ -11,6 +11,12 @@ packages=(
   slurmctld slurmd slurm-client munge
   # The Python module (python/, docs/python.md), its tests and examples.
   pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
+  # pip install . of the Python package offline (pyproject.toml, setup.py:
+  # setuptools builds the extension with CMake), in a venv (tests/python/
+  # test_pip_install.py), its stubs checked with mypy --strict, and what
+  # RunResult.to_dataframe() and run(progress=...) work with
+  python3-venv python3-setuptools python3-wheel python3-pip mypy python3-pandas
+  python3-tqdm
   # the schema test (tests/schema/): `catlas schema` against the reader
   python3-jsonschema
   # the viewer's browser tests (tests/python/test_viewer.py): headless

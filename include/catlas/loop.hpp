@@ -269,6 +269,13 @@ LoopResult run_loop(
     const BeliefExecutor& execute,
     const std::function<void(const IterationRecord&)>& observer = {});
 
+/// The progress line of one iteration, as `catlas run` prints it (and
+/// Python's run(progress=True)): `iter 2  alpha 0.640  planned 0.667
+/// executed 0.667  explored 0.25  error h1 1.67 h2 1.50  solve 20.2s`, with
+/// the repairs, the mean's satisfaction under a risk level and the status
+/// when not optimal. The iteration is numbered as in the result file (from
+/// 0).
+std::string progress_line(const IterationRecord& record);
 /// The result file (README: "Result format"); timings included unless
 /// `with_timings` is false (for byte-comparisons).
 nlohmann::json to_json(const Scenario& scenario, unsigned long long seed,

@@ -171,6 +171,13 @@ Scenario load_scenario(const std::string& path);
 /// paths (a "lomap" environment file is relative to the scenario file).
 Scenario parse_scenario(const std::string& text, const std::string& file);
 
+/// The scenario as a scenario file's JSON, which parse_scenario reads back
+/// to an equal scenario (the same states, edges, resources, classes, robots,
+/// truth, specification and settings): the environment written out as its
+/// states (labels, `xy`, `shape`) and edges whatever form it was read from
+/// (a LOMAP file or a grid), every setting given, the robots of one class at
+/// one start in a row as one entry with `count`. Numbers read back exactly.
+nlohmann::ordered_json scenario_to_json(const Scenario& scenario);
 /// The JSON Schema (draft 2020-12) of scenario files (`catlas schema`),
 /// generated from the tables the reader reads them with: every key, which
 /// are required, the types and ranges, no other key. What it cannot say

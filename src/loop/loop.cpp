@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
+#include <string>
 
 #include "catlas/error.hpp"
 #include "catlas/tolerance.hpp"
@@ -249,7 +251,46 @@ nlohmann::json finite_or_null(double x) {
   return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr);
 }
 
+std::string fixed(double v, int digits) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+
 }  // namespace
+
+std::string progress_line(const IterationRecord& r) {
+  std::string line = "iter " + std::to_string(r.iteration) + "  alpha " +
+                     fixed(r.alpha, 3) + "  planned " +
+                     fixed(r.satisfaction_planned, 3) + "  executed " +
+                     fixed(r.satisfaction_executed, 3) + "  explored " +
+                     fixed(r.exploration, 2);
+  if (!r.estimation_error.empty()) {  // none without resources
+    line += "  error";
+    for (const auto& [h, e] : r.estimation_error)
+      line += " " + h + " " + fixed(e, 2);
+  }
+  if (r.risk > 0)
+    line += "  (mean " + fixed(r.satisfaction_planned_mean, 3) + ")";
+  line += "  solve " + fixed(r.solve_seconds, 1) + "s";
+  // What the robots expected, on what they knew at t, from going on with the
+  // plan and from the repaired one: the decision's figures.
+  for (const RepairRecord& x : r.repairs) {
+    line += "  repair t=" + std::to_string(x.time);
+    if (x.status != "optimal" && x.status != "feasible") {
+      line += " no plan (" + x.status + ")";
+      continue;
+    }
+    line += " expected " + fixed(x.expected_before, 3) + "->" +
+            fixed(x.expected_after, 3) + (x.accepted ? "" : " declined");
+  }
+  if (r.status == "feasible" && std::isfinite(r.gap)) {
+    line += "  (feasible, gap " + fixed(100 * r.gap, 1) + "%)";
+  } else if (r.status != "optimal") {
+    line += "  (" + r.status + ")";
+  }
+  return line;
+}
 
 nlohmann::json to_json(const Scenario& sc, unsigned long long seed,
                        const LoopResult& result, bool with_timings) {

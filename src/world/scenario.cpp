@@ -676,7 +676,7 @@ std::vector<Field> class_fields(Reader& r, ClassEntry& e) {
              return json_reader::name_list_schema(
                  "the capabilities of the class's robots");
            }},
-          {"capacity", true,
+          {"capacity", false,
            [&r, &e](const Json& v, const std::string& p) {
              if (v.is_number()) {
                e.g.capacity.total =
@@ -691,7 +691,8 @@ std::vector<Field> class_fields(Reader& r, ClassEntry& e) {
              return per_resource_schema(
                  kNonNegative,
                  "storage of one robot: one budget shared by all resources, or "
-                 "{resource: bound} (a resource not named: 0)");
+                 "{resource: bound} (a resource not named: 0); default 0 (a "
+                 "mission of capabilities only needs none)");
            }},
           {"sensor", false,
            [&r, &e](const Json& v, const std::string& p) {
@@ -1290,7 +1291,7 @@ std::vector<Field> document_fields(Reader& r, Document& d) {
          }
        },
        &environment_schema},
-      {"resources", true,
+      {"resources", false,
        [&r, &d](const Json& v, const std::string& p) {
          read_resources(r, d, v, p);
          if (!fits_memory(r, p, "the truth of these resources at every state",
@@ -1306,7 +1307,7 @@ std::vector<Field> document_fields(Reader& r, Document& d) {
          return json_reader::array_schema(
              table_schema(&resource_fields, "a resource type"),
              "the resource types, in the order of the truth's rows (may be "
-             "empty)");
+             "empty; default: none, a mission of capabilities only)");
        }},
       {"classes", true, section(read_classes),
        [] {
@@ -1369,7 +1370,11 @@ Scenario read_document(Reader& r, const Json& doc, std::string_view text = {}) {
   d.text = text;
   d.s.file = r.file();
   d.s.name = std::filesystem::path(r.file()).stem().string();
+  // Without "resources" there are none (a mission of capabilities only).
+  d.resources.known = !doc.is_object() || !doc.contains("resources");
   read_object(r, doc, "", document_fields(r, d));
+  if (d.s.resources.empty() && d.s.truth.cols() != d.s.env.num_states())
+    d.s.truth = Eigen::MatrixXd::Zero(0, d.s.env.num_states());
   if (!r.diagnostics().empty()) throw InputError(std::move(r.diagnostics()));
   return std::move(d.s);
 }
