@@ -3,7 +3,10 @@
 // the scoring monitor ever look at scenario.truth.
 #pragma once
 
+#include <functional>
+#include <map>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "catlas/belief.hpp"
@@ -43,6 +46,49 @@ struct Execution {
   Eigen::MatrixXd left;
 };
 
+/// One pickup from a pile during a simulation: robot `robot` departing
+/// `state` at time `t` plans to take `amount` of `resource` from the pile
+/// there (its planned load less what its previous move planned to bring
+/// there, when it stayed at `state` since), and the pile holds `available`
+/// then (beyond the load it really brought).
+struct Pickup {
+  std::string robot;
+  int t = 0;
+  std::string state;
+  std::string resource;
+  double amount = 0;
+  double available = 0;
+};
+
+/// What a user's model of the world changes in a simulation (Python's
+/// catlas.simulate(pickup=, stops=)): the pickups, and robots that stop.
+struct ExecutionHooks {
+  /// Returns what the robot really takes from the pile, clamped to
+  /// [0, amount] (rounded down to whole units of an indivisible resource)
+  /// and then to what is there; it departs with that and its own load (at
+  /// most what it planned), nothing else. Empty: it takes what it planned,
+  /// as far as there is. Not called at a state that is not an exchange state
+  /// (nothing is taken there).
+  std::function<double(const Pickup&)> pickup;
+  /// By robot id: the time from which the robot stays where it is (a
+  /// breakdown): at a state at that time it waits there to the end of the
+  /// horizon; on an edge it stops at the edge's end. It departs no more and
+  /// carries nothing further; the claims the plan made are paid by what the
+  /// robots really do. Its stop state must have a self-loop (robots wait only
+  /// on self-loops): otherwise InputError "simulate.stop" at `where`.
+  std::map<std::string, int> stops;
+  std::string where = "<stops>";  ///< names the stops in errors
+  bool empty() const { return !pickup && stops.empty(); }
+};
+
+/// `plan` with its robots stopped as `stops` says (ExecutionHooks::stops).
+/// InputError "simulate.stop" (at `where`, JSON path /ROBOT) for a robot the
+/// plan does not have, a time outside [0, K], or a stop state without a
+/// self-loop.
+Plan stop_robots(const Scenario& scenario, const Plan& plan,
+                 const std::map<std::string, int>& stops,
+                 const std::string& where);
+
 /// Simulates `plan` against the ground truth R = scenario.truth.
 ///
 /// Robots follow their timelines. Stocks start at R and are replayed in time
@@ -72,6 +118,12 @@ struct Execution {
 /// or when the monitor rejects the executed plan (e.g. a claim naming no
 /// task, or above the capacity).
 Execution execute_plan(const Scenario& scenario, const Plan& plan);
+/// The same with a user's model of the world (ExecutionHooks): the robots
+/// stopped first (stop_robots), then at step 3 every pickup from a pile
+/// takes what `hooks.pickup` says (at most what it planned and what is
+/// there). The executed plan's carries hold what was really taken.
+Execution execute_plan(const Scenario& scenario, const Plan& plan,
+                       const ExecutionHooks& hooks);
 
 /// The states a class-`cls` robot observes during `plan`: every state within
 /// the class's sensor radius ρ_g (hops ignoring edge direction,

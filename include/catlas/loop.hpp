@@ -135,6 +135,9 @@ Executor simulator_executor(const Scenario& scenario, std::mt19937_64& rng);
 /// then a reading of 0, which is exact (presence is perfect), is reported
 /// with σ = 0, so the filter knows a pile it saw consumed is gone.
 WorldExecutor world_simulator(std::mt19937_64& rng);
+/// The same, executing with a user's model of the world (execute_plan with
+/// `hooks`, which is copied).
+WorldExecutor world_simulator(std::mt19937_64& rng, ExecutionHooks hooks);
 
 /// One iteration's figures.
 struct IterationRecord {

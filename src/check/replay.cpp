@@ -671,9 +671,41 @@ void deliver(const Scenario& sc, const Shipment& ship,
 }  // namespace
 // ---- end exchange states ----------------------------------------------------
 
+namespace {
+
+// By shipment: the shipment of the same robot whose load it departs with,
+// -1 if none: the robot's latest earlier move, when it ends where this one
+// starts and the robot stayed there since it arrived.
+std::vector<int> brought_by(const ResolvedPlan& resolved) {
+  const std::vector<Shipment>& ships = resolved.shipments;
+  std::vector<int> out(ships.size(), -1);
+  std::unordered_map<int, std::vector<int>> by_robot;
+  for (int i = 0; i < static_cast<int>(ships.size()); ++i)
+    by_robot[ships[i].robot].push_back(i);
+  for (auto& [robot, list] : by_robot) {
+    std::sort(list.begin(), list.end(),
+              [&](int a, int b) { return ships[a].move.t < ships[b].move.t; });
+    const std::vector<int>& at = resolved.trajectories[robot].at;
+    for (size_t n = 1; n < list.size(); ++n) {
+      const Move& before = ships[list[n - 1]].move;
+      const Move& move = ships[list[n]].move;
+      const int arrival = before.t + before.weight;
+      if (before.to != move.from || arrival > move.t) continue;
+      bool stayed = true;
+      for (int k = arrival; k <= move.t && stayed; ++k)
+        stayed = k < static_cast<int>(at.size()) && at[k] == move.from;
+      if (stayed) out[list[n]] = list[n - 1];
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
 StockReplay replay_stocks(const Scenario& sc, const ResolvedPlan& resolved,
                           const Eigen::MatrixXd& initial, PickupPolicy policy,
-                          std::vector<Violation>& out, bool record_after) {
+                          std::vector<Violation>& out, bool record_after,
+                          const PickupHook& pickup) {
   CATLAS_CHECK(resolved.claims != nullptr, "replay of an unresolved plan");
   CATLAS_CHECK(initial.rows() == sc.num_resources() &&
                    initial.cols() == sc.env.num_states(),
@@ -695,6 +727,9 @@ StockReplay replay_stocks(const Scenario& sc, const ResolvedPlan& resolved,
     departing[resolved.shipments[i].move.t].push_back(i);
   rep.taken.assign(resolved.shipments.size(),
                    Eigen::VectorXd::Zero(sc.num_resources()));
+  const bool hooked = pickup && policy == PickupPolicy::kClamp;
+  const std::vector<int> brought =
+      hooked ? brought_by(resolved) : std::vector<int>();
 
   const Eigen::MatrixXd zero =
       Eigen::MatrixXd::Zero(initial.rows(), initial.cols());
@@ -738,7 +773,30 @@ StockReplay replay_stocks(const Scenario& sc, const ResolvedPlan& resolved,
         } else if (!sc.resources[h].divisible) {
           there = std::floor(left + feasibility_slack(left));
         }
-        const double taken = std::min(want, there);
+        double asked = want;
+        if (hooked) {
+          // The robot takes its own load on (what it brought, at most what
+          // it plans to), and from the pile what the hook says of what it
+          // planned to take there.
+          const int before = brought[i];
+          const double own =
+              before < 0 ? 0.0 : std::min(want, rep.taken[before][h]);
+          const double planned_own =
+              before < 0
+                  ? 0.0
+                  : std::min(want, resolved.shipments[before].amounts[h]);
+          const double from_pile = want - planned_own;
+          double got = 0;
+          if (from_pile > feasibility_slack(want)) {
+            got = pickup(ship.robot, k, u, h, from_pile,
+                         std::max(0.0, left - own));
+            got = std::isfinite(got) ? std::clamp(got, 0.0, from_pile) : 0.0;
+            if (!sc.resources[h].divisible)
+              got = std::floor(got + feasibility_slack(got));
+          }
+          asked = own + got;
+        }
+        const double taken = std::min(asked, there);
         s(h, u) = std::max(0.0, s(h, u) - taken);
         rep.taken[i][h] = taken;
       }

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <functional>
 #include <map>
 #include <string>
 #include <utility>
@@ -158,6 +159,18 @@ struct StockReplay {
   std::vector<Eigen::MatrixXd> after;
 };
 
+/// Under PickupPolicy::kClamp, what a departing robot (scenario index
+/// `robot`) at time `t` takes from the pile of resource `h` at `state`:
+/// called when it plans to take more than its previous move planned to bring
+/// there (when it stayed at `state` since), with `amount`, that difference,
+/// and `available`, what the pile holds then beyond the load it really
+/// brought; returns what it takes from the pile, clamped to [0, amount]
+/// (whole units of an indivisible resource). The robot departs with its own
+/// load (at most what it plans) plus that, at most what is there: nothing
+/// else from the pile. The simulator's hooks (ExecutionHooks::pickup).
+using PickupHook = std::function<double(int robot, int t, int state, int h,
+                                        double amount, double available)>;
+
 /// Replays the stocks from `initial` (H×Q) in time order (docs/formulation.md
 /// section 4): at each k, (1) the arrivals at k join the stock, which the
 /// predicates read; (2) the claims made at k are paid in task-id order
@@ -167,10 +180,12 @@ struct StockReplay {
 /// they take arrives at k + W(e). Problems with the claims (monitor.claim_*,
 /// monitor.claim: more credit than the predicates or the stock give) and
 /// overdraws go to `out` under either policy. With `record_after` the
-/// stocks after every step are kept in StockReplay::after.
+/// stocks after every step are kept in StockReplay::after. `pickup` (kClamp
+/// only; may be empty) decides the pickups from piles.
 StockReplay replay_stocks(const Scenario& sc, const ResolvedPlan& resolved,
                           const Eigen::MatrixXd& initial, PickupPolicy policy,
                           std::vector<Violation>& out,
-                          bool record_after = false);
+                          bool record_after = false,
+                          const PickupHook& pickup = {});
 
 }  // namespace catlas::check

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "catlas/error.hpp"
+#include "catlas/io.hpp"
 #include "check/replay.hpp"
 
 namespace catlas {
@@ -62,7 +63,8 @@ std::map<std::string, std::map<std::string, double>> stocks_by_name(
 /// Replays the plan against the truth with the monitor's replay, clamping
 /// (check/replay.hpp), and writes into `executed` the amounts really carried
 /// and the credit really paid; returns what the plan leaves after step K.
-Eigen::MatrixXd replay(const Scenario& scenario, Plan& executed) {
+Eigen::MatrixXd replay(const Scenario& scenario, Plan& executed,
+                       const ExecutionHooks* hooks) {
   std::vector<Violation> problems;  // the monitor judges the executed plan
   const check::ResolvedPlan resolved =
       check::resolve_plan(scenario, executed, problems);
@@ -73,9 +75,17 @@ Eigen::MatrixXd replay(const Scenario& scenario, Plan& executed) {
                         "->" + c.to + " at t=" + std::to_string(c.t) +
                         ", which its timeline does not take then");
   }
-  const check::StockReplay rep =
-      check::replay_stocks(scenario, resolved, scenario.truth,
-                           check::PickupPolicy::kClamp, problems);
+  check::PickupHook pickup;
+  if (hooks && hooks->pickup)
+    pickup = [&](int robot, int t, int state, int h, double amount,
+                 double available) {
+      return hooks->pickup(
+          Pickup{scenario.robots[robot].id, t, scenario.env.state(state).id,
+                 scenario.resources[h].name, amount, available});
+    };
+  const check::StockReplay rep = check::replay_stocks(
+      scenario, resolved, scenario.truth, check::PickupPolicy::kClamp, problems,
+      /*record_after=*/false, pickup);
 
   // What each robot took, handed to its carries in their order.
   for (size_t i = 0; i < resolved.shipments.size(); ++i) {
@@ -123,7 +133,53 @@ Eigen::MatrixXd clean_stocks(const Scenario& scenario, Eigen::MatrixXd stocks) {
 
 }  // namespace
 
+Plan stop_robots(const Scenario& scenario, const Plan& plan,
+                 const std::map<std::string, int>& stops,
+                 const std::string& where) {
+  Plan out = plan;
+  for (const auto& [id, when] : stops) {
+    const SourceLocation at{where, 0, 0, json_pointer_key(id)};
+    auto robot = std::find_if(out.robots.begin(), out.robots.end(),
+                              [&](const RobotPlan& r) { return r.id == id; });
+    if (robot == out.robots.end())
+      throw InputError("simulate.stop", at,
+                       "the plan has no robot '" + id + "'");
+    std::vector<PlanStep>& timeline = robot->timeline;
+    const int last = static_cast<int>(timeline.size()) - 1;
+    if (when < 0 || when > last)
+      throw InputError("simulate.stop", at,
+                       "expected a time in [0, " + std::to_string(last) +
+                           "], found " + std::to_string(when));
+    // On an edge then: it stops at the edge's end.
+    int stop = when;
+    while (stop < last && timeline[stop].on_edge()) ++stop;
+    if (timeline[stop].on_edge()) continue;  // the monitor names this plan
+    const std::string state = timeline[stop].state;
+    const int q = scenario.env.find_state(state);
+    if (stop < last && q >= 0 && scenario.env.self_loop(q) < 0)
+      throw InputError("simulate.stop", at,
+                       "robot '" + id + "' stops at '" + state +
+                           "' at t=" + std::to_string(stop) +
+                           ", which has no self-loop: a robot waits only on "
+                           "self-loops");
+    for (int t = stop; t <= last; ++t) timeline[t] = PlanStep::at(state);
+    robot->carry.erase(
+        std::remove_if(robot->carry.begin(), robot->carry.end(),
+                       [&](const Carry& c) { return c.t >= stop; }),
+        robot->carry.end());
+  }
+  return out;
+}
+
 Execution execute_plan(const Scenario& scenario, const Plan& plan) {
+  return execute_plan(scenario, plan, ExecutionHooks{});
+}
+
+Execution execute_plan(const Scenario& scenario, const Plan& given,
+                       const ExecutionHooks& hooks) {
+  const Plan plan = hooks.stops.empty() ? given
+                                        : stop_robots(scenario, given,
+                                                      hooks.stops, hooks.where);
   Plan trajectories = plan;
   trajectories.claims.clear();
   trajectories.stocks.clear();
@@ -142,7 +198,7 @@ Execution execute_plan(const Scenario& scenario, const Plan& plan) {
   executed.exploration.reset();
   executed.objective.reset();
   executed.stocks = stocks_by_name(scenario, scenario.truth);
-  out.left = clean_stocks(scenario, replay(scenario, executed));
+  out.left = clean_stocks(scenario, replay(scenario, executed, &hooks));
 
   out.report = monitor_plan(scenario, executed, scenario.truth);
   if (!out.report.feasible)

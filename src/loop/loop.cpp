@@ -25,8 +25,14 @@ Executor simulator_executor(const Scenario& scenario, std::mt19937_64& rng) {
 }
 
 WorldExecutor world_simulator(std::mt19937_64& rng) {
-  return [&rng](const Plan& plan, int, const Belief&, const Scenario& world) {
-    Execution ex = execute_plan(world, plan);
+  return world_simulator(rng, ExecutionHooks{});
+}
+
+WorldExecutor world_simulator(std::mt19937_64& rng, ExecutionHooks hooks) {
+  return [&rng, hooks = std::move(hooks)](const Plan& plan, int, const Belief&,
+                                          const Scenario& world) {
+    Execution ex = hooks.empty() ? execute_plan(world, plan)
+                                 : execute_plan(world, plan, hooks);
     ExecutionOutcome out;
     out.satisfaction = ex.report.satisfaction;
     // Without reset the robots report what they leave: the next truth,
