@@ -4,6 +4,27 @@
 # PYTHONPATH=<build>/python imports it; `cmake --install` puts the package
 # into the interpreter's site-packages for the install prefix.
 
+# On its own (cmake -S python): the module against an installed catlas
+# (find_package(catlas), e.g. CMAKE_PREFIX_PATH=<prefix of cmake --install>),
+# building only the extension: what setup.py does with CATLAS_PREFIX.
+if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
+  cmake_minimum_required(VERSION 3.16)
+  project(catlas_python LANGUAGES CXX)
+  set(CMAKE_CXX_STANDARD 17)
+  set(CMAKE_CXX_STANDARD_REQUIRED ON)
+  set(CMAKE_CXX_EXTENSIONS OFF)
+  if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+    set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+  endif()
+  include(GNUInstallDirs)
+  find_package(catlas CONFIG REQUIRED)
+  set(CATLAS_PYTHON ON)
+  set(catlas_python_version ${catlas_VERSION})
+  set(catlas_warnings -Wall -Wextra -Wpedantic -Wshadow)
+else()
+  set(catlas_python_version ${PROJECT_VERSION})
+endif()
+
 # The Debian interpreter (python3 from the archive), not whichever python3
 # comes first on PATH (pyenv, conda): the module must match the python3-dev
 # headers, numpy and pytest the setup script installs. Override with
@@ -39,13 +60,16 @@ set_target_properties(catlas_python PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${catlas_python_dir})
 target_compile_options(catlas_python PRIVATE ${catlas_warnings})
 target_compile_definitions(catlas_python PRIVATE
-  CATLAS_VERSION="${PROJECT_VERSION}")
+  CATLAS_VERSION="${catlas_python_version}")
 target_link_libraries(catlas_python PRIVATE catlas::catlas)
 
-# The pure-Python part, copied next to the extension (again whenever it
-# changes: configure_file makes the build re-run CMake).
+# The pure-Python part, its type stubs and the py.typed marker, copied next
+# to the extension (again whenever they change: configure_file makes the
+# build re-run CMake).
 file(GLOB catlas_python_sources CONFIGURE_DEPENDS
-  ${CMAKE_CURRENT_SOURCE_DIR}/catlas/*.py)
+  ${CMAKE_CURRENT_SOURCE_DIR}/catlas/*.py
+  ${CMAKE_CURRENT_SOURCE_DIR}/catlas/*.pyi
+  ${CMAKE_CURRENT_SOURCE_DIR}/catlas/py.typed)
 foreach(source ${catlas_python_sources})
   get_filename_component(name ${source} NAME)
   configure_file(${source} ${catlas_python_dir}/${name} COPYONLY)

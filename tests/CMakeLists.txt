@@ -170,7 +170,13 @@ if(TARGET catlas_python)
     "PYTHONDONTWRITEBYTECODE=1"
     "MPLBACKEND=Agg"
     "CATLAS_CLI=$<TARGET_FILE:catlas_cli>"
-    "CATLAS_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+    "CATLAS_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+    # test_pip_install.py: this build (installed into a prefix) and the
+    # folder it keeps between runs (the extension's CMake build, a venv);
+    # test_typing.py: mypy's cache.
+    "CATLAS_BUILD_TREE=${PROJECT_BINARY_DIR}"
+    "CATLAS_PIP_TEST_DIR=${CMAKE_CURRENT_BINARY_DIR}/pip-install"
+    "CATLAS_MYPY_CACHE=${CMAKE_CURRENT_BINARY_DIR}/mypy-cache")
   if(CATLAS_SANITIZE)
     # The interpreter is not instrumented: the sanitizer runtime must come
     # first (LD_PRELOAD), and libstdc++ with it, or ASan cannot intercept

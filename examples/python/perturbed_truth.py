@@ -6,6 +6,7 @@ learn the real amounts from what the robots observe.
 """
 import pathlib
 import sys
+from typing import Any, Dict
 
 import numpy as np
 
@@ -22,7 +23,7 @@ noise = catlas.Random(seed)
 calls = 0
 
 
-def executor(plan, belief):
+def executor(plan: catlas.Plan, belief: catlas.Belief) -> Dict[str, Any]:
     """Executes `plan` in the real world; `belief` is what it was planned on
     (a real team could use it, e.g. to decide where to look twice)."""
     global calls

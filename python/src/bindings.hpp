@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "catlas/belief.hpp"
 #include "catlas/error.hpp"
@@ -26,6 +27,8 @@ nlohmann::json to_json_value(py::handle value, const std::string& where,
                              const std::string& path = "");
 // JSON as Python values (dict, list, str, int, float, bool, None).
 py::object from_json_value(const nlohmann::json& j);
+// The same, the objects' keys in their order.
+py::object from_json_value(const nlohmann::ordered_json& j);
 
 // Whether `value` names a file: a str or an os.PathLike.
 bool is_path(py::handle value);
@@ -72,6 +75,21 @@ std::string type_name(py::handle value);
 
 // Sets __module__ of a bound class to "catlas" (its public home).
 void public_module(py::handle cls);
+
+// What `catlas validate` prints as "warning:" for the scenario (robots from
+// whose start no walk is at a state at step K), one text per problem.
+std::vector<std::string> scenario_warnings(const Scenario& sc);
+
+// A scenario as pickle keeps it (its file's text, file and LOMAP file
+// names), and back.
+py::tuple scenario_state(const Scenario& sc);
+Scenario scenario_from_state(const py::tuple& state);
+
+// An (n, rows, cols) float64 array of n matrices of one shape, and back
+// (an array of another shape: std::runtime_error).
+py::object stack_matrices(const std::vector<Eigen::MatrixXd>& matrices,
+                          py::ssize_t rows, py::ssize_t cols);
+std::vector<Eigen::MatrixXd> unstack_matrices(py::handle array);
 
 void bind_errors(py::module_& m);
 void bind_scenario(py::module_& m);

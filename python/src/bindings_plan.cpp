@@ -3,8 +3,10 @@
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
+#include <memory>
 #include <optional>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -30,6 +32,10 @@ struct PlanOutcome {
   int variables = 0, constraints = 0, integer_variables = 0;
   std::optional<Plan> plan;
   std::optional<MonitorReport> check;
+  // For pictures: the scenario and the stocks the round planned on.
+  std::shared_ptr<const Scenario> scenario;
+  Eigen::MatrixXd stocks;
+  nlohmann::json options;  // the settings the round was planned with
 };
 
 std::string plan_text(const Plan& plan) { return to_json(plan).dump(2) + "\n"; }
@@ -46,7 +52,7 @@ std::string number_text(double x) {
 PlanOutcome plan_call(const Scenario& sc, py::handle stocks_arg,
                       py::handle omega_arg, double alpha,
                       py::handle exploration_weight, py::handle time_limit,
-                      int threads, py::handle gap, double travel_penalty,
+                      py::handle threads, py::handle gap, double travel_penalty,
                       bool heuristic, bool verbose) {
   const Eigen::MatrixXd stocks = stocks_argument(sc, stocks_arg, nullptr);
   const Eigen::VectorXd omega = omega_argument(sc, omega_arg);
@@ -54,7 +60,6 @@ PlanOutcome plan_call(const Scenario& sc, py::handle stocks_arg,
     bad_argument("alpha", "expected a number >= 0");
   if (!(travel_penalty >= 0) || !std::isfinite(travel_penalty))
     bad_argument("travel_penalty", "expected a number >= 0");
-  if (threads < 1) bad_argument("threads", "expected a number >= 1");
   PlannerOptions po;
   po.encoder.alpha = alpha;
   po.encoder.exploration_weight =
@@ -65,9 +70,16 @@ PlanOutcome plan_call(const Scenario& sc, py::handle stocks_arg,
   po.solver.time_limit_s = time_limit.is_none()
                                ? sc.solver.time_limit_s
                                : non_negative(time_limit, "time_limit");
+  if (!(po.solver.time_limit_s > 0))  // as catlas plan --time-limit
+    bad_argument("time_limit", "expected a number > 0, found 0");
   po.solver.mip_gap =
       gap.is_none() ? sc.solver.mip_gap : non_negative(gap, "gap");
-  po.solver.threads = threads;
+  // The scenario's threads and isolation, as catlas plan.
+  po.solver.threads =
+      threads.is_none()
+          ? sc.solver.threads
+          : static_cast<int>(integer_argument(threads, "threads", 1, 1024));
+  po.solver.isolate = sc.solver.isolate;
   po.solver.log = verbose;
   po.heuristic_start = heuristic;
   PlanningResult r;
@@ -78,6 +90,19 @@ PlanOutcome plan_call(const Scenario& sc, py::handle stocks_arg,
   PlanOutcome out;
   out.status = r.plan.status;
   out.reason = r.reason;
+  if (r.solve.status == SolveStatus::kInfeasible)  // catlas plan's reason:
+    for (const std::string& why : scenario_warnings(sc))
+      out.reason += (out.reason.empty() ? "" : "\n") + why;
+  out.scenario = std::make_shared<const Scenario>(sc);
+  out.stocks = stocks;
+  out.options = {{"alpha", po.encoder.alpha},
+                 {"exploration_weight", po.encoder.exploration_weight},
+                 {"travel_penalty", po.encoder.travel_penalty},
+                 {"time_limit", po.solver.time_limit_s},
+                 {"gap", po.solver.mip_gap},
+                 {"threads", po.solver.threads},
+                 {"isolate", po.solver.isolate},
+                 {"heuristic", po.heuristic_start}};
   out.nodes = r.solve.nodes;
   out.solve_seconds = r.solve_seconds;
   out.build_seconds = r.build_seconds;
@@ -186,6 +211,127 @@ std::string render_call(const Scenario& sc, py::handle plan_arg,
   return render_map_svg(sc, layers);
 }
 
+// The robots' states over time (Plan.positions).
+py::array_t<long long> plan_positions(const Plan& p, const Scenario& sc) {
+  const py::ssize_t n = static_cast<py::ssize_t>(p.robots.size());
+  const py::ssize_t steps = p.horizon + 1;
+  py::array_t<long long> out({n, steps});
+  auto view = out.mutable_unchecked<2>();
+  for (py::ssize_t j = 0; j < n; ++j) {
+    const RobotPlan& robot = p.robots[j];
+    const std::string where = "/robots/" + std::to_string(j) + "/timeline";
+    if (static_cast<py::ssize_t>(robot.timeline.size()) != steps)
+      throw InputError("plan.timeline_length",
+                       SourceLocation{"<plan>", 0, 0, where},
+                       "robot '" + robot.id + "' has " +
+                           std::to_string(robot.timeline.size()) +
+                           " timeline entries, expected horizon + 1 = " +
+                           std::to_string(steps));
+    for (py::ssize_t k = 0; k < steps; ++k) {
+      const PlanStep& step = robot.timeline[k];
+      if (step.on_edge()) {
+        view(j, k) = -1;
+        continue;
+      }
+      const int q = sc.env.find_state(step.state);
+      if (q < 0)
+        throw InputError(
+            "plan.unknown_state",
+            SourceLocation{"<plan>", 0, 0, where + "/" + std::to_string(k)},
+            "the scenario '" + sc.name + "' has no state '" + step.state + "'");
+      view(j, k) = q;
+    }
+  }
+  return out;
+}
+
+py::list plan_carries(const Plan& p) {
+  py::list out;
+  for (const RobotPlan& robot : p.robots)
+    for (const Carry& c : robot.carry)
+      for (const auto& [resource, amount] : c.amounts) {
+        py::dict d;
+        d["robot"] = robot.id;
+        d["t"] = c.t;
+        d["from"] = c.from;
+        d["to"] = c.to;
+        d["resource"] = resource;
+        d["amount"] = amount;
+        out.append(d);
+      }
+  return out;
+}
+
+py::tuple report_state(const MonitorReport& r) {
+  const py::ssize_t H = r.stocks.empty() ? 0 : r.stocks[0].rows();
+  const py::ssize_t Q = r.stocks.empty() ? 0 : r.stocks[0].cols();
+  return py::make_tuple(r.feasible, r.violations, r.satisfaction, r.satisfied,
+                        r.claim_credit, stack_matrices(r.stocks, H, Q));
+}
+
+MonitorReport report_from_state(const py::tuple& t) {
+  if (t.size() != 6) throw std::runtime_error("bad catlas.CheckReport state");
+  MonitorReport r;
+  r.feasible = t[0].cast<bool>();
+  r.violations = t[1].cast<std::vector<Violation>>();
+  r.satisfaction = t[2].cast<double>();
+  r.satisfied = t[3].cast<bool>();
+  r.claim_credit = t[4].cast<std::vector<double>>();
+  r.stocks = unstack_matrices(t[5]);
+  return r;
+}
+
+py::tuple outcome_state(const PlanOutcome& o) {
+  return py::make_tuple(
+      py::make_tuple(o.status, o.reason, o.satisfaction, o.exploration,
+                     o.objective, o.best_bound, o.gap),
+      py::make_tuple(o.nodes, o.solve_seconds, o.build_seconds, o.variables,
+                     o.constraints, o.integer_variables),
+      o.plan ? py::object(py::str(plan_text(*o.plan))) : py::none(),
+      o.check ? py::object(report_state(*o.check)) : py::none(),
+      o.scenario ? py::object(scenario_state(*o.scenario)) : py::none(),
+      Eigen::MatrixXd(o.stocks), o.options.dump());
+}
+
+PlanOutcome outcome_from_state(const py::tuple& t) {
+  if (t.size() != 7) throw std::runtime_error("bad catlas.PlanResult state");
+  PlanOutcome o;
+  const py::tuple a = t[0].cast<py::tuple>(), b = t[1].cast<py::tuple>();
+  o.status = a[0].cast<std::string>();
+  o.reason = a[1].cast<std::string>();
+  o.satisfaction = a[2].cast<std::optional<double>>();
+  o.exploration = a[3].cast<std::optional<double>>();
+  o.objective = a[4].cast<std::optional<double>>();
+  o.best_bound = a[5].cast<std::optional<double>>();
+  o.gap = a[6].cast<std::optional<double>>();
+  o.nodes = b[0].cast<long long>();
+  o.solve_seconds = b[1].cast<double>();
+  o.build_seconds = b[2].cast<double>();
+  o.variables = b[3].cast<int>();
+  o.constraints = b[4].cast<int>();
+  o.integer_variables = b[5].cast<int>();
+  if (!t[2].is_none())
+    o.plan = plan_from_text(t[2].cast<std::string>(), "<pickle>");
+  if (!t[3].is_none()) o.check = report_from_state(t[3].cast<py::tuple>());
+  if (!t[4].is_none())
+    o.scenario = std::make_shared<const Scenario>(
+        scenario_from_state(t[4].cast<py::tuple>()));
+  o.stocks = t[5].cast<Eigen::MatrixXd>();
+  o.options = nlohmann::json::parse(t[6].cast<std::string>());
+  return o;
+}
+
+std::string outcome_svg(const PlanOutcome& o) {
+  if (!o.scenario) return "";
+  MapLayers layers;
+  layers.title = o.scenario->name + ": " + o.status;
+  layers.plan = o.plan;
+  if (o.stocks.size() > 0 || o.scenario->num_resources() == 0)
+    layers.stocks = o.stocks;
+  layers.stocks_caption = "stocks planned on";
+  return render_map_svg(*o.scenario, layers);
+}
+
 }  // namespace
 
 void bind_plan(py::module_& m) {
@@ -197,6 +343,7 @@ void bind_plan(py::module_& m) {
   public_module(plan);
   plan.def_static("from_json", &plan_from_text, py::arg("text"),
                   py::arg("file") = "<string>",
+                  "from_json(text, file='<string>')\n--\n\n"
                   "A plan from the text of a plan file. Raises InputError "
                   "('plan.*', with line/column or JSON path).")
       .def_static(
@@ -204,35 +351,64 @@ void bind_plan(py::module_& m) {
           [](py::handle d) {
             return plan_from_json(to_json_value(d, "<plan>"), "<plan>");
           },
-          py::arg("plan"), "A plan from a dict in the plan-file format")
+          py::arg("plan"),
+          "from_dict(plan)\n--\n\n"
+          "A plan from a dict in the plan-file format (to_dict's)")
       .def_static(
           "load", [](py::handle path) { return load_plan(path_text(path)); },
-          py::arg("path"), "Reads a plan file")
+          py::arg("path"),
+          "load(path)\n--\n\n"
+          "Reads a plan file (str or os.PathLike)")
       .def(
           "save",
           [](const Plan& p, py::handle path) { save_plan(p, path_text(path)); },
           py::arg("path"),
+          "save(self, path)\n--\n\n"
           "Writes the plan file (through a temporary file and a rename)")
       .def("to_json", &plan_text,
+           "to_json(self)\n--\n\n"
            "The text of the plan file (as catlas plan -o writes it)")
       .def(
           "to_dict", [](const Plan& p) { return from_json_value(to_json(p)); },
+          "to_dict(self)\n--\n\n"
           "The plan-file JSON as a dict")
-      .def_readonly("horizon", &Plan::horizon)
-      .def_readonly("status", &Plan::status)
+      .def("positions", &plan_positions, py::arg("scenario"),
+           "positions(self, scenario)\n--\n\n"
+           "Where the robots are: an int64 array of shape (robots, K + 1), "
+           "one row per robot of the plan (in the plan's order, the "
+           "scenario's for catlas's plans), the index of the state in "
+           "scenario.states at every step, -1 while on an edge (the "
+           "timeline's {'edge': [from, to]}). Raises InputError for a state "
+           "the scenario does not have.")
+      .def_readonly("horizon", &Plan::horizon,
+                    "K: the timelines have K + 1 steps, 0 to K")
+      .def_readonly("status", &Plan::status,
+                    "The solver's status the plan was made with ('optimal', "
+                    "...; 'executed' for what an execution reports; '' if "
+                    "none)")
       .def_readonly("satisfaction", &Plan::satisfaction,
                     "J_sat the planner reported (None if not given)")
-      .def_readonly("exploration", &Plan::exploration)
-      .def_readonly("objective", &Plan::objective)
+      .def_readonly("exploration", &Plan::exploration,
+                    "J_exp the planner reported (None if not given)")
+      .def_readonly("objective", &Plan::objective,
+                    "The MILP's objective the planner reported (None if not "
+                    "given)")
       .def_property_readonly(
           "robots",
           [](const Plan& p) { return from_json_value(to_json(p)["robots"]); },
           "Per robot: {'id', 'class', 'start', 'timeline', 'carry'}; a "
           "timeline entry is a state id or {'edge': [from, to]}")
       .def_property_readonly(
+          "carries", &plan_carries,
+          "What the robots carry, as records (one dict per carry and "
+          "resource, e.g. for pandas.DataFrame): {'robot', 't' (the "
+          "departure), 'from', 'to', 'resource', 'amount'}, by robot, then "
+          "time")
+      .def_property_readonly(
           "claims",
           [](const Plan& p) { return from_json_value(to_json(p)["claims"]); },
-          "[{'task', 't', 'credit'}]")
+          "The task claims, as records: [{'task' (its index in the "
+          "formula's tasks), 't' (the instance's start), 'credit'}]")
       .def_property_readonly(
           "stocks",
           [](const Plan& p) { return from_json_value(to_json(p)["stocks"]); },
@@ -265,20 +441,36 @@ void bind_plan(py::module_& m) {
   py::class_<Violation> violation(m, "Violation",
                                   "One reason a plan is infeasible");
   public_module(violation);
-  violation.def_readonly("id", &Violation::id)
+  violation
+      .def_readonly("id", &Violation::id,
+                    "The stable id, e.g. 'monitor.no_edge'")
       .def_readonly("robot", &Violation::robot, "Robot id, '' if none")
       .def_readonly("t", &Violation::t, "Time step, -1 if none")
-      .def_readonly("message", &Violation::message)
+      .def_readonly("message", &Violation::message, "What is wrong")
       .def("__str__", &Violation::to_string)
-      .def("__repr__", [](const Violation& v) {
-        return "<catlas.Violation " + v.to_string() + ">";
-      });
+      .def("__repr__",
+           [](const Violation& v) {
+             return "<catlas.Violation " + v.to_string() + ">";
+           })
+      .def(py::pickle(
+          [](const Violation& v) {
+            return py::make_tuple(v.id, v.robot, v.t, v.message);
+          },
+          [](const py::tuple& t) {
+            if (t.size() != 4)
+              throw std::runtime_error("bad catlas.Violation state");
+            return Violation{t[0].cast<std::string>(), t[1].cast<std::string>(),
+                             t[2].cast<int>(), t[3].cast<std::string>()};
+          }));
 
   py::class_<MonitorReport> report(
       m, "CheckReport", "The independent monitor's verdict on a plan");
   public_module(report);
-  report.def_readonly("feasible", &MonitorReport::feasible)
-      .def_readonly("violations", &MonitorReport::violations)
+  report
+      .def_readonly("feasible", &MonitorReport::feasible,
+                    "No violation: the plan can be executed as written")
+      .def_readonly("violations", &MonitorReport::violations,
+                    "Every catlas.Violation found (empty when feasible)")
       .def_readonly("satisfaction", &MonitorReport::satisfaction,
                     "J_sat in [0, 1]")
       .def_readonly("satisfied", &MonitorReport::satisfied,
@@ -288,27 +480,25 @@ void bind_plan(py::module_& m) {
       .def_property_readonly(
           "stocks",
           [](const MonitorReport& r) {
-            const py::ssize_t K = static_cast<py::ssize_t>(r.stocks.size());
-            const py::ssize_t H = K ? r.stocks[0].rows() : 0;
-            const py::ssize_t Q = K ? r.stocks[0].cols() : 0;
-            py::array_t<double> out({K, H, Q});
-            auto view = out.mutable_unchecked<3>();
-            for (py::ssize_t k = 0; k < K; ++k)
-              for (py::ssize_t h = 0; h < H; ++h)
-                for (py::ssize_t q = 0; q < Q; ++q)
-                  view(k, h, q) = r.stocks[k](h, q);
-            return out;
+            const py::ssize_t H = r.stocks.empty() ? 0 : r.stocks[0].rows();
+            const py::ssize_t Q = r.stocks.empty() ? 0 : r.stocks[0].cols();
+            return stack_matrices(r.stocks, H, Q);
           },
           "Stocks after the replay, shape (horizon + 1, resources, states)")
-      .def("__repr__", [](const MonitorReport& r) {
-        return std::string("<catlas.CheckReport ") +
-               (r.feasible ? "feasible" : "infeasible") + ", satisfaction " +
-               number_text(r.satisfaction) + ", " +
-               std::to_string(r.violations.size()) + " violations>";
-      });
+      .def("__repr__",
+           [](const MonitorReport& r) {
+             return std::string("<catlas.CheckReport ") +
+                    (r.feasible ? "feasible" : "infeasible") +
+                    ", satisfaction " + number_text(r.satisfaction) + ", " +
+                    std::to_string(r.violations.size()) + " violations>";
+           })
+      .def(py::pickle(&report_state, &report_from_state));
 
-  py::class_<PlanOutcome> outcome(m, "PlanResult",
-                                  "What catlas.plan found for one round");
+  py::class_<PlanOutcome> outcome(
+      m, "PlanResult",
+      "What catlas.plan found for one round (catlas plan's figures). "
+      "bool(result) says whether there is a plan; in a notebook it shows "
+      "as the map with the plan's trajectories.");
   public_module(outcome);
   outcome
       .def_readonly("status", &PlanOutcome::status,
@@ -317,27 +507,66 @@ void bind_plan(py::module_& m) {
                     "'solver_failed' (the solver failed; the plan, if any, "
                     "is the round's start or the waiting plan)")
       .def_readonly("reason", &PlanOutcome::reason,
-                    "Why the status is 'solver_failed' (the solver's "
-                    "reason), else ''")
+                    "What catlas plan prints as reason: why the status is "
+                    "'solver_failed' (the solver's reason), or, when "
+                    "'infeasible', the robots from whose start no walk is "
+                    "at a state at step K (one line each); else ''")
       .def_readonly("plan", &PlanOutcome::plan, "The plan, None if none")
       .def_readonly("satisfaction", &PlanOutcome::satisfaction,
                     "J_sat of the plan (the monitor's), None without a plan")
       .def_readonly("exploration", &PlanOutcome::exploration,
                     "J_exp of the plan, None without a plan")
-      .def_readonly("objective", &PlanOutcome::objective)
+      .def_readonly("objective", &PlanOutcome::objective,
+                    "The MILP's objective J_sat + w·α·J_exp (less the travel "
+                    "penalty), None without a plan")
       .def_readonly("best_bound", &PlanOutcome::best_bound,
-                    "The solver's bound on the objective")
-      .def_readonly("gap", &PlanOutcome::gap)
+                    "The solver's bound on the objective, None without a "
+                    "plan")
+      .def_readonly("gap", &PlanOutcome::gap,
+                    "The relative gap between objective and bound (inf "
+                    "when unbounded below), None without a plan")
       .def_readonly("check", &PlanOutcome::check,
                     "The monitor's report on the plan (against the stocks "
-                    "planned on)")
-      .def_readonly("nodes", &PlanOutcome::nodes)
-      .def_readonly("solve_seconds", &PlanOutcome::solve_seconds)
-      .def_readonly("build_seconds", &PlanOutcome::build_seconds)
-      .def_readonly("variables", &PlanOutcome::variables)
-      .def_readonly("constraints", &PlanOutcome::constraints)
-      .def_readonly("integer_variables", &PlanOutcome::integer_variables)
+                    "planned on), None without a plan")
+      .def_readonly("nodes", &PlanOutcome::nodes,
+                    "Branch-and-bound nodes CBC explored")
+      .def_readonly("solve_seconds", &PlanOutcome::solve_seconds,
+                    "Wall time of the solve, s")
+      .def_readonly("build_seconds", &PlanOutcome::build_seconds,
+                    "Wall time of building the MILP, s")
+      .def_readonly("variables", &PlanOutcome::variables, "Columns of the MILP")
+      .def_readonly("constraints", &PlanOutcome::constraints,
+                    "Rows of the MILP")
+      .def_readonly("integer_variables", &PlanOutcome::integer_variables,
+                    "Integer columns of the MILP")
+      .def_property_readonly(
+          "options",
+          [](const PlanOutcome& o) { return from_json_value(o.options); },
+          "The settings the round was planned with: {'alpha', "
+          "'exploration_weight', 'travel_penalty', 'time_limit', 'gap', "
+          "'threads', 'isolate', 'heuristic'} (the scenario's where "
+          "catlas.plan was not given them, as catlas plan)")
       .def("__bool__", [](const PlanOutcome& o) { return o.plan.has_value(); })
+      .def("_repr_svg_", &outcome_svg,
+           "_repr_svg_(self)\n--\n\n"
+           "The map with the stocks planned on and the plan's trajectories "
+           "(catlas.render), for notebooks")
+      .def(
+          "_repr_html_",
+          [](const PlanOutcome& o) {
+            std::string head =
+                "<p><b>catlas.PlanResult</b> " + xml_escape(o.status);
+            if (o.satisfaction)
+              head += ", satisfaction " + number_text(*o.satisfaction);
+            if (o.exploration)
+              head += ", exploration " + number_text(*o.exploration);
+            head += ", solve " + number_text(o.solve_seconds) + " s";
+            if (!o.reason.empty()) head += "<br>" + xml_escape(o.reason);
+            return head + "</p>\n" + outcome_svg(o);
+          },
+          "_repr_html_(self)\n--\n\n"
+          "The status line and the map, for notebooks")
+      .def(py::pickle(&outcome_state, &outcome_from_state))
       .def("__repr__", [](const PlanOutcome& o) {
         std::string s = "<catlas.PlanResult " + o.status;
         if (o.satisfaction)
@@ -348,32 +577,25 @@ void bind_plan(py::module_& m) {
   m.def("plan", &plan_call, py::arg("scenario"), py::kw_only(),
         py::arg("stocks") = "truth", py::arg("omega") = "uniform",
         py::arg("alpha") = 0.0, py::arg("exploration_weight") = py::none(),
-        py::arg("time_limit") = 10.0, py::arg("threads") = 1,
+        py::arg("time_limit") = py::none(), py::arg("threads") = py::none(),
         py::arg("gap") = py::none(), py::arg("travel_penalty") = 0.0,
         py::arg("heuristic") = true, py::arg("verbose") = false,
-        "Plans one round (catlas plan): builds the MILP, solves it with CBC "
-        "(the GIL released), decodes one trajectory per robot and re-scores "
-        "the plan with the monitor. stocks: 'truth', 'zero', a file, a dict "
-        "or an array (resources, states); omega: 'uniform', a file, a dict "
-        "or an array (states,). exploration_weight and gap default to the "
-        "scenario's.");
+        "plan(scenario, *, stocks='truth', omega='uniform', alpha=0.0, "
+        "exploration_weight=None, time_limit=None, threads=None, gap=None, "
+        "travel_penalty=0.0, heuristic=True, verbose=False)\n--\n\n"
+        "catlas.plan (the package's wrapper documents it).");
   m.def("check", &check_call, py::arg("scenario"), py::arg("plan"),
         py::kw_only(), py::arg("stocks") = "truth",
-        "Replays a plan (a Plan or a plan file) with the independent monitor "
-        "(catlas check) against the truth, the stocks it declares ('plan') "
-        "or given stocks.");
+        "check(scenario, plan, *, stocks='truth')\n--\n\n"
+        "catlas.check (the package's wrapper documents it).");
   m.def("render", &render_call, py::arg("scenario"), py::kw_only(),
         py::arg("plan") = py::none(), py::arg("stocks") = "truth",
         py::arg("omega") = py::none(), py::arg("title") = py::none(),
         py::arg("result") = py::none(), py::arg("html") = false,
         py::arg("time") = py::none(),
-        "The SVG text of the map (catlas render): the stocks ('truth', "
-        "'plan', None, or given), an uncertainty map (omega) and a plan's "
-        "trajectories, or with time=K the plan's frame at step K; or, with "
-        "result= (a RunResult, its dict or a result file), the run's curves. "
-        "html=True: the HTML text of the viewer (catlas render -o "
-        "view.html) of the plan, replayed from the stocks, or of the run "
-        "(result= a RunResult).");
+        "render(scenario, *, plan=None, stocks='truth', omega=None, "
+        "title=None, result=None, html=False, time=None)\n--\n\n"
+        "catlas.render (the package's wrapper documents it).");
   bind_simulate(m);
 }
 

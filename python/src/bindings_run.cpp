@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,9 @@ struct RunOutcome {
   unsigned long long seed = 0;
   LoopResult result;
   std::string stop_reason;
+  // By iteration: the variance of the belief the round planned on (NaN for
+  // the iterations of a journal resumed, which does not keep them).
+  std::vector<Eigen::MatrixXd> variance;
 
   nlohmann::json json(bool timings = true) const {
     return to_json(*scenario, seed, result, timings);
@@ -50,6 +54,7 @@ py::object plan_or_none(const Plan& plan) {
 struct RunHooks {
   py::object executor;       // None: the built-in simulator
   py::object on_iteration;   // None: no callback
+  py::object progress;       // None or False: no progress lines
   bool stop = false;         // on_iteration returned False
   bool interrupted = false;  // a KeyboardInterrupt arrived
 
@@ -70,7 +75,8 @@ RunOutcome run_call(const Scenario& sc, py::handle seed_arg,
                     py::object on_iteration, py::handle time_limit,
                     py::handle threads, py::handle exploration_weight,
                     bool oracle, py::handle risk, py::handle repair,
-                    py::handle journal, py::handle resume) {
+                    py::handle journal, py::handle resume,
+                    py::object progress) {
   if (!executor.is_none() && !PyCallable_Check(executor.ptr()))
     bad_argument("executor", "expected a callable executor(plan, belief)");
   if (!on_iteration.is_none() && !PyCallable_Check(on_iteration.ptr()))
@@ -81,6 +87,8 @@ RunOutcome run_call(const Scenario& sc, py::handle seed_arg,
         integer_argument(max_iterations, "max_iterations", 0, 1000000));
   if (!time_limit.is_none())
     lo.planner.solver.time_limit_s = non_negative(time_limit, "time_limit");
+  if (!(lo.planner.solver.time_limit_s > 0))  // as catlas run --time-limit
+    bad_argument("time_limit", "expected a number > 0, found 0");
   if (!threads.is_none())
     lo.planner.solver.threads =
         static_cast<int>(integer_argument(threads, "threads", 1, 1024));
@@ -150,7 +158,14 @@ RunOutcome run_call(const Scenario& sc, py::handle seed_arg,
     state = read_loop_state(sc, file, path);
     lo.resume = &state->result;
   }
-  RunHooks hooks{executor, on_iteration};
+  if (!progress.is_none() && !PyBool_Check(progress.ptr()) &&
+      !py::hasattr(progress, "update") && !PyCallable_Check(progress.ptr()))
+    bad_argument("progress",
+                 "expected True, False, a callable progress(line) or a "
+                 "tqdm-like bar (with update()), found " +
+                     type_name(progress));
+  if (progress.ptr() == Py_False) progress = py::none();
+  RunHooks hooks{executor, on_iteration, progress};
   lo.stop_requested = [&hooks] {
     py::gil_scoped_acquire gil;
     hooks.poll_signals();
@@ -170,9 +185,16 @@ RunOutcome run_call(const Scenario& sc, py::handle seed_arg,
   }
   const WorldExecutor simulator =
       lo.repair ? repairing_simulator(rng, lo) : world_simulator(rng);
+  std::vector<Eigen::MatrixXd> variance;
+  if (state)
+    variance.assign(
+        state->result.iterations.size(),
+        Eigen::MatrixXd::Constant(sc.num_resources(), sc.env.num_states(),
+                                  std::numeric_limits<double>::quiet_NaN()));
   const WorldExecutor execute = [&](const Plan& plan, int iteration,
                                     const Belief& belief,
                                     const Scenario& world) {
+    variance.push_back(belief.variance);
     if (hooks.executor.is_none())
       return simulator(plan, iteration, belief, world);
     py::gil_scoped_acquire gil;
@@ -183,9 +205,29 @@ RunOutcome run_call(const Scenario& sc, py::handle seed_arg,
         hooks.executor(py::cast(plan), py::cast(belief_view(sc, belief)));
     return outcome_from_python(sc, returned, plan);
   };
+  if (!hooks.progress.is_none() && py::hasattr(hooks.progress, "update") &&
+      py::hasattr(hooks.progress, "total") &&
+      hooks.progress.attr("total").is_none())
+    hooks.progress.attr("total") = lo.settings.max_iterations;
   const auto observer = [&](const IterationRecord& record) {
     py::gil_scoped_acquire gil;
     hooks.poll_signals();
+    if (!hooks.progress.is_none()) {
+      // The progress line of catlas run: on stderr, to a callable, or as
+      // the postfix of a tqdm bar.
+      const std::string line = progress_line(record);
+      if (hooks.progress.ptr() == Py_True) {
+        py::object err = py::module_::import("sys").attr("stderr");
+        err.attr("write")(line + "\n");
+        err.attr("flush")();
+      } else if (py::hasattr(hooks.progress, "update")) {
+        if (py::hasattr(hooks.progress, "set_postfix_str"))
+          hooks.progress.attr("set_postfix_str")(line, false);
+        hooks.progress.attr("update")(1);
+      } else {
+        hooks.progress(line);
+      }
+    }
     if (hooks.on_iteration.is_none()) return;
     try {
       py::object returned =
@@ -211,6 +253,11 @@ RunOutcome run_call(const Scenario& sc, py::handle seed_arg,
   }
   hooks.poll_signals();
   const auto& its = out.result.iterations;
+  // A round without a plan executes nothing: it planned on the final belief.
+  while (variance.size() < its.size())
+    variance.push_back(out.result.belief.variance);
+  variance.resize(its.size());
+  out.variance = std::move(variance);
   if (hooks.interrupted)
     out.stop_reason = "interrupted";
   else if (out.result.interrupted)
@@ -237,6 +284,45 @@ RunOutcome run_call(const Scenario& sc, py::handle seed_arg,
   return out;
 }
 
+// A RunResult as pickle keeps it: the result file with the journal's
+// resume object (every round's plans, stocks and omega, the belief, the
+// truth), read back by read_loop_state, and what the journal does not hold.
+py::tuple run_state(const RunOutcome& r) {
+  nlohmann::json j = r.json();
+  j["resume"] =
+      loop_state_to_json(*r.scenario, r.result, std::mt19937_64(), {});
+  const auto& res = r.result;
+  const Eigen::Index H = r.scenario->num_resources();
+  const Eigen::Index Q = r.scenario->env.num_states();
+  return py::make_tuple(
+      scenario_state(*r.scenario), r.seed, r.stop_reason, j.dump(),
+      py::make_tuple(res.interrupted, res.repair, res.oracle_satisfaction,
+                     res.oracle_plan
+                         ? py::object(py::str(to_json(*res.oracle_plan).dump()))
+                         : py::none()),
+      stack_matrices(r.variance, H, Q));
+}
+
+RunOutcome run_from_state(const py::tuple& t) {
+  if (t.size() != 6) throw std::runtime_error("bad catlas.RunResult state");
+  RunOutcome r;
+  r.scenario = std::make_shared<const Scenario>(
+      scenario_from_state(t[0].cast<py::tuple>()));
+  r.seed = t[1].cast<unsigned long long>();
+  r.stop_reason = t[2].cast<std::string>();
+  const nlohmann::json j = nlohmann::json::parse(t[3].cast<std::string>());
+  r.result = read_loop_state(*r.scenario, j, "<pickle>").result;
+  const py::tuple rest = t[4].cast<py::tuple>();
+  r.result.interrupted = rest[0].cast<bool>();
+  r.result.repair = rest[1].cast<bool>();
+  r.result.oracle_satisfaction = rest[2].cast<std::optional<double>>();
+  if (!rest[3].is_none())
+    r.result.oracle_plan = plan_from_json(
+        nlohmann::json::parse(rest[3].cast<std::string>()), "<pickle>");
+  r.variance = unstack_matrices(t[5]);
+  return r;
+}
+
 }  // namespace
 
 void bind_run(py::module_& m) {
@@ -257,7 +343,9 @@ void bind_run(py::module_& m) {
           "states_observed, truth_total {resource: amount}, variables, "
           "constraints, solve_seconds, build_seconds")
       .def_property_readonly(
-          "converged", [](const RunOutcome& r) { return r.result.converged; })
+          "converged", [](const RunOutcome& r) { return r.result.converged; },
+          "The planned satisfaction was stable for `patience` iterations "
+          "and executed as planned")
       .def_property_readonly(
           "interrupted",
           [](const RunOutcome& r) { return r.result.interrupted; },
@@ -267,14 +355,21 @@ void bind_run(py::module_& m) {
                     "'converged', 'max_iterations', 'no_plan' (a round found "
                     "no plan), 'stopped' (on_iteration returned False) or "
                     "'interrupted' (KeyboardInterrupt)")
-      .def_readonly("seed", &RunOutcome::seed)
+      .def_property_readonly(
+          "scenario", [](const RunOutcome& r) { return Scenario(*r.scenario); },
+          "The scenario the loop ran on (a copy)")
+      .def_readonly("seed", &RunOutcome::seed,
+                    "The seed of the built-in simulator's noise (the "
+                    "scenario's unless given)")
       .def_property_readonly(
           "oracle_satisfaction",
           [](const RunOutcome& r) { return r.result.oracle_satisfaction; },
           "J_sat of the round planned on the truth (oracle=True), else None")
       .def_property_readonly(
           "oracle_plan",
-          [](const RunOutcome& r) { return r.result.oracle_plan; })
+          [](const RunOutcome& r) { return r.result.oracle_plan; },
+          "The plan of the round planned on the truth (oracle=True), else "
+          "None")
       .def_property_readonly(
           "belief",
           [](const RunOutcome& r) {
@@ -330,26 +425,47 @@ void bind_run(py::module_& m) {
           },
           "The uncertainty map each round planned with, shape (iterations, "
           "states)")
+      .def_property_readonly(
+          "variance",
+          [](const RunOutcome& r) {
+            return stack_matrices(r.variance, r.scenario->num_resources(),
+                                  r.scenario->env.num_states());
+          },
+          "The variance of the belief each round planned on (before its "
+          "observations; the mean is `stocks` without a risk level), shape "
+          "(iterations, resources, states); NaN for the iterations of a "
+          "resumed journal, which does not keep them")
+      .def(
+          "_repr_svg_",
+          [](const RunOutcome& r) { return render_run_svg(r.json()); },
+          "_repr_svg_(self)\n--\n\n"
+          "The run's curves (catlas.render(sc, result=...)), for notebooks")
+      .def(py::pickle(&run_state, &run_from_state))
       .def(
           "to_dict",
           [](const RunOutcome& r, bool timings) {
             return from_json_value(r.json(timings));
           },
           py::kw_only(), py::arg("timings") = true,
-          "The result file's JSON (catlas run -o) as a dict")
+          "to_dict(self, *, timings=True)\n--\n\n"
+          "The result file's JSON (catlas run -o) as a dict; without the "
+          "solve and build times when timings is False")
       .def(
           "to_json",
           [](const RunOutcome& r, bool timings) {
             return r.json(timings).dump(2) + "\n";
           },
           py::kw_only(), py::arg("timings") = true,
+          "to_json(self, *, timings=True)\n--\n\n"
           "The text of the result file (catlas run -o)")
       .def(
           "save",
           [](const RunOutcome& r, py::handle path) {
             write_text_file(path_text(path), r.json().dump(2) + "\n");
           },
-          py::arg("path"), "Writes the result file")
+          py::arg("path"),
+          "save(self, path)\n--\n\n"
+          "Writes the result file (catlas run -o)")
       .def(
           "report",
           [](const RunOutcome& r, py::handle directory) {
@@ -363,6 +479,7 @@ void bind_run(py::module_& m) {
                              &r.result.belief, &viewer);
           },
           py::arg("directory"),
+          "report(self, directory)\n--\n\n"
           "Writes the HTML report (catlas run --report DIR), with its "
           "viewer")
       .def(
@@ -373,7 +490,9 @@ void bind_run(py::module_& m) {
                 run_viewer_input(*r.scenario, r.json(), r.result.iterations,
                                  title.value_or("")));
           },
-          py::arg("title") = py::none())
+          py::arg("title") = py::none(),
+          "_viewer_html(self, title=None)\n--\n\n"
+          "The viewer's page (catlas.render(sc, result=self, html=True))")
       .def(
           "_repr_html_",
           [](const RunOutcome& r) {
@@ -386,6 +505,7 @@ void bind_run(py::module_& m) {
                    "\" style=\"width:100%;height:760px;border:0\" "
                    "sandbox=\"allow-scripts\"></iframe>";
           },
+          "_repr_html_(self)\n--\n\n"
           "The viewer, for notebooks")
       .def("__len__",
            [](const RunOutcome& r) { return r.result.iterations.size(); })
@@ -402,21 +522,12 @@ void bind_run(py::module_& m) {
         py::arg("exploration_weight") = py::none(), py::arg("oracle") = false,
         py::arg("risk") = py::none(), py::arg("repair") = py::none(),
         py::arg("journal") = py::none(), py::arg("resume") = py::none(),
-        "The iterative loop (catlas run): plan on the belief, execute, "
-        "observe, update the belief, until the planned satisfaction "
-        "converges. executor(plan, belief) returns {'executed', "
-        "'observations', ...} (docs/python.md; default: the built-in "
-        "simulator against the truth, seeded by seed); on_iteration(record) "
-        "sees every iteration's record and stops the run by returning False. "
-        "Ctrl-C stops after the current iteration and raises "
-        "KeyboardInterrupt, the partial RunResult in its .result. risk: the "
-        "risk level of the planning stocks (catlas run --risk); repair: "
-        "repair during execution (catlas run --repair; default True with "
-        "the built-in simulator, which it needs). journal: a path written "
-        "after every iteration, as catlas run -o does (with what resume "
-        "needs until the run ends); resume: a journal's path, to go on with "
-        "that run and its settings (catlas run --resume). Settings default "
-        "to the scenario's.");
+        py::arg("progress") = py::none(),
+        "run(scenario, *, seed=None, max_iterations=None, executor=None, "
+        "on_iteration=None, time_limit=None, threads=None, "
+        "exploration_weight=None, oracle=False, risk=None, repair=None, "
+        "journal=None, resume=None, progress=None)\n--\n\n"
+        "catlas.run (the package's wrapper documents it).");
 }
 
 }  // namespace catlas::python

@@ -2,22 +2,64 @@
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
 
+#include <stdexcept>
 #include <string>
 #include <tuple>
+#include <utility>
 #include <vector>
 
 #include "bindings.hpp"
+#include "catlas/io.hpp"
+#include "catlas/render.hpp"
 
 namespace catlas::python {
 
 namespace {
 
+// Python's warnings for what `catlas validate` prints as "warning:".
+void warn_scenario(const Scenario& sc) {
+  static const py::handle category =
+      py::object(py::module_::import("catlas._errors").attr("ScenarioWarning"))
+          .release();
+  const std::string where = sc.file.empty() ? sc.name : sc.file;
+  for (const std::string& w : scenario_warnings(sc))
+    if (PyErr_WarnEx(category.ptr(), (where + ": " + w).c_str(), 2) != 0)
+      throw py::error_already_set();
+}
+
 Scenario scenario_from_json(py::handle value, const std::string& file) {
+  Scenario sc;
   if (py::isinstance<py::str>(value))
-    return parse_scenario(value.cast<std::string>(), file);
-  if (py::isinstance<py::dict>(value))
-    return parse_scenario(to_json_value(value, file).dump(2), file);
-  bad_argument("scenario", "expected the scenario as JSON text or a dict");
+    sc = parse_scenario(value.cast<std::string>(), file);
+  else if (py::isinstance<py::dict>(value))
+    sc = parse_scenario(to_json_value(value, file).dump(2), file);
+  else
+    bad_argument("scenario", "expected the scenario as JSON text or a dict");
+  warn_scenario(sc);
+  return sc;
+}
+
+std::string scenario_text(const Scenario& sc) {
+  return scenario_to_json(sc).dump(2) + "\n";
+}
+
+// {state: (x, y)}: the state's xy, else the centre of its polygon.
+py::dict positions(const Scenario& sc) {
+  py::dict out;
+  for (const State& s : sc.env.states()) {
+    if (s.xy) {
+      out[py::str(s.id)] = py::make_tuple(s.xy->x, s.xy->y);
+    } else if (!s.shape.empty()) {
+      double x = 0, y = 0;
+      for (const Point& p : s.shape) {
+        x += p.x;
+        y += p.y;
+      }
+      const double n = static_cast<double>(s.shape.size());
+      out[py::str(s.id)] = py::make_tuple(x / n, y / n);
+    }
+  }
+  return out;
 }
 
 py::dict class_dict(const Scenario& sc, const RobotClass& c) {
@@ -53,18 +95,81 @@ void bind_scenario(py::module_& m) {
       "specification and the loop and solver settings. Arrays index "
       "resources and states in the order of .resources and .states.");
   public_module(scenario);
+  scenario.attr("__hash__") = py::none();
   scenario
       .def_static(
           "load",
-          [](py::handle path) { return load_scenario(path_text(path)); },
+          [](py::handle path) {
+            Scenario sc = load_scenario(path_text(path));
+            warn_scenario(sc);
+            return sc;
+          },
           py::arg("path"),
-          "Reads and validates a scenario JSON file (an environment given as "
-          "{\"lomap\": FILE} is read relative to it). Raises InputError.")
+          "load(path)\n--\n\n"
+          "Reads and validates a scenario JSON file (`path`: str or "
+          "os.PathLike; an environment given as {\"lomap\": FILE} is read "
+          "relative to it), as `catlas validate` does. Raises InputError "
+          "(InputFileNotFoundError, also a FileNotFoundError, when the file "
+          "does not exist); what validate prints as warnings comes as "
+          "catlas.ScenarioWarning (Scenario.warnings lists them).")
       .def_static("from_json", &scenario_from_json, py::arg("scenario"),
                   py::arg("file") = "<string>",
-                  "A scenario from JSON text or a dict; `file` names it in "
-                  "errors and anchors a relative LOMAP file name.")
-      .def_property_readonly("name", [](const Scenario& sc) { return sc.name; })
+                  "from_json(scenario, file='<string>')\n--\n\n"
+                  "A scenario from JSON text or a dict (the scenario file "
+                  "format, docs/scenario-format.md); `file` names it in "
+                  "errors and anchors a relative LOMAP file name. Raises "
+                  "InputError; warns like load.")
+      .def_static("from_dict", &scenario_from_json, py::arg("scenario"),
+                  py::arg("file") = "<dict>",
+                  "from_dict(scenario, file='<dict>')\n--\n\n"
+                  "A scenario from a dict in the scenario file format (the "
+                  "inverse of to_dict); as from_json.")
+      .def(
+          "to_dict",
+          [](const Scenario& sc) {
+            return from_json_value(scenario_to_json(sc));
+          },
+          "to_dict(self)\n--\n\n"
+          "The scenario as a dict in the scenario file format, which "
+          "from_dict reads back to an equal scenario: the environment as its "
+          "states (labels, xy, shape) and edges whatever it was read from, "
+          "every setting given. Edit it and make a new scenario with "
+          "from_dict.")
+      .def("to_json", &scenario_text,
+           "to_json(self)\n--\n\n"
+           "The text of that scenario file (JSON, keys in the format's "
+           "order)")
+      .def(
+          "save",
+          [](const Scenario& sc, py::handle path) {
+            write_text_file(path_text(path), scenario_text(sc));
+          },
+          py::arg("path"),
+          "save(self, path)\n--\n\n"
+          "Writes the scenario file (to_json) through a temporary file and a "
+          "rename; Scenario.load reads it back to an equal scenario")
+      .def("__eq__",
+           [](const Scenario& a, py::handle b) {
+             return py::isinstance<Scenario>(b) &&
+                    scenario_to_json(a) ==
+                        scenario_to_json(b.cast<const Scenario&>());
+           })
+      .def(py::pickle(&scenario_state, &scenario_from_state))
+      .def(
+          "_repr_svg_",
+          [](const Scenario& sc) {
+            MapLayers layers;
+            layers.title = sc.name;
+            layers.stocks = sc.truth;
+            layers.stocks_caption = "truth";
+            return render_map_svg(sc, layers);
+          },
+          "_repr_svg_(self)\n--\n\n"
+          "The map with the truth (catlas.render(scenario)), for notebooks")
+      .def_property_readonly(
+          "name", [](const Scenario& sc) { return sc.name; },
+          "The scenario's name (its \"name\", else the file name without "
+          "folder and extension)")
       .def_property_readonly(
           "description", [](const Scenario& sc) { return sc.description; },
           "The scenario's \"description\" ('' if none)")
@@ -176,9 +281,11 @@ void bind_scenario(py::module_& m) {
             loop["tolerance"] = sc.loop.tolerance;
             loop["seed"] = sc.loop.seed;
             loop["exploration_weight"] = sc.loop.exploration_weight;
+            loop["risk"] = sc.loop.risk;
             solver["time_limit_s"] = sc.solver.time_limit_s;
             solver["mip_gap"] = sc.solver.mip_gap;
             solver["threads"] = sc.solver.threads;
+            solver["isolate"] = sc.solver.isolate;
             belief["prior_mean"] = sc.belief.prior_mean;
             belief["prior_variance"] = sc.belief.prior_variance;
             belief["weights"] = sc.belief.weights;
@@ -212,6 +319,33 @@ void bind_scenario(py::module_& m) {
           "to the belief's variance after every iteration}; the truth "
           "property stays the truth of the first iteration")
       // --- end dynamics ---
+      .def_property_readonly(
+          "positions", &positions,
+          "{state: (x, y)}: where the map puts the states that have a "
+          "position (a state's xy, e.g. a grid's (column, row) or a LOMAP "
+          "coordinate; else the centre of its shape); states without either "
+          "are left out")
+      .def_property_readonly(
+          "shapes",
+          [](const Scenario& sc) {
+            py::dict out;
+            for (const State& s : sc.env.states()) {
+              if (s.shape.empty()) continue;
+              py::list points;
+              for (const Point& p : s.shape)
+                points.append(py::make_tuple(p.x, p.y));
+              out[py::str(s.id)] = points;
+            }
+            return out;
+          },
+          "{state: [(x, y), ...]}: the polygon of every state that has one "
+          "(a LOMAP region's shape, a state's \"shape\")")
+      .def_property_readonly(
+          "warnings", &scenario_warnings,
+          "What `catlas validate` prints as warnings: the scenario is valid "
+          "but cannot work as it stands (e.g. a robot from whose start no "
+          "walk is at a state at step K, so that no round has a plan). Also "
+          "issued as catlas.ScenarioWarning when the scenario is read.")
       .def(
           "with_truth",
           [](const Scenario& sc, py::handle truth) {
@@ -220,6 +354,7 @@ void bind_scenario(py::module_& m) {
             return out;
           },
           py::arg("truth"),
+          "with_truth(self, truth)\n--\n\n"
           "A copy with another ground truth (an array (resources, states), "
           "a dict {resource: {state: amount}}, a stocks file, 'zero'), "
           "checked like the scenario's own")
@@ -251,6 +386,19 @@ void bind_scenario(py::module_& m) {
       .def_property_readonly(
           "omega", [](const BeliefView& b) { return Eigen::VectorXd(b.omega); },
           "The uncertainty map it gives, shape (states,), sums to 1")
+      .def(py::pickle(
+          [](const BeliefView& b) {
+            return py::make_tuple(Eigen::MatrixXd(b.belief.mean),
+                                  Eigen::MatrixXd(b.belief.variance),
+                                  Eigen::VectorXd(b.omega));
+          },
+          [](const py::tuple& t) {
+            if (t.size() != 3)
+              throw std::runtime_error("bad catlas.Belief state");
+            return BeliefView{Belief{t[0].cast<Eigen::MatrixXd>(),
+                                     t[1].cast<Eigen::MatrixXd>()},
+                              t[2].cast<Eigen::VectorXd>()};
+          }))
       .def("__repr__", [](const BeliefView& b) {
         return "<catlas.Belief " + std::to_string(b.belief.mean.rows()) +
                " x " + std::to_string(b.belief.mean.cols()) +

@@ -3,7 +3,9 @@
 
 #include <cmath>
 #include <optional>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "bindings.hpp"
 #include "catlas/io.hpp"
@@ -83,33 +85,46 @@ nlohmann::json to_json_value(py::handle value, const std::string& where,
                        type_name(value));
 }
 
-py::object from_json_value(const nlohmann::json& j) {
+namespace {
+
+template <class Json>
+py::object json_to_python(const Json& j) {
   using Type = nlohmann::json::value_t;
   switch (j.type()) {
     case Type::boolean:
-      return py::bool_(j.get<bool>());
+      return py::bool_(j.template get<bool>());
     case Type::number_integer:
-      return py::int_(j.get<long long>());
+      return py::int_(j.template get<long long>());
     case Type::number_unsigned:
-      return py::int_(j.get<unsigned long long>());
+      return py::int_(j.template get<unsigned long long>());
     case Type::number_float:
-      return py::float_(j.get<double>());
+      return py::float_(j.template get<double>());
     case Type::string:
-      return py::str(j.get_ref<const std::string&>());
+      return py::str(j.template get_ref<const std::string&>());
     case Type::array: {
       py::list out;
-      for (const auto& item : j) out.append(from_json_value(item));
+      for (const auto& item : j) out.append(json_to_python(item));
       return std::move(out);
     }
     case Type::object: {
       py::dict out;
       for (const auto& [key, item] : j.items())
-        out[py::str(key)] = from_json_value(item);
+        out[py::str(key)] = json_to_python(item);
       return std::move(out);
     }
     default:
       return py::none();
   }
+}
+
+}  // namespace
+
+py::object from_json_value(const nlohmann::json& j) {
+  return json_to_python(j);
+}
+
+py::object from_json_value(const nlohmann::ordered_json& j) {
+  return json_to_python(j);
 }
 
 bool is_path(py::handle value) {
@@ -260,5 +275,57 @@ std::string type_name(py::handle value) {
 }
 
 void public_module(py::handle cls) { cls.attr("__module__") = "catlas"; }
+
+std::vector<std::string> scenario_warnings(const Scenario& sc) {
+  // The text of apps/cli.cpp's print_robots_without_walk.
+  std::vector<std::string> out;
+  for (int j : robots_without_walk(sc))
+    out.push_back("robot '" + sc.robots[j].id + "' starts at '" +
+                  sc.env.state(sc.robots[j].start).id +
+                  "', from which no walk is at a state at step K = " +
+                  std::to_string(sc.horizon) +
+                  " (a robot waits only on a self-loop; docs/formulation.md "
+                  "section 3), so no round has a plan");
+  return out;
+}
+
+py::tuple scenario_state(const Scenario& sc) {
+  return py::make_tuple(scenario_to_json(sc).dump(), sc.file, sc.lomap_file);
+}
+
+Scenario scenario_from_state(const py::tuple& state) {
+  if (state.size() != 3) throw std::runtime_error("bad catlas.Scenario state");
+  Scenario sc = parse_scenario(state[0].cast<std::string>(), "<pickle>");
+  sc.file = state[1].cast<std::string>();
+  sc.lomap_file = state[2].cast<std::string>();
+  return sc;
+}
+
+py::object stack_matrices(const std::vector<Eigen::MatrixXd>& matrices,
+                          py::ssize_t rows, py::ssize_t cols) {
+  const py::ssize_t n = static_cast<py::ssize_t>(matrices.size());
+  py::array_t<double> out({n, rows, cols});
+  auto view = out.mutable_unchecked<3>();
+  for (py::ssize_t i = 0; i < n; ++i)
+    for (py::ssize_t r = 0; r < rows; ++r)
+      for (py::ssize_t c = 0; c < cols; ++c) view(i, r, c) = matrices[i](r, c);
+  return std::move(out);
+}
+
+std::vector<Eigen::MatrixXd> unstack_matrices(py::handle array) {
+  auto a =
+      py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(
+          array);
+  if (!a || a.ndim() != 3) throw std::runtime_error("expected a 3-d array");
+  auto view = a.unchecked<3>();
+  std::vector<Eigen::MatrixXd> out;
+  for (py::ssize_t i = 0; i < a.shape(0); ++i) {
+    Eigen::MatrixXd m(a.shape(1), a.shape(2));
+    for (py::ssize_t r = 0; r < a.shape(1); ++r)
+      for (py::ssize_t c = 0; c < a.shape(2); ++c) m(r, c) = view(i, r, c);
+    out.push_back(std::move(m));
+  }
+  return out;
+}
 
 }  // namespace catlas::python

@@ -6,7 +6,10 @@
 
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <set>
+#include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -110,6 +113,61 @@ Observation observation(const Scenario& sc, py::handle value,
             : o.resource < static_cast<int>(sigma.size()) ? sigma[o.resource]
                                                           : 0.0;
   return o;
+}
+
+// The hooks of catlas.simulate(pickup=, stops=): what the user models.
+ExecutionHooks simulate_hooks(const Scenario& sc, py::handle pickup,
+                              py::handle stops) {
+  ExecutionHooks hooks;
+  if (!pickup.is_none()) {
+    if (const std::optional<double> fraction = real_number(pickup)) {
+      if (!(*fraction >= 0 && *fraction <= 1))
+        bad_argument("pickup",
+                     "expected a fraction in [0, 1] or a callable "
+                     "pickup(event), found " +
+                         std::string(py::str(pickup)));
+      const double f = *fraction;
+      hooks.pickup = [f](const Pickup& p) { return f * p.amount; };
+    } else if (PyCallable_Check(pickup.ptr())) {
+      py::object callback = py::reinterpret_borrow<py::object>(pickup);
+      hooks.pickup = [callback](const Pickup& p) {
+        py::dict event;
+        event["robot"] = p.robot;
+        event["t"] = p.t;
+        event["state"] = p.state;
+        event["resource"] = p.resource;
+        event["amount"] = p.amount;
+        event["available"] = p.available;
+        py::object got = callback(event);
+        const std::optional<double> x = real_number(got);
+        if (!x || !std::isfinite(*x))
+          bad_argument("pickup",
+                       "pickup(event) must return the amount taken (a finite "
+                       "number), found " +
+                           std::string(py::repr(got)));
+        return *x;
+      };
+    } else {
+      bad_argument("pickup",
+                   "expected a fraction in [0, 1] or a callable "
+                   "pickup(event), found " +
+                       type_name(pickup));
+    }
+  }
+  if (!stops.is_none()) {
+    if (!py::isinstance<py::dict>(stops))
+      bad_argument("stops",
+                   "expected a dict {robot: time}, found " + type_name(stops));
+    for (auto item : stops.cast<py::dict>()) {
+      if (!py::isinstance<py::str>(item.first))
+        bad_argument("stops", "expected robot ids (str) as keys, found " +
+                                  type_name(item.first));
+      const std::string robot = item.first.cast<std::string>();
+      hooks.stops[robot] = static_cast<int>(
+          integer_argument(item.second, "stops", 0, sc.horizon));
+    }
+  }
+  return hooks;
 }
 
 }  // namespace
@@ -232,12 +290,42 @@ void bind_simulate(py::module_& m) {
              return Random{
                  std::mt19937_64(static_cast<unsigned long long>(seed))};
            }),
-           py::arg("seed"))
+           py::arg("seed"),
+           "__init__(self, seed)\n--\n\n"
+           "A generator seeded with `seed` (an integer >= 0)")
+      .def(py::pickle(
+          [](const Random& r) {
+            std::ostringstream out;
+            out << r.engine;
+            return out.str();
+          },
+          [](const std::string& text) {
+            Random r;
+            std::istringstream in(text);
+            in >> r.engine;
+            if (in.fail()) throw std::runtime_error("bad catlas.Random state");
+            return r;
+          }))
       .def("__repr__", [](const Random&) { return "<catlas.Random>"; });
 
   m.def(
+      "_replayed_satisfaction",
+      [](const Scenario& sc, const Plan& plan) {
+        require_executable(monitor_plan(sc, plan, declared_stocks(sc, plan)),
+                           kWhere, "/executed");
+        Scenario world = sc;
+        world.truth = declared_stocks(sc, plan);
+        return execute_plan(world, plan).report.satisfaction;
+      },
+      py::arg("scenario"), py::arg("plan"),
+      "_replayed_satisfaction(scenario, plan)\n--\n\n"
+      "J_sat of an executed plan on the stocks it declares, every claim paid "
+      "by what is there (the simulator's replay): catlas.run's satisfaction "
+      "of an executed plan an executor edited after catlas.simulate");
+  m.def(
       "simulate",
-      [](const Scenario& sc, py::handle plan_arg, py::handle rng) {
+      [](const Scenario& sc, py::handle plan_arg, py::handle rng,
+         py::handle pickup, py::handle stops) {
         const Plan plan = plan_argument(plan_arg);
         std::mt19937_64 local;
         std::mt19937_64* engine = &local;
@@ -248,13 +336,14 @@ void bind_simulate(py::module_& m) {
               rng, "rng", 0, std::numeric_limits<long long>::max())));
         require_executable(monitor_plan(sc, plan, declared_stocks(sc, plan)),
                            "<plan>", "");
-        if (!sc.dynamics.reset)  // the simulator of the loop without reset
-          return outcome_dict(
-              sc, world_simulator(*engine)(plan, 0, make_prior(sc), sc));
-        const Executor simulator = simulator_executor(sc, *engine);
-        return outcome_dict(sc, simulator(plan, 0));
+        const ExecutionHooks hooks = simulate_hooks(sc, pickup, stops);
+        // The loop's simulator (with reset, simulator_executor's results).
+        return outcome_dict(
+            sc, world_simulator(*engine, hooks)(plan, 0, make_prior(sc), sc));
       },
-      py::arg("scenario"), py::arg("plan"), py::arg("rng"),
+      py::arg("scenario"), py::arg("plan"), py::arg("rng"), py::kw_only(),
+      py::arg("pickup") = py::none(), py::arg("stops") = py::none(),
+      "simulate(scenario, plan, rng, *, pickup=None, stops=None)\n--\n\n"
       "The built-in simulator (what catlas.run uses by default): executes "
       "the plan against scenario.truth and lets the robots' sensors observe "
       "what they pass, with noise from rng (a catlas.Random, or a seed for a "
