@@ -23,7 +23,7 @@ void warn_scenario(const Scenario& sc) {
           .release();
   const std::string where = sc.file.empty() ? sc.name : sc.file;
   for (const std::string& w : scenario_warnings(sc))
-    if (PyErr_WarnEx(category.ptr(), (where + ": " + w).c_str(), 2) != 0)
+    if (PyErr_WarnEx(category.ptr(), (where + ": " + w).c_str(), 1) != 0)
       throw py::error_already_set();
 }
 

@@ -15,6 +15,9 @@ import catlas
 from conftest import SOURCE_DIR
 
 PACKAGE_ROOT = pathlib.Path(catlas.__file__).resolve().parents[1]
+# mypy reads files only: without the sanitizer build's preloads.
+MYPY_ENV = {k: v for k, v in os.environ.items() if k != "LD_PRELOAD"}
+MYPY_ENV["MYPYPATH"] = str(PACKAGE_ROOT)
 CACHE = os.environ.get("CATLAS_MYPY_CACHE") or str(
     pathlib.Path.cwd() / "mypy-cache")
 
@@ -29,7 +32,8 @@ def public_members(cls):
 
 def test_mypy_strict_on_the_examples_and_the_api():
     if subprocess.run([sys.executable, "-m", "mypy", "--version"],
-                      capture_output=True, check=False).returncode != 0:
+                      capture_output=True, check=False,
+                      env=MYPY_ENV).returncode != 0:
         pytest.fail("mypy is missing: bash scripts/setup.sh installs it "
                     "(Debian's mypy)")
     files = sorted((SOURCE_DIR / "examples" / "python").glob("*.py"))
@@ -39,7 +43,7 @@ def test_mypy_strict_on_the_examples_and_the_api():
          str(SOURCE_DIR / "pyproject.toml"), "--cache-dir", CACHE,
          *map(str, files)],
         cwd=SOURCE_DIR, capture_output=True, text=True, check=False,
-        env=dict(os.environ, MYPYPATH=str(PACKAGE_ROOT)))
+        env=MYPY_ENV)
     assert done.returncode == 0, done.stdout + done.stderr
     assert done.stdout.startswith("Success")
 
@@ -74,8 +78,8 @@ def test_a_bad_stub_fails_mypy(tmp_path):
                    "catlas.plan(sc, time_limt=3)\n")
     done = subprocess.run(
         [sys.executable, "-m", "mypy", "--strict", "--cache-dir", CACHE,
-         str(bad)], capture_output=True, text=True,
-        check=False, env=dict(os.environ, MYPYPATH=str(PACKAGE_ROOT)))
+         str(bad)], capture_output=True, text=True, check=False,
+        env=MYPY_ENV)
     assert done.returncode == 1
     assert "bad.py:3" in done.stdout and "bad.py:4" in done.stdout
 
