@@ -214,19 +214,26 @@ std::string render_call(const Scenario& sc, py::handle plan_arg,
 // The robots' states over time (Plan.positions).
 py::array_t<long long> plan_positions(const Plan& p, const Scenario& sc) {
   const py::ssize_t n = static_cast<py::ssize_t>(p.robots.size());
-  const py::ssize_t steps = p.horizon + 1;
+  const py::ssize_t steps = static_cast<py::ssize_t>(p.horizon) + 1;
+  if (p.horizon < 0)
+    throw InputError(
+        "plan.horizon", SourceLocation{"<plan>", 0, 0, "/horizon"},
+        "expected a horizon >= 0, found " + std::to_string(p.horizon));
+  for (py::ssize_t j = 0; j < n; ++j)
+    if (static_cast<py::ssize_t>(p.robots[j].timeline.size()) != steps)
+      throw InputError(
+          "plan.timeline_length",
+          SourceLocation{"<plan>", 0, 0,
+                         "/robots/" + std::to_string(j) + "/timeline"},
+          "robot '" + p.robots[j].id + "' has " +
+              std::to_string(p.robots[j].timeline.size()) +
+              " timeline entries, expected horizon + 1 = " +
+              std::to_string(steps));
   py::array_t<long long> out({n, steps});
   auto view = out.mutable_unchecked<2>();
   for (py::ssize_t j = 0; j < n; ++j) {
     const RobotPlan& robot = p.robots[j];
     const std::string where = "/robots/" + std::to_string(j) + "/timeline";
-    if (static_cast<py::ssize_t>(robot.timeline.size()) != steps)
-      throw InputError("plan.timeline_length",
-                       SourceLocation{"<plan>", 0, 0, where},
-                       "robot '" + robot.id + "' has " +
-                           std::to_string(robot.timeline.size()) +
-                           " timeline entries, expected horizon + 1 = " +
-                           std::to_string(steps));
     for (py::ssize_t k = 0; k < steps; ++k) {
       const PlanStep& step = robot.timeline[k];
       if (step.on_edge()) {

@@ -128,6 +128,13 @@ def test_plan_positions_are_state_indices_with_edges_marked(planetary,
         catlas.Plan.from_dict(d).positions(planetary)
     assert e.value.id == "plan.unknown_state"
     assert e.value.json_path == "/robots/0/timeline/3"
+    for horizon, kind in [(-1, "plan.horizon"),
+                          (plan.horizon + 1, "plan.timeline_length")]:
+        d = plan.to_dict()
+        d["horizon"] = horizon
+        with pytest.raises(catlas.InputError) as e:
+            catlas.Plan.from_dict(d).positions(planetary)
+        assert e.value.id == kind
 
 
 def test_carries_and_claims_are_records(oracle):
