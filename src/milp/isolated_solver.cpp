@@ -83,7 +83,8 @@ class Reader {
     uint64_t n = 0;
     if (!get(n) || (s_.size() - pos_) / sizeof(T) < n) return false;
     out.resize(n);
-    std::memcpy(out.data(), s_.data() + pos_, n * sizeof(T));
+    // An empty vector's data() may be null, which memcpy must not get.
+    if (n > 0) std::memcpy(out.data(), s_.data() + pos_, n * sizeof(T));
     pos_ += n * sizeof(T);
     return true;
   }
