@@ -77,6 +77,8 @@ target_include_directories(catlas PUBLIC
   PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_features(catlas PUBLIC cxx_std_17)
 target_compile_options(catlas PRIVATE ${catlas_warnings})
+# The version result files state (catlas::version()).
+target_compile_definitions(catlas PRIVATE CATLAS_VERSION="${PROJECT_VERSION}")
 target_link_libraries(catlas
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE PkgConfig::CBC yaml-cpp)

@@ -41,6 +41,7 @@ int run(int argc, char** argv) {
       catlas::cli::add_render_command(app),
       catlas::cli::add_sweep_command(app),
       catlas::cli::add_schema_command(app),
+      catlas::cli::add_settings_command(app),
   };
   // After the subcommands, which would inherit it.
   app.footer(

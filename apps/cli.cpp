@@ -10,6 +10,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <string>
 
 #include "catlas/error.hpp"
@@ -60,17 +61,6 @@ CLI::Validator finite_number(double lo, double hi, bool lo_open) {
       "NUMBER");
 }
 
-CLI::Validator risk_level() {
-  return CLI::Validator(
-      [](std::string& text) -> std::string {
-        const double v = std::strtod(text.c_str(), nullptr);
-        if (v >= 0.5)
-          return "expected a risk level >= 0 and < 0.5, got '" + text + "'";
-        return {};
-      },
-      "");
-}
-
 CLI::Validator file_name() {
   return CLI::Validator(
       [](std::string& text) -> std::string {
@@ -80,86 +70,174 @@ CLI::Validator file_name() {
       "");
 }
 
-void LimitOptions::apply() const {
+namespace {
+
+// The value of a setting's option text, or why it is none (the message
+// CLI11 prints after "--flag: ").
+std::optional<nlohmann::json> parse_setting(const SettingRecord& s,
+                                            const std::string& text,
+                                            std::string& why) {
+  const std::string got = ", got '" + text + "'";
+  switch (s.type) {
+    case SettingType::kSwitch:
+      if (text == "on" || text == "off") return nlohmann::json(text == "on");
+      why = "expected on or off" + got;
+      return std::nullopt;
+    case SettingType::kFlag:
+      return nlohmann::json(true);
+    case SettingType::kSeed: {
+      errno = 0;
+      const unsigned long long v = std::strtoull(text.c_str(), nullptr, 10);
+      if (text.empty() ||
+          text.find_first_not_of("0123456789") != std::string::npos ||
+          errno == ERANGE) {
+        why = "expected an integer >= 0 and <= 18446744073709551615" + got;
+        return std::nullopt;
+      }
+      return nlohmann::json(v);
+    }
+    case SettingType::kInteger: {
+      char* end = nullptr;
+      errno = 0;
+      const long long v = std::strtoll(text.c_str(), &end, 10);
+      const bool number = !text.empty() && end && *end == '\0' && errno == 0;
+      if (!number || v < s.lo || v > s.hi) {
+        why = "expected an integer >= " + format_number(s.lo) +
+              " and <= " + format_number(s.hi) + got;
+        return std::nullopt;
+      }
+      return nlohmann::json(static_cast<int>(v));
+    }
+    case SettingType::kNumber: {
+      char* end = nullptr;
+      const double v = std::strtod(text.c_str(), &end);
+      const bool number = !text.empty() && end && *end == '\0';
+      const double hi = std::min(s.hi, kMaxMagnitude);
+      if (!number || !std::isfinite(v) || (s.lo_open ? v <= s.lo : v < s.lo) ||
+          (s.hi_open ? v >= hi : v > hi)) {
+        why = "expected " + (s.noun.empty() ? "a finite number" : s.noun) +
+              (s.lo_open ? " > " : " >= ") + format_number(s.lo) +
+              (s.hi_open ? " and < " : " and <= ") + format_number(hi) + got;
+        return std::nullopt;
+      }
+      return nlohmann::json(v);
+    }
+  }
+  why = "unknown setting type";
+  return std::nullopt;
+}
+
+bool is_limit(Setting id) { return id >= Setting::kMaxFileSize; }
+
+}  // namespace
+
+std::string setting_help(const SettingRecord& s, const std::string& command) {
+  if (s.type == SettingType::kFlag) return s.help;
+  std::string text;
+  if (const CommandDefault* own = s.own_default(command))
+    text = own->text.empty() ? s.value_text(own->value) : own->text;
+  else if (!s.scenario_key.empty())
+    text = "the scenario's " + s.scenario_key + ", else " +
+           s.value_text(s.default_value);
+  else
+    text = s.value_text(s.default_value);
+  return s.help + " (default: " + text + ")";
+}
+
+SettingOptions::SettingOptions(CLI::App& app, std::string command)
+    : command_(std::move(command)) {
+  CLI::Option_group* limits = nullptr;
+  for (const SettingRecord& s : user_settings()) {
+    if (!s.in(command_) || s.flag.empty()) continue;
+    Entry e;
+    e.id = s.id;
+    if (is_limit(s.id) && !limits)
+      limits = app.add_option_group("Limits",
+                                    "Input limits, checked before the work "
+                                    "starts (docs/limits.md)");
+    const std::string help = setting_help(s, command_);
+    if (s.type == SettingType::kFlag) {
+      e.flag = std::make_shared<bool>(false);
+      e.option = is_limit(s.id) ? limits->add_flag(s.flag, *e.flag, help)
+                                : app.add_flag(s.flag, *e.flag, help);
+    } else {
+      e.text = std::make_shared<std::string>();
+      const SettingRecord* record = &s;
+      e.option = is_limit(s.id) ? limits->add_option(s.flag, *e.text, help)
+                                : app.add_option(s.flag, *e.text, help);
+      e.option->type_name(s.type == SettingType::kSwitch ? "on|off" : s.metavar)
+          ->check(CLI::Validator(
+              [record](std::string& text) -> std::string {
+                std::string why;
+                parse_setting(*record, text, why);
+                return why;
+              },
+              ""));
+    }
+    entries_.push_back(e);
+  }
+}
+
+SettingValues SettingOptions::given() const {
+  SettingValues out;
+  for (const Entry& e : entries_) {
+    if (e.option->count() == 0) continue;
+    const SettingRecord& s = setting_record(e.id);
+    std::string why;
+    const std::optional<nlohmann::json> value =
+        e.flag ? nlohmann::json(*e.flag) : parse_setting(s, *e.text, why);
+    CATLAS_CHECK(value.has_value(), s.flag + ": " + why);
+    out[e.id] = {*value, SettingSource::kOption};
+  }
+  return out;
+}
+
+bool SettingOptions::is_given(Setting id) const {
+  for (const Entry& e : entries_)
+    if (e.id == id) return e.option->count() > 0;
+  return false;
+}
+
+void apply_limits(const SettingValues& values) {
+  auto value = [&](Setting id) {
+    const auto it = values.find(id);
+    return it != values.end() ? it->second.value
+                              : setting_record(id).default_value;
+  };
   InputLimits limits;
-  limits.max_file_bytes =
-      static_cast<std::int64_t>(std::llround(file_mib * (1 << 20)));
-  limits.max_json_depth = json_depth;
-  limits.max_horizon = horizon;
-  limits.max_states = states;
-  limits.max_robots = robots;
-  limits.max_memory_bytes = memory_mib * (1 << 20);
+  limits.max_file_bytes = static_cast<std::int64_t>(
+      std::llround(value(Setting::kMaxFileSize).get<double>() * (1 << 20)));
+  limits.max_json_depth = value(Setting::kMaxJsonDepth).get<int>();
+  limits.max_horizon = value(Setting::kMaxHorizon).get<int>();
+  limits.max_states = value(Setting::kMaxStates).get<int>();
+  limits.max_robots = value(Setting::kMaxRobots).get<int>();
+  const nlohmann::json memory = value(Setting::kMaxMemory);
+  limits.max_memory_bytes =
+      memory.is_null() ? 0 : memory.get<double>() * (1 << 20);
   set_input_limits(limits);
 }
 
-std::vector<std::string> LimitOptions::given() const {
+void SettingOptions::apply_limits() const { cli::apply_limits(given()); }
+
+std::vector<std::string> SettingOptions::limit_arguments() const {
   std::vector<std::string> out;
-  for (const auto& [name, option] : options)
-    if (option->count() > 0) {
-      out.push_back(name);
-      out.push_back(option->as<std::string>());
+  for (const Entry& e : entries_)
+    if (is_limit(e.id) && e.option->count() > 0) {
+      out.push_back(setting_record(e.id).flag);
+      out.push_back(*e.text);
     }
   return out;
 }
 
-LimitOptions LimitOptions::with(const LimitOptions& sub) const {
-  LimitOptions out = *this;
-  for (const auto& [name, option] : sub.options) {
-    if (option->count() == 0) continue;
-    if (name == "--max-file-size") out.file_mib = sub.file_mib;
-    if (name == "--max-json-depth") out.json_depth = sub.json_depth;
-    if (name == "--max-horizon") out.horizon = sub.horizon;
-    if (name == "--max-states") out.states = sub.states;
-    if (name == "--max-robots") out.robots = sub.robots;
-    if (name == "--max-memory") out.memory_mib = sub.memory_mib;
-  }
+SettingValues SettingOptions::with(const SettingOptions& sub) const {
+  SettingValues out = given();
+  for (const auto& [id, v] : sub.given()) out[id] = v;
   return out;
 }
 
-std::shared_ptr<LimitOptions> add_limit_options(CLI::App& app, bool memory) {
-  auto o = std::make_shared<LimitOptions>();
-  const InputLimits defaults;
-  o->file_mib = static_cast<double>(defaults.max_file_bytes) / (1 << 20);
-  o->json_depth = defaults.max_json_depth;
-  o->horizon = defaults.max_horizon;
-  o->states = defaults.max_states;
-  o->robots = defaults.max_robots;
-  CLI::Option_group* group =
-      app.add_option_group("Limits",
-                           "Input limits, checked before the work starts "
-                           "(docs/limits.md)");
-  auto add = [&](const char* name, auto& target, const std::string& help,
-                 CLI::Validator check) {
-    CLI::Option* option = group->add_option(name, target, help)
-                              ->check(check)
-                              ->capture_default_str();
-    o->options.emplace_back(name, option);
-    return option;
-  };
-  add("--max-file-size", o->file_mib, "Largest input file read, in MiB",
-      finite_number(0, 1 << 20, true))
-      ->type_name("MIB");
-  add("--max-json-depth", o->json_depth,
-      "Deepest nesting of arrays and objects in a JSON file",
-      CLI::Range(1, 10000));
-  add("--max-horizon", o->horizon, "Largest horizon K of a specification",
-      CLI::Range(1, kMaxHorizonCeiling));
-  add("--max-states", o->states, "Most states of an environment",
-      CLI::Range(1, 100000000));
-  add("--max-robots", o->robots, "Most robots of a scenario",
-      CLI::Range(1, 10000000));
-  if (memory) {
-    CLI::Option* option =
-        group
-            ->add_option("--max-memory", o->memory_mib,
-                         "Most memory the model of a round (or the monitor's "
-                         "replay) may be estimated to need, in MiB (default: "
-                         "half the physical memory)")
-            ->check(finite_number(0, 1e9, true))
-            ->type_name("MIB");
-    o->options.emplace_back("--max-memory", option);
-  }
-  return o;
+std::shared_ptr<SettingOptions> add_setting_options(
+    CLI::App& app, const std::string& command) {
+  return std::make_shared<SettingOptions>(app, command);
 }
 
 void write_json_file(const std::string& path, const nlohmann::json& j) {

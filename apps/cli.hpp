@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "catlas/scenario.hpp"
+#include "catlas/settings.hpp"
 
 namespace catlas::cli {
 
@@ -39,6 +40,7 @@ Command add_run_command(CLI::App& parent);
 Command add_render_command(CLI::App& parent);
 Command add_sweep_command(CLI::App& parent);
 Command add_schema_command(CLI::App& parent);
+Command add_settings_command(CLI::App& parent);
 
 // Writes JSON (2-space indent) through a temporary file and a rename.
 void write_json_file(const std::string& path, const nlohmann::json& j);
@@ -71,30 +73,53 @@ void guard_folder_output(const std::string& option, const std::string& dir,
 // A validator of a real-number option: finite (no nan, no inf), within
 // [lo, hi] (lo excluded when `lo_open`), hi at most kMaxMagnitude.
 CLI::Validator finite_number(double lo, double hi, bool lo_open = false);
-// A validator of a risk level ε: below 0.5 (with finite_number(0, 0.5)).
-CLI::Validator risk_level();
 // A validator of an option that names a file or a folder: not empty (an
 // empty name is no file to read, and no file to write either).
 CLI::Validator file_name();
 
-// The options that raise or lower the input limits (catlas/limits.hpp),
-// in a "Limits" group; with `memory` also --max-memory. apply() sets them
-// for the process; given() lists the ones given, as arguments to pass on.
-struct LimitOptions {
-  double file_mib = 256;
-  int json_depth = 100;
-  int horizon = 100000;
-  int states = 1000000;
-  int robots = 10000;
-  double memory_mib = 0;  // 0: default_memory_limit()
-  std::vector<std::pair<std::string, const CLI::Option*>> options;
-  void apply() const;
-  std::vector<std::string> given() const;
-  // These limits with those given to `sub` (a subcommand's own Limits
-  // options, e.g. `sweep merge`) in their place.
-  LimitOptions with(const LimitOptions& sub) const;
+// The options of the user settings a command takes: every record of the
+// table (catlas/settings.hpp) whose commands name it, registered from the
+// record (flag, value name, range, help with the command's default); the
+// input limits in a "Limits" group. Values given are checked against the
+// record's range as they are parsed and kept as JSON.
+class SettingOptions {
+ public:
+  SettingOptions(CLI::App& app, std::string command);
+  const std::string& command() const { return command_; }
+  // The settings given on the command line (source kOption).
+  SettingValues given() const;
+  bool is_given(Setting id) const;
+  // Sets the input limits of the process: the given ones, the table's
+  // defaults for the others.
+  void apply_limits() const;
+  // The input limits given, as arguments to pass on (sweep to its runs).
+  std::vector<std::string> limit_arguments() const;
+  // These settings with those given to `sub` (a subcommand's own options,
+  // e.g. `sweep merge`'s limits) in their place.
+  SettingValues with(const SettingOptions& sub) const;
+
+ private:
+  struct Entry {
+    Setting id;
+    CLI::Option* option = nullptr;
+    std::shared_ptr<std::string> text;  // the value as given
+    std::shared_ptr<bool> flag;         // a flag's value
+  };
+  std::string command_;
+  std::vector<Entry> entries_;
 };
-std::shared_ptr<LimitOptions> add_limit_options(CLI::App& app, bool memory);
+std::shared_ptr<SettingOptions> add_setting_options(CLI::App& app,
+                                                    const std::string& command);
+
+// The help of a setting's option in `command`: the record's help and the
+// default the command uses ("(default: the scenario's solver.threads, else
+// 2)", "(default: off: ...)").
+std::string setting_help(const SettingRecord& record,
+                         const std::string& command);
+
+// Sets the input limits of the process from `values` (the given ones; the
+// table's defaults for the others).
+void apply_limits(const SettingValues& values);
 
 // One line per robot of robots_without_walk, each "<prefix>: robot ... starts
 // at ..., from which no walk is at a state at step K = ...", to `out`.

@@ -59,9 +59,9 @@ Command add_check_command(CLI::App& parent) {
                   "plan declares")
       ->check(CLI::IsMember({"truth", "plan"}))
       ->capture_default_str();
-  auto limits = add_limit_options(*app, true);
+  auto limits = add_setting_options(*app, "check");
   return {app, [options, limits] {
-            limits->apply();
+            limits->apply_limits();
             return run_check(*options);
           }};
 }

@@ -18,22 +18,18 @@ struct PlanCommandOptions {
   std::string output;
   std::string stocks = "truth";
   std::string omega = "uniform";
-  double alpha = 0;
-  std::optional<double> exploration_weight;  // unset: the scenario's
-  double travel_penalty = 0;
-  std::optional<double> time_limit;  // unset: the scenario's
-  std::optional<double> gap;
-  std::optional<int> threads;
   std::string write_lp, write_mps;
   bool no_heuristic = false;
   bool verbose = false;
-  double risk = 0;                 // ε of the risk-aware stocks
   std::string variance = "prior";  // with --risk: prior or FILE
-  std::string isolate;             // empty: the scenario's solver.isolate
 };
 
-int run_plan(const PlanCommandOptions& o) {
+int run_plan(const PlanCommandOptions& o, const SettingOptions& options) {
   const Scenario sc = load_scenario(o.scenario);
+  // The settings in force: the options given over the scenario's (the
+  // table's defaults where it has none; plan's own α and ε).
+  const SettingValues settings = settings_in_force(sc, "plan", options.given());
+  const double risk = settings.at(Setting::kRisk).value.get<double>();
   for (const std::string& out : {o.output, o.write_lp, o.write_mps})
     guard_output(out,
                  {o.scenario, sc.lomap_file, o.stocks, o.omega, o.variance});
@@ -60,25 +56,18 @@ int run_plan(const PlanCommandOptions& o) {
   // Risk-aware stocks (issue 14): the stocks are the belief's mean, its
   // variance the scenario's prior or a file in the stocks format.
   const Eigen::MatrixXd mean_stocks = stocks;
-  if (o.risk > 0) {
+  if (risk > 0) {
     Belief belief{stocks,
                   o.variance == "prior"
                       ? Eigen::MatrixXd::Constant(stocks.rows(), stocks.cols(),
                                                   sc.belief.prior_variance)
                       : load_stocks(sc, o.variance)};
-    stocks = risk_stocks(sc, belief, o.risk);
+    stocks = risk_stocks(sc, belief, risk);
   }
   Eigen::VectorXd omega =
       o.omega == "uniform" ? uniform_omega(sc) : load_omega(sc, o.omega);
   PlannerOptions po = planner_options(sc);
-  po.encoder.alpha = o.alpha;
-  if (o.exploration_weight)
-    po.encoder.exploration_weight = *o.exploration_weight;
-  po.encoder.travel_penalty = o.travel_penalty;
-  if (o.time_limit) po.solver.time_limit_s = *o.time_limit;
-  if (o.gap) po.solver.mip_gap = *o.gap;
-  if (o.threads) po.solver.threads = *o.threads;
-  if (!o.isolate.empty()) po.solver.isolate = o.isolate == "on";
+  apply_settings(settings, po);
   po.solver.log = o.verbose;
   po.write_lp = o.write_lp;
   po.write_mps = o.write_mps;
@@ -90,7 +79,7 @@ int run_plan(const PlanCommandOptions& o) {
     print_robots_without_walk(sc, "reason", std::cout);
   if (has_solution(r.solve.status)) {
     std::cout << "satisfaction: " << format_number(r.satisfaction, 6) << "\n";
-    if (o.risk > 0)
+    if (risk > 0)
       std::cout << "satisfaction_mean: "
                 << format_number(
                        monitor_plan(sc, r.plan, mean_stocks).satisfaction, 6)
@@ -107,7 +96,14 @@ int run_plan(const PlanCommandOptions& o) {
             << "solve_seconds: " << format_number(r.solve_seconds, 3) << "\n";
   if (!has_solution(r.solve.status)) return kExitNoPlan;
   if (!o.output.empty()) {
-    save_plan(r.plan, o.output);
+    // The plan file says what made it (README, "Result format").
+    Plan plan = r.plan;
+    plan.statistics["provenance"] =
+        provenance_to_json(make_provenance("plan", o.scenario, settings));
+    const std::string stopped_by =
+        round_stopped_by(plan.status, plan.statistics);
+    if (!stopped_by.empty()) plan.statistics["stopped_by"] = stopped_by;
+    save_plan(plan, o.output);
     std::cout << "plan: " << o.output << "\n";
   } else {
     std::cout << "plan: not written (use -o FILE)\n";
@@ -134,14 +130,6 @@ Command add_plan_command(CLI::App& parent) {
                   "JSON file {resource: {state: amount}}")
       ->check(file_name())
       ->capture_default_str();
-  app->add_option("--risk", o->risk,
-                  "Plan on the stock each state holds with probability >= "
-                  "1 - EPS, the stocks being the mean of a normal belief "
-                  "(0 <= EPS < 0.5; 0 = the stocks as given)")
-      ->check(finite_number(0, 0.5))
-      ->check(risk_level())
-      ->type_name("EPS")
-      ->capture_default_str();
   app->add_option("--variance", o->variance,
                   "With --risk: the belief's variance, prior (the scenario's "
                   "prior_variance everywhere) or a JSON file {resource: "
@@ -153,32 +141,8 @@ Command add_plan_command(CLI::App& parent) {
                   "(normalised)")
       ->check(file_name())
       ->capture_default_str();
-  app->add_option("--alpha", o->alpha, "Exploration weight alpha of this round")
-      ->check(finite_number(0, kMaxMagnitude))
-      ->capture_default_str();
-  app->add_option(
-         "--exploration-weight", o->exploration_weight,
-         "w in J_sat + w*alpha*J_exp (default: the scenario's loop "
-         "setting, 1 = the paper's equation, 0.001 = the paper's code)")
-      ->check(finite_number(0, kMaxMagnitude));
-  app->add_option("--travel-penalty", o->travel_penalty,
-                  "lambda: subtract lambda * travel time of every move")
-      ->check(finite_number(0, kMaxMagnitude))
-      ->capture_default_str();
-  app->add_option(
-         "--time-limit", o->time_limit,
-         "Solver wall-clock limit in seconds (default: the scenario's)")
-      ->check(finite_number(0, kMaxMagnitude, true));
-  app->add_option("--gap", o->gap, "Relative MIP gap (default: the scenario's)")
-      ->check(finite_number(0, kMaxMagnitude));
-  app->add_option("--threads", o->threads,
-                  "Solver threads (default: the scenario's)")
-      ->check(CLI::Range(1, kMaxThreads));
-  app->add_option("--isolate", o->isolate,
-                  "Solve in a child process, so that a crash inside the "
-                  "solver fails the solve, not catlas (default: the "
-                  "scenario's solver.isolate, on)")
-      ->check(CLI::IsMember({"on", "off"}));
+  // The settings (the table, catlas/settings.hpp) and the input limits.
+  auto settings = add_setting_options(*app, "plan");
   app->add_option("--write-lp", o->write_lp,
                   "Also write the model as an LP file")
       ->check(file_name());
@@ -189,10 +153,9 @@ Command add_plan_command(CLI::App& parent) {
       "--no-heuristic", o->no_heuristic,
       "Hand the plain model to CBC, without the constructive MIP start");
   app->add_flag("--verbose", o->verbose, "Show the solver log");
-  auto limits = add_limit_options(*app, true);
-  return {app, [o, limits] {
-            limits->apply();
-            return run_plan(*o);
+  return {app, [o, settings] {
+            settings->apply_limits();
+            return run_plan(*o, *settings);
           }};
 }
 

@@ -226,9 +226,9 @@ Command add_render_command(CLI::App& parent) {
                   "The viewer of a result (-o FILE.html): the folder its "
                   "catlas run --save-plans wrote")
       ->check(CLI::ExistingDirectory);
-  auto limits = add_limit_options(*app, false);
+  auto limits = add_setting_options(*app, "render");
   return {app, [o, limits] {
-            limits->apply();
+            limits->apply_limits();
             return run_render(*o);
           }};
 }

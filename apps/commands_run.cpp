@@ -27,18 +27,8 @@ struct RunCommandOptions {
   std::string output;
   std::string save_plans;
   std::string report;
-  // Unset: the scenario's setting.
-  std::optional<long long> seed;
-  std::optional<int> max_iterations;
-  std::optional<double> time_limit;
-  std::optional<int> threads;
-  std::optional<double> exploration_weight;
-  bool oracle = false;
   bool quiet = false;
-  std::optional<double> risk;  // unset: the scenario's loop.risk
-  std::string repair = "on";
-  std::string isolate;  // empty: the scenario's solver.isolate
-  std::string resume;   // a result file of a run to go on with
+  std::string resume;  // a result file of a run to go on with
 };
 
 // The files --save-plans writes for iteration k:
@@ -109,21 +99,11 @@ std::string progress_line(const IterationRecord& r) {
   return line;
 }
 
-// FNV-1a of a file's bytes, as text: a resumed run checks that the scenario
-// is the one the run began with.
-std::string content_hash(const std::string& path) {
-  uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : read_text_file(path)) h = (h ^ c) * 1099511628211ull;
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "fnv1a64:%016llx",
-                static_cast<unsigned long long>(h));
-  return buf;
-}
-
 // The file to resume: its JSON and its settings (scenario first).
 struct Journal {
   nlohmann::json file;
   nlohmann::json settings;
+  nlohmann::json provenance;  // null in a journal written before it existed
 };
 
 Journal read_journal(const std::string& path) {
@@ -143,6 +123,7 @@ Journal read_journal(const std::string& path) {
                      "\"resume\" object");
   }
   j.settings = *settings;
+  if (j.file.contains("provenance")) j.provenance = j.file["provenance"];
   if (!j.settings.is_object() || !j.settings.contains("scenario") ||
       !j.settings["scenario"].is_string())
     throw InputError("resume.settings",
@@ -151,17 +132,23 @@ Journal read_journal(const std::string& path) {
   return j;
 }
 
-int run_run(const RunCommandOptions& given) {
-  RunCommandOptions o = given;
+int run_run(const RunCommandOptions& given_options,
+            const SettingOptions& options) {
+  RunCommandOptions o = given_options;
+  const SettingValues given = options.given();
   std::optional<Journal> journal;
   if (!o.resume.empty()) {
-    // The run's own settings: the command line names only outputs.
-    if (o.seed || o.max_iterations || o.time_limit || o.threads ||
-        o.exploration_weight || o.risk || o.oracle || o.repair != "on")
-      throw InputError("cli.resume_options", SourceLocation{o.resume, 0, 0, {}},
-                       "--resume goes on with the settings of the run it "
-                       "continues: give only -o, --save-plans, --report, "
-                       "--isolate and --quiet with it");
+    // The run's own settings: the command line names only outputs (and
+    // isolation and the input limits, which change no result).
+    for (const auto& entry : given)
+      if (entry.first != Setting::kIsolate &&
+          entry.first < Setting::kMaxFileSize)
+        throw InputError(
+            "cli.resume_options", SourceLocation{o.resume, 0, 0, {}},
+            "--resume goes on with the settings of the run it continues (" +
+                setting_record(entry.first).flag +
+                " was given): give only -o, --save-plans, --report, "
+                "--isolate, --quiet and the input limits with it");
     journal = read_journal(o.resume);
     const std::string scenario = journal->settings["scenario"];
     if (!o.scenario.empty() && o.scenario != scenario)
@@ -178,7 +165,13 @@ int run_run(const RunCommandOptions& given) {
   guard_output(o.output, {o.scenario, sc.lomap_file});
   // The folders' files too: a scenario named iteration-0-plan.json in the
   // --save-plans folder, or index.html in the --report folder, was replaced.
-  const int iterations = o.max_iterations.value_or(sc.loop.max_iterations);
+  const int iterations =
+      journal && journal->settings.contains("max_iterations") &&
+              journal->settings["max_iterations"].is_number_integer()
+          ? journal->settings["max_iterations"].get<int>()
+      : given.count(Setting::kMaxIterations)
+          ? given.at(Setting::kMaxIterations).value.get<int>()
+          : sc.loop.max_iterations;
   guard_folder_output(
       "--save-plans", o.save_plans,
       [&](const std::string& name) { return is_saved_file(name, iterations); },
@@ -194,12 +187,14 @@ int run_run(const RunCommandOptions& given) {
   check_output_file(o.output, "-o");
   check_output_folder(o.report, "--report", "cli.report_dir");
   check_output_folder(o.save_plans, "--save-plans", "cli.save_plans");
-  LoopOptions lo = loop_options(sc);
+  // The settings in force and where each came from: the options given
+  // over the scenario's, the table's defaults where it has none.
+  SettingValues in_force;
+  LoopOptions lo = loop_options(sc, "run", given, &in_force);
   std::optional<LoopState> state;
+  nlohmann::json provenance;
   if (journal) {
     apply_loop_settings(journal->settings, o.resume, lo);
-    // Isolation changes no result: a resume may choose it.
-    if (!o.isolate.empty()) lo.planner.solver.isolate = o.isolate == "on";
     if (journal->settings.value("scenario_hash", "") !=
         content_hash(o.scenario))
       throw InputError(
@@ -207,17 +202,18 @@ int run_run(const RunCommandOptions& given) {
           "the scenario '" + o.scenario + "' changed since the run began");
     state = read_loop_state(sc, journal->file, o.resume);
     lo.resume = &state->result;
+    // The run keeps the provenance it began with; isolation and the input
+    // limits change no result, and a resume may choose them.
+    provenance = journal->provenance;
+    for (const auto& [id, v] : given) {
+      loop_field(lo, id).set(v.value);
+      if (provenance.is_object() && provenance.contains("settings"))
+        provenance["settings"][setting_record(id).name] = {
+            {"value", v.value}, {"source", to_string(v.source)}};
+    }
   } else {
-    if (o.seed) lo.settings.seed = static_cast<unsigned long long>(*o.seed);
-    if (o.max_iterations) lo.settings.max_iterations = *o.max_iterations;
-    if (o.exploration_weight)
-      lo.settings.exploration_weight = *o.exploration_weight;
-    if (o.time_limit) lo.planner.solver.time_limit_s = *o.time_limit;
-    if (o.threads) lo.planner.solver.threads = *o.threads;
-    if (!o.isolate.empty()) lo.planner.solver.isolate = o.isolate == "on";
-    if (o.risk) lo.settings.risk = *o.risk;
-    lo.oracle = o.oracle;
-    lo.repair = o.repair == "on";
+    provenance =
+        provenance_to_json(make_provenance("run", o.scenario, in_force));
   }
   if (lo.repair && !journal)
     if (const auto why = repair_unsupported(sc))
@@ -236,9 +232,15 @@ int run_run(const RunCommandOptions& given) {
   nlohmann::json settings = loop_settings_to_json(lo);
   settings["scenario"] = o.scenario;
   settings["scenario_hash"] = content_hash(o.scenario);
+  // The result file says what made it (README, "Result format").
+  const auto result_json = [&](const LoopResult& so_far) {
+    nlohmann::json j = to_json(sc, seed, so_far);
+    if (!provenance.is_null()) j["provenance"] = provenance;
+    return j;
+  };
   lo.on_progress = [&](const LoopResult& so_far) {
     if (o.output.empty()) return;
-    nlohmann::json j = to_json(sc, seed, so_far);
+    nlohmann::json j = result_json(so_far);
     j["resume"] = loop_state_to_json(sc, so_far, rng, settings);
     write_json_file(o.output, j);
   };
@@ -281,10 +283,10 @@ int run_run(const RunCommandOptions& given) {
       std::cout << "oracle satisfaction "
                 << fixed(*result.oracle_satisfaction, 3) << "\n";
   }
-  const nlohmann::json result_json = to_json(sc, seed, result);
+  const nlohmann::json result_file = result_json(result);
   if (!o.output.empty()) {
     // An interrupted run keeps what --resume needs.
-    nlohmann::json out = result_json;
+    nlohmann::json out = result_file;
     if (result.interrupted)
       out["resume"] = loop_state_to_json(sc, result, rng, settings);
     write_json_file(o.output, out);
@@ -294,8 +296,8 @@ int run_run(const RunCommandOptions& given) {
     std::vector<Plan> plans;
     for (const IterationRecord& r : result.iterations) plans.push_back(r.plan);
     const ViewerInput viewer =
-        run_viewer_input(sc, result_json, result.iterations);
-    write_run_report(o.report, sc, result_json, plans, &result.belief, &viewer);
+        run_viewer_input(sc, result_file, result.iterations);
+    write_run_report(o.report, sc, result_file, plans, &result.belief, &viewer);
     if (!o.quiet)
       std::cout << "report: " << (fs::path(o.report) / "index.html").string()
                 << "\n";
@@ -324,41 +326,8 @@ Command add_run_command(CLI::App& parent) {
                   "have had; writes there unless -o is given")
       ->check(CLI::ExistingFile)
       ->type_name("RESULT");
-  app->add_option("--seed", o->seed,
-                  "Random seed (default: the scenario's loop.seed)")
-      ->check(CLI::NonNegativeNumber);
-  app->add_option("--max-iterations", o->max_iterations,
-                  "Stop after this many iterations (default: the scenario's)")
-      ->check(CLI::NonNegativeNumber);
-  app->add_option("--time-limit", o->time_limit,
-                  "Solver limit per round in seconds (default: the scenario's)")
-      ->check(finite_number(0, kMaxMagnitude, true));
-  app->add_option("--threads", o->threads,
-                  "Solver threads (default: the scenario's)")
-      ->check(CLI::Range(1, kMaxThreads));
-  app->add_option("--exploration-weight", o->exploration_weight,
-                  "w in J_sat + w*alpha*J_exp (default: the scenario's)")
-      ->check(finite_number(0, kMaxMagnitude));
-  app->add_option("--risk", o->risk,
-                  "Plan on the stock each state holds with probability >= "
-                  "1 - EPS under the belief, 0 <= EPS < 0.5 (default: the "
-                  "scenario's loop.risk, 0 = the mean)")
-      ->check(finite_number(0, 0.5))
-      ->check(risk_level())
-      ->type_name("EPS");
-  app->add_option("--repair", o->repair,
-                  "Replan the rest of the horizon when a pickup finds less "
-                  "than the plan expected")
-      ->check(CLI::IsMember({"on", "off"}))
-      ->capture_default_str();
-  app->add_option("--isolate", o->isolate,
-                  "Solve in a child process, so that a crash inside the "
-                  "solver fails that round's solve, not the run (default: "
-                  "the scenario's solver.isolate, on)")
-      ->check(CLI::IsMember({"on", "off"}));
-  app->add_flag(
-      "--oracle", o->oracle,
-      "Finish with a round planned on the truth (alpha 0) as the reference");
+  // The settings (the table, catlas/settings.hpp) and the input limits.
+  auto settings = add_setting_options(*app, "run");
   app->add_flag("--quiet", o->quiet, "No progress lines");
   app->add_option(
          "--save-plans", o->save_plans,
@@ -370,10 +339,9 @@ Command add_run_command(CLI::App& parent) {
                   "and every plan as SVG, and viewer.html, the plans over "
                   "time) into this folder")
       ->check(file_name());
-  auto limits = add_limit_options(*app, true);
-  return {app, [o, limits] {
-            limits->apply();
-            return run_run(*o);
+  return {app, [o, settings] {
+            settings->apply_limits();
+            return run_run(*o, *settings);
           }};
 }
 

@@ -43,17 +43,9 @@ constexpr double kTermGraceSeconds = 5;
 struct SweepCommandOptions {
   std::vector<std::string> scenarios;
   std::string grid, robots, seeds, jobs, shard = "1/1", output;
-  double time_limit = -1;
-  double exploration_weight = -1;
-  int max_iterations = -1;
-  int threads = 0;
-  bool oracle = false;
   bool quiet = false;
   bool no_timings = false;
   bool restart = false;
-  double risk = -1;  // unset: the scenario's loop.risk
-  std::string repair = "off";
-  std::string isolate;  // empty: each scenario's solver.isolate
 };
 
 struct MergeCommandOptions {
@@ -195,23 +187,19 @@ pid_t spawn(const std::string& program, const std::vector<std::string>& args,
   return pid;
 }
 
-// The run settings that make results comparable (DIR/sweep.json).
-nlohmann::json settings_json(const SweepRunSettings& s) {
-  nlohmann::json j = {{"time_limit", nullptr},
-                      {"max_iterations", nullptr},
-                      {"oracle", s.oracle}};
-  if (s.time_limit) j["time_limit"] = *s.time_limit;
-  if (s.exploration_weight) j["exploration_weight"] = *s.exploration_weight;
-  if (s.risk) j["risk"] = *s.risk;
-  if (s.repair) j["repair"] = true;
-  if (s.max_iterations) j["max_iterations"] = *s.max_iterations;
-  return j;
+// The flags of the settings a sweep folder keeps (sweep.json), for messages.
+std::string compared_flags() {
+  std::string out;
+  for (const SettingRecord& s : user_settings())
+    if (s.changes_results && s.in("sweep"))
+      out += (out.empty() ? "" : "/") + s.flag;
+  return out;
 }
 
 // DIR/sweep.json: the run settings a folder was started with. A restart with
 // other settings would mix results, so it is refused.
-void check_settings(const std::string& dir, const SweepRunSettings& s) {
-  const nlohmann::json j = settings_json(s);
+void check_settings(const std::string& dir, const SettingValues& given) {
+  const nlohmann::json j = sweep_settings_json(given);
   const std::string path = (fs::path(dir) / "sweep.json").string();
   if (fs::exists(path)) {
     const nlohmann::json before =
@@ -220,9 +208,8 @@ void check_settings(const std::string& dir, const SweepRunSettings& s) {
       throw InputError("cli.sweep_settings", SourceLocation{path, 0, 0, {}},
                        "this folder was started with other settings (" +
                            before.dump() + ", now " + j.dump() +
-                           "); give the same --time-limit/--max-iterations/"
-                           "--exploration-weight/--oracle/--risk/--repair, use "
-                           "a new folder, or --restart");
+                           "); give the same " + compared_flags() +
+                           ", use a new folder, or --restart");
     return;
   }
   write_json_file(path, j);
@@ -233,7 +220,7 @@ void write_summary(const std::string& dir,
                    const std::vector<SweepRecord>& records, bool with_timings,
                    bool quiet) {
   const std::vector<SweepSummaryRow> rows = summarize(records);
-  std::cout << summary_table(rows, with_timings);
+  std::cout << summary_provenance(records) << summary_table(rows, with_timings);
   const std::string csv = (fs::path(dir) / "summary.csv").string();
   write_text_file(csv, summary_csv(rows));
   std::string written = csv;
@@ -287,6 +274,22 @@ std::vector<SweepCell> command_cells(const SweepCommandOptions& o) {
   return join_cells(std::move(cells), file_cells(o.scenarios, seeds));
 }
 
+// A record's settings say where each came from for the sweep's user: what
+// the sweep passed to the run on its own (its defaults: repair, isolation,
+// threads, the share of the memory limit) is a default, not an option.
+void mark_sweep_defaults(SweepRecord& record, const SettingValues& given,
+                         const SweepCell& cell) {
+  if (!record.settings.is_object()) return;
+  for (auto& [name, value] : record.settings.items()) {
+    const SettingRecord* s = find_setting(name);
+    if (!s || !value.is_object() || value.value("source", "") != "option")
+      continue;
+    const bool from_user =
+        given.count(s->id) > 0 || (s->id == Setting::kSeed && cell.seed);
+    if (!from_user) value["source"] = to_string(SettingSource::kDefault);
+  }
+}
+
 struct Worker {
   SweepCell cell;
   pid_t pid = -1;
@@ -322,7 +325,7 @@ double seconds_since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
-int run_sweep(const SweepCommandOptions& o, const LimitOptions& limits) {
+int run_sweep(const SweepCommandOptions& o, const SettingOptions& options) {
   if (o.output.empty())
     throw InputError("cli.sweep_output", SourceLocation{"-o", 0, 0, {}},
                      "expected -o DIR, the sweep's folder");
@@ -333,32 +336,33 @@ int run_sweep(const SweepCommandOptions& o, const LimitOptions& limits) {
       o.jobs.empty()
           ? cores
           : parse_sweep_count(o.jobs, "-j", "cli.sweep_jobs", 1, 1024);
-  SweepRunSettings settings;
-  settings.threads = o.threads > 0 ? o.threads : std::max(1, cores / jobs);
-  if (o.time_limit >= 0) settings.time_limit = o.time_limit;
-  if (o.max_iterations >= 0) settings.max_iterations = o.max_iterations;
-  if (o.exploration_weight >= 0)
-    settings.exploration_weight = o.exploration_weight;
-  settings.oracle = o.oracle;
-  if (o.risk >= 0) settings.risk = o.risk;
-  settings.repair = o.repair == "on";
-  // The limits go on to the workers; the memory limit is shared by them.
-  settings.extra_args = limits.given();
-  // Isolation changes no result, only what a crash in the solver costs. By
+  // The settings given go on to every run (run_arguments), with the
+  // sweep's own defaults of the table (--repair off, --isolate off).
+  // Isolation changes no result, only what a crash in the solver costs: by
   // default the workers solve in their own process (isolation costs each
   // run about 30 ms of CPU, a third of a small grid cell's) and a worker
   // that dies by a signal is resumed once, in isolation.
-  if (limits.memory_mib <= 0) {
+  const SettingValues given = options.given();
+  SweepRunSettings settings;
+  settings.given = given;
+  const auto isolate = settings.given.find(Setting::kIsolate);
+  const std::string isolation =
+      isolate == settings.given.end()
+          ? "default"
+          : (isolate->second.value == true ? "on" : "off");
+  settings.threads = settings.given.count(Setting::kThreads)
+                         ? settings.given.at(Setting::kThreads).value.get<int>()
+                         : std::max(1, cores / jobs);
+  settings.given.erase(Setting::kThreads);
+  // The limits go on to the workers; the memory limit is shared by them.
+  std::vector<std::string> limit_args = options.limit_arguments();
+  if (!options.is_given(Setting::kMaxMemory)) {
     char mib[32];
     std::snprintf(mib, sizeof mib, "%.0f",
                   std::max(1.0, memory_limit() / jobs / (1 << 20)));
-    settings.extra_args.insert(settings.extra_args.end(),
-                               {"--max-memory", mib});
+    settings.extra_args = {"--max-memory", mib};
+    limit_args.insert(limit_args.end(), {"--max-memory", mib});
   }
-  const std::vector<std::string> limit_args = settings.extra_args;
-  settings.extra_args.insert(
-      settings.extra_args.end(),
-      {"--isolate", o.isolate.empty() ? "off" : o.isolate});
   const std::vector<SweepCell> cells = shard_cells(all, shard);
 
   const std::string dir = o.output;
@@ -391,7 +395,7 @@ int run_sweep(const SweepCommandOptions& o, const LimitOptions& limits) {
     fs::remove(results, ec);
     fs::remove(fs::path(dir) / "sweep.json", ec);
   }
-  check_settings(dir, settings);
+  check_settings(dir, settings.given);
   // A shard without cells (more shards than cells) still leaves an (empty)
   // results file, so that `sweep merge` of every shard's folder works.
   if (!fs::exists(results)) write_text_file(results, "");
@@ -448,7 +452,7 @@ int run_sweep(const SweepCommandOptions& o, const LimitOptions& limits) {
       args = {"run", "--resume", result, "--quiet"};
       args.insert(args.end(), limit_args.begin(), limit_args.end());
       args.insert(args.end(),
-                  {"--isolate", retry || o.isolate == "on" ? "on" : "off"});
+                  {"--isolate", retry || isolation == "on" ? "on" : "off"});
     } else {
       if (cell.generated())
         write_text_file(
@@ -457,7 +461,10 @@ int run_sweep(const SweepCommandOptions& o, const LimitOptions& limits) {
       std::error_code ec;
       fs::remove(result, ec);
       args = run_arguments(dir, cell, settings);
-      if (retry) args.back() = "on";  // the --isolate value, last
+      if (retry) {  // in isolation
+        const auto flag = std::find(args.begin(), args.end(), "--isolate");
+        if (flag != args.end() && flag + 1 != args.end()) *(flag + 1) = "on";
+      }
     }
     std::string error;
     const pid_t pid =
@@ -479,9 +486,11 @@ int run_sweep(const SweepCommandOptions& o, const LimitOptions& limits) {
     if (exited && code == 0) {
       try {
         const std::string path = cell_result_path(dir, w.cell);
-        report(record_from_result(
+        SweepRecord record = record_from_result(
             w.cell, parse_json_text(read_text_file(path), path, "result"),
-            seconds));
+            seconds);
+        mark_sweep_defaults(record, given, w.cell);
+        report(record);
       } catch (const InputError& e) {
         report(failed_record(w.cell, code, e.what(), seconds));
       }
@@ -489,7 +498,7 @@ int run_sweep(const SweepCommandOptions& o, const LimitOptions& limits) {
     }
     // A crash (inside the solver, most likely): once more, in isolation,
     // from where the journal has the run.
-    if (!exited && !w.retried && o.isolate != "off") {
+    if (!exited && !w.retried && isolation != "off") {
       std::cerr << "sweep: " << w.cell.id << " killed by signal "
                 << WTERMSIG(status) << "; resuming it in isolation (see " << log
                 << ")" << std::endl;
@@ -579,8 +588,8 @@ nlohmann::json merged_settings(const std::vector<std::string>& dirs) {
                            settings.dump() + ") than " + first_path + " (" +
                            first.dump() +
                            "); merge only the shards of one sweep, run with "
-                           "the same --time-limit/--max-iterations/"
-                           "--exploration-weight/--oracle/--risk/--repair");
+                           "the same " +
+                           compared_flags());
     }
   }
   return first;
@@ -650,36 +659,8 @@ Command add_sweep_command(CLI::App& parent) {
                   "summary.csv, summary.svg")
       ->check(file_name())
       ->type_name("DIR");
-  app->add_option("--time-limit", o->time_limit,
-                  "Solver limit per round in seconds (default: the scenario's)")
-      ->check(finite_number(0, kMaxMagnitude, true));
-  app->add_option("--exploration-weight", o->exploration_weight,
-                  "w in J_sat + w*alpha*J_exp for every run (catlas run "
-                  "--exploration-weight; default: the scenario's)")
-      ->check(finite_number(0, kMaxMagnitude));
-  app->add_option("--risk", o->risk,
-                  "Plan every run on the risk-aware stocks, 0 <= EPS < 0.5 "
-                  "(catlas run --risk; default: the scenario's)")
-      ->check(finite_number(0, 0.5))
-      ->check(risk_level())
-      ->type_name("EPS");
-  app->add_option("--repair", o->repair,
-                  "Repair during execution in every run (catlas run --repair)")
-      ->check(CLI::IsMember({"on", "off"}))
-      ->capture_default_str();
-  app->add_option("--isolate", o->isolate,
-                  "Every run solves in child processes (catlas run "
-                  "--isolate; default: the scenario's solver.isolate, on)")
-      ->check(CLI::IsMember({"on", "off"}));
-  app->add_option("--max-iterations", o->max_iterations,
-                  "Loop iterations per cell at most (default: the scenario's)")
-      ->check(CLI::NonNegativeNumber);
-  app->add_option("--threads", o->threads,
-                  "Solver threads per worker (default: cores / jobs, at least "
-                  "1)")
-      ->check(CLI::Range(1, kMaxThreads));
-  app->add_flag("--oracle", o->oracle,
-                "Each run finishes with a round planned on the truth");
+  // The settings (the table, catlas/settings.hpp) and the input limits.
+  auto settings = add_setting_options(*app, "sweep");
   app->add_flag("--quiet", o->quiet, "No progress lines; only the table");
   app->add_flag("--no-timings", o->no_timings,
                 "Leave the run times out of the table (for comparisons)");
@@ -702,18 +683,17 @@ Command add_sweep_command(CLI::App& parent) {
       ->check(file_name());
   merge->add_flag("--no-timings", m->no_timings,
                   "Leave the run times out of the table");
-  auto limits = add_limit_options(*app, true);
   // merge reads files too: its own Limits options (sweep merge DIR
   // --max-json-depth N was "Directory does not exist: N"), or the sweep's
   // given before `merge`.
-  auto merge_limits = add_limit_options(*merge, false);
-  return {app, [o, m, merge, limits, merge_limits] {
+  auto merge_limits = add_setting_options(*merge, "sweep merge");
+  return {app, [o, m, merge, settings, merge_limits] {
             if (merge->parsed()) {
-              limits->with(*merge_limits).apply();
+              apply_limits(settings->with(*merge_limits));
               return run_merge(*m);
             }
-            limits->apply();
-            return run_sweep(*o, *limits);
+            settings->apply_limits();
+            return run_sweep(*o, *settings);
           }};
 }
 

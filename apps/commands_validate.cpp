@@ -176,9 +176,9 @@ Command add_validate_command(CLI::App& parent) {
   app->add_option("SCENARIO", *path, "Scenario JSON file")
       ->required()
       ->check(CLI::ExistingFile);
-  auto limits = add_limit_options(*app, false);
+  auto limits = add_setting_options(*app, "validate");
   return {app, [path, limits] {
-            limits->apply();
+            limits->apply_limits();
             return run_validate(*path);
           }};
 }

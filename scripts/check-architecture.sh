@@ -28,7 +28,7 @@ declare -A allowed=(
 )
 # The stage of each public header.
 declare -A public=(
-  [error]=io [io]=io [limits]=io [tolerance]=io
+  [error]=io [io]=io [limits]=io [settings]=io [tolerance]=io
   [formula]=spec
   [environment]=world [lomap]=world [scenario]=world [stocks]=world
   [milp]=milp [solver]=milp

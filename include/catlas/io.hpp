@@ -23,4 +23,10 @@ nlohmann::json parse_json_text(const std::string& text, const std::string& file,
 /// reader never sees half a file; InputError "io.write" if it cannot.
 void write_text_file(const std::string& path, const std::string& text);
 
+/// The hash of a text's bytes, "fnv1a64:" and 16 hex digits (FNV-1a, 64
+/// bit): what result files and journals name a scenario's content by.
+std::string content_hash_of(std::string_view text);
+/// content_hash_of the bytes of a file (read_text_file).
+std::string content_hash(const std::string& path);
+
 }  // namespace catlas

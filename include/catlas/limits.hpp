@@ -6,6 +6,8 @@
 
 #include <cstdint>
 
+#include "catlas/settings.hpp"
+
 namespace catlas {
 
 struct Scenario;
@@ -28,19 +30,21 @@ inline constexpr int kMaxThreads = 1024;
 /// stays within int.
 inline constexpr int kMaxHorizonCeiling = 100000000;
 
-/// The adjustable limits. The defaults serve every scenario of the paper
-/// with a wide margin.
+/// The adjustable limits. The defaults (the table of settings, settings.hpp)
+/// serve every scenario of the paper with a wide margin.
 struct InputLimits {
   /// Largest input file read, in bytes (--max-file-size, in MiB).
-  std::int64_t max_file_bytes = std::int64_t{256} << 20;
+  std::int64_t max_file_bytes = static_cast<std::int64_t>(
+      setting_default(Setting::kMaxFileSize) * (1 << 20));
   /// Deepest nesting of arrays and objects in a JSON file (--max-json-depth).
-  int max_json_depth = 100;
+  int max_json_depth =
+      static_cast<int>(setting_default(Setting::kMaxJsonDepth));
   /// Largest horizon K of a specification (--max-horizon).
-  int max_horizon = 100000;
+  int max_horizon = static_cast<int>(setting_default(Setting::kMaxHorizon));
   /// Most states of an environment (--max-states).
-  int max_states = 1000000;
+  int max_states = static_cast<int>(setting_default(Setting::kMaxStates));
   /// Most robots of a scenario, counts expanded (--max-robots).
-  int max_robots = 10000;
+  int max_robots = static_cast<int>(setting_default(Setting::kMaxRobots));
   /// Most memory a model may be estimated to need, in bytes (--max-memory,
   /// in MiB); 0 means default_memory_limit().
   double max_memory_bytes = 0;

@@ -225,6 +225,40 @@ PlannerOptions round_planner_options(const LoopOptions& loop, int iteration);
 /// planner = planner_options(scenario).
 LoopOptions loop_options(const Scenario& scenario);
 
+/// Where a setting lives in loop options: the loop's settings, the solver's
+/// (planner.solver), the travel penalty (planner.encoder), repair and
+/// oracle; empty for the input limits.
+SettingField loop_field(LoopOptions& options, Setting id);
+/// Where a setting lives in the options of one round (catlas plan): α, w,
+/// λ (encoder) and the solver's time limit, gap, threads and isolation;
+/// empty for the others.
+SettingField planner_field(PlannerOptions& options, Setting id);
+/// Sets every setting of `values` that the options hold.
+void apply_settings(const SettingValues& values, LoopOptions& options);
+void apply_settings(const SettingValues& values, PlannerOptions& options);
+
+/// loop_options(scenario) with the settings in force of `command` on top:
+/// settings_in_force(scenario, command, given), which `in_force` (when not
+/// null) receives, for the result file's provenance.
+LoopOptions loop_options(const Scenario& scenario, const std::string& command,
+                         const SettingValues& given,
+                         SettingValues* in_force = nullptr);
+
+/// "time_limit" when a round's search was cut by time: its status is
+/// "feasible" or "no_solution" (the solver stopped at a limit, and the time
+/// limit is the only one catlas sets), or its plan statistics say
+/// `margin_skipped` (the improvers were left out past the limit); "" when
+/// it was not. Result files, plan files and sweep records call this
+/// `stopped_by`.
+std::string round_stopped_by(const std::string& status,
+                             const nlohmann::json& statistics);
+
+/// The provenance of a command's work on a scenario file (settings.hpp):
+/// the version, `command`, the file, the hash of its bytes (content_hash;
+/// none when `file` is empty) and the settings in force.
+Provenance make_provenance(const std::string& command, const std::string& file,
+                           const SettingValues& in_force);
+
 struct LoopResult {
   std::vector<IterationRecord> iterations;
   bool converged = false;
@@ -270,16 +304,20 @@ LoopResult run_loop(
     const std::function<void(const IterationRecord&)>& observer = {});
 
 /// The result file (README: "Result format"); timings included unless
-/// `with_timings` is false (for byte-comparisons).
+/// `with_timings` is false (for byte-comparisons). Each iteration whose
+/// round was cut by time says so (`stopped_by`, round_stopped_by). The
+/// command-line tool adds the run's `provenance` (provenance_to_json).
 nlohmann::json to_json(const Scenario& scenario, unsigned long long seed,
                        const LoopResult& result, bool with_timings = true);
 
-/// Every setting of a run (LoopOptions: the loop's settings, the solver's
-/// time limit, gap, threads and isolation, repair and oracle) as the journal
-/// of catlas run keeps it.
+/// Every setting of a run (the settings of the table that catlas run takes
+/// and LoopOptions holds: the loop's settings, the solver's time limit, gap,
+/// threads and isolation, repair and oracle) as the journal of catlas run
+/// keeps it: {name: value}.
 nlohmann::json loop_settings_to_json(const LoopOptions& options);
 /// Sets those settings back from that JSON; InputError `resume.settings`
-/// (in `file`, at /resume/settings) when one is missing or out of range.
+/// (in `file`, at /resume/settings/NAME) when one is missing or outside the
+/// table's range.
 void apply_loop_settings(const nlohmann::json& settings,
                          const std::string& file, LoopOptions& options);
 

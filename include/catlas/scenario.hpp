@@ -10,6 +10,7 @@
 
 #include "catlas/environment.hpp"
 #include "catlas/formula.hpp"
+#include "catlas/settings.hpp"
 
 namespace catlas {
 
@@ -66,30 +67,35 @@ struct BeliefSettings {
   std::vector<double> weights;  ///< α_h by resource index, default 1
 };
 
-/// The iterative loop (docs/formulation.md section 11).
+/// The iterative loop (docs/formulation.md section 11). The defaults are the
+/// table's (settings.hpp).
 struct LoopSettings {
-  double alpha = 1.0;  ///< α0
-  double decay = 0.8;  ///< α *= decay after every iteration
-  int max_iterations = 20;
-  int patience = 2;
-  double tolerance = 1e-6;  ///< ε
-  unsigned long long seed = 1;
-  double exploration_weight = 1.0;  ///< w in J_sat + w·α·J_exp
+  double alpha = setting_default(Setting::kAlpha);  ///< α0
+  /// α *= decay after every iteration
+  double decay = setting_default(Setting::kDecay);
+  int max_iterations =
+      static_cast<int>(setting_default(Setting::kMaxIterations));
+  int patience = static_cast<int>(setting_default(Setting::kPatience));
+  double tolerance = setting_default(Setting::kTolerance);  ///< ε
+  unsigned long long seed =
+      static_cast<unsigned long long>(setting_default(Setting::kSeed));
+  /// w in J_sat + w·α·J_exp
+  double exploration_weight = setting_default(Setting::kExplorationWeight);
   // --- risk-aware stocks (issue 14) ---
   /// ε: plan on the stock each state holds with probability >= 1 − ε under
   /// the belief (risk_stocks); 0 plans on the mean. 0 <= ε < 0.5.
-  double risk = 0;
+  double risk = setting_default(Setting::kRisk);
   // --- end risk-aware stocks ---
 };
 
-/// MILP solver settings.
+/// MILP solver settings. The defaults are the table's (settings.hpp).
 struct SolverSettings {
-  double time_limit_s = 60;
-  double mip_gap = 0.001;
-  int threads = 2;
+  double time_limit_s = setting_default(Setting::kTimeLimit);
+  double mip_gap = setting_default(Setting::kGap);
+  int threads = static_cast<int>(setting_default(Setting::kThreads));
   /// Each solve in a child process, so that a crash inside the solver fails
   /// that solve, not the run (SolverOptions::isolate).
-  bool isolate = true;
+  bool isolate = setting_default(Setting::kIsolate) != 0;
 };
 
 // --- dynamics (issue 13 part 2) ---
@@ -130,6 +136,9 @@ struct Scenario {
   BeliefSettings belief;
   LoopSettings loop;
   SolverSettings solver;
+  /// The settings the file gives (loop and solver keys present), for
+  /// settings_in_force to say where a value came from.
+  std::vector<Setting> given_settings;
   DynamicsSettings dynamics;  ///< between iterations (default: none)
   // ---- exchange states (issue 13) ----
   /// The designated exchange states of the `exchange` key, by state index
@@ -177,6 +186,22 @@ Scenario parse_scenario(const std::string& text, const std::string& file);
 /// (names declared elsewhere in the file, the formula) only the reader
 /// checks.
 nlohmann::ordered_json scenario_schema();
+
+/// The settings `command` ("plan", "run", "sweep", ...) runs `scenario`
+/// with: every setting of the table the command takes (SettingRecord::in),
+/// each as `given` (a command-line option or a keyword, source kOption),
+/// else the command's own default where the table gives one (kDefault),
+/// else the scenario's value (kScenario when the file gives it, else the
+/// table's default, kDefault). A given
+/// setting whose value SettingRecord::check refuses is an InternalError:
+/// front ends check values first.
+SettingValues settings_in_force(const Scenario& scenario,
+                                const std::string& command,
+                                const SettingValues& given);
+
+/// The scenario's value of a setting it holds (SettingRecord::scenario_key),
+/// as JSON; null for one it does not hold.
+nlohmann::json scenario_setting(const Scenario& scenario, Setting id);
 
 /// Builds a scenario from parts (used by the sweep generator and tests);
 /// validates like the file reader.

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "catlas/error.hpp"
+#include "catlas/settings.hpp"
 
 namespace catlas {
 
@@ -94,18 +95,24 @@ std::vector<SweepCell> shard_cells(const std::vector<SweepCell>& cells,
 
 /// Settings passed to every `catlas run` of a sweep.
 struct SweepRunSettings {
-  std::optional<double> time_limit;          ///< --time-limit
-  std::optional<int> max_iterations;         ///< --max-iterations
-  std::optional<double> exploration_weight;  ///< --exploration-weight
-  int threads = 1;                           ///< --threads
-  bool oracle = false;                       ///< --oracle
-  std::optional<double> risk;                ///< --risk (issue 14)
-  /// --repair on|off: a sweep's runs repair only when asked (catlas run's
-  /// default is on; every cell gets `--repair off` unless this is set).
-  bool repair = false;
-  /// Passed on to every run as they are, last (the --max-* limits).
+  int threads = 1;  ///< --threads
+  /// The settings given to the sweep (its options; the table's records,
+  /// settings.hpp), passed on to every run by their flags. A setting the
+  /// table gives the sweep a default of its own for (--repair off,
+  /// --isolate off) is passed with that default when not given.
+  SettingValues given;
+  /// Passed on to every run as they are, last (e.g. the sweep's share of
+  /// the memory limit, --max-memory).
   std::vector<std::string> extra_args;
 };
+
+/// The settings a sweep's folder keeps (DIR/sweep.json), to refuse a start
+/// or a merge that would mix results of other settings: those the sweep
+/// takes that can change results (SettingRecord::changes_results), by
+/// their option's name ("time_limit" for --time-limit). `time_limit`,
+/// `max_iterations` (null when not given) and `oracle` always, `repair`
+/// when on, the others when given: what catlas wrote before the table.
+nlohmann::json sweep_settings_json(const SettingValues& given);
 
 /// The scenario a cell runs: DIR/cells/<id>.json when generated, else the
 /// user's file.
@@ -116,8 +123,9 @@ std::string cell_result_path(const std::string& dir, const SweepCell& cell);
 std::string cell_log_path(const std::string& dir, const SweepCell& cell);
 
 /// The arguments (after the program name) of the cell's process:
-/// run SCENARIO -o RESULT --quiet --threads T [--seed S] [--time-limit S]
-/// [--max-iterations I] [--oracle].
+/// run SCENARIO -o RESULT --quiet --threads T [--seed S], then every
+/// setting of `settings.given` (and each sweep default of the table) by
+/// its flag, in the table's order, then `settings.extra_args`.
 std::vector<std::string> run_arguments(const std::string& dir,
                                        const SweepCell& cell,
                                        const SweepRunSettings& settings);
@@ -146,11 +154,23 @@ struct SweepRecord {
   /// The largest relative gap over the run's rounds, +infinity when a round
   /// has no bound (JSON null); absent with unproven_rounds.
   std::optional<double> max_gap;
+  // What the run says of itself (its result file's provenance and
+  // stop_reason; empty or null in records of runs that did not).
+  std::string catlas;         ///< the catlas version of the run
+  std::string scenario_hash;  ///< the hash of the scenario's bytes
+  std::string stop_reason;    ///< why the loop stopped
+  /// "time_limit" when a round of the run was cut by time
+  /// (round_stopped_by), else empty.
+  std::string stopped_by;
+  /// The settings in force, as the result file's provenance has them
+  /// ({name: {value, source}}, the sources from the sweep's point of view);
+  /// null when unknown.
+  nlohmann::json settings;
 };
 
 /// The ok record of a cell from its result file's JSON (README: "Result
-/// format"). InputError "sweep.result" when the JSON lacks a field or the run
-/// was interrupted.
+/// format"), with what its provenance says. InputError "sweep.result" when
+/// the JSON lacks a field or the run was interrupted.
 SweepRecord record_from_result(const SweepCell& cell,
                                const nlohmann::json& result, double seconds);
 
@@ -216,11 +236,22 @@ struct SweepSummaryRow {
   /// Largest max_gap over those cells (+infinity when a round had no bound);
   /// NaN when none reports it.
   double max_gap = 0;
+  /// The ok cells whose run had a round cut by time (stopped_by); NaN when
+  /// no ok cell's record says why its run stopped (records written before
+  /// they did).
+  double time_limited = 0;
 };
 
 /// Groups latest_records(records) by group: generated groups by (N, M)
 /// ascending, then user files in order of first appearance.
 std::vector<SweepSummaryRow> summarize(const std::vector<SweepRecord>& records);
+
+/// What the newest record of every cell says of its run, for the summary's
+/// head: the catlas versions, and the settings that change results
+/// (SettingRecord::changes_results) that every ok cell ran with ("name
+/// value (source)"), then the names of those that differ between cells.
+/// Empty when no record has settings.
+std::string summary_provenance(const std::vector<SweepRecord>& records);
 
 /// The summary as CSV (header line, one line per row; NaN as an empty field).
 std::string summary_csv(const std::vector<SweepSummaryRow>& rows);

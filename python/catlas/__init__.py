@@ -25,6 +25,7 @@ from ._catlas import (  # noqa: F401
     Scenario,
     Violation,
     __version__,
+    _settings,
     check,
     plan,
     render,

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "bindings.hpp"
+#include "catlas/settings.hpp"
 
 namespace catlas::python {
 
@@ -114,4 +115,17 @@ PYBIND11_MODULE(_catlas, m) {
   catlas::python::bind_scenario(m);
   catlas::python::bind_plan(m);
   catlas::python::bind_run(m);
+  // The table of user settings (docs/settings.md), as catlas settings --json
+  // prints it: for tests and for wiring the keywords to it.
+  m.def(
+      "_settings",
+      [] {
+        nlohmann::json out = nlohmann::json::array();
+        for (const catlas::SettingRecord& r : catlas::user_settings())
+          out.push_back(catlas::setting_to_json(r));
+        return catlas::python::from_json_value(out);
+      },
+      "The table of user settings: one dict per setting (name, scenario key, "
+      "flag, python keyword, type, range, default, help, ...), as `catlas "
+      "settings --json` prints it (docs/settings.md)");
 }

@@ -100,4 +100,17 @@ void write_text_file(const std::string& path, const std::string& text) {
   if (std::rename(tmp.c_str(), path.c_str()) != 0) fail(errno);
 }
 
+std::string content_hash_of(std::string_view text) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "fnv1a64:%016llx",
+                static_cast<unsigned long long>(h));
+  return buf;
+}
+
+std::string content_hash(const std::string& path) {
+  return content_hash_of(read_text_file(path));
+}
+
 }  // namespace catlas

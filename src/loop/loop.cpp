@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "catlas/error.hpp"
+#include "catlas/io.hpp"
 #include "catlas/tolerance.hpp"
 #include "io/json_reader.hpp"
 
@@ -59,6 +60,92 @@ LoopOptions loop_options(const Scenario& sc) {
   o.settings = sc.loop;
   o.planner = planner_options(sc);
   return o;
+}
+
+SettingField planner_field(PlannerOptions& po, Setting id) {
+  switch (id) {
+    case Setting::kTimeLimit:
+      return SettingField::of(po.solver.time_limit_s);
+    case Setting::kGap:
+      return SettingField::of(po.solver.mip_gap);
+    case Setting::kThreads:
+      return SettingField::of(po.solver.threads);
+    case Setting::kIsolate:
+      return SettingField::of(po.solver.isolate);
+    case Setting::kAlpha:
+      return SettingField::of(po.encoder.alpha);
+    case Setting::kExplorationWeight:
+      return SettingField::of(po.encoder.exploration_weight);
+    case Setting::kTravelPenalty:
+      return SettingField::of(po.encoder.travel_penalty);
+    default:
+      return {};
+  }
+}
+
+SettingField loop_field(LoopOptions& lo, Setting id) {
+  LoopSettings& s = lo.settings;
+  switch (id) {
+    case Setting::kAlpha:
+      return SettingField::of(s.alpha);  // α0; each round's is derived
+    case Setting::kDecay:
+      return SettingField::of(s.decay);
+    case Setting::kExplorationWeight:
+      return SettingField::of(s.exploration_weight);
+    case Setting::kMaxIterations:
+      return SettingField::of(s.max_iterations);
+    case Setting::kPatience:
+      return SettingField::of(s.patience);
+    case Setting::kTolerance:
+      return SettingField::of(s.tolerance);
+    case Setting::kSeed:
+      return SettingField::of(s.seed);
+    case Setting::kRisk:
+      return SettingField::of(s.risk);
+    case Setting::kRepair:
+      return SettingField::of(lo.repair);
+    case Setting::kOracle:
+      return SettingField::of(lo.oracle);
+    default:
+      return planner_field(lo.planner, id);
+  }
+}
+
+void apply_settings(const SettingValues& values, LoopOptions& options) {
+  for (const auto& [id, v] : values) loop_field(options, id).set(v.value);
+}
+
+void apply_settings(const SettingValues& values, PlannerOptions& options) {
+  for (const auto& [id, v] : values) planner_field(options, id).set(v.value);
+}
+
+LoopOptions loop_options(const Scenario& sc, const std::string& command,
+                         const SettingValues& given, SettingValues* in_force) {
+  const SettingValues values = settings_in_force(sc, command, given);
+  LoopOptions o = loop_options(sc);
+  apply_settings(values, o);
+  if (in_force) *in_force = values;
+  return o;
+}
+
+std::string round_stopped_by(const std::string& status,
+                             const nlohmann::json& statistics) {
+  const bool skipped = statistics.is_object() &&
+                       statistics.contains("margin_skipped") &&
+                       statistics["margin_skipped"] == true;
+  return status == "feasible" || status == "no_solution" || skipped
+             ? "time_limit"
+             : "";
+}
+
+Provenance make_provenance(const std::string& command, const std::string& file,
+                           const SettingValues& in_force) {
+  Provenance p;
+  p.command = command;
+  p.scenario_file = file;
+  if (!file.empty()) p.scenario_hash = content_hash(file);
+  p.settings = in_force;
+  return p;
 }
 
 PlannerOptions round_planner_options(const LoopOptions& loop, int iteration) {
@@ -275,6 +362,10 @@ nlohmann::json to_json(const Scenario& sc, unsigned long long seed,
       it["solve_seconds"] = r.solve_seconds;
       it["build_seconds"] = r.build_seconds;
     }
+    // Only when it was, so that results without a cut are what they were.
+    const std::string stopped_by =
+        round_stopped_by(r.status, r.plan.statistics);
+    if (!stopped_by.empty()) it["stopped_by"] = stopped_by;
     // risk-aware stocks and repair (issue 14): only when in use, so that
     // results without them are what they were.
     if (r.risk > 0) {
@@ -578,54 +669,42 @@ class StateReader {
 
 }  // namespace
 
+namespace {
+
+// The settings a run's journal keeps: those catlas run takes that the loop
+// options hold (the input limits are the command line's).
+bool journaled(const SettingRecord& s) {
+  LoopOptions probe;
+  return s.in("run") && !loop_field(probe, s.id).empty();
+}
+
+}  // namespace
+
 nlohmann::json loop_settings_to_json(const LoopOptions& lo) {
-  const LoopSettings& s = lo.settings;
-  const SolverOptions& so = lo.planner.solver;
-  return {{"seed", s.seed},
-          {"max_iterations", s.max_iterations},
-          {"alpha", s.alpha},
-          {"decay", s.decay},
-          {"patience", s.patience},
-          {"tolerance", s.tolerance},
-          {"exploration_weight", s.exploration_weight},
-          {"risk", s.risk},
-          {"time_limit_s", so.time_limit_s},
-          {"mip_gap", so.mip_gap},
-          {"threads", so.threads},
-          {"isolate", so.isolate},
-          {"repair", lo.repair},
-          {"oracle", lo.oracle}};
+  LoopOptions copy = lo;
+  nlohmann::json out = nlohmann::json::object();
+  for (const SettingRecord& s : user_settings())
+    if (journaled(s)) out[s.name] = loop_field(copy, s.id).get();
+  return out;
 }
 
 void apply_loop_settings(const nlohmann::json& j, const std::string& file,
                          LoopOptions& lo) {
-  try {
-    LoopSettings& s = lo.settings;
-    SolverOptions& so = lo.planner.solver;
-    s.seed = j.at("seed").get<unsigned long long>();
-    s.max_iterations = j.at("max_iterations").get<int>();
-    s.alpha = j.at("alpha").get<double>();
-    s.decay = j.at("decay").get<double>();
-    s.patience = j.at("patience").get<int>();
-    s.tolerance = j.at("tolerance").get<double>();
-    s.exploration_weight = j.at("exploration_weight").get<double>();
-    s.risk = j.at("risk").get<double>();
-    so.time_limit_s = j.at("time_limit_s").get<double>();
-    so.mip_gap = j.at("mip_gap").get<double>();
-    so.threads = j.at("threads").get<int>();
-    so.isolate = j.at("isolate").get<bool>();
-    lo.repair = j.at("repair").get<bool>();
-    lo.oracle = j.at("oracle").get<bool>();
-    if (!valid_risk(s.risk) || !(so.time_limit_s > 0) || so.threads < 1 ||
-        so.threads > 1024 || s.max_iterations < 0 || s.patience < 0 ||
-        !(so.mip_gap >= 0) || !std::isfinite(s.alpha) ||
-        !std::isfinite(s.decay) || !(s.exploration_weight >= 0))
-      throw std::out_of_range("a setting is out of its range");
-  } catch (const std::exception& e) {
-    throw InputError("resume.settings",
-                     SourceLocation{file, 0, 0, "/resume/settings"},
-                     std::string("expected the settings catlas run wrote (") +
-                         e.what() + ")");
+  const auto fail = [&file](const std::string& path,
+                            const std::string& message) {
+    throw InputError(
+        "resume.settings",
+        SourceLocation{file, 0, 0, "/resume/settings" + path},
+        "expected the settings catlas run wrote (" + message + ")");
+  };
+  if (!j.is_object()) fail("", "an object");
+  for (const SettingRecord& s : user_settings()) {
+    if (!journaled(s)) continue;
+    const auto it = j.find(s.name);
+    if (it == j.end()) fail("", "missing '" + s.name + "'");
+    const std::string problem = s.check(*it);
+    if (!problem.empty()) fail("/" + s.name, s.name + ": " + problem);
+    loop_field(lo, s.id).set(*it);
   }
 }
 

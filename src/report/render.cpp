@@ -11,6 +11,7 @@
 
 #include "catlas/io.hpp"
 #include "catlas/monitor.hpp"
+#include "catlas/settings.hpp"
 
 namespace catlas {
 namespace {
@@ -22,6 +23,7 @@ struct RunRow {
   double iteration = 0;
   std::optional<double> alpha, exploration, solve_seconds;
   std::string status;
+  std::string stopped_by;  // "time_limit" when the round was cut by time
   double planned = 0, executed = 0;
   std::map<std::string, double> errors;
   std::map<std::string, double> truth_total;  // optional (dynamics)
@@ -36,6 +38,8 @@ struct RunData {
   std::vector<std::string> resources;  // every estimation_error key, sorted
   std::optional<double> oracle;
   bool truth_changes = false;  // some truth_total differs between iterations
+  std::string stop_reason;     // empty if absent
+  json provenance;             // null if absent (an older result file)
 };
 
 std::string type_name(const json& j) {
@@ -80,6 +84,12 @@ class ResultReader {
       else
         error("/oracle", "expected an object, found " + type_name(*o));
     }
+    if (const json* s = member(root, "stop_reason", "", false);
+        s && s->is_string())
+      out.stop_reason = s->get<std::string>();
+    if (const json* p = member(root, "provenance", "", false);
+        p && p->is_object())
+      out.provenance = *p;
     const json* its = member(root, "iterations", "", true);
     if (its && !its->is_array())
       error("/iterations", "expected an array, found " + type_name(*its));
@@ -111,6 +121,9 @@ class ResultReader {
     r.solve_seconds = number(it, "solve_seconds", path, false);
     r.planned = number(it, "satisfaction_planned", path, true).value_or(0);
     r.executed = number(it, "satisfaction_executed", path, true).value_or(0);
+    if (const json* s = member(it, "stopped_by", path, false);
+        s && s->is_string())
+      r.stopped_by = s->get<std::string>();
     if (const json* s = member(it, "status", path, false)) {
       if (s->is_string())
         r.status = s->get<std::string>();
@@ -245,6 +258,47 @@ std::string fixed(std::optional<double> v, int digits) {
   return buf;
 }
 
+// What made the run (its result file's provenance): the catlas version, the
+// scenario file and its hash, why the loop stopped, the rounds cut by time,
+// and every setting in force with where it came from, in the table's order.
+std::string provenance_html(const RunData& run) {
+  int cut = 0;
+  for (const RunRow& r : run.rows) cut += r.stopped_by == "time_limit";
+  std::string out = "<p>";
+  const json& p = run.provenance;
+  if (p.is_object()) {
+    if (p.contains("catlas") && p["catlas"].is_string())
+      out += "catlas " + xml_escape(p["catlas"].get<std::string>());
+    if (p.contains("command") && p["command"].is_string())
+      out += " " + xml_escape(p["command"].get<std::string>());
+    if (p.contains("scenario") && p["scenario"].is_object()) {
+      const json& sc = p["scenario"];
+      out += " on " + xml_escape(sc.value("file", std::string()));
+      if (sc.contains("hash") && sc["hash"].is_string())
+        out += " (" + xml_escape(sc["hash"].get<std::string>()) + ")";
+    }
+    out += "; ";
+  }
+  if (!run.stop_reason.empty())
+    out += "stopped: " + xml_escape(run.stop_reason) + "; ";
+  out += "rounds cut by time: " + std::to_string(cut) + "</p>\n";
+  if (!p.is_object() || !p.contains("settings") || !p["settings"].is_object())
+    return out;
+  const json& settings = p["settings"];
+  out += "<table>\n<tr><th>setting</th><th>value</th><th>from</th></tr>\n";
+  for (const SettingRecord& s : user_settings()) {
+    if (!settings.contains(s.name) || !settings[s.name].is_object()) continue;
+    const json& v = settings[s.name];
+    const std::string source = v.value("source", std::string());
+    out += "<tr><td style=\"text-align: left\">" + xml_escape(s.name) +
+           "</td><td>" +
+           xml_escape(v.contains("value") ? s.value_text(v["value"]) : "") +
+           "</td><td style=\"text-align: left\">" + xml_escape(source) +
+           "</td></tr>\n";
+  }
+  return out + "</table>\n";
+}
+
 std::string iteration_table(const RunData& run) {
   std::string out =
       "<table>\n<tr><th>iteration</th><th>alpha</th>"
@@ -267,6 +321,7 @@ std::string iteration_table(const RunData& run) {
   for (const RunRow& r : run.rows) {
     out += "<tr><td>" + fixed(r.iteration, 0) + "</td><td>" +
            fixed(r.alpha, 3) + "</td><td>" + xml_escape(r.status) +
+           (r.stopped_by == "time_limit" ? " (cut by time)" : "") +
            "</td><td>" + fixed(r.planned, 3) + "</td><td>" +
            fixed(r.executed, 3) + "</td><td>" + fixed(r.exploration, 3) +
            "</td>";
@@ -384,6 +439,8 @@ void write_run_report(const std::string& dir, const Scenario& sc,
   if (run.converged)
     summary += *run.converged ? ", converged" : ", not converged";
   if (!run.seed.empty()) summary += ", seed " + run.seed;
+  if (!run.stop_reason.empty())
+    summary += ", stopped: " + xml_escape(run.stop_reason);
   if (run.oracle) summary += ", oracle satisfaction " + fixed(run.oracle, 3);
   const std::string name = run.scenario.empty() ? sc.name : run.scenario;
   write(
@@ -401,7 +458,7 @@ void write_run_report(const std::string& dir, const Scenario& sc,
           "figure { margin: 1em 0; }\n"
           "</style>\n</head>\n<body>\n<h1>catlas run: " +
           xml_escape(name) + "</h1>\n<p>" + summary + "</p>\n" + viewer_link +
-          "<h2>Curves</h2>\n" +
+          "<h2>Settings</h2>\n" + provenance_html(run) + "<h2>Curves</h2>\n" +
           figure("run.svg", "Satisfaction and estimation error per iteration") +
           "<h2>Iterations</h2>\n" + iteration_table(run) + "<h2>Maps</h2>\n" +
           maps + (trajectories.empty() ? "" : "<h2>Trajectories</h2>\n") +

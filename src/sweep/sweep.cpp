@@ -415,6 +415,53 @@ std::string cell_log_path(const std::string& dir, const SweepCell& cell) {
   return (std::filesystem::path(dir) / "cells" / (cell.id + ".log")).string();
 }
 
+namespace {
+
+// A value as catlas run's option takes it back exactly.
+std::string option_text(const SettingRecord& s, const Json& value) {
+  if (s.type == SettingType::kNumber) {
+    char buf[40];
+    std::snprintf(buf, sizeof buf, "%.17g", value.get<double>());
+    return buf;
+  }
+  return s.value_text(value);
+}
+
+// The settings a sweep's runs get by their flags: not the seed (the cell's)
+// or the threads (SweepRunSettings::threads).
+bool passed_on(const SettingRecord& s) {
+  return s.in("run") && s.in("sweep") && s.id != Setting::kSeed &&
+         s.id != Setting::kThreads;
+}
+
+// The name a sweep folder's sweep.json gives a setting: its option's.
+std::string sweep_key(const SettingRecord& s) {
+  std::string key = s.flag.substr(2);
+  for (char& c : key)
+    if (c == '-') c = '_';
+  return key;
+}
+
+}  // namespace
+
+Json sweep_settings_json(const SettingValues& given) {
+  Json j = {{"time_limit", nullptr}, {"max_iterations", nullptr}};
+  for (const SettingRecord& s : user_settings()) {
+    if (!s.changes_results || !s.in("sweep")) continue;
+    const auto it = given.find(s.id);
+    const Json value =
+        it != given.end() ? it->second.value : s.default_for("sweep");
+    if (s.id == Setting::kOracle) {
+      j["oracle"] = value.is_boolean() && value.get<bool>();
+    } else if (s.id == Setting::kRepair) {
+      if (value == true) j["repair"] = true;  // off is the sweep's default
+    } else if (it != given.end()) {
+      j[sweep_key(s)] = value;
+    }
+  }
+  return j;
+}
+
 std::vector<std::string> run_arguments(const std::string& dir,
                                        const SweepCell& cell,
                                        const SweepRunSettings& settings) {
@@ -425,30 +472,24 @@ std::vector<std::string> run_arguments(const std::string& dir,
                                    "--quiet",
                                    "--threads",
                                    std::to_string(settings.threads)};
-  auto add = [&](const char* option, const std::string& value) {
-    args.push_back(option);
-    args.push_back(value);
-  };
-  if (cell.seed) add("--seed", std::to_string(*cell.seed));
-  if (settings.time_limit) {
-    char buf[40];
-    std::snprintf(buf, sizeof buf, "%.17g", *settings.time_limit);
-    add("--time-limit", buf);
+  if (cell.seed) {
+    args.push_back("--seed");
+    args.push_back(std::to_string(*cell.seed));
   }
-  if (settings.max_iterations)
-    add("--max-iterations", std::to_string(*settings.max_iterations));
-  if (settings.exploration_weight) {
-    char buf[40];
-    std::snprintf(buf, sizeof buf, "%.17g", *settings.exploration_weight);
-    add("--exploration-weight", buf);
+  for (const SettingRecord& s : user_settings()) {
+    if (!passed_on(s)) continue;
+    const auto it = settings.given.find(s.id);
+    const CommandDefault* own = s.own_default("sweep");
+    if (it == settings.given.end() && (!own || own->value.is_null())) continue;
+    const Json& value =
+        it != settings.given.end() ? it->second.value : own->value;
+    if (s.type == SettingType::kFlag) {
+      if (value == true) args.push_back(s.flag);
+      continue;
+    }
+    args.push_back(s.flag);
+    args.push_back(option_text(s, value));
   }
-  if (settings.oracle) args.push_back("--oracle");
-  if (settings.risk) {
-    char buf[40];
-    std::snprintf(buf, sizeof buf, "%.17g", *settings.risk);
-    add("--risk", buf);
-  }
-  add("--repair", settings.repair ? "on" : "off");
   args.insert(args.end(), settings.extra_args.begin(),
               settings.extra_args.end());
   return args;
@@ -495,6 +536,18 @@ SweepRecord record_from_result(const SweepCell& cell, const Json& result,
     if (timed) r.solve_seconds = total;
     r.unproven_rounds = unproven;
     r.max_gap = max_gap;
+    for (const Json& it : *iterations)
+      if (it.value("stopped_by", "") == "time_limit")
+        r.stopped_by = "time_limit";
+    r.stop_reason = result.value("stop_reason", "");
+    if (const auto p = result.find("provenance");
+        p != result.end() && p->is_object()) {
+      r.catlas = p->value("catlas", "");
+      if (p->contains("scenario") && (*p)["scenario"].is_object())
+        r.scenario_hash = (*p)["scenario"].value("hash", "");
+      if (p->contains("settings") && (*p)["settings"].is_object())
+        r.settings = (*p)["settings"];
+    }
     if (result.contains("oracle"))
       r.oracle = result.at("oracle").at("satisfaction").get<double>();
   } catch (const Json::exception& e) {
@@ -532,6 +585,11 @@ Json record_to_json(const SweepRecord& r) {
   if (r.unproven_rounds) j["unproven_rounds"] = *r.unproven_rounds;
   if (r.max_gap)
     j["max_gap"] = std::isfinite(*r.max_gap) ? Json(*r.max_gap) : Json(nullptr);
+  if (!r.catlas.empty()) j["catlas"] = r.catlas;
+  if (!r.scenario_hash.empty()) j["scenario_hash"] = r.scenario_hash;
+  if (!r.stop_reason.empty()) j["stop_reason"] = r.stop_reason;
+  if (!r.stopped_by.empty()) j["stopped_by"] = r.stopped_by;
+  if (!r.settings.is_null()) j["settings"] = r.settings;
   return j;
 }
 
@@ -616,7 +674,15 @@ SweepRecord record_from_json(const Json& j, const SourceLocation& where) {
         [&](const OrderedJson& v, const std::string& p) {
           r.unproven_rounds = json_reader::read_integer(in, v, p, 0);
         }},
-       optional_number("max_gap", r.max_gap)});
+       optional_number("max_gap", r.max_gap),
+       text("catlas", false, r.catlas),
+       text("scenario_hash", false, r.scenario_hash),
+       text("stop_reason", false, r.stop_reason),
+       text("stopped_by", false, r.stopped_by),
+       {"settings", false, [&](const OrderedJson& v, const std::string&) {
+          if (!v.is_object()) fail("field 'settings' must be an object");
+          r.settings = Json::parse(v.dump());
+        }}});
   // Both are written together; max_gap null (read as absent) is a round
   // without a bound, an infinite gap.
   if (r.unproven_rounds && !r.max_gap)
@@ -822,6 +888,12 @@ std::vector<SweepSummaryRow> summarize(
     row.max_seconds = cells.empty() ? kNaN : 0;
     for (const SweepRecord* r : cells)
       row.max_seconds = std::max(row.max_seconds, r->seconds);
+    row.time_limited = kNaN;
+    for (const SweepRecord* r : cells) {
+      if (r->stop_reason.empty()) continue;  // a record of an older catlas
+      if (std::isnan(row.time_limited)) row.time_limited = 0;
+      if (r->stopped_by == "time_limit") ++row.time_limited;
+    }
   }
   // Generated groups by (N, M), then user files as they came.
   std::stable_sort(rows.begin(), rows.end(),
@@ -837,7 +909,7 @@ std::string summary_csv(const std::vector<SweepSummaryRow>& rows) {
   std::string out =
       "group,n,m,cells,failures,mean_seconds,max_seconds,mean_iterations,"
       "mean_satisfaction_planned,mean_satisfaction_executed,unproven_rounds,"
-      "max_gap\n";
+      "max_gap,time_limited\n";
   for (const SweepSummaryRow& r : rows) {
     out += csv_text(r.group) + "," + (r.n > 0 ? std::to_string(r.n) : "") +
            "," + (r.m > 0 ? std::to_string(r.m) : "") + "," +
@@ -845,8 +917,61 @@ std::string summary_csv(const std::vector<SweepSummaryRow>& rows) {
            csv_number(r.mean_seconds) + "," + csv_number(r.max_seconds) + "," +
            csv_number(r.mean_iterations) + "," + csv_number(r.mean_planned) +
            "," + csv_number(r.mean_executed) + "," +
-           csv_number(r.unproven_rounds) + "," + csv_number(r.max_gap) + "\n";
+           csv_number(r.unproven_rounds) + "," + csv_number(r.max_gap) + "," +
+           csv_number(r.time_limited) + "\n";
   }
+  return out;
+}
+
+std::string summary_provenance(const std::vector<SweepRecord>& records) {
+  std::vector<std::string> versions;
+  std::map<std::string, Json> common;  // name -> {value, source}; null: differs
+  bool any = false;
+  for (const SweepRecord& r : latest_records(records)) {
+    if (!r.ok) continue;
+    if (!r.catlas.empty() &&
+        std::find(versions.begin(), versions.end(), r.catlas) == versions.end())
+      versions.push_back(r.catlas);
+    if (!r.settings.is_object()) continue;
+    for (const SettingRecord& s : user_settings()) {
+      if (!s.changes_results) continue;
+      const auto it = r.settings.find(s.name);
+      const Json v = it == r.settings.end() ? Json() : *it;
+      if (!any) {
+        common[s.name] = v;
+      } else if (common[s.name] != v) {
+        common[s.name] = Json::array();  // differs between cells
+      }
+    }
+    any = true;
+  }
+  if (!any) return "";
+  std::string out = "catlas";
+  for (size_t i = 0; i < versions.size(); ++i)
+    out += (i ? ", " : " ") + versions[i];
+  out += "\n";
+  // By source: what the sweep was given, what the scenarios say, defaults.
+  std::map<std::string, std::string> by_source;
+  std::string differ;
+  for (const SettingRecord& s : user_settings()) {
+    if (!s.changes_results) continue;
+    const Json& v = common[s.name];
+    if (v.is_array()) {
+      differ += (differ.empty() ? " " : ", ") + s.name;
+    } else if (v.is_object() && v.contains("value")) {
+      std::string& line = by_source[v.value("source", "default")];
+      line +=
+          (line.empty() ? " " : ", ") + s.name + " " + s.value_text(v["value"]);
+    }
+  }
+  for (const auto& [source, heading] :
+       {std::pair<std::string, std::string>{"option", "given"},
+        {"scenario", "from the scenarios"},
+        {"default", "at their defaults"}})
+    if (by_source.count(source))
+      out += "settings " + heading + ":" + by_source[source] + "\n";
+  if (!differ.empty())
+    out += "settings that differ between cells:" + differ + "\n";
   return out;
 }
 
@@ -855,8 +980,8 @@ std::string summary_table(const std::vector<SweepSummaryRow>& rows,
   std::vector<std::vector<std::string>> table = {
       {"group", "N", "M", "cells", "failed"}};
   if (with_timings) table[0].insert(table[0].end(), {"mean s", "max s"});
-  table[0].insert(table[0].end(),
-                  {"iterations", "planned", "executed", "unproven", "max gap"});
+  table[0].insert(table[0].end(), {"iterations", "planned", "executed",
+                                   "unproven", "max gap", "cut by time"});
   for (const SweepSummaryRow& r : rows) {
     std::vector<std::string> line = {
         r.group, r.n > 0 ? std::to_string(r.n) : "-",
@@ -868,7 +993,7 @@ std::string summary_table(const std::vector<SweepSummaryRow>& rows,
     line.insert(line.end(),
                 {fixed(r.mean_iterations, 2), fixed(r.mean_planned, 3),
                  fixed(r.mean_executed, 3), fixed(r.unproven_rounds, 0),
-                 percent(r.max_gap)});
+                 percent(r.max_gap), fixed(r.time_limited, 0)});
     table.push_back(std::move(line));
   }
   std::vector<size_t> width(table[0].size(), 0);

@@ -947,121 +947,153 @@ void read_belief(Reader& r, Document& d, const Json& j,
   read_object(r, j, path, belief_fields(r, d));
 }
 
-// A member that sets a number / an integer in a settings struct, within its
-// range (the schema says the same range).
-Field number_field(Reader& r, const char* key, double& target, Bound bound,
-                   const char* description) {
+// ---- the settings: the table's records (settings.hpp) ----------------------
+
+// The typed field of a setting a scenario holds; empty for the others.
+SettingField scenario_field(Setting id, LoopSettings& loop,
+                            SolverSettings& solver) {
+  switch (id) {
+    case Setting::kTimeLimit:
+      return SettingField::of(solver.time_limit_s);
+    case Setting::kGap:
+      return SettingField::of(solver.mip_gap);
+    case Setting::kThreads:
+      return SettingField::of(solver.threads);
+    case Setting::kIsolate:
+      return SettingField::of(solver.isolate);
+    case Setting::kAlpha:
+      return SettingField::of(loop.alpha);
+    case Setting::kDecay:
+      return SettingField::of(loop.decay);
+    case Setting::kExplorationWeight:
+      return SettingField::of(loop.exploration_weight);
+    case Setting::kMaxIterations:
+      return SettingField::of(loop.max_iterations);
+    case Setting::kPatience:
+      return SettingField::of(loop.patience);
+    case Setting::kTolerance:
+      return SettingField::of(loop.tolerance);
+    case Setting::kSeed:
+      return SettingField::of(loop.seed);
+    case Setting::kRisk:
+      return SettingField::of(loop.risk);
+    default:
+      return {};
+  }
+}
+
+// What the reader fills of the settings of one section ("loop", "solver").
+struct SettingsEntry {
+  LoopSettings loop;
+  SolverSettings solver;
+  std::vector<Setting> given;  // the keys present
+};
+
+// The default as the schema's and --help's descriptions state it.
+std::string default_text(const SettingRecord& s) {
+  if (!s.default_text.empty()) return s.default_text;
+  if (s.default_value.is_boolean())
+    return s.default_value.get<bool>() ? "true" : "false";
+  return s.value_text(s.default_value);
+}
+
+// The member of one setting: read within the table's range, its schema from
+// the same record.
+Field setting_member(Reader& r, const SettingRecord& s, SettingsEntry& e) {
+  const std::string key = s.scenario_key.substr(s.scenario_key.find('.') + 1);
+  const Bound bound{s.lo, std::min(s.hi, kMaxMagnitude), s.lo_open};
   return {key, false,
-          [&r, &target, bound](const Json& v, const std::string& p) {
-            target = read_number(r, v, p, bound).value_or(target);
+          [&r, &s, &e, bound](const Json& v, const std::string& p) {
+            const SettingField f = scenario_field(s.id, e.loop, e.solver);
+            e.given.push_back(s.id);
+            switch (s.type) {
+              case SettingType::kNumber: {
+                const auto x = read_number(r, v, p, bound);
+                if (x && s.hi_open && *x >= s.hi)
+                  r.error("scenario.range", p,
+                          "expected " + (s.noun.empty() ? "a number" : s.noun) +
+                              " " + s.range_text() + ", got " + v.dump());
+                else if (x)
+                  *f.number = *x;
+                break;
+              }
+              case SettingType::kInteger:
+                if (auto x = read_integer(r, v, p, static_cast<long long>(s.lo),
+                                          static_cast<long long>(s.hi)))
+                  *f.integer = *x;
+                break;
+              case SettingType::kSeed:
+                if (v.is_number_unsigned())
+                  *f.seed = v.get<unsigned long long>();
+                else if (auto x = read_integer(r, v, p, 0))
+                  *f.seed = static_cast<unsigned long long>(*x);
+                break;
+              case SettingType::kSwitch:
+              case SettingType::kFlag:
+                if (auto x = read_bool(r, v, p)) *f.boolean = *x;
+                break;
+            }
           },
-          [bound, description] {
-            return json_reader::number_schema(bound, description);
+          [&s, bound] {
+            const std::string description =
+                s.help + " (default " + default_text(s) + ")";
+            switch (s.type) {
+              case SettingType::kNumber: {
+                Json schema = json_reader::number_schema(bound, description);
+                if (s.hi_open) {
+                  schema.erase("maximum");
+                  schema["exclusiveMaximum"] = s.hi;
+                }
+                return schema;
+              }
+              case SettingType::kInteger:
+                return json_reader::integer_schema(static_cast<long long>(s.lo),
+                                                   static_cast<long long>(s.hi),
+                                                   description);
+              case SettingType::kSeed:
+                return Json{
+                    {"type", "integer"},
+                    {"minimum", 0},
+                    {"maximum", std::numeric_limits<std::uint64_t>::max()},
+                    {"description", description}};
+              case SettingType::kSwitch:
+              case SettingType::kFlag:
+                break;
+            }
+            return json_reader::boolean_schema(description);
           }};
 }
-Field integer_field(Reader& r, const char* key, int& target, long long lo,
-                    const char* description) {
-  return {key, false,
-          [&r, &target, lo](const Json& v, const std::string& p) {
-            target = read_integer(r, v, p, lo).value_or(target);
-          },
-          [lo, description] {
-            return json_reader::integer_schema(lo, INT_MAX, description);
-          }};
+
+// The members of the settings section `section` ("loop", "solver"): the
+// records whose scenario key is in it, in the table's order.
+std::vector<Field> section_fields(Reader& r, SettingsEntry& e,
+                                  const std::string& section) {
+  std::vector<Field> fields;
+  for (const SettingRecord& s : user_settings())
+    if (s.scenario_key.compare(0, section.size() + 1, section + ".") == 0)
+      fields.push_back(setting_member(r, s, e));
+  return fields;
 }
 
-// A risk level: 0 <= ε < 0.5 (the bound takes 0.5, the reader refuses it).
-const Bound kRisk{0, 0.5};
-
-std::vector<Field> loop_fields(Reader& r, LoopSettings& loop) {
-  return {
-      number_field(r, "alpha", loop.alpha, {0},
-                   "initial exploration weight alpha0 (1.0)"),
-      number_field(r, "decay", loop.decay, {0, 1},
-                   "alpha *= decay after every iteration (0.8)"),
-      integer_field(r, "max_iterations", loop.max_iterations, 1,
-                    "iteration limit (20)"),
-      integer_field(r, "patience", loop.patience, 1,
-                    "stop when the planned satisfaction changed by less than "
-                    "tolerance this many times in a row (2)"),
-      number_field(r, "tolerance", loop.tolerance, {0},
-                   "the convergence tolerance (1e-6)"),
-      {"seed", false,
-       [&r, &loop](const Json& v, const std::string& p) {
-         if (v.is_number_unsigned())
-           loop.seed = v.get<unsigned long long>();
-         else if (auto s = read_integer(r, v, p, 0))
-           loop.seed = static_cast<unsigned long long>(*s);
-       },
-       [] {
-         return Json{{"type", "integer"},
-                     {"minimum", 0},
-                     {"maximum", std::numeric_limits<std::uint64_t>::max()},
-                     {"description", "seed of the measurement noise (1)"}};
-       }},
-      number_field(r, "exploration_weight", loop.exploration_weight, {0},
-                   "w in J_sat + w*alpha*J_exp (1.0; the paper's code uses "
-                   "0.001)"),
-      // risk-aware stocks (issue 14): 0 <= ε < 0.5
-      {"risk", false,
-       [&r, &loop](const Json& v, const std::string& p) {
-         auto risk = read_number(r, v, p, kRisk);
-         if (risk && *risk >= kRisk.hi)
-           r.error("scenario.range", p,
-                   "expected a risk level >= 0 and < 0.5, got 0.5");
-         else if (risk)
-           loop.risk = *risk;
-       },
-       [] {
-         Json s = json_reader::number_schema(
-             kRisk,
-             "plan on the stock each state holds with probability at least "
-             "1 - risk under the belief, 0 <= risk < 0.5 (0: the mean)");
-         s.erase("maximum");
-         s["exclusiveMaximum"] = kRisk.hi;
-         return s;
-       }}};
+std::vector<Field> loop_fields(Reader& r, SettingsEntry& e) {
+  return section_fields(r, e, "loop");
 }
 
-void read_loop(Reader& r, LoopSettings& loop, const Json& j,
-               const std::string& path) {
-  read_object(r, j, path, loop_fields(r, loop));
+std::vector<Field> solver_fields(Reader& r, SettingsEntry& e) {
+  return section_fields(r, e, "solver");
 }
 
-std::vector<Field> solver_fields(Reader& r, SolverSettings& solver) {
-  return {number_field(r, "time_limit_s", solver.time_limit_s, kPositive,
-                       "time limit per MILP, seconds (60)"),
-          number_field(r, "mip_gap", solver.mip_gap, {0},
-                       "relative optimality gap (0.001)"),
-          {"threads", false,
-           [&r, &solver](const Json& v, const std::string& p) {
-             auto threads = read_integer(r, v, p, 1);
-             if (threads && *threads > kMaxThreads)
-               r.error("scenario.range", p,
-                       "expected at most " + std::to_string(kMaxThreads) +
-                           " threads, got " + std::to_string(*threads));
-             else if (threads)
-               solver.threads = *threads;
-           },
-           [] {
-             return json_reader::integer_schema(1, kMaxThreads,
-                                                "solver threads (2)");
-           }},
-          {"isolate", false,
-           [&r, &solver](const Json& v, const std::string& p) {
-             solver.isolate = read_bool(r, v, p).value_or(solver.isolate);
-           },
-           [] {
-             return json_reader::boolean_schema(
-                 "every solve in a child process, so that a crash inside "
-                 "the solver fails that solve, not the run (true)");
-           }}};
+void read_settings(Reader& r, Document& d, const Json& j,
+                   const std::string& path,
+                   std::vector<Field> (*fields)(Reader&, SettingsEntry&)) {
+  SettingsEntry e{d.s.loop, d.s.solver, {}};
+  read_object(r, j, path, fields(r, e));
+  d.s.loop = e.loop;
+  d.s.solver = e.solver;
+  d.s.given_settings.insert(d.s.given_settings.end(), e.given.begin(),
+                            e.given.end());
 }
-
-void read_solver(Reader& r, SolverSettings& solver, const Json& j,
-                 const std::string& path) {
-  read_object(r, j, path, solver_fields(r, solver));
-}
+// ---- end the settings -------------------------------------------------------
 
 // --- dynamics (issue 13 part 2) ---
 // "dynamics": {"reset": bool, "production": {resource: {state: amount}},
@@ -1341,7 +1373,7 @@ std::vector<Field> document_fields(Reader& r, Document& d) {
        }},
       {"loop", false,
        [&r, &d](const Json& v, const std::string& p) {
-         read_loop(r, d.s.loop, v, p);
+         read_settings(r, d, v, p, &loop_fields);
        },
        [] {
          return table_schema(&loop_fields,
@@ -1349,7 +1381,7 @@ std::vector<Field> document_fields(Reader& r, Document& d) {
        }},
       {"solver", false,
        [&r, &d](const Json& v, const std::string& p) {
-         read_solver(r, d.s.solver, v, p);
+         read_settings(r, d, v, p, &solver_fields);
        },
        [] { return table_schema(&solver_fields, "MILP solver settings"); }},
       {"dynamics", false, section(read_dynamics),
@@ -1473,6 +1505,36 @@ Scenario make_scenario(std::string name, Environment env,
                  "robot ids are '<class>.<n>' in order: expected " +
                      s.robots[i].id + ", got " + robots[i].id);
   return s;
+}
+
+nlohmann::json scenario_setting(const Scenario& sc, Setting id) {
+  LoopSettings loop = sc.loop;
+  SolverSettings solver = sc.solver;
+  return scenario_field(id, loop, solver).get();
+}
+
+SettingValues settings_in_force(const Scenario& sc, const std::string& command,
+                                const SettingValues& given) {
+  SettingValues out;
+  for (const SettingRecord& s : user_settings()) {
+    if (!s.in(command)) continue;
+    const auto option = given.find(s.id);
+    if (option != given.end()) {
+      const std::string problem = s.check(option->second.value);
+      CATLAS_CHECK(problem.empty(), s.name + ": " + problem);
+      out[s.id] = {option->second.value, SettingSource::kOption};
+    } else if (s.own_default(command) || s.scenario_key.empty()) {
+      out[s.id] = {s.default_for(command), SettingSource::kDefault};
+    } else {
+      const bool in_file =
+          std::find(sc.given_settings.begin(), sc.given_settings.end(), s.id) !=
+          sc.given_settings.end();
+      out[s.id] = {scenario_setting(sc, s.id), in_file
+                                                   ? SettingSource::kScenario
+                                                   : SettingSource::kDefault};
+    }
+  }
+  return out;
 }
 
 bool DynamicsSettings::given() const {

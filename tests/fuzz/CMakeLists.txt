@@ -10,7 +10,7 @@ set(fuzz_flags -fsanitize=address,undefined -fno-sanitize-recover=undefined
                -fno-omit-frame-pointer -gline-tables-only)
 set(fuzz_sources
   world/environment.cpp spec/formula.cpp io/io.cpp io/json_reader.cpp
-  io/limits.cpp world/lomap.cpp check/monitor.cpp check/replay.cpp
+  io/limits.cpp io/settings.cpp world/lomap.cpp check/monitor.cpp check/replay.cpp
   plan/plan.cpp world/stocks.cpp world/scenario.cpp)
 list(TRANSFORM fuzz_sources PREPEND ${PROJECT_SOURCE_DIR}/src/)
 add_library(catlas_fuzz_core STATIC ${fuzz_sources})
@@ -19,7 +19,8 @@ target_include_directories(catlas_fuzz_core PUBLIC ${PROJECT_SOURCE_DIR}/include
 target_compile_features(catlas_fuzz_core PUBLIC cxx_std_17)
 target_compile_options(catlas_fuzz_core PUBLIC ${fuzz_flags}
   PRIVATE -fsanitize=fuzzer-no-link ${catlas_warnings})
-target_compile_definitions(catlas_fuzz_core PUBLIC _GLIBCXX_ASSERTIONS)
+target_compile_definitions(catlas_fuzz_core PUBLIC _GLIBCXX_ASSERTIONS
+  PRIVATE CATLAS_VERSION="${PROJECT_VERSION}")
 target_link_options(catlas_fuzz_core PUBLIC -fsanitize=address,undefined)
 target_link_libraries(catlas_fuzz_core
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE yaml-cpp)

@@ -52,8 +52,13 @@ def test_plan_equals_the_cli_plan(planetary, cli, tmp_path):
                   "--time-limit", "10", "-o", out)
     assert printed.returncode == 0, printed.stderr
     r = catlas.plan(planetary, threads=1, time_limit=10)
-    assert without_timings(r.plan.to_dict()) == without_timings(
-        read_json(out))
+    expected = read_json(out)
+    # The CLI's plan file says what made it; catlas.plan does not yet.
+    provenance = expected["statistics"].pop("provenance")
+    assert provenance["command"] == "plan"
+    assert provenance["settings"]["threads"] == {"value": 1,
+                                                 "source": "option"}
+    assert without_timings(r.plan.to_dict()) == without_timings(expected)
     assert f"satisfaction: {r.satisfaction:g}" in printed.stdout
 
 

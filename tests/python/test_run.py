@@ -38,6 +38,10 @@ def test_run_equals_the_cli_run(case_study_run, cli, tmp_path):
         expected["iterations"])
     assert len(got["iterations"]) == 4
     del got["iterations"], expected["iterations"]
+    # The CLI's result file says what made it; catlas.run does not yet.
+    provenance = expected.pop("provenance")
+    assert provenance["settings"]["repair"] == {"value": False,
+                                                "source": "option"}
     assert got == expected  # scenario, seed, converged, interrupted, oracle
     assert case_study_run.iterations == case_study_run.to_dict()["iterations"]
     # The result file without timings is what to_json(timings=False) writes.

@@ -246,31 +246,87 @@ TEST_CASE("a cell runs as catlas run with the sweep's settings", "[sweep]") {
   SweepRunSettings settings;
   settings.threads = 3;
   const SweepCell cell = scalability_cells({3}, {1}, 1).front();
+  // Nothing given: the sweep's own defaults of the table, --isolate off and
+  // --repair off.
   CHECK(run_arguments("out", cell, settings) ==
         std::vector<std::string>{"run", "out/cells/n3-m1-s0.json", "-o",
                                  "out/cells/n3-m1-s0.result.json", "--quiet",
-                                 "--threads", "3", "--seed", "0", "--repair",
-                                 "off"});
-  settings.time_limit = 2.5;
-  settings.max_iterations = 4;
-  settings.exploration_weight = 0.001;
-  settings.oracle = true;
+                                 "--threads", "3", "--seed", "0", "--isolate",
+                                 "off", "--repair", "off"});
+  auto give = [&settings](Setting id, nlohmann::json value) {
+    settings.given[id] = {std::move(value), SettingSource::kOption};
+  };
+  give(Setting::kTimeLimit, 2.5);
+  give(Setting::kMaxIterations, 4);
+  give(Setting::kExplorationWeight, 0.001);
+  give(Setting::kOracle, true);
+  give(Setting::kPatience, 3);
   const SweepCell file = file_cells({"ex/tiny-line.json"}, std::nullopt)[0];
+  // In the order of the table, each by its flag, values exactly.
   CHECK(run_arguments("out", file, settings) ==
-        std::vector<std::string>{
-            "run", "ex/tiny-line.json", "-o", "out/cells/tiny-line.result.json",
-            "--quiet", "--threads", "3", "--time-limit", "2.5",
-            "--max-iterations", "4", "--exploration-weight", "0.001",
-            "--oracle", "--repair", "off"});
-  settings.risk = 0.2;
-  settings.repair = true;
+        std::vector<std::string>{"run",     "ex/tiny-line.json",
+                                 "-o",      "out/cells/tiny-line.result.json",
+                                 "--quiet", "--threads",
+                                 "3",       "--time-limit",
+                                 "2.5",     "--isolate",
+                                 "off",     "--exploration-weight",
+                                 "0.001",   "--max-iterations",
+                                 "4",       "--patience",
+                                 "3",       "--repair",
+                                 "off",     "--oracle"});
+  give(Setting::kRisk, 0.2);
+  give(Setting::kRepair, true);
+  give(Setting::kIsolate, true);
+  settings.extra_args = {"--max-memory", "512"};
   CHECK(run_arguments("out", file, settings) ==
-        std::vector<std::string>{
-            "run", "ex/tiny-line.json", "-o", "out/cells/tiny-line.result.json",
-            "--quiet", "--threads", "3", "--time-limit", "2.5",
-            "--max-iterations", "4", "--exploration-weight", "0.001",
-            "--oracle", "--risk", "0.20000000000000001", "--repair", "on"});
+        std::vector<std::string>{"run",
+                                 "ex/tiny-line.json",
+                                 "-o",
+                                 "out/cells/tiny-line.result.json",
+                                 "--quiet",
+                                 "--threads",
+                                 "3",
+                                 "--time-limit",
+                                 "2.5",
+                                 "--isolate",
+                                 "on",
+                                 "--exploration-weight",
+                                 "0.001",
+                                 "--max-iterations",
+                                 "4",
+                                 "--patience",
+                                 "3",
+                                 "--risk",
+                                 "0.20000000000000001",
+                                 "--repair",
+                                 "on",
+                                 "--oracle",
+                                 "--max-memory",
+                                 "512"});
   CHECK(cell_log_path("out", file) == "out/cells/tiny-line.log");
+}
+
+TEST_CASE("a sweep folder keeps the settings that change results", "[sweep]") {
+  // As catlas wrote sweep.json before the table: folders stay comparable.
+  CHECK(sweep_settings_json({}) == nlohmann::json{{"time_limit", nullptr},
+                                                  {"max_iterations", nullptr},
+                                                  {"oracle", false}});
+  SettingValues given;
+  given[Setting::kTimeLimit] = {5.0, SettingSource::kOption};
+  given[Setting::kMaxIterations] = {2, SettingSource::kOption};
+  given[Setting::kRepair] = {false, SettingSource::kOption};
+  given[Setting::kThreads] = {4, SettingSource::kOption};
+  given[Setting::kIsolate] = {true, SettingSource::kOption};
+  CHECK(sweep_settings_json(given) == nlohmann::json{{"time_limit", 5.0},
+                                                     {"max_iterations", 2},
+                                                     {"oracle", false}});
+  given[Setting::kRepair] = {true, SettingSource::kOption};
+  given[Setting::kGap] = {0.01, SettingSource::kOption};
+  CHECK(sweep_settings_json(given) == nlohmann::json{{"time_limit", 5.0},
+                                                     {"max_iterations", 2},
+                                                     {"oracle", false},
+                                                     {"repair", true},
+                                                     {"gap", 0.01}});
 }
 
 TEST_CASE("a run's result file becomes an ok record", "[sweep]") {
@@ -435,6 +491,10 @@ TEST_CASE("summary aggregates by N and M", "[sweep]") {
   SweepRecord no_bound = grid_record(6, 1, 0, true, 10, 2, 1, 1);
   no_bound.unproven_rounds = 1;
   no_bound.max_gap = std::numeric_limits<double>::infinity();
+  // Runs that say why they stopped: one cut by time, one not.
+  no_bound.stop_reason = "max_iterations";
+  no_bound.stopped_by = "time_limit";
+  proven.stop_reason = "converged";
   const std::vector<SweepSummaryRow> rows = summarize({
       no_bound, file_cell, proven, unproven,
       grid_record(5, 2, 2, false, 100, 0, 0, 0), grid_record(5, 1, 0, false),
@@ -463,29 +523,32 @@ TEST_CASE("summary aggregates by N and M", "[sweep]") {
   CHECK(std::isnan(rows[3].max_gap));
   CHECK(rows[3].group == "tiny");
   CHECK(rows[3].n == 0);
+  CHECK(r.time_limited == 0);               // one record says why, not cut
+  CHECK(rows[2].time_limited == 1);         // cut by time
+  CHECK(std::isnan(rows[3].time_limited));  // no record says why
 
   CHECK(summary_csv(rows) ==
         "group,n,m,cells,failures,mean_seconds,max_seconds,mean_iterations,"
         "mean_satisfaction_planned,mean_satisfaction_executed,unproven_rounds,"
-        "max_gap\n"
-        "n5-m1,5,1,1,1,,,,,,,\n"
-        "n5-m2,5,2,3,1,3,4,4,0.75,0.5,2,0.125\n"
-        "n6-m1,6,1,1,0,10,10,2,1,1,1,inf\n"
-        "tiny,,,1,0,0.5,0.5,2,1,0.5,,\n");
+        "max_gap,time_limited\n"
+        "n5-m1,5,1,1,1,,,,,,,,\n"
+        "n5-m2,5,2,3,1,3,4,4,0.75,0.5,2,0.125,0\n"
+        "n6-m1,6,1,1,0,10,10,2,1,1,1,inf,1\n"
+        "tiny,,,1,0,0.5,0.5,2,1,0.5,,,\n");
   CHECK(summary_table({rows[1], rows[2], rows[3]}) ==
         "group  N  M  cells  failed  mean s  max s  iterations  planned  "
-        "executed  unproven  max gap\n"
+        "executed  unproven  max gap  cut by time\n"
         "n5-m2  5  2      3       1     3.0    4.0        4.00    0.750     "
-        "0.500         2    12.5%\n"
+        "0.500         2    12.5%            0\n"
         "n6-m1  6  1      1       0    10.0   10.0        2.00    1.000     "
-        "1.000         1      inf\n"
+        "1.000         1      inf            1\n"
         "tiny   -  -      1       0     0.5    0.5        2.00    1.000     "
-        "0.500         -        -\n");
+        "0.500         -        -            -\n");
   CHECK(summary_table({rows[0]}, false) ==
         "group  N  M  cells  failed  iterations  planned  executed  unproven  "
-        "max gap\n"
+        "max gap  cut by time\n"
         "n5-m1  5  1      1       1           -        -         -         -  "
-        "      -\n");
+        "      -            -\n");
 }
 
 TEST_CASE("merge joins shards and drops duplicate cells", "[sweep]") {

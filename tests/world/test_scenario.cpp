@@ -585,7 +585,7 @@ TEST_CASE("sensors, capacities and settings out of range", "[scenario]") {
   doc = base();
   doc["solver"] = {{"threads", 0}};
   check_single(errors_of(doc), "scenario.range", "/solver/threads",
-               "expected an integer >= 1, got 0");
+               "expected an integer between 1 and 1024, got 0");
 }
 
 TEST_CASE("robot counts and starts", "[scenario]") {
