@@ -110,6 +110,9 @@ expect_error() {  # expect_error ID COMMAND...
 }
 expect_error resume.finished "${catlas}" run --resume "${work}/tiny-full.json"
 expect_error cli.resume_options "${catlas}" run --resume "${out}" --seed 4
+# Every setting of the table that changes results, the new ones too.
+expect_error cli.resume_options "${catlas}" run --resume "${out}" --gap 0.01
+expect_error cli.resume_options "${catlas}" run --resume "${out}" --patience 3
 cp examples/tiny-carry.json "${work}/scenario.json"
 CATLAS_TEST_SOLVER_FAULT="hang@6" "${catlas}" run "${work}/scenario.json" \
   --seed 3 --time-limit 1 --quiet -o "${work}/edited.json" &

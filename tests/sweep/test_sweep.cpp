@@ -388,6 +388,40 @@ TEST_CASE("a run's result file becomes an ok record", "[sweep]") {
       record_from_json(old, SourceLocation{"results.jsonl", 1, 1, ""});
   CHECK(!o.unproven_rounds);
   CHECK(!o.max_gap);
+  // Without provenance (a result of an older catlas): nothing of it.
+  CHECK(r.catlas.empty());
+  CHECK(r.settings.is_null());
+  CHECK(r.stopped_by.empty());
+  CHECK(!record_to_json(r).contains("settings"));
+  // What the run says of itself goes into the record, and back.
+  nlohmann::json described = result;
+  described["stop_reason"] = "converged";
+  described["iterations"][0]["stopped_by"] = "time_limit";
+  described["provenance"] = {
+      {"catlas", "9.9.9"},
+      {"command", "run"},
+      {"scenario", {{"file", "f.json"}, {"hash", "fnv1a64:00"}}},
+      {"settings",
+       {{"repair", {{"value", false}, {"source", "option"}}},
+        {"mip_gap", {{"value", 0.001}, {"source", "scenario"}}}}}};
+  const SweepRecord d = record_from_result(cell, described, 7.5);
+  CHECK(d.catlas == "9.9.9");
+  CHECK(d.scenario_hash == "fnv1a64:00");
+  CHECK(d.stop_reason == "converged");
+  CHECK(d.stopped_by == "time_limit");
+  CHECK(d.settings == described["provenance"]["settings"]);
+  const SweepRecord d_back = record_from_json(
+      record_to_json(d), SourceLocation{"results.jsonl", 1, 1, ""});
+  CHECK(record_to_json(d_back) == record_to_json(d));
+  // The summary's head: what the cells share, by source.
+  SweepRecord other = d;
+  other.id = "n4-m2-s1";
+  other.settings["mip_gap"]["value"] = 0.01;
+  CHECK(summary_provenance({d, other}) ==
+        "catlas 9.9.9\n"
+        "settings given: repair off\n"
+        "settings that differ between cells: mip_gap\n");
+  CHECK(summary_provenance({r}).empty());
   result["interrupted"] = true;
   CHECK(error_id([&] { record_from_result(cell, result, 1); }) ==
         "sweep.result");
