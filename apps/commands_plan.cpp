@@ -22,6 +22,7 @@ struct PlanCommandOptions {
   bool no_heuristic = false;
   bool verbose = false;
   std::string variance = "prior";  // with --risk: prior or FILE
+  std::string solver;              // empty: the scenario's solver.backend
 };
 
 int run_plan(const PlanCommandOptions& o, const SettingOptions& options) {
@@ -68,6 +69,7 @@ int run_plan(const PlanCommandOptions& o, const SettingOptions& options) {
       o.omega == "uniform" ? uniform_omega(sc) : load_omega(sc, o.omega);
   PlannerOptions po = planner_options(sc);
   apply_settings(settings, po);
+  if (!o.solver.empty()) po.solver.backend = o.solver;
   po.solver.log = o.verbose;
   po.write_lp = o.write_lp;
   po.write_mps = o.write_mps;
@@ -143,6 +145,11 @@ Command add_plan_command(CLI::App& parent) {
       ->capture_default_str();
   // The settings (the table, catlas/settings.hpp) and the input limits.
   auto settings = add_setting_options(*app, "plan");
+  app->add_option("--solver", o->solver,
+                  "The solver backend: cbc (CBC's library) or cbc-program "
+                  "(CBC's program through MPS files) (default: the "
+                  "scenario's solver.backend, cbc)")
+      ->check(CLI::IsMember({"cbc", "cbc-program"}));
   app->add_option("--write-lp", o->write_lp,
                   "Also write the model as an LP file")
       ->check(file_name());

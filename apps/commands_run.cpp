@@ -28,6 +28,7 @@ struct RunCommandOptions {
   std::string save_plans;
   std::string report;
   bool quiet = false;
+  std::string solver;  // empty: the scenario's solver.backend
   std::string resume;  // a result file of a run to go on with
 };
 
@@ -61,42 +62,6 @@ std::string fixed(double v, int digits) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.*f", digits, v);
   return buf;
-}
-
-// One line per iteration. The iteration is numbered as in the result file,
-// the saved plans and the report (from 0); the budget is on the line
-// before the first.
-std::string progress_line(const IterationRecord& r) {
-  std::string line = "iter " + std::to_string(r.iteration) + "  alpha " +
-                     fixed(r.alpha, 3) + "  planned " +
-                     fixed(r.satisfaction_planned, 3) + "  executed " +
-                     fixed(r.satisfaction_executed, 3) + "  explored " +
-                     fixed(r.exploration, 2);
-  if (!r.estimation_error.empty()) {  // none without resources
-    line += "  error";
-    for (const auto& [h, e] : r.estimation_error)
-      line += " " + h + " " + fixed(e, 2);
-  }
-  if (r.risk > 0)
-    line += "  (mean " + fixed(r.satisfaction_planned_mean, 3) + ")";
-  line += "  solve " + fixed(r.solve_seconds, 1) + "s";
-  // What the robots expected, on what they knew at t, from going on with the
-  // plan and from the repaired one: the decision's figures.
-  for (const RepairRecord& x : r.repairs) {
-    line += "  repair t=" + std::to_string(x.time);
-    if (x.status != "optimal" && x.status != "feasible") {
-      line += " no plan (" + x.status + ")";
-      continue;
-    }
-    line += " expected " + fixed(x.expected_before, 3) + "->" +
-            fixed(x.expected_after, 3) + (x.accepted ? "" : " declined");
-  }
-  if (r.status == "feasible" && std::isfinite(r.gap)) {
-    line += "  (feasible, gap " + fixed(100 * r.gap, 1) + "%)";
-  } else if (r.status != "optimal") {
-    line += "  (" + r.status + ")";
-  }
-  return line;
 }
 
 // The file to resume: its JSON and its settings (scenario first).
@@ -149,6 +114,12 @@ int run_run(const RunCommandOptions& given_options,
                 setting_record(entry.first).flag +
                 " was given): give only -o, --save-plans, --report, "
                 "--isolate, --quiet and the input limits with it");
+    if (!o.solver.empty())
+      throw InputError(
+          "cli.resume_options", SourceLocation{o.resume, 0, 0, {}},
+          "--resume goes on with the settings of the run it continues "
+          "(--solver was given): give only -o, --save-plans, --report, "
+          "--isolate, --quiet and the input limits with it");
     journal = read_journal(o.resume);
     const std::string scenario = journal->settings["scenario"];
     if (!o.scenario.empty() && o.scenario != scenario)
@@ -214,6 +185,7 @@ int run_run(const RunCommandOptions& given_options,
   } else {
     provenance =
         provenance_to_json(make_provenance("run", o.scenario, in_force));
+    if (!o.solver.empty()) lo.planner.solver.backend = o.solver;
   }
   if (lo.repair && !journal)
     if (const auto why = repair_unsupported(sc))
@@ -328,6 +300,11 @@ Command add_run_command(CLI::App& parent) {
       ->type_name("RESULT");
   // The settings (the table, catlas/settings.hpp) and the input limits.
   auto settings = add_setting_options(*app, "run");
+  app->add_option("--solver", o->solver,
+                  "The solver backend: cbc (CBC's library) or cbc-program "
+                  "(CBC's program through MPS files) (default: the "
+                  "scenario's solver.backend, cbc)")
+      ->check(CLI::IsMember({"cbc", "cbc-program"}));
   app->add_flag("--quiet", o->quiet, "No progress lines");
   app->add_option(
          "--save-plans", o->save_plans,

@@ -275,11 +275,22 @@ std::vector<SweepCell> command_cells(const SweepCommandOptions& o) {
 }
 
 // A record's settings say where each came from for the sweep's user: what
-// the sweep passed to the run on its own (its defaults: repair, isolation,
-// threads, the share of the memory limit) is a default, not an option.
+// the sweep passed to the run on its own (its defaults: repair) is a
+// default, not an option. The records keep only the settings that can
+// change a result: the others (threads, isolation, the input limits, whose
+// share of the machine's memory differs between machines and job counts)
+// stay in each run's result file, so that the records of a sweep are the
+// same on a laptop and on a cluster.
 void mark_sweep_defaults(SweepRecord& record, const SettingValues& given,
                          const SweepCell& cell) {
   if (!record.settings.is_object()) return;
+  for (auto it = record.settings.begin(); it != record.settings.end();) {
+    const SettingRecord* s = find_setting(it.key());
+    if (s && !s->changes_results)
+      it = record.settings.erase(it);
+    else
+      ++it;
+  }
   for (auto& [name, value] : record.settings.items()) {
     const SettingRecord* s = find_setting(name);
     if (!s || !value.is_object() || value.value("source", "") != "option")

@@ -135,6 +135,9 @@ Executor simulator_executor(const Scenario& scenario, std::mt19937_64& rng);
 /// then a reading of 0, which is exact (presence is perfect), is reported
 /// with σ = 0, so the filter knows a pile it saw consumed is gone.
 WorldExecutor world_simulator(std::mt19937_64& rng);
+/// The same, executing with a user's model of the world (execute_plan with
+/// `hooks`, which is copied).
+WorldExecutor world_simulator(std::mt19937_64& rng, ExecutionHooks hooks);
 
 /// One iteration's figures.
 struct IterationRecord {
@@ -303,6 +306,13 @@ LoopResult run_loop(
     const BeliefExecutor& execute,
     const std::function<void(const IterationRecord&)>& observer = {});
 
+/// The progress line of one iteration, as `catlas run` prints it (and
+/// Python's run(progress=True)): `iter 2  alpha 0.640  planned 0.667
+/// executed 0.667  explored 0.25  error h1 1.67 h2 1.50  solve 20.2s`, with
+/// the repairs, the mean's satisfaction under a risk level and the status
+/// when not optimal. The iteration is numbered as in the result file (from
+/// 0).
+std::string progress_line(const IterationRecord& record);
 /// The result file (README: "Result format"); timings included unless
 /// `with_timings` is false (for byte-comparisons). Each iteration whose
 /// round was cut by time says so (`stopped_by`, round_stopped_by). The

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
+#include <string>
 
 #include "catlas/error.hpp"
 #include "catlas/io.hpp"
@@ -24,8 +26,14 @@ Executor simulator_executor(const Scenario& scenario, std::mt19937_64& rng) {
 }
 
 WorldExecutor world_simulator(std::mt19937_64& rng) {
-  return [&rng](const Plan& plan, int, const Belief&, const Scenario& world) {
-    Execution ex = execute_plan(world, plan);
+  return world_simulator(rng, ExecutionHooks{});
+}
+
+WorldExecutor world_simulator(std::mt19937_64& rng, ExecutionHooks hooks) {
+  return [&rng, hooks = std::move(hooks)](const Plan& plan, int, const Belief&,
+                                          const Scenario& world) {
+    Execution ex = hooks.empty() ? execute_plan(world, plan)
+                                 : execute_plan(world, plan, hooks);
     ExecutionOutcome out;
     out.satisfaction = ex.report.satisfaction;
     // Without reset the robots report what they leave: the next truth,
@@ -52,6 +60,7 @@ PlannerOptions planner_options(const Scenario& sc) {
   o.solver.mip_gap = sc.solver.mip_gap;
   o.solver.threads = sc.solver.threads;
   o.solver.isolate = sc.solver.isolate;
+  o.solver.backend = sc.solver.backend;
   return o;
 }
 
@@ -336,7 +345,46 @@ nlohmann::json finite_or_null(double x) {
   return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr);
 }
 
+std::string fixed(double v, int digits) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+
 }  // namespace
+
+std::string progress_line(const IterationRecord& r) {
+  std::string line = "iter " + std::to_string(r.iteration) + "  alpha " +
+                     fixed(r.alpha, 3) + "  planned " +
+                     fixed(r.satisfaction_planned, 3) + "  executed " +
+                     fixed(r.satisfaction_executed, 3) + "  explored " +
+                     fixed(r.exploration, 2);
+  if (!r.estimation_error.empty()) {  // none without resources
+    line += "  error";
+    for (const auto& [h, e] : r.estimation_error)
+      line += " " + h + " " + fixed(e, 2);
+  }
+  if (r.risk > 0)
+    line += "  (mean " + fixed(r.satisfaction_planned_mean, 3) + ")";
+  line += "  solve " + fixed(r.solve_seconds, 1) + "s";
+  // What the robots expected, on what they knew at t, from going on with the
+  // plan and from the repaired one: the decision's figures.
+  for (const RepairRecord& x : r.repairs) {
+    line += "  repair t=" + std::to_string(x.time);
+    if (x.status != "optimal" && x.status != "feasible") {
+      line += " no plan (" + x.status + ")";
+      continue;
+    }
+    line += " expected " + fixed(x.expected_before, 3) + "->" +
+            fixed(x.expected_after, 3) + (x.accepted ? "" : " declined");
+  }
+  if (r.status == "feasible" && std::isfinite(r.gap)) {
+    line += "  (feasible, gap " + fixed(100 * r.gap, 1) + "%)";
+  } else if (r.status != "optimal") {
+    line += "  (" + r.status + ")";
+  }
+  return line;
+}
 
 nlohmann::json to_json(const Scenario& sc, unsigned long long seed,
                        const LoopResult& result, bool with_timings) {
@@ -685,6 +733,7 @@ nlohmann::json loop_settings_to_json(const LoopOptions& lo) {
   nlohmann::json out = nlohmann::json::object();
   for (const SettingRecord& s : user_settings())
     if (journaled(s)) out[s.name] = loop_field(copy, s.id).get();
+  out["backend"] = lo.planner.solver.backend;
   return out;
 }
 
@@ -705,6 +754,16 @@ void apply_loop_settings(const nlohmann::json& j, const std::string& file,
     const std::string problem = s.check(*it);
     if (!problem.empty()) fail("/" + s.name, s.name + ": " + problem);
     loop_field(lo, s.id).set(*it);
+  }
+  // The backend is not a number of the table: journals before it had none.
+  const auto backend = j.find("backend");
+  if (backend == j.end()) {
+    lo.planner.solver.backend = "cbc";
+  } else if (!backend->is_string() ||
+             (*backend != "cbc" && *backend != "cbc-program")) {
+    fail("/backend", "backend: expected \"cbc\" or \"cbc-program\"");
+  } else {
+    lo.planner.solver.backend = backend->get<std::string>();
   }
 }
 

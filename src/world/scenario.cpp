@@ -676,7 +676,7 @@ std::vector<Field> class_fields(Reader& r, ClassEntry& e) {
              return json_reader::name_list_schema(
                  "the capabilities of the class's robots");
            }},
-          {"capacity", true,
+          {"capacity", false,
            [&r, &e](const Json& v, const std::string& p) {
              if (v.is_number()) {
                e.g.capacity.total =
@@ -691,7 +691,8 @@ std::vector<Field> class_fields(Reader& r, ClassEntry& e) {
              return per_resource_schema(
                  kNonNegative,
                  "storage of one robot: one budget shared by all resources, or "
-                 "{resource: bound} (a resource not named: 0)");
+                 "{resource: bound} (a resource not named: 0); default 0 (a "
+                 "mission of capabilities only needs none)");
            }},
           {"sensor", false,
            [&r, &e](const Json& v, const std::string& p) {
@@ -1080,7 +1081,30 @@ std::vector<Field> loop_fields(Reader& r, SettingsEntry& e) {
 }
 
 std::vector<Field> solver_fields(Reader& r, SettingsEntry& e) {
-  return section_fields(r, e, "solver");
+  std::vector<Field> fields = section_fields(r, e, "solver");
+  // The backend is a name, not a number of the table of settings.
+  fields.push_back(
+      Field{"backend", false,
+            [&r, &e](const Json& v, const std::string& p) {
+              const std::optional<std::string> id = read_string(r, v, p);
+              if (!id) return;
+              if (*id != "cbc" && *id != "cbc-program")
+                r.error("scenario.range", p,
+                        "expected a solver: \"cbc\" (CBC's library) or "
+                        "\"cbc-program\" (CBC's program through MPS files), "
+                        "got \"" +
+                            printable(*id) + "\"");
+              else
+                e.solver.backend = *id;
+            },
+            [] {
+              json_reader::Json schema = json_reader::string_schema(
+                  "the solver backend: cbc (CBC's library, default) or "
+                  "cbc-program (CBC's program through MPS files)");
+              schema["enum"] = {"cbc", "cbc-program"};
+              return schema;
+            }});
+  return fields;
 }
 
 void read_settings(Reader& r, Document& d, const Json& j,
@@ -1322,7 +1346,7 @@ std::vector<Field> document_fields(Reader& r, Document& d) {
          }
        },
        &environment_schema},
-      {"resources", true,
+      {"resources", false,
        [&r, &d](const Json& v, const std::string& p) {
          read_resources(r, d, v, p);
          if (!fits_memory(r, p, "the truth of these resources at every state",
@@ -1338,7 +1362,7 @@ std::vector<Field> document_fields(Reader& r, Document& d) {
          return json_reader::array_schema(
              table_schema(&resource_fields, "a resource type"),
              "the resource types, in the order of the truth's rows (may be "
-             "empty)");
+             "empty; default: none, a mission of capabilities only)");
        }},
       {"classes", true, section(read_classes),
        [] {
@@ -1401,7 +1425,11 @@ Scenario read_document(Reader& r, const Json& doc, std::string_view text = {}) {
   d.text = text;
   d.s.file = r.file();
   d.s.name = std::filesystem::path(r.file()).stem().string();
+  // Without "resources" there are none (a mission of capabilities only).
+  d.resources.known = !doc.is_object() || !doc.contains("resources");
   read_object(r, doc, "", document_fields(r, d));
+  if (d.s.resources.empty() && d.s.truth.cols() != d.s.env.num_states())
+    d.s.truth = Eigen::MatrixXd::Zero(0, d.s.env.num_states());
   if (!r.diagnostics().empty()) throw InputError(std::move(r.diagnostics()));
   return std::move(d.s);
 }

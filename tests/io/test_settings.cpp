@@ -265,12 +265,12 @@ TEST_CASE("the journal keeps the run's settings and refuses bad ones",
   lo.oracle = true;
   const Json saved = loop_settings_to_json(lo);
   // The names the journal had before the table, one per setting of run
-  // that the loop options hold.
-  CHECK(saved.size() == 14);
+  // that the loop options hold, and the solver backend.
+  CHECK(saved.size() == 15);
   for (const char* name :
        {"seed", "max_iterations", "alpha", "decay", "patience", "tolerance",
         "exploration_weight", "risk", "time_limit_s", "mip_gap", "threads",
-        "isolate", "repair", "oracle"})
+        "isolate", "repair", "oracle", "backend"})
     CHECK(saved.contains(name));
   LoopOptions back = loop_options(sc);
   apply_loop_settings(saved, "r.json", back);
@@ -287,6 +287,20 @@ TEST_CASE("the journal keeps the run's settings and refuses bad ones",
   bad = saved;
   bad.erase("risk");
   CHECK_THROWS_AS(apply_loop_settings(bad, "r.json", back), InputError);
+  bad = saved;
+  bad["backend"] = "glpk";
+  try {
+    apply_loop_settings(bad, "r.json", back);
+    FAIL("expected resume.settings");
+  } catch (const InputError& e) {
+    CHECK(e.diagnostics()[0].location.json_path == "/resume/settings/backend");
+  }
+  // A journal written before the backend was a setting runs on CBC.
+  bad = saved;
+  bad.erase("backend");
+  back.planner.solver.backend = "cbc-program";
+  apply_loop_settings(bad, "r.json", back);
+  CHECK(back.planner.solver.backend == "cbc");
 }
 
 TEST_CASE("provenance: version, scenario and the settings with sources",

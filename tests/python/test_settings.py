@@ -207,8 +207,14 @@ def test_sweep_records_state_the_settings(cli, tmp_path):
     assert settings["max_iterations"] == {"value": 1, "source": "option"}
     # What the sweep passed on its own is its default, not the user's option.
     assert settings["repair"] == {"value": False, "source": "default"}
-    assert settings["isolate"] == {"value": False, "source": "default"}
-    assert settings["threads"]["source"] == "default"
+    # Only the settings that can change a result: threads, isolation and the
+    # share of the machine's memory differ between machines.
+    for name in ("isolate", "threads", "max_memory", "max_states"):
+        assert name not in settings
+    table = {s["name"]: s for s in catlas._settings()}
+    assert all(table[name]["changes_results"] for name in settings)
+    assert {"seed", "time_limit_s", "mip_gap", "alpha", "exploration_weight",
+            "risk", "repair"} <= set(settings)
     assert "settings given: max_iterations 1" in printed.stdout
     assert "cut by time" in printed.stdout
 
