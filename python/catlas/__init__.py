@@ -49,6 +49,12 @@ from ._catlas import (  # noqa: E402
     Scenario,
     Violation,
     __version__,
+    _settings,
+    check,
+    plan,
+    render,
+    run,
+    simulate,
 )
 from ._errors import (  # noqa: E402
     InputError,
