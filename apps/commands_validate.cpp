@@ -148,6 +148,32 @@ void print_exchange(const Scenario& s) {
 }
 // ---- end exchange states
 
+// ---- travel uncertainty (issue 35): only when given.
+void print_travel(const Scenario& s) {
+  if (!s.has_travel_uncertainty()) return;
+  int with_durations = 0, blockable = 0, with_truth = 0;
+  for (int e = 0; e < s.env.num_edges(); ++e) {
+    const EdgeTravel& t = s.env.travel(e);
+    with_durations += !t.durations.empty();
+    with_truth += !t.truth.empty();
+    blockable += t.blocked > 0;
+  }
+  std::cout << "travel: " << with_durations
+            << " edges with a duration distribution";
+  if (with_truth > 0)
+    std::cout << " (" << with_truth << " with a true one of their own)";
+  std::cout << ", " << blockable << " that may be blocked\n";
+  std::vector<std::string> failing;
+  for (const RobotClass& g : s.classes)
+    if (g.failure > 0)
+      failing.push_back(g.name + " " + format_number(g.failure));
+  if (!failing.empty())
+    std::cout << "  failure per step: " << braced(failing) << "\n";
+  if (s.loop.travel_risk >= 0)
+    std::cout << "  travel risk: " << format_number(s.loop.travel_risk) << "\n";
+}
+// ---- end travel uncertainty
+
 int run_validate(const std::string& path) {
   const Scenario s = load_scenario(path);
   std::cout << "scenario: " << s.name << "\n";
@@ -159,6 +185,7 @@ int run_validate(const std::string& path) {
   print_robots(s);
   print_dynamics(s);
   print_exchange(s);
+  print_travel(s);
   std::cout << "formula: " << to_string(s.formula) << "\n";
   std::cout << "tasks: " << tasks(s.formula).size() << "\n";
   std::cout << "horizon: K = " << s.horizon << "\n";

@@ -2,6 +2,7 @@
 // section 1.
 #pragma once
 
+#include <algorithm>
 #include <limits>
 #include <optional>
 #include <string>
@@ -36,6 +37,41 @@ struct Edge {
   int to = -1;
   int weight = 1;
 };
+
+// --- travel uncertainty (issue 35) ---
+/// How far the probabilities of a duration distribution may sum from 1.
+inline constexpr double kProbabilityTol = 1e-6;
+
+/// One possible traversal time of an edge: `steps` time steps (>= 1) with
+/// probability `p`.
+struct DurationOutcome {
+  int steps = 1;
+  double p = 0;
+};
+
+/// What is uncertain about travelling along one edge (docs/formulation.md
+/// section 14): a discrete distribution of its traversal time D_e, and the
+/// probability b_e that the edge is closed for a whole iteration. The edge's
+/// weight W(e) stays its nominal time, on which the planner plans unless told
+/// to plan with a travel risk.
+struct EdgeTravel {
+  /// The model: support ascending, Σ p = 1. Empty: D_e = W(e) always. The
+  /// planner's prior, and the simulator's law unless `truth` is given.
+  std::vector<DurationOutcome> durations;
+  /// The true probabilities of the support of `durations` (same order), which
+  /// the simulator draws from; empty: those of `durations`.
+  std::vector<double> truth;
+  double blocked = 0;  ///< b_e: closed for an iteration with this probability
+  bool given() const { return !durations.empty() || blocked > 0; }
+  /// The probabilities the simulator draws D_e from.
+  std::vector<double> true_probabilities() const {
+    if (!truth.empty()) return truth;
+    std::vector<double> p;
+    for (const DurationOutcome& o : durations) p.push_back(o.p);
+    return p;
+  }
+};
+// --- end travel uncertainty ---
 
 /// Immutable transition system with adjacency indexes. States and edges are
 /// numbered densely from 0 in the order given.
@@ -102,6 +138,54 @@ class Environment {
       if (has_label(q, label)) out.push_back(q);
     return out;
   }
+  // --- travel uncertainty (issue 35) ---
+  /// Sets the travel uncertainty of the edges: one entry per edge, or none
+  /// (every edge certain). Preconditions (checked): the size, no uncertainty
+  /// on a self-loop, supports ascending and >= 1.
+  void set_travel(std::vector<EdgeTravel> travel) {
+    CATLAS_CHECK(
+        travel.empty() || static_cast<int>(travel.size()) == num_edges(),
+        "one travel entry per edge");
+    bool any = false;
+    for (int e = 0; e < static_cast<int>(travel.size()); ++e) {
+      const EdgeTravel& t = travel[e];
+      CATLAS_CHECK(!t.given() || edges_[e].from != edges_[e].to,
+                   "a self-loop has no travel uncertainty");
+      for (size_t i = 0; i < t.durations.size(); ++i)
+        CATLAS_CHECK(
+            t.durations[i].steps >= 1 &&
+                (i == 0 || t.durations[i].steps > t.durations[i - 1].steps),
+            "durations ascending and >= 1");
+      CATLAS_CHECK(t.truth.empty() || t.truth.size() == t.durations.size(),
+                   "true probabilities over the support");
+      any = any || t.given();
+    }
+    travel_ = any ? std::move(travel) : std::vector<EdgeTravel>();
+  }
+  /// Some edge has a duration distribution or may be blocked.
+  bool has_travel() const { return !travel_.empty(); }
+  /// The travel uncertainty of edge e (empty when certain).
+  const EdgeTravel& travel(int e) const {
+    static const EdgeTravel kCertain;
+    return travel_.empty() ? kCertain : travel_.at(e);
+  }
+  /// Whether a traversal of e may take `steps`: W(e), or a value of its
+  /// duration distribution's support.
+  bool allows_duration(int e, int steps) const {
+    if (steps == edges_.at(e).weight) return true;
+    for (const DurationOutcome& o : travel(e).durations)
+      if (o.steps == steps) return true;
+    return false;
+  }
+  /// The longest traversal of e: max(W(e), the support's largest value).
+  int longest_duration(int e) const {
+    int d = edges_.at(e).weight;
+    for (const DurationOutcome& o : travel(e).durations)
+      d = std::max(d, o.steps);
+    return d;
+  }
+  // --- end travel uncertainty ---
+
   /// Every label carried by some state, in order of first appearance.
   std::vector<std::string> labels() const {
     std::vector<std::string> out;
@@ -119,6 +203,7 @@ class Environment {
   std::vector<std::vector<int>> in_;
   std::vector<int> self_loop_;
   std::unordered_map<std::string, int> index_;
+  std::vector<EdgeTravel> travel_;  ///< by edge; empty: every edge certain
 };
 
 /// The travel time of a state that cannot be reached: far beyond the horizon

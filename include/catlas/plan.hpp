@@ -41,6 +41,9 @@ struct RobotPlan {
   std::string start;
   std::vector<PlanStep> timeline;  ///< K+1 entries
   std::vector<Carry> carry;        ///< by departure time
+  /// The step at which the robot broke down for good (an executed plan,
+  /// issue 35): from then on it stays where it was and counts nowhere.
+  std::optional<int> failed = std::nullopt;
 };
 
 /// The credit a plan claims for the instance of task `task` started at `t`

@@ -44,6 +44,9 @@ struct RobotClass {
   std::vector<std::string> capabilities;
   Capacity capacity;
   Sensor sensor;
+  /// f_g: the probability that a working robot of the class breaks down
+  /// during a time step, for good (docs/formulation.md section 14); 0 never.
+  double failure = 0;
   bool has(const std::string& capability) const {
     for (const auto& c : capabilities)
       if (c == capability) return true;
@@ -80,6 +83,13 @@ struct LoopSettings {
   /// the belief (risk_stocks); 0 plans on the mean. 0 <= ε < 0.5.
   double risk = 0;
   // --- end risk-aware stocks ---
+  // --- travel risk (issue 35) ---
+  /// EPS of the chance-constrained travel plans (plan_with_travel_risk): the
+  /// round plans on durations under which its plan succeeds with
+  /// probability >= 1 − EPS; negative (the default): on the nominal weights.
+  /// 0 <= EPS < 1 when set.
+  double travel_risk = -1;
+  // --- end travel risk ---
 };
 
 /// MILP solver settings.
@@ -148,6 +158,18 @@ struct Scenario {
   /// exactly what they do without the key).
   bool exchange_restricted() const { return exchange_limited; }
   // ---- end exchange states ----
+
+  // ---- travel uncertainty (issue 35) ----
+  /// Some edge has a duration distribution or may be blocked, or some class
+  /// may fail: the simulator draws, and the plans report their success
+  /// probability (docs/formulation.md section 14).
+  bool has_travel_uncertainty() const {
+    if (env.has_travel()) return true;
+    for (const RobotClass& g : classes)
+      if (g.failure > 0) return true;
+    return false;
+  }
+  // ---- end travel uncertainty ----
 
   int find_resource(const std::string& resource) const {
     for (int h = 0; h < static_cast<int>(resources.size()); ++h)

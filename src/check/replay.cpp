@@ -68,12 +68,28 @@ Position resolve(const Environment& env, const PlanStep& step,
   return p;
 }
 
+// "takes N steps along (u, v) of weight W" and the durations the edge allows
+// besides W (issue 35).
+std::string duration_text(const Environment& env, int e) {
+  std::string text = " of weight " + std::to_string(env.edge(e).weight);
+  const auto& durations = env.travel(e).durations;
+  if (durations.empty()) return text;
+  text += " (durations";
+  for (const DurationOutcome& o : durations)
+    text += " " + std::to_string(o.steps);
+  return text + ")";
+}
+
 // Walks the timeline (helper-context "Timeline"): a robot at u at k taking
-// (u, v) of weight w shows the edge at k+1..k+w-1 and is at v at k+w.
+// (u, v) of weight w shows the edge at k+1..k+w-1 and is at v at k+w; w is
+// W(e) or a duration of the edge's distribution (issue 35). The last
+// entries may show an edge the robot is still on at K (fewer steps than the
+// edge's longest duration). A robot that broke down at `failed` (>= 0)
+// stays where it was then, state or edge, and moves no more.
 // `pos` holds the first min(size, K+1) entries of a timeline of `size`.
 Trajectory read_timeline(const Environment& env, const Robot& robot,
                          const std::vector<Position>& pos, size_t size,
-                         int horizon, std::vector<Violation>& out) {
+                         int horizon, int failed, std::vector<Violation>& out) {
   const std::string& id = robot.id;
   const int len = static_cast<int>(pos.size());
   if (static_cast<int>(size) != horizon + 1)
@@ -91,12 +107,36 @@ Trajectory read_timeline(const Environment& env, const Robot& robot,
     add(out, "monitor.timeline_start", id, 0,
         "timeline must start at the robot's start state " +
             env.state(robot.start).id);
-  if (len == horizon + 1 && pos[len - 1].on_edge)
-    add(out, "monitor.timeline_end", id, len - 1,
-        "the last timeline entry must be a state, not an edge");
+  // (The last entry may be an edge the robot is still on: see below.)
+  // A breakdown: from `failed` on the robot stays where it was.
+  int last = len - 1;  // the last entry the moves are read from
+  if (failed >= 0) {
+    if (failed > horizon) {
+      add(out, "monitor.failed", id, failed,
+          "breaks down at t=" + std::to_string(failed) +
+              ", after the horizon K = " + std::to_string(horizon));
+    } else if (failed < len) {
+      traj.failed = failed;
+      last = failed;
+      for (int k = failed + 1; k < len; ++k) {
+        const Position& a = pos[k];
+        const Position& b = pos[failed];
+        const bool same = a.known && b.known && a.on_edge == b.on_edge &&
+                          a.state == b.state && a.from == b.from &&
+                          a.to == b.to;
+        if (!same) {
+          add(out, "monitor.failed", id, k,
+              "moves after its breakdown at t=" + std::to_string(failed) +
+                  ": a robot that broke down stays where it was");
+          break;
+        }
+      }
+    }
+  }
 
+  bool in_transit = false;  // still on a valid move at K (or the breakdown)
   int k = 0;
-  while (k + 1 < len) {
+  while (k < last) {
     const Position& here = pos[k];
     const Position& next = pos[k + 1];
     if (!here.known || here.on_edge || !next.known) {
@@ -115,10 +155,10 @@ Trajectory read_timeline(const Environment& env, const Robot& robot,
         add(out, "monitor.no_edge", id, k,
             "moves from " + env.state(u).id + " to " + env.state(v).id +
                 " but there is no edge " + edge_name(env, u, v));
-      } else if (env.edge(e).weight != 1) {
+      } else if (!env.allows_duration(e, 1)) {
         add(out, "monitor.travel_time", id, k,
-            "takes 1 step along " + edge_name(env, u, v) + " of weight " +
-                std::to_string(env.edge(e).weight));
+            "takes 1 step along " + edge_name(env, u, v) +
+                duration_text(env, e));
       } else {
         traj.moves.push_back(Move{k, u, v, 1});
       }
@@ -138,8 +178,25 @@ Trajectory read_timeline(const Environment& env, const Robot& robot,
       add(out, "monitor.no_edge", id, k,
           "moves along the non-existent edge " + edge_name(env, u, v));
     int end = k + 1;
-    while (end < len && pos[end].same_edge(next)) ++end;
-    if (end >= len) break;  // ends on an edge: reported above
+    while (end <= last && pos[end].same_edge(next)) ++end;
+    if (end > last) {
+      // Still on the edge at the last entry read: at K, or at the
+      // breakdown. Possible while fewer steps have passed than the edge's
+      // longest duration (then the move never arrives).
+      const bool broke_down = traj.failed >= 0;
+      if (e >= 0 && last - k < env.longest_duration(e)) {
+        traj.moves.push_back(
+            Move{k, u, v, env.longest_duration(e), /*arrives=*/false});
+        in_transit = true;
+      } else if (e >= 0 && broke_down) {
+        add(out, "monitor.failed", id, traj.failed,
+            "breaks down on " + edge_name(env, u, v) +
+                " at t=" + std::to_string(traj.failed) +
+                ", but the move from t=" + std::to_string(k) +
+                " has arrived by then");
+      }
+      break;
+    }
     const Position& arrival = pos[end];
     if (!arrival.known) {
       k = end;
@@ -149,16 +206,19 @@ Trajectory read_timeline(const Environment& env, const Robot& robot,
       add(out, "monitor.edge_mismatch", id, end,
           "leaves edge " + edge_name(env, u, v) + " at t=" +
               std::to_string(end) + " without arriving at " + env.state(v).id);
-    } else if (e >= 0 && end - k != env.edge(e).weight) {
+    } else if (e >= 0 && !env.allows_duration(e, end - k)) {
       add(out, "monitor.travel_time", id, k,
           "takes " + std::to_string(end - k) + " steps along " +
-              edge_name(env, u, v) + " of weight " +
-              std::to_string(env.edge(e).weight));
+              edge_name(env, u, v) + duration_text(env, e));
     } else if (e >= 0) {
       traj.moves.push_back(Move{k, u, v, end - k});
     }
     k = end;
   }
+  if (len == horizon + 1 && pos[len - 1].on_edge && !in_transit &&
+      traj.failed < 0)
+    add(out, "monitor.timeline_end", id, len - 1,
+        "the last timeline entry must be a state, not an edge");
   return traj;
 }
 
@@ -324,7 +384,8 @@ Signals occupancy(const Scenario& sc, const ResolvedPlan& plan,
     for (const auto& [name, c] : capability_index) {
       if (!cls.has(name)) continue;
       for (int k = 0; k <= sc.horizon; ++k)
-        if (traj.at[k] >= 0) ++sig.counts[c][k * sig.num_states + traj.at[k]];
+        if (traj.at[k] >= 0 && traj.working(k))
+          ++sig.counts[c][k * sig.num_states + traj.at[k]];
     }
   }
   return sig;
@@ -490,7 +551,8 @@ ResolvedPlan resolve_plan(const Scenario& sc, const Plan& plan,
     for (int k = 0; k < len; ++k)
       pos.push_back(resolve(sc.env, rp.timeline[k], robot.id, k, out));
     resolved.trajectories[j] =
-        read_timeline(sc.env, robot, pos, rp.timeline.size(), sc.horizon, out);
+        read_timeline(sc.env, robot, pos, rp.timeline.size(), sc.horizon,
+                      rp.failed.value_or(-1), out);
     read_carries(sc, j, rp, resolved.trajectories[j], resolved, out);
   }
   return resolved;
@@ -527,7 +589,7 @@ ResolvedPlan resolve_schedule(const Scenario& sc, const Schedule& schedule,
     }
     const Robot& robot = sc.robots[j];
     resolved.trajectories[j] =
-        read_timeline(env, robot, pos, route.steps.size(), sc.horizon, out);
+        read_timeline(env, robot, pos, route.steps.size(), sc.horizon, -1, out);
     const size_t first = resolved.shipments.size();
     std::unordered_map<int, size_t> shipment_at;
     for (int c = 0; c < static_cast<int>(route.shipments.size()); ++c) {
@@ -637,9 +699,12 @@ void take_on_board(const Scenario& sc, const Shipment& ship, int k,
 // stops there before K is a monitor.exchange_state violation (it can
 // neither become stock nor wait on board). Under either policy it is lost to
 // the replay.
-void leave_on_board(const Scenario& sc, int k, PickupPolicy policy,
-                    OnBoard& on_board, std::vector<Violation>& out) {
+void leave_on_board(const Scenario& sc, const ResolvedPlan& resolved, int k,
+                    PickupPolicy policy, OnBoard& on_board,
+                    std::vector<Violation>& out) {
   for (const auto& [robot, load] : on_board[k]) {
+    // A robot that broke down keeps its load (issue 35).
+    if (!resolved.trajectories[robot].working(k)) continue;
     bool loaded = false;
     for (int h = 0; h < sc.num_resources(); ++h)
       loaded = loaded || load.amounts[h] > feasibility_slack(0);
@@ -660,6 +725,7 @@ void deliver(const Scenario& sc, const Shipment& ship,
              const Eigen::VectorXd& taken,
              std::vector<Eigen::MatrixXd>& arriving, OnBoard& on_board) {
   const int at = ship.move.t + ship.move.weight, v = ship.move.to;
+  if (!ship.move.arrives || at >= static_cast<int>(arriving.size())) return;
   if (sc.exchanges_at(v)) {
     arriving[at].col(v) += taken;
     return;
@@ -745,13 +811,15 @@ StockReplay replay_stocks(const Scenario& sc, const ResolvedPlan& resolved,
     }
     if (record_after) rep.after.push_back(s);
     if (restricted) {
-      leave_on_board(sc, k, policy, on_board, out);
+      leave_on_board(sc, resolved, k, policy, on_board, out);
       for (int i : departing[k])  // (4) arrivals: stock or on board
         deliver(sc, resolved.shipments[i], rep.taken[i], arriving, on_board);
     } else {
       for (int i : departing[k]) {  // (4)
         const Shipment& ship = resolved.shipments[i];
-        arriving[k + ship.move.weight].col(ship.move.to) += rep.taken[i];
+        // (A move that never arrives, issue 35, delivers nothing.)
+        if (ship.move.arrives && k + ship.move.weight <= horizon)
+          arriving[k + ship.move.weight].col(ship.move.to) += rep.taken[i];
       }
     }
   }

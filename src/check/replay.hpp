@@ -26,19 +26,28 @@ std::string num(double x);
 void add(std::vector<Violation>& out, std::string id, std::string robot, int t,
          std::string message);
 
-/// A move of a robot: at `from` at time t, at `to` at time t + weight.
+/// A move of a robot: at `from` at time t, at `to` at time t + weight. A
+/// move that does not arrive (`arrives` false: the robot is still on the
+/// edge at K, or broke down on it) delivers nothing; its weight is then the
+/// edge's longest duration (for drawing).
 struct Move {
   int t = 0;
   int from = -1;
   int to = -1;
   int weight = 1;
+  bool arrives = true;
 };
 
 /// A checked timeline: the state of the robot at every step (-1 while on an
-/// edge or where the entry is unusable) and its valid moves.
+/// edge or where the entry is unusable) and its valid moves. A robot that
+/// broke down (RobotPlan::failed, issue 35) stays where it was at `failed`
+/// and counts at no state from then on (`at` still shows where it stands).
 struct Trajectory {
   std::vector<int> at;
   std::vector<Move> moves;
+  int failed = -1;  ///< the step of the breakdown, -1 for none
+  /// Whether the robot counts at its state at step k.
+  bool working(int k) const { return failed < 0 || k < failed; }
 };
 
 /// What one robot takes along one move: its carries departing then, summed.

@@ -153,6 +153,12 @@ RobotPlan read_robot(Reader& r, const OrderedJson& j, const std::string& path) {
                 rp.carry.push_back(read_carry(r, c, cp));
               },
               "a list of carry entries");
+        }},
+       {"failed", false,
+        [&](const OrderedJson& v, const std::string& p) {
+          int t = 0;
+          read_int(r, v, p, t);
+          rp.failed = t;
         }}},
       "a robot");
   return rp;
@@ -244,11 +250,13 @@ json to_json(const Plan& plan) {
                        {"from", c.from},
                        {"to", c.to},
                        {"amounts", amounts_json(c.amounts)}});
-    robots.push_back({{"id", rp.id},
-                      {"class", rp.cls},
-                      {"start", rp.start},
-                      {"timeline", std::move(timeline)},
-                      {"carry", std::move(carry)}});
+    json robot = {{"id", rp.id},
+                  {"class", rp.cls},
+                  {"start", rp.start},
+                  {"timeline", std::move(timeline)},
+                  {"carry", std::move(carry)}};
+    if (rp.failed) robot["failed"] = *rp.failed;
+    robots.push_back(std::move(robot));
   }
   j["robots"] = std::move(robots);
   json claims = json::array();

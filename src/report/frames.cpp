@@ -75,6 +75,10 @@ PlanFrames plan_frames(const Scenario& sc, const Plan& plan,
     for (const check::Move& m : traj.moves)
       for (int k = m.t + 1; k < m.t + m.weight && k <= horizon; ++k)
         rf.at[k] = {-1, m.from, m.to, static_cast<double>(k - m.t) / m.weight};
+    // A robot that broke down (issue 35) stays where it was.
+    if (traj.failed >= 0)
+      for (int k = traj.failed + 1; k <= horizon; ++k)
+        rf.at[k] = rf.at[traj.failed];
     const int entries = std::min<int>(rp.timeline.size(), horizon + 1);
     for (int k = 0; k < entries; ++k) {
       const PlanStep& step = rp.timeline[k];

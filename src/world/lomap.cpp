@@ -6,10 +6,12 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <limits>
 #include <map>
 #include <optional>
+#include <tuple>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -195,6 +197,140 @@ std::vector<int> state_order(const std::vector<State>& states) {
   return order;
 }
 
+// ---- travel uncertainty (issue 35) ------------------------------------------
+std::string number_text(double x) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.12g", x);
+  return buffer;
+}
+
+// A probability in [0, 1] ("lomap.probability" otherwise).
+std::optional<double> probability(Reader& r, const YAML::Node& n,
+                                  const std::string& what) {
+  auto v = number(n);
+  if (!v || *v < 0 || *v > 1) {
+    r.error("lomap.probability", n,
+            what + ": expected a probability in [0, 1], got " + text_of(n));
+    return std::nullopt;
+  }
+  return v;
+}
+
+// [{steps: s, p: p}, ...]: at least one outcome, distinct integer steps in
+// 1..kMaxEdgeWeight, probabilities in [0, 1] summing to 1; sorted by steps.
+std::optional<std::vector<DurationOutcome>> durations(Reader& r,
+                                                      const YAML::Node& n,
+                                                      const std::string& key) {
+  if (!n.IsSequence() || n.size() == 0) {
+    r.error("lomap.durations", n,
+            "'" + key + "': expected a list of {steps: S, p: P}");
+    return std::nullopt;
+  }
+  if (!r.take(n, n.size())) return std::nullopt;
+  std::vector<DurationOutcome> out;
+  bool ok = true;
+  for (const auto& item : n) {
+    YAML::Node steps = item.IsMap() ? item["steps"] : YAML::Node();
+    YAML::Node p = item.IsMap() ? item["p"] : YAML::Node();
+    if (!item.IsMap() || item.size() != 2 || !steps.IsDefined() ||
+        !p.IsDefined()) {
+      r.error("lomap.durations", item,
+              "'" + key + "': expected {steps: S, p: P}, got " + text_of(item));
+      ok = false;
+      continue;
+    }
+    auto s = number(steps);
+    if (!s || *s != std::floor(*s) || *s < 1 || *s > kMaxEdgeWeight) {
+      r.error("lomap.durations", steps,
+              "'" + key + "': expected an integer number of steps in 1.." +
+                  std::to_string(kMaxEdgeWeight) + ", got " + text_of(steps));
+      ok = false;
+      continue;
+    }
+    auto q = probability(r, p, "'" + key + "'");
+    if (!q) {
+      ok = false;
+      continue;
+    }
+    for (const DurationOutcome& o : out)
+      if (o.steps == static_cast<int>(*s)) {
+        r.error("lomap.durations", steps,
+                "'" + key + "': the duration " + steps.Scalar() +
+                    " is given twice");
+        ok = false;
+      }
+    out.push_back(DurationOutcome{static_cast<int>(*s), *q});
+  }
+  if (!ok) return std::nullopt;
+  double sum = 0;
+  for (const DurationOutcome& o : out) sum += o.p;
+  if (!(std::abs(sum - 1) <= kProbabilityTol)) {
+    r.error("lomap.distribution", n,
+            "'" + key + "': the probabilities sum to " + number_text(sum) +
+                ", expected 1");
+    return std::nullopt;
+  }
+  std::sort(out.begin(), out.end(),
+            [](const DurationOutcome& a, const DurationOutcome& b) {
+              return a.steps < b.steps;
+            });
+  return out;
+}
+
+// The travel attributes of an edge (durations, true_durations, blocked);
+// nullopt after a problem.
+std::optional<EdgeTravel> edge_travel(Reader& r, const YAML::Node& attrs) {
+  EdgeTravel t;
+  bool ok = true;
+  if (YAML::Node d = attrs["durations"]; d.IsDefined()) {
+    auto v = durations(r, d, "durations");
+    ok = ok && v;
+    if (v) t.durations = *v;
+  }
+  if (YAML::Node d = attrs["true_durations"]; d.IsDefined()) {
+    auto v = durations(r, d, "true_durations");
+    ok = ok && v;
+    if (v && t.durations.empty() && ok) {
+      r.error("lomap.durations", d,
+              "true_durations needs the edge's durations (their support)");
+      ok = false;
+    } else if (v && ok) {
+      t.truth.assign(t.durations.size(), 0.0);
+      for (const DurationOutcome& o : *v) {
+        size_t i = 0;
+        while (i < t.durations.size() && t.durations[i].steps != o.steps) ++i;
+        if (i == t.durations.size()) {
+          r.error("lomap.durations", d,
+                  "the true duration " + std::to_string(o.steps) +
+                      " is not among the edge's durations");
+          ok = false;
+          break;
+        }
+        t.truth[i] = o.p;
+      }
+    }
+  }
+  if (YAML::Node b = attrs["blocked"]; b.IsDefined()) {
+    auto v = probability(r, b, "'blocked'");
+    ok = ok && v;
+    if (v) t.blocked = *v;
+  }
+  if (!ok) return std::nullopt;
+  return t;
+}
+
+bool same_travel(const EdgeTravel& a, const EdgeTravel& b) {
+  if (a.blocked != b.blocked || a.truth != b.truth ||
+      a.durations.size() != b.durations.size())
+    return false;
+  for (size_t i = 0; i < a.durations.size(); ++i)
+    if (a.durations[i].steps != b.durations[i].steps ||
+        a.durations[i].p != b.durations[i].p)
+      return false;
+  return true;
+}
+// ---- end travel uncertainty -------------------------------------------------
+
 std::optional<Environment> read_ts(Reader& r, const YAML::Node& root) {
   if (!root.IsMap()) {
     r.error("lomap.type", root,
@@ -259,18 +395,33 @@ std::optional<Environment> read_ts(Reader& r, const YAML::Node& root) {
   }
 
   std::vector<Edge> out;
-  std::map<std::pair<int, int>, std::pair<int, int>> seen;  // -> (weight, line)
-  auto add_edge = [&](int from, int to, int weight, const YAML::Node& at) {
-    auto [it, fresh] = seen.emplace(std::make_pair(from, to),
-                                    std::make_pair(weight, at.Mark().line + 1));
+  std::vector<EdgeTravel> travel;  // by edge (issue 35)
+  std::vector<YAML::Node> travel_at;
+  // (from, to) -> (weight, line, edge index)
+  std::map<std::pair<int, int>, std::tuple<int, int, int>> seen;
+  auto add_edge = [&](int from, int to, int weight, const EdgeTravel& t,
+                      const YAML::Node& at) {
+    auto [it, fresh] =
+        seen.emplace(std::make_pair(from, to),
+                     std::make_tuple(weight, at.Mark().line + 1,
+                                     static_cast<int>(out.size())));
+    const auto [first_weight, first_line, first_index] = it->second;
     if (fresh) {
       out.push_back(Edge{from, to, weight});
-    } else if (it->second.first != weight) {
+      travel.push_back(t);
+      travel_at.push_back(at);
+    } else if (first_weight != weight) {
       r.error("lomap.duplicate_edge", at,
               "edge " + quote(sorted[from].id) + " -> " + quote(sorted[to].id) +
                   " is given again with weight " + std::to_string(weight) +
-                  " (weight " + std::to_string(it->second.first) + " at line " +
-                  std::to_string(it->second.second) + ")");
+                  " (weight " + std::to_string(first_weight) + " at line " +
+                  std::to_string(first_line) + ")");
+    } else if (!same_travel(travel[first_index], t)) {
+      r.error("lomap.duplicate_edge", at,
+              "edge " + quote(sorted[from].id) + " -> " + quote(sorted[to].id) +
+                  " is given again with other durations or blocked "
+                  "probability (first at line " +
+                  std::to_string(first_line) + ")");
     }  // identical repetitions are one edge (LOMAP graphs are not multigraphs)
   };
   if (!r.take(*edges, edges->size())) return std::nullopt;
@@ -292,6 +443,7 @@ std::optional<Environment> read_ts(Reader& r, const YAML::Node& root) {
         ends[k] = index[it->second];
     }
     int weight = 1;
+    EdgeTravel edge_travel_of_item;
     if (item.size() == 3 && !item[2].IsNull()) {
       const YAML::Node attrs = item[2];
       YAML::Node w = attrs.IsMap() ? attrs["weight"] : YAML::Node();
@@ -315,6 +467,9 @@ std::optional<Environment> read_ts(Reader& r, const YAML::Node& root) {
         }
         weight = static_cast<int>(*v);
       }
+      auto t = edge_travel(r, attrs);
+      if (!t) continue;
+      edge_travel_of_item = *t;
     }
     if (ends[0] < 0 || ends[1] < 0) continue;
     if (ends[0] == ends[1] && weight != 1) {
@@ -323,12 +478,28 @@ std::optional<Environment> read_ts(Reader& r, const YAML::Node& root) {
                   ") must have weight 1, got " + std::to_string(weight));
       continue;
     }
-    add_edge(ends[0], ends[1], weight, item);
+    if (ends[0] == ends[1] && edge_travel_of_item.given()) {
+      r.error("lomap.self_loop", item,
+              "a self-loop (waiting at " + quote(sorted[ends[0]].id) +
+                  ") has no duration distribution and is never blocked");
+      continue;
+    }
+    add_edge(ends[0], ends[1], weight, edge_travel_of_item, item);
     if (!directed && ends[0] != ends[1])
-      add_edge(ends[1], ends[0], weight, item);
+      add_edge(ends[1], ends[0], weight, edge_travel_of_item, item);
   }
   if (!r.diagnostics.empty()) return std::nullopt;
-  return Environment(std::move(sorted), std::move(out));
+  Environment env(std::move(sorted), std::move(out));
+  // A robot that finds an edge closed waits at its start (issue 35).
+  for (int e = 0; e < env.num_edges(); ++e)
+    if (travel[e].blocked > 0 && env.self_loop(env.edge(e).from) < 0)
+      r.error("lomap.blocked", travel_at[e],
+              "an edge that may be blocked must leave a state with a "
+              "self-loop: a robot that finds it closed waits at " +
+                  quote(env.state(env.edge(e).from).id));
+  if (!r.diagnostics.empty()) return std::nullopt;
+  env.set_travel(std::move(travel));
+  return env;
 }
 
 }  // namespace

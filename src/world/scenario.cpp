@@ -154,14 +154,173 @@ std::vector<Field> state_fields(Reader& r, StateEntry& e) {
 struct EdgeEntry {
   Edge e{-1, -1, 0};
   const NameSet* ids = nullptr;
+  // Travel uncertainty (issue 35), checked against the edge once read.
+  EdgeTravel travel;
+  std::optional<std::vector<DurationOutcome>> true_durations;
 };
 
 Json weight_schema(const std::string& description) {
   return json_reader::integer_schema(1, kMaxEdgeWeight, description);
 }
 
+// ---- travel uncertainty (issue 35) ------------------------------------------
+// A probability: a number in [0, 1] ("scenario.probability" otherwise).
+const Bound kProbability{0, 1};
+
+std::optional<double> read_probability(Reader& r, const Json& v,
+                                       const std::string& p) {
+  return read_number(r, v, p, kProbability, "scenario.probability");
+}
+
+Json probability_schema(const std::string& description) {
+  return json_reader::number_schema(kProbability, description);
+}
+
+// One {"steps": s, "p": p} of a duration distribution.
+struct OutcomeEntry {
+  std::optional<int> steps;
+  std::optional<double> p;
+};
+
+std::vector<Field> outcome_fields(Reader& r, OutcomeEntry& o) {
+  return {{"steps", true,
+           [&r, &o](const Json& v, const std::string& p) {
+             o.steps =
+                 read_integer(r, v, p, 1, kMaxEdgeWeight, "scenario.durations",
+                              "an integer number of steps");
+           },
+           [] {
+             return json_reader::integer_schema(
+                 1, kMaxEdgeWeight, "a traversal time in steps (>= 1)");
+           }},
+          {"p", true,
+           [&r, &o](const Json& v, const std::string& p) {
+             o.p = read_probability(r, v, p);
+           },
+           [] {
+             return probability_schema(
+                 "its probability; the probabilities of a distribution sum "
+                 "to 1");
+           }}};
+}
+
+Json durations_schema(const std::string& description) {
+  Json s = json_reader::array_schema(
+      table_schema(&outcome_fields, "one traversal time and its probability"),
+      description);
+  s["minItems"] = 1;
+  return s;
+}
+
+// A duration distribution [{"steps": s, "p": p}, ...]: at least one
+// outcome, distinct steps, probabilities in [0, 1] summing to 1 (within
+// kProbabilityTol). Sorted by steps; nullopt after a problem.
+std::optional<std::vector<DurationOutcome>> read_durations(
+    Reader& r, const Json& j, const std::string& path) {
+  const size_t before = r.count();
+  std::vector<DurationOutcome> out;
+  std::map<int, std::string> first;  // steps -> path of its entry
+  read_array(r, j, path, [&](const Json& item, const std::string& p) {
+    OutcomeEntry o;
+    read_object(r, item, p, outcome_fields(r, o));
+    if (!o.steps || !o.p) return;
+    auto [it, fresh] = first.emplace(*o.steps, p);
+    if (!fresh) {
+      r.error("scenario.durations", key_path(p, "steps"),
+              "the duration " + std::to_string(*o.steps) +
+                  " is given twice (first at " + it->second + ")");
+      return;
+    }
+    out.push_back(DurationOutcome{*o.steps, *o.p});
+  });
+  if (r.count() != before) return std::nullopt;
+  if (out.empty()) {
+    r.error("scenario.durations", path,
+            "expected at least one duration {\"steps\": s, \"p\": p}");
+    return std::nullopt;
+  }
+  double sum = 0;
+  for (const DurationOutcome& o : out) sum += o.p;
+  if (!(std::abs(sum - 1) <= kProbabilityTol)) {
+    std::ostringstream text;
+    text.precision(12);
+    text << sum;
+    r.error("scenario.distribution", path,
+            "the probabilities sum to " + text.str() + ", expected 1");
+    return std::nullopt;
+  }
+  std::sort(out.begin(), out.end(),
+            [](const DurationOutcome& a, const DurationOutcome& b) {
+              return a.steps < b.steps;
+            });
+  return out;
+}
+
+// The edge's travel fields, read into x.travel; checked in check_travel.
+std::vector<Field> travel_fields(Reader& r, EdgeEntry& x) {
+  return {{"durations", false,
+           [&r, &x](const Json& v, const std::string& p) {
+             if (auto d = read_durations(r, v, p)) x.travel.durations = *d;
+           },
+           [] {
+             return durations_schema(
+                 "the distribution of the traversal time, [{\"steps\": s, "
+                 "\"p\": p}, ...] (weight stays the nominal time)");
+           }},
+          {"true_durations", false,
+           [&r, &x](const Json& v, const std::string& p) {
+             x.true_durations = read_durations(r, v, p);
+           },
+           [] {
+             return durations_schema(
+                 "the true distribution the simulator draws from, over "
+                 "steps of 'durations' (default: 'durations')");
+           }},
+          {"blocked", false,
+           [&r, &x](const Json& v, const std::string& p) {
+             x.travel.blocked = read_probability(r, v, p).value_or(0);
+           },
+           [] {
+             return probability_schema(
+                 "probability that the edge is closed for an iteration (0)");
+           }}};
+}
+
+// The cross-checks of an edge's travel uncertainty (the edge read): none on
+// a self-loop, true_durations over the support of durations.
+void check_travel(Reader& r, EdgeEntry& x, const std::string& path) {
+  const bool self = x.e.from == x.e.to;
+  const bool given = x.travel.given() || x.true_durations.has_value();
+  if (self && given) {
+    r.error("scenario.self_loop", path,
+            "a self-loop (waiting) has no duration distribution and is never "
+            "blocked");
+    return;
+  }
+  if (!x.true_durations) return;
+  if (x.travel.durations.empty()) {
+    r.error("scenario.durations", key_path(path, "true_durations"),
+            "true_durations needs the edge's durations (their support)");
+    return;
+  }
+  std::vector<double> truth(x.travel.durations.size(), 0.0);
+  for (const DurationOutcome& o : *x.true_durations) {
+    size_t i = 0;
+    while (i < truth.size() && x.travel.durations[i].steps != o.steps) ++i;
+    if (i == truth.size()) {
+      r.error("scenario.durations", key_path(path, "true_durations"),
+              "the true duration " + std::to_string(o.steps) +
+                  " is not among the edge's durations");
+      return;
+    }
+    truth[i] = o.p;
+  }
+  x.travel.truth = std::move(truth);
+}
+// ---- end travel uncertainty -------------------------------------------------
+
 std::vector<Field> edge_fields(Reader& r, EdgeEntry& x) {
-  return {
+  std::vector<Field> out = {
       {"from", true,
        [&r, &x](const Json& v, const std::string& p) {
          x.e.from = resolve_json(r, v, p, *x.ids, "state");
@@ -179,6 +338,8 @@ std::vector<Field> edge_fields(Reader& r, EdgeEntry& x) {
        [] {
          return weight_schema("travel time W(e) in steps; 1 for a self-loop");
        }}};
+  for (Field& f : travel_fields(r, x)) out.push_back(std::move(f));
+  return out;
 }
 
 // States and edges given one by one; `ids` gets the state ids.
@@ -209,6 +370,8 @@ std::optional<Environment> read_explicit(Reader& r, const Json& states_json,
              });
 
   std::vector<Edge> edges;
+  std::vector<EdgeTravel> travel;
+  std::vector<std::string> travel_path;  // of the edges that may be blocked
   std::map<std::pair<int, int>, std::string> first_edge;
   read_array(
       r, edges_json, edges_path, [&](const Json& j, const std::string& path) {
@@ -217,6 +380,7 @@ std::optional<Environment> read_explicit(Reader& r, const Json& states_json,
         read_object(r, j, path, edge_fields(r, x));
         const Edge& e = x.e;
         if (e.from < 0 || e.to < 0 || e.weight < 1) return;
+        check_travel(r, x, path);
         if (e.from == e.to && e.weight != 1)
           r.error("scenario.self_loop", key_path(path, "weight"),
                   "a self-loop (waiting at " + quote(ids[e.from]) +
@@ -228,9 +392,21 @@ std::optional<Environment> read_explicit(Reader& r, const Json& states_json,
                   "duplicate edge " + quote(ids[e.from]) + " -> " +
                       quote(ids[e.to]) + " (first at " + it->second + ")");
         edges.push_back(e);
+        travel.push_back(x.travel);
+        travel_path.push_back(path);
       });
   if (r.count() != before) return std::nullopt;
-  return Environment(std::move(states), std::move(edges));
+  Environment env(std::move(states), std::move(edges));
+  // A robot that finds an edge closed waits at its start (issue 35).
+  for (int e = 0; e < env.num_edges(); ++e)
+    if (travel[e].blocked > 0 && env.self_loop(env.edge(e).from) < 0)
+      r.error("scenario.blocked", key_path(travel_path[e], "blocked"),
+              "an edge that may be blocked must leave a state with a "
+              "self-loop: a robot that finds it closed waits at " +
+                  quote(ids[env.edge(e).from]));
+  if (r.count() != before) return std::nullopt;
+  env.set_travel(std::move(travel));
+  return env;
 }
 
 struct Cell {
@@ -697,7 +873,17 @@ std::vector<Field> class_fields(Reader& r, ClassEntry& e) {
            [&r, &e](const Json& v, const std::string& p) {
              read_object(r, v, p, sensor_fields(r, e));
            },
-           [] { return table_schema(&sensor_fields, "the robots' sensor"); }}};
+           [] { return table_schema(&sensor_fields, "the robots' sensor"); }},
+          // travel uncertainty (issue 35)
+          {"failure", false,
+           [&r, &e](const Json& v, const std::string& p) {
+             e.g.failure = read_probability(r, v, p).value_or(0);
+           },
+           [] {
+             return probability_schema(
+                 "probability that a working robot breaks down for good "
+                 "during a time step (0)");
+           }}};
 }
 
 void read_classes(Reader& r, Document& d, const Json& j,
@@ -972,6 +1158,8 @@ Field integer_field(Reader& r, const char* key, int& target, long long lo,
 
 // A risk level: 0 <= ε < 0.5 (the bound takes 0.5, the reader refuses it).
 const Bound kRisk{0, 0.5};
+// A travel risk: 0 <= EPS < 1 (likewise).
+const Bound kTravelRisk{0, 1};
 
 std::vector<Field> loop_fields(Reader& r, LoopSettings& loop) {
   return {
@@ -1019,6 +1207,26 @@ std::vector<Field> loop_fields(Reader& r, LoopSettings& loop) {
              "1 - risk under the belief, 0 <= risk < 0.5 (0: the mean)");
          s.erase("maximum");
          s["exclusiveMaximum"] = kRisk.hi;
+         return s;
+       }},
+      // travel risk (issue 35): 0 <= EPS < 1
+      {"travel_risk", false,
+       [&r, &loop](const Json& v, const std::string& p) {
+         auto eps = read_number(r, v, p, kTravelRisk);
+         if (eps && *eps >= kTravelRisk.hi)
+           r.error("scenario.range", p,
+                   "expected a travel risk >= 0 and < 1, got 1");
+         else if (eps)
+           loop.travel_risk = *eps;
+       },
+       [] {
+         Json s = json_reader::number_schema(
+             kTravelRisk,
+             "plan on durations under which the plan succeeds with "
+             "probability at least 1 - travel_risk, 0 <= travel_risk < 1 "
+             "(default: on the nominal weights)");
+         s.erase("maximum");
+         s["exclusiveMaximum"] = kTravelRisk.hi;
          return s;
        }}};
 }
@@ -1370,6 +1578,21 @@ Scenario read_document(Reader& r, const Json& doc, std::string_view text = {}) {
   d.s.file = r.file();
   d.s.name = std::filesystem::path(r.file()).stem().string();
   read_object(r, doc, "", document_fields(r, d));
+  // A robot that finds an edge closed waits at its start with what it
+  // carries, which it can do only at an exchange state (issue 35).
+  if (d.env_ok && d.s.exchange_restricted())
+    for (int e = 0; e < d.s.env.num_edges(); ++e) {
+      const int from = d.s.env.edge(e).from;
+      if (d.s.env.travel(e).blocked > 0 && !d.s.exchanges_at(from))
+        r.error("scenario.blocked",
+                d.s.lomap_file.empty()
+                    ? "/environment/edges/" + std::to_string(e) + "/blocked"
+                    : "/environment/lomap",
+                "the edge " + quote(d.s.env.state(from).id) + " -> " +
+                    quote(d.s.env.state(d.s.env.edge(e).to).id) +
+                    " may be blocked, so it must leave an exchange state: a "
+                    "robot that finds it closed waits there with its load");
+    }
   if (!r.diagnostics().empty()) throw InputError(std::move(r.diagnostics()));
   return std::move(d.s);
 }
@@ -1429,10 +1652,25 @@ Scenario make_scenario(std::string name, Environment env,
     environment["states"].push_back(state);
   }
   environment["edges"] = Json::array();
-  for (const auto& e : env.edges())
-    environment["edges"].push_back({{"from", env.state(e.from).id},
-                                    {"to", env.state(e.to).id},
-                                    {"weight", e.weight}});
+  for (int i = 0; i < env.num_edges(); ++i) {
+    const Edge& e = env.edge(i);
+    Json edge = {{"from", env.state(e.from).id},
+                 {"to", env.state(e.to).id},
+                 {"weight", e.weight}};
+    // travel uncertainty (issue 35)
+    const EdgeTravel& t = env.travel(i);
+    auto outcomes = [&](bool true_law) {
+      Json out = Json::array();
+      for (size_t k = 0; k < t.durations.size(); ++k)
+        out.push_back({{"steps", t.durations[k].steps},
+                       {"p", true_law ? t.truth[k] : t.durations[k].p}});
+      return out;
+    };
+    if (!t.durations.empty()) edge["durations"] = outcomes(false);
+    if (!t.truth.empty()) edge["true_durations"] = outcomes(true);
+    if (t.blocked > 0) edge["blocked"] = t.blocked;
+    environment["edges"].push_back(std::move(edge));
+  }
   doc["resources"] = Json::array();
   for (const auto& h : resources)
     doc["resources"].push_back({{"name", h.name}, {"divisible", h.divisible}});
@@ -1444,6 +1682,7 @@ Scenario make_scenario(std::string name, Environment env,
     cls["sensor"] = {{"radius", g.sensor.radius}};
     if (!g.sensor.sigma.empty())
       cls["sensor"]["sigma"] = by_resource(g.sensor.sigma);
+    if (g.failure > 0) cls["failure"] = g.failure;
     doc["classes"].push_back(cls);
   }
   doc["robots"] = Json::array();

@@ -141,13 +141,18 @@ mutations = []
 boundaries = []
 covered = set()
 # Members whose bounds the reader takes only with other values of the file:
-# grid cells must lie inside the grid, and a grid has at most 1 000 000
-# cells.
+# grid cells must lie inside the grid, a grid has at most 1 000 000 cells,
+# and a distribution's probabilities sum to 1.
 CROSS_FIELD = {"environment/grid/rows", "environment/grid/cols",
                "environment/grid/blocked/[]/0",
                "environment/grid/blocked/[]/1",
                "environment/grid/labels/{}/[]/0",
-               "environment/grid/labels/{}/[]/1"}
+               "environment/grid/labels/{}/[]/1",
+               # The probabilities of a duration distribution sum to 1, and
+               # its true law takes steps of the distribution (issue 35).
+               "environment/edges/[]/durations/[]/p",
+               "environment/edges/[]/true_durations/[]/p",
+               "environment/edges/[]/true_durations/[]/steps"}
 
 
 def member_key(schema_path):
