@@ -71,6 +71,17 @@ CLI::Validator risk_level() {
       "");
 }
 
+CLI::Validator travel_risk_level() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        const double v = std::strtod(text.c_str(), nullptr);
+        if (v >= 1)
+          return "expected a travel risk >= 0 and < 1, got '" + text + "'";
+        return {};
+      },
+      "");
+}
+
 void LimitOptions::apply() const {
   InputLimits limits;
   limits.max_file_bytes =

@@ -65,6 +65,8 @@ void check_output_folder(const std::string& dir, const std::string& option,
 CLI::Validator finite_number(double lo, double hi, bool lo_open = false);
 // A validator of a risk level ε: below 0.5 (with finite_number(0, 0.5)).
 CLI::Validator risk_level();
+// A validator of a travel risk EPS: below 1 (with finite_number(0, 1)).
+CLI::Validator travel_risk_level();
 
 // The options that raise or lower the input limits (catlas/limits.hpp),
 // in a "Limits" group; with `memory` also --max-memory. apply() sets them

@@ -8,6 +8,7 @@
 #include "catlas/loop.hpp"
 #include "catlas/planner.hpp"
 #include "catlas/scenario.hpp"
+#include "catlas/travel.hpp"
 #include "cli.hpp"
 
 namespace catlas::cli {
@@ -27,9 +28,10 @@ struct PlanCommandOptions {
   std::string write_lp, write_mps;
   bool no_heuristic = false;
   bool verbose = false;
-  double risk = 0;                 // ε of the risk-aware stocks
-  std::string variance = "prior";  // with --risk: prior or FILE
-  std::string isolate;             // empty: the scenario's solver.isolate
+  double risk = 0;                    // ε of the risk-aware stocks
+  std::string variance = "prior";     // with --risk: prior or FILE
+  std::string isolate;                // empty: the scenario's solver.isolate
+  std::optional<double> travel_risk;  // unset: the scenario's loop setting
 };
 
 int run_plan(const PlanCommandOptions& o) {
@@ -83,7 +85,21 @@ int run_plan(const PlanCommandOptions& o) {
   po.write_lp = o.write_lp;
   po.write_mps = o.write_mps;
   po.heuristic_start = !o.no_heuristic;
-  const PlanningResult r = plan_round(sc, stocks, omega, po);
+  // Travel uncertainty (issue 35): the nominal plan, or the plan with a
+  // travel risk, and its success probability; without any, plan_round.
+  std::optional<TravelPlanning> travel;
+  PlanningResult r;
+  const double travel_risk = o.travel_risk.value_or(sc.loop.travel_risk);
+  if (sc.has_travel_uncertainty()) {
+    TravelRiskOptions tro;
+    tro.eps = travel_risk;
+    const std::unique_ptr<MilpSolver> solver = make_solver(po.solver);
+    travel = plan_with_travel_risk(sc, stocks, omega, po, *solver,
+                                   model_law(sc), tro);
+    r = travel->round;
+  } else {
+    r = plan_round(sc, stocks, omega, po);
+  }
   std::cout << "status: " << r.plan.status << "\n";
   if (!r.reason.empty()) std::cout << "reason: " << r.reason << "\n";
   if (r.solve.status == SolveStatus::kInfeasible)
@@ -95,6 +111,15 @@ int run_plan(const PlanCommandOptions& o) {
                 << format_number(
                        monitor_plan(sc, r.plan, mean_stocks).satisfaction, 6)
                 << "\n";
+    if (travel) {
+      std::cout << "success_probability: "
+                << format_number(travel->success_probability, 6) << "\n";
+      if (travel_risk >= 0)
+        std::cout << "travel_risk: " << format_number(travel_risk) << " ("
+                  << (travel->met ? "met" : "not met: the most likely plan")
+                  << ", " << travel->rounds << " rounds, "
+                  << format_number(travel->seconds, 3) << " s)\n";
+    }
     std::cout << "exploration: " << format_number(r.exploration, 6) << "\n"
               << "objective: " << format_number(r.solve.objective, 6) << "\n"
               << "best_bound: " << format_number(r.solve.best_bound, 6) << "\n";
@@ -140,6 +165,13 @@ Command add_plan_command(CLI::App& parent) {
       ->check(risk_level())
       ->type_name("EPS")
       ->capture_default_str();
+  app->add_option("--travel-risk", o->travel_risk,
+                  "Plan on edge durations under which the plan succeeds "
+                  "with probability >= 1 - EPS (0 <= EPS < 1; default: the "
+                  "scenario's loop.travel_risk, else the nominal weights)")
+      ->check(finite_number(0, 1))
+      ->check(travel_risk_level())
+      ->type_name("EPS");
   app->add_option("--variance", o->variance,
                   "With --risk: the belief's variance, prior (the scenario's "
                   "prior_variance everywhere) or a JSON file {resource: "

@@ -35,7 +35,8 @@ struct RunCommandOptions {
   std::optional<double> exploration_weight;
   bool oracle = false;
   bool quiet = false;
-  std::optional<double> risk;  // unset: the scenario's loop.risk
+  std::optional<double> risk;         // unset: the scenario's loop.risk
+  std::optional<double> travel_risk;  // unset: the scenario's loop setting
   std::string repair = "on";
   std::string isolate;  // empty: the scenario's solver.isolate
   std::string resume;   // a result file of a run to go on with
@@ -50,7 +51,7 @@ std::string fixed(double v, int digits) {
 // One line per iteration. The iteration is numbered as in the result file,
 // the saved plans and the report (from 0); the budget is on the line
 // before the first.
-std::string progress_line(const IterationRecord& r) {
+std::string progress_line(const IterationRecord& r, bool travelling) {
   std::string line = "iter " + std::to_string(r.iteration) + "  alpha " +
                      fixed(r.alpha, 3) + "  planned " +
                      fixed(r.satisfaction_planned, 3) + "  executed " +
@@ -63,6 +64,8 @@ std::string progress_line(const IterationRecord& r) {
   }
   if (r.risk > 0)
     line += "  (mean " + fixed(r.satisfaction_planned_mean, 3) + ")";
+  if (travelling)  // travel uncertainty (issue 35)
+    line += "  success " + fixed(r.success_probability, 3);
   line += "  solve " + fixed(r.solve_seconds, 1) + "s";
   // What the robots expected, on what they knew at t, from going on with the
   // plan and from the repaired one: the decision's figures.
@@ -131,7 +134,8 @@ int run_run(const RunCommandOptions& given) {
   if (!o.resume.empty()) {
     // The run's own settings: the command line names only outputs.
     if (o.seed || o.max_iterations || o.time_limit || o.threads ||
-        o.exploration_weight || o.risk || o.oracle || o.repair != "on")
+        o.exploration_weight || o.risk || o.travel_risk || o.oracle ||
+        o.repair != "on")
       throw InputError("cli.resume_options", SourceLocation{o.resume, 0, 0, {}},
                        "--resume goes on with the settings of the run it "
                        "continues: give only -o, --save-plans, --report, "
@@ -178,6 +182,7 @@ int run_run(const RunCommandOptions& given) {
     if (o.threads) lo.planner.solver.threads = *o.threads;
     if (!o.isolate.empty()) lo.planner.solver.isolate = o.isolate == "on";
     if (o.risk) lo.settings.risk = *o.risk;
+    if (o.travel_risk) lo.settings.travel_risk = *o.travel_risk;
     lo.oracle = o.oracle;
     lo.repair = o.repair == "on";
   }
@@ -217,7 +222,9 @@ int run_run(const RunCommandOptions& given) {
   const LoopResult result =
       run_loop(sc, lo, executor, [&](const IterationRecord& r) {
         std::signal(SIGINT, on_sigint);  // the solver may have taken it over
-        if (!o.quiet) std::cout << progress_line(r) << std::endl;
+        if (!o.quiet)
+          std::cout << progress_line(r, sc.has_travel_uncertainty())
+                    << std::endl;
         if (!o.save_plans.empty()) {
           const std::string stem =
               (fs::path(o.save_plans) /
@@ -306,6 +313,14 @@ Command add_run_command(CLI::App& parent) {
                   "scenario's loop.risk, 0 = the mean)")
       ->check(finite_number(0, 0.5))
       ->check(risk_level())
+      ->type_name("EPS");
+  app->add_option("--travel-risk", o->travel_risk,
+                  "Plan on edge durations under which each round's plan "
+                  "succeeds with probability >= 1 - EPS, 0 <= EPS < 1 "
+                  "(default: the scenario's loop.travel_risk, else the "
+                  "nominal weights)")
+      ->check(finite_number(0, 1))
+      ->check(travel_risk_level())
       ->type_name("EPS");
   app->add_option("--repair", o->repair,
                   "Replan the rest of the horizon when a pickup finds less "

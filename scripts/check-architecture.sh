@@ -35,7 +35,7 @@ declare -A public=(
   [plan]=plan
   [monitor]=check
   [planner]=planner
-  [belief]=loop [execution]=loop [loop]=loop
+  [belief]=loop [execution]=loop [loop]=loop [travel]=loop
   [render]=report
   [sweep]=sweep
 )

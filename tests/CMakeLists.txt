@@ -73,6 +73,14 @@ add_test(NAME cli.plan-no-walk-reason
 set_tests_properties(cli.plan-no-walk-reason PROPERTIES LABELS cli
   PASS_REGULAR_EXPRESSION "status: infeasible\nreason: robot 'A\\.1' starts at 'b', from which no walk is at a state at step K = 1")
 
+# catlas plan with a travel risk (issue 35): the detour's plan below EPS
+# 0.28 (the output has timings, so a pattern).
+add_test(NAME cli.plan-travel-risk
+  COMMAND $<TARGET_FILE:catlas_cli> plan tests/data/travel/detour.json --alpha 0 --travel-risk 0.1
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.plan-travel-risk PROPERTIES LABELS cli
+  PASS_REGULAR_EXPRESSION "status: optimal\nsatisfaction: 0\\.5\nsuccess_probability: 1\ntravel_risk: 0\\.1 [(]met, 3 rounds, [0-9.e-]+ s[)]\n")
+
 # A solver that crashes inside its solves (the test hook of docs/cbc.md)
 # fails those solves: plan, run and a sweep cell go on.
 add_test(NAME cli.solver-fault
@@ -103,6 +111,15 @@ set_tests_properties(schema PROPERTIES LABELS schema)
 if(catlas_test_env)
   set_tests_properties(schema PROPERTIES ENVIRONMENT "${catlas_test_env}")
 endif()
+
+# Scenarios without travel uncertainty give the results (plans, result files,
+# saved rounds) of the catlas before it, byte for byte with the timings
+# removed (issue 35; tests/baseline/check_baseline.py).
+add_test(NAME travel.baseline
+  COMMAND ${catlas_schema_python} ${CMAKE_CURRENT_SOURCE_DIR}/baseline/check_baseline.py
+    $<TARGET_FILE:catlas_cli> ${PROJECT_SOURCE_DIR}
+    ${CMAKE_CURRENT_BINARY_DIR}/baseline)
+set_tests_properties(travel.baseline PROPERTIES LABELS cli)
 
 # Every Catch2 case is a ctest entry: a name CMake cannot hold in a list
 # would make catch_discover_tests drop the cases after it silently.

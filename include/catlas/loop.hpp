@@ -13,6 +13,7 @@
 #include "catlas/belief.hpp"
 #include "catlas/execution.hpp"
 #include "catlas/planner.hpp"
+#include "catlas/travel.hpp"
 
 namespace catlas {
 
@@ -104,6 +105,11 @@ struct ExecutionOutcome {
   Eigen::MatrixXd left;
   /// The repairs made during execution (issue 14; empty without repair).
   std::vector<RepairRecord> repairs;
+  /// What happened on the way (travel uncertainty, issue 35): the
+  /// traversals and their durations (the travel belief learns from them),
+  /// closed edges found, breakdowns. Empty from an executor that does not
+  /// sample travel.
+  TravelEvents travel;
 };
 
 /// Executes a plan and reports observations. The simulator is one; a real
@@ -169,6 +175,15 @@ struct IterationRecord {
   double satisfaction_planned_mean = 0;
   std::vector<RepairRecord> repairs;  ///< made while executing this plan
   // --- end risk-aware stocks and repair ---
+  // --- travel uncertainty (issue 35): recorded in scenarios with it ---
+  /// plan_success_probability of the plan (on the travel law it planned on).
+  double success_probability = 1;
+  int travel_rounds = 0;  ///< planning rounds of the travel-risk search
+  /// What happened on the way (travel_events_json of the executor's
+  /// TravelEvents: as_planned, late, closed, breakdowns); null when the
+  /// executor reported none.
+  nlohmann::json travel;
+  // --- end travel uncertainty ---
 };
 
 struct LoopResult;

@@ -3,6 +3,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
+#include <memory>
 #include <optional>
 #include <random>
 #include <string>
@@ -14,6 +15,7 @@
 #include "catlas/monitor.hpp"
 #include "catlas/planner.hpp"
 #include "catlas/render.hpp"
+#include "catlas/travel.hpp"
 #include "simulate.hpp"
 
 namespace catlas::python {
@@ -30,6 +32,9 @@ struct PlanOutcome {
   int variables = 0, constraints = 0, integer_variables = 0;
   std::optional<Plan> plan;
   std::optional<MonitorReport> check;
+  // travel uncertainty (issue 35): set in scenarios with it
+  std::optional<double> success_probability;
+  std::optional<bool> travel_risk_met;
 };
 
 std::string plan_text(const Plan& plan) { return to_json(plan).dump(2) + "\n"; }
@@ -47,7 +52,7 @@ PlanOutcome plan_call(const Scenario& sc, py::handle stocks_arg,
                       py::handle omega_arg, double alpha,
                       py::handle exploration_weight, py::handle time_limit,
                       int threads, py::handle gap, double travel_penalty,
-                      bool heuristic, bool verbose) {
+                      bool heuristic, bool verbose, py::handle travel_risk) {
   const Eigen::MatrixXd stocks = stocks_argument(sc, stocks_arg, nullptr);
   const Eigen::VectorXd omega = omega_argument(sc, omega_arg);
   if (!(alpha >= 0) || !std::isfinite(alpha))
@@ -70,12 +75,35 @@ PlanOutcome plan_call(const Scenario& sc, py::handle stocks_arg,
   po.solver.threads = threads;
   po.solver.log = verbose;
   po.heuristic_start = heuristic;
+  double eps = sc.loop.travel_risk;
+  if (!travel_risk.is_none()) {
+    const std::optional<double> given = real_number(travel_risk);
+    if (!given || !valid_travel_risk(*given))
+      bad_argument("travel_risk", "expected a number in [0, 1), found " +
+                                      std::string(py::str(travel_risk)));
+    eps = *given;
+  }
   PlanningResult r;
+  std::optional<TravelPlanning> travel;
   {
     py::gil_scoped_release release;
-    r = plan_round(sc, stocks, omega, po);
+    if (sc.has_travel_uncertainty()) {
+      // With travel uncertainty (issue 35): catlas plan --travel-risk.
+      TravelRiskOptions tro;
+      tro.eps = eps;
+      const std::unique_ptr<MilpSolver> solver = make_solver(po.solver);
+      travel = plan_with_travel_risk(sc, stocks, omega, po, *solver,
+                                     model_law(sc), tro);
+      r = travel->round;
+    } else {
+      r = plan_round(sc, stocks, omega, po);
+    }
   }
   PlanOutcome out;
+  if (travel && has_solution(r.solve.status)) {
+    out.success_probability = travel->success_probability;
+    if (eps >= 0) out.travel_risk_met = travel->met;
+  }
   out.status = r.plan.status;
   out.reason = r.reason;
   out.nodes = r.solve.nodes;
@@ -337,6 +365,13 @@ void bind_plan(py::module_& m) {
       .def_readonly("variables", &PlanOutcome::variables)
       .def_readonly("constraints", &PlanOutcome::constraints)
       .def_readonly("integer_variables", &PlanOutcome::integer_variables)
+      .def_readonly("success_probability", &PlanOutcome::success_probability,
+                    "The probability that the plan is executed as planned "
+                    "(travel durations, blocked edges, breakdowns); None in "
+                    "a scenario without travel uncertainty")
+      .def_readonly("travel_risk_met", &PlanOutcome::travel_risk_met,
+                    "With travel_risk: whether success_probability >= 1 - "
+                    "travel_risk; None otherwise")
       .def("__bool__", [](const PlanOutcome& o) { return o.plan.has_value(); })
       .def("__repr__", [](const PlanOutcome& o) {
         std::string s = "<catlas.PlanResult " + o.status;
@@ -351,12 +386,15 @@ void bind_plan(py::module_& m) {
         py::arg("time_limit") = 10.0, py::arg("threads") = 1,
         py::arg("gap") = py::none(), py::arg("travel_penalty") = 0.0,
         py::arg("heuristic") = true, py::arg("verbose") = false,
+        py::arg("travel_risk") = py::none(),
         "Plans one round (catlas plan): builds the MILP, solves it with CBC "
         "(the GIL released), decodes one trajectory per robot and re-scores "
         "the plan with the monitor. stocks: 'truth', 'zero', a file, a dict "
         "or an array (resources, states); omega: 'uniform', a file, a dict "
         "or an array (states,). exploration_weight and gap default to the "
-        "scenario's.");
+        "scenario's. travel_risk: plan on durations under which the plan "
+        "succeeds with probability >= 1 - travel_risk (catlas plan "
+        "--travel-risk; default: the scenario's loop.travel_risk).");
   m.def("check", &check_call, py::arg("scenario"), py::arg("plan"),
         py::kw_only(), py::arg("stocks") = "truth",
         "Replays a plan (a Plan or a plan file) with the independent monitor "

@@ -15,6 +15,7 @@
 #include "catlas/io.hpp"
 #include "catlas/loop.hpp"
 #include "catlas/render.hpp"
+#include "catlas/travel.hpp"
 #include "simulate.hpp"
 
 namespace catlas::python {
@@ -70,7 +71,8 @@ RunOutcome run_call(const Scenario& sc, py::handle seed_arg,
                     py::object on_iteration, py::handle time_limit,
                     py::handle threads, py::handle exploration_weight,
                     bool oracle, py::handle risk, py::handle repair,
-                    py::handle journal, py::handle resume) {
+                    py::handle journal, py::handle resume,
+                    py::handle travel_risk) {
   if (!executor.is_none() && !PyCallable_Check(executor.ptr()))
     bad_argument("executor", "expected a callable executor(plan, belief)");
   if (!on_iteration.is_none() && !PyCallable_Check(on_iteration.ptr()))
@@ -94,6 +96,13 @@ RunOutcome run_call(const Scenario& sc, py::handle seed_arg,
       bad_argument("risk", "expected a number in [0, 0.5), found " +
                                std::string(py::str(risk)));
     lo.settings.risk = *eps;
+  }
+  if (!travel_risk.is_none()) {
+    const std::optional<double> eps = real_number(travel_risk);
+    if (!eps || !valid_travel_risk(*eps))
+      bad_argument("travel_risk", "expected a number in [0, 1), found " +
+                                      std::string(py::str(travel_risk)));
+    lo.settings.travel_risk = *eps;
   }
   // Repair during execution (catlas run --repair): on by default with the
   // built-in simulator, which it needs; a Python executor runs plans as made.
@@ -128,11 +137,12 @@ RunOutcome run_call(const Scenario& sc, py::handle seed_arg,
     if (!seed_arg.is_none() || !max_iterations.is_none() ||
         !time_limit.is_none() || !threads.is_none() ||
         !exploration_weight.is_none() || oracle || !risk.is_none() ||
-        !repair.is_none())
+        !repair.is_none() || !travel_risk.is_none())
       bad_argument("resume",
                    "a resumed run goes on with the settings of its journal: "
                    "leave out seed, max_iterations, time_limit, threads, "
-                   "exploration_weight, oracle, risk and repair");
+                   "exploration_weight, oracle, risk, travel_risk and "
+                   "repair");
     if (!executor.is_none())
       bad_argument("resume",
                    "a resumed run needs the built-in simulator (the journal "
@@ -402,6 +412,7 @@ void bind_run(py::module_& m) {
         py::arg("exploration_weight") = py::none(), py::arg("oracle") = false,
         py::arg("risk") = py::none(), py::arg("repair") = py::none(),
         py::arg("journal") = py::none(), py::arg("resume") = py::none(),
+        py::arg("travel_risk") = py::none(),
         "The iterative loop (catlas run): plan on the belief, execute, "
         "observe, update the belief, until the planned satisfaction "
         "converges. executor(plan, belief) returns {'executed', "
@@ -415,7 +426,9 @@ void bind_run(py::module_& m) {
         "the built-in simulator, which it needs). journal: a path written "
         "after every iteration, as catlas run -o does (with what resume "
         "needs until the run ends); resume: a journal's path, to go on with "
-        "that run and its settings (catlas run --resume). Settings default "
+        "that run and its settings (catlas run --resume). travel_risk: plan "
+        "each round on durations under which it succeeds with probability "
+        ">= 1 - travel_risk (catlas run --travel-risk). Settings default "
         "to the scenario's.");
 }
 

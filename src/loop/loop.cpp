@@ -2,18 +2,41 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <sstream>
 
 #include "catlas/error.hpp"
 #include "catlas/tolerance.hpp"
+#include "catlas/travel.hpp"
 #include "io/json_reader.hpp"
 
 namespace catlas {
 
+namespace {
+
+// The plan as it happens on the way (travel uncertainty, issue 35): drawn
+// from `rng` once per execution, nothing drawn without travel uncertainty.
+Plan on_the_way(const Scenario& world, const Plan& plan, std::mt19937_64& rng,
+                TravelEvents& events) {
+  if (!world.has_travel_uncertainty()) return plan;
+  const TravelDraw draw = draw_travel(world, true_law(world), rng);
+  Realisation real = realise_plan(world, plan, draw);
+  events = std::move(real.events);
+  return std::move(real.plan);
+}
+
+}  // namespace
+
 Executor simulator_executor(const Scenario& scenario, std::mt19937_64& rng) {
   return [&scenario, &rng](const Plan& plan, int) {
-    Execution ex = execute_plan(scenario, plan);
+    TravelEvents events;
+    Execution ex =
+        execute_plan(scenario, on_the_way(scenario, plan, rng, events));
     ExecutionOutcome out;
+    if (scenario.has_travel_uncertainty()) {
+      ex.executed.statistics["travel"] = travel_events_json(scenario, events);
+      out.travel = std::move(events);
+    }
     out.satisfaction = ex.report.satisfaction;
     out.observations = observe(scenario, ex.executed, rng);
     out.states_observed = static_cast<int>(ex.observed_states.size());
@@ -24,8 +47,13 @@ Executor simulator_executor(const Scenario& scenario, std::mt19937_64& rng) {
 
 WorldExecutor world_simulator(std::mt19937_64& rng) {
   return [&rng](const Plan& plan, int, const Belief&, const Scenario& world) {
-    Execution ex = execute_plan(world, plan);
+    TravelEvents events;
+    Execution ex = execute_plan(world, on_the_way(world, plan, rng, events));
     ExecutionOutcome out;
+    if (world.has_travel_uncertainty()) {
+      ex.executed.statistics["travel"] = travel_events_json(world, events);
+      out.travel = std::move(events);
+    }
     out.satisfaction = ex.report.satisfaction;
     // Without reset the robots report what they leave: the next truth,
     // before production (docs/formulation.md section 11).
@@ -127,6 +155,10 @@ LoopResult run_loop(
   const LoopSettings& settings = options.settings;
   const bool reset = sc.dynamics.reset;
   CATLAS_CHECK(valid_risk(settings.risk), "risk level outside [0, 0.5)");
+  CATLAS_CHECK(
+      settings.travel_risk < 0 || valid_travel_risk(settings.travel_risk),
+      "travel risk outside [0, 1)");
+  const bool travelling = sc.has_travel_uncertainty();
   LoopResult result;
   if (options.resume) {
     result = *options.resume;
@@ -160,7 +192,18 @@ LoopResult run_loop(
     const PlannerOptions po = round_planner_options(options, i);
     Eigen::MatrixXd stocks = risk_stocks(sc, result.belief, settings.risk);
     Eigen::VectorXd omega = uncertainty_map(sc, result.belief);
-    PlanningResult planned = plan_round(sc, stocks, omega, po, *solver);
+    // With travel uncertainty (issue 35): the nominal plan or the plan with
+    // a travel risk, and its success probability; without, plan_round.
+    std::optional<TravelPlanning> travel;
+    if (travelling) {
+      TravelRiskOptions tro;
+      tro.eps = settings.travel_risk;
+      travel = plan_with_travel_risk(sc, stocks, omega, po, *solver,
+                                     model_law(sc), tro);
+    }
+    PlanningResult planned = travel
+                                 ? std::move(travel->round)
+                                 : plan_round(sc, stocks, omega, po, *solver);
     IterationRecord rec;
     rec.iteration = i;
     rec.alpha = po.encoder.alpha;
@@ -169,6 +212,12 @@ LoopResult run_loop(
     rec.gap = planned.solve.gap;
     rec.build_seconds = planned.build_seconds;
     rec.solve_seconds = planned.solve_seconds;
+    if (travel) {
+      // Every round of the search counts.
+      rec.solve_seconds = travel->seconds - planned.build_seconds;
+      rec.success_probability = travel->success_probability;
+      rec.travel_rounds = travel->rounds;
+    }
     rec.variables = planned.variables;
     rec.constraints = planned.rows;
     rec.truth_total = totals(world);
@@ -194,6 +243,8 @@ LoopResult run_loop(
     ExecutionOutcome outcome = execute(planned.plan, i, result.belief, world);
     rec.satisfaction_executed = outcome.satisfaction;
     rec.repairs = std::move(outcome.repairs);
+    if (travelling && outcome.executed.statistics.contains("travel"))
+      rec.travel = outcome.executed.statistics["travel"];
     rec.states_observed = outcome.states_observed;
     update_belief(result.belief, outcome.observations);
     if (!reset) world.truth = carried_over(world, outcome);
@@ -280,6 +331,12 @@ nlohmann::json to_json(const Scenario& sc, unsigned long long seed,
     if (r.risk > 0) {
       it["risk"] = r.risk;
       it["satisfaction_planned_mean"] = r.satisfaction_planned_mean;
+    }
+    // travel uncertainty (issue 35): only in scenarios with it.
+    if (sc.has_travel_uncertainty()) {
+      it["success_probability"] = r.success_probability;
+      it["travel_rounds"] = r.travel_rounds;
+      if (!r.travel.is_null()) it["travel"] = r.travel;
     }
     if (result.repair) {
       nlohmann::json repairs = nlohmann::json::array();
@@ -516,6 +573,11 @@ class StateReader {
     rec.solve_seconds = number(j, "solve_seconds", p, 0, false);
     rec.build_seconds = number(j, "build_seconds", p, 0, false);
     rec.risk = number(j, "risk", p, 0, false);
+    rec.success_probability = number(j, "success_probability", p, 1, false);
+    rec.travel_rounds =
+        static_cast<int>(number(j, "travel_rounds", p, 0, false));
+    if (j.is_object() && j.contains("travel"))
+      rec.travel = nlohmann::json::parse(j.at("travel").dump());
     rec.satisfaction_planned_mean =
         j.contains("satisfaction_planned_mean")
             ? number(j, "satisfaction_planned_mean", p)
@@ -581,20 +643,23 @@ class StateReader {
 nlohmann::json loop_settings_to_json(const LoopOptions& lo) {
   const LoopSettings& s = lo.settings;
   const SolverOptions& so = lo.planner.solver;
-  return {{"seed", s.seed},
-          {"max_iterations", s.max_iterations},
-          {"alpha", s.alpha},
-          {"decay", s.decay},
-          {"patience", s.patience},
-          {"tolerance", s.tolerance},
-          {"exploration_weight", s.exploration_weight},
-          {"risk", s.risk},
-          {"time_limit_s", so.time_limit_s},
-          {"mip_gap", so.mip_gap},
-          {"threads", so.threads},
-          {"isolate", so.isolate},
-          {"repair", lo.repair},
-          {"oracle", lo.oracle}};
+  nlohmann::json out = {{"seed", s.seed},
+                        {"max_iterations", s.max_iterations},
+                        {"alpha", s.alpha},
+                        {"decay", s.decay},
+                        {"patience", s.patience},
+                        {"tolerance", s.tolerance},
+                        {"exploration_weight", s.exploration_weight},
+                        {"risk", s.risk},
+                        {"time_limit_s", so.time_limit_s},
+                        {"mip_gap", so.mip_gap},
+                        {"threads", so.threads},
+                        {"isolate", so.isolate},
+                        {"repair", lo.repair},
+                        {"oracle", lo.oracle}};
+  // (Only when set, so that the journals of runs without it are unchanged.)
+  if (s.travel_risk >= 0) out["travel_risk"] = s.travel_risk;
+  return out;
 }
 
 void apply_loop_settings(const nlohmann::json& j, const std::string& file,
@@ -610,16 +675,19 @@ void apply_loop_settings(const nlohmann::json& j, const std::string& file,
     s.tolerance = j.at("tolerance").get<double>();
     s.exploration_weight = j.at("exploration_weight").get<double>();
     s.risk = j.at("risk").get<double>();
+    s.travel_risk = j.value("travel_risk", -1.0);
     so.time_limit_s = j.at("time_limit_s").get<double>();
     so.mip_gap = j.at("mip_gap").get<double>();
     so.threads = j.at("threads").get<int>();
     so.isolate = j.at("isolate").get<bool>();
     lo.repair = j.at("repair").get<bool>();
     lo.oracle = j.at("oracle").get<bool>();
-    if (!valid_risk(s.risk) || !(so.time_limit_s > 0) || so.threads < 1 ||
-        so.threads > 1024 || s.max_iterations < 0 || s.patience < 0 ||
-        !(so.mip_gap >= 0) || !std::isfinite(s.alpha) ||
-        !std::isfinite(s.decay) || !(s.exploration_weight >= 0))
+    if (!valid_risk(s.risk) ||
+        !(s.travel_risk < 0 || valid_travel_risk(s.travel_risk)) ||
+        !(so.time_limit_s > 0) || so.threads < 1 || so.threads > 1024 ||
+        s.max_iterations < 0 || s.patience < 0 || !(so.mip_gap >= 0) ||
+        !std::isfinite(s.alpha) || !std::isfinite(s.decay) ||
+        !(s.exploration_weight >= 0))
       throw std::out_of_range("a setting is out of its range");
   } catch (const std::exception& e) {
     throw InputError("resume.settings",

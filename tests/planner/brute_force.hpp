@@ -226,6 +226,9 @@ struct BruteForceOptions {
   bool claim_grid = false;
   /// Stop after this many plans (Best::complete is then false).
   long long max_plans = 1000000;
+  /// Only plans this accepts compete (all when empty), e.g. those whose
+  /// success probability is high enough (tests/loop/test_travel_risk.cpp).
+  std::function<bool(const Plan&)> accept;
 };
 
 class BruteForce {
@@ -416,6 +419,7 @@ class BruteForce {
 
   void score(double carried) {
     ++best_.plans;
+    if (search_.accept && !search_.accept(plan_)) return;
     Execution ex = execute_plan(sc_, plan_);
     REQUIRE(ex.report.feasible);
     const double sat = ex.report.satisfaction;
