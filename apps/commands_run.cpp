@@ -64,8 +64,12 @@ std::string progress_line(const IterationRecord& r, bool travelling) {
   }
   if (r.risk > 0)
     line += "  (mean " + fixed(r.satisfaction_planned_mean, 3) + ")";
-  if (travelling)  // travel uncertainty (issue 35)
+  if (travelling) {  // travel uncertainty (issue 35)
     line += "  success " + fixed(r.success_probability, 3);
+    if (r.travel.is_object() && !r.travel.value("as_planned", true))
+      line += " (deviated)";
+    line += "  travel error " + fixed(r.travel_error, 3);
+  }
   line += "  solve " + fixed(r.solve_seconds, 1) + "s";
   // What the robots expected, on what they knew at t, from going on with the
   // plan and from the repaired one: the decision's figures.

@@ -17,11 +17,38 @@ namespace catlas {
 struct Belief {
   Eigen::MatrixXd mean;
   Eigen::MatrixXd variance;
+  /// The travel belief (issue 35; docs/formulation.md section 14,
+  /// "Learning travel times"): by edge, the Dirichlet counts α_{e,i} over
+  /// the support of its duration distribution (Environment::travel(e)
+  /// .durations, same order); an edge without a distribution has none, and
+  /// a scenario without any distribution an empty vector.
+  std::vector<std::vector<double>> travel = {};
 };
 
 /// The prior: μ = scenario.belief.prior_mean and P = prior_variance for every
-/// (resource, state).
+/// (resource, state); the travel counts α_{e,i} = n0·p_{e,i}, the scenario's
+/// `durations` as n0 = scenario.belief.travel_prior_count pseudo-counts.
 Belief make_prior(const Scenario& scenario);
+
+// --- travel belief (issue 35) ---
+/// One traversal of `edge` seen to take `steps`: α_{e,i} += 1 for the
+/// support value s_i = steps (a value outside the support, or an edge
+/// without a distribution, teaches nothing).
+void observe_duration(Belief& belief, const Scenario& scenario, int edge,
+                      int steps);
+
+/// The posterior mean of each edge's duration distribution,
+/// p̂_{e,i} = α_{e,i} / Σ_k α_{e,k} (a TravelLaw: by edge, over its support;
+/// empty for an edge without a distribution).
+std::vector<std::vector<double>> travel_mean(const Scenario& scenario,
+                                             const Belief& belief);
+
+/// The travel belief's error: the mean over the edges with a distribution
+/// of the total variation distance ½ Σ_i |p̂_{e,i} − p_{e,i}| between the
+/// posterior mean and the true law (true_durations, else durations); 0
+/// without any distribution.
+double travel_error(const Scenario& scenario, const Belief& belief);
+// --- end travel belief ---
 
 /// One scalar Kalman update of entry (h, q) with measurement `z` of standard
 /// deviation `sigma` (no process noise): K = P/(P+σ²), μ += K(z − μ),

@@ -179,6 +179,8 @@ struct IterationRecord {
   /// plan_success_probability of the plan (on the travel law it planned on).
   double success_probability = 1;
   int travel_rounds = 0;  ///< planning rounds of the travel-risk search
+  /// travel_error of the belief after this iteration's update.
+  double travel_error = 0;
   /// What happened on the way (travel_events_json of the executor's
   /// TravelEvents: as_planned, late, closed, breakdowns); null when the
   /// executor reported none.

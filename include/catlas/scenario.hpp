@@ -67,6 +67,9 @@ struct BeliefSettings {
   double prior_mean = 0.0;
   double prior_variance = 3.0;
   std::vector<double> weights;  ///< α_h by resource index, default 1
+  /// n0: the travel belief's prior counts are n0 times the probabilities of
+  /// the edges' `durations` (issue 35). > 0.
+  double travel_prior_count = 1.0;
 };
 
 /// The iterative loop (docs/formulation.md section 11).

@@ -23,10 +23,73 @@ double resource_weight(const Scenario& scenario, int h) {
 Belief make_prior(const Scenario& scenario) {
   const int H = scenario.num_resources();
   const int Q = scenario.env.num_states();
-  return Belief{
-      Eigen::MatrixXd::Constant(H, Q, scenario.belief.prior_mean),
-      Eigen::MatrixXd::Constant(H, Q, scenario.belief.prior_variance)};
+  Belief b{Eigen::MatrixXd::Constant(H, Q, scenario.belief.prior_mean),
+           Eigen::MatrixXd::Constant(H, Q, scenario.belief.prior_variance)};
+  // The travel belief (issue 35): the model's p as pseudo-counts.
+  const Environment& env = scenario.env;
+  bool any = false;
+  for (int e = 0; e < env.num_edges() && !any; ++e)
+    any = !env.travel(e).durations.empty();
+  if (any) {
+    b.travel.resize(env.num_edges());
+    for (int e = 0; e < env.num_edges(); ++e)
+      for (const DurationOutcome& o : env.travel(e).durations)
+        b.travel[e].push_back(scenario.belief.travel_prior_count * o.p);
+  }
+  return b;
 }
+
+// ---- travel belief (issue 35) -----------------------------------------------
+
+void observe_duration(Belief& belief, const Scenario& sc, int edge, int steps) {
+  if (belief.travel.empty()) return;
+  CATLAS_CHECK(edge >= 0 && edge < static_cast<int>(belief.travel.size()),
+               "travel belief: edge out of range");
+  const auto& support = sc.env.travel(edge).durations;
+  CATLAS_CHECK(belief.travel[edge].size() == support.size(),
+               "travel belief does not match the edge's durations");
+  for (size_t i = 0; i < support.size(); ++i)
+    if (support[i].steps == steps) belief.travel[edge][i] += 1;
+}
+
+std::vector<std::vector<double>> travel_mean(const Scenario& sc,
+                                             const Belief& belief) {
+  std::vector<std::vector<double>> law(sc.env.num_edges());
+  for (int e = 0; e < sc.env.num_edges(); ++e) {
+    const auto& support = sc.env.travel(e).durations;
+    if (support.empty()) continue;
+    if (belief.travel.empty()) {  // no belief kept: the model
+      for (const DurationOutcome& o : support) law[e].push_back(o.p);
+      continue;
+    }
+    const std::vector<double>& counts = belief.travel.at(e);
+    CATLAS_CHECK(counts.size() == support.size(),
+                 "travel belief does not match the edge's durations");
+    double total = 0;
+    for (double c : counts) total += c;
+    for (size_t i = 0; i < counts.size(); ++i)
+      law[e].push_back(total > 0 ? counts[i] / total : support[i].p);
+  }
+  return law;
+}
+
+double travel_error(const Scenario& sc, const Belief& belief) {
+  const auto mean = travel_mean(sc, belief);
+  double sum = 0;
+  int edges = 0;
+  for (int e = 0; e < sc.env.num_edges(); ++e) {
+    const EdgeTravel& t = sc.env.travel(e);
+    if (t.durations.empty()) continue;
+    const std::vector<double> truth = t.true_probabilities();
+    double tv = 0;
+    for (size_t i = 0; i < truth.size(); ++i)
+      tv += std::abs(mean[e][i] - truth[i]);
+    sum += tv / 2;
+    ++edges;
+  }
+  return edges ? sum / edges : 0;
+}
+// ---- end travel belief ------------------------------------------------------
 
 void kalman_update(Belief& belief, int h, int q, double z, double sigma) {
   CATLAS_CHECK(

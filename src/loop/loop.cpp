@@ -199,7 +199,7 @@ LoopResult run_loop(
       TravelRiskOptions tro;
       tro.eps = settings.travel_risk;
       travel = plan_with_travel_risk(sc, stocks, omega, po, *solver,
-                                     model_law(sc), tro);
+                                     travel_mean(sc, result.belief), tro);
     }
     PlanningResult planned = travel
                                  ? std::move(travel->round)
@@ -247,10 +247,14 @@ LoopResult run_loop(
       rec.travel = outcome.executed.statistics["travel"];
     rec.states_observed = outcome.states_observed;
     update_belief(result.belief, outcome.observations);
+    // The travel belief learns the durations seen (issue 35).
+    for (const Traversal& t : outcome.travel.traversals)
+      observe_duration(result.belief, sc, t.edge, t.steps);
     if (!reset) world.truth = carried_over(world, outcome);
     // Against the truth the next iteration faces (the same truth with reset).
     rec.estimation_error = estimation_error(world, result.belief);
     rec.uncertainty_total = uncertainty_total(result.belief);
+    rec.travel_error = travel_error(sc, result.belief);
     predict(result.belief, sc.dynamics.process_variance);
     rec.plan = std::move(planned.plan);
     rec.executed = std::move(outcome.executed);
@@ -336,6 +340,7 @@ nlohmann::json to_json(const Scenario& sc, unsigned long long seed,
     if (sc.has_travel_uncertainty()) {
       it["success_probability"] = r.success_probability;
       it["travel_rounds"] = r.travel_rounds;
+      it["travel_error"] = r.travel_error;
       if (!r.travel.is_null()) it["travel"] = r.travel;
     }
     if (result.repair) {
@@ -431,6 +436,11 @@ class StateReader {
     out.result.belief.mean = matrix(*resume, "mean", rp, H, Q);
     out.result.belief.variance = matrix(*resume, "variance", rp, H, Q);
     out.result.truth = matrix(*resume, "truth", rp, H, Q);
+    // The travel belief (issue 35): its counts as written.
+    out.result.belief.travel = make_prior(sc_).travel;
+    if (!out.result.belief.travel.empty())
+      if (const OJson* t = member(*resume, "travel", rp))
+        travel_counts(*t, rp + "/travel", out.result.belief.travel);
     if (const OJson* s = member(*resume, "stable", rp))
       out.result.stable =
           json_reader::read_integer(r_, *s, rp + "/stable", 0).value_or(0);
@@ -550,6 +560,26 @@ class StateReader {
     return m;
   }
 
+  // Counts of the travel belief, one list per edge of the shape of
+  // `counts` (the prior's).
+  void travel_counts(const OJson& j, const std::string& p,
+                     std::vector<std::vector<double>>& counts) {
+    bool shaped = j.is_array() && j.size() == counts.size();
+    for (size_t e = 0; shaped && e < counts.size(); ++e)
+      shaped = j[e].is_array() && j[e].size() == counts[e].size();
+    if (!shaped)
+      return r_.error("resume.shape", p,
+                      "expected the travel belief's counts, one list per "
+                      "edge over its durations");
+    for (size_t e = 0; e < counts.size(); ++e)
+      for (size_t i = 0; i < counts[e].size(); ++i)
+        counts[e][i] = json_reader::read_number(r_, j[e][i],
+                                                p + "/" + std::to_string(e) +
+                                                    "/" + std::to_string(i),
+                                                json_reader::Bound::any())
+                           .value_or(0);
+  }
+
   IterationRecord iteration(const OJson& j, const std::string& p) {
     IterationRecord rec;
     if (!j.is_object()) {
@@ -576,6 +606,7 @@ class StateReader {
     rec.success_probability = number(j, "success_probability", p, 1, false);
     rec.travel_rounds =
         static_cast<int>(number(j, "travel_rounds", p, 0, false));
+    rec.travel_error = number(j, "travel_error", p, 0, false);
     if (j.is_object() && j.contains("travel"))
       rec.travel = nlohmann::json::parse(j.at("travel").dump());
     rec.satisfaction_planned_mean =
@@ -709,13 +740,16 @@ nlohmann::json loop_state_to_json(const Scenario& sc, const LoopResult& so_far,
     rounds.push_back(std::move(round));
   }
   (void)sc;
-  return {{"settings", std::move(settings)},
-          {"rng", rng_text(rng)},
-          {"stable", so_far.stable},
-          {"mean", matrix_json(so_far.belief.mean)},
-          {"variance", matrix_json(so_far.belief.variance)},
-          {"truth", matrix_json(so_far.truth)},
-          {"rounds", std::move(rounds)}};
+  nlohmann::json out = {{"settings", std::move(settings)},
+                        {"rng", rng_text(rng)},
+                        {"stable", so_far.stable},
+                        {"mean", matrix_json(so_far.belief.mean)},
+                        {"variance", matrix_json(so_far.belief.variance)},
+                        {"truth", matrix_json(so_far.truth)},
+                        {"rounds", std::move(rounds)}};
+  // The travel belief's counts (issue 35), only when there is one.
+  if (!so_far.belief.travel.empty()) out["travel"] = so_far.belief.travel;
+  return out;
 }
 
 LoopState read_loop_state(const Scenario& sc, const nlohmann::json& file,

@@ -1125,6 +1125,18 @@ std::vector<Field> belief_fields(Reader& r, Document& d) {
                  json_reader::number_schema(kNonNegative),
                  "the weight of each resource in the uncertainty map (1 for a "
                  "resource not named); at least one positive");
+           }},
+          // travel belief (issue 35)
+          {"travel_prior_count", false,
+           [&r, &b](const Json& v, const std::string& p) {
+             b.travel_prior_count =
+                 read_number(r, v, p, kPositive).value_or(b.travel_prior_count);
+           },
+           [] {
+             return json_reader::number_schema(
+                 kPositive,
+                 "n0: the travel belief starts from the edges' durations as "
+                 "n0 pseudo-counts (1)");
            }}};
 }
 

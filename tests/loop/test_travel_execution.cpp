@@ -277,3 +277,67 @@ TEST_CASE(
     }
   }
 }
+
+TEST_CASE("the travel belief: Dirichlet counts from the model, by hand",
+          "[travel][belief]") {
+  Scenario sc = load_scenario(data("detour-learn.json"));
+  const int sm =
+      sc.env.find_edge(sc.env.find_state("s"), sc.env.find_state("m"));
+  Belief b = make_prior(sc);
+  REQUIRE(b.travel.size() == static_cast<size_t>(sc.env.num_edges()));
+  // n0 = 2 pseudo-counts of the model (0.8, 0.2).
+  CHECK(b.travel[sm] == std::vector<double>{1.6, 0.4});
+  CHECK(b.travel[0].empty());
+  CHECK(travel_mean(sc, b)[sm] == std::vector<double>{0.8, 0.2});
+  // TV to the truth (0.3, 0.7): ½(0.5 + 0.5) = 0.5, one edge with a law.
+  CHECK(travel_error(sc, b) == Approx(0.5));
+  observe_duration(b, sc, sm, 6);
+  observe_duration(b, sc, sm, 6);
+  observe_duration(b, sc, sm, 3);  // not in the support: nothing
+  CHECK(b.travel[sm] == std::vector<double>{1.6, 2.4});
+  CHECK(travel_mean(sc, b)[sm][1] == Approx(0.6));
+  CHECK(travel_error(sc, b) == Approx(0.1));
+  // A scenario without distributions keeps no travel belief.
+  Scenario plain = load_scenario(std::string(CATLAS_SOURCE_DIR) +
+                                 "/examples/tiny-line.json");
+  CHECK(make_prior(plain).travel.empty());
+  CHECK(travel_error(plain, make_prior(plain)) == 0);
+}
+
+TEST_CASE("the loop learns travel times and plans on what it learnt",
+          "[travel][belief][loop]") {
+  const Scenario sc = load_scenario(data("detour-learn.json"));
+  LoopOptions lo = loop_options(sc);
+  lo.planner.solver.isolate = false;
+  lo.settings.travel_risk = 0.3;
+  lo.settings.patience = 100;  // run the budget
+  std::mt19937_64 rng(4);
+  const LoopResult r = run_loop(sc, lo, world_simulator(rng));
+  REQUIRE(r.iterations.size() == 8);
+  // It believes the crossing fast (0.8) and takes it, until it has seen it
+  // slow often enough; then it takes the safe detour (J_sat 1/2).
+  CHECK(r.iterations[0].satisfaction_planned == 1);
+  CHECK(r.iterations[0].success_probability == Approx(0.8));
+  CHECK(r.iterations.back().satisfaction_planned == Approx(0.5));
+  CHECK(r.iterations.back().success_probability == 1);
+  CHECK(r.iterations.back().travel_error < r.iterations[0].travel_error);
+  // Every iteration's record says what happened on the way.
+  for (const IterationRecord& it : r.iterations) {
+    REQUIRE(it.travel.is_object());
+    CHECK(it.travel.contains("as_planned"));
+    if (it.satisfaction_planned == 1 && it.travel["as_planned"].get<bool>())
+      CHECK(it.satisfaction_executed == 1);
+  }
+  // The same seed: the same run.
+  std::mt19937_64 again(4);
+  const LoopResult s = run_loop(sc, lo, world_simulator(again));
+  CHECK(to_json(sc, 4, r, false) == to_json(sc, 4, s, false));
+  // The journal keeps the travel belief, and reads it back.
+  const nlohmann::json state = loop_state_to_json(sc, r, rng, {});
+  CHECK(state["travel"] == nlohmann::json(r.belief.travel));
+  nlohmann::json file = to_json(sc, 4, r);
+  file["resume"] = state;
+  const LoopState back = read_loop_state(sc, file, "journal.json");
+  CHECK(back.result.belief.travel == r.belief.travel);
+  CHECK(to_json(sc, 4, back.result, false) == to_json(sc, 4, r, false));
+}
