@@ -158,7 +158,8 @@ int run_render(const RenderOptions& o) {
     layers.stocks_caption = "truth";
   } else if (stocks == "plan") {
     if (!plan)
-      throw InputError("cli.render_option", SourceLocation{},
+      throw InputError("cli.render_option",
+                       SourceLocation{"--stocks", 0, 0, {}},
                        "--stocks plan needs a plan file");
     layers.stocks = declared_stocks(sc, *plan);
     layers.stocks_caption = "the plan's stocks";
@@ -203,14 +204,17 @@ Command add_render_command(CLI::App& parent) {
   app->add_option("-o,--output", o->output,
                   "Write the SVG here, or the viewer when the name ends in "
                   ".html")
-      ->required();
+      ->required()
+      ->check(file_name());
   app->add_option("--stocks", o->stocks,
                   "Stocks drawn on the map: truth (default), plan (the plan's "
                   "declared stocks), none, or a JSON file {resource: {state: "
-                  "amount}}");
+                  "amount}}")
+      ->check(file_name());
   app->add_option("--omega", o->omega,
                   "Shade the map by an uncertainty map: a JSON file "
-                  "{state: weight}");
+                  "{state: weight}")
+      ->check(file_name());
   app->add_option("--title", o->title,
                   "Title of the map (default: the scenario's name)");
   app->add_option("--time", o->time,
@@ -222,9 +226,9 @@ Command add_render_command(CLI::App& parent) {
                   "The viewer of a result (-o FILE.html): the folder its "
                   "catlas run --save-plans wrote")
       ->check(CLI::ExistingDirectory);
-  auto limits = add_limit_options(*app, false);
+  auto limits = add_setting_options(*app, "render");
   return {app, [o, limits] {
-            limits->apply();
+            limits->apply_limits();
             return run_render(*o);
           }};
 }

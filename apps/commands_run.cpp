@@ -27,20 +27,37 @@ struct RunCommandOptions {
   std::string output;
   std::string save_plans;
   std::string report;
-  // Unset: the scenario's setting.
-  std::optional<long long> seed;
-  std::optional<int> max_iterations;
-  std::optional<double> time_limit;
-  std::optional<int> threads;
-  std::optional<double> exploration_weight;
-  bool oracle = false;
   bool quiet = false;
-  std::optional<double> risk;         // unset: the scenario's loop.risk
   std::optional<double> travel_risk;  // unset: the scenario's loop setting
-  std::string repair = "on";
-  std::string isolate;  // empty: the scenario's solver.isolate
-  std::string resume;   // a result file of a run to go on with
+  std::string solver;                 // empty: the scenario's solver.backend
+  std::string resume;                 // a result file of a run to go on with
 };
+
+// The files --save-plans writes for iteration k:
+// iteration-<k>-{stocks,omega,plan,executed}.json.
+constexpr const char* kSavedKinds[] = {"stocks", "omega", "plan", "executed"};
+
+std::string saved_file(int iteration, const std::string& kind) {
+  return "iteration-" + std::to_string(iteration) + "-" + kind + ".json";
+}
+
+// Whether --save-plans writes a file `name` in a run of at most `iterations`
+// iterations.
+bool is_saved_file(const std::string& name, int iterations) {
+  const std::string prefix = "iteration-";
+  if (name.compare(0, prefix.size(), prefix) != 0) return false;
+  const size_t dash = name.find('-', prefix.size());
+  if (dash == std::string::npos) return false;
+  const std::string digits = name.substr(prefix.size(), dash - prefix.size());
+  if (digits.empty() || digits.size() > 9 ||
+      (digits.size() > 1 && digits[0] == '0') ||
+      digits.find_first_not_of("0123456789") != std::string::npos)
+    return false;
+  const int k = std::stoi(digits);
+  for (const char* kind : kSavedKinds)
+    if (k < iterations && name == saved_file(k, kind)) return true;
+  return false;
+}
 
 std::string fixed(double v, int digits) {
   char buf[32];
@@ -48,63 +65,11 @@ std::string fixed(double v, int digits) {
   return buf;
 }
 
-// One line per iteration. The iteration is numbered as in the result file,
-// the saved plans and the report (from 0); the budget is on the line
-// before the first.
-std::string progress_line(const IterationRecord& r, bool travelling) {
-  std::string line = "iter " + std::to_string(r.iteration) + "  alpha " +
-                     fixed(r.alpha, 3) + "  planned " +
-                     fixed(r.satisfaction_planned, 3) + "  executed " +
-                     fixed(r.satisfaction_executed, 3) + "  explored " +
-                     fixed(r.exploration, 2);
-  if (!r.estimation_error.empty()) {  // none without resources
-    line += "  error";
-    for (const auto& [h, e] : r.estimation_error)
-      line += " " + h + " " + fixed(e, 2);
-  }
-  if (r.risk > 0)
-    line += "  (mean " + fixed(r.satisfaction_planned_mean, 3) + ")";
-  if (travelling) {  // travel uncertainty (issue 35)
-    line += "  success " + fixed(r.success_probability, 3);
-    if (r.travel.is_object() && !r.travel.value("as_planned", true))
-      line += " (deviated)";
-    line += "  travel error " + fixed(r.travel_error, 3);
-  }
-  line += "  solve " + fixed(r.solve_seconds, 1) + "s";
-  // What the robots expected, on what they knew at t, from going on with the
-  // plan and from the repaired one: the decision's figures.
-  for (const RepairRecord& x : r.repairs) {
-    line += "  repair t=" + std::to_string(x.time);
-    if (x.status != "optimal" && x.status != "feasible") {
-      line += " no plan (" + x.status + ")";
-      continue;
-    }
-    line += " expected " + fixed(x.expected_before, 3) + "->" +
-            fixed(x.expected_after, 3) + (x.accepted ? "" : " declined");
-  }
-  if (r.status == "feasible" && std::isfinite(r.gap)) {
-    line += "  (feasible, gap " + fixed(100 * r.gap, 1) + "%)";
-  } else if (r.status != "optimal") {
-    line += "  (" + r.status + ")";
-  }
-  return line;
-}
-
-// FNV-1a of a file's bytes, as text: a resumed run checks that the scenario
-// is the one the run began with.
-std::string content_hash(const std::string& path) {
-  uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : read_text_file(path)) h = (h ^ c) * 1099511628211ull;
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "fnv1a64:%016llx",
-                static_cast<unsigned long long>(h));
-  return buf;
-}
-
 // The file to resume: its JSON and its settings (scenario first).
 struct Journal {
   nlohmann::json file;
   nlohmann::json settings;
+  nlohmann::json provenance;  // null in a journal written before it existed
 };
 
 Journal read_journal(const std::string& path) {
@@ -124,6 +89,7 @@ Journal read_journal(const std::string& path) {
                      "\"resume\" object");
   }
   j.settings = *settings;
+  if (j.file.contains("provenance")) j.provenance = j.file["provenance"];
   if (!j.settings.is_object() || !j.settings.contains("scenario") ||
       !j.settings["scenario"].is_string())
     throw InputError("resume.settings",
@@ -132,18 +98,30 @@ Journal read_journal(const std::string& path) {
   return j;
 }
 
-int run_run(const RunCommandOptions& given) {
-  RunCommandOptions o = given;
+int run_run(const RunCommandOptions& given_options,
+            const SettingOptions& options) {
+  RunCommandOptions o = given_options;
+  const SettingValues given = options.given();
   std::optional<Journal> journal;
   if (!o.resume.empty()) {
-    // The run's own settings: the command line names only outputs.
-    if (o.seed || o.max_iterations || o.time_limit || o.threads ||
-        o.exploration_weight || o.risk || o.travel_risk || o.oracle ||
-        o.repair != "on")
-      throw InputError("cli.resume_options", SourceLocation{o.resume, 0, 0, {}},
-                       "--resume goes on with the settings of the run it "
-                       "continues: give only -o, --save-plans, --report, "
-                       "--isolate and --quiet with it");
+    // The run's own settings: the command line names only outputs (and
+    // isolation and the input limits, which change no result).
+    for (const auto& entry : given)
+      if (entry.first != Setting::kIsolate &&
+          entry.first < Setting::kMaxFileSize)
+        throw InputError(
+            "cli.resume_options", SourceLocation{o.resume, 0, 0, {}},
+            "--resume goes on with the settings of the run it continues (" +
+                setting_record(entry.first).flag +
+                " was given): give only -o, --save-plans, --report, "
+                "--isolate, --quiet and the input limits with it");
+    if (!o.solver.empty() || o.travel_risk)
+      throw InputError(
+          "cli.resume_options", SourceLocation{o.resume, 0, 0, {}},
+          "--resume goes on with the settings of the run it continues "
+          "(--solver or --travel-risk was given): give only -o, --save-plans, "
+          "--report, "
+          "--isolate, --quiet and the input limits with it");
     journal = read_journal(o.resume);
     const std::string scenario = journal->settings["scenario"];
     if (!o.scenario.empty() && o.scenario != scenario)
@@ -158,18 +136,38 @@ int run_run(const RunCommandOptions& given) {
   }
   const Scenario sc = load_scenario(o.scenario);
   guard_output(o.output, {o.scenario, sc.lomap_file});
+  // The folders' files too: a scenario named iteration-0-plan.json in the
+  // --save-plans folder, or index.html in the --report folder, was replaced.
+  const int iterations =
+      journal && journal->settings.contains("max_iterations") &&
+              journal->settings["max_iterations"].is_number_integer()
+          ? journal->settings["max_iterations"].get<int>()
+      : given.count(Setting::kMaxIterations)
+          ? given.at(Setting::kMaxIterations).value.get<int>()
+          : sc.loop.max_iterations;
+  guard_folder_output(
+      "--save-plans", o.save_plans,
+      [&](const std::string& name) { return is_saved_file(name, iterations); },
+      {o.scenario, sc.lomap_file});
+  guard_folder_output("--report", o.report,
+                      [&](const std::string& name) {
+                        return is_run_report_file(name, iterations);
+                      },
+                      {o.scenario, sc.lomap_file});
   check_model_size(sc);
   namespace fs = std::filesystem;
   // Every output before the work, not after a long run.
   check_output_file(o.output, "-o");
   check_output_folder(o.report, "--report", "cli.report_dir");
   check_output_folder(o.save_plans, "--save-plans", "cli.save_plans");
-  LoopOptions lo = loop_options(sc);
+  // The settings in force and where each came from: the options given
+  // over the scenario's, the table's defaults where it has none.
+  SettingValues in_force;
+  LoopOptions lo = loop_options(sc, "run", given, &in_force);
   std::optional<LoopState> state;
+  nlohmann::json provenance;
   if (journal) {
     apply_loop_settings(journal->settings, o.resume, lo);
-    // Isolation changes no result: a resume may choose it.
-    if (!o.isolate.empty()) lo.planner.solver.isolate = o.isolate == "on";
     if (journal->settings.value("scenario_hash", "") !=
         content_hash(o.scenario))
       throw InputError(
@@ -177,18 +175,20 @@ int run_run(const RunCommandOptions& given) {
           "the scenario '" + o.scenario + "' changed since the run began");
     state = read_loop_state(sc, journal->file, o.resume);
     lo.resume = &state->result;
+    // The run keeps the provenance it began with; isolation and the input
+    // limits change no result, and a resume may choose them.
+    provenance = journal->provenance;
+    for (const auto& [id, v] : given) {
+      loop_field(lo, id).set(v.value);
+      if (provenance.is_object() && provenance.contains("settings"))
+        provenance["settings"][setting_record(id).name] = {
+            {"value", v.value}, {"source", to_string(v.source)}};
+    }
   } else {
-    if (o.seed) lo.settings.seed = static_cast<unsigned long long>(*o.seed);
-    if (o.max_iterations) lo.settings.max_iterations = *o.max_iterations;
-    if (o.exploration_weight)
-      lo.settings.exploration_weight = *o.exploration_weight;
-    if (o.time_limit) lo.planner.solver.time_limit_s = *o.time_limit;
-    if (o.threads) lo.planner.solver.threads = *o.threads;
-    if (!o.isolate.empty()) lo.planner.solver.isolate = o.isolate == "on";
-    if (o.risk) lo.settings.risk = *o.risk;
+    provenance =
+        provenance_to_json(make_provenance("run", o.scenario, in_force));
+    if (!o.solver.empty()) lo.planner.solver.backend = o.solver;
     if (o.travel_risk) lo.settings.travel_risk = *o.travel_risk;
-    lo.oracle = o.oracle;
-    lo.repair = o.repair == "on";
   }
   if (lo.repair && !journal)
     if (const auto why = repair_unsupported(sc))
@@ -207,9 +207,15 @@ int run_run(const RunCommandOptions& given) {
   nlohmann::json settings = loop_settings_to_json(lo);
   settings["scenario"] = o.scenario;
   settings["scenario_hash"] = content_hash(o.scenario);
+  // The result file says what made it (README, "Result format").
+  const auto result_json = [&](const LoopResult& so_far) {
+    nlohmann::json j = to_json(sc, seed, so_far);
+    if (!provenance.is_null()) j["provenance"] = provenance;
+    return j;
+  };
   lo.on_progress = [&](const LoopResult& so_far) {
     if (o.output.empty()) return;
-    nlohmann::json j = to_json(sc, seed, so_far);
+    nlohmann::json j = result_json(so_far);
     j["resume"] = loop_state_to_json(sc, so_far, rng, settings);
     write_json_file(o.output, j);
   };
@@ -226,19 +232,17 @@ int run_run(const RunCommandOptions& given) {
   const LoopResult result =
       run_loop(sc, lo, executor, [&](const IterationRecord& r) {
         std::signal(SIGINT, on_sigint);  // the solver may have taken it over
-        if (!o.quiet)
-          std::cout << progress_line(r, sc.has_travel_uncertainty())
-                    << std::endl;
+        if (!o.quiet) std::cout << progress_line(r) << std::endl;
         if (!o.save_plans.empty()) {
-          const std::string stem =
-              (fs::path(o.save_plans) /
-               ("iteration-" + std::to_string(r.iteration)))
-                  .string();
-          write_json_file(stem + "-stocks.json", stocks_to_json(sc, r.stocks));
-          write_json_file(stem + "-omega.json", omega_to_json(sc, r.omega));
-          if (!r.plan.robots.empty()) save_plan(r.plan, stem + "-plan.json");
+          auto path = [&](const char* kind) {
+            return (fs::path(o.save_plans) / saved_file(r.iteration, kind))
+                .string();
+          };
+          write_json_file(path("stocks"), stocks_to_json(sc, r.stocks));
+          write_json_file(path("omega"), omega_to_json(sc, r.omega));
+          if (!r.plan.robots.empty()) save_plan(r.plan, path("plan"));
           if (!r.executed.robots.empty())
-            save_plan(r.executed, stem + "-executed.json");
+            save_plan(r.executed, path("executed"));
         }
       });
   std::signal(SIGINT, previous);
@@ -254,10 +258,10 @@ int run_run(const RunCommandOptions& given) {
       std::cout << "oracle satisfaction "
                 << fixed(*result.oracle_satisfaction, 3) << "\n";
   }
-  const nlohmann::json result_json = to_json(sc, seed, result);
+  const nlohmann::json result_file = result_json(result);
   if (!o.output.empty()) {
     // An interrupted run keeps what --resume needs.
-    nlohmann::json out = result_json;
+    nlohmann::json out = result_file;
     if (result.interrupted)
       out["resume"] = loop_state_to_json(sc, result, rng, settings);
     write_json_file(o.output, out);
@@ -267,8 +271,8 @@ int run_run(const RunCommandOptions& given) {
     std::vector<Plan> plans;
     for (const IterationRecord& r : result.iterations) plans.push_back(r.plan);
     const ViewerInput viewer =
-        run_viewer_input(sc, result_json, result.iterations);
-    write_run_report(o.report, sc, result_json, plans, &result.belief, &viewer);
+        run_viewer_input(sc, result_file, result.iterations);
+    write_run_report(o.report, sc, result_file, plans, &result.belief, &viewer);
     if (!o.quiet)
       std::cout << "report: " << (fs::path(o.report) / "index.html").string()
                 << "\n";
@@ -289,35 +293,21 @@ Command add_run_command(CLI::App& parent) {
       ->check(CLI::ExistingFile);
   app->add_option("-o,--output", o->output,
                   "Write the result JSON here, after every iteration (with "
-                  "what --resume needs until the run ends)");
+                  "what --resume needs until the run ends)")
+      ->check(file_name());
   app->add_option("--resume", o->resume,
                   "Go on with the run whose result file this is (killed or "
                   "interrupted), with its settings, to the result it would "
                   "have had; writes there unless -o is given")
       ->check(CLI::ExistingFile)
       ->type_name("RESULT");
-  app->add_option("--seed", o->seed,
-                  "Random seed (default: the scenario's loop.seed)")
-      ->check(CLI::NonNegativeNumber);
-  app->add_option("--max-iterations", o->max_iterations,
-                  "Stop after this many iterations (default: the scenario's)")
-      ->check(CLI::NonNegativeNumber);
-  app->add_option("--time-limit", o->time_limit,
-                  "Solver limit per round in seconds (default: the scenario's)")
-      ->check(finite_number(0, kMaxMagnitude, true));
-  app->add_option("--threads", o->threads,
-                  "Solver threads (default: the scenario's)")
-      ->check(CLI::Range(1, kMaxThreads));
-  app->add_option("--exploration-weight", o->exploration_weight,
-                  "w in J_sat + w*alpha*J_exp (default: the scenario's)")
-      ->check(finite_number(0, kMaxMagnitude));
-  app->add_option("--risk", o->risk,
-                  "Plan on the stock each state holds with probability >= "
-                  "1 - EPS under the belief, 0 <= EPS < 0.5 (default: the "
-                  "scenario's loop.risk, 0 = the mean)")
-      ->check(finite_number(0, 0.5))
-      ->check(risk_level())
-      ->type_name("EPS");
+  // The settings (the table, catlas/settings.hpp) and the input limits.
+  auto settings = add_setting_options(*app, "run");
+  app->add_option("--solver", o->solver,
+                  "The solver backend: cbc (CBC's library) or cbc-program "
+                  "(CBC's program through MPS files) (default: the "
+                  "scenario's solver.backend, cbc)")
+      ->check(CLI::IsMember({"cbc", "cbc-program"}));
   app->add_option("--travel-risk", o->travel_risk,
                   "Plan on edge durations under which each round's plan "
                   "succeeds with probability >= 1 - EPS, 0 <= EPS < 1 "
@@ -326,32 +316,20 @@ Command add_run_command(CLI::App& parent) {
       ->check(finite_number(0, 1))
       ->check(travel_risk_level())
       ->type_name("EPS");
-  app->add_option("--repair", o->repair,
-                  "Replan the rest of the horizon when a pickup finds less "
-                  "than the plan expected")
-      ->check(CLI::IsMember({"on", "off"}))
-      ->capture_default_str();
-  app->add_option("--isolate", o->isolate,
-                  "Solve in a child process, so that a crash inside the "
-                  "solver fails that round's solve, not the run (default: "
-                  "the scenario's solver.isolate, on)")
-      ->check(CLI::IsMember({"on", "off"}));
-  app->add_flag(
-      "--oracle", o->oracle,
-      "Finish with a round planned on the truth (alpha 0) as the reference");
   app->add_flag("--quiet", o->quiet, "No progress lines");
   app->add_option(
-      "--save-plans", o->save_plans,
-      "Write every round's stocks, uncertainty map, plan and executed plan "
-      "into this folder (catlas plan --stocks/--omega replays a round)");
+         "--save-plans", o->save_plans,
+         "Write every round's stocks, uncertainty map, plan and executed plan "
+         "into this folder (catlas plan --stocks/--omega replays a round)")
+      ->check(file_name());
   app->add_option("--report", o->report,
                   "Write an HTML report (index.html, the run curves, maps "
                   "and every plan as SVG, and viewer.html, the plans over "
-                  "time) into this folder");
-  auto limits = add_limit_options(*app, true);
-  return {app, [o, limits] {
-            limits->apply();
-            return run_run(*o);
+                  "time) into this folder")
+      ->check(file_name());
+  return {app, [o, settings] {
+            settings->apply_limits();
+            return run_run(*o, *settings);
           }};
 }
 

@@ -43,17 +43,9 @@ constexpr double kTermGraceSeconds = 5;
 struct SweepCommandOptions {
   std::vector<std::string> scenarios;
   std::string grid, robots, seeds, jobs, shard = "1/1", output;
-  double time_limit = -1;
-  double exploration_weight = -1;
-  int max_iterations = -1;
-  int threads = 0;
-  bool oracle = false;
   bool quiet = false;
   bool no_timings = false;
   bool restart = false;
-  double risk = -1;  // unset: the scenario's loop.risk
-  std::string repair = "off";
-  std::string isolate;  // empty: each scenario's solver.isolate
 };
 
 struct MergeCommandOptions {
@@ -195,17 +187,19 @@ pid_t spawn(const std::string& program, const std::vector<std::string>& args,
   return pid;
 }
 
+// The flags of the settings a sweep folder keeps (sweep.json), for messages.
+std::string compared_flags() {
+  std::string out;
+  for (const SettingRecord& s : user_settings())
+    if (s.changes_results && s.in("sweep"))
+      out += (out.empty() ? "" : "/") + s.flag;
+  return out;
+}
+
 // DIR/sweep.json: the run settings a folder was started with. A restart with
 // other settings would mix results, so it is refused.
-void check_settings(const std::string& dir, const SweepRunSettings& s) {
-  nlohmann::json j = {{"time_limit", nullptr},
-                      {"max_iterations", nullptr},
-                      {"oracle", s.oracle}};
-  if (s.time_limit) j["time_limit"] = *s.time_limit;
-  if (s.exploration_weight) j["exploration_weight"] = *s.exploration_weight;
-  if (s.risk) j["risk"] = *s.risk;
-  if (s.repair) j["repair"] = true;
-  if (s.max_iterations) j["max_iterations"] = *s.max_iterations;
+void check_settings(const std::string& dir, const SettingValues& given) {
+  const nlohmann::json j = sweep_settings_json(given);
   const std::string path = (fs::path(dir) / "sweep.json").string();
   if (fs::exists(path)) {
     const nlohmann::json before =
@@ -214,9 +208,8 @@ void check_settings(const std::string& dir, const SweepRunSettings& s) {
       throw InputError("cli.sweep_settings", SourceLocation{path, 0, 0, {}},
                        "this folder was started with other settings (" +
                            before.dump() + ", now " + j.dump() +
-                           "); give the same --time-limit/--max-iterations/"
-                           "--exploration-weight/--oracle/--risk/--repair, use "
-                           "a new folder, or --restart");
+                           "); give the same " + compared_flags() +
+                           ", use a new folder, or --restart");
     return;
   }
   write_json_file(path, j);
@@ -227,7 +220,7 @@ void write_summary(const std::string& dir,
                    const std::vector<SweepRecord>& records, bool with_timings,
                    bool quiet) {
   const std::vector<SweepSummaryRow> rows = summarize(records);
-  std::cout << summary_table(rows, with_timings);
+  std::cout << summary_provenance(records) << summary_table(rows, with_timings);
   const std::string csv = (fs::path(dir) / "summary.csv").string();
   write_text_file(csv, summary_csv(rows));
   std::string written = csv;
@@ -256,13 +249,20 @@ std::vector<SweepCell> command_cells(const SweepCommandOptions& o) {
         "--grid and --robots go together (e.g. --grid "
         "N=5,6,7,8 --robots M=1,2,3,4,5)");
   if (o.grid.empty() && o.scenarios.empty())
-    throw InputError("cli.sweep_cells", SourceLocation{},
+    throw InputError("cli.sweep_cells", SourceLocation{"SCENARIO", 0, 0, {}},
                      "nothing to run: expected --grid N=... --robots M=... "
                      "and/or scenario files");
+  std::vector<int> sizes, robots;
+  if (!o.grid.empty()) {
+    sizes = parse_grid_sizes(o.grid);
+    robots = parse_robot_counts(o.robots);
+  }
+  // Counted before any cell is made (99 x 1000 x 10^6 cells ended in
+  // std::bad_alloc).
+  check_sweep_size(sizes.size(), robots.size(), o.scenarios.size(), seeds);
   std::vector<SweepCell> cells;
   if (!o.grid.empty())
-    cells = scalability_cells(parse_grid_sizes(o.grid),
-                              parse_robot_counts(o.robots), seeds.value_or(1));
+    cells = scalability_cells(sizes, robots, seeds.value_or(1));
   std::vector<Diagnostic> problems;
   for (const std::string& file : o.scenarios) try {
       load_scenario(file);
@@ -271,9 +271,34 @@ std::vector<SweepCell> command_cells(const SweepCommandOptions& o) {
                       e.diagnostics().end());
     }
   if (!problems.empty()) throw InputError(std::move(problems));
-  for (SweepCell& c : file_cells(o.scenarios, seeds))
-    cells.push_back(std::move(c));
-  return cells;
+  return join_cells(std::move(cells), file_cells(o.scenarios, seeds));
+}
+
+// A record's settings say where each came from for the sweep's user: what
+// the sweep passed to the run on its own (its defaults: repair) is a
+// default, not an option. The records keep only the settings that can
+// change a result: the others (threads, isolation, the input limits, whose
+// share of the machine's memory differs between machines and job counts)
+// stay in each run's result file, so that the records of a sweep are the
+// same on a laptop and on a cluster.
+void mark_sweep_defaults(SweepRecord& record, const SettingValues& given,
+                         const SweepCell& cell) {
+  if (!record.settings.is_object()) return;
+  for (auto it = record.settings.begin(); it != record.settings.end();) {
+    const SettingRecord* s = find_setting(it.key());
+    if (s && !s->changes_results)
+      it = record.settings.erase(it);
+    else
+      ++it;
+  }
+  for (auto& [name, value] : record.settings.items()) {
+    const SettingRecord* s = find_setting(name);
+    if (!s || !value.is_object() || value.value("source", "") != "option")
+      continue;
+    const bool from_user =
+        given.count(s->id) > 0 || (s->id == Setting::kSeed && cell.seed);
+    if (!from_user) value["source"] = to_string(SettingSource::kDefault);
+  }
 }
 
 struct Worker {
@@ -311,7 +336,7 @@ double seconds_since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
-int run_sweep(const SweepCommandOptions& o, const LimitOptions& limits) {
+int run_sweep(const SweepCommandOptions& o, const SettingOptions& options) {
   if (o.output.empty())
     throw InputError("cli.sweep_output", SourceLocation{"-o", 0, 0, {}},
                      "expected -o DIR, the sweep's folder");
@@ -322,35 +347,57 @@ int run_sweep(const SweepCommandOptions& o, const LimitOptions& limits) {
       o.jobs.empty()
           ? cores
           : parse_sweep_count(o.jobs, "-j", "cli.sweep_jobs", 1, 1024);
-  SweepRunSettings settings;
-  settings.threads = o.threads > 0 ? o.threads : std::max(1, cores / jobs);
-  if (o.time_limit >= 0) settings.time_limit = o.time_limit;
-  if (o.max_iterations >= 0) settings.max_iterations = o.max_iterations;
-  if (o.exploration_weight >= 0)
-    settings.exploration_weight = o.exploration_weight;
-  settings.oracle = o.oracle;
-  if (o.risk >= 0) settings.risk = o.risk;
-  settings.repair = o.repair == "on";
-  // The limits go on to the workers; the memory limit is shared by them.
-  settings.extra_args = limits.given();
-  // Isolation changes no result, only what a crash in the solver costs. By
+  // The settings given go on to every run (run_arguments), with the
+  // sweep's own defaults of the table (--repair off, --isolate off).
+  // Isolation changes no result, only what a crash in the solver costs: by
   // default the workers solve in their own process (isolation costs each
   // run about 30 ms of CPU, a third of a small grid cell's) and a worker
   // that dies by a signal is resumed once, in isolation.
-  if (limits.memory_mib <= 0) {
+  const SettingValues given = options.given();
+  SweepRunSettings settings;
+  settings.given = given;
+  const auto isolate = settings.given.find(Setting::kIsolate);
+  const std::string isolation =
+      isolate == settings.given.end()
+          ? "default"
+          : (isolate->second.value == true ? "on" : "off");
+  settings.threads = settings.given.count(Setting::kThreads)
+                         ? settings.given.at(Setting::kThreads).value.get<int>()
+                         : std::max(1, cores / jobs);
+  settings.given.erase(Setting::kThreads);
+  // The limits go on to the workers; the memory limit is shared by them.
+  std::vector<std::string> limit_args = options.limit_arguments();
+  if (!options.is_given(Setting::kMaxMemory)) {
     char mib[32];
     std::snprintf(mib, sizeof mib, "%.0f",
                   std::max(1.0, memory_limit() / jobs / (1 << 20)));
-    settings.extra_args.insert(settings.extra_args.end(),
-                               {"--max-memory", mib});
+    settings.extra_args = {"--max-memory", mib};
+    limit_args.insert(limit_args.end(), {"--max-memory", mib});
   }
-  const std::vector<std::string> limit_args = settings.extra_args;
-  settings.extra_args.insert(
-      settings.extra_args.end(),
-      {"--isolate", o.isolate.empty() ? "off" : o.isolate});
   const std::vector<SweepCell> cells = shard_cells(all, shard);
 
   const std::string dir = o.output;
+  // A scenario file in the folder under a name the sweep writes (sweep.json,
+  // summary.csv, ...; a cell's .json, .result.json or .log in cells/) would
+  // be replaced or removed.
+  guard_folder_output(
+      "-o", dir,
+      [](const std::string& name) {
+        return name == "results.jsonl" || name == "sweep.json" ||
+               name == "summary.csv" || name == "summary.svg" ||
+               name == ".lock";
+      },
+      o.scenarios);
+  guard_folder_output(
+      "-o", (fs::path(dir) / "cells").string(),
+      [&](const std::string& name) {
+        for (const SweepCell& c : all)
+          if ((c.generated() && name == c.id + ".json") ||
+              name == c.id + ".result.json" || name == c.id + ".log")
+            return true;
+        return false;
+      },
+      o.scenarios);
   make_folder((fs::path(dir) / "cells").string());
   const FolderLock lock(dir);
   const std::string results = (fs::path(dir) / "results.jsonl").string();
@@ -359,12 +406,13 @@ int run_sweep(const SweepCommandOptions& o, const LimitOptions& limits) {
     fs::remove(results, ec);
     fs::remove(fs::path(dir) / "sweep.json", ec);
   }
-  check_settings(dir, settings);
+  check_settings(dir, settings.given);
   // A shard without cells (more shards than cells) still leaves an (empty)
   // results file, so that `sweep merge` of every shard's folder works.
   if (!fs::exists(results)) write_text_file(results, "");
-  const std::vector<SweepCell> to_run =
-      remaining_cells(cells, read_results(results));
+  const std::vector<SweepRecord> earlier = read_results(results);
+  check_records_match(all, earlier, results);
+  const std::vector<SweepCell> to_run = remaining_cells(cells, earlier);
   const int done_before = static_cast<int>(cells.size() - to_run.size());
   if (!o.quiet)
     std::cerr << "sweep: " << count_text(cells.size(), "cell")
@@ -415,7 +463,7 @@ int run_sweep(const SweepCommandOptions& o, const LimitOptions& limits) {
       args = {"run", "--resume", result, "--quiet"};
       args.insert(args.end(), limit_args.begin(), limit_args.end());
       args.insert(args.end(),
-                  {"--isolate", retry || o.isolate == "on" ? "on" : "off"});
+                  {"--isolate", retry || isolation == "on" ? "on" : "off"});
     } else {
       if (cell.generated())
         write_text_file(
@@ -424,7 +472,10 @@ int run_sweep(const SweepCommandOptions& o, const LimitOptions& limits) {
       std::error_code ec;
       fs::remove(result, ec);
       args = run_arguments(dir, cell, settings);
-      if (retry) args.back() = "on";  // the --isolate value, last
+      if (retry) {  // in isolation
+        const auto flag = std::find(args.begin(), args.end(), "--isolate");
+        if (flag != args.end() && flag + 1 != args.end()) *(flag + 1) = "on";
+      }
     }
     std::string error;
     const pid_t pid =
@@ -446,9 +497,11 @@ int run_sweep(const SweepCommandOptions& o, const LimitOptions& limits) {
     if (exited && code == 0) {
       try {
         const std::string path = cell_result_path(dir, w.cell);
-        report(record_from_result(
+        SweepRecord record = record_from_result(
             w.cell, parse_json_text(read_text_file(path), path, "result"),
-            seconds));
+            seconds);
+        mark_sweep_defaults(record, given, w.cell);
+        report(record);
       } catch (const InputError& e) {
         report(failed_record(w.cell, code, e.what(), seconds));
       }
@@ -456,7 +509,7 @@ int run_sweep(const SweepCommandOptions& o, const LimitOptions& limits) {
     }
     // A crash (inside the solver, most likely): once more, in isolation,
     // from where the journal has the run.
-    if (!exited && !w.retried && o.isolate != "off") {
+    if (!exited && !w.retried && isolation != "off") {
       std::cerr << "sweep: " << w.cell.id << " killed by signal "
                 << WTERMSIG(status) << "; resuming it in isolation (see " << log
                 << ")" << std::endl;
@@ -514,6 +567,45 @@ int run_sweep(const SweepCommandOptions& o, const LimitOptions& limits) {
   return left == 0 ? kExitOk : kExitNo;
 }
 
+// The settings the folders to merge were run with: each sweep folder's
+// sweep.json, or a merged folder's merge.json "settings" (null, unknown, in
+// a folder merged by an older catlas). Folders run with other settings than
+// the first are refused, as `catlas sweep` refuses to mix them in one
+// folder; the settings (null when none is known) go to the new merge.json.
+nlohmann::json merged_settings(const std::vector<std::string>& dirs) {
+  nlohmann::json first;
+  std::string first_path;
+  for (const std::string& dir : dirs) {
+    const fs::path sweep = fs::path(dir) / "sweep.json";
+    const fs::path merge = fs::path(dir) / "merge.json";
+    nlohmann::json settings;
+    std::string path;
+    if (fs::exists(sweep)) {
+      path = sweep.string();
+      settings = parse_json_text(read_text_file(path), path, "sweep");
+    } else if (fs::exists(merge)) {
+      path = merge.string();
+      const nlohmann::json j =
+          parse_json_text(read_text_file(path), path, "sweep");
+      if (j.is_object() && j.contains("settings")) settings = j["settings"];
+    }
+    if (settings.is_null()) continue;
+    if (first.is_null()) {
+      first = settings;
+      first_path = path;
+    } else if (settings != first) {
+      throw InputError("cli.sweep_settings", SourceLocation{path, 0, 0, {}},
+                       "this folder was run with other settings (" +
+                           settings.dump() + ") than " + first_path + " (" +
+                           first.dump() +
+                           "); merge only the shards of one sweep, run with "
+                           "the same " +
+                           compared_flags());
+    }
+  }
+  return first;
+}
+
 int run_merge(const MergeCommandOptions& o) {
   if (o.output.empty())
     throw InputError("cli.sweep_output", SourceLocation{"-o", 0, 0, {}},
@@ -532,11 +624,13 @@ int run_merge(const MergeCommandOptions& o) {
                      "this folder holds a sweep's results; merge into a new "
                      "folder (or one an earlier merge wrote)");
   const std::vector<SweepRecord> records = merge_results(o.dirs);
+  const nlohmann::json settings = merged_settings(o.dirs);
   make_folder(o.output);
   std::string lines;
   for (const SweepRecord& r : records) lines += record_to_json(r).dump() + "\n";
   write_text_file((out / "results.jsonl").string(), lines);
-  write_json_file((out / "merge.json").string(), {{"merged_from", o.dirs}});
+  write_json_file((out / "merge.json").string(),
+                  {{"merged_from", o.dirs}, {"settings", settings}});
   write_summary(o.output, records, !o.no_timings, false);
   return kExitOk;
 }
@@ -574,37 +668,10 @@ Command add_sweep_command(CLI::App& parent) {
   app->add_option("-o,--output", o->output,
                   "REQUIRED: the sweep's folder: results.jsonl, cells/, "
                   "summary.csv, summary.svg")
+      ->check(file_name())
       ->type_name("DIR");
-  app->add_option("--time-limit", o->time_limit,
-                  "Solver limit per round in seconds (default: the scenario's)")
-      ->check(finite_number(0, kMaxMagnitude, true));
-  app->add_option("--exploration-weight", o->exploration_weight,
-                  "w in J_sat + w*alpha*J_exp for every run (catlas run "
-                  "--exploration-weight; default: the scenario's)")
-      ->check(finite_number(0, kMaxMagnitude));
-  app->add_option("--risk", o->risk,
-                  "Plan every run on the risk-aware stocks, 0 <= EPS < 0.5 "
-                  "(catlas run --risk; default: the scenario's)")
-      ->check(finite_number(0, 0.5))
-      ->check(risk_level())
-      ->type_name("EPS");
-  app->add_option("--repair", o->repair,
-                  "Repair during execution in every run (catlas run --repair)")
-      ->check(CLI::IsMember({"on", "off"}))
-      ->capture_default_str();
-  app->add_option("--isolate", o->isolate,
-                  "Every run solves in child processes (catlas run "
-                  "--isolate; default: the scenario's solver.isolate, on)")
-      ->check(CLI::IsMember({"on", "off"}));
-  app->add_option("--max-iterations", o->max_iterations,
-                  "Loop iterations per cell at most (default: the scenario's)")
-      ->check(CLI::NonNegativeNumber);
-  app->add_option("--threads", o->threads,
-                  "Solver threads per worker (default: cores / jobs, at least "
-                  "1)")
-      ->check(CLI::Range(1, kMaxThreads));
-  app->add_flag("--oracle", o->oracle,
-                "Each run finishes with a round planned on the truth");
+  // The settings (the table, catlas/settings.hpp) and the input limits.
+  auto settings = add_setting_options(*app, "sweep");
   app->add_flag("--quiet", o->quiet, "No progress lines; only the table");
   app->add_flag("--no-timings", o->no_timings,
                 "Leave the run times out of the table (for comparisons)");
@@ -623,13 +690,21 @@ Command add_sweep_command(CLI::App& parent) {
       ->add_option("-o,--output", m->output,
                    "The new folder for the merged results")
       ->type_name("DIR")
-      ->required();
+      ->required()
+      ->check(file_name());
   merge->add_flag("--no-timings", m->no_timings,
                   "Leave the run times out of the table");
-  auto limits = add_limit_options(*app, true);
-  return {app, [o, m, merge, limits] {
-            limits->apply();
-            return merge->parsed() ? run_merge(*m) : run_sweep(*o, *limits);
+  // merge reads files too: its own Limits options (sweep merge DIR
+  // --max-json-depth N was "Directory does not exist: N"), or the sweep's
+  // given before `merge`.
+  auto merge_limits = add_setting_options(*merge, "sweep merge");
+  return {app, [o, m, merge, settings, merge_limits] {
+            if (merge->parsed()) {
+              apply_limits(settings->with(*merge_limits));
+              return run_merge(*m);
+            }
+            settings->apply_limits();
+            return run_sweep(*o, *settings);
           }};
 }
 

@@ -121,6 +121,42 @@ add_test(NAME travel.baseline
     ${CMAKE_CURRENT_BINARY_DIR}/baseline)
 set_tests_properties(travel.baseline PROPERTIES LABELS cli)
 
+# File and folder options given as '' (an argument the golden cases cannot
+# hold) are refused, naming the option.
+add_test(NAME cli.empty-names
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/empty-names.sh
+    $<TARGET_FILE:catlas_cli>
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.empty-names PROPERTIES LABELS cli)
+if(catlas_test_env)
+  set_tests_properties(cli.empty-names PROPERTIES
+    ENVIRONMENT "${catlas_test_env}")
+endif()
+
+# catlas run --save-plans/--report into a folder that holds an input under a
+# name they write: refused, the input unchanged (in a temporary folder).
+add_test(NAME cli.outputs-over-inputs
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/outputs-over-inputs.sh
+    $<TARGET_FILE:catlas_cli>
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.outputs-over-inputs PROPERTIES LABELS cli)
+if(catlas_test_env)
+  set_tests_properties(cli.outputs-over-inputs PROPERTIES
+    ENVIRONMENT "${catlas_test_env}")
+endif()
+
+# The soak: every shipped example x 20 seeds x repair x risk x weight, with
+# short limits: no signal, no internal error, no failed solve, and every
+# saved plan re-scored by catlas check (a few minutes; Release only, labelled
+# slow so that the sanitizer run leaves it out).
+if(NOT CATLAS_SANITIZE)
+  add_test(NAME soak
+    COMMAND ${catlas_schema_python} ${CMAKE_CURRENT_SOURCE_DIR}/soak/soak.py
+      $<TARGET_FILE:catlas_cli> ${PROJECT_SOURCE_DIR}
+      ${CMAKE_CURRENT_BINARY_DIR}/soak 2)
+  set_tests_properties(soak PROPERTIES LABELS "soak;slow" TIMEOUT 900)
+endif()
+
 # Every Catch2 case is a ctest entry: a name CMake cannot hold in a list
 # would make catch_discover_tests drop the cases after it silently.
 add_test(NAME test-discovery
@@ -171,6 +207,13 @@ if(NOT CATLAS_SANITIZE)
   set_tests_properties(cluster PROPERTIES LABELS cluster TIMEOUT 600)
 endif()
 
+# scripts/slurm/submit.sh refuses bad arguments before anything is queued
+# (a stand-in sbatch, no cluster needed).
+add_test(NAME slurm.submit-refusals
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/submit_refusals.sh
+    $<TARGET_FILE:catlas_cli>)
+set_tests_properties(slurm.submit-refusals PROPERTIES LABELS cli)
+
 # The Python module's pytest suite (tests/python/, one ctest entry per file,
 # label python), run by the interpreter the module was built for, with the
 # module from the build tree (PYTHONPATH=<build>/python).
@@ -187,7 +230,13 @@ if(TARGET catlas_python)
     "PYTHONDONTWRITEBYTECODE=1"
     "MPLBACKEND=Agg"
     "CATLAS_CLI=$<TARGET_FILE:catlas_cli>"
-    "CATLAS_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+    "CATLAS_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+    # test_pip_install.py: this build (installed into a prefix) and the
+    # folder it keeps between runs (the extension's CMake build, a venv);
+    # test_typing.py: mypy's cache.
+    "CATLAS_BUILD_TREE=${PROJECT_BINARY_DIR}"
+    "CATLAS_PIP_TEST_DIR=${CMAKE_CURRENT_BINARY_DIR}/pip-install"
+    "CATLAS_MYPY_CACHE=${CMAKE_CURRENT_BINARY_DIR}/mypy-cache")
   if(CATLAS_SANITIZE)
     # The interpreter is not instrumented: the sanitizer runtime must come
     # first (LD_PRELOAD), and libstdc++ with it, or ASan cannot intercept

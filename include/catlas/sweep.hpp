@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "catlas/error.hpp"
+#include "catlas/settings.hpp"
 
 namespace catlas {
 
@@ -56,18 +57,37 @@ struct Shard {
 /// Parses "I/N" with 1 <= I <= N; InputError "cli.sweep_shard" otherwise.
 Shard parse_shard(const std::string& text);
 
+/// Most cells one sweep may have, generated and files together: each is a
+/// worker process and a line of results.jsonl, and the list of cells is made
+/// before the first one runs.
+inline constexpr long long kMaxSweepCells = 1000000;
+
+/// Throws InputError "limit.sweep_cells" (at the options that multiply) when
+/// grid_sizes × robot_counts × seeds grid cells plus files × seeds file cells
+/// (× 1 without seeds; the grid's seeds default to 1) exceed
+/// kMaxSweepCells. Counted before anything is made.
+void check_sweep_size(size_t grid_sizes, size_t robot_counts, size_t files,
+                      std::optional<int> seeds);
+
 /// The cells of a grid sweep in their fixed order: for each N (as given),
-/// each M (as given), seeds 0..seeds-1.
+/// each M (as given), seeds 0..seeds-1. check_sweep_size first.
 std::vector<SweepCell> scalability_cells(const std::vector<int>& sizes,
                                          const std::vector<int>& robots,
                                          int seeds);
 
 /// The cells of user scenario files, in the order given: one per file (its
 /// own loop.seed, id = stem), or with `seeds` one per file and seed
-/// 0..seeds-1 (id "<stem>-s<k>"). InputError "cli.sweep_duplicate_id" when
-/// two files have the same stem.
+/// 0..seeds-1 (id "<stem>-s<k>"). check_sweep_size first; InputError
+/// "cli.sweep_duplicate_id" when two files have the same stem.
 std::vector<SweepCell> file_cells(const std::vector<std::string>& files,
                                   std::optional<int> seeds);
+
+/// The cells of a sweep: the generated ones, then the files'. InputError
+/// "cli.sweep_duplicate_id" at the file when a file's cell has the id or
+/// the group of a generated cell (n5-m1-s0.json next to --grid N=5
+/// --robots M=1): the two would share their files and summary row.
+std::vector<SweepCell> join_cells(std::vector<SweepCell> generated,
+                                  const std::vector<SweepCell>& files);
 
 /// The cells of one shard: cells[i] with i % shard.count == shard.index - 1.
 std::vector<SweepCell> shard_cells(const std::vector<SweepCell>& cells,
@@ -75,18 +95,24 @@ std::vector<SweepCell> shard_cells(const std::vector<SweepCell>& cells,
 
 /// Settings passed to every `catlas run` of a sweep.
 struct SweepRunSettings {
-  std::optional<double> time_limit;          ///< --time-limit
-  std::optional<int> max_iterations;         ///< --max-iterations
-  std::optional<double> exploration_weight;  ///< --exploration-weight
-  int threads = 1;                           ///< --threads
-  bool oracle = false;                       ///< --oracle
-  std::optional<double> risk;                ///< --risk (issue 14)
-  /// --repair on|off: a sweep's runs repair only when asked (catlas run's
-  /// default is on; every cell gets `--repair off` unless this is set).
-  bool repair = false;
-  /// Passed on to every run as they are, last (the --max-* limits).
+  int threads = 1;  ///< --threads
+  /// The settings given to the sweep (its options; the table's records,
+  /// settings.hpp), passed on to every run by their flags. A setting the
+  /// table gives the sweep a default of its own for (--repair off,
+  /// --isolate off) is passed with that default when not given.
+  SettingValues given;
+  /// Passed on to every run as they are, last (e.g. the sweep's share of
+  /// the memory limit, --max-memory).
   std::vector<std::string> extra_args;
 };
+
+/// The settings a sweep's folder keeps (DIR/sweep.json), to refuse a start
+/// or a merge that would mix results of other settings: those the sweep
+/// takes that can change results (SettingRecord::changes_results), by
+/// their option's name ("time_limit" for --time-limit). `time_limit`,
+/// `max_iterations` (null when not given) and `oracle` always, `repair`
+/// when on, the others when given: what catlas wrote before the table.
+nlohmann::json sweep_settings_json(const SettingValues& given);
 
 /// The scenario a cell runs: DIR/cells/<id>.json when generated, else the
 /// user's file.
@@ -97,8 +123,9 @@ std::string cell_result_path(const std::string& dir, const SweepCell& cell);
 std::string cell_log_path(const std::string& dir, const SweepCell& cell);
 
 /// The arguments (after the program name) of the cell's process:
-/// run SCENARIO -o RESULT --quiet --threads T [--seed S] [--time-limit S]
-/// [--max-iterations I] [--oracle].
+/// run SCENARIO -o RESULT --quiet --threads T [--seed S], then every
+/// setting of `settings.given` (and each sweep default of the table) by
+/// its flag, in the table's order, then `settings.extra_args`.
 std::vector<std::string> run_arguments(const std::string& dir,
                                        const SweepCell& cell,
                                        const SweepRunSettings& settings);
@@ -127,11 +154,23 @@ struct SweepRecord {
   /// The largest relative gap over the run's rounds, +infinity when a round
   /// has no bound (JSON null); absent with unproven_rounds.
   std::optional<double> max_gap;
+  // What the run says of itself (its result file's provenance and
+  // stop_reason; empty or null in records of runs that did not).
+  std::string catlas;         ///< the catlas version of the run
+  std::string scenario_hash;  ///< the hash of the scenario's bytes
+  std::string stop_reason;    ///< why the loop stopped
+  /// "time_limit" when a round of the run was cut by time
+  /// (round_stopped_by), else empty.
+  std::string stopped_by;
+  /// The settings in force, as the result file's provenance has them
+  /// ({name: {value, source}}, the sources from the sweep's point of view);
+  /// null when unknown.
+  nlohmann::json settings;
 };
 
 /// The ok record of a cell from its result file's JSON (README: "Result
-/// format"). InputError "sweep.result" when the JSON lacks a field or the run
-/// was interrupted.
+/// format"), with what its provenance says. InputError "sweep.result" when
+/// the JSON lacks a field or the run was interrupted.
 SweepRecord record_from_result(const SweepCell& cell,
                                const nlohmann::json& result, double seconds);
 
@@ -159,6 +198,14 @@ void append_result(const std::string& path, const SweepRecord& record);
 /// record, else the last failed one.
 std::vector<SweepRecord> latest_records(
     const std::vector<SweepRecord>& records);
+
+/// Throws InputError "cli.sweep_duplicate_id" at `results` when a record
+/// has the id of one of `cells` but not its kind (a generated cell's record
+/// from a scenario file of that name, or the reverse): resuming would take
+/// the one for the other.
+void check_records_match(const std::vector<SweepCell>& cells,
+                         const std::vector<SweepRecord>& records,
+                         const std::string& results);
 
 /// The cells still to run: those without an ok record (failed ones are
 /// retried).
@@ -189,11 +236,22 @@ struct SweepSummaryRow {
   /// Largest max_gap over those cells (+infinity when a round had no bound);
   /// NaN when none reports it.
   double max_gap = 0;
+  /// The ok cells whose run had a round cut by time (stopped_by); NaN when
+  /// no ok cell's record says why its run stopped (records written before
+  /// they did).
+  double time_limited = 0;
 };
 
 /// Groups latest_records(records) by group: generated groups by (N, M)
 /// ascending, then user files in order of first appearance.
 std::vector<SweepSummaryRow> summarize(const std::vector<SweepRecord>& records);
+
+/// What the newest record of every cell says of its run, for the summary's
+/// head: the catlas versions, and the settings that change results
+/// (SettingRecord::changes_results) that every ok cell ran with ("name
+/// value (source)"), then the names of those that differ between cells.
+/// Empty when no record has settings.
+std::string summary_provenance(const std::vector<SweepRecord>& records);
 
 /// The summary as CSV (header line, one line per row; NaN as an empty field).
 std::string summary_csv(const std::vector<SweepSummaryRow>& rows);

@@ -41,9 +41,12 @@ CASES = {
 
 
 def without_timings(value):
+    """The value without its timings and its provenance (which names the
+    catlas version and settings such as the memory limit, a share of the
+    machine's memory)."""
     if isinstance(value, dict):
         return {k: without_timings(v) for k, v in value.items()
-                if not k.endswith("_seconds")}
+                if not k.endswith("_seconds") and k != "provenance"}
     if isinstance(value, list):
         return [without_timings(v) for v in value]
     return value

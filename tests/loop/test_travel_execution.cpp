@@ -234,7 +234,7 @@ TEST_CASE("early robots wait, or take longer where they cannot",
 }
 
 TEST_CASE(
-    "a realised plan realises to itself; the simulator is "
+    "a realised plan realises to itself, and the simulator is "
     "deterministic and its executed plans replay",
     "[travel][execution]") {
   for (const char* name : {"detour.json", "diamond.json", "fetch.json"}) {

@@ -52,8 +52,13 @@ def test_plan_equals_the_cli_plan(planetary, cli, tmp_path):
                   "--time-limit", "10", "-o", out)
     assert printed.returncode == 0, printed.stderr
     r = catlas.plan(planetary, threads=1, time_limit=10)
-    assert without_timings(r.plan.to_dict()) == without_timings(
-        read_json(out))
+    expected = read_json(out)
+    # The CLI's plan file says what made it; catlas.plan does not yet.
+    provenance = expected["statistics"].pop("provenance")
+    assert provenance["command"] == "plan"
+    assert provenance["settings"]["threads"] == {"value": 1,
+                                                 "source": "option"}
+    assert without_timings(r.plan.to_dict()) == without_timings(expected)
     assert f"satisfaction: {r.satisfaction:g}" in printed.stdout
 
 
@@ -299,7 +304,10 @@ def test_render_html_and_frames_equal_the_cli(cli, tmp_path, monkeypatch,
 def test_the_gil_is_released_while_planning(planetary):
     """Another Python thread runs while catlas plans: with the GIL held it
     could not count during the call. (A long switch interval: the counter
-    does not get the GIL between reading `before` and the call.)"""
+    does not get the GIL between reading `before` and the call. The round
+    on the truth takes about 0.1 s; the round on zero stocks is proven by
+    its start in 4 ms, too short a window for the counter on a loaded
+    machine.)"""
     import sys
     import threading
     count = [0]
@@ -314,7 +322,7 @@ def test_the_gil_is_released_while_planning(planetary):
     thread.start()
     try:
         before = count[0]
-        r = catlas.plan(planetary, stocks="zero", alpha=1,
+        r = catlas.plan(planetary, stocks="truth", alpha=1,
                         exploration_weight=1, time_limit=10)
         during = count[0] - before
     finally:
