@@ -70,6 +70,17 @@ CLI::Validator file_name() {
       "");
 }
 
+CLI::Validator travel_risk_level() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        const double v = std::strtod(text.c_str(), nullptr);
+        if (v >= 1)
+          return "expected a travel risk >= 0 and < 1, got '" + text + "'";
+        return {};
+      },
+      "");
+}
+
 namespace {
 
 // The value of a setting's option text, or why it is none (the message

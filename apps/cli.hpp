@@ -73,6 +73,10 @@ void guard_folder_output(const std::string& option, const std::string& dir,
 // A validator of a real-number option: finite (no nan, no inf), within
 // [lo, hi] (lo excluded when `lo_open`), hi at most kMaxMagnitude.
 CLI::Validator finite_number(double lo, double hi, bool lo_open = false);
+// A validator of a risk level ε: below 0.5 (with finite_number(0, 0.5)).
+CLI::Validator risk_level();
+// A validator of a travel risk EPS: below 1 (with finite_number(0, 1)).
+CLI::Validator travel_risk_level();
 // A validator of an option that names a file or a folder: not empty (an
 // empty name is no file to read, and no file to write either).
 CLI::Validator file_name();

@@ -28,8 +28,9 @@ struct RunCommandOptions {
   std::string save_plans;
   std::string report;
   bool quiet = false;
-  std::string solver;  // empty: the scenario's solver.backend
-  std::string resume;  // a result file of a run to go on with
+  std::optional<double> travel_risk;  // unset: the scenario's loop setting
+  std::string solver;                 // empty: the scenario's solver.backend
+  std::string resume;                 // a result file of a run to go on with
 };
 
 // The files --save-plans writes for iteration k:
@@ -114,11 +115,12 @@ int run_run(const RunCommandOptions& given_options,
                 setting_record(entry.first).flag +
                 " was given): give only -o, --save-plans, --report, "
                 "--isolate, --quiet and the input limits with it");
-    if (!o.solver.empty())
+    if (!o.solver.empty() || o.travel_risk)
       throw InputError(
           "cli.resume_options", SourceLocation{o.resume, 0, 0, {}},
           "--resume goes on with the settings of the run it continues "
-          "(--solver was given): give only -o, --save-plans, --report, "
+          "(--solver or --travel-risk was given): give only -o, --save-plans, "
+          "--report, "
           "--isolate, --quiet and the input limits with it");
     journal = read_journal(o.resume);
     const std::string scenario = journal->settings["scenario"];
@@ -186,6 +188,7 @@ int run_run(const RunCommandOptions& given_options,
     provenance =
         provenance_to_json(make_provenance("run", o.scenario, in_force));
     if (!o.solver.empty()) lo.planner.solver.backend = o.solver;
+    if (o.travel_risk) lo.settings.travel_risk = *o.travel_risk;
   }
   if (lo.repair && !journal)
     if (const auto why = repair_unsupported(sc))
@@ -305,6 +308,14 @@ Command add_run_command(CLI::App& parent) {
                   "(CBC's program through MPS files) (default: the "
                   "scenario's solver.backend, cbc)")
       ->check(CLI::IsMember({"cbc", "cbc-program"}));
+  app->add_option("--travel-risk", o->travel_risk,
+                  "Plan on edge durations under which each round's plan "
+                  "succeeds with probability >= 1 - EPS, 0 <= EPS < 1 "
+                  "(default: the scenario's loop.travel_risk, else the "
+                  "nominal weights)")
+      ->check(finite_number(0, 1))
+      ->check(travel_risk_level())
+      ->type_name("EPS");
   app->add_flag("--quiet", o->quiet, "No progress lines");
   app->add_option(
          "--save-plans", o->save_plans,

@@ -45,6 +45,9 @@ struct RobotClass {
   std::vector<std::string> capabilities;
   Capacity capacity;
   Sensor sensor;
+  /// f_g: the probability that a working robot of the class breaks down
+  /// during a time step, for good (docs/formulation.md section 14); 0 never.
+  double failure = 0;
   bool has(const std::string& capability) const {
     for (const auto& c : capabilities)
       if (c == capability) return true;
@@ -65,6 +68,9 @@ struct BeliefSettings {
   double prior_mean = 0.0;
   double prior_variance = 3.0;
   std::vector<double> weights;  ///< α_h by resource index, default 1
+  /// n0: the travel belief's prior counts are n0 times the probabilities of
+  /// the edges' `durations` (issue 35). > 0.
+  double travel_prior_count = 1.0;
 };
 
 /// The iterative loop (docs/formulation.md section 11). The defaults are the
@@ -86,6 +92,13 @@ struct LoopSettings {
   /// the belief (risk_stocks); 0 plans on the mean. 0 <= ε < 0.5.
   double risk = setting_default(Setting::kRisk);
   // --- end risk-aware stocks ---
+  // --- travel risk (issue 35) ---
+  /// EPS of the chance-constrained travel plans (plan_with_travel_risk): the
+  /// round plans on durations under which its plan succeeds with
+  /// probability >= 1 − EPS; negative (the default): on the nominal weights.
+  /// 0 <= EPS < 1 when set.
+  double travel_risk = -1;
+  // --- end travel risk ---
 };
 
 /// MILP solver settings. The defaults are the table's (settings.hpp).
@@ -159,6 +172,18 @@ struct Scenario {
   /// exactly what they do without the key).
   bool exchange_restricted() const { return exchange_limited; }
   // ---- end exchange states ----
+
+  // ---- travel uncertainty (issue 35) ----
+  /// Some edge has a duration distribution or may be blocked, or some class
+  /// may fail: the simulator draws, and the plans report their success
+  /// probability (docs/formulation.md section 14).
+  bool has_travel_uncertainty() const {
+    if (env.has_travel()) return true;
+    for (const RobotClass& g : classes)
+      if (g.failure > 0) return true;
+    return false;
+  }
+  // ---- end travel uncertainty ----
 
   int find_resource(const std::string& resource) const {
     for (int h = 0; h < static_cast<int>(resources.size()); ++h)

@@ -67,7 +67,8 @@ def plan(scenario: Scenario, *, stocks: Stocks = "truth",
          exploration_weight: Optional[float] = None,
          time_limit: Optional[float] = None, threads: Optional[int] = None,
          gap: Optional[float] = None, travel_penalty: float = 0.0,
-         heuristic: bool = True, verbose: bool = False) -> PlanResult:
+         heuristic: bool = True, verbose: bool = False,
+         travel_risk: Optional[float] = None) -> PlanResult:
     """Plans one round, as ``catlas plan`` does: builds the MILP, solves it
     with CBC (the GIL released), decodes one trajectory per robot and
     re-scores the plan with the independent monitor.
@@ -80,14 +81,17 @@ def plan(scenario: Scenario, *, stocks: Stocks = "truth",
     time_limit (s, > 0), threads and gap: the scenario's solver settings
     unless given, as in the CLI; travel_penalty: subtract it times the
     travel time of every move; heuristic: hand CBC the constructive plan as
-    a MIP start; verbose: CBC's log on stderr. No plan is ``result.plan is
+    a MIP start; verbose: CBC's log on stderr; travel_risk: in a scenario
+    with travel uncertainty, plan on durations under which the plan succeeds
+    with probability >= 1 - travel_risk (catlas plan --travel-risk; the
+    scenario's loop.travel_risk, else the nominal weights). No plan is ``result.plan is
     None`` (``bool(result)`` false), not an exception; bad input raises
     catlas.InputError."""
     return _catlas.plan(
         scenario, stocks=stocks, omega=omega, alpha=alpha,
         exploration_weight=exploration_weight, time_limit=time_limit,
         threads=threads, gap=gap, travel_penalty=travel_penalty,
-        heuristic=heuristic, verbose=verbose)
+        heuristic=heuristic, verbose=verbose, travel_risk=travel_risk)
 
 
 @_keywords
@@ -211,7 +215,8 @@ def run(scenario: Scenario, *, seed: Optional[int] = None,
         exploration_weight: Optional[float] = None, oracle: bool = False,
         risk: Optional[float] = None, repair: Optional[bool] = None,
         journal: Optional[Path] = None, resume: Optional[Path] = None,
-        progress: Progress = False) -> RunResult:
+        progress: Progress = False,
+        travel_risk: Optional[float] = None) -> RunResult:
     """The iterative loop, as ``catlas run`` does: plan on the belief,
     execute, observe, update the Kalman filters, decay alpha, until the
     planned satisfaction is stable and executed as planned.
@@ -229,8 +234,10 @@ def run(scenario: Scenario, *, seed: Optional[int] = None,
     advances by one per iteration with the line as its postfix (its total
     set to max_iterations when None). journal: a path written after every
     iteration (catlas run -o); resume: a journal to go on with (catlas run
-    --resume). Ctrl-C stops after the current iteration and raises
-    KeyboardInterrupt with the partial RunResult in its .result."""
+    --resume); travel_risk: plan each round on durations under which it
+    succeeds with probability >= 1 - travel_risk (catlas run --travel-risk).
+    Ctrl-C stops after the current iteration and raises KeyboardInterrupt
+    with the partial RunResult in its .result."""
     execute: Any = executor
     if executor is not None and callable(executor):
         user = executor
@@ -243,7 +250,8 @@ def run(scenario: Scenario, *, seed: Optional[int] = None,
         on_iteration=on_iteration, time_limit=time_limit, threads=threads,
         exploration_weight=exploration_weight, oracle=oracle, risk=risk,
         repair=repair, journal=journal, resume=resume,
-        progress=None if progress is False else progress)
+        progress=None if progress is False else progress,
+        travel_risk=travel_risk)
 
 
 # ---- what the classes have in Python ---------------------------------------

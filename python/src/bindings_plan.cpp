@@ -17,6 +17,7 @@
 #include "catlas/monitor.hpp"
 #include "catlas/planner.hpp"
 #include "catlas/render.hpp"
+#include "catlas/travel.hpp"
 #include "simulate.hpp"
 
 namespace catlas::python {
@@ -33,6 +34,9 @@ struct PlanOutcome {
   int variables = 0, constraints = 0, integer_variables = 0;
   std::optional<Plan> plan;
   std::optional<MonitorReport> check;
+  // travel uncertainty: set in scenarios with it
+  std::optional<double> success_probability;
+  std::optional<bool> travel_risk_met;
   // For pictures: the scenario and the stocks the round planned on.
   std::shared_ptr<const Scenario> scenario;
   Eigen::MatrixXd stocks;
@@ -60,7 +64,8 @@ PlanOutcome plan_call(const Scenario& sc, py::handle stocks_arg,
                       py::handle omega_arg, py::handle alpha,
                       py::handle exploration_weight, py::handle time_limit,
                       py::handle threads, py::handle gap,
-                      py::handle travel_penalty, bool heuristic, bool verbose) {
+                      py::handle travel_penalty, bool heuristic, bool verbose,
+                      py::handle travel_risk) {
   const Eigen::MatrixXd stocks = stocks_argument(sc, stocks_arg, nullptr);
   const Eigen::VectorXd omega = omega_argument(sc, omega_arg);
   // The ranges of catlas plan's options (docs/limits.md).
@@ -86,12 +91,35 @@ PlanOutcome plan_call(const Scenario& sc, py::handle stocks_arg,
   po.solver.backend = sc.solver.backend;
   po.solver.log = verbose;
   po.heuristic_start = heuristic;
+  double eps = sc.loop.travel_risk;
+  if (!travel_risk.is_none()) {
+    const std::optional<double> given = real_number(travel_risk);
+    if (!given || !valid_travel_risk(*given))
+      bad_argument("travel_risk", "expected a number in [0, 1), found " +
+                                      std::string(py::str(travel_risk)));
+    eps = *given;
+  }
   PlanningResult r;
+  std::optional<TravelPlanning> travel;
   {
     py::gil_scoped_release release;
-    r = plan_round(sc, stocks, omega, po);
+    if (sc.has_travel_uncertainty()) {
+      // With travel uncertainty (issue 35): catlas plan --travel-risk.
+      TravelRiskOptions tro;
+      tro.eps = eps;
+      const std::unique_ptr<MilpSolver> solver = make_solver(po.solver);
+      travel = plan_with_travel_risk(sc, stocks, omega, po, *solver,
+                                     model_law(sc), tro);
+      r = travel->round;
+    } else {
+      r = plan_round(sc, stocks, omega, po);
+    }
   }
   PlanOutcome out;
+  if (travel && has_solution(r.solve.status)) {
+    out.success_probability = travel->success_probability;
+    if (eps >= 0) out.travel_risk_met = travel->met;
+  }
   out.status = r.plan.status;
   out.reason = r.reason;
   if (r.solve.status == SolveStatus::kInfeasible)  // catlas plan's reason:
@@ -562,6 +590,13 @@ void bind_plan(py::module_& m) {
           "'exploration_weight', 'travel_penalty', 'time_limit', 'gap', "
           "'threads', 'isolate', 'heuristic'} (the scenario's where "
           "catlas.plan was not given them, as catlas plan)")
+      .def_readonly("success_probability", &PlanOutcome::success_probability,
+                    "The probability that the plan is executed as planned "
+                    "(travel durations, blocked edges, breakdowns); None in "
+                    "a scenario without travel uncertainty")
+      .def_readonly("travel_risk_met", &PlanOutcome::travel_risk_met,
+                    "With travel_risk: whether success_probability >= 1 - "
+                    "travel_risk; None otherwise")
       .def("__bool__", [](const PlanOutcome& o) { return o.plan.has_value(); })
       .def("_repr_svg_", &outcome_svg,
            "_repr_svg_(self)\n--\n\n"
@@ -596,9 +631,11 @@ void bind_plan(py::module_& m) {
         py::arg("time_limit") = py::none(), py::arg("threads") = py::none(),
         py::arg("gap") = py::none(), py::arg("travel_penalty") = 0.0,
         py::arg("heuristic") = true, py::arg("verbose") = false,
+        py::arg("travel_risk") = py::none(),
         "plan(scenario, *, stocks='truth', omega='uniform', alpha=0.0, "
         "exploration_weight=None, time_limit=None, threads=None, gap=None, "
-        "travel_penalty=0.0, heuristic=True, verbose=False)\n--\n\n"
+        "travel_penalty=0.0, heuristic=True, verbose=False, "
+        "travel_risk=None)\n--\n\n"
         "catlas.plan (the package's wrapper documents it).");
   m.def("check", &check_call, py::arg("scenario"), py::arg("plan"),
         py::kw_only(), py::arg("stocks") = "truth",

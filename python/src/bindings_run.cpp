@@ -17,6 +17,7 @@
 #include "catlas/limits.hpp"
 #include "catlas/loop.hpp"
 #include "catlas/render.hpp"
+#include "catlas/travel.hpp"
 #include "simulate.hpp"
 
 namespace catlas::python {
@@ -76,8 +77,8 @@ RunOutcome run_call(const Scenario& sc, py::handle seed_arg,
                     py::object on_iteration, py::handle time_limit,
                     py::handle threads, py::handle exploration_weight,
                     bool oracle, py::handle risk, py::handle repair,
-                    py::handle journal, py::handle resume,
-                    py::object progress) {
+                    py::handle journal, py::handle resume, py::object progress,
+                    py::handle travel_risk) {
   if (!executor.is_none() && !PyCallable_Check(executor.ptr()))
     bad_argument("executor", "expected a callable executor(plan, belief)");
   if (!on_iteration.is_none() && !PyCallable_Check(on_iteration.ptr()))
@@ -102,6 +103,13 @@ RunOutcome run_call(const Scenario& sc, py::handle seed_arg,
       bad_argument("risk", "expected a number in [0, 0.5), found " +
                                std::string(py::str(risk)));
     lo.settings.risk = *eps;
+  }
+  if (!travel_risk.is_none()) {
+    const std::optional<double> eps = real_number(travel_risk);
+    if (!eps || !valid_travel_risk(*eps))
+      bad_argument("travel_risk", "expected a number in [0, 1), found " +
+                                      std::string(py::str(travel_risk)));
+    lo.settings.travel_risk = *eps;
   }
   // Repair during execution (catlas run --repair): on by default with the
   // built-in simulator, which it needs; a Python executor runs plans as made.
@@ -137,11 +145,12 @@ RunOutcome run_call(const Scenario& sc, py::handle seed_arg,
     if (!seed_arg.is_none() || !max_iterations.is_none() ||
         !time_limit.is_none() || !threads.is_none() ||
         !exploration_weight.is_none() || oracle || !risk.is_none() ||
-        !repair.is_none())
+        !repair.is_none() || !travel_risk.is_none())
       bad_argument("resume",
                    "a resumed run goes on with the settings of its journal: "
                    "leave out seed, max_iterations, time_limit, threads, "
-                   "exploration_weight, oracle, risk and repair");
+                   "exploration_weight, oracle, risk, travel_risk and "
+                   "repair");
     if (!executor.is_none())
       bad_argument("resume",
                    "a resumed run needs the built-in simulator (the journal "
@@ -523,11 +532,11 @@ void bind_run(py::module_& m) {
         py::arg("exploration_weight") = py::none(), py::arg("oracle") = false,
         py::arg("risk") = py::none(), py::arg("repair") = py::none(),
         py::arg("journal") = py::none(), py::arg("resume") = py::none(),
-        py::arg("progress") = py::none(),
+        py::arg("progress") = py::none(), py::arg("travel_risk") = py::none(),
         "run(scenario, *, seed=None, max_iterations=None, executor=None, "
         "on_iteration=None, time_limit=None, threads=None, "
         "exploration_weight=None, oracle=False, risk=None, repair=None, "
-        "journal=None, resume=None, progress=None)\n--\n\n"
+        "journal=None, resume=None, progress=None, travel_risk=None)\n--\n\n"
         "catlas.run (the package's wrapper documents it).");
 }
 

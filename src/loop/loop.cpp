@@ -3,20 +3,43 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <sstream>
 #include <string>
 
 #include "catlas/error.hpp"
 #include "catlas/io.hpp"
 #include "catlas/tolerance.hpp"
+#include "catlas/travel.hpp"
 #include "io/json_reader.hpp"
 
 namespace catlas {
 
+namespace {
+
+// The plan as it happens on the way (travel uncertainty, issue 35): drawn
+// from `rng` once per execution, nothing drawn without travel uncertainty.
+Plan on_the_way(const Scenario& world, const Plan& plan, std::mt19937_64& rng,
+                TravelEvents& events) {
+  if (!world.has_travel_uncertainty()) return plan;
+  const TravelDraw draw = draw_travel(world, true_law(world), rng);
+  Realisation real = realise_plan(world, plan, draw);
+  events = std::move(real.events);
+  return std::move(real.plan);
+}
+
+}  // namespace
+
 Executor simulator_executor(const Scenario& scenario, std::mt19937_64& rng) {
   return [&scenario, &rng](const Plan& plan, int) {
-    Execution ex = execute_plan(scenario, plan);
+    TravelEvents events;
+    Execution ex =
+        execute_plan(scenario, on_the_way(scenario, plan, rng, events));
     ExecutionOutcome out;
+    if (scenario.has_travel_uncertainty()) {
+      ex.executed.statistics["travel"] = travel_events_json(scenario, events);
+      out.travel = std::move(events);
+    }
     out.satisfaction = ex.report.satisfaction;
     out.observations = observe(scenario, ex.executed, rng);
     out.states_observed = static_cast<int>(ex.observed_states.size());
@@ -32,9 +55,17 @@ WorldExecutor world_simulator(std::mt19937_64& rng) {
 WorldExecutor world_simulator(std::mt19937_64& rng, ExecutionHooks hooks) {
   return [&rng, hooks = std::move(hooks)](const Plan& plan, int, const Belief&,
                                           const Scenario& world) {
-    Execution ex = hooks.empty() ? execute_plan(world, plan)
-                                 : execute_plan(world, plan, hooks);
+    // The travel the world draws (durations, closed edges, breakdowns), then
+    // the pickups.
+    TravelEvents events;
+    const Plan realised = on_the_way(world, plan, rng, events);
+    Execution ex = hooks.empty() ? execute_plan(world, realised)
+                                 : execute_plan(world, realised, hooks);
     ExecutionOutcome out;
+    if (world.has_travel_uncertainty()) {
+      ex.executed.statistics["travel"] = travel_events_json(world, events);
+      out.travel = std::move(events);
+    }
     out.satisfaction = ex.report.satisfaction;
     // Without reset the robots report what they leave: the next truth,
     // before production (docs/formulation.md section 11).
@@ -223,6 +254,10 @@ LoopResult run_loop(
   const LoopSettings& settings = options.settings;
   const bool reset = sc.dynamics.reset;
   CATLAS_CHECK(valid_risk(settings.risk), "risk level outside [0, 0.5)");
+  CATLAS_CHECK(
+      settings.travel_risk < 0 || valid_travel_risk(settings.travel_risk),
+      "travel risk outside [0, 1)");
+  const bool travelling = sc.has_travel_uncertainty();
   LoopResult result;
   if (options.resume) {
     result = *options.resume;
@@ -256,7 +291,18 @@ LoopResult run_loop(
     const PlannerOptions po = round_planner_options(options, i);
     Eigen::MatrixXd stocks = risk_stocks(sc, result.belief, settings.risk);
     Eigen::VectorXd omega = uncertainty_map(sc, result.belief);
-    PlanningResult planned = plan_round(sc, stocks, omega, po, *solver);
+    // With travel uncertainty (issue 35): the nominal plan or the plan with
+    // a travel risk, and its success probability; without, plan_round.
+    std::optional<TravelPlanning> travel;
+    if (travelling) {
+      TravelRiskOptions tro;
+      tro.eps = settings.travel_risk;
+      travel = plan_with_travel_risk(sc, stocks, omega, po, *solver,
+                                     travel_mean(sc, result.belief), tro);
+    }
+    PlanningResult planned = travel
+                                 ? std::move(travel->round)
+                                 : plan_round(sc, stocks, omega, po, *solver);
     IterationRecord rec;
     rec.iteration = i;
     rec.alpha = po.encoder.alpha;
@@ -265,6 +311,12 @@ LoopResult run_loop(
     rec.gap = planned.solve.gap;
     rec.build_seconds = planned.build_seconds;
     rec.solve_seconds = planned.solve_seconds;
+    if (travel) {
+      // Every round of the search counts.
+      rec.solve_seconds = travel->seconds - planned.build_seconds;
+      rec.success_probability = travel->success_probability;
+      rec.travel_rounds = travel->rounds;
+    }
     rec.variables = planned.variables;
     rec.constraints = planned.rows;
     rec.truth_total = totals(world);
@@ -290,12 +342,18 @@ LoopResult run_loop(
     ExecutionOutcome outcome = execute(planned.plan, i, result.belief, world);
     rec.satisfaction_executed = outcome.satisfaction;
     rec.repairs = std::move(outcome.repairs);
+    if (travelling && outcome.executed.statistics.contains("travel"))
+      rec.travel = outcome.executed.statistics["travel"];
     rec.states_observed = outcome.states_observed;
     update_belief(result.belief, outcome.observations);
+    // The travel belief learns the durations seen (issue 35).
+    for (const Traversal& t : outcome.travel.traversals)
+      observe_duration(result.belief, sc, t.edge, t.steps);
     if (!reset) world.truth = carried_over(world, outcome);
     // Against the truth the next iteration faces (the same truth with reset).
     rec.estimation_error = estimation_error(world, result.belief);
     rec.uncertainty_total = uncertainty_total(result.belief);
+    rec.travel_error = travel_error(sc, result.belief);
     predict(result.belief, sc.dynamics.process_variance);
     rec.plan = std::move(planned.plan);
     rec.executed = std::move(outcome.executed);
@@ -366,6 +424,11 @@ std::string progress_line(const IterationRecord& r) {
   }
   if (r.risk > 0)
     line += "  (mean " + fixed(r.satisfaction_planned_mean, 3) + ")";
+  if (r.travel.is_object()) {  // a scenario with travel uncertainty
+    line += "  success " + fixed(r.success_probability, 3);
+    if (!r.travel.value("as_planned", true)) line += " (deviated)";
+    line += "  travel error " + fixed(r.travel_error, 3);
+  }
   line += "  solve " + fixed(r.solve_seconds, 1) + "s";
   // What the robots expected, on what they knew at t, from going on with the
   // plan and from the repaired one: the decision's figures.
@@ -419,6 +482,13 @@ nlohmann::json to_json(const Scenario& sc, unsigned long long seed,
     if (r.risk > 0) {
       it["risk"] = r.risk;
       it["satisfaction_planned_mean"] = r.satisfaction_planned_mean;
+    }
+    // travel uncertainty (issue 35): only in scenarios with it.
+    if (sc.has_travel_uncertainty()) {
+      it["success_probability"] = r.success_probability;
+      it["travel_rounds"] = r.travel_rounds;
+      it["travel_error"] = r.travel_error;
+      if (!r.travel.is_null()) it["travel"] = r.travel;
     }
     if (result.repair) {
       nlohmann::json repairs = nlohmann::json::array();
@@ -513,6 +583,11 @@ class StateReader {
     out.result.belief.mean = matrix(*resume, "mean", rp, H, Q);
     out.result.belief.variance = matrix(*resume, "variance", rp, H, Q);
     out.result.truth = matrix(*resume, "truth", rp, H, Q);
+    // The travel belief (issue 35): its counts as written.
+    out.result.belief.travel = make_prior(sc_).travel;
+    if (!out.result.belief.travel.empty())
+      if (const OJson* t = member(*resume, "travel", rp))
+        travel_counts(*t, rp + "/travel", out.result.belief.travel);
     if (const OJson* s = member(*resume, "stable", rp))
       out.result.stable =
           json_reader::read_integer(r_, *s, rp + "/stable", 0).value_or(0);
@@ -632,6 +707,26 @@ class StateReader {
     return m;
   }
 
+  // Counts of the travel belief, one list per edge of the shape of
+  // `counts` (the prior's).
+  void travel_counts(const OJson& j, const std::string& p,
+                     std::vector<std::vector<double>>& counts) {
+    bool shaped = j.is_array() && j.size() == counts.size();
+    for (size_t e = 0; shaped && e < counts.size(); ++e)
+      shaped = j[e].is_array() && j[e].size() == counts[e].size();
+    if (!shaped)
+      return r_.error("resume.shape", p,
+                      "expected the travel belief's counts, one list per "
+                      "edge over its durations");
+    for (size_t e = 0; e < counts.size(); ++e)
+      for (size_t i = 0; i < counts[e].size(); ++i)
+        counts[e][i] = json_reader::read_number(r_, j[e][i],
+                                                p + "/" + std::to_string(e) +
+                                                    "/" + std::to_string(i),
+                                                json_reader::Bound::any())
+                           .value_or(0);
+  }
+
   IterationRecord iteration(const OJson& j, const std::string& p) {
     IterationRecord rec;
     if (!j.is_object()) {
@@ -655,6 +750,12 @@ class StateReader {
     rec.solve_seconds = number(j, "solve_seconds", p, 0, false);
     rec.build_seconds = number(j, "build_seconds", p, 0, false);
     rec.risk = number(j, "risk", p, 0, false);
+    rec.success_probability = number(j, "success_probability", p, 1, false);
+    rec.travel_rounds =
+        static_cast<int>(number(j, "travel_rounds", p, 0, false));
+    rec.travel_error = number(j, "travel_error", p, 0, false);
+    if (j.is_object() && j.contains("travel"))
+      rec.travel = nlohmann::json::parse(j.at("travel").dump());
     rec.satisfaction_planned_mean =
         j.contains("satisfaction_planned_mean")
             ? number(j, "satisfaction_planned_mean", p)
@@ -734,6 +835,9 @@ nlohmann::json loop_settings_to_json(const LoopOptions& lo) {
   for (const SettingRecord& s : user_settings())
     if (journaled(s)) out[s.name] = loop_field(copy, s.id).get();
   out["backend"] = lo.planner.solver.backend;
+  // (Only when set, so that the journals of runs without it are unchanged.)
+  if (lo.settings.travel_risk >= 0)
+    out["travel_risk"] = lo.settings.travel_risk;
   return out;
 }
 
@@ -765,6 +869,16 @@ void apply_loop_settings(const nlohmann::json& j, const std::string& file,
   } else {
     lo.planner.solver.backend = backend->get<std::string>();
   }
+  // The travel risk: absent when the run planned on the nominal weights.
+  const auto travel = j.find("travel_risk");
+  if (travel == j.end()) {
+    lo.settings.travel_risk = -1;
+  } else if (!travel->is_number() ||
+             !valid_travel_risk(travel->get<double>())) {
+    fail("/travel_risk", "travel_risk: expected a number >= 0 and < 1");
+  } else {
+    lo.settings.travel_risk = travel->get<double>();
+  }
 }
 
 nlohmann::json loop_state_to_json(const Scenario& sc, const LoopResult& so_far,
@@ -779,13 +893,16 @@ nlohmann::json loop_state_to_json(const Scenario& sc, const LoopResult& so_far,
     rounds.push_back(std::move(round));
   }
   (void)sc;
-  return {{"settings", std::move(settings)},
-          {"rng", rng_text(rng)},
-          {"stable", so_far.stable},
-          {"mean", matrix_json(so_far.belief.mean)},
-          {"variance", matrix_json(so_far.belief.variance)},
-          {"truth", matrix_json(so_far.truth)},
-          {"rounds", std::move(rounds)}};
+  nlohmann::json out = {{"settings", std::move(settings)},
+                        {"rng", rng_text(rng)},
+                        {"stable", so_far.stable},
+                        {"mean", matrix_json(so_far.belief.mean)},
+                        {"variance", matrix_json(so_far.belief.variance)},
+                        {"truth", matrix_json(so_far.truth)},
+                        {"rounds", std::move(rounds)}};
+  // The travel belief's counts (issue 35), only when there is one.
+  if (!so_far.belief.travel.empty()) out["travel"] = so_far.belief.travel;
+  return out;
 }
 
 LoopState read_loop_state(const Scenario& sc, const nlohmann::json& file,
