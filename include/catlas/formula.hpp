@@ -120,6 +120,12 @@ struct Overloaded : Ts... {
 template <class... Ts>
 Overloaded(Ts...) -> Overloaded<Ts...>;
 
+/// False for every type: the last branch of an `if constexpr` chain over
+/// the node kinds is `static_assert(kUnhandledNode<N>, ...)`, so that a new
+/// kind of node makes the compiler list every visitor that must handle it.
+template <class>
+inline constexpr bool kUnhandledNode = false;
+
 /// Calls f(child) for each direct operand of `node`, in text order: the
 /// operands of ∧ and ∨, the operand of F and G, the left then the right
 /// operand of U; none for `true` and tasks.
@@ -136,6 +142,10 @@ void for_each_child(const FormulaNode& node, F&& f) {
         } else if constexpr (std::is_same_v<N, Until>) {
           f(n.left);
           f(n.right);
+        } else if constexpr (!std::is_same_v<N, TrueFormula> &&
+                             !std::is_same_v<N, Task>) {
+          static_assert(kUnhandledNode<N>,
+                        "a formula node kind this visitor does not handle");
         }
       },
       node.value);

@@ -569,8 +569,11 @@ long long wide_bound(const Formula& f) {
         } else if constexpr (std::is_same_v<N, Until>) {
           return n.interval.b +
                  std::max(wide_bound(n.left), wide_bound(n.right));
+        } else if constexpr (std::is_same_v<N, TrueFormula>) {
+          return 0;
         } else {
-          return 0;  // true
+          static_assert(kUnhandledNode<N>,
+                        "a formula node kind this visitor does not handle");
         }
       },
       f->value);

@@ -89,6 +89,9 @@ struct FormulaSize {
             nonzeros += times * (1 + 5 * w + w * w / 2);
             walk(n.left, lo, hi + n.interval.b);
             walk(n.right, lo + n.interval.a, hi + n.interval.b);
+          } else if constexpr (!std::is_same_v<N, TrueFormula>) {
+            static_assert(kUnhandledNode<N>,
+                          "a formula node kind this visitor does not handle");
           }
         },
         f->value);
@@ -190,6 +193,10 @@ double estimate_monitor_bytes(const Scenario& sc) {
           } else if constexpr (std::is_same_v<N, Until>) {
             stack.push_back(v.left.get());
             stack.push_back(v.right.get());
+          } else if constexpr (!std::is_same_v<N, TrueFormula> &&
+                               !std::is_same_v<N, Task>) {
+            static_assert(kUnhandledNode<N>,
+                          "a formula node kind this visitor does not handle");
           }
         },
         n->value);

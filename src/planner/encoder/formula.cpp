@@ -37,6 +37,9 @@ void Builder::collect_instance_times(const FormulaNode* node, int t) {
             if (s < t + n.interval.b) collect_instance_times(n.left.get(), s);
             if (s >= t + n.interval.a) collect_instance_times(n.right.get(), s);
           }
+        } else if constexpr (!std::is_same_v<T, TrueFormula>) {
+          static_assert(kUnhandledNode<T>,
+                        "a formula node kind this visitor does not handle");
         }
       },
       node->value);
@@ -322,7 +325,7 @@ Value Builder::formula_value(const FormulaNode* node, int t) {
           for (int s = t + n.interval.a; s <= t + n.interval.b; ++s)
             parts.emplace_back(formula_value(n.operand.get(), s), w);
           return weighted_mean(parts, "G" + tag);
-        } else {  // Until
+        } else if constexpr (std::is_same_v<T, Until>) {
           std::vector<Value> ops;
           for (int s = t + n.interval.a; s <= t + n.interval.b; ++s) {
             std::vector<std::pair<Value, double>> parts;
@@ -338,6 +341,9 @@ Value Builder::formula_value(const FormulaNode* node, int t) {
                 weighted_mean(parts, "Uw" + tag + "@" + std::to_string(s)));
           }
           return max_of(ops, "U" + tag);
+        } else {
+          static_assert(kUnhandledNode<T>,
+                        "a formula node kind this visitor does not handle");
         }
       },
       node->value);
