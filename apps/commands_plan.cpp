@@ -123,7 +123,7 @@ int run_plan(const PlanCommandOptions& o, const SettingOptions& options) {
             << "solve_seconds: " << format_number(r.solve_seconds, 3) << "\n";
   if (!has_solution(r.solve.status)) return kExitNoPlan;
   if (!o.output.empty()) {
-    // The plan file says what made it (README, "Result format").
+    // The plan file says what made it (docs/result-format.md).
     Plan plan = r.plan;
     plan.statistics["provenance"] =
         provenance_to_json(make_provenance("plan", o.scenario, settings));

@@ -207,7 +207,7 @@ int run_run(const RunCommandOptions& given_options,
   nlohmann::json settings = loop_settings_to_json(lo);
   settings["scenario"] = o.scenario;
   settings["scenario_hash"] = content_hash(o.scenario);
-  // The result file says what made it (README, "Result format").
+  // The result file says what made it (docs/result-format.md).
   const auto result_json = [&](const LoopResult& so_far) {
     nlohmann::json j = to_json(sc, seed, so_far);
     if (!provenance.is_null()) j["provenance"] = provenance;

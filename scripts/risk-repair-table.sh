@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The trade-off of risk-aware stocks and repair during execution (README,
+# The trade-off of risk-aware stocks and repair during execution (docs/results.md,
 # "Risk and repair"): the case study's loop for ε in {0, 0.05, 0.2} x repair
 # {off, on}, seeds 1-7, both exploration weights, and one table row per
 # setting (iterations to planned 1, iterations executed below planned, mean

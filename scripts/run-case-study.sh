@@ -14,7 +14,7 @@ build_catlas
 # then an oracle round (planned on the truth) as the reference.
 mkdir -p out
 build/catlas validate examples/planetary.json > /dev/null
-# The paper's loop, without repair during execution (README, "Risk and repair").
+# The paper's loop, without repair during execution (docs/results.md, "Risk and repair").
 build/catlas run examples/planetary.json --max-iterations 10 --oracle --repair off \
   --save-plans out/planetary-plans --report out/planetary-report \
   -o out/planetary-result.json "$@"

@@ -330,7 +330,7 @@ LoopResult run_loop(
 /// when not optimal. The iteration is numbered as in the result file (from
 /// 0).
 std::string progress_line(const IterationRecord& record);
-/// The result file (README: "Result format"); timings included unless
+/// The result file (docs/result-format.md); timings included unless
 /// `with_timings` is false (for byte-comparisons). Each iteration whose
 /// round was cut by time says so (`stopped_by`, round_stopped_by). The
 /// command-line tool adds the run's `provenance` (provenance_to_json).
@@ -356,7 +356,7 @@ struct LoopState {
 };
 
 /// The `resume` object of a result file written while the loop runs
-/// (README, "Result format"): what run_loop needs to go on
+/// (docs/result-format.md): what run_loop needs to go on
 /// besides the result file's iterations (every round's plans, stocks and
 /// Ω, the belief, the truth, the count of stable iterations, the random
 /// source's state), plus `settings` (the caller's, kept as given, for a

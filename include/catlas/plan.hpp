@@ -1,4 +1,4 @@
-// The plan file (README: "Plan format"): one timeline per robot, the
+// The plan file (docs/plan-format.md): one timeline per robot, the
 // resources each robot carries, the task claims and the stocks the plan
 // relies on. Names, not indices, so that a plan stands on its own.
 #pragma once

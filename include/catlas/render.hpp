@@ -78,10 +78,10 @@ struct MapLayers {
 /// (checked): stocks are H×Q and Ω has Q entries.
 std::string render_map_svg(const Scenario& sc, const MapLayers& layers);
 
-/// The run curves of a result file (`catlas run -o`, README "Result
-/// format"): satisfaction per iteration (planned, executed, the oracle as a
-/// dashed line) and estimation error per resource per iteration, as two
-/// panels. Throws InputError "render.result" with the JSON path (in `file`)
+/// The run curves of a result file (`catlas run -o`,
+/// docs/result-format.md): satisfaction per iteration (planned, executed, the
+/// oracle as a dashed line) and estimation error per resource per iteration, as
+/// two panels. Throws InputError "render.result" with the JSON path (in `file`)
 /// on a missing or ill-typed field.
 std::string render_run_svg(const nlohmann::json& result,
                            const std::string& file = "");

@@ -1,5 +1,6 @@
-// A planning problem as read from a scenario JSON file (README: "Scenario
-// format"). Everything is resolved to dense indices and validated.
+// A planning problem as read from a scenario JSON file
+// (docs/scenario-format.md). Everything is resolved to dense indices and
+// validated.
 #pragma once
 
 #include <Eigen/Core>

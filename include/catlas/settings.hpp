@@ -175,7 +175,7 @@ using SettingValues = std::map<Setting, SettingValue>;
 /// {"name": {"value": v, "source": "scenario"}, ...}.
 nlohmann::json settings_to_json(const SettingValues& values);
 
-/// What a run, a round or a sweep cell ran with (README, "Result format"):
+/// What a run, a round or a sweep cell ran with (docs/result-format.md):
 /// the catlas version, the command, the scenario file and the hash of its
 /// bytes, and every setting in force with its source.
 struct Provenance {

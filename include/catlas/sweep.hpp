@@ -168,8 +168,8 @@ struct SweepRecord {
   nlohmann::json settings;
 };
 
-/// The ok record of a cell from its result file's JSON (README: "Result
-/// format"), with what its provenance says. InputError "sweep.result" when
+/// The ok record of a cell from its result file's JSON (docs/result-format.md),
+/// with what its provenance says. InputError "sweep.result" when
 /// the JSON lacks a field or the run was interrupted.
 SweepRecord record_from_result(const SweepCell& cell,
                                const nlohmann::json& result, double seconds);
