@@ -10,7 +10,13 @@
 #      with their optima, with the start and with CBC alone (SHAPES_ONLY=1:
 #      this section alone);
 #   4. with SCALE=1, past the paper: oracle rounds of generated grids up to
-#      30x30 with 90 robots.
+#      30x30 with 90 robots;
+#   5. determinism (DETERMINISM_ONLY=1: this section alone): the case study's
+#      loop at both weights (seeds DET_SEEDS, default 1) and the paper grid's
+#      8x8 cells at w = 1 (robots DET_ROBOTS, default 1-5, seeds DET_GRID_SEEDS,
+#      default 2), run twice, idle and with a busy loop on every core; the
+#      result files compared timings aside (scripts/compare_results.py):
+#      identical, or the rows where the time limit's safety net cut a search.
 # Usage: bash scripts/bench.sh [TIME_LIMIT]   (default 60 s per round)
 # BASELINE=PATH runs every round also with the catlas binary at PATH (e.g. a
 # build of an earlier commit), one line each, next to this build's
@@ -100,6 +106,53 @@ until_rounds() {
   round_threads=2
 }
 
+# The determinism check: the same runs idle and under full load.
+determinism() {
+  local det=${work}/det seeds=${DET_SEEDS:-1} robots=${DET_ROBOTS:-1,2,3,4,5}
+  local grid_seeds=${DET_GRID_SEEDS:-2} label w s i status=0
+  mkdir -p "${det}"
+  echo
+  echo "== determinism: case study at w = 0.001 and 1 (seeds ${seeds}), 8x8 cells at w = 1"
+  echo "   (M = ${robots}, ${grid_seeds} seeds), idle and with $(nproc) busy loops; timings aside"
+  det_runs() {
+    for w in 0.001 1; do
+      for s in ${seeds//,/ }; do
+        build/catlas run examples/planetary.json --exploration-weight "${w}" --seed "${s}" \
+          --quiet -o "${det}/$1-planetary-w${w}-s${s}.json" > /dev/null
+      done
+    done
+    build/catlas sweep --grid N=8 --robots "M=${robots}" --seeds "${grid_seeds}" \
+      --exploration-weight 1 -j 1 --quiet -o "${det}/$1-grid" > /dev/null
+  }
+  local t0=${SECONDS}
+  det_runs idle
+  echo "   idle: $(( SECONDS - t0 )) s"
+  local busy=()
+  for (( i = 0; i < $(nproc); ++i )); do
+    (while :; do :; done) &
+    busy+=($!)
+  done
+  t0=${SECONDS}
+  det_runs loaded || status=$?
+  kill "${busy[@]}"
+  wait "${busy[@]}" 2> /dev/null || true
+  echo "   loaded: $(( SECONDS - t0 )) s"
+  [[ ${status} == 0 ]] || { echo "determinism: a loaded run failed (${status})"; return 1; }
+  for w in 0.001 1; do
+    for s in ${seeds//,/ }; do
+      python3 scripts/compare_results.py "${det}/idle-planetary-w${w}-s${s}.json" \
+        "${det}/loaded-planetary-w${w}-s${s}.json" || status=1
+    done
+  done
+  python3 scripts/compare_results.py "${det}/idle-grid" "${det}/loaded-grid" || status=1
+  return "${status}"
+}
+
+if [[ ${DETERMINISM_ONLY:-0} == 1 ]]; then
+  determinism
+  exit $?
+fi
+
 if [[ ${SHAPES_ONLY:-0} == 1 ]]; then
   echo "== the shape suite (tests/data/shapes): with the start | CBC alone (--no-heuristic)"
   shape_suite
@@ -153,6 +206,8 @@ echo "== the shape suite (tests/data/shapes): with the start | CBC alone (--no-h
 shape_suite
 
 until_rounds
+
+determinism || true
 
 if [[ ${SCALE:-0} == 1 ]]; then
   echo

@@ -248,11 +248,13 @@ LoopOptions loop_options(const Scenario& scenario, const std::string& command,
                          SettingValues* in_force = nullptr);
 
 /// "time_limit" when a round's search was cut by time: its status is
-/// "feasible" or "no_solution" (the solver stopped at a limit, and the time
-/// limit is the only one catlas sets), or its plan statistics say
-/// `margin_skipped` (the improvers were left out past the limit); "" when
-/// it was not. Result files, plan files and sweep records call this
-/// `stopped_by`.
+/// "feasible" or "no_solution" (the exact solve stopped at its time limit,
+/// the only limit it has), its plan statistics say `margin_skipped` (the
+/// improvers were left out past the limit) or `stopped_by` "time_limit" (a
+/// search below the exact solve was cut by the safety net); "work" when
+/// the statistics say `stopped_by` "work" (a search stopped at its work
+/// budget, the same on every machine); "" otherwise. Result files, plan
+/// files and sweep records call this `stopped_by`.
 std::string round_stopped_by(const std::string& status,
                              const nlohmann::json& statistics);
 

@@ -72,15 +72,17 @@ struct PlanningResult {
 ///   rs at every state of the region at once).
 /// For ∨ the max of the single-task bounds. It ignores travel, time and
 /// capacity, so no plan can beat it. For every other shape, formula_bound.
-/// nullopt for a flat formula without resource tasks. Its solves stop after
-/// `time_limit_s` seconds (keeping what they proved).
+/// nullopt for a flat formula without resource tasks. Its solves stop at a
+/// node limit (10 a column, at least 1000), or after `time_limit_s` seconds,
+/// the safety net (keeping what they proved).
 std::optional<double> satisfaction_bound(const Scenario& scenario,
                                          const Eigen::MatrixXd& stocks,
                                          MilpSolver& solver,
                                          double time_limit_s = 10);
 
 /// The formula bound, for any nesting of ∧, ∨, F, G and U: the optimum (or,
-/// when its search stops at `time_limit_s`, the proven bound) of the MILP that
+/// when its search stops at the node limit of satisfaction_bound or at
+/// `time_limit_s`, the proven bound) of the MILP that
 /// evaluates every instance (ψ, t) the formula reaches with the monitor's
 /// rules (∧ and G the mean, ∨ and F the max, U the max over the switch
 /// times of ½(z_ψ2(s) + mean_{r<s} z_ψ1(r))) and the predicates at their

@@ -43,7 +43,10 @@ struct SolverOptions {
   /// make_solver: the backend's id ("cbc", "cbc-program"; available_solvers).
   std::string backend = "cbc";
   double time_limit_s = 60;  ///< wall-clock seconds
-  double mip_gap = 1e-3;     ///< relative gap
+  /// Branch-and-bound nodes, a stop that does not depend on the machine's
+  /// speed (-1: no limit).
+  long long node_limit = -1;
+  double mip_gap = 1e-3;  ///< relative gap
   int threads = 1;
   bool log = false;           ///< solver log to stderr
   bool deterministic = true;  ///< deterministic parallel mode when threads > 1
@@ -66,6 +69,9 @@ struct SolveResult {
   double seconds = 0;          ///< wall time of the solve
   std::vector<double> values;  ///< one per variable when has_solution
   std::string message;         ///< why, when the solver failed or stopped early
+  /// Stopped by the time limit or a stop request (kFeasible or
+  /// kNoSolutionAtLimit); false for a stop at the node limit.
+  bool time_cut = false;
 };
 
 /// A MILP solver: a backend (SolverBackend), or a wrapper around one (the

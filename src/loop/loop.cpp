@@ -142,9 +142,16 @@ std::string round_stopped_by(const std::string& status,
   const bool skipped = statistics.is_object() &&
                        statistics.contains("margin_skipped") &&
                        statistics["margin_skipped"] == true;
-  return status == "feasible" || status == "no_solution" || skipped
-             ? "time_limit"
-             : "";
+  // The planner's own word on its searches ("work" or "time_limit").
+  const std::string searches = statistics.is_object() &&
+                                       statistics.contains("stopped_by") &&
+                                       statistics["stopped_by"].is_string()
+                                   ? statistics["stopped_by"].get<std::string>()
+                                   : "";
+  if (status == "feasible" || status == "no_solution" || skipped ||
+      searches == "time_limit")
+    return "time_limit";
+  return searches == "work" ? "work" : "";
 }
 
 Provenance make_provenance(const std::string& command, const std::string& file,

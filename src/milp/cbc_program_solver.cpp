@@ -180,6 +180,11 @@ class CbcProgramSolver : public SolverBackend {
                                       (options.deterministic ? 100 : 0))});
     if (options.presolve == Presolve::kOff)
       argv.insert(argv.end(), {"-preprocess", "off"});
+    argv.insert(argv.end(), {"-randomSeed", "1234567"});
+    if (options.node_limit >= 0)
+      argv.insert(argv.end(),
+                  {"-maxNodes", std::to_string(std::min<long long>(
+                                    options.node_limit, 2147483647LL))});
     argv.insert(argv.end(), {"-solve", "-solution", solution, "-quit"});
     // Past the limit and a grace the program is stopped.
     const auto kill_at =
@@ -188,6 +193,7 @@ class CbcProgramSolver : public SolverBackend {
     const int code = run_program(argv, scratch.file("log.txt"), kill_at);
     if (code == -1) {
       result.status = SolveStatus::kNoSolutionAtLimit;
+      result.time_cut = true;
       result.message = program_ + " ran past its time limit and was stopped";
     } else {
       const SolutionFile file = read_solution(solution, n);
@@ -216,6 +222,10 @@ class CbcProgramSolver : public SolverBackend {
         result.message = program_ + ": " + o;
         return result;
       }
+      // "Stopped on nodes": the node limit; any other stop is by time.
+      result.time_cut = (result.status == SolveStatus::kFeasible ||
+                         result.status == SolveStatus::kNoSolutionAtLimit) &&
+                        o.find("on nodes") == std::string::npos;
       if (has_solution(result.status)) result.values = file.values;
     }
     // The program states no bound: an optimum's is its objective, any other

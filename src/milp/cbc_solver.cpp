@@ -241,6 +241,10 @@ class DeadlineHandler : public ClpEventHandler {
   std::shared_ptr<Deadline> deadline_;
 };
 
+// Clp's random seed (its default): ties in degenerate LPs broken the same way
+// on every run.
+constexpr int kClpSeed = 1234567;
+
 // How long after CBC's own time limit the deadline falls: CBC stops its
 // search at the limit by itself (and post-processes its incumbent with
 // working LPs); the deadline only cuts what CBC does not check.
@@ -313,6 +317,14 @@ SolveResult run_cbc(const MilpModel& model, const CoinModel& coin,
     args.push_back("-threads");
     args.push_back(std::to_string(threads));
   }
+  // Clp's seed fixed (its default; 0 would take the time of day); CBC's own
+  // stays at its fixed default (-1). docs/cbc.md, "Reproducible solves".
+  args.insert(args.end(), {"-randomSeed", std::to_string(kClpSeed)});
+  if (options.node_limit >= 0) {
+    args.push_back("-maxNodes");
+    args.push_back(
+        std::to_string(std::min<long long>(options.node_limit, 2147483647LL)));
+  }
   args.insert(args.end(), options.driver_args.begin(),
               options.driver_args.end());
   args.push_back("-solve");
@@ -353,6 +365,10 @@ SolveResult run_cbc(const MilpModel& model, const CoinModel& coin,
     result.message = "CBC stopped with status " + std::to_string(status) + "/" +
                      std::to_string(secondary) + " and no solution";
   }
+  // A stop at a limit is by time unless CBC says it was the node limit.
+  result.time_cut = (result.status == SolveStatus::kFeasible ||
+                     result.status == SolveStatus::kNoSolutionAtLimit) &&
+                    (deadline->passed || secondary != 3);
   if (has_solution(result.status)) result.values.assign(x, x + n);
   // Minimised by CBC: an unknown bound is -infinity.
   result.best_bound =
@@ -434,6 +450,7 @@ SolveResult CbcSolver::solve_from_start(const MilpModel& model,
     out.best_bound = s - sign * delta;
   } else {
     out.status = SolveStatus::kFeasible;
+    out.time_cut = r.time_cut;
     // No bound from a search cut short is an unknown bound (infinite gap),
     // not the start's objective, which would read as a proof.
     out.best_bound = std::isfinite(r.best_bound) ? r.best_bound : -sign * kInf;

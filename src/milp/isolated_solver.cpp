@@ -109,6 +109,7 @@ std::string encode_request(const MilpModel& model, const SolverOptions& o) {
   Writer w;
   w.put(static_cast<int64_t>(Clock::now().time_since_epoch().count()));
   w.put(o.time_limit_s);
+  w.put(static_cast<int64_t>(o.node_limit));
   w.put(o.mip_gap);
   w.put(static_cast<int32_t>(o.threads));
   w.put(static_cast<uint8_t>(o.log));
@@ -143,13 +144,14 @@ bool decode_request(const std::string& bytes, MilpModel& model,
   uint8_t log = 0, deterministic = 0;
   double offset = 0;
   uint64_t n = 0;
-  int64_t sent = 0;
-  if (!r.get(sent) || !r.get(o.time_limit_s) || !r.get(o.mip_gap) ||
-      !r.get(threads) || !r.get(log) || !r.get(deterministic) ||
-      !r.get(presolve) || !r.get_vector(o.mip_start) || !r.get(sense) ||
-      !r.get(offset) || !r.get(n))
+  int64_t sent = 0, node_limit = 0;
+  if (!r.get(sent) || !r.get(o.time_limit_s) || !r.get(node_limit) ||
+      !r.get(o.mip_gap) || !r.get(threads) || !r.get(log) ||
+      !r.get(deterministic) || !r.get(presolve) || !r.get_vector(o.mip_start) ||
+      !r.get(sense) || !r.get(offset) || !r.get(n))
     return false;
   sent_at = Clock::time_point(Clock::duration(sent));
+  o.node_limit = node_limit;
   o.threads = threads;
   o.log = log != 0;
   o.deterministic = deterministic != 0;
@@ -193,6 +195,7 @@ std::string encode_result(const SolveResult& s) {
   w.put(s.gap);
   w.put(static_cast<int64_t>(s.nodes));
   w.put(s.seconds);
+  w.put(static_cast<uint8_t>(s.time_cut));
   w.put_string(s.message);
   w.put_vector(s.values);
   return framed(std::move(w.bytes()));
@@ -203,8 +206,9 @@ bool decode_result(const std::string& bytes, int num_variables,
   Reader r(bytes);
   int32_t status = 0;
   int64_t nodes = 0;
+  uint8_t time_cut = 0;
   if (!r.get(status) || !r.get(s.objective) || !r.get(s.best_bound) ||
-      !r.get(s.gap) || !r.get(nodes) || !r.get(s.seconds) ||
+      !r.get(s.gap) || !r.get(nodes) || !r.get(s.seconds) || !r.get(time_cut) ||
       !r.get_string(s.message) || !r.get_vector(s.values) || !r.at_end())
     return false;
   if (status < 0 || status > static_cast<int32_t>(SolveStatus::kSolverFailed))
@@ -214,6 +218,7 @@ bool decode_result(const std::string& bytes, int num_variables,
     return false;
   s.status = static_cast<SolveStatus>(status);
   s.nodes = nodes;
+  s.time_cut = time_cut != 0;
   return true;
 }
 
@@ -590,6 +595,7 @@ class IsolatedSolver : public MilpSolver {
       r.status = SolveStatus::kNoSolutionAtLimit;
       r.best_bound = model.sense() == Sense::kMaximize ? kInf : -kInf;
       r.gap = kInf;
+      r.time_cut = true;
       r.message = stopped
                       ? "the solve was stopped on request"
                       : "the solver ran past its time limit and was stopped";

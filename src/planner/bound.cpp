@@ -17,6 +17,14 @@
 namespace catlas {
 namespace {
 
+/// The bound models' node limit: kBoundNodesPerColumn a column, at least
+/// kMinBoundNodes (a search stopped there keeps the bound it proved).
+constexpr long long kBoundNodesPerColumn = 10;
+constexpr long long kMinBoundNodes = 1000;
+long long bound_nodes(const MilpModel& m) {
+  return std::max(kMinBoundNodes, kBoundNodesPerColumn * m.num_variables());
+}
+
 /// The resource bound of the tasks in `group` (their values averaged), or 1
 /// when none requests a resource.
 double group_bound(const Scenario& sc, const Eigen::MatrixXd& stocks,
@@ -74,7 +82,9 @@ double group_bound(const Scenario& sc, const Eigen::MatrixXd& stocks,
       m.add_row("consumed[" + sc.resources[h].name + "]", consumed, -kInf,
                 total);
   }
-  SolveResult r = solver.solve(m, so);
+  SolverOptions limited = so;
+  limited.node_limit = bound_nodes(m);
+  SolveResult r = solver.solve(m, limited);
   // The search is complete: its bound (≥ the best value) is the bound.
   if (r.status == SolveStatus::kOptimal)
     return std::min(1.0, std::max(r.objective, r.best_bound) + kSolverTol);
@@ -108,6 +118,7 @@ class FormulaBound {
     model_.set_objective_coef(root.var, 1.0);
     SolverOptions so;
     so.time_limit_s = time_limit_s;
+    so.node_limit = bound_nodes(model_);
     so.mip_gap = 0;
     so.threads = 1;
     const SolveResult r = solver.solve(model_, so);

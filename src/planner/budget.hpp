@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <functional>
+#include <memory>
 #include <utility>
 
 #include "planner/deadline.hpp"
@@ -16,15 +17,17 @@ inline double seconds_since(std::chrono::steady_clock::time_point t0) {
       .count();
 }
 
-/// The round's time limit L (seconds), handed out once: every solve of a
-/// candidate generator gets max(1, L/10), the earlier-starts search
-/// max(1, L/2) in all; the exact solve gets max(1, L −
-/// the time the round has taken so far (the build, the bound and the
-/// candidates) − grace); an improver's solve max(1, L/10), but no
+/// The round's time limit L (seconds), handed out once, and the log of what
+/// stopped its searches (StopLog, shared by copies). The searches below the
+/// exact solve stop on work budgets (SearchWork), with L as their safety
+/// net: a solve of a candidate generator or of the bound is given what is
+/// left of L (at least 1 s) beside its node limit. The exact solve gets
+/// max(1, L − the time the round has taken so far (the build, the bound and
+/// the candidates) − grace); an improver's solve max(1, L/10), but no
 /// more than half of what is left of L + grace (grace = max(2 s, 5 % of L),
 /// what a round may run past L), and at least 0.5 s. Past L no more
-/// candidates are made and, with a start, the exact solve is skipped. The
-/// clock starts when the budget is made.
+/// candidates are made and, with a start, the exact solve is skipped (the
+/// log notes a cut by time). The clock starts when the budget is made.
 class RoundBudget {
  public:
   explicit RoundBudget(double limit_s,
@@ -33,7 +36,8 @@ class RoundBudget {
                        std::function<bool()> stop = {})
       : limit_s_(limit_s),
         start_(start),
-        end_(Deadline(start, std::move(stop)).earlier_by(-limit_s)) {}
+        end_(Deadline(start, std::move(stop)).earlier_by(-limit_s)),
+        log_(std::make_shared<StopLog>()) {}
 
   /// L after the start (and the stop request): the build and the searches
   /// stop there.
@@ -45,13 +49,17 @@ class RoundBudget {
   double limit_s() const { return limit_s_; }
   /// Seconds since the budget was made.
   double elapsed_s() const { return seconds_since(start_); }
-  /// One solve inside a candidate generator.
-  double candidate_solve_s() const { return std::max(1.0, limit_s_ / 10); }
-  /// The earlier-starts search of the start, all its solves and walks:
-  /// max(1, L/2). (It runs only when exploration is all that keeps the start
-  /// from the ceiling, where CBC's bound is that ceiling and its search
-  /// rarely moves.)
-  double start_search_s() const { return std::max(1.0, limit_s_ / 2); }
+  /// The safety net of one solve inside a candidate generator or of the
+  /// bound (which stop at their node limits): what is left of L, at least
+  /// 1 s.
+  double candidate_solve_s() const { return std::max(1.0, left_s()); }
+  /// A search's budget of `units`, with L (and the stop request) as its
+  /// safety net, reporting to the round's log.
+  WorkBudget work(long long units) const {
+    return WorkBudget(units, end_, log_.get());
+  }
+  /// What stopped the round's searches so far.
+  StopLog& log() const { return *log_; }
   /// One solve inside an improver.
   double improver_solve_s() const {
     const double left = limit_s_ + grace_s() - elapsed_s();
@@ -59,8 +67,13 @@ class RoundBudget {
   }
   /// How far past L a round may run: max(2 s, 5 % of L).
   double grace_s() const { return std::max(2.0, 0.05 * limit_s_); }
-  /// Whether the limit L has passed (or a stop was requested).
-  bool expired() const { return end_.passed(); }
+  /// Whether the limit L has passed (or a stop was requested); the log
+  /// notes a cut by time when it has.
+  bool expired() const {
+    if (!end_.passed()) return false;
+    log_->note(SearchStop::kTime);
+    return true;
+  }
   /// Seconds left of L (0 once it has passed).
   double left_s() const { return end_.left_s(); }
   /// A stage's share, but no more than what is left of L (at least
@@ -85,6 +98,34 @@ class RoundBudget {
   double limit_s_;
   std::chrono::steady_clock::time_point start_;
   Deadline end_;
+  std::shared_ptr<StopLog> log_;
+};
+
+/// The work budgets of a round's searches, from the size of its problem
+/// (R robots, T tasks, horizon K; docs/planner.md, "Work budgets"), never
+/// from the clock: the same scenario, stocks and Ω give the same searches
+/// on every machine.
+struct SearchWork {
+  SearchWork(int robots, int tasks, int horizon) {
+    const long long r = std::max(1, robots), t = std::max(1, tasks);
+    const long long k = std::max(1, horizon);
+    window_moves = kWindowMovesPerRobotStep * r * (k + 1);
+    start_search_moves = kStartSearchWindows * window_moves * (t + 1);
+    candidate_nodes = kCandidateNodesPerRobotTask * r * t;
+  }
+  /// The window search of the start (improving the best candidate):
+  /// kWindowMovesPerRobotStep·R·(K + 1) moves.
+  long long window_moves = 0;
+  /// The earlier-starts search, its candidates, windows, kicks and route
+  /// searches: kStartSearchWindows·(T + 1) window searches' worth.
+  long long start_search_moves = 0;
+  /// CBC's nodes in one candidate's fixed-flow solve:
+  /// kCandidateNodesPerRobotTask·R·T.
+  long long candidate_nodes = 0;
+
+  static constexpr long long kWindowMovesPerRobotStep = 100;
+  static constexpr long long kStartSearchWindows = 10;
+  static constexpr long long kCandidateNodesPerRobotTask = 100;
 };
 
 }  // namespace catlas

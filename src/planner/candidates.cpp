@@ -3,7 +3,6 @@
 #include "planner/candidates.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -224,7 +223,8 @@ void start_candidates(const Scenario& sc, const Eigen::MatrixXd& stocks,
     if (budget.expired()) return;
     std::vector<double> flows = assignment_from_schedule(sc, easy, routes);
     if (flows.empty()) continue;
-    so.time_limit_s = budget.capped(budget.candidate_solve_s());
+    so.time_limit_s = budget.candidate_solve_s();
+    so.node_limit = search_work(sc).candidate_nodes;
     std::optional<Candidate> c =
         make_candidate(sc, enc, plan_on_flows(sc, easy, flows, so, solver));
     if (c && !take(std::move(*c))) return;
@@ -319,17 +319,22 @@ std::map<int, int> earlier_starts(const std::map<int, TaskDemand>& demands,
   return out;
 }
 
+SearchWork search_work(const Scenario& sc) {
+  return SearchWork(static_cast<int>(sc.robots.size()),
+                    static_cast<int>(tasks(sc.formula).size()), sc.horizon);
+}
+
 Candidate explored(const Scenario& sc, const Eigen::MatrixXd& stocks,
                    const Eigen::VectorXd& omega, const Encoding& enc,
                    Candidate c, double ceiling, double mip_gap,
-                   double time_limit_s, bool kicks) {
+                   WorkBudget& work, bool kicks) {
   std::optional<Candidate> stretched =
       make_candidate(sc, enc, improve_exploration(sc, c.plan, stocks, omega));
   if (stretched && stretched->objective > c.objective + kZeroTol)
     c = std::move(*stretched);
   if (within_gap(ceiling, c.objective, mip_gap)) return c;
   std::optional<Candidate> windows = make_candidate(
-      sc, enc, explore_windows(sc, c.plan, stocks, omega, time_limit_s, kicks));
+      sc, enc, explore_windows(sc, c.plan, stocks, omega, work, kicks));
   if (windows && windows->objective > c.objective + kZeroTol)
     c = std::move(*windows);
   return c;
@@ -346,12 +351,12 @@ Candidate search_earlier_starts(const Scenario& sc,
                                 const Eigen::VectorXd& omega,
                                 const Encoding& enc,
                                 const PlannerOptions& options, Candidate best,
-                                double ceiling, double time_limit_s,
+                                double ceiling, WorkBudget& work,
                                 const RoundBudget& budget, MilpSolver& solver) {
-  const auto t0 = std::chrono::steady_clock::now();
   const double gap = options.solver.mip_gap;
-  // The starts get two thirds of the time, the exact route search the rest.
-  auto left = [&] { return time_limit_s * 2 / 3 - seconds_since(t0); };
+  // The starts get two thirds of the work, the exact route search the rest.
+  WorkBudget starts = work.part(work.left() / 3 * 2);
+  auto left = [&] { return starts.spend(0); };
   const std::map<int, TaskDemand> demands = start_demands(sc.formula);
   int longest = 0;
   for (const auto& [task, d] : demands)
@@ -373,54 +378,57 @@ Candidate search_earlier_starts(const Scenario& sc,
     if (at - pool.begin() < kRouteStarts) pool.insert(at, c);
     if (static_cast<int>(pool.size()) > kRouteStarts) pool.pop_back();
   };
-  auto try_variant = [&](const std::map<int, int>& starts, bool couriers) {
-    if (within_gap(ceiling, best.objective, gap) || left() <= 0) return;
-    auto key = std::make_pair(starts, couriers);
+  auto try_variant = [&](const std::map<int, int>& starts_at, bool couriers) {
+    if (within_gap(ceiling, best.objective, gap) || !left()) return;
+    auto key = std::make_pair(starts_at, couriers);
     if (std::find(tried.begin(), tried.end(), key) != tried.end()) return;
     tried.push_back(std::move(key));
     start_candidates(
-        sc, stocks, omega, enc, options, starts, spans, budget, solver,
+        sc, stocks, omega, enc, options, starts_at, spans, budget, solver,
         [&](Candidate c) {
+          // A candidate evaluated is a unit of the search's work.
+          if (!starts.spend(1)) return false;
           const size_t h = hash_of(c.assignment);
           if (std::find(seen.begin(), seen.end(), h) != seen.end())
-            return left() > 0;
+            return left();
           seen.push_back(h);
           c = explored(sc, stocks, omega, enc, std::move(c), ceiling, gap,
-                       std::max(0.0, left()), /*kicks=*/true);
+                       starts, /*kicks=*/true);
           keep(c);
           if (c.objective > best.objective + kZeroTol) best = std::move(c);
-          return !within_gap(ceiling, best.objective, gap) && left() > 0;
+          return !within_gap(ceiling, best.objective, gap) && left();
         },
         couriers);
   };
   // The window search on `best` first goes on where its own share cut it,
   // with the kicks.
-  best = explored(sc, stocks, omega, enc, std::move(best), ceiling, gap,
-                  std::max(0.0, left()), /*kicks=*/true);
+  best = explored(sc, stocks, omega, enc, std::move(best), ceiling, gap, starts,
+                  /*kicks=*/true);
   keep(best);
   // Then the same starts with the pickups handed to other robots, then
   // earlier starts, each with the greedy's routes and then with couriers.
   try_variant(latest, true);
   for (int delta = 1; delta <= longest; ++delta) {
-    if (within_gap(ceiling, best.objective, gap) || left() <= 0) break;
+    if (within_gap(ceiling, best.objective, gap) || !left()) break;
     for (bool couriers : {false, true})
       try_variant(earlier_starts(demands, delta), couriers);
     if (demands.size() < 2) continue;
     for (const auto& [task, d] : demands) {
-      std::map<int, int> starts = latest;
-      starts[task] = std::max(d.first.a, d.first.b - delta);
-      for (bool couriers : {false, true}) try_variant(starts, couriers);
+      std::map<int, int> starts_at = latest;
+      starts_at[task] = std::max(d.first.a, d.first.b - delta);
+      for (bool couriers : {false, true}) try_variant(starts_at, couriers);
     }
   }
+  work.absorb(starts);
   // What the starts left: the exact route search from the best few, each
   // getting an equal part of what is left.
   for (size_t i = 0; i < pool.size(); ++i) {
-    const double rest = time_limit_s - seconds_since(t0);
-    if (within_gap(ceiling, best.objective, gap) || rest <= 0) break;
+    if (within_gap(ceiling, best.objective, gap) || !work.spend(0)) break;
+    WorkBudget share =
+        work.part(work.left() / static_cast<long long>(pool.size() - i));
     std::optional<Candidate> routed = make_candidate(
-        sc, enc,
-        explore_routes(sc, pool[i].plan, stocks, omega,
-                       rest / static_cast<double>(pool.size() - i)));
+        sc, enc, explore_routes(sc, pool[i].plan, stocks, omega, share));
+    work.absorb(share);
     if (routed && routed->objective > best.objective + kZeroTol)
       best = std::move(*routed);
   }

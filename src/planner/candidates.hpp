@@ -107,8 +107,9 @@ std::vector<std::map<int, int>> staggered_starts(
 /// (and `spans`, as in delivery_routes; with `couriers`, courier_routes
 /// instead), each completed by the easy model
 /// (α = 0, the tasks' starts fixed to [t, t + span], the robot flows fixed
-/// to the routes') solved by `solver` within budget.candidate_solve_s(),
-/// handed in turn to `take` while it returns true.
+/// to the routes') solved by `solver` within search_work's candidate_nodes
+/// (its safety net budget.candidate_solve_s()), handed in turn to `take`
+/// while it returns true.
 void start_candidates(const Scenario& scenario, const Eigen::MatrixXd& stocks,
                       const Eigen::VectorXd& omega, const Encoding& encoding,
                       const PlannerOptions& options,
@@ -121,7 +122,7 @@ void start_candidates(const Scenario& scenario, const Eigen::MatrixXd& stocks,
 /// The best candidate for `encoding` by objective, from the generators in
 /// turn: for the latest starts and then each staggered variant, the
 /// delivery routes with the rest of the easy model for those starts solved
-/// by `solver` (robot flows fixed, each solve budget.candidate_solve_s());
+/// by `solver` (robot flows fixed, each solve within its node limit);
 /// the waiting plan when none exists. Stops once a candidate is within the
 /// solver's gap of `ceiling`. nullopt when no generator yields one.
 std::optional<Candidate> best_candidate(
@@ -141,14 +142,18 @@ std::map<int, TaskDemand> start_demands(const Formula& formula);
 std::map<int, int> earlier_starts(const std::map<int, TaskDemand>& demands,
                                   int delta);
 
+/// The work budgets of `scenario`'s round (SearchWork of its robots, tasks
+/// and horizon).
+SearchWork search_work(const Scenario& scenario);
+
 /// `candidate` after the exploration improvers: improve_exploration, then
 /// (unless already within the solver's gap of `ceiling`) explore_windows
-/// for at most `time_limit_s` (with its kicks when `kicks`); each kept only
-/// when its objective is higher.
+/// within `work` (with its kicks when `kicks`); each kept only when its
+/// objective is higher.
 Candidate explored(const Scenario& scenario, const Eigen::MatrixXd& stocks,
                    const Eigen::VectorXd& omega, const Encoding& encoding,
                    Candidate candidate, double ceiling, double mip_gap,
-                   double time_limit_s, bool kicks = false);
+                   WorkBudget& work, bool kicks = false);
 
 /// The earlier-starts search (docs/planner.md, "Earlier starts and the beam
 /// walk"), for a start whose exploration is what keeps it from the ceiling:
@@ -158,13 +163,14 @@ Candidate explored(const Scenario& scenario, const Eigen::MatrixXd& stocks,
 /// earlier_starts(start_demands(formula), δ), then each task alone δ steps
 /// earlier (the others at their latest), each with the greedy's and then the
 /// courier routes: the candidates of start_candidates, each explored with
-/// the kicks (the window search getting what is left of two thirds of
-/// `time_limit_s`). Then, while the best is not within the solver's gap of
-/// `ceiling`, explore_routes from each of the (at most 4) explored
-/// candidates of highest objective in turn, best first, each for an equal
-/// part of what is left of `time_limit_s`. Returns the best by objective,
-/// `best` when none beats it; the variants stop when one is within the gap
-/// or after two thirds of `time_limit_s`. Doing a task earlier frees the end
+/// the kicks (each candidate a unit of the work, the window search getting
+/// what is left of two thirds of `work`). Then, while the best is not within
+/// the solver's gap of `ceiling`, explore_routes from each of the (at most
+/// 4) explored candidates of highest objective in turn, best first, each
+/// with an equal part of what is left of `work`. Returns the best by
+/// objective, `best` when none beats it; the variants stop when one is
+/// within the gap or two thirds of `work` are spent. Doing a task earlier
+/// frees the end
 /// of the horizon, where a robot may walk anywhere; handing a pickup to
 /// another robot frees the one that made it.
 Candidate search_earlier_starts(const Scenario& scenario,
@@ -172,7 +178,7 @@ Candidate search_earlier_starts(const Scenario& scenario,
                                 const Eigen::VectorXd& omega,
                                 const Encoding& encoding,
                                 const PlannerOptions& options, Candidate best,
-                                double ceiling, double time_limit_s,
+                                double ceiling, WorkBudget& work,
                                 const RoundBudget& budget, MilpSolver& solver);
 
 }  // namespace catlas

@@ -1,13 +1,15 @@
 // When a stage of a round must stop: a point on the steady clock and a stop
 // request (Ctrl-C), handed down from plan_round to every stage of the round
 // (the build included) as OMPL's PlannerTerminationCondition is handed to a
-// planner. Users: planner.
+// planner; and a search's budget of work (WorkBudget), counted in the units
+// the search does, with such a Deadline as its safety net. Users: planner.
 #pragma once
 
 #include <algorithm>
 #include <chrono>
 #include <exception>
 #include <functional>
+#include <limits>
 #include <utility>
 
 namespace catlas {
@@ -51,6 +53,79 @@ class Deadline {
   }
   Clock::time_point at_ = Clock::time_point::max();
   std::function<bool()> stop_;
+};
+
+/// Why searches stopped before they were done, the most telling kept: a cut
+/// by the time limit (or a stop request) over a stop at a work budget.
+enum class SearchStop { kNone, kWork, kTime };
+
+/// What stopped the searches of one round (shared by its WorkBudgets).
+class StopLog {
+ public:
+  void note(SearchStop s) {
+    if (static_cast<int>(s) > static_cast<int>(worst_)) worst_ = s;
+  }
+  SearchStop worst() const { return worst_; }
+
+ private:
+  SearchStop worst_ = SearchStop::kNone;
+};
+
+/// A search's budget: `units` of the work it counts (moves tried, nodes),
+/// spent one call at a time, so that where it stops depends on the model
+/// and not on the machine's speed; the Deadline `net` stops it too (the
+/// round's time limit, a stop request), and `log` (when not null) learns
+/// which of the two stopped it.
+class WorkBudget {
+ public:
+  /// Unlimited work and time.
+  WorkBudget() = default;
+  explicit WorkBudget(long long units, Deadline net = {},
+                      StopLog* log = nullptr)
+      : units_(std::max(0LL, units)), net_(std::move(net)), log_(log) {}
+
+  /// Spends `n` units; false (from then on) once the budget was spent before
+  /// this call or the net has passed.
+  bool spend(long long n = 1) {
+    if (stopped_ != SearchStop::kNone) return false;
+    if (used_ >= units_) {
+      stop(SearchStop::kWork);
+      return false;
+    }
+    if (net_.passed()) {
+      stop(SearchStop::kTime);
+      return false;
+    }
+    used_ += n;
+    return true;
+  }
+  /// A budget of at most `units` of what is left, with the same net and log;
+  /// what it spends is this one's to take back (absorb).
+  WorkBudget part(long long units) const {
+    return WorkBudget(std::min(units, left()), net_, log_);
+  }
+  /// Takes the units `part` spent (and its stop by the net) as spent here.
+  void absorb(const WorkBudget& part) {
+    used_ = std::min(units_, used_ + part.used_);
+    if (part.stopped_ == SearchStop::kTime) stop(SearchStop::kTime);
+  }
+  long long units() const { return units_; }
+  long long used() const { return used_; }
+  long long left() const { return std::max(0LL, units_ - used_); }
+  /// What stopped it (kNone while it may go on).
+  SearchStop stopped() const { return stopped_; }
+  const Deadline& net() const { return net_; }
+
+ private:
+  void stop(SearchStop why) {
+    stopped_ = why;
+    if (log_) log_->note(why);
+  }
+  long long units_ = std::numeric_limits<long long>::max();
+  long long used_ = 0;
+  Deadline net_;
+  StopLog* log_ = nullptr;
+  SearchStop stopped_ = SearchStop::kNone;
 };
 
 /// Thrown by a stage that stopped at its deadline without a result (the

@@ -1,7 +1,6 @@
 // The exploration improvers: idle stretches, then any window of a route with
 // slack, turned into greedy walks through uncertain states.
 #include <algorithm>
-#include <chrono>
 #include <functional>
 #include <limits>
 #include <optional>
@@ -96,8 +95,8 @@ class Explorer {
   /// The window search: passes over the robots, each change the best walk
   /// of the first window (most slack first) that raises J_exp and passes
   /// the rule, until a pass changes nothing.
-  Schedule run_windows(Schedule plan, double time_limit_s, bool kicks) {
-    std::optional<Acceptance> rule = start_search(plan, time_limit_s);
+  Schedule run_windows(Schedule plan, WorkBudget& work, bool kicks) {
+    std::optional<Acceptance> rule = start_search(plan, work);
     if (!rule) return plan;
     for (int pass = 0; pass < kPasses; ++pass) {
       bool improved = false;
@@ -116,14 +115,14 @@ class Explorer {
   }
 
   /// Rounds of the exact route sweeps (exact_routes), each followed by the
-  /// window search's passes, while a round changes the plan and for at most
-  /// `time_limit_s` seconds.
-  Schedule run_routes(Schedule plan, double time_limit_s) {
-    std::optional<Acceptance> rule = start_search(plan, time_limit_s);
+  /// window search's passes, while a round changes the plan and `work`
+  /// lasts.
+  Schedule run_routes(Schedule plan, WorkBudget& work) {
+    std::optional<Acceptance> rule = start_search(plan, work);
     if (!rule || K_ > kRouteMaxHorizon) return plan;
     prepare_routes();
     tabu_.assign(plan.robots.size(), {});
-    for (int round = 0; round < kRouteRounds && !past_deadline(); ++round) {
+    for (int round = 0; round < kRouteRounds && !out_of_work(); ++round) {
       const bool slid = slide_claims(plan, *rule);
       if (!exact_routes(plan, *rule) && !slid) break;
       local_search(plan, *rule, plan.robots.size() - 1);
@@ -132,14 +131,12 @@ class Explorer {
   }
 
  private:
-  /// The deadline `time_limit_s` from now, and the rule of a search from
-  /// `plan` (its floors, J_exp by the sight table); nullopt when the monitor
-  /// finds `plan` infeasible.
+  /// The search's budget `work`, and the rule of a search from `plan` (its
+  /// floors, J_exp by the sight table); nullopt when the monitor finds
+  /// `plan` infeasible.
   std::optional<Acceptance> start_search(const Schedule& plan,
-                                         double time_limit_s) {
-    deadline_ = std::chrono::steady_clock::now() +
-                std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                    std::chrono::duration<double>(time_limit_s));
+                                         WorkBudget& work) {
+    work_ = &work;
     std::optional<Acceptance> rule =
         Acceptance::no_worse_than(sc_, stocks_, omega_, plan);
     if (rule) rule->use_sight(sight_);
@@ -184,6 +181,8 @@ class Explorer {
   // The exact route search: nodes per robot, and sweeps over the robots.
   static constexpr long kRouteNodes = 300000;
   static constexpr int kRouteSweeps = 10;
+  // The route search's nodes that count as one unit of a search's work.
+  static constexpr long kRouteNodesPerUnit = 1024;
   // Rounds of route sweeps and passes.
   static constexpr int kRouteRounds = 8;
   // The longest horizon the route search (one level of recursion a step)
@@ -201,7 +200,7 @@ class Explorer {
   bool improve_robot(Schedule& plan, size_t j, Acceptance& rule) const {
     for (const Window& w : windows(plan.robots[j]))
       for (Strategy s : {Strategy::kRatio, Strategy::kGain, Strategy::kBeam}) {
-        if (past_deadline()) return false;
+        if (out_of_work()) return false;
         Schedule trial = plan;
         if (!walk(trial, j, w, s)) continue;
         const double e = exploration_value(trial, sc_, sight_, omega_);
@@ -238,7 +237,7 @@ class Explorer {
         Schedule flat = plan;
         stay(flat.robots[j], s, e);
         if (shift_detour_from(plan, flat, j, rule, s)) return true;
-        if (past_deadline()) return false;
+        if (out_of_work()) return false;
       }
     }
     return false;
@@ -269,7 +268,7 @@ class Explorer {
             if (m > 0 && departs(rp, k0 + m - 1)) break;
             if (state_at(rp, k0 + m) < 0) continue;
             for (int delta = room; delta >= 2; --delta) {
-              if (past_deadline()) return false;
+              if (out_of_work()) return false;
               Schedule trial = base;
               shift(trial.robots[j], k0, s, delta);
               if (!walk(trial, j, Window{k0, k0 + delta + m, false, 0},
@@ -822,7 +821,7 @@ class Explorer {
         if (!st) continue;
         for (bool open : {false, true}) {
           if (open ? (k1 != K_ || kept_at_K) : state_at(rp, k1) < 0) continue;
-          if (past_deadline()) return changed;
+          if (out_of_work()) return changed;
           Schedule trial = plan;
           if (!beam_walk(trial, j, Window{k0, k1, open, 0}, *st, kRerouteWidth))
             continue;
@@ -986,7 +985,7 @@ class Explorer {
     void step(int t, int at, size_t i, unsigned done) {
       if (stopped_) return;
       if (++nodes_ > max_nodes_ ||
-          ((nodes_ & 1023) == 0 && ex_.past_deadline())) {
+          (nodes_ % kRouteNodesPerUnit == 0 && ex_.out_of_work())) {
         stopped_ = true;
         return;
       }
@@ -1043,7 +1042,7 @@ class Explorer {
           claim.task >= static_cast<int>(tasks_.size()) || !tasks_[claim.task])
         continue;
       for (int t = K_ - tasks_[claim.task]->duration; t > claim.t; --t) {
-        if (past_deadline()) return moved;
+        if (out_of_work()) return moved;
         plan.claims[c].t = t;
         if (rule.accepts(plan)) {
           moved = true;
@@ -1198,7 +1197,7 @@ class Explorer {
       if (rule.min_exploration() >= omega_.sum() - kZeroTol) break;
       bool moved = false;
       for (size_t j = 0; j < plan.robots.size(); ++j) {
-        if (past_deadline()) return changed;
+        if (out_of_work()) return changed;
         Schedule trial = plan;
         if (!exact_route(trial, j)) continue;
         const double e = exploration_value(trial, sc_, sight_, omega_);
@@ -1240,7 +1239,7 @@ class Explorer {
              ++n)
           improved = true;
       }
-      if (!improved || past_deadline()) break;
+      if (!improved || out_of_work()) break;
     }
   }
 
@@ -1278,7 +1277,7 @@ class Explorer {
       int tried = 0;
       for (size_t i = 0; i < ws.size(); ++i) {
         const Window w = ws[i];
-        if (past_deadline()) return;
+        if (out_of_work()) return;
         if (++tried > kKicks) break;
         Schedule trial = plan;
         if (!straight(trial, j, w)) continue;
@@ -1301,9 +1300,9 @@ class Explorer {
 
   static int state_at(const RobotRoute& rp, int k) { return rp.state_at(k); }
 
-  bool past_deadline() const {
-    return std::chrono::steady_clock::now() >= deadline_;
-  }
+  /// Spends a unit of the search's budget (a move about to be tried, or
+  /// kRouteNodesPerUnit nodes of the route search): true once it is spent.
+  bool out_of_work() const { return work_ && !work_->spend(1); }
 
   const Scenario& sc_;
   const Environment& env_;
@@ -1320,8 +1319,7 @@ class Explorer {
   std::vector<const Task*> tasks_;  ///< the formula's tasks by id
   /// By robot: the walks the exact route sweeps have written or left.
   mutable std::vector<std::set<size_t>> tabu_;
-  std::chrono::steady_clock::time_point deadline_ =
-      std::chrono::steady_clock::time_point::max();
+  WorkBudget* work_ = nullptr;  ///< the running search's budget
 };
 
 }  // namespace
@@ -1340,18 +1338,17 @@ Schedule improve_exploration(const Scenario& scenario, const Schedule& plan,
 
 Schedule explore_windows(const Scenario& scenario, const Schedule& plan,
                          const Eigen::MatrixXd& stocks,
-                         const Eigen::VectorXd& omega, double time_limit_s,
+                         const Eigen::VectorXd& omega, WorkBudget& work,
                          bool kicks) {
   if (!explorer_fits(scenario)) return plan;
-  return Explorer(scenario, stocks, omega)
-      .run_windows(plan, time_limit_s, kicks);
+  return Explorer(scenario, stocks, omega).run_windows(plan, work, kicks);
 }
 
 Schedule explore_routes(const Scenario& scenario, const Schedule& plan,
                         const Eigen::MatrixXd& stocks,
-                        const Eigen::VectorXd& omega, double time_limit_s) {
+                        const Eigen::VectorXd& omega, WorkBudget& work) {
   if (!explorer_fits(scenario)) return plan;
-  return Explorer(scenario, stocks, omega).run_routes(plan, time_limit_s);
+  return Explorer(scenario, stocks, omega).run_routes(plan, work);
 }
 
 }  // namespace catlas

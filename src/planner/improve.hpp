@@ -9,6 +9,7 @@
 #include "catlas/scenario.hpp"
 #include "check/schedule_monitor.hpp"
 #include "plan/schedule.hpp"
+#include "planner/deadline.hpp"
 #include "planner/decoder.hpp"
 
 namespace catlas {
@@ -77,7 +78,8 @@ Schedule improve_exploration(const Scenario& scenario, const Schedule& plan,
 /// waiting there. When no window helps, a shifted detour: a later wait gives
 /// Δ ≤ 6 of its steps to an earlier step k0 (everything from k0 to the wait,
 /// shipments included, Δ later) and the Δ steps become a walk back to k0's
-/// state. Stops after `time_limit_s` seconds with what it has. Returns
+/// state. Stops with what it has once `work` is spent: a unit a move tried
+/// (a walk, a kick, a detour; docs/planner.md, "Work budgets"). Returns
 /// `plan` unchanged when the monitor finds it infeasible on the stocks.
 /// (docs/planner.md, "Exploration: the start and the bound".)
 /// With `kicks`, once a pass changes nothing: for each robot, its walk in
@@ -86,7 +88,7 @@ Schedule improve_exploration(const Scenario& scenario, const Schedule& plan,
 /// result kept when its J_exp is higher and the rule accepts it.
 Schedule explore_windows(const Scenario& scenario, const Schedule& plan,
                          const Eigen::MatrixXd& stocks,
-                         const Eigen::VectorXd& omega, double time_limit_s,
+                         const Eigen::VectorXd& omega, WorkBudget& work,
                          bool kicks = false);
 
 /// The exploration improvers' tables: a travel time and a first edge for
@@ -104,10 +106,11 @@ bool explorer_fits(const Scenario& scenario);
 /// others' fixed (its anchors kept, the stops of each stretch between them in
 /// any order), the best walk kept when J_exp does not fall, the route
 /// changed and the monitor accepts the plan; then the window search's
-/// passes. Stops after `time_limit_s` seconds with what it has.
+/// passes. Stops with what it has once `work` is spent (a unit a move tried
+/// or 1024 nodes of the depth-first search).
 Schedule explore_routes(const Scenario& scenario, const Schedule& plan,
                         const Eigen::MatrixXd& stocks,
-                        const Eigen::VectorXd& omega, double time_limit_s);
+                        const Eigen::VectorXd& omega, WorkBudget& work);
 
 /// Margin improver, against a belief that over-estimates: top-ups (chains of
 /// carries ending at a region take along spare stock of what is requested

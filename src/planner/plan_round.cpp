@@ -25,6 +25,7 @@ std::optional<double> add_satisfaction_bound(const Scenario& sc,
                                              const RoundBudget& budget,
                                              MilpSolver& solver) {
   if (enc.satisfaction.is_constant()) return std::nullopt;
+  // Its solves stop at their node limits, the round's limit the net.
   std::optional<double> bound =
       satisfaction_bound(sc, stocks, solver, budget.candidate_solve_s());
   if (bound && *bound < 1) {
@@ -48,17 +49,21 @@ std::optional<Candidate> start_of(
       best_candidate(sc, stocks, omega, enc, options, ceiling, budget, solver);
   if (!best || options.encoder.alpha * options.encoder.exploration_weight <= 0)
     return best;
-  // Each search gets its share, but no more than is left of the round.
+  // Each search gets its work budget, the round's limit the net.
   if (budget.expired()) return best;
   const double gap = options.solver.mip_gap;
-  best = explored(sc, stocks, omega, enc, std::move(*best), ceiling, gap,
-                  budget.capped(budget.candidate_solve_s(), 0));
+  const SearchWork units = search_work(sc);
+  WorkBudget windows = budget.work(units.window_moves);
+  best =
+      explored(sc, stocks, omega, enc, std::move(*best), ceiling, gap, windows);
   const double satisfaction = value_of(enc.satisfaction, best->assignment);
   if (!budget.expired() && !within_gap(ceiling, best->objective, gap) &&
-      satisfaction >= bound.value_or(1.0) - kFeasibilityTol)
-    best = search_earlier_starts(
-        sc, stocks, omega, enc, options, std::move(*best), ceiling,
-        budget.capped(budget.start_search_s(), 0), budget, solver);
+      satisfaction >= bound.value_or(1.0) - kFeasibilityTol) {
+    WorkBudget search = budget.work(units.start_search_moves);
+    best =
+        search_earlier_starts(sc, stocks, omega, enc, options, std::move(*best),
+                              ceiling, search, budget, solver);
+  }
   return best;
 }
 
@@ -111,10 +116,11 @@ void fall_back_on_start(const Scenario& sc, const Eigen::MatrixXd& stocks,
 
 /// Counts the solves of a round that failed (kSolverFailed) and keeps the
 /// first reason: a failed candidate or bound solve costs that candidate or
-/// bound, and the round says so in its statistics.
+/// bound, and the round says so in its statistics. A solve stopped at a
+/// limit goes to the round's log: by time, or at its node limit (work).
 class FailureRecorder : public MilpSolver {
  public:
-  explicit FailureRecorder(MilpSolver& inner) : inner_(inner) {}
+  FailureRecorder(MilpSolver& inner, StopLog& log) : inner_(inner), log_(log) {}
   std::string name() const override { return inner_.name(); }
   SolveResult solve(const MilpModel& model,
                     const SolverOptions& options) override {
@@ -123,6 +129,9 @@ class FailureRecorder : public MilpSolver {
       if (failures_ == 0) first_ = r.message;
       ++failures_;
     }
+    if (r.status == SolveStatus::kFeasible ||
+        r.status == SolveStatus::kNoSolutionAtLimit)
+      log_.note(r.time_cut ? SearchStop::kTime : SearchStop::kWork);
     return r;
   }
   int failures() const { return failures_; }
@@ -130,6 +139,7 @@ class FailureRecorder : public MilpSolver {
 
  private:
   MilpSolver& inner_;
+  StopLog& log_;
   int failures_ = 0;
   std::string first_;
 };
@@ -196,8 +206,8 @@ void cut_short(const Scenario& sc, const Eigen::MatrixXd& stocks,
 
 /// The plan file's figures of the round.
 void report(const PlannerOptions& options, bool proven_by_start,
-            bool failed_over, bool late, const FailureRecorder& failures,
-            PlanningResult& out) {
+            bool failed_over, bool late, SearchStop stops,
+            const FailureRecorder& failures, PlanningResult& out) {
   out.satisfaction = out.check.satisfaction;
   out.plan.status = failed_over ? "solver_failed" : to_string(out.solve.status);
   out.plan.satisfaction = out.satisfaction;
@@ -229,6 +239,11 @@ void report(const PlannerOptions& options, bool proven_by_start,
   if (!out.reason.empty()) out.plan.statistics["reason"] = out.reason;
   // Past the limit and grace after the exact solve: no margin improvers.
   if (late) out.plan.statistics["margin_skipped"] = true;
+  // What stopped a search of the round before it was done: its work budget
+  // (the same on every machine) or the time limit (round_stopped_by).
+  if (stops == SearchStop::kWork) out.plan.statistics["stopped_by"] = "work";
+  if (stops == SearchStop::kTime || late)
+    out.plan.statistics["stopped_by"] = "time_limit";
   if (failures.failures() > 0)
     out.plan.statistics["solver_failure"] = failures.first();
 }
@@ -239,10 +254,10 @@ PlanningResult plan_round(const Scenario& sc, const Eigen::MatrixXd& stocks,
                           const Eigen::VectorXd& omega,
                           const PlannerOptions& options, MilpSolver& backend) {
   PlanningResult out;
-  FailureRecorder solver(backend);
   const RoundBudget budget(options.solver.time_limit_s,
                            std::chrono::steady_clock::now(),
                            options.solver.stop_requested);
+  FailureRecorder solver(backend, budget.log());
   // Build (within the round's limit).
   auto t0 = std::chrono::steady_clock::now();
   std::optional<Encoding> built;
@@ -319,7 +334,8 @@ PlanningResult plan_round(const Scenario& sc, const Eigen::MatrixXd& stocks,
   out.plan = to_plan(sc, plan);
   out.check = verify(sc, out.plan, stocks, out.milp_satisfaction);
   out.exploration = exploration_value(sc, plan, omega);
-  report(options, proof.has_value(), failed_over, late, solver, out);
+  report(options, proof.has_value(), failed_over, late, budget.log().worst(),
+         solver, out);
   return out;
 }
 

@@ -331,4 +331,11 @@ TEST_CASE("a round cut by time says so", "[settings]") {
   CHECK(round_stopped_by("no_solution", Json::object()) == "time_limit");
   CHECK(round_stopped_by("optimal", Json{{"margin_skipped", true}}) ==
         "time_limit");
+  // The planner's word on its searches: at a work budget (the same on every
+  // machine), or cut by the time limit's safety net.
+  CHECK(round_stopped_by("optimal", Json{{"stopped_by", "work"}}) == "work");
+  CHECK(round_stopped_by("optimal", Json{{"stopped_by", "time_limit"}}) ==
+        "time_limit");
+  CHECK(round_stopped_by("feasible", Json{{"stopped_by", "work"}}) ==
+        "time_limit");
 }

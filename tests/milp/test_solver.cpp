@@ -615,6 +615,39 @@ TEST_CASE("deterministic parallel solves repeat exactly", "[solver]") {
   CHECK(a.objective == b.objective);
 }
 
+TEST_CASE("a node limit stops CBC the same way on every run", "[solver]") {
+  // The model needs more than 10 nodes (above); stopped after 2, the stop is
+  // the node limit's (not the time's), and it repeats exactly: in the
+  // caller's process and in an isolated child, on 1 thread and on 2 in the
+  // deterministic mode.
+  MilpModel m = multi_knapsack();
+  for (int threads : {1, 2}) {
+    for (bool isolate : {false, true}) {
+      INFO("threads " << threads << ", isolated " << isolate);
+      SolverOptions o = quick();
+      o.time_limit_s = 600;  // a safety net the solve never reaches
+      o.threads = threads;
+      o.node_limit = 2;
+      o.isolate = isolate;
+      auto solver = make_solver(o);
+      const SolveResult a = solver->solve(m, o);
+      const SolveResult b = solver->solve(m, o);
+      REQUIRE((a.status == SolveStatus::kFeasible ||
+               a.status == SolveStatus::kNoSolutionAtLimit));
+      CHECK_FALSE(a.time_cut);
+      CHECK(a.nodes <= 10);
+      CHECK(a.status == b.status);
+      CHECK(a.values == b.values);
+      CHECK(a.nodes == b.nodes);
+      CHECK(a.best_bound == b.best_bound);
+    }
+  }
+  // Without the limit the same model is solved to the end.
+  const SolveResult full = make_cbc_solver()->solve(m, quick());
+  CHECK(full.status == SolveStatus::kOptimal);
+  CHECK_FALSE(full.time_cut);
+}
+
 TEST_CASE("solves from several threads are serialised", "[solver]") {
   std::vector<SolveResult> results(4);
   std::vector<std::thread> threads;
@@ -773,6 +806,7 @@ TEST_CASE("an isolated solve stops on request", "[solver]") {
   };
   const SolveResult r = make_solver(o)->solve(knapsack(VarType::kBinary), o);
   CHECK(r.status == SolveStatus::kNoSolutionAtLimit);
+  CHECK(r.time_cut);  // a stop by the clock, not by the node limit
   CHECK(r.message.find("stopped on request") != std::string::npos);
 }
 

@@ -30,6 +30,17 @@ using namespace catlas::testing;
 
 namespace {
 
+/// A round's time limit that is only a safety net: the searches stop on
+/// their work budgets, and these rounds at their proofs, long before it.
+constexpr double kNet = 600;
+
+/// A search's budget without a limit: the searches' own ends stop them
+/// (never by the clock).
+WorkBudget& unlimited() {
+  static WorkBudget work;
+  return work;
+}
+
 /// Edges both ways of weight 1 for each pair, and a self-loop at each state.
 std::string edges_of(
     const std::vector<std::string>& states,
@@ -323,15 +334,19 @@ TEST_CASE(
   CHECK(exploration_value(sc, improve_exploration(sc, waiting, sc.truth, omega),
                           omega) == Approx(0.1));
   // The window search walks s2 s3 s4 s3 s2.
-  const Schedule walked = explore_windows(sc, waiting, sc.truth, omega, 10);
+  const Schedule walked =
+      explore_windows(sc, waiting, sc.truth, omega, unlimited());
   const MonitorReport check = monitor_schedule(sc, walked, sc.truth);
   REQUIRE(check.feasible);
   CHECK(check.satisfaction == Approx(1));
   CHECK(exploration_value(sc, walked, omega) == Approx(0.9));
   CHECK(brute_force(sc, 1.0, omega).value == Approx(1.9));
-  // Without time it changes nothing.
-  CHECK(exploration_value(sc, explore_windows(sc, waiting, sc.truth, omega, 0),
+  // Without work it changes nothing.
+  WorkBudget none(0);
+  CHECK(exploration_value(sc,
+                          explore_windows(sc, waiting, sc.truth, omega, none),
                           omega) == Approx(0.1));
+  CHECK(none.stopped() == SearchStop::kWork);
   const PlanningResult r = plan_round(sc, sc.truth, omega, at_weight_one(true));
   REQUIRE(r.solve.status == SolveStatus::kOptimal);
   CHECK(r.solve.objective == Approx(1.9).margin(1e-6));
@@ -354,7 +369,8 @@ TEST_CASE(
   REQUIRE(exploration_value(sc, plan, omega) == Approx(0.5));
   // Every window before the goal holds a shipment; the wait at s4 reaches
   // nothing new. The detour s1 x s1 takes the wait's two steps.
-  const Schedule walked = explore_windows(sc, plan, sc.truth, omega, 10);
+  const Schedule walked =
+      explore_windows(sc, plan, sc.truth, omega, unlimited());
   const MonitorReport after = monitor_schedule(sc, walked, sc.truth);
   REQUIRE(after.feasible);
   CHECK(after.satisfaction == Approx(1));
@@ -381,7 +397,8 @@ TEST_CASE(
   REQUIRE(before.feasible);
   REQUIRE(before.satisfaction == Approx(1));
   REQUIRE(exploration_value(sc, plan, omega) == Approx(0.5));
-  const Schedule walked = explore_windows(sc, plan, sc.truth, omega, 10);
+  const Schedule walked =
+      explore_windows(sc, plan, sc.truth, omega, unlimited());
   const MonitorReport after = monitor_schedule(sc, walked, sc.truth);
   REQUIRE(after.feasible);
   CHECK(after.satisfaction == Approx(1));
@@ -450,7 +467,8 @@ TEST_CASE(
   REQUIRE(before.feasible);
   REQUIRE(before.satisfaction == Approx(1));
   REQUIRE(exploration_value(sc, plan, omega) == Approx(0.4));
-  const Schedule walked = explore_windows(sc, plan, sc.truth, omega, 10);
+  const Schedule walked =
+      explore_windows(sc, plan, sc.truth, omega, unlimited());
   const MonitorReport after = monitor_schedule(sc, walked, sc.truth);
   REQUIRE(after.feasible);
   CHECK(after.satisfaction == Approx(1));
@@ -482,7 +500,7 @@ TEST_CASE(
   o.encoder.alpha = alpha;
   o.encoder.exploration_weight = 1;
   o.solver.threads = 1;
-  o.solver.time_limit_s = 10;
+  o.solver.time_limit_s = kNet;
   o.solver.mip_gap = 0.001;
   PlanningResult r;
   REQUIRE_NOTHROW(r = plan_round(sc, load_stocks(sc, data + "/stocks.json"),
@@ -529,9 +547,9 @@ TEST_CASE("exploration at weight 1: a grid round proven by its start",
   // weight 1, replayed: the start observes every state, the ceiling, a
   // proof (before the earlier-starts search and the kicks it stopped at
   // 1.788 of 1.8, and CBC did not close the gap in 10 s).
-  // (40 s: the search's share, 10 s, leaves room on a loaded or sanitized
-  // build; the round stops at the proof.)
-  check_round_proven_by_start("weight-one-grid7", 40);
+  // (The searches stop on their work budgets and the round at the proof:
+  // the limit is a safety net no machine reaches.)
+  check_round_proven_by_start("weight-one-grid7", kNet);
 }
 
 TEST_CASE(
@@ -554,11 +572,11 @@ TEST_CASE(
   WeightOneRound setup = weight_one_round(sc, omega);
   REQUIRE(setup.ceiling == Approx(2));
   const Candidate latest = explored(sc, sc.truth, omega, setup.enc, setup.best,
-                                    setup.ceiling, 0.001, 10);
+                                    setup.ceiling, 0.001, unlimited());
   CHECK(latest.objective == Approx(1));
   const Candidate found = search_earlier_starts(
-      sc, sc.truth, omega, setup.enc, setup.options, latest, setup.ceiling, 10,
-      setup.budget, *setup.solver);
+      sc, sc.truth, omega, setup.enc, setup.options, latest, setup.ceiling,
+      unlimited(), setup.budget, *setup.solver);
   CHECK(found.objective == Approx(2));
   CHECK(found.assignment ==
         assignment_from_schedule(sc, setup.enc, found.plan));
@@ -616,14 +634,14 @@ TEST_CASE("exploration at weight 1: a courier takes the other robot's pickup",
   REQUIRE(setup.ceiling == Approx(2));
   // Without the courier the searches keep Y's pickup: 1.5.
   const Candidate latest = explored(sc, sc.truth, omega, setup.enc, setup.best,
-                                    setup.ceiling, 0.001, 10, true);
+                                    setup.ceiling, 0.001, unlimited(), true);
   CHECK(latest.objective == Approx(1.5));
-  CHECK(exploration_value(sc,
-                          explore_routes(sc, latest.plan, sc.truth, omega, 10),
-                          omega) == Approx(0.5));
+  CHECK(exploration_value(
+            sc, explore_routes(sc, latest.plan, sc.truth, omega, unlimited()),
+            omega) == Approx(0.5));
   const Candidate found = search_earlier_starts(
-      sc, sc.truth, omega, setup.enc, setup.options, latest, setup.ceiling, 10,
-      setup.budget, *setup.solver);
+      sc, sc.truth, omega, setup.enc, setup.options, latest, setup.ceiling,
+      unlimited(), setup.budget, *setup.solver);
   CHECK(found.objective == Approx(2));
   const MonitorReport check = monitor_schedule(sc, found.plan, sc.truth);
   CHECK(check.feasible);
@@ -653,8 +671,9 @@ TEST_CASE("exploration windows: a kept kick makes the robot's windows again",
   const MonitorReport before = monitor_schedule(sc, *start, stocks);
   REQUIRE(before.feasible);
   Schedule walked;
-  REQUIRE_NOTHROW(walked = explore_windows(sc, *start, stocks, omega, 60,
-                                           /*kicks=*/true));
+  REQUIRE_NOTHROW(walked =
+                      explore_windows(sc, *start, stocks, omega, unlimited(),
+                                      /*kicks=*/true));
   const MonitorReport after = monitor_schedule(sc, walked, stocks);
   CHECK(after.feasible);
   CHECK(after.satisfaction >= before.satisfaction - 1e-9);
@@ -683,17 +702,21 @@ TEST_CASE(
   const Schedule plan = waiting_plan(sc);
   REQUIRE(exploration_value(sc, plan, omega) == Approx(0));
   CHECK(explorer_fits(sc));
-  CHECK(exploration_value(sc, explore_windows(sc, plan, sc.truth, omega, 10),
-                          omega) == Approx(1));
-  CHECK(exploration_value(sc, explore_routes(sc, plan, sc.truth, omega, 10),
-                          omega) == Approx(1));
+  CHECK(exploration_value(
+            sc, explore_windows(sc, plan, sc.truth, omega, unlimited()),
+            omega) == Approx(1));
+  CHECK(exploration_value(
+            sc, explore_routes(sc, plan, sc.truth, omega, unlimited()),
+            omega) == Approx(1));
   const InputLimits saved = input_limits();
   InputLimits small = saved;
   small.max_memory_bytes = 1 << 20;
   set_input_limits(small);
   const bool fits = explorer_fits(sc);
-  const Schedule windowed = explore_windows(sc, plan, sc.truth, omega, 10);
-  const Schedule routed = explore_routes(sc, plan, sc.truth, omega, 10);
+  const Schedule windowed =
+      explore_windows(sc, plan, sc.truth, omega, unlimited());
+  const Schedule routed =
+      explore_routes(sc, plan, sc.truth, omega, unlimited());
   set_input_limits(saved);
   CHECK_FALSE(fits);
   CHECK(exploration_value(sc, windowed, omega) == Approx(0));
@@ -724,7 +747,8 @@ TEST_CASE(
   Schedule plan = waiting_plan(sc);
   plan.claims.push_back(Claim{0, 5, 1.0});
   REQUIRE(monitor_schedule(sc, plan, sc.truth).satisfaction == Approx(1));
-  const Schedule walked = explore_windows(sc, plan, sc.truth, omega, 10);
+  const Schedule walked =
+      explore_windows(sc, plan, sc.truth, omega, unlimited());
   const MonitorReport after = monitor_schedule(sc, walked, sc.truth);
   REQUIRE(after.feasible);
   CHECK(after.satisfaction == Approx(1));
@@ -743,8 +767,8 @@ TEST_CASE(
   const double ceiling = objective_ceiling(sc, enc, std::nullopt);
   auto solver = make_cbc_solver();
   const Candidate found =
-      search_earlier_starts(sc, sc.truth, omega, enc, o, *waiting, ceiling, 10,
-                            RoundBudget(10), *solver);
+      search_earlier_starts(sc, sc.truth, omega, enc, o, *waiting, ceiling,
+                            unlimited(), RoundBudget(60), *solver);
   CHECK(found.objective == Approx(1.7));
   CHECK(exploration_value(sc, found.plan, omega) == Approx(0.7));
 }
@@ -788,10 +812,11 @@ TEST_CASE(
   REQUIRE(before.feasible);
   REQUIRE(before.satisfaction == Approx(1));
   // The passes alone change nothing.
-  CHECK(exploration_value(sc, explore_windows(sc, plan, sc.truth, omega, 10),
-                          omega) == Approx(0));
+  CHECK(exploration_value(
+            sc, explore_windows(sc, plan, sc.truth, omega, unlimited()),
+            omega) == Approx(0));
   const Schedule rerouted =
-      explore_windows(sc, plan, sc.truth, omega, 10, /*kicks=*/true);
+      explore_windows(sc, plan, sc.truth, omega, unlimited(), /*kicks=*/true);
   const MonitorReport after = monitor_schedule(sc, rerouted, sc.truth);
   REQUIRE(after.feasible);
   CHECK(after.satisfaction == Approx(1));
@@ -830,11 +855,12 @@ TEST_CASE("exploration windows: a drop may wait while its stock is not needed",
   plan.robots.push_back(route);
   plan.claims.push_back(Claim{0, 4, 1.0});
   REQUIRE(monitor_schedule(sc, plan, sc.truth).satisfaction == Approx(1));
-  CHECK(exploration_value(sc, explore_windows(sc, plan, sc.truth, omega, 10),
-                          omega) == Approx(0));
+  CHECK(exploration_value(
+            sc, explore_windows(sc, plan, sc.truth, omega, unlimited()),
+            omega) == Approx(0));
   for (const Schedule& moved :
-       {explore_windows(sc, plan, sc.truth, omega, 10, /*kicks=*/true),
-        explore_routes(sc, plan, sc.truth, omega, 10)}) {
+       {explore_windows(sc, plan, sc.truth, omega, unlimited(), /*kicks=*/true),
+        explore_routes(sc, plan, sc.truth, omega, unlimited())}) {
     const MonitorReport after = monitor_schedule(sc, moved, sc.truth);
     REQUIRE(after.feasible);
     CHECK(after.satisfaction == Approx(1));
@@ -862,7 +888,8 @@ TEST_CASE(
   Schedule plan = waiting_plan(sc);
   plan.claims = {Claim{0, 4, 1.0}, Claim{1, 6, 1.0}};
   REQUIRE(monitor_schedule(sc, plan, sc.truth).satisfaction == Approx(1));
-  const Schedule routed = explore_routes(sc, plan, sc.truth, omega, 10);
+  const Schedule routed =
+      explore_routes(sc, plan, sc.truth, omega, unlimited());
   const MonitorReport after = monitor_schedule(sc, routed, sc.truth);
   REQUIRE(after.feasible);
   CHECK(after.satisfaction == Approx(1));
@@ -887,9 +914,11 @@ TEST_CASE(
   Schedule plan = waiting_plan(sc);
   plan.claims = {Claim{0, 2, 1.0}};
   REQUIRE(monitor_schedule(sc, plan, sc.truth).satisfaction == Approx(1));
-  CHECK(exploration_value(sc, explore_windows(sc, plan, sc.truth, omega, 10),
-                          omega) == Approx(0));
-  const Schedule routed = explore_routes(sc, plan, sc.truth, omega, 10);
+  CHECK(exploration_value(
+            sc, explore_windows(sc, plan, sc.truth, omega, unlimited()),
+            omega) == Approx(0));
+  const Schedule routed =
+      explore_routes(sc, plan, sc.truth, omega, unlimited());
   const MonitorReport after = monitor_schedule(sc, routed, sc.truth);
   REQUIRE(after.feasible);
   CHECK(after.satisfaction == Approx(1));
@@ -906,10 +935,9 @@ TEST_CASE("exploration at weight 1: an 8x8 grid round proven by its start",
   // (1.7957 of 1.8) whatever the time, and CBC does not move in 300 s:
   // every robot's pickups are held at their times. The reroute moves them,
   // and the start observes all 64 states.
-  // The round stops at the proof (2.5 s on the release build, 25 s on the
-  // sanitized one); the search's share of 240 s, 60 s, leaves room for a
-  // slower machine.
-  check_round_proven_by_start("weight-one-grid8", 240);
+  // The round stops at the proof, where the search's work budget lets it
+  // (on every machine: the limit is a safety net).
+  check_round_proven_by_start("weight-one-grid8", kNet);
 }
 
 TEST_CASE("exploration at weight 1: an 8x8 grid round proven by a courier",
@@ -919,9 +947,9 @@ TEST_CASE("exploration at weight 1: an 8x8 grid round proven by a courier",
   // every start the greedy made, and the searches stopped at 63 of 64 states
   // (gap 0.31 %, CBC at the 60 s limit with 0 nodes). With c, bound for the
   // other task, as the courier of the pile at r6c3 (handed to b on the way),
-  // the exact route observes all 64: proven by the start in 2.5 s on the
-  // release build; 240 s leaves the search 60 s.
-  check_round_proven_by_start("weight-one-grid8-s2", 240, 0.64);
+  // the exact route observes all 64: proven by the start within the
+  // search's work budget.
+  check_round_proven_by_start("weight-one-grid8-s2", kNet, 0.64);
 }
 
 TEST_CASE("exploration value: the sight table gives the hop search's value",

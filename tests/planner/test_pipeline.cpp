@@ -62,10 +62,10 @@ Candidate candidate_with(double objective) {
 TEST_CASE("budget hands out the round's shares", "[planner][pipeline]") {
   const RoundBudget sixty(60);
   CHECK(sixty.limit_s() == 60);
-  CHECK(sixty.candidate_solve_s() == Approx(6));
+  // A candidate's or the bound's solve stops at its node limit; what is left
+  // of the limit is its safety net.
+  CHECK(sixty.candidate_solve_s() == Approx(60).margin(0.5));
   CHECK(sixty.improver_solve_s() == Approx(6));
-  CHECK(sixty.start_search_s() == Approx(30));
-  CHECK(RoundBudget(1).start_search_s() == 1);
   // The exact solve gets what is left of the limit (the build and the
   // candidates count) less the grace (3 s of 60 s, kept for what follows
   // the solve), at least one second.
@@ -74,7 +74,9 @@ TEST_CASE("budget hands out the round's shares", "[planner][pipeline]") {
         Approx(47).margin(0.5));
   CHECK(sixty.exact_solve_s() == Approx(57).margin(0.5));
   const RoundBudget five(5);
-  CHECK(five.candidate_solve_s() == 1);  // at least one second each
+  // At least one second each.
+  CHECK(RoundBudget(5, now - std::chrono::seconds(10)).candidate_solve_s() ==
+        1);
   CHECK(RoundBudget(5, now - std::chrono::milliseconds(4500)).exact_solve_s() ==
         1);
   CHECK(five.elapsed_s() >= 0);
@@ -85,9 +87,73 @@ TEST_CASE("budget hands out the round's shares", "[planner][pipeline]") {
   // gets half, at least 0.5 s.
   const RoundBudget gone(0.01);
   std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  CHECK(gone.log().worst() == SearchStop::kNone);
   CHECK(gone.expired());
+  CHECK(gone.log().worst() == SearchStop::kTime);  // a cut by time noted
   CHECK(gone.improver_solve_s() <= 1.0 + 1e-9);
   CHECK(gone.improver_solve_s() >= 0.5);
+}
+
+TEST_CASE("work budgets count units, the deadline is their safety net",
+          "[planner][pipeline]") {
+  StopLog log;
+  WorkBudget work(3, Deadline(), &log);
+  CHECK(work.spend());
+  CHECK(work.spend(2));
+  CHECK(work.left() == 0);
+  CHECK(log.worst() == SearchStop::kNone);  // spent, not yet stopped
+  CHECK_FALSE(work.spend());
+  CHECK(work.stopped() == SearchStop::kWork);
+  CHECK(log.worst() == SearchStop::kWork);
+  CHECK_FALSE(work.spend(0));  // stays stopped
+  // A part of what is left, given back to the whole.
+  WorkBudget whole(10, Deadline(), &log);
+  WorkBudget part = whole.part(4);
+  CHECK(part.units() == 4);
+  while (part.spend()) {
+  }
+  CHECK(part.used() == 4);
+  whole.absorb(part);
+  CHECK(whole.used() == 4);
+  CHECK(whole.left() == 6);
+  CHECK(whole.part(100).units() == 6);  // never more than is left
+  CHECK(whole.stopped() == SearchStop::kNone);
+  // The net: a passed deadline (or a stop request) stops any budget, and
+  // the log says it was time, over work.
+  WorkBudget cut(
+      1000, Deadline(Deadline::Clock::time_point::max(), [] { return true; }),
+      &log);
+  CHECK_FALSE(cut.spend());
+  CHECK(cut.stopped() == SearchStop::kTime);
+  CHECK(log.worst() == SearchStop::kTime);
+  WorkBudget late(1000, Deadline::in(-1));
+  CHECK_FALSE(late.spend());
+  CHECK(late.stopped() == SearchStop::kTime);
+  whole.absorb(cut);
+  CHECK(whole.stopped() == SearchStop::kTime);
+  // Unlimited: never stops.
+  WorkBudget any;
+  for (int i = 0; i < 1000; ++i) REQUIRE(any.spend(1000000));
+  CHECK(any.stopped() == SearchStop::kNone);
+}
+
+TEST_CASE("the searches' work budgets grow with the robots, tasks and horizon",
+          "[planner][pipeline]") {
+  const SearchWork w(3, 2, 25);
+  CHECK(w.window_moves == SearchWork::kWindowMovesPerRobotStep * 3 * 26);
+  CHECK(w.start_search_moves ==
+        SearchWork::kStartSearchWindows * w.window_moves * 3);
+  CHECK(w.candidate_nodes == SearchWork::kCandidateNodesPerRobotTask * 6);
+  CHECK(SearchWork(6, 2, 25).window_moves == 2 * w.window_moves);
+  CHECK(SearchWork(3, 5, 25).start_search_moves > w.start_search_moves);
+  CHECK(SearchWork(3, 2, 51).window_moves == 2 * w.window_moves);
+  // The case study's: the same on every machine.
+  const Scenario sc = load_scenario(std::string(CATLAS_SOURCE_DIR) +
+                                    "/examples/planetary.json");
+  const SearchWork c = search_work(sc);
+  CHECK(c.window_moves ==
+        SearchWork::kWindowMovesPerRobotStep * 9 * (sc.horizon + 1));
+  CHECK(c.candidate_nodes == SearchWork::kCandidateNodesPerRobotTask * 9 * 3);
 }
 
 TEST_CASE("a start without time for the exact solve is the incumbent",

@@ -1029,7 +1029,8 @@ TEST_CASE("planner case-study round short of h2 is proven optimal by a relay",
   // the best is 0.889 (one task without its h2 predicate); yellow claimed
   // at 20 while a robot bound for red or green lends it its load reaches the
   // resource bound 0.9656, so the start is optimal without a search.
-  const PlanningResult r = replay_round("relay-round", "", 0.64, 10);
+  // (600 s: a safety net; the round stops at the start's proof.)
+  const PlanningResult r = replay_round("relay-round", "", 0.64, 600);
   REQUIRE(r.solve.status == SolveStatus::kOptimal);
   CHECK(r.plan.statistics.at("proven_by_start").get<bool>());
   CHECK(r.satisfaction_bound < 0.966);

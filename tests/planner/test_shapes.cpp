@@ -53,7 +53,9 @@ PlannerOptions exact(bool start) {
   PlannerOptions o;
   o.encoder.alpha = 0;
   o.solver.threads = 1;
-  o.solver.time_limit_s = 30;
+  // A safety net only: the searches and the bound stop on their work
+  // budgets, and the rounds at the start's proof.
+  o.solver.time_limit_s = 600;
   o.heuristic_start = start;
   return o;
 }
