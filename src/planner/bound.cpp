@@ -17,6 +17,12 @@
 namespace catlas {
 namespace {
 
+/// The bounds are proofs, solved without CBC's preprocessing: with it (and
+/// the feasibility pump) CBC called a solution of 0.25 optimal on a formula
+/// bound model whose optimum is 0.5 (docs/cbc.md, "Preprocessing off
+/// without a start"), and a bound below the optimum cuts the optimum off.
+constexpr Presolve kBoundPresolve = Presolve::kOff;
+
 /// The resource bound of the tasks in `group` (their values averaged), or 1
 /// when none requests a resource.
 double group_bound(const Scenario& sc, const Eigen::MatrixXd& stocks,
@@ -110,6 +116,7 @@ class FormulaBound {
     so.time_limit_s = time_limit_s;
     so.mip_gap = 0;
     so.threads = 1;
+    so.presolve = kBoundPresolve;
     const SolveResult r = solver.solve(model_, so);
     double b = kInf;
     if (r.status == SolveStatus::kOptimal)
@@ -337,6 +344,7 @@ std::optional<double> satisfaction_bound(const Scenario& sc,
   SolverOptions so;
   so.time_limit_s = time_limit_s;
   so.mip_gap = 0;
+  so.presolve = kBoundPresolve;
   if (mean) {
     double b = group_bound(sc, stocks, group, so, solver);
     return (b * group.size() + others) / operands.size();

@@ -22,10 +22,10 @@ double clean(double v) {
 // matched to the departing robot flows so that, edge by edge, the loads they
 // bring add up to the resource flows. Moving edges with a flow come first;
 // each slot takes a loaded robot whose load still fits what the edge's flow
-// has left, else an empty one; the other edges take empty robots first. The
-// class-level model only balances the totals at q, so a match can fail (two
-// loads merged onto one robot); the monitor then rejects the plan and the
-// planner falls back on its start (plan_round).
+// has left, else an empty one; the other edges take empty robots first.
+// This is for the classes of one robot (the class-level pass rows are their
+// rule); the moves of a class with carrier slots are decoded by
+// slot_departures, and the monitor stays the referee (plan_round).
 template <class Depart, class Ship>
 void pass_through(const Scenario& sc, const Encoding& enc,
                   const std::vector<double>& values, int q, int k,
@@ -52,7 +52,7 @@ void pass_through(const Scenario& sc, const Encoding& enc,
     const bool moving = env.edge(e).from != env.edge(e).to;
     for (int g = 0; g < sc.num_classes(); ++g) {
       int var = enc.robot_flow(e, g, k);
-      if (var == kNoColumn) continue;
+      if (var == kNoColumn || enc.first_load_slot(e, k, g) >= 0) continue;
       std::vector<double> left(H, 0.0);  // the class's flows on e at k
       if (auto it = flows.find({e, k}); it != flows.end())
         for (const ResourceFlow* f : it->second)
@@ -86,6 +86,111 @@ void pass_through(const Scenario& sc, const Encoding& enc,
     }
   }
 }
+
+/// The moves with carrier slots (Encoding::load_slots) leaving q at k: each
+/// occupied slot takes one robot of its class and ships the slot's loads.
+/// At a state that is not an exchange state the robot that came in as slot
+/// s leaves as slot s (the model gives it the same load), and the other
+/// occupied slots take robots without a load; then the rest of each move's
+/// robot flow takes robots of the class, those without a load first. What
+/// a robot leaves with as slot s is recorded in `slot_next` (robot -> s at
+/// its arrival).
+template <class Depart, class Ship>
+void slot_departures(const Scenario& sc, const Encoding& enc,
+                     const std::vector<double>& values, int q, int k,
+                     std::vector<int>& robots,
+                     const std::map<int, std::vector<double>>& brought,
+                     const std::map<int, int>& slot_now,
+                     std::vector<std::map<int, int>>& slot_next, Depart depart,
+                     Ship ship) {
+  const Environment& env = sc.env;
+  const int H = sc.num_resources();
+  const bool closed = !sc.exchanges_at(q);
+  auto loaded = [&](int j) {
+    auto it = brought.find(j);
+    if (it == brought.end()) return false;
+    for (double a : it->second)
+      if (a > kSolverTol) return true;
+    return false;
+  };
+  // (e, g, first slot) of the moves with slots, and the slots' robots.
+  std::vector<std::tuple<int, int, int>> moves;
+  for (int e : env.out_edges(q))
+    for (int g = 0; g < sc.num_classes(); ++g)
+      if (const int first = enc.first_load_slot(e, k, g); first >= 0)
+        moves.emplace_back(e, g, first);
+  if (moves.empty()) return;
+  std::map<int, int> robot_of;  // slot index -> robot
+  auto take = [&](size_t i) {
+    const int j = robots[i];
+    robots[i] = -1;
+    return j;
+  };
+  auto slot_count = [&](int g) {
+    return static_cast<int>(
+        std::count_if(sc.robots.begin(), sc.robots.end(),
+                      [g](const Robot& r) { return r.cls == g; }));
+  };
+  for (int pass = 0; pass < 2; ++pass)
+    for (const auto& [e, g, first] : moves) {
+      const int n = slot_count(g);
+      for (int s = 0; s < n; ++s) {
+        const LoadSlot& ls = enc.load_slots()[first + s];
+        if (values.at(ls.occupied) < 0.5 || robot_of.count(first + s)) continue;
+        // Pass 0: the robot that came in as this slot (closed q only);
+        // pass 1: a robot of the class, one without a load first.
+        for (int empty_first = 1;
+             empty_first >= 0 && !robot_of.count(first + s); --empty_first)
+          for (size_t i = 0; i < robots.size(); ++i) {
+            const int j = robots[i];
+            if (j < 0 || sc.robots[j].cls != g) continue;
+            auto it = slot_now.find(j);
+            const bool came_as_s = it != slot_now.end() && it->second == s;
+            if (pass == 0 ? !(closed && came_as_s)
+                          : (closed && empty_first && loaded(j)))
+              continue;
+            robot_of[first + s] = take(i);
+            break;
+          }
+      }
+    }
+  for (const auto& [e, g, first] : moves) {
+    const int n = slot_count(g);
+    long m = std::lround(values.at(enc.robot_flow(e, g, k)));
+    for (int s = 0; s < n; ++s) {
+      auto it = robot_of.find(first + s);
+      if (it == robot_of.end()) continue;
+      const LoadSlot& ls = enc.load_slots()[first + s];
+      const int j = it->second;
+      --m;
+      depart(j, q, e, k);
+      slot_next[k + env.edge(e).weight][j] = s;
+      std::vector<double> amounts(H, 0.0);
+      bool any = false;
+      for (int h = 0; h < H; ++h)
+        if (ls.loads[h] != kNoColumn) {
+          double a = values.at(ls.loads[h]);
+          if (!sc.resources[h].divisible) a = std::round(a);
+          if (a > kSolverTol) amounts[h] = a, any = true;
+        }
+      if (any) ship(j, e, k, std::move(amounts));
+    }
+    for (int empty_first = 1; empty_first >= 0 && m > 0; --empty_first)
+      for (size_t i = 0; i < robots.size() && m > 0; ++i) {
+        const int j = robots[i];
+        if (j < 0 || sc.robots[j].cls != g ||
+            (closed && empty_first && loaded(j)))
+          continue;
+        take(i);
+        --m;
+        depart(j, q, e, k);
+      }
+    if (m != 0)
+      throw InternalError("decode: flow of class " + sc.classes[g].name +
+                          " leaving " + env.state(q).id + " at k=" +
+                          std::to_string(k) + " exceeds the robots there");
+  }
+}
 // ---- end exchange states ----------------------------------------------------
 
 }  // namespace
@@ -115,6 +220,8 @@ Schedule decode_schedule(const Scenario& sc, const Encoding& enc,
   // where exchange states restrict the loads (docs/formulation.md 12).
   const bool restricted = sc.exchange_restricted();
   std::vector<std::map<int, std::vector<double>>> brought(K + 1);
+  // The carrier slot each robot arrives in (robot -> s), by arrival time.
+  std::vector<std::map<int, int>> slot_at(K + 1);
   auto ship = [&](int j, int e, int k, std::vector<double> amounts) {
     for (double& a : amounts) a = clean(a);
     if (restricted) brought[k + env.edge(e).weight][j] = amounts;
@@ -189,6 +296,9 @@ Schedule decode_schedule(const Scenario& sc, const Encoding& enc,
   for (int k = 0; k < K; ++k) {
     for (auto& [q, robots] : free[k]) {
       std::sort(robots.begin(), robots.end());
+      if (restricted)
+        slot_departures(sc, enc, values, q, k, robots, brought[k], slot_at[k],
+                        slot_at, depart, ship);
       if (restricted && !sc.exchanges_at(q)) {
         pass_through(sc, enc, values, q, k, robots, brought[k], flows, depart,
                      ship);
@@ -196,7 +306,7 @@ Schedule decode_schedule(const Scenario& sc, const Encoding& enc,
         for (int e : env.out_edges(q))
           for (int g = 0; g < sc.num_classes(); ++g) {
             int var = enc.robot_flow(e, g, k);
-            if (var == kNoColumn) continue;
+            if (var == kNoColumn || enc.first_load_slot(e, k, g) >= 0) continue;
             long m = std::lround(values.at(var));
             // Take m robots of class g from the free list.
             for (size_t i = 0; i < robots.size() && m > 0; ++i) {
@@ -209,8 +319,14 @@ Schedule decode_schedule(const Scenario& sc, const Encoding& enc,
             if (m != 0) throw flow_error(g, q, k);
           }
         for (int e : env.out_edges(q))
-          if (auto it = flows.find({e, k}); it != flows.end())
-            split(e, k, it->second);
+          if (auto it = flows.find({e, k}); it != flows.end()) {
+            // The flows of classes with slots are shipped slot by slot.
+            std::vector<const ResourceFlow*> list;
+            for (const ResourceFlow* f : it->second)
+              if (f->cls < 0 || enc.first_load_slot(e, k, f->cls) < 0)
+                list.push_back(f);
+            if (!list.empty()) split(e, k, std::move(list));
+          }
       }
       for (int j : robots)
         if (j >= 0)

@@ -48,11 +48,13 @@ Encoding Builder::build() {
   check_deadline();
   resource_reachability();
   create_resource_flows();
+  create_load_slots();
   check_deadline();
   enc_.satisfaction = formula_value(sc_.formula.get(), 0);
   check_deadline();
   robot_flow_rows();
   resource_rows();
+  load_slot_rows();
   check_deadline();
   whole_unit_claims();
   exploration();

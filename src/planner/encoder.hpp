@@ -79,6 +79,19 @@ struct ResourceFlow {
   int cls = -1;
 };
 
+/// One carrier slot of a class on a move next to a state that is not an
+/// exchange state (docs/formulation.md section 4, "Exchange states"): slot
+/// s ∈ [0, N_g) of class g on edge e leaving at k, a binary `occupied`
+/// y[e,k,g,s] (one class-g robot takes e at k as slot s) and its load
+/// columns l[e,h,k,g,s] (what that robot carries), which add up to the
+/// class's flow r[e,h,k,g]. A slot keeps its robot and its load through
+/// every state that is not an exchange state.
+struct LoadSlot {
+  int edge, k, cls, slot;
+  int occupied;            ///< the binary y column
+  std::vector<int> loads;  ///< per resource: the l column, or kNoColumn
+};
+
 /// How an auxiliary column of the formula encoding takes its value from the
 /// columns it bounds (used to turn a plan into a complete MIP start). Each
 /// kind holds its column `var` (always a column of the model).
@@ -193,6 +206,17 @@ class Encoding {
     return resource_flows_;
   }
 
+  /// The carrier slots (exchange states only; classes of two robots or
+  /// more), in creation order: the N_g slots of one (e, k, g) together, in
+  /// slot order.
+  const std::vector<LoadSlot>& load_slots() const { return load_slots_; }
+  /// The index in load_slots() of slot 0 of (e, k, g), or -1 where the move
+  /// has no slots.
+  int first_load_slot(int e, int k, int g) const {
+    auto it = first_slot_.find(slot_key(e, k, g));
+    return it == first_slot_.end() ? -1 : it->second;
+  }
+
   /// The column of y[q] (q observed, weighted w·α·Ω(q) in the objective),
   /// or kNoColumn.
   int exploration_column(int q) const { return exploration_columns_[q]; }
@@ -219,6 +243,11 @@ class Encoding {
   StepTable<int> robot_flows_;    ///< x[e,g,k] column or kNoColumn
   StepTable<int> stock_columns_;  ///< s[q,h,k] column or kNoColumn
   std::vector<ResourceFlow> resource_flows_;
+  std::vector<LoadSlot> load_slots_;
+  std::unordered_map<long long, int> first_slot_;  ///< by slot_key
+  long long slot_key(int e, int k, int g) const {
+    return (static_cast<long long>(e) * (horizon_ + 1) + k) * num_classes_ + g;
+  }
   std::vector<int> exploration_columns_;  ///< y[q] column or kNoColumn
   std::vector<Derivation> derivations_;
 };

@@ -46,6 +46,9 @@ std::vector<double> spread_margin(const Scenario& sc, const Encoding& enc,
     free_column[j] = model.variable(j).type == VarType::kContinuous;
   enc.for_each_exploration_column([&](int y) { free_column[y] = 0; });
   for (const ResourceFlow& f : enc.resource_flows()) free_column[f.var] = 1;
+  for (const LoadSlot& ls : enc.load_slots())
+    for (int l : ls.loads)
+      if (l != kNoColumn) free_column[l] = 1;
   enc.for_each_stock_column([&](int s) { free_column[s] = 1; });
   for (int j = 0; j < model.num_variables(); ++j) {
     lp.set_objective_coef(j, 0);

@@ -27,6 +27,14 @@ class StartBuilder {
     done_.assign(enc.model.num_variables(), 0);
     for (int i = 0; i < static_cast<int>(enc.derivations().size()); ++i)
       derived_of_[column_of(enc.derivations()[i])] = i;
+    // Carrier slots (exchange states): robot j of its class is slot j.
+    for (const LoadSlot& ls : enc.load_slots()) {
+      done_[ls.occupied] = 1;
+      for (int l : ls.loads)
+        if (l != kNoColumn) done_[l] = 1;
+    }
+    std::vector<int> seen(sc.num_classes(), 0);
+    for (const Robot& r : sc.robots) slot_of_.push_back(seen[r.cls]++);
   }
 
   std::vector<double> build() {
@@ -70,6 +78,8 @@ class StartBuilder {
         if (var == kNoColumn) return false;
         vals_[var] += 1;
         done_[var] = 1;
+        if (const LoadSlot* ls = slot(e, k, route.robot))
+          vals_[ls->occupied] = 1;
       }
     }
     return true;
@@ -91,6 +101,10 @@ class StartBuilder {
               {c.edge, h, c.t, uniform, sc_.exchange_restricted() ? g : -1});
           if (it == index.end()) return false;
           vals_[it->second] += c.amounts[h];
+          if (const LoadSlot* ls = slot(c.edge, c.t, route.robot)) {
+            if (ls->loads[h] == kNoColumn) return false;
+            vals_[ls->loads[h]] += c.amounts[h];
+          }
         }
       }
     }
@@ -175,6 +189,12 @@ class StartBuilder {
     return true;
   }
 
+  /// The carrier slot of robot j on (e, k), or null.
+  const LoadSlot* slot(int e, int k, int j) const {
+    const int first = enc_.first_load_slot(e, k, sc_.robots.at(j).cls);
+    return first < 0 ? nullptr : &enc_.load_slots()[first + slot_of_.at(j)];
+  }
+
   void exploration() {
     for (int q = 0; q < env_.num_states(); ++q) {
       int y = enc_.exploration_column(q);
@@ -255,6 +275,7 @@ class StartBuilder {
   std::vector<char> done_;
   StepTable<double> stock_;  ///< (q, h, k), replayed
   int stocks_known_ = -1;
+  std::vector<int> slot_of_;  ///< robot -> its rank in its class
 };
 
 }  // namespace

@@ -122,6 +122,19 @@ ModelSizeEstimate estimate_model_size(const Scenario& sc) {
   double closed = 0;
   for (int q = 0; q < sc.env.num_states(); ++q) closed += !sc.exchanges_at(q);
   const double degree = Q > 0 ? E / Q : 0;
+  // Carrier slots (exchange states): N_g per class of two robots or more on
+  // each moving edge next to a closed state, a binary and a load per
+  // resource each; per closed state, step and slot two rows and one per
+  // resource.
+  double slots = 0, touching = 0;
+  if (sc.exchange_restricted()) {
+    std::vector<double> count(sc.classes.size(), 0);
+    for (const Robot& r : sc.robots) ++count[r.cls];
+    for (double n : count) slots += n >= 2 ? n : 0;
+    for (const Edge& e : sc.env.edges())
+      touching += e.from != e.to &&
+                  (!sc.exchanges_at(e.from) || !sc.exchanges_at(e.to));
+  }
 
   ModelSizeEstimate m;
   const double x = E * classes * K;             // robot flows
@@ -133,6 +146,10 @@ ModelSizeEstimate estimate_model_size(const Scenario& sc) {
            closed * H * classes * K;
   m.nonzeros = 2 * x + 3 * s + 4 * r + capacity * classes * (1 + H) +
                Q * degree * classes * K;  // exploration rows
+  m.columns += touching * K * slots * (1 + H);
+  m.rows += touching * K * (classes * (1 + H) + slots * H) +
+            closed * K * slots * (2 + H);
+  m.nonzeros += touching * K * slots * (1 + H) * 6;
   if (sc.formula) {
     FormulaSize f{sc, 0, 0, 0, degree * classes};
     f.walk(sc.formula, 0, 0);

@@ -15,6 +15,7 @@
 #include "catlas/planner.hpp"
 #include "catlas/scenario.hpp"
 #include "planner/brute_force.hpp"
+#include "planner/encoder.hpp"
 
 using namespace catlas;
 using catlas::testing::exact_planner;
@@ -261,28 +262,48 @@ TEST_CASE("exchange planner: two robots of one class cross a closed state",
     CHECK(r.solve.status == SolveStatus::kOptimal);
   }
   // Both loads would have to go to c on one robot while the other is at e:
-  // the class-level rows allow it (J_sat 1), the robots cannot (merging
-  // loads at b is a handover). The round falls back on its monitor-checked
-  // start and never reports a plan that breaks the rule.
+  // merging loads at b is a handover, which the carrier slots rule out (the
+  // class-level pass rows alone allowed it and promised J_sat 1). The model
+  // is exact: its optimum is the brute force's 0.75, proven, with and
+  // without a start, and the decoded plan keeps the rule.
   const Scenario merge =
       star("F[2,2] T(0, right, {}, {(h1,5)}) && F[2,2] T(0, other, {(x,1)})");
   const double best = testing::brute_force(merge).satisfaction;
   CHECK(best == Approx(0.75));
-  const PlanningResult r = plan_on_truth(merge, true);
-  INFO("merge: " << to_string(r.solve.status) << " " << r.satisfaction
-                 << " milp " << r.milp_satisfaction);
-  CHECK(r.satisfaction <= best + 1e-9);
-  if (r.solve.status == SolveStatus::kOptimal)
+  for (bool start : {false, true}) {
+    INFO("merge, constructive start " << start);
+    const PlanningResult r = plan_on_truth(merge, start);
+    CHECK(r.solve.status == SolveStatus::kOptimal);
     CHECK(r.satisfaction == Approx(best));
-  // The figures reported are the plan's, not the model's promise.
-  CHECK(r.milp_satisfaction == Approx(r.satisfaction).margin(1e-6));
-  CHECK(r.plan.objective.value() <= r.satisfaction + 1e-6);
-  // Without a constructive start the round falls back on the waiting plan.
-  PlanningResult w;
-  REQUIRE_NOTHROW(w = plan_round(merge, merge.truth, uniform_omega(merge),
-                                 exact_planner(false)));
-  CHECK(monitor_plan(merge, w.plan, merge.truth).feasible);
-  CHECK(w.satisfaction <= best + 1e-9);
-  CHECK(w.milp_satisfaction == Approx(w.satisfaction).margin(1e-6));
-  CHECK(w.solve.status == SolveStatus::kFeasible);  // the fallback
+    CHECK(r.milp_satisfaction == Approx(r.satisfaction).margin(1e-6));
+    CHECK(r.solve.best_bound <= best + 1e-6);
+  }
+  // The model alone (no start, no planner): its optimum is 0.75.
+  const Encoding enc = encode(merge, merge.truth, uniform_omega(merge),
+                              exact_planner(false).encoder);
+  SolverOptions so;
+  so.threads = 1;
+  so.mip_gap = 0;
+  const SolveResult raw = make_cbc_solver()->solve(enc.model, so);
+  REQUIRE(raw.status == SolveStatus::kOptimal);
+  CHECK(value_of(enc.satisfaction, raw.values) == Approx(best).margin(1e-6));
+  // A split is ruled out the same way: the 5 at a on A.1 cannot be shared
+  // at b between c (3) and e (2); A.2 brings nothing from d (no stock
+  // there), so at most one region gets its load.
+  const Scenario split = [&] {
+    Scenario sc = star(
+        "F[2,2] T(0, right, {}, {(h1,3)}) && F[2,2] T(0, other, {}, "
+        "{(h1,2)})");
+    sc.truth.setZero();
+    sc.truth(0, sc.env.find_state("a")) = 5;
+    return sc;
+  }();
+  const double split_best = testing::brute_force(split).satisfaction;
+  CHECK(split_best == Approx(0.5));
+  for (bool start : {false, true}) {
+    INFO("split, constructive start " << start);
+    const PlanningResult r = plan_on_truth(split, start);
+    CHECK(r.solve.status == SolveStatus::kOptimal);
+    CHECK(r.satisfaction == Approx(split_best));
+  }
 }

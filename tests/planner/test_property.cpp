@@ -189,10 +189,10 @@ TEST_CASE("planner property: random formulas, exchange states",
 
 TEST_CASE("planner property: exchange states with several carriers of a class",
           "[planner][property][exchange]") {
-  // Two or three carriers of class A (the class-level rows balance their
-  // loads at a closed state only in total): no round throws, and every plan
-  // reported keeps the rule (the monitor accepts it) and carries its
-  // monitor's value.
+  // Two or three carriers of class A through closed states: no round
+  // throws, every plan reported keeps the rule (the monitor accepts it) and
+  // carries its monitor's value, and no round falls back on its start
+  // (these rounds are proven within their limit).
   Generator gen(15);
   auto solver = make_cbc_solver();
   int fallbacks = 0;
@@ -218,10 +218,131 @@ TEST_CASE("planner property: exchange states with several carriers of a class",
       const MonitorReport check = monitor_plan(sc, r.plan, sc.truth);
       CHECK(check.feasible);
       CHECK(check.satisfaction == Approx(r.satisfaction).margin(1e-9));
+      // The carrier slots make the model exact: the decoded plan keeps the
+      // rule and has the model's value (no fall-back on the start).
+      CHECK(r.milp_satisfaction == Approx(r.satisfaction).margin(1e-6));
       fallbacks += r.solve.status == SolveStatus::kFeasible;
     }
   }
-  WARN("rounds that fell back on their start: " << fallbacks);
+  CHECK(fallbacks == 0);
+}
+
+namespace {
+
+/// The fork around b: a, c and d each joined to b, weight 1 both ways,
+/// waits everywhere (labels: a left, b mid, c right; d none).
+const char* const kForkStates =
+    R"([{"id": "a", "labels": ["left"]}, {"id": "b", "labels": ["mid"]},
+        {"id": "c", "labels": ["right"]}, {"id": "d"}])";
+const char* const kForkEdges = R"([
+    {"from": "a", "to": "a", "weight": 1}, {"from": "b", "to": "b", "weight": 1},
+    {"from": "c", "to": "c", "weight": 1}, {"from": "d", "to": "d", "weight": 1},
+    {"from": "a", "to": "b", "weight": 1}, {"from": "b", "to": "a", "weight": 1},
+    {"from": "c", "to": "b", "weight": 1}, {"from": "b", "to": "c", "weight": 1},
+    {"from": "d", "to": "b", "weight": 1}, {"from": "b", "to": "d", "weight": 1}])";
+
+/// `spec` on the fork with b never an exchange state (a, c and d each one
+/// at random, at least one of them), two or three carriers of class A (at a, d
+/// and c) and stocks at a and d: loads of one class meet at b, where the rule
+/// forbids them to merge or split.
+Scenario fork_scenario(Generator& gen, const std::string& spec) {
+  Setup s;
+  s.states = kForkStates;
+  s.edges = kForkEdges;
+  s.spec = spec;
+  std::string open;
+  for (const char* q : {"a", "c", "d"})
+    if (gen.chance(0.7))
+      open += std::string(open.empty() ? "" : ", ") + "\"" + q + "\"";
+  if (open.empty()) open = "\"a\"";
+  s.exchange = "{\"states\": [" + open + "]}";
+  // Whole units only, so that the brute force's whole carries and grid of
+  // claims cover every plan.
+  s.resources = R"([{"name": "box", "divisible": false},
+                    {"name": "fuel", "divisible": false}])";
+  s.classes = std::string(R"([{"name": "A", "capabilities": ["x"], )") +
+              (gen.chance(0.5) ? R"("capacity": 2})"
+                               : R"("capacity": {"box": 2, "fuel": 1}})") +
+              R"(, {"name": "B", "capabilities": ["y"], "capacity": 0}])";
+  s.robots = R"([{"class": "A", "start": "a"}, {"class": "A", "start": "d"})";
+  if (gen.chance(0.3)) s.robots += R"(, {"class": "A", "start": "c"})";
+  if (gen.chance(0.3)) s.robots += R"(, {"class": "B", "start": "c"})";
+  s.robots += "]";
+  s.truth = R"({"box": {"a": )" + std::to_string(gen.pick(0, 2)) +
+            R"(, "d": )" + std::to_string(gen.pick(0, 2)) + R"(}, "fuel": {")" +
+            (gen.chance(0.5) ? "a" : "d") + R"(": )" +
+            std::to_string(gen.pick(0, 2)) + "}}";
+  return s.build();
+}
+
+/// A formula that needs loads across b: a resource task at c (right) late
+/// enough for a carrier from a or d, under F or U, joined by ∧ or ∨ with a
+/// second one, a robot at a or b (left, mid) at 2 or 3 (then one carrier
+/// would have to take both loads on at b, a merge) or a random formula.
+std::string fork_formula(Generator& gen) {
+  auto carried = [&] {
+    const char* what = gen.chance(0.5) ? "box" : "fuel";
+    const std::string task = std::string("T(0, right, {") +
+                             (gen.chance(0.5) ? "(x,1)" : "") + "}, {(" + what +
+                             "," + std::to_string(gen.pick(1, 3)) + ")})";
+    if (gen.chance(0.3)) return "(T(0, left, {(x,1)}) U[2,3] " + task + ")";
+    return "F[2," + std::to_string(gen.pick(2, 3)) + "] " + task;
+  };
+  const std::string first = carried();
+  const std::string back = "F[2," + std::to_string(gen.pick(2, 3)) + "] T(0, " +
+                           (gen.chance(0.5) ? "left" : "mid") + ", {(x,1)})";
+  const int partner = gen.pick(0, 3);
+  const std::string second = partner == 0   ? carried()
+                             : partner == 3 ? gen.formula(1)
+                                            : back;
+  std::string spec =
+      "(" + first + (gen.chance(0.7) ? " && " : " || ") + second + ")";
+  return bound(parse_formula(spec)) <= 4 ? spec : first;
+}
+
+}  // namespace
+
+TEST_CASE(
+    "planner property: carriers of one class through a closed state, "
+    "against brute force",
+    "[planner][property][exchange]") {
+  // Two or three carriers of class A meet at b, which is never an exchange
+  // state. The carrier slots make the model exact there: the proven
+  // optimum, with and without the constructive start, is the brute force's
+  // (over plans that keep the rule), the decoded plan is the one reported
+  // (no fall-back on the start) and the monitor accepts it, and the bound
+  // is never below the optimum.
+  Generator gen(18);
+  auto solver = make_cbc_solver();
+  int checked = 0, through_b = 0;
+  for (int i = 0; i < 120; ++i) {
+    const std::string spec =
+        gen.chance(0.6) ? fork_formula(gen) : gen.formula_within(4);
+    const Scenario sc = fork_scenario(gen, spec);
+    BruteForceOptions search;
+    search.claim_grid = true;
+    search.max_plans = 60000;
+    const Best best = brute_force(sc, 0, Eigen::VectorXd(), search);
+    if (!best.complete) continue;
+    ++checked;
+    INFO("case " << i << ": " << spec << " (horizon " << sc.horizon << ", "
+                 << sc.robots.size() << " robots)");
+    if (auto b = satisfaction_bound(sc, sc.truth, *solver))
+      CHECK(*b >= best.satisfaction - 1e-6);
+    for (bool start : {false, true}) {
+      INFO("constructive start " << start);
+      const PlanningResult r = plan_round(sc, sc.truth, uniform_omega(sc),
+                                          exact_planner(start), *solver);
+      REQUIRE(r.solve.status == SolveStatus::kOptimal);
+      CHECK(monitor_plan(sc, r.plan, sc.truth).feasible);
+      CHECK(r.satisfaction == Approx(best.satisfaction).margin(1e-6));
+      CHECK(r.milp_satisfaction == Approx(r.satisfaction).margin(1e-6));
+    }
+    for (const RobotPlan& rp : best.plan.robots)
+      for (const Carry& c : rp.carry) through_b += c.from == "b";
+  }
+  CHECK(checked >= 40);
+  CHECK(through_b >= 10);  // loads do cross b in the optimal plans
 }
 
 TEST_CASE("planner property: random formulas at exploration weight 1",
@@ -263,4 +384,36 @@ TEST_CASE("planner property: random formulas at exploration weight 1",
     CHECK(r.satisfaction + r.exploration == Approx(best.value).margin(1e-6));
   }
   CHECK(checked >= 40);
+}
+
+TEST_CASE("planner property: the formula bound of an until beside a task",
+          "[planner][property]") {
+  // A case the fork property found: with CBC's preprocessing the formula
+  // bound's model (optimum 0.5: the claim of 2 fuel at a at t = 0 makes the
+  // until 1, the task at c counts 0) was solved to 0.25, and the bound row
+  // capped the round there. The brute force and the planner agree on 0.5.
+  Setup s;
+  s.states = kForkStates;
+  s.edges = kForkEdges;
+  s.resources = R"([{"name": "fuel", "divisible": false}])";
+  s.classes = R"([{"name": "A", "capabilities": ["x"], "capacity": 2}])";
+  s.robots = R"([{"class": "A", "start": "a"}, {"class": "A", "start": "d"}])";
+  s.truth = R"({"fuel": {"a": 2}})";
+  s.spec =
+      "T(1, right, {(x,1)}) && (T(1, left, {(x,1)}) U[0,1] T(0, left, "
+      "{(x,1)}, {(fuel,2)}))";
+  const Scenario sc = s.build();
+  const Best best = brute_force(sc);
+  REQUIRE(best.satisfaction == Approx(0.5));
+  auto solver = make_cbc_solver();
+  const auto bound = formula_bound(sc, sc.truth, *solver);
+  REQUIRE(bound);
+  CHECK(*bound >= best.satisfaction - 1e-6);
+  for (bool start : {false, true}) {
+    INFO("constructive start " << start);
+    const PlanningResult r = plan_round(sc, sc.truth, uniform_omega(sc),
+                                        exact_planner(start), *solver);
+    REQUIRE(r.solve.status == SolveStatus::kOptimal);
+    CHECK(r.satisfaction == Approx(0.5).margin(1e-6));
+  }
 }

@@ -132,6 +132,24 @@ class Builder {
   /// (r[e,h,k,g] ∈ [0, min(Σ_q B[h,q], κ'_g(h)·N_g)]), so that a load
   /// passing a state that is not an exchange state stays with its class.
 
+  /// With exchange states, for every class g with N_g ≥ 2 robots and every
+  /// moving e = (u, v) and k with a flow r[e,h,k,g] where u is not an
+  /// exchange state, or v is not one and k + W(e) < K: N_g slots, each a
+  /// binary y[e,k,g,s] and loads l[e,h,k,g,s] ∈ [0, min(Σ_q B[h,q],
+  /// κ'_g(h))] for every h with a flow r[e,h,k,g] (integer for an
+  /// indivisible h).
+  void create_load_slots();
+  /// The rows of the slots (docs/formulation.md section 4, "Carrier
+  /// slots"): per (e, k, g) slotlink Σ_s y[e,k,g,s] ≤ x[e,g,k] and per h
+  /// slotsum r[e,h,k,g] = Σ_s l[e,h,k,g,s]; per slot the capacity
+  /// (uniform Σ_h l ≤ κ_g·y, with whole units Σ_{h indivisible} l ≤
+  /// ⌊κ_g⌋·y; per resource l_h ≤ κ'_g(h)·y); at q not an exchange state, for
+  /// k < K, class g and slot s: slotin Σ_{e ∈ in_mv(q)} y[e,k−W(e),g,s] ≤ 1,
+  /// slotout Σ_{e ∈ out_mv(q)} y[e,k,g,s] ≤ 1 and per h slotpass
+  /// Σ_out l[e,h,k,g,s] − Σ_in l[e,h,k−W(e),g,s] = 0: one robot in, one
+  /// robot out, the same load.
+  void load_slot_rows();
+
   // ---- formula (formula.cpp) ------------------------------------------------
   /// Records in evaluated_instances_ the (task, t) instances the formula
   /// evaluates from node at t (resources are only useful where such an

@@ -263,6 +263,163 @@ void Builder::pass_through_row(int q, int h, int k, int g,
                          std::to_string(k), ",g=", sc_.classes[g].name, "]"),
                      expr, 0, 0);
 }
+
+void Builder::create_load_slots() {
+  if (!sc_.exchange_restricted()) return;
+  const int H = sc_.num_resources();
+  // The class flows of each (e, k, g) that touches a closed state, by h.
+  std::map<std::tuple<int, int, int>, std::vector<int>> moves;
+  for (const ResourceFlow& f : enc_.resource_flows_) {
+    if (f.cls < 0 || robots_in_class_[f.cls] < 2) continue;
+    const Edge& ed = env_.edge(f.edge);
+    const bool from_closed = !sc_.exchanges_at(ed.from);
+    const bool to_closed = !sc_.exchanges_at(ed.to) && f.k + ed.weight < K_;
+    if (!from_closed && !to_closed) continue;
+    std::vector<int>& per_h = moves[{f.edge, f.k, f.cls}];
+    if (per_h.empty()) per_h.assign(H, kNoColumn);
+    per_h[f.resource] = f.var;
+  }
+  for (const auto& [key, per_h] : moves) {
+    const auto [e, k, g] = key;
+    enc_.first_slot_[enc_.slot_key(e, k, g)] =
+        static_cast<int>(enc_.load_slots_.size());
+    const std::string tag = cat("e=", edge_name(e), ",k=", std::to_string(k),
+                                ",g=", sc_.classes[g].name);
+    for (int s = 0; s < robots_in_class_[g]; ++s) {
+      const std::string slot = cat(",s=", std::to_string(s + 1), "]");
+      LoadSlot ls{e,
+                  k,
+                  g,
+                  s,
+                  enc_.model.add_variable(cat("slot[", tag, slot),
+                                          VarType::kBinary, 0, 1),
+                  std::vector<int>(H, kNoColumn)};
+      for (int h = 0; h < H; ++h)
+        if (per_h[h] != kNoColumn)
+          ls.loads[h] = enc_.model.add_variable(
+              cat("l[e=", edge_name(e), ",h=", sc_.resources[h].name,
+                  ",k=", std::to_string(k), ",g=", sc_.classes[g].name, slot),
+              type_of(h), 0, std::min(total_stock_[h], capacity(g, h)));
+      enc_.load_slots_.push_back(std::move(ls));
+    }
+  }
+}
+
+void Builder::load_slot_rows() {
+  const auto& slots = enc_.load_slots_;
+  if (slots.empty()) return;
+  const int H = sc_.num_resources();
+  // The class flow column of each (e, h, k, g).
+  std::map<std::tuple<int, int, int, int>, int> flow_of;
+  for (const ResourceFlow& f : enc_.resource_flows_)
+    if (f.cls >= 0) flow_of[{f.edge, f.resource, f.k, f.cls}] = f.var;
+  // Per (e, k, g): the link to the robots and the sum of the loads.
+  for (size_t first = 0; first < slots.size();) {
+    const LoadSlot& a = slots[first];
+    const int g = a.cls, n = robots_in_class_[g];
+    const std::string tag =
+        cat("[e=", edge_name(a.edge), ",k=", std::to_string(a.k),
+            ",g=", sc_.classes[g].name);
+    LinExpr link;
+    for (int s = 0; s < n; ++s) link.add(slots[first + s].occupied, 1.0);
+    link.add(enc_.robot_flow(a.edge, g, a.k), -1.0);
+    enc_.model.add_row(cat("slotlink", tag, "]"), link, -kInf, 0);
+    for (int h = 0; h < H; ++h) {
+      if (a.loads[h] == kNoColumn) continue;
+      LinExpr sum;
+      sum.add(flow_of.at({a.edge, h, a.k, g}), 1.0);
+      for (int s = 0; s < n; ++s) sum.add(slots[first + s].loads[h], -1.0);
+      enc_.model.add_row(cat("slotsum", tag, ",h=", sc_.resources[h].name, "]"),
+                         sum, 0, 0);
+    }
+    first += n;
+  }
+  // Per slot: its robot's capacity.
+  for (const LoadSlot& ls : slots) {
+    const Capacity& cap = sc_.classes[ls.cls].capacity;
+    const std::string tag = cat(
+        "[e=", edge_name(ls.edge), ",k=", std::to_string(ls.k),
+        ",g=", sc_.classes[ls.cls].name, ",s=", std::to_string(ls.slot + 1));
+    if (cap.uniform) {
+      LinExpr total, whole;
+      bool any_whole = false;
+      for (int h = 0; h < H; ++h) {
+        if (ls.loads[h] == kNoColumn) continue;
+        total.add(ls.loads[h], 1.0);
+        if (!sc_.resources[h].divisible) {
+          whole.add(ls.loads[h], 1.0);
+          any_whole = true;
+        }
+      }
+      total.add(ls.occupied, -cap.total);
+      enc_.model.add_row(cat("slotcap", tag, ",U]"), total, -kInf, 0);
+      if (any_whole && cap.total != std::floor(cap.total)) {
+        whole.add(ls.occupied, -std::floor(cap.total + kZeroTol));
+        enc_.model.add_row(cat("slotwhole", tag, "]"), whole, -kInf, 0);
+      }
+    } else {
+      for (int h = 0; h < H; ++h) {
+        if (ls.loads[h] == kNoColumn) continue;
+        LinExpr expr;
+        expr.add(ls.loads[h], 1.0).add(ls.occupied, -capacity(ls.cls, h));
+        enc_.model.add_row(
+            cat("slotcap", tag, ",h=", sc_.resources[h].name, "]"), expr, -kInf,
+            0);
+      }
+    }
+  }
+  // Per closed state, step, class and slot: one robot in, one robot out,
+  // the same load.
+  struct Passage {
+    std::vector<int> in, out;               // y columns
+    std::vector<std::vector<int>> in_load;  // per h: l columns
+    std::vector<std::vector<int>> out_load;
+  };
+  std::map<std::tuple<int, int, int, int>, Passage> at;  // (q, k, g, s)
+  auto passage = [&](int q, int k, const LoadSlot& ls) -> Passage& {
+    Passage& p = at[{q, k, ls.cls, ls.slot}];
+    if (p.in_load.empty()) p.in_load.resize(H), p.out_load.resize(H);
+    return p;
+  };
+  for (const LoadSlot& ls : slots) {
+    const Edge& ed = env_.edge(ls.edge);
+    if (!sc_.exchanges_at(ed.from)) {
+      Passage& p = passage(ed.from, ls.k, ls);
+      p.out.push_back(ls.occupied);
+      for (int h = 0; h < H; ++h)
+        if (ls.loads[h] != kNoColumn) p.out_load[h].push_back(ls.loads[h]);
+    }
+    const int arrive = ls.k + ed.weight;
+    if (!sc_.exchanges_at(ed.to) && arrive < K_) {
+      Passage& p = passage(ed.to, arrive, ls);
+      p.in.push_back(ls.occupied);
+      for (int h = 0; h < H; ++h)
+        if (ls.loads[h] != kNoColumn) p.in_load[h].push_back(ls.loads[h]);
+    }
+  }
+  for (const auto& [key, p] : at) {
+    const auto [q, k, g, s] = key;
+    const std::string tag =
+        cat("[q=", qid(q), ",k=", std::to_string(k), ",g=", sc_.classes[g].name,
+            ",s=", std::to_string(s + 1));
+    auto at_most_one = [&](const char* name, const std::vector<int>& ys) {
+      if (ys.size() < 2) return;  // the column's bound says it
+      LinExpr expr;
+      for (int y : ys) expr.add(y, 1.0);
+      enc_.model.add_row(cat(name, tag, "]"), expr, -kInf, 1);
+    };
+    at_most_one("slotin", p.in);
+    at_most_one("slotout", p.out);
+    for (int h = 0; h < H; ++h) {
+      if (p.in_load[h].empty() && p.out_load[h].empty()) continue;
+      LinExpr expr;
+      for (int v : p.out_load[h]) expr.add(v, 1.0);
+      for (int v : p.in_load[h]) expr.add(v, -1.0);
+      enc_.model.add_row(
+          cat("slotpass", tag, ",h=", sc_.resources[h].name, "]"), expr, 0, 0);
+    }
+  }
+}
 // ---- end exchange states ----------------------------------------------------
 
 VarType Builder::type_of(int h) const {
