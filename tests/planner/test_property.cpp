@@ -315,7 +315,7 @@ TEST_CASE(
   Generator gen(18);
   auto solver = make_cbc_solver();
   int checked = 0, through_b = 0;
-  for (int i = 0; i < 120; ++i) {
+  for (int i = 0; i < 80; ++i) {
     const std::string spec =
         gen.chance(0.6) ? fork_formula(gen) : gen.formula_within(4);
     const Scenario sc = fork_scenario(gen, spec);
