@@ -45,7 +45,6 @@ int run_plan(const PlanCommandOptions& o, const SettingOptions& options) {
               << format_number(m.bytes / (1 << 20), 4) << " MiB (limit "
               << format_number(memory_limit() / (1 << 20), 4) << " MiB)\n";
   }
-  check_model_size(sc);
   Eigen::MatrixXd stocks;
   if (o.stocks == "truth") {
     stocks = sc.truth;
@@ -74,6 +73,9 @@ int run_plan(const PlanCommandOptions& o, const SettingOptions& options) {
   po.write_lp = o.write_lp;
   po.write_mps = o.write_mps;
   po.heuristic_start = !o.no_heuristic;
+  // A round that starts on the graph checks the model's size itself, when it
+  // has to build the model.
+  if (!graph_first(sc, po)) check_model_size(sc);
   const PlanningResult r = plan_round(sc, stocks, omega, po);
   std::cout << "status: " << r.plan.status << "\n";
   if (!r.reason.empty()) std::cout << "reason: " << r.reason << "\n";

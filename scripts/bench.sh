@@ -9,8 +9,12 @@
 #   3. the shape suite (tests/data/shapes/cases.tsv): missions of every shape
 #      with their optima, with the start and with CBC alone (SHAPES_ONLY=1:
 #      this section alone);
-#   4. with SCALE=1, past the paper: oracle rounds of generated grids up to
-#      30x30 with 90 robots.
+#   4. with SCALE=1, the scaling table: one oracle round of the paper's
+#      generated grid for N = 10, 20, 40, 60, 80, 100 and M = N/2 and N
+#      robots per class (3 classes), one thread: wall time, peak memory,
+#      columns built and status (SCALE_ONLY=1: this section alone;
+#      SCALE_N="10 20" other sizes; SCALE_TSV=FILE also writes the rows as
+#      TSV, which scripts/scale-plot.py draws as docs/img/scale.svg).
 # Usage: bash scripts/bench.sh [TIME_LIMIT]   (default 60 s per round)
 # BASELINE=PATH runs every round also with the catlas binary at PATH (e.g. a
 # build of an earlier commit), one line each, next to this build's
@@ -100,6 +104,52 @@ until_rounds() {
   round_threads=2
 }
 
+# The scaling table: per N and M one `catlas sweep --max-iterations 0` cell
+# (the paper's generator, seed 0) planned once per binary, one thread, the
+# default memory limit.
+scale_table() {
+  local n m entry label bin cell out wall peak
+  echo
+  echo "== the scaling table: one oracle round of the N x N grid, M robots per class (3 classes), one thread"
+  printf '%-5s %-5s %-7s %-7s %-6s %-9s %-6s %-10s %-8s %-8s %-8s\n' \
+    N M robots states binary status sat model columns wall_s peak_MB
+  [[ -n ${SCALE_TSV:-} ]] && printf 'N\tM\trobots\tstates\tbinary\tstatus\tsat\tmodel\tcolumns\twall_s\tpeak_MB\n' > "${SCALE_TSV}"
+  for n in ${SCALE_N:-10 20 40 60 80 100}; do
+    for m in $(( n / 2 )) "${n}"; do
+      build/catlas sweep --grid "N=${n}" --robots "M=${m}" --seeds 1 \
+        --max-iterations 0 -j 1 --quiet -o "${work}/scale-${n}-${m}" > /dev/null 2>&1 || true
+      cell="${work}/scale-${n}-${m}/cells/n${n}-m${m}-s0.json"
+      for entry in "${binaries[@]}"; do
+        label=${entry%%|*}
+        bin=${entry#*|}
+        out=$(/usr/bin/time -f 'time: %e %M' "${bin}" plan "${cell}" --stocks truth --alpha 0 \
+                --threads 1 --time-limit "${limit}" -o "${work}/plan.json" 2>&1 || true)
+        get() { grep -m1 "^$1:" <<<"${out}" | awk '{print $2}'; }
+        read -r wall peak < <(grep -m1 '^time:' <<<"${out}" | awk '{print $2, int($3 / 1024)}')
+        local status model columns
+        status=$(get status)
+        [[ -z ${status} ]] && status=refused
+        columns=$(get variables)
+        model=built
+        [[ ${columns:-0} == 0 && ${status} != refused ]] && model=none
+        [[ ${status} == refused ]] && model=-
+        printf '%-5s %-5s %-7s %-7s %-6s %-9s %-6s %-10s %-8s %-8s %-8s\n' \
+          "${n}" "${m}" "$(( 3 * m ))" "$(( n * n ))" "${label}" "${status}" \
+          "$(get satisfaction)" "${model}" "${columns:--}" "${wall}" "${peak}"
+        [[ -n ${SCALE_TSV:-} ]] && printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' \
+          "${n}" "${m}" "$(( 3 * m ))" "$(( n * n ))" "${label}" "${status}" \
+          "$(get satisfaction)" "${model}" "${columns:--}" "${wall}" "${peak}" >> "${SCALE_TSV}"
+      done
+      rm -rf "${work}/scale-${n}-${m}"
+    done
+  done
+}
+
+if [[ ${SCALE_ONLY:-0} == 1 ]]; then
+  scale_table
+  exit 0
+fi
+
 if [[ ${SHAPES_ONLY:-0} == 1 ]]; then
   echo "== the shape suite (tests/data/shapes): with the start | CBC alone (--no-heuristic)"
   shape_suite
@@ -155,16 +205,5 @@ shape_suite
 until_rounds
 
 if [[ ${SCALE:-0} == 1 ]]; then
-  echo
-  echo "== past the paper: oracle rounds of generated grids (N x N, M robots per class)"
-  build/catlas sweep --grid N=12,16,20 --robots M=10,20 --seeds 1 \
-    --max-iterations 0 -j 1 --quiet -o "${work}/scale" > /dev/null
-  build/catlas sweep --grid N=30 --robots M=30 --seeds 1 \
-    --max-iterations 0 -j 1 --quiet -o "${work}/scale30" > /dev/null
-  header
-  for cell in scale/cells/n12-m10 scale/cells/n16-m10 scale/cells/n20-m10 \
-              scale/cells/n20-m20 scale30/cells/n30-m30; do
-    bench_round "${cell##*/}-oracle" heuristic "${work}/${cell}-s0.json" \
-      --stocks truth --alpha 0
-  done
+  scale_table
 fi

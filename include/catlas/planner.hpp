@@ -26,6 +26,14 @@ struct EncoderOptions {
   std::unordered_map<int, std::vector<int>> allowed_starts;
 };
 
+/// When a round makes its start on the graph, before it builds the model:
+/// a start that meets the ceiling there proves the round without the model.
+enum class GraphFirst {
+  kAuto,    ///< when the model would be large (kGraphFirstColumns columns)
+  kAlways,  ///< every round that can (no travel penalty, no exchange states)
+  kNever,   ///< the model first, as for a small model
+};
+
 /// How to plan one round.
 struct PlannerOptions {
   EncoderOptions encoder;
@@ -34,6 +42,8 @@ struct PlannerOptions {
   std::string write_mps;  ///< write the model as MPS here (empty: don't)
   /// Build a constructive plan first and hand it to the solver as a MIP start.
   bool heuristic_start = true;
+  /// Whether the start is first made on the graph (GraphFirst).
+  GraphFirst graph_first = GraphFirst::kAuto;
 };
 
 /// What a round produced. `plan` is set when solve.status has a solution;
@@ -98,9 +108,29 @@ std::optional<double> formula_bound(const Scenario& scenario,
                                     MilpSolver& solver,
                                     double time_limit_s = 10);
 
+/// Columns of the estimated model (estimate_model_size, catlas/limits.hpp)
+/// from which GraphFirst::kAuto makes the start on the graph before the
+/// model.
+inline constexpr double kGraphFirstColumns = 1.5e6;
+
+/// Whether a round of `scenario` makes its start on the graph first: with a
+/// start asked for, no model to write (write_lp, write_mps), no travel
+/// penalty, no exchange states (whose class-level balance the graph's
+/// completion does not follow) and the round on the graph within the memory
+/// limit (estimate_graph_round_bytes), when
+/// options.graph_first is kAlways, or kAuto and the model is estimated at
+/// kGraphFirstColumns columns or more. Such a round checks the model's size
+/// against the memory limit only when it has to build the model.
+bool graph_first(const Scenario& scenario, const PlannerOptions& options);
+
 /// Plans one round on stocks B (H×Q) and uncertainty map Ω. Every plan is
 /// re-scored by the monitor against B: an infeasible plan, or a monitor
-/// J_sat below the MILP's by more than 1e-6, throws InternalError.
+/// J_sat below the MILP's by more than 1e-6, throws InternalError. A round
+/// that made its start on the graph (graph_first) and is proven by it
+/// builds no model (statistics: model_built false, no columns); one whose
+/// model then exceeds the memory limit (check_model_size) returns that start
+/// as `feasible` with the reason, or, without a start, throws InputError
+/// limit.memory.
 PlanningResult plan_round(const Scenario& scenario,
                           const Eigen::MatrixXd& stocks,
                           const Eigen::VectorXd& omega,

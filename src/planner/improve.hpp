@@ -119,4 +119,12 @@ Schedule add_margin(const Scenario& scenario, const Schedule& plan,
                     const Eigen::MatrixXd& stocks,
                     const Eigen::VectorXd& omega);
 
+/// The margin's first phase alone: the top-ups of add_margin, kept when
+/// Acceptance::no_worse_than(plan) accepts them (else `plan`). Its cost grows
+/// with the plan's shipments, not with the map: the margin of a plan made at
+/// scale, where the detours' walks would search states × horizon per robot.
+Schedule add_top_ups(const Scenario& scenario, const Schedule& plan,
+                     const Eigen::MatrixXd& stocks,
+                     const Eigen::VectorXd& omega);
+
 }  // namespace catlas

@@ -185,9 +185,12 @@ std::optional<Schedule> detour(MarginState& st, const Schedule& plan,
 
 }  // namespace
 
-Schedule add_margin(const Scenario& sc, const Schedule& plan,
-                    const Eigen::MatrixXd& stocks,
-                    const Eigen::VectorXd& omega) {
+namespace {
+
+/// add_margin, with the detours when `detours`.
+Schedule margin_of(const Scenario& sc, const Schedule& plan,
+                   const Eigen::MatrixXd& stocks, const Eigen::VectorXd& omega,
+                   bool detours) {
   MarginState st{sc, monitor_schedule(sc, plan, stocks), {}, {}};
   if (!st.replay.feasible || st.replay.stocks.empty()) return plan;
   // A change is kept only if, on the planning stocks, the plan stays
@@ -207,6 +210,7 @@ Schedule add_margin(const Scenario& sc, const Schedule& plan,
               [](const Shipment& a, const Shipment& b) { return a.t < b.t; });
   top_up(st, out);
   if (!rule.accepts(out)) return plan;
+  if (!detours) return out;
   for (int j = 0; j < static_cast<int>(out.robots.size()); ++j) {
     const Eigen::MatrixXd taken = st.taken;
     std::optional<Schedule> changed = detour(st, out, j);
@@ -219,6 +223,20 @@ Schedule add_margin(const Scenario& sc, const Schedule& plan,
     }
   }
   return out;
+}
+
+}  // namespace
+
+Schedule add_margin(const Scenario& sc, const Schedule& plan,
+                    const Eigen::MatrixXd& stocks,
+                    const Eigen::VectorXd& omega) {
+  return margin_of(sc, plan, stocks, omega, true);
+}
+
+Schedule add_top_ups(const Scenario& sc, const Schedule& plan,
+                     const Eigen::MatrixXd& stocks,
+                     const Eigen::VectorXd& omega) {
+  return margin_of(sc, plan, stocks, omega, false);
 }
 
 }  // namespace catlas

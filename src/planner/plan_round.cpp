@@ -5,12 +5,15 @@
 #include <optional>
 #include <string>
 
+#include "catlas/error.hpp"
+#include "catlas/limits.hpp"
 #include "catlas/planner.hpp"
 #include "catlas/tolerance.hpp"
 #include "planner/budget.hpp"
 #include "planner/candidates.hpp"
 #include "planner/decoder.hpp"
 #include "planner/exact_solve.hpp"
+#include "planner/graph_start.hpp"
 #include "planner/improve.hpp"
 #include "planner/margin_lp.hpp"
 
@@ -233,6 +236,53 @@ void report(const PlannerOptions& options, bool proven_by_start,
     out.plan.statistics["solver_failure"] = failures.first();
 }
 
+/// The round proven on the graph: the start `graph` meets the ceiling, so
+/// the model is never built. The plan gets the margin's top-ups (unless the
+/// round is past its limit and grace; the detours' walks do not scale), is
+/// checked by the monitor and reported optimal, with no columns and
+/// `model_built` false.
+void proven_on_graph(const Scenario& sc, const Eigen::MatrixXd& stocks,
+                     const Eigen::VectorXd& omega,
+                     const PlannerOptions& options, const RoundBudget& budget,
+                     const GraphCandidate& graph, double ceiling,
+                     const FailureRecorder& failures, PlanningResult& out) {
+  out.solve = SolveResult{};
+  out.solve.status = SolveStatus::kOptimal;
+  out.solve.objective = graph.objective;
+  out.solve.best_bound = std::max(ceiling, graph.objective);
+  out.solve.gap = relative_gap(out.solve.best_bound, graph.objective);
+  out.milp_satisfaction = graph.satisfaction;
+  const bool late = budget.hard_end().passed();
+  auto tm = std::chrono::steady_clock::now();
+  const Schedule plan =
+      late ? graph.plan : add_top_ups(sc, graph.plan, stocks, omega);
+  out.margin_seconds = seconds_since(tm);
+  out.plan = to_plan(sc, plan);
+  out.check = verify(sc, out.plan, stocks, out.milp_satisfaction);
+  out.exploration = exploration_value(sc, plan, omega);
+  report(options, true, false, late, failures, out);
+  out.plan.statistics["model_built"] = false;
+  out.plan.statistics["start_on_graph"] = true;
+}
+
+/// The round's start on the graph as its result when the model does not fit
+/// the memory limit: `feasible`, its objective below the ceiling, the reason
+/// in the statistics, no model built.
+void start_without_model(const Scenario& sc, const Eigen::MatrixXd& stocks,
+                         const Eigen::VectorXd& omega,
+                         const PlannerOptions& options,
+                         const RoundBudget& budget, const GraphCandidate& graph,
+                         double ceiling, const std::string& reason,
+                         const FailureRecorder& failures, PlanningResult& out) {
+  proven_on_graph(sc, stocks, omega, options, budget, graph, ceiling, failures,
+                  out);
+  out.solve.status = SolveStatus::kFeasible;
+  out.reason = reason;
+  out.plan.status = to_string(out.solve.status);
+  out.plan.statistics["proven_by_start"] = false;
+  out.plan.statistics["reason"] = reason;
+}
+
 }  // namespace
 
 PlanningResult plan_round(const Scenario& sc, const Eigen::MatrixXd& stocks,
@@ -243,6 +293,43 @@ PlanningResult plan_round(const Scenario& sc, const Eigen::MatrixXd& stocks,
   const RoundBudget budget(options.solver.time_limit_s,
                            std::chrono::steady_clock::now(),
                            options.solver.stop_requested);
+  // The start on the graph first, for a large model: proven there, the
+  // round builds nothing.
+  std::optional<GraphCandidate> graph;
+  double graph_ceiling_value = 0;
+  if (graph_first(sc, options)) {
+    auto th = std::chrono::steady_clock::now();
+    std::optional<double> bound =
+        satisfaction_bound(sc, stocks, solver, budget.candidate_solve_s());
+    graph_ceiling_value = graph_ceiling(sc, omega, options.encoder, bound);
+    out.satisfaction_bound = bound.value_or(1.0);
+    graph =
+        graph_start(sc, stocks, omega, options, graph_ceiling_value, budget);
+    out.heuristic_seconds = seconds_since(th);
+    if (graph) {
+      out.heuristic_satisfaction = graph->satisfaction;
+      if (within_gap(graph_ceiling_value, graph->objective,
+                     options.solver.mip_gap)) {
+        out.solve_seconds = out.heuristic_seconds;
+        proven_on_graph(sc, stocks, omega, options, budget, *graph,
+                        graph_ceiling_value, solver, out);
+        return out;
+      }
+    }
+  }
+  // A model above the memory limit is not built: the graph's start is the
+  // round's plan (without one, the limit's error).
+  if (graph) {
+    try {
+      check_model_size(sc);
+    } catch (const InputError& e) {
+      start_without_model(sc, stocks, omega, options, budget, *graph,
+                          graph_ceiling_value, e.what(), solver, out);
+      return out;
+    }
+  } else if (graph_first(sc, options)) {
+    check_model_size(sc);
+  }
   // Build (within the round's limit).
   auto t0 = std::chrono::steady_clock::now();
   std::optional<Encoding> built;
@@ -270,15 +357,35 @@ PlanningResult plan_round(const Scenario& sc, const Eigen::MatrixXd& stocks,
   std::optional<SolveResult> proof;
   if (options.heuristic_start) {
     auto th = std::chrono::steady_clock::now();
-    start = start_of(sc, stocks, omega, enc, options, ceiling, bound, budget,
-                     solver);
+    // For a large model the graph's start is the start (the candidates'
+    // easy models would each cost a build of the whole model); for a small
+    // one, the better of it and the candidates'.
+    std::optional<Candidate> from_graph;
+    if (graph) from_graph = make_candidate(sc, enc, graph->plan);
+    const bool large =
+        from_graph && estimate_model_size(sc).columns >= kGraphFirstColumns;
+    if (from_graph && (large || within_gap(ceiling, from_graph->objective,
+                                           options.solver.mip_gap))) {
+      start = std::move(from_graph);
+      if (options.encoder.alpha * options.encoder.exploration_weight > 0 &&
+          !budget.expired())
+        start = explored(sc, stocks, omega, enc, std::move(*start), ceiling,
+                         options.solver.mip_gap,
+                         budget.capped(budget.candidate_solve_s(), 0));
+    } else {
+      start = start_of(sc, stocks, omega, enc, options, ceiling, bound, budget,
+                       solver);
+      if (from_graph &&
+          (!start || from_graph->objective > start->objective + kZeroTol))
+        start = std::move(from_graph);
+    }
     if (start) {
       out.heuristic_satisfaction =
           value_of(enc.satisfaction, start->assignment);
       proof = proof_by_start(*start, ceiling, options.solver.mip_gap,
                              options.encoder.travel_penalty);
     }
-    out.heuristic_seconds = seconds_since(th);
+    out.heuristic_seconds += seconds_since(th);
   }
   // Exact solve (with a start and no time left: the start).
   if (proof) {

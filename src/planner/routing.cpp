@@ -8,6 +8,7 @@
 
 #include "catlas/tolerance.hpp"
 #include "planner/candidates.hpp"
+#include "planner/graph_start.hpp"
 
 namespace catlas {
 namespace {
@@ -53,12 +54,14 @@ class RouteBuilder {
  public:
   RouteBuilder(const Scenario& sc, const Eigen::MatrixXd& stocks,
                std::vector<Slot> slots,
-               std::optional<RoutePickup> courier = std::nullopt)
+               std::optional<RoutePickup> courier = std::nullopt,
+               bool loads = false)
       : sc_(sc),
         env_(sc.env),
         avail_(stocks),
         slots_(std::move(slots)),
-        courier_(courier) {
+        courier_(courier),
+        loads_(loads) {
     for (const Robot& r : sc_.robots) {
       Route route;
       route.stops = {r.start};
@@ -359,7 +362,9 @@ class RouteBuilder {
   /// Shortest paths between the stops; a relay waits at its hold stop until
   /// the hold time, and all other waiting is at the last state of the route
   /// that can wait (after the hold). Robots without a route wait at the
-  /// start. Empty (no robots) when a route does not fit the horizon.
+  /// start. Empty (no robots) when a route does not fit the horizon. With
+  /// loads_, every move after a pickup carries what the robot picked up so
+  /// far (the stops' amounts summed).
   Schedule timelines() {
     Schedule plan;
     const int K = sc_.horizon;
@@ -368,10 +373,16 @@ class RouteBuilder {
       const Robot& robot = sc_.robots[j];
       const Route& route = routes_[j];
       std::vector<int> edges;
+      // By edge: the load it carries (with loads_).
+      std::vector<std::vector<double>> edge_load;
+      std::vector<double> load(sc_.num_resources(), 0.0);
       int hold_edge = -1, hold_wait = 0, travel = 0;
       for (size_t i = 1; i < route.stops.size(); ++i) {
         auto p = tree(route.stops[i - 1]).path_to(env_, route.stops[i]);
         edges.insert(edges.end(), p.begin(), p.end());
+        for (size_t h = 0; h < route.picked[i - 1].size(); ++h)
+          load[h] += route.picked[i - 1][h];
+        if (loads_) edge_load.insert(edge_load.end(), p.size(), load);
         for (int e : p) travel += env_.edge(e).weight;
         if (static_cast<int>(i) == route.hold) {
           hold_edge = static_cast<int>(edges.size());
@@ -394,6 +405,11 @@ class RouteBuilder {
           wait_until(out, static_cast<int>(out.steps.size()) - 1 + K - travel -
                               hold_wait);
         if (i == static_cast<int>(edges.size())) break;
+        if (loads_ && env_.edge(edges[i]).from != env_.edge(edges[i]).to &&
+            std::any_of(edge_load[i].begin(), edge_load[i].end(),
+                        [](double a) { return a > kZeroTol; }))
+          out.shipments.push_back(Shipment{
+              static_cast<int>(out.steps.size()) - 1, edges[i], edge_load[i]});
         append_path(out, env_, {edges[i]});
       }
       plan.robots.push_back(std::move(out));
@@ -408,6 +424,7 @@ class RouteBuilder {
   std::vector<Route> routes_;
   std::map<int, ShortestPathTree> trees_;
   std::optional<RoutePickup> courier_;
+  bool loads_ = false;
 };
 
 /// The slots of the tasks `chosen` at `starts` (and `spans`), task i with
@@ -459,10 +476,13 @@ std::vector<const Task*> tasks_at(const Scenario& sc,
 
 }  // namespace
 
-std::vector<Schedule> delivery_routes(const Scenario& sc,
-                                      const Eigen::MatrixXd& stocks,
-                                      const std::map<int, int>& starts,
-                                      const std::map<int, int>& spans) {
+namespace {
+
+/// delivery_routes, with the loads on the moves when `loads`.
+std::vector<Schedule> routes_of(const Scenario& sc,
+                                const Eigen::MatrixXd& stocks,
+                                const std::map<int, int>& starts,
+                                const std::map<int, int>& spans, bool loads) {
   const std::vector<const Task*> chosen = tasks_at(sc, starts);
   // Variants: every task equally important, then each task first in turn
   // (the greedy then serves it before the others).
@@ -477,11 +497,28 @@ std::vector<Schedule> delivery_routes(const Scenario& sc,
   std::vector<Schedule> out;
   for (const auto& w : weights) {
     Schedule plan =
-        RouteBuilder(sc, stocks, make_slots(sc, chosen, starts, spans, w))
+        RouteBuilder(sc, stocks, make_slots(sc, chosen, starts, spans, w),
+                     std::nullopt, loads)
             .build();
     if (!plan.robots.empty()) out.push_back(std::move(plan));
   }
   return out;
+}
+
+}  // namespace
+
+std::vector<Schedule> delivery_routes(const Scenario& sc,
+                                      const Eigen::MatrixXd& stocks,
+                                      const std::map<int, int>& starts,
+                                      const std::map<int, int>& spans) {
+  return routes_of(sc, stocks, starts, spans, false);
+}
+
+std::vector<Schedule> loaded_delivery_routes(const Scenario& sc,
+                                             const Eigen::MatrixXd& stocks,
+                                             const std::map<int, int>& starts,
+                                             const std::map<int, int>& spans) {
+  return routes_of(sc, stocks, starts, spans, true);
 }
 
 std::vector<Schedule> courier_routes(const Scenario& sc,

@@ -200,6 +200,16 @@ double estimate_monitor_bytes(const Scenario& sc) {
                            8.0 * sc.robots.size());
 }
 
+double estimate_graph_round_bytes(const Scenario& sc) {
+  // Per robot and step, in the plan's copies (the start, its completion,
+  // the top-ups, the named plan with a string per step, the replay's
+  // trajectory): fitted from above to a horizon of 5·10⁶ steps (190 bytes
+  // measured).
+  constexpr double kBytesPerRobotStep = 256;
+  return estimate_monitor_bytes(sc) + kBytesPerRobotStep * (sc.horizon + 1.0) *
+                                          static_cast<double>(sc.robots.size());
+}
+
 void check_monitor_size(const Scenario& scenario) {
   const double bytes = estimate_monitor_bytes(scenario);
   const double limit = memory_limit();

@@ -1,0 +1,291 @@
+// The start on the graph: its loads and claims completed without the model,
+// its ceiling, and the round it proves without building the model, checked
+// against the full model's round on small cases (the same optimum).
+#include <Eigen/Core>
+#include <catch2/catch.hpp>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "catlas/limits.hpp"
+#include "catlas/monitor.hpp"
+#include "catlas/planner.hpp"
+#include "catlas/scenario.hpp"
+#include "catlas/solver.hpp"
+#include "catlas/tolerance.hpp"
+#include "check/replay.hpp"
+#include "check/schedule_monitor.hpp"
+#include "planner/candidates.hpp"
+#include "planner/encoder.hpp"
+#include "planner/exact_solve.hpp"
+#include "planner/graph_start.hpp"
+
+using namespace catlas;
+
+namespace {
+
+std::string example(const std::string& name) {
+  return std::string(CATLAS_SOURCE_DIR) + "/examples/" + name;
+}
+
+PlannerOptions options_with(GraphFirst first, double alpha = 0) {
+  PlannerOptions o;
+  o.encoder.alpha = alpha;
+  o.solver.threads = 1;
+  o.solver.time_limit_s = 60;
+  o.solver.mip_gap = 0.001;
+  o.graph_first = first;
+  return o;
+}
+
+bool model_built(const PlanningResult& r) {
+  return r.plan.statistics.value("model_built", true);
+}
+
+/// The memory limit (and the largest horizon) of this process set for the
+/// life of one object.
+class ScopedMemoryLimit {
+ public:
+  explicit ScopedMemoryLimit(double bytes, int max_horizon = 0)
+      : old_(input_limits()) {
+    InputLimits l = old_;
+    l.max_memory_bytes = bytes;
+    if (max_horizon > 0) l.max_horizon = max_horizon;
+    set_input_limits(l);
+  }
+  ~ScopedMemoryLimit() { set_input_limits(old_); }
+  ScopedMemoryLimit(const ScopedMemoryLimit&) = delete;
+  ScopedMemoryLimit& operator=(const ScopedMemoryLimit&) = delete;
+
+ private:
+  InputLimits old_;
+};
+
+/// The shape suite's cases checked in the ctest (name, optimum J_sat, α).
+struct ShapeRow {
+  std::string name;
+  double optimum = 0;
+  double alpha = 0;
+};
+
+std::vector<ShapeRow> shape_rows() {
+  const std::string dir =
+      std::string(CATLAS_SOURCE_DIR) + "/tests/data/shapes/";
+  std::ifstream in(dir + "cases.tsv");
+  REQUIRE(in);
+  std::vector<ShapeRow> out;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> f;
+    std::string field;
+    std::istringstream fields(line);
+    while (std::getline(fields, field, '\t')) f.push_back(field);
+    REQUIRE(f.size() == 6);
+    if (f[2] == "bench") continue;
+    ShapeRow row;
+    row.name = dir + f[0] + ".json";
+    const size_t slash = f[4].find('/');
+    row.optimum = slash == std::string::npos
+                      ? std::stod(f[4])
+                      : std::stod(f[4].substr(0, slash)) /
+                            std::stod(f[4].substr(slash + 1));
+    std::istringstream args(f[3]);
+    std::string word;
+    while (args >> word)
+      if (word == "--alpha") args >> row.alpha;
+    out.push_back(row);
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("graph start: the loads follow the delivery routes' timelines",
+          "[planner][graph-start]") {
+  for (const char* name : {"tiny-carry.json", "scalability-5x5-m1.json",
+                           "scalability-8x8-m5.json"}) {
+    INFO(name);
+    const Scenario sc = load_scenario(example(name));
+    const auto windows = eventually_windows(sc.formula);
+    REQUIRE_FALSE(windows.empty());
+    std::map<int, int> latest;
+    for (const auto& [task, window] : windows) latest[task] = window.b;
+    const std::vector<Schedule> plain = delivery_routes(sc, sc.truth, latest);
+    const std::vector<Schedule> loaded =
+        loaded_delivery_routes(sc, sc.truth, latest);
+    REQUIRE(plain.size() == loaded.size());
+    REQUIRE_FALSE(loaded.empty());
+    bool any_load = false;
+    for (size_t v = 0; v < plain.size(); ++v) {
+      REQUIRE(plain[v].robots.size() == loaded[v].robots.size());
+      for (size_t j = 0; j < plain[v].robots.size(); ++j) {
+        CHECK(plain[v].robots[j].steps == loaded[v].robots[j].steps);
+        CHECK(plain[v].robots[j].shipments.empty());
+        any_load = any_load || !loaded[v].robots[j].shipments.empty();
+      }
+      // Completed, the plan replays under the monitor's strict rule: no
+      // overdraw, no claim above what its predicates and stock give.
+      const Schedule done = complete_on_graph(sc, sc.truth, loaded[v], latest);
+      const MonitorReport check = monitor_schedule(sc, done, sc.truth);
+      CHECK(check.feasible);
+      for (const Claim& c : done.claims) {
+        CHECK(c.credit > 0);
+        CHECK(c.credit <= 1);
+      }
+    }
+    CHECK(any_load);
+  }
+}
+
+TEST_CASE("graph start: its claims are what the clamped replay pays",
+          "[planner][graph-start]") {
+  const Scenario sc = load_scenario(example("tiny-carry.json"));
+  const auto windows = eventually_windows(sc.formula);
+  std::map<int, int> latest;
+  for (const auto& [task, window] : windows) latest[task] = window.b;
+  // On no stock at all: nothing to carry and nothing to claim.
+  const Eigen::MatrixXd none =
+      Eigen::MatrixXd::Zero(sc.num_resources(), sc.env.num_states());
+  for (const Schedule& routes : loaded_delivery_routes(sc, sc.truth, latest)) {
+    const Schedule done = complete_on_graph(sc, none, routes, latest);
+    CHECK(done.claims.empty());
+    for (const RobotRoute& r : done.robots) CHECK(r.shipments.empty());
+    CHECK(monitor_schedule(sc, done, none).feasible);
+  }
+}
+
+TEST_CASE("graph start: the ceiling is never below the model's",
+          "[planner][graph-start]") {
+  for (const char* name : {"tiny-carry.json", "scalability-5x5-m1.json"}) {
+    INFO(name);
+    const Scenario sc = load_scenario(example(name));
+    for (double alpha : {0.0, 0.5, 1.0}) {
+      EncoderOptions eo;
+      eo.alpha = alpha;
+      const Eigen::VectorXd omega = uniform_omega(sc);
+      const Encoding enc = encode(sc, sc.truth, omega, eo);
+      for (std::optional<double> bound :
+           {std::optional<double>(), std::optional<double>(0.5)}) {
+        CHECK(graph_ceiling(sc, omega, eo, bound) >=
+              objective_ceiling(sc, enc, bound) - 1e-12);
+      }
+    }
+  }
+}
+
+TEST_CASE("graph start: a round proven on the graph has the model's optimum",
+          "[planner][graph-start]") {
+  int proven_on_graph = 0;
+  for (const char* name : {"tiny-carry.json", "scalability-5x5-m1.json",
+                           "scalability-8x8-m5.json"}) {
+    INFO(name);
+    const Scenario sc = load_scenario(example(name));
+    const PlanningResult full = plan_round(sc, sc.truth, uniform_omega(sc),
+                                           options_with(GraphFirst::kNever));
+    const PlanningResult graph = plan_round(sc, sc.truth, uniform_omega(sc),
+                                            options_with(GraphFirst::kAlways));
+    CHECK(model_built(full));
+    REQUIRE(full.solve.status == SolveStatus::kOptimal);
+    CHECK(graph.solve.status == SolveStatus::kOptimal);
+    CHECK(graph.check.feasible);
+    CHECK(graph.satisfaction == Approx(full.satisfaction).margin(1e-3));
+    if (!model_built(graph)) {
+      ++proven_on_graph;
+      CHECK(graph.variables == 0);
+      CHECK(graph.plan.statistics.at("proven_by_start") == true);
+      CHECK(graph.plan.statistics.at("variables") == 0);
+    }
+  }
+  CHECK(proven_on_graph >= 2);
+}
+
+TEST_CASE("graph start: the shape suite's optima with the start on the graph",
+          "[planner][graph-start][shapes-suite]") {
+  int proven_on_graph = 0;
+  for (const ShapeRow& row : shape_rows()) {
+    INFO(row.name);
+    const Scenario sc = load_scenario(row.name);
+    const PlanningResult r =
+        plan_round(sc, sc.truth, uniform_omega(sc),
+                   options_with(GraphFirst::kAlways, row.alpha));
+    CHECK(r.solve.status == SolveStatus::kOptimal);
+    CHECK(r.satisfaction <= row.optimum + 1e-6);
+    CHECK(r.satisfaction >= row.optimum * (1 - 1e-3) - 1e-6);
+    if (!model_built(r)) ++proven_on_graph;
+  }
+  CHECK(proven_on_graph > 0);
+}
+
+TEST_CASE("graph start: the memory limit holds for the model, not the proof",
+          "[planner][graph-start]") {
+  const Scenario sc = load_scenario(example("scalability-5x5-m1.json"));
+  // Room for the round on the graph, not for the model.
+  const ScopedMemoryLimit tiny(estimate_graph_round_bytes(sc) + (1 << 20));
+  REQUIRE(graph_first(sc, options_with(GraphFirst::kAlways)));
+  REQUIRE_THROWS_AS(check_model_size(sc), InputError);
+  // Proven on the graph: no model, no limit to pass.
+  const PlanningResult proven = plan_round(sc, sc.truth, uniform_omega(sc),
+                                           options_with(GraphFirst::kAlways));
+  CHECK(proven.solve.status == SolveStatus::kOptimal);
+  CHECK_FALSE(model_built(proven));
+  // Not proven (the exploration reward keeps the start below the ceiling):
+  // the start, feasible, with the limit as the reason; the model is not
+  // built.
+  const PlanningResult short_of = plan_round(
+      sc, sc.truth, uniform_omega(sc), options_with(GraphFirst::kAlways, 1));
+  CHECK(short_of.solve.status == SolveStatus::kFeasible);
+  CHECK_FALSE(model_built(short_of));
+  CHECK(short_of.reason.find("memory limit") != std::string::npos);
+  CHECK(short_of.check.feasible);
+}
+
+TEST_CASE("graph start: only large models start on the graph by default",
+          "[planner][graph-start]") {
+  const Scenario small = load_scenario(example("scalability-8x8-m5.json"));
+  PlannerOptions o;
+  CHECK_FALSE(graph_first(small, o));
+  o.graph_first = GraphFirst::kAlways;
+  CHECK(graph_first(small, o));
+  o.encoder.travel_penalty = 0.1;  // the start's objective is not the model's
+  CHECK_FALSE(graph_first(small, o));
+  o.encoder.travel_penalty = 0;
+  o.heuristic_start = false;
+  CHECK_FALSE(graph_first(small, o));
+}
+
+TEST_CASE("graph start: a chain of 999 untils is proven without its model",
+          "[planner][graph-start]") {
+  const Scenario sc = load_scenario(std::string(CATLAS_SOURCE_DIR) +
+                                    "/tests/cli/data/until-chain.json");
+  const PlannerOptions o = options_with(GraphFirst::kAuto);
+  // Its model would be far too large to build (tens of millions of columns).
+  CHECK(estimate_model_size(sc).columns >= kGraphFirstColumns);
+  REQUIRE(graph_first(sc, o));
+  const PlanningResult r = plan_round(sc, sc.truth, uniform_omega(sc), o);
+  CHECK(r.solve.status == SolveStatus::kOptimal);
+  CHECK_FALSE(model_built(r));
+  CHECK(r.check.feasible);
+  CHECK(r.satisfaction == Approx(1));
+}
+
+TEST_CASE("graph start: the round on the graph fits the memory limit too",
+          "[planner][graph-start]") {
+  const ScopedMemoryLimit horizon(0, 10000000);
+  const Scenario sc = load_scenario(std::string(CATLAS_SOURCE_DIR) +
+                                    "/tests/cli/data/horizon-large.json");
+  const PlannerOptions o = options_with(GraphFirst::kAlways);
+  const double bytes = estimate_graph_round_bytes(sc);
+  // A step per robot and time step, above the monitor's own estimate.
+  CHECK(bytes > estimate_monitor_bytes(sc) +
+                    100.0 * (sc.horizon + 1) * sc.robots.size());
+  {
+    const ScopedMemoryLimit enough(2 * bytes, 10000000);
+    CHECK(graph_first(sc, o));
+  }
+  const ScopedMemoryLimit short_of(bytes / 2, 10000000);
+  CHECK_FALSE(graph_first(sc, o));
+}
