@@ -124,8 +124,10 @@ scale_table() {
         bin=${entry#*|}
         out=$(/usr/bin/time -f 'time: %e %M' "${bin}" plan "${cell}" --stocks truth --alpha 0 \
                 --threads 1 --time-limit "${limit}" -o "${work}/plan.json" 2>&1 || true)
-        get() { grep -m1 "^$1:" <<<"${out}" | awk '{print $2}'; }
-        read -r wall peak < <(grep -m1 '^time:' <<<"${out}" | awk '{print $2, int($3 / 1024)}')
+        # (a refused round prints no figures: grep finds nothing)
+        get() { { grep -m1 "^$1:" <<<"${out}" || true; } | awk '{print $2}'; }
+        read -r wall peak < <({ grep -m1 '^time:' <<<"${out}" || true; } |
+                                awk '{print $2, int($3 / 1024)}')
         local status model columns
         status=$(get status)
         [[ -z ${status} ]] && status=refused

@@ -11,7 +11,7 @@ import csv
 import math
 import sys
 
-WIDTH, HEIGHT = 760, 330
+WIDTH, HEIGHT = 780, 330
 PANEL_W, PANEL_H = 300, 220
 LEFT, TOP = 70, 40
 GAP = 80
@@ -106,8 +106,8 @@ def main():
         out.append(f'<circle cx="{x}" cy="{y - 4}" r="4" fill="{colour}"/>')
         out.append(f'<text x="{x + 8}" y="{y}" font-size="12">'
                    f'{NAMES.get(binary, binary)}</text>')
-        x += 260
-    out.append(f'<text x="{x}" y="{y}" font-size="12">filled: optimal; open: not proven</text>')
+        x += 250
+    out.append(f'<text x="{x}" y="{y}" font-size="12">filled: optimal, open: not</text>')
     out.append("</svg>")
     with open(sys.argv[2], "w") as f:
         f.write("\n".join(out) + "\n")
