@@ -323,6 +323,7 @@ PlanningResult plan_round(const Scenario& sc, const Eigen::MatrixXd& stocks,
     try {
       check_model_size(sc);
     } catch (const InputError& e) {
+      out.solve_seconds = out.heuristic_seconds;
       start_without_model(sc, stocks, omega, options, budget, *graph,
                           graph_ceiling_value, e.what(), solver, out);
       return out;
