@@ -47,7 +47,6 @@ int run_plan(const PlanCommandOptions& o, const SettingOptions& options) {
               << format_number(m.bytes / (1 << 20), 4) << " MiB (limit "
               << format_number(memory_limit() / (1 << 20), 4) << " MiB)\n";
   }
-  check_model_size(sc);
   Eigen::MatrixXd stocks;
   if (o.stocks == "truth") {
     stocks = sc.truth;
@@ -76,7 +75,10 @@ int run_plan(const PlanCommandOptions& o, const SettingOptions& options) {
   po.write_lp = o.write_lp;
   po.write_mps = o.write_mps;
   po.heuristic_start = !o.no_heuristic;
-  // Travel uncertainty (issue 35): the nominal plan, or the plan with a
+  // A round that starts on the graph checks the model's size itself, when it
+  // has to build the model.
+  if (!graph_first(sc, po)) check_model_size(sc);
+  // Travel uncertainty: the nominal plan, or the plan with a
   // travel risk, and its success probability; without any, plan_round.
   std::optional<TravelPlanning> travel;
   PlanningResult r;
