@@ -110,6 +110,7 @@ struct SearchWork {
     const long long r = std::max(1, robots), t = std::max(1, tasks);
     const long long k = std::max(1, horizon);
     window_moves = kWindowMovesPerRobotStep * r * (k + 1);
+    variant_moves = kVariantWindows * window_moves;
     start_search_moves = kStartSearchWindows * window_moves * (t + 1);
     candidate_nodes = kCandidateNodesPerRobotTask * r * t;
   }
@@ -119,12 +120,17 @@ struct SearchWork {
   /// The earlier-starts search, its candidates, windows, kicks and route
   /// searches: kStartSearchWindows·(T + 1) window searches' worth.
   long long start_search_moves = 0;
+  /// One variant of the earlier-starts search (its candidates and their
+  /// window searches with the kicks), each variant its own:
+  /// kVariantWindows window searches' worth.
+  long long variant_moves = 0;
   /// CBC's nodes in one candidate's fixed-flow solve:
   /// kCandidateNodesPerRobotTask·R·T.
   long long candidate_nodes = 0;
 
   static constexpr long long kWindowMovesPerRobotStep = 100;
-  static constexpr long long kStartSearchWindows = 10;
+  static constexpr long long kStartSearchWindows = 4;
+  static constexpr long long kVariantWindows = 10;
   static constexpr long long kCandidateNodesPerRobotTask = 100;
 };
 

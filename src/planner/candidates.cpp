@@ -354,9 +354,15 @@ Candidate search_earlier_starts(const Scenario& sc,
                                 double ceiling, WorkBudget& work,
                                 const RoundBudget& budget, MilpSolver& solver) {
   const double gap = options.solver.mip_gap;
-  // The starts get two thirds of the work, the exact route search the rest.
-  WorkBudget starts = work.part(work.left() / 3 * 2);
-  auto left = [&] { return starts.spend(0); };
+  // Each variant (and the window search on `best` first) gets its own
+  // budget of search_work's variant_moves, so that one whose searches run
+  // long does not take the later variants' work; `work` is the exact route
+  // search's. A variant stops early at the ceiling or when its searches
+  // end by themselves.
+  const long long variant_moves = search_work(sc).variant_moves;
+  WorkBudget starts = work.sibling(variant_moves);
+  // The variants go on until the round's net (time, a stop request) passes.
+  auto left = [&] { return !work.net().passed(); };
   const std::map<int, TaskDemand> demands = start_demands(sc.formula);
   int longest = 0;
   for (const auto& [task, d] : demands)
@@ -383,6 +389,7 @@ Candidate search_earlier_starts(const Scenario& sc,
     auto key = std::make_pair(starts_at, couriers);
     if (std::find(tried.begin(), tried.end(), key) != tried.end()) return;
     tried.push_back(std::move(key));
+    starts = work.sibling(variant_moves);
     start_candidates(
         sc, stocks, omega, enc, options, starts_at, spans, budget, solver,
         [&](Candidate c) {
@@ -390,13 +397,13 @@ Candidate search_earlier_starts(const Scenario& sc,
           if (!starts.spend(1)) return false;
           const size_t h = hash_of(c.assignment);
           if (std::find(seen.begin(), seen.end(), h) != seen.end())
-            return left();
+            return starts.spend(0);
           seen.push_back(h);
           c = explored(sc, stocks, omega, enc, std::move(c), ceiling, gap,
                        starts, /*kicks=*/true);
           keep(c);
           if (c.objective > best.objective + kZeroTol) best = std::move(c);
-          return !within_gap(ceiling, best.objective, gap) && left();
+          return !within_gap(ceiling, best.objective, gap) && starts.spend(0);
         },
         couriers);
   };
@@ -419,7 +426,6 @@ Candidate search_earlier_starts(const Scenario& sc,
       for (bool couriers : {false, true}) try_variant(starts_at, couriers);
     }
   }
-  work.absorb(starts);
   // What the starts left: the exact route search from the best few, each
   // getting an equal part of what is left.
   for (size_t i = 0; i < pool.size(); ++i) {

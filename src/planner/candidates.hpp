@@ -163,13 +163,14 @@ Candidate explored(const Scenario& scenario, const Eigen::MatrixXd& stocks,
 /// earlier_starts(start_demands(formula), δ), then each task alone δ steps
 /// earlier (the others at their latest), each with the greedy's and then the
 /// courier routes: the candidates of start_candidates, each explored with
-/// the kicks (each candidate a unit of the work, the window search getting
-/// what is left of two thirds of `work`). Then, while the best is not within
+/// the kicks (each candidate a unit of the work; each variant, and the
+/// window search on `best` first, with its own budget of search_work's
+/// variant_moves, beside `work`). Then, while the best is not within
 /// the solver's gap of `ceiling`, explore_routes from each of the (at most
 /// 4) explored candidates of highest objective in turn, best first, each
 /// with an equal part of what is left of `work`. Returns the best by
 /// objective, `best` when none beats it; the variants stop when one is
-/// within the gap or two thirds of `work` are spent. Doing a task earlier
+/// within the gap or `work`'s net has passed. Doing a task earlier
 /// frees the end
 /// of the horizon, where a robot may walk anywhere; handing a pickup to
 /// another robot frees the one that made it.

@@ -104,6 +104,11 @@ class WorkBudget {
   WorkBudget part(long long units) const {
     return WorkBudget(std::min(units, left()), net_, log_);
   }
+  /// A budget of `units` beside this one (not taken from what is left), with
+  /// the same net and log.
+  WorkBudget sibling(long long units) const {
+    return WorkBudget(units, net_, log_);
+  }
   /// Takes the units `part` spent (and its stop by the net) as spent here.
   void absorb(const WorkBudget& part) {
     used_ = std::min(units_, used_ + part.used_);
