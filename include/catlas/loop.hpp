@@ -23,8 +23,13 @@ namespace catlas {
 /// from where they stood.
 struct RepairRecord {
   int time = 0;  ///< k: the robots replanned [k, K] from their states at k
-  /// The trigger: the first pickup (departure time, robot, state, resource)
-  /// that found less than the plan expected, and the amounts.
+  /// What departed from the plan: "shortfall" (a pickup found less than
+  /// the plan expected), "late" (a robot still on an edge when the plan has
+  /// it arrive), "closed" (a robot found its edge closed) or "breakdown".
+  std::string cause = "shortfall";
+  /// The trigger: its time and robot; for a shortfall the pickup (departure
+  /// time, robot, state, resource) and the amounts; for the others the
+  /// state the robot was at or left (resource empty, amounts 0).
   int trigger_time = 0;
   std::string robot;
   std::string state;
@@ -65,32 +70,53 @@ struct RepairOptions {
   MilpSolver* solver = nullptr;
 };
 
-/// Executes `plan` against world.truth and repairs it: at the first pickup
-/// that takes less than the plan expected (departure time t), the robots
-/// replan at the first time k >= t at which every robot stands at a state
-/// and no claimed task instance is still running (k < K). What they know
-/// then: `belief` updated (on a copy) with the observations of the executed
-/// prefix (drawn from `rng`), its risk stocks (ε), plus the prefix's known
-/// net changes (pickups, drops, consumption), and at the short pile what the
-/// robot found. The repair round is plan_round on a scenario whose robots
-/// start at their states at k and whose formula is the rest of the mission
-/// over [k, K] (tasks whose window is still open after k and that the prefix
-/// did not fully pay, windows shifted by k); the repaired plan is the
-/// executed prefix's trajectories with the new suffix appended (waiting at
-/// the end when the rest is shorter) and is scored by the monitor on the
-/// whole horizon. Repeats while pickups fall short (a later k each time, at
-/// most options.max_repairs). No repair is made for a formula that is not an
-/// ∧ / ∨ of `F[a,b] T` operands, with exchange states, when the stocks carry
-/// over (dynamics.reset false), or when no such k exists; then the plan is
-/// returned unchanged. Deterministic for a given rng state.
-/// Why repair_plan makes no repair for `world` whatever happens (exchange
-/// states, stocks that carry over, a formula not an ∧ / ∨ of `F[a,b] T`
-/// operands), or nullopt when it can repair.
-std::optional<std::string> repair_unsupported(const Scenario& world);
-
+/// Executes `plan` against world.truth and repairs it (docs/formulation.md
+/// section 11, "Repair"). The iteration's travel is drawn as the simulator
+/// draws it from the same state of `rng` (draw_travel; nothing without
+/// travel uncertainty), so that every plan tried meets the same closed
+/// edges, breakdowns and durations. A repair is triggered by the first
+/// departure from the plan at a time t (after the previous trigger): a
+/// pickup that takes less than the plan expected (t its departure), or a
+/// robot not where the plan has it (late, stopped at a closed edge, broken
+/// down; t the first such step). What the robots know then: `belief`
+/// updated (on a copy) with the observations of the executed prefix (drawn
+/// from a copy of `rng`), its risk stocks (ε), the piles found short as they
+/// are, the closed edges found, the breakdowns, and the robots on an edge
+/// arriving at the shortest duration still possible.
+///
+/// For a top-level ∧ / ∨ of `F[a,b] T` operands, travel without
+/// uncertainty, no exchange states and stocks that reset, a shortfall is
+/// repaired as it always was: at the first k >= t at which every robot
+/// stands at a state and no claimed instance runs, the rest of the mission
+/// (the operands still open and not fully paid, windows shifted by k) is
+/// planned from the robots' states (plan_round). Otherwise (any formula,
+/// robots on edges, exchange states, stocks that carry over) the repair is
+/// made at k = t on the whole horizon with the executed prefix pinned: one
+/// class per robot, every departure before k, the robots on an edge until
+/// they arrive, the broken-down robots (without their capabilities) to the
+/// end, the loads taken and the claims of instances ended by k fixed, the
+/// edges found closed left out, the edges the prefix took planned on the
+/// shortest duration seen; the formula's own encoding then counts what the
+/// prefix satisfied or violated. The repaired plan is the realised prefix
+/// with the new rest, scored by the monitor on the whole horizon (the
+/// round starts from going on with the plan: its remaining moves in order,
+/// late ones late); it is taken only when its J_sat on what the robots know
+/// at k is higher than that of going on (the syntactic repair: no lower).
+/// Repeats at most options.max_repairs times. Deterministic for a given rng
+/// state.
 RepairedPlan repair_plan(const Scenario& world, const Plan& plan,
                          const Belief& belief, const RepairOptions& options,
                          const std::mt19937_64& rng);
+
+/// The same with the iteration's travel given (`draw`, e.g. a test's own);
+/// `rng` then serves the observations only.
+RepairedPlan repair_plan(const Scenario& world, const Plan& plan,
+                         const Belief& belief, const RepairOptions& options,
+                         const std::mt19937_64& rng, const TravelDraw& draw);
+
+/// Kept for callers that ask: repair_plan repairs every scenario, so this
+/// is always nullopt.
+std::optional<std::string> repair_unsupported(const Scenario& world);
 // --- end repair during execution ---
 
 /// What came back from executing one plan.

@@ -509,6 +509,9 @@ nlohmann::json to_json(const Scenario& sc, unsigned long long seed,
             {"satisfaction_before", x.satisfaction_before},
             {"satisfaction_after", x.satisfaction_after},
             {"satisfaction_planned_rest", x.satisfaction_planned}};
+        // Only for a travel trigger, so that results with shortfalls alone
+        // are what they were.
+        if (x.cause != "shortfall") one["trigger"]["cause"] = x.cause;
         if (with_timings) one["solve_seconds"] = x.solve_seconds;
         repairs.push_back(std::move(one));
       }
@@ -780,6 +783,8 @@ class StateReader {
       x.resource = text(*t, "resource", tp);
       x.expected = number(*t, "expected", tp);
       x.found = number(*t, "found", tp);
+      if (t->is_object() && t->contains("cause"))
+        x.cause = text(*t, "cause", tp);
     }
     x.status = text(j, "status", p);
     x.accepted = boolean(j, "accepted", p);

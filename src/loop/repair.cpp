@@ -3,12 +3,16 @@
 // replan the rest of the horizon from where they stand.
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <memory>
 #include <optional>
 #include <string>
 
 #include "catlas/error.hpp"
 #include "catlas/loop.hpp"
 #include "catlas/tolerance.hpp"
+#include "catlas/travel.hpp"
+#include "planner/pinned_round.hpp"
 
 namespace catlas {
 
@@ -201,30 +205,467 @@ std::optional<Plan> concatenate(const Scenario& world, const Plan& plan, int k,
   return out;
 }
 
+// --- repair on the whole horizon with the executed prefix pinned ---
+
+// A moving traversal of a timeline: departure t0 along edge e, arrival t1
+// (-1 when still on the edge at K).
+struct Move {
+  int t0 = 0;
+  int e = -1;
+  int t1 = -1;
+};
+
+std::vector<Move> moves_of(const Scenario& world,
+                           const std::vector<PlanStep>& tl) {
+  const Environment& env = world.env;
+  std::vector<Move> out;
+  const int last = static_cast<int>(tl.size()) - 1;
+  for (int t = 0; t < last; ++t) {
+    if (tl[t].on_edge()) continue;
+    const int u = env.find_state(tl[t].state);
+    const PlanStep& b = tl[t + 1];
+    const int v = env.find_state(b.on_edge() ? b.to : b.state);
+    if (!b.on_edge() && v == u) continue;  // a wait
+    Move m;
+    m.t0 = t;
+    m.e = u >= 0 && v >= 0 ? env.find_edge(u, v) : -1;
+    int t1 = t + 1;
+    while (t1 <= last && tl[t1].on_edge()) ++t1;
+    m.t1 = t1 <= last ? t1 : -1;
+    out.push_back(m);
+  }
+  return out;
+}
+
+// What departed from the plan first, at a time >= from: a robot not where
+// the plan has it (late, stopped at a closed edge, broken down) or a robot
+// broken down while the plan has it wait.
+struct Deviation {
+  int t = -1;
+  int robot = -1;
+  std::string cause;
+  std::string state;
+};
+
+std::optional<Deviation> first_deviation(const Plan& planned,
+                                         const Realisation& real, int from) {
+  std::optional<Deviation> best;
+  for (size_t j = 0; j < planned.robots.size(); ++j) {
+    const std::vector<PlanStep>& p = planned.robots[j].timeline;
+    const RobotPlan& r = real.plan.robots.at(j);
+    int t = -1;
+    for (int k = from; k < static_cast<int>(p.size()); ++k)
+      if (!(p[k] == r.timeline.at(k))) {
+        t = k;
+        break;
+      }
+    if (r.failed && *r.failed >= from && (t < 0 || *r.failed < t))
+      t = *r.failed;
+    if (t < 0 || (best && t >= best->t)) continue;
+    Deviation d;
+    d.t = t;
+    d.robot = static_cast<int>(j);
+    d.cause = "late";
+    if (r.failed && *r.failed <= t) d.cause = "breakdown";
+    for (const TravelEvents::Closed& c : real.events.closed)
+      if (c.robot == d.robot && c.t < t) d.cause = "closed";
+    for (int k = std::min(t, static_cast<int>(r.timeline.size()) - 1); k >= 0;
+         --k)
+      if (!r.timeline[k].on_edge()) {
+        d.state = r.timeline[k].state;
+        break;
+      }
+    best = d;
+  }
+  return best;
+}
+
+// How robot j stands at the repair time k in the realised prefix.
+struct Standing {
+  std::vector<Move> made;  ///< its moves departed before k
+  bool on_edge = false;    ///< on the last of `made` at k
+  int arrival = -1;        ///< assumed arrival of that move (on an edge)
+  bool held = false;       ///< broken down, or not arriving by K
+  bool lost = false;       ///< on an edge it does not leave by K
+};
+
+// The robots assume the edge they are on takes the shortest duration it
+// allows that is still possible: the smallest of W(e) and the support
+// greater than the time already spent.
+int assumed_arrival(const Scenario& world, const Move& m, int k) {
+  const int e = m.e;
+  int best = -1;
+  auto consider = [&](int d) {
+    if (m.t0 + d > k && (best < 0 || d < best)) best = d;
+  };
+  consider(world.env.edge(e).weight);
+  for (const DurationOutcome& o : world.env.travel(e).durations)
+    consider(o.steps);
+  return best < 0 ? -1 : m.t0 + best;
+}
+
+// The lowest initial amount of each (resource, state) that the executed
+// prefix (carries leaving before k, claims before k) needs: at each time
+// the arrivals, then the claims and departures.
+Eigen::MatrixXd prefix_need(const Scenario& world, const Plan& executed,
+                            const std::vector<std::vector<Move>>& moves,
+                            int k) {
+  const int H = world.num_resources(), Q = world.env.num_states();
+  const int K = world.horizon;
+  // flow[t](h, q): + arrivals, then − outflows, per step.
+  std::vector<Eigen::MatrixXd> in(K + 2, Eigen::MatrixXd::Zero(H, Q));
+  std::vector<Eigen::MatrixXd> out(K + 2, Eigen::MatrixXd::Zero(H, Q));
+  for (size_t j = 0; j < executed.robots.size(); ++j)
+    for (const Carry& c : executed.robots[j].carry) {
+      if (c.t >= k) continue;
+      const int u = world.env.find_state(c.from);
+      const int v = world.env.find_state(c.to);
+      int arrive = -1;
+      for (const Move& m : moves[j])
+        if (m.t0 == c.t) arrive = m.t1;
+      for (const auto& [name, amount] : c.amounts) {
+        const int h = world.find_resource(name);
+        if (h < 0 || u < 0) continue;
+        out[c.t](h, u) += amount;
+        if (arrive >= 0 && v >= 0) in[arrive](h, v) += amount;
+      }
+    }
+  std::map<int, const Task*> tasks;
+  for_each_task(world.formula, [&](const Task& t) { tasks[t.id] = &t; });
+  for (const Claim& c : executed.claims) {
+    if (c.t >= k || !tasks.count(c.task)) continue;
+    const Task& task = *tasks[c.task];
+    for (int q = 0; q < Q; ++q) {
+      if (!world.env.has_label(q, task.label)) continue;
+      for (const auto& [name, amount] : task.resources) {
+        const int h = world.find_resource(name);
+        if (h >= 0) out[c.t](h, q) += c.credit * amount;
+      }
+    }
+  }
+  Eigen::MatrixXd level = Eigen::MatrixXd::Zero(H, Q);
+  Eigen::MatrixXd need = Eigen::MatrixXd::Zero(H, Q);
+  for (int t = 0; t <= K + 1; ++t) {
+    level += in[t] - out[t];
+    need = need.cwiseMax(-level);
+  }
+  return need;
+}
+
+// The plan going on after k as the robots expect it: the realised prefix,
+// the robot on an edge arriving at its assumed time, then the plan's
+// remaining moves in order, each departing at its time or on arrival if
+// later and taking the plan's duration; a robot stopped at a closed edge or
+// broken down stays as realised. nullopt when a timeline cannot be built.
+Plan going_on(const Scenario& world, const Plan& plan, const Realisation& real,
+              const Plan& executed, const std::vector<Standing>& at, int k) {
+  const Environment& env = world.env;
+  const int K = world.horizon;
+  Plan out = plan;
+  out.satisfaction.reset();
+  out.exploration.reset();
+  out.objective.reset();
+  for (size_t j = 0; j < out.robots.size(); ++j) {
+    RobotPlan& r = out.robots[j];
+    const RobotPlan& rr = real.plan.robots[j];
+    std::vector<Carry> carries;
+    for (const Carry& c : executed.robots[j].carry)
+      if (c.t < k) carries.push_back(c);
+    r.failed = rr.failed && *rr.failed <= k ? rr.failed : std::nullopt;
+    bool stuck = at[j].held;
+    for (const TravelEvents::Closed& c : real.events.closed)
+      if (c.robot == static_cast<int>(j) && c.t < k) stuck = true;
+    std::vector<PlanStep> tl(rr.timeline.begin(), rr.timeline.begin() + k + 1);
+    if (stuck) {
+      r.timeline = rr.timeline;
+      r.carry = std::move(carries);
+      continue;
+    }
+    int ready = k;
+    if (at[j].on_edge) {
+      const Edge& e = env.edge(at[j].made.back().e);
+      for (int t = k + 1; t < at[j].arrival; ++t)
+        tl.push_back(PlanStep::edge(env.state(e.from).id, env.state(e.to).id));
+      tl.push_back(PlanStep::at(env.state(e.to).id));
+      ready = at[j].arrival;
+    }
+    const std::vector<Move> planned = moves_of(world, r.timeline);
+    for (size_t i = at[j].made.size(); i < planned.size() && ready <= K; ++i) {
+      const Move& m = planned[i];
+      const Edge& e = env.edge(m.e);
+      const int tau = std::max(m.t0, ready);
+      const int steps = (m.t1 < 0 ? K + 1 : m.t1) - m.t0;
+      for (int t = ready + 1; t <= tau && t <= K; ++t) tl.push_back(tl.back());
+      if (tau >= K) break;
+      for (const Carry& c : r.carry)
+        if (c.t == m.t0 && c.from == env.state(e.from).id &&
+            c.to == env.state(e.to).id) {
+          Carry moved = c;
+          moved.t = tau;
+          carries.push_back(std::move(moved));
+        }
+      for (int t = tau + 1; t < tau + steps && t <= K; ++t)
+        tl.push_back(PlanStep::edge(env.state(e.from).id, env.state(e.to).id));
+      if (tau + steps <= K) tl.push_back(PlanStep::at(env.state(e.to).id));
+      ready = tau + steps;
+    }
+    while (static_cast<int>(tl.size()) < K + 1) tl.push_back(tl.back());
+    r.timeline = std::move(tl);
+    r.carry = std::move(carries);
+  }
+  return out;
+}
+
+// The repair scenario and the prefix it keeps (see repair_plan).
+struct PinnedProblem {
+  Scenario world;
+  PrefixPins pins;
+};
+
+std::optional<PinnedProblem> pinned_problem(const Scenario& world,
+                                            const Realisation& real,
+                                            const Plan& executed,
+                                            const std::vector<Standing>& at,
+                                            int k) {
+  const Environment& env = world.env;
+  const int K = world.horizon;
+  // The model's durations: of an edge the prefix took, the shortest of its
+  // traversals (every traversal made then fits, waiting first, and the
+  // rest is planned on what was seen); of another, W(e); closed edges left
+  // out.
+  std::vector<int> steps(env.num_edges(), 0);
+  std::vector<char> seen(env.num_edges(), 0);
+  for (int e = 0; e < env.num_edges(); ++e) steps[e] = env.edge(e).weight;
+  auto take = [&](int e, int d) {
+    steps[e] = seen[e] ? std::min(steps[e], d) : d;
+    seen[e] = 1;
+  };
+  for (size_t j = 0; j < at.size(); ++j)
+    for (size_t i = 0; i < at[j].made.size(); ++i) {
+      const Move& m = at[j].made[i];
+      if (m.e < 0) return std::nullopt;
+      const bool last = i + 1 == at[j].made.size();
+      if (last && at[j].lost) continue;
+      const int arrive = last && at[j].on_edge ? at[j].arrival : m.t1;
+      take(m.e, arrive - m.t0);
+    }
+  for (const TravelEvents::Closed& c : real.events.closed)
+    if (c.t < k) steps[c.edge] = 0;
+  PinnedProblem out;
+  out.world = travel_scenario(world, steps);
+  Scenario& rest = out.world;
+  // One class per robot: a class's flows are its robot's. A robot that is
+  // held (broken down, or on an edge past K) has no capability left.
+  rest.classes.clear();
+  for (size_t j = 0; j < world.robots.size(); ++j) {
+    RobotClass c = world.classes.at(world.robots[j].cls);
+    c.name = world.robots[j].id;
+    if (at[j].held) c.capabilities.clear();
+    rest.classes.push_back(std::move(c));
+    rest.robots[j].cls = static_cast<int>(j);
+  }
+  Plan& p = out.pins.plan;
+  p.horizon = K;
+  out.pins.k = k;
+  for (size_t j = 0; j < world.robots.size(); ++j) {
+    const RobotPlan& rr = real.plan.robots.at(j);
+    RobotPlan rp;
+    rp.id = world.robots[j].id;
+    rp.cls = rest.classes[j].name;
+    rp.start = env.state(world.robots[j].start).id;
+    std::vector<PlanStep>& tl = rp.timeline;
+    tl.push_back(rr.timeline.at(0));
+    int until = k;
+    for (size_t i = 0; i < at[j].made.size(); ++i) {
+      const Move& m = at[j].made[i];
+      const bool last = i + 1 == at[j].made.size();
+      if (last && at[j].lost) break;
+      const int arrive = last && at[j].on_edge ? at[j].arrival : m.t1;
+      const Edge& e = rest.env.edge(
+          rest.env.find_edge(env.edge(m.e).from, env.edge(m.e).to));
+      const int depart = arrive - e.weight;
+      while (static_cast<int>(tl.size()) <= depart) tl.push_back(tl.back());
+      for (int t = depart + 1; t < arrive; ++t)
+        tl.push_back(PlanStep::edge(env.state(e.from).id, env.state(e.to).id));
+      tl.push_back(PlanStep::at(env.state(e.to).id));
+      for (const Carry& c : executed.robots.at(j).carry)
+        if (c.t == m.t0) {
+          Carry moved = c;
+          moved.t = depart;
+          rp.carry.push_back(std::move(moved));
+        }
+      until = std::max(until, arrive);
+    }
+    while (static_cast<int>(tl.size()) < K + 1) tl.push_back(tl.back());
+    if (at[j].held) until = K + 1;
+    out.pins.until.push_back(until);
+    p.robots.push_back(std::move(rp));
+  }
+  for (const Claim& c : real.plan.claims)
+    if (c.t < k) p.claims.push_back(c);
+  return out;
+}
+
+// `plan` (a plan of `world` that follows the realised prefix up to k and the
+// robots on an edge to their assumed arrival) in the pinned problem's
+// terms: the pinned plan up to each robot's pinned time, `plan` after.
+Plan in_model(const PinnedProblem& problem, const Plan& plan) {
+  Plan out = problem.pins.plan;
+  for (size_t j = 0; j < out.robots.size(); ++j) {
+    RobotPlan& r = out.robots[j];
+    const int until = problem.pins.until[j];
+    const RobotPlan& p = plan.robots.at(j);
+    if (until > static_cast<int>(p.timeline.size()) - 1) continue;
+    for (size_t t = until + 1; t < p.timeline.size(); ++t)
+      r.timeline[t] = p.timeline[t];
+    std::vector<Carry> carries;
+    for (const Carry& c : r.carry)
+      if (c.t < until) carries.push_back(c);
+    for (const Carry& c : p.carry)
+      if (c.t >= until) carries.push_back(c);
+    r.carry = std::move(carries);
+  }
+  out.claims = plan.claims;
+  return out;
+}
+
+// The realised prefix [0, k], the robots on an edge arriving as assumed,
+// and the pinned round's plan after; the carries taken before k and the
+// round's after; the claims before k and the round's.
+std::optional<Plan> splice(const Scenario& world, const Plan& plan,
+                           const Realisation& real, const Plan& executed,
+                           const std::vector<Standing>& at, int k,
+                           const Plan& round) {
+  const Environment& env = world.env;
+  const int K = world.horizon;
+  Plan out = plan;
+  out.satisfaction.reset();
+  out.exploration.reset();
+  out.objective.reset();
+  for (size_t j = 0; j < out.robots.size(); ++j) {
+    RobotPlan& r = out.robots[j];
+    const RobotPlan& rr = real.plan.robots.at(j);
+    const RobotPlan* s = find_robot(round, r.id);
+    CATLAS_CHECK(s && static_cast<int>(s->timeline.size()) == K + 1,
+                 "repair round lost robot " + r.id);
+    r.failed = rr.failed && *rr.failed <= k ? rr.failed : std::nullopt;
+    std::vector<Carry> carries;
+    for (const Carry& c : executed.robots.at(j).carry)
+      if (c.t < k) carries.push_back(c);
+    if (at[j].held) {
+      r.timeline = rr.timeline;
+      r.carry = std::move(carries);
+      continue;
+    }
+    std::vector<PlanStep> tl(rr.timeline.begin(), rr.timeline.begin() + k + 1);
+    int from = k;
+    if (at[j].on_edge) {
+      const Edge& e = env.edge(at[j].made.back().e);
+      for (int t = k + 1; t < at[j].arrival; ++t)
+        tl.push_back(PlanStep::edge(env.state(e.from).id, env.state(e.to).id));
+      tl.push_back(PlanStep::at(env.state(e.to).id));
+      from = at[j].arrival;
+    }
+    if (!(s->timeline[from] == tl.back())) return std::nullopt;
+    for (int t = from + 1; t <= K; ++t) tl.push_back(s->timeline[t]);
+    for (const Carry& c : s->carry)
+      if (c.t >= from) carries.push_back(c);
+    r.timeline = std::move(tl);
+    r.carry = std::move(carries);
+  }
+  std::vector<Claim> claims;
+  for (const Claim& c : real.plan.claims)
+    if (c.t < k) claims.push_back(c);
+  for (const Claim& c : round.claims)
+    if (c.t >= k) claims.push_back(c);
+  out.claims = std::move(claims);
+  return out;
+}
+
 }  // namespace
 
-std::optional<std::string> repair_unsupported(const Scenario& world) {
-  if (world.exchange_restricted())
-    return std::string("the scenario has exchange states");
-  if (!world.dynamics.reset)
-    return std::string(
-        "the resources carry over between iterations (dynamics.reset false)");
-  if (!world.formula) return std::nullopt;
+namespace {
+
+// The syntactic repair is exact (and kept, so that its results stay what
+// they were) for a top-level ∧ / ∨ of F[a,b] T operands without exchange
+// states and with stocks that reset, when the trigger is a shortfall and the
+// travel is certain.
+bool syntactic_repair_applies(const Scenario& world) {
+  if (world.exchange_restricted() || !world.dynamics.reset ||
+      world.has_travel_uncertainty())
+    return false;
   for (const Formula& op : top_level_operands(world.formula))
     if (!std::holds_alternative<TrueFormula>(op->value) &&
         !eventually_task(op, nullptr))
-      return std::string(
-          "the mission is not a conjunction or disjunction of F[a,b] T "
-          "operands");
+      return false;
+  return true;
+}
+
+std::vector<Standing> standing_at(const Scenario& world,
+                                  const Realisation& real, int k) {
+  std::vector<Standing> out;
+  for (const RobotPlan& rr : real.plan.robots) {
+    Standing s;
+    for (const Move& m : moves_of(world, rr.timeline))
+      if (m.t0 < k) s.made.push_back(m);
+    s.held = rr.failed && *rr.failed <= k;
+    if (rr.timeline.at(k).on_edge() && !s.made.empty() &&
+        s.made.back().e >= 0) {
+      s.on_edge = true;
+      s.arrival = assumed_arrival(world, s.made.back(), k);
+      if (s.arrival < 0 || s.arrival > world.horizon) {
+        s.lost = true;
+        s.held = true;
+      }
+    }
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+// The executed plan as seen up to k: every robot stays after k where it is
+// at k (on an edge it occupies no state), for the observations of [0, k].
+Plan seen_until(const Plan& executed, int k) {
+  Plan p = executed;
+  for (RobotPlan& r : p.robots)
+    for (int t = k + 1; t < static_cast<int>(r.timeline.size()); ++t)
+      r.timeline[t] = r.timeline[k];
+  return p;
+}
+
+}  // namespace
+
+std::optional<std::string> repair_unsupported(const Scenario& world) {
+  (void)world;
   return std::nullopt;
 }
 
 RepairedPlan repair_plan(const Scenario& world, const Plan& plan,
                          const Belief& belief, const RepairOptions& options,
                          const std::mt19937_64& rng) {
+  // The iteration's travel, as the simulator will draw it from the same
+  // state of rng: the repaired plan meets the same closed edges, breakdowns
+  // and, traversal by traversal, the same durations.
+  std::mt19937_64 travel_rng = rng;
+  const TravelDraw draw = world.has_travel_uncertainty()
+                              ? draw_travel(world, true_law(world), travel_rng)
+                              : TravelDraw{};
+  return repair_plan(world, plan, belief, options, rng, draw);
+}
+
+RepairedPlan repair_plan(const Scenario& world, const Plan& plan,
+                         const Belief& belief, const RepairOptions& options,
+                         const std::mt19937_64& rng, const TravelDraw& draw) {
   RepairedPlan out;
   out.plan = plan;
-  if (repair_unsupported(world)) return out;
+  if (!world.formula) return out;
+  const bool travelling = world.has_travel_uncertainty();
+  auto realise = [&](const Plan& p) {
+    if (travelling) return realise_plan(world, p, draw);
+    Realisation r;
+    r.plan = p;
+    return r;
+  };
   // The piles found short so far: their initial amount is known exactly
   // (what was found plus what the plan's own events there took before).
   std::vector<std::pair<int, int>> known_piles;
@@ -240,89 +681,182 @@ RepairedPlan repair_plan(const Scenario& world, const Plan& plan,
     believed.truth = initial;
     return execute_plan(believed, p).report.satisfaction;
   };
+  const bool syntactic = syntactic_repair_applies(world);
   int from = 0;
   int made = 0;
   while (made < options.max_repairs) {
-    const Execution ex = execute_plan(world, out.plan);
+    const Realisation real = realise(out.plan);
+    const Execution ex = execute_plan(world, real.plan);
     const std::optional<Shortfall> short_pickup =
-        first_shortfall(world, out.plan, ex.executed, from);
-    if (!short_pickup) break;
-    from = short_pickup->t + 1;
-    if (short_pickup->state >= 0)
+        first_shortfall(world, real.plan, ex.executed, from);
+    const std::optional<Deviation> deviation =
+        travelling ? first_deviation(out.plan, real, from) : std::nullopt;
+    if (!short_pickup && !deviation) break;
+    const bool by_shortfall =
+        short_pickup && (!deviation || short_pickup->t <= deviation->t);
+    const int trigger = by_shortfall ? short_pickup->t : deviation->t;
+    if (trigger >= world.horizon) break;
+    from = trigger + 1;
+    if (by_shortfall && short_pickup->state >= 0)
       for (int h : short_pickup->resources)
         known_piles.emplace_back(h, short_pickup->state);
-    const int k = repair_time(world, out.plan, short_pickup->t);
-    if (k < 0) break;
-    const std::optional<Plan> prefix = prefix_plan(world, out.plan, k);
-    if (!prefix) break;
-    const Execution pre = execute_plan(world, *prefix);
-    std::vector<int> original_id;
-    const std::optional<Formula> rest =
-        rest_of_mission(world.formula, k, pre.executed.claims, original_id);
-    if (!rest) break;
-
-    // What the robots know at k: the belief with the prefix's observations,
-    // its risk stocks, the known net changes of the prefix, and the piles
-    // found short as they are.
-    // (Drawn from a copy of rng: the loop's random stream, and so the
-    // observations the executor reports, do not depend on the repairs.)
-    Belief known = belief;
-    std::mt19937_64 sensing = rng;
-    update_belief(known, observe(world, pre.executed, sensing));
-    const Eigen::MatrixXd known_view =
-        view(risk_stocks(world, known, options.risk));
-    Belief now{known_view + (pre.left - world.truth),
-               Eigen::MatrixXd::Zero(world.truth.rows(), world.truth.cols())};
-    const Eigen::MatrixXd stocks = planning_stocks(world, now);
-
-    Scenario rest_world = world;
-    rest_world.formula = *rest;
-    rest_world.specification = to_string(*rest);
-    rest_world.horizon = bound(*rest);
-    rest_world.truth = pre.left;
-    for (Robot& robot : rest_world.robots) {
-      const RobotPlan* r = find_robot(out.plan, robot.id);
-      CATLAS_CHECK(r != nullptr, "plan lacks robot " + robot.id);
-      robot.start = world.env.find_state(r->timeline[k].state);
-    }
-    const PlanningResult round =
-        options.solver
-            ? plan_round(rest_world, stocks, uncertainty_map(world, known),
-                         options.planner, *options.solver)
-            : plan_round(rest_world, stocks, uncertainty_map(world, known),
-                         options.planner);
     RepairRecord rec;
-    rec.time = k;
-    rec.trigger_time = short_pickup->t;
-    rec.robot = out.plan.robots[short_pickup->robot].id;
-    rec.state = short_pickup->state >= 0
-                    ? world.env.state(short_pickup->state).id
-                    : std::string();
-    rec.resource = short_pickup->first_resource;
-    rec.expected = short_pickup->expected;
-    rec.found = short_pickup->found;
+    rec.trigger_time = trigger;
+    if (by_shortfall) {
+      rec.robot = out.plan.robots[short_pickup->robot].id;
+      rec.state = short_pickup->state >= 0
+                      ? world.env.state(short_pickup->state).id
+                      : std::string();
+      rec.resource = short_pickup->first_resource;
+      rec.expected = short_pickup->expected;
+      rec.found = short_pickup->found;
+    } else {
+      rec.cause = deviation->cause;
+      rec.robot = out.plan.robots[deviation->robot].id;
+      rec.state = deviation->state;
+    }
     rec.satisfaction_before = ex.report.satisfaction;
     rec.satisfaction_after = ex.report.satisfaction;
+
+    const int k0 = syntactic ? repair_time(world, out.plan, trigger) : -1;
+    const std::optional<Plan> prefix =
+        k0 >= 0 ? prefix_plan(world, out.plan, k0) : std::nullopt;
+    std::optional<Execution> pre;
+    std::vector<int> original_id;
+    std::optional<Formula> rest;
+    if (prefix) {
+      pre = execute_plan(world, *prefix);
+      rest =
+          rest_of_mission(world.formula, k0, pre->executed.claims, original_id);
+    }
+    if (rest) {
+      // The syntactic repair (the rest of an ∧ / ∨ of F tasks after k).
+      const int k = k0;
+      // What the robots know at k: the belief with the prefix's
+      // observations, its risk stocks, the known net changes of the prefix,
+      // and the piles found short as they are.
+      // (Drawn from a copy of rng: the loop's random stream, and so the
+      // observations the executor reports, do not depend on the repairs.)
+      Belief known = belief;
+      std::mt19937_64 sensing = rng;
+      update_belief(known, observe(world, pre->executed, sensing));
+      const Eigen::MatrixXd known_view =
+          view(risk_stocks(world, known, options.risk));
+      Belief now{known_view + (pre->left - world.truth),
+                 Eigen::MatrixXd::Zero(world.truth.rows(), world.truth.cols())};
+      const Eigen::MatrixXd stocks = planning_stocks(world, now);
+
+      Scenario rest_world = world;
+      rest_world.formula = *rest;
+      rest_world.specification = to_string(*rest);
+      rest_world.horizon = bound(*rest);
+      rest_world.truth = pre->left;
+      for (Robot& robot : rest_world.robots) {
+        const RobotPlan* r = find_robot(out.plan, robot.id);
+        CATLAS_CHECK(r != nullptr, "plan lacks robot " + robot.id);
+        robot.start = world.env.find_state(r->timeline[k].state);
+      }
+      const PlanningResult round =
+          options.solver
+              ? plan_round(rest_world, stocks, uncertainty_map(world, known),
+                           options.planner, *options.solver)
+              : plan_round(rest_world, stocks, uncertainty_map(world, known),
+                           options.planner);
+      rec.time = k;
+      rec.status = round.plan.status;
+      rec.solve_seconds = round.solve_seconds;
+      ++made;
+      std::optional<Plan> repaired;
+      if (has_solution(round.solve.status)) {
+        rec.satisfaction_planned = round.satisfaction;
+        repaired = concatenate(world, out.plan, k, round.plan, original_id);
+      }
+      // Taken when the robots expect more from it than from going on.
+      if (repaired) {
+        rec.expected_before = expect(known_view, out.plan);
+        rec.expected_after = expect(known_view, *repaired);
+        rec.accepted = rec.expected_after >= rec.expected_before - 1e-9;
+      }
+      if (rec.accepted) {
+        rec.satisfaction_after =
+            execute_plan(world, *repaired).report.satisfaction;
+        repaired->status = "repaired";
+        out.plan = std::move(*repaired);
+        from = k;
+      }
+      out.repairs.push_back(std::move(rec));
+      continue;
+    }
+
+    // The repair on the whole horizon: the executed prefix [0, k] pinned,
+    // robots on an edge until they arrive (as they assume), robots broken
+    // down where they stay; the formula itself counts what is done.
+    const int k = trigger;
+    rec.time = k;
+    const std::vector<Standing> at = standing_at(world, real, k);
+    Belief known = belief;
+    std::mt19937_64 sensing = rng;
+    update_belief(known, observe(world, seen_until(ex.executed, k), sensing));
+    std::vector<std::vector<Move>> moves;
+    for (const RobotPlan& r : real.plan.robots)
+      moves.push_back(moves_of(world, r.timeline));
+    // What the robots know of the initial stocks: the risk stocks of the
+    // belief, the piles found short as they are, and at least what the
+    // prefix took.
+    const Eigen::MatrixXd known_view =
+        view(risk_stocks(world, known, options.risk))
+            .cwiseMax(prefix_need(world, ex.executed, moves, k));
+    std::optional<PinnedProblem> problem =
+        pinned_problem(world, real, ex.executed, at, k);
+    ++made;
+    if (!problem) {
+      rec.status = "unsupported";
+      out.repairs.push_back(std::move(rec));
+      continue;
+    }
+    problem->world.truth = known_view;
+    // Going on with the plan as the robots expect it, executed on what they
+    // know (its loads and claims as they would be paid): the start to beat.
+    // Should that not be a plan (a load that cannot wait at a state that is
+    // not an exchange state), going on as it happens.
+    Scenario believed = world;
+    believed.truth = known_view;
+    std::optional<Execution> before;
+    try {
+      before = execute_plan(
+          believed, going_on(world, out.plan, real, ex.executed, at, k));
+    } catch (const InternalError&) {
+      before = execute_plan(believed, real.plan);
+    }
+    problem->pins.starts.push_back(in_model(*problem, before->executed));
+    std::shared_ptr<MilpSolver> own;
+    MilpSolver* solver = options.solver;
+    if (!solver) {
+      own = make_solver(options.planner.solver);
+      solver = own.get();
+    }
+    const PlanningResult round = plan_pinned_round(
+        problem->world, known_view, uncertainty_map(world, known),
+        options.planner, *solver, problem->pins);
     rec.status = round.plan.status;
     rec.solve_seconds = round.solve_seconds;
-    ++made;
     std::optional<Plan> repaired;
     if (has_solution(round.solve.status)) {
       rec.satisfaction_planned = round.satisfaction;
-      repaired = concatenate(world, out.plan, k, round.plan, original_id);
+      repaired = splice(world, out.plan, real, ex.executed, at, k, round.plan);
     }
-    // Taken when the robots expect more from it than from going on.
     if (repaired) {
-      rec.expected_before = expect(known_view, out.plan);
+      rec.expected_before = before->report.satisfaction;
       rec.expected_after = expect(known_view, *repaired);
-      rec.accepted = rec.expected_after >= rec.expected_before - 1e-9;
+      // The round starts from going on: a tie is going on with the loads
+      // the robots expect to find, no reason to change the plan.
+      rec.accepted = rec.expected_after > rec.expected_before + 1e-9;
     }
     if (rec.accepted) {
-      rec.satisfaction_after =
-          execute_plan(world, *repaired).report.satisfaction;
       repaired->status = "repaired";
+      rec.satisfaction_after =
+          execute_plan(world, realise(*repaired).plan).report.satisfaction;
       out.plan = std::move(*repaired);
-      from = k;
     }
     out.repairs.push_back(std::move(rec));
   }

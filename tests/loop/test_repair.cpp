@@ -211,11 +211,20 @@ TEST_CASE("repair recovers what the over-estimated pile cost", "[repair]") {
   CHECK(to_json(untouched.plan) == to_json(right.plan));
   CHECK(rng2() == std::mt19937_64(1)());  // and draws nothing
 
-  // No repair when the truth carries over (not supported).
+  // When the truth carries over (dynamics.reset false) the repair is made on
+  // the whole horizon with the prefix pinned, at the pickup itself: the
+  // same recovery.
   Scenario carried = sc;
   carried.dynamics.reset = false;
   std::mt19937_64 rng3(1);
-  CHECK(repair_plan(carried, planned.plan, b, ro, rng3).repairs.empty());
+  const RepairedPlan kept = repair_plan(carried, planned.plan, b, ro, rng3);
+  REQUIRE(kept.repairs.size() == 1);
+  CHECK(kept.repairs.front().time == 1);
+  CHECK(kept.repairs.front().accepted);
+  CHECK(kept.repairs.front().satisfaction_before == Approx(1.0 / 3));
+  CHECK(kept.repairs.front().satisfaction_after == Approx(1));
+  CHECK(kept.plan.robots[0].timeline[1].state == "p1");
+  CHECK(execute_plan(carried, kept.plan).report.satisfaction == Approx(1));
 }
 
 TEST_CASE("the loop with repair: recorded, deterministic, off unchanged",
@@ -273,31 +282,45 @@ TEST_CASE("the loop with repair: recorded, deterministic, off unchanged",
   }
 }
 
-TEST_CASE("repair says when it cannot repair a scenario", "[repair]") {
+TEST_CASE("repair handles other shapes and stocks that carry over",
+          "[repair]") {
   Scenario sc = parse_scenario(kPiles, "piles.json");
   CHECK_FALSE(repair_unsupported(sc).has_value());
-  // Another shape: no repair, said, and repair_plan leaves the plan as is.
+  // G[3,4]: the goal holds 3 units at t = 3 and at t = 4 (two claims). The
+  // plan relies on 4 units at p1 (truth 1); the repair at the pickup sees
+  // p2 and fetches from there.
   std::string g = kPiles;
   const std::string f = "F[0,4] T(0, goal, {(a,1)}, {(h,3)})";
-  g.replace(g.find(f), f.size(), "G[3,4] T(0, goal, {(a,1)}, {(h,3)})");
+  g.replace(g.find(f), f.size(), "G[3,4] T(0, goal, {(a,1)}, {(h,2)})");
   const Scenario held = parse_scenario(g, "held.json");
-  const auto why = repair_unsupported(held);
-  REQUIRE(why.has_value());
-  CHECK(why->find("F[a,b] T") != std::string::npos);
+  CHECK_FALSE(repair_unsupported(held).has_value());
   const int Q = held.env.num_states();
   Belief b{Eigen::MatrixXd::Zero(1, Q), Eigen::MatrixXd::Constant(1, Q, 1)};
   b.mean(0, held.env.find_state("p1")) = 4;
   const PlannerOptions po = quiet_planner(held);
   const PlanningResult planned =
       plan_round(held, planning_stocks(held, b), uniform_omega(held), po);
+  REQUIRE(planned.satisfaction == Approx(1));
+  const double before = execute_plan(held, planned.plan).report.satisfaction;
+  CHECK(before < 1);
   RepairOptions ro;
   ro.planner = po;
-  const RepairedPlan same =
+  const RepairedPlan repaired =
       repair_plan(held, planned.plan, b, ro, std::mt19937_64(1));
-  CHECK(same.repairs.empty());
-  CHECK(to_json(same.plan) == to_json(planned.plan));
-  // Stocks that carry over.
+  REQUIRE(!repaired.repairs.empty());
+  const RepairRecord& r = repaired.repairs.front();
+  CHECK(r.cause == "shortfall");
+  CHECK(r.state == "p1");
+  CHECK(r.accepted);
+  CHECK(r.satisfaction_before == Approx(before));
+  const Execution done = execute_plan(held, repaired.plan);
+  CHECK(done.report.feasible);
+  CHECK(done.report.satisfaction > before + 1e-6);
+  CHECK(done.report.satisfaction == Approx(r.satisfaction_after));
+  // The prefix up to the repair stays as executed.
+  for (int t = 0; t <= r.time; ++t)
+    CHECK(repaired.plan.robots[0].timeline[t] ==
+          planned.plan.robots[0].timeline[t]);
   sc.dynamics.reset = false;
-  REQUIRE(repair_unsupported(sc).has_value());
-  CHECK(repair_unsupported(sc)->find("dynamics.reset") != std::string::npos);
+  CHECK_FALSE(repair_unsupported(sc).has_value());
 }

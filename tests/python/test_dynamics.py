@@ -1,6 +1,8 @@
 """Resource dynamics between iterations (the scenario's "dynamics"): the
 Scenario's accessors, catlas.run with the truth carried over, and a user's
 executor, which cannot carry it."""
+import warnings
+
 import numpy as np
 import pytest
 
@@ -37,8 +39,10 @@ def test_dynamics_accessor_and_truth(dynamic, planetary):
 
 
 def test_run_carries_the_truth_like_the_cli(dynamic, cli, tmp_path):
-    with pytest.warns(UserWarning, match="dynamics.reset false"):
-        catlas.run(dynamic, seed=1, max_iterations=1)  # repair: on, said
+    # Repair (on by default) handles stocks that carry over: no warning.
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        catlas.run(dynamic, seed=1, max_iterations=1)
     res = catlas.run(dynamic, seed=1, max_iterations=3, repair=False)
     totals = [it["truth_total"] for it in res.iterations]
     assert totals[0] == {"h1": 50, "h2": 50}
