@@ -237,9 +237,10 @@ std::vector<Move> moves_of(const Scenario& world,
   return out;
 }
 
-// What departed from the plan first, at a time >= from: a robot not where
-// the plan has it (late, stopped at a closed edge, broken down) or a robot
-// broken down while the plan has it wait.
+// What departed from the plan first, at a time >= from, as the robots see
+// it: a traversal late (known when the plan's duration has passed since its
+// departure), an edge found closed (known at the next step, the robot still
+// at its source), a breakdown (at its step).
 struct Deviation {
   int t = -1;
   int robot = -1;
@@ -247,35 +248,30 @@ struct Deviation {
   std::string state;
 };
 
-std::optional<Deviation> first_deviation(const Plan& planned,
-                                         const Realisation& real, int from) {
+std::optional<Deviation> first_deviation(const Realisation& real, int from) {
   std::optional<Deviation> best;
-  for (size_t j = 0; j < planned.robots.size(); ++j) {
-    const std::vector<PlanStep>& p = planned.robots[j].timeline;
-    const RobotPlan& r = real.plan.robots.at(j);
-    int t = -1;
-    for (int k = from; k < static_cast<int>(p.size()); ++k)
-      if (!(p[k] == r.timeline.at(k))) {
-        t = k;
-        break;
-      }
-    if (r.failed && *r.failed >= from && (t < 0 || *r.failed < t))
-      t = *r.failed;
-    if (t < 0 || (best && t >= best->t)) continue;
+  auto consider = [&](int t, int robot, const char* cause) {
+    if (t < from || (best && t >= best->t)) return;
     Deviation d;
     d.t = t;
-    d.robot = static_cast<int>(j);
-    d.cause = "late";
-    if (r.failed && *r.failed <= t) d.cause = "breakdown";
-    for (const TravelEvents::Closed& c : real.events.closed)
-      if (c.robot == d.robot && c.t < t) d.cause = "closed";
-    for (int k = std::min(t, static_cast<int>(r.timeline.size()) - 1); k >= 0;
+    d.robot = robot;
+    d.cause = cause;
+    best = d;
+  };
+  for (const Traversal& tr : real.events.traversals)
+    if (tr.late) consider(tr.t + tr.planned, tr.robot, "late");
+  for (const TravelEvents::Closed& c : real.events.closed)
+    consider(c.t + 1, c.robot, "closed");
+  for (const auto& [robot, t] : real.events.breakdowns)
+    consider(t, robot, "breakdown");
+  if (best) {
+    const std::vector<PlanStep>& tl = real.plan.robots.at(best->robot).timeline;
+    for (int k = std::min(best->t, static_cast<int>(tl.size()) - 1); k >= 0;
          --k)
-      if (!r.timeline[k].on_edge()) {
-        d.state = r.timeline[k].state;
+      if (!tl[k].on_edge()) {
+        best->state = tl[k].state;
         break;
       }
-    best = d;
   }
   return best;
 }
@@ -690,7 +686,7 @@ RepairedPlan repair_plan(const Scenario& world, const Plan& plan,
     const std::optional<Shortfall> short_pickup =
         first_shortfall(world, real.plan, ex.executed, from);
     const std::optional<Deviation> deviation =
-        travelling ? first_deviation(out.plan, real, from) : std::nullopt;
+        travelling ? first_deviation(real, from) : std::nullopt;
     if (!short_pickup && !deviation) break;
     const bool by_shortfall =
         short_pickup && (!deviation || short_pickup->t <= deviation->t);
