@@ -275,7 +275,7 @@ void proven_on_graph(const Scenario& sc, const Eigen::MatrixXd& stocks,
   out.plan = to_plan(sc, plan);
   out.check = verify(sc, out.plan, stocks, out.milp_satisfaction);
   out.exploration = exploration_value(sc, plan, omega);
-  report(options, true, false, late, failures, out);
+  report(options, true, false, late, budget.log().worst(), failures, out);
   out.plan.statistics["model_built"] = false;
   out.plan.statistics["start_on_graph"] = true;
 }
@@ -384,10 +384,11 @@ PlanningResult plan_round(const Scenario& sc, const Eigen::MatrixXd& stocks,
                                            options.solver.mip_gap))) {
       start = std::move(from_graph);
       if (options.encoder.alpha * options.encoder.exploration_weight > 0 &&
-          !budget.expired())
+          !budget.expired()) {
+        WorkBudget windows = budget.work(search_work(sc).window_moves);
         start = explored(sc, stocks, omega, enc, std::move(*start), ceiling,
-                         options.solver.mip_gap,
-                         budget.capped(budget.candidate_solve_s(), 0));
+                         options.solver.mip_gap, windows);
+      }
     } else {
       start = start_of(sc, stocks, omega, enc, options, ceiling, bound, budget,
                        solver);
