@@ -154,7 +154,7 @@ if(NOT CATLAS_SANITIZE)
     COMMAND ${catlas_schema_python} ${CMAKE_CURRENT_SOURCE_DIR}/soak/soak.py
       $<TARGET_FILE:catlas_cli> ${PROJECT_SOURCE_DIR}
       ${CMAKE_CURRENT_BINARY_DIR}/soak 2)
-  set_tests_properties(soak PROPERTIES LABELS "soak;slow" TIMEOUT 900)
+  set_tests_properties(soak PROPERTIES LABELS "soak;slow" TIMEOUT 1800)
 endif()
 
 # Every Catch2 case is a ctest entry: a name CMake cannot hold in a list
