@@ -55,7 +55,7 @@ int run_plan(const PlanCommandOptions& o, const SettingOptions& options) {
   } else {
     stocks = load_stocks(sc, o.stocks);
   }
-  // Risk-aware stocks (issue 14): the stocks are the belief's mean, its
+  // Risk-aware stocks: the stocks are the belief's mean, its
   // variance the scenario's prior or a file in the stocks format.
   const Eigen::MatrixXd mean_stocks = stocks;
   if (risk > 0) {

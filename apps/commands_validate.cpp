@@ -107,7 +107,7 @@ void print_robots(const Scenario& s) {
   }
 }
 
-// --- dynamics (issue 13 part 2): printed only when given ---
+// --- dynamics: printed only when given ---
 void print_dynamics(const Scenario& s) {
   const DynamicsSettings& d = s.dynamics;
   if (!d.given()) return;
@@ -136,7 +136,7 @@ void print_dynamics(const Scenario& s) {
             << "\n";
 }
 // --- end dynamics ---
-// ---- exchange states (issue 13): only with the key, so that the summary of
+// ---- exchange states: only with the key, so that the summary of
 // a scenario without it stays as it was.
 void print_exchange(const Scenario& s) {
   if (s.exchange_states.empty()) return;
@@ -148,7 +148,7 @@ void print_exchange(const Scenario& s) {
 }
 // ---- end exchange states
 
-// ---- travel uncertainty (issue 35): only when given.
+// ---- travel uncertainty: only when given.
 void print_travel(const Scenario& s) {
   if (!s.has_travel_uncertainty()) return;
   int with_durations = 0, blockable = 0, with_truth = 0;

@@ -73,7 +73,7 @@ add_test(NAME cli.plan-no-walk-reason
 set_tests_properties(cli.plan-no-walk-reason PROPERTIES LABELS cli
   PASS_REGULAR_EXPRESSION "status: infeasible\nreason: robot 'A\\.1' starts at 'b', from which no walk is at a state at step K = 1")
 
-# catlas plan with a travel risk (issue 35): the detour's plan below EPS
+# catlas plan with a travel risk: the detour's plan below EPS
 # 0.28 (the output has timings, so a pattern).
 add_test(NAME cli.plan-travel-risk
   COMMAND $<TARGET_FILE:catlas_cli> plan tests/data/travel/detour.json --alpha 0 --travel-risk 0.1
@@ -114,7 +114,7 @@ endif()
 
 # Scenarios without travel uncertainty give the results (plans, result files,
 # saved rounds) of the catlas before it, byte for byte with the timings
-# removed (issue 35; tests/baseline/check_baseline.py).
+# removed (tests/baseline/check_baseline.py).
 add_test(NAME travel.baseline
   COMMAND ${catlas_schema_python} ${CMAKE_CURRENT_SOURCE_DIR}/baseline/check_baseline.py
     $<TARGET_FILE:catlas_cli> ${PROJECT_SOURCE_DIR}

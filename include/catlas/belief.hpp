@@ -17,7 +17,7 @@ namespace catlas {
 struct Belief {
   Eigen::MatrixXd mean;
   Eigen::MatrixXd variance;
-  /// The travel belief (issue 35; docs/formulation.md section 14,
+  /// The travel belief (docs/formulation.md section 14,
   /// "Learning travel times"): by edge, the Dirichlet counts α_{e,i} over
   /// the support of its duration distribution (Environment::travel(e)
   /// .durations, same order); an edge without a distribution has none, and
@@ -30,7 +30,7 @@ struct Belief {
 /// `durations` as n0 = scenario.belief.travel_prior_count pseudo-counts.
 Belief make_prior(const Scenario& scenario);
 
-// --- travel belief (issue 35) ---
+// --- travel belief ---
 /// One traversal of `edge` seen to take `steps`: α_{e,i} += 1 for the
 /// support value s_i = steps (a value outside the support, or an edge
 /// without a distribution, teaches nothing).
@@ -76,7 +76,7 @@ Eigen::VectorXd uncertainty_map(const Scenario& scenario, const Belief& belief);
 /// next integer counts as that integer).
 Eigen::MatrixXd planning_stocks(const Scenario& scenario, const Belief& belief);
 
-// --- risk-aware stocks (issue 14) ---
+// --- risk-aware stocks ---
 /// Φ⁻¹(p), the standard normal's p-quantile, for p in (0, 1) (checked):
 /// Acklam's rational approximation refined by one Halley step on std::erfc,
 /// accurate to about 1e-15 relative; below the smallest normal double

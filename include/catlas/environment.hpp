@@ -38,7 +38,7 @@ struct Edge {
   int weight = 1;
 };
 
-// --- travel uncertainty (issue 35) ---
+// --- travel uncertainty ---
 /// How far the probabilities of a duration distribution may sum from 1.
 inline constexpr double kProbabilityTol = 1e-6;
 
@@ -138,7 +138,7 @@ class Environment {
       if (has_label(q, label)) out.push_back(q);
     return out;
   }
-  // --- travel uncertainty (issue 35) ---
+  // --- travel uncertainty ---
   /// Sets the travel uncertainty of the edges: one entry per edge, or none
   /// (every edge certain). Preconditions (checked): the size, no uncertainty
   /// on a self-loop, supports ascending and >= 1.

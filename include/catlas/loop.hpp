@@ -17,7 +17,7 @@
 
 namespace catlas {
 
-// --- repair during execution (issue 14) ---
+// --- repair during execution ---
 /// One repair (docs/formulation.md section 11, "Repair"): a pickup found less
 /// than the plan expected, and the robots replanned the rest of the horizon
 /// from where they stood.
@@ -129,9 +129,9 @@ struct ExecutionOutcome {
   /// when the executor does not know. The loop without reset
   /// (scenario.dynamics.reset false) carries it over as the next truth.
   Eigen::MatrixXd left;
-  /// The repairs made during execution (issue 14; empty without repair).
+  /// The repairs made during execution (empty without repair).
   std::vector<RepairRecord> repairs;
-  /// What happened on the way (travel uncertainty, issue 35): the
+  /// What happened on the way (travel uncertainty): the
   /// traversals and their durations (the travel belief learns from them),
   /// closed edges found, breakdowns. Empty from an executor that does not
   /// sample travel.
@@ -197,14 +197,14 @@ struct IterationRecord {
   Eigen::VectorXd omega;   ///< the uncertainty map this round planned with
   Plan plan;               ///< the plan of this round
   Plan executed;           ///< what the executor reported
-  // --- risk-aware stocks and repair (issue 14) ---
+  // --- risk-aware stocks and repair ---
   /// ε of the round, and J_sat of the plan on the belief mean
   /// (planning_stocks; satisfaction_planned is on the risk stocks).
   double risk = 0;
   double satisfaction_planned_mean = 0;
   std::vector<RepairRecord> repairs;  ///< made while executing this plan
   // --- end risk-aware stocks and repair ---
-  // --- travel uncertainty (issue 35): recorded in scenarios with it ---
+  // --- travel uncertainty: recorded in scenarios with it ---
   /// plan_success_probability of the plan (on the travel law it planned on).
   double success_probability = 1;
   int travel_rounds = 0;  ///< planning rounds of the travel-risk search

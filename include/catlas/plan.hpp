@@ -41,8 +41,8 @@ struct RobotPlan {
   std::string start;
   std::vector<PlanStep> timeline;  ///< K+1 entries
   std::vector<Carry> carry;        ///< by departure time
-  /// The step at which the robot broke down for good (an executed plan,
-  /// issue 35): from then on it stays where it was and counts nowhere.
+  /// The step at which the robot broke down for good (an executed plan):
+  /// from then on it stays where it was and counts nowhere.
   std::optional<int> failed = std::nullopt;
 };
 

@@ -70,7 +70,7 @@ struct BeliefSettings {
   double prior_variance = 3.0;
   std::vector<double> weights;  ///< α_h by resource index, default 1
   /// n0: the travel belief's prior counts are n0 times the probabilities of
-  /// the edges' `durations` (issue 35). > 0.
+  /// the edges' `durations`. > 0.
   double travel_prior_count = 1.0;
 };
 
@@ -88,12 +88,12 @@ struct LoopSettings {
       static_cast<unsigned long long>(setting_default(Setting::kSeed));
   /// w in J_sat + w·α·J_exp
   double exploration_weight = setting_default(Setting::kExplorationWeight);
-  // --- risk-aware stocks (issue 14) ---
+  // --- risk-aware stocks ---
   /// ε: plan on the stock each state holds with probability >= 1 − ε under
   /// the belief (risk_stocks); 0 plans on the mean. 0 <= ε < 0.5.
   double risk = setting_default(Setting::kRisk);
   // --- end risk-aware stocks ---
-  // --- travel risk (issue 35) ---
+  // --- travel risk ---
   /// EPS of the chance-constrained travel plans (plan_with_travel_risk): the
   /// round plans on durations under which its plan succeeds with
   /// probability >= 1 − EPS; negative (the default): on the nominal weights.
@@ -114,7 +114,7 @@ struct SolverSettings {
   std::string backend = "cbc";
 };
 
-// --- dynamics (issue 13 part 2) ---
+// --- dynamics ---
 /// How the world changes between iterations of the loop (docs/formulation.md
 /// section 11, "Dynamics"; the scenario's `dynamics` key).
 struct DynamicsSettings {
@@ -156,7 +156,7 @@ struct Scenario {
   /// settings_in_force to say where a value came from.
   std::vector<Setting> given_settings;
   DynamicsSettings dynamics;  ///< between iterations (default: none)
-  // ---- exchange states (issue 13) ----
+  // ---- exchange states ----
   /// The designated exchange states of the `exchange` key, by state index
   /// (docs/scenario-format.md, "exchange"); empty when the key is absent,
   /// which designates every state.
@@ -174,7 +174,7 @@ struct Scenario {
   bool exchange_restricted() const { return exchange_limited; }
   // ---- end exchange states ----
 
-  // ---- travel uncertainty (issue 35) ----
+  // ---- travel uncertainty ----
   /// Some edge has a duration distribution or may be blocked, or some class
   /// may fail: the simulator draws, and the plans report their success
   /// probability (docs/formulation.md section 14).

@@ -1,4 +1,4 @@
-// Travel uncertainty in planning and execution (issue 35; docs/formulation.md
+// Travel uncertainty in planning and execution (docs/formulation.md
 // section 14): the success probability of a plan, plans whose success
 // probability is at least 1 − EPS (the scenario the planner sees is
 // transformed, the planner itself is not), the realisation of an iteration

@@ -104,7 +104,7 @@ PlanOutcome plan_call(const Scenario& sc, py::handle stocks_arg,
   {
     py::gil_scoped_release release;
     if (sc.has_travel_uncertainty()) {
-      // With travel uncertainty (issue 35): catlas plan --travel-risk.
+      // With travel uncertainty: catlas plan --travel-risk.
       TravelRiskOptions tro;
       tro.eps = eps;
       const std::unique_ptr<MilpSolver> solver = make_solver(po.solver);

@@ -299,7 +299,7 @@ void bind_scenario(py::module_& m) {
             return out;
           },
           "The scenario's 'loop', 'solver' and 'belief' settings (dicts)")
-      // --- dynamics (issue 13 part 2) ---
+      // --- dynamics ---
       .def_property_readonly(
           "dynamics",
           [](const Scenario& sc) {

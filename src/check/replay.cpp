@@ -69,7 +69,7 @@ Position resolve(const Environment& env, const PlanStep& step,
 }
 
 // "takes N steps along (u, v) of weight W" and the durations the edge allows
-// besides W (issue 35).
+// besides W.
 std::string duration_text(const Environment& env, int e) {
   std::string text = " of weight " + std::to_string(env.edge(e).weight);
   const auto& durations = env.travel(e).durations;
@@ -82,7 +82,7 @@ std::string duration_text(const Environment& env, int e) {
 
 // Walks the timeline (helper-context "Timeline"): a robot at u at k taking
 // (u, v) of weight w shows the edge at k+1..k+w-1 and is at v at k+w; w is
-// W(e) or a duration of the edge's distribution (issue 35). The last
+// W(e) or a duration of the edge's distribution. The last
 // entries may show an edge the robot is still on at K (fewer steps than the
 // edge's longest duration). A robot that broke down at `failed` (>= 0)
 // stays where it was then, state or edge, and moves no more.
@@ -649,7 +649,7 @@ double Signals::task_predicates(const TaskInfo& info, int t) const {
   return total / (1.0 + info.needs.size());
 }
 
-// ---- exchange states (issue 13) ---------------------------------------------
+// ---- exchange states ---------------------------------------------
 namespace {
 
 // A load on board of a robot at a state that is not an exchange state.
@@ -703,7 +703,7 @@ void leave_on_board(const Scenario& sc, const ResolvedPlan& resolved, int k,
                     PickupPolicy policy, OnBoard& on_board,
                     std::vector<Violation>& out) {
   for (const auto& [robot, load] : on_board[k]) {
-    // A robot that broke down keeps its load (issue 35).
+    // A robot that broke down keeps its load.
     if (!resolved.trajectories[robot].working(k)) continue;
     bool loaded = false;
     for (int h = 0; h < sc.num_resources(); ++h)
@@ -875,7 +875,7 @@ StockReplay replay_stocks(const Scenario& sc, const ResolvedPlan& resolved,
     } else {
       for (int i : departing[k]) {  // (4)
         const Shipment& ship = resolved.shipments[i];
-        // (A move that never arrives, issue 35, delivers nothing.)
+        // (A move that never arrives, delivers nothing.)
         if (ship.move.arrives && k + ship.move.weight <= horizon)
           arriving[k + ship.move.weight].col(ship.move.to) += rep.taken[i];
       }

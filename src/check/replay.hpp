@@ -41,7 +41,7 @@ struct Move {
 
 /// A checked timeline: the state of the robot at every step (-1 while on an
 /// edge or where the entry is unusable) and its valid moves. A robot that
-/// broke down (RobotPlan::failed, issue 35) stays where it was at `failed`
+/// broke down (RobotPlan::failed) stays where it was at `failed`
 /// and counts at no state from then on (`at` still shows where it stands).
 struct Trajectory {
   std::vector<int> at;

@@ -26,7 +26,7 @@ Belief make_prior(const Scenario& scenario) {
   const int Q = scenario.env.num_states();
   Belief b{Eigen::MatrixXd::Constant(H, Q, scenario.belief.prior_mean),
            Eigen::MatrixXd::Constant(H, Q, scenario.belief.prior_variance)};
-  // The travel belief (issue 35): the model's p as pseudo-counts.
+  // The travel belief: the model's p as pseudo-counts.
   const Environment& env = scenario.env;
   bool any = false;
   for (int e = 0; e < env.num_edges() && !any; ++e)
@@ -40,7 +40,7 @@ Belief make_prior(const Scenario& scenario) {
   return b;
 }
 
-// ---- travel belief (issue 35) -----------------------------------------------
+// ---- travel belief -----------------------------------------------
 
 void observe_duration(Belief& belief, const Scenario& sc, int edge, int steps) {
   if (belief.travel.empty()) return;
@@ -150,7 +150,7 @@ Eigen::MatrixXd planning_stocks(const Scenario& scenario,
   return stocks;
 }
 
-// --- risk-aware stocks (issue 14) ---
+// --- risk-aware stocks ---
 double normal_quantile(double p) {
   CATLAS_CHECK(p > 0 && p < 1, "normal_quantile needs 0 < p < 1");
   // Acklam's rational approximation (relative error below 1.15e-9).

@@ -17,7 +17,7 @@ namespace catlas {
 
 namespace {
 
-// The plan as it happens on the way (travel uncertainty, issue 35): drawn
+// The plan as it happens on the way (travel uncertainty): drawn
 // from `rng` once per execution, nothing drawn without travel uncertainty.
 Plan on_the_way(const Scenario& world, const Plan& plan, std::mt19937_64& rng,
                 TravelEvents& events) {
@@ -298,7 +298,7 @@ LoopResult run_loop(
     const PlannerOptions po = round_planner_options(options, i);
     Eigen::MatrixXd stocks = risk_stocks(sc, result.belief, settings.risk);
     Eigen::VectorXd omega = uncertainty_map(sc, result.belief);
-    // With travel uncertainty (issue 35): the nominal plan or the plan with
+    // With travel uncertainty: the nominal plan or the plan with
     // a travel risk, and its success probability; without, plan_round.
     std::optional<TravelPlanning> travel;
     if (travelling) {
@@ -353,7 +353,7 @@ LoopResult run_loop(
       rec.travel = outcome.executed.statistics["travel"];
     rec.states_observed = outcome.states_observed;
     update_belief(result.belief, outcome.observations);
-    // The travel belief learns the durations seen (issue 35).
+    // The travel belief learns the durations seen.
     for (const Traversal& t : outcome.travel.traversals)
       observe_duration(result.belief, sc, t.edge, t.steps);
     if (!reset) world.truth = carried_over(world, outcome);
@@ -484,13 +484,13 @@ nlohmann::json to_json(const Scenario& sc, unsigned long long seed,
     const std::string stopped_by =
         round_stopped_by(r.status, r.plan.statistics);
     if (!stopped_by.empty()) it["stopped_by"] = stopped_by;
-    // risk-aware stocks and repair (issue 14): only when in use, so that
+    // risk-aware stocks and repair: only when in use, so that
     // results without them are what they were.
     if (r.risk > 0) {
       it["risk"] = r.risk;
       it["satisfaction_planned_mean"] = r.satisfaction_planned_mean;
     }
-    // travel uncertainty (issue 35): only in scenarios with it.
+    // travel uncertainty: only in scenarios with it.
     if (sc.has_travel_uncertainty()) {
       it["success_probability"] = r.success_probability;
       it["travel_rounds"] = r.travel_rounds;
@@ -593,7 +593,7 @@ class StateReader {
     out.result.belief.mean = matrix(*resume, "mean", rp, H, Q);
     out.result.belief.variance = matrix(*resume, "variance", rp, H, Q);
     out.result.truth = matrix(*resume, "truth", rp, H, Q);
-    // The travel belief (issue 35): its counts as written.
+    // The travel belief: its counts as written.
     out.result.belief.travel = make_prior(sc_).travel;
     if (!out.result.belief.travel.empty())
       if (const OJson* t = member(*resume, "travel", rp))
@@ -912,7 +912,7 @@ nlohmann::json loop_state_to_json(const Scenario& sc, const LoopResult& so_far,
                         {"variance", matrix_json(so_far.belief.variance)},
                         {"truth", matrix_json(so_far.truth)},
                         {"rounds", std::move(rounds)}};
-  // The travel belief's counts (issue 35), only when there is one.
+  // The travel belief's counts, only when there is one.
   if (!so_far.belief.travel.empty()) out["travel"] = so_far.belief.travel;
   return out;
 }

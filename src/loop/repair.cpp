@@ -1,4 +1,4 @@
-// Repair during execution (issue 14; docs/formulation.md section 11,
+// Repair during execution (docs/formulation.md section 11,
 // "Repair"): when a pickup finds less than the plan expected, the robots
 // replan the rest of the horizon from where they stand.
 #include <algorithm>

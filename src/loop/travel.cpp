@@ -1,4 +1,4 @@
-// Planning with a travel risk (issue 35; docs/formulation.md section 14,
+// Planning with a travel risk (docs/formulation.md section 14,
 // "Planning with a travel risk"): the success probability of a plan and the
 // search over the durations the planner plans on. The planner is not
 // changed: it plans on a transformed scenario.

@@ -16,7 +16,7 @@ double clean(double v) {
   return std::abs(v - r) < kZeroTol ? r : v;
 }
 
-// ---- exchange states (issue 13) ---------------------------------------------
+// ---- exchange states ---------------------------------------------
 // At a state q that is not an exchange state, the robots there at k leave
 // with what they brought (docs/formulation.md section 12): robots are
 // matched to the departing robot flows so that, edge by edge, the loads they

@@ -49,7 +49,7 @@ SolveResult start_as_incumbent(const Candidate& start, double ceiling) {
   return r;
 }
 
-// ---- the start beside CBC (issue 11, item 3) --------------------------------
+// ---- the start beside CBC --------------------------------
 // The start is not handed to CBC: as a cutoff it switched off CBC's cuts and
 // feasibility pump, and even with them on the cutoff alone slowed the search
 // (docs/cbc.md, "The round's start stays beside CBC"). CBC solves the model as

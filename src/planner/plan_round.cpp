@@ -87,7 +87,7 @@ MonitorReport verify(const Scenario& sc, const Plan& plan,
   return check;
 }
 
-// ---- exchange states (issue 13) ---------------------------------------------
+// ---- exchange states ---------------------------------------------
 /// With exchange states the class-level model balances the loads at a state
 /// that is not one only in total; a decoded plan whose robots would have to
 /// hand loads over there (docs/formulation.md section 12) breaks the rule or

@@ -75,7 +75,7 @@ PlanFrames plan_frames(const Scenario& sc, const Plan& plan,
     for (const check::Move& m : traj.moves)
       for (int k = m.t + 1; k < m.t + m.weight && k <= horizon; ++k)
         rf.at[k] = {-1, m.from, m.to, static_cast<double>(k - m.t) / m.weight};
-    // A robot that broke down (issue 35) stays where it was.
+    // A robot that broke down stays where it was.
     if (traj.failed >= 0)
       for (int k = traj.failed + 1; k <= horizon; ++k)
         rf.at[k] = rf.at[traj.failed];

@@ -206,7 +206,7 @@ std::string map_svg(const Scenario& sc, const MapLayers& layers,
               kOmegaColor + "\" fill-opacity=\"" +
               svg_number(kOmegaOpacity * (*layers.omega)(q) / omega_max) +
               "\" pointer-events=\"none\"/>\n";
-    // Exchange states (issue 13): outlined, only where the rule is in force.
+    // Exchange states: outlined, only where the rule is in force.
     if (exchange)
       body += "<polygon class=\"exchange\" points=\"" + points +
               "\" fill=\"none\" "

@@ -197,7 +197,7 @@ std::vector<int> state_order(const std::vector<State>& states) {
   return order;
 }
 
-// ---- travel uncertainty (issue 35) ------------------------------------------
+// ---- travel uncertainty ------------------------------------------
 std::string number_text(double x) {
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%.12g", x);
@@ -395,7 +395,7 @@ std::optional<Environment> read_ts(Reader& r, const YAML::Node& root) {
   }
 
   std::vector<Edge> out;
-  std::vector<EdgeTravel> travel;  // by edge (issue 35)
+  std::vector<EdgeTravel> travel;  // by edge
   std::vector<YAML::Node> travel_at;
   // (from, to) -> (weight, line, edge index)
   std::map<std::pair<int, int>, std::tuple<int, int, int>> seen;
@@ -490,7 +490,7 @@ std::optional<Environment> read_ts(Reader& r, const YAML::Node& root) {
   }
   if (!r.diagnostics.empty()) return std::nullopt;
   Environment env(std::move(sorted), std::move(out));
-  // A robot that finds an edge closed waits at its start (issue 35).
+  // A robot that finds an edge closed waits at its start.
   for (int e = 0; e < env.num_edges(); ++e)
     if (travel[e].blocked > 0 && env.self_loop(env.edge(e).from) < 0)
       r.error("lomap.blocked", travel_at[e],

@@ -154,7 +154,7 @@ std::vector<Field> state_fields(Reader& r, StateEntry& e) {
 struct EdgeEntry {
   Edge e{-1, -1, 0};
   const NameSet* ids = nullptr;
-  // Travel uncertainty (issue 35), checked against the edge once read.
+  // Travel uncertainty, checked against the edge once read.
   EdgeTravel travel;
   std::optional<std::vector<DurationOutcome>> true_durations;
 };
@@ -163,7 +163,7 @@ Json weight_schema(const std::string& description) {
   return json_reader::integer_schema(1, kMaxEdgeWeight, description);
 }
 
-// ---- travel uncertainty (issue 35) ------------------------------------------
+// ---- travel uncertainty ------------------------------------------
 // A probability: a number in [0, 1] ("scenario.probability" otherwise).
 const Bound kProbability{0, 1};
 
@@ -397,7 +397,7 @@ std::optional<Environment> read_explicit(Reader& r, const Json& states_json,
       });
   if (r.count() != before) return std::nullopt;
   Environment env(std::move(states), std::move(edges));
-  // A robot that finds an edge closed waits at its start (issue 35).
+  // A robot that finds an edge closed waits at its start.
   for (int e = 0; e < env.num_edges(); ++e)
     if (travel[e].blocked > 0 && env.self_loop(env.edge(e).from) < 0)
       r.error("scenario.blocked", key_path(travel_path[e], "blocked"),
@@ -875,7 +875,7 @@ std::vector<Field> class_fields(Reader& r, ClassEntry& e) {
              read_object(r, v, p, sensor_fields(r, e));
            },
            [] { return table_schema(&sensor_fields, "the robots' sensor"); }},
-          // travel uncertainty (issue 35)
+          // travel uncertainty
           {"failure", false,
            [&r, &e](const Json& v, const std::string& p) {
              e.g.failure = read_probability(r, v, p).value_or(0);
@@ -1127,7 +1127,7 @@ std::vector<Field> belief_fields(Reader& r, Document& d) {
                  "the weight of each resource in the uncertainty map (1 for a "
                  "resource not named); at least one positive");
            }},
-          // travel belief (issue 35)
+          // travel belief
           {"travel_prior_count", false,
            [&r, &b](const Json& v, const std::string& p) {
              b.travel_prior_count =
@@ -1343,7 +1343,7 @@ void read_settings(Reader& r, Document& d, const Json& j,
 }
 // ---- end the settings -------------------------------------------------------
 
-// --- dynamics (issue 13 part 2) ---
+// --- dynamics ---
 // "dynamics": {"reset": bool, "production": {resource: {state: amount}},
 // "process_variance": {resource: variance} or one number}.
 struct DynamicsEntry {
@@ -1437,7 +1437,7 @@ void read_dynamics(Reader& r, Document& d, const Json& j,
 }
 // --- end dynamics ---
 
-// ---- exchange states (issue 13) ---------------------------------------------
+// ---- exchange states ---------------------------------------------
 // "exchange": {"states": [...], "labels": [...]}: the designated states are
 // the union of the states named and the states carrying a label named. An
 // object that designates no state at all is an error (remove the key to
@@ -1653,7 +1653,7 @@ Scenario read_document(Reader& r, const Json& doc, std::string_view text = {}) {
   d.resources.known = !doc.is_object() || !doc.contains("resources");
   read_object(r, doc, "", document_fields(r, d));
   // A robot that finds an edge closed waits at its start with what it
-  // carries, which it can do only at an exchange state (issue 35).
+  // carries, which it can do only at an exchange state.
   if (d.env_ok && d.s.exchange_restricted())
     for (int e = 0; e < d.s.env.num_edges(); ++e) {
       const int from = d.s.env.edge(e).from;
@@ -1733,7 +1733,7 @@ Scenario make_scenario(std::string name, Environment env,
     Json edge = {{"from", env.state(e.from).id},
                  {"to", env.state(e.to).id},
                  {"weight", e.weight}};
-    // travel uncertainty (issue 35)
+    // travel uncertainty
     const EdgeTravel& t = env.travel(i);
     auto outcomes = [&](bool true_law) {
       Json out = Json::array();

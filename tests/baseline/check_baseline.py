@@ -1,5 +1,5 @@
 """Scenarios without travel uncertainty give the results they gave before
-travel uncertainty was added (issue 35): byte for byte, timings aside.
+travel uncertainty was added: byte for byte, timings aside.
 
 Run by ctest (`travel.baseline`) as: check_baseline.py CATLAS SOURCE_DIR
 WORK_DIR. Each case runs `catlas plan` or `catlas run` and compares its output

@@ -1,4 +1,4 @@
-// Exchange states (issue 13; docs/formulation.md section 4, "Exchange
+// Exchange states (docs/formulation.md section 4, "Exchange
 // states"): the monitor's rule and the executor's clamp.
 #include <algorithm>
 #include <catch2/catch.hpp>

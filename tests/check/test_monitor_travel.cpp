@@ -1,4 +1,4 @@
-// The monitor with travel uncertainty (issue 35): moves that take a duration
+// The monitor with travel uncertainty: moves that take a duration
 // of the edge's distribution, a robot still on an edge at K, robots that
 // broke down.
 #include <catch2/catch.hpp>

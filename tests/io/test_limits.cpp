@@ -1,4 +1,4 @@
-// Input limits and the defects of issue 17 that the JSON reader, the limits
+// Input limits and the defects that the JSON reader, the limits
 // and the number checks fix: each test names the defect it guards.
 #include <catch2/catch.hpp>
 #include <chrono>

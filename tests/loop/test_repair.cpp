@@ -1,4 +1,4 @@
-// Risk-aware stocks and repair during execution (issue 14).
+// Risk-aware stocks and repair during execution.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <random>

@@ -1,4 +1,4 @@
-// Execution that samples (issue 35): the iteration's draw (durations, closed
+// Execution that samples: the iteration's draw (durations, closed
 // edges, breakdowns), a plan as it happens under it, and the simulator's
 // executed plans, which the monitor replays.
 #include <catch2/catch.hpp>

@@ -1,4 +1,4 @@
-// Planning with a travel risk (issue 35): the success probability of a plan
+// Planning with a travel risk: the success probability of a plan
 // by hand, the chance-constrained plan against a brute force over routes and
 // duration choices, and a scenario without travel uncertainty planned as
 // before.

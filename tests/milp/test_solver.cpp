@@ -814,7 +814,7 @@ TEST_CASE("an isolated solve stops on request", "[solver]") {
 // its root cut loop: on this grid (the scalability study's 12 x 12 cell with
 // 10 robots per class, planned by CBC alone) the root LP takes about 9 s and
 // the root cuts 240 s more, whatever the limit. The solve must return within
-// the limit + max(2 s, 5 %), without claiming a proof (issue 17).
+// the limit + max(2 s, 5 %), without claiming a proof.
 TEST_CASE("the time limit holds inside CBC's root LP", "[time-limit]") {
   const Scenario sc =
       parse_scenario(scalability_scenario(12, 10, 0).dump(), "grid.json");

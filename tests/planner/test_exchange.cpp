@@ -1,4 +1,4 @@
-// Exchange states (issue 13; docs/formulation.md sections 4 and 12) in the
+// Exchange states (docs/formulation.md sections 4 and 12) in the
 // planner: hand-computed rounds, the relay moved to an exchange state, and
 // the case study with every state named giving the same plan as without the
 // key.

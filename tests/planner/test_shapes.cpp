@@ -1,6 +1,6 @@
 // Formulas of any shape: the demands of the constructive start (task_demands)
 // and the formula bound, by hand, and the planner on the case study's map
-// with its tasks nested, regrouped and held (issue 11's cases).
+// with its tasks nested, regrouped and held.
 #include <Eigen/Core>
 #include <catch2/catch.hpp>
 #include <fstream>

@@ -1,6 +1,6 @@
 """Bad values that pass a first check but broke something deeper: each ends
 in a located catlas.InputError (or a result), never a crash of the
-interpreter (issue 27, item 4)."""
+interpreter."""
 import json
 
 import numpy as np

@@ -1,4 +1,4 @@
-"""Travel uncertainty in the Python module (issue 35): catlas.plan and
+"""Travel uncertainty in the Python module: catlas.plan and
 catlas.run with travel_risk=, the success probability of a plan."""
 import pytest
 

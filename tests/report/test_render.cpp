@@ -445,7 +445,7 @@ TEST_CASE("render_run_svg reads what the loop writes", "[render]") {
   CHECK(count(svg, "<g class=\"panel\"") == 2);
 }
 
-// --- dynamics (issue 13 part 2) ---
+// --- dynamics ---
 TEST_CASE("the run curves show the truth only when it changes",
           "[render][dynamics]") {
   nlohmann::json j = hand_result();

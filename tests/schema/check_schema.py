@@ -149,7 +149,7 @@ CROSS_FIELD = {"environment/grid/rows", "environment/grid/cols",
                "environment/grid/labels/{}/[]/0",
                "environment/grid/labels/{}/[]/1",
                # The probabilities of a duration distribution sum to 1, and
-               # its true law takes steps of the distribution (issue 35).
+               # its true law takes steps of the distribution.
                "environment/edges/[]/durations/[]/p",
                "environment/edges/[]/true_durations/[]/p",
                "environment/edges/[]/true_durations/[]/steps"}

@@ -849,7 +849,7 @@ TEST_CASE("whole_unit_credit: the largest credit consuming whole units",
   CHECK(whole_unit_credit(sc, *t[3], 0.37) == 0.37);
 }
 
-// --- dynamics (issue 13 part 2) ---
+// --- dynamics ---
 TEST_CASE("dynamics: defaults and a full section", "[scenario][dynamics]") {
   const Scenario plain = parse(base());
   CHECK(plain.dynamics.reset);
@@ -961,7 +961,7 @@ TEST_CASE("dynamics: bad values are located errors", "[scenario][dynamics]") {
 }
 // --- end dynamics ---
 
-// ---- exchange states (issue 13) ---------------------------------------------
+// ---- exchange states ---------------------------------------------
 
 TEST_CASE("exchange: states and labels designate their union",
           "[scenario][exchange]") {

@@ -1,4 +1,4 @@
-// The travel uncertainty of a scenario (issue 35): edge duration
+// The travel uncertainty of a scenario: edge duration
 // distributions, blocked edges, class failures and the travel risk, from
 // JSON and LOMAP files, with located errors for bad distributions.
 #include <catch2/catch.hpp>

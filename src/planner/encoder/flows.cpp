@@ -237,7 +237,7 @@ void Builder::create_resource_flows() {
   }
 }
 
-// ---- exchange states (issue 13) ---------------------------------------------
+// ---- exchange states ---------------------------------------------
 void Builder::class_resource_flows(int e, int h, int k) {
   for (int g = 0; g < sc_.num_classes(); ++g) {
     if (!can_carry(g, h) || enc_.robot_flow(e, g, k) == kNoColumn) continue;
