@@ -81,18 +81,9 @@ int run_plan(const PlanCommandOptions& o, const SettingOptions& options) {
   // Travel uncertainty: the nominal plan, or the plan with a
   // travel risk, and its success probability; without any, plan_round.
   std::optional<TravelPlanning> travel;
-  PlanningResult r;
   const double travel_risk = o.travel_risk.value_or(sc.loop.travel_risk);
-  if (sc.has_travel_uncertainty()) {
-    TravelRiskOptions tro;
-    tro.eps = travel_risk;
-    const std::unique_ptr<MilpSolver> solver = make_solver(po.solver);
-    travel = plan_with_travel_risk(sc, stocks, omega, po, *solver,
-                                   model_law(sc), tro);
-    r = travel->round;
-  } else {
-    r = plan_round(sc, stocks, omega, po);
-  }
+  const PlanningResult r =
+      plan_one_round(sc, stocks, omega, po, travel_risk, travel);
   std::cout << "status: " << r.plan.status << "\n";
   if (!r.reason.empty()) std::cout << "reason: " << r.reason << "\n";
   if (r.solve.status == SolveStatus::kInfeasible)

@@ -109,6 +109,16 @@ TravelPlanning plan_with_travel_risk(const Scenario& scenario,
                                      MilpSolver& solver, const TravelLaw& law,
                                      const TravelRiskOptions& risk);
 
+/// One round as `catlas plan` and Python's catlas.plan make it: with travel
+/// uncertainty in the scenario, plan_with_travel_risk at `travel_risk` (below
+/// 0: the nominal weights) on the scenario's own law, its TravelPlanning
+/// left in `travel`; otherwise plan_round, `travel` left empty.
+PlanningResult plan_one_round(const Scenario& scenario,
+                              const Eigen::MatrixXd& stocks,
+                              const Eigen::VectorXd& omega,
+                              const PlannerOptions& options, double travel_risk,
+                              std::optional<TravelPlanning>& travel);
+
 // --- execution that samples (docs/formulation.md section 14, "Execution") ---
 
 /// What the world holds for one iteration: which edges are closed, when each

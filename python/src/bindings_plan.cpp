@@ -103,17 +103,7 @@ PlanOutcome plan_call(const Scenario& sc, py::handle stocks_arg,
   std::optional<TravelPlanning> travel;
   {
     py::gil_scoped_release release;
-    if (sc.has_travel_uncertainty()) {
-      // With travel uncertainty: catlas plan --travel-risk.
-      TravelRiskOptions tro;
-      tro.eps = eps;
-      const std::unique_ptr<MilpSolver> solver = make_solver(po.solver);
-      travel = plan_with_travel_risk(sc, stocks, omega, po, *solver,
-                                     model_law(sc), tro);
-      r = travel->round;
-    } else {
-      r = plan_round(sc, stocks, omega, po);
-    }
+    r = plan_one_round(sc, stocks, omega, po, eps, travel);
   }
   PlanOutcome out;
   if (travel && has_solution(r.solve.status)) {

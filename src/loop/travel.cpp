@@ -698,4 +698,19 @@ nlohmann::json travel_events_json(const Scenario& sc,
           {"breakdowns", std::move(breakdowns)}};
 }
 
+PlanningResult plan_one_round(const Scenario& sc, const Eigen::MatrixXd& stocks,
+                              const Eigen::VectorXd& omega,
+                              const PlannerOptions& options, double travel_risk,
+                              std::optional<TravelPlanning>& travel) {
+  travel.reset();
+  if (!sc.has_travel_uncertainty())
+    return plan_round(sc, stocks, omega, options);
+  TravelRiskOptions tro;
+  tro.eps = travel_risk;
+  const std::unique_ptr<MilpSolver> solver = make_solver(options.solver);
+  travel = plan_with_travel_risk(sc, stocks, omega, options, *solver,
+                                 model_law(sc), tro);
+  return travel->round;
+}
+
 }  // namespace catlas
