@@ -44,6 +44,10 @@ struct RepairRecord {
   /// formula over [k, K], on the stocks it planned on).
   double satisfaction_planned = 0;
   std::string status;  ///< the repair round's solver status
+  /// What stopped the repair round's search short of a proof: "work" (its
+  /// node budget, the same on every machine), "time_limit" (it may differ
+  /// between machines), empty when none did.
+  std::string stopped_by;
   double solve_seconds = 0;
   /// J_sat the robots expect (on what they know at k) from going on with the
   /// plan and from the repaired plan; the repair is taken only when the
@@ -290,14 +294,15 @@ LoopOptions loop_options(const Scenario& scenario, const std::string& command,
                          const SettingValues& given,
                          SettingValues* in_force = nullptr);
 
-/// "time_limit" when a round's search was cut by time: its status is
-/// "feasible" or "no_solution" (the exact solve stopped at its time limit,
-/// the only limit it has), its plan statistics say `margin_skipped` (the
-/// improvers were left out past the limit) or `stopped_by` "time_limit" (a
-/// search below the exact solve was cut by the safety net); "work" when
-/// the statistics say `stopped_by` "work" (a search stopped at its work
-/// budget, the same on every machine); "" otherwise. Result files, plan
-/// files and sweep records call this `stopped_by`.
+/// "time_limit" when a round's search was cut by time: its plan statistics
+/// say `margin_skipped` (the improvers were left out past the limit) or
+/// `stopped_by` "time_limit" (a search or the exact solve was cut by the
+/// safety net); "work" when the statistics say `stopped_by` "work" (a
+/// search stopped at its work budget, the same on every machine; also the
+/// exact solve of a round with a node limit, as a repair round's);
+/// otherwise "time_limit" when the status is "feasible" or "no_solution"
+/// (a plan whose statistics do not say), else "". Result files, plan files
+/// and sweep records call this `stopped_by`.
 std::string round_stopped_by(const std::string& status,
                              const nlohmann::json& statistics);
 

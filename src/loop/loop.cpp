@@ -179,10 +179,12 @@ std::string round_stopped_by(const std::string& status,
                                        statistics["stopped_by"].is_string()
                                    ? statistics["stopped_by"].get<std::string>()
                                    : "";
-  if (status == "feasible" || status == "no_solution" || skipped ||
-      searches == "time_limit")
-    return "time_limit";
-  return searches == "work" ? "work" : "";
+  if (skipped || searches == "time_limit") return "time_limit";
+  // A round short of a proof whose searches, its exact solve among them,
+  // stopped at their budgets only (a repair round's node budget).
+  if (searches == "work") return "work";
+  if (status == "feasible" || status == "no_solution") return "time_limit";
+  return "";
 }
 
 Provenance make_provenance(const std::string& command, const std::string& file,
@@ -441,6 +443,10 @@ std::string progress_line(const IterationRecord& r) {
   // plan and from the repaired one: the decision's figures.
   for (const RepairRecord& x : r.repairs) {
     line += "  repair t=" + std::to_string(x.time);
+    if (x.status == "skipped") {
+      line += " not needed";
+      continue;
+    }
     if (x.status != "optimal" && x.status != "feasible") {
       line += " no plan (" + x.status + ")";
       continue;
@@ -480,9 +486,14 @@ nlohmann::json to_json(const Scenario& sc, unsigned long long seed,
       it["solve_seconds"] = r.solve_seconds;
       it["build_seconds"] = r.build_seconds;
     }
-    // Only when it was, so that results without a cut are what they were.
-    const std::string stopped_by =
-        round_stopped_by(r.status, r.plan.statistics);
+    // Only when it was, so that results without a cut are what they were:
+    // the round's, or its repair rounds' (a cut by time in either makes
+    // the iteration one that may differ between machines).
+    std::string stopped_by = round_stopped_by(r.status, r.plan.statistics);
+    for (const RepairRecord& x : r.repairs)
+      if (x.stopped_by == "time_limit" ||
+          (x.stopped_by == "work" && stopped_by.empty()))
+        stopped_by = x.stopped_by;
     if (!stopped_by.empty()) it["stopped_by"] = stopped_by;
     // risk-aware stocks and repair: only when in use, so that
     // results without them are what they were.
@@ -519,6 +530,7 @@ nlohmann::json to_json(const Scenario& sc, unsigned long long seed,
         // Only for a travel trigger, so that results with shortfalls alone
         // are what they were.
         if (x.cause != "shortfall") one["trigger"]["cause"] = x.cause;
+        if (!x.stopped_by.empty()) one["stopped_by"] = x.stopped_by;
         if (with_timings) one["solve_seconds"] = x.solve_seconds;
         repairs.push_back(std::move(one));
       }

@@ -12,6 +12,7 @@
 #include "catlas/loop.hpp"
 #include "catlas/tolerance.hpp"
 #include "catlas/travel.hpp"
+#include "planner/candidates.hpp"
 #include "planner/pinned_round.hpp"
 
 namespace catlas {
@@ -752,14 +753,20 @@ RepairedPlan repair_plan(const Scenario& world, const Plan& plan,
         CATLAS_CHECK(r != nullptr, "plan lacks robot " + robot.id);
         robot.start = world.env.find_state(r->timeline[k].state);
       }
+      // The exact solve within a node budget, as the pinned round's: the
+      // same repair on every machine, the time limit the safety net.
+      PlannerOptions planner = options.planner;
+      planner.solver.node_limit = search_work(rest_world).repair_nodes;
       const PlanningResult round =
           options.solver
               ? plan_round(rest_world, stocks, uncertainty_map(world, known),
-                           options.planner, *options.solver)
+                           planner, *options.solver)
               : plan_round(rest_world, stocks, uncertainty_map(world, known),
-                           options.planner);
+                           planner);
       rec.time = k;
       rec.status = round.plan.status;
+      rec.stopped_by =
+          round_stopped_by(round.plan.status, round.plan.statistics);
       rec.solve_seconds = round.solve_seconds;
       ++made;
       std::optional<Plan> repaired;
@@ -824,17 +831,32 @@ RepairedPlan repair_plan(const Scenario& world, const Plan& plan,
     } catch (const InternalError&) {
       before = execute_plan(believed, real.plan);
     }
-    problem->pins.starts.push_back(in_model(*problem, before->executed));
     std::shared_ptr<MilpSolver> own;
     MilpSolver* solver = options.solver;
     if (!solver) {
       own = make_solver(options.planner.solver);
       solver = own.get();
     }
+    // Going on already reaches the round's satisfaction bound on what the
+    // robots know: no plan can be taken over it (the rule asks for a higher
+    // J_sat), so none is solved.
+    problem->pins.satisfaction_bound =
+        satisfaction_bound(problem->world, known_view, *solver,
+                           std::max(1.0, options.planner.solver.time_limit_s));
+    if (before->report.satisfaction >=
+        problem->pins.satisfaction_bound.value_or(1.0) - 1e-9) {
+      rec.status = "skipped";
+      rec.expected_before = before->report.satisfaction;
+      rec.expected_after = before->report.satisfaction;
+      out.repairs.push_back(std::move(rec));
+      continue;
+    }
+    problem->pins.starts.push_back(in_model(*problem, before->executed));
     const PlanningResult round = plan_pinned_round(
         problem->world, known_view, uncertainty_map(world, known),
         options.planner, *solver, problem->pins);
     rec.status = round.plan.status;
+    rec.stopped_by = round.plan.statistics.value("stopped_by", "");
     rec.solve_seconds = round.solve_seconds;
     std::optional<Plan> repaired;
     if (has_solution(round.solve.status)) {

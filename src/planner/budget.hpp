@@ -113,6 +113,7 @@ struct SearchWork {
     variant_moves = kVariantWindows * window_moves;
     start_search_moves = kStartSearchWindows * window_moves * (t + 1);
     candidate_nodes = kCandidateNodesPerRobotTask * r * t;
+    repair_nodes = kRepairNodesPerRobotTask * r * t;
   }
   /// The window search of the start (improving the best candidate):
   /// kWindowMovesPerRobotStep·R·(K + 1) moves.
@@ -127,11 +128,15 @@ struct SearchWork {
   /// CBC's nodes in one candidate's fixed-flow solve:
   /// kCandidateNodesPerRobotTask·R·T.
   long long candidate_nodes = 0;
+  /// CBC's nodes in the exact solve of a repair's pinned round:
+  /// kRepairNodesPerRobotTask·R·T.
+  long long repair_nodes = 0;
 
   static constexpr long long kWindowMovesPerRobotStep = 100;
   static constexpr long long kStartSearchWindows = 4;
   static constexpr long long kVariantWindows = 10;
   static constexpr long long kCandidateNodesPerRobotTask = 100;
+  static constexpr long long kRepairNodesPerRobotTask = 10;
 };
 
 }  // namespace catlas

@@ -344,6 +344,13 @@ namespace {
 /// How many of the earlier-starts search's candidates the exact route search
 /// starts from.
 constexpr int kRouteStarts = 4;
+/// The earlier-starts search stops after this many variants in a row
+/// without a better candidate (on the case study's repair round at t = 18
+/// the 89 variants took 51 s; the last improvement, 0.3 % of the objective,
+/// came at the 63rd).
+constexpr int kVariantPatience = 8;
+/// At most this many variants in all.
+constexpr int kMaxVariants = 32;
 }  // namespace
 
 Candidate search_earlier_starts(const Scenario& sc,
@@ -361,8 +368,15 @@ Candidate search_earlier_starts(const Scenario& sc,
   // end by themselves.
   const long long variant_moves = search_work(sc).variant_moves;
   WorkBudget starts = work.sibling(variant_moves);
-  // The variants go on until the round's net (time, a stop request) passes.
-  auto left = [&] { return !work.net().passed(); };
+  // The variants go on while they improve: at most kVariantPatience in a
+  // row without a better candidate, at most kMaxVariants in all (work, the
+  // same on every machine), and until the round's net (time, a stop
+  // request) passes.
+  int variants = 0, since_better = 0;
+  auto left = [&] {
+    return variants < kMaxVariants && since_better < kVariantPatience &&
+           !work.net().passed();
+  };
   const std::map<int, TaskDemand> demands = start_demands(sc.formula);
   int longest = 0;
   for (const auto& [task, d] : demands)
@@ -389,6 +403,8 @@ Candidate search_earlier_starts(const Scenario& sc,
     auto key = std::make_pair(starts_at, couriers);
     if (std::find(tried.begin(), tried.end(), key) != tried.end()) return;
     tried.push_back(std::move(key));
+    ++variants;
+    ++since_better;
     starts = work.sibling(variant_moves);
     start_candidates(
         sc, stocks, omega, enc, options, starts_at, spans, budget, solver,
@@ -402,7 +418,10 @@ Candidate search_earlier_starts(const Scenario& sc,
           c = explored(sc, stocks, omega, enc, std::move(c), ceiling, gap,
                        starts, /*kicks=*/true);
           keep(c);
-          if (c.objective > best.objective + kZeroTol) best = std::move(c);
+          if (c.objective > best.objective + kZeroTol) {
+            best = std::move(c);
+            since_better = 0;
+          }
           return !within_gap(ceiling, best.objective, gap) && starts.spend(0);
         },
         couriers);

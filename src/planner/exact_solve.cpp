@@ -65,6 +65,7 @@ SolveResult start_beside(SolveResult r, const Candidate& start, double mip_gap,
   out.nodes = r.nodes;
   out.seconds = r.seconds;
   out.message = r.message;
+  out.time_cut = r.time_cut;
   // CBC's bound holds for every plan; a finished search proved the start too
   // (it is no worse than CBC's optimum).
   const bool known =

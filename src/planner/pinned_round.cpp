@@ -113,17 +113,49 @@ PlanningResult plan_pinned_round(const Scenario& sc,
     std::optional<Candidate> c = make_candidate(sc, enc, *schedule);
     if (c && (!start || c->objective > start->objective)) start = std::move(c);
   }
-  const double ceiling = objective_ceiling(sc, enc, std::nullopt);
-  out.solve = solve_exact(enc, start, options.solver, budget, ceiling, solver);
+  std::optional<double> bound = pins.satisfaction_bound;
+  if (!bound && !enc.satisfaction.is_constant())
+    bound = satisfaction_bound(sc, stocks, solver, budget.candidate_solve_s());
+  if (bound && *bound < 1 && !enc.satisfaction.is_constant()) {
+    // z_φ ≤ bound, a valid row: CBC's LP bound starts there.
+    LinExpr row;
+    row.add(enc.satisfaction.var, 1.0);
+    enc.model.add_row("satisfaction_bound", row, -kInf, *bound);
+  }
+  const double ceiling = objective_ceiling(sc, enc, bound);
+  // A start at the ceiling is the proof; else CBC, stopped by its node
+  // budget (the same search on every machine) with the time limit as the
+  // safety net.
+  std::optional<SolveResult> proof =
+      start ? proof_by_start(*start, ceiling, options.solver.mip_gap,
+                             options.encoder.travel_penalty)
+            : std::nullopt;
+  if (proof) {
+    out.solve = *proof;
+  } else {
+    SolverOptions so = options.solver;
+    so.node_limit = search_work(sc).repair_nodes;
+    out.solve = solve_exact(enc, start, so, budget, ceiling, solver);
+  }
   out.solve_seconds = out.solve.seconds;
+  // What stopped the search short of a proof: its node budget (the same on
+  // every machine) or the time limit.
+  const bool short_of_proof =
+      out.solve.status == SolveStatus::kFeasible ||
+      out.solve.status == SolveStatus::kNoSolutionAtLimit;
+  const char* stopped_by = !short_of_proof      ? nullptr
+                           : out.solve.time_cut ? "time_limit"
+                                                : "work";
   if (!has_solution(out.solve.status) && start) {
     out.solve = start_as_incumbent(*start, ceiling);
   }
   out.plan.status = to_string(out.solve.status);
+  if (stopped_by) out.plan.statistics["stopped_by"] = stopped_by;
   if (!has_solution(out.solve.status)) return out;
   out.milp_satisfaction = value_of(enc.satisfaction, out.solve.values);
   const Schedule plan = decode_schedule(sc, enc, out.solve.values);
   out.plan = to_plan(sc, plan);
+  if (stopped_by) out.plan.statistics["stopped_by"] = stopped_by;
   out.check = monitor_plan(sc, out.plan, stocks);
   if (!out.check.feasible) {
     std::string msg = "the monitor finds the pinned round's plan infeasible:";

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <optional>
 #include <vector>
 
 #include "catlas/plan.hpp"
@@ -29,13 +30,22 @@ struct PrefixPins {
   /// Other plans of the scenario that keep the pins (e.g. going on with
   /// the plan being repaired), tried as starts too.
   std::vector<Plan> starts;
+  /// An upper bound of the round's J_sat the caller already has (e.g.
+  /// satisfaction_bound of the round's scenario and stocks, which ignores
+  /// the pins and so holds for the pinned round); without one the round
+  /// computes satisfaction_bound itself.
+  std::optional<double> satisfaction_bound;
 };
 
 /// plan_round with `pins` kept: the model of `scenario` is built, the pins
 /// fix its columns, the best of the plan of the pins (every robot waiting
 /// after its pinned part) and `pins.starts` that the model holds is the
 /// start, and
-/// the exact solve finds the rest (no heuristic start, no margin passes).
+/// the exact solve finds the rest (no heuristic start, no margin passes):
+/// none when the start reaches the objective ceiling (the satisfaction
+/// bound, also a row z_φ ≤ bound of the model, plus the exploration
+/// ceiling), else CBC within search_work's repair_nodes nodes and the time
+/// limit.
 /// The plan is re-scored by the monitor against `stocks` (InternalError if
 /// infeasible or below the MILP's J_sat). No solution (status without one)
 /// when the build passes the time limit or the pins leave the model none.

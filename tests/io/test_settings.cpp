@@ -336,6 +336,14 @@ TEST_CASE("a round cut by time says so", "[settings]") {
   CHECK(round_stopped_by("optimal", Json{{"stopped_by", "work"}}) == "work");
   CHECK(round_stopped_by("optimal", Json{{"stopped_by", "time_limit"}}) ==
         "time_limit");
-  CHECK(round_stopped_by("feasible", Json{{"stopped_by", "work"}}) ==
+  // Short of a proof at the node budget of a repair round's exact solve,
+  // its searches' word is kept; without a word, short of a proof is by time.
+  CHECK(round_stopped_by("feasible", Json{{"stopped_by", "work"}}) == "work");
+  CHECK(round_stopped_by("no_solution", Json{{"stopped_by", "work"}}) ==
+        "work");
+  CHECK(round_stopped_by("feasible", Json{{"stopped_by", "time_limit"}}) ==
+        "time_limit");
+  CHECK(round_stopped_by("feasible", Json{{"margin_skipped", true},
+                                          {"stopped_by", "work"}}) ==
         "time_limit");
 }
