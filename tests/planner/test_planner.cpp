@@ -26,8 +26,7 @@
 #include "planner/candidates.hpp"
 #include "planner/decoder.hpp"
 #include "planner/encoder.hpp"
-#include "planner/improve.hpp"
-#include "planner/margin_lp.hpp"
+#include "planner/tiny_setups.hpp"
 
 using namespace catlas;
 using namespace catlas::testing;
@@ -42,13 +41,6 @@ std::vector<Plan> route_plans(const Scenario& sc, const Eigen::MatrixXd& stocks,
   for (const Schedule& s : delivery_routes(sc, stocks, starts))
     out.push_back(to_plan(sc, s));
   return out;
-}
-
-Plan margin_plan(const Scenario& sc, const Plan& plan,
-                 const Eigen::MatrixXd& stocks, const Eigen::VectorXd& omega) {
-  const std::optional<Schedule> s = resolve(sc, plan);
-  REQUIRE(s);
-  return to_plan(sc, add_margin(sc, *s, stocks, omega));
 }
 
 // ---------------------------------------------------------------------------
@@ -188,48 +180,6 @@ TEST_CASE("planner edges of weight two delay the task", "[planner]") {
 
 // ---------------------------------------------------------------------------
 // Resources.
-
-namespace {
-
-// The line without the self-loop at b (robots pass b without waiting
-// there): fewer trajectories for the brute force.
-const char* kPassEdges = R"([
-    {"from": "a", "to": "a", "weight": 1}, {"from": "c", "to": "c", "weight": 1},
-    {"from": "a", "to": "b", "weight": 1}, {"from": "b", "to": "a", "weight": 1},
-    {"from": "b", "to": "c", "weight": 1}, {"from": "c", "to": "b", "weight": 1}])";
-
-// store a - b - depot c (no waiting at b); one carrier at a.
-Setup carry_setup(const std::string& capacity, const std::string& resources,
-                  const std::string& truth, const std::string& spec) {
-  Setup s;
-  s.states = R"([{"id": "a", "labels": ["store"]}, {"id": "b"},
-                 {"id": "c", "labels": ["depot"]}])";
-  s.edges = kPassEdges;
-  s.resources = resources;
-  s.classes = R"([{"name": "C", "capabilities": ["carry"], "capacity": )" +
-              capacity + "}]";
-  s.robots = R"([{"class": "C", "start": "a"}])";
-  s.truth = truth;
-  s.spec = spec;
-  return s;
-}
-
-// The robot "C.1" of class C, standing at `states` in turn (the first is its
-// start), carrying nothing.
-RobotPlan robot_at(const std::vector<std::string>& states) {
-  RobotPlan rp;
-  rp.id = "C.1";
-  rp.cls = "C";
-  rp.start = states.front();
-  for (const std::string& q : states) rp.timeline.push_back(PlanStep::at(q));
-  return rp;
-}
-
-const char* kBox = R"([{"name": "box", "divisible": false}])";
-const char* kFuelWater = R"([{"name": "fuel", "divisible": true},
-                             {"name": "water", "divisible": true}])";
-
-}  // namespace
 
 TEST_CASE("planner a robot carries an indivisible resource to the region",
           "[planner]") {
@@ -769,128 +719,9 @@ TEST_CASE("planner first round of the case study on an empty belief explores",
 }
 
 // ---------------------------------------------------------------------------
-// The resource bound and the delivery routes, by hand.
+// Fixed robot flows and relays, by hand.
 
 namespace {
-
-const char* kH1H2 = R"([{"name": "h1", "divisible": true},
-                        {"name": "h2", "divisible": true}])";
-
-double bound_of(const std::string& spec, const std::string& truth) {
-  Setup s;
-  s.resources = kH1H2;
-  s.truth = truth;
-  s.spec = spec;
-  auto cbc = make_cbc_solver();
-  auto bound = satisfaction_bound(s.build(), s.build().truth, *cbc);
-  REQUIRE(bound.has_value());
-  return *bound;
-}
-
-}  // namespace
-
-TEST_CASE("planner resource bound by hand", "[planner]") {
-  // Three tasks want 15, 15 and 10 of both; 31 of h1 pay 1 + 1 + 6/15.
-  CHECK(bound_of("F[0,3] T(0, left, {(x,1)}, {(h1,15),(h2,15)}) && "
-                 "F[0,3] T(0, mid, {(x,1)}, {(h1,15),(h2,15)}) && "
-                 "F[0,3] T(0, right, {(x,1)}, {(h1,10),(h2,10)})",
-                 R"({"h1": {"a": 20, "c": 11}, "h2": {"b": 36}})") ==
-        Approx(2.4 / 3).margin(1e-6));
-  // 8 of 10: the predicate cannot hold (value at most 1/2), 8/10 is paid.
-  CHECK(bound_of("F[0,3] T(0, left, {(x,1)}, {(h1,10)})",
-                 R"({"h1": {"b": 8}})") == Approx(0.5).margin(1e-6));
-  CHECK(bound_of("F[0,3] T(0, left, {(x,1)}, {(h1,10)})",
-                 R"({"h1": {"b": 4}})") == Approx(0.4).margin(1e-6));
-  // ∨: the best single task.
-  CHECK(bound_of("F[0,3] T(0, left, {(x,1)}, {(h1,10)}) || "
-                 "F[0,3] T(0, mid, {(x,1)}, {(h1,20)})",
-                 R"({"h1": {"b": 8}})") == Approx(0.5).margin(1e-6));
-  // ∧ with an operand that is not F T: the formula bound. The robot starts
-  // at a and reaches mid (b) at 1 at the earliest, so G[0,1] at mid holds at
-  // most half the time: (0.4 + 0.5) / 2 (the resource bound counted the
-  // operand 1: 0.7).
-  CHECK(bound_of("F[0,3] T(0, left, {(x,1)}, {(h1,10)}) && "
-                 "G[0,1] T(0, mid, {(x,1)})",
-                 R"({"h1": {"b": 4}})") == Approx(0.45).margin(1e-6));
-  // Enough of everything: the bound is 1.
-  CHECK(bound_of("F[0,3] T(0, left, {(x,1)}, {(h1,10),(h2,1)})",
-                 R"({"h1": {"b": 10}, "h2": {"a": 1}})") ==
-        Approx(1).margin(1e-6));
-  // Other shapes: the formula bound, here from the earliest arrival alone
-  // (right, c, at 2: one instance of three).
-  Setup g;
-  g.spec = "G[0,2] T(0, right, {(x,1)})";
-  auto cbc = make_cbc_solver();
-  const auto held = satisfaction_bound(g.build(), g.build().truth, *cbc);
-  REQUIRE(held);
-  CHECK(*held == Approx(1.0 / 3).margin(1e-6));
-  // A flat formula without resource tasks has no resource bound.
-  g.spec = "F[0,2] T(0, right, {(x,1)})";
-  CHECK_FALSE(satisfaction_bound(g.build(), g.build().truth, *cbc));
-}
-
-TEST_CASE("planner delivery route fetches the stock before the deadline",
-          "[planner]") {
-  // The carrier starts at the depot; the box lies at the store, 2 steps
-  // away; the task starts at 4: out and back, just in time.
-  Setup s = carry_setup(R"({"box": 1})", kBox, R"({"box": {"a": 1}})",
-                        "F[0,4] T(0, depot, {(carry,1)}, {(box,1)})");
-  s.robots = R"([{"class": "C", "start": "c"}])";
-  const Scenario sc = s.build();
-  auto plans = route_plans(sc, sc.truth, {{0, 4}});
-  REQUIRE(plans.size() == 1);
-  std::vector<std::string> at;
-  for (const auto& step : plans[0].robots.at(0).timeline)
-    at.push_back(step.on_edge() ? "-" : step.state);
-  CHECK(at == std::vector<std::string>{"c", "b", "a", "b", "c"});
-  CHECK(monitor_plan(sc, plans[0], sc.truth).feasible);
-  // One step less and the store is out of reach: the robot waits.
-  auto late = route_plans(sc, sc.truth, {{0, 3}});
-  REQUIRE(late.size() == 1);
-  CHECK(late[0].robots.at(0).timeline.at(1).state == "c");
-}
-
-TEST_CASE("planner delivery routes of the case study are feasible plans",
-          "[planner]") {
-  const Scenario sc = load_scenario(std::string(CATLAS_SOURCE_DIR) +
-                                    "/examples/planetary.json");
-  auto plans = route_plans(sc, sc.truth, {{0, 30}, {1, 30}, {2, 30}});
-  // All tasks equal, then each task first.
-  REQUIRE(plans.size() == 4);
-  for (const Plan& p : plans) {
-    REQUIRE(p.robots.size() == sc.robots.size());
-    for (const auto& r : p.robots)
-      CHECK(r.timeline.size() == static_cast<size_t>(sc.horizon + 1));
-    CHECK(monitor_plan(sc, p, sc.truth).feasible);
-  }
-}
-
-namespace {
-
-// a - b - c (labels left, mid, right); two carriers at a; 7 fuel at a; mid
-// and right each want 4 by t = 4. At one time both cannot have 4: the best
-// with both tasks at t = 4 is 1 + 1/2 (3 fuel: the predicate fails, the claim
-// is at most 1/2). Staggered: 7 at b at t = 3, mid claims 3/4 (3 fuel) and
-// the other 4 go on to c by 4: (3/4 + 1)/2 = 7/8, the resource bound
-// (4·z1 + 4·z2 ≤ 7).
-Setup relay_setup() {
-  Setup s;
-  s.resources = R"([{"name": "fuel", "divisible": true}])";
-  s.classes = R"([{"name": "X", "capabilities": ["x"], "capacity": 10}])";
-  s.robots = R"([{"class": "X", "start": "a", "count": 2}])";
-  s.truth = R"({"fuel": {"a": 7}})";
-  s.spec =
-      "F[0,4] T(0, mid, {(x,1)}, {(fuel,4)}) && "
-      "F[0,4] T(0, right, {(x,1)}, {(fuel,4)})";
-  return s;
-}
-
-std::vector<std::string> states_of(const RobotPlan& rp) {
-  std::vector<std::string> at;
-  for (const auto& step : rp.timeline)
-    at.push_back(step.on_edge() ? "-" : step.state);
-  return at;
-}
 
 // enc's model with the robot flows of the first delivery-routes plan for
 // `starts` fixed: by hand (only x) and by fix_robot_flows (closed).
@@ -911,25 +742,6 @@ FixedFlows fixed_flows(const Scenario& sc, const Encoding& enc,
 }
 
 }  // namespace
-
-TEST_CASE("planner delivery route lends a later task's load to a short task",
-          "[planner]") {
-  const Scenario sc = relay_setup().build();
-  // mid at 3, right at 4: the robot bound for right brings its 3 fuel
-  // through b, is there at 3 and goes on to c.
-  auto plans = route_plans(sc, sc.truth, {{0, 3}, {1, 4}});
-  REQUIRE_FALSE(plans.empty());
-  const std::vector<std::string> relay{"a", "b", "b", "b", "c"};
-  for (const Plan& p : plans) {
-    CHECK(monitor_plan(sc, p, sc.truth).feasible);
-    bool found = false;
-    for (const auto& rp : p.robots) found = found || states_of(rp) == relay;
-    CHECK(found);
-  }
-  // Both at 4: a robot at b at 4 cannot be at c by 4; no relay.
-  for (const Plan& p : route_plans(sc, sc.truth, {{0, 4}, {1, 4}}))
-    for (const auto& rp : p.robots) CHECK(states_of(rp) != relay);
-}
 
 TEST_CASE("encoder fix_robot_flows closes the flows no robot carries",
           "[encoder]") {
@@ -1075,54 +887,6 @@ TEST_CASE("planner margin spreads spare stock evenly over the claims",
   }
 }
 
-TEST_CASE("planner margin tops up a delivery with stock nothing uses",
-          "[planner]") {
-  // store a - b - depot c; the depot wants 2 fuel; capacity 5.
-  const char* spec = "F[2,3] T(0, depot, {(carry,1)}, {(fuel,2)})";
-  auto fuel_at = [](const Plan& p, const std::string& to) {
-    double sum = 0;
-    for (const Carry& c : p.robots.at(0).carry)
-      if (c.to == to && c.amounts.count("fuel")) sum += c.amounts.at("fuel");
-    return sum;
-  };
-  // Planned on stocks a 0.4, b 1.6, the plan must use every unit.
-  const Scenario tight = carry_setup(R"({"fuel": 5})", kFuelWater,
-                                     R"({"fuel": {"a": 0.4, "b": 1.6}})", spec)
-                             .build();
-  PlanningResult r;
-  REQUIRE_NOTHROW(r = plan_round(tight, tight.truth, uniform_omega(tight),
-                                 pure_satisfaction(true)));
-  REQUIRE(r.satisfaction == Approx(1));
-  REQUIRE(fuel_at(r.plan, "c") == Approx(2));
-  // No spare stock: nothing to add.
-  CHECK(fuel_at(margin_plan(tight, r.plan, tight.truth, uniform_omega(tight)),
-                "c") == Approx(2));
-
-  // A belief with 2.6 spare at a: the margin takes it along (the simulator
-  // picks up at b only what the load still lacks), and the plan then
-  // survives a truth with only 0.5 at b.
-  const Scenario sc = carry_setup(R"({"fuel": 5})", kFuelWater,
-                                  R"({"fuel": {"a": 3, "b": 0.5}})", spec)
-                          .build();
-  Eigen::MatrixXd belief = sc.truth;
-  belief(sc.find_resource("fuel"), sc.env.find_state("b")) = 1.6;
-  const Plan topped = margin_plan(sc, r.plan, belief, uniform_omega(sc));
-  CHECK(fuel_at(topped, "b") == Approx(3));
-  CHECK(fuel_at(topped, "c") == Approx(4.6));  // b has nothing spare
-  const MonitorReport on_belief = monitor_plan(sc, topped, belief);
-  CHECK(on_belief.feasible);
-  CHECK(on_belief.satisfaction == Approx(1));
-  CHECK(execute_plan(sc, r.plan).report.satisfaction < 1 - 1e-6);
-  CHECK(execute_plan(sc, topped).report.satisfaction == Approx(1));
-
-  // Within capacity: with capacity 2.5 the top-up stops at 2.5.
-  const Scenario small =
-      carry_setup(R"({"fuel": 2.5})", kFuelWater, R"({"fuel": {"b": 3}})", spec)
-          .build();
-  CHECK(fuel_at(margin_plan(small, r.plan, belief, uniform_omega(small)),
-                "c") == Approx(2.5));
-}
-
 TEST_CASE("planner never hands on a solution CBC's preprocessing broke",
           "[planner][solver]") {
   // A round of the sweep cell n6-m1-s2 (6x6 grid, one robot per class),
@@ -1136,62 +900,6 @@ TEST_CASE("planner never hands on a solution CBC's preprocessing broke",
   REQUIRE(has_solution(r.solve.status));
   CHECK(r.check.feasible);
   CHECK(r.satisfaction == Approx(r.milp_satisfaction).margin(1e-6));
-}
-
-TEST_CASE("planner margin detours through spare stock when there is time",
-          "[planner]") {
-  // store a - b - depot c, and d off the route at b. The plan fetches 2
-  // fuel from a by k = 2 and waits at the depot until 5; the belief has 1
-  // spare fuel at d, which a → b → d → b → c (arriving at 4) takes along.
-  Setup s;
-  s.states = R"([{"id": "a", "labels": ["store"]}, {"id": "b"},
-                 {"id": "c", "labels": ["depot"]}, {"id": "d"}])";
-  s.edges = R"([
-    {"from": "a", "to": "a", "weight": 1}, {"from": "c", "to": "c", "weight": 1},
-    {"from": "a", "to": "b", "weight": 1}, {"from": "b", "to": "a", "weight": 1},
-    {"from": "b", "to": "c", "weight": 1}, {"from": "c", "to": "b", "weight": 1},
-    {"from": "b", "to": "d", "weight": 1}, {"from": "d", "to": "b", "weight": 1}])";
-  s.resources = kFuelWater;
-  s.classes = R"([{"name": "C", "capabilities": ["carry"], "capacity": 5}])";
-  s.robots = R"([{"class": "C", "start": "a"}])";
-  s.truth = R"({"fuel": {"a": 1.5, "d": 1}})";  // a is over-estimated
-  s.spec = "F[4,5] T(0, depot, {(carry,1)}, {(fuel,2)})";
-  const Scenario sc = s.build();
-  Eigen::MatrixXd belief = sc.truth;
-  belief(sc.find_resource("fuel"), sc.env.find_state("a")) = 2;
-
-  Plan hand;
-  hand.horizon = sc.horizon;
-  RobotPlan rp = robot_at({"a", "b", "c", "c", "c", "c"});
-  rp.carry = {Carry{0, "a", "b", {{"fuel", 2}}},
-              Carry{1, "b", "c", {{"fuel", 2}}}};
-  hand.robots = {rp};
-  hand.claims = {Claim{0, 4, 1}};
-  hand.stocks = {{"fuel", {{"a", 2}, {"d", 1}}}};
-  REQUIRE(monitor_plan(sc, hand, belief).satisfaction == Approx(1));
-  REQUIRE(execute_plan(sc, hand).report.satisfaction < 1 - 1e-6);
-
-  const Plan m = margin_plan(sc, hand, belief, uniform_omega(sc));
-  std::vector<std::string> at;
-  for (const auto& step : m.robots.at(0).timeline) at.push_back(step.state);
-  CHECK(at == std::vector<std::string>{"a", "b", "d", "b", "c", "c"});
-  REQUIRE(m.robots.at(0).carry.size() == 4);
-  CHECK(m.robots.at(0).carry.back().amounts.at("fuel") == Approx(3));
-  const MonitorReport on_belief = monitor_plan(sc, m, belief);
-  CHECK(on_belief.feasible);
-  CHECK(on_belief.satisfaction == Approx(1));
-  CHECK(execute_plan(sc, m).report.satisfaction == Approx(1));
-
-  // No time to spare (the robot leaves a at 2 and is at the depot at 4):
-  // the plan comes back as it was.
-  Plan late = hand;
-  late.robots[0].timeline = robot_at({"a", "a", "a", "b", "c", "c"}).timeline;
-  late.robots[0].carry = {Carry{2, "a", "b", {{"fuel", 2}}},
-                          Carry{3, "b", "c", {{"fuel", 2}}}};
-  REQUIRE(monitor_plan(sc, late, belief).feasible);
-  const Plan same = margin_plan(sc, late, belief, uniform_omega(sc));
-  CHECK(same.robots.at(0).carry.back().amounts.at("fuel") == Approx(2));
-  CHECK(same.robots.at(0).timeline.at(2).state == "a");
 }
 
 TEST_CASE("planner at horizon 0 counts the robots at their starts",

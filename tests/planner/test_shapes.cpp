@@ -1,6 +1,6 @@
-// Formulas of any shape: the demands of the constructive start (task_demands)
-// and the formula bound, by hand, and the planner on the case study's map
-// with its tasks nested, regrouped and held.
+// Formulas of any shape: the demands of the constructive start (task_demands),
+// by hand, and the planner on the case study's map with its tasks nested,
+// regrouped and held (the formula bound's own tests: test_bound.cpp).
 #include <Eigen/Core>
 #include <catch2/catch.hpp>
 #include <fstream>
@@ -99,48 +99,6 @@ TEST_CASE("demands: windows through every operator", "[planner][shapes]") {
         std::map<int, TaskDemand>{{1, demand(0, 0, 0)}});
   // A formula without tasks asks nothing.
   CHECK(demands_of("true").empty());
-}
-
-TEST_CASE("formula bound by hand", "[planner][shapes]") {
-  auto solver = make_cbc_solver();
-  // The red task held for 3 starts: each instance consumes 15 of h1 and h2
-  // (one state per region), the stock is 50 of each; yellow and green take
-  // 25, the red instances share the other 25: red ≤ (25/15)/3 = 5/9, and
-  // J_sat ≤ (5/9 + 1 + 1)/3 = 23/27.
-  const Scenario held =
-      planetary_with(std::string("F[0,30] G[0,2] ") + kRed + " && F[0,30] " +
-                     kYellow + " && F[0,30] " + kGreen);
-  const std::optional<double> b = formula_bound(held, held.truth, *solver);
-  REQUIRE(b);
-  CHECK(*b == Approx(23.0 / 27).margin(1e-6));
-  CHECK(satisfaction_bound(held, held.truth, *solver) == b);
-  // No robot reaches the red region at time 0: its capability part is 0,
-  // its resource predicates hold at most (1 + 1)/3; F[0,0] picks t = 0.
-  const Scenario now = planetary_with(std::string("F[0,0] G[0,0] ") + kRed);
-  const std::optional<double> b0 = formula_bound(now, now.truth, *solver);
-  REQUIRE(b0);
-  CHECK(*b0 == Approx(2.0 / 3).margin(1e-6));
-  // Stocks of zero: only the capability parts, 1/3 of each task.
-  const Eigen::MatrixXd none =
-      Eigen::MatrixXd::Zero(held.num_resources(), held.env.num_states());
-  const std::optional<double> bz = formula_bound(held, none, *solver);
-  REQUIRE(bz);
-  CHECK(*bz == Approx(0).margin(1e-6));
-}
-
-TEST_CASE("formula bound gives up on windows of long windows",
-          "[planner][shapes]") {
-  auto solver = make_cbc_solver();
-  // 3,001 F windows of 3,001 steps under a G: 9·10⁶ lookups of constant
-  // values, past the bound's budget of 2·10⁶: no bound rather than a wait.
-  const Scenario big = planetary_with("G[0,3000] F[0,3000] T(0, red, {(a,1)})");
-  CHECK_FALSE(formula_bound(big, big.truth, *solver));
-  // Short windows of the same shape are bounded: a's robots reach red at
-  // some time, so F holds at every instance.
-  const Scenario small = planetary_with("G[0,30] F[0,30] T(0, red, {(a,1)})");
-  const std::optional<double> b = formula_bound(small, small.truth, *solver);
-  REQUIRE(b);
-  CHECK(*b == Approx(1).margin(1e-6));
 }
 
 TEST_CASE("nested and regrouped case-study tasks are proven by the start",
