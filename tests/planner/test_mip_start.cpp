@@ -167,8 +167,8 @@ TEST_CASE("mip start: every plan of a tiny instance is a feasible start",
   EncoderOptions eo;
   eo.alpha = 0;
   SECTION("one carrier, whole boxes, a claim paid in part") {
-    // 1 box per trip of the 2 wanted: plans pay 0, 1/2 or (over two trips
-    // by 3) 1.
+    // 1 box per trip of the 2 wanted, one trip by 3: a claim is paid 1/2
+    // at most (the predicate false), or nothing.
     const Scenario sc =
         carry_setup(R"({"box": 1})", kBox, R"({"box": {"a": 2}})",
                     "F[2,3] T(0, depot, {(carry,1)}, {(box,2)})")
