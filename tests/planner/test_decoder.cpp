@@ -290,6 +290,15 @@ TEST_CASE("decoder: the optimum of tiny models, scored by the monitor",
     s.spec = "G[1,3] T(0, mid, {(y,1)}) && F[0,1] T(1, mid, {(x,1)})";
     cases.push_back({"two classes and an edge of weight 2", s, 0.75});
   }
+  {
+    // Exchange states a and c only (b closed): each carrier takes one box
+    // through b (carrier slots), both at the depot by 2.
+    Setup s = carry_setup("1", kBox, R"({"box": {"a": 2}})",
+                          "F[2,2] T(0, depot, {(carry,1)}, {(box,2)})");
+    s.robots = R"([{"class": "C", "start": "a", "count": 2}])";
+    s.exchange = R"({"states": ["a", "c"]})";
+    cases.push_back({"two carriers through a closed state", s, 1.0});
+  }
   for (const Case& c : cases) {
     INFO(c.what);
     const Scenario sc = c.setup.build();
@@ -304,6 +313,34 @@ TEST_CASE("decoder: the optimum of tiny models, scored by the monitor",
         monitor_plan(sc, to_plan(sc, decoded), enc.stocks);
     CHECK(report.satisfaction == Approx(c.optimum).margin(1e-6));
   }
+}
+
+TEST_CASE("decoder: the optimum with exploration keeps its objective",
+          "[planner][decoder]") {
+  // A at a (radius 1) must be at c by 3; B at c (radius 0) must be at a at
+  // 2 or 3; Ω uniform, α = 1/2: the decoded plan's J_sat + α·J_exp (the
+  // monitor's and exploration_value's) is the optimum's objective, no
+  // more (the model is exact) and no less (the decoder loses nothing).
+  Setup s;
+  s.classes = R"([{"name": "A", "capabilities": ["x"], "capacity": 0,
+                   "sensor": {"radius": 1}},
+                  {"name": "B", "capabilities": ["y"], "capacity": 0}])";
+  s.robots = R"([{"class": "A", "start": "a"}, {"class": "B", "start": "c"}])";
+  s.spec = "F[0,3] T(0, right, {(x,1)}) && F[2,3] T(0, left, {(y,1)})";
+  const Scenario sc = s.build();
+  const Encoding enc = encode_round(sc, 0.5);
+  const SolveResult r = solve_exactly(enc);
+  const Schedule decoded = decode_schedule(sc, enc, r.values);
+  check_decoded(sc, enc, r.values, decoded);
+  const MonitorReport report =
+      monitor_plan(sc, to_plan(sc, decoded), enc.stocks);
+  CHECK(report.satisfaction == Approx(1));
+  const double explored = exploration_value(sc, decoded, uniform_omega(sc));
+  CHECK(report.satisfaction + 0.5 * explored ==
+        Approx(r.objective).margin(1e-6));
+  // Both tasks hold and every state is seen (A sees a, b from a and all
+  // from b): 1 + 1/2.
+  CHECK(r.objective == Approx(1.5).margin(1e-6));
 }
 
 TEST_CASE("decoder: J_exp counts the states in sight before K",

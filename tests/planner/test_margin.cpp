@@ -316,3 +316,63 @@ TEST_CASE("margin: every plan of a tiny instance keeps J_sat and J_exp",
   // Some plans leave stock on the way that a top-up takes along.
   CHECK(changed > 0);
 }
+
+TEST_CASE("margin: detours keep J_sat and J_exp over a tiny instance's plans",
+          "[planner][margin]") {
+  // The detour map: store a - b - depot c, and d off the route at b (b and
+  // d cannot be waited at); capacity 5; 2 fuel at a and 1 at d; the depot
+  // wants 2 at 4 or 5. The brute force's plans (the first 3000 of its
+  // search), executed on the stocks: add_margin returns plans the monitor
+  // finds feasible with no lower J_sat and no lower J_exp, and some take
+  // the spare fuel at d along.
+  Setup s;
+  s.states = R"([{"id": "a", "labels": ["store"]}, {"id": "b"},
+                 {"id": "c", "labels": ["depot"]}, {"id": "d"}])";
+  s.edges = R"([
+    {"from": "a", "to": "a", "weight": 1}, {"from": "c", "to": "c", "weight": 1},
+    {"from": "a", "to": "b", "weight": 1}, {"from": "b", "to": "a", "weight": 1},
+    {"from": "b", "to": "c", "weight": 1}, {"from": "c", "to": "b", "weight": 1},
+    {"from": "b", "to": "d", "weight": 1}, {"from": "d", "to": "b", "weight": 1}])";
+  s.resources = kFuelWater;
+  s.classes = R"([{"name": "C", "capabilities": ["carry"], "capacity": 5}])";
+  s.robots = R"([{"class": "C", "start": "a"}])";
+  s.truth = R"({"fuel": {"a": 2, "d": 1}})";
+  s.spec = "F[4,5] T(0, depot, {(carry,1)}, {(fuel,2)})";
+  const Scenario sc = s.build();
+  const Eigen::VectorXd omega = uniform_omega(sc);
+  const int fuel = sc.find_resource("fuel"), depot = sc.env.find_state("c"),
+            spare = sc.env.find_state("d");
+  long long checked = 0, detours = 0;
+  BruteForceOptions search;
+  search.max_plans = 3000;
+  search.accept = [&](const Plan& raw) {
+    const Plan plan = execute_plan(sc, raw).executed;
+    const MonitorReport before = monitor_plan(sc, plan, sc.truth);
+    REQUIRE(before.feasible);
+    const std::optional<Schedule> sched = resolve(sc, plan);
+    REQUIRE(sched);
+    const Schedule out = add_margin(sc, *sched, sc.truth, omega);
+    const MonitorReport after = monitor_plan(sc, to_plan(sc, out), sc.truth);
+    INFO("plan " << checked);
+    CHECK(after.feasible);
+    CHECK(after.satisfaction >= before.satisfaction - 1e-9);
+    CHECK(exploration_value(sc, out, omega) >=
+          exploration_value(sc, *sched, omega) - 1e-9);
+    // A detour: the plan goes through d where the input did not, and
+    // more fuel reaches the depot by the end.
+    auto visits_d = [&](const Schedule& p) {
+      for (const Step& st : p.robots[0].steps)
+        if (st.state == spare) return true;
+      return false;
+    };
+    const int K = sc.horizon;
+    detours += visits_d(out) && !visits_d(*sched) &&
+               after.stocks.at(K)(fuel, depot) >
+                   before.stocks.at(K)(fuel, depot) + 1e-9;
+    ++checked;
+    return false;  // nothing to score: the search only enumerates
+  };
+  brute_force(sc, 0, omega, search);
+  CHECK(checked > 100);
+  CHECK(detours > 0);
+}

@@ -22,8 +22,11 @@
 #include "catlas/plan.hpp"
 #include "catlas/planner.hpp"
 #include "catlas/scenario.hpp"
+#include "catlas/solver.hpp"
 #include "catlas/stocks.hpp"
+#include "plan/schedule.hpp"
 #include "planner/brute_force.hpp"
+#include "planner/decoder.hpp"
 #include "planner/encoder.hpp"
 #include "planner/tiny_setups.hpp"
 
@@ -295,4 +298,55 @@ TEST_CASE("mip start: plans the model cannot hold give no assignment",
   Plan stranger = plan;
   stranger.robots[0].id = "Z.9";
   CHECK(assignment_from_plan(sc, enc, stranger).empty());
+}
+
+TEST_CASE("mip start: the decoded optimum is a start of the same objective",
+          "[planner][mip_start]") {
+  // Solve, decode, and turn the plan back into an assignment: it keeps every
+  // row and has the optimum's objective (the round's start and its exact
+  // solve compare plans by this objective).
+  struct Case {
+    const char* what;
+    Setup setup;
+    double alpha;
+  };
+  std::vector<Case> cases;
+  cases.push_back({"the relay", relay_setup(), 0});
+  {
+    Setup s = carry_setup("1", kBox, R"({"box": {"a": 2}})",
+                          "F[2,2] T(0, depot, {(carry,1)}, {(box,2)})");
+    s.robots = R"([{"class": "C", "start": "a", "count": 2}])";
+    s.exchange = R"({"states": ["a", "c"]})";
+    cases.push_back({"two carriers through a closed state", s, 0});
+  }
+  {
+    Setup s;
+    s.classes = R"([{"name": "A", "capabilities": ["x"], "capacity": 0,
+                     "sensor": {"radius": 1}}])";
+    s.robots =
+        R"([{"class": "A", "start": "a"}, {"class": "A", "start": "c"}])";
+    s.spec = "F[0,3] T(0, right, {(x,1)}) && G[2,3] T(0, left, {(x,1)})";
+    cases.push_back({"two robots of a class, exploration", s, 0.5});
+  }
+  auto cbc = make_cbc_solver();
+  SolverOptions so;
+  so.mip_gap = 0;
+  so.presolve = Presolve::kOff;  // as the planner solves (docs/cbc.md)
+  so.time_limit_s = 60;          // a safety net
+  for (const Case& c : cases) {
+    INFO(c.what);
+    const Scenario sc = c.setup.build();
+    EncoderOptions eo;
+    eo.alpha = c.alpha;
+    const Encoding enc = encode(sc, sc.truth, uniform_omega(sc), eo);
+    const SolveResult r = cbc->solve(enc.model, so);
+    REQUIRE(r.status == SolveStatus::kOptimal);
+    const Schedule plan = decode_schedule(sc, enc, r.values);
+    const std::vector<double> x = assignment_from_schedule(sc, enc, plan);
+    REQUIRE(x.size() == r.values.size());
+    const Breach b = worst_breach(enc.model, x);
+    INFO(b.where);
+    CHECK(b.amount <= 1e-6);
+    CHECK(enc.model.objective_value(x) == Approx(r.objective).margin(1e-6));
+  }
 }
