@@ -99,9 +99,13 @@ set_tests_properties(cli.resume PROPERTIES LABELS cli)
 # example and every scenario the reader accepts validates, and mutations
 # made from the schema are refused by both (tests/schema/check_schema.py,
 # with Debian's python3-jsonschema).
+# Without the Python module (CATLAS_PYTHON=OFF) Debian's python3: found into
+# a cache variable of its own, since a normal variable of the same name (the
+# empty one set here) would hide find_program's result.
 set(catlas_schema_python "${Python3_EXECUTABLE}")
 if(NOT catlas_schema_python)
-  find_program(catlas_schema_python NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  find_program(CATLAS_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  set(catlas_schema_python "${CATLAS_SYSTEM_PYTHON}")
 endif()
 add_test(NAME schema
   COMMAND ${catlas_schema_python} ${CMAKE_CURRENT_SOURCE_DIR}/schema/check_schema.py
