@@ -15,7 +15,7 @@
 #include "catlas/tolerance.hpp"
 #include "check/schedule_monitor.hpp"
 #include "planner/decoder.hpp"
-#include "planner/improve.hpp"
+#include "planner/explore/explore.hpp"
 
 namespace catlas {
 namespace {
@@ -324,20 +324,45 @@ SearchWork search_work(const Scenario& sc) {
                     static_cast<int>(tasks(sc.formula).size()), sc.horizon);
 }
 
-Candidate explored(const Scenario& sc, const Eigen::MatrixXd& stocks,
-                   const Eigen::VectorXd& omega, const Encoding& enc,
-                   Candidate c, double ceiling, double mip_gap,
-                   WorkBudget& work, bool kicks) {
-  std::optional<Candidate> stretched =
-      make_candidate(sc, enc, improve_exploration(sc, c.plan, stocks, omega));
+namespace {
+
+/// The exploration improvers' context of a call site: made once, when its
+/// tables fit (explorer_fits; else nullopt and the improvers keep the plans).
+std::optional<ExploreContext> explore_context(const Scenario& sc,
+                                              const Eigen::MatrixXd& stocks,
+                                              const Eigen::VectorXd& omega) {
+  std::optional<ExploreContext> out;
+  if (explorer_fits(sc)) out.emplace(sc, stocks, omega);
+  return out;
+}
+
+/// explored on a context made by the caller (nullopt: the improvers keep
+/// the plans they are given).
+Candidate explored_in(const std::optional<ExploreContext>& context,
+                      const Scenario& sc, const Encoding& enc, Candidate c,
+                      double ceiling, double mip_gap, WorkBudget& work,
+                      bool kicks) {
+  std::optional<Candidate> stretched = make_candidate(
+      sc, enc, context ? improve_exploration(*context, c.plan) : c.plan);
   if (stretched && stretched->objective > c.objective + kZeroTol)
     c = std::move(*stretched);
   if (within_gap(ceiling, c.objective, mip_gap)) return c;
   std::optional<Candidate> windows = make_candidate(
-      sc, enc, explore_windows(sc, c.plan, stocks, omega, work, kicks));
+      sc, enc,
+      context ? explore_windows(*context, c.plan, work, kicks) : c.plan);
   if (windows && windows->objective > c.objective + kZeroTol)
     c = std::move(*windows);
   return c;
+}
+
+}  // namespace
+
+Candidate explored(const Scenario& sc, const Eigen::MatrixXd& stocks,
+                   const Eigen::VectorXd& omega, const Encoding& enc,
+                   Candidate c, double ceiling, double mip_gap,
+                   WorkBudget& work, bool kicks) {
+  return explored_in(explore_context(sc, stocks, omega), sc, enc, std::move(c),
+                     ceiling, mip_gap, work, kicks);
 }
 
 namespace {
@@ -354,6 +379,9 @@ Candidate search_earlier_starts(const Scenario& sc,
                                 double ceiling, WorkBudget& work,
                                 const RoundBudget& budget, MilpSolver& solver) {
   const double gap = options.solver.mip_gap;
+  // One context for every exploration search of the variants below.
+  const std::optional<ExploreContext> context =
+      explore_context(sc, stocks, omega);
   // Each variant (and the window search on `best` first) gets its own
   // budget of search_work's variant_moves, so that one whose searches run
   // long does not take the later variants' work; `work` is the exact route
@@ -399,8 +427,8 @@ Candidate search_earlier_starts(const Scenario& sc,
           if (std::find(seen.begin(), seen.end(), h) != seen.end())
             return starts.spend(0);
           seen.push_back(h);
-          c = explored(sc, stocks, omega, enc, std::move(c), ceiling, gap,
-                       starts, /*kicks=*/true);
+          c = explored_in(context, sc, enc, std::move(c), ceiling, gap, starts,
+                          /*kicks=*/true);
           keep(c);
           if (c.objective > best.objective + kZeroTol) best = std::move(c);
           return !within_gap(ceiling, best.objective, gap) && starts.spend(0);
@@ -409,8 +437,8 @@ Candidate search_earlier_starts(const Scenario& sc,
   };
   // The window search on `best` first goes on where its own share cut it,
   // with the kicks.
-  best = explored(sc, stocks, omega, enc, std::move(best), ceiling, gap, starts,
-                  /*kicks=*/true);
+  best = explored_in(context, sc, enc, std::move(best), ceiling, gap, starts,
+                     /*kicks=*/true);
   keep(best);
   // Then the same starts with the pickups handed to other robots, then
   // earlier starts, each with the greedy's routes and then with couriers.
@@ -433,7 +461,8 @@ Candidate search_earlier_starts(const Scenario& sc,
     WorkBudget share =
         work.part(work.left() / static_cast<long long>(pool.size() - i));
     std::optional<Candidate> routed = make_candidate(
-        sc, enc, explore_routes(sc, pool[i].plan, stocks, omega, share));
+        sc, enc,
+        context ? explore_routes(*context, pool[i].plan, share) : pool[i].plan);
     work.absorb(share);
     if (routed && routed->objective > best.objective + kZeroTol)
       best = std::move(*routed);

@@ -35,6 +35,10 @@ bool Acceptance::accepts(const Schedule& plan) const {
   const double exploration =
       sight_ ? exploration_value(plan, scenario_, *sight_, omega_)
              : exploration_value(scenario_, plan, omega_);
+  return accepts(plan, exploration);
+}
+
+bool Acceptance::accepts(const Schedule& plan, double exploration) const {
   if (exploration < min_exploration_ - kFloorTolerance) return false;
   const MonitorReport r = monitor_schedule(scenario_, plan, stocks_);
   return r.feasible && r.satisfaction >= min_satisfaction_ - kFloorTolerance;

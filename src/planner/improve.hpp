@@ -1,5 +1,7 @@
 // Improvers: changes to a plan that keep what it achieves (docs/planner.md,
-// "The round"). Every change is accepted by one rule, Acceptance.
+// "The round"). Every change is accepted by one rule, Acceptance
+// (improve.cpp); the margin improver (margin.cpp) is declared here, the
+// exploration improvers in planner/explore/explore.hpp.
 #pragma once
 
 #include <Eigen/Core>
@@ -31,6 +33,8 @@ class Acceptance {
                                                  const Schedule& plan);
 
   bool accepts(const Schedule& plan) const;
+  /// accepts, with `plan`'s J_exp on Ω already known: `exploration`.
+  bool accepts(const Schedule& plan, double exploration) const;
   /// J_exp of the plans to accept from `sight` (sight_table; it must outlive
   /// the rule) instead of a hop search at every step: the same values.
   void use_sight(const SightTable& sight) { sight_ = &sight; }
@@ -52,72 +56,12 @@ class Acceptance {
   double min_exploration_;
 };
 
-/// Exploration improver: every stretch in which a robot waits at one state
-/// is replaced, one at a time, by a greedy walk through the states that add
-/// the most uncertainty Ω per unit of travel time (back in time, or for the
-/// final stretch ending where it can wait); a walk is kept when it raises
-/// J_exp and Acceptance::no_worse_than(plan) accepts it. Returns `plan`
-/// unchanged when the monitor finds it infeasible on the stocks.
-Schedule improve_exploration(const Scenario& scenario, const Schedule& plan,
-                             const Eigen::MatrixXd& stocks,
-                             const Eigen::VectorXd& omega);
-
-/// Exploration window search, for a start that is not yet within the gap of
-/// the ceiling: passes over the robots until one changes nothing; in each,
-/// for each robot, repeatedly the first window of its route (most slack
-/// first) whose walk raises J_exp and that Acceptance::no_worse_than(plan)
-/// accepts. A window is a pair of steps at states with no shipment departing
-/// between them and at least two steps more than the shortest way from the
-/// first's state to the second's (or, ending at K, to a state where the robot
-/// can wait): between two of the route's events (0, K, the ends of its
-/// waits, its shipments' departures and arrivals) and from the start or to
-/// the end of a wait from or to each of its steps (a robot that has to be at
-/// a region for part of a wait is free for the rest). The walk goes from the
-/// first state, greedily by Ω per unit of time or by Ω per target, and is at
-/// the second state by the second step (the shortest way back always fits),
-/// waiting there. When no window helps, a shifted detour: a later wait gives
-/// Δ ≤ 6 of its steps to an earlier step k0 (everything from k0 to the wait,
-/// shipments included, Δ later) and the Δ steps become a walk back to k0's
-/// state. Stops with what it has once `work` is spent: a unit a move tried
-/// (a walk, a kick, a detour; docs/planner.md, "Work budgets"). Returns
-/// `plan` unchanged when the monitor finds it infeasible on the stocks.
-/// (docs/planner.md, "Exploration: the start and the bound".)
-/// With `kicks`, once a pass changes nothing: for each robot, its walk in
-/// each of its 6 windows of most slack undone (a shortest path, then a
-/// wait), the other robots' routes searched again with it last, and the
-/// result kept when its J_exp is higher and the rule accepts it.
-Schedule explore_windows(const Scenario& scenario, const Schedule& plan,
-                         const Eigen::MatrixXd& stocks,
-                         const Eigen::VectorXd& omega, WorkBudget& work,
-                         bool kicks = false);
-
-/// The exploration improvers' tables: a travel time and a first edge for
-/// every ordered pair of states.
-inline constexpr double kExplorerBytesPerPair = 8;
-
-/// Whether those tables, kExplorerBytesPerPair·Q² bytes, fit in a quarter of
-/// memory_limit() (--max-memory). When they do not (about 20 000 states at a
-/// 12 GiB limit), improve_exploration, explore_windows and explore_routes
-/// return the plan they are given: the start keeps its greedy routes.
-bool explorer_fits(const Scenario& scenario);
-
-/// The exact route search (docs/planner.md, "The exact route"): sweeps over
-/// the robots, each robot's whole route searched again depth-first with the
-/// others' fixed (its anchors kept, the stops of each stretch between them in
-/// any order), the best walk kept when J_exp does not fall, the route
-/// changed and the monitor accepts the plan; then the window search's
-/// passes. Stops with what it has once `work` is spent (a unit a move tried
-/// or 1024 nodes of the depth-first search).
-Schedule explore_routes(const Scenario& scenario, const Schedule& plan,
-                        const Eigen::MatrixXd& stocks,
-                        const Eigen::VectorXd& omega, WorkBudget& work);
-
 /// Margin improver, against a belief that over-estimates: top-ups (chains of
 /// carries ending at a region take along spare stock of what is requested
 /// there), then detours through spare stock where a robot has time, each
-/// followed by improve_exploration. Each phase's change is kept only when
-/// Acceptance::no_worse_than(plan) accepts it; a failed top-up returns
-/// `plan` (docs/planner.md, "Delivery margin").
+/// followed by improve_exploration (planner/explore/explore.hpp). Each phase's
+/// change is kept only when Acceptance::no_worse_than(plan) accepts it; a
+/// failed top-up returns `plan` (docs/planner.md, "Delivery margin").
 Schedule add_margin(const Scenario& scenario, const Schedule& plan,
                     const Eigen::MatrixXd& stocks,
                     const Eigen::VectorXd& omega);

@@ -2,11 +2,13 @@
 // through spare stock where a robot has time to spare.
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <set>
 
 #include "catlas/monitor.hpp"
 #include "catlas/tolerance.hpp"
 #include "planner/decoder.hpp"
+#include "planner/explore/explore.hpp"
 #include "planner/improve.hpp"
 
 namespace catlas {
@@ -211,11 +213,17 @@ Schedule margin_of(const Scenario& sc, const Schedule& plan,
   top_up(st, out);
   if (!rule.accepts(out)) return plan;
   if (!detours) return out;
+  // The exploration search's tables, made at the first detour (only when
+  // they fit: explorer_fits) and kept for the others.
+  std::optional<ExploreContext> context;
   for (int j = 0; j < static_cast<int>(out.robots.size()); ++j) {
     const Eigen::MatrixXd taken = st.taken;
     std::optional<Schedule> changed = detour(st, out, j);
     // The wait at r may replace a walk: the exploration search gets it back.
-    if (changed) changed = improve_exploration(sc, *changed, stocks, omega);
+    if (changed && explorer_fits(sc)) {
+      if (!context) context.emplace(sc, stocks, omega);
+      changed = improve_exploration(*context, *changed);
+    }
     if (changed && rule.accepts(*changed)) {
       out = std::move(*changed);
     } else {

@@ -23,7 +23,7 @@
 #include "planner/encoder.hpp"
 #include "planner/exact_solve.hpp"
 #include "planner/exploration_bound.hpp"
-#include "planner/improve.hpp"
+#include "planner/explore/explore.hpp"
 
 using namespace catlas;
 using namespace catlas::testing;

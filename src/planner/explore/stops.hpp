@@ -1,0 +1,94 @@
+// The stops of a stretch of a route: the states where its shipments change
+// the stock, which a walk that replaces the stretch must still do (the
+// reroutes' beam and the exact route search).
+#pragma once
+
+#include <algorithm>
+#include <cstddef>
+#include <optional>
+#include <vector>
+
+#include "catlas/environment.hpp"
+#include "plan/schedule.hpp"
+#include "planner/explore/context.hpp"
+
+namespace catlas {
+
+/// A state where robot j's shipments in a window change the stock: `net`
+/// (by resource) is what the robot leaves there, negative where it takes.
+/// A stop that leaves anything must be done by `latest`: the last step the
+/// route arrived there, or later while the plan's stock there, less what
+/// the stop leaves, stays non-negative; one that takes anything not before
+/// `earliest`: the first step the route left it, or earlier while the
+/// stock there already holds what it takes.
+struct Stop {
+  int q = -1;
+  std::vector<double> net;
+  int latest = 0;
+  int earliest = 0;
+};
+
+/// A move of a walk that does stops: its stretch (the exact route's; 0 for
+/// the beam), edge, departure step and the stretch's stops done before it.
+struct Move {
+  size_t part = 0;
+  int edge = -1, t = 0;
+  unsigned done = 0;
+};
+
+/// The least time from `at` through the stops not in `done` (in any
+/// order) and then `back(q)` from the last one q; kUnreachable when none.
+template <class Back>
+int time_through(const Distances& dist, const std::vector<Stop>& stops,
+                 unsigned done, int at, Back back) {
+  std::vector<int> left;
+  for (size_t s = 0; s < stops.size(); ++s)
+    if (!(done >> s & 1u)) left.push_back(static_cast<int>(s));
+  int best = kUnreachable;
+  do {
+    int t = 0, q = at;
+    for (int s : left) {
+      t += dist.at(q, stops[s].q);
+      q = stops[s].q;
+      if (t >= kUnreachable) break;
+    }
+    const int rest = back(q);
+    if (t < kUnreachable && rest < kUnreachable)
+      best = std::min(best, t + rest);
+  } while (std::next_permutation(left.begin(), left.end()));
+  return best;
+}
+
+/// What the robot carries after the stops in `done`: minus their nets.
+std::vector<double> cargo(const Scenario& sc, const std::vector<Stop>& stops,
+                          unsigned done);
+
+/// Route rp's shipments departing in [k0, k1) replaced by those of the
+/// walk's `moves` that carry a load (what the robot has after the stops
+/// done before each, cargo), none along a self-loop (a waiting robot's load
+/// lies in the state's stock); the shipments sorted by departure.
+void rewrite_shipments(const ExploreContext& ctx, RobotRoute& rp, int k0,
+                       int k1, const std::vector<Stop>& stops,
+                       const std::vector<Move>& moves);
+
+/// Whether robot class g can do stop s at step t after the stops `done`:
+/// it carries what it leaves, can take along what it takes, in time.
+bool can_do(const Scenario& sc, const std::vector<Stop>& stops, unsigned done,
+            size_t s, int t, int g);
+
+/// The stock of each resource the plan leaves at state q after each step
+/// k = 0..K (out[k][h]): the stock relied on, each arrival added at its
+/// step, each claim's credit times its request taken where q is in its
+/// region, each shipment taken whole at its departure.
+std::vector<std::vector<double>> leftovers_at(const ExploreContext& ctx,
+                                              const Schedule& plan, int q);
+
+/// The stops of robot j's shipments departing in [k0, k1): by state, what
+/// they leave minus what they take, their times from the stock `plan`
+/// leaves there. nullopt when one arrives after k1 or there are more than
+/// ExploreTuning::kMaxStops.
+std::optional<std::vector<Stop>> stops_of(const ExploreContext& ctx,
+                                          const Schedule& plan, size_t j,
+                                          int k0, int k1);
+
+}  // namespace catlas
