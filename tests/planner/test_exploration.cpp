@@ -682,6 +682,53 @@ TEST_CASE("exploration windows: a kept kick makes the robot's windows again",
 }
 
 TEST_CASE(
+    "exploration context: one context for several searches, the accepted "
+    "moves counted by name",
+    "[planner][exploration]") {
+  // The 15x15 grid below: the robot must be home (r0c0) at 4, Ω only at
+  // r0c2. The searches on one context give the plans they give on the
+  // scenario, and count the moves their accept step kept.
+  const Scenario sc = parse_scenario(
+      R"json({"name": "context", "environment": {"grid": {"rows": 15,
+          "cols": 15, "labels": {"home": [[0, 0]]}, "wait": true,
+          "weight": 1}}, "resources": [], "classes": [{"name": "A",
+          "capabilities": ["x"], "capacity": 0}], "robots": [{"class": "A",
+          "start": "r0c0"}], "truth": {}, "specification":
+          "F[4,4] T(0, home, {(x,1)})"})json",
+      "context.json");
+  const Eigen::VectorXd omega = omega_of(sc, {{"r0c2", 1.0}});
+  const Schedule plan = waiting_plan(sc);
+  const ExploreContext context(sc, sc.truth, omega);
+  MoveCounts moves;
+  const Schedule stretched = improve_exploration(context, plan, &moves);
+  CHECK(stretched.robots[0].steps ==
+        improve_exploration(sc, plan, sc.truth, omega).robots[0].steps);
+  // The idle stretch ends at K where the walk can wait, r0c2, away from
+  // home: the rule refuses it and nothing is counted.
+  CHECK(exploration_value(sc, stretched, omega) == Approx(0));
+  CHECK(moves.empty());
+  const Schedule windowed =
+      explore_windows(context, plan, unlimited(), /*kicks=*/true, &moves);
+  CHECK(windowed.robots[0].steps ==
+        explore_windows(sc, plan, sc.truth, omega, unlimited(), true)
+            .robots[0]
+            .steps);
+  CHECK(exploration_value(sc, windowed, omega) == Approx(1));
+  // One window walks to r0c2 and back; no kick can gain on it.
+  long windows = 0;
+  for (const auto& [name, n] : moves)
+    if (name.rfind("window/", 0) == 0) windows += n;
+  CHECK(windows == 1);
+  CHECK(moves.count("kick") == 0);
+  moves.clear();
+  const Schedule routed = explore_routes(context, plan, unlimited(), &moves);
+  CHECK(routed.robots[0].steps ==
+        explore_routes(sc, plan, sc.truth, omega, unlimited()).robots[0].steps);
+  CHECK(exploration_value(sc, routed, omega) == Approx(1));
+  CHECK(moves.count("route") == 1);
+}
+
+TEST_CASE(
     "exploration improvers: none when their tables do not fit the memory "
     "limit",
     "[planner][exploration]") {
