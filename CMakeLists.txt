@@ -48,9 +48,10 @@ if(CATLAS_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# The library: every src/<stage>/*.cpp (docs/architecture.md). Headers in
-# src/ are private: the library and its tests include them, nothing installs
-# them.
+# The library: every .cpp under src/<stage>/, subfolders included (as
+# src/planner/encoder/ and src/planner/explore/; docs/architecture.md).
+# Headers in src/ are private: the library and its tests include them,
+# nothing installs them.
 file(GLOB_RECURSE catlas_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
 # The viewer's style sheet and script (src/report/viewer.css, viewer.js) are
 # embedded in the library as string constants; editing them re-runs CMake.

@@ -37,7 +37,7 @@ class AcceptStep {
              MoveCounts* counts)
       : context_(context), rule_(rule), work_(work), counts_(counts) {}
 
-  /// `trial` kept as `plan` when its J_exp passes `gain` (kKeeps: robot
+  /// `trial` moved into `plan` when its J_exp passes `gain` (kKeeps: robot
   /// `robot`'s steps differ from plan's) and the rule accepts it, the rule's
   /// floor raised and `move` counted. Whether it was kept.
   bool offer(Schedule& plan, Schedule& trial, GainRule gain, const char* move,

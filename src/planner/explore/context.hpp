@@ -41,8 +41,7 @@ struct ExploreTuning {
   static constexpr long kRouteNodesPerUnit = 1024;
   /// Rounds of route sweeps and passes.
   static constexpr int kRouteRounds = 8;
-  /// The longest horizon the route search (one level of recursion a step)
-  /// takes on.
+  /// The longest horizon the route search (a recursion level a step) takes.
   static constexpr int kRouteMaxHorizon = 500;
 };
 
