@@ -154,7 +154,6 @@ int run_run(const RunCommandOptions& given_options,
                         return is_run_report_file(name, iterations);
                       },
                       {o.scenario, sc.lomap_file});
-  check_model_size(sc);
   namespace fs = std::filesystem;
   // Every output before the work, not after a long run.
   check_output_file(o.output, "-o");
@@ -164,6 +163,9 @@ int run_run(const RunCommandOptions& given_options,
   // over the scenario's, the table's defaults where it has none.
   SettingValues in_force;
   LoopOptions lo = loop_options(sc, "run", given, &in_force);
+  // A round that starts on the graph checks the model's size itself, when
+  // it has to build the model (as catlas plan).
+  if (!graph_first(sc, lo.planner)) check_model_size(sc);
   std::optional<LoopState> state;
   nlohmann::json provenance;
   if (journal) {

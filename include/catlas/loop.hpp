@@ -300,6 +300,9 @@ LoopOptions loop_options(const Scenario& scenario, const std::string& command,
 /// safety net); "work" when the statistics say `stopped_by` "work" (a
 /// search stopped at its work budget, the same on every machine; also the
 /// exact solve of a round with a node limit, as a repair round's);
+/// "memory_limit" when the statistics say so (the model would pass the
+/// memory limit, a share of the machine's memory by default, and the
+/// round's plan is its start on the graph);
 /// otherwise "time_limit" when the status is "feasible" or "no_solution"
 /// (a plan whose statistics do not say), else "". Result files, plan files
 /// and sweep records call this `stopped_by`.

@@ -180,6 +180,7 @@ std::string round_stopped_by(const std::string& status,
                                    ? statistics["stopped_by"].get<std::string>()
                                    : "";
   if (skipped || searches == "time_limit") return "time_limit";
+  if (searches == "memory_limit") return "memory_limit";
   // A round short of a proof whose searches, its exact solve among them,
   // stopped at their budgets only (a repair round's node budget).
   if (searches == "work") return "work";

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "catlas/error.hpp"
+#include "catlas/limits.hpp"
 #include "catlas/loop.hpp"
 #include "catlas/tolerance.hpp"
 #include "catlas/travel.hpp"
@@ -632,6 +633,17 @@ Plan seen_until(const Plan& executed, int k) {
 
 }  // namespace
 
+namespace {
+bool model_fits(const Scenario& world) {
+  try {
+    check_model_size(world);
+    return true;
+  } catch (const InputError&) {
+    return false;
+  }
+}
+}  // namespace
+
 std::optional<std::string> repair_unsupported(const Scenario& world) {
   (void)world;
   return std::nullopt;
@@ -812,6 +824,9 @@ RepairedPlan repair_plan(const Scenario& world, const Plan& plan,
     std::optional<PinnedProblem> problem =
         pinned_problem(world, real, ex.executed, at, k);
     ++made;
+    // The pinned round builds its model (one class per robot) in full: not
+    // past the memory limit.
+    if (problem && !model_fits(problem->world)) problem.reset();
     if (!problem) {
       rec.status = "unsupported";
       out.repairs.push_back(std::move(rec));

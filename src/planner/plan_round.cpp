@@ -296,6 +296,10 @@ void start_without_model(const Scenario& sc, const Eigen::MatrixXd& stocks,
   out.plan.status = to_string(out.solve.status);
   out.plan.statistics["proven_by_start"] = false;
   out.plan.statistics["reason"] = reason;
+  // Short of a proof because of the memory limit (by default a share of
+  // the machine's memory), unless the time limit cut it first.
+  if (out.plan.statistics.value("stopped_by", "") != "time_limit")
+    out.plan.statistics["stopped_by"] = "memory_limit";
 }
 
 }  // namespace

@@ -343,6 +343,8 @@ TEST_CASE("a round cut by time says so", "[settings]") {
         "work");
   CHECK(round_stopped_by("feasible", Json{{"stopped_by", "time_limit"}}) ==
         "time_limit");
+  CHECK(round_stopped_by("feasible", Json{{"stopped_by", "memory_limit"}}) ==
+        "memory_limit");
   CHECK(round_stopped_by("feasible", Json{{"margin_skipped", true},
                                           {"stopped_by", "work"}}) ==
         "time_limit");

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "catlas/limits.hpp"
+#include "catlas/loop.hpp"
 #include "catlas/monitor.hpp"
 #include "catlas/planner.hpp"
 #include "catlas/scenario.hpp"
@@ -241,6 +242,12 @@ TEST_CASE("graph start: the memory limit holds for the model, not the proof",
   CHECK_FALSE(model_built(short_of));
   CHECK(short_of.reason.find("memory limit") != std::string::npos);
   CHECK(short_of.check.feasible);
+  // Short of a proof by the memory limit, which another machine may not
+  // have: the round says so.
+  CHECK(short_of.plan.statistics.value("stopped_by", "") == "memory_limit");
+  CHECK(round_stopped_by(short_of.plan.status, short_of.plan.statistics) ==
+        "memory_limit");
+  CHECK_FALSE(proven.plan.statistics.contains("stopped_by"));
 }
 
 TEST_CASE("graph start: only large models start on the graph by default",
