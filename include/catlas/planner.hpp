@@ -44,6 +44,11 @@ struct PlannerOptions {
   bool heuristic_start = true;
   /// Whether the start is first made on the graph (GraphFirst).
   GraphFirst graph_first = GraphFirst::kAuto;
+  /// A round that only needs J_sat at its best (a repair round): a start
+  /// whose J_sat reaches the satisfaction bound is the round's plan, without
+  /// the earlier-starts search or the exact solve (status feasible when its
+  /// objective, J_exp included, is below the ceiling; `stopped_by` work).
+  bool settle_at_satisfaction_bound = false;
 };
 
 /// What a round produced. `plan` is set when solve.status has a solution;

@@ -691,6 +691,10 @@ RepairedPlan repair_plan(const Scenario& world, const Plan& plan,
     return execute_plan(believed, p).report.satisfaction;
   };
   const bool syntactic = syntactic_repair_applies(world);
+  // A repair is taken for its J_sat: a round whose start reaches the
+  // satisfaction bound settles there.
+  RepairOptions settling = options;
+  settling.planner.settle_at_satisfaction_bound = true;
   int from = 0;
   int made = 0;
   while (made < options.max_repairs) {
@@ -767,7 +771,7 @@ RepairedPlan repair_plan(const Scenario& world, const Plan& plan,
       }
       // The exact solve within a node budget, as the pinned round's: the
       // same repair on every machine, the time limit the safety net.
-      PlannerOptions planner = options.planner;
+      PlannerOptions planner = settling.planner;
       planner.solver.node_limit = search_work(rest_world).repair_nodes;
       const PlanningResult round =
           options.solver
@@ -869,7 +873,7 @@ RepairedPlan repair_plan(const Scenario& world, const Plan& plan,
     problem->pins.starts.push_back(in_model(*problem, before->executed));
     const PlanningResult round = plan_pinned_round(
         problem->world, known_view, uncertainty_map(world, known),
-        options.planner, *solver, problem->pins);
+        settling.planner, *solver, problem->pins);
     rec.status = round.plan.status;
     rec.stopped_by = round.plan.statistics.value("stopped_by", "");
     rec.solve_seconds = round.solve_seconds;

@@ -130,8 +130,15 @@ PlanningResult plan_pinned_round(const Scenario& sc,
       start ? proof_by_start(*start, ceiling, options.solver.mip_gap,
                              options.encoder.travel_penalty)
             : std::nullopt;
+  // Settled at the satisfaction bound (a repair round): the start, a stop
+  // by work.
+  const bool settled = options.settle_at_satisfaction_bound && start &&
+                       value_of(enc.satisfaction, start->assignment) >=
+                           bound.value_or(1.0) - kFeasibilityTol;
   if (proof) {
     out.solve = *proof;
+  } else if (settled) {
+    out.solve = start_as_incumbent(*start, ceiling);
   } else {
     SolverOptions so = options.solver;
     so.node_limit = search_work(sc).repair_nodes;

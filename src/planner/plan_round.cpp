@@ -61,6 +61,7 @@ std::optional<Candidate> start_of(
       explored(sc, stocks, omega, enc, std::move(*best), ceiling, gap, windows);
   const double satisfaction = value_of(enc.satisfaction, best->assignment);
   if (!budget.expired() && !within_gap(ceiling, best->objective, gap) &&
+      !options.settle_at_satisfaction_bound &&
       satisfaction >= bound.value_or(1.0) - kFeasibilityTol) {
     WorkBudget search = budget.work(units.start_search_moves);
     best =
@@ -408,11 +409,18 @@ PlanningResult plan_round(const Scenario& sc, const Eigen::MatrixXd& stocks,
     }
     out.heuristic_seconds += seconds_since(th);
   }
-  // Exact solve (with a start and no time left: the start).
+  // Exact solve (with a start and no time left: the start; settled at the
+  // satisfaction bound: the start, a stop by work).
+  const bool settled = options.settle_at_satisfaction_bound && start &&
+                       value_of(enc.satisfaction, start->assignment) >=
+                           bound.value_or(1.0) - kFeasibilityTol;
   if (proof) {
     out.solve = *proof;
   } else if (start && budget.expired()) {
     out.solve = start_as_incumbent(*start, ceiling);
+  } else if (settled) {
+    out.solve = start_as_incumbent(*start, ceiling);
+    budget.log().note(SearchStop::kWork);
   } else {
     out.solve =
         solve_exact(enc, start, options.solver, budget, ceiling, solver);

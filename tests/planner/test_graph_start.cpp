@@ -16,6 +16,7 @@
 #include "catlas/planner.hpp"
 #include "catlas/scenario.hpp"
 #include "catlas/solver.hpp"
+#include "catlas/stocks.hpp"
 #include "catlas/tolerance.hpp"
 #include "check/replay.hpp"
 #include "check/schedule_monitor.hpp"
@@ -295,4 +296,31 @@ TEST_CASE("graph start: the round on the graph fits the memory limit too",
   }
   const ScopedMemoryLimit short_of(bytes / 2, 10000000);
   CHECK_FALSE(graph_first(sc, o));
+}
+
+TEST_CASE("a round settled at the satisfaction bound takes its start",
+          "[planner][settle]") {
+  // A repair round of the case study's loop at weight 1: its start reaches
+  // J_sat's bound but not the objective's ceiling (the exploration reward),
+  // and CBC does not close the gap within a minute. The round that only
+  // needs J_sat (a repair round) takes the start, feasible, and says it
+  // stopped by work: the same on every machine.
+  const std::string dir =
+      std::string(CATLAS_SOURCE_DIR) + "/tests/data/kick-windows/";
+  const Scenario sc = load_scenario(dir + "scenario.json");
+  const Eigen::MatrixXd stocks = load_stocks(sc, dir + "stocks.json");
+  const Eigen::VectorXd omega = load_omega(sc, dir + "omega.json");
+  PlannerOptions settle = options_with(GraphFirst::kNever, 0.5);
+  settle.settle_at_satisfaction_bound = true;
+  const PlanningResult settled = plan_round(sc, stocks, omega, settle);
+  REQUIRE(settled.heuristic_satisfaction >=
+          settled.satisfaction_bound - kFeasibilityTol);
+  CHECK(settled.solve.status == SolveStatus::kFeasible);
+  CHECK(settled.solve.nodes == 0);
+  CHECK(settled.satisfaction == Approx(settled.satisfaction_bound));
+  CHECK(settled.plan.statistics.value("stopped_by", "") == "work");
+  CHECK(round_stopped_by(settled.plan.status, settled.plan.statistics) ==
+        "work");
+  CHECK(settled.check.feasible);
+  CHECK(settled.solve.best_bound > settled.solve.objective);
 }
