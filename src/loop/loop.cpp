@@ -807,6 +807,8 @@ class StateReader {
         x.cause = text(*t, "cause", tp);
     }
     x.status = text(j, "status", p);
+    if (j.is_object() && j.contains("stopped_by"))
+      x.stopped_by = text(j, "stopped_by", p);
     x.accepted = boolean(j, "accepted", p);
     x.expected_before = number(j, "expected_before", p);
     x.expected_after = number(j, "expected_after", p);

@@ -136,7 +136,7 @@ struct SearchWork {
   static constexpr long long kStartSearchWindows = 4;
   static constexpr long long kVariantWindows = 10;
   static constexpr long long kCandidateNodesPerRobotTask = 100;
-  static constexpr long long kRepairNodesPerRobotTask = 10;
+  static constexpr long long kRepairNodesPerRobotTask = 2;
 };
 
 }  // namespace catlas

@@ -273,6 +273,31 @@ TEST_CASE("the loop with repair: recorded, deterministic, off unchanged",
     for (auto& it : stripped["iterations"]) it.erase("repairs");
     CHECK(stripped == off);
   }
+  // The journal reads the repair records back whole, what stopped their
+  // rounds among them (a resumed run writes what the run would have).
+  {
+    LoopOptions lo = loop_options(sc);
+    lo.planner.solver.threads = 1;
+    lo.planner.solver.time_limit_s = 10;
+    lo.repair = true;
+    std::mt19937_64 rng(3);
+    LoopResult r = run_loop(sc, lo, repairing_simulator(rng, lo));
+    int records = 0;
+    for (IterationRecord& it : r.iterations)
+      for (RepairRecord& x : it.repairs) {
+        x.stopped_by = records++ % 2 ? "work" : "time_limit";
+      }
+    REQUIRE(records > 0);
+    nlohmann::json file = to_json(sc, 3, r);
+    file["resume"] = loop_state_to_json(sc, r, rng, {});
+    LoopState back = read_loop_state(sc, file, "journal.json");
+    back.result.repair = true;  // the resumed run's options say so
+    CHECK(to_json(sc, 3, back.result, false) == to_json(sc, 3, r, false));
+    for (size_t i = 0; i < r.iterations.size(); ++i)
+      for (size_t k = 0; k < r.iterations[i].repairs.size(); ++k)
+        CHECK(back.result.iterations[i].repairs[k].stopped_by ==
+              r.iterations[i].repairs[k].stopped_by);
+  }
   // With risk, the records carry ε and the satisfaction on the mean.
   const nlohmann::json risky = run(false, 3, 0.2);
   for (const auto& it : risky["iterations"]) {
