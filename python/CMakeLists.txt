@@ -54,7 +54,8 @@ set(catlas_python_dir ${CMAKE_CURRENT_BINARY_DIR}/catlas)
 # NO_EXTRAS: no link-time optimisation (a slow serial link) and no strip.
 pybind11_add_module(catlas_python MODULE NO_EXTRAS
   src/module.cpp src/convert.cpp src/bindings_scenario.cpp
-  src/bindings_plan.cpp src/bindings_run.cpp src/simulate.cpp)
+  src/bindings_plan.cpp src/bindings_run.cpp src/simulate.cpp
+  src/repair.cpp)
 set_target_properties(catlas_python PROPERTIES
   OUTPUT_NAME _catlas
   LIBRARY_OUTPUT_DIRECTORY ${catlas_python_dir})

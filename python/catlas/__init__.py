@@ -18,7 +18,9 @@ its Plan), check(sc, plan) is ``catlas check`` (a CheckReport), render(sc,
 
 The loop: run(sc, ...) is ``catlas run`` (a RunResult); simulate(sc, plan,
 rng) is its built-in simulator, to call from an executor of your own, with
-hooks for what you model (pickup=, stops=).
+hooks for what you model (pickup=, stops=); repair(sc, plan, belief, rng)
+replans a plan from its first departure (a pickup found short), as the
+built-in run's repair during execution does.
 
 Every result and the scenario pickle and deep-copy (multiprocessing works),
 and show as pictures in a notebook. Bad input raises catlas.InputError
@@ -53,6 +55,7 @@ from ._catlas import (  # noqa: E402
     check,
     plan,
     render,
+    repair,
     run,
     simulate,
 )
@@ -63,7 +66,7 @@ from ._errors import (  # noqa: E402
     InternalError,
     ScenarioWarning,
 )
-from ._api import check, plan, render, run, simulate  # noqa: E402
+from ._api import check, plan, render, repair, run, simulate  # noqa: E402
 
 for _cls in (InputError, InputFileError, InputFileNotFoundError,
              InternalError, ScenarioWarning):
@@ -89,6 +92,7 @@ __all__ = [
     "check",
     "plan",
     "render",
+    "repair",
     "run",
     "simulate",
 ]

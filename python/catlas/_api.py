@@ -1,7 +1,7 @@
-"""The functions of catlas (plan, check, render, run, simulate) with their
-signatures and types, and what the classes of the extension have in Python
-(RunResult.to_dataframe, the pictures of a Plan). docs/python.md documents
-all of it."""
+"""The functions of catlas (plan, check, render, run, simulate, repair)
+with their signatures and types, and what the classes of the extension have
+in Python (RunResult.to_dataframe, the pictures of a Plan). docs/python.md
+documents all of it."""
 
 from __future__ import annotations
 
@@ -206,6 +206,51 @@ def simulate(scenario: Scenario, plan: Union[Plan, Path],
     return outcome
 
 
+#: What catlas.repair returns: {"plan": Plan, "repairs": [record, ...]}.
+Repaired = Dict[str, Any]
+
+
+@_keywords
+def repair(scenario: Scenario, plan: Union[Plan, Path],
+           belief: Optional[Belief], rng: Union[Random, int], *,
+           iteration: int = 0, alpha: Optional[float] = None,
+           exploration_weight: Optional[float] = None,
+           risk: Optional[float] = None, max_repairs: int = 5,
+           time_limit: Optional[float] = None,
+           threads: Optional[int] = None) -> Repaired:
+    """Repair during execution, for an executor of your own: the plan
+    executed against scenario.truth (what the robots really find: give the
+    world you found, e.g. sc.with_truth(found)) and, from the first
+    departure from the plan on, replanned from where the robots stand, as
+    catlas.run's built-in repairing simulator does (docs/formulation.md
+    section 11, "Repair during execution"). Returns {'plan': the plan the
+    robots should follow (the plan itself when nothing departs or no repair
+    is taken; status 'repaired' otherwise), 'repairs': one record per
+    repair round, as the result file's "repairs" (time, trigger, status,
+    accepted, expected_before/after, satisfaction_before/after,
+    satisfaction_planned_rest, solve_seconds)}.
+
+    A departure is a pickup that finds less than the plan took there, and,
+    in a scenario with travel uncertainty, a robot late, stopped at a closed
+    edge or broken down, as the scenario's travel model draws them from rng
+    (the draw catlas.simulate makes next from the same generator). belief:
+    what the round planned on (the executor's belief; None: the scenario's
+    prior). rng: a catlas.Random (not advanced: pass the same one to
+    catlas.simulate afterwards) or an int seed; the robots' measurements
+    of the executed prefix, which the repair learns from, are drawn from a
+    copy of it. iteration: the loop's round, for alpha = loop.alpha *
+    loop.decay**iteration (alpha= gives it directly); exploration_weight,
+    risk, time_limit and threads default to the scenario's settings;
+    max_repairs: at most that many repair rounds (0: none). The GIL is
+    released while it solves. Return the records as the executor's
+    "repairs" with catlas.run(..., repair=True) to have them in the run's
+    records."""
+    return cast(Repaired, _catlas.repair(
+        scenario, plan, belief, rng, iteration=iteration, alpha=alpha,
+        exploration_weight=exploration_weight, risk=risk,
+        max_repairs=max_repairs, time_limit=time_limit, threads=threads))
+
+
 @_keywords
 def run(scenario: Scenario, *, seed: Optional[int] = None,
         max_iterations: Optional[int] = None,
@@ -225,9 +270,11 @@ def run(scenario: Scenario, *, seed: Optional[int] = None,
     exploration_weight default to the scenario's settings; oracle=True ends
     with a round planned on the truth; risk: the risk level of the planning
     stocks (catlas run --risk); repair: repair during execution (default on
-    with the built-in simulator, off with an executor). executor(plan,
-    belief) replaces the built-in simulator and returns {'executed',
-    'observations', ...} (docs/python.md, "Executors"); on_iteration(record)
+    with the built-in simulator, off with an executor; with an executor,
+    True records the repairs it reports, its result's 'repairs' from
+    catlas.repair). executor(plan, belief) replaces the built-in simulator
+    and returns {'executed', 'observations', ...} (docs/python.md,
+    "Executors"); on_iteration(record)
     sees every iteration's record and stops the run by returning False.
     progress=True prints the CLI's progress line of every iteration on
     stderr; a callable gets each line; a tqdm bar (anything with update())

@@ -291,3 +291,10 @@ def simulate(scenario: Scenario, plan: Union[Plan, _Path],
              pickup: Optional[Union[float,
                                     Callable[[Dict[str, Any]], float]]] = ...,
              stops: Optional[Mapping[str, int]] = ...) -> Dict[str, Any]: ...
+def repair(scenario: Scenario, plan: Union[Plan, _Path],
+           belief: Optional[Belief], rng: Union[Random, int], *,
+           iteration: int = ..., alpha: Optional[float] = ...,
+           exploration_weight: Optional[float] = ...,
+           risk: Optional[float] = ..., max_repairs: int = ...,
+           time_limit: Optional[float] = ...,
+           threads: Optional[int] = ...) -> Dict[str, Any]: ...

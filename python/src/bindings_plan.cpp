@@ -640,6 +640,7 @@ void bind_plan(py::module_& m) {
         "title=None, result=None, html=False, time=None)\n--\n\n"
         "catlas.render (the package's wrapper documents it).");
   bind_simulate(m);
+  bind_repair(m);
 }
 
 }  // namespace catlas::python

@@ -112,15 +112,13 @@ RunOutcome run_call(const Scenario& sc, py::handle seed_arg,
     lo.settings.travel_risk = *eps;
   }
   // Repair during execution (catlas run --repair): on by default with the
-  // built-in simulator, which it needs; a Python executor runs plans as made.
+  // built-in simulator, which then repairs; with a Python executor, off by
+  // default, and on it records the repairs the executor reports (its
+  // result's "repairs", e.g. from catlas.repair).
   if (!repair.is_none() && !PyBool_Check(repair.ptr()))
     bad_argument("repair",
                  "expected True or False, found " + type_name(repair));
   lo.repair = repair.is_none() ? executor.is_none() : repair.ptr() == Py_True;
-  if (lo.repair && !executor.is_none())
-    bad_argument("repair",
-                 "repair during execution needs the built-in simulator; "
-                 "pass repair=False with an executor");
   if (lo.repair)
     if (const auto why = repair_unsupported(sc)) {
       const std::string msg =
@@ -193,8 +191,9 @@ RunOutcome run_call(const Scenario& sc, py::handle seed_arg,
       write_text_file(journal_path, j.dump(2) + "\n");
     };
   }
-  const WorldExecutor simulator =
-      lo.repair ? repairing_simulator(rng, lo) : world_simulator(rng);
+  const WorldExecutor simulator = lo.repair && executor.is_none()
+                                      ? repairing_simulator(rng, lo)
+                                      : world_simulator(rng);
   std::vector<Eigen::MatrixXd> variance;
   if (state)
     variance.assign(
@@ -213,7 +212,13 @@ RunOutcome run_call(const Scenario& sc, py::handle seed_arg,
     hooks.poll_signals();
     py::object returned =
         hooks.executor(py::cast(plan), py::cast(belief_view(sc, belief)));
-    return outcome_from_python(sc, returned, plan);
+    ExecutionOutcome outcome = outcome_from_python(sc, returned, plan);
+    if (!lo.repair && !outcome.repairs.empty())
+      throw InputError("executor.repairs",
+                       SourceLocation{"<executor>", 0, 0, "/repairs"},
+                       "the executor reports repairs, but the run does not "
+                       "record them: pass repair=True to catlas.run");
+    return outcome;
   };
   if (!hooks.progress.is_none() && py::hasattr(hooks.progress, "update") &&
       py::hasattr(hooks.progress, "total") &&

@@ -34,21 +34,6 @@ bool stock_dependent(const Violation& v) {
   return v.id == "monitor.overdraw" || v.id == "monitor.claim";
 }
 
-// InputError listing the violations that make `plan` impossible to execute
-// (bad trajectories, carries, claims, names); `where` names the plan.
-void require_executable(const MonitorReport& report, const std::string& where,
-                        const std::string& path) {
-  std::vector<Diagnostic> problems;
-  for (const Violation& v : report.violations)
-    if (!stock_dependent(v))
-      problems.push_back(
-          Diagnostic{v.id,
-                     SourceLocation{where, 0, 0, path},
-                     "the plan cannot be executed: " + v.to_string(),
-                     {}});
-  if (!problems.empty()) throw InputError(std::move(problems));
-}
-
 double number(py::handle value, const std::string& path, double lo, double hi,
               const std::string& expected) {
   const std::optional<double> x = real_number(value);
@@ -172,6 +157,32 @@ ExecutionHooks simulate_hooks(const Scenario& sc, py::handle pickup,
 
 }  // namespace
 
+// A claim's indivisible units that are fractional only because the claim
+// is paid less than its credit (the same claim has a monitor.claim: the
+// stocks or the robots' loads pay less), which the stocks decide as well.
+bool units_of_a_short_claim(const MonitorReport& report, const Violation& v) {
+  if (v.id != "monitor.claim_units") return false;
+  const std::string claim = v.message.substr(0, v.message.find(':'));
+  for (const Violation& w : report.violations)
+    if (w.id == "monitor.claim" && w.t == v.t &&
+        w.message.rfind(claim + " but ", 0) == 0)
+      return true;
+  return false;
+}
+
+void require_executable(const MonitorReport& report, const std::string& where,
+                        const std::string& path) {
+  std::vector<Diagnostic> problems;
+  for (const Violation& v : report.violations)
+    if (!stock_dependent(v) && !units_of_a_short_claim(report, v))
+      problems.push_back(
+          Diagnostic{v.id,
+                     SourceLocation{where, 0, 0, path},
+                     "the plan cannot be executed: " + v.to_string(),
+                     {}});
+  if (!problems.empty()) throw InputError(std::move(problems));
+}
+
 py::dict outcome_dict(const Scenario& sc, const ExecutionOutcome& outcome) {
   py::list observations;
   for (const Observation& o : outcome.observations) {
@@ -205,11 +216,11 @@ ExecutionOutcome outcome_from_python(const Scenario& sc, py::handle value,
   for (auto item : d) {
     const std::string key = py::str(item.first);
     if (key != "executed" && key != "observations" && key != "satisfaction" &&
-        key != "states_observed" && key != "left")
+        key != "states_observed" && key != "left" && key != "repairs")
       executor_error("executor.unknown_key", json_pointer_key(key),
                      "unknown key \"" + key +
                          "\" (expected executed, observations, satisfaction, "
-                         "states_observed, left)");
+                         "states_observed, left, repairs)");
   }
   ExecutionOutcome out;
   if (d.contains("executed") && !d["executed"].is_none()) {
@@ -268,6 +279,9 @@ ExecutionOutcome outcome_from_python(const Scenario& sc, py::handle value,
                      "str");
     out.left = stocks_argument(sc, d["left"], nullptr);
   }
+  // The repairs the executor made (catlas.repair's records).
+  if (d.contains("repairs") && !d["repairs"].is_none())
+    out.repairs = repairs_from_python(sc, d["repairs"], "/repairs");
   if (d.contains("states_observed") && !d["states_observed"].is_none()) {
     const double count =
         number(d["states_observed"], "/states_observed", 0, sc.env.num_states(),

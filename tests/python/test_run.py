@@ -405,8 +405,6 @@ def test_run_with_risk_equals_the_cli(planetary, cli, tmp_path):
     ({"risk": 0.5}, "expected a number in [0, 0.5)"),
     ({"risk": "low"}, "expected a number in [0, 0.5)"),
     ({"repair": 1}, "expected True or False"),
-    ({"repair": True, "executor": lambda plan, belief: None},
-     "needs the built-in simulator"),
 ])
 def test_run_refuses_bad_risk_and_repair(planetary, kwargs, message):
     with pytest.raises(catlas.InputError) as e:

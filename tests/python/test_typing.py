@@ -101,7 +101,8 @@ def test_every_public_name_has_a_docstring():
 
 
 def test_signatures_of_functions_and_methods():
-    for name in ["plan", "check", "render", "run", "simulate"]:
+    for name in ["plan", "check", "render", "run", "simulate",
+                 "repair"]:
         sig = inspect.signature(getattr(catlas, name))
         assert "scenario" in sig.parameters
         assert sig.return_annotation is not inspect.Signature.empty

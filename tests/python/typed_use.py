@@ -35,6 +35,18 @@ def main(source: str) -> None:
 
     res: catlas.RunResult = catlas.run(sc, seed=1, max_iterations=2,
                                        executor=executor, progress=False)
+
+    def repairing(p: catlas.Plan, belief: catlas.Belief) -> Dict[str, Any]:
+        fixed: Dict[str, Any] = catlas.repair(world, p, belief, rng,
+                                              iteration=0, max_repairs=2)
+        repaired: catlas.Plan = fixed["plan"]
+        out = catlas.simulate(world, repaired, rng)
+        out["repairs"] = fixed["repairs"]
+        return out
+
+    fixed_run = catlas.run(sc, seed=1, max_iterations=1, executor=repairing,
+                           repair=True)
+    assert all("repairs" in it for it in fixed_run.iterations)
     variance: npt.NDArray[np.float64] = res.variance
     frame = res.to_dataframe()
     copies = [pickle.loads(pickle.dumps(res)), copy.deepcopy(res)]
