@@ -7,6 +7,7 @@ import pickle
 import pytest
 
 import catlas
+from conftest import source
 
 TIMINGS = {"solve_seconds", "build_seconds"}
 
@@ -248,3 +249,21 @@ def test_a_repaired_plan_keeps_its_declared_stocks_and_executes(tiny_carry):
     assert out["satisfaction"] == r["repairs"][-1]["satisfaction_after"]
     assert out["satisfaction"] >= catlas.simulate(world, plan,
                                                   3)["satisfaction"]
+
+
+def test_a_closed_edge_is_repaired_on_the_travel_simulate_draws():
+    """With travel uncertainty the repair meets the closed edges,
+    breakdowns and durations that catlas.simulate draws next from the same
+    generator: in tests/data/travel/diamond.json, seed 5 closes an edge of
+    the plan, going on pays nothing, the repair goes round it."""
+    sc = catlas.Scenario.load(source("tests/data/travel/diamond.json"))
+    plan = catlas.plan(sc, stocks="truth", threads=1).plan
+    rng = catlas.Random(5)
+    r = catlas.repair(sc, plan, None, rng, threads=1)
+    [record] = r["repairs"]
+    assert record["trigger"]["cause"] == "closed" and record["accepted"]
+    repaired = catlas.simulate(sc, r["plan"], rng)["satisfaction"]
+    going_on = catlas.simulate(sc, plan, 5)["satisfaction"]
+    assert repaired == pytest.approx(record["satisfaction_after"])
+    assert going_on == pytest.approx(record["satisfaction_before"])
+    assert repaired > going_on
