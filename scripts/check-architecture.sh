@@ -1,13 +1,24 @@
 #!/usr/bin/env bash
 # Checks the layering of docs/architecture.md on every #include "..." line of
-# include/, src/, apps/ and tests/: a file may include headers of its own
-# stage and of the stages below it, never of a stage above. Exits 0 when the
-# layering holds, 1 listing each offending line (file:line: A includes B).
+# include/, src/, apps/, tests/ and python/src/: a file may include headers of
+# its own stage and of the stages below it, never of a stage above. Exits 0
+# when the layering holds, 1 listing each offending line (file:line: A
+# includes B).
 #
 # A file's stage: include/catlas/NAME.hpp by the table below; src/STAGE/...
 # by its folder; apps/ and tests/ sit above every stage (a stage's tests may
 # use a higher stage to check it, e.g. the planner's plans executed by the
-# simulator).
+# simulator). python/src/ (the bindings) sits above every stage too, but
+# includes public headers (catlas/NAME.hpp) and its own files only, never a
+# private header of src/: the module is a user of the installed API.
+#
+# It also checks the private namespace: every header under src/ declares its
+# contents in namespace catlas::detail (or a namespace nested in it, e.g.
+# catlas::detail::check); outside any namespace it holds only comments and
+# preprocessor lines, and the only other namespace it may open at file level
+# is std (specialisations of std templates). A bare `namespace catlas {` (or
+# catlas::OTHER) in a private header is an error, and so is a header without
+# a `namespace catlas::detail` block.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
@@ -25,6 +36,7 @@ declare -A allowed=(
   [sweep]="io spec world plan check milp planner loop report"
   [apps]="io spec world plan check milp planner loop report sweep"
   [tests]="io spec world plan check milp planner loop report sweep"
+  [python]="io spec world plan check milp planner loop report sweep"
 )
 # The stage of each public header.
 declare -A public=(
@@ -49,6 +61,7 @@ stage_of_file() {  # prints the stage of a source file, or nothing
     src/*/*) cut -d/ -f2 <<<"${f}" ;;
     tests/*) echo tests ;;
     apps/*) echo apps ;;
+    python/src/*) echo python ;;
   esac
 }
 
@@ -83,7 +96,10 @@ while IFS= read -r file; do
     to=$(stage_of_include "${header}")
     [[ ${to} == local || ${to} == "${from}" ]] && continue
     checked=$((checked + 1))
-    if [[ ${to} == unknown:* ]]; then
+    if [[ ${from} == python && ${header} != catlas/* ]]; then
+      echo "architecture: ${file}:${line}: the bindings include ${header}, a private header (python/src includes public headers only)"
+      status=1
+    elif [[ ${to} == unknown:* ]]; then
       echo "architecture: ${file}:${line}: includes ${header}, a header without a stage"
       status=1
     elif [[ " ${allowed[${from}]} " != *" ${to} "* ]]; then
@@ -91,10 +107,53 @@ while IFS= read -r file; do
       status=1
     fi
   done < <(grep -n '^#include "' "${file}" | sed -E 's/^([0-9]+):#include "([^"]+)".*/\1:\2/')
-done < <(find include src apps tests -type f \( -name '*.cpp' -o -name '*.hpp' \) | LC_ALL=C sort)
+done < <(find include src apps tests python/src -type f \( -name '*.cpp' -o -name '*.hpp' \) | LC_ALL=C sort)
 
 if ((status == 0)); then
   echo "architecture: ${checked} cross-stage includes, all downward"
+fi
+
+# The private namespace: each src/**/*.hpp in catlas::detail. The awk follows
+# the namespaces a header opens and closes (clang-format writes the closing
+# `}  // namespace NAME` comment) and reports any declaration at file level
+# and any file-level namespace other than catlas::detail[::...] and std.
+namespace_status=0
+headers=0
+while IFS= read -r header; do
+  headers=$((headers + 1))
+  if ! awk -v file="${header}" '
+    function fail(msg) { print "architecture: " file ":" FNR ": " msg; bad = 1 }
+    /^[[:space:]]*(\/\/|#|$)/ && depth == 0 { next }
+    /^[[:space:]]*namespace[^;]*\{[[:space:]]*\}/ {  # namespace X {}: opens nothing
+      if (depth == 0) fail("declares outside namespace catlas::detail: " $0)
+      next
+    }
+    /^[[:space:]]*namespace[^;]*\{/ {
+      name = $0
+      sub(/^[[:space:]]*namespace[[:space:]]*/, "", name)
+      sub(/[[:space:]]*\{.*$/, "", name)
+      if (depth == 0) {
+        if (name ~ /^catlas::detail(::[A-Za-z_][A-Za-z_0-9]*)*$/) detail = 1
+        else if (name != "std")
+          fail("namespace " (name == "" ? "{ (anonymous)" : name) \
+               " at file level; private headers declare in catlas::detail")
+      }
+      depth++
+      next
+    }
+    /^[[:space:]]*\}[[:space:]]*\/\/ namespace/ { depth--; next }
+    depth == 0 { fail("declares outside namespace catlas::detail: " $0) }
+    END {
+      if (!detail) { print "architecture: " file ": no namespace catlas::detail block"; bad = 1 }
+      exit bad
+    }' "${header}"; then
+    namespace_status=1
+  fi
+done < <(find src -type f -name '*.hpp' | LC_ALL=C sort)
+if ((namespace_status == 0)); then
+  echo "architecture: ${headers} private headers, all in namespace catlas::detail"
+else
+  status=1
 fi
 
 # The project stands alone: no file refers to the reference material it was

@@ -27,6 +27,7 @@ std::string Violation::to_string() const {
 
 namespace {
 
+namespace check = detail::check;
 using check::add;
 using check::num;
 using check::Signals;
@@ -171,6 +172,8 @@ MonitorReport monitor_plan(const Scenario& scenario, const Plan& plan,
   return report;
 }
 
+namespace detail {
+
 MonitorReport monitor_schedule(const Scenario& scenario,
                                const Schedule& schedule,
                                const Eigen::MatrixXd& initial) {
@@ -189,6 +192,8 @@ MonitorReport monitor_schedule(const Scenario& scenario,
   score(scenario, resolved, initial, report);
   return report;
 }
+
+}  // namespace detail
 
 Eigen::MatrixXd declared_stocks(const Scenario& scenario, const Plan& plan) {
   Eigen::MatrixXd s = Eigen::MatrixXd::Zero(scenario.num_resources(),

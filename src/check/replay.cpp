@@ -11,7 +11,7 @@
 #include "catlas/formula.hpp"
 #include "catlas/tolerance.hpp"
 
-namespace catlas::check {
+namespace catlas::detail::check {
 
 std::string num(double x) {
   char buffer[32];
@@ -593,7 +593,7 @@ ResolvedPlan resolve_schedule(const Scenario& sc, const Schedule& schedule,
     const size_t first = resolved.shipments.size();
     std::unordered_map<int, size_t> shipment_at;
     for (int c = 0; c < static_cast<int>(route.shipments.size()); ++c) {
-      const catlas::Shipment& ship = route.shipments[c];
+      const detail::Shipment& ship = route.shipments[c];
       const Edge& ed = env.edge(ship.edge);
       Eigen::VectorXd amounts = Eigen::VectorXd::Zero(sc.num_resources());
       for (int h = 0; h < sc.num_resources(); ++h) {
@@ -885,4 +885,4 @@ StockReplay replay_stocks(const Scenario& sc, const ResolvedPlan& resolved,
   return rep;
 }
 
-}  // namespace catlas::check
+}  // namespace catlas::detail::check

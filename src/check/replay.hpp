@@ -4,6 +4,10 @@
 // a plan asks for and does not get is a violation) and the simulator
 // (clamping: a robot takes what is there). Private to the check stage and
 // its users; like the monitor it shares no code with the MILP encoder.
+//
+// Users (besides replay.cpp, which defines it): check (monitor.cpp); loop
+// (execution.cpp, travel.cpp); planner (graph_start.cpp); report (frames.cpp);
+// tests: check/test_replay.cpp, planner/test_graph_start.cpp.
 #pragma once
 
 #include <Eigen/Core>
@@ -18,7 +22,7 @@
 #include "catlas/scenario.hpp"
 #include "plan/schedule.hpp"
 
-namespace catlas::check {
+namespace catlas::detail::check {
 
 /// An amount as the monitor prints it ("%g").
 std::string num(double x);
@@ -197,4 +201,4 @@ StockReplay replay_stocks(const Scenario& sc, const ResolvedPlan& resolved,
                           bool record_after = false,
                           const PickupHook& pickup = {});
 
-}  // namespace catlas::check
+}  // namespace catlas::detail::check

@@ -1,6 +1,10 @@
 // The monitor on the library's index-based plans: the same referee as
 // monitor_plan, without the names to look up (for the planner's improvers,
 // which check every trial).
+//
+// Defined in check/monitor.cpp. Users: planner (candidates.cpp,
+// graph_start.cpp, improve.cpp, improve.hpp); tests:
+// check/test_schedule_monitor.cpp, planner/test_graph_start.cpp.
 #pragma once
 
 #include <Eigen/Core>
@@ -9,7 +13,7 @@
 #include "catlas/scenario.hpp"
 #include "plan/schedule.hpp"
 
-namespace catlas {
+namespace catlas::detail {
 
 /// monitor_plan for a schedule: every check of the plan file's (horizon,
 /// moves and travel times, shipments on departures, whole units, capacity,
@@ -18,4 +22,4 @@ MonitorReport monitor_schedule(const Scenario& scenario,
                                const Schedule& schedule,
                                const Eigen::MatrixXd& initial);
 
-}  // namespace catlas
+}  // namespace catlas::detail

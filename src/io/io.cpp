@@ -12,6 +12,10 @@
 
 namespace catlas {
 
+namespace {
+namespace json_reader = detail::json_reader;
+}  // namespace
+
 std::string json_pointer_key(std::string_view key) {
   std::string out = "/";
   for (char c : key) {

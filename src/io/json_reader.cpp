@@ -10,7 +10,7 @@
 
 #include "catlas/io.hpp"
 
-namespace catlas::json_reader {
+namespace catlas::detail::json_reader {
 namespace {
 
 // Work (dynamic-programming cells) that did-you-mean may spend on one
@@ -950,4 +950,4 @@ int resolve_json(Reader& r, const Json& j, const std::string& path,
   return resolve(r, *name, path, set, noun);
 }
 
-}  // namespace catlas::json_reader
+}  // namespace catlas::detail::json_reader

@@ -10,6 +10,10 @@
 // type, numbers outside their bounds (and beyond kMaxMagnitude), names that
 // are not declared (with a did-you-mean whose work per document is bounded).
 // Each file format keeps its own wording of these problems (Dialect).
+//
+// Users (besides json_reader.cpp, which defines it): io (io.cpp); loop
+// (loop.cpp); plan (plan.cpp); sweep (sweep.cpp); world (scenario.cpp,
+// stocks.cpp).
 #pragma once
 
 #include <climits>
@@ -26,7 +30,7 @@
 #include "catlas/error.hpp"
 #include "catlas/limits.hpp"
 
-namespace catlas::json_reader {
+namespace catlas::detail::json_reader {
 
 using Json = nlohmann::ordered_json;
 
@@ -306,4 +310,4 @@ int resolve(Reader& r, const std::string& name, const std::string& path,
 int resolve_json(Reader& r, const Json& j, const std::string& path,
                  const NameSet& set, const std::string& noun);
 
-}  // namespace catlas::json_reader
+}  // namespace catlas::detail::json_reader

@@ -12,6 +12,8 @@ namespace catlas {
 
 namespace {
 
+namespace check = detail::check;
+
 int resolve_class(const Scenario& scenario, const RobotPlan& robot) {
   int g = scenario.find_class(robot.cls);
   if (g < 0)

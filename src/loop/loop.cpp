@@ -17,6 +17,8 @@ namespace catlas {
 
 namespace {
 
+namespace json_reader = detail::json_reader;
+
 // The plan as it happens on the way (travel uncertainty): drawn
 // from `rng` once per execution, nothing drawn without travel uncertainty.
 Plan on_the_way(const Scenario& world, const Plan& plan, std::mt19937_64& rng,

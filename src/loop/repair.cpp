@@ -19,6 +19,10 @@ namespace catlas {
 
 namespace {
 
+using detail::plan_pinned_round;
+using detail::PrefixPins;
+using detail::search_work;
+
 // The first pickup of `planned` at a departure time >= `from` that took less
 // than planned in `executed` (the same robots and carries, in order).
 struct Shortfall {

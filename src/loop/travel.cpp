@@ -18,6 +18,8 @@ namespace catlas {
 
 namespace {
 
+namespace check = detail::check;
+
 TravelLaw law_of(const Scenario& sc, bool truth) {
   TravelLaw law(sc.env.num_edges());
   if (!sc.env.has_travel()) return law;

@@ -9,6 +9,10 @@
 
 namespace catlas {
 
+namespace {
+namespace json_reader = detail::json_reader;
+}  // namespace
+
 using nlohmann::json;
 
 namespace {

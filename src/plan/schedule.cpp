@@ -2,7 +2,7 @@
 
 #include "catlas/error.hpp"
 
-namespace catlas {
+namespace catlas::detail {
 
 RobotRoute start_route(const Scenario& sc, int robot) {
   RobotRoute route;
@@ -153,4 +153,4 @@ std::optional<Schedule> resolve(const Scenario& sc, const Plan& plan) {
   return out;
 }
 
-}  // namespace catlas
+}  // namespace catlas::detail

@@ -1,6 +1,10 @@
 // The working plan of the library: indices, not names. The name-based Plan
 // (catlas/plan.hpp) is made from it and read into it only where files are
 // written and read (to_plan, resolve).
+//
+// Users: schedule.cpp defines it; the check stage (replay.hpp,
+// schedule_monitor.hpp), the planner (most of its headers, mip_start.cpp,
+// pinned_round.cpp) and the tests of check, plan, planner and report.
 #pragma once
 
 #include <Eigen/Core>
@@ -11,7 +15,7 @@
 #include "catlas/plan.hpp"
 #include "catlas/scenario.hpp"
 
-namespace catlas {
+namespace catlas::detail {
 
 /// Where a robot is at one time step: at a state, or on an edge between
 /// its endpoints.
@@ -87,4 +91,4 @@ Plan to_plan(const Scenario& scenario, const Schedule& schedule);
 /// `stocks` is the plan's declared stocks (zero where it names none).
 std::optional<Schedule> resolve(const Scenario& scenario, const Plan& plan);
 
-}  // namespace catlas
+}  // namespace catlas::detail

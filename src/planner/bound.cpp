@@ -17,6 +17,11 @@
 namespace catlas {
 namespace {
 
+using detail::emit_max;
+using detail::emit_mean;
+using detail::kNoColumn;
+using detail::Value;
+
 /// The bound models' node limit: kBoundNodesPerColumn a column, at least
 /// kMinBoundNodes (a search stopped there keeps the bound it proved).
 constexpr long long kBoundNodesPerColumn = 10;

@@ -1,4 +1,7 @@
 // The time of one planning round and the shares its stages get.
+//
+// Users: planner (candidates.hpp, exact_solve.hpp, graph_start.hpp,
+// pinned_round.cpp, plan_round.cpp); tests: planner/test_pipeline.cpp.
 #pragma once
 
 #include <algorithm>
@@ -9,7 +12,7 @@
 
 #include "planner/deadline.hpp"
 
-namespace catlas {
+namespace catlas::detail {
 
 /// Wall-clock seconds since `t0`.
 inline double seconds_since(std::chrono::steady_clock::time_point t0) {
@@ -139,4 +142,4 @@ struct SearchWork {
   static constexpr long long kRepairNodesPerRobotTask = 10;
 };
 
-}  // namespace catlas
+}  // namespace catlas::detail

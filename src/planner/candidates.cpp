@@ -17,7 +17,7 @@
 #include "planner/decoder.hpp"
 #include "planner/explore/explore.hpp"
 
-namespace catlas {
+namespace catlas::detail {
 namespace {
 
 /// `encoding` with every robot flow fixed to its value in `flows` (a column
@@ -489,4 +489,4 @@ Candidate search_earlier_starts(const Scenario& sc,
   return best;
 }
 
-}  // namespace catlas
+}  // namespace catlas::detail

@@ -1,5 +1,12 @@
 // Candidate generators: constructive plans for a round, each scored as a
 // complete assignment of the round's model (docs/planner.md, "The round").
+//
+// Users (besides candidates.cpp, which defines it): loop (repair.cpp); planner
+// (exact_solve.hpp, graph_start.cpp, pinned_round.cpp, plan_round.cpp,
+// routing.cpp); tests: planner/test_exploration.cpp,
+// planner/test_graph_start.cpp, planner/test_pipeline.cpp,
+// planner/test_planner.cpp, planner/test_routing.cpp, planner/test_shapes.cpp,
+// report/test_render.cpp.
 #pragma once
 
 #include <Eigen/Core>
@@ -18,7 +25,7 @@
 #include "planner/budget.hpp"
 #include "planner/encoder.hpp"
 
-namespace catlas {
+namespace catlas::detail {
 
 /// A plan together with its assignment of the round model's columns
 /// (computed once) and that assignment's objective value.
@@ -182,4 +189,4 @@ Candidate search_earlier_starts(const Scenario& scenario,
                                 double ceiling, WorkBudget& work,
                                 const RoundBudget& budget, MilpSolver& solver);
 
-}  // namespace catlas
+}  // namespace catlas::detail

@@ -2,7 +2,10 @@
 // request (Ctrl-C), handed down from plan_round to every stage of the round
 // (the build included) as OMPL's PlannerTerminationCondition is handed to a
 // planner; and a search's budget of work (WorkBudget), counted in the units
-// the search does, with such a Deadline as its safety net. Users: planner.
+// the search does, with such a Deadline as its safety net.
+//
+// Users: planner (budget.hpp, encoder.hpp, encoder/builder.hpp,
+// explore/accept.hpp, explore/explore.hpp, improve.hpp).
 #pragma once
 
 #include <algorithm>
@@ -12,7 +15,7 @@
 #include <limits>
 #include <utility>
 
-namespace catlas {
+namespace catlas::detail {
 
 class Deadline {
  public:
@@ -143,4 +146,4 @@ struct DeadlinePassed : std::exception {
   const char* stage_;
 };
 
-}  // namespace catlas
+}  // namespace catlas::detail

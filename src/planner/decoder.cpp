@@ -7,7 +7,7 @@
 
 #include "catlas/tolerance.hpp"
 
-namespace catlas {
+namespace catlas::detail {
 namespace {
 
 /// Snaps solver noise: values within 1e-9 of an integer become that integer.
@@ -420,4 +420,4 @@ double exploration_value(const Schedule& schedule, const Scenario& sc,
   return total;
 }
 
-}  // namespace catlas
+}  // namespace catlas::detail

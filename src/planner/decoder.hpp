@@ -1,5 +1,12 @@
 // Class-level MILP solution to one trajectory per robot (docs/formulation.md
 // section 12).
+//
+// Users (besides decoder.cpp, which defines it): planner (candidates.cpp,
+// explore/accept.cpp, explore/context.hpp, explore/walks.cpp, graph_start.cpp,
+// improve.cpp, improve.hpp, margin.cpp, pinned_round.cpp, plan_round.cpp);
+// tests: planner/test_decoder.cpp, planner/test_exploration.cpp,
+// planner/test_margin.cpp, planner/test_mip_start.cpp,
+// planner/test_pipeline.cpp, planner/test_planner.cpp.
 #pragma once
 
 #include <vector>
@@ -9,7 +16,7 @@
 #include "plan/schedule.hpp"
 #include "planner/encoder.hpp"
 
-namespace catlas {
+namespace catlas::detail {
 
 /// Decomposes the integer class flows x[e,g,k] into one timeline per robot
 /// (robots of a class are interchangeable: at every (q, k) the robots that
@@ -37,4 +44,4 @@ SightTable sight_table(const Scenario& scenario);
 double exploration_value(const Schedule& schedule, const Scenario& scenario,
                          const SightTable& sight, const Eigen::VectorXd& omega);
 
-}  // namespace catlas
+}  // namespace catlas::detail

@@ -10,7 +10,7 @@
 #include "catlas/tolerance.hpp"
 #include "planner/encoder/builder.hpp"
 
-namespace catlas {
+namespace catlas::detail {
 namespace encoder {
 
 std::string fmt(double v) {
@@ -124,4 +124,4 @@ void fix_robot_flows(const Scenario& sc, const Encoding& enc,
     }
 }
 
-}  // namespace catlas
+}  // namespace catlas::detail

@@ -1,4 +1,13 @@
 // CaTL + resources to a MILP (docs/formulation.md sections 3-8): the encoder.
+//
+// Users (besides encoder.cpp, which defines it): planner (bound.cpp,
+// candidates.hpp, decoder.hpp, encoder/builder.hpp, encoder/operators.hpp,
+// exact_solve.hpp, exploration_bound.hpp, margin_lp.hpp, mip_start.cpp,
+// pinned_round.cpp); tests: planner/test_decoder.cpp, planner/test_encoder.cpp,
+// planner/test_exchange.cpp, planner/test_exploration.cpp,
+// planner/test_graph_start.cpp, planner/test_margin.cpp,
+// planner/test_mip_start.cpp, planner/test_pipeline.cpp,
+// planner/test_planner.cpp.
 #pragma once
 
 #include <Eigen/Core>
@@ -18,7 +27,7 @@
 #include "plan/schedule.hpp"
 #include "planner/deadline.hpp"
 
-namespace catlas {
+namespace catlas::detail {
 
 /// The column of a quantity the model does not have.
 constexpr int kNoColumn = -1;
@@ -319,4 +328,4 @@ inline double value_of(const Value& v, const std::vector<double>& x) {
   return v.is_constant() ? v.constant : x.at(v.var);
 }
 
-}  // namespace catlas
+}  // namespace catlas::detail

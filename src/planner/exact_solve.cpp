@@ -6,7 +6,7 @@
 #include "catlas/tolerance.hpp"
 #include "planner/exploration_bound.hpp"
 
-namespace catlas {
+namespace catlas::detail {
 
 double objective_ceiling(const Encoding& enc, std::optional<double> bound) {
   double ceiling = enc.satisfaction.is_constant() ? enc.satisfaction.constant
@@ -100,4 +100,4 @@ SolveResult solve_exact(const Encoding& enc,
   return r;
 }
 
-}  // namespace catlas
+}  // namespace catlas::detail

@@ -1,5 +1,9 @@
 // The exact solve of a round's model, and the proof by the start that can
 // make it unnecessary.
+//
+// Users (besides exact_solve.cpp, which defines it): planner (pinned_round.cpp,
+// plan_round.cpp); tests: planner/test_exploration.cpp,
+// planner/test_graph_start.cpp, planner/test_pipeline.cpp.
 #pragma once
 
 #include <optional>
@@ -10,7 +14,7 @@
 #include "planner/candidates.hpp"
 #include "planner/encoder.hpp"
 
-namespace catlas {
+namespace catlas::detail {
 
 /// The largest objective the model can reach: J_sat at `bound` (1 without
 /// one; its constant when the formula folded to one) plus the objective
@@ -50,4 +54,4 @@ SolveResult solve_exact(const Encoding& encoding,
                         const SolverOptions& options, const RoundBudget& budget,
                         double ceiling, MilpSolver& solver);
 
-}  // namespace catlas
+}  // namespace catlas::detail

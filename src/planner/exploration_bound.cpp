@@ -9,7 +9,7 @@
 
 #include "catlas/environment.hpp"
 
-namespace catlas {
+namespace catlas::detail {
 
 namespace {
 
@@ -77,4 +77,4 @@ double exploration_ceiling(const Scenario& sc, const Encoding& enc) {
   return sum;
 }
 
-}  // namespace catlas
+}  // namespace catlas::detail

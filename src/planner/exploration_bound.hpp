@@ -1,11 +1,14 @@
 // A bound on the exploration part of the objective (docs/planner.md,
 // "Exploration: the start and the bound").
+//
+// Users (besides exploration_bound.cpp, which defines it): planner
+// (exact_solve.cpp, graph_start.cpp); tests: planner/test_exploration.cpp.
 #pragma once
 
 #include "catlas/scenario.hpp"
 #include "planner/encoder.hpp"
 
-namespace catlas {
+namespace catlas::detail {
 
 /// The number of states robot `robot` can observe at the steps k < K:
 /// |Sees(start)| + ⌊(K − 1)·δ⌋, where Sees(p) = {q : p ∈ Ball_ρ(q)} and δ is
@@ -21,4 +24,4 @@ int observation_capacity(const Scenario& scenario, int robot, int horizon);
 /// all of them.
 double exploration_ceiling(const Scenario& scenario, const Encoding& encoding);
 
-}  // namespace catlas
+}  // namespace catlas::detail

@@ -14,7 +14,7 @@
 #include "planner/decoder.hpp"
 #include "planner/exploration_bound.hpp"
 
-namespace catlas {
+namespace catlas::detail {
 
 Schedule complete_on_graph(const Scenario& sc, const Eigen::MatrixXd& stocks,
                            Schedule plan, const std::map<int, int>& starts,
@@ -176,6 +176,10 @@ std::optional<GraphCandidate> graph_start(const Scenario& sc,
         scored(sc, stocks, omega, options.encoder, waiting_plan(sc), {}, {}));
   return best;
 }
+
+}  // namespace catlas::detail
+
+namespace catlas {
 
 bool graph_first(const Scenario& sc, const PlannerOptions& options) {
   if (!options.heuristic_start || options.encoder.travel_penalty != 0 ||

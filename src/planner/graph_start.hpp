@@ -2,6 +2,9 @@
 // scored without the time-expanded model (docs/planner.md, "The start on the
 // graph"), so that a round whose start meets the ceiling is proven before
 // anything is built.
+//
+// Users (besides graph_start.cpp, which defines it): planner (plan_round.cpp,
+// routing.cpp); tests: planner/test_graph_start.cpp, planner/test_routing.cpp.
 #pragma once
 
 #include <Eigen/Core>
@@ -14,7 +17,7 @@
 #include "plan/schedule.hpp"
 #include "planner/budget.hpp"
 
-namespace catlas {
+namespace catlas::detail {
 
 /// delivery_routes (candidates.hpp) with the loads: every move of a robot
 /// after one of its pickups carries what it has picked up so far (no
@@ -70,4 +73,4 @@ std::optional<GraphCandidate> graph_start(const Scenario& scenario,
                                           double ceiling,
                                           const RoundBudget& budget);
 
-}  // namespace catlas
+}  // namespace catlas::detail

@@ -5,7 +5,7 @@
 #include "check/schedule_monitor.hpp"
 #include "planner/decoder.hpp"
 
-namespace catlas {
+namespace catlas::detail {
 namespace {
 
 // Slack of the floors: solver-free changes reproduce values up to rounding.
@@ -44,4 +44,4 @@ bool Acceptance::accepts(const Schedule& plan, double exploration) const {
   return r.feasible && r.satisfaction >= min_satisfaction_ - kFloorTolerance;
 }
 
-}  // namespace catlas
+}  // namespace catlas::detail

@@ -2,6 +2,10 @@
 // "The round"). Every change is accepted by one rule, Acceptance
 // (improve.cpp); the margin improver (margin.cpp) is declared here, the
 // exploration improvers in planner/explore/explore.hpp.
+//
+// Users (besides improve.cpp, which defines it): planner (explore/accept.hpp,
+// explore/explore.cpp, margin.cpp, plan_round.cpp); tests:
+// planner/test_margin.cpp, planner/test_pipeline.cpp.
 #pragma once
 
 #include <Eigen/Core>
@@ -14,7 +18,7 @@
 #include "planner/deadline.hpp"
 #include "planner/decoder.hpp"
 
-namespace catlas {
+namespace catlas::detail {
 
 /// The rule every improver's change must pass: on the planning stocks the
 /// monitor finds the plan feasible, its J_sat is no lower than
@@ -74,4 +78,4 @@ Schedule add_top_ups(const Scenario& scenario, const Schedule& plan,
                      const Eigen::MatrixXd& stocks,
                      const Eigen::VectorXd& omega);
 
-}  // namespace catlas
+}  // namespace catlas::detail

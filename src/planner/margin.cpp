@@ -11,7 +11,7 @@
 #include "planner/explore/explore.hpp"
 #include "planner/improve.hpp"
 
-namespace catlas {
+namespace catlas::detail {
 namespace {
 
 // What the margin works with: the plan's replayed stocks on the belief, the
@@ -247,4 +247,4 @@ Schedule add_top_ups(const Scenario& sc, const Schedule& plan,
   return margin_of(sc, plan, stocks, omega, false);
 }
 
-}  // namespace catlas
+}  // namespace catlas::detail

@@ -7,7 +7,7 @@
 
 #include "catlas/tolerance.hpp"
 
-namespace catlas {
+namespace catlas::detail {
 namespace {}  // namespace
 
 std::vector<double> spread_margin(const Scenario& sc, const Encoding& enc,
@@ -87,4 +87,4 @@ std::vector<double> spread_margin(const Scenario& sc, const Encoding& enc,
   return r.values;
 }
 
-}  // namespace catlas
+}  // namespace catlas::detail

@@ -1,5 +1,8 @@
 // The margin LP: spare belief stock spread over the claims, on the robot
 // flows of an optimal solution (an improver at the level of the model).
+//
+// Users (besides margin_lp.cpp, which defines it): planner (plan_round.cpp);
+// tests: planner/test_margin.cpp.
 #pragma once
 
 #include <vector>
@@ -8,7 +11,7 @@
 #include "catlas/solver.hpp"
 #include "planner/encoder.hpp"
 
-namespace catlas {
+namespace catlas::detail {
 
 /// On the robot flows of `solution` (an optimal assignment of `encoding`):
 /// robot flows, integer and binary columns and exploration stay at their
@@ -26,4 +29,4 @@ std::vector<double> spread_margin(const Scenario& scenario,
                                   const SolverOptions& options,
                                   MilpSolver& solver);
 
-}  // namespace catlas
+}  // namespace catlas::detail

@@ -10,7 +10,7 @@
 #include "plan/schedule.hpp"
 #include "planner/encoder.hpp"
 
-namespace catlas {
+namespace catlas::detail {
 namespace {
 
 class StartBuilder {
@@ -294,4 +294,4 @@ std::vector<double> assignment_from_plan(const Scenario& scenario,
   return assignment_from_schedule(scenario, encoding, *schedule);
 }
 
-}  // namespace catlas
+}  // namespace catlas::detail

@@ -18,7 +18,7 @@
 #include "planner/encoder.hpp"
 #include "planner/exact_solve.hpp"
 
-namespace catlas {
+namespace catlas::detail {
 
 namespace {
 
@@ -176,4 +176,4 @@ PlanningResult plan_pinned_round(const Scenario& sc,
   return out;
 }
 
-}  // namespace catlas
+}  // namespace catlas::detail

@@ -2,6 +2,8 @@
 // (docs/formulation.md section 11, "Repair") replans the whole horizon with
 // what the robots already did fixed, so that the formula's encoding itself
 // counts what is already satisfied or violated.
+//
+// Users (besides pinned_round.cpp, which defines it): loop (repair.cpp).
 #pragma once
 
 #include <Eigen/Core>
@@ -13,7 +15,7 @@
 #include "catlas/scenario.hpp"
 #include "catlas/solver.hpp"
 
-namespace catlas {
+namespace catlas::detail {
 
 /// What a pinned round keeps of `plan` (a complete plan of the round's
 /// scenario, whose robots all have classes of one robot each, so that a
@@ -55,4 +57,4 @@ PlanningResult plan_pinned_round(const Scenario& scenario,
                                  const PlannerOptions& options,
                                  MilpSolver& solver, const PrefixPins& pins);
 
-}  // namespace catlas
+}  // namespace catlas::detail

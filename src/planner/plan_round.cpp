@@ -20,6 +20,39 @@
 namespace catlas {
 namespace {
 
+using detail::add_margin;
+using detail::add_top_ups;
+using detail::best_candidate;
+using detail::Candidate;
+using detail::DeadlinePassed;
+using detail::decode_schedule;
+using detail::encode;
+using detail::Encoding;
+using detail::exploration_value;
+using detail::explored;
+using detail::graph_ceiling;
+using detail::graph_start;
+using detail::GraphCandidate;
+using detail::make_candidate;
+using detail::monitor_schedule;
+using detail::objective_ceiling;
+using detail::proof_by_start;
+using detail::RoundBudget;
+using detail::Schedule;
+using detail::search_earlier_starts;
+using detail::search_work;
+using detail::SearchStop;
+using detail::SearchWork;
+using detail::seconds_since;
+using detail::solve_exact;
+using detail::spread_margin;
+using detail::start_as_incumbent;
+using detail::StopLog;
+using detail::to_plan;
+using detail::value_of;
+using detail::waiting_plan;
+using detail::WorkBudget;
+
 /// The resource bound as a valid row z_φ ≤ bound: CBC's LP bound starts
 /// there instead of near 1 when the stocks cannot pay for every task.
 std::optional<double> add_satisfaction_bound(const Scenario& sc,

@@ -10,7 +10,7 @@
 #include "planner/candidates.hpp"
 #include "planner/graph_start.hpp"
 
-namespace catlas {
+namespace catlas::detail {
 namespace {
 
 /// One region state of one task instance: where robots must be and stocks
@@ -542,4 +542,4 @@ std::vector<Schedule> courier_routes(const Scenario& sc,
   return out;
 }
 
-}  // namespace catlas
+}  // namespace catlas::detail

@@ -12,6 +12,10 @@
 
 namespace catlas {
 
+namespace {
+namespace report = detail::report;
+}  // namespace
+
 std::string xml_escape(std::string_view text) {
   std::string out;
   out.reserve(text.size());

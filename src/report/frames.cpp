@@ -10,7 +10,7 @@
 #include "catlas/tolerance.hpp"
 #include "check/replay.hpp"
 
-namespace catlas::report {
+namespace catlas::detail::report {
 
 void check_plan_states(const Environment& env, const Plan& plan,
                        const std::string& file) {
@@ -223,4 +223,4 @@ std::vector<Parting> partings(const Scenario& sc, const PlanFrames& planned,
   return out;
 }
 
-}  // namespace catlas::report
+}  // namespace catlas::detail::report

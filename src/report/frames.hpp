@@ -4,6 +4,9 @@
 // Computed by the monitor's own replay (check/replay.hpp), so that the
 // numbers drawn are those `catlas check` replays. Private to the report
 // stage.
+//
+// Users (besides frames.cpp, which defines it): report (map.cpp, viewer.cpp);
+// tests: report/test_viewer.cpp.
 #pragma once
 
 #include <Eigen/Core>
@@ -15,7 +18,7 @@
 #include "catlas/scenario.hpp"
 #include "report/map_geometry.hpp"
 
-namespace catlas::report {
+namespace catlas::detail::report {
 
 /// Where a robot is at one time step: at a state, or on the edge from→to,
 /// `fraction` of the way along it (0 < fraction < 1).
@@ -106,4 +109,4 @@ std::vector<std::vector<Point>> robot_pixels(const MapGeometry& geo,
 /// A load or a stock column as text: "2 h1, 0.5 h2" ("nothing" if empty).
 std::string amounts_text(const Scenario& sc, const Eigen::VectorXd& v);
 
-}  // namespace catlas::report
+}  // namespace catlas::detail::report

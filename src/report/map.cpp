@@ -18,6 +18,8 @@
 namespace catlas {
 namespace {
 
+namespace report = detail::report;
+
 using report::amount_text;
 using report::Box;
 using report::kPad;
@@ -102,7 +104,7 @@ struct Legend {
 
 }  // namespace
 
-namespace report {
+namespace detail::report {
 
 std::string map_svg(const Scenario& sc, const MapLayers& layers,
                     bool viewer_base) {
@@ -458,7 +460,7 @@ std::string map_svg(const Scenario& sc, const MapLayers& layers,
          legend.svg + "</g>\n</svg>\n";
 }
 
-}  // namespace report
+}  // namespace detail::report
 
 std::string render_map_svg(const Scenario& sc, const MapLayers& layers) {
   return report::map_svg(sc, layers, false);

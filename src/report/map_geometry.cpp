@@ -8,7 +8,7 @@
 #include "catlas/render.hpp"
 #include "catlas/tolerance.hpp"
 
-namespace catlas::report {
+namespace catlas::detail::report {
 namespace {
 
 constexpr double kMaxMapWidth = 760;
@@ -288,4 +288,4 @@ std::string amount_text(double v) {
   return buf;
 }
 
-}  // namespace catlas::report
+}  // namespace catlas::detail::report

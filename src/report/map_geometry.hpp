@@ -2,6 +2,10 @@
 // at a time step and the HTML viewer (viewer.cpp): where each state is drawn,
 // the transform from world coordinates (y up) to pixels (y down), and the
 // small SVG helpers. Private to the report stage.
+//
+// Users (besides map_geometry.cpp, which defines it): report (charts.cpp,
+// frames.hpp, map.cpp, viewer.cpp); tests: report/svg_shapes.hpp,
+// report/test_viewer.cpp.
 #pragma once
 
 #include <string>
@@ -12,7 +16,7 @@
 #include "catlas/render.hpp"
 #include "catlas/scenario.hpp"
 
-namespace catlas::report {
+namespace catlas::detail::report {
 
 /// Left and right padding of the map, the height of the title above it.
 inline constexpr double kPad = 16;
@@ -93,4 +97,4 @@ std::string amount_text(double v);
 std::string map_svg(const Scenario& sc, const MapLayers& layers,
                     bool viewer_base);
 
-}  // namespace catlas::report
+}  // namespace catlas::detail::report

@@ -19,6 +19,8 @@
 namespace catlas {
 namespace {
 
+namespace report = detail::report;
+
 using nlohmann::json;
 using report::Box;
 using report::MapGeometry;

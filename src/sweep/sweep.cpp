@@ -26,6 +26,8 @@
 namespace catlas {
 namespace {
 
+namespace json_reader = detail::json_reader;
+
 using Json = nlohmann::json;
 
 constexpr int kMinGrid = 2, kMaxGrid = 100;

@@ -24,6 +24,8 @@
 namespace catlas {
 namespace {
 
+namespace json_reader = detail::json_reader;
+
 using Json = nlohmann::ordered_json;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr long long kMaxInt = std::numeric_limits<int>::max();

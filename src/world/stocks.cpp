@@ -9,6 +9,8 @@
 namespace catlas {
 namespace {
 
+namespace json_reader = detail::json_reader;
+
 using json_reader::Dialect;
 using json_reader::key_path;
 using json_reader::Reader;

@@ -7,6 +7,7 @@
 #include "check/replay.hpp"
 
 using namespace catlas;
+using namespace catlas::detail;
 using check::ClaimStatus;
 using check::PickupPolicy;
 

@@ -11,6 +11,7 @@
 #include "plan/schedule.hpp"
 
 using namespace catlas;
+using namespace catlas::detail;
 
 namespace {
 

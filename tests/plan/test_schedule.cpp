@@ -8,6 +8,7 @@
 #include "plan/schedule.hpp"
 
 using namespace catlas;
+using namespace catlas::detail;
 
 namespace {
 

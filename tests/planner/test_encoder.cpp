@@ -11,6 +11,7 @@
 #include "planner/encoder.hpp"
 
 using namespace catlas;
+using namespace catlas::detail;
 
 namespace {
 

@@ -18,6 +18,7 @@
 #include "planner/encoder.hpp"
 
 using namespace catlas;
+using namespace catlas::detail;
 using catlas::testing::exact_planner;
 using catlas::testing::Setup;
 

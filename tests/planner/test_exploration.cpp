@@ -26,6 +26,7 @@
 #include "planner/explore/explore.hpp"
 
 using namespace catlas;
+using namespace catlas::detail;
 using namespace catlas::testing;
 
 namespace {

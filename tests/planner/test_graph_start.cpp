@@ -24,6 +24,7 @@
 #include "planner/graph_start.hpp"
 
 using namespace catlas;
+using namespace catlas::detail;
 
 namespace {
 

@@ -27,6 +27,7 @@
 #include "scoped_env.hpp"
 
 using namespace catlas;
+using namespace catlas::detail;
 
 namespace {
 

@@ -20,6 +20,7 @@
 #include "planner/tiny_setups.hpp"
 
 using namespace catlas;
+using namespace catlas::detail;
 using namespace catlas::testing;
 
 namespace {

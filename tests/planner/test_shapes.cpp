@@ -18,6 +18,7 @@
 #include "planner/candidates.hpp"
 
 using namespace catlas;
+using namespace catlas::detail;
 
 namespace {
 

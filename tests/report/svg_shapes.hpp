@@ -83,7 +83,7 @@ inline std::vector<SvgShape> svg_shapes(const std::string& svg) {
       const size_t begin = it->position(0) + it->length(0);
       s.text = svg.substr(begin, svg.find("</text>", begin) - begin);
       const double size = s.number("font-size", 12);
-      const double w = catlas::report::text_width(s.text, size);
+      const double w = catlas::detail::report::text_width(s.text, size);
       const std::string anchor = s.get("text-anchor");
       const double x = s.number("x");
       s.x0 = anchor == "middle" ? x - w / 2 : anchor == "end" ? x - w : x;

@@ -18,6 +18,7 @@
 #include "temp_dir.hpp"
 
 using namespace catlas;
+using namespace catlas::detail;
 
 namespace {
 

@@ -22,6 +22,7 @@
 #include "temp_dir.hpp"
 
 using namespace catlas;
+using namespace catlas::detail;
 using catlas_test::svg_group;
 using catlas_test::svg_shapes;
 using catlas_test::SvgShape;

@@ -2,6 +2,9 @@
 // files of src/planner/encoder/: flows.cpp (robot and resource flows,
 // reachability, capacity, stocks), formula.cpp (the formula recursion,
 // predicates, tasks, claims) and objective.cpp (exploration, objective).
+//
+// Users: planner (encoder.cpp); planner/encoder (flows.cpp, formula.cpp,
+// objective.cpp).
 #pragma once
 
 #include <Eigen/Core>
@@ -19,7 +22,7 @@
 #include "planner/deadline.hpp"
 #include "planner/encoder.hpp"
 
-namespace catlas {
+namespace catlas::detail {
 namespace encoder {
 
 /// The concatenation of `parts` in one allocation (model names are built
@@ -236,4 +239,4 @@ class Builder {
 };
 
 }  // namespace encoder
-}  // namespace catlas
+}  // namespace catlas::detail

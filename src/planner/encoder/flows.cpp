@@ -10,7 +10,7 @@
 #include "catlas/tolerance.hpp"
 #include "planner/encoder/builder.hpp"
 
-namespace catlas {
+namespace catlas::detail {
 namespace encoder {
 
 // ---- robot flows ------------------------------------------------------------
@@ -556,4 +556,4 @@ void Builder::resource_rows() {
 }
 
 }  // namespace encoder
-}  // namespace catlas
+}  // namespace catlas::detail

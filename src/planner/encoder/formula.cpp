@@ -14,7 +14,7 @@
 #include "planner/encoder/builder.hpp"
 #include "planner/encoder/operators.hpp"
 
-namespace catlas {
+namespace catlas::detail {
 namespace encoder {
 
 // ---- task instance times ----------------------------------------------------
@@ -352,4 +352,4 @@ Value Builder::formula_value(const FormulaNode* node, int t) {
 }
 
 }  // namespace encoder
-}  // namespace catlas
+}  // namespace catlas::detail

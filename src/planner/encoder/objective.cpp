@@ -4,7 +4,7 @@
 
 #include "planner/encoder/builder.hpp"
 
-namespace catlas {
+namespace catlas::detail {
 namespace encoder {
 
 void Builder::exploration() {
@@ -51,4 +51,4 @@ void Builder::objective() {
 }
 
 }  // namespace encoder
-}  // namespace catlas
+}  // namespace catlas::detail

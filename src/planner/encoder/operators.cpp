@@ -5,7 +5,7 @@
 
 #include "catlas/tolerance.hpp"
 
-namespace catlas {
+namespace catlas::detail {
 
 Emitted emit_mean(MilpModel& model,
                   const std::vector<std::pair<Value, double>>& parts,
@@ -76,4 +76,4 @@ Emitted emit_max(MilpModel& model, const std::vector<Value>& operands,
   return Emitted{Value{z, 0}, true, 0};
 }
 
-}  // namespace catlas
+}  // namespace catlas::detail

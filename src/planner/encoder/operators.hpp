@@ -1,6 +1,9 @@
 // The rows of the formula's two operators, mean and max, on any MilpModel:
 // the round's encoding (builder.hpp) and the formula bound (bound.cpp) emit
 // them alike (docs/formulation.md section 6, "Encoding").
+//
+// Users (besides operators.cpp, which defines it): planner (bound.cpp);
+// planner/encoder (formula.cpp).
 #pragma once
 
 #include <string>
@@ -10,7 +13,7 @@
 #include "catlas/milp.hpp"
 #include "planner/encoder.hpp"
 
-namespace catlas {
+namespace catlas::detail {
 
 /// What an operator emitted: its value, and whether that is a fresh column
 /// (else a constant or one of the operands, returned as it is).
@@ -44,4 +47,4 @@ struct MaxColumns {
 Emitted emit_max(MilpModel& model, const std::vector<Value>& operands,
                  const std::string& name, MaxColumns* columns = nullptr);
 
-}  // namespace catlas
+}  // namespace catlas::detail

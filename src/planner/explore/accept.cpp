@@ -6,7 +6,7 @@
 #include "catlas/tolerance.hpp"
 #include "planner/decoder.hpp"
 
-namespace catlas {
+namespace catlas::detail {
 
 bool AcceptStep::offer(Schedule& plan, Schedule& trial, GainRule gain,
                        const char* move, size_t robot) {
@@ -39,4 +39,4 @@ bool AcceptStep::holds(const Schedule& plan, const char* move) {
   return true;
 }
 
-}  // namespace catlas
+}  // namespace catlas::detail

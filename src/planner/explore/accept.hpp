@@ -1,6 +1,9 @@
 // The exploration searches' one accept step: a trial plan offered, its J_exp
 // computed once, kept by one of two gain rules and Acceptance, the move that
 // made it counted by name.
+//
+// Users (besides accept.cpp, which defines it): planner/explore (detours.hpp,
+// explore.hpp, local_search.hpp, reroute.hpp, route_search.hpp, windows.hpp).
 #pragma once
 
 #include <cstddef>
@@ -12,7 +15,7 @@
 #include "planner/explore/context.hpp"
 #include "planner/improve.hpp"
 
-namespace catlas {
+namespace catlas::detail {
 
 /// Accepted moves by name (AcceptStep::offer's `move`), over the searches
 /// given the counts.
@@ -68,4 +71,4 @@ class AcceptStep {
   MoveCounts* counts_;
 };
 
-}  // namespace catlas
+}  // namespace catlas::detail

@@ -5,7 +5,7 @@
 
 #include "catlas/tolerance.hpp"
 
-namespace catlas {
+namespace catlas::detail {
 namespace {
 
 /// A partial walk of the beam: where and when it is, the stops done (a
@@ -148,4 +148,4 @@ bool beam_walk(const ExploreContext& ctx, Schedule& plan, size_t j,
   return true;
 }
 
-}  // namespace catlas
+}  // namespace catlas::detail

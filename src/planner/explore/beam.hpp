@@ -1,5 +1,8 @@
 // The beam over walks: the widest of the walk strategies, and the one that
 // does a stretch's stops (the reroutes).
+//
+// Users (besides beam.cpp, which defines it): planner/explore (reroute.cpp,
+// walks.cpp).
 #pragma once
 
 #include <cstddef>
@@ -10,7 +13,7 @@
 #include "planner/explore/stops.hpp"
 #include "planner/explore/walks.hpp"
 
-namespace catlas {
+namespace catlas::detail {
 
 /// The beam walk over window w of robot j: partial walks by arrival time
 /// (edges other than self-loops; only those that can still reach k1's
@@ -25,4 +28,4 @@ bool beam_walk(const ExploreContext& ctx, Schedule& plan, size_t j,
                const Window& w, const std::vector<Stop>& stops = {},
                int width = ExploreTuning::kBeamWidth);
 
-}  // namespace catlas
+}  // namespace catlas::detail

@@ -6,7 +6,7 @@
 #include "catlas/limits.hpp"
 #include "catlas/tolerance.hpp"
 
-namespace catlas {
+namespace catlas::detail {
 
 Distances all_pairs(const Environment& env) {
   Distances d;
@@ -119,4 +119,4 @@ std::vector<int> ExploreContext::anchors(const Schedule& plan, size_t j) const {
   return out;
 }
 
-}  // namespace catlas
+}  // namespace catlas::detail

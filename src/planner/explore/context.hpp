@@ -1,6 +1,9 @@
 // What the exploration improvers precompute once for a scenario, stocks and
 // Ω (docs/planner.md, "Exploration: the start and the bound"), and their
 // tuning.
+//
+// Users (besides context.cpp, which defines it): planner/explore (accept.hpp,
+// beam.hpp, explore.hpp, stops.hpp, walks.hpp, windows.hpp).
 #pragma once
 
 #include <Eigen/Core>
@@ -13,7 +16,7 @@
 #include "plan/schedule.hpp"
 #include "planner/decoder.hpp"
 
-namespace catlas {
+namespace catlas::detail {
 
 /// The exploration improvers' tuning constants.
 struct ExploreTuning {
@@ -102,4 +105,4 @@ struct ExploreContext {
 /// Robot route rp's state at step k (-1 on an edge).
 inline int state_at(const RobotRoute& rp, int k) { return rp.state_at(k); }
 
-}  // namespace catlas
+}  // namespace catlas::detail

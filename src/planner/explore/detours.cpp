@@ -5,7 +5,7 @@
 
 #include "planner/explore/walks.hpp"
 
-namespace catlas {
+namespace catlas::detail {
 namespace {
 
 /// Whether a shipment of route rp departs at step k.
@@ -101,4 +101,4 @@ bool shift_detour(Schedule& plan, size_t j, AcceptStep& step) {
   return false;
 }
 
-}  // namespace catlas
+}  // namespace catlas::detail

@@ -1,4 +1,6 @@
 // The shifted detours: a later wait pays for a walk earlier in the route.
+//
+// Users (besides detours.cpp, which defines it): planner/explore (windows.cpp).
 #pragma once
 
 #include <cstddef>
@@ -6,7 +8,7 @@
 #include "plan/schedule.hpp"
 #include "planner/explore/accept.hpp"
 
-namespace catlas {
+namespace catlas::detail {
 
 /// A detour from an earlier state paid for by a later wait: the robot
 /// waits Δ ≤ ExploreTuning::kMaxShift steps at its state of step k0
@@ -17,4 +19,4 @@ namespace catlas {
 /// ("detour"). Whether the plan changed.
 bool shift_detour(Schedule& plan, size_t j, AcceptStep& step);
 
-}  // namespace catlas
+}  // namespace catlas::detail

@@ -9,7 +9,7 @@
 #include "planner/explore/windows.hpp"
 #include "planner/improve.hpp"
 
-namespace catlas {
+namespace catlas::detail {
 namespace {
 
 /// The rule of a search from `plan` (its floors, J_exp by the context's
@@ -94,4 +94,4 @@ Schedule explore_routes(const Scenario& scenario, const Schedule& plan,
   return explore_routes(ExploreContext(scenario, stocks, omega), plan, work);
 }
 
-}  // namespace catlas
+}  // namespace catlas::detail

@@ -2,6 +2,9 @@
 // the bound"): the plan's waits and the slack of its routes turned into
 // walks through uncertain states, each change kept by one accept step
 // (accept.hpp).
+//
+// Users (besides explore.cpp, which defines it): planner (candidates.cpp,
+// margin.cpp); tests: planner/test_exploration.cpp.
 #pragma once
 
 #include <Eigen/Core>
@@ -12,7 +15,7 @@
 #include "planner/explore/accept.hpp"
 #include "planner/explore/context.hpp"
 
-namespace catlas {
+namespace catlas::detail {
 
 /// Exploration improver: every stretch in which a robot waits at one state
 /// is replaced, one at a time, by a greedy walk through the states that add
@@ -85,4 +88,4 @@ Schedule explore_windows(const ExploreContext& context, const Schedule& plan,
 Schedule explore_routes(const ExploreContext& context, const Schedule& plan,
                         WorkBudget& work, MoveCounts* moves = nullptr);
 
-}  // namespace catlas
+}  // namespace catlas::detail

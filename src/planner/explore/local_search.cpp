@@ -7,7 +7,7 @@
 #include "planner/explore/walks.hpp"
 #include "planner/explore/windows.hpp"
 
-namespace catlas {
+namespace catlas::detail {
 
 bool window_passes(Schedule& plan, AcceptStep& step) {
   bool changed = false;
@@ -76,4 +76,4 @@ bool kick(Schedule& plan, AcceptStep& step) {
   return changed;
 }
 
-}  // namespace catlas
+}  // namespace catlas::detail

@@ -1,5 +1,8 @@
 // The window search's passes over the robots, and the kicks that undo a
 // robot's walks for the others to search again.
+//
+// Users (besides local_search.cpp, which defines it): planner/explore
+// (explore.cpp).
 #pragma once
 
 #include <cstddef>
@@ -7,7 +10,7 @@
 #include "plan/schedule.hpp"
 #include "planner/explore/accept.hpp"
 
-namespace catlas {
+namespace catlas::detail {
 
 /// Passes over the robots (at most ExploreTuning::kPasses), each robot
 /// changed by improve_robot at most kChangesPerRobot times, until a pass
@@ -29,4 +32,4 @@ bool local_search(Schedule& plan, AcceptStep& step, size_t last);
 /// kick is kept. Whether the plan changed.
 bool kick(Schedule& plan, AcceptStep& step);
 
-}  // namespace catlas
+}  // namespace catlas::detail

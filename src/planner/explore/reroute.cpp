@@ -7,7 +7,7 @@
 #include "planner/explore/beam.hpp"
 #include "planner/explore/stops.hpp"
 
-namespace catlas {
+namespace catlas::detail {
 
 bool reroute(Schedule& plan, AcceptStep& step) {
   const ExploreContext& ctx = step.context();
@@ -42,4 +42,4 @@ bool reroute(Schedule& plan, AcceptStep& step) {
   return changed;
 }
 
-}  // namespace catlas
+}  // namespace catlas::detail

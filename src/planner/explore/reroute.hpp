@@ -1,11 +1,13 @@
 // The reroutes: each stretch of a route between its anchors walked again by
 // the beam, its stops done in any order.
+//
+// Users (besides reroute.cpp, which defines it): planner/explore (explore.cpp).
 #pragma once
 
 #include "plan/schedule.hpp"
 #include "planner/explore/accept.hpp"
 
-namespace catlas {
+namespace catlas::detail {
 
 /// For each robot and each stretch between consecutive anchors (and 0 and
 /// K), a beam walk (kRerouteWidth wide) that does the stretch's stops in
@@ -15,4 +17,4 @@ namespace catlas {
 /// cannot. Whether the plan changed.
 bool reroute(Schedule& plan, AcceptStep& step);
 
-}  // namespace catlas
+}  // namespace catlas::detail

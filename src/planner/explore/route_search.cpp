@@ -9,7 +9,7 @@
 #include "catlas/tolerance.hpp"
 #include "planner/explore/stops.hpp"
 
-namespace catlas {
+namespace catlas::detail {
 namespace {
 
 /// A hash of a walk's moves (edge and step).
@@ -353,4 +353,4 @@ bool slide_claims(Schedule& plan, AcceptStep& step) {
   return moved;
 }
 
-}  // namespace catlas
+}  // namespace catlas::detail

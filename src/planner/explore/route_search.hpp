@@ -1,6 +1,9 @@
 // The exact route search (docs/planner.md, "The exact route"): each robot's
 // whole route searched again depth-first with the others' fixed, and the
 // claims slid late to free the steps before them.
+//
+// Users (besides route_search.cpp, which defines it): planner/explore
+// (explore.cpp).
 #pragma once
 
 #include <cstddef>
@@ -10,7 +13,7 @@
 #include "plan/schedule.hpp"
 #include "planner/explore/accept.hpp"
 
-namespace catlas {
+namespace catlas::detail {
 
 /// By robot: the walks the exact route sweeps have written or left.
 using RouteTabu = std::vector<std::set<size_t>>;
@@ -29,4 +32,4 @@ bool exact_routes(Schedule& plan, AcceptStep& step, RouteTabu& tabu);
 /// route search. Whether a claim moved.
 bool slide_claims(Schedule& plan, AcceptStep& step);
 
-}  // namespace catlas
+}  // namespace catlas::detail

@@ -4,7 +4,7 @@
 
 #include "catlas/tolerance.hpp"
 
-namespace catlas {
+namespace catlas::detail {
 
 std::vector<double> cargo(const Scenario& sc, const std::vector<Stop>& stops,
                           unsigned done) {
@@ -143,4 +143,4 @@ std::optional<std::vector<Stop>> stops_of(const ExploreContext& ctx,
   return out;
 }
 
-}  // namespace catlas
+}  // namespace catlas::detail

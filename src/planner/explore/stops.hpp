@@ -1,6 +1,9 @@
 // The stops of a stretch of a route: the states where its shipments change
 // the stock, which a walk that replaces the stretch must still do (the
 // reroutes' beam and the exact route search).
+//
+// Users (besides stops.cpp, which defines it): planner/explore (beam.hpp,
+// reroute.cpp, route_search.cpp).
 #pragma once
 
 #include <algorithm>
@@ -12,7 +15,7 @@
 #include "plan/schedule.hpp"
 #include "planner/explore/context.hpp"
 
-namespace catlas {
+namespace catlas::detail {
 
 /// A state where robot j's shipments in a window change the stock: `net`
 /// (by resource) is what the robot leaves there, negative where it takes.
@@ -91,4 +94,4 @@ std::optional<std::vector<Stop>> stops_of(const ExploreContext& ctx,
                                           const Schedule& plan, size_t j,
                                           int k0, int k1);
 
-}  // namespace catlas
+}  // namespace catlas::detail

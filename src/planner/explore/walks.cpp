@@ -4,7 +4,7 @@
 #include "planner/decoder.hpp"
 #include "planner/explore/beam.hpp"
 
-namespace catlas {
+namespace catlas::detail {
 
 bool walk(const ExploreContext& ctx, Schedule& plan, size_t j, const Window& w,
           Strategy strategy) {
@@ -92,4 +92,4 @@ bool straight(const ExploreContext& ctx, Schedule& plan, size_t j,
   return true;
 }
 
-}  // namespace catlas
+}  // namespace catlas::detail

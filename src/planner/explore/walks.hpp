@@ -1,5 +1,8 @@
 // The walks a search writes into a window of a route: greedy ones through
 // the states that add the most Ω, and the straight way back.
+//
+// Users (besides walks.cpp, which defines it): planner/explore (beam.hpp,
+// detours.cpp, local_search.cpp, windows.hpp).
 #pragma once
 
 #include <cstddef>
@@ -8,7 +11,7 @@
 #include "plan/schedule.hpp"
 #include "planner/explore/context.hpp"
 
-namespace catlas {
+namespace catlas::detail {
 
 /// A stretch of a robot's route a walk may replace.
 struct Window {
@@ -39,4 +42,4 @@ void go(const ExploreContext& ctx, int& at, int v, int& t,
 bool straight(const ExploreContext& ctx, Schedule& plan, size_t j,
               const Window& w);
 
-}  // namespace catlas
+}  // namespace catlas::detail

@@ -5,7 +5,7 @@
 #include "catlas/environment.hpp"
 #include "planner/explore/detours.hpp"
 
-namespace catlas {
+namespace catlas::detail {
 
 std::vector<std::pair<int, int>> idle_stretches(const ExploreContext& ctx,
                                                 const RobotRoute& rp) {
@@ -107,4 +107,4 @@ bool improve_robot(Schedule& plan, size_t j, AcceptStep& step) {
   return shift_detour(plan, j, step);
 }
 
-}  // namespace catlas
+}  // namespace catlas::detail

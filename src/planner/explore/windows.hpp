@@ -1,5 +1,8 @@
 // The window moves: a robot's route cut into windows with slack (or its idle
 // stretches), each replaced in turn by a walk until one is accepted.
+//
+// Users (besides windows.cpp, which defines it): planner/explore (explore.cpp,
+// local_search.cpp).
 #pragma once
 
 #include <cstddef>
@@ -11,7 +14,7 @@
 #include "planner/explore/context.hpp"
 #include "planner/explore/walks.hpp"
 
-namespace catlas {
+namespace catlas::detail {
 
 /// Maximal [k0, k1] with the robot at one state throughout, k1 > k0 + 1,
 /// longest first.
@@ -36,4 +39,4 @@ bool improve_stretches(Schedule& plan, AcceptStep& step);
 /// shifted detour (shift_detour). Whether the plan changed.
 bool improve_robot(Schedule& plan, size_t j, AcceptStep& step);
 
-}  // namespace catlas
+}  // namespace catlas::detail
