@@ -12,6 +12,7 @@
 #include "catlas/loop.hpp"
 #include "catlas/tolerance.hpp"
 #include "catlas/travel.hpp"
+#include "planner/bound.hpp"
 #include "planner/candidates.hpp"
 #include "planner/pinned_round.hpp"
 
@@ -21,6 +22,7 @@ namespace {
 
 using detail::plan_pinned_round;
 using detail::PrefixPins;
+using detail::satisfaction_bound;
 using detail::search_work;
 
 // The first pickup of `planned` at a departure time >= `from` that took less

@@ -1,5 +1,7 @@
 // Upper bounds on J_sat: the resource bound of a flat formula and the
 // formula bound of any shape (docs/planner.md, "Bounds").
+#include "planner/bound.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -14,13 +16,8 @@
 #include "planner/encoder.hpp"
 #include "planner/encoder/operators.hpp"
 
-namespace catlas {
+namespace catlas::detail {
 namespace {
-
-using detail::emit_max;
-using detail::emit_mean;
-using detail::kNoColumn;
-using detail::Value;
 
 /// The bound models' node limit: kBoundNodesPerColumn a column, at least
 /// kMinBoundNodes (a search stopped there keeps the bound it proved).
@@ -371,4 +368,4 @@ std::optional<double> satisfaction_bound(const Scenario& sc,
   return best;
 }
 
-}  // namespace catlas
+}  // namespace catlas::detail

@@ -12,6 +12,7 @@
 #include "catlas/monitor.hpp"
 #include "catlas/tolerance.hpp"
 #include "plan/schedule.hpp"
+#include "planner/bound.hpp"
 #include "planner/budget.hpp"
 #include "planner/candidates.hpp"
 #include "planner/decoder.hpp"

@@ -9,6 +9,7 @@
 #include "catlas/limits.hpp"
 #include "catlas/planner.hpp"
 #include "catlas/tolerance.hpp"
+#include "planner/bound.hpp"
 #include "planner/budget.hpp"
 #include "planner/candidates.hpp"
 #include "planner/decoder.hpp"
@@ -38,6 +39,7 @@ using detail::monitor_schedule;
 using detail::objective_ceiling;
 using detail::proof_by_start;
 using detail::RoundBudget;
+using detail::satisfaction_bound;
 using detail::Schedule;
 using detail::search_earlier_starts;
 using detail::search_work;

@@ -18,9 +18,11 @@
 #include "catlas/scenario.hpp"
 #include "catlas/solver.hpp"
 #include "catlas/stocks.hpp"
+#include "planner/bound.hpp"
 #include "planner/brute_force.hpp"
 
 using namespace catlas;
+using namespace catlas::detail;
 using namespace catlas::testing;
 
 namespace {

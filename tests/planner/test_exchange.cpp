@@ -14,6 +14,7 @@
 #include "catlas/plan.hpp"
 #include "catlas/planner.hpp"
 #include "catlas/scenario.hpp"
+#include "planner/bound.hpp"
 #include "planner/brute_force.hpp"
 #include "planner/encoder.hpp"
 

@@ -22,6 +22,7 @@
 #include "catlas/planner.hpp"
 #include "catlas/scenario.hpp"
 #include "catlas/solver.hpp"
+#include "planner/bound.hpp"
 #include "planner/brute_force.hpp"
 #include "planner/candidates.hpp"
 #include "planner/decoder.hpp"

@@ -11,9 +11,11 @@
 #include "catlas/formula.hpp"
 #include "catlas/monitor.hpp"
 #include "catlas/planner.hpp"
+#include "planner/bound.hpp"
 #include "planner/brute_force.hpp"
 
 using namespace catlas;
+using namespace catlas::detail;
 using namespace catlas::testing;
 
 namespace {
