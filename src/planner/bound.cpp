@@ -1,5 +1,7 @@
 // Upper bounds on J_sat: the resource bound of a flat formula and the
 // formula bound of any shape (docs/planner.md, "Bounds").
+#include "planner/bound.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -14,7 +16,7 @@
 #include "planner/encoder.hpp"
 #include "planner/encoder/operators.hpp"
 
-namespace catlas {
+namespace catlas::detail {
 namespace {
 
 /// The bound models' node limit: kBoundNodesPerColumn a column, at least
@@ -366,4 +368,4 @@ std::optional<double> satisfaction_bound(const Scenario& sc,
   return best;
 }
 
-}  // namespace catlas
+}  // namespace catlas::detail

@@ -12,13 +12,14 @@
 #include "catlas/monitor.hpp"
 #include "catlas/tolerance.hpp"
 #include "plan/schedule.hpp"
+#include "planner/bound.hpp"
 #include "planner/budget.hpp"
 #include "planner/candidates.hpp"
 #include "planner/decoder.hpp"
 #include "planner/encoder.hpp"
 #include "planner/exact_solve.hpp"
 
-namespace catlas {
+namespace catlas::detail {
 
 namespace {
 
@@ -183,4 +184,4 @@ PlanningResult plan_pinned_round(const Scenario& sc,
   return out;
 }
 
-}  // namespace catlas
+}  // namespace catlas::detail

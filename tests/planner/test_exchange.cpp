@@ -14,10 +14,12 @@
 #include "catlas/plan.hpp"
 #include "catlas/planner.hpp"
 #include "catlas/scenario.hpp"
+#include "planner/bound.hpp"
 #include "planner/brute_force.hpp"
 #include "planner/encoder.hpp"
 
 using namespace catlas;
+using namespace catlas::detail;
 using catlas::testing::exact_planner;
 using catlas::testing::Setup;
 

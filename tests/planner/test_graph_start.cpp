@@ -26,6 +26,7 @@
 #include "planner/graph_start.hpp"
 
 using namespace catlas;
+using namespace catlas::detail;
 
 namespace {
 
