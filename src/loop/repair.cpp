@@ -637,9 +637,7 @@ Plan seen_until(const Plan& executed, int k) {
   return p;
 }
 
-}  // namespace
-
-namespace {
+// Whether the model of `world` fits the memory limit (check_model_size).
 bool model_fits(const Scenario& world) {
   try {
     check_model_size(world);
@@ -648,6 +646,7 @@ bool model_fits(const Scenario& world) {
     return false;
   }
 }
+
 }  // namespace
 
 std::optional<std::string> repair_unsupported(const Scenario& world) {
@@ -865,11 +864,13 @@ RepairedPlan repair_plan(const Scenario& world, const Plan& plan,
     // Going on already reaches the round's satisfaction bound on what the
     // robots know: no plan can be taken over it (the rule asks for a higher
     // J_sat), so none is solved.
-    problem->pins.satisfaction_bound =
+    // (1 without one: J_sat's own bound, and the round need not look again.)
+    const double bound =
         satisfaction_bound(problem->world, known_view, *solver,
-                           std::max(1.0, options.planner.solver.time_limit_s));
-    if (before->report.satisfaction >=
-        problem->pins.satisfaction_bound.value_or(1.0) - 1e-9) {
+                           std::max(1.0, options.planner.solver.time_limit_s))
+            .value_or(1.0);
+    problem->pins.satisfaction_bound = bound;
+    if (before->report.satisfaction >= bound - 1e-9) {
       rec.status = "skipped";
       rec.expected_before = before->report.satisfaction;
       rec.expected_after = before->report.satisfaction;
