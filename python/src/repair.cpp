@@ -107,9 +107,10 @@ RepairRecord record_from_python(const Scenario& sc, py::handle value,
   r.status = record_text(d, "status", path);
   r.stopped_by = record_text(d, "stopped_by", path);
   if (!r.stopped_by.empty() && r.stopped_by != "work" &&
-      r.stopped_by != "time_limit")
+      r.stopped_by != "time_limit" && r.stopped_by != "memory_limit")
     record_error("executor.value", path + "/stopped_by",
-                 "expected \"work\", \"time_limit\" or nothing, found \"" +
+                 "expected \"work\", \"time_limit\", \"memory_limit\" or "
+                 "nothing, found \"" +
                      r.stopped_by + "\"");
   r.expected_before = record_number(d, "expected_before", path, 0);
   r.expected_after = record_number(d, "expected_after", path, 0);

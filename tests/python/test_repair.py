@@ -173,6 +173,8 @@ def test_records_need_repair_true(moved):
      "executor.value", "/repairs/0/trigger/cause"),
     ([{"time": 1, "accepted": True, "trigger": {"state": "q9"}}],
      "executor.unknown_state", "/repairs/0/trigger/state"),
+    ([{"time": 1, "accepted": True, "stopped_by": "later"}],
+     "executor.value", "/repairs/0/stopped_by"),
 ])
 def test_bad_repair_records(tiny_carry, records, id_, path):
     def execute(plan, belief):
@@ -197,6 +199,20 @@ def test_own_repair_records_are_listed(tiny_carry):
     assert record["trigger"]["time"] == 2
     assert record["trigger"]["robot"] == "scout.1"
     assert record["trigger"]["cause"] == "breakdown"
+
+
+def test_repair_records_say_what_stopped_them(tiny_carry):
+    """A record's stopped_by (time_limit, memory_limit, work) is listed,
+    and the iteration says the strongest of its round's and its repairs'."""
+    for why in ("work", "memory_limit", "time_limit"):
+        def execute(plan, belief, why=why):
+            return {"observations": [], "repairs": [
+                {"time": 2, "accepted": False, "stopped_by": why}]}
+        res = catlas.run(tiny_carry, max_iterations=1, repair=True,
+                         executor=execute)
+        [record] = res.iterations[0]["repairs"]
+        assert record["stopped_by"] == why
+        assert res.iterations[0]["stopped_by"] == why
 
 
 def test_bad_arguments(tiny_carry, planetary, stale_plan, learned):
