@@ -35,16 +35,6 @@ using namespace catlas::testing;
 
 namespace {
 
-// The candidate generators and improvers work on schedules; these tests read
-// and write plan files' plans.
-std::vector<Plan> route_plans(const Scenario& sc, const Eigen::MatrixXd& stocks,
-                              const std::map<int, int>& starts) {
-  std::vector<Plan> out;
-  for (const Schedule& s : delivery_routes(sc, stocks, starts))
-    out.push_back(to_plan(sc, s));
-  return out;
-}
-
 // ---------------------------------------------------------------------------
 // The planner.
 

@@ -25,14 +25,6 @@ using namespace catlas::testing;
 
 namespace {
 
-std::vector<Plan> route_plans(const Scenario& sc, const Eigen::MatrixXd& stocks,
-                              const std::map<int, int>& starts) {
-  std::vector<Plan> out;
-  for (const Schedule& s : delivery_routes(sc, stocks, starts))
-    out.push_back(to_plan(sc, s));
-  return out;
-}
-
 using Timeline = std::vector<std::string>;
 
 // Every robot's timeline has K + 1 entries, starts at its start and moves

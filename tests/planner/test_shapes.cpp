@@ -16,29 +16,13 @@
 #include "catlas/scenario.hpp"
 #include "catlas/solver.hpp"
 #include "planner/candidates.hpp"
+#include "planner/case_study_tasks.hpp"
 
 using namespace catlas;
+using namespace catlas::testing;
 using namespace catlas::detail;
 
 namespace {
-
-std::string example(const std::string& name) {
-  return std::string(CATLAS_SOURCE_DIR) + "/examples/" + name;
-}
-
-const char* kRed = "T(2, red, {(a,1),(b,1)}, {(h1,15),(h2,15)})";
-const char* kYellow = "T(1, yellow, {(c,2),(a,1),(b,1)}, {(h1,15),(h2,15)})";
-const char* kGreen = "T(1, green, {(c,1),(a,1),(b,1)}, {(h1,10),(h2,10)})";
-
-/// The case study (examples/planetary.json) with another specification.
-Scenario planetary_with(const std::string& spec) {
-  std::ifstream in(example("planetary.json"));
-  std::stringstream text;
-  text << in.rdbuf();
-  nlohmann::json j = nlohmann::json::parse(text.str());
-  j["specification"] = spec;
-  return parse_scenario(j.dump(), example("planetary.json"));
-}
 
 std::map<int, TaskDemand> demands_of(const std::string& spec,
                                      bool late_switch = false) {

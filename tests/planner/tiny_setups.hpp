@@ -4,11 +4,15 @@
 // line, and a hand-written timeline.
 #pragma once
 
+#include <Eigen/Core>
+#include <map>
 #include <string>
 #include <vector>
 
 #include "catlas/plan.hpp"
+#include "plan/schedule.hpp"
 #include "planner/brute_force.hpp"
+#include "planner/candidates.hpp"
 
 namespace catlas::testing {
 
@@ -75,6 +79,17 @@ inline std::vector<std::string> states_of(const RobotPlan& rp) {
   for (const auto& step : rp.timeline)
     at.push_back(step.on_edge() ? "-" : step.state);
   return at;
+}
+
+// The delivery routes of `starts` as plans (the candidate generators work on
+// schedules; the tests read and write plan files' plans).
+inline std::vector<Plan> route_plans(const Scenario& sc,
+                                     const Eigen::MatrixXd& stocks,
+                                     const std::map<int, int>& starts) {
+  std::vector<Plan> out;
+  for (const detail::Schedule& s : detail::delivery_routes(sc, stocks, starts))
+    out.push_back(detail::to_plan(sc, s));
+  return out;
 }
 
 }  // namespace catlas::testing
