@@ -1,6 +1,10 @@
 #include "plan/schedule.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include "catlas/error.hpp"
+#include "catlas/tolerance.hpp"
 
 namespace catlas::detail {
 
@@ -24,6 +28,16 @@ void set_step(RobotRoute& route, int k, Step step) {
 }
 
 }  // namespace
+
+double canonical_amount(double a) {
+  // 2^53 / 10^9: beyond it the grid is finer than a double's spacing.
+  constexpr double kLargest = 9.0e6;
+  if (!std::isfinite(a) || std::abs(a) >= kLargest) return a;
+  const double on_grid = std::round(a * kAmountGrid) / kAmountGrid;
+  return std::abs(a - on_grid) <= kAmountNoise * std::max(1.0, std::abs(a))
+             ? on_grid
+             : a;
+}
 
 int write_path(RobotRoute& route, const Environment& env, int k,
                const std::vector<int>& edges) {
@@ -80,8 +94,10 @@ Plan to_plan(const Scenario& sc, const Schedule& schedule) {
     for (const Shipment& s : route.shipments) {
       const Edge& ed = env.edge(s.edge);
       Carry c{s.t, env.state(ed.from).id, env.state(ed.to).id, {}};
-      for (size_t h = 0; h < s.amounts.size(); ++h)
-        if (s.amounts[h] > 0) c.amounts[sc.resources.at(h).name] = s.amounts[h];
+      for (size_t h = 0; h < s.amounts.size(); ++h) {
+        const double a = canonical_amount(s.amounts[h]);
+        if (a > 0) c.amounts[sc.resources.at(h).name] = a;
+      }
       rp.carry.push_back(std::move(c));
     }
     plan.robots.push_back(std::move(rp));

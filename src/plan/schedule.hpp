@@ -78,8 +78,23 @@ void append_path(RobotRoute& route, const Environment& env,
 /// already reaches k).
 void wait_until(RobotRoute& route, int k);
 
-/// The schedule as a plan file: names for indices, amounts above 0 only,
-/// stocks above 0 only.
+/// The grid of canonical_amount: 10^9 steps per unit.
+inline constexpr double kAmountGrid = 1e9;
+/// How far off the grid, relative to max(1, |a|), an amount is solver noise:
+/// some 45 units in the last place of a double.
+inline constexpr double kAmountNoise = 1e-14;
+
+/// Solver noise off an amount: a within kAmountNoise·max(1, |a|) of a number of
+/// 9 decimals, round(a·10^9)/10^9, becomes that number (the double nearest
+/// to it); any other a, and |a| >= 9·10^6, is kept as it is. So
+/// 0.49999999999999983 for 1/2 leaves no trace in a plan, and the same plan
+/// is written whichever path found it, while an amount the planner computed
+/// from the stocks (3.788794264880102) is not moved, above a pile it takes
+/// all of. Only exact IEEE operations: the same bits on every machine.
+double canonical_amount(double a);
+
+/// The schedule as a plan file: names for indices, carried amounts on the
+/// canonical_amount and above 0 only, stocks above 0 only.
 Plan to_plan(const Scenario& scenario, const Schedule& schedule);
 
 /// The plan on indices. Robots are matched by id (a schedule lists them in

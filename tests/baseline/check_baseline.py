@@ -6,6 +6,9 @@ WORK_DIR. Each case runs `catlas plan` or `catlas run` and compares its output
 file, with every "*_seconds" member removed, to tests/baseline/data/NAME.json,
 written by the catlas of the commit before travel uncertainty with the same
 command (`check_baseline.py CATLAS SOURCE_DIR WORK_DIR --write` writes them).
+Changed since, on purpose: run-tiny-carry's fuel amounts 0.49999999999999983
+and 0.49999999999999994 are 0.5, since plans leave solver noise out of their
+amounts (canonical_amount in src/plan/schedule.hpp); nothing else moved.
 """
 import json
 import pathlib

@@ -1,6 +1,7 @@
 // The index-based working plan: building routes, and the conversions to and
 // from the plan file's names.
 #include <catch2/catch.hpp>
+#include <map>
 #include <string>
 
 #include "catlas/planner.hpp"
@@ -72,6 +73,44 @@ TEST_CASE("schedule and plan file: names round-trip exactly",
   }
   CHECK(back.claims.size() == r.plan.claims.size());
   CHECK(back.stocks == r.plan.stocks);
+}
+
+TEST_CASE("schedule to plan: carried amounts without solver noise",
+          "[plan][schedule]") {
+  CHECK(canonical_amount(0.49999999999999983) == 0.5);
+  CHECK(canonical_amount(0.5000000000000002) == 0.5);
+  CHECK(canonical_amount(2.0 - 4e-16) == 2.0);
+  CHECK(canonical_amount(0.1 + 0.2) == 0.3);
+  // Off the grid by more than noise: as it is.
+  CHECK(canonical_amount(1.0 / 3) == 1.0 / 3);
+  CHECK(canonical_amount(3.788794264880102) == 3.788794264880102);
+  CHECK(canonical_amount(2.0000000004) == 2.0000000004);
+  CHECK(canonical_amount(4e-10) == 4e-10);
+  CHECK(canonical_amount(2.638661530998877) == 2.638661530998877);
+  CHECK(canonical_amount(1e-15) == 0);
+  CHECK(canonical_amount(1.5) == 1.5);
+  CHECK(canonical_amount(-0.1 - 1e-17) == -0.1);
+  CHECK(canonical_amount(1e7 + 0.1) == 1e7 + 0.1);  // past the grid: as is
+  // A route carrying solver noise: the plan carries the amounts it meant,
+  // and nothing for what is noise off 0.
+  const Scenario sc = tiny_carry();
+  const Environment& env = sc.env;
+  Schedule s;
+  s.horizon = sc.horizon;
+  s.stocks = sc.truth;
+  for (int j = 0; j < static_cast<int>(sc.robots.size()); ++j)
+    s.robots.push_back(start_route(sc, j));
+  const int q3 = env.find_state("q3"), q4 = env.find_state("q4");
+  const int e34 = env.find_edge(q3, q4);
+  append_path(s.robots[1], env, {e34});
+  wait_until(s.robots[1], sc.horizon);
+  wait_until(s.robots[0], sc.horizon);
+  s.robots[1].shipments.push_back(
+      Shipment{0, e34, {3e-15, 0.49999999999999983}});
+  const Plan p = to_plan(sc, s);
+  REQUIRE(p.robots[1].carry.size() == 1);
+  CHECK(p.robots[1].carry[0].amounts ==
+        std::map<std::string, double>{{"fuel", 0.5}});
 }
 
 TEST_CASE("schedule resolve refuses names it cannot place",

@@ -124,8 +124,14 @@ def test_stocks_argument_forms_give_the_same_plan(tiny_carry, tmp_path):
     reference = catlas.plan(tiny_carry, stocks="truth").plan.to_dict()
     for stocks in (truth, truth.tolist(), by_name, tmp_path / "stocks.json",
                    str(tmp_path / "stocks.json")):
-        got = catlas.plan(tiny_carry, stocks=stocks).plan.to_dict()
-        assert without_timings(got) == without_timings(dict(reference))
+        got = without_timings(
+            catlas.plan(tiny_carry, stocks=stocks).plan.to_dict())
+        want = without_timings(dict(reference))
+        differ = {k: (got["statistics"].get(k), want["statistics"].get(k))
+                  for k in set(got["statistics"]) | set(want["statistics"])
+                  if got["statistics"].get(k) != want["statistics"].get(k)}
+        assert not differ, f"{type(stocks).__name__}: statistics {differ}"
+        assert got == want
     zero = catlas.plan(tiny_carry, stocks="zero")
     assert zero.satisfaction < 1 and zero.plan.stocks == {}
 
