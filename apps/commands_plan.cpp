@@ -21,6 +21,7 @@ struct PlanCommandOptions {
   std::string omega = "uniform";
   std::string write_lp, write_mps;
   bool no_heuristic = false;
+  bool no_until_cases = false;
   bool verbose = false;
   std::string variance = "prior";     // with --risk: prior or FILE
   std::string solver;                 // empty: the scenario's solver.backend
@@ -75,6 +76,7 @@ int run_plan(const PlanCommandOptions& o, const SettingOptions& options) {
   po.write_lp = o.write_lp;
   po.write_mps = o.write_mps;
   po.heuristic_start = !o.no_heuristic;
+  po.until_cases = !o.no_until_cases;
   // A round that starts on the graph checks the model's size itself, when it
   // has to build the model.
   if (!graph_first(sc, po)) check_model_size(sc);
@@ -184,6 +186,9 @@ Command add_plan_command(CLI::App& parent) {
   app->add_flag(
       "--no-heuristic", o->no_heuristic,
       "Hand the plain model to CBC, without the constructive MIP start");
+  app->add_flag("--no-until-cases", o->no_until_cases,
+                "Solve the round on the whole formula, not one case per "
+                "switch time of an until at time 0 (docs/planner.md)");
   app->add_flag("--verbose", o->verbose, "Show the solver log");
   return {app, [o, settings] {
             settings->apply_limits();

@@ -49,6 +49,13 @@ struct PlannerOptions {
   /// the earlier-starts search or the exact solve (status feasible when its
   /// objective, J_exp included, is below the ceiling; `stopped_by` work).
   bool settle_at_satisfaction_bound = false;
+  /// Split the round by the switch times of an until the formula evaluates
+  /// at time 0 only (reached through ∧ and ∨; at most 40 switch times):
+  /// one round per switch time, the best ceiling first, the others pruned
+  /// by their ceilings; exact, as z(ψ1 U[a,b] ψ2) = max_c z(ψ1 U[c,c] ψ2)
+  /// (docs/formulation.md section 6, "Until cases"). Not with write_lp or
+  /// write_mps, which write the whole model.
+  bool until_cases = true;
 };
 
 /// What a round produced. `plan` is set when solve.status has a solution;

@@ -17,6 +17,8 @@
 #include "planner/graph_start.hpp"
 #include "planner/improve.hpp"
 #include "planner/margin_lp.hpp"
+#include "planner/until_cases.hpp"
+#include "planner/verify.hpp"
 
 namespace catlas {
 namespace {
@@ -52,6 +54,7 @@ using detail::start_as_incumbent;
 using detail::StopLog;
 using detail::to_plan;
 using detail::value_of;
+using detail::verify;
 using detail::waiting_plan;
 using detail::WorkBudget;
 
@@ -104,23 +107,6 @@ std::optional<Candidate> start_of(
                               ceiling, search, budget, solver);
   }
   return best;
-}
-
-/// The monitor's verdict on the final plan: infeasible, or below the MILP's
-/// J_sat by more than 1e-6, is a bug.
-MonitorReport verify(const Scenario& sc, const Plan& plan,
-                     const Eigen::MatrixXd& stocks, double milp_satisfaction) {
-  MonitorReport check = monitor_plan(sc, plan, stocks);
-  if (!check.feasible) {
-    std::string msg = "the monitor finds the decoded plan infeasible:";
-    for (const auto& v : check.violations) msg += "\n  " + v.to_string();
-    throw InternalError(msg);
-  }
-  if (check.satisfaction < milp_satisfaction - kFeasibilityTol)
-    throw InternalError(
-        "the monitor scores the plan " + std::to_string(check.satisfaction) +
-        " but the MILP claims " + std::to_string(milp_satisfaction));
-  return check;
 }
 
 // ---- exchange states ---------------------------------------------
@@ -338,11 +324,13 @@ void start_without_model(const Scenario& sc, const Eigen::MatrixXd& stocks,
     out.plan.statistics["stopped_by"] = "memory_limit";
 }
 
-}  // namespace
-
-PlanningResult plan_round(const Scenario& sc, const Eigen::MatrixXd& stocks,
-                          const Eigen::VectorXd& omega,
-                          const PlannerOptions& options, MilpSolver& backend) {
+/// The round on the whole formula: build → bound → best candidate → exact
+/// solve → improve → verify → report.
+PlanningResult plan_whole_round(const Scenario& sc,
+                                const Eigen::MatrixXd& stocks,
+                                const Eigen::VectorXd& omega,
+                                const PlannerOptions& options,
+                                MilpSolver& backend) {
   PlanningResult out;
   const RoundBudget budget(options.solver.time_limit_s,
                            std::chrono::steady_clock::now(),
@@ -493,6 +481,25 @@ PlanningResult plan_round(const Scenario& sc, const Eigen::MatrixXd& stocks,
   report(options, proof.has_value(), failed_over, late, budget.log().worst(),
          solver, out);
   return out;
+}
+
+}  // namespace
+
+PlanningResult plan_round(const Scenario& sc, const Eigen::MatrixXd& stocks,
+                          const Eigen::VectorXd& omega,
+                          const PlannerOptions& options, MilpSolver& backend) {
+  if (options.until_cases && options.write_lp.empty() &&
+      options.write_mps.empty()) {
+    if (const auto cases = detail::until_cases(sc.formula)) {
+      auto whole = [&](const Scenario& s, const PlannerOptions& o) {
+        return plan_whole_round(s, stocks, omega, o, backend);
+      };
+      if (auto r = detail::plan_until_cases(sc, stocks, omega, options, backend,
+                                            *cases, whole))
+        return std::move(*r);
+    }
+  }
+  return plan_whole_round(sc, stocks, omega, options, backend);
 }
 
 PlanningResult plan_round(const Scenario& sc, const Eigen::MatrixXd& stocks,

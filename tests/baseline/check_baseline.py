@@ -9,6 +9,9 @@ command (`check_baseline.py CATLAS SOURCE_DIR WORK_DIR --write` writes them).
 Changed since, on purpose: run-tiny-carry's fuel amounts 0.49999999999999983
 and 0.49999999999999994 are 0.5, since plans leave solver noise out of their
 amounts (canonical_amount in src/plan/schedule.hpp); nothing else moved.
+plan-shape-U-G's round is solved by its until's cases (src/planner/
+until_cases.hpp): the same plan and objective; its statistics add
+`until_cases` and give the sizes of the case's model.
 """
 import json
 import pathlib

@@ -1,0 +1,60 @@
+// A round whose formula has an until evaluated at time 0 only, solved as one
+// round per switch time of that until (docs/formulation.md section 6,
+// "Until cases"; docs/planner.md, lever 9).
+// Users: plan_round.cpp (plan_round), tests/planner/test_until_cases.cpp.
+#pragma once
+#include <Eigen/Core>
+#include <functional>
+#include <optional>
+#include <vector>
+
+#include "catlas/formula.hpp"
+#include "catlas/planner.hpp"
+#include "catlas/scenario.hpp"
+#include "catlas/solver.hpp"
+
+namespace catlas::detail {
+
+/// An until split no further than this many switch times (b − a + 1).
+inline constexpr int kMaxUntilCases = 40;
+
+/// The cases of one until ψ1 U[a,b] ψ2 of a formula φ: formulas[i] is φ with
+/// that until's interval replaced by [a + i, a + i].
+struct UntilCases {
+  Interval interval;              ///< [a, b] of the until split
+  std::vector<Formula> formulas;  ///< b − a + 1 of them, switch a first
+};
+
+/// The cases of the first until, in text order, that φ reaches through ∧
+/// and ∨ only (so it is evaluated at t = 0 alone) and that has a < b and
+/// b − a < kMaxUntilCases; nullopt when there is none.
+///
+/// Exact: at one time t the until's value is the max over its switch times,
+/// z(ψ1 U[a,b] ψ2, t) = max_{c ∈ [a,b]} z(ψ1 U[c,c] ψ2, t), and ∧ (a mean)
+/// and ∨ (a max) are nondecreasing in every operand, so for every plan
+/// z_φ = max_c z_{φ_c}, and the round's optimum is the best of the cases'
+/// optima (the exploration part of the objective is the same in all).
+std::optional<UntilCases> until_cases(const Formula& formula);
+
+/// A round of `scenario` (whose formula has the cases `cases`) solved case by
+/// case with `round` (plan_round on the whole formula of its scenario):
+/// - every case's ceiling, graph_ceiling at its satisfaction_bound, is
+///   computed first; the cases are solved from the highest ceiling down
+///   (ties: the earlier switch first);
+/// - a case whose ceiling is within the gap of the best objective found is
+///   not solved (pruned), nor is one when the round's time limit has passed
+///   (each case gets what is left of it);
+/// - the result is the best case's plan, checked by the monitor against the
+///   scenario's own formula, with best bound max over the cases of the
+///   solved cases' bounds (each at most its ceiling) and the pruned ones'
+///   ceilings: status optimal when the plan is within the gap of it. Its
+///   statistics add `until_cases` (docs/plan-format.md).
+/// nullopt when no case has a solution (the caller plans the whole formula).
+std::optional<PlanningResult> plan_until_cases(
+    const Scenario& scenario, const Eigen::MatrixXd& stocks,
+    const Eigen::VectorXd& omega, const PlannerOptions& options,
+    MilpSolver& solver, const UntilCases& cases,
+    const std::function<PlanningResult(const Scenario&, const PlannerOptions&)>&
+        round);
+
+}  // namespace catlas::detail

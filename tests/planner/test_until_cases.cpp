@@ -1,0 +1,178 @@
+// A round split by the switch times of an until (src/planner/until_cases):
+// which untils are split, the cases' formulas, and the split round against
+// the whole one and the brute force.
+#include <Eigen/Core>
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "catlas/formula.hpp"
+#include "catlas/monitor.hpp"
+#include "catlas/planner.hpp"
+#include "catlas/scenario.hpp"
+#include "planner/brute_force.hpp"
+#include "planner/until_cases.hpp"
+#include "temp_dir.hpp"
+
+using namespace catlas;
+using namespace catlas::detail;
+using namespace catlas::testing;
+using catlas_test::TempDir;
+
+namespace {
+
+const char* const kA = "T(0, mid, {(x,1)})";
+const char* const kB = "T(0, right, {(x,1)})";
+
+std::string until(int a, int b) {
+  return std::string(kA) + " U[" + std::to_string(a) + "," + std::to_string(b) +
+         "] " + kB;
+}
+
+// The plan of `sc` with the until cases on or off.
+PlanningResult round_of(const Scenario& sc, bool cases) {
+  PlannerOptions o = exact_planner(true, 10);
+  o.until_cases = cases;
+  return plan_round(sc, sc.truth, uniform_omega(sc), o);
+}
+
+}  // namespace
+
+TEST_CASE("until cases: the untils evaluated at time 0 only are split",
+          "[planner][until_cases]") {
+  SECTION("a top-level until: one formula per switch time") {
+    const auto cases = until_cases(parse_formula(until(2, 5)));
+    REQUIRE(cases);
+    CHECK(cases->interval == Interval{2, 5});
+    REQUIRE(cases->formulas.size() == 4);
+    for (int i = 0; i < 4; ++i)
+      CHECK(equal(cases->formulas[i], parse_formula(until(2 + i, 2 + i))));
+  }
+  SECTION("under ∧ and ∨, the first in text order; the rest kept") {
+    const std::string text = "F[0,2] " + std::string(kB) + " && (" +
+                             until(1, 2) + " || " + until(0, 3) + ")";
+    const auto cases = until_cases(parse_formula(text));
+    REQUIRE(cases);
+    CHECK(cases->interval == Interval{1, 2});
+    REQUIRE(cases->formulas.size() == 2);
+    CHECK(equal(cases->formulas[1],
+                parse_formula("F[0,2] " + std::string(kB) + " && (" +
+                              until(2, 2) + " || " + until(0, 3) + ")")));
+  }
+  SECTION("not below F, G or another until, nor of one switch time") {
+    CHECK_FALSE(until_cases(parse_formula("F[0,3] (" + until(1, 2) + ")")));
+    CHECK_FALSE(until_cases(parse_formula("G[0,3] (" + until(1, 2) + ")")));
+    CHECK_FALSE(until_cases(
+        parse_formula("(" + until(1, 2) + ") U[0,0] " + std::string(kB))));
+    CHECK_FALSE(until_cases(parse_formula(until(3, 3))));
+    CHECK_FALSE(until_cases(parse_formula("F[0,4] " + std::string(kA))));
+  }
+  SECTION("at most kMaxUntilCases switch times") {
+    CHECK(until_cases(parse_formula(until(0, kMaxUntilCases - 1))));
+    CHECK_FALSE(until_cases(parse_formula(until(0, kMaxUntilCases))));
+  }
+}
+
+TEST_CASE(
+    "until cases: the split round equals the whole one and the brute "
+    "force",
+    "[planner][until_cases]") {
+  // Every state of the line has a self-loop, so the cases are planned on
+  // their own formula's horizon and waited out to K; without the one at b
+  // (the last two) they are planned on K.
+  const char* const kNoWaitAtB = R"([
+    {"from": "a", "to": "a", "weight": 1}, {"from": "c", "to": "c", "weight": 1},
+    {"from": "a", "to": "b", "weight": 1}, {"from": "b", "to": "a", "weight": 1},
+    {"from": "b", "to": "c", "weight": 1}, {"from": "c", "to": "b", "weight": 1}])";
+  struct Case {
+    std::string spec;
+    std::string robots;
+    std::string edges = kLineEdges;
+  };
+  const std::vector<Case> shapes = {
+      {until(1, 3), R"([{"class": "A", "start": "a"}])"},
+      {until(0, 4), R"([{"class": "A", "start": "a"}])"},
+      {until(1, 3) + " && F[0,4] T(0, left, {(x,1)})",
+       R"([{"class": "A", "start": "b", "count": 2}])"},
+      {"(" + until(2, 4) + ") || G[0,2] T(0, left, {(x,1)})",
+       R"([{"class": "A", "start": "c"}])"},
+      {"T(1, left, {(x,1)}) U[1,4] T(0, right, {(x,2)})",
+       R"([{"class": "A", "start": "a", "count": 2}])"},
+      {until(1, 4) + " && G[4,5] T(0, left, {(x,1)})",
+       R"([{"class": "A", "start": "a", "count": 2}])", kNoWaitAtB},
+      {until(0, 3), R"([{"class": "A", "start": "a"}])", kNoWaitAtB},
+  };
+  for (const Case& c : shapes) {
+    Setup s;
+    s.spec = c.spec;
+    s.robots = c.robots;
+    s.edges = c.edges;
+    const Scenario sc = s.build();
+    INFO(c.spec << " with " << c.robots);
+    REQUIRE(until_cases(sc.formula));
+    const Best best = brute_force(sc, 0, Eigen::VectorXd(), {});
+    const PlanningResult split = round_of(sc, true);
+    const PlanningResult whole = round_of(sc, false);
+    REQUIRE(split.plan.status == "optimal");
+    REQUIRE(whole.plan.status == "optimal");
+    CHECK(split.satisfaction == Approx(best.satisfaction).margin(1e-6));
+    CHECK(whole.satisfaction == Approx(best.satisfaction).margin(1e-6));
+    // A plan on the scenario's horizon, checked by the referee on its own
+    // formula.
+    CHECK(split.plan.horizon == sc.horizon);
+    for (const RobotPlan& rp : split.plan.robots)
+      CHECK(static_cast<int>(rp.timeline.size()) == sc.horizon + 1);
+    const MonitorReport check = monitor_plan(sc, split.plan, sc.truth);
+    CHECK(check.feasible);
+    CHECK(check.satisfaction == Approx(split.satisfaction).margin(1e-9));
+    // Every case is solved or pruned; the bound covers the optimum.
+    const auto& st = split.plan.statistics;
+    REQUIRE(st.contains("until_cases"));
+    const auto& uc = st["until_cases"];
+    const Interval w = until_cases(sc.formula)->interval;
+    CHECK(uc["solved"].get<int>() + uc["pruned"].get<int>() == w.b - w.a + 1);
+    CHECK(uc["cut"] == 0);
+    CHECK(uc["solved"].get<int>() >= 1);
+    CHECK(uc["switch"].get<int>() >= w.a);
+    CHECK(uc["switch"].get<int>() <= w.b);
+    CHECK(st["best_bound"].get<double>() >= best.satisfaction - 1e-6);
+    CHECK_FALSE(whole.plan.statistics.contains("until_cases"));
+  }
+}
+
+TEST_CASE("until cases: a case whose ceiling cannot beat the best is pruned",
+          "[planner][until_cases]") {
+  // One robot at a: mid (b) from 0 to c − 1, then right (c) at c. The switch
+  // at 2 (a, b, c) is worth (1 + mean(0, 1)) / 2 = 3/4, at 3 (a, b, b, c)
+  // 5/6, ... at 6: (1 + 5/6) / 2 = 11/12, the best. Each case's formula
+  // bound counts that the robot reaches b at 1 at the earliest:
+  // (1 + (c − 1)/c) / 2, exact here, so the case c = 6 is solved first and
+  // every other one is pruned by its ceiling.
+  Setup s;
+  s.spec = until(2, 6);
+  const Scenario sc = s.build();
+  const PlanningResult r = round_of(sc, true);
+  REQUIRE(r.plan.status == "optimal");
+  CHECK(r.satisfaction == Approx(11.0 / 12).margin(1e-6));
+  const auto& uc = r.plan.statistics["until_cases"];
+  CHECK(uc["switch"] == 6);
+  CHECK(uc["solved"] == 1);
+  CHECK(uc["pruned"] == 4);
+  CHECK(r.plan.statistics["best_bound"].get<double>() ==
+        Approx(11.0 / 12).margin(1e-6));
+}
+
+TEST_CASE("until cases: off with a model to write", "[planner][until_cases]") {
+  Setup s;
+  s.spec = until(1, 3);
+  const Scenario sc = s.build();
+  PlannerOptions o = exact_planner(true, 10);
+  const TempDir dir("catlas-until-cases");
+  o.write_lp = (dir.path / "whole.lp").string();
+  const PlanningResult r = plan_round(sc, sc.truth, uniform_omega(sc), o);
+  CHECK(r.plan.status == "optimal");
+  CHECK_FALSE(r.plan.statistics.contains("until_cases"));
+  // The whole model is written, not a case of it.
+  CHECK(std::filesystem::file_size(dir.path / "whole.lp") > 0);
+}
