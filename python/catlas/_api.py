@@ -68,7 +68,8 @@ def plan(scenario: Scenario, *, stocks: Stocks = "truth",
          time_limit: Optional[float] = None, threads: Optional[int] = None,
          gap: Optional[float] = None, travel_penalty: float = 0.0,
          heuristic: bool = True, verbose: bool = False,
-         travel_risk: Optional[float] = None) -> PlanResult:
+         travel_risk: Optional[float] = None,
+         until_cases: bool = True) -> PlanResult:
     """Plans one round, as ``catlas plan`` does: builds the MILP, solves it
     with CBC (the GIL released), decodes one trajectory per robot and
     re-scores the plan with the independent monitor.
@@ -84,14 +85,17 @@ def plan(scenario: Scenario, *, stocks: Stocks = "truth",
     a MIP start; verbose: CBC's log on stderr; travel_risk: in a scenario
     with travel uncertainty, plan on durations under which the plan succeeds
     with probability >= 1 - travel_risk (catlas plan --travel-risk; the
-    scenario's loop.travel_risk, else the nominal weights). No plan is ``result.plan is
+    scenario's loop.travel_risk, else the nominal weights); until_cases:
+    solve a formula with an until at time 0 one switch time at a time
+    (False is catlas plan --no-until-cases). No plan is ``result.plan is
     None`` (``bool(result)`` false), not an exception; bad input raises
     catlas.InputError."""
     return _catlas.plan(
         scenario, stocks=stocks, omega=omega, alpha=alpha,
         exploration_weight=exploration_weight, time_limit=time_limit,
         threads=threads, gap=gap, travel_penalty=travel_penalty,
-        heuristic=heuristic, verbose=verbose, travel_risk=travel_risk)
+        heuristic=heuristic, verbose=verbose, travel_risk=travel_risk,
+        until_cases=until_cases)
 
 
 @_keywords

@@ -268,7 +268,8 @@ def plan(scenario: Scenario, *, stocks: _Stocks = ..., omega: _Omega = ...,
          time_limit: Optional[float] = ..., threads: Optional[int] = ...,
          gap: Optional[float] = ..., travel_penalty: float = ...,
          heuristic: bool = ..., verbose: bool = ...,
-         travel_risk: Optional[float] = ...) -> PlanResult: ...
+         travel_risk: Optional[float] = ...,
+         until_cases: bool = ...) -> PlanResult: ...
 def check(scenario: Scenario, plan: Union[Plan, _Path], *,
           stocks: _Stocks = ...) -> CheckReport: ...
 def render(scenario: Scenario, *, plan: Optional[Union[Plan, _Path]] = ...,

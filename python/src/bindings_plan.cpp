@@ -65,7 +65,7 @@ PlanOutcome plan_call(const Scenario& sc, py::handle stocks_arg,
                       py::handle exploration_weight, py::handle time_limit,
                       py::handle threads, py::handle gap,
                       py::handle travel_penalty, bool heuristic, bool verbose,
-                      py::handle travel_risk) {
+                      py::handle travel_risk, bool until_cases) {
   const Eigen::MatrixXd stocks = stocks_argument(sc, stocks_arg, nullptr);
   const Eigen::VectorXd omega = omega_argument(sc, omega_arg);
   // The ranges of catlas plan's options (docs/limits.md).
@@ -91,6 +91,7 @@ PlanOutcome plan_call(const Scenario& sc, py::handle stocks_arg,
   po.solver.backend = sc.solver.backend;
   po.solver.log = verbose;
   po.heuristic_start = heuristic;
+  po.until_cases = until_cases;
   double eps = sc.loop.travel_risk;
   if (!travel_risk.is_none()) {
     const std::optional<double> given = real_number(travel_risk);
@@ -124,7 +125,8 @@ PlanOutcome plan_call(const Scenario& sc, py::handle stocks_arg,
                  {"gap", po.solver.mip_gap},
                  {"threads", po.solver.threads},
                  {"isolate", po.solver.isolate},
-                 {"heuristic", po.heuristic_start}};
+                 {"heuristic", po.heuristic_start},
+                 {"until_cases", po.until_cases}};
   out.nodes = r.solve.nodes;
   out.solve_seconds = r.solve_seconds;
   out.build_seconds = r.build_seconds;
@@ -578,7 +580,8 @@ void bind_plan(py::module_& m) {
           [](const PlanOutcome& o) { return from_json_value(o.options); },
           "The settings the round was planned with: {'alpha', "
           "'exploration_weight', 'travel_penalty', 'time_limit', 'gap', "
-          "'threads', 'isolate', 'heuristic'} (the scenario's where "
+          "'threads', 'isolate', 'heuristic', 'until_cases'} (the "
+          "scenario's where "
           "catlas.plan was not given them, as catlas plan)")
       .def_readonly("success_probability", &PlanOutcome::success_probability,
                     "The probability that the plan is executed as planned "
@@ -621,11 +624,11 @@ void bind_plan(py::module_& m) {
         py::arg("time_limit") = py::none(), py::arg("threads") = py::none(),
         py::arg("gap") = py::none(), py::arg("travel_penalty") = 0.0,
         py::arg("heuristic") = true, py::arg("verbose") = false,
-        py::arg("travel_risk") = py::none(),
+        py::arg("travel_risk") = py::none(), py::arg("until_cases") = true,
         "plan(scenario, *, stocks='truth', omega='uniform', alpha=0.0, "
         "exploration_weight=None, time_limit=None, threads=None, gap=None, "
         "travel_penalty=0.0, heuristic=True, verbose=False, "
-        "travel_risk=None)\n--\n\n"
+        "travel_risk=None, until_cases=True)\n--\n\n"
         "catlas.plan (the package's wrapper documents it).");
   m.def("check", &check_call, py::arg("scenario"), py::arg("plan"),
         py::kw_only(), py::arg("stocks") = "truth",

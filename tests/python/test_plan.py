@@ -136,6 +136,23 @@ def test_stocks_argument_forms_give_the_same_plan(tiny_carry, tmp_path):
     assert zero.satisfaction < 1 and zero.plan.stocks == {}
 
 
+def test_until_cases_split_the_round_and_keep_its_optimum():
+    sc = catlas.Scenario.load(
+        source("tests/data/until/until-yellow-green.json"))
+    split = catlas.plan(sc, threads=1)
+    whole = catlas.plan(sc, threads=1, until_cases=False)
+    assert split.status == whole.status == "optimal"
+    assert split.satisfaction == pytest.approx(whole.satisfaction, abs=1e-6)
+    cases = split.plan.statistics["until_cases"]
+    assert cases["interval"] == [5, 15]
+    assert cases["solved"] + cases["pruned"] == 11 and cases["cut"] == 0
+    assert "until_cases" not in whole.plan.statistics
+    assert split.options["until_cases"] is True
+    assert whole.options["until_cases"] is False
+    with pytest.raises(TypeError):
+        catlas.plan(sc, until_cases="no")
+
+
 def test_bad_stocks_and_omega_arguments(tiny_carry):
     with pytest.raises(catlas.InputError) as e:
         catlas.plan(tiny_carry, stocks=np.zeros((4, 2)))
