@@ -45,16 +45,25 @@ header() {
   printf '%-26s %-6s %-9s %-9s %-6s %-6s %-8s %-8s %-6s %-8s %-8s %-7s\n' \
     case binary start status sat exp vars rows nodes build_s solve_s peak_MB
 }
+# CBC alone: the whole model without the start and, where the binary has the
+# split, without the until cases (docs/planner.md, lever 9).
+plain_args() {
+  echo --no-heuristic
+  if "$1" plan --help 2>/dev/null | grep -- --no-until-cases > /dev/null; then
+    echo --no-until-cases
+  fi
+}
 # bench_round NAME START ARGS...: one `catlas plan` per binary, one line of
 # figures each.
 bench_round() {
   local name=$1 start=$2 out entry label bin
   shift 2
   local extra=()
-  [[ $start == plain ]] && extra=(--no-heuristic)
   for entry in "${binaries[@]}"; do
     label=${entry%%|*}
     bin=${entry#*|}
+    extra=()
+    [[ $start == plain ]] && mapfile -t extra < <(plain_args "${bin}")
     out=$(/usr/bin/time -f 'peak_kb: %M' "${bin}" plan "$@" "${extra[@]}" \
             --threads "${round_threads:-2}" --time-limit "${limit}" -o "${work}/plan.json" 2>&1 || true)
     get() { grep -m1 "^$1:" <<<"${out}" | awk '{print $2}'; }
@@ -66,7 +75,7 @@ bench_round() {
 }
 
 # The shape suite (tests/data/shapes/cases.tsv): every case once with the
-# start and once with --no-heuristic, one thread; `opt` says whether the
+# start and once as CBC alone (plain_args), one thread; `opt` says whether the
 # proven J_sat equals the kept optimum (within the gap 0.001), `slower`
 # whether the start took more than 10 % + 0.5 s longer than CBC alone.
 shape_suite() {
@@ -79,7 +88,7 @@ shape_suite() {
     line=()
     for start in heuristic plain; do
       local extra=()
-      [[ ${start} == plain ]] && extra=(--no-heuristic)
+      [[ ${start} == plain ]] && mapfile -t extra < <(plain_args "${bin}")
       out=$("${bin}" plan "tests/data/shapes/${name}.json" "${argv[@]}" "${extra[@]}" \
               --threads 1 --time-limit "${limit}" 2>&1 || true)
       get() { grep -m1 "^$1:" <<<"${out}" | awk '{print $2}'; }
@@ -206,7 +215,7 @@ if [[ ${SCALE_ONLY:-0} == 1 ]]; then
 fi
 
 if [[ ${SHAPES_ONLY:-0} == 1 ]]; then
-  echo "== the shape suite (tests/data/shapes): with the start | CBC alone (--no-heuristic)"
+  echo "== the shape suite (tests/data/shapes): with the start | CBC alone (--no-heuristic --no-until-cases)"
   shape_suite
   until_rounds
   exit 0
@@ -254,7 +263,7 @@ for i in 0 1 2 3 4 5 6 7; do
 done
 
 echo
-echo "== the shape suite (tests/data/shapes): with the start | CBC alone (--no-heuristic)"
+echo "== the shape suite (tests/data/shapes): with the start | CBC alone (--no-heuristic --no-until-cases)"
 shape_suite
 
 until_rounds
