@@ -106,7 +106,9 @@ bool graph_first(const Scenario& scenario, const PlannerOptions& options);
 /// builds no model (statistics: model_built false, no columns); one whose
 /// model then exceeds the memory limit (check_model_size) returns that start
 /// as `feasible` with the reason, or, without a start, throws InputError
-/// limit.memory.
+/// limit.memory. With options.until_cases, a formula with an until at time
+/// 0 is planned one switch time at a time (max_c J(φ_c), the optimum of the
+/// whole), its statistics naming the cases (`until_cases`).
 PlanningResult plan_round(const Scenario& scenario,
                           const Eigen::MatrixXd& stocks,
                           const Eigen::VectorXd& omega,
