@@ -99,6 +99,20 @@ inline constexpr double kGraphFirstColumns = 1.5e6;
 /// against the memory limit only when it has to build the model.
 bool graph_first(const Scenario& scenario, const PlannerOptions& options);
 
+/// The stronger of two `stopped_by` words of a round's statistics
+/// (docs/plan-format.md): "time_limit", then "memory_limit", then "work",
+/// then none (""); a on a tie.
+inline std::string stronger_stopped_by(const std::string& a,
+                                       const std::string& b) {
+  auto rank = [](const std::string& why) {
+    return why == "time_limit"     ? 3
+           : why == "memory_limit" ? 2
+           : why == "work"         ? 1
+                                   : 0;
+  };
+  return rank(b) > rank(a) ? b : a;
+}
+
 /// Plans one round on stocks B (H×Q) and uncertainty map Ω. Every plan is
 /// re-scored by the monitor against B: an infeasible plan, or a monitor
 /// J_sat below the MILP's by more than 1e-6, throws InternalError. A round

@@ -493,15 +493,9 @@ nlohmann::json to_json(const Scenario& sc, unsigned long long seed,
     // the round's, or its repair rounds' (a cut by time in either makes
     // the iteration one that may differ between machines).
     // The strongest word wins: time_limit, then memory_limit, then work.
-    auto rank = [](const std::string& why) {
-      return why == "time_limit"     ? 3
-             : why == "memory_limit" ? 2
-             : why == "work"         ? 1
-                                     : 0;
-    };
     std::string stopped_by = round_stopped_by(r.status, r.plan.statistics);
     for (const RepairRecord& x : r.repairs)
-      if (rank(x.stopped_by) > rank(stopped_by)) stopped_by = x.stopped_by;
+      stopped_by = stronger_stopped_by(stopped_by, x.stopped_by);
     if (!stopped_by.empty()) it["stopped_by"] = stopped_by;
     // risk-aware stocks and repair: only when in use, so that
     // results without them are what they were.

@@ -181,12 +181,12 @@ void pad_rows(CoinModel& coin) {
 }
 
 // CBC's preprocessing can leave fewer than kMinRows rows, and the search on
-// such a model trips the same assertion in crunch (Clp's issue 288: its
-// asserts fail on problems of less than 3 rows; seen on a repair round of
-// examples/tiny-carry.json whose 28 rows preprocess to 2). The callback is
-// called with 3 just before the search on the preprocessed model: there it
-// refuses the search (a non-zero return ends the driver), and the solve is
-// run again without preprocessing, on the padded model. Solves are
+// such a model trips the same assertion in crunch (Clp's crunch asserts
+// that a problem has at least 3 rows, a known Clp bug; seen on a repair
+// round of examples/tiny-carry.json whose 28 rows preprocess to 2). The
+// callback is called with 3 just before the search on the preprocessed model:
+// there it refuses the search (a non-zero return ends the driver), and the
+// solve is run again without preprocessing, on the padded model. Solves are
 // serialised by solve_mutex(), so one flag serves them all.
 bool preprocessed_too_small = false;
 

@@ -139,17 +139,6 @@ std::optional<Plan> walked_out(const Scenario& sub, const Plan& plan, int K) {
   return out;
 }
 
-/// The strongest of two `stopped_by` words: time_limit, memory_limit, work.
-std::string stronger(const std::string& a, const std::string& b) {
-  auto rank = [](const std::string& s) {
-    return s == "time_limit"     ? 3
-           : s == "memory_limit" ? 2
-           : s == "work"         ? 1
-                                 : 0;
-  };
-  return rank(b) > rank(a) ? b : a;
-}
-
 }  // namespace
 
 std::optional<UntilCases> until_cases(const Formula& formula) {
@@ -240,8 +229,8 @@ std::optional<PlanningResult> plan_until_cases(
     heuristic_s += r.heuristic_seconds;
     margin_s += r.margin_seconds;
     best_start = std::max(best_start, r.heuristic_satisfaction);
-    stopped_by =
-        stronger(stopped_by, r.plan.statistics.value("stopped_by", ""));
+    stopped_by = stronger_stopped_by(stopped_by,
+                                     r.plan.statistics.value("stopped_by", ""));
     all_by_start =
         all_by_start && r.plan.statistics.value("proven_by_start", false);
     if (r.solve.status == SolveStatus::kInfeasible) continue;
