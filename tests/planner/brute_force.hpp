@@ -224,8 +224,12 @@ struct BruteForceOptions {
   /// of 0 and 1 only: what tasks sharing a stock need, and all an
   /// indivisible request allows.
   bool claim_grid = false;
-  /// Stop after this many plans (Best::complete is then false).
+  /// A search of more plans than this scores none (Best::complete is then
+  /// false); the plans are counted before any is scored.
   long long max_plans = 1000000;
+  /// Score the first max_plans plans of a larger search instead (an
+  /// enumeration of plans for `accept` to look at).
+  bool first_plans = false;
   /// Only plans this accepts compete (all when empty), e.g. those whose
   /// success probability is high enough (tests/loop/test_travel_risk.cpp).
   std::function<bool(const Plan&)> accept;
@@ -264,6 +268,15 @@ class BruteForce {
   Best run() {
     plan_.horizon = sc_.horizon;
     plan_.robots.resize(sc_.robots.size());
+    // First count the plans (cheap: nothing is executed), so that a search
+    // too large for max_plans is given up before any plan is scored.
+    if (!search_.first_plans) {
+      counting_ = true;
+      choose_trajectory(0);
+      counting_ = false;
+      if (!best_.complete) return best_;
+      best_.plans = 0;
+    }
     choose_trajectory(0);
     return best_;
   }
@@ -360,6 +373,10 @@ class BruteForce {
   void choose_carry(size_t d) {
     if (d == departures_.size()) {
       if (!loads_pass_through()) return;
+      if (counting_) {
+        choose_claims(0, 0);
+        return;
+      }
       for (auto& rp : plan_.robots) rp.carry.clear();
       double carried = 0;
       for (size_t i = 0; i < departures_.size(); ++i) {
@@ -405,7 +422,10 @@ class BruteForce {
       return;
     }
     if (i == instances_.size()) {
-      score(carried);
+      if (counting_)
+        ++best_.plans;
+      else
+        score(carried);
       return;
     }
     choose_claims(i + 1, carried);
@@ -448,6 +468,7 @@ class BruteForce {
   std::vector<std::vector<int>> amounts_;  ///< per departure, per resource
   Plan plan_;
   Best best_;
+  bool counting_ = false;  ///< the first pass: plans counted, not scored
 };
 
 inline Best brute_force(const Scenario& sc, double weight = 0,

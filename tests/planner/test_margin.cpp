@@ -346,6 +346,7 @@ TEST_CASE("margin: detours keep J_sat and J_exp over a tiny instance's plans",
   long long checked = 0, detours = 0;
   BruteForceOptions search;
   search.max_plans = 3000;
+  search.first_plans = true;
   search.accept = [&](const Plan& raw) {
     const Plan plan = execute_plan(sc, raw).executed;
     const MonitorReport before = monitor_plan(sc, plan, sc.truth);
