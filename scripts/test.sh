@@ -3,11 +3,11 @@
 # and an ASan+UBSan build (build-asan/), both with warnings as errors, each
 # followed by its ctest run (unit tests, CLI golden tests, format check, and
 # in build/ the install test, the cluster test (scripts/slurm/ on a one-node
-# Slurm it starts, tests/cluster/) and the slow case-study loop, which the
-# sanitizer run leaves out: ctest -LE slow), then the fuzz build (build-fuzz/,
-# clang, ASan+UBSan) replaying the seed corpora of tests/fuzz and running each
-# fuzz target FUZZ_SECONDS (default 30) seconds. Exits non-zero on the first
-# failure.
+# Slurm it starts, tests/cluster/), the Python suite and the tests labelled
+# slow or heavy, which the sanitizer run leaves out: ctest -LE "slow|heavy"),
+# then the fuzz build (build-fuzz/, clang, ASan+UBSan) replaying the seed
+# corpora of tests/fuzz and running each fuzz target FUZZ_SECONDS (default
+# 30) seconds. Exits non-zero on the first failure.
 # Run `bash scripts/setup.sh` first (the README's test command does).
 # JOBS (default 2) sets the build and ctest parallelism; KEEP_GOING=1 runs
 # the later stages after a failed one (the exit status is still non-zero).
@@ -55,12 +55,19 @@ stage "release configure" cmake -S . -B build -DCMAKE_BUILD_TYPE=Release \
 stage "release build" cmake --build build -j"${jobs}"
 stage "release ctest" run_ctest build
 
+# The sanitizer build leaves out the Python module (its pybind11 files are
+# the slowest to compile; SANITIZE_PYTHON=1 builds it and runs the pytest
+# suite with the sanitizer runtime preloaded) and the tests labelled slow or
+# heavy (long end-to-end checks of results whose code paths the unit, CLI
+# and fuzz tests run under the sanitizers too).
+sanitize_python=OFF
+[[ ${SANITIZE_PYTHON:-0} == 1 ]] && sanitize_python=ON
 stage "asan configure" cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug \
   -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" \
   -DCATLAS_WERROR=ON -DCATLAS_SANITIZE=ON -DCATLAS_BUILD_TESTS=ON \
-  -DCATLAS_PYTHON=ON
+  -DCATLAS_PYTHON="${sanitize_python}"
 stage "asan build" cmake --build build-asan -j"${jobs}"
-stage "asan ctest" run_ctest build-asan -LE slow
+stage "asan ctest" run_ctest build-asan -LE "slow|heavy"
 
 stage "fuzz build, replay, run" env FUZZ_SEED="${FUZZ_SEED:-1}" \
   bash scripts/fuzz.sh all "${FUZZ_SECONDS:-30}"

@@ -111,7 +111,9 @@ add_test(NAME schema
   COMMAND ${catlas_schema_python} ${CMAKE_CURRENT_SOURCE_DIR}/schema/check_schema.py
     $<TARGET_FILE:catlas_cli> ${PROJECT_SOURCE_DIR}
     ${CMAKE_CURRENT_BINARY_DIR}/schema)
-set_tests_properties(schema PROPERTIES LABELS schema)
+# (Label heavy: the sanitizer run leaves it out; the fuzz targets run the
+# reader under the sanitizers.)
+set_tests_properties(schema PROPERTIES LABELS "schema;heavy")
 if(catlas_test_env)
   set_tests_properties(schema PROPERTIES ENVIRONMENT "${catlas_test_env}")
 endif()
@@ -123,7 +125,9 @@ add_test(NAME travel.baseline
   COMMAND ${catlas_schema_python} ${CMAKE_CURRENT_SOURCE_DIR}/baseline/check_baseline.py
     $<TARGET_FILE:catlas_cli> ${PROJECT_SOURCE_DIR}
     ${CMAKE_CURRENT_BINARY_DIR}/baseline)
-set_tests_properties(travel.baseline PROPERTIES LABELS cli)
+# (Label heavy: the sanitizer run leaves it out; the CLI golden tests run
+# the same commands under the sanitizers.)
+set_tests_properties(travel.baseline PROPERTIES LABELS "cli;heavy")
 
 # File and folder options given as '' (an argument the golden cases cannot
 # hold) are refused, naming the option.

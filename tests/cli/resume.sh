@@ -23,7 +23,21 @@ def strip(d):
             r.pop("solve_seconds", None)
     return d
 a, b = (strip(json.load(open(p))) for p in sys.argv[1:3])
+def differences(x, y, path=""):  # the JSON paths where x and y differ
+    if isinstance(x, dict) and isinstance(y, dict):
+        for k in sorted(set(x) | set(y)):
+            if k not in x or k not in y:
+                yield f"{path}/{k}: only in the " + ("resumed" if k in y else "uninterrupted")
+            else:
+                yield from differences(x[k], y[k], f"{path}/{k}")
+    elif isinstance(x, list) and isinstance(y, list) and len(x) == len(y):
+        for i, (u, v) in enumerate(zip(x, y)):
+            yield from differences(u, v, f"{path}[{i}]")
+    elif x != y:
+        yield f"{path}: {json.dumps(x)[:200]} uninterrupted, {json.dumps(y)[:200]} resumed"
 if a != b:
+    for line in list(differences(a, b))[:20]:
+        print("  " + line, file=sys.stderr)
     sys.exit("the resumed result differs from the uninterrupted one")
 if "resume" in b:
     sys.exit("the finished run still has a resume object")
@@ -64,21 +78,26 @@ check_kills() {
   ((resumed >= 2)) || fail "${tag}: only ${resumed} runs were killed mid-way"
 }
 
-check_kills examples/tiny-carry.json tiny --seed 3
-check_kills examples/tiny-carry.json tiny-norepair --seed 5 --repair off
+# The time limits are far above what the rounds take, also in a sanitizer
+# build on a loaded machine: no search of either run may be cut by the time
+# limit's safety nets (docs/planner.md), or the two runs would differ by the
+# machine's load.
+check_kills examples/tiny-carry.json tiny --seed 3 --time-limit 300
+check_kills examples/tiny-carry.json tiny-norepair --seed 5 --repair off \
+  --time-limit 300
 check_kills examples/planetary.json case-study --seed 1 --max-iterations 4 \
-  --time-limit 20
+  --time-limit 120
 
 # Ctrl-C: the loop stops after the iteration it is in, writes its result
 # with what --resume needs, and the resumed run ends as the uninterrupted one.
 "${catlas}" run examples/planetary.json --seed 2 --max-iterations 6 \
-  --time-limit 20 --quiet -o "${work}/cs2-full.json"
+  --time-limit 120 --quiet -o "${work}/cs2-full.json"
 out="${work}/interrupted.json"
 interrupted=0
 for attempt in 1 2 3; do
   rm -f "${out}"
   "${catlas}" run examples/planetary.json --seed 2 --max-iterations 6 \
-    --time-limit 20 --quiet -o "${out}" &
+    --time-limit 120 --quiet -o "${out}" &
   pid=$!
   for _ in $(seq 1 200); do  # until the journal holds an iteration
     sleep 0.05
