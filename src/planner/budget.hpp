@@ -132,14 +132,25 @@ struct SearchWork {
   /// kCandidateNodesPerRobotTask·R·T.
   long long candidate_nodes = 0;
   /// CBC's nodes in the exact solve of a repair's pinned round:
-  /// kRepairNodesPerRobotTask·R·T.
+  /// kRepairNodesPerRobotTask·R·T (repair_nodes_for caps it by the model's
+  /// size).
   long long repair_nodes = 0;
+
+  /// The node budget of a pinned round's exact solve on a model of
+  /// `columns` columns: repair_nodes, but at most kRepairColumnNodes /
+  /// columns (a node of a model of n columns counts n: its LP re-solves
+  /// grow with the model), and at least 1.
+  long long repair_nodes_for(long long columns) const {
+    const long long cap = kRepairColumnNodes / std::max(1LL, columns);
+    return std::max(1LL, std::min(repair_nodes, cap));
+  }
 
   static constexpr long long kWindowMovesPerRobotStep = 100;
   static constexpr long long kStartSearchWindows = 4;
   static constexpr long long kVariantWindows = 10;
   static constexpr long long kCandidateNodesPerRobotTask = 100;
   static constexpr long long kRepairNodesPerRobotTask = 2;
+  static constexpr long long kRepairColumnNodes = 200000;
 };
 
 }  // namespace catlas::detail

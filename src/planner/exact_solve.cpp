@@ -84,10 +84,13 @@ SolveResult start_beside(SolveResult r, const Candidate& start, double mip_gap,
 SolveResult solve_exact(const Encoding& enc,
                         const std::optional<Candidate>& start,
                         const SolverOptions& options, const RoundBudget& budget,
-                        double ceiling, MilpSolver& solver) {
+                        double ceiling, MilpSolver& solver, StartUse use) {
   SolverOptions so = options;
   so.time_limit_s = budget.exact_solve_s(enc.model.num_variables());
-  if (start) so.mip_start.clear();  // the start stays beside CBC
+  if (start && use == StartUse::kIncumbent)
+    so.mip_start = start->assignment;
+  else if (start)
+    so.mip_start.clear();  // the start stays beside CBC
   if (so.mip_start.empty()) so.presolve = Presolve::kOff;
   SolveResult r = solver.solve(enc.model, so);
   // A failed solve is the caller's to handle (plan_round falls back).

@@ -40,18 +40,31 @@ std::optional<SolveResult> proof_by_start(const Candidate& start,
 /// solve: status feasible, bound max(ceiling, its objective).
 SolveResult start_as_incumbent(const Candidate& start, double ceiling);
 
+/// What the exact solve does with the round's start.
+enum class StartUse {
+  /// Kept beside the solver: the model is solved as without it (presolve
+  /// off), and the start replaces a result that is no better (a planning
+  /// round; docs/cbc.md explains why).
+  kBeside,
+  /// Handed to the solver as its incumbent too (options.mip_start: for CBC a
+  /// cutoff, with its feasibility pump and root cuts off), so that a small
+  /// node budget is spent on plans better than the start (a repair's pinned
+  /// round).
+  kIncumbent,
+};
+
 /// Solves the whole model with `options` in budget.exact_solve_s() seconds.
-/// A `start` is not handed to the solver (the model is solved as without one,
-/// presolve off: Presolve::kOff; docs/cbc.md explains why); it replaces a
-/// result that is no better: the start with the solver's bound, optimal when
-/// the solver finished its search or that bound is within the gap. Without a
-/// `start` the options' own start, if any, goes to the solver. A plan whose
-/// bound the solver does not know, or knows only above `ceiling` (a valid
-/// upper bound on the objective), reports max(ceiling, its objective) as its
+/// A `start` is used as `use` says; either way it replaces a result that is
+/// no better: the start with the solver's bound, optimal when the solver
+/// finished its search or that bound is within the gap. Without a `start`
+/// the options' own start, if any, goes to the solver. A plan whose bound
+/// the solver does not know, or knows only above `ceiling` (a valid upper
+/// bound on the objective), reports max(ceiling, its objective) as its
 /// bound.
 SolveResult solve_exact(const Encoding& encoding,
                         const std::optional<Candidate>& start,
                         const SolverOptions& options, const RoundBudget& budget,
-                        double ceiling, MilpSolver& solver);
+                        double ceiling, MilpSolver& solver,
+                        StartUse use = StartUse::kBeside);
 
 }  // namespace catlas::detail

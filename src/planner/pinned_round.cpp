@@ -124,9 +124,10 @@ PlanningResult plan_pinned_round(const Scenario& sc,
     enc.model.add_row("satisfaction_bound", row, -kInf, *bound);
   }
   const double ceiling = objective_ceiling(sc, enc, bound);
-  // A start at the ceiling is the proof; else CBC, stopped by its node
-  // budget (the same search on every machine) with the time limit as the
-  // safety net.
+  // A start at the ceiling is the proof; else CBC from the start (its
+  // incumbent), stopped by its node budget, scaled down for large models
+  // (the same search on every machine), with the time limit as the safety
+  // net.
   std::optional<SolveResult> proof =
       start ? proof_by_start(*start, ceiling, options.solver.mip_gap,
                              options.encoder.travel_penalty)
@@ -142,8 +143,9 @@ PlanningResult plan_pinned_round(const Scenario& sc,
     out.solve = start_as_incumbent(*start, ceiling);
   } else {
     SolverOptions so = options.solver;
-    so.node_limit = search_work(sc).repair_nodes;
-    out.solve = solve_exact(enc, start, so, budget, ceiling, solver);
+    so.node_limit = search_work(sc).repair_nodes_for(enc.model.num_variables());
+    out.solve = solve_exact(enc, start, so, budget, ceiling, solver,
+                            StartUse::kIncumbent);
   }
   out.solve_seconds = out.solve.seconds;
   // What stopped the search short of a proof: its node budget (the same on

@@ -46,8 +46,8 @@ struct PrefixPins {
 /// the exact solve finds the rest (no heuristic start, no margin passes):
 /// none when the start reaches the objective ceiling (the satisfaction
 /// bound, also a row z_φ ≤ bound of the model, plus the exploration
-/// ceiling), else CBC within search_work's repair_nodes nodes and the time
-/// limit.
+/// ceiling), else CBC from the start (StartUse::kIncumbent) within
+/// search_work's repair_nodes_for(columns) nodes and the time limit.
 /// The plan is re-scored by the monitor against `stocks` (InternalError if
 /// infeasible or below the MILP's J_sat). No solution (status without one)
 /// when the build passes the time limit or the pins leave the model none.

@@ -11,7 +11,13 @@ and 0.49999999999999994 are 0.5, since plans leave solver noise out of their
 amounts (canonical_amount in src/plan/schedule.hpp); nothing else moved.
 plan-shape-U-G's round is solved by its until's cases (src/planner/
 until_cases.hpp): the same plan and objective; its statistics add
-`until_cases` and give the sizes of the case's model.
+`until_cases` and give the sizes of the case's model. run-dynamics' repair
+rounds of iteration 2 start CBC from going on with a node budget scaled to
+their model (StartUse::kIncumbent, SearchWork::repair_nodes_for): the same
+results, stopped by work instead of the 30 s limit (`stopped_by`); its time
+limit is now 300 s (in the provenance, which the comparison leaves out), far
+above what the rounds take on a loaded machine, so that no safety net
+decides a `stopped_by`.
 """
 import json
 import pathlib
@@ -42,7 +48,7 @@ CASES = {
                        "--threads", "1", "--quiet"],
     "run-dynamics": ["run", "examples/planetary-dynamics.json", "--seed", "1",
                      "--max-iterations", "3", "--threads", "1",
-                     "--time-limit", "30", "--quiet"],
+                     "--time-limit", "300", "--quiet"],
 }
 
 

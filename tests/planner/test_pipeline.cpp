@@ -155,6 +155,13 @@ TEST_CASE("the searches' work budgets grow with the robots, tasks and horizon",
   CHECK(c.window_moves ==
         SearchWork::kWindowMovesPerRobotStep * 9 * (sc.horizon + 1));
   CHECK(c.candidate_nodes == SearchWork::kCandidateNodesPerRobotTask * 9 * 3);
+  // A pinned round's nodes: R·T-scaled, capped by the model's columns.
+  CHECK(w.repair_nodes == SearchWork::kRepairNodesPerRobotTask * 6);
+  CHECK(w.repair_nodes_for(100) == w.repair_nodes);
+  const long long big = SearchWork::kRepairColumnNodes / 4;
+  CHECK(SearchWork(30, 20, 25).repair_nodes_for(big) == 4);
+  CHECK(SearchWork(30, 20, 25)
+            .repair_nodes_for(10 * SearchWork::kRepairColumnNodes) == 1);
 }
 
 TEST_CASE("a start without time for the exact solve is the incumbent",
@@ -226,6 +233,15 @@ TEST_CASE("exact solve: the start, the time share and the presolve",
   CHECK(solver.calls[1].mip_start.empty());
   CHECK(solver.calls[1].time_limit_s == 1);
   CHECK(solver.columns == enc.model.num_variables());
+
+  // A repair's pinned round hands the start to the solver as its incumbent;
+  // a result that is no better (here none) is still the start.
+  const SolveResult r = solve_exact(enc, start, options, budget, 1.0, solver,
+                                    StartUse::kIncumbent);
+  REQUIRE(solver.calls.size() == 3);
+  CHECK(solver.calls[2].mip_start == start->assignment);
+  CHECK(r.values == start->assignment);
+  CHECK(r.objective == start->objective);
 }
 
 /// A solver that finds a plan of objective 0.5 and knows no bound (a search
