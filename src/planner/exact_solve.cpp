@@ -91,7 +91,10 @@ SolveResult solve_exact(const Encoding& enc,
     so.mip_start = start->assignment;
   else if (start)
     so.mip_start.clear();  // the start stays beside CBC
-  if (so.mip_start.empty()) so.presolve = Presolve::kOff;
+  // Presolve off, also for a start handed over: the solver falls back on
+  // solving without it when it does not fit the model.
+  if (so.mip_start.empty() || use == StartUse::kIncumbent)
+    so.presolve = Presolve::kOff;
   SolveResult r = solver.solve(enc.model, so);
   // A failed solve is the caller's to handle (plan_round falls back).
   if (r.status == SolveStatus::kSolverFailed) return r;

@@ -46,10 +46,10 @@ enum class StartUse {
   /// off), and the start replaces a result that is no better (a planning
   /// round; docs/cbc.md explains why).
   kBeside,
-  /// Handed to the solver as its incumbent too (options.mip_start: for CBC a
-  /// cutoff, with its feasibility pump and root cuts off), so that a small
-  /// node budget is spent on plans better than the start (a repair's pinned
-  /// round).
+  /// Handed to the solver as its incumbent too (options.mip_start, presolve
+  /// off: for CBC a cutoff, with its feasibility pump and root cuts off), so
+  /// that a small node budget is spent on plans better than the start (a
+  /// repair's pinned round).
   kIncumbent,
 };
 

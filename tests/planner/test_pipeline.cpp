@@ -240,6 +240,7 @@ TEST_CASE("exact solve: the start, the time share and the presolve",
                                     StartUse::kIncumbent);
   REQUIRE(solver.calls.size() == 3);
   CHECK(solver.calls[2].mip_start == start->assignment);
+  CHECK(solver.calls[2].presolve == Presolve::kOff);
   CHECK(r.values == start->assignment);
   CHECK(r.objective == start->objective);
 }
