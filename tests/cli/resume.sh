@@ -15,6 +15,8 @@ fail() { echo "FAILED: $*" >&2; exit 1; }
 same() {  # same A B: the two result files agree but for timings
   python3 - "$1" "$2" <<'PY'
 import json, sys
+sys.path.insert(0, "scripts")  # the source folder (cd above)
+from compare_results import differences, cut_by_time
 def strip(d):
     for it in d["iterations"]:
         for k in ("solve_seconds", "build_seconds"):
@@ -23,21 +25,10 @@ def strip(d):
             r.pop("solve_seconds", None)
     return d
 a, b = (strip(json.load(open(p))) for p in sys.argv[1:3])
-def differences(x, y, path=""):  # the JSON paths where x and y differ
-    if isinstance(x, dict) and isinstance(y, dict):
-        for k in sorted(set(x) | set(y)):
-            if k not in x or k not in y:
-                yield f"{path}/{k}: only in the " + ("resumed" if k in y else "uninterrupted")
-            else:
-                yield from differences(x[k], y[k], f"{path}/{k}")
-    elif isinstance(x, list) and isinstance(y, list) and len(x) == len(y):
-        for i, (u, v) in enumerate(zip(x, y)):
-            yield from differences(u, v, f"{path}[{i}]")
-    elif x != y:
-        yield f"{path}: {json.dumps(x)[:200]} uninterrupted, {json.dumps(y)[:200]} resumed"
 if a != b:
-    for line in list(differences(a, b))[:20]:
-        print("  " + line, file=sys.stderr)
+    print("  differ at: " + ", ".join(differences(a, b)) + "; cut by time: " +
+          (", ".join(sorted(set(cut_by_time(a)) | set(cut_by_time(b)))) or
+           "none"), file=sys.stderr)
     sys.exit("the resumed result differs from the uninterrupted one")
 if "resume" in b:
     sys.exit("the finished run still has a resume object")
