@@ -223,6 +223,12 @@ inline constexpr int kMaxTravelTime = 1 << 30;
 std::vector<int> shortest_times(const Environment& env,
                                 const std::vector<int>& sources);
 
+/// Shortest travel time from every state to the nearest of `targets` (the
+/// edges followed backwards); -1 where none can be reached (or farther than
+/// kMaxTravelTime). Dijkstra, O(E log Q).
+std::vector<int> shortest_times_to(const Environment& env,
+                                   const std::vector<int>& targets);
+
 /// Shortest travel times from a set of sources, with the last edge of one
 /// shortest path into every reached state.
 struct ShortestPathTree {

@@ -89,8 +89,9 @@ void check_monitor_size(const Scenario& scenario);
 
 /// An upper estimate of a round made on the graph without its model (the
 /// start on the graph, planner.hpp): the monitor's replay
-/// (estimate_monitor_bytes) and the plan's copies, a step per robot and time
-/// step in each, in bytes.
+/// (estimate_monitor_bytes), the plan's copies, a step per robot and time
+/// step in each, and the exploration improvers' distances and tables, in
+/// bytes.
 double estimate_graph_round_bytes(const Scenario& scenario);
 
 }  // namespace catlas

@@ -135,12 +135,15 @@ void check_declared_stocks(const Scenario& sc, const Plan& plan,
 }
 
 // Replays a resolved plan from `initial` (strict: what it asks for and does
-// not get is a violation) and scores it into `report`.
+// not get is a violation) and scores it into `report` (with the stocks of
+// every step when `stock_history`).
 void score(const Scenario& scenario, const check::ResolvedPlan& resolved,
-           const Eigen::MatrixXd& initial, MonitorReport& report) {
+           const Eigen::MatrixXd& initial, bool stock_history,
+           MonitorReport& report) {
   std::vector<Violation>& out = report.violations;
-  StockReplay rep = check::replay_stocks(scenario, resolved, initial,
-                                         check::PickupPolicy::kStrict, out);
+  StockReplay rep = check::replay_stocks(
+      scenario, resolved, initial, check::PickupPolicy::kStrict, out,
+      /*record_after=*/false, {}, stock_history);
   Evaluator evaluator(rep);
   report.satisfaction =
       std::clamp(evaluator.value(scenario.formula, 0), 0.0, 1.0);
@@ -168,7 +171,7 @@ MonitorReport monitor_plan(const Scenario& scenario, const Plan& plan,
   check_declared_stocks(scenario, plan, out);
 
   const check::ResolvedPlan resolved = check::resolve_plan(scenario, plan, out);
-  score(scenario, resolved, initial, report);
+  score(scenario, resolved, initial, /*stock_history=*/true, report);
   return report;
 }
 
@@ -176,7 +179,8 @@ namespace detail {
 
 MonitorReport monitor_schedule(const Scenario& scenario,
                                const Schedule& schedule,
-                               const Eigen::MatrixXd& initial) {
+                               const Eigen::MatrixXd& initial,
+                               bool stock_history) {
   CATLAS_CHECK(initial.rows() == scenario.num_resources() &&
                    initial.cols() == scenario.env.num_states(),
                "initial stocks must be H x Q");
@@ -189,7 +193,7 @@ MonitorReport monitor_schedule(const Scenario& scenario,
             std::to_string(scenario.horizon));
   const check::ResolvedPlan resolved =
       check::resolve_schedule(scenario, schedule, out);
-  score(scenario, resolved, initial, report);
+  score(scenario, resolved, initial, stock_history, report);
   return report;
 }
 

@@ -371,12 +371,18 @@ std::map<int, TaskInfo> resolve_tasks(
 }
 
 Signals occupancy(const Scenario& sc, const ResolvedPlan& plan,
+                  const std::map<int, TaskInfo>& tasks,
                   const std::map<std::string, int>& capability_index) {
   Signals sig;
   sig.horizon = sc.horizon;
   sig.num_states = sc.env.num_states();
+  sig.watch.assign(sig.num_states, -1);
+  for (const auto& [id, info] : tasks)
+    for (int q : info.region)
+      if (sig.watch[q] < 0) sig.watch[q] = sig.num_watched++;
+  const size_t W = static_cast<size_t>(sig.num_watched);
   sig.counts.assign(capability_index.size(),
-                    std::vector<int>((sc.horizon + 1) * sig.num_states, 0));
+                    std::vector<int>((sc.horizon + 1) * W, 0));
   for (size_t j = 0; j < sc.robots.size(); ++j) {
     if (plan.plan_robot[j] < 0) continue;
     const Trajectory& traj = plan.trajectories[j];
@@ -384,8 +390,8 @@ Signals occupancy(const Scenario& sc, const ResolvedPlan& plan,
     for (const auto& [name, c] : capability_index) {
       if (!cls.has(name)) continue;
       for (int k = 0; k <= sc.horizon; ++k)
-        if (traj.at[k] >= 0 && traj.working(k))
-          ++sig.counts[c][k * sig.num_states + traj.at[k]];
+        if (traj.at[k] >= 0 && sig.watch[traj.at[k]] >= 0 && traj.working(k))
+          ++sig.counts[c][k * W + sig.watch[traj.at[k]]];
     }
   }
   return sig;
@@ -619,7 +625,8 @@ bool Signals::capability_holds(int c, int required,
   if (required <= 0) return true;
   if (t > horizon) return false;
   for (int q : region)
-    if (counts[c][t * num_states + q] < required) return false;
+    if (counts[c][static_cast<size_t>(t) * num_watched + watch[q]] < required)
+      return false;
   return true;
 }
 
@@ -627,9 +634,9 @@ bool Signals::resource_holds(int h, double required,
                              const std::vector<int>& region, int t) const {
   if (required <= 0) return true;
   if (h < 0) return false;
-  const Eigen::MatrixXd& s = stocks.at(std::min(t, horizon));
+  const Eigen::MatrixXd& s = watched_stocks.at(std::min(t, horizon));
   for (int q : region)
-    if (s(h, q) < required - feasibility_slack(required)) return false;
+    if (s(h, watch[q]) < required - feasibility_slack(required)) return false;
   return true;
 }
 
@@ -651,6 +658,16 @@ double Signals::task_predicates(const TaskInfo& info, int t) const {
 
 // ---- exchange states ---------------------------------------------
 namespace {
+
+// What arrives at one step: by state, the amounts summed in the order of
+// the shipments (a state nothing arrives at is not listed).
+using Arrivals = std::map<int, Eigen::VectorXd>;
+
+void add_arrival(Arrivals& arrivals, int q, const Eigen::VectorXd& amounts) {
+  auto [it, fresh] = arrivals.emplace(q, Eigen::VectorXd());
+  if (fresh) it->second = Eigen::VectorXd::Zero(amounts.size());
+  it->second += amounts;
+}
 
 // A load on board of a robot at a state that is not an exchange state.
 struct Load {
@@ -722,12 +739,12 @@ void leave_on_board(const Scenario& sc, const ResolvedPlan& resolved, int k,
 // What a move takes arrives at k + W: into the stock at an exchange state,
 // on board of its robot elsewhere.
 void deliver(const Scenario& sc, const Shipment& ship,
-             const Eigen::VectorXd& taken,
-             std::vector<Eigen::MatrixXd>& arriving, OnBoard& on_board) {
+             const Eigen::VectorXd& taken, std::vector<Arrivals>& arriving,
+             OnBoard& on_board) {
   const int at = ship.move.t + ship.move.weight, v = ship.move.to;
   if (!ship.move.arrives || at >= static_cast<int>(arriving.size())) return;
   if (sc.exchanges_at(v)) {
-    arriving[at].col(v) += taken;
+    add_arrival(arriving[at], v, taken);
     return;
   }
   auto [it, fresh] = on_board[at].emplace(ship.robot, Load{v, taken});
@@ -771,7 +788,7 @@ std::vector<int> brought_by(const ResolvedPlan& resolved) {
 StockReplay replay_stocks(const Scenario& sc, const ResolvedPlan& resolved,
                           const Eigen::MatrixXd& initial, PickupPolicy policy,
                           std::vector<Violation>& out, bool record_after,
-                          const PickupHook& pickup) {
+                          const PickupHook& pickup, bool record_stocks) {
   CATLAS_CHECK(resolved.claims != nullptr, "replay of an unresolved plan");
   CATLAS_CHECK(initial.rows() == sc.num_resources() &&
                    initial.cols() == sc.env.num_states(),
@@ -781,7 +798,7 @@ StockReplay replay_stocks(const Scenario& sc, const ResolvedPlan& resolved,
   StockReplay rep;
   std::map<std::string, int> capability_index;
   rep.tasks = resolve_tasks(sc, capability_index);
-  rep.signals = occupancy(sc, resolved, capability_index);
+  rep.signals = occupancy(sc, resolved, rep.tasks, capability_index);
   Signals& sig = rep.signals;
   rep.paid.assign(plan_claims.size(), 0.0);
   rep.counted.assign(plan_claims.size(), 0.0);
@@ -797,19 +814,26 @@ StockReplay replay_stocks(const Scenario& sc, const ResolvedPlan& resolved,
   const std::vector<int> brought =
       hooked ? brought_by(resolved) : std::vector<int>();
 
-  const Eigen::MatrixXd zero =
-      Eigen::MatrixXd::Zero(initial.rows(), initial.cols());
-  std::vector<Eigen::MatrixXd> arriving(horizon + 1, zero);
+  std::vector<Arrivals> arriving(horizon + 1);
   // Exchange states (docs/formulation.md section 4, "Exchange states"): what
   // a robot brings to a state that is not one stays on board, by robot, and
   // can only leave with that robot at the same step.
   const bool restricted = sc.exchange_restricted();
   OnBoard on_board(restricted ? horizon + 1 : 0);
   Eigen::MatrixXd s = initial;
-  sig.stocks.assign(horizon + 1, zero);
+  s.array() += 0.0;  // no -0.0 in the replay's stocks
+  if (record_stocks) sig.stocks.resize(horizon + 1);
+  sig.watched_stocks.assign(
+      horizon + 1, Eigen::MatrixXd::Zero(initial.rows(), sig.num_watched));
+  std::vector<int> watched(sig.num_watched);
+  for (int q = 0; q < sig.num_states; ++q)
+    if (sig.watch[q] >= 0) watched[sig.watch[q]] = q;
   for (int k = 0; k <= horizon; ++k) {
-    s += arriving[k];
-    sig.stocks[k] = s;         // (1) the predicates read s[., ., k]
+    for (const auto& [q, amounts] : arriving[k]) s.col(q) += amounts;
+    // (1) the predicates read s[., ., k]
+    for (int w = 0; w < sig.num_watched; ++w)
+      sig.watched_stocks[k].col(w) = s.col(watched[w]);
+    if (record_stocks) sig.stocks[k] = s;
     for (int i : claims[k]) {  // (2) claims, in task-id order
       const Claim& c = plan_claims[i];
       const Payment pay =
@@ -877,7 +901,8 @@ StockReplay replay_stocks(const Scenario& sc, const ResolvedPlan& resolved,
         const Shipment& ship = resolved.shipments[i];
         // (A move that never arrives, delivers nothing.)
         if (ship.move.arrives && k + ship.move.weight <= horizon)
-          arriving[k + ship.move.weight].col(ship.move.to) += rep.taken[i];
+          add_arrival(arriving[k + ship.move.weight], ship.move.to,
+                      rep.taken[i]);
       }
     }
   }

@@ -108,12 +108,21 @@ struct TaskInfo {
 };
 
 /// Robots per capability, state and time, and the replayed stocks: the
-/// signals the predicates read.
+/// signals the predicates read. The predicates read only the states of the
+/// tasks' regions (the watched states), so only theirs are kept by time:
+/// O(K·(C + H)·W) for W watched states, not O(K·(C + H)·Q).
 struct Signals {
   int horizon = 0;
   int num_states = 0;
-  std::vector<std::vector<int>> counts;  ///< [capability][t * Q + q]
-  std::vector<Eigen::MatrixXd> stocks;   ///< s[h, q, t], filled by the replay
+  /// By state: its index among the watched states, -1 when in no region.
+  std::vector<int> watch;
+  int num_watched = 0;                   ///< W
+  std::vector<std::vector<int>> counts;  ///< [capability][t * W + watch[q]]
+  /// [t]: s[h, q, t] of the watched states, H×W, filled by the replay.
+  std::vector<Eigen::MatrixXd> watched_stocks;
+  /// [t]: s[h, q, t] of every state, H×Q; filled by the replay only when it
+  /// is asked to record them (the monitor's report).
+  std::vector<Eigen::MatrixXd> stocks;
 
   bool capability_holds(int c, int required, const std::vector<int>& region,
                         int t) const;
@@ -194,11 +203,14 @@ using PickupHook = std::function<double(int robot, int t, int state, int h,
 /// monitor.claim: more credit than the predicates or the stock give) and
 /// overdraws go to `out` under either policy. With `record_after` the
 /// stocks after every step are kept in StockReplay::after. `pickup` (kClamp
-/// only; may be empty) decides the pickups from piles.
+/// only; may be empty) decides the pickups from piles. With `record_stocks`
+/// the stocks of every state at every step are kept in
+/// StockReplay::signals.stocks ((K + 1)·H·Q numbers).
 StockReplay replay_stocks(const Scenario& sc, const ResolvedPlan& resolved,
                           const Eigen::MatrixXd& initial, PickupPolicy policy,
                           std::vector<Violation>& out,
                           bool record_after = false,
-                          const PickupHook& pickup = {});
+                          const PickupHook& pickup = {},
+                          bool record_stocks = true);
 
 }  // namespace catlas::detail::check

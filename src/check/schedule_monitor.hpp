@@ -17,9 +17,13 @@ namespace catlas::detail {
 
 /// monitor_plan for a schedule: every check of the plan file's (horizon,
 /// moves and travel times, shipments on departures, whole units, capacity,
-/// claims, overdraws) but the name lookups, with the same J_sat.
+/// claims, overdraws) but the name lookups, with the same J_sat. The
+/// report's stocks by step ((K + 1)·H·Q numbers) are filled only with
+/// `stock_history`; without, the replay keeps the stocks of the tasks'
+/// regions alone.
 MonitorReport monitor_schedule(const Scenario& scenario,
                                const Schedule& schedule,
-                               const Eigen::MatrixXd& initial);
+                               const Eigen::MatrixXd& initial,
+                               bool stock_history = false);
 
 }  // namespace catlas::detail

@@ -87,7 +87,7 @@ Eigen::MatrixXd replay(const Scenario& scenario, Plan& executed,
     };
   const check::StockReplay rep = check::replay_stocks(
       scenario, resolved, scenario.truth, check::PickupPolicy::kClamp, problems,
-      /*record_after=*/false, pickup);
+      /*record_after=*/false, pickup, /*record_stocks=*/false);
 
   // What each robot took, handed to its carries in their order.
   for (size_t i = 0; i < resolved.shipments.size(); ++i) {

@@ -117,6 +117,7 @@ struct SearchWork {
     start_search_moves = kStartSearchWindows * window_moves * (t + 1);
     candidate_nodes = kCandidateNodesPerRobotTask * r * t;
     repair_nodes = kRepairNodesPerRobotTask * r * t;
+    robots_ = r;
   }
   /// The window search of the start (improving the best candidate):
   /// kWindowMovesPerRobotStep·R·(K + 1) moves.
@@ -145,12 +146,25 @@ struct SearchWork {
     return std::max(1LL, std::min(repair_nodes, cap));
   }
 
+  /// The window search of the start on the graph when it is the round's
+  /// result (a model above the memory limit): each move's walk reads every
+  /// state, so its moves are window_moves capped at kGraphStateMoves / Q,
+  /// and at least R.
+  long long graph_window_moves(int states) const {
+    const long long cap = kGraphStateMoves / std::max(1, states);
+    return std::max(robots_, std::min(window_moves, cap));
+  }
+
   static constexpr long long kWindowMovesPerRobotStep = 100;
+  static constexpr long long kGraphStateMoves = 10000000;
   static constexpr long long kStartSearchWindows = 4;
   static constexpr long long kVariantWindows = 10;
   static constexpr long long kCandidateNodesPerRobotTask = 100;
   static constexpr long long kRepairNodesPerRobotTask = 2;
   static constexpr long long kRepairColumnNodes = 200000;
+
+ private:
+  long long robots_ = 1;
 };
 
 }  // namespace catlas::detail

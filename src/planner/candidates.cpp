@@ -326,30 +326,17 @@ SearchWork search_work(const Scenario& sc) {
 
 namespace {
 
-/// The exploration improvers' context of a call site: made once, when its
-/// tables fit (explorer_fits; else nullopt and the improvers keep the plans).
-std::optional<ExploreContext> explore_context(const Scenario& sc,
-                                              const Eigen::MatrixXd& stocks,
-                                              const Eigen::VectorXd& omega) {
-  std::optional<ExploreContext> out;
-  if (explorer_fits(sc)) out.emplace(sc, stocks, omega);
-  return out;
-}
-
-/// explored on a context made by the caller (nullopt: the improvers keep
-/// the plans they are given).
-Candidate explored_in(const std::optional<ExploreContext>& context,
-                      const Scenario& sc, const Encoding& enc, Candidate c,
-                      double ceiling, double mip_gap, WorkBudget& work,
-                      bool kicks) {
-  std::optional<Candidate> stretched = make_candidate(
-      sc, enc, context ? improve_exploration(*context, c.plan) : c.plan);
+/// explored on a context made by the caller.
+Candidate explored_in(const ExploreContext& context, const Scenario& sc,
+                      const Encoding& enc, Candidate c, double ceiling,
+                      double mip_gap, WorkBudget& work, bool kicks) {
+  std::optional<Candidate> stretched =
+      make_candidate(sc, enc, improve_exploration(context, c.plan));
   if (stretched && stretched->objective > c.objective + kZeroTol)
     c = std::move(*stretched);
   if (within_gap(ceiling, c.objective, mip_gap)) return c;
-  std::optional<Candidate> windows = make_candidate(
-      sc, enc,
-      context ? explore_windows(*context, c.plan, work, kicks) : c.plan);
+  std::optional<Candidate> windows =
+      make_candidate(sc, enc, explore_windows(context, c.plan, work, kicks));
   if (windows && windows->objective > c.objective + kZeroTol)
     c = std::move(*windows);
   return c;
@@ -361,7 +348,7 @@ Candidate explored(const Scenario& sc, const Eigen::MatrixXd& stocks,
                    const Eigen::VectorXd& omega, const Encoding& enc,
                    Candidate c, double ceiling, double mip_gap,
                    WorkBudget& work, bool kicks) {
-  return explored_in(explore_context(sc, stocks, omega), sc, enc, std::move(c),
+  return explored_in(ExploreContext(sc, stocks, omega), sc, enc, std::move(c),
                      ceiling, mip_gap, work, kicks);
 }
 
@@ -387,8 +374,7 @@ Candidate search_earlier_starts(const Scenario& sc,
                                 const RoundBudget& budget, MilpSolver& solver) {
   const double gap = options.solver.mip_gap;
   // One context for every exploration search of the variants below.
-  const std::optional<ExploreContext> context =
-      explore_context(sc, stocks, omega);
+  const ExploreContext context(sc, stocks, omega);
   // Each variant (and the window search on `best` first) gets its own
   // budget of search_work's variant_moves, so that one whose searches run
   // long does not take the later variants' work; `work` is the exact route
@@ -479,9 +465,8 @@ Candidate search_earlier_starts(const Scenario& sc,
     if (within_gap(ceiling, best.objective, gap) || !work.spend(0)) break;
     WorkBudget share =
         work.part(work.left() / static_cast<long long>(pool.size() - i));
-    std::optional<Candidate> routed = make_candidate(
-        sc, enc,
-        context ? explore_routes(*context, pool[i].plan, share) : pool[i].plan);
+    std::optional<Candidate> routed =
+        make_candidate(sc, enc, explore_routes(context, pool[i].plan, share));
     work.absorb(share);
     if (routed && routed->objective > best.objective + kZeroTol)
       best = std::move(*routed);

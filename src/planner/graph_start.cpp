@@ -13,6 +13,7 @@
 #include "planner/candidates.hpp"
 #include "planner/decoder.hpp"
 #include "planner/exploration_bound.hpp"
+#include "planner/explore/explore.hpp"
 
 namespace catlas::detail {
 
@@ -34,7 +35,8 @@ Schedule complete_on_graph(const Scenario& sc, const Eigen::MatrixXd& stocks,
   const check::ResolvedPlan resolved =
       check::resolve_schedule(sc, plan, ignored);
   const check::StockReplay replay = check::replay_stocks(
-      sc, resolved, stocks, check::PickupPolicy::kClamp, ignored);
+      sc, resolved, stocks, check::PickupPolicy::kClamp, ignored,
+      /*record_after=*/false, {}, /*record_stocks=*/false);
   // What each departure really took (one shipment per departure: the route
   // builder's moves, in time order).
   std::map<std::pair<int, int>, const Eigen::VectorXd*> taken;
@@ -175,6 +177,33 @@ std::optional<GraphCandidate> graph_start(const Scenario& sc,
     consider(
         scored(sc, stocks, omega, options.encoder, waiting_plan(sc), {}, {}));
   return best;
+}
+
+std::optional<GraphCandidate> explored_on_graph(const Scenario& sc,
+                                                const Eigen::MatrixXd& stocks,
+                                                const Eigen::VectorXd& omega,
+                                                const EncoderOptions& options,
+                                                const GraphCandidate& start,
+                                                const RoundBudget& budget) {
+  if (budget.expired()) return std::nullopt;
+  const double weight = options.exploration_weight * options.alpha;
+  if (weight <= 0 || omega.size() == 0 || omega.maxCoeff() <= 0)
+    return std::nullopt;
+  const ExploreContext context(sc, stocks, omega);
+  WorkBudget work =
+      budget.work(search_work(sc).graph_window_moves(sc.env.num_states()));
+  Schedule plan =
+      explore_windows(context, improve_exploration(context, start.plan), work);
+  const MonitorReport check = monitor_schedule(sc, plan, stocks);
+  if (!check.feasible ||
+      check.satisfaction < start.satisfaction - kFeasibilityTol)
+    return std::nullopt;
+  GraphCandidate c;
+  c.satisfaction = check.satisfaction;
+  c.exploration = exploration_value(sc, plan, omega);
+  c.objective = c.satisfaction + weight * c.exploration;
+  c.plan = std::move(plan);
+  return c;
 }
 
 }  // namespace catlas::detail

@@ -73,4 +73,19 @@ std::optional<GraphCandidate> graph_start(const Scenario& scenario,
                                           double ceiling,
                                           const RoundBudget& budget);
 
+/// `start` after the exploration improvers, for a round whose start on the
+/// graph is its result (its model above the memory limit): with exploration
+/// weight w·α > 0, improve_exploration, then explore_windows within
+/// SearchWork::graph_window_moves (on distances made on demand where their
+/// table does not fit), rescored by the monitor; nullopt without weight or
+/// Ω, past the round's limit, or when the monitor rejects the result or it
+/// satisfies less. (Each change passes the improvers' acceptance rule: J_sat
+/// no lower, J_exp higher.)
+std::optional<GraphCandidate> explored_on_graph(const Scenario& scenario,
+                                                const Eigen::MatrixXd& stocks,
+                                                const Eigen::VectorXd& omega,
+                                                const EncoderOptions& options,
+                                                const GraphCandidate& start,
+                                                const RoundBudget& budget);
+
 }  // namespace catlas::detail

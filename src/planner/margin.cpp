@@ -193,7 +193,8 @@ namespace {
 Schedule margin_of(const Scenario& sc, const Schedule& plan,
                    const Eigen::MatrixXd& stocks, const Eigen::VectorXd& omega,
                    bool detours) {
-  MarginState st{sc, monitor_schedule(sc, plan, stocks), {}, {}};
+  MarginState st{
+      sc, monitor_schedule(sc, plan, stocks, /*stock_history=*/true), {}, {}};
   if (!st.replay.feasible || st.replay.stocks.empty()) return plan;
   // A change is kept only if, on the planning stocks, the plan stays
   // feasible with no less satisfaction and no less exploration.
@@ -213,14 +214,14 @@ Schedule margin_of(const Scenario& sc, const Schedule& plan,
   top_up(st, out);
   if (!rule.accepts(out)) return plan;
   if (!detours) return out;
-  // The exploration search's tables, made at the first detour (only when
-  // they fit: explorer_fits) and kept for the others.
+  // The exploration search's tables, made at the first detour and kept for
+  // the others.
   std::optional<ExploreContext> context;
   for (int j = 0; j < static_cast<int>(out.robots.size()); ++j) {
     const Eigen::MatrixXd taken = st.taken;
     std::optional<Schedule> changed = detour(st, out, j);
     // The wait at r may replace a walk: the exploration search gets it back.
-    if (changed && explorer_fits(sc)) {
+    if (changed) {
       if (!context) context.emplace(sc, stocks, omega);
       changed = improve_exploration(*context, *changed);
     }

@@ -303,15 +303,25 @@ void proven_on_graph(const Scenario& sc, const Eigen::MatrixXd& stocks,
 }
 
 /// The round's start on the graph as its result when the model does not fit
-/// the memory limit: `feasible`, its objective below the ceiling, the reason
-/// in the statistics, no model built.
+/// the memory limit: explored (explored_on_graph; kept when its objective is
+/// higher), `feasible`, its objective below the ceiling, the reason in the
+/// statistics, no model built.
 void start_without_model(const Scenario& sc, const Eigen::MatrixXd& stocks,
                          const Eigen::VectorXd& omega,
                          const PlannerOptions& options,
                          const RoundBudget& budget, const GraphCandidate& graph,
                          double ceiling, const std::string& reason,
                          const FailureRecorder& failures, PlanningResult& out) {
-  proven_on_graph(sc, stocks, omega, options, budget, graph, ceiling, failures,
+  // The start is the result: the exploration improvers on it first.
+  auto th = std::chrono::steady_clock::now();
+  const std::optional<GraphCandidate> explored =
+      explored_on_graph(sc, stocks, omega, options.encoder, graph, budget);
+  out.heuristic_seconds += seconds_since(th);
+  out.solve_seconds = out.heuristic_seconds;
+  const GraphCandidate& start =
+      explored && explored->objective > graph.objective + kZeroTol ? *explored
+                                                                   : graph;
+  proven_on_graph(sc, stocks, omega, options, budget, start, ceiling, failures,
                   out);
   out.solve.status = SolveStatus::kFeasible;
   out.reason = reason;

@@ -55,7 +55,8 @@ PlanFrames plan_frames(const Scenario& sc, const Plan& plan,
   const check::ResolvedPlan resolved = check::resolve_plan(sc, plan, ignored);
   const check::StockReplay rep =
       check::replay_stocks(sc, resolved, initial, check::PickupPolicy::kStrict,
-                           ignored, /*record_after=*/true);
+                           ignored, /*record_after=*/true, {},
+                           /*record_stocks=*/false);
   out.stocks = rep.after;
 
   std::vector<int> frame_of(sc.robots.size(), -1);

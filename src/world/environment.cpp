@@ -4,6 +4,7 @@
 #include <functional>
 #include <map>
 #include <queue>
+#include <unordered_set>
 #include <utility>
 
 namespace catlas {
@@ -51,17 +52,48 @@ std::vector<int> shortest_times(const Environment& env,
   return shortest_path_tree(env, sources).time;
 }
 
+std::vector<int> shortest_times_to(const Environment& env,
+                                   const std::vector<int>& targets) {
+  std::vector<int> time(env.num_states(), -1);
+  using Item = std::pair<int, int>;  // (time, state)
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
+  for (int s : targets) {
+    time.at(s) = 0;
+    queue.emplace(0, s);
+  }
+  while (!queue.empty()) {
+    auto [d, q] = queue.top();
+    queue.pop();
+    if (d > time[q]) continue;
+    for (int e : env.in_edges(q)) {
+      const Edge& ed = env.edge(e);
+      const long long wide = static_cast<long long>(d) + ed.weight;
+      if (wide > kMaxTravelTime) continue;  // beyond any horizon: unreached
+      const int nd = static_cast<int>(wide);
+      if (time[ed.from] < 0 || nd < time[ed.from]) {
+        time[ed.from] = nd;
+        queue.emplace(nd, ed.from);
+      }
+    }
+  }
+  return time;
+}
+
 std::vector<int> states_within_hops(const Environment& env, int source,
                                     int max_hops) {
-  std::vector<int> hops(env.num_states(), -1);
+  CATLAS_CHECK(source >= 0 && source < env.num_states(),
+               "states_within_hops: bad source");
+  // Only the neighbourhood is touched (no array over every state): the
+  // sight tables call this for every state of maps of 10⁵ states.
+  std::vector<int> out{source};
+  std::unordered_set<int> reached{source};
   std::vector<int> frontier{source};
-  hops.at(source) = 0;
   for (int h = 1; h <= max_hops && !frontier.empty(); ++h) {
     std::vector<int> next;
     auto visit = [&](int q) {
-      if (hops[q] < 0) {
-        hops[q] = h;
+      if (reached.insert(q).second) {
         next.push_back(q);
+        out.push_back(q);
       }
     };
     for (int q : frontier) {
@@ -70,9 +102,7 @@ std::vector<int> states_within_hops(const Environment& env, int source,
     }
     frontier = std::move(next);
   }
-  std::vector<int> out;
-  for (int q = 0; q < env.num_states(); ++q)
-    if (hops[q] >= 0) out.push_back(q);
+  std::sort(out.begin(), out.end());
   return out;
 }
 

@@ -230,8 +230,21 @@ double estimate_graph_round_bytes(const Scenario& sc) {
   // trajectory): fitted from above to a horizon of 5·10⁶ steps (190 bytes
   // measured).
   constexpr double kBytesPerRobotStep = 256;
-  return estimate_monitor_bytes(sc) + kBytesPerRobotStep * (sc.horizon + 1.0) *
-                                          static_cast<double>(sc.robots.size());
+  // The exploration improvers on a start that is the round's result: their
+  // distances on demand (at most min(64 MiB, a sixteenth of the memory
+  // limit) kept: Distances::kCacheBytes, ExploreContext) and, by state, the
+  // sight table per class and the searches' arrays.
+  const double kExploreCacheBytes =
+      std::min(64.0 * (1 << 20), memory_limit() / 16);
+  constexpr double kExploreBytesPerStateClass = 64;
+  constexpr double kExploreBytesPerState = 96;
+  const double Q = sc.env.num_states();
+  const double explore =
+      kExploreCacheBytes + Q * (kExploreBytesPerState +
+                                kExploreBytesPerStateClass * sc.num_classes());
+  return estimate_monitor_bytes(sc) + explore +
+         kBytesPerRobotStep * (sc.horizon + 1.0) *
+             static_cast<double>(sc.robots.size());
 }
 
 void check_monitor_size(const Scenario& scenario) {

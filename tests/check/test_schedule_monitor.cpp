@@ -29,6 +29,15 @@ void same_verdict(const Scenario& sc, const Schedule& s,
   CHECK(ids(on_indices) == ids(on_names));
   CHECK(on_indices.satisfaction == on_names.satisfaction);
   CHECK(on_indices.claim_credit == on_names.claim_credit);
+  // The stocks by step only when asked for, then those of the plan file's.
+  CHECK(on_indices.stocks.empty());
+  const MonitorReport with_stocks =
+      monitor_schedule(sc, s, stocks, /*stock_history=*/true);
+  CHECK(with_stocks.satisfaction == on_names.satisfaction);
+  REQUIRE(with_stocks.stocks.size() == on_names.stocks.size());
+  REQUIRE(on_names.stocks.size() == static_cast<size_t>(sc.horizon + 1));
+  for (size_t k = 0; k < on_names.stocks.size(); ++k)
+    CHECK(with_stocks.stocks[k] == on_names.stocks[k]);
 }
 
 }  // namespace

@@ -730,14 +730,15 @@ TEST_CASE(
 }
 
 TEST_CASE(
-    "exploration improvers: none when their tables do not fit the memory "
-    "limit",
+    "exploration improvers: distances on demand when their table does not "
+    "fit the memory limit",
     "[planner][exploration]") {
-  // A 15x15 grid (225 states): the improvers' tables take 8·225² = 405 000
+  // A 15x15 grid (225 states): the distance table takes 8·225² = 405 000
   // bytes. The robot must be home (r0c0) at 4; Ω only at r0c2. Under the
-  // default limit the window search and the exact route walk it there and
-  // back; under a limit of 1 MiB (a quarter of it, 262 144 bytes, is below
-  // the tables) they return the plan they are given.
+  // default limit the table is made; under a limit of 1 MiB (a quarter of
+  // it, 262 144 bytes, is below the table) the rows and columns are made on
+  // demand. Either way the window search and the exact route walk the robot
+  // to r0c2 and back.
   const Scenario sc = parse_scenario(
       R"json({"name": "fits", "environment": {"grid": {"rows": 15, "cols": 15,
           "labels": {"home": [[0, 0]]}, "wait": true, "weight": 1}},
@@ -749,26 +750,73 @@ TEST_CASE(
   const Eigen::VectorXd omega = omega_of(sc, {{"r0c2", 1.0}});
   const Schedule plan = waiting_plan(sc);
   REQUIRE(exploration_value(sc, plan, omega) == Approx(0));
-  CHECK(explorer_fits(sc));
-  CHECK(exploration_value(
-            sc, explore_windows(sc, plan, sc.truth, omega, unlimited()),
-            omega) == Approx(1));
-  CHECK(exploration_value(
-            sc, explore_routes(sc, plan, sc.truth, omega, unlimited()),
-            omega) == Approx(1));
-  const InputLimits saved = input_limits();
-  InputLimits small = saved;
-  small.max_memory_bytes = 1 << 20;
-  set_input_limits(small);
-  const bool fits = explorer_fits(sc);
-  const Schedule windowed =
-      explore_windows(sc, plan, sc.truth, omega, unlimited());
-  const Schedule routed =
-      explore_routes(sc, plan, sc.truth, omega, unlimited());
-  set_input_limits(saved);
-  CHECK_FALSE(fits);
-  CHECK(exploration_value(sc, windowed, omega) == Approx(0));
-  CHECK(exploration_value(sc, routed, omega) == Approx(0));
+  for (bool small : {false, true}) {
+    CAPTURE(small);
+    const InputLimits saved = input_limits();
+    InputLimits limits = saved;
+    if (small) limits.max_memory_bytes = 1 << 20;
+    set_input_limits(limits);
+    const ExploreContext context(sc, sc.truth, omega);
+    const bool tabled = context.dist.tabled();
+    const Schedule windowed = explore_windows(context, plan, unlimited());
+    const Schedule routed = explore_routes(context, plan, unlimited());
+    set_input_limits(saved);
+    CHECK(tabled == !small);
+    CHECK(exploration_value(sc, windowed, omega) == Approx(1));
+    CHECK(exploration_value(sc, routed, omega) == Approx(1));
+    CHECK(monitor_schedule(sc, windowed, sc.truth).feasible);
+    CHECK(monitor_schedule(sc, routed, sc.truth).feasible);
+  }
+}
+
+TEST_CASE(
+    "exploration improvers: the same J_exp with distances on demand on the "
+    "grid cells",
+    "[planner][exploration][distances]") {
+  // Random Ω on small grids with a task: the searches on the table and on
+  // rows and columns made on demand (a cache of a few rows, so that they
+  // are dropped and made again) both keep the monitor's acceptance and gain
+  // exploration; their J_exp may differ only where two shortest paths tie.
+  std::mt19937 rng(31);
+  for (int trial = 0; trial < 6; ++trial) {
+    const int n = 5 + trial;
+    const Scenario sc = parse_scenario(
+        R"json({"name": "grid", "environment": {"grid": {"rows": )json" +
+            std::to_string(n) + R"json(, "cols": )json" + std::to_string(n) +
+            R"json(, "labels": {"home": [[0, 0]]}, "wait": true, "weight": 1}},
+          "resources": [], "classes": [{"name": "A", "capabilities": ["x"],
+          "capacity": 0}], "robots": [{"class": "A", "start": "r0c0"},
+          {"class": "A", "start": "r1c1"}], "truth": {},
+          "specification": "F[6,8] T(1, home, {(x,1)})"})json",
+        "grid.json");
+    Eigen::VectorXd omega(sc.env.num_states());
+    std::uniform_real_distribution<double> u(0, 1);
+    for (int q = 0; q < omega.size(); ++q) omega(q) = u(rng) < 0.3 ? u(rng) : 0;
+    const Schedule plan = waiting_plan(sc);
+    const double before = exploration_value(sc, plan, omega);
+    double gained[2] = {0, 0};
+    for (int small = 0; small < 2; ++small) {
+      const InputLimits saved = input_limits();
+      InputLimits limits = saved;
+      if (small) limits.max_memory_bytes = 1;
+      set_input_limits(limits);
+      const ExploreContext context(sc, sc.truth, omega);
+      const bool tabled = context.dist.tabled();
+      const Schedule out = explore_windows(context, plan, unlimited(), true);
+      set_input_limits(saved);
+      CHECK(tabled == !small);
+      const MonitorReport check = monitor_schedule(sc, out, sc.truth);
+      CHECK(check.feasible);
+      CHECK(check.satisfaction >=
+            monitor_schedule(sc, plan, sc.truth).satisfaction - 1e-9);
+      gained[small] = exploration_value(sc, out, omega) - before;
+    }
+    CAPTURE(n, gained[0], gained[1]);
+    CHECK(gained[0] > 0);
+    CHECK(gained[1] > 0);
+    // Ties aside the searches are the same: within a few percent.
+    CHECK(gained[1] >= 0.9 * gained[0]);
+  }
 }
 
 TEST_CASE(

@@ -21,6 +21,7 @@
 #include "check/replay.hpp"
 #include "check/schedule_monitor.hpp"
 #include "planner/candidates.hpp"
+#include "planner/decoder.hpp"
 #include "planner/encoder.hpp"
 #include "planner/exact_solve.hpp"
 #include "planner/graph_start.hpp"
@@ -66,6 +67,14 @@ class ScopedMemoryLimit {
  private:
   InputLimits old_;
 };
+
+/// The least memory limit L at which the round on the graph fits, plus
+/// 1 MiB: its estimate counts min(64 MiB, L / 16) for the exploration's
+/// distances, so L = 16/15 of the rest.
+double graph_round_limit(const Scenario& sc) {
+  const ScopedMemoryLimit probe(1);
+  return estimate_graph_round_bytes(sc) * 16.0 / 15.0 + (1 << 20);
+}
 
 /// The shape suite's cases checked in the ctest (name, optimum J_sat, α).
 struct ShapeRow {
@@ -227,7 +236,7 @@ TEST_CASE("graph start: the memory limit holds for the model, not the proof",
           "[planner][graph-start]") {
   const Scenario sc = load_scenario(example("scalability-5x5-m1.json"));
   // Room for the round on the graph, not for the model.
-  const ScopedMemoryLimit tiny(estimate_graph_round_bytes(sc) + (1 << 20));
+  const ScopedMemoryLimit tiny(graph_round_limit(sc));
   REQUIRE(graph_first(sc, options_with(GraphFirst::kAlways)));
   REQUIRE_THROWS_AS(check_model_size(sc), InputError);
   // Proven on the graph: no model, no limit to pass.
@@ -250,6 +259,48 @@ TEST_CASE("graph start: the memory limit holds for the model, not the proof",
   CHECK(round_stopped_by(short_of.plan.status, short_of.plan.statistics) ==
         "memory_limit");
   CHECK_FALSE(proven.plan.statistics.contains("stopped_by"));
+}
+
+TEST_CASE(
+    "graph start: a round whose model does not fit explores its start on the "
+    "graph",
+    "[planner][graph-start][exploration]") {
+  const Scenario sc = load_scenario(example("scalability-5x5-m1.json"));
+  const ScopedMemoryLimit tiny(graph_round_limit(sc));
+  REQUIRE_THROWS_AS(check_model_size(sc), InputError);
+  const PlannerOptions o = options_with(GraphFirst::kAlways, 1);
+  const Eigen::VectorXd omega = uniform_omega(sc);
+  // The start on the graph alone, then the round: the same satisfaction,
+  // more exploration, the monitor's verdict on what it reports.
+  const RoundBudget budget(60);
+  const std::optional<GraphCandidate> start =
+      graph_start(sc, sc.truth, omega, o, 1e9, budget);
+  REQUIRE(start);
+  const std::optional<GraphCandidate> explored =
+      explored_on_graph(sc, sc.truth, omega, o.encoder, *start, budget);
+  REQUIRE(explored);
+  CHECK(explored->satisfaction == Approx(start->satisfaction));
+  CHECK(explored->exploration > start->exploration + 0.05);
+  CHECK(explored->exploration ==
+        Approx(exploration_value(sc, explored->plan, omega)));
+  const MonitorReport check = monitor_schedule(sc, explored->plan, sc.truth);
+  CHECK(check.feasible);
+  CHECK(check.satisfaction == Approx(explored->satisfaction));
+  const PlanningResult r = plan_round(sc, sc.truth, omega, o);
+  CHECK(r.solve.status == SolveStatus::kFeasible);
+  CHECK_FALSE(model_built(r));
+  CHECK(r.check.feasible);
+  CHECK(r.satisfaction == Approx(start->satisfaction));
+  CHECK(r.exploration >= explored->exploration - 1e-9);
+  // On the same searches twice: the same plan (work budgets, not time).
+  const PlanningResult again = plan_round(sc, sc.truth, omega, o);
+  CHECK(again.exploration == r.exploration);
+  CHECK(again.plan.statistics.value("stopped_by", "") == "memory_limit");
+  // Without exploration weight there is nothing to explore.
+  PlannerOptions flat = o;
+  flat.encoder.alpha = 0;
+  CHECK_FALSE(
+      explored_on_graph(sc, sc.truth, omega, flat.encoder, *start, budget));
 }
 
 TEST_CASE("graph start: only large models start on the graph by default",

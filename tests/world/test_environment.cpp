@@ -58,3 +58,24 @@ TEST_CASE("a walk that is at a state at step k", "[environment]") {
   for (int k = 2; k <= 9; ++k)
     CHECK(at_a_state_at(waits, 0, k) == std::optional<bool>(true));
 }
+
+TEST_CASE("shortest times to a set of targets follow the edges backwards",
+          "[environment]") {
+  // q0 -> q1 (w2) -> q2 (w1); q2 -> q0 (w5); q3 isolated.
+  Environment env({{"q0", {}, {}, {}},
+                   {"q1", {}, {}, {}},
+                   {"q2", {}, {}, {}},
+                   {"q3", {}, {}, {}}},
+                  {{0, 1, 2}, {1, 2, 1}, {2, 0, 5}, {0, 0, 1}});
+  CHECK(shortest_times_to(env, {2}) == std::vector<int>{3, 1, 0, -1});
+  CHECK(shortest_times_to(env, {0}) == std::vector<int>{0, 6, 5, -1});
+  // The nearest of two targets.
+  CHECK(shortest_times_to(env, {0, 2}) == std::vector<int>{0, 1, 0, -1});
+  CHECK(shortest_times_to(env, {}) == std::vector<int>(4, -1));
+  // Against the forward times of every source.
+  for (int v = 0; v < env.num_states(); ++v) {
+    const std::vector<int> to_v = shortest_times_to(env, {v});
+    for (int u = 0; u < env.num_states(); ++u)
+      CHECK(to_v[u] == shortest_times(env, {u})[v]);
+  }
+}

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <functional>
+#include <optional>
 
 #include "catlas/tolerance.hpp"
 
@@ -39,10 +40,13 @@ bool beam_walk(const ExploreContext& ctx, Schedule& plan, size_t j,
   const int home = state_at(rp, w.k0);
   const int goal = w.open ? -1 : state_at(rp, w.k1);
   const unsigned all = (1u << stops.size()) - 1u;
+  std::optional<TravelTimes> to_goal;
+  if (!w.open) to_goal = dist.to(goal);
+  const StopTimes to_stops(dist, stops);
   // Time still needed from `at` with the stops `done`.
   auto need = [&](int at, unsigned done) {
-    return time_through(dist, stops, done, at, [&](int q) {
-      return w.open ? ctx.wait_dist[q] : dist.at(q, goal);
+    return time_through(to_stops, done, at, [&](int q) {
+      return w.open ? ctx.wait_dist[q] : (*to_goal)(q);
     });
   };
   std::vector<char> seen = ctx.observed_without(plan, j, w.k0, w.k1);
@@ -102,7 +106,7 @@ bool beam_walk(const ExploreContext& ctx, Schedule& plan, size_t j,
         if (edge.to == edge.from) continue;
         const int t2 = t + edge.weight;
         const int back = stops.empty() ? (w.open ? ctx.wait_dist[edge.to]
-                                                 : dist.at(edge.to, goal))
+                                                 : (*to_goal)(edge.to))
                                        : need(edge.to, arena[id].done);
         if (back >= kUnreachable || t2 + back > w.k1) continue;
         BeamNode child{edge.to, t2, arena[id].done,  arena[id].gain,

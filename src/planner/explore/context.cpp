@@ -8,31 +8,6 @@
 
 namespace catlas::detail {
 
-Distances all_pairs(const Environment& env) {
-  Distances d;
-  d.n = env.num_states();
-  d.time.assign(d.n * d.n, kUnreachable);
-  d.next.assign(d.n * d.n, -1);
-  for (int src = 0; src < d.n; ++src) {
-    const ShortestPathTree tree = shortest_path_tree(env, {src});
-    int* first = &d.next[src * d.n];  // first edge of the tree's path to v
-    std::vector<int> chain;
-    for (int v = 0; v < d.n; ++v) {
-      if (tree.time[v] < 0) continue;
-      d.time[src * d.n + v] = tree.time[v];
-      // Up the tree to the source or to a state whose first edge is known.
-      for (int u = v; u != src && first[u] < 0; u = env.edge(tree.via[u]).from)
-        chain.push_back(u);
-      for (auto it = chain.rbegin(); it != chain.rend(); ++it) {
-        const int from = env.edge(tree.via[*it]).from;
-        first[*it] = from == src ? tree.via[*it] : first[from];
-      }
-      chain.clear();
-    }
-  }
-  return d;
-}
-
 ExploreContext::ExploreContext(const Scenario& scenario,
                                const Eigen::MatrixXd& stocks_in,
                                const Eigen::VectorXd& omega_in)
@@ -41,13 +16,15 @@ ExploreContext::ExploreContext(const Scenario& scenario,
       stocks(stocks_in),
       omega(omega_in),
       horizon(scenario.horizon),
-      dist(all_pairs(scenario.env)),
+      dist(scenario.env, memory_limit() / 4,
+           std::min(Distances::kCacheBytes, memory_limit() / 16)),
       sight(sight_table(scenario)) {
-  wait_dist.assign(env.num_states(), kUnreachable);
-  for (int v = 0; v < env.num_states(); ++v)
-    for (int w = 0; w < env.num_states(); ++w)
-      if (env.self_loop(w) >= 0)
-        wait_dist[v] = std::min(wait_dist[v], dist.at(v, w));
+  std::vector<int> waits;
+  for (int w = 0; w < env.num_states(); ++w)
+    if (env.self_loop(w) >= 0) waits.push_back(w);
+  wait_dist = shortest_times_to(env, waits);
+  for (int& t : wait_dist)
+    if (t < 0) t = kUnreachable;
   for (const Task* task : catlas::tasks(scenario.formula)) {
     if (task->id >= static_cast<int>(tasks.size()))
       tasks.resize(task->id + 1, nullptr);

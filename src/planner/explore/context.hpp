@@ -15,6 +15,7 @@
 #include "catlas/scenario.hpp"
 #include "plan/schedule.hpp"
 #include "planner/decoder.hpp"
+#include "planner/explore/distances.hpp"
 
 namespace catlas::detail {
 
@@ -48,17 +49,6 @@ struct ExploreTuning {
   static constexpr int kRouteMaxHorizon = 500;
 };
 
-/// All-pairs shortest travel times with first hops for path recovery.
-struct Distances {
-  int n = 0;
-  std::vector<int> time;  ///< time[u·n+v]
-  std::vector<int> next;  ///< first edge of a shortest u→v path
-  int at(int u, int v) const { return time[u * n + v]; }
-};
-
-/// The shortest travel time and first edge of every ordered pair of states.
-Distances all_pairs(const Environment& env);
-
 /// What the exact route search reads besides the window search's tables.
 struct RouteTables {
   /// seers[g][o]: the states from which a class-g robot observes o.
@@ -68,9 +58,11 @@ struct RouteTables {
 };
 
 /// The tables every exploration search of one scenario, stocks and Ω reads:
-/// made once (all pairs of states: kExplorerBytesPerPair·Q² bytes) and
-/// shared by the searches of a call site. The scenario, stocks and Ω must
-/// outlive it.
+/// made once and shared by the searches of a call site (the distances tabled
+/// when their table fits a quarter of memory_limit() and
+/// Distances::kMaxTableBytes, else on demand with at most
+/// min(Distances::kCacheBytes, memory_limit() / 16) kept). The scenario,
+/// stocks and Ω must outlive it; not safe to share between threads.
 struct ExploreContext {
   ExploreContext(const Scenario& scenario, const Eigen::MatrixXd& stocks,
                  const Eigen::VectorXd& omega);
@@ -93,7 +85,8 @@ struct ExploreContext {
   const Eigen::VectorXd& omega;
   const int horizon;  ///< K
   const Distances dist;
-  /// By state: the least time to a state where a robot can wait.
+  /// By state: the least time to a state where a robot can wait
+  /// (kUnreachable when none).
   std::vector<int> wait_dist;
   const SightTable sight;
   std::vector<const Task*> tasks;  ///< the formula's tasks by id

@@ -2,7 +2,6 @@
 
 #include <optional>
 
-#include "catlas/limits.hpp"
 #include "planner/explore/local_search.hpp"
 #include "planner/explore/reroute.hpp"
 #include "planner/explore/route_search.hpp"
@@ -23,11 +22,6 @@ std::optional<Acceptance> rule_from(const ExploreContext& ctx,
 }
 
 }  // namespace
-
-bool explorer_fits(const Scenario& scenario) {
-  const double q = scenario.env.num_states();
-  return kExplorerBytesPerPair * q * q <= memory_limit() / 4;
-}
 
 Schedule improve_exploration(const ExploreContext& context,
                              const Schedule& plan, MoveCounts* moves) {
@@ -74,7 +68,6 @@ Schedule explore_routes(const ExploreContext& context, const Schedule& plan,
 Schedule improve_exploration(const Scenario& scenario, const Schedule& plan,
                              const Eigen::MatrixXd& stocks,
                              const Eigen::VectorXd& omega) {
-  if (!explorer_fits(scenario)) return plan;
   return improve_exploration(ExploreContext(scenario, stocks, omega), plan);
 }
 
@@ -82,7 +75,6 @@ Schedule explore_windows(const Scenario& scenario, const Schedule& plan,
                          const Eigen::MatrixXd& stocks,
                          const Eigen::VectorXd& omega, WorkBudget& work,
                          bool kicks) {
-  if (!explorer_fits(scenario)) return plan;
   return explore_windows(ExploreContext(scenario, stocks, omega), plan, work,
                          kicks);
 }
@@ -90,7 +82,6 @@ Schedule explore_windows(const Scenario& scenario, const Schedule& plan,
 Schedule explore_routes(const Scenario& scenario, const Schedule& plan,
                         const Eigen::MatrixXd& stocks,
                         const Eigen::VectorXd& omega, WorkBudget& work) {
-  if (!explorer_fits(scenario)) return plan;
   return explore_routes(ExploreContext(scenario, stocks, omega), plan, work);
 }
 

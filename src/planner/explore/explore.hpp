@@ -56,16 +56,6 @@ Schedule explore_windows(const Scenario& scenario, const Schedule& plan,
                          const Eigen::VectorXd& omega, WorkBudget& work,
                          bool kicks = false);
 
-/// The exploration improvers' tables: a travel time and a first edge for
-/// every ordered pair of states.
-inline constexpr double kExplorerBytesPerPair = 8;
-
-/// Whether those tables, kExplorerBytesPerPair·Q² bytes, fit in a quarter of
-/// memory_limit() (--max-memory). When they do not (about 20 000 states at a
-/// 12 GiB limit), improve_exploration, explore_windows and explore_routes
-/// return the plan they are given: the start keeps its greedy routes.
-bool explorer_fits(const Scenario& scenario);
-
 /// The exact route search (docs/planner.md, "The exact route"): sweeps over
 /// the robots, each robot's whole route searched again depth-first with the
 /// others' fixed (its anchors kept, the stops of each stretch between them in
@@ -77,8 +67,8 @@ Schedule explore_routes(const Scenario& scenario, const Schedule& plan,
                         const Eigen::MatrixXd& stocks,
                         const Eigen::VectorXd& omega, WorkBudget& work);
 
-/// The same three on a context made once (its scenario, stocks and Ω; only
-/// when explorer_fits), for a call site that runs several: each accepted
+/// The same three on a context made once (its scenario, stocks and Ω), for
+/// a call site that runs several: each accepted
 /// move counted by name into `moves` when given.
 Schedule improve_exploration(const ExploreContext& context,
                              const Schedule& plan, MoveCounts* moves = nullptr);

@@ -66,6 +66,11 @@ class RouteSearch {
     }
     for (int o = 0; o < ctx_.env.num_states(); ++o)
       if (!seen_[o] && ctx_.omega(o) > kTieTol) open_.push_back(o);
+    for (const Stretch& s : parts_) {
+      to_stops_.emplace_back(ctx_.dist, s.stops);
+      // (a stretch without a goal never reads its column)
+      to_goal_.push_back(s.goal < 0 ? TravelTimes() : ctx_.dist.to(s.goal));
+    }
   }
 
   /// Runs the search from `start` at step 0; the best walk's moves, or
@@ -87,6 +92,8 @@ class RouteSearch {
   std::vector<int> count_;  ///< times the walk observes each state
   std::vector<std::vector<char>> later_;  ///< reach of the stretches after i
   std::vector<int> open_;  ///< states with Ω that no other robot observes
+  std::vector<StopTimes> to_stops_;   ///< by stretch: d(·, its stops)
+  std::vector<TravelTimes> to_goal_;  ///< by stretch: d(·, its goal)
   double gain_ = 0, best_;
   double floor_;                  ///< the Ω the route observes now
   const std::set<size_t>& tabu_;  ///< walks not to return as good as it
@@ -124,10 +131,10 @@ class RouteSearch {
     }
   }
 
-  /// Time still needed from `at` in stretch s with the stops `done`.
-  int need(const Stretch& s, int at, unsigned done) const {
-    return time_through(ctx_.dist, s.stops, done, at, [&](int q) {
-      return s.goal < 0 ? 0 : ctx_.dist.at(q, s.goal);
+  /// Time still needed from `at` in stretch i with the stops `done`.
+  int need(size_t i, int at, unsigned done) const {
+    return time_through(to_stops_[i], done, at, [&](int q) {
+      return parts_[i].goal < 0 ? 0 : to_goal_[i](q);
     });
   }
 
@@ -136,15 +143,17 @@ class RouteSearch {
     const Stretch& s = parts_[i];
     const int K = ctx_.horizon;
     std::vector<double> values;
+    const TravelTimes from_at = ctx_.dist.from(at);
+    const TravelTimes& to_goal = to_goal_[i];
     for (int o : open_) {
       if (count_[o] > 0) continue;
       bool can = false;
       for (int p : routes_.seers[g_][o]) {
         if (later_[i][p]) can = true;
-        const int d = ctx_.dist.at(at, p);
+        const int d = from_at(p);
         if (!can && d < kUnreachable && t + d < K &&
-            (s.goal < 0 || (ctx_.dist.at(p, s.goal) < kUnreachable &&
-                            t + d + ctx_.dist.at(p, s.goal) <= s.k1)))
+            (s.goal < 0 ||
+             (to_goal(p) < kUnreachable && t + d + to_goal(p) <= s.k1)))
           can = true;
         if (can) break;
       }
@@ -188,7 +197,7 @@ class RouteSearch {
     for (int e : ctx_.env.out_edges(at)) {
       const Edge& ed = ctx_.env.edge(e);
       const int t2 = t + ed.weight;
-      if (t2 > s.k1 || t2 + need(s, ed.to, done) > s.k1) continue;
+      if (t2 > s.k1 || t2 + need(i, ed.to, done) > s.k1) continue;
       double fresh = 0;
       if (t2 < ctx_.horizon)
         for (int o : ctx_.sight[g_][ed.to])
@@ -271,11 +280,13 @@ bool exact_route(Schedule& plan, size_t j, const AcceptStep& step,
     } else {
       s.stops = std::move(*st);
       if (open) s.goal = -1;
-      const int from = state_at(rp, s.k0);
+      const TravelTimes from = ctx.dist.from(state_at(rp, s.k0));
+      std::optional<TravelTimes> to_goal;
+      if (s.goal >= 0) to_goal = ctx.dist.to(s.goal);
       for (int p = 0; p < env.num_states(); ++p) {
-        const int d = ctx.dist.at(from, p);
+        const int d = from(p);
         if (d >= kUnreachable || s.k0 + d >= K) continue;
-        const int back = s.goal < 0 ? 0 : ctx.dist.at(p, s.goal);
+        const int back = s.goal < 0 ? 0 : (*to_goal)(p);
         s.reach[p] = back < kUnreachable && s.k0 + d + back <= s.k1;
       }
     }

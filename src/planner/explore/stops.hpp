@@ -39,20 +39,32 @@ struct Move {
   unsigned done = 0;
 };
 
+/// The travel times from every state to each of a stretch's stops (the
+/// stops' columns of the distances, read once).
+struct StopTimes {
+  StopTimes(const Distances& dist, const std::vector<Stop>& stops) {
+    for (const Stop& s : stops) {
+      to.push_back(dist.to(s.q));
+      at.push_back(s.q);
+    }
+  }
+  std::vector<TravelTimes> to;  ///< to[s](q): d(q, stop s)
+  std::vector<int> at;          ///< stop s's state
+};
+
 /// The least time from `at` through the stops not in `done` (in any
 /// order) and then `back(q)` from the last one q; kUnreachable when none.
 template <class Back>
-int time_through(const Distances& dist, const std::vector<Stop>& stops,
-                 unsigned done, int at, Back back) {
+int time_through(const StopTimes& stops, unsigned done, int at, Back back) {
   std::vector<int> left;
-  for (size_t s = 0; s < stops.size(); ++s)
+  for (size_t s = 0; s < stops.at.size(); ++s)
     if (!(done >> s & 1u)) left.push_back(static_cast<int>(s));
   int best = kUnreachable;
   do {
     int t = 0, q = at;
     for (int s : left) {
-      t += dist.at(q, stops[s].q);
-      q = stops[s].q;
+      t += stops.to[s](q);
+      q = stops.at[s];
       if (t >= kUnreachable) break;
     }
     const int rest = back(q);
