@@ -21,6 +21,12 @@
 #      default 2), run twice, idle and with a busy loop on every core; the
 #      result files compared timings aside (scripts/compare_results.py):
 #      identical, or the rows where the time limit's safety net cut a search.
+#   6. with EXPLORE_SCALE=1 (EXPLORE_SCALE_ONLY=1: this section alone),
+#      exploration at scale: one round at w = alpha = 1 on an N x N grid
+#      (N = 60, 150, 200, 300; EXPLORE_N other sizes) with the paper's
+#      mission at K = 3N, 3 robots per class, the truth as stocks: too large
+#      for its model, so the start on the graph, explored, is the result;
+#      status, J_sat, J_exp, wall time, peak memory and what stopped it.
 # Usage: bash scripts/bench.sh [TIME_LIMIT]   (default 60 s per round)
 # BASELINE=PATH runs every round also with the catlas binary at PATH (e.g. a
 # build of an earlier commit), one line each, next to this build's
@@ -209,6 +215,59 @@ scale_table() {
   done
 }
 
+# Section 6: exploration on maps too large for the model (see the header).
+explore_scale() {
+  echo "== exploration at scale: one round, w = alpha = 1, the start on the graph"
+  printf '%-5s %-7s %-6s %-9s %-4s %-9s %-8s %-8s %-12s\n' \
+    N states binary status sat exp wall_s peak_MB stopped_by
+  for n in ${EXPLORE_N:-60 150 200 300}; do
+    python3 - "${n}" "${work}/explore-${n}.json" <<'PY'
+import json, sys
+n, path = int(sys.argv[1]), sys.argv[2]
+k, m = 3 * n, 3
+sensor = lambda s: {"radius": 0, "sigma": {"h1": s, "h2": s}}
+json.dump({
+    "name": f"explore-{n}x{n}",
+    "environment": {"grid": {"rows": n, "cols": n, "wait": True, "weight": 1,
+                             "labels": {"BottomRight": [[0, n - 1]],
+                                        "TopRight": [[n - 1, n - 1]]}}},
+    "resources": [{"name": "h1", "divisible": True},
+                  {"name": "h2", "divisible": True}],
+    "classes": [{"name": c, "capabilities": [c], "capacity": 50,
+                 "sensor": sensor(s)} for c, s in (("a", .5), ("b", .8), ("c", .5))],
+    "robots": [{"class": "a", "count": m, "start": "r0c0"},
+               {"class": "b", "count": m, "start": f"r{n - 1}c0"},
+               {"class": "c", "count": m, "start": f"r{n // 2}c0"}],
+    "belief": {"prior_mean": 0, "prior_variance": 3.0},
+    "truth": {"h1": {f"r{n - 2}c{n // 2}": 19, "r3c5": 19, f"r4c{n - 6}": 7},
+              "h2": {f"r{n // 2}c{n - 5}": 9, f"r{n // 2}c4": 18,
+                     f"r{n - 5}c{n - 2}": 18}},
+    "specification": f"F[0,{k}] T(1, BottomRight, {{(a,{m}),(c,2)}}, {{(h1,30)}}) && "
+                     f"F[0,{k}] T(1, TopRight, {{(b,{m}),(c,1)}}, {{(h2,30)}})",
+}, open(path, "w"), indent=1)
+PY
+    for entry in "${binaries[@]}"; do
+      label=${entry%%|*}
+      bin=${entry#*|}
+      out=$(/usr/bin/time -f 'time: %e %M' "${bin}" plan "${work}/explore-${n}.json" --stocks truth \
+              --alpha 1 --exploration-weight 1 --threads 1 --time-limit "${limit}" \
+              -o "${work}/plan.json" 2>&1 || true)
+      get() { { grep -m1 "^$1:" <<<"${out}" || true; } | awk '{print $2}'; }
+      read -r wall peak < <({ grep -m1 '^time:' <<<"${out}" || true; } |
+                              awk '{print $2, int($3 / 1024)}')
+      stopped=$(python3 -c 'import json, sys; print(json.load(open(sys.argv[1]))["statistics"].get("stopped_by", "-"))' \
+                  "${work}/plan.json" 2>/dev/null || echo -)
+      printf '%-5s %-7s %-6s %-9s %-4s %-9s %-8s %-8s %-12s\n' "${n}" "$(( n * n ))" "${label}" \
+        "$(get status)" "$(get satisfaction)" "$(get exploration)" "${wall}" "${peak}" "${stopped}"
+    done
+  done
+}
+
+if [[ ${EXPLORE_SCALE_ONLY:-0} == 1 ]]; then
+  explore_scale
+  exit 0
+fi
+
 if [[ ${SCALE_ONLY:-0} == 1 ]]; then
   scale_table
   exit 0
@@ -272,4 +331,8 @@ determinism || true
 
 if [[ ${SCALE:-0} == 1 ]]; then
   scale_table
+fi
+
+if [[ ${EXPLORE_SCALE:-0} == 1 ]]; then
+  explore_scale
 fi

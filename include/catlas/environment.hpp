@@ -98,11 +98,14 @@ class Environment {
       out_[ed.from].push_back(e);
       in_[ed.to].push_back(e);
       if (ed.from == ed.to) self_loop_[ed.from] = e;
+      max_weight_ = std::max(max_weight_, ed.weight);
     }
   }
 
   int num_states() const { return static_cast<int>(states_.size()); }
   int num_edges() const { return static_cast<int>(edges_.size()); }
+  /// The largest edge weight (0 without edges).
+  int max_weight() const { return max_weight_; }
   const std::vector<State>& states() const { return states_; }
   const std::vector<Edge>& edges() const { return edges_; }
   const State& state(int q) const { return states_.at(q); }
@@ -202,6 +205,7 @@ class Environment {
   std::vector<std::vector<int>> out_;
   std::vector<std::vector<int>> in_;
   std::vector<int> self_loop_;
+  int max_weight_ = 0;
   std::unordered_map<std::string, int> index_;
   std::vector<EdgeTravel> travel_;  ///< by edge; empty: every edge certain
 };

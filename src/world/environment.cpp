@@ -9,33 +9,84 @@
 
 namespace catlas {
 
-ShortestPathTree shortest_path_tree(const Environment& env,
-                                    const std::vector<int>& sources) {
-  ShortestPathTree tree;
-  tree.time.assign(env.num_states(), -1);
-  tree.via.assign(env.num_states(), -1);
+namespace {
+
+/// Edge weights up to this are searched with buckets (Dial's algorithm);
+/// above, with a binary heap.
+constexpr int kBucketMaxWeight = 1024;
+
+/// Dijkstra from `sources` over the out-edges (forward) or the in-edges
+/// (backward), visiting states in increasing (time, state index) order:
+/// with a bucket per time (every weight is at least 1, so a bucket is
+/// complete when it is reached) or a heap, the same order and the same
+/// result. `via` (may be null) gets the edge a state was reached by.
+void dijkstra(const Environment& env, const std::vector<int>& sources,
+              bool forward, std::vector<int>& time, std::vector<int>* via) {
+  time.assign(env.num_states(), -1);
+  if (via) via->assign(env.num_states(), -1);
+  auto relax = [&](int d, int q, auto&& push) {
+    for (int e : forward ? env.out_edges(q) : env.in_edges(q)) {
+      const Edge& ed = env.edge(e);
+      const int v = forward ? ed.to : ed.from;
+      const long long wide = static_cast<long long>(d) + ed.weight;
+      if (wide > kMaxTravelTime) continue;  // beyond any horizon: unreached
+      const int nd = static_cast<int>(wide);
+      if (time[v] < 0 || nd < time[v]) {
+        time[v] = nd;
+        if (via) (*via)[v] = e;
+        push(nd, v);
+      }
+    }
+  };
+  if (env.max_weight() <= kBucketMaxWeight) {
+    // A ring of max_weight + 1 buckets holds every time still queued.
+    const int ring = env.max_weight() + 1;
+    std::vector<std::vector<int>> bucket(ring);
+    long long queued = 0;
+    auto push = [&](int t, int q) {
+      bucket[t % ring].push_back(q);
+      ++queued;
+    };
+    for (int s : sources) {
+      time.at(s) = 0;
+      push(0, s);
+    }
+    std::vector<int> now;
+    for (int d = 0; queued > 0; ++d) {
+      now.swap(bucket[d % ring]);
+      if (now.empty()) continue;
+      queued -= static_cast<long long>(now.size());
+      std::sort(now.begin(), now.end());
+      for (size_t i = 0; i < now.size(); ++i) {
+        const int q = now[i];
+        if (time[q] != d || (i > 0 && now[i - 1] == q)) continue;  // stale
+        relax(d, q, push);
+      }
+      now.clear();
+    }
+    return;
+  }
   using Item = std::pair<int, int>;  // (time, state)
   std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
+  auto push = [&](int t, int q) { queue.emplace(t, q); };
   for (int s : sources) {
-    tree.time.at(s) = 0;
-    queue.emplace(0, s);
+    time.at(s) = 0;
+    push(0, s);
   }
   while (!queue.empty()) {
     auto [d, q] = queue.top();
     queue.pop();
-    if (d > tree.time[q]) continue;
-    for (int e : env.out_edges(q)) {
-      const Edge& ed = env.edge(e);
-      const long long wide = static_cast<long long>(d) + ed.weight;
-      if (wide > kMaxTravelTime) continue;  // beyond any horizon: unreached
-      const int nd = static_cast<int>(wide);
-      if (tree.time[ed.to] < 0 || nd < tree.time[ed.to]) {
-        tree.time[ed.to] = nd;
-        tree.via[ed.to] = e;
-        queue.emplace(nd, ed.to);
-      }
-    }
+    if (d > time[q]) continue;
+    relax(d, q, push);
   }
+}
+
+}  // namespace
+
+ShortestPathTree shortest_path_tree(const Environment& env,
+                                    const std::vector<int>& sources) {
+  ShortestPathTree tree;
+  dijkstra(env, sources, /*forward=*/true, tree.time, &tree.via);
   return tree;
 }
 
@@ -54,28 +105,8 @@ std::vector<int> shortest_times(const Environment& env,
 
 std::vector<int> shortest_times_to(const Environment& env,
                                    const std::vector<int>& targets) {
-  std::vector<int> time(env.num_states(), -1);
-  using Item = std::pair<int, int>;  // (time, state)
-  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
-  for (int s : targets) {
-    time.at(s) = 0;
-    queue.emplace(0, s);
-  }
-  while (!queue.empty()) {
-    auto [d, q] = queue.top();
-    queue.pop();
-    if (d > time[q]) continue;
-    for (int e : env.in_edges(q)) {
-      const Edge& ed = env.edge(e);
-      const long long wide = static_cast<long long>(d) + ed.weight;
-      if (wide > kMaxTravelTime) continue;  // beyond any horizon: unreached
-      const int nd = static_cast<int>(wide);
-      if (time[ed.from] < 0 || nd < time[ed.from]) {
-        time[ed.from] = nd;
-        queue.emplace(nd, ed.from);
-      }
-    }
-  }
+  std::vector<int> time;
+  dijkstra(env, targets, /*forward=*/false, time, nullptr);
   return time;
 }
 

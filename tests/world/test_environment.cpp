@@ -1,6 +1,9 @@
 #include <catch2/catch.hpp>
 #include <limits>
 #include <optional>
+#include <random>
+#include <string>
+#include <vector>
 
 #include "catlas/environment.hpp"
 
@@ -77,5 +80,41 @@ TEST_CASE("shortest times to a set of targets follow the edges backwards",
     const std::vector<int> to_v = shortest_times_to(env, {v});
     for (int u = 0; u < env.num_states(); ++u)
       CHECK(to_v[u] == shortest_times(env, {u})[v]);
+  }
+}
+
+TEST_CASE("shortest path trees: the buckets and the heap give the same tree",
+          "[environment]") {
+  // Weights up to 1024 are searched with buckets, above with a heap; both
+  // visit states by (time, index), so they pick the same edge into every
+  // state where shortest paths tie. An edge of weight 5000 between two extra
+  // states (unreachable from the others) switches to the heap.
+  std::mt19937 rng(42);
+  for (int trial = 0; trial < 40; ++trial) {
+    const int n = 2 + static_cast<int>(rng() % 30);
+    std::vector<State> states;
+    for (int q = 0; q < n + 2; ++q)
+      states.push_back({"q" + std::to_string(q), {}, {}, {}});
+    std::vector<Edge> edges;
+    for (int q = 0; q < n; ++q)
+      for (int k = static_cast<int>(rng() % 4); k > 0; --k)
+        edges.push_back(
+            {q, static_cast<int>(rng() % n), 1 + static_cast<int>(rng() % 3)});
+    const Environment buckets(states, edges);
+    edges.push_back({n, n + 1, 5000});
+    const Environment heap(states, edges);
+    REQUIRE(buckets.max_weight() <= 3);
+    REQUIRE(heap.max_weight() == 5000);
+    for (int src = 0; src < n; ++src) {
+      const ShortestPathTree a = shortest_path_tree(buckets, {src});
+      const ShortestPathTree b = shortest_path_tree(heap, {src});
+      CHECK(a.time == b.time);
+      CHECK(a.via == b.via);
+      CHECK(shortest_times_to(buckets, {src}) ==
+            shortest_times_to(heap, {src}));
+    }
+    const std::vector<int> many = {0, n - 1, 0};  // repeated sources
+    CHECK(shortest_path_tree(buckets, many).via ==
+          shortest_path_tree(heap, many).via);
   }
 }
