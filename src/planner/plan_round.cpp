@@ -58,17 +58,38 @@ using detail::verify;
 using detail::waiting_plan;
 using detail::WorkBudget;
 
+/// The round's satisfaction_bound, computed at its first use (its solves
+/// stop at their node limits, the round's limit the net) or handed over by
+/// the caller (the until cases compute it for every case first).
+class RoundBound {
+ public:
+  RoundBound(const Scenario& sc, const Eigen::MatrixXd& stocks,
+             const RoundBudget& budget, MilpSolver& solver,
+             const std::optional<double>* known)
+      : sc_(sc), stocks_(stocks), budget_(budget), solver_(solver) {
+    if (known) value_ = *known;
+  }
+  std::optional<double> get() {
+    if (!value_)
+      value_ = satisfaction_bound(sc_, stocks_, solver_,
+                                  budget_.candidate_solve_s());
+    return *value_;
+  }
+
+ private:
+  const Scenario& sc_;
+  const Eigen::MatrixXd& stocks_;
+  const RoundBudget& budget_;
+  MilpSolver& solver_;
+  std::optional<std::optional<double>> value_;
+};
+
 /// The resource bound as a valid row z_φ ≤ bound: CBC's LP bound starts
 /// there instead of near 1 when the stocks cannot pay for every task.
-std::optional<double> add_satisfaction_bound(const Scenario& sc,
-                                             const Eigen::MatrixXd& stocks,
-                                             Encoding& enc,
-                                             const RoundBudget& budget,
-                                             MilpSolver& solver) {
+std::optional<double> add_satisfaction_bound(Encoding& enc,
+                                             RoundBound& round_bound) {
   if (enc.satisfaction.is_constant()) return std::nullopt;
-  // Its solves stop at their node limits, the round's limit the net.
-  std::optional<double> bound =
-      satisfaction_bound(sc, stocks, solver, budget.candidate_solve_s());
+  std::optional<double> bound = round_bound.get();
   if (bound && *bound < 1) {
     LinExpr row;
     row.add(enc.satisfaction.var, 1.0);
@@ -340,20 +361,21 @@ PlanningResult plan_whole_round(const Scenario& sc,
                                 const Eigen::MatrixXd& stocks,
                                 const Eigen::VectorXd& omega,
                                 const PlannerOptions& options,
-                                MilpSolver& backend) {
+                                MilpSolver& backend,
+                                const std::optional<double>* known = nullptr) {
   PlanningResult out;
   const RoundBudget budget(options.solver.time_limit_s,
                            std::chrono::steady_clock::now(),
                            options.solver.stop_requested);
   FailureRecorder solver(backend, budget.log());
+  RoundBound round_bound(sc, stocks, budget, solver, known);
   // The start on the graph first, for a large model: proven there, the
   // round builds nothing.
   std::optional<GraphCandidate> graph;
   double graph_ceiling_value = 0;
   if (graph_first(sc, options)) {
     auto th = std::chrono::steady_clock::now();
-    std::optional<double> bound =
-        satisfaction_bound(sc, stocks, solver, budget.candidate_solve_s());
+    std::optional<double> bound = round_bound.get();
     graph_ceiling_value = graph_ceiling(sc, omega, options.encoder, bound);
     out.satisfaction_bound = bound.value_or(1.0);
     graph =
@@ -400,8 +422,7 @@ PlanningResult plan_whole_round(const Scenario& sc,
   out.rows = enc.model.num_rows();
   out.integers = enc.model.num_integer();
   // Bound.
-  const std::optional<double> bound =
-      add_satisfaction_bound(sc, stocks, enc, budget, solver);
+  const std::optional<double> bound = add_satisfaction_bound(enc, round_bound);
   out.satisfaction_bound = bound.value_or(1.0);
   const double ceiling = objective_ceiling(sc, enc, bound);
   if (!options.write_lp.empty()) write_lp(enc.model, options.write_lp);
@@ -501,8 +522,9 @@ PlanningResult plan_round(const Scenario& sc, const Eigen::MatrixXd& stocks,
   if (options.until_cases && options.write_lp.empty() &&
       options.write_mps.empty()) {
     if (const auto cases = detail::until_cases(sc.formula)) {
-      auto whole = [&](const Scenario& s, const PlannerOptions& o) {
-        return plan_whole_round(s, stocks, omega, o, backend);
+      auto whole = [&](const Scenario& s, const PlannerOptions& o,
+                       const std::optional<double>* bound) {
+        return plan_whole_round(s, stocks, omega, o, backend, bound);
       };
       if (auto r = detail::plan_until_cases(sc, stocks, omega, options, backend,
                                             *cases, whole))

@@ -154,9 +154,7 @@ std::optional<UntilCases> until_cases(const Formula& formula) {
 std::optional<PlanningResult> plan_until_cases(
     const Scenario& sc, const Eigen::MatrixXd& stocks,
     const Eigen::VectorXd& omega, const PlannerOptions& options,
-    MilpSolver& solver, const UntilCases& cases,
-    const std::function<PlanningResult(const Scenario&, const PlannerOptions&)>&
-        round) {
+    MilpSolver& solver, const UntilCases& cases, const CaseRound& round) {
   const auto begin = std::chrono::steady_clock::now();
   auto left_s = [&] {
     return options.solver.time_limit_s -
@@ -177,12 +175,12 @@ std::optional<PlanningResult> plan_until_cases(
   };
   // Every case's ceiling.
   std::vector<double> sat_bound(n, 1.0), ceiling(n);
+  std::vector<std::optional<double>> bound(n);  // on the scenario's horizon
   for (int i = 0; i < n; ++i) {
     set_case(i, false);
-    std::optional<double> b =
-        satisfaction_bound(sub, stocks, solver, std::max(1.0, left_s()));
-    sat_bound[i] = b.value_or(1.0);
-    ceiling[i] = graph_ceiling(sub, omega, options.encoder, b);
+    bound[i] = satisfaction_bound(sub, stocks, solver, std::max(1.0, left_s()));
+    sat_bound[i] = bound[i].value_or(1.0);
+    ceiling[i] = graph_ceiling(sub, omega, options.encoder, bound[i]);
   }
   std::vector<int> order(n);
   std::iota(order.begin(), order.end(), 0);
@@ -212,14 +210,17 @@ std::optional<PlanningResult> plan_until_cases(
     PlannerOptions o = options;
     o.solver.time_limit_s = left_s();
     set_case(i, true);
-    PlanningResult r = round(sub, o);
+    // (the bound was computed on the scenario's horizon: handed over only
+    // for a round on it)
+    PlanningResult r =
+        round(sub, o, sub.horizon == sc.horizon ? &bound[i] : nullptr);
     if (sub.horizon < sc.horizon && has_solution(r.solve.status)) {
       if (std::optional<Plan> p = walked_out(sub, r.plan, sc.horizon)) {
         r.plan = std::move(*p);
       } else {
         set_case(i, false);
         o.solver.time_limit_s = std::max(1e-3, left_s());
-        r = round(sub, o);
+        r = round(sub, o, &bound[i]);
       }
     }
     ++solved;

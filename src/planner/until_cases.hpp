@@ -36,6 +36,11 @@ struct UntilCases {
 /// optima (the exploration part of the objective is the same in all).
 std::optional<UntilCases> until_cases(const Formula& formula);
 
+/// One case's round: the scenario with the case's formula, its options and
+/// its satisfaction_bound when known (null: compute it).
+using CaseRound = std::function<PlanningResult(
+    const Scenario&, const PlannerOptions&, const std::optional<double>*)>;
+
 /// A round of `scenario` (whose formula has the cases `cases`) solved case by
 /// case with `round` (plan_round on the whole formula of its scenario):
 /// - every case's ceiling, graph_ceiling at its satisfaction_bound, is
@@ -50,11 +55,12 @@ std::optional<UntilCases> until_cases(const Formula& formula);
 ///   ceilings: status optimal when the plan is within the gap of it. Its
 ///   statistics add `until_cases` (docs/plan-format.md).
 /// nullopt when no case has a solution (the caller plans the whole formula).
+/// `round` plans one case; it is handed the case's satisfaction_bound when
+/// that was computed for the scenario it is given (the same formula and
+/// horizon), so that the round does not compute it again.
 std::optional<PlanningResult> plan_until_cases(
     const Scenario& scenario, const Eigen::MatrixXd& stocks,
     const Eigen::VectorXd& omega, const PlannerOptions& options,
-    MilpSolver& solver, const UntilCases& cases,
-    const std::function<PlanningResult(const Scenario&, const PlannerOptions&)>&
-        round);
+    MilpSolver& solver, const UntilCases& cases, const CaseRound& round);
 
 }  // namespace catlas::detail

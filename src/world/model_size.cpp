@@ -218,9 +218,12 @@ double estimate_monitor_bytes(const Scenario& sc) {
         },
         n->value);
   }
-  // Robot counts per capability, three stock matrices per step (replay,
-  // arrivals, report), the memo; per robot a position per step.
-  return kBaseBytes + K * (Q * (4 * capabilities + 24 * H) + 16 * nodes +
+  // Robot counts per capability (by step only for the tasks' regions: fewer
+  // than Q states), two stock matrices per step (the report's record, and the
+  // viewer's stocks after each step or a copy of the record), the memo; per
+  // robot a position per step. (The arrivals are kept by state, only where
+  // something arrives.)
+  return kBaseBytes + K * (Q * (4 * capabilities + 16 * H) + 16 * nodes +
                            8.0 * sc.robots.size());
 }
 

@@ -4,13 +4,17 @@
 #include <Eigen/Core>
 #include <catch2/catch.hpp>
 #include <filesystem>
+#include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
 #include "catlas/formula.hpp"
+#include "catlas/milp.hpp"
 #include "catlas/monitor.hpp"
 #include "catlas/planner.hpp"
 #include "catlas/scenario.hpp"
+#include "catlas/solver.hpp"
 #include "planner/brute_force.hpp"
 #include "planner/until_cases.hpp"
 #include "temp_dir.hpp"
@@ -175,4 +179,55 @@ TEST_CASE("until cases: off with a model to write", "[planner][until_cases]") {
   CHECK_FALSE(r.plan.statistics.contains("until_cases"));
   // The whole model is written, not a case of it.
   CHECK(std::filesystem::file_size(dir.path / "whole.lp") > 0);
+}
+
+namespace {
+
+/// CBC, counting the solves of the satisfaction bound's models (rows named
+/// consumed[...]) that it was handed before, row for row.
+class BoundCountingSolver : public MilpSolver {
+ public:
+  BoundCountingSolver() : inner_(make_solver(SolverOptions{})) {}
+  std::string name() const override { return inner_->name(); }
+  SolveResult solve(const MilpModel& model,
+                    const SolverOptions& options) override {
+    bool bound = false;
+    std::string key = std::to_string(model.num_variables());
+    for (const Row& r : model.rows()) {
+      bound = bound || r.name.rfind("consumed[", 0) == 0;
+      key += "|" + r.name + ":" + std::to_string(r.lo) + ":" +
+             std::to_string(r.hi);
+    }
+    if (bound) {
+      ++bound_solves;
+      if (!seen_.insert(key).second) ++repeated;
+    }
+    return inner_->solve(model, options);
+  }
+  int bound_solves = 0;
+  int repeated = 0;
+
+ private:
+  std::unique_ptr<MilpSolver> inner_;
+  std::set<std::string> seen_;
+};
+
+}  // namespace
+
+TEST_CASE("until cases: each case's satisfaction bound is solved once",
+          "[planner][until_cases]") {
+  // The cases' ceilings need their bounds first; the round of a case is
+  // handed its bound instead of solving the same models again.
+  const Scenario sc =
+      load_scenario(std::string(CATLAS_SOURCE_DIR) +
+                    "/tests/data/until/until-yellow-green.json");
+  PlannerOptions o = exact_planner(true, 60);
+  o.solver.threads = 1;
+  BoundCountingSolver solver;
+  const PlanningResult r =
+      plan_round(sc, sc.truth, uniform_omega(sc), o, solver);
+  REQUIRE(r.plan.statistics.contains("until_cases"));
+  CHECK(r.plan.status == "optimal");
+  CHECK(solver.bound_solves > 0);
+  CHECK(solver.repeated == 0);
 }
