@@ -11,9 +11,10 @@ namespace catlas {
 
 namespace {
 
-/// Edge weights up to this are searched with buckets (Dial's algorithm);
+/// Edge weights up to this are searched with buckets (Dial's algorithm: a
+/// scan of at most this many empty buckets between two times reached);
 /// above, with a binary heap.
-constexpr int kBucketMaxWeight = 1024;
+constexpr int kBucketMaxWeight = 64;
 
 /// Dijkstra from `sources` over the out-edges (forward) or the in-edges
 /// (backward), visiting states in increasing (time, state index) order:

@@ -85,7 +85,7 @@ TEST_CASE("shortest times to a set of targets follow the edges backwards",
 
 TEST_CASE("shortest path trees: the buckets and the heap give the same tree",
           "[environment]") {
-  // Weights up to 1024 are searched with buckets, above with a heap; both
+  // Weights up to 64 are searched with buckets, above with a heap; both
   // visit states by (time, index), so they pick the same edge into every
   // state where shortest paths tie. An edge of weight 5000 between two extra
   // states (unreachable from the others) switches to the heap.
