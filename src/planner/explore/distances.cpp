@@ -72,40 +72,42 @@ void Distances::make_room() const {
   }
 }
 
-const Distances::Row& Distances::row(int u) const {
-  CATLAS_CHECK(!tabled_ && u >= 0 && u < n_,
-               "Distances::row: state " + std::to_string(u));
-  auto it = rows_.find(u);
-  if (it == rows_.end()) {
+template <class Make>
+const Distances::Row& Distances::kept(std::map<int, Kept>& kept, int key,
+                                      double bytes, Make make) const {
+  CATLAS_CHECK(!tabled_ && key >= 0 && key < n_,
+               "Distances: state " + std::to_string(key) + " on demand");
+  auto it = kept.find(key);
+  if (it == kept.end()) {
     make_room();
-    ShortestPathTree tree = shortest_path_tree(*env_, {u});
     Kept k;
-    k.row.time = std::make_shared<const std::vector<int>>(
-        or_unreachable(std::move(tree.time)));
-    k.row.via = std::make_shared<const std::vector<int>>(std::move(tree.via));
-    kept_bytes_ += 2.0 * n_ * sizeof(int);
+    k.row = make();
+    kept_bytes_ += bytes;
     ++computed_;
-    it = rows_.emplace(u, std::move(k)).first;
+    it = kept.emplace(key, std::move(k)).first;
   }
   it->second.used = ++clock_;
   return it->second.row;
 }
 
+const Distances::Row& Distances::row(int u) const {
+  return kept(rows_, u, 2.0 * n_ * sizeof(int), [&] {
+    ShortestPathTree tree = shortest_path_tree(*env_, {u});
+    Row r;
+    r.time = std::make_shared<const std::vector<int>>(
+        or_unreachable(std::move(tree.time)));
+    r.via = std::make_shared<const std::vector<int>>(std::move(tree.via));
+    return r;
+  });
+}
+
 const Distances::Row& Distances::column(int v) const {
-  CATLAS_CHECK(!tabled_ && v >= 0 && v < n_,
-               "Distances::column: state " + std::to_string(v));
-  auto it = columns_.find(v);
-  if (it == columns_.end()) {
-    make_room();
-    Kept k;
-    k.row.time = std::make_shared<const std::vector<int>>(
+  return kept(columns_, v, 1.0 * n_ * sizeof(int), [&] {
+    Row r;
+    r.time = std::make_shared<const std::vector<int>>(
         or_unreachable(shortest_times_to(*env_, {v})));
-    kept_bytes_ += 1.0 * n_ * sizeof(int);
-    ++computed_;
-    it = columns_.emplace(v, std::move(k)).first;
-  }
-  it->second.used = ++clock_;
-  return it->second.row;
+    return r;
+  });
 }
 
 int Distances::at(int u, int v) const {

@@ -94,6 +94,11 @@ class Distances {
   };
   const Row& row(int u) const;
   const Row& column(int v) const;
+  /// The row or column `key` of `kept`, made by `make` (taking `bytes`)
+  /// when it is not kept, marked as used last.
+  template <class Make>
+  const Row& kept(std::map<int, Kept>& kept, int key, double bytes,
+                  Make make) const;
   void make_room() const;
 
   const Environment* env_;
