@@ -95,14 +95,13 @@ double graph_ceiling(const Scenario& sc, const Eigen::VectorXd& omega,
 
 namespace {
 
-/// `plan` completed for `starts` and scored; nullopt when it has no robots
-/// or the monitor finds it infeasible.
-std::optional<GraphCandidate> scored(
-    const Scenario& sc, const Eigen::MatrixXd& stocks,
-    const Eigen::VectorXd& omega, const EncoderOptions& options, Schedule plan,
-    const std::map<int, int>& starts, const std::map<int, int>& spans) {
-  if (plan.robots.empty()) return std::nullopt;
-  plan = complete_on_graph(sc, stocks, std::move(plan), starts, spans);
+/// `plan` scored by the monitor: J_sat, J_exp (with exploration weight)
+/// and the objective; nullopt when the monitor finds it infeasible.
+std::optional<GraphCandidate> rated(const Scenario& sc,
+                                    const Eigen::MatrixXd& stocks,
+                                    const Eigen::VectorXd& omega,
+                                    const EncoderOptions& options,
+                                    Schedule plan) {
   const MonitorReport check = monitor_schedule(sc, plan, stocks);
   if (!check.feasible) return std::nullopt;
   GraphCandidate c;
@@ -112,6 +111,17 @@ std::optional<GraphCandidate> scored(
   c.objective = c.satisfaction + weight * c.exploration;
   c.plan = std::move(plan);
   return c;
+}
+
+/// `plan` completed for `starts` and rated; nullopt when it has no robots
+/// or the monitor finds it infeasible.
+std::optional<GraphCandidate> scored(
+    const Scenario& sc, const Eigen::MatrixXd& stocks,
+    const Eigen::VectorXd& omega, const EncoderOptions& options, Schedule plan,
+    const std::map<int, int>& starts, const std::map<int, int>& spans) {
+  if (plan.robots.empty()) return std::nullopt;
+  return rated(sc, stocks, omega, options,
+               complete_on_graph(sc, stocks, std::move(plan), starts, spans));
 }
 
 }  // namespace
@@ -192,17 +202,11 @@ std::optional<GraphCandidate> explored_on_graph(const Scenario& sc,
   const ExploreContext context(sc, stocks, omega);
   WorkBudget work =
       budget.work(search_work(sc).graph_window_moves(sc.env.num_states()));
-  Schedule plan =
-      explore_windows(context, improve_exploration(context, start.plan), work);
-  const MonitorReport check = monitor_schedule(sc, plan, stocks);
-  if (!check.feasible ||
-      check.satisfaction < start.satisfaction - kFeasibilityTol)
+  std::optional<GraphCandidate> c = rated(
+      sc, stocks, omega, options,
+      explore_windows(context, improve_exploration(context, start.plan), work));
+  if (c && c->satisfaction < start.satisfaction - kFeasibilityTol)
     return std::nullopt;
-  GraphCandidate c;
-  c.satisfaction = check.satisfaction;
-  c.exploration = exploration_value(sc, plan, omega);
-  c.objective = c.satisfaction + weight * c.exploration;
-  c.plan = std::move(plan);
   return c;
 }
 
