@@ -175,6 +175,19 @@ if [[ ${DETERMINISM_ONLY:-0} == 1 ]]; then
   exit $?
 fi
 
+# One timed `catlas plan` with binary BIN (timed_plan BIN ARGS...): its output
+# in ${out}, its wall time and peak memory (MB) in ${wall} and ${peak};
+# plan_field NAME prints the value of its line "NAME: value" (nothing for a
+# refused round, which prints no figures).
+timed_plan() {
+  local bin=$1
+  shift
+  out=$(/usr/bin/time -f 'time: %e %M' "${bin}" plan "$@" 2>&1 || true)
+  read -r wall peak < <({ grep -m1 '^time:' <<<"${out}" || true; } |
+                          awk '{print $2, int($3 / 1024)}')
+}
+plan_field() { { grep -m1 "^$1:" <<<"${out}" || true; } | awk '{print $2}'; }
+
 # The scaling table: per N and M one `catlas sweep --max-iterations 0` cell
 # (the paper's generator, seed 0) planned once per binary, one thread, the
 # default memory limit.
@@ -193,25 +206,21 @@ scale_table() {
       for entry in "${binaries[@]}"; do
         label=${entry%%|*}
         bin=${entry#*|}
-        out=$(/usr/bin/time -f 'time: %e %M' "${bin}" plan "${cell}" --stocks truth --alpha 0 \
-                --threads 1 --time-limit "${limit}" -o "${work}/plan.json" 2>&1 || true)
-        # (a refused round prints no figures: grep finds nothing)
-        get() { { grep -m1 "^$1:" <<<"${out}" || true; } | awk '{print $2}'; }
-        read -r wall peak < <({ grep -m1 '^time:' <<<"${out}" || true; } |
-                                awk '{print $2, int($3 / 1024)}')
+        timed_plan "${bin}" "${cell}" --stocks truth --alpha 0 \
+          --threads 1 --time-limit "${limit}" -o "${work}/plan.json"
         local status model columns
-        status=$(get status)
+        status=$(plan_field status)
         [[ -z ${status} ]] && status=refused
-        columns=$(get variables)
+        columns=$(plan_field variables)
         model=built
         [[ ${columns:-0} == 0 && ${status} != refused ]] && model=none
         [[ ${status} == refused ]] && model=-
         printf '%-5s %-5s %-7s %-7s %-6s %-9s %-6s %-10s %-8s %-8s %-8s\n' \
           "${n}" "${m}" "$(( 3 * m ))" "$(( n * n ))" "${label}" "${status}" \
-          "$(get satisfaction)" "${model}" "${columns:--}" "${wall}" "${peak}"
+          "$(plan_field satisfaction)" "${model}" "${columns:--}" "${wall}" "${peak}"
         [[ -n ${SCALE_TSV:-} ]] && printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' \
           "${n}" "${m}" "$(( 3 * m ))" "$(( n * n ))" "${label}" "${status}" \
-          "$(get satisfaction)" "${model}" "${columns:--}" "${wall}" "${peak}" >> "${SCALE_TSV}"
+          "$(plan_field satisfaction)" "${model}" "${columns:--}" "${wall}" "${peak}" >> "${SCALE_TSV}"
       done
       rm -rf "${work}/scale-${n}-${m}"
     done
@@ -252,16 +261,14 @@ PY
     for entry in "${binaries[@]}"; do
       label=${entry%%|*}
       bin=${entry#*|}
-      out=$(/usr/bin/time -f 'time: %e %M' "${bin}" plan "${work}/explore-${n}.json" --stocks truth \
-              --alpha 1 --exploration-weight 1 --threads 1 --time-limit "${limit}" \
-              -o "${work}/plan.json" 2>&1 || true)
-      get() { { grep -m1 "^$1:" <<<"${out}" || true; } | awk '{print $2}'; }
-      read -r wall peak < <({ grep -m1 '^time:' <<<"${out}" || true; } |
-                              awk '{print $2, int($3 / 1024)}')
+      timed_plan "${bin}" "${work}/explore-${n}.json" --stocks truth \
+        --alpha 1 --exploration-weight 1 --threads 1 --time-limit "${limit}" \
+        -o "${work}/plan.json"
       stopped=$(python3 -c 'import json, sys; print(json.load(open(sys.argv[1]))["statistics"].get("stopped_by", "-"))' \
                   "${work}/plan.json" 2>/dev/null || echo -)
       printf '%-5s %-7s %-6s %-9s %-4s %-9s %-8s %-8s %-12s\n' "${n}" "$(( n * n ))" "${label}" \
-        "$(get status)" "$(get satisfaction)" "$(get exploration)" "${wall}" "${peak}" "${stopped}"
+        "$(plan_field status)" "$(plan_field satisfaction)" "$(plan_field exploration)" \
+        "${wall}" "${peak}" "${stopped}"
     done
   done
 }
