@@ -24,10 +24,12 @@
 #include "planner/exact_solve.hpp"
 #include "planner/exploration_bound.hpp"
 #include "planner/explore/explore.hpp"
+#include "scoped_limits.hpp"
 
 using namespace catlas;
 using namespace catlas::detail;
 using namespace catlas::testing;
+using catlas_test::ScopedMemoryLimit;
 
 namespace {
 
@@ -752,15 +754,16 @@ TEST_CASE(
   REQUIRE(exploration_value(sc, plan, omega) == Approx(0));
   for (bool small : {false, true}) {
     CAPTURE(small);
-    const InputLimits saved = input_limits();
-    InputLimits limits = saved;
-    if (small) limits.max_memory_bytes = 1 << 20;
-    set_input_limits(limits);
-    const ExploreContext context(sc, sc.truth, omega);
-    const bool tabled = context.dist.tabled();
-    const Schedule windowed = explore_windows(context, plan, unlimited());
-    const Schedule routed = explore_routes(context, plan, unlimited());
-    set_input_limits(saved);
+    bool tabled = false;
+    Schedule windowed, routed;
+    {
+      const ScopedMemoryLimit limit(small ? 1 << 20
+                                          : input_limits().max_memory_bytes);
+      const ExploreContext context(sc, sc.truth, omega);
+      tabled = context.dist.tabled();
+      windowed = explore_windows(context, plan, unlimited());
+      routed = explore_routes(context, plan, unlimited());
+    }
     CHECK(tabled == !small);
     CHECK(exploration_value(sc, windowed, omega) == Approx(1));
     CHECK(exploration_value(sc, routed, omega) == Approx(1));
@@ -796,14 +799,15 @@ TEST_CASE(
     const double before = exploration_value(sc, plan, omega);
     double gained[2] = {0, 0};
     for (int small = 0; small < 2; ++small) {
-      const InputLimits saved = input_limits();
-      InputLimits limits = saved;
-      if (small) limits.max_memory_bytes = 1;
-      set_input_limits(limits);
-      const ExploreContext context(sc, sc.truth, omega);
-      const bool tabled = context.dist.tabled();
-      const Schedule out = explore_windows(context, plan, unlimited(), true);
-      set_input_limits(saved);
+      bool tabled = false;
+      Schedule out;
+      {
+        const ScopedMemoryLimit limit(small ? 1
+                                            : input_limits().max_memory_bytes);
+        const ExploreContext context(sc, sc.truth, omega);
+        tabled = context.dist.tabled();
+        out = explore_windows(context, plan, unlimited(), true);
+      }
       CHECK(tabled == !small);
       const MonitorReport check = monitor_schedule(sc, out, sc.truth);
       CHECK(check.feasible);

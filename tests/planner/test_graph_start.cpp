@@ -25,9 +25,11 @@
 #include "planner/encoder.hpp"
 #include "planner/exact_solve.hpp"
 #include "planner/graph_start.hpp"
+#include "scoped_limits.hpp"
 
 using namespace catlas;
 using namespace catlas::detail;
+using catlas_test::ScopedMemoryLimit;
 
 namespace {
 
@@ -48,25 +50,6 @@ PlannerOptions options_with(GraphFirst first, double alpha = 0) {
 bool model_built(const PlanningResult& r) {
   return r.plan.statistics.value("model_built", true);
 }
-
-/// The memory limit (and the largest horizon) of this process set for the
-/// life of one object.
-class ScopedMemoryLimit {
- public:
-  explicit ScopedMemoryLimit(double bytes, int max_horizon = 0)
-      : old_(input_limits()) {
-    InputLimits l = old_;
-    l.max_memory_bytes = bytes;
-    if (max_horizon > 0) l.max_horizon = max_horizon;
-    set_input_limits(l);
-  }
-  ~ScopedMemoryLimit() { set_input_limits(old_); }
-  ScopedMemoryLimit(const ScopedMemoryLimit&) = delete;
-  ScopedMemoryLimit& operator=(const ScopedMemoryLimit&) = delete;
-
- private:
-  InputLimits old_;
-};
 
 /// The least memory limit L at which the round on the graph fits, plus
 /// 1 MiB: its estimate counts min(64 MiB, L / 16) for the exploration's
