@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """Compares catlas result files (catlas run -o, a sweep's cells/*.result.json)
 of two runs, timings aside: every key ending in "seconds" is dropped, at any
-depth. Usage: compare_results.py A B, where A and B are both result files or
-both sweep folders. Prints one line per compared file, "identical" or the
+depth. Usage: compare_results.py [--ignore KEY,...] A B, where A and B are
+both result files (or plan files) or both sweep folders; --ignore drops those
+keys too, at any depth (e.g. statistics a newer catlas adds). Prints one line per compared file, "identical" or the
 first keys that differ, and for a file that differs the iterations whose
 round was cut by the time limit's safety net (stopped_by "time_limit"), the
 rows a reproducible run may not match. Exits 1 when any file differs."""
@@ -10,10 +11,13 @@ import json
 import os
 import sys
 
+IGNORED = set()
+
 
 def strip(x):
     if isinstance(x, dict):
-        return {k: strip(v) for k, v in x.items() if not k.endswith("seconds")}
+        return {k: strip(v) for k, v in x.items()
+                if not k.endswith("seconds") and k not in IGNORED}
     if isinstance(x, list):
         return [strip(v) for v in x]
     return x
@@ -67,7 +71,14 @@ def compare(name, fa, fb):
 
 
 def main():
-    a, b = sys.argv[1], sys.argv[2]
+    args = sys.argv[1:]
+    if len(args) >= 2 and args[0] == "--ignore":
+        IGNORED.update(k for k in args[1].split(",") if k)
+        args = args[2:]
+    if len(args) != 2:
+        print(__doc__, file=sys.stderr)
+        return 2
+    a, b = args
     ok = True
     if os.path.isdir(a):
         cells = sorted(f for f in os.listdir(os.path.join(a, "cells"))

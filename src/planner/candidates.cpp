@@ -61,7 +61,7 @@ std::optional<Candidate> make_candidate(const Scenario& sc, const Encoding& enc,
       !monitor_schedule(sc, plan, enc.stocks).feasible)
     return std::nullopt;
   const double objective = enc.model.objective_value(a);
-  return Candidate{std::move(plan), std::move(a), objective};
+  return Candidate{std::move(plan), std::move(a), objective, {}, {}, {}};
 }
 
 Schedule waiting_plan(const Scenario& sc) {
@@ -227,7 +227,9 @@ void start_candidates(const Scenario& sc, const Eigen::MatrixXd& stocks,
     so.node_limit = search_work(sc).candidate_nodes;
     std::optional<Candidate> c =
         make_candidate(sc, enc, plan_on_flows(sc, easy, flows, so, solver));
-    if (c && !take(std::move(*c))) return;
+    if (!c) continue;
+    c->generator = couriers ? "courier_routes" : "delivery_routes";
+    if (!take(std::move(*c))) return;
   }
 }
 
@@ -237,10 +239,11 @@ std::optional<Candidate> best_candidate(
     const PlannerOptions& options, double ceiling, const RoundBudget& budget,
     MilpSolver& solver) {
   std::optional<Candidate> best;
-  auto consider = [&](Schedule plan) {
+  auto consider = [&](Schedule plan, const char* generator) {
     std::optional<Candidate> c = make_candidate(sc, enc, std::move(plan));
-    if (c && (!best || c->objective > best->objective + kZeroTol))
-      best = std::move(c);
+    if (!c) return;
+    c->generator = generator;
+    if (!best || c->objective > best->objective + kZeroTol) best = std::move(c);
   };
   auto reached_ceiling = [&] {
     return best && within_gap(ceiling, best->objective, options.solver.mip_gap);
@@ -298,7 +301,7 @@ std::optional<Candidate> best_candidate(
     const auto late = task_demands(sc.formula, true);
     if (late && *late != *demands) try_demands(*late, true);
   }
-  if (!best) consider(waiting_plan(sc));
+  if (!best) consider(waiting_plan(sc), "waiting");
   return best;
 }
 
@@ -324,32 +327,40 @@ SearchWork search_work(const Scenario& sc) {
                     static_cast<int>(tasks(sc.formula).size()), sc.horizon);
 }
 
-namespace {
-
-/// explored on a context made by the caller.
-Candidate explored_in(const ExploreContext& context, const Scenario& sc,
-                      const Encoding& enc, Candidate c, double ceiling,
-                      double mip_gap, WorkBudget& work, bool kicks) {
-  std::optional<Candidate> stretched =
-      make_candidate(sc, enc, improve_exploration(context, c.plan));
-  if (stretched && stretched->objective > c.objective + kZeroTol)
-    c = std::move(*stretched);
-  if (within_gap(ceiling, c.objective, mip_gap)) return c;
-  std::optional<Candidate> windows =
-      make_candidate(sc, enc, explore_windows(context, c.plan, work, kicks));
-  if (windows && windows->objective > c.objective + kZeroTol)
-    c = std::move(*windows);
-  return c;
+Candidate improved_from(const Candidate& from, Candidate next, const char* by,
+                        const MoveCounts& moves) {
+  next.generator = from.generator;
+  next.improvers = from.improvers;
+  next.improvers.push_back(by);
+  next.moves = from.moves;
+  for (const auto& [name, n] : moves) next.moves[name] += n;
+  return next;
 }
 
-}  // namespace
+Candidate explored(const ExploreContext& context, const Encoding& enc,
+                   Candidate c, double ceiling, double mip_gap,
+                   WorkBudget& work, bool kicks) {
+  const Scenario& sc = context.sc;
+  MoveCounts moves;
+  std::optional<Candidate> stretched =
+      make_candidate(sc, enc, improve_exploration(context, c.plan, &moves));
+  if (stretched && stretched->objective > c.objective + kZeroTol)
+    c = improved_from(c, std::move(*stretched), "improve_exploration", moves);
+  if (within_gap(ceiling, c.objective, mip_gap)) return c;
+  moves.clear();
+  std::optional<Candidate> windows = make_candidate(
+      sc, enc, explore_windows(context, c.plan, work, kicks, &moves));
+  if (windows && windows->objective > c.objective + kZeroTol)
+    c = improved_from(c, std::move(*windows), "explore_windows", moves);
+  return c;
+}
 
 Candidate explored(const Scenario& sc, const Eigen::MatrixXd& stocks,
                    const Eigen::VectorXd& omega, const Encoding& enc,
                    Candidate c, double ceiling, double mip_gap,
                    WorkBudget& work, bool kicks) {
-  return explored_in(ExploreContext(sc, stocks, omega), sc, enc, std::move(c),
-                     ceiling, mip_gap, work, kicks);
+  return explored(ExploreContext(sc, stocks, omega), enc, std::move(c), ceiling,
+                  mip_gap, work, kicks);
 }
 
 namespace {
@@ -372,9 +383,19 @@ Candidate search_earlier_starts(const Scenario& sc,
                                 const PlannerOptions& options, Candidate best,
                                 double ceiling, WorkBudget& work,
                                 const RoundBudget& budget, MilpSolver& solver) {
+  return search_earlier_starts(ExploreContext(sc, stocks, omega), enc, options,
+                               std::move(best), ceiling, work, budget, solver);
+}
+
+Candidate search_earlier_starts(const ExploreContext& context,
+                                const Encoding& enc,
+                                const PlannerOptions& options, Candidate best,
+                                double ceiling, WorkBudget& work,
+                                const RoundBudget& budget, MilpSolver& solver) {
+  const Scenario& sc = context.sc;
+  const Eigen::MatrixXd& stocks = context.stocks;
+  const Eigen::VectorXd& omega = context.omega;
   const double gap = options.solver.mip_gap;
-  // One context for every exploration search of the variants below.
-  const ExploreContext context(sc, stocks, omega);
   // Each variant (and the window search on `best` first) gets its own
   // budget of search_work's variant_moves, so that one whose searches run
   // long does not take the later variants' work; `work` is the exact route
@@ -429,8 +450,9 @@ Candidate search_earlier_starts(const Scenario& sc,
           if (std::find(seen.begin(), seen.end(), h) != seen.end())
             return starts.spend(0);
           seen.push_back(h);
-          c = explored_in(context, sc, enc, std::move(c), ceiling, gap, starts,
-                          /*kicks=*/true);
+          c.generator = "earlier_starts/" + c.generator;
+          c = explored(context, enc, std::move(c), ceiling, gap, starts,
+                       /*kicks=*/true);
           keep(c);
           if (c.objective > best.objective + kZeroTol) {
             best = std::move(c);
@@ -442,8 +464,8 @@ Candidate search_earlier_starts(const Scenario& sc,
   };
   // The window search on `best` first goes on where its own share cut it,
   // with the kicks.
-  best = explored_in(context, sc, enc, std::move(best), ceiling, gap, starts,
-                     /*kicks=*/true);
+  best = explored(context, enc, std::move(best), ceiling, gap, starts,
+                  /*kicks=*/true);
   keep(best);
   // Then the same starts with the pickups handed to other robots, then
   // earlier starts, each with the greedy's routes and then with couriers.
@@ -465,11 +487,13 @@ Candidate search_earlier_starts(const Scenario& sc,
     if (within_gap(ceiling, best.objective, gap) || !work.spend(0)) break;
     WorkBudget share =
         work.part(work.left() / static_cast<long long>(pool.size() - i));
-    std::optional<Candidate> routed =
-        make_candidate(sc, enc, explore_routes(context, pool[i].plan, share));
+    MoveCounts moves;
+    std::optional<Candidate> routed = make_candidate(
+        sc, enc, explore_routes(context, pool[i].plan, share, &moves));
     work.absorb(share);
     if (routed && routed->objective > best.objective + kZeroTol)
-      best = std::move(*routed);
+      best =
+          improved_from(pool[i], std::move(*routed), "explore_routes", moves);
   }
   return best;
 }

@@ -3,8 +3,9 @@
 //
 // Users (besides candidates.cpp, which defines it): loop (repair.cpp); planner
 // (exact_solve.hpp, graph_start.cpp, pinned_round.cpp, plan_round.cpp,
-// routing.cpp); tests: planner/test_exploration.cpp,
+// routing.cpp, start.hpp); tests: planner/test_exploration.cpp,
 // planner/test_graph_start.cpp, planner/test_pipeline.cpp,
+// planner/test_start.cpp,
 // planner/test_planner.cpp, planner/test_routing.cpp, planner/test_shapes.cpp,
 // report/test_render.cpp.
 #pragma once
@@ -14,6 +15,7 @@
 #include <limits>
 #include <map>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "catlas/formula.hpp"
@@ -24,16 +26,27 @@
 #include "plan/schedule.hpp"
 #include "planner/budget.hpp"
 #include "planner/encoder.hpp"
+#include "planner/explore/context.hpp"
 
 namespace catlas::detail {
 
 /// A plan together with its assignment of the round model's columns
-/// (computed once) and that assignment's objective value.
+/// (computed once) and that assignment's objective value, and what made it:
+/// the generator, the improvers that raised its objective (in turn) and
+/// the moves they accepted by name (the plan statistics' `start`).
 struct Candidate {
   Schedule plan;
   std::vector<double> assignment;
   double objective = -std::numeric_limits<double>::infinity();
+  std::string generator;
+  std::vector<std::string> improvers;
+  MoveCounts moves;
 };
+
+/// `next`, an improvement of `from` by the improver `by` with the accepted
+/// `moves`, with from's generator, improvers and moves before its own.
+Candidate improved_from(const Candidate& from, Candidate next, const char* by,
+                        const MoveCounts& moves = {});
 
 /// `plan` as a candidate of `encoding`: nullopt when the plan has no robots,
 /// uses a move or flow the model does not have, or its assignment violates a
@@ -116,7 +129,8 @@ std::vector<std::map<int, int>> staggered_starts(
 /// (α = 0, the tasks' starts fixed to [t, t + span], the robot flows fixed
 /// to the routes') solved by `solver` within search_work's candidate_nodes
 /// (its safety net budget.candidate_solve_s()), handed in turn to `take`
-/// while it returns true.
+/// while it returns true; their generator "delivery_routes" (with
+/// `couriers`, "courier_routes").
 void start_candidates(const Scenario& scenario, const Eigen::MatrixXd& stocks,
                       const Eigen::VectorXd& omega, const Encoding& encoding,
                       const PlannerOptions& options,
@@ -130,8 +144,8 @@ void start_candidates(const Scenario& scenario, const Eigen::MatrixXd& stocks,
 /// turn: for the latest starts and then each staggered variant, the
 /// delivery routes with the rest of the easy model for those starts solved
 /// by `solver` (robot flows fixed, each solve within its node limit);
-/// the waiting plan when none exists. Stops once a candidate is within the
-/// solver's gap of `ceiling`. nullopt when no generator yields one.
+/// the waiting plan ("waiting") when none exists. Stops once a candidate is
+/// within the solver's gap of `ceiling`. nullopt when no generator yields one.
 std::optional<Candidate> best_candidate(
     const Scenario& scenario, const Eigen::MatrixXd& stocks,
     const Eigen::VectorXd& omega, const Encoding& encoding,
@@ -157,8 +171,15 @@ SearchWork search_work(const Scenario& scenario);
 /// (unless already within the solver's gap of `ceiling`) explore_windows
 /// within `work` (with its kicks when `kicks`); each kept only when its
 /// objective is higher.
+/// The improvers that raised the objective are appended to the candidate's
+/// `improvers` (improve_exploration, explore_windows), their accepted moves
+/// to its `moves`.
 Candidate explored(const Scenario& scenario, const Eigen::MatrixXd& stocks,
                    const Eigen::VectorXd& omega, const Encoding& encoding,
+                   Candidate candidate, double ceiling, double mip_gap,
+                   WorkBudget& work, bool kicks = false);
+/// explored on a context made once for the round (its scenario, stocks, Ω).
+Candidate explored(const ExploreContext& context, const Encoding& encoding,
                    Candidate candidate, double ceiling, double mip_gap,
                    WorkBudget& work, bool kicks = false);
 
@@ -184,6 +205,15 @@ Candidate explored(const Scenario& scenario, const Eigen::MatrixXd& stocks,
 Candidate search_earlier_starts(const Scenario& scenario,
                                 const Eigen::MatrixXd& stocks,
                                 const Eigen::VectorXd& omega,
+                                const Encoding& encoding,
+                                const PlannerOptions& options, Candidate best,
+                                double ceiling, WorkBudget& work,
+                                const RoundBudget& budget, MilpSolver& solver);
+/// search_earlier_starts on a context made once for the round. A candidate
+/// of the variants has the generator "earlier_starts/" + its routes'
+/// (delivery_routes, courier_routes); the route search appends
+/// explore_routes to the improvers of the candidate it started from.
+Candidate search_earlier_starts(const ExploreContext& context,
                                 const Encoding& encoding,
                                 const PlannerOptions& options, Candidate best,
                                 double ceiling, WorkBudget& work,

@@ -189,12 +189,10 @@ std::optional<GraphCandidate> graph_start(const Scenario& sc,
   return best;
 }
 
-std::optional<GraphCandidate> explored_on_graph(const Scenario& sc,
-                                                const Eigen::MatrixXd& stocks,
-                                                const Eigen::VectorXd& omega,
-                                                const EncoderOptions& options,
-                                                const GraphCandidate& start,
-                                                const RoundBudget& budget) {
+std::optional<GraphCandidate> explored_on_graph(
+    const Scenario& sc, const Eigen::MatrixXd& stocks,
+    const Eigen::VectorXd& omega, const EncoderOptions& options,
+    const GraphCandidate& start, const RoundBudget& budget, MoveCounts* moves) {
   if (budget.expired()) return std::nullopt;
   const double weight = options.exploration_weight * options.alpha;
   if (weight <= 0 || omega.size() == 0 || omega.maxCoeff() <= 0)
@@ -204,7 +202,8 @@ std::optional<GraphCandidate> explored_on_graph(const Scenario& sc,
       budget.work(search_work(sc).graph_window_moves(sc.env.num_states()));
   std::optional<GraphCandidate> c = rated(
       sc, stocks, omega, options,
-      explore_windows(context, improve_exploration(context, start.plan), work));
+      explore_windows(context, improve_exploration(context, start.plan, moves),
+                      work, false, moves));
   if (c && c->satisfaction < start.satisfaction - kFeasibilityTol)
     return std::nullopt;
   return c;

@@ -4,7 +4,8 @@
 // anything is built.
 //
 // Users (besides graph_start.cpp, which defines it): planner (plan_round.cpp,
-// routing.cpp); tests: planner/test_graph_start.cpp, planner/test_routing.cpp.
+// round.hpp, routing.cpp); tests: planner/test_graph_start.cpp,
+// planner/test_routing.cpp.
 #pragma once
 
 #include <Eigen/Core>
@@ -16,6 +17,7 @@
 #include "catlas/scenario.hpp"
 #include "plan/schedule.hpp"
 #include "planner/budget.hpp"
+#include "planner/explore/context.hpp"
 
 namespace catlas::detail {
 
@@ -80,12 +82,14 @@ std::optional<GraphCandidate> graph_start(const Scenario& scenario,
 /// table does not fit), rescored by the monitor; nullopt without weight or
 /// Ω, past the round's limit, or when the monitor rejects the result or it
 /// satisfies less. (Each change passes the improvers' acceptance rule: J_sat
-/// no lower, J_exp higher.)
+/// no lower, J_exp higher.) The accepted moves are counted into `moves`
+/// when given.
 std::optional<GraphCandidate> explored_on_graph(const Scenario& scenario,
                                                 const Eigen::MatrixXd& stocks,
                                                 const Eigen::VectorXd& omega,
                                                 const EncoderOptions& options,
                                                 const GraphCandidate& start,
-                                                const RoundBudget& budget);
+                                                const RoundBudget& budget,
+                                                MoveCounts* moves = nullptr);
 
 }  // namespace catlas::detail

@@ -20,6 +20,8 @@
 
 namespace catlas::detail {
 
+struct ExploreContext;
+
 /// The rule every improver's change must pass: on the planning stocks the
 /// monitor finds the plan feasible, its J_sat is no lower than
 /// min_satisfaction and its J_exp (on Ω) no lower than min_exploration, both
@@ -66,9 +68,11 @@ class Acceptance {
 /// followed by improve_exploration (planner/explore/explore.hpp). Each phase's
 /// change is kept only when Acceptance::no_worse_than(plan) accepts it; a
 /// failed top-up returns `plan` (docs/planner.md, "Delivery margin").
+/// `context`: the round's exploration context for the same scenario, stocks
+/// and Ω, when it has one; else one is made at the first detour.
 Schedule add_margin(const Scenario& scenario, const Schedule& plan,
-                    const Eigen::MatrixXd& stocks,
-                    const Eigen::VectorXd& omega);
+                    const Eigen::MatrixXd& stocks, const Eigen::VectorXd& omega,
+                    const ExploreContext* context = nullptr);
 
 /// The margin's first phase alone: the top-ups of add_margin, kept when
 /// Acceptance::no_worse_than(plan) accepts them (else `plan`). Its cost grows

@@ -189,10 +189,10 @@ std::optional<Schedule> detour(MarginState& st, const Schedule& plan,
 
 namespace {
 
-/// add_margin, with the detours when `detours`.
+/// add_margin, with the detours when `detours` (on `context` when given).
 Schedule margin_of(const Scenario& sc, const Schedule& plan,
                    const Eigen::MatrixXd& stocks, const Eigen::VectorXd& omega,
-                   bool detours) {
+                   bool detours, const ExploreContext* context) {
   MarginState st{
       sc, monitor_schedule(sc, plan, stocks, /*stock_history=*/true), {}, {}};
   if (!st.replay.feasible || st.replay.stocks.empty()) return plan;
@@ -214,15 +214,15 @@ Schedule margin_of(const Scenario& sc, const Schedule& plan,
   top_up(st, out);
   if (!rule.accepts(out)) return plan;
   if (!detours) return out;
-  // The exploration search's tables, made at the first detour and kept for
-  // the others.
-  std::optional<ExploreContext> context;
+  // The exploration search's tables: the round's, else made at the first
+  // detour and kept for the others.
+  std::optional<ExploreContext> own;
   for (int j = 0; j < static_cast<int>(out.robots.size()); ++j) {
     const Eigen::MatrixXd taken = st.taken;
     std::optional<Schedule> changed = detour(st, out, j);
     // The wait at r may replace a walk: the exploration search gets it back.
     if (changed) {
-      if (!context) context.emplace(sc, stocks, omega);
+      if (!context) context = &own.emplace(sc, stocks, omega);
       changed = improve_exploration(*context, *changed);
     }
     if (changed && rule.accepts(*changed)) {
@@ -237,15 +237,15 @@ Schedule margin_of(const Scenario& sc, const Schedule& plan,
 }  // namespace
 
 Schedule add_margin(const Scenario& sc, const Schedule& plan,
-                    const Eigen::MatrixXd& stocks,
-                    const Eigen::VectorXd& omega) {
-  return margin_of(sc, plan, stocks, omega, true);
+                    const Eigen::MatrixXd& stocks, const Eigen::VectorXd& omega,
+                    const ExploreContext* context) {
+  return margin_of(sc, plan, stocks, omega, true, context);
 }
 
 Schedule add_top_ups(const Scenario& sc, const Schedule& plan,
                      const Eigen::MatrixXd& stocks,
                      const Eigen::VectorXd& omega) {
-  return margin_of(sc, plan, stocks, omega, false);
+  return margin_of(sc, plan, stocks, omega, false, nullptr);
 }
 
 }  // namespace catlas::detail

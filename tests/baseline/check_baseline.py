@@ -17,7 +17,10 @@ their model (StartUse::kIncumbent, SearchWork::repair_nodes_for): the same
 results, stopped by work instead of the 30 s limit (`stopped_by`); its time
 limit is now 300 s (in the provenance, which the comparison leaves out), far
 above what the rounds take on a loaded machine, so that no safety net
-decides a `stopped_by`.
+decides a `stopped_by`. Every round's plan statistics add `start` (what made
+its constructive start) and `plan_from` (where its plan comes from): the plans
+and every other value the same (compared with the files before, those two keys
+aside: scripts/compare_results.py --ignore start,plan_from).
 """
 import json
 import pathlib

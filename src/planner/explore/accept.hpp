@@ -17,10 +17,6 @@
 
 namespace catlas::detail {
 
-/// Accepted moves by name (AcceptStep::offer's `move`), over the searches
-/// given the counts.
-using MoveCounts = std::map<std::string, long>;
-
 /// How much J_exp an offered plan must gain.
 enum class GainRule {
   /// More than kTieTol above the floor; the floor rises to it.

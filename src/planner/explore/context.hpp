@@ -2,12 +2,15 @@
 // Ω (docs/planner.md, "Exploration: the start and the bound"), and their
 // tuning.
 //
-// Users (besides context.cpp, which defines it): planner/explore (accept.hpp,
-// beam.hpp, explore.hpp, stops.hpp, walks.hpp, windows.hpp).
+// Users (besides context.cpp, which defines it): planner (candidates.hpp,
+// graph_start.hpp, round.hpp); planner/explore (accept.hpp, beam.hpp,
+// explore.hpp, stops.hpp, walks.hpp, windows.hpp).
 #pragma once
 
 #include <Eigen/Core>
+#include <map>
 #include <optional>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -18,6 +21,10 @@
 #include "planner/explore/distances.hpp"
 
 namespace catlas::detail {
+
+/// Accepted moves by name (AcceptStep::offer's `move`), over the searches
+/// given the counts.
+using MoveCounts = std::map<std::string, long>;
 
 /// The exploration improvers' tuning constants.
 struct ExploreTuning {
