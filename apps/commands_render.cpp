@@ -50,16 +50,16 @@ InputError option_error(const std::string& message) {
 int render_run_viewer(const Scenario& sc, const RenderOptions& o,
                       const nlohmann::json& result) {
   namespace fs = std::filesystem;
-  render_run_svg(result, o.input);  // validates the result (render.result)
+  // Read (and checked) as render_run_svg reads it.
+  const std::vector<int> iterations = result_iterations(result, o.input);
   if (!fs::is_directory(o.plans))
     throw InputError("render.plans", SourceLocation{o.plans, 0, 0, {}},
                      "expected the folder of catlas run --save-plans");
   std::vector<IterationRecord> records;
   int plans_found = 0;
-  const nlohmann::json& its = result["iterations"];
-  for (size_t i = 0; i < its.size(); ++i) {
+  for (const int iteration : iterations) {
     IterationRecord r;
-    r.iteration = its[i]["iteration"].get<int>();
+    r.iteration = iteration;
     const std::string stem =
         (fs::path(o.plans) / ("iteration-" + std::to_string(r.iteration)))
             .string();

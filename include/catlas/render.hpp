@@ -78,6 +78,12 @@ struct MapLayers {
 /// (checked): stocks are H×Q and Ω has Q entries.
 std::string render_map_svg(const Scenario& sc, const MapLayers& layers);
 
+/// The iteration numbers of a result file (`catlas run -o`), in file order,
+/// read by the same reader as render_run_svg (InputError "render.result"
+/// with the JSON path in `file` on a missing or ill-typed field).
+std::vector<int> result_iterations(const nlohmann::json& result,
+                                   const std::string& file = "");
+
 /// The run curves of a result file (`catlas run -o`,
 /// docs/result-format.md): satisfaction per iteration (planned, executed, the
 /// oracle as a dashed line) and estimation error per resource per iteration, as

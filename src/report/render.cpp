@@ -12,184 +12,49 @@
 #include "catlas/io.hpp"
 #include "catlas/monitor.hpp"
 #include "catlas/settings.hpp"
+#include "io/result_file.hpp"
 
 namespace catlas {
 namespace {
 
 using nlohmann::json;
 
-// One iteration of a result file.
-struct RunRow {
-  double iteration = 0;
-  std::optional<double> alpha, exploration, solve_seconds;
-  std::string status;
-  std::string stopped_by;  // "time_limit" when the round was cut by time
-  double planned = 0, executed = 0;
-  std::map<std::string, double> errors;
-  std::map<std::string, double> truth_total;  // optional (dynamics)
+using detail::ResultIteration;
+
+// What the pictures and the report use of a result file: the file as read,
+// every estimation_error key (sorted) and whether some truth_total differs
+// between iterations.
+struct RunData : detail::ResultFile {
+  std::vector<std::string> resources;
+  bool truth_changes = false;
 };
 
-// What the pictures and the report use of a result file.
-struct RunData {
-  std::string scenario;
-  std::string seed;  // as written, empty if absent
-  std::optional<bool> converged;
-  std::vector<RunRow> rows;
-  std::vector<std::string> resources;  // every estimation_error key, sorted
-  std::optional<double> oracle;
-  bool truth_changes = false;  // some truth_total differs between iterations
-  std::string stop_reason;     // empty if absent
-  json provenance;             // null if absent (an older result file)
-};
-
-std::string type_name(const json& j) {
-  if (j.is_number_integer()) return "an integer";
-  if (j.is_number()) return "a number";
-  if (j.is_null()) return "null";
-  const std::string name = j.type_name();
-  return (name[0] == 'a' || name[0] == 'o' ? "an " : "a ") + name;
+RunData run_data(const json& result, const std::string& file) {
+  RunData out;
+  static_cast<detail::ResultFile&>(out) =
+      detail::read_result_file(result, file, "render.result");
+  std::map<std::string, bool> seen;
+  for (const ResultIteration& r : out.iterations)
+    for (const auto& e : r.errors) seen[e.first] = true;
+  for (const auto& s : seen) out.resources.push_back(s.first);
+  for (const ResultIteration& r : out.iterations)
+    if (r.truth_total != out.iterations.front().truth_total)
+      out.truth_changes = true;
+  return out;
 }
 
-// Reads a result file, collecting every problem before throwing.
-class ResultReader {
- public:
-  explicit ResultReader(std::string file) : file_(std::move(file)) {}
+}  // namespace
 
-  RunData read(const json& root) {
-    RunData out;
-    if (!root.is_object()) {
-      error("",
-            "expected a result object (as written by catlas run -o), found " +
-                type_name(root));
-      finish();
-    }
-    if (const json* s = member(root, "scenario", "", false);
-        s && s->is_string())
-      out.scenario = s->get<std::string>();
-    if (const json* s = member(root, "seed", "", false)) {
-      if (s->is_number_integer())
-        out.seed = s->dump();
-      else
-        error("/seed", "expected an integer, found " + type_name(*s));
-    }
-    if (const json* c = member(root, "converged", "", false)) {
-      if (c->is_boolean())
-        out.converged = c->get<bool>();
-      else
-        error("/converged", "expected a boolean, found " + type_name(*c));
-    }
-    if (const json* o = member(root, "oracle", "", false)) {
-      if (o->is_object())
-        out.oracle = number(*o, "satisfaction", "/oracle", true);
-      else
-        error("/oracle", "expected an object, found " + type_name(*o));
-    }
-    if (const json* s = member(root, "stop_reason", "", false);
-        s && s->is_string())
-      out.stop_reason = s->get<std::string>();
-    if (const json* p = member(root, "provenance", "", false);
-        p && p->is_object())
-      out.provenance = *p;
-    const json* its = member(root, "iterations", "", true);
-    if (its && !its->is_array())
-      error("/iterations", "expected an array, found " + type_name(*its));
-    if (its && its->is_array()) {
-      for (size_t i = 0; i < its->size(); ++i)
-        out.rows.push_back(row((*its)[i], "/iterations/" + std::to_string(i)));
-    }
-    finish();
-    std::map<std::string, bool> seen;
-    for (const RunRow& r : out.rows)
-      for (const auto& e : r.errors) seen[e.first] = true;
-    for (const auto& s : seen) out.resources.push_back(s.first);
-    for (const RunRow& r : out.rows)
-      if (r.truth_total != out.rows.front().truth_total)
-        out.truth_changes = true;
-    return out;
-  }
+std::vector<int> result_iterations(const nlohmann::json& result,
+                                   const std::string& file) {
+  std::vector<int> out;
+  for (const ResultIteration& it :
+       detail::read_result_file(result, file, "render.result").iterations)
+    out.push_back(static_cast<int>(it.iteration));
+  return out;
+}
 
- private:
-  RunRow row(const json& it, const std::string& path) {
-    RunRow r;
-    if (!it.is_object()) {
-      error(path, "expected an iteration object, found " + type_name(it));
-      return r;
-    }
-    r.iteration = number(it, "iteration", path, true).value_or(0);
-    r.alpha = number(it, "alpha", path, false);
-    r.exploration = number(it, "exploration", path, false);
-    r.solve_seconds = number(it, "solve_seconds", path, false);
-    r.planned = number(it, "satisfaction_planned", path, true).value_or(0);
-    r.executed = number(it, "satisfaction_executed", path, true).value_or(0);
-    if (const json* s = member(it, "stopped_by", path, false);
-        s && s->is_string())
-      r.stopped_by = s->get<std::string>();
-    if (const json* s = member(it, "status", path, false)) {
-      if (s->is_string())
-        r.status = s->get<std::string>();
-      else
-        error(path + "/status", "expected a string, found " + type_name(*s));
-    }
-    per_resource(it, "estimation_error", path, true, "error", r.errors);
-    // The true amounts before the iteration (optional; dynamics).
-    per_resource(it, "truth_total", path, false, "amount", r.truth_total);
-    return r;
-  }
-
-  /// An object {resource: number} under `key` of `it`, into `out`.
-  void per_resource(const json& it, const char* key, const std::string& path,
-                    bool required, const char* what,
-                    std::map<std::string, double>& out) {
-    const json* m = member(it, key, path, required);
-    if (!m) return;
-    const std::string at = path + "/" + key;
-    if (!m->is_object()) {
-      error(at, std::string("expected an object {resource: ") + what +
-                    "}, found " + type_name(*m));
-      return;
-    }
-    for (const auto& [h, v] : m->items()) {
-      if (v.is_number())
-        out[h] = v.get<double>();
-      else
-        error(at + json_pointer_key(h),
-              "expected a number, found " + type_name(v));
-    }
-  }
-
-  const json* member(const json& obj, const std::string& key,
-                     const std::string& path, bool required) {
-    auto it = obj.find(key);
-    if (it != obj.end()) return &*it;
-    if (required)
-      error(path.empty() ? "/" : path,
-            "the required key \"" + key + "\" is missing");
-    return nullptr;
-  }
-
-  std::optional<double> number(const json& obj, const std::string& key,
-                               const std::string& path, bool required) {
-    const json* v = member(obj, key, path, required);
-    if (!v) return std::nullopt;
-    if (!v->is_number()) {
-      error(path + json_pointer_key(key),
-            "expected a number, found " + type_name(*v));
-      return std::nullopt;
-    }
-    return v->get<double>();
-  }
-
-  void error(const std::string& path, const std::string& message) {
-    problems_.push_back(
-        {"render.result", SourceLocation{file_, 0, 0, path}, message, {}});
-  }
-  void finish() {
-    if (!problems_.empty()) throw InputError(std::move(problems_));
-  }
-
-  std::string file_;
-  std::vector<Diagnostic> problems_;
-};
+namespace {
 
 std::vector<ChartPanel> run_panels(const RunData& run) {
   ChartPanel sat{
@@ -200,7 +65,7 @@ std::vector<ChartPanel> run_panels(const RunData& run) {
   ChartSeries planned{"planned", {}, {}};
   planned.width = 4;
   ChartSeries executed{"executed", {}, {}};
-  for (const RunRow& r : run.rows) {
+  for (const ResultIteration& r : run.iterations) {
     planned.x.push_back(r.iteration);
     planned.y.push_back(r.planned);
     executed.x.push_back(r.iteration);
@@ -209,8 +74,10 @@ std::vector<ChartPanel> run_panels(const RunData& run) {
   sat.series = {planned, executed};
   if (run.oracle) {
     ChartSeries oracle{"oracle", {}, {}, true, "#555555", false};
-    const double x0 = run.rows.empty() ? 0 : run.rows.front().iteration;
-    const double x1 = run.rows.empty() ? 0 : run.rows.back().iteration;
+    const double x0 =
+        run.iterations.empty() ? 0 : run.iterations.front().iteration;
+    const double x1 =
+        run.iterations.empty() ? 0 : run.iterations.back().iteration;
     oracle.x = {x0, x1};
     oracle.y = {*run.oracle, *run.oracle};
     sat.series.push_back(oracle);
@@ -222,7 +89,7 @@ std::vector<ChartPanel> run_panels(const RunData& run) {
   err.y_min = 0;
   for (const std::string& h : run.resources) {
     ChartSeries s{h, {}, {}};
-    for (const RunRow& r : run.rows) {
+    for (const ResultIteration& r : run.iterations) {
       auto it = r.errors.find(h);
       s.x.push_back(r.iteration);
       s.y.push_back(it == r.errors.end() ? NAN : it->second);
@@ -237,11 +104,11 @@ std::vector<ChartPanel> run_panels(const RunData& run) {
                    {}};
   truth.y_min = 0;
   std::map<std::string, bool> names;
-  for (const RunRow& r : run.rows)
+  for (const ResultIteration& r : run.iterations)
     for (const auto& e : r.truth_total) names[e.first] = true;
   for (const auto& [h, unused] : names) {
     ChartSeries s{h, {}, {}};
-    for (const RunRow& r : run.rows) {
+    for (const ResultIteration& r : run.iterations) {
       auto it = r.truth_total.find(h);
       s.x.push_back(r.iteration);
       s.y.push_back(it == r.truth_total.end() ? NAN : it->second);
@@ -263,7 +130,8 @@ std::string fixed(std::optional<double> v, int digits) {
 // and every setting in force with where it came from, in the table's order.
 std::string provenance_html(const RunData& run) {
   int cut = 0;
-  for (const RunRow& r : run.rows) cut += r.stopped_by == "time_limit";
+  for (const ResultIteration& r : run.iterations)
+    cut += r.stopped_by == "time_limit";
   std::string out = "<p>";
   const json& p = run.provenance;
   if (p.is_object()) {
@@ -310,7 +178,7 @@ std::string iteration_table(const RunData& run) {
   std::vector<std::string> truth_names;
   if (run.truth_changes) {
     std::map<std::string, bool> names;
-    for (const RunRow& r : run.rows)
+    for (const ResultIteration& r : run.iterations)
       for (const auto& e : r.truth_total) names[e.first] = true;
     for (const auto& [h, unused] : names) {
       truth_names.push_back(h);
@@ -318,7 +186,7 @@ std::string iteration_table(const RunData& run) {
     }
   }
   out += "<th>solve s</th></tr>\n";
-  for (const RunRow& r : run.rows) {
+  for (const ResultIteration& r : run.iterations) {
     out += "<tr><td>" + fixed(r.iteration, 0) + "</td><td>" +
            fixed(r.alpha, 3) + "</td><td>" + xml_escape(r.status) +
            (r.stopped_by == "time_limit" ? " (cut by time)" : "") +
@@ -357,7 +225,7 @@ std::string figure(const std::string& file, const std::string& caption) {
 
 std::string render_run_svg(const nlohmann::json& result,
                            const std::string& file) {
-  return render_charts_svg(run_panels(ResultReader(file).read(result)));
+  return render_charts_svg(run_panels(run_data(result, file)));
 }
 
 bool is_run_report_file(const std::string& name, int iterations) {
@@ -382,7 +250,7 @@ void write_run_report(const std::string& dir, const Scenario& sc,
                       const std::vector<Plan>& plans,
                       const Belief* final_belief, const ViewerInput* viewer) {
   namespace fs = std::filesystem;
-  const RunData run = ResultReader("").read(result);
+  const RunData run = run_data(result, "");
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec || !fs::is_directory(dir))
@@ -435,10 +303,10 @@ void write_run_report(const std::string& dir, const Scenario& sc,
         "stocks, claims), one page with its script inline.</p>\n";
   }
 
-  std::string summary = std::to_string(run.rows.size()) + " iterations";
+  std::string summary = std::to_string(run.iterations.size()) + " iterations";
   if (run.converged)
     summary += *run.converged ? ", converged" : ", not converged";
-  if (!run.seed.empty()) summary += ", seed " + run.seed;
+  if (run.seed) summary += ", seed " + std::to_string(*run.seed);
   if (!run.stop_reason.empty())
     summary += ", stopped: " + xml_escape(run.stop_reason);
   if (run.oracle) summary += ", oracle satisfaction " + fixed(run.oracle, 3);

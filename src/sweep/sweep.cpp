@@ -22,6 +22,7 @@
 #include "catlas/io.hpp"
 #include "catlas/render.hpp"
 #include "io/json_reader.hpp"
+#include "io/result_file.hpp"
 
 namespace catlas {
 namespace {
@@ -499,62 +500,45 @@ std::vector<std::string> run_arguments(const std::string& dir,
 
 SweepRecord record_from_result(const SweepCell& cell, const Json& result,
                                double seconds) {
-  if (!result.is_object()) result_error(cell, "expected a JSON object");
-  auto iterations = result.find("iterations");
-  if (iterations == result.end() || !iterations->is_array())
-    result_error(cell, "missing the 'iterations' array");
+  // The one reader of result files; its problems name the cell.
+  const detail::ResultFile file =
+      detail::read_result_file(result, cell.id, "sweep.result");
+  if (file.interrupted) result_error(cell, "the run was interrupted");
+  if (!file.converged)
+    result_error(cell, "the required key \"converged\" is missing");
   SweepRecord r = cell_record(cell);
   r.ok = true;
   r.seconds = seconds;
-  try {
-    if (result.value("interrupted", false))
-      result_error(cell, "the run was interrupted");
-    r.converged = result.at("converged").get<bool>();
-    if (result.contains("seed"))
-      r.seed = result.at("seed").get<unsigned long long>();
-    r.iterations = static_cast<int>(iterations->size());
-    if (!iterations->empty()) {
-      const Json& last = iterations->back();
-      r.satisfaction_planned = last.at("satisfaction_planned").get<double>();
-      r.satisfaction_executed = last.at("satisfaction_executed").get<double>();
-    }
-    bool timed = !iterations->empty();
-    double total = 0;
-    int unproven = 0;
-    double max_gap = 0;
-    for (const Json& it : *iterations) {
-      timed = timed && it.contains("solve_seconds");
-      if (timed)
-        total += it.at("solve_seconds").get<double>() +
-                 it.value("build_seconds", 0.0);
-      if (it.at("status").get<std::string>() != "optimal") ++unproven;
-      const auto gap = it.find("gap");
-      // The result file writes an infinite gap (no bound) as null.
-      const double g = gap == it.end() || gap->is_null()
-                           ? std::numeric_limits<double>::infinity()
-                           : gap->get<double>();
-      max_gap = std::max(max_gap, g);
-    }
-    if (timed) r.solve_seconds = total;
-    r.unproven_rounds = unproven;
-    r.max_gap = max_gap;
-    for (const Json& it : *iterations)
-      if (it.value("stopped_by", "") == "time_limit")
-        r.stopped_by = "time_limit";
-    r.stop_reason = result.value("stop_reason", "");
-    if (const auto p = result.find("provenance");
-        p != result.end() && p->is_object()) {
-      r.catlas = p->value("catlas", "");
-      if (p->contains("scenario") && (*p)["scenario"].is_object())
-        r.scenario_hash = (*p)["scenario"].value("hash", "");
-      if (p->contains("settings") && (*p)["settings"].is_object())
-        r.settings = (*p)["settings"];
-    }
-    if (result.contains("oracle"))
-      r.oracle = result.at("oracle").at("satisfaction").get<double>();
-  } catch (const Json::exception& e) {
-    result_error(cell, e.what());
+  r.converged = *file.converged;
+  if (file.seed) r.seed = *file.seed;
+  r.iterations = static_cast<int>(file.iterations.size());
+  if (!file.iterations.empty()) {
+    r.satisfaction_planned = file.iterations.back().planned;
+    r.satisfaction_executed = file.iterations.back().executed;
   }
+  bool timed = !file.iterations.empty();
+  double total = 0;
+  int unproven = 0;
+  double max_gap = 0;
+  for (const detail::ResultIteration& it : file.iterations) {
+    timed = timed && it.solve_seconds.has_value();
+    if (timed) total += *it.solve_seconds + it.build_seconds.value_or(0.0);
+    if (it.status != "optimal") ++unproven;
+    max_gap = std::max(max_gap, it.gap);
+    if (it.stopped_by == "time_limit") r.stopped_by = "time_limit";
+  }
+  if (timed) r.solve_seconds = total;
+  r.unproven_rounds = unproven;
+  r.max_gap = max_gap;
+  r.stop_reason = file.stop_reason;
+  if (const Json& p = file.provenance; p.is_object()) {
+    r.catlas = p.value("catlas", "");
+    if (p.contains("scenario") && p["scenario"].is_object())
+      r.scenario_hash = p["scenario"].value("hash", "");
+    if (p.contains("settings") && p["settings"].is_object())
+      r.settings = p["settings"];
+  }
+  r.oracle = file.oracle;
   return r;
 }
 

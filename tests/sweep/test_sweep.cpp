@@ -336,13 +336,17 @@ TEST_CASE("a run's result file becomes an ok record", "[sweep]") {
                            {"converged", true},
                            {"interrupted", false},
                            {"iterations",
-                            {{{"status", "feasible"},
+                            {{{"iteration", 0},
+                              {"estimation_error", {{"h2", 0.5}}},
+                              {"status", "feasible"},
                               {"gap", 0.125},
                               {"satisfaction_planned", 0.5},
                               {"satisfaction_executed", 0.25},
                               {"solve_seconds", 1.5},
                               {"build_seconds", 0.25}},
-                             {{"status", "optimal"},
+                             {{"iteration", 1},
+                              {"estimation_error", {{"h2", 0.25}}},
+                              {"status", "optimal"},
                               {"gap", 0.0},
                               {"satisfaction_planned", 1.0},
                               {"satisfaction_executed", 0.75},
@@ -428,6 +432,30 @@ TEST_CASE("a run's result file becomes an ok record", "[sweep]") {
   CHECK(error_id([&] {
           record_from_result(cell, {{"converged", true}}, 1);
         }) == "sweep.result");
+  // Read by the one reader of result files: every problem at its JSON path
+  // in the cell's result.
+  nlohmann::json bad = described;
+  bad["interrupted"] = false;
+  bad["seed"] = -1;
+  bad["iterations"][1]["gap"] = "small";
+  bad["iterations"][0].erase("satisfaction_executed");
+  try {
+    record_from_result(cell, bad, 1);
+    FAIL("no InputError");
+  } catch (const InputError& e) {
+    REQUIRE(e.diagnostics().size() == 3);
+    CHECK(e.id() == "sweep.result");
+    CHECK(e.diagnostics()[0].location.to_string() == cell.id + " /seed");
+    CHECK(e.diagnostics()[1].location.json_path == "/iterations/0");
+    CHECK(e.diagnostics()[1].message.find("satisfaction_executed") !=
+          std::string::npos);
+    CHECK(e.diagnostics()[2].location.json_path == "/iterations/1/gap");
+  }
+  nlohmann::json unconverged = described;
+  unconverged["interrupted"] = false;
+  unconverged.erase("converged");
+  CHECK(error_id([&] { record_from_result(cell, unconverged, 1); }) ==
+        "sweep.result");
   const SweepRecord failed = failed_record(cell, 137, "killed", 2);
   CHECK(!failed.ok);
   CHECK(failed.exit_code == 137);
