@@ -14,37 +14,6 @@ namespace {
 
 namespace check = detail::check;
 
-int resolve_class(const Scenario& scenario, const RobotPlan& robot) {
-  int g = scenario.find_class(robot.cls);
-  if (g < 0)
-    throw InternalError("plan robot " + robot.id + " has unknown class '" +
-                        robot.cls + "'");
-  return g;
-}
-
-int resolve_state(const Scenario& scenario, const std::string& id,
-                  const std::string& robot) {
-  int q = scenario.env.find_state(id);
-  if (q < 0)
-    throw InternalError("plan robot " + robot + " names unknown state '" + id +
-                        "'");
-  return q;
-}
-
-/// Per robot (plan order), per time step: the state index, or -1 on an edge.
-std::vector<std::vector<int>> resolve_timelines(const Scenario& scenario,
-                                                const Plan& plan) {
-  std::vector<std::vector<int>> out;
-  for (const RobotPlan& robot : plan.robots) {
-    std::vector<int> states;
-    for (const PlanStep& step : robot.timeline)
-      states.push_back(
-          step.on_edge() ? -1 : resolve_state(scenario, step.state, robot.id));
-    out.push_back(std::move(states));
-  }
-  return out;
-}
-
 std::string describe(const MonitorReport& report) {
   std::string out;
   for (const Violation& v : report.violations) out += "\n  " + v.to_string();
@@ -221,11 +190,15 @@ std::vector<int> observed_states(const Scenario& scenario, const Plan& plan,
   CATLAS_CHECK(cls >= 0 && cls < scenario.num_classes(), "bad class index");
   const int Q = scenario.env.num_states();
   const int radius = scenario.classes[cls].sensor.radius;
-  const auto timelines = resolve_timelines(scenario, plan);
+  // The plan read as the monitor reads it (the one resolver of plan files):
+  // where each of the class's robots stands at each step.
+  std::vector<Violation> problems;
+  const check::ResolvedPlan resolved =
+      check::resolve_plan(scenario, plan, problems);
   std::vector<bool> occupied(Q, false);
-  for (size_t j = 0; j < plan.robots.size(); ++j)
-    if (resolve_class(scenario, plan.robots[j]) == cls)
-      for (int q : timelines[j])
+  for (size_t r = 0; r < scenario.robots.size(); ++r)
+    if (scenario.robots[r].cls == cls)
+      for (int q : resolved.trajectories[r].at)
         if (q >= 0) occupied[q] = true;
   std::vector<bool> seen(Q, false);
   for (int q = 0; q < Q; ++q)
