@@ -105,11 +105,15 @@ TEST_CASE("the round's start: the generators in order, each with its improvers",
       {"second", always, make_second, {}},
       {"skipped", if_none, make_first, {}},
   };
-  SECTION("a later candidate within kZeroTol below replaces the kept one") {
+  // The start when the second generator makes `second`.
+  auto start_with = [&](double second) {
     g_made.clear();
     g_applied.clear();
-    g_second = 1.5 - 0.5 * kZeroTol;
-    const std::optional<Candidate> start = round_start(r, generators);
+    g_second = second;
+    return round_start(r, generators);
+  };
+  SECTION("a later candidate within kZeroTol below replaces the kept one") {
+    const std::optional<Candidate> start = start_with(1.5 - 0.5 * kZeroTol);
     REQUIRE(start);
     CHECK(start->generator == "second");
     CHECK(start->improvers.empty());
@@ -119,10 +123,7 @@ TEST_CASE("the round's start: the generators in order, each with its improvers",
     CHECK(g_applied == std::vector<std::string>{"raise"});
   }
   SECTION("a lower one does not") {
-    g_made.clear();
-    g_applied.clear();
-    g_second = 1.5 - 2 * kZeroTol;
-    const std::optional<Candidate> start = round_start(r, generators);
+    const std::optional<Candidate> start = start_with(1.5 - 2 * kZeroTol);
     REQUIRE(start);
     CHECK(start->generator == "first");
     CHECK(start->objective == Approx(1.5));
