@@ -80,7 +80,9 @@ struct RepairOptions {
 /// travel uncertainty), so that every plan tried meets the same closed
 /// edges, breakdowns and durations. A repair is triggered by the first
 /// departure from the plan at a time t (after the previous trigger): a
-/// pickup that takes less than the plan expected (t its departure), or a
+/// pickup that takes less than the plan expected (t its departure; not a
+/// robot leaving short by no more than it arrived, which only carries on a
+/// deficit found earlier), or a
 /// robot not where the plan has it (late, stopped at a closed edge, broken
 /// down; t the first such step). What the robots know then: `belief`
 /// updated (on a copy) with the observations of the executed prefix (drawn

@@ -27,7 +27,12 @@ using detail::satisfaction_bound;
 using detail::search_work;
 
 // The first pickup of `planned` at a departure time >= `from` that took less
-// than planned in `executed` (the same robots and carries, in order).
+// than planned in `executed` (the same robots and carries, in order), and
+// found a pile short: a robot that arrived with less than the plan had it
+// carry and leaves again short by no more than that (its previous carry ended
+// where this one starts) learned nothing new there; its deficit was the
+// trigger of the pickup where it was found, and going on (or that pickup's
+// repair) already accounts for it.
 struct Shortfall {
   int t = -1;
   int robot = -1;  ///< index in the plan
@@ -42,6 +47,17 @@ std::optional<Shortfall> first_shortfall(const Scenario& world,
                                          const Plan& planned,
                                          const Plan& executed, int from) {
   std::optional<Shortfall> best;
+  // What carry c of a robot wanted of `name` and lacked in `executed`.
+  auto wanted = [](const Carry& carry, const std::string& name) {
+    auto it = carry.amounts.find(name);
+    const double a = it == carry.amounts.end() ? 0 : it->second;
+    return std::isfinite(a) && a > 0 ? a : 0;
+  };
+  auto lacked = [&](const Carry& p, const Carry& e, const std::string& name) {
+    auto it = e.amounts.find(name);
+    const double got = it == e.amounts.end() ? 0 : it->second;
+    return wanted(p, name) - got;
+  };
   for (size_t j = 0; j < planned.robots.size(); ++j) {
     const RobotPlan& p = planned.robots[j];
     const RobotPlan& e = executed.robots.at(j);
@@ -50,12 +66,24 @@ std::optional<Shortfall> first_shortfall(const Scenario& world,
     for (size_t c = 0; c < p.carry.size(); ++c) {
       const Carry& carry = p.carry[c];
       if (carry.t < from || (best && carry.t >= best->t)) continue;
+      // The robot's carry before this one, when it ended where this starts
+      // (-1: none).
+      int before = -1;
+      for (size_t b = 0; b < p.carry.size(); ++b)
+        if (p.carry[b].t < carry.t &&
+            (before < 0 || p.carry[b].t > p.carry[before].t))
+          before = static_cast<int>(b);
+      if (before >= 0 && p.carry[before].to != carry.from) before = -1;
       Shortfall s;
+      bool new_pile = false;
       for (const auto& [name, amount] : carry.amounts) {
         const double want = std::isfinite(amount) && amount > 0 ? amount : 0;
-        auto it = e.carry[c].amounts.find(name);
-        const double got = it == e.carry[c].amounts.end() ? 0 : it->second;
-        if (want - got <= kFeasibilityTol * std::max(1.0, want)) continue;
+        const double tol = kFeasibilityTol * std::max(1.0, want);
+        const double lack = lacked(carry, e.carry[c], name);
+        if (lack <= tol) continue;
+        const double got = want - lack;
+        new_pile = new_pile || before < 0 ||
+                   lack > lacked(p.carry[before], e.carry[before], name) + tol;
         const int h = world.find_resource(name);
         if (h < 0) continue;
         if (s.resources.empty()) {
@@ -65,7 +93,7 @@ std::optional<Shortfall> first_shortfall(const Scenario& world,
         }
         s.resources.push_back(h);
       }
-      if (s.resources.empty()) continue;
+      if (s.resources.empty() || !new_pile) continue;
       s.t = carry.t;
       s.robot = static_cast<int>(j);
       s.state = world.env.find_state(carry.from);

@@ -20,7 +20,11 @@ above what the rounds take on a loaded machine, so that no safety net
 decides a `stopped_by`. Every round's plan statistics add `start` (what made
 its constructive start) and `plan_from` (where its plan comes from): the plans
 and every other value the same (compared with the files before, those two keys
-aside: scripts/compare_results.py --ignore start,plan_from).
+aside: scripts/compare_results.py --ignore start,plan_from). run-dynamics
+changes from iteration 2 on: a robot leaving a state short by no more than it
+arrived is no longer a repair trigger (a deficit carried on), so the
+iteration's repairs go to piles found short (its third one is taken), and the
+iterations after it follow.
 """
 import json
 import pathlib

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "catlas/belief.hpp"
 #include "catlas/error.hpp"
@@ -225,6 +226,71 @@ TEST_CASE("repair recovers what the over-estimated pile cost", "[repair]") {
   CHECK(kept.repairs.front().satisfaction_after == Approx(1));
   CHECK(kept.plan.robots[0].timeline[1].state == "p1");
   CHECK(execute_plan(carried, kept.plan).report.satisfaction == Approx(1));
+}
+
+// s -> p1 -> m -> g, one step each: the robot fetches h at p1 (and, in the
+// second case, more at m) and carries it through to the goal.
+std::string carried_through(const std::string& truth) {
+  return R"json({
+  "name": "carried",
+  "environment": {"states": [{"id": "s"}, {"id": "p1"}, {"id": "m"}, {"id": "g", "labels": ["goal"]}],
+                  "edges": [{"from": "s", "to": "s", "weight": 1}, {"from": "p1", "to": "p1", "weight": 1},
+                            {"from": "m", "to": "m", "weight": 1}, {"from": "g", "to": "g", "weight": 1},
+                            {"from": "s", "to": "p1", "weight": 1}, {"from": "p1", "to": "m", "weight": 1},
+                            {"from": "m", "to": "g", "weight": 1}]},
+  "resources": [{"name": "h", "divisible": true}],
+  "classes": [{"name": "a", "capabilities": ["a"], "capacity": 10,
+               "sensor": {"sigma": {"h": 0}, "radius": 0}}],
+  "robots": [{"class": "a", "start": "s"}],
+  "truth": )json" +
+         truth + R"json(,
+  "specification": "F[0,5] T(0, goal, {(a,1)}, {(h,4)})",
+  "loop": {"alpha": 0, "max_iterations": 2, "seed": 3, "exploration_weight": 0}
+})json";
+}
+
+TEST_CASE("a deficit carried on is no new trigger, a new short pile is one",
+          "[repair]") {
+  for (const bool second_pile : {false, true}) {
+    INFO("a second short pile at m: " << second_pile);
+    // Believed: 4 at p1 (then 2 at p1 and 2 at m); true: 1 (then 0.5 at m).
+    // Stocks that carry over: the repair pinned on the whole horizon, taken
+    // only when it satisfies more than going on.
+    Scenario sc = parse_scenario(
+        carried_through(second_pile ? R"({"h": {"p1": 1, "m": 0.5}})"
+                                    : R"({"h": {"p1": 1}})"),
+        "carried.json");
+    sc.dynamics.reset = false;
+    const int Q = sc.env.num_states();
+    Belief b{Eigen::MatrixXd::Zero(1, Q), Eigen::MatrixXd::Constant(1, Q, 1)};
+    b.mean(0, sc.env.find_state("p1")) = second_pile ? 2 : 4;
+    if (second_pile) b.mean(0, sc.env.find_state("m")) = 2;
+    const PlannerOptions po = quiet_planner(sc);
+    const PlanningResult planned =
+        plan_round(sc, planning_stocks(sc, b), uniform_omega(sc), po);
+    REQUIRE(planned.satisfaction == Approx(1));
+    // The plan carries h out of p1 at t = 1 and out of m at t = 2.
+    std::vector<int> departures;
+    for (const Carry& c : planned.plan.robots[0].carry)
+      departures.push_back(c.t);
+    REQUIRE(departures == std::vector<int>{1, 2});
+    RepairOptions ro;
+    ro.planner = po;
+    const RepairedPlan repaired =
+        repair_plan(sc, planned.plan, b, ro, std::mt19937_64(1));
+    // Nothing else to fetch: every repair is declined. At m the robot leaves
+    // short by what it lacked at p1 (nothing new learned: no trigger) or by
+    // more (m's pile is short too: a trigger there).
+    std::vector<int> triggers;
+    for (const RepairRecord& r : repaired.repairs) {
+      CHECK_FALSE(r.accepted);
+      CHECK(r.state == (r.trigger_time == 1 ? "p1" : "m"));
+      triggers.push_back(r.trigger_time);
+    }
+    CHECK(triggers ==
+          (second_pile ? std::vector<int>{1, 2} : std::vector<int>{1}));
+    CHECK(to_json(repaired.plan) == to_json(planned.plan));
+  }
 }
 
 TEST_CASE("the loop with repair: recorded, deterministic, off unchanged",
