@@ -532,9 +532,13 @@ SweepRecord record_from_result(const SweepCell& cell, const Json& result,
   r.max_gap = max_gap;
   r.stop_reason = file.stop_reason;
   if (const Json& p = file.provenance; p.is_object()) {
-    r.catlas = p.value("catlas", "");
-    if (p.contains("scenario") && p["scenario"].is_object())
-      r.scenario_hash = p["scenario"].value("hash", "");
+    try {
+      r.catlas = p.value("catlas", "");
+      if (p.contains("scenario") && p["scenario"].is_object())
+        r.scenario_hash = p["scenario"].value("hash", "");
+    } catch (const Json::exception& e) {  // a member of another type
+      result_error(cell, std::string("/provenance: ") + e.what());
+    }
     if (p.contains("settings") && p["settings"].is_object())
       r.settings = p["settings"];
   }

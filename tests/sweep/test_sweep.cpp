@@ -451,6 +451,11 @@ TEST_CASE("a run's result file becomes an ok record", "[sweep]") {
           std::string::npos);
     CHECK(e.diagnostics()[2].location.json_path == "/iterations/1/gap");
   }
+  nlohmann::json odd_provenance = described;
+  odd_provenance["interrupted"] = false;
+  odd_provenance["provenance"]["catlas"] = 9;
+  CHECK(error_id([&] { record_from_result(cell, odd_provenance, 1); }) ==
+        "sweep.result");
   nlohmann::json unconverged = described;
   unconverged["interrupted"] = false;
   unconverged.erase("converged");
