@@ -49,6 +49,13 @@ struct PlannerOptions {
   /// the earlier-starts search or the exact solve (status feasible when its
   /// objective, J_exp included, is below the ceiling; `stopped_by` work).
   bool settle_at_satisfaction_bound = false;
+  /// A round that only needs to beat its start (a repair round): the start
+  /// is handed to the solver as its incumbent (for CBC a cutoff, without its
+  /// feasibility pump and root cuts), so that the exact solve's node limit
+  /// is spent on plans better than the start, and a node limit (if set) is
+  /// capped by the model's size, at most 2·10⁵ / columns (a node's LP grows
+  /// with the model), so that the solve stops at its work on every machine.
+  bool start_as_incumbent = false;
   /// Split the round by the switch times of an until the formula evaluates
   /// at time 0 only (reached through ∧ and ∨; at most 40 switch times):
   /// one round per switch time, the best ceiling first, the others pruned

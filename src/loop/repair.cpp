@@ -806,6 +806,7 @@ RepairedPlan repair_plan(const Scenario& world, const Plan& plan,
       // same repair on every machine, the time limit the safety net.
       PlannerOptions planner = settling.planner;
       planner.solver.node_limit = search_work(rest_world).repair_nodes;
+      planner.start_as_incumbent = true;
       const PlanningResult round =
           options.solver
               ? plan_round(rest_world, stocks, uncertainty_map(world, known),

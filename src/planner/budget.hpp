@@ -142,8 +142,15 @@ struct SearchWork {
   /// columns (a node of a model of n columns counts n: its LP re-solves
   /// grow with the model), and at least 1.
   long long repair_nodes_for(long long columns) const {
+    return capped_by_columns(repair_nodes, columns);
+  }
+
+  /// A node budget `nodes` on a model of `columns` columns capped as the
+  /// repair rounds' are: min(nodes, kRepairColumnNodes / columns), at
+  /// least 1.
+  static long long capped_by_columns(long long nodes, long long columns) {
     const long long cap = kRepairColumnNodes / std::max(1LL, columns);
-    return std::max(1LL, std::min(repair_nodes, cap));
+    return std::max(1LL, std::min(nodes, cap));
   }
 
   /// The window search of the start on the graph when it is the round's

@@ -49,6 +49,7 @@ using detail::seconds_since;
 using detail::solve_exact;
 using detail::spread_margin;
 using detail::start_as_incumbent;
+using detail::StartUse;
 using detail::StopLog;
 using detail::to_plan;
 using detail::value_of;
@@ -373,8 +374,14 @@ PlanningResult plan_whole_round(const Scenario& sc,
     out.solve = start_as_incumbent(*start, r.ceiling);
     r.budget.log().note(SearchStop::kWork);
   } else {
-    out.solve =
-        solve_exact(enc, start, options.solver, r.budget, r.ceiling, r.solver);
+    SolverOptions so = options.solver;
+    // A node of a model of n columns counts n (as the pinned rounds').
+    if (options.start_as_incumbent && so.node_limit > 0)
+      so.node_limit = detail::SearchWork::capped_by_columns(
+          so.node_limit, static_cast<long long>(enc.model.num_variables()));
+    out.solve = solve_exact(
+        enc, start, so, r.budget, r.ceiling, r.solver,
+        options.start_as_incumbent ? StartUse::kIncumbent : StartUse::kBeside);
     if (!start || out.solve.objective > start->objective + kZeroTol)
       plan_from = "solver";
   }

@@ -58,6 +58,13 @@ check_kills() {
     kill -9 "${pid}"
     wait "${pid}" 2>/dev/null || true
     [[ -f ${out} ]] || continue  # killed in its first iteration
+    # Killed after its last journal (the run had fewer solves and was still
+    # exiting, e.g. slowly under a sanitizer): the finished result, nothing
+    # to resume.
+    if ! python3 -c 'import json,sys; sys.exit("resume" not in json.load(open(sys.argv[1])))' "${out}"; then
+      same "${work}/${tag}-full.json" "${out}" || fail "${tag}: finished before solve ${n}"
+      continue
+    fi
     echo "${tag}: killed in solve ${n} after" \
       "$(python3 -c 'import json,sys; print(len(json.load(open(sys.argv[1]))["iterations"]))' "${out}")" \
       "iterations"

@@ -43,11 +43,13 @@ class RecordingSolver : public MilpSolver {
                     const SolverOptions& options) override {
     calls.push_back(options);
     columns = model.num_variables();
+    call_columns.push_back(columns);
     SolveResult r;
     r.status = SolveStatus::kNoSolutionAtLimit;
     return r;
   }
   std::vector<SolverOptions> calls;
+  std::vector<int> call_columns;  ///< of each call's model
   int columns = 0;
 };
 
@@ -243,6 +245,41 @@ TEST_CASE("exact solve: the start, the time share and the presolve",
   CHECK(solver.calls[2].presolve == Presolve::kOff);
   CHECK(r.values == start->assignment);
   CHECK(r.objective == start->objective);
+}
+
+TEST_CASE("a round that only needs to beat its start hands it to the solver",
+          "[planner][pipeline]") {
+  // Every solve finds nothing: the start is the waiting plan, below the
+  // ceiling, and the exact solve runs with it.
+  const Scenario sc = load_scenario(example("tiny-carry.json"));
+  for (const bool incumbent : {false, true}) {
+    INFO("start_as_incumbent " << incumbent);
+    PlannerOptions o = planner_options(sc);
+    o.start_as_incumbent = incumbent;
+    o.solver.node_limit = 1000000;
+    o.solver.time_limit_s = 10;
+    RecordingSolver solver;
+    const PlanningResult r =
+        plan_round(sc, sc.truth, uniform_omega(sc), o, solver);
+    REQUIRE(has_solution(r.solve.status));
+    // The calls handed a start: the exact solve's alone, and only then.
+    std::vector<size_t> handed;
+    for (size_t i = 0; i < solver.calls.size(); ++i)
+      if (!solver.calls[i].mip_start.empty()) handed.push_back(i);
+    if (!incumbent) {
+      CHECK(handed.empty());
+      continue;
+    }
+    REQUIRE(handed.size() == 1);
+    const SolverOptions& exact = solver.calls[handed[0]];
+    CHECK(exact.presolve == Presolve::kOff);
+    // The node limit capped by the model's size.
+    const long long columns = solver.call_columns[handed[0]];
+    CHECK(exact.node_limit ==
+          std::max(1LL, std::min(1000000LL,
+                                 SearchWork::kRepairColumnNodes / columns)));
+    CHECK(exact.node_limit < 1000000);
+  }
 }
 
 /// A solver that finds a plan of objective 0.5 and knows no bound (a search
