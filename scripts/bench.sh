@@ -22,7 +22,9 @@
 #      result files compared timings aside (scripts/compare_results.py):
 #      identical, or the rows where the time limit's safety net cut a search.
 #      DET_BIN=PATH runs it with another catlas binary (e.g. the sanitizer
-#      build's, build-asan/catlas).
+#      build's, build-asan/catlas); DET_TIME_LIMIT=S sets every round's time
+#      limit, the safety net (default: the scenarios' own, 60 s), e.g. for a
+#      build many times slower than Release.
 #   6. with EXPLORE_SCALE=1 (EXPLORE_SCALE_ONLY=1: this section alone),
 #      exploration at scale: one round at w = alpha = 1 on an N x N grid
 #      (N = 60, 150, 200, 300; EXPLORE_N other sizes) with the paper's
@@ -132,19 +134,22 @@ determinism() {
   local det=${work}/det seeds=${DET_SEEDS:-1} robots=${DET_ROBOTS:-1,2,3,4,5}
   local grid_seeds=${DET_GRID_SEEDS:-2} label w s i status=0
   local bin=${DET_BIN:-build/catlas}
+  local net=()
+  [[ -n ${DET_TIME_LIMIT:-} ]] && net=(--time-limit "${DET_TIME_LIMIT}")
   mkdir -p "${det}"
   echo
   echo "== determinism (${bin}): case study at w = 0.001 and 1 (seeds ${seeds}), 8x8 cells at w = 1"
   echo "   (M = ${robots}, ${grid_seeds} seeds), idle and with $(nproc) busy loops; timings aside"
+  [[ -n ${DET_TIME_LIMIT:-} ]] && echo "   time limit (the safety net) ${DET_TIME_LIMIT} s"
   det_runs() {
     for w in 0.001 1; do
       for s in ${seeds//,/ }; do
         "${bin}" run examples/planetary.json --exploration-weight "${w}" --seed "${s}" \
-          --quiet -o "${det}/$1-planetary-w${w}-s${s}.json" > /dev/null
+          "${net[@]}" --quiet -o "${det}/$1-planetary-w${w}-s${s}.json" > /dev/null
       done
     done
     "${bin}" sweep --grid N=8 --robots "M=${robots}" --seeds "${grid_seeds}" \
-      --exploration-weight 1 -j 1 --quiet -o "${det}/$1-grid" > /dev/null
+      --exploration-weight 1 "${net[@]}" -j 1 --quiet -o "${det}/$1-grid" > /dev/null
   }
   local t0=${SECONDS}
   det_runs idle

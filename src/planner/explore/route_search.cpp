@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
 #include <functional>
 #include <optional>
 #include <utility>
@@ -101,6 +102,9 @@ class RouteSearch {
   long nodes_ = 0, max_nodes_;
   bool stopped_ = false;
   std::vector<Move> moves_, best_moves_;
+  std::vector<double> values_;  ///< potential's scratch
+  /// step's edges to try, by depth (moves_.size()), kept between calls.
+  std::deque<std::vector<std::pair<double, int>>> next_;
 
   void observe(int q, int sign) {
     for (int o : ctx_.sight[g_][q]) {
@@ -139,10 +143,11 @@ class RouteSearch {
   }
 
   /// What the walk could still observe from `at` at step t of stretch i.
-  double potential(int t, int at, size_t i) const {
+  double potential(int t, int at, size_t i) {
     const Stretch& s = parts_[i];
     const int K = ctx_.horizon;
-    std::vector<double> values;
+    std::vector<double>& values = values_;
+    values.clear();
     const TravelTimes from_at = ctx_.dist.from(at);
     const TravelTimes& to_goal = to_goal_[i];
     for (int o : open_) {
@@ -192,8 +197,11 @@ class RouteSearch {
       return;
     }
     if (gain_ + potential(t, at, i) <= best_ + kTieTol) return;
-    // Edges that keep the stretch possible, most fresh Ω first.
-    std::vector<std::pair<double, int>> next;
+    // Edges that keep the stretch possible, most fresh Ω first (in the
+    // list of this depth: the calls below are deeper).
+    if (next_.size() <= moves_.size()) next_.resize(moves_.size() + 1);
+    std::vector<std::pair<double, int>>& next = next_[moves_.size()];
+    next.clear();
     for (int e : ctx_.env.out_edges(at)) {
       const Edge& ed = ctx_.env.edge(e);
       const int t2 = t + ed.weight;

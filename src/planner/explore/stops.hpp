@@ -7,11 +7,13 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cstddef>
 #include <optional>
 #include <vector>
 
 #include "catlas/environment.hpp"
+#include "catlas/error.hpp"
 #include "plan/schedule.hpp"
 #include "planner/explore/context.hpp"
 
@@ -54,15 +56,20 @@ struct StopTimes {
 
 /// The least time from `at` through the stops not in `done` (in any
 /// order) and then `back(q)` from the last one q; kUnreachable when none.
+/// (At most ExploreTuning::kMaxStops stops, which stops_of keeps to: no
+/// allocation, the searches call it for every edge they try.)
 template <class Back>
 int time_through(const StopTimes& stops, unsigned done, int at, Back back) {
-  std::vector<int> left;
+  std::array<int, ExploreTuning::kMaxStops> left{};
+  size_t n = 0;
+  CATLAS_CHECK(stops.at.size() <= left.size(), "time_through: too many stops");
   for (size_t s = 0; s < stops.at.size(); ++s)
-    if (!(done >> s & 1u)) left.push_back(static_cast<int>(s));
+    if (!(done >> s & 1u)) left[n++] = static_cast<int>(s);
   int best = kUnreachable;
   do {
     int t = 0, q = at;
-    for (int s : left) {
+    for (size_t k = 0; k < n; ++k) {
+      const int s = left[k];
       t += stops.to[s](q);
       q = stops.at[s];
       if (t >= kUnreachable) break;
@@ -70,7 +77,7 @@ int time_through(const StopTimes& stops, unsigned done, int at, Back back) {
     const int rest = back(q);
     if (t < kUnreachable && rest < kUnreachable)
       best = std::min(best, t + rest);
-  } while (std::next_permutation(left.begin(), left.end()));
+  } while (std::next_permutation(left.begin(), left.begin() + n));
   return best;
 }
 
