@@ -1,5 +1,6 @@
 // Input limits and the defects that the JSON reader, the limits
 // and the number checks fix: each test names the defect it guards.
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <chrono>
 #include <cmath>
@@ -36,6 +37,24 @@ struct LimitsScope {
 double seconds_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t)
       .count();
+}
+
+/// How the time of `run(n)` grows from n = `small` to n = 10 · `small`: the
+/// large run's seconds over the small run's (the best of three, so that a
+/// pause of the machine does not shrink the divisor). About 10 for linear
+/// work, 100 for quadratic; a load that slows both runs alike cancels out,
+/// so no figure of a fast machine is assumed.
+template <class Run>
+double growth_of(Run run, int small) {
+  double least = 1e300;
+  for (int i = 0; i < 3; ++i) {
+    const auto begin = std::chrono::steady_clock::now();
+    run(small);
+    least = std::min(least, seconds_since(begin));
+  }
+  const auto begin = std::chrono::steady_clock::now();
+  run(10 * small);
+  return seconds_since(begin) / std::max(least, 1e-6);
 }
 
 std::vector<Diagnostic> scenario_errors(const std::string& text) {
@@ -298,29 +317,53 @@ TEST_CASE("edge weights are at most kMaxEdgeWeight", "[limits]") {
 TEST_CASE("unknown names in bulk stay fast", "[limits]") {
   // Was: 240 s for 20,000 unknown state names (a did-you-mean against every
   // state for every error).
-  Json doc = line_scenario(20000);
-  for (int i = 0; i < 20000; ++i)
-    doc["environment"]["edges"].push_back(
-        {{"from", "x" + std::to_string(i)}, {"to", "q1"}, {"weight", 1}});
-  const auto begin = std::chrono::steady_clock::now();
-  const auto errors = scenario_errors(doc.dump());
-  const double seconds = seconds_since(begin);
+  const auto with_unknown = [](int n) {
+    Json doc = line_scenario(n);
+    for (int i = 0; i < n; ++i)
+      doc["environment"]["edges"].push_back(
+          {{"from", "x" + std::to_string(i)}, {"to", "q1"}, {"weight", 1}});
+    return doc.dump();
+  };
+  const std::string small = with_unknown(2000), large = with_unknown(20000);
+  // Linear, not quadratic, in the number of names (timed against itself).
+  CHECK(growth_of([&](int n) { scenario_errors(n == 2000 ? small : large); },
+                  2000) < 40);
+  const auto errors = scenario_errors(large);
   REQUIRE(errors.size() == 20000);
-  CHECK(seconds < 20);
   CHECK(errors[0].id == "scenario.unknown_state");
   CHECK_THAT(errors[0].message, Catch::Contains("did you mean 'q0'?"));
   // Suggestions stop once the document's budget is spent.
   CHECK(errors.back().message == "unknown state 'x19999'");
 }
 
+TEST_CASE("growth_of tells quadratic work from linear work", "[limits]") {
+  // The two tests below would not catch a quadratic step otherwise.
+  volatile unsigned sink = 0;
+  const auto linear = [&](int n) {
+    for (int i = 0; i < 1000 * n; ++i) sink = sink + static_cast<unsigned>(i);
+  };
+  const auto quadratic = [&](int n) {
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) sink = sink + static_cast<unsigned>(i ^ j);
+  };
+  CHECK(growth_of(linear, 3000) < 40);
+  CHECK(growth_of(quadratic, 3000) > 40);
+}
+
 TEST_CASE("a 100,000-state line validates in linear time", "[limits]") {
   // Was: over 60 s (each edge looked its states up in a list).
-  const std::string text = line_scenario(100000).dump();
-  const auto begin = std::chrono::steady_clock::now();
-  const Scenario sc = parse_scenario(text, "line.json");
+  const std::string small = line_scenario(10000).dump();
+  const std::string large = line_scenario(100000).dump();
+  // Timed against itself: 10 times the states, about 10 times the time
+  // (a lookup in a list made it 100 times).
+  CHECK(growth_of(
+            [&](int n) {
+              parse_scenario(n == 10000 ? small : large, "line.json");
+            },
+            10000) < 40);
+  const Scenario sc = parse_scenario(large, "line.json");
   CHECK(sc.env.num_states() == 100000);
   CHECK(sc.env.num_edges() == 299998);
-  CHECK(seconds_since(begin) < 20);
 }
 
 TEST_CASE("diagnostics stay on one line", "[limits]") {
