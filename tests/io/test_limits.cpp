@@ -337,7 +337,8 @@ TEST_CASE("unknown names in bulk stay fast", "[limits]") {
 }
 
 TEST_CASE("growth_of tells quadratic work from linear work", "[limits]") {
-  // The two tests below would not catch a quadratic step otherwise.
+  // The linear-time tests beside this one would not catch a quadratic step
+  // otherwise.
   volatile unsigned sink = 0;
   const auto linear = [&](int n) {
     for (int i = 0; i < 1000 * n; ++i) sink = sink + static_cast<unsigned>(i);
@@ -346,8 +347,13 @@ TEST_CASE("growth_of tells quadratic work from linear work", "[limits]") {
     for (int i = 0; i < n; ++i)
       for (int j = 0; j < n; ++j) sink = sink + static_cast<unsigned>(i ^ j);
   };
-  CHECK(growth_of(linear, 3000) < 40);
-  CHECK(growth_of(quadratic, 3000) > 40);
+  // Release: about 10 and 100. The sanitizer build measured 9 and 36-46 (its
+  // instrumented loop has costs that do not grow with n), so the bound of 40
+  // below catches a quadratic step in the Release stage; here both builds
+  // must tell the two apart.
+  const double linear_growth = growth_of(linear, 3000);
+  CHECK(linear_growth < 40);
+  CHECK(growth_of(quadratic, 3000) > 2 * linear_growth);
 }
 
 TEST_CASE("a 100,000-state line validates in linear time", "[limits]") {
