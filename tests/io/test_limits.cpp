@@ -347,10 +347,9 @@ TEST_CASE("growth_of tells quadratic work from linear work", "[limits]") {
     for (int i = 0; i < n; ++i)
       for (int j = 0; j < n; ++j) sink = sink + static_cast<unsigned>(i ^ j);
   };
-  // Release: about 10 and 100. The sanitizer build measured 9 and 36-46 (its
-  // instrumented loop has costs that do not grow with n), so the bound of 40
-  // below catches a quadratic step in the Release stage; here both builds
-  // must tell the two apart.
+  // Release: about 10 and 100. The sanitizer build measured 9 and 36-46 (not
+  // explained), so the bound of 40 of those tests catches a quadratic step
+  // in the Release stage; here both builds must tell the two apart.
   const double linear_growth = growth_of(linear, 3000);
   CHECK(linear_growth < 40);
   CHECK(growth_of(quadratic, 3000) > 2 * linear_growth);
