@@ -42,15 +42,13 @@ class RecordingSolver : public MilpSolver {
   SolveResult solve(const MilpModel& model,
                     const SolverOptions& options) override {
     calls.push_back(options);
-    columns = model.num_variables();
-    call_columns.push_back(columns);
+    call_columns.push_back(model.num_variables());
     SolveResult r;
     r.status = SolveStatus::kNoSolutionAtLimit;
     return r;
   }
   std::vector<SolverOptions> calls;
   std::vector<int> call_columns;  ///< of each call's model
-  int columns = 0;
 };
 
 Candidate candidate_with(double objective) {
@@ -234,7 +232,8 @@ TEST_CASE("exact solve: the start, the time share and the presolve",
   CHECK(solver.calls[1].presolve == Presolve::kOff);
   CHECK(solver.calls[1].mip_start.empty());
   CHECK(solver.calls[1].time_limit_s == 1);
-  CHECK(solver.columns == enc.model.num_variables());
+  REQUIRE(!solver.call_columns.empty());
+  CHECK(solver.call_columns.back() == enc.model.num_variables());
 
   // A repair's pinned round hands the start to the solver as its incumbent;
   // a result that is no better (here none) is still the start.
