@@ -495,33 +495,49 @@ TEST_CASE("LOMAP files cannot make the reader repeat work", "[limits]") {
   // Found while writing the fuzz targets: a node with 50,000 labels took
   // 16 s (each label looked up in a list), and an 85 kB file whose 3,000
   // nodes alias one 3,000-label list ran for minutes.
-  std::string labels;
-  for (int i = 0; i < 50000; ++i)
-    labels += (i ? ", l" : "l") + std::to_string(i) + ": null";
-  const std::string many = "graph:\n  nodes:\n    q1: {prop: !!set {" + labels +
-                           "}}\n  edges: [[q1, q1]]\n";
-  auto begin = std::chrono::steady_clock::now();
+  const auto many_labels = [](int n) {
+    std::string labels;
+    for (int i = 0; i < n; ++i)
+      labels += (i ? ", l" : "l") + std::to_string(i) + ": null";
+    return "graph:\n  nodes:\n    q1: {prop: !!set {" + labels +
+           "}}\n  edges: [[q1, q1]]\n";
+  };
+  const std::string few = many_labels(5000), many = many_labels(50000);
+  // Timed against itself: 10 times the labels, about 10 times the time (a
+  // lookup in a list made it 100 times).
+  CHECK(growth_of(
+            [&](int n) { parse_lomap(n == 5000 ? few : many, "many.yaml"); },
+            5000) < 40);
   const Environment env = parse_lomap(many, "many.yaml");
   CHECK(env.state(0).labels.size() == 50000);
   CHECK(env.labels().size() == 50000);
-  CHECK(seconds_since(begin) < 5);
 
-  std::string list, nodes;
-  for (int i = 0; i < 3000; ++i) {
-    list += (i ? ", l" : "l") + std::to_string(i);
-    nodes += "    q" + std::to_string(i) + ": {prop: *p}\n";
-  }
-  const std::string aliased = "labels: &p [" + list + "]\ngraph:\n  nodes:\n" +
-                              nodes + "  edges: [[q0, q0]]\n";
-  begin = std::chrono::steady_clock::now();
-  try {
-    parse_lomap(aliased, "alias.yaml");
-    FAIL("no error");
-  } catch (const InputError& e) {
-    CHECK(e.id() == "lomap.aliases");
-    CHECK(e.diagnostics()[0].location.line > 0);
-  }
-  CHECK(seconds_since(begin) < 5);
+  // n nodes aliasing one list of n labels: refused, and the refusal reads
+  // the file once (growth from 300 to 3,000 nodes, each alias 10 times
+  // longer too, linear in the file's size, not in the n^2 labels the
+  // aliases would expand to).
+  const auto aliased = [](int n) {
+    std::string list, nodes;
+    for (int i = 0; i < n; ++i) {
+      list += (i ? ", l" : "l") + std::to_string(i);
+      nodes += "    q" + std::to_string(i) + ": {prop: *p}\n";
+    }
+    return "labels: &p [" + list + "]\ngraph:\n  nodes:\n" + nodes +
+           "  edges: [[q0, q0]]\n";
+  };
+  const std::string small_alias = aliased(300), large_alias = aliased(3000);
+  const auto refuse = [](const std::string& text) {
+    try {
+      parse_lomap(text, "alias.yaml");
+      FAIL("no error");
+    } catch (const InputError& e) {
+      CHECK(e.id() == "lomap.aliases");
+      CHECK(e.diagnostics()[0].location.line > 0);
+    }
+  };
+  refuse(large_alias);
+  CHECK(growth_of([&](int n) { refuse(n == 300 ? small_alias : large_alias); },
+                  300) < 40);
   // A few aliases are fine.
   CHECK_NOTHROW(
       parse_lomap("props: &p [red, blue]\ngraph:\n  nodes:\n    a: {prop: *p}\n"
