@@ -282,13 +282,16 @@ void start_without_model(Round& r, double ceiling, const std::string& reason,
 
 /// The round on the whole formula: the start on the graph (for a large
 /// model) → build → bound → start (generators → improvers) → exact solve →
-/// polish (the margin) → verify → report.
+/// polish (the margin) → verify → report. With `start_only` the exact solve
+/// is left out: a start the ceiling does not prove is the round's plan,
+/// `feasible` with the ceiling as its bound (none: `no_solution`).
 PlanningResult plan_whole_round(const Scenario& sc,
                                 const Eigen::MatrixXd& stocks,
                                 const Eigen::VectorXd& omega,
                                 const PlannerOptions& options,
                                 MilpSolver& backend,
-                                const std::optional<double>* known = nullptr) {
+                                const std::optional<double>* known = nullptr,
+                                bool start_only = false) {
   PlanningResult out;
   Round r(sc, stocks, omega, options, backend, known);
   const double gap = r.gap();
@@ -368,6 +371,13 @@ PlanningResult plan_whole_round(const Scenario& sc,
   const char* plan_from = "start";
   if (proof) {
     out.solve = *proof;
+  } else if (start_only) {
+    if (start) {
+      out.solve = start_as_incumbent(*start, r.ceiling);
+    } else {
+      out.solve.status = SolveStatus::kNoSolutionAtLimit;
+      out.solve.best_bound = r.ceiling;
+    }
   } else if (start && r.budget.expired()) {
     out.solve = start_as_incumbent(*start, r.ceiling);
   } else if (settled) {
@@ -438,8 +448,21 @@ PlanningResult plan_round(const Scenario& sc, const Eigen::MatrixXd& stocks,
                        const std::optional<double>* bound) {
         return plan_whole_round(s, stocks, omega, o, backend, bound);
       };
-      if (auto r = detail::plan_until_cases(sc, stocks, omega, options, backend,
-                                            *cases, whole))
+      // The whole formula's start first (its ceiling bounds every case's):
+      // proven by it, no case is solved; otherwise it is the plan the cases
+      // must beat.
+      std::optional<PlanningResult> first;
+      PlannerOptions rest = options;
+      if (options.heuristic_start) {
+        const auto t0 = std::chrono::steady_clock::now();
+        first = plan_whole_round(sc, stocks, omega, options, backend, nullptr,
+                                 /*start_only=*/true);
+        rest.solver.time_limit_s =
+            std::max(1e-3, options.solver.time_limit_s - seconds_since(t0));
+      }
+      if (auto r =
+              detail::plan_until_cases(sc, stocks, omega, rest, backend, *cases,
+                                       whole, first ? &*first : nullptr))
         return std::move(*r);
     }
   }

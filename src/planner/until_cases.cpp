@@ -8,6 +8,7 @@
 #include <string>
 
 #include "catlas/error.hpp"
+#include "catlas/monitor.hpp"
 #include "catlas/tolerance.hpp"
 #include "plan/schedule.hpp"
 #include "planner/bound.hpp"
@@ -154,7 +155,8 @@ std::optional<UntilCases> until_cases(const Formula& formula) {
 std::optional<PlanningResult> plan_until_cases(
     const Scenario& sc, const Eigen::MatrixXd& stocks,
     const Eigen::VectorXd& omega, const PlannerOptions& options,
-    MilpSolver& solver, const UntilCases& cases, const CaseRound& round) {
+    MilpSolver& solver, const UntilCases& cases, const CaseRound& round,
+    const PlanningResult* whole_start) {
   const auto begin = std::chrono::steady_clock::now();
   auto left_s = [&] {
     return options.solver.time_limit_s -
@@ -173,6 +175,39 @@ std::optional<PlanningResult> plan_until_cases(
     sub.horizon =
         own_horizon ? case_horizon(sc, options, sub.formula) : sc.horizon;
   };
+  // The switch a plan of the whole formula takes: the case it scores best on.
+  auto switch_of = [&](const Plan& plan) {
+    int at = 0;
+    double value = -1;
+    for (int i = 0; i < n; ++i) {
+      set_case(i, false);
+      const double v = monitor_plan(sub, plan, stocks).satisfaction;
+      if (v > value + kZeroTol) value = v, at = i;
+    }
+    return cases.interval.a + at;
+  };
+  // The whole formula's start: its ceiling caps every case's (each case's
+  // value is at most the whole formula's), and proven by it, no case is
+  // solved.
+  double cap = std::numeric_limits<double>::infinity();
+  const bool first_counts =
+      whole_start &&
+      (has_solution(whole_start->solve.status) ||
+       whole_start->solve.status == SolveStatus::kNoSolutionAtLimit);
+  if (first_counts && std::isfinite(whole_start->solve.best_bound))
+    cap = whole_start->solve.best_bound;
+  if (first_counts && whole_start->solve.status == SolveStatus::kOptimal) {
+    PlanningResult out = *whole_start;
+    out.plan.statistics["until_cases"] = {
+        {"interval", {cases.interval.a, cases.interval.b}},
+        {"switch", switch_of(out.plan)},
+        {"solved", 0},
+        {"pruned", n},
+        {"cut", 0},
+        {"by_whole_start", true},
+    };
+    return out;
+  }
   // Every case's ceiling.
   std::vector<double> sat_bound(n, 1.0), ceiling(n);
   std::vector<std::optional<double>> bound(n);  // on the scenario's horizon
@@ -180,7 +215,8 @@ std::optional<PlanningResult> plan_until_cases(
     set_case(i, false);
     bound[i] = satisfaction_bound(sub, stocks, solver, std::max(1.0, left_s()));
     sat_bound[i] = bound[i].value_or(1.0);
-    ceiling[i] = graph_ceiling(sub, omega, options.encoder, bound[i]);
+    ceiling[i] =
+        std::min(cap, graph_ceiling(sub, omega, options.encoder, bound[i]));
   }
   std::vector<int> order(n);
   std::iota(order.begin(), order.end(), 0);
@@ -195,6 +231,15 @@ std::optional<PlanningResult> plan_until_cases(
   double build_s = 0, solve_s = 0, heuristic_s = 0, margin_s = 0;
   double best_start = -1;  // the best J_sat of a case's start
   std::string stopped_by;
+  if (first_counts && has_solution(whole_start->solve.status)) {
+    best = *whole_start;  // best_case −1: the whole formula's start
+    build_s = whole_start->build_seconds;
+    solve_s = whole_start->solve_seconds;
+    heuristic_s = whole_start->heuristic_seconds;
+    margin_s = whole_start->margin_seconds;
+    best_start = whole_start->heuristic_satisfaction;
+    stopped_by = whole_start->plan.statistics.value("stopped_by", "");
+  }
   for (int i : order) {
     if (best &&
         within_gap(ceiling[i], best->solve.objective, options.solver.mip_gap)) {
@@ -286,7 +331,8 @@ std::optional<PlanningResult> plan_until_cases(
   if (!stopped_by.empty()) st["stopped_by"] = stopped_by;
   st["until_cases"] = {
       {"interval", {cases.interval.a, cases.interval.b}},
-      {"switch", cases.interval.a + best_case},
+      {"switch",
+       best_case >= 0 ? cases.interval.a + best_case : switch_of(out.plan)},
       {"solved", solved},
       {"pruned", pruned},
       {"cut", n - solved - pruned},

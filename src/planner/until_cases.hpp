@@ -58,9 +58,18 @@ using CaseRound = std::function<PlanningResult(
 /// `round` plans one case; it is handed the case's satisfaction_bound when
 /// that was computed for the scenario it is given (the same formula and
 /// horizon), so that the round does not compute it again.
+///
+/// `whole_start` (may be null) is the round of the whole formula with its
+/// start only (no exact solve): its bound, the whole formula's ceiling C,
+/// caps every case's ceiling (for every plan z_{φ_c} ≤ z_φ); when its start
+/// is proven (within the gap of C) it is the result, no case is solved, and
+/// `until_cases` says `by_whole_start`; otherwise its plan is the best so far
+/// (the cases must beat it). `switch` is then the case the plan scores best
+/// on (the monitor's value on each φ_c).
 std::optional<PlanningResult> plan_until_cases(
     const Scenario& scenario, const Eigen::MatrixXd& stocks,
     const Eigen::VectorXd& omega, const PlannerOptions& options,
-    MilpSolver& solver, const UntilCases& cases, const CaseRound& round);
+    MilpSolver& solver, const UntilCases& cases, const CaseRound& round,
+    const PlanningResult* whole_start = nullptr);
 
 }  // namespace catlas::detail

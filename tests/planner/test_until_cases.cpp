@@ -137,12 +137,54 @@ TEST_CASE(
     const Interval w = until_cases(sc.formula)->interval;
     CHECK(uc["solved"].get<int>() + uc["pruned"].get<int>() == w.b - w.a + 1);
     CHECK(uc["cut"] == 0);
-    CHECK(uc["solved"].get<int>() >= 1);
+    CHECK((uc["solved"].get<int>() >= 1 || uc.contains("by_whole_start")));
     CHECK(uc["switch"].get<int>() >= w.a);
     CHECK(uc["switch"].get<int>() <= w.b);
     CHECK(st["best_bound"].get<double>() >= best.satisfaction - 1e-6);
     CHECK_FALSE(whole.plan.statistics.contains("until_cases"));
   }
+}
+
+TEST_CASE("until cases: the whole formula's start proven by its ceiling",
+          "[planner][until_cases]") {
+  // The robot starts at right: the until holds at its switch 0 (the mean
+  // over no r is 1), so the waiting plan scores 1, the whole formula's
+  // ceiling, and no case is solved. The switch reported is the case the
+  // plan scores best on.
+  Setup s;
+  s.spec = until(0, 3) + " && F[0,4] " + kB;
+  s.robots = R"([{"class": "A", "start": "c"}])";
+  const Scenario sc = s.build();
+  const Best best = brute_force(sc, 0, Eigen::VectorXd(), {});
+  REQUIRE(best.satisfaction == Approx(1));
+  const PlanningResult r = round_of(sc, true);
+  REQUIRE(r.plan.status == "optimal");
+  CHECK(r.satisfaction == Approx(1));
+  const auto& uc = r.plan.statistics["until_cases"];
+  CHECK(uc["by_whole_start"] == true);
+  CHECK(uc["solved"] == 0);
+  CHECK(uc["pruned"] == 4);
+  CHECK(uc["cut"] == 0);
+  CHECK(uc["switch"] == 0);
+  CHECK(r.plan.statistics["proven_by_start"] == true);
+  CHECK(monitor_plan(sc, r.plan, sc.truth).satisfaction == Approx(1));
+}
+
+TEST_CASE("until cases: the whole formula's start unproven, the cases run",
+          "[planner][until_cases]") {
+  // One robot at a: the best switch is 6 (11/12, the test below); the whole
+  // formula's ceiling is above it, so the start proves nothing and the
+  // cases decide, the whole start's plan the one to beat.
+  Setup s;
+  s.spec = until(2, 6);
+  const Scenario sc = s.build();
+  const Best best = brute_force(sc, 0, Eigen::VectorXd(), {});
+  const PlanningResult r = round_of(sc, true);
+  REQUIRE(r.plan.status == "optimal");
+  CHECK(r.satisfaction == Approx(best.satisfaction).margin(1e-6));
+  const auto& uc = r.plan.statistics["until_cases"];
+  CHECK_FALSE(uc.contains("by_whole_start"));
+  CHECK(uc["solved"].get<int>() >= 1);
 }
 
 TEST_CASE("until cases: a case whose ceiling cannot beat the best is pruned",
