@@ -300,9 +300,62 @@ std::optional<Candidate> best_candidate(
     // With an until: its switch at the latest time too.
     const auto late = task_demands(sc.formula, true);
     if (late && *late != *demands) try_demands(*late, true);
+    // Each task from when its robots can be there: a hold (a span) that
+    // starts before they can arrive is held for what is left of it.
+    const std::map<int, TaskDemand> reachable = reachable_demands(sc, *demands);
+    if (reachable != *demands) try_demands(reachable, false);
   }
   if (!best) consider(waiting_plan(sc), "waiting");
   return best;
+}
+
+int earliest_presence(const Scenario& sc, const Task& task) {
+  std::vector<ShortestPathTree> from;  // one tree per robot start
+  std::map<int, int> tree_of;
+  for (const Robot& r : sc.robots)
+    if (tree_of.emplace(r.start, static_cast<int>(from.size())).second)
+      from.push_back(shortest_path_tree(sc.env, {r.start}));
+  const std::vector<int> region = sc.env.states_with_label(task.label);
+  int earliest = kUnreachable;
+  for (int q : region) {
+    int at_q = 0;  // when every capability count can be met at q
+    for (const auto& [capability, count] : task.capabilities) {
+      if (count <= 0) continue;
+      std::vector<int> times;
+      for (const Robot& r : sc.robots) {
+        if (!sc.classes[r.cls].has(capability)) continue;
+        const int t = from[tree_of.at(r.start)].time[q];
+        if (t >= 0) times.push_back(t);
+      }
+      if (static_cast<int>(times.size()) < count) {
+        at_q = kUnreachable;
+        break;
+      }
+      std::nth_element(times.begin(), times.begin() + (count - 1), times.end());
+      at_q = std::max(at_q, times[count - 1]);
+    }
+    earliest = std::min(earliest, at_q);
+  }
+  return earliest;
+}
+
+std::map<int, TaskDemand> reachable_demands(
+    const Scenario& sc, const std::map<int, TaskDemand>& demands) {
+  std::map<int, const Task*> by_id;
+  for (const Task* task : tasks(sc.formula)) by_id[task->id] = task;
+  std::map<int, TaskDemand> out = demands;
+  for (auto& [task, d] : out) {
+    const int e = earliest_presence(sc, *by_id.at(task));
+    const int last = d.first.b + d.span;  // the hold's last start
+    if (e <= d.first.a || e > last) continue;
+    if (e <= d.first.b) {
+      d.first.a = e;
+    } else {
+      d.first = {e, e};
+      d.span = last - e;
+    }
+  }
+  return out;
 }
 
 std::map<int, TaskDemand> start_demands(const Formula& formula) {

@@ -110,6 +110,21 @@ struct TaskDemand {
 std::optional<std::map<int, TaskDemand>> task_demands(const Formula& formula,
                                                       bool late_switch = false);
 
+/// The first step at which some state of `task`'s region can hold every
+/// capability count of the task: min over its states q of the max over the
+/// capabilities c (count n) of the n-th smallest shortest travel time to q
+/// of the robots whose class has c; 0 without capabilities, kUnreachable
+/// when no state can.
+int earliest_presence(const Scenario& sc, const Task& task);
+
+/// `demands` moved to when their robots can be there (e =
+/// earliest_presence): a demand (first ∈ [l, h], span L) with l < e ≤ h
+/// starts in [e, h]; with h < e ≤ h + L it becomes ([e, e], h + L − e), the
+/// rest of its hold (a G whose window opens before the robots can arrive
+/// keeps the steps they can meet); others are unchanged.
+std::map<int, TaskDemand> reachable_demands(
+    const Scenario& sc, const std::map<int, TaskDemand>& demands);
+
 /// For a formula whose top is F[a,b] T or an ∧/∨ of such operands, each of
 /// those tasks mapped to its window [a,b]; empty for other shapes.
 std::map<int, Interval> eventually_windows(const Formula& formula);

@@ -109,3 +109,52 @@ TEST_CASE("nested and regrouped case-study tasks are proven by the start",
     CHECK(monitor_plan(sc, res.plan, sc.truth).feasible);
   }
 }
+
+TEST_CASE("demands: a hold that opens before its robots can arrive",
+          "[planner][shapes]") {
+  // On the shape suite's map the three c robots (at q15) reach green at 5
+  // and yellow at 10 at the earliest, the three a (at q1) yellow at 11
+  // (tests/data/shapes/cases.tsv).
+  const Scenario sc = load_scenario(std::string(CATLAS_SOURCE_DIR) +
+                                    "/tests/data/shapes/p-cap-G-or.json");
+  const auto task = [](const std::string& text) {
+    return std::get<Task>(parse_formula(text)->value);
+  };
+  CHECK(earliest_presence(sc, task("T(0, green, {(c,1)})")) == 5);
+  CHECK(earliest_presence(sc, task("T(0, green, {(c,3)})")) == 5);
+  CHECK(earliest_presence(sc, task("T(0, yellow, {(c,1)})")) == 10);
+  CHECK(earliest_presence(sc, task("T(0, green, {(c,4)})")) == kUnreachable);
+  CHECK(earliest_presence(sc, task("T(0, yellow, {(a,1),(c,1)})")) >= 11);
+  // G[3,7] (green || yellow): green's hold keeps its steps 5..7; yellow's
+  // robots come after the window (unchanged).
+  const auto demands = reachable_demands(sc, demands_of(to_string(sc.formula)));
+  REQUIRE(demands.size() == 2);
+  CHECK(demands.at(0) == demand(5, 5, 2));
+  CHECK(demands.at(1) == demand(3, 3, 4));
+  // An F window that opens early starts when the robots can be there.
+  const Scenario fg = load_scenario(std::string(CATLAS_SOURCE_DIR) +
+                                    "/tests/data/shapes/p-cap-F-G.json");
+  const auto fg_demands =
+      reachable_demands(fg, demands_of(to_string(fg.formula)));
+  const int e = earliest_presence(fg, task("T(0, yellow, {(a,1),(c,1)})"));
+  CHECK(fg_demands.at(0) == demand(e, 20, 3));
+}
+
+TEST_CASE("holds that open before the robots arrive are proven by the start",
+          "[planner][shapes]") {
+  // Their starts scored 0, 0 and 1/2 before the demands waited for the
+  // robots (CBC then proved the optimum).
+  for (const auto& [name, optimum] :
+       std::vector<std::pair<std::string, double>>{{"p-cap-G-or", 3.0 / 5},
+                                                   {"p-cap-G-G", 1.0 / 4},
+                                                   {"p-cap-U", 0.75}}) {
+    INFO(name);
+    const Scenario sc = load_scenario(std::string(CATLAS_SOURCE_DIR) +
+                                      "/tests/data/shapes/" + name + ".json");
+    const PlanningResult res =
+        plan_round(sc, sc.truth, uniform_omega(sc), exact(true));
+    CHECK(res.solve.status == SolveStatus::kOptimal);
+    CHECK(res.satisfaction == Approx(optimum).margin(1e-6));
+    CHECK(res.plan.statistics.at("proven_by_start").get<bool>());
+  }
+}
