@@ -303,7 +303,10 @@ std::optional<Candidate> best_candidate(
     // Each task from when its robots can be there: a hold (a span) that
     // starts before they can arrive is held for what is left of it.
     const std::map<int, TaskDemand> reachable = reachable_demands(sc, *demands);
-    if (reachable != *demands) try_demands(reachable, false);
+    if (reachable != *demands) {
+      try_demands(reachable, true);
+      try_demands(reachable, false);
+    }
   }
   if (!best) consider(waiting_plan(sc), "waiting");
   return best;

@@ -158,3 +158,27 @@ TEST_CASE("holds that open before the robots arrive are proven by the start",
     CHECK(res.plan.statistics.at("proven_by_start").get<bool>());
   }
 }
+
+TEST_CASE("an and of three parts is proven by its start", "[planner][shapes]") {
+  // The shape suite's p-and3 cases: three of its missions on one map, each
+  // proven alone; together they share the robots and the stock. Before the
+  // whole formula's start came first and the demands waited for their
+  // robots, two of them needed CBC (8 s and 12 s on one thread).
+  for (const auto& [name, optimum] :
+       std::vector<std::pair<std::string, double>>{
+           {"p-and3-F-G-U", 1.0},
+           {"p-and3-U-G-F", 5.0 / 6},
+           {"p-and3-res-G-or", 73.0 / 90},
+           {"p-and3-U-U-G", 41.0 / 60},
+           {"p-and3-res-U-G", 281.0 / 324}}) {
+    INFO(name);
+    const Scenario sc = load_scenario(std::string(CATLAS_SOURCE_DIR) +
+                                      "/tests/data/shapes/" + name + ".json");
+    const PlanningResult res =
+        plan_round(sc, sc.truth, uniform_omega(sc), exact(true));
+    CHECK(res.solve.status == SolveStatus::kOptimal);
+    CHECK(res.satisfaction == Approx(optimum).margin(1e-6));
+    CHECK(res.plan.statistics.at("proven_by_start").get<bool>());
+    CHECK(monitor_plan(sc, res.plan, sc.truth).feasible);
+  }
+}
