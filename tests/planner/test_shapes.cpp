@@ -45,6 +45,25 @@ PlannerOptions exact(bool start) {
   return o;
 }
 
+/// `sc` is proven optimal, at `optimum`, by its start; the monitor accepts
+/// the plan.
+void check_proven_by_start(const Scenario& sc, double optimum) {
+  const PlanningResult res =
+      plan_round(sc, sc.truth, uniform_omega(sc), exact(true));
+  CHECK(res.solve.status == SolveStatus::kOptimal);
+  CHECK(res.satisfaction == Approx(optimum).margin(1e-6));
+  CHECK(res.plan.statistics.at("proven_by_start").get<bool>());
+  CHECK(monitor_plan(sc, res.plan, sc.truth).feasible);
+}
+
+/// The same for the shape suite's case `name` (tests/data/shapes/).
+void check_case_proven_by_start(const std::string& name, double optimum) {
+  INFO(name);
+  check_proven_by_start(load_scenario(std::string(CATLAS_SOURCE_DIR) +
+                                      "/tests/data/shapes/" + name + ".json"),
+                        optimum);
+}
+
 }  // namespace
 
 TEST_CASE("demands: windows through every operator", "[planner][shapes]") {
@@ -100,13 +119,7 @@ TEST_CASE("nested and regrouped case-study tasks are proven by the start",
   };
   for (const auto& [spec, optimum] : cases) {
     INFO(spec);
-    const Scenario sc = planetary_with(spec);
-    const PlanningResult res =
-        plan_round(sc, sc.truth, uniform_omega(sc), exact(true));
-    CHECK(res.solve.status == SolveStatus::kOptimal);
-    CHECK(res.satisfaction == Approx(optimum).margin(1e-6));
-    CHECK(res.plan.statistics.at("proven_by_start").get<bool>());
-    CHECK(monitor_plan(sc, res.plan, sc.truth).feasible);
+    check_proven_by_start(planetary_with(spec), optimum);
   }
 }
 
@@ -144,19 +157,9 @@ TEST_CASE("holds that open before the robots arrive are proven by the start",
           "[planner][shapes]") {
   // Their starts scored 0, 0 and 1/2 before the demands waited for the
   // robots (CBC then proved the optimum).
-  for (const auto& [name, optimum] :
-       std::vector<std::pair<std::string, double>>{{"p-cap-G-or", 3.0 / 5},
-                                                   {"p-cap-G-G", 1.0 / 4},
-                                                   {"p-cap-U", 0.75}}) {
-    INFO(name);
-    const Scenario sc = load_scenario(std::string(CATLAS_SOURCE_DIR) +
-                                      "/tests/data/shapes/" + name + ".json");
-    const PlanningResult res =
-        plan_round(sc, sc.truth, uniform_omega(sc), exact(true));
-    CHECK(res.solve.status == SolveStatus::kOptimal);
-    CHECK(res.satisfaction == Approx(optimum).margin(1e-6));
-    CHECK(res.plan.statistics.at("proven_by_start").get<bool>());
-  }
+  check_case_proven_by_start("p-cap-G-or", 3.0 / 5);
+  check_case_proven_by_start("p-cap-G-G", 1.0 / 4);
+  check_case_proven_by_start("p-cap-U", 0.75);
 }
 
 TEST_CASE("an and of three parts is proven by its start", "[planner][shapes]") {
@@ -164,21 +167,9 @@ TEST_CASE("an and of three parts is proven by its start", "[planner][shapes]") {
   // proven alone; together they share the robots and the stock. Before the
   // whole formula's start came first and the demands waited for their
   // robots, two of them needed CBC (8 s and 12 s on one thread).
-  for (const auto& [name, optimum] :
-       std::vector<std::pair<std::string, double>>{
-           {"p-and3-F-G-U", 1.0},
-           {"p-and3-U-G-F", 5.0 / 6},
-           {"p-and3-res-G-or", 73.0 / 90},
-           {"p-and3-U-U-G", 41.0 / 60},
-           {"p-and3-res-U-G", 281.0 / 324}}) {
-    INFO(name);
-    const Scenario sc = load_scenario(std::string(CATLAS_SOURCE_DIR) +
-                                      "/tests/data/shapes/" + name + ".json");
-    const PlanningResult res =
-        plan_round(sc, sc.truth, uniform_omega(sc), exact(true));
-    CHECK(res.solve.status == SolveStatus::kOptimal);
-    CHECK(res.satisfaction == Approx(optimum).margin(1e-6));
-    CHECK(res.plan.statistics.at("proven_by_start").get<bool>());
-    CHECK(monitor_plan(sc, res.plan, sc.truth).feasible);
-  }
+  check_case_proven_by_start("p-and3-F-G-U", 1.0);
+  check_case_proven_by_start("p-and3-U-G-F", 5.0 / 6);
+  check_case_proven_by_start("p-and3-res-G-or", 73.0 / 90);
+  check_case_proven_by_start("p-and3-U-U-G", 41.0 / 60);
+  check_case_proven_by_start("p-and3-res-U-G", 281.0 / 324);
 }
