@@ -7,7 +7,8 @@
 #      and every round of the case study's loop, replayed from the belief and
 #      uncertainty map the loop planned on (catlas run --save-plans);
 #   3. the shape suite (tests/data/shapes/cases.tsv): missions of every shape
-#      with their optima, with the start and with CBC alone (SHAPES_ONLY=1:
+#      with their optima, with the start and with CBC alone, the wall time of
+#      each `catlas plan` (the bounds and the until cases included; SHAPES_ONLY=1:
 #      this section alone);
 #   4. with SCALE=1, the scaling table: one oracle round of the paper's
 #      generated grid for N = 10, 20, 40, 60, 80, 100 and M = N/2 and N
@@ -91,7 +92,7 @@ bench_round() {
 shape_suite() {
   local bin=${1:-build/catlas} name shape check args optimum how line
   printf '%-26s %-46s %-7s | %-11s %-8s %-8s %-8s | %-11s %-8s %-8s %-8s | %-3s %-6s\n' \
-    case shape optimum status J_sat bound solve_s status J_sat bound solve_s opt slower
+    case shape optimum status J_sat bound wall_s status J_sat bound wall_s opt slower
   while IFS=$'\t' read -r name shape check args optimum how; do
     [[ -z ${name} || ${name} == \#* ]] && continue
     read -r -a argv <<<"${args}"
@@ -99,10 +100,10 @@ shape_suite() {
     for start in heuristic plain; do
       local extra=()
       [[ ${start} == plain ]] && mapfile -t extra < <(plain_args "${bin}")
-      out=$("${bin}" plan "tests/data/shapes/${name}.json" "${argv[@]}" "${extra[@]}" \
-              --threads 1 --time-limit "${limit}" 2>&1 || true)
+      out=$(/usr/bin/time -f 'wall: %e' "${bin}" plan "tests/data/shapes/${name}.json" \
+              "${argv[@]}" "${extra[@]}" --threads 1 --time-limit "${limit}" 2>&1 || true)
       get() { grep -m1 "^$1:" <<<"${out}" | awk '{print $2}'; }
-      line+=("$(get status)" "$(get satisfaction)" "$(get best_bound)" "$(get solve_seconds)")
+      line+=("$(get status)" "$(get satisfaction)" "$(get best_bound)" "$(get wall)")
     done
     local opt slower
     opt=$(awk -v st="${line[0]}" -v j="${line[1]}" -v o="${optimum}" 'BEGIN {
