@@ -312,22 +312,31 @@ std::optional<Candidate> best_candidate(
   return best;
 }
 
-int earliest_presence(const Scenario& sc, const Task& task) {
-  std::vector<ShortestPathTree> from;  // one tree per robot start
-  std::map<int, int> tree_of;
-  for (const Robot& r : sc.robots)
-    if (tree_of.emplace(r.start, static_cast<int>(from.size())).second)
-      from.push_back(shortest_path_tree(sc.env, {r.start}));
-  const std::vector<int> region = sc.env.states_with_label(task.label);
+namespace {
+
+/// Shortest-path trees from every robot's start (one per distinct start).
+struct StartTrees {
+  explicit StartTrees(const Scenario& sc) {
+    for (const Robot& r : sc.robots)
+      if (index.emplace(r.start, static_cast<int>(trees.size())).second)
+        trees.push_back(shortest_path_tree(sc.env, {r.start}));
+  }
+  int time(int start, int q) const { return trees[index.at(start)].time[q]; }
+  std::vector<ShortestPathTree> trees;
+  std::map<int, int> index;
+};
+
+int earliest_presence(const Scenario& sc, const Task& task,
+                      const StartTrees& from) {
   int earliest = kUnreachable;
-  for (int q : region) {
+  for (int q : sc.env.states_with_label(task.label)) {
     int at_q = 0;  // when every capability count can be met at q
     for (const auto& [capability, count] : task.capabilities) {
       if (count <= 0) continue;
       std::vector<int> times;
       for (const Robot& r : sc.robots) {
         if (!sc.classes[r.cls].has(capability)) continue;
-        const int t = from[tree_of.at(r.start)].time[q];
+        const int t = from.time(r.start, q);
         if (t >= 0) times.push_back(t);
       }
       if (static_cast<int>(times.size()) < count) {
@@ -342,13 +351,20 @@ int earliest_presence(const Scenario& sc, const Task& task) {
   return earliest;
 }
 
+}  // namespace
+
+int earliest_presence(const Scenario& sc, const Task& task) {
+  return earliest_presence(sc, task, StartTrees(sc));
+}
+
 std::map<int, TaskDemand> reachable_demands(
     const Scenario& sc, const std::map<int, TaskDemand>& demands) {
   std::map<int, const Task*> by_id;
   for (const Task* task : tasks(sc.formula)) by_id[task->id] = task;
+  const StartTrees from(sc);
   std::map<int, TaskDemand> out = demands;
   for (auto& [task, d] : out) {
-    const int e = earliest_presence(sc, *by_id.at(task));
+    const int e = earliest_presence(sc, *by_id.at(task), from);
     const int last = d.first.b + d.span;  // the hold's last start
     if (e <= d.first.a || e > last) continue;
     if (e <= d.first.b) {
