@@ -63,6 +63,12 @@ struct PlannerOptions {
   /// (docs/formulation.md section 6, "Until cases"). Not with write_lp or
   /// write_mps, which write the whole model.
   bool until_cases = true;
+  /// With until_cases and heuristic_start: before a second case is solved,
+  /// CBC's root node on the whole model from the whole formula's start (cuts
+  /// and heuristics, no branching: a node limit of 0, not a time). Its bound
+  /// holds for every case and caps their ceilings, so that fewer are solved;
+  /// off, only each case's own ceiling and the whole start's prune them.
+  bool until_root_node = true;
 };
 
 /// What a round produced. `plan` is set when solve.status has a solution;

@@ -69,6 +69,9 @@ class StopLog {
     if (static_cast<int>(s) > static_cast<int>(worst_)) worst_ = s;
   }
   SearchStop worst() const { return worst_; }
+  /// Back to `s` (an earlier worst()): for a solve whose node limit is what
+  /// it is asked for, not a budget (the until cases' root node).
+  void reset_to(SearchStop s) { worst_ = s; }
 
  private:
   SearchStop worst_ = SearchStop::kNone;

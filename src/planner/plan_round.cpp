@@ -9,6 +9,7 @@
 #include "catlas/limits.hpp"
 #include "catlas/planner.hpp"
 #include "catlas/tolerance.hpp"
+#include "plan/schedule.hpp"
 #include "planner/bound.hpp"
 #include "planner/budget.hpp"
 #include "planner/candidates.hpp"
@@ -280,25 +281,31 @@ void start_without_model(Round& r, double ceiling, const std::string& reason,
     out.plan.statistics["stopped_by"] = "memory_limit";
 }
 
+/// How far a whole round's exact solve goes: to its end, to the end of
+/// CBC's root node (cuts and heuristics, no branching: a node limit of 0,
+/// the same work on every machine), or not at all (a start the ceiling does
+/// not prove is the round's plan, `feasible` with the ceiling as its bound;
+/// none: `no_solution`).
+enum class ExactSolve { kFull, kRootNode, kNone };
+
 /// The round on the whole formula: the start on the graph (for a large
-/// model) → build → bound → start (generators → improvers) → exact solve →
-/// polish (the margin) → verify → report. With `start_only` the exact solve
-/// is left out: a start the ceiling does not prove is the round's plan,
-/// `feasible` with the ceiling as its bound (none: `no_solution`).
-PlanningResult plan_whole_round(const Scenario& sc,
-                                const Eigen::MatrixXd& stocks,
-                                const Eigen::VectorXd& omega,
-                                const PlannerOptions& options,
-                                MilpSolver& backend,
-                                const std::optional<double>* known = nullptr,
-                                bool start_only = false) {
+/// model) → build → bound → start (generators → improvers) → exact solve
+/// (as far as `exact`) → polish (the margin) → verify → report. With
+/// `start_plan` (a plan of the round made before) that plan is the start
+/// when it is one of the model (else the generators run), and the start on
+/// the graph is not made.
+PlanningResult plan_whole_round(
+    const Scenario& sc, const Eigen::MatrixXd& stocks,
+    const Eigen::VectorXd& omega, const PlannerOptions& options,
+    MilpSolver& backend, const std::optional<double>* known = nullptr,
+    ExactSolve exact = ExactSolve::kFull, const Plan* start_plan = nullptr) {
   PlanningResult out;
   Round r(sc, stocks, omega, options, backend, known);
   const double gap = r.gap();
   // The start on the graph first, for a large model: proven there, the
   // round builds nothing.
   double graph_ceiling_value = 0;
-  if (graph_first(sc, options)) {
+  if (!start_plan && graph_first(sc, options)) {
     auto th = std::chrono::steady_clock::now();
     std::optional<double> bound = r.satisfaction_bound();
     graph_ceiling_value = graph_ceiling(sc, omega, options.encoder, bound);
@@ -354,7 +361,10 @@ PlanningResult plan_whole_round(const Scenario& sc,
   std::optional<SolveResult> proof;
   if (options.heuristic_start) {
     auto th = std::chrono::steady_clock::now();
-    start = round_start(r);
+    if (start_plan)
+      if (std::optional<Schedule> given = detail::resolve(sc, *start_plan))
+        start = make_candidate(sc, enc, std::move(*given));
+    if (!start) start = round_start(r);
     if (start) {
       out.heuristic_satisfaction =
           value_of(enc.satisfaction, start->assignment);
@@ -371,7 +381,7 @@ PlanningResult plan_whole_round(const Scenario& sc,
   const char* plan_from = "start";
   if (proof) {
     out.solve = *proof;
-  } else if (start_only) {
+  } else if (exact == ExactSolve::kNone) {
     if (start) {
       out.solve = start_as_incumbent(*start, r.ceiling);
     } else {
@@ -389,9 +399,14 @@ PlanningResult plan_whole_round(const Scenario& sc,
     if (options.start_as_incumbent && so.node_limit > 0)
       so.node_limit = detail::SearchWork::capped_by_columns(
           so.node_limit, static_cast<long long>(enc.model.num_variables()));
+    if (exact == ExactSolve::kRootNode) so.node_limit = 0;
+    const SearchStop before = r.budget.log().worst();
     out.solve = solve_exact(
         enc, start, so, r.budget, r.ceiling, r.solver,
         options.start_as_incumbent ? StartUse::kIncumbent : StartUse::kBeside);
+    // The root node is what was asked for: its node limit is no budget.
+    if (exact == ExactSolve::kRootNode && !out.solve.time_cut)
+      r.budget.log().reset_to(before);
     if (!start || out.solve.objective > start->objective + kZeroTol)
       plan_from = "solver";
   }
@@ -456,13 +471,31 @@ PlanningResult plan_round(const Scenario& sc, const Eigen::MatrixXd& stocks,
       if (options.heuristic_start) {
         const auto t0 = std::chrono::steady_clock::now();
         first = plan_whole_round(sc, stocks, omega, options, backend, nullptr,
-                                 /*start_only=*/true);
+                                 ExactSolve::kNone);
         rest.solver.time_limit_s =
             std::max(1e-3, options.solver.time_limit_s - seconds_since(t0));
       }
+      // CBC's root node on the whole model from that start, before a second
+      // case is solved: its bound caps every case's too.
+      detail::WholeRoot root;
+      if (first && options.until_root_node &&
+          has_solution(first->solve.status) &&
+          first->plan.statistics.value("model_built", true)) {
+        root = [&](double left_s) {
+          PlannerOptions o = options;
+          o.solver.time_limit_s = std::max(1e-3, left_s);
+          const std::optional<double> bound = first->satisfaction_bound;
+          PlanningResult r =
+              plan_whole_round(sc, stocks, omega, o, backend, &bound,
+                               ExactSolve::kRootNode, &first->plan);
+          // (its start is the whole formula's: what made that one)
+          r.plan.statistics["start"] = first->plan.statistics["start"];
+          return std::optional<PlanningResult>(std::move(r));
+        };
+      }
       if (auto r =
               detail::plan_until_cases(sc, stocks, omega, rest, backend, *cases,
-                                       whole, first ? &*first : nullptr))
+                                       whole, first ? &*first : nullptr, root))
         return std::move(*r);
     }
   }

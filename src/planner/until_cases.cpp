@@ -156,7 +156,7 @@ std::optional<PlanningResult> plan_until_cases(
     const Scenario& sc, const Eigen::MatrixXd& stocks,
     const Eigen::VectorXd& omega, const PlannerOptions& options,
     MilpSolver& solver, const UntilCases& cases, const CaseRound& round,
-    const PlanningResult* whole_start) {
+    const PlanningResult* whole_start, const WholeRoot& whole_root) {
   const auto begin = std::chrono::steady_clock::now();
   auto left_s = [&] {
     return options.solver.time_limit_s -
@@ -218,14 +218,27 @@ std::optional<PlanningResult> plan_until_cases(
     ceiling[i] =
         std::min(cap, graph_ceiling(sub, omega, options.encoder, bound[i]));
   }
+  // Equal ceilings (the whole bound capping them all, say) in the order of
+  // the whole formula's plan's values on them: the case it is closest to
+  // first.
+  std::vector<double> whole_value(n, 0.0);
+  if (first_counts && has_solution(whole_start->solve.status))
+    for (int i = 0; i < n; ++i) {
+      set_case(i, false);
+      whole_value[i] =
+          monitor_plan(sub, whole_start->plan, stocks).satisfaction;
+    }
   std::vector<int> order(n);
   std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(),
-                   [&](int x, int y) { return ceiling[x] > ceiling[y]; });
+  auto higher = [&](int x, int y) {
+    if (ceiling[x] != ceiling[y]) return ceiling[x] > ceiling[y];
+    return whole_value[x] > whole_value[y];
+  };
+  std::stable_sort(order.begin(), order.end(), higher);
   // Solve them, best ceiling first.
   std::optional<PlanningResult> best;
   int best_case = -1, solved = 0, pruned = 0;
-  bool all_by_start = true, cut = false;
+  bool all_by_start = true, cut = false, root_done = !whole_root;
   std::vector<double> upper(n, -std::numeric_limits<double>::infinity());
   long long nodes = 0;
   double build_s = 0, solve_s = 0, heuristic_s = 0, margin_s = 0;
@@ -240,7 +253,8 @@ std::optional<PlanningResult> plan_until_cases(
     best_start = whole_start->heuristic_satisfaction;
     stopped_by = whole_start->plan.statistics.value("stopped_by", "");
   }
-  for (int i : order) {
+  for (int at = 0; at < n; ++at) {
+    const int i = order[at];
     if (best &&
         within_gap(ceiling[i], best->solve.objective, options.solver.mip_gap)) {
       upper[i] = ceiling[i];
@@ -251,6 +265,42 @@ std::optional<PlanningResult> plan_until_cases(
       upper[i] = ceiling[i];
       cut = true;
       continue;
+    }
+    // Before a second case: CBC's root node on the whole formula. Its bound
+    // B holds for every plan, so it caps every case; the cases left are
+    // ordered again.
+    if (!root_done && solved >= 1) {
+      root_done = true;
+      std::optional<PlanningResult> r = whole_root(left_s());
+      if (r) {
+        build_s += r->build_seconds;
+        solve_s += r->solve_seconds;
+        heuristic_s += r->heuristic_seconds;
+        margin_s += r->margin_seconds;
+        stopped_by = stronger_stopped_by(
+            stopped_by, r->plan.statistics.value("stopped_by", ""));
+        all_by_start = false;
+        // (a root node cut by the time limit states no bound)
+        const bool known =
+            (has_solution(r->solve.status) ||
+             r->solve.status == SolveStatus::kNoSolutionAtLimit) &&
+            !r->solve.time_cut;
+        if (known && std::isfinite(r->solve.best_bound)) {
+          const double b = r->solve.best_bound;
+          for (int k = 0; k < n; ++k) {
+            ceiling[k] = std::min(ceiling[k], b);
+            upper[k] = std::min(upper[k], b);
+          }
+        }
+        if (has_solution(r->solve.status) &&
+            (!best || r->solve.objective > best->solve.objective + kZeroTol)) {
+          best = std::move(*r);
+          best_case = -1;
+        }
+        std::stable_sort(order.begin() + at, order.end(), higher);
+        --at;  // the case at `at` again
+        continue;
+      }
     }
     PlannerOptions o = options;
     o.solver.time_limit_s = left_s();
@@ -337,6 +387,7 @@ std::optional<PlanningResult> plan_until_cases(
       {"pruned", pruned},
       {"cut", n - solved - pruned},
   };
+  if (whole_root && root_done) st["until_cases"]["root_node"] = true;
   return out;
 }
 

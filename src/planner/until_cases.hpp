@@ -64,12 +64,21 @@ using CaseRound = std::function<PlanningResult(
 /// caps every case's ceiling (for every plan z_{φ_c} ≤ z_φ); when its start
 /// is proven (within the gap of C) it is the result, no case is solved, and
 /// `until_cases` says `by_whole_start`; otherwise its plan is the best so far
-/// (the cases must beat it). `switch` is then the case the plan scores best
-/// on (the monitor's value on each φ_c).
+/// (the cases must beat it), and cases of equal ceilings are solved in the
+/// order of its values on them. `switch` is then the case the plan scores
+/// best on (the monitor's value on each φ_c).
+///
+/// `whole_root` (may be empty) plans the whole formula with CBC's root node
+/// (no branching) in the time it is given; it is called once, before a
+/// second case would be solved: its bound B caps every case's ceiling and
+/// bound, its plan is taken when better, and the cases left are ordered
+/// again (`until_cases.root_node`).
+using WholeRoot = std::function<std::optional<PlanningResult>(double)>;
 std::optional<PlanningResult> plan_until_cases(
     const Scenario& scenario, const Eigen::MatrixXd& stocks,
     const Eigen::VectorXd& omega, const PlannerOptions& options,
     MilpSolver& solver, const UntilCases& cases, const CaseRound& round,
-    const PlanningResult* whole_start = nullptr);
+    const PlanningResult* whole_start = nullptr,
+    const WholeRoot& whole_root = {});
 
 }  // namespace catlas::detail

@@ -24,7 +24,10 @@ aside: scripts/compare_results.py --ignore start,plan_from). run-dynamics
 changes from iteration 2 on: a robot leaving a state short by no more than it
 arrived is no longer a repair trigger (a deficit carried on), so the
 iteration's repairs go to piles found short (its third one is taken), and the
-iterations after it follow.
+iterations after it follow. plan-shape-U-G: CBC's root node on the whole
+model now runs before the second case (until_cases.root_node) and its bound
+prunes that case; the root's plan of the whole model, the same plan and
+objective, is the result, so the statistics give the whole model's sizes.
 """
 import json
 import pathlib

@@ -34,10 +34,12 @@ std::string until(int a, int b) {
          "] " + kB;
 }
 
-// The plan of `sc` with the until cases on or off.
-PlanningResult round_of(const Scenario& sc, bool cases) {
+// The plan of `sc` with the until cases on or off, and with or without the
+// whole formula's root node before them.
+PlanningResult round_of(const Scenario& sc, bool cases, bool root = true) {
   PlannerOptions o = exact_planner(true, 10);
   o.until_cases = cases;
+  o.until_root_node = root;
   return plan_round(sc, sc.truth, uniform_omega(sc), o);
 }
 
@@ -116,32 +118,40 @@ TEST_CASE(
     INFO(c.spec << " with " << c.robots);
     REQUIRE(until_cases(sc.formula));
     const Best best = brute_force(sc, 0, Eigen::VectorXd(), {});
-    const PlanningResult split = round_of(sc, true);
     const PlanningResult whole = round_of(sc, false);
-    REQUIRE(split.plan.status == "optimal");
     REQUIRE(whole.plan.status == "optimal");
-    CHECK(split.satisfaction == Approx(best.satisfaction).margin(1e-6));
     CHECK(whole.satisfaction == Approx(best.satisfaction).margin(1e-6));
-    // A plan on the scenario's horizon, checked by the referee on its own
-    // formula.
-    CHECK(split.plan.horizon == sc.horizon);
-    for (const RobotPlan& rp : split.plan.robots)
-      CHECK(static_cast<int>(rp.timeline.size()) == sc.horizon + 1);
-    const MonitorReport check = monitor_plan(sc, split.plan, sc.truth);
-    CHECK(check.feasible);
-    CHECK(check.satisfaction == Approx(split.satisfaction).margin(1e-9));
-    // Every case is solved or pruned; the bound covers the optimum.
-    const auto& st = split.plan.statistics;
-    REQUIRE(st.contains("until_cases"));
-    const auto& uc = st["until_cases"];
-    const Interval w = until_cases(sc.formula)->interval;
-    CHECK(uc["solved"].get<int>() + uc["pruned"].get<int>() == w.b - w.a + 1);
-    CHECK(uc["cut"] == 0);
-    CHECK((uc["solved"].get<int>() >= 1 || uc.contains("by_whole_start")));
-    CHECK(uc["switch"].get<int>() >= w.a);
-    CHECK(uc["switch"].get<int>() <= w.b);
-    CHECK(st["best_bound"].get<double>() >= best.satisfaction - 1e-6);
     CHECK_FALSE(whole.plan.statistics.contains("until_cases"));
+    // With the whole formula's root node first (which may settle the round)
+    // and without it (the cases decide unless the start does).
+    for (const bool root : {true, false}) {
+      INFO((root ? "with" : "without") << " the whole formula's root node");
+      const PlanningResult split = round_of(sc, true, root);
+      REQUIRE(split.plan.status == "optimal");
+      CHECK(split.satisfaction == Approx(best.satisfaction).margin(1e-6));
+      // A plan on the scenario's horizon, checked by the referee on its own
+      // formula.
+      CHECK(split.plan.horizon == sc.horizon);
+      for (const RobotPlan& rp : split.plan.robots)
+        CHECK(static_cast<int>(rp.timeline.size()) == sc.horizon + 1);
+      const MonitorReport check = monitor_plan(sc, split.plan, sc.truth);
+      CHECK(check.feasible);
+      CHECK(check.satisfaction == Approx(split.satisfaction).margin(1e-9));
+      // Every case is solved or pruned; the bound covers the optimum.
+      const auto& st = split.plan.statistics;
+      REQUIRE(st.contains("until_cases"));
+      const auto& uc = st["until_cases"];
+      const Interval w = until_cases(sc.formula)->interval;
+      CHECK(uc["solved"].get<int>() + uc["pruned"].get<int>() == w.b - w.a + 1);
+      CHECK(uc["cut"] == 0);
+      CHECK((uc["solved"].get<int>() >= 1 || uc.contains("by_whole_start")));
+      // The root node runs only before a second case.
+      if (uc.contains("root_node")) CHECK(root);
+      if (uc.contains("root_node")) CHECK(uc["solved"].get<int>() >= 1);
+      CHECK(uc["switch"].get<int>() >= w.a);
+      CHECK(uc["switch"].get<int>() <= w.b);
+      CHECK(st["best_bound"].get<double>() >= best.satisfaction - 1e-6);
+    }
   }
 }
 
@@ -173,18 +183,55 @@ TEST_CASE("until cases: the whole formula's start proven by its ceiling",
 TEST_CASE("until cases: the whole formula's start unproven, the cases run",
           "[planner][until_cases]") {
   // One robot at a: the best switch is 6 (11/12, the test below); the whole
-  // formula's ceiling is above it, so the start proves nothing and the
-  // cases decide, the whole start's plan the one to beat.
+  // formula's ceiling is above it, so the start proves nothing and, without
+  // the root node, the cases decide, the whole start's plan the one to beat.
   Setup s;
   s.spec = until(2, 6);
   const Scenario sc = s.build();
   const Best best = brute_force(sc, 0, Eigen::VectorXd(), {});
-  const PlanningResult r = round_of(sc, true);
+  const PlanningResult r = round_of(sc, true, /*root=*/false);
   REQUIRE(r.plan.status == "optimal");
   CHECK(r.satisfaction == Approx(best.satisfaction).margin(1e-6));
   const auto& uc = r.plan.statistics["until_cases"];
   CHECK_FALSE(uc.contains("by_whole_start"));
   CHECK(uc["solved"].get<int>() >= 1);
+}
+
+TEST_CASE("until cases: the whole formula's root node prunes a case",
+          "[planner][until_cases]") {
+  // One robot at a on the line without a self-loop at b, U[0,3]: the cases
+  // are planned on K. Without the root node the first case solved leaves a
+  // second one whose own ceiling is above the optimum, so it is solved too;
+  // with it, CBC's root node on the whole model runs before that second case
+  // and its bound, which holds for every case, prunes it.
+  Setup s;
+  s.spec = until(0, 3);
+  s.edges = R"([
+    {"from": "a", "to": "a", "weight": 1}, {"from": "c", "to": "c", "weight": 1},
+    {"from": "a", "to": "b", "weight": 1}, {"from": "b", "to": "a", "weight": 1},
+    {"from": "b", "to": "c", "weight": 1}, {"from": "c", "to": "b", "weight": 1}])";
+  const Scenario sc = s.build();
+  const Best best = brute_force(sc, 0, Eigen::VectorXd(), {});
+  const PlanningResult with = round_of(sc, true);
+  const PlanningResult without = round_of(sc, true, /*root=*/false);
+  for (const PlanningResult* r : {&with, &without}) {
+    REQUIRE(r->plan.status == "optimal");
+    CHECK(r->satisfaction == Approx(best.satisfaction).margin(1e-6));
+    CHECK(r->plan.statistics["best_bound"].get<double>() >=
+          best.satisfaction - 1e-6);
+    CHECK(monitor_plan(sc, r->plan, sc.truth).satisfaction ==
+          Approx(best.satisfaction).margin(1e-6));
+  }
+  const auto& on = with.plan.statistics["until_cases"];
+  const auto& off = without.plan.statistics["until_cases"];
+  CHECK(on["root_node"] == true);
+  CHECK_FALSE(off.contains("root_node"));
+  CHECK(off["solved"] == 2);
+  CHECK(on["solved"] == 1);
+  CHECK(on["pruned"] == 3);
+  CHECK(on["switch"] == off["switch"]);
+  // CBC's root node is no start: the round is not proven by starts alone.
+  CHECK(with.plan.statistics["proven_by_start"] == false);
 }
 
 TEST_CASE("until cases: a case whose ceiling cannot beat the best is pruned",
@@ -198,7 +245,7 @@ TEST_CASE("until cases: a case whose ceiling cannot beat the best is pruned",
   Setup s;
   s.spec = until(2, 6);
   const Scenario sc = s.build();
-  const PlanningResult r = round_of(sc, true);
+  const PlanningResult r = round_of(sc, true, /*root=*/false);
   REQUIRE(r.plan.status == "optimal");
   CHECK(r.satisfaction == Approx(11.0 / 12).margin(1e-6));
   const auto& uc = r.plan.statistics["until_cases"];
