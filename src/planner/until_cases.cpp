@@ -175,15 +175,21 @@ std::optional<PlanningResult> plan_until_cases(
     sub.horizon =
         own_horizon ? case_horizon(sc, options, sub.formula) : sc.horizon;
   };
-  // The switch a plan of the whole formula takes: the case it scores best on.
-  auto switch_of = [&](const Plan& plan) {
-    int at = 0;
-    double value = -1;
+  // A plan of the whole formula scored by the monitor on every case.
+  auto values_on_cases = [&](const Plan& plan) {
+    std::vector<double> values(n);
     for (int i = 0; i < n; ++i) {
       set_case(i, false);
-      const double v = monitor_plan(sub, plan, stocks).satisfaction;
-      if (v > value + kZeroTol) value = v, at = i;
+      values[i] = monitor_plan(sub, plan, stocks).satisfaction;
     }
+    return values;
+  };
+  // The switch a plan of the whole formula takes: the case it scores best on.
+  auto switch_of = [&](const Plan& plan) {
+    const std::vector<double> values = values_on_cases(plan);
+    int at = 0;
+    for (int i = 1; i < n; ++i)
+      if (values[i] > values[at] + kZeroTol) at = i;
     return cases.interval.a + at;
   };
   // The whole formula's start: its ceiling caps every case's (each case's
@@ -221,13 +227,10 @@ std::optional<PlanningResult> plan_until_cases(
   // Equal ceilings (the whole bound capping them all, say) in the order of
   // the whole formula's plan's values on them: the case it is closest to
   // first.
-  std::vector<double> whole_value(n, 0.0);
-  if (first_counts && has_solution(whole_start->solve.status))
-    for (int i = 0; i < n; ++i) {
-      set_case(i, false);
-      whole_value[i] =
-          monitor_plan(sub, whole_start->plan, stocks).satisfaction;
-    }
+  const std::vector<double> whole_value =
+      first_counts && has_solution(whole_start->solve.status)
+          ? values_on_cases(whole_start->plan)
+          : std::vector<double>(n, 0.0);
   std::vector<int> order(n);
   std::iota(order.begin(), order.end(), 0);
   auto higher = [&](int x, int y) {
@@ -244,14 +247,20 @@ std::optional<PlanningResult> plan_until_cases(
   double build_s = 0, solve_s = 0, heuristic_s = 0, margin_s = 0;
   double best_start = -1;  // the best J_sat of a case's start
   std::string stopped_by;
+  // The times of a round of the whole formula or of a case, and what
+  // stopped its searches.
+  auto count_round = [&](const PlanningResult& r) {
+    build_s += r.build_seconds;
+    solve_s += r.solve_seconds;
+    heuristic_s += r.heuristic_seconds;
+    margin_s += r.margin_seconds;
+    stopped_by = stronger_stopped_by(stopped_by,
+                                     r.plan.statistics.value("stopped_by", ""));
+  };
   if (first_counts && has_solution(whole_start->solve.status)) {
     best = *whole_start;  // best_case −1: the whole formula's start
-    build_s = whole_start->build_seconds;
-    solve_s = whole_start->solve_seconds;
-    heuristic_s = whole_start->heuristic_seconds;
-    margin_s = whole_start->margin_seconds;
+    count_round(*whole_start);
     best_start = whole_start->heuristic_satisfaction;
-    stopped_by = whole_start->plan.statistics.value("stopped_by", "");
   }
   for (int at = 0; at < n; ++at) {
     const int i = order[at];
@@ -273,12 +282,7 @@ std::optional<PlanningResult> plan_until_cases(
       root_done = true;
       std::optional<PlanningResult> r = whole_root(left_s());
       if (r) {
-        build_s += r->build_seconds;
-        solve_s += r->solve_seconds;
-        heuristic_s += r->heuristic_seconds;
-        margin_s += r->margin_seconds;
-        stopped_by = stronger_stopped_by(
-            stopped_by, r->plan.statistics.value("stopped_by", ""));
+        count_round(*r);
         all_by_start = false;
         // (a root node cut by the time limit states no bound)
         const bool known =
@@ -320,13 +324,8 @@ std::optional<PlanningResult> plan_until_cases(
     }
     ++solved;
     nodes += r.solve.nodes;
-    build_s += r.build_seconds;
-    solve_s += r.solve_seconds;
-    heuristic_s += r.heuristic_seconds;
-    margin_s += r.margin_seconds;
+    count_round(r);
     best_start = std::max(best_start, r.heuristic_satisfaction);
-    stopped_by = stronger_stopped_by(stopped_by,
-                                     r.plan.statistics.value("stopped_by", ""));
     all_by_start =
         all_by_start && r.plan.statistics.value("proven_by_start", false);
     if (r.solve.status == SolveStatus::kInfeasible) continue;
