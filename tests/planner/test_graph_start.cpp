@@ -59,7 +59,8 @@ double graph_round_limit(const Scenario& sc) {
   return estimate_graph_round_bytes(sc) * 16.0 / 15.0 + (1 << 20);
 }
 
-/// The shape suite's cases checked in the ctest (name, optimum J_sat, α).
+/// The shape suite's cases whose planner runs the ctest checks (name, optimum
+/// J_sat, α).
 struct ShapeRow {
   std::string name;
   double optimum = 0;
@@ -80,7 +81,8 @@ std::vector<ShapeRow> shape_rows() {
     std::istringstream fields(line);
     while (std::getline(fields, field, '\t')) f.push_back(field);
     REQUIRE(f.size() == 6);
-    if (f[2] == "bench") continue;
+    // (the missions checked by a witness plan: in the benchmark)
+    if (f[2] == "bench" || f[2] == "witness") continue;
     ShapeRow row;
     row.name = dir + f[0] + ".json";
     const size_t slash = f[4].find('/');

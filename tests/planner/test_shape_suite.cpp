@@ -1,6 +1,7 @@
 // The shape suite of the benchmark (tests/data/shapes/cases.tsv): the table
 // is complete, every optimum kept for a brute-force case is what the brute
-// force finds, and the planner proves the kept optimum of the cheap cases.
+// force finds, every witness plan is scored at its kept optimum by the
+// monitor, and the planner proves the kept optimum of the cheap cases.
 #include <Eigen/Core>
 #include <catch2/catch.hpp>
 #include <cstdlib>
@@ -9,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "catlas/monitor.hpp"
+#include "catlas/plan.hpp"
 #include "catlas/planner.hpp"
 #include "catlas/scenario.hpp"
 #include "catlas/solver.hpp"
@@ -27,8 +30,10 @@ std::string shapes_dir() {
 struct ShapeCase {
   std::string name;
   std::string shape;
-  std::string check;  ///< "brute", "hand" (both in the ctest) or "bench"
-  std::string args;   ///< the `catlas plan` options of the case
+  /// "brute", "hand" (both in the ctest), "witness" (the witness plan in the
+  /// ctest, the planner in the benchmark) or "bench"
+  std::string check;
+  std::string args;  ///< the `catlas plan` options of the case
   double optimum = -1;
   std::string how;
 };
@@ -99,10 +104,15 @@ PlanningResult plan_case(const Scenario& sc, double alpha) {
 TEST_CASE("shape suite: the table", "[planner][shapes-suite]") {
   const std::vector<ShapeCase> cases = read_cases();
   CHECK(cases.size() >= 24);
-  int grids = 0, map = 0;
+  int grids = 0, map = 0, witnessed = 0;
   for (const ShapeCase& c : cases) {
     INFO(c.name);
-    CHECK((c.check == "brute" || c.check == "hand" || c.check == "bench"));
+    CHECK((c.check == "brute" || c.check == "hand" || c.check == "witness" ||
+           c.check == "bench"));
+    if (c.check == "witness") {
+      CHECK(std::ifstream(shapes_dir() + c.name + ".witness.json").good());
+      ++witnessed;
+    }
     CHECK(c.optimum >= 0);
     CHECK(c.optimum <= 1);
     CHECK(c.how.size() > 20);  // a justification, not a blank
@@ -111,6 +121,21 @@ TEST_CASE("shape suite: the table", "[planner][shapes-suite]") {
   }
   CHECK(grids > 0);
   CHECK(map > 0);
+  CHECK(witnessed >= 12);  // the missions on maps with rooms
+}
+
+TEST_CASE("shape suite: the witness plans score the kept optimum",
+          "[planner][shapes-suite]") {
+  for (const ShapeCase& c : read_cases()) {
+    if (c.check != "witness") continue;
+    INFO(c.name);
+    const Scenario sc = load_scenario(shapes_dir() + c.name + ".json");
+    const Plan witness = load_plan(shapes_dir() + c.name + ".witness.json");
+    const MonitorReport report = monitor_plan(sc, witness, sc.truth);
+    CHECK(report.violations.empty());
+    CHECK(report.feasible);
+    CHECK(report.satisfaction == Approx(c.optimum).margin(1e-9));
+  }
 }
 
 TEST_CASE("shape suite: the brute force finds the kept optimum",
@@ -128,10 +153,12 @@ TEST_CASE("shape suite: the brute force finds the kept optimum",
   }
 }
 
+// The missions checked by a witness plan take the planner up to a minute
+// each: the benchmark runs them (scripts/bench.sh, SHAPES_ONLY=1).
 TEST_CASE("shape suite: the planner proves the kept optimum",
           "[planner][shapes-suite]") {
   for (const ShapeCase& c : read_cases()) {
-    if (c.check == "bench") continue;
+    if (c.check == "bench" || c.check == "witness") continue;
     INFO(c.name);
     const Scenario sc = load_scenario(shapes_dir() + c.name + ".json");
     const PlanningResult r = plan_case(sc, alpha_of(c));
