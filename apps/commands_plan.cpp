@@ -22,6 +22,7 @@ struct PlanCommandOptions {
   std::string write_lp, write_mps;
   bool no_heuristic = false;
   bool no_until_cases = false;
+  bool no_until_search = false;
   bool verbose = false;
   std::string variance = "prior";     // with --risk: prior or FILE
   std::string solver;                 // empty: the scenario's solver.backend
@@ -77,6 +78,7 @@ int run_plan(const PlanCommandOptions& o, const SettingOptions& options) {
   po.write_mps = o.write_mps;
   po.heuristic_start = !o.no_heuristic;
   po.until_cases = !o.no_until_cases;
+  po.until_whole_search = !o.no_until_search;
   // A round that starts on the graph checks the model's size itself, when it
   // has to build the model.
   if (!graph_first(sc, po)) check_model_size(sc);
@@ -189,6 +191,10 @@ Command add_plan_command(CLI::App& parent) {
   app->add_flag("--no-until-cases", o->no_until_cases,
                 "Solve the round on the whole formula, not one case per "
                 "switch time of an until at time 0 (docs/planner.md)");
+  app->add_flag("--no-until-search", o->no_until_search,
+                "With the until cases: no search of the whole model "
+                "(branching on the switch first, 200 nodes) before a second "
+                "case");
   app->add_flag("--verbose", o->verbose, "Show the solver log");
   return {app, [o, settings] {
             settings->apply_limits();

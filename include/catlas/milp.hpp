@@ -23,6 +23,10 @@ struct Variable {
   double lb = 0;
   double ub = kInf;
   double obj = 0;  ///< objective coefficient
+  /// Branching priority of an integer column: columns with a priority >= 1
+  /// are branched on before those without one, the lower first; 0: none. A
+  /// hint: the CBC library backend follows it, the others may not.
+  int priority = 0;
 };
 
 /// A ranged row lo <= Σ coef·x <= hi (lo = -inf or hi = +inf for one side).
@@ -69,6 +73,16 @@ class MilpModel {
   void set_sense(Sense s) { sense_ = s; }
   void set_objective_offset(double o) { offset_ = o; }
   void set_type(int var, VarType t) { vars_.at(var).type = t; }
+  /// Branch on `var` (an integer column) before the columns without a
+  /// priority, the lower `priority` first (1 .. kMaxPriority; 0: none).
+  void set_priority(int var, int priority) {
+    CATLAS_CHECK(priority >= 0 && priority <= kMaxPriority,
+                 "branching priority out of range");
+    vars_.at(var).priority = priority;
+  }
+  /// True when some column has a branching priority.
+  bool has_priorities() const;
+  static constexpr int kMaxPriority = 999;
   void set_bounds(int var, double lb, double ub) {
     vars_.at(var).lb = lb;
     vars_.at(var).ub = ub;

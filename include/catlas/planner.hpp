@@ -24,6 +24,12 @@ struct EncoderOptions {
   /// Restrict each listed task instance: task id -> the only start times
   /// allowed (others are fixed to 0). Empty: no restriction.
   std::unordered_map<int, std::vector<int>> allowed_starts;
+  /// Branch on the switch of every until evaluated at time 0 first: the
+  /// binaries β_s that pick its window s (section 6, the max over the
+  /// windows) get branching priority 1, so that the solver's search splits
+  /// on the switch time before anything else (a hint to the solver; the
+  /// model is the same).
+  bool until_switch_first = false;
 };
 
 /// When a round makes its start on the graph, before it builds the model:
@@ -64,11 +70,13 @@ struct PlannerOptions {
   /// write_mps, which write the whole model.
   bool until_cases = true;
   /// With until_cases and heuristic_start: before a second case is solved,
-  /// CBC's root node on the whole model from the whole formula's start (cuts
-  /// and heuristics, no branching: a node limit of 0, not a time). Its bound
-  /// holds for every case and caps their ceilings, so that fewer are solved;
-  /// off, only each case's own ceiling and the whole start's prune them.
-  bool until_root_node = true;
+  /// the whole model's exact solve from the whole formula's start, branching
+  /// on the until's switch first (EncoderOptions::until_switch_first) within
+  /// a node budget (200 nodes, not a time). Proven, it settles the round;
+  /// otherwise its bound holds for every case and caps their ceilings, so
+  /// that fewer are solved. Off, only each case's own ceiling and the whole
+  /// start's prune them.
+  bool until_whole_search = true;
 };
 
 /// What a round produced. `plan` is set when solve.status has a solution;

@@ -304,6 +304,18 @@ SolveResult run_cbc(const MilpModel& model, const CoinModel& coin,
   CbcModel cbc(solver);
   CbcMain0(cbc, data);
   if (!mip_start.empty()) cbc.setMIPStart(mip_start);
+  // Branching priorities, one per integer column in column order (CBC's
+  // default priority is 1000, after every one the model gives).
+  if (model.has_priorities()) {
+    cbc.findIntegers(true);
+    std::vector<int> priorities;
+    for (int j = 0; j < n; ++j) {
+      const Variable& v = model.variable(j);
+      if (v.type != VarType::kContinuous)
+        priorities.push_back(v.priority > 0 ? v.priority : 1000);
+    }
+    cbc.passInPriorities(priorities.data(), false);
+  }
   // CBC's limit: what is left of the solve's.
   const double seconds =
       std::max(0.01, std::chrono::duration<double>(end - Clock::now()).count());

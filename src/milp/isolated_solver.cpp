@@ -125,6 +125,7 @@ std::string encode_request(const MilpModel& model, const SolverOptions& o) {
     w.put(v.lb);
     w.put(v.ub);
     w.put(v.obj);
+    w.put(static_cast<int32_t>(v.priority));
   }
   w.put(static_cast<uint64_t>(model.num_rows()));
   for (const Row& r : model.rows()) {
@@ -161,12 +162,14 @@ bool decode_request(const std::string& bytes, MilpModel& model,
   model.set_objective_offset(offset);
   for (uint64_t j = 0; j < n; ++j) {
     Variable v;
-    int32_t type = 0;
+    int32_t type = 0, priority = 0;
     if (!r.get_string(v.name) || !r.get(type) || !r.get(v.lb) || !r.get(v.ub) ||
-        !r.get(v.obj))
+        !r.get(v.obj) || !r.get(priority) || priority < 0 ||
+        priority > MilpModel::kMaxPriority)
       return false;
-    model.add_variable(std::move(v.name), static_cast<VarType>(type), v.lb,
-                       v.ub, v.obj);
+    const int col = model.add_variable(
+        std::move(v.name), static_cast<VarType>(type), v.lb, v.ub, v.obj);
+    if (priority > 0) model.set_priority(col, priority);
   }
   if (!r.get(n)) return false;
   for (uint64_t i = 0; i < n; ++i) {

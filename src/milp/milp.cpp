@@ -47,6 +47,11 @@ int MilpModel::num_integer() const {
       [](const Variable& v) { return v.type != VarType::kContinuous; }));
 }
 
+bool MilpModel::has_priorities() const {
+  return std::any_of(vars_.begin(), vars_.end(),
+                     [](const Variable& v) { return v.priority > 0; });
+}
+
 double MilpModel::objective_value(const std::vector<double>& x) const {
   CATLAS_CHECK(x.size() == vars_.size(), "assignment has the wrong size");
   double value = offset_;

@@ -70,7 +70,7 @@ class StopLog {
   }
   SearchStop worst() const { return worst_; }
   /// Back to `s` (an earlier worst()): for a solve whose node limit is what
-  /// it is asked for, not a budget (the until cases' root node).
+  /// it is asked for, not a budget (the until cases' whole search).
   void reset_to(SearchStop s) { worst_ = s; }
 
  private:

@@ -281,12 +281,19 @@ void start_without_model(Round& r, double ceiling, const std::string& reason,
     out.plan.statistics["stopped_by"] = "memory_limit";
 }
 
-/// How far a whole round's exact solve goes: to its end, to the end of
-/// CBC's root node (cuts and heuristics, no branching: a node limit of 0,
-/// the same work on every machine), or not at all (a start the ceiling does
-/// not prove is the round's plan, `feasible` with the ceiling as its bound;
-/// none: `no_solution`).
-enum class ExactSolve { kFull, kRootNode, kNone };
+/// How far a whole round's exact solve goes: to its end, to the node budget
+/// of the until cases' whole search (kUntilWholeNodes nodes, branching on
+/// the until's switch first: the same work on every machine), or not at all
+/// (a start the ceiling does not prove is the round's plan, `feasible` with
+/// the ceiling as its bound; none: `no_solution`).
+enum class ExactSolve { kFull, kWholeSearch, kNone };
+
+/// The node budget of the until cases' whole search. Measured on the untils
+/// and the shape suite's missions on maps with rooms (docs/results.md): the
+/// whole model, branching on the switch first, proves those it proves in at
+/// most 148 nodes, and 200 nodes of a model the cases settle cost them
+/// 6–11 s.
+constexpr long long kUntilWholeNodes = 200;
 
 /// The round on the whole formula: the start on the graph (for a large
 /// model) → build → bound → start (generators → improvers) → exact solve
@@ -399,13 +406,14 @@ PlanningResult plan_whole_round(
     if (options.start_as_incumbent && so.node_limit > 0)
       so.node_limit = detail::SearchWork::capped_by_columns(
           so.node_limit, static_cast<long long>(enc.model.num_variables()));
-    if (exact == ExactSolve::kRootNode) so.node_limit = 0;
+    if (exact == ExactSolve::kWholeSearch) so.node_limit = kUntilWholeNodes;
     const SearchStop before = r.budget.log().worst();
     out.solve = solve_exact(
         enc, start, so, r.budget, r.ceiling, r.solver,
         options.start_as_incumbent ? StartUse::kIncumbent : StartUse::kBeside);
-    // The root node is what was asked for: its node limit is no budget.
-    if (exact == ExactSolve::kRootNode && !out.solve.time_cut)
+    // The whole search's node budget is what was asked for: the cases go on
+    // after it, so it is no stop of the round.
+    if (exact == ExactSolve::kWholeSearch && !out.solve.time_cut)
       r.budget.log().reset_to(before);
     if (!start || out.solve.objective > start->objective + kZeroTol)
       plan_from = "solver";
@@ -475,19 +483,21 @@ PlanningResult plan_round(const Scenario& sc, const Eigen::MatrixXd& stocks,
         rest.solver.time_limit_s =
             std::max(1e-3, options.solver.time_limit_s - seconds_since(t0));
       }
-      // CBC's root node on the whole model from that start, before a second
-      // case is solved: its bound caps every case's too.
+      // The whole model's search from that start, branching on the switch
+      // first, before a second case is solved: proven, it settles the
+      // round; otherwise its bound caps every case's.
       detail::WholeRoot root;
-      if (first && options.until_root_node &&
+      if (first && options.until_whole_search &&
           has_solution(first->solve.status) &&
           first->plan.statistics.value("model_built", true)) {
         root = [&](double left_s) {
           PlannerOptions o = options;
           o.solver.time_limit_s = std::max(1e-3, left_s);
+          o.encoder.until_switch_first = true;
           const std::optional<double> bound = first->satisfaction_bound;
           PlanningResult r =
               plan_whole_round(sc, stocks, omega, o, backend, &bound,
-                               ExactSolve::kRootNode, &first->plan);
+                               ExactSolve::kWholeSearch, &first->plan);
           // (its start is the whole formula's: what made that one)
           r.plan.statistics["start"] = first->plan.statistics["start"];
           return std::optional<PlanningResult>(std::move(r));

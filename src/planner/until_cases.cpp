@@ -275,16 +275,18 @@ std::optional<PlanningResult> plan_until_cases(
       cut = true;
       continue;
     }
-    // Before a second case: CBC's root node on the whole formula. Its bound
-    // B holds for every plan, so it caps every case; the cases left are
-    // ordered again.
+    // Before a second case: the whole formula's search (the switch first,
+    // a node budget). Its bound B holds for every plan, so it caps every
+    // case (proven, B is its objective and every case is pruned); the cases
+    // left are ordered again.
     if (!root_done && solved >= 1) {
       root_done = true;
       std::optional<PlanningResult> r = whole_root(left_s());
       if (r) {
         count_round(*r);
+        nodes += r->solve.nodes;
         all_by_start = false;
-        // (a root node cut by the time limit states no bound)
+        // (a search cut by the time limit states no bound)
         const bool known =
             (has_solution(r->solve.status) ||
              r->solve.status == SolveStatus::kNoSolutionAtLimit) &&
@@ -386,7 +388,7 @@ std::optional<PlanningResult> plan_until_cases(
       {"pruned", pruned},
       {"cut", n - solved - pruned},
   };
-  if (whole_root && root_done) st["until_cases"]["root_node"] = true;
+  if (whole_root && root_done) st["until_cases"]["whole_search"] = true;
   return out;
 }
 

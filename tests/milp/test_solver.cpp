@@ -711,7 +711,14 @@ TEST_CASE("isolated solves give the caller's results", "[solver]") {
   SolverOptions o = quick();
   auto isolated = make_isolated_solver(make_cbc_solver());
   CHECK(isolated->name() == "cbc");
-  for (const MilpModel& m : {knapsack(VarType::kBinary), assignment()}) {
+  // (the third with branching priorities, which the child gets too)
+  MilpModel prioritised = knapsack(VarType::kBinary);
+  prioritised.set_priority(2, 1);
+  prioritised.set_priority(0, 5);
+  REQUIRE(prioritised.has_priorities());
+  CHECK_FALSE(assignment().has_priorities());
+  for (const MilpModel& m :
+       {knapsack(VarType::kBinary), assignment(), prioritised}) {
     const SolveResult a = make_cbc_solver()->solve(m, o);
     const SolveResult b = isolated->solve(m, o);
     CHECK(b.status == a.status);

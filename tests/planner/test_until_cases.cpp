@@ -16,6 +16,7 @@
 #include "catlas/scenario.hpp"
 #include "catlas/solver.hpp"
 #include "planner/brute_force.hpp"
+#include "planner/encoder.hpp"
 #include "planner/until_cases.hpp"
 #include "temp_dir.hpp"
 
@@ -35,11 +36,11 @@ std::string until(int a, int b) {
 }
 
 // The plan of `sc` with the until cases on or off, and with or without the
-// whole formula's root node before them.
-PlanningResult round_of(const Scenario& sc, bool cases, bool root = true) {
+// whole formula's search before a second case.
+PlanningResult round_of(const Scenario& sc, bool cases, bool whole = true) {
   PlannerOptions o = exact_planner(true, 10);
   o.until_cases = cases;
-  o.until_root_node = root;
+  o.until_whole_search = whole;
   return plan_round(sc, sc.truth, uniform_omega(sc), o);
 }
 
@@ -122,11 +123,11 @@ TEST_CASE(
     REQUIRE(whole.plan.status == "optimal");
     CHECK(whole.satisfaction == Approx(best.satisfaction).margin(1e-6));
     CHECK_FALSE(whole.plan.statistics.contains("until_cases"));
-    // With the whole formula's root node first (which may settle the round)
-    // and without it (the cases decide unless the start does).
-    for (const bool root : {true, false}) {
-      INFO((root ? "with" : "without") << " the whole formula's root node");
-      const PlanningResult split = round_of(sc, true, root);
+    // With the whole formula's search (which may settle the round) and
+    // without it (the cases decide unless the start does).
+    for (const bool search : {true, false}) {
+      INFO((search ? "with" : "without") << " the whole formula's search");
+      const PlanningResult split = round_of(sc, true, search);
       REQUIRE(split.plan.status == "optimal");
       CHECK(split.satisfaction == Approx(best.satisfaction).margin(1e-6));
       // A plan on the scenario's horizon, checked by the referee on its own
@@ -145,9 +146,9 @@ TEST_CASE(
       CHECK(uc["solved"].get<int>() + uc["pruned"].get<int>() == w.b - w.a + 1);
       CHECK(uc["cut"] == 0);
       CHECK((uc["solved"].get<int>() >= 1 || uc.contains("by_whole_start")));
-      // The root node runs only before a second case.
-      if (uc.contains("root_node")) CHECK(root);
-      if (uc.contains("root_node")) CHECK(uc["solved"].get<int>() >= 1);
+      // The whole search runs only before a second case.
+      if (uc.contains("whole_search")) CHECK(search);
+      if (uc.contains("whole_search")) CHECK(uc["solved"].get<int>() >= 1);
       CHECK(uc["switch"].get<int>() >= w.a);
       CHECK(uc["switch"].get<int>() <= w.b);
       CHECK(st["best_bound"].get<double>() >= best.satisfaction - 1e-6);
@@ -184,12 +185,12 @@ TEST_CASE("until cases: the whole formula's start unproven, the cases run",
           "[planner][until_cases]") {
   // One robot at a: the best switch is 6 (11/12, the test below); the whole
   // formula's ceiling is above it, so the start proves nothing and, without
-  // the root node, the cases decide, the whole start's plan the one to beat.
+  // the whole search, the cases decide, the whole start's plan the one to beat.
   Setup s;
   s.spec = until(2, 6);
   const Scenario sc = s.build();
   const Best best = brute_force(sc, 0, Eigen::VectorXd(), {});
-  const PlanningResult r = round_of(sc, true, /*root=*/false);
+  const PlanningResult r = round_of(sc, true, /*whole=*/false);
   REQUIRE(r.plan.status == "optimal");
   CHECK(r.satisfaction == Approx(best.satisfaction).margin(1e-6));
   const auto& uc = r.plan.statistics["until_cases"];
@@ -197,13 +198,52 @@ TEST_CASE("until cases: the whole formula's start unproven, the cases run",
   CHECK(uc["solved"].get<int>() >= 1);
 }
 
-TEST_CASE("until cases: the whole formula's root node prunes a case",
+TEST_CASE("until cases: the whole search branches on the switch first",
+          "[planner][until_cases]") {
+  // until_switch_first gives branching priority 1 to the binaries that pick
+  // the window of each until evaluated at time 0, and to nothing else; the
+  // model is the same column for column.
+  Setup s;
+  s.spec = until(1, 3) + " && F[1,2] (" + until(0, 2) + ")";
+  const Scenario sc = s.build();
+  auto priorities = [&](bool first) {
+    EncoderOptions o;
+    o.alpha = 0;
+    o.until_switch_first = first;
+    const Encoding enc = encode(sc, sc.truth, uniform_omega(sc), o);
+    std::vector<std::string> marked;
+    for (const Variable& v : enc.model.variables())
+      if (v.priority > 0) {
+        CHECK(v.priority == 1);
+        CHECK(v.type == VarType::kBinary);
+        marked.push_back(v.name);
+      }
+    CHECK(enc.model.has_priorities() == !marked.empty());
+    return std::make_pair(marked, enc.model.num_variables());
+  };
+  const auto [on, columns_on] = priorities(true);
+  const auto [off, columns_off] = priorities(false);
+  CHECK(off.empty());
+  CHECK(columns_on == columns_off);
+  // The top until's windows s = 1..3 (and a constant operand's, if any),
+  // none of the untils below F, evaluated at 1 and 2.
+  REQUIRE(on.size() >= 2);
+  REQUIRE(on.size() <= 4);
+  const std::string prefix = on.front().substr(0, on.front().find('#'));
+  for (const std::string& name : on) {
+    INFO(name);
+    CHECK(name.rfind("betaU", 0) == 0);
+    CHECK(name.substr(0, name.find('#')) == prefix);  // one until's β_s
+  }
+}
+
+TEST_CASE("until cases: the whole formula's search prunes a case",
           "[planner][until_cases]") {
   // One robot at a on the line without a self-loop at b, U[0,3]: the cases
-  // are planned on K. Without the root node the first case solved leaves a
-  // second one whose own ceiling is above the optimum, so it is solved too;
-  // with it, CBC's root node on the whole model runs before that second case
-  // and its bound, which holds for every case, prunes it.
+  // are planned on K. Without the whole search the first case solved leaves
+  // a second one whose own ceiling is above the optimum, so it is solved
+  // too; with it, the whole model's search runs before that second case and
+  // its bound, which holds for every case, prunes it.
   Setup s;
   s.spec = until(0, 3);
   s.edges = R"([
@@ -213,7 +253,7 @@ TEST_CASE("until cases: the whole formula's root node prunes a case",
   const Scenario sc = s.build();
   const Best best = brute_force(sc, 0, Eigen::VectorXd(), {});
   const PlanningResult with = round_of(sc, true);
-  const PlanningResult without = round_of(sc, true, /*root=*/false);
+  const PlanningResult without = round_of(sc, true, /*whole=*/false);
   for (const PlanningResult* r : {&with, &without}) {
     REQUIRE(r->plan.status == "optimal");
     CHECK(r->satisfaction == Approx(best.satisfaction).margin(1e-6));
@@ -224,13 +264,13 @@ TEST_CASE("until cases: the whole formula's root node prunes a case",
   }
   const auto& on = with.plan.statistics["until_cases"];
   const auto& off = without.plan.statistics["until_cases"];
-  CHECK(on["root_node"] == true);
-  CHECK_FALSE(off.contains("root_node"));
+  CHECK(on["whole_search"] == true);
+  CHECK_FALSE(off.contains("whole_search"));
   CHECK(off["solved"] == 2);
   CHECK(on["solved"] == 1);
   CHECK(on["pruned"] == 3);
   CHECK(on["switch"] == off["switch"]);
-  // CBC's root node is no start: the round is not proven by starts alone.
+  // The whole search is no start: the round is not proven by starts alone.
   CHECK(with.plan.statistics["proven_by_start"] == false);
 }
 
@@ -245,7 +285,7 @@ TEST_CASE("until cases: a case whose ceiling cannot beat the best is pruned",
   Setup s;
   s.spec = until(2, 6);
   const Scenario sc = s.build();
-  const PlanningResult r = round_of(sc, true, /*root=*/false);
+  const PlanningResult r = round_of(sc, true, /*whole=*/false);
   REQUIRE(r.plan.status == "optimal");
   CHECK(r.satisfaction == Approx(11.0 / 12).margin(1e-6));
   const auto& uc = r.plan.statistics["until_cases"];

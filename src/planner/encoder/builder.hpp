@@ -168,7 +168,9 @@ class Builder {
   /// z ≤ max_i v_i: z ≤ Σ u_i, u_i ≤ v_i, u_i ≤ β_i, Σ β_i ≤ 1 (β binary; a
   /// constant operand becomes u's bound). Constant when an operand is 1 or
   /// all are constant; the operand itself when it is the only column.
-  Value max_of(std::vector<Value> operands, const std::string& name);
+  /// `priority` > 0: the β_i's branching priority (MilpModel::set_priority).
+  Value max_of(std::vector<Value> operands, const std::string& name,
+               int priority = 0);
   /// ζ[π,c,t] with n[q,c,t] − count·ζ ≥ 0 ∀q ∈ L⁻¹(π) (continuous for a
   /// count of 1, binary otherwise); constant 0 where the region is empty or
   /// some state of it cannot get `count` such robots at t; memoised.

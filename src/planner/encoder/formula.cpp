@@ -66,10 +66,13 @@ Value Builder::weighted_mean(const std::vector<std::pair<Value, double>>& parts,
   return e.value;
 }
 
-Value Builder::max_of(std::vector<Value> operands, const std::string& name) {
+Value Builder::max_of(std::vector<Value> operands, const std::string& name,
+                      int priority) {
   MaxColumns columns;
   const Emitted e = emit_max(enc_.model, operands, name, &columns);
   if (!e.fresh) return e.value;
+  if (priority > 0)
+    for (int beta : columns.beta) enc_.model.set_priority(beta, priority);
   MaxDerivation d;
   d.var = e.value.var;
   d.operands = std::move(columns.operands);
@@ -340,7 +343,10 @@ Value Builder::formula_value(const FormulaNode* node, int t) {
             ops.push_back(
                 weighted_mean(parts, "Uw" + tag + "@" + std::to_string(s)));
           }
-          return max_of(ops, "U" + tag);
+          // (the switch first: its window's binaries branched on first)
+          const int priority =
+              t == 0 && enc_.options.until_switch_first ? 1 : 0;
+          return max_of(ops, "U" + tag, priority);
         } else {
           static_assert(kUnhandledNode<T>,
                         "a formula node kind this visitor does not handle");
