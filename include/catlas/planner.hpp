@@ -25,10 +25,10 @@ struct EncoderOptions {
   /// allowed (others are fixed to 0). Empty: no restriction.
   std::unordered_map<int, std::vector<int>> allowed_starts;
   /// Branch on the switch of every until evaluated at time 0 first: the
-  /// binaries β_s that pick its window s (section 6, the max over the
-  /// windows) get branching priority 1, so that the solver's search splits
-  /// on the switch time before anything else (a hint to the solver; the
-  /// model is the same).
+  /// binaries β_s that pick its window s (the max over the windows,
+  /// docs/formulation.md section 6) get branching priority 1, so that the
+  /// solver's search splits on the switch time before anything else (a hint
+  /// to the solver; the model is the same).
   bool until_switch_first = false;
 };
 
