@@ -69,8 +69,9 @@ struct PlannerOptions {
   /// (docs/formulation.md section 6, "Until cases"). Not with write_lp or
   /// write_mps, which write the whole model.
   bool until_cases = true;
-  /// With until_cases and heuristic_start: before a second case is solved,
-  /// the whole model's exact solve from the whole formula's start, branching
+  /// With until_cases and heuristic_start: before a second case is solved
+  /// (before the first when the top two ceilings tie), the whole model's
+  /// exact solve from the whole formula's start, branching
   /// on the until's switch first (EncoderOptions::until_switch_first) within
   /// a node budget (200 nodes, not a time). Proven, it settles the round;
   /// otherwise its bound holds for every case and caps their ceilings, so

@@ -257,6 +257,9 @@ std::optional<PlanningResult> plan_until_cases(
     stopped_by = stronger_stopped_by(stopped_by,
                                      r.plan.statistics.value("stopped_by", ""));
   };
+  const bool tied_top =
+      n >= 2 &&
+      within_gap(ceiling[order[0]], ceiling[order[1]], options.solver.mip_gap);
   if (first_counts && has_solution(whole_start->solve.status)) {
     best = *whole_start;  // best_case −1: the whole formula's start
     count_round(*whole_start);
@@ -279,7 +282,10 @@ std::optional<PlanningResult> plan_until_cases(
     // a node budget). Its bound B holds for every plan, so it caps every
     // case (proven, B is its objective and every case is pruned); the cases
     // left are ordered again.
-    if (!root_done && solved >= 1) {
+    // (before the first already when the top ceiling is shared: a first
+    // case then prunes the others only at that ceiling, which the whole
+    // start did not reach)
+    if (!root_done && (solved >= 1 || tied_top)) {
       root_done = true;
       std::optional<PlanningResult> r = whole_root(left_s());
       if (r) {

@@ -70,7 +70,8 @@ using CaseRound = std::function<PlanningResult(
 ///
 /// `whole_root` (may be empty) plans the whole formula with the solver's
 /// search within a node budget (branching on the switch first) in the time
-/// it is given; it is called once, before a second case would be solved:
+/// it is given; it is called once, before a second case would be solved (or
+/// before the first when the two highest ceilings are within the gap):
 /// its bound B caps every case's ceiling and bound (a proven search prunes
 /// them all), its plan is taken when better, and the cases left are ordered
 /// again (`until_cases.whole_search`).

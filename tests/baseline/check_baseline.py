@@ -29,7 +29,9 @@ model now runs before the second case (until_cases.root_node) and its bound
 prunes that case; the root's plan of the whole model, the same plan and
 objective, is the result, so the statistics give the whole model's sizes.
 That step is now the whole model's search within a node budget, branching on
-the switch first (until_cases.whole_search): the same plan, nodes and sizes.
+the switch first (until_cases.whole_search): the same plan, nodes and sizes;
+its two cases' ceilings tie, so it runs before the first and proves the round
+(solved 0, pruned 2).
 """
 import json
 import pathlib

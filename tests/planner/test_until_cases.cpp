@@ -145,10 +145,13 @@ TEST_CASE(
       const Interval w = until_cases(sc.formula)->interval;
       CHECK(uc["solved"].get<int>() + uc["pruned"].get<int>() == w.b - w.a + 1);
       CHECK(uc["cut"] == 0);
-      CHECK((uc["solved"].get<int>() >= 1 || uc.contains("by_whole_start")));
-      // The whole search runs only before a second case.
+      // The whole search runs only when asked for, before a second case or,
+      // with the top ceiling shared, before the first; run before any case,
+      // it settled the round (every case pruned) or the cases went on.
       if (uc.contains("whole_search")) CHECK(search);
-      if (uc.contains("whole_search")) CHECK(uc["solved"].get<int>() >= 1);
+      CHECK((uc["solved"].get<int>() >= 1 || uc.contains("by_whole_start") ||
+             (uc.contains("whole_search") &&
+              uc["pruned"].get<int>() == w.b - w.a + 1)));
       CHECK(uc["switch"].get<int>() >= w.a);
       CHECK(uc["switch"].get<int>() <= w.b);
       CHECK(st["best_bound"].get<double>() >= best.satisfaction - 1e-6);
@@ -272,6 +275,37 @@ TEST_CASE("until cases: the whole formula's search prunes a case",
   CHECK(on["switch"] == off["switch"]);
   // The whole search is no start: the round is not proven by starts alone.
   CHECK(with.plan.statistics["proven_by_start"] == false);
+}
+
+TEST_CASE("until cases: a shared top ceiling runs the whole search first",
+          "[planner][until_cases]") {
+  // One robot at a wanted at left (a) before the switch and at right (c) at
+  // it, U[2,4]: every case's formula bound is 1 (each side alone can hold),
+  // so the top ceiling is shared and a first case could prune the others
+  // only at 1, above the optimum 7/8 (left until 2, right at 4). The whole
+  // search runs before any case and proves the round; without it all three
+  // cases are solved.
+  Setup s;
+  s.spec = "T(0, left, {(x,1)}) U[2,4] " + std::string(kB);
+  const Scenario sc = s.build();
+  const Best best = brute_force(sc, 0, Eigen::VectorXd(), {});
+  REQUIRE(best.satisfaction == Approx(7.0 / 8).margin(1e-9));
+  const PlanningResult with = round_of(sc, true);
+  const PlanningResult without = round_of(sc, true, /*whole=*/false);
+  for (const PlanningResult* r : {&with, &without}) {
+    REQUIRE(r->plan.status == "optimal");
+    CHECK(r->satisfaction == Approx(best.satisfaction).margin(1e-6));
+    CHECK(monitor_plan(sc, r->plan, sc.truth).satisfaction ==
+          Approx(best.satisfaction).margin(1e-6));
+  }
+  const auto& on = with.plan.statistics["until_cases"];
+  const auto& off = without.plan.statistics["until_cases"];
+  CHECK(on["whole_search"] == true);
+  CHECK(on["solved"] == 0);
+  CHECK(on["pruned"] == 3);
+  CHECK(off["solved"] == 3);
+  CHECK(on["switch"] == 4);
+  CHECK(off["switch"] == 4);
 }
 
 TEST_CASE("until cases: a case whose ceiling cannot beat the best is pruned",
