@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The shape suite's missions on maps with rooms (tests/data/shapes/r-*.json).
+"""The shape suite's missions on maps with rooms (tests/data/shapes/r9-*.json, rc-*.json).
 
 Writes, for each mission, the scenario NAME.json and a witness plan
 NAME.witness.json next to it, and prints the mission's cases.tsv line. The

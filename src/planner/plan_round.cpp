@@ -292,7 +292,7 @@ enum class ExactSolve { kFull, kWholeSearch, kNone };
 /// and the shape suite's missions on maps with rooms (docs/results.md): the
 /// whole model, branching on the switch first, proves those it proves in at
 /// most 148 nodes, and 200 nodes of a model the cases settle cost them
-/// 6–11 s.
+/// 10–12 s (until-red-yellow, until-case-study-tasks).
 constexpr long long kUntilWholeNodes = 200;
 
 /// The round on the whole formula: the start on the graph (for a large
