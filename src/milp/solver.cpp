@@ -94,6 +94,7 @@ SolveResult SolverBackend::solve(const MilpModel& model,
         continue;
       }
       new_index[j] = reduced.add_variable(v.name, v.type, v.lb, v.ub, v.obj);
+      if (v.priority > 0) reduced.set_priority(new_index[j], v.priority);
       if (!o.mip_start.empty()) ro.mip_start.push_back(o.mip_start[j]);
     }
     reduced.set_objective_offset(offset);

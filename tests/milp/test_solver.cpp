@@ -707,6 +707,40 @@ TEST_CASE("solver a model CBC preprocesses to two rows", "[solver]") {
   CHECK(m.max_violation(r.values) < 1e-9);
 }
 
+namespace {
+// A backend that keeps the model it is handed and solves it with CBC.
+class KeepingBackend : public SolverBackend {
+ public:
+  std::string name() const override { return "keeping"; }
+  MilpModel seen;
+
+ protected:
+  SolveResult do_solve(const MilpModel& model, const SolverOptions& options,
+                       Clock::time_point) override {
+    seen = model;
+    return make_cbc_solver()->solve(model, options);
+  }
+};
+}  // namespace
+
+TEST_CASE("branching priorities reach the backend past fixed columns",
+          "[solver]") {
+  // Column 0 fixed (substituted out before the backend), 2 and 3 with
+  // priorities: the backend's model keeps them on the columns left.
+  MilpModel m = knapsack(VarType::kBinary);
+  m.set_bounds(0, 1, 1);
+  m.set_priority(2, 3);
+  m.set_priority(3, 1);
+  KeepingBackend backend;
+  const SolveResult r = backend.solve(m, quick());
+  REQUIRE(r.status == SolveStatus::kOptimal);
+  REQUIRE(backend.seen.num_variables() == 3);
+  for (const Variable& v : backend.seen.variables()) {
+    INFO(v.name);
+    CHECK(v.priority == (v.name == "x2" ? 3 : v.name == "x3" ? 1 : 0));
+  }
+}
+
 TEST_CASE("isolated solves give the caller's results", "[solver]") {
   SolverOptions o = quick();
   auto isolated = make_isolated_solver(make_cbc_solver());
