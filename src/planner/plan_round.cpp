@@ -484,13 +484,14 @@ PlanningResult plan_round(const Scenario& sc, const Eigen::MatrixXd& stocks,
             std::max(1e-3, options.solver.time_limit_s - seconds_since(t0));
       }
       // The whole model's search from that start, branching on the switch
-      // first, before a second case is solved: proven, it settles the
-      // round; otherwise its bound caps every case's.
-      detail::WholeRoot root;
+      // first, before a second case is solved (or the first, when the top
+      // ceilings tie): proven, it settles the round; otherwise its bound
+      // caps every case's.
+      detail::WholeSearch search;
       if (first && options.until_whole_search &&
           has_solution(first->solve.status) &&
           first->plan.statistics.value("model_built", true)) {
-        root = [&](double left_s) {
+        search = [&](double left_s) {
           PlannerOptions o = options;
           o.solver.time_limit_s = std::max(1e-3, left_s);
           o.encoder.until_switch_first = true;
@@ -503,9 +504,9 @@ PlanningResult plan_round(const Scenario& sc, const Eigen::MatrixXd& stocks,
           return std::optional<PlanningResult>(std::move(r));
         };
       }
-      if (auto r =
-              detail::plan_until_cases(sc, stocks, omega, rest, backend, *cases,
-                                       whole, first ? &*first : nullptr, root))
+      if (auto r = detail::plan_until_cases(sc, stocks, omega, rest, backend,
+                                            *cases, whole,
+                                            first ? &*first : nullptr, search))
         return std::move(*r);
     }
   }

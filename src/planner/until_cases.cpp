@@ -156,7 +156,7 @@ std::optional<PlanningResult> plan_until_cases(
     const Scenario& sc, const Eigen::MatrixXd& stocks,
     const Eigen::VectorXd& omega, const PlannerOptions& options,
     MilpSolver& solver, const UntilCases& cases, const CaseRound& round,
-    const PlanningResult* whole_start, const WholeRoot& whole_root) {
+    const PlanningResult* whole_start, const WholeSearch& whole_search) {
   const auto begin = std::chrono::steady_clock::now();
   auto left_s = [&] {
     return options.solver.time_limit_s -
@@ -241,7 +241,7 @@ std::optional<PlanningResult> plan_until_cases(
   // Solve them, best ceiling first.
   std::optional<PlanningResult> best;
   int best_case = -1, solved = 0, pruned = 0;
-  bool all_by_start = true, cut = false, root_done = !whole_root;
+  bool all_by_start = true, cut = false, search_done = !whole_search;
   std::vector<double> upper(n, -std::numeric_limits<double>::infinity());
   long long nodes = 0;
   double build_s = 0, solve_s = 0, heuristic_s = 0, margin_s = 0;
@@ -285,9 +285,9 @@ std::optional<PlanningResult> plan_until_cases(
     // (before the first already when the top ceiling is shared: a first
     // case then prunes the others only at that ceiling, which the whole
     // start did not reach)
-    if (!root_done && (solved >= 1 || tied_top)) {
-      root_done = true;
-      std::optional<PlanningResult> r = whole_root(left_s());
+    if (!search_done && (solved >= 1 || tied_top)) {
+      search_done = true;
+      std::optional<PlanningResult> r = whole_search(left_s());
       if (r) {
         count_round(*r);
         nodes += r->solve.nodes;
@@ -394,7 +394,7 @@ std::optional<PlanningResult> plan_until_cases(
       {"pruned", pruned},
       {"cut", n - solved - pruned},
   };
-  if (whole_root && root_done) st["until_cases"]["whole_search"] = true;
+  if (whole_search && search_done) st["until_cases"]["whole_search"] = true;
   return out;
 }
 

@@ -68,19 +68,19 @@ using CaseRound = std::function<PlanningResult(
 /// order of its values on them. `switch` is then the case the plan scores
 /// best on (the monitor's value on each φ_c).
 ///
-/// `whole_root` (may be empty) plans the whole formula with the solver's
+/// `whole_search` (may be empty) plans the whole formula with the solver's
 /// search within a node budget (branching on the switch first) in the time
 /// it is given; it is called once, before a second case would be solved (or
 /// before the first when the two highest ceilings are within the gap):
 /// its bound B caps every case's ceiling and bound (a proven search prunes
 /// them all), its plan is taken when better, and the cases left are ordered
 /// again (`until_cases.whole_search`).
-using WholeRoot = std::function<std::optional<PlanningResult>(double)>;
+using WholeSearch = std::function<std::optional<PlanningResult>(double)>;
 std::optional<PlanningResult> plan_until_cases(
     const Scenario& scenario, const Eigen::MatrixXd& stocks,
     const Eigen::VectorXd& omega, const PlannerOptions& options,
     MilpSolver& solver, const UntilCases& cases, const CaseRound& round,
     const PlanningResult* whole_start = nullptr,
-    const WholeRoot& whole_root = {});
+    const WholeSearch& whole_search = {});
 
 }  // namespace catlas::detail
