@@ -25,10 +25,15 @@
 #include "planner/encoder.hpp"
 #include "planner/exact_solve.hpp"
 #include "planner/graph_start.hpp"
+#include "planner/shape_cases.hpp"
 #include "scoped_limits.hpp"
 
 using namespace catlas;
 using namespace catlas::detail;
+using catlas::testing::alpha_of;
+using catlas::testing::read_shape_cases;
+using catlas::testing::ShapeCase;
+using catlas::testing::shapes_dir;
 using catlas_test::ScopedMemoryLimit;
 
 namespace {
@@ -57,46 +62,6 @@ bool model_built(const PlanningResult& r) {
 double graph_round_limit(const Scenario& sc) {
   const ScopedMemoryLimit probe(1);
   return estimate_graph_round_bytes(sc) * 16.0 / 15.0 + (1 << 20);
-}
-
-/// The shape suite's cases whose planner runs the ctest checks (name, optimum
-/// J_sat, α).
-struct ShapeRow {
-  std::string name;
-  double optimum = 0;
-  double alpha = 0;
-};
-
-std::vector<ShapeRow> shape_rows() {
-  const std::string dir =
-      std::string(CATLAS_SOURCE_DIR) + "/tests/data/shapes/";
-  std::ifstream in(dir + "cases.tsv");
-  REQUIRE(in);
-  std::vector<ShapeRow> out;
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    std::vector<std::string> f;
-    std::string field;
-    std::istringstream fields(line);
-    while (std::getline(fields, field, '\t')) f.push_back(field);
-    REQUIRE(f.size() == 6);
-    // (the missions checked by a witness plan: in the benchmark)
-    if (f[2] == "bench" || f[2] == "witness") continue;
-    ShapeRow row;
-    row.name = dir + f[0] + ".json";
-    const size_t slash = f[4].find('/');
-    row.optimum = slash == std::string::npos
-                      ? std::stod(f[4])
-                      : std::stod(f[4].substr(0, slash)) /
-                            std::stod(f[4].substr(slash + 1));
-    std::istringstream args(f[3]);
-    std::string word;
-    while (args >> word)
-      if (word == "--alpha") args >> row.alpha;
-    out.push_back(row);
-  }
-  return out;
 }
 
 }  // namespace
@@ -203,12 +168,13 @@ TEST_CASE("graph start: a round proven on the graph has the model's optimum",
 TEST_CASE("graph start: the shape suite's optima with the start on the graph",
           "[planner][graph-start][shapes-suite]") {
   int proven_on_graph = 0;
-  for (const ShapeRow& row : shape_rows()) {
+  for (const ShapeCase& row : read_shape_cases()) {
+    if (!row.planned_in_ctest()) continue;
     INFO(row.name);
-    const Scenario sc = load_scenario(row.name);
+    const Scenario sc = load_scenario(shapes_dir() + row.name + ".json");
     const PlanningResult r =
         plan_round(sc, sc.truth, uniform_omega(sc),
-                   options_with(GraphFirst::kAlways, row.alpha));
+                   options_with(GraphFirst::kAlways, alpha_of(row)));
     CHECK(r.solve.status == SolveStatus::kOptimal);
     CHECK(r.satisfaction <= row.optimum + 1e-6);
     CHECK(r.satisfaction >= row.optimum * (1 - 1e-3) - 1e-6);

@@ -16,77 +16,12 @@
 #include "catlas/scenario.hpp"
 #include "catlas/solver.hpp"
 #include "planner/brute_force.hpp"
+#include "planner/shape_cases.hpp"
 
 using namespace catlas;
 using namespace catlas::testing;
 
 namespace {
-
-std::string shapes_dir() {
-  return std::string(CATLAS_SOURCE_DIR) + "/tests/data/shapes/";
-}
-
-/// One row of cases.tsv.
-struct ShapeCase {
-  std::string name;
-  std::string shape;
-  /// "brute", "hand" (both in the ctest), "witness" (the witness plan in the
-  /// ctest, the planner in the benchmark) or "bench"
-  std::string check;
-  std::string args;  ///< the `catlas plan` options of the case
-  double optimum = -1;
-  std::string how;
-};
-
-/// "a/b" or a decimal number.
-double fraction(const std::string& text) {
-  const size_t slash = text.find('/');
-  if (slash == std::string::npos) return std::stod(text);
-  return std::stod(text.substr(0, slash)) / std::stod(text.substr(slash + 1));
-}
-
-std::vector<std::string> split_tabs(const std::string& line) {
-  std::vector<std::string> out;
-  std::string field;
-  std::istringstream in(line);
-  while (std::getline(in, field, '\t')) out.push_back(field);
-  return out;
-}
-
-std::vector<ShapeCase> read_cases() {
-  std::ifstream in(shapes_dir() + "cases.tsv");
-  REQUIRE(in);
-  std::vector<ShapeCase> out;
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    const std::vector<std::string> f = split_tabs(line);
-    INFO(line);
-    REQUIRE(f.size() == 6);
-    out.push_back({f[0], f[1], f[2], f[3], fraction(f[4]), f[5]});
-  }
-  return out;
-}
-
-/// The options a case gives: `--stocks truth` and `--alpha A` only.
-double alpha_of(const ShapeCase& c) {
-  std::istringstream in(c.args);
-  std::string word;
-  double alpha = -1;
-  bool truth = false;
-  while (in >> word) {
-    if (word == "--alpha") {
-      in >> word;
-      alpha = std::stod(word);
-    } else if (word == "--stocks") {
-      in >> word;
-      truth = word == "truth";
-    }
-  }
-  REQUIRE(truth);
-  REQUIRE(alpha >= 0);
-  return alpha;
-}
 
 /// The planner as the benchmark runs it: one thread, the scenario's gap
 /// (0.001), with its start.
@@ -102,7 +37,7 @@ PlanningResult plan_case(const Scenario& sc, double alpha) {
 }  // namespace
 
 TEST_CASE("shape suite: the table", "[planner][shapes-suite]") {
-  const std::vector<ShapeCase> cases = read_cases();
+  const std::vector<ShapeCase> cases = read_shape_cases();
   CHECK(cases.size() >= 24);
   int grids = 0, map = 0, witnessed = 0;
   for (const ShapeCase& c : cases) {
@@ -126,7 +61,7 @@ TEST_CASE("shape suite: the table", "[planner][shapes-suite]") {
 
 TEST_CASE("shape suite: the witness plans score the kept optimum",
           "[planner][shapes-suite]") {
-  for (const ShapeCase& c : read_cases()) {
+  for (const ShapeCase& c : read_shape_cases()) {
     if (c.check != "witness") continue;
     INFO(c.name);
     const Scenario sc = load_scenario(shapes_dir() + c.name + ".json");
@@ -140,7 +75,7 @@ TEST_CASE("shape suite: the witness plans score the kept optimum",
 
 TEST_CASE("shape suite: the brute force finds the kept optimum",
           "[planner][shapes-suite]") {
-  for (const ShapeCase& c : read_cases()) {
+  for (const ShapeCase& c : read_shape_cases()) {
     if (c.check != "brute") continue;
     INFO(c.name);
     const Scenario sc = load_scenario(shapes_dir() + c.name + ".json");
@@ -157,8 +92,8 @@ TEST_CASE("shape suite: the brute force finds the kept optimum",
 // each: the benchmark runs them (scripts/bench.sh, SHAPES_ONLY=1).
 TEST_CASE("shape suite: the planner proves the kept optimum",
           "[planner][shapes-suite]") {
-  for (const ShapeCase& c : read_cases()) {
-    if (c.check == "bench" || c.check == "witness") continue;
+  for (const ShapeCase& c : read_shape_cases()) {
+    if (!c.planned_in_ctest()) continue;
     INFO(c.name);
     const Scenario sc = load_scenario(shapes_dir() + c.name + ".json");
     const PlanningResult r = plan_case(sc, alpha_of(c));
