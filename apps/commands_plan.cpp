@@ -33,7 +33,21 @@ int run_plan(const PlanCommandOptions& o, const SettingOptions& options) {
   const Scenario sc = load_scenario(o.scenario);
   // The settings in force: the options given over the scenario's (the
   // table's defaults where it has none; plan's own α and ε).
-  const SettingValues settings = settings_in_force(sc, "plan", options.given());
+  SettingValues given = options.given();
+  // The older spellings of the search switches (--no-heuristic is
+  // --heuristic off), given as those settings.
+  for (const auto& [off, id] : {std::pair{o.no_heuristic, Setting::kHeuristic},
+                                {o.no_until_cases, Setting::kUntilCases},
+                                {o.no_until_search, Setting::kUntilSearch}}) {
+    if (!off) continue;
+    const std::string& flag = setting_record(id).flag;
+    if (given.count(id))
+      throw InputError(
+          "cli.plan_option", SourceLocation{},
+          "--no-" + flag.substr(2) + " is " + flag + " off: give one of them");
+    given[id] = {false, SettingSource::kOption};
+  }
+  const SettingValues settings = settings_in_force(sc, "plan", given);
   const double risk = settings.at(Setting::kRisk).value.get<double>();
   for (const std::string& out : {o.output, o.write_lp, o.write_mps})
     guard_output(out,
@@ -76,9 +90,6 @@ int run_plan(const PlanCommandOptions& o, const SettingOptions& options) {
   po.solver.log = o.verbose;
   po.write_lp = o.write_lp;
   po.write_mps = o.write_mps;
-  po.heuristic_start = !o.no_heuristic;
-  po.until_cases = !o.no_until_cases;
-  po.until_whole_search = !o.no_until_search;
   // A round that starts on the graph checks the model's size itself, when it
   // has to build the model.
   if (!graph_first(sc, po)) check_model_size(sc);
@@ -185,16 +196,11 @@ Command add_plan_command(CLI::App& parent) {
   app->add_option("--write-mps", o->write_mps,
                   "Also write the model as an MPS file")
       ->check(file_name());
-  app->add_flag(
-      "--no-heuristic", o->no_heuristic,
-      "Hand the plain model to CBC, without the constructive MIP start");
-  app->add_flag("--no-until-cases", o->no_until_cases,
-                "Solve the round on the whole formula, not one case per "
-                "switch time of an until at time 0 (docs/planner.md)");
-  app->add_flag("--no-until-search", o->no_until_search,
-                "With the until cases: no search of the whole model "
-                "(branching on the switch first, 200 nodes) before a second "
-                "case");
+  // The older spellings of --heuristic off, --until-cases off and
+  // --until-search off.
+  app->add_flag("--no-heuristic", o->no_heuristic, "--heuristic off");
+  app->add_flag("--no-until-cases", o->no_until_cases, "--until-cases off");
+  app->add_flag("--no-until-search", o->no_until_search, "--until-search off");
   app->add_flag("--verbose", o->verbose, "Show the solver log");
   return {app, [o, settings] {
             settings->apply_limits();

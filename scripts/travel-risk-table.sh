@@ -30,13 +30,19 @@ scenario=examples/planetary-travel.json
 mkdir -p "$out"
 [ -x "$catlas" ] || { echo "no $catlas: build first" >&2; exit 2; }
 
-# One line per run: EPS REPAIR SEED.
+# One line per run: EPS REPAIR SEED, seed by seed, so that a run stopped
+# part way has every setting for its first seeds (start it again to go on,
+# or print the tables of those seeds with smaller SEEDS and CHECK_SEEDS).
 runs() {
-  for eps in $risks; do
-    for repair in off on; do
-      local last=$seeds
-      [ "$repair" = off ] && [ "$check_seeds" -gt "$seeds" ] && last=$check_seeds
-      for s in $(seq 1 "$last"); do echo "$eps $repair $s"; done
+  local last=$seeds
+  [ "$check_seeds" -gt "$seeds" ] && last=$check_seeds
+  for s in $(seq 1 "$last"); do
+    for eps in $risks; do
+      for repair in off on; do
+        [ "$repair" = on ] && [ "$s" -gt "$seeds" ] && continue
+        [ "$repair" = off ] && [ "$s" -gt "$seeds" ] && [ "$s" -gt "$check_seeds" ] && continue
+        echo "$eps $repair $s"
+      done
     done
   done
 }
@@ -53,7 +59,7 @@ one_run() {
 export -f one_run
 export out catlas scenario max_iterations time_limit
 start=$(date +%s)
-runs | xargs -P "$jobs" -L 1 bash -c 'one_run "$@"' _
+runs | xargs -P "$jobs" -L 1 bash -c 'one_run "$@" || exit 255' _
 echo "runs: $(( $(date +%s) - start )) s wall" >&2
 
 python3 - "$out" "$risks" "$seeds" "$check_seeds" <<'EOF'

@@ -112,6 +112,14 @@ struct SolverSettings {
   bool isolate = setting_default(Setting::kIsolate) != 0;
   /// The solver backend's id ("cbc", "cbc-program"; SolverOptions::backend).
   std::string backend = "cbc";
+  /// The constructive MIP start (PlannerOptions::heuristic_start).
+  bool heuristic = setting_default(Setting::kHeuristic) != 0;
+  /// One round per switch time of an until at time 0
+  /// (PlannerOptions::until_cases).
+  bool until_cases = setting_default(Setting::kUntilCases) != 0;
+  /// The whole search before a second until case
+  /// (PlannerOptions::until_whole_search).
+  bool until_search = setting_default(Setting::kUntilSearch) != 0;
 };
 
 // --- dynamics ---

@@ -67,9 +67,10 @@ def plan(scenario: Scenario, *, stocks: Stocks = "truth",
          exploration_weight: Optional[float] = None,
          time_limit: Optional[float] = None, threads: Optional[int] = None,
          gap: Optional[float] = None, travel_penalty: float = 0.0,
-         heuristic: bool = True, verbose: bool = False,
+         heuristic: Optional[bool] = None, verbose: bool = False,
          travel_risk: Optional[float] = None,
-         until_cases: bool = True) -> PlanResult:
+         until_cases: Optional[bool] = None,
+         until_search: Optional[bool] = None) -> PlanResult:
     """Plans one round, as ``catlas plan`` does: builds the MILP, solves it
     with CBC (the GIL released), decodes one trajectory per robot and
     re-scores the plan with the independent monitor.
@@ -81,13 +82,16 @@ def plan(scenario: Scenario, *, stocks: Stocks = "truth",
     exploration_weight: w in J_sat + w·alpha·J_exp (the scenario's);
     time_limit (s, > 0), threads and gap: the scenario's solver settings
     unless given, as in the CLI; travel_penalty: subtract it times the
-    travel time of every move; heuristic: hand CBC the constructive plan as
-    a MIP start; verbose: CBC's log on stderr; travel_risk: in a scenario
-    with travel uncertainty, plan on durations under which the plan succeeds
-    with probability >= 1 - travel_risk (catlas plan --travel-risk; the
-    scenario's loop.travel_risk, else the nominal weights); until_cases:
-    solve a formula with an until at time 0 one switch time at a time
-    (False is catlas plan --no-until-cases). No plan is ``result.plan is
+    travel time of every move; verbose: CBC's log on stderr; travel_risk: in
+    a scenario with travel uncertainty, plan on durations under which the
+    plan succeeds with probability >= 1 - travel_risk (catlas plan
+    --travel-risk; the scenario's loop.travel_risk, else the nominal
+    weights). The search, each the scenario's solver setting unless given
+    (docs/settings.md): heuristic, hand CBC the constructive plan as a MIP
+    start (catlas plan --heuristic); until_cases, solve a formula with an
+    until at time 0 one switch time at a time (--until-cases);
+    until_search, with the cases, a search of the whole model before a
+    second case (--until-search). No plan is ``result.plan is
     None`` (``bool(result)`` false), not an exception; bad input raises
     catlas.InputError."""
     return _catlas.plan(
@@ -95,7 +99,7 @@ def plan(scenario: Scenario, *, stocks: Stocks = "truth",
         exploration_weight=exploration_weight, time_limit=time_limit,
         threads=threads, gap=gap, travel_penalty=travel_penalty,
         heuristic=heuristic, verbose=verbose, travel_risk=travel_risk,
-        until_cases=until_cases)
+        until_cases=until_cases, until_search=until_search)
 
 
 @_keywords
@@ -265,7 +269,10 @@ def run(scenario: Scenario, *, seed: Optional[int] = None,
         risk: Optional[float] = None, repair: Optional[bool] = None,
         journal: Optional[Path] = None, resume: Optional[Path] = None,
         progress: Progress = False,
-        travel_risk: Optional[float] = None) -> RunResult:
+        travel_risk: Optional[float] = None,
+        heuristic: Optional[bool] = None,
+        until_cases: Optional[bool] = None,
+        until_search: Optional[bool] = None) -> RunResult:
     """The iterative loop, as ``catlas run`` does: plan on the belief,
     execute, observe, update the Kalman filters, decay alpha, until the
     planned satisfaction is stable and executed as planned.
@@ -286,7 +293,9 @@ def run(scenario: Scenario, *, seed: Optional[int] = None,
     set to max_iterations when None). journal: a path written after every
     iteration (catlas run -o); resume: a journal to go on with (catlas run
     --resume); travel_risk: plan each round on durations under which it
-    succeeds with probability >= 1 - travel_risk (catlas run --travel-risk).
+    succeeds with probability >= 1 - travel_risk (catlas run --travel-risk);
+    heuristic, until_cases and until_search: the search of every round, as
+    in catlas.plan (catlas run --heuristic, --until-cases, --until-search).
     Ctrl-C stops after the current iteration and raises KeyboardInterrupt
     with the partial RunResult in its .result."""
     execute: Any = executor
@@ -302,7 +311,8 @@ def run(scenario: Scenario, *, seed: Optional[int] = None,
         exploration_weight=exploration_weight, oracle=oracle, risk=risk,
         repair=repair, journal=journal, resume=resume,
         progress=None if progress is False else progress,
-        travel_risk=travel_risk)
+        travel_risk=travel_risk, heuristic=heuristic, until_cases=until_cases,
+        until_search=until_search)
 
 
 # ---- what the classes have in Python ---------------------------------------

@@ -267,9 +267,10 @@ def plan(scenario: Scenario, *, stocks: _Stocks = ..., omega: _Omega = ...,
          alpha: float = ..., exploration_weight: Optional[float] = ...,
          time_limit: Optional[float] = ..., threads: Optional[int] = ...,
          gap: Optional[float] = ..., travel_penalty: float = ...,
-         heuristic: bool = ..., verbose: bool = ...,
+         heuristic: Optional[bool] = ..., verbose: bool = ...,
          travel_risk: Optional[float] = ...,
-         until_cases: bool = ...) -> PlanResult: ...
+         until_cases: Optional[bool] = ...,
+         until_search: Optional[bool] = ...) -> PlanResult: ...
 def check(scenario: Scenario, plan: Union[Plan, _Path], *,
           stocks: _Stocks = ...) -> CheckReport: ...
 def render(scenario: Scenario, *, plan: Optional[Union[Plan, _Path]] = ...,
@@ -285,7 +286,10 @@ def run(scenario: Scenario, *, seed: Optional[int] = ...,
         risk: Optional[float] = ..., repair: Optional[bool] = ...,
         journal: Optional[_Path] = ..., resume: Optional[_Path] = ...,
         progress: Any = ...,
-        travel_risk: Optional[float] = ...) -> RunResult: ...
+        travel_risk: Optional[float] = ...,
+        heuristic: Optional[bool] = ...,
+        until_cases: Optional[bool] = ...,
+        until_search: Optional[bool] = ...) -> RunResult: ...
 def _replayed_satisfaction(scenario: Scenario, plan: Plan) -> float: ...
 def simulate(scenario: Scenario, plan: Union[Plan, _Path],
              rng: Union[Random, int], *,

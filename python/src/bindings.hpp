@@ -54,6 +54,9 @@ double number_argument(py::handle value, const std::string& name, double lo,
                        double hi, bool lo_open = false);
 // number_argument in [0, kMaxMagnitude] (the CLI's weights and gaps).
 double non_negative(py::handle value, const std::string& name);
+// A switch: True or False, or `fallback` for None (the scenario's value);
+// anything else is a located error naming `name`.
+bool switch_argument(py::handle value, const std::string& name, bool fallback);
 
 // Stocks H x Q from a Python argument: "truth", "zero", "plan" (the stocks
 // `plan` declares; only when `plan` is given), a file name, a dict

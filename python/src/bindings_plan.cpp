@@ -64,8 +64,9 @@ PlanOutcome plan_call(const Scenario& sc, py::handle stocks_arg,
                       py::handle omega_arg, py::handle alpha,
                       py::handle exploration_weight, py::handle time_limit,
                       py::handle threads, py::handle gap,
-                      py::handle travel_penalty, bool heuristic, bool verbose,
-                      py::handle travel_risk, bool until_cases) {
+                      py::handle travel_penalty, py::handle heuristic,
+                      bool verbose, py::handle travel_risk,
+                      py::handle until_cases, py::handle until_search) {
   const Eigen::MatrixXd stocks = stocks_argument(sc, stocks_arg, nullptr);
   const Eigen::VectorXd omega = omega_argument(sc, omega_arg);
   // The ranges of catlas plan's options (docs/limits.md).
@@ -90,8 +91,13 @@ PlanOutcome plan_call(const Scenario& sc, py::handle stocks_arg,
   po.solver.isolate = sc.solver.isolate;
   po.solver.backend = sc.solver.backend;
   po.solver.log = verbose;
-  po.heuristic_start = heuristic;
-  po.until_cases = until_cases;
+  // The search switches: the scenario's unless given, as catlas plan.
+  po.heuristic_start =
+      switch_argument(heuristic, "heuristic", sc.solver.heuristic);
+  po.until_cases =
+      switch_argument(until_cases, "until_cases", sc.solver.until_cases);
+  po.until_whole_search =
+      switch_argument(until_search, "until_search", sc.solver.until_search);
   double eps = sc.loop.travel_risk;
   if (!travel_risk.is_none()) {
     const std::optional<double> given = real_number(travel_risk);
@@ -126,7 +132,8 @@ PlanOutcome plan_call(const Scenario& sc, py::handle stocks_arg,
                  {"threads", po.solver.threads},
                  {"isolate", po.solver.isolate},
                  {"heuristic", po.heuristic_start},
-                 {"until_cases", po.until_cases}};
+                 {"until_cases", po.until_cases},
+                 {"until_search", po.until_whole_search}};
   out.nodes = r.solve.nodes;
   out.solve_seconds = r.solve_seconds;
   out.build_seconds = r.build_seconds;
@@ -580,7 +587,8 @@ void bind_plan(py::module_& m) {
           [](const PlanOutcome& o) { return from_json_value(o.options); },
           "The settings the round was planned with: {'alpha', "
           "'exploration_weight', 'travel_penalty', 'time_limit', 'gap', "
-          "'threads', 'isolate', 'heuristic', 'until_cases'} (the "
+          "'threads', 'isolate', 'heuristic', 'until_cases', "
+          "'until_search'} (the "
           "scenario's where "
           "catlas.plan was not given them, as catlas plan)")
       .def_readonly("success_probability", &PlanOutcome::success_probability,
@@ -623,12 +631,14 @@ void bind_plan(py::module_& m) {
         py::arg("alpha") = 0.0, py::arg("exploration_weight") = py::none(),
         py::arg("time_limit") = py::none(), py::arg("threads") = py::none(),
         py::arg("gap") = py::none(), py::arg("travel_penalty") = 0.0,
-        py::arg("heuristic") = true, py::arg("verbose") = false,
-        py::arg("travel_risk") = py::none(), py::arg("until_cases") = true,
+        py::arg("heuristic") = py::none(), py::arg("verbose") = false,
+        py::arg("travel_risk") = py::none(),
+        py::arg("until_cases") = py::none(),
+        py::arg("until_search") = py::none(),
         "plan(scenario, *, stocks='truth', omega='uniform', alpha=0.0, "
         "exploration_weight=None, time_limit=None, threads=None, gap=None, "
-        "travel_penalty=0.0, heuristic=True, verbose=False, "
-        "travel_risk=None, until_cases=True)\n--\n\n"
+        "travel_penalty=0.0, heuristic=None, verbose=False, "
+        "travel_risk=None, until_cases=None, until_search=None)\n--\n\n"
         "catlas.plan (the package's wrapper documents it).");
   m.def("check", &check_call, py::arg("scenario"), py::arg("plan"),
         py::kw_only(), py::arg("stocks") = "truth",

@@ -78,7 +78,8 @@ RunOutcome run_call(const Scenario& sc, py::handle seed_arg,
                     py::handle threads, py::handle exploration_weight,
                     bool oracle, py::handle risk, py::handle repair,
                     py::handle journal, py::handle resume, py::object progress,
-                    py::handle travel_risk) {
+                    py::handle travel_risk, py::handle heuristic,
+                    py::handle until_cases, py::handle until_search) {
   if (!executor.is_none() && !PyCallable_Check(executor.ptr()))
     bad_argument("executor", "expected a callable executor(plan, belief)");
   if (!on_iteration.is_none() && !PyCallable_Check(on_iteration.ptr()))
@@ -97,6 +98,13 @@ RunOutcome run_call(const Scenario& sc, py::handle seed_arg,
     lo.settings.exploration_weight =
         non_negative(exploration_weight, "exploration_weight");
   lo.oracle = oracle;
+  // The search switches: the scenario's unless given, as catlas run.
+  lo.planner.heuristic_start =
+      switch_argument(heuristic, "heuristic", lo.planner.heuristic_start);
+  lo.planner.until_cases =
+      switch_argument(until_cases, "until_cases", lo.planner.until_cases);
+  lo.planner.until_whole_search = switch_argument(
+      until_search, "until_search", lo.planner.until_whole_search);
   if (!risk.is_none()) {
     const std::optional<double> eps = real_number(risk);
     if (!eps || !valid_risk(*eps))
@@ -143,12 +151,13 @@ RunOutcome run_call(const Scenario& sc, py::handle seed_arg,
     if (!seed_arg.is_none() || !max_iterations.is_none() ||
         !time_limit.is_none() || !threads.is_none() ||
         !exploration_weight.is_none() || oracle || !risk.is_none() ||
-        !repair.is_none() || !travel_risk.is_none())
+        !repair.is_none() || !travel_risk.is_none() || !heuristic.is_none() ||
+        !until_cases.is_none() || !until_search.is_none())
       bad_argument("resume",
                    "a resumed run goes on with the settings of its journal: "
                    "leave out seed, max_iterations, time_limit, threads, "
-                   "exploration_weight, oracle, risk, travel_risk and "
-                   "repair");
+                   "exploration_weight, oracle, risk, travel_risk, repair, "
+                   "heuristic, until_cases and until_search");
     if (!executor.is_none())
       bad_argument("resume",
                    "a resumed run needs the built-in simulator (the journal "
@@ -538,10 +547,13 @@ void bind_run(py::module_& m) {
         py::arg("risk") = py::none(), py::arg("repair") = py::none(),
         py::arg("journal") = py::none(), py::arg("resume") = py::none(),
         py::arg("progress") = py::none(), py::arg("travel_risk") = py::none(),
+        py::arg("heuristic") = py::none(), py::arg("until_cases") = py::none(),
+        py::arg("until_search") = py::none(),
         "run(scenario, *, seed=None, max_iterations=None, executor=None, "
         "on_iteration=None, time_limit=None, threads=None, "
         "exploration_weight=None, oracle=False, risk=None, repair=None, "
-        "journal=None, resume=None, progress=None, travel_risk=None)\n--\n\n"
+        "journal=None, resume=None, progress=None, travel_risk=None, "
+        "heuristic=None, until_cases=None, until_search=None)\n--\n\n"
         "catlas.run (the package's wrapper documents it).");
 }
 

@@ -258,6 +258,13 @@ double non_negative(py::handle value, const std::string& name) {
   return number_argument(value, name, 0, kMaxMagnitude);
 }
 
+bool switch_argument(py::handle value, const std::string& name, bool fallback) {
+  if (value.is_none()) return fallback;
+  if (!PyBool_Check(value.ptr()))
+    bad_argument(name, "expected True or False, found " + type_name(value));
+  return value.ptr() == Py_True;
+}
+
 Eigen::MatrixXd stocks_argument(const Scenario& sc, py::handle value,
                                 const Plan* plan, bool validate) {
   const std::string where = "<stocks>";

@@ -102,6 +102,23 @@ std::vector<SettingRecord> make_table() {
        "off: each worker solves in its own process, and one killed by a "
        "signal is resumed once with on"}};
 
+  // --- the search (docs/planner.md) ---
+  add(Setting::kHeuristic, "heuristic", "solver.heuristic", "--heuristic",
+      "heuristic", "", T::kSwitch, 0, 1, true,
+      "Build a constructive plan first and hand it to CBC as a MIP start "
+      "(off: CBC alone on the plain model)",
+      {"plan", "run", "sweep"});
+  add(Setting::kUntilCases, "until_cases", "solver.until_cases",
+      "--until-cases", "until_cases", "", T::kSwitch, 0, 1, true,
+      "Solve a formula with an until at time 0 one switch time at a time, "
+      "the best ceiling first (off: the whole formula in one model)",
+      {"plan", "run", "sweep"});
+  add(Setting::kUntilSearch, "until_search", "solver.until_search",
+      "--until-search", "until_search", "", T::kSwitch, 0, 1, true,
+      "With the until cases and the start: a search of the whole model, "
+      "branching on the switch first (200 nodes), before a second case",
+      {"plan", "run", "sweep"});
+
   // --- the loop and the objective ---
   r = add(Setting::kAlpha, "alpha", "loop.alpha", "--alpha", "alpha", "A",
           T::kNumber, 0, kMaxMagnitude, 1.0,

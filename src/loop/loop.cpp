@@ -94,6 +94,9 @@ PlannerOptions planner_options(const Scenario& sc) {
   o.solver.threads = sc.solver.threads;
   o.solver.isolate = sc.solver.isolate;
   o.solver.backend = sc.solver.backend;
+  o.heuristic_start = sc.solver.heuristic;
+  o.until_cases = sc.solver.until_cases;
+  o.until_whole_search = sc.solver.until_search;
   return o;
 }
 
@@ -114,6 +117,12 @@ SettingField planner_field(PlannerOptions& po, Setting id) {
       return SettingField::of(po.solver.threads);
     case Setting::kIsolate:
       return SettingField::of(po.solver.isolate);
+    case Setting::kHeuristic:
+      return SettingField::of(po.heuristic_start);
+    case Setting::kUntilCases:
+      return SettingField::of(po.until_cases);
+    case Setting::kUntilSearch:
+      return SettingField::of(po.until_whole_search);
     case Setting::kAlpha:
       return SettingField::of(po.encoder.alpha);
     case Setting::kExplorationWeight:
@@ -882,6 +891,15 @@ void apply_loop_settings(const nlohmann::json& j, const std::string& file,
   for (const SettingRecord& s : user_settings()) {
     if (!journaled(s)) continue;
     const auto it = j.find(s.name);
+    // The search switches came after the first journals: those had them
+    // at their defaults (on).
+    const bool later = s.id == Setting::kHeuristic ||
+                       s.id == Setting::kUntilCases ||
+                       s.id == Setting::kUntilSearch;
+    if (it == j.end() && later) {
+      loop_field(lo, s.id).set(s.default_value);
+      continue;
+    }
     if (it == j.end()) fail("", "missing '" + s.name + "'");
     const std::string problem = s.check(*it);
     if (!problem.empty()) fail("/" + s.name, s.name + ": " + problem);

@@ -1162,6 +1162,12 @@ SettingField scenario_field(Setting id, LoopSettings& loop,
       return SettingField::of(solver.threads);
     case Setting::kIsolate:
       return SettingField::of(solver.isolate);
+    case Setting::kHeuristic:
+      return SettingField::of(solver.heuristic);
+    case Setting::kUntilCases:
+      return SettingField::of(solver.until_cases);
+    case Setting::kUntilSearch:
+      return SettingField::of(solver.until_search);
     case Setting::kAlpha:
       return SettingField::of(loop.alpha);
     case Setting::kDecay:

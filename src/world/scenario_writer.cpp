@@ -127,7 +127,11 @@ nlohmann::ordered_json scenario_to_json(const Scenario& sc) {
   doc["solver"] = {{"time_limit_s", sc.solver.time_limit_s},
                    {"mip_gap", sc.solver.mip_gap},
                    {"threads", sc.solver.threads},
-                   {"isolate", sc.solver.isolate}};
+                   {"isolate", sc.solver.isolate},
+                   {"heuristic", sc.solver.heuristic},
+                   {"until_cases", sc.solver.until_cases},
+                   {"until_search", sc.solver.until_search},
+                   {"backend", sc.solver.backend}};
   if (sc.dynamics.given()) doc["dynamics"] = dynamics(sc);
   if (!sc.exchange_states.empty()) {
     Json states = Json::array();

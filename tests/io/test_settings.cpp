@@ -255,6 +255,45 @@ TEST_CASE("loop options and a round's options are fed by the table",
   CHECK(po.encoder.exploration_weight == 0.01);
 }
 
+TEST_CASE("the search switches reach the planner of every front end",
+          "[settings]") {
+  // At their defaults: on, as the planner's own defaults.
+  const Scenario plain = parse_scenario(bare().dump(), "s.json");
+  PlannerOptions po = planner_options(plain);
+  CHECK(po.heuristic_start);
+  CHECK(po.until_cases);
+  CHECK(po.until_whole_search);
+  // The scenario's solver section turns them off, for plan and run alike.
+  Json doc = bare();
+  doc["solver"] = {
+      {"heuristic", false}, {"until_cases", false}, {"until_search", false}};
+  const Scenario off = parse_scenario(doc.dump(), "s.json");
+  for (const char* command : {"plan", "run", "sweep"}) {
+    INFO(command);
+    const SettingValues values = settings_in_force(off, command, {});
+    CHECK(values.at(Setting::kUntilCases).source == SettingSource::kScenario);
+    CHECK(values.at(Setting::kHeuristic).value == false);
+    if (std::string(command) == "sweep") continue;  // its workers apply them
+    po = planner_options(off);
+    apply_settings(values, po);
+    CHECK(!po.heuristic_start);
+    CHECK(!po.until_cases);
+    CHECK(!po.until_whole_search);
+  }
+  // An option overrides the scenario's value, for one switch only.
+  SettingValues given;
+  given[Setting::kUntilCases] = {true, SettingSource::kOption};
+  const LoopOptions lo = loop_options(off, "run", given, nullptr);
+  CHECK(lo.planner.until_cases);
+  CHECK(!lo.planner.heuristic_start);
+  CHECK(!lo.planner.until_whole_search);
+  // Not a boolean: a located error of the scenario reader.
+  doc["solver"] = {{"until_search", "no"}};
+  const auto d = problems(doc);
+  REQUIRE(!d.empty());
+  CHECK(d[0].location.json_path == "/solver/until_search");
+}
+
 TEST_CASE("the journal keeps the run's settings and refuses bad ones",
           "[settings]") {
   const Scenario sc = parse_scenario(bare().dump(), "s.json");
@@ -263,15 +302,18 @@ TEST_CASE("the journal keeps the run's settings and refuses bad ones",
   lo.planner.solver.mip_gap = 0.01;
   lo.repair = false;
   lo.oracle = true;
+  lo.planner.until_cases = false;
   const Json saved = loop_settings_to_json(lo);
   // The names the journal had before the table, one per setting of run
-  // that the loop options hold, and the solver backend.
-  CHECK(saved.size() == 15);
+  // that the loop options hold, the search switches and the solver backend.
+  CHECK(saved.size() == 18);
   for (const char* name :
        {"seed", "max_iterations", "alpha", "decay", "patience", "tolerance",
         "exploration_weight", "risk", "time_limit_s", "mip_gap", "threads",
-        "isolate", "repair", "oracle", "backend"})
+        "isolate", "heuristic", "until_cases", "until_search", "repair",
+        "oracle", "backend"})
     CHECK(saved.contains(name));
+  CHECK(saved["until_cases"] == false);
   LoopOptions back = loop_options(sc);
   apply_loop_settings(saved, "r.json", back);
   CHECK(loop_settings_to_json(back) == saved);
@@ -301,6 +343,27 @@ TEST_CASE("the journal keeps the run's settings and refuses bad ones",
   back.planner.solver.backend = "cbc-program";
   apply_loop_settings(bad, "r.json", back);
   CHECK(back.planner.solver.backend == "cbc");
+  // One written before the search switches ran with them on.
+  bad = saved;
+  for (const char* name : {"heuristic", "until_cases", "until_search"})
+    bad.erase(name);
+  back.planner.heuristic_start = false;
+  back.planner.until_cases = false;
+  back.planner.until_whole_search = false;
+  apply_loop_settings(bad, "r.json", back);
+  CHECK(back.planner.heuristic_start);
+  CHECK(back.planner.until_cases);
+  CHECK(back.planner.until_whole_search);
+  // Not a switch: refused with its path.
+  bad = saved;
+  bad["heuristic"] = 1;
+  try {
+    apply_loop_settings(bad, "r.json", back);
+    FAIL("expected resume.settings");
+  } catch (const InputError& e) {
+    CHECK(e.diagnostics()[0].location.json_path ==
+          "/resume/settings/heuristic");
+  }
 }
 
 TEST_CASE("provenance: version, scenario and the settings with sources",

@@ -149,7 +149,7 @@ def test_until_cases_split_the_round_and_keep_its_optimum():
     assert "until_cases" not in whole.plan.statistics
     assert split.options["until_cases"] is True
     assert whole.options["until_cases"] is False
-    with pytest.raises(TypeError):
+    with pytest.raises(catlas.InputError, match="expected True or False"):
         catlas.plan(sc, until_cases="no")
 
 

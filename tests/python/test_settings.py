@@ -241,3 +241,66 @@ def test_rounds_cut_by_time_say_so(cli, tmp_path):
     # A proven round says nothing.
     assert "stopped_by" not in iterations[0]
     assert iterations[0]["status"] == "optimal"
+
+
+UNTIL = "tests/data/until/until-yellow-green.json"
+
+
+def search_of(statistics):
+    """What a round's plan file says of its search: (a start, until cases)."""
+    return statistics.get("start") is not None, "until_cases" in statistics
+
+
+@pytest.mark.parametrize("how", ["option", "scenario"])
+def test_run_takes_the_search_switches(cli, tmp_path, how):
+    """--heuristic off and --until-cases off (or the scenario's
+    solver.heuristic and solver.until_cases) reach every round of catlas run:
+    its plan has no start and no until cases; at the defaults it has both."""
+    scenario = source(UNTIL)
+    args = []
+    if how == "option":
+        args = ["--heuristic", "off", "--until-cases", "off"]
+    else:
+        doc = read_json(scenario)
+        doc["environment"]["lomap"] = source("examples/planetary-10x15.yaml")
+        doc["solver"].update({"heuristic": False, "until_cases": False})
+        scenario = tmp_path / "scenario-off.json"
+        scenario.write_text(json.dumps(doc))
+    found = {}
+    for name, extra in (("default", []), ("off", args)):
+        plans, out = tmp_path / f"plans-{name}", tmp_path / f"{name}.json"
+        target = source(UNTIL) if name == "default" else scenario
+        printed = cli("run", target, "--max-iterations", "1", "--quiet",
+                      "--threads", "1", "--save-plans", plans, "-o", out,
+                      *extra)
+        assert printed.returncode == 0, printed.stderr
+        statistics = read_json(plans / "iteration-0-plan.json")["statistics"]
+        settings = read_json(out)["provenance"]["settings"]
+        found[name] = (search_of(statistics),
+                       settings["heuristic"], settings["until_cases"])
+    assert found["default"] == ((True, True),
+                                {"value": True, "source": "default"},
+                                {"value": True, "source": "default"})
+    assert found["off"] == ((False, False),
+                            {"value": False, "source": how},
+                            {"value": False, "source": how})
+
+
+def test_python_takes_the_search_switches(tmp_path):
+    """catlas.plan and catlas.run take heuristic, until_cases and
+    until_search (the scenario's by default) and refuse what is no switch."""
+    sc = catlas.Scenario.load(source(UNTIL))
+    planned = catlas.plan(sc, threads=1)
+    assert planned.options["heuristic"] and planned.options["until_cases"]
+    assert search_of(planned.plan.statistics) == (True, True)
+    off = catlas.plan(sc, threads=1, heuristic=False, until_cases=False,
+                      until_search=False)
+    assert not off.options["heuristic"] and not off.options["until_search"]
+    assert search_of(off.plan.statistics) == (False, False)
+    res = catlas.run(sc, max_iterations=1, threads=1, until_cases=False)
+    assert search_of(res.plans[0].statistics) == (True, False)
+    for call in (lambda: catlas.plan(sc, until_cases=1),
+                 lambda: catlas.run(sc, max_iterations=1, heuristic="no")):
+        with pytest.raises(catlas.InputError) as e:
+            call()
+        assert "expected True or False" in str(e.value)

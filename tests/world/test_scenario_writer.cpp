@@ -78,6 +78,10 @@ void require_equal(const Scenario& a, const Scenario& b) {
   REQUIRE(a.solver.mip_gap == b.solver.mip_gap);
   REQUIRE(a.solver.threads == b.solver.threads);
   REQUIRE(a.solver.isolate == b.solver.isolate);
+  REQUIRE(a.solver.heuristic == b.solver.heuristic);
+  REQUIRE(a.solver.until_cases == b.solver.until_cases);
+  REQUIRE(a.solver.until_search == b.solver.until_search);
+  REQUIRE(a.solver.backend == b.solver.backend);
   REQUIRE(a.dynamics.reset == b.dynamics.reset);
   REQUIRE(a.dynamics.given() == b.dynamics.given());
   if (a.dynamics.given()) {
@@ -154,7 +158,8 @@ TEST_CASE(
     "specification": "F[0,8] T(1, home, {(a,1)}, {(box,1)})",
     "belief": {"prior_mean": 0.5, "prior_variance": 2, "weights": {"h1": 0}},
     "loop": {"seed": 18446744073709551615, "tolerance": 1e-9, "risk": 0.1},
-    "solver": {"isolate": false, "time_limit_s": 0.25},
+    "solver": {"isolate": false, "time_limit_s": 0.25, "until_cases": false,
+               "heuristic": false, "backend": "cbc-program"},
     "dynamics": {"reset": false, "production": {"box": {"q2": 1}},
                  "process_variance": {"h1": 0.5}},
     "exchange": {"labels": ["home"]}
