@@ -69,35 +69,28 @@ PlanOutcome plan_call(const Scenario& sc, py::handle stocks_arg,
                       py::handle until_cases, py::handle until_search) {
   const Eigen::MatrixXd stocks = stocks_argument(sc, stocks_arg, nullptr);
   const Eigen::VectorXd omega = omega_argument(sc, omega_arg);
-  // The ranges of catlas plan's options (docs/limits.md).
-  PlannerOptions po;
+  // The scenario's settings (exploration weight, solver, search switches),
+  // as catlas plan, where not given; the ranges of catlas plan's options
+  // (docs/limits.md).
+  PlannerOptions po = planner_options(sc);
   po.encoder.alpha = non_negative(alpha, "alpha");
-  po.encoder.exploration_weight =
-      exploration_weight.is_none()
-          ? sc.loop.exploration_weight
-          : non_negative(exploration_weight, "exploration_weight");
+  if (!exploration_weight.is_none())
+    po.encoder.exploration_weight =
+        non_negative(exploration_weight, "exploration_weight");
   po.encoder.travel_penalty = non_negative(travel_penalty, "travel_penalty");
-  po.solver.time_limit_s =
-      time_limit.is_none()
-          ? sc.solver.time_limit_s
-          : number_argument(time_limit, "time_limit", 0, kMaxMagnitude, true);
-  po.solver.mip_gap =
-      gap.is_none() ? sc.solver.mip_gap : non_negative(gap, "gap");
-  // The scenario's threads, isolation and backend, as catlas plan.
-  po.solver.threads = threads.is_none()
-                          ? sc.solver.threads
-                          : static_cast<int>(integer_argument(
-                                threads, "threads", 1, kMaxThreads));
-  po.solver.isolate = sc.solver.isolate;
-  po.solver.backend = sc.solver.backend;
+  if (!time_limit.is_none())
+    po.solver.time_limit_s =
+        number_argument(time_limit, "time_limit", 0, kMaxMagnitude, true);
+  if (!gap.is_none()) po.solver.mip_gap = non_negative(gap, "gap");
+  if (!threads.is_none())
+    po.solver.threads =
+        static_cast<int>(integer_argument(threads, "threads", 1, kMaxThreads));
   po.solver.log = verbose;
-  // The search switches: the scenario's unless given, as catlas plan.
   po.heuristic_start =
-      switch_argument(heuristic, "heuristic", sc.solver.heuristic);
-  po.until_cases =
-      switch_argument(until_cases, "until_cases", sc.solver.until_cases);
+      switch_argument(heuristic, "heuristic", po.heuristic_start);
+  po.until_cases = switch_argument(until_cases, "until_cases", po.until_cases);
   po.until_whole_search =
-      switch_argument(until_search, "until_search", sc.solver.until_search);
+      switch_argument(until_search, "until_search", po.until_whole_search);
   double eps = sc.loop.travel_risk;
   if (!travel_risk.is_none()) {
     const std::optional<double> given = real_number(travel_risk);
