@@ -78,6 +78,15 @@ struct PlannerOptions {
   /// that fewer are solved. Off, only each case's own ceiling and the whole
   /// start's prune them.
   bool until_whole_search = true;
+  /// Leave out of the model the robots that can add nothing to the
+  /// objective (no exploration term, no capability a task names, no
+  /// capacity for a resource a task names, a self-loop at the start) and put
+  /// them back in the plan waiting at their starts: exact, the same optimum
+  /// on a model without their flows (docs/formulation.md section 6,
+  /// "Robots the objective cannot see"). The plan's statistics list them
+  /// (`idle_robots`). Not with write_lp or write_mps, which write the whole
+  /// model.
+  bool leave_out_idle_robots = true;
 };
 
 /// What a round produced. `plan` is set when solve.status has a solution;

@@ -16,6 +16,7 @@
 #include "planner/decoder.hpp"
 #include "planner/exact_solve.hpp"
 #include "planner/graph_start.hpp"
+#include "planner/idle_robots.hpp"
 #include "planner/improve.hpp"
 #include "planner/margin_lp.hpp"
 #include "planner/round.hpp"
@@ -459,11 +460,13 @@ PlanningResult plan_whole_round(
   return out;
 }
 
-}  // namespace
-
-PlanningResult plan_round(const Scenario& sc, const Eigen::MatrixXd& stocks,
-                          const Eigen::VectorXd& omega,
-                          const PlannerOptions& options, MilpSolver& backend) {
+/// The round with every robot of `sc` in the model: the until cases (when
+/// the formula has them), else the whole formula's round.
+PlanningResult plan_round_of_robots(const Scenario& sc,
+                                    const Eigen::MatrixXd& stocks,
+                                    const Eigen::VectorXd& omega,
+                                    const PlannerOptions& options,
+                                    MilpSolver& backend) {
   if (options.until_cases && options.write_lp.empty() &&
       options.write_mps.empty()) {
     if (const auto cases = detail::until_cases(sc.formula)) {
@@ -511,6 +514,38 @@ PlanningResult plan_round(const Scenario& sc, const Eigen::MatrixXd& stocks,
     }
   }
   return plan_whole_round(sc, stocks, omega, options, backend);
+}
+
+}  // namespace
+
+PlanningResult plan_round(const Scenario& sc, const Eigen::MatrixXd& stocks,
+                          const Eigen::VectorXd& omega,
+                          const PlannerOptions& options, MilpSolver& backend) {
+  // The robots the objective cannot see are planned without: their flows
+  // leave the model, and they wait at their starts.
+  if (options.leave_out_idle_robots && options.write_lp.empty() &&
+      options.write_mps.empty()) {
+    const std::vector<int> idle = detail::idle_robots(sc, options.encoder);
+    if (!idle.empty() && idle.size() < sc.robots.size()) {
+      PlanningResult out = plan_round_of_robots(
+          detail::without_robots(sc, idle), stocks, omega, options, backend);
+      if (out.plan.robots.empty()) return out;
+      out.plan = detail::with_waiting_robots(sc, std::move(out.plan), idle);
+      // The referee on the whole scenario (the same J_sat: they add none).
+      out.check = verify(sc, out.plan, stocks, out.milp_satisfaction);
+      out.satisfaction = out.check.satisfaction;
+      out.plan.satisfaction = out.satisfaction;
+      if (const auto schedule = detail::resolve(sc, out.plan)) {
+        out.exploration = exploration_value(sc, *schedule, omega);
+        out.plan.exploration = out.exploration;
+      }
+      nlohmann::json ids = nlohmann::json::array();
+      for (int j : idle) ids.push_back(sc.robots[j].id);
+      out.plan.statistics["idle_robots"] = std::move(ids);
+      return out;
+    }
+  }
+  return plan_round_of_robots(sc, stocks, omega, options, backend);
 }
 
 PlanningResult plan_round(const Scenario& sc, const Eigen::MatrixXd& stocks,
