@@ -78,6 +78,15 @@ struct PlannerOptions {
   /// that fewer are solved. Off, only each case's own ceiling and the whole
   /// start's prune them.
   bool until_whole_search = true;
+  /// With until_cases: before the cases are solved, each case's LP bound
+  /// (the LP relaxation of the whole model with the until kept to the
+  /// case's window, MilpSolver::relaxation_bounds; one LP after the other
+  /// from the last basis where the backend can) caps its ceiling, so that
+  /// the cases no better than the best plan are pruned and the rest are
+  /// solved best bound first (docs/formulation.md section 6, "Until
+  /// cases"). A backend without LP bounds (cbc-program) leaves the ceilings
+  /// as they are.
+  bool until_lp_bounds = true;
   /// Leave out of the model the robots that can add nothing to the
   /// objective (no exploration term, no capability a task names, no
   /// capacity for a resource a task names, a self-loop at the start) and put

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -74,6 +75,14 @@ struct SolveResult {
   bool time_cut = false;
 };
 
+/// New bounds of one column: lb ≤ x_column ≤ ub.
+struct BoundChange {
+  int column = 0;
+  double lb = 0;
+  double ub = 0;
+};
+using BoundChanges = std::vector<BoundChange>;
+
 /// A MILP solver: a backend (SolverBackend), or a wrapper around one (the
 /// isolation of make_isolated_solver, a test's recorder).
 class MilpSolver {
@@ -83,6 +92,22 @@ class MilpSolver {
   virtual std::string name() const = 0;
   virtual SolveResult solve(const MilpModel& model,
                             const SolverOptions& options) = 0;
+  /// The optimum of the LP relaxation of `model` (integrality dropped,
+  /// offset included) with each of `changes` applied alone to its column
+  /// bounds, in `options.time_limit_s` for them all: out[i] for changes[i],
+  /// −∞ (maximising; +∞ minimising) where those bounds leave the LP
+  /// infeasible. nullopt when the solver does not offer it (the default),
+  /// the LP of the model itself is not solved to optimality, or the time
+  /// runs out. A backend may solve the LPs one after the other from the
+  /// last one's basis (CBC's: docs/cbc.md, "LP bounds under bound changes").
+  virtual std::optional<std::vector<double>> relaxation_bounds(
+      const MilpModel& model, const std::vector<BoundChanges>& changes,
+      const SolverOptions& options) {
+    (void)model;
+    (void)changes;
+    (void)options;
+    return std::nullopt;
+  }
 };
 
 /// A solver backend. `solve` is the same for every backend (Drake's

@@ -8,6 +8,7 @@
 #include <CbcModel.hpp>
 #include <CbcSolver.hpp>
 #include <ClpEventHandler.hpp>
+#include <ClpSimplex.hpp>
 #include <CoinError.hpp>
 #include <CoinFinite.hpp>
 #include <CoinPackedMatrix.hpp>
@@ -393,6 +394,10 @@ class CbcSolver : public SolverBackend {
  public:
   std::string name() const override { return "cbc"; }
 
+  std::optional<std::vector<double>> relaxation_bounds(
+      const MilpModel& model, const std::vector<BoundChanges>& changes,
+      const SolverOptions& options) override;
+
  protected:
   SolveResult do_solve(const MilpModel& model, const SolverOptions& options,
                        Clock::time_point end) override {
@@ -572,6 +577,89 @@ SolveResult CbcSolver::solve_model(const MilpModel& model,
 }
 
 }  // namespace
+
+// The LP relaxation under each bound change set, by Clp's dual simplex:
+// the model's own LP first, then each set applied to its bounds and solved
+// from the last basis (a bound change leaves that basis dual feasible, so
+// the dual simplex goes on from it), its bounds restored after. The
+// deadline handler stops a simplex at the time limit (nullopt then).
+std::optional<std::vector<double>> CbcSolver::relaxation_bounds(
+    const MilpModel& model, const std::vector<BoundChanges>& changes,
+    const SolverOptions& options) {
+  std::lock_guard<std::mutex> lock(solve_mutex());
+  StdoutToStderr quiet;
+  const Clock::time_point begin = Clock::now();
+  const int n = model.num_variables();
+  const bool maximize = model.sense() == Sense::kMaximize;
+  const double infeasible = maximize ? -kInf : kInf;
+  std::vector<CoinBigIndex> start{0};
+  std::vector<int> index;
+  std::vector<double> value, row_lo, row_hi;
+  for (const Row& r : model.rows()) {
+    if (r.index.empty()) {  // a constant row: 0 must lie in [lo, hi]
+      if (r.lo > 1e-9 || r.hi < -1e-9)
+        return std::vector<double>(changes.size(), infeasible);
+      continue;
+    }
+    if (r.lo == -kInf && r.hi == kInf) continue;
+    index.insert(index.end(), r.index.begin(), r.index.end());
+    value.insert(value.end(), r.coef.begin(), r.coef.end());
+    start.push_back(static_cast<CoinBigIndex>(index.size()));
+    row_lo.push_back(to_coin(r.lo));
+    row_hi.push_back(to_coin(r.hi));
+  }
+  std::vector<double> col_lo(n), col_hi(n), cost(n);
+  for (int j = 0; j < n; ++j) {
+    const Variable& v = model.variable(j);
+    col_lo[j] = to_coin(v.lb);
+    col_hi[j] = to_coin(v.ub);
+    cost[j] = v.obj;
+  }
+  const int m = static_cast<int>(row_lo.size());
+  CoinPackedMatrix matrix(false, n, m, start.back(), value.data(), index.data(),
+                          start.data(), nullptr);
+  ClpSimplex lp;
+  lp.loadProblem(matrix, col_lo.data(), col_hi.data(), cost.data(),
+                 row_lo.data(), row_hi.data());
+  lp.setOptimizationDirection(maximize ? -1 : 1);
+  lp.setLogLevel(options.log ? 1 : 0);
+  lp.setRandomSeed(kClpSeed);
+  auto deadline = std::make_shared<Deadline>();
+  deadline->at =
+      begin +
+      std::chrono::duration_cast<Clock::duration>(
+          std::chrono::duration<double>(std::min(options.time_limit_s, 1e9)));
+  DeadlineHandler stop(deadline);
+  lp.passInEventHandler(&stop);
+  const double offset = model.objective_offset();
+  lp.dual();
+  if (lp.status() != 0 || deadline->passed) return std::nullopt;
+  std::vector<double> out;
+  out.reserve(changes.size());
+  const double* lo = lp.columnLower();
+  const double* hi = lp.columnUpper();
+  for (const BoundChanges& set : changes) {
+    std::vector<std::pair<double, double>> saved;
+    saved.reserve(set.size());
+    for (const BoundChange& c : set) {
+      CATLAS_CHECK(c.column >= 0 && c.column < n, "bound change off the model");
+      saved.emplace_back(lo[c.column], hi[c.column]);
+      lp.setColumnBounds(c.column, to_coin(c.lb), to_coin(c.ub));
+    }
+    lp.dual();
+    if (deadline->passed) return std::nullopt;
+    if (lp.status() == 0)
+      out.push_back(lp.objectiveValue() + offset);
+    else if (lp.status() == 1)  // primal infeasible
+      out.push_back(infeasible);
+    else
+      return std::nullopt;
+    // (restored in reverse: a column changed twice gets its first bounds)
+    for (size_t i = set.size(); i-- > 0;)
+      lp.setColumnBounds(set[i].column, saved[i].first, saved[i].second);
+  }
+  return out;
+}
 
 std::unique_ptr<MilpSolver> make_cbc_solver() {
   return std::make_unique<CbcSolver>();

@@ -26,6 +26,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <exception>
+#include <functional>
 #include <mutex>
 #include <string>
 #include <vector>
@@ -337,11 +338,21 @@ void enter_child(int channel_fd, int output_fd) {
   ::_exit(0);
 }
 
-/// A child made for one solve of a model it already has (a fork shares the
-/// caller's memory until either writes to it).
-[[noreturn]] void solve_once(MilpSolver& inner, const MilpModel& model,
-                             const SolverOptions& options, int channel_fd) {
-  const SolveResult r = solve_catching(inner, model, options);
+/// A child made for one piece of work on what it already has (a fork
+/// shares the caller's memory until either writes to it): a solve, or LP
+/// bounds (sent as a result's values).
+[[noreturn]] void work_once(const std::function<SolveResult()>& work,
+                            int channel_fd) {
+  SolveResult r;
+  try {
+    r = work();
+  } catch (const std::exception& e) {
+    r = SolveResult{};
+    r.message = std::string("the solver threw: ") + e.what();
+  } catch (...) {
+    r = SolveResult{};
+    r.message = "the solver threw an unknown exception";
+  }
   std::fflush(nullptr);
   const std::string reply = encode_result(r);
   write_all(channel_fd, reply.data(), reply.size());
@@ -398,7 +409,7 @@ class IsolatedSolver : public MilpSolver {
   // then share (copied on write).
   explicit IsolatedSolver(std::unique_ptr<MilpSolver> inner)
       : inner_(std::move(inner)) {
-    start_child(server_, nullptr, nullptr);
+    start_child(server_, {});
   }
   // The child is idle between solves: it is killed, not asked to stop (a
   // child that another fork kept from seeing its socket close would be
@@ -420,8 +431,10 @@ class IsolatedSolver : public MilpSolver {
     SolveResult r;
     if (nonzeros(model) >= kOneShotNonzeros) {
       Child once;
-      r = start_child(once, &model, &options)
-              ? talk(once, {}, model, options, begin)
+      r = start_child(once,
+                      [&] { return solve_catching(*inner_, model, options); })
+              ? talk(once, {}, model.num_variables(), model.sense(), options,
+                     begin)
               : solve_catching(*inner_, model, options);
       // A large child takes a while to hand its memory back: it is reaped
       // later, not waited for here.
@@ -430,8 +443,9 @@ class IsolatedSolver : public MilpSolver {
         close_all({once.channel, once.output});
         exited_.push_back(once.pid);
       }
-    } else if (server_.pid > 0 || start_child(server_, nullptr, nullptr)) {
-      r = talk(server_, encode_request(model, options), model, options, begin);
+    } else if (server_.pid > 0 || start_child(server_, {})) {
+      r = talk(server_, encode_request(model, options), model.num_variables(),
+               model.sense(), options, begin);
     } else {
       r = solve_catching(*inner_, model, options);
     }
@@ -439,12 +453,40 @@ class IsolatedSolver : public MilpSolver {
     return r;
   }
 
+  // In a child of its own, as a large model's solve: a crash there gives no
+  // bounds (nullopt), not the caller's end.
+  std::optional<std::vector<double>> relaxation_bounds(
+      const MilpModel& model, const std::vector<BoundChanges>& changes,
+      const SolverOptions& options) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    reap(false);
+    const Clock::time_point begin = Clock::now();
+    auto work = [&] {
+      SolveResult r;
+      if (auto b = inner_->relaxation_bounds(model, changes, options)) {
+        r.status = SolveStatus::kOptimal;
+        r.values = std::move(*b);
+      }
+      return r;
+    };
+    Child once;
+    if (!start_child(once, work))
+      return inner_->relaxation_bounds(model, changes, options);
+    const int n = static_cast<int>(changes.size());
+    const SolveResult r = talk(once, {}, n, model.sense(), options, begin);
+    ::kill(once.pid, SIGKILL);
+    close_all({once.channel, once.output});
+    exited_.push_back(once.pid);
+    if (r.status != SolveStatus::kOptimal || r.values.size() != changes.size())
+      return std::nullopt;
+    return r.values;
+  }
+
  private:
-  /// Forks a child: with a model, one that solves it and exits, else the
-  /// serving child. false (the solve then runs here) when the socket, the
-  /// pipe or the child cannot be made.
-  bool start_child(Child& c, const MilpModel* model,
-                   const SolverOptions* options) {
+  /// Forks a child: with `once`, one that does it, sends its result and
+  /// exits, else the serving child. false (the work then runs here) when the
+  /// socket, the pipe or the child cannot be made.
+  bool start_child(Child& c, const std::function<SolveResult()>& once) {
     int channel[2], output[2];
     if (::socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, channel) != 0)
       return false;
@@ -461,7 +503,7 @@ class IsolatedSolver : public MilpSolver {
     if (pid == 0) {
       close_all({channel[0], output[0]});
       enter_child(channel[1], output[1]);
-      if (model) solve_once(*inner_, *model, *options, channel[1]);
+      if (once) work_once(once, channel[1]);
       serve(*inner_, channel[1]);
     }
     close_all({channel[1], output[1]});
@@ -517,8 +559,11 @@ class IsolatedSolver : public MilpSolver {
   /// Sends `request` (nothing for a one-shot child), reads the result and
   /// what the child prints; a child that dies, overruns or is stopped on
   /// request is ended and its solve reported as failed or stopped.
-  SolveResult talk(Child& c, const std::string& request, const MilpModel& model,
-                   const SolverOptions& options, Clock::time_point begin) {
+  /// `num_values`: how many values a result with values has (the model's
+  /// columns); `sense`: the model's, for the bound of a stopped solve.
+  SolveResult talk(Child& c, const std::string& request, int num_values,
+                   Sense sense, const SolverOptions& options,
+                   Clock::time_point begin) {
     output_.clear();
     // The safety net: the solver stops at its time limit by itself; a child
     // still running well after it is stopped.
@@ -586,9 +631,7 @@ class IsolatedSolver : public MilpSolver {
         have_length && reply.size() == sizeof expected + expected;
     if (complete && !stopped && !timed_out) {
       SolveResult r;
-      if (decode_result(reply.substr(sizeof expected), model.num_variables(),
-                        r))
-        return r;
+      if (decode_result(reply.substr(sizeof expected), num_values, r)) return r;
       stop_child(c, true);
       return failed("the solver's process sent a broken result");
     }
@@ -596,7 +639,7 @@ class IsolatedSolver : public MilpSolver {
       stop_child(c, true);
       SolveResult r;
       r.status = SolveStatus::kNoSolutionAtLimit;
-      r.best_bound = model.sense() == Sense::kMaximize ? kInf : -kInf;
+      r.best_bound = sense == Sense::kMaximize ? kInf : -kInf;
       r.gap = kInf;
       r.time_cut = true;
       r.message = stopped

@@ -13,6 +13,7 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <cstddef>
+#include <map>
 #include <string>
 #include <type_traits>
 #include <unordered_map>
@@ -23,6 +24,7 @@
 #include "catlas/milp.hpp"
 #include "catlas/planner.hpp"
 #include "catlas/scenario.hpp"
+#include "catlas/solver.hpp"
 #include "catlas/tolerance.hpp"
 #include "plan/schedule.hpp"
 #include "planner/deadline.hpp"
@@ -236,6 +238,20 @@ class Encoding {
       if (v != kNoColumn) f(v);
   }
 
+  /// The switch of the until `node` evaluated at t = 0 (a node of the
+  /// encoded formula), as column bounds: out[s − a] for its switch time s of
+  /// [a, b] keeps of its max over windows, z ≤ max_s v_s, window s alone
+  /// (the u of every other window's operand at most 0; when window s is a
+  /// constant c_s, the constant operand's u at most c_s). With them the
+  /// model is that of the formula with U[s,s] in place of U[a,b]. Empty when
+  /// the until's value at 0 is no max of columns (a constant, or one
+  /// window's column) or `node` is not an until of the formula.
+  std::vector<BoundChanges> switch_bounds(const FormulaNode* node) const {
+    auto it = switch_bounds_.find(node);
+    return it == switch_bounds_.end() ? std::vector<BoundChanges>{}
+                                      : it->second;
+  }
+
   /// The derived formula columns, in creation order.
   const std::vector<Derivation>& derivations() const { return derivations_; }
   /// Calls f(d) for every derivation d of kind `Kind`, in creation order.
@@ -259,6 +275,7 @@ class Encoding {
   }
   std::vector<int> exploration_columns_;  ///< y[q] column or kNoColumn
   std::vector<Derivation> derivations_;
+  std::map<const FormulaNode*, std::vector<BoundChanges>> switch_bounds_;
 };
 
 /// Builds the MILP for one round: stocks B (H×Q, ≥ 0) the plan may rely on

@@ -507,9 +507,37 @@ PlanningResult plan_round_of_robots(const Scenario& sc,
           return std::optional<PlanningResult>(std::move(r));
         };
       }
-      if (auto r = detail::plan_until_cases(sc, stocks, omega, rest, backend,
-                                            *cases, whole,
-                                            first ? &*first : nullptr, search))
+      // Each case's LP bound: the whole model's relaxation with the until
+      // kept to the case's window, one LP after the other from the last
+      // basis (half the time left at most).
+      detail::CaseBounds case_bounds;
+      if (options.until_lp_bounds) {
+        case_bounds = [&](double left_s) -> std::optional<std::vector<double>> {
+          const double limit_s = std::max(1e-3, left_s / 2);
+          const auto end =
+              std::chrono::steady_clock::now() +
+              std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                  std::chrono::duration<double>(limit_s));
+          try {
+            const detail::Encoding enc = detail::encode(
+                sc, stocks, omega, options.encoder, detail::Deadline{end});
+            const std::vector<BoundChanges> changes =
+                enc.switch_bounds(cases->node);
+            if (changes.size() != cases->formulas.size()) return std::nullopt;
+            SolverOptions so = options.solver;
+            so.time_limit_s =
+                std::max(1e-3, std::chrono::duration<double>(
+                                   end - std::chrono::steady_clock::now())
+                                   .count());
+            return backend.relaxation_bounds(enc.model, changes, so);
+          } catch (const detail::DeadlinePassed&) {
+            return std::nullopt;
+          }
+        };
+      }
+      if (auto r = detail::plan_until_cases(
+              sc, stocks, omega, rest, backend, *cases, whole,
+              first ? &*first : nullptr, search, case_bounds))
         return std::move(*r);
     }
   }

@@ -146,6 +146,7 @@ std::optional<UntilCases> until_cases(const Formula& formula) {
   const FormulaNode* target = split_until(formula);
   if (!target) return std::nullopt;
   UntilCases out;
+  out.node = target;
   out.interval = std::get<Until>(target->value).interval;
   for (int c = out.interval.a; c <= out.interval.b; ++c)
     out.formulas.push_back(with_switch(formula, target, c));
@@ -156,7 +157,8 @@ std::optional<PlanningResult> plan_until_cases(
     const Scenario& sc, const Eigen::MatrixXd& stocks,
     const Eigen::VectorXd& omega, const PlannerOptions& options,
     MilpSolver& solver, const UntilCases& cases, const CaseRound& round,
-    const PlanningResult* whole_start, const WholeSearch& whole_search) {
+    const PlanningResult* whole_start, const WholeSearch& whole_search,
+    const CaseBounds& case_bounds) {
   const auto begin = std::chrono::steady_clock::now();
   auto left_s = [&] {
     return options.solver.time_limit_s -
@@ -224,6 +226,18 @@ std::optional<PlanningResult> plan_until_cases(
     ceiling[i] =
         std::min(cap, graph_ceiling(sub, omega, options.encoder, bound[i]));
   }
+  // The cases' LP bounds cap their ceilings (a margin of 1e-6 for the LP's
+  // tolerances).
+  bool lp_bounds = false;
+  if (case_bounds && !stopped()) {
+    if (const auto lp = case_bounds(left_s());
+        lp && static_cast<int>(lp->size()) == n) {
+      lp_bounds = true;
+      for (int i = 0; i < n; ++i)
+        ceiling[i] = std::min(
+            ceiling[i], (*lp)[i] + 1e-6 * std::max(1.0, std::abs((*lp)[i])));
+    }
+  }
   // Equal ceilings (the whole bound capping them all, say) in the order of
   // the whole formula's plan's values on them: the case it is closest to
   // first.
@@ -241,7 +255,10 @@ std::optional<PlanningResult> plan_until_cases(
   // Solve them, best ceiling first.
   std::optional<PlanningResult> best;
   int best_case = -1, solved = 0, pruned = 0;
-  bool all_by_start = true, cut = false, search_done = !whole_search;
+  // (with the cases' LP bounds the whole search is not made: its bounds are
+  // those LPs, which now prune the cases before any is solved)
+  bool all_by_start = true, cut = false,
+       search_done = !whole_search || lp_bounds, searched = false;
   std::vector<double> upper(n, -std::numeric_limits<double>::infinity());
   long long nodes = 0;
   double build_s = 0, solve_s = 0, heuristic_s = 0, margin_s = 0;
@@ -286,7 +303,7 @@ std::optional<PlanningResult> plan_until_cases(
     // case then prunes the others only at that ceiling, which the whole
     // start did not reach)
     if (!search_done && (solved >= 1 || tied_top)) {
-      search_done = true;
+      search_done = searched = true;
       std::optional<PlanningResult> r = whole_search(left_s());
       if (r) {
         count_round(*r);
@@ -394,7 +411,8 @@ std::optional<PlanningResult> plan_until_cases(
       {"pruned", pruned},
       {"cut", n - solved - pruned},
   };
-  if (whole_search && search_done) st["until_cases"]["whole_search"] = true;
+  if (searched) st["until_cases"]["whole_search"] = true;
+  if (lp_bounds) st["until_cases"]["lp_bounds"] = true;
   return out;
 }
 

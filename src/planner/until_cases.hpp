@@ -21,8 +21,9 @@ inline constexpr int kMaxUntilCases = 40;
 /// The cases of one until ψ1 U[a,b] ψ2 of a formula φ: formulas[i] is φ with
 /// that until's interval replaced by [a + i, a + i].
 struct UntilCases {
-  Interval interval;              ///< [a, b] of the until split
-  std::vector<Formula> formulas;  ///< b − a + 1 of them, switch a first
+  Interval interval;                  ///< [a, b] of the until split
+  std::vector<Formula> formulas;      ///< b − a + 1 of them, switch a first
+  const FormulaNode* node = nullptr;  ///< the until split, a node of φ
 };
 
 /// The cases of the first until, in text order, that φ reaches through ∧
@@ -76,11 +77,21 @@ using CaseRound = std::function<PlanningResult(
 /// them all), its plan is taken when better, and the cases left are ordered
 /// again (`until_cases.whole_search`).
 using WholeSearch = std::function<std::optional<PlanningResult>(double)>;
+///
+/// `case_bounds` (may be empty) gives, in the time it is handed, an upper
+/// bound on every case's objective (out[i] for the case of switch a + i),
+/// e.g. the LP relaxation of the whole model with the until kept to one
+/// window (Encoding::switch_bounds, MilpSolver::relaxation_bounds), or
+/// nullopt; called once, after the cases' ceilings are computed, it caps
+/// them (`until_cases.lp_bounds`), so that cases whose relaxation is no
+/// better than the best plan are not solved and the rest are solved in the
+/// order of their bounds.
+using CaseBounds = std::function<std::optional<std::vector<double>>(double)>;
 std::optional<PlanningResult> plan_until_cases(
     const Scenario& scenario, const Eigen::MatrixXd& stocks,
     const Eigen::VectorXd& omega, const PlannerOptions& options,
     MilpSolver& solver, const UntilCases& cases, const CaseRound& round,
     const PlanningResult* whole_start = nullptr,
-    const WholeSearch& whole_search = {});
+    const WholeSearch& whole_search = {}, const CaseBounds& case_bounds = {});
 
 }  // namespace catlas::detail

@@ -877,3 +877,50 @@ TEST_CASE("the time limit holds inside CBC's root LP", "[time-limit]") {
     CHECK(r.solve.status != SolveStatus::kInfeasible);
   }
 }
+
+TEST_CASE("LP bounds under bound changes, one after the other",
+          "[solver][relaxation]") {
+  // The knapsack's LP is 22; without item 2 it is 21 (items 1 and a third
+  // of 0 and 3's weight); with item 3 taken 21.5; items 0 and 1 together do
+  // not fit. The model's own bounds come back after each set.
+  const std::vector<BoundChanges> changes = {
+      {},
+      {{2, 0, 0}},
+      {{0, 1, 1}, {1, 1, 1}},
+      {{3, 1, 1}},
+      {{2, 0, 0}, {2, 0, 1}},  // a column changed twice: the last bounds
+      {},
+  };
+  const std::vector<double> expected = {22, 21, -kInf, 21.5, 22, 22};
+  auto check = [&](MilpSolver& solver) {
+    const auto lp =
+        solver.relaxation_bounds(knapsack(VarType::kBinary), changes, quick());
+    REQUIRE(lp);
+    REQUIRE(lp->size() == expected.size());
+    for (size_t i = 0; i < expected.size(); ++i) {
+      INFO("change set " << i);
+      if (std::isinf(expected[i]))
+        CHECK((*lp)[i] == expected[i]);
+      else
+        CHECK((*lp)[i] == Approx(expected[i]).margin(1e-7));
+    }
+  };
+  SECTION("CBC's library") { check(*make_cbc_solver()); }
+  SECTION("in a child process") {
+    SolverOptions o = quick();
+    o.isolate = true;
+    check(*make_solver(o));
+  }
+  SECTION("minimising, with an offset") {
+    // The assignment (offset 10): 15 at best; with 0 -> 0 taken 16.
+    const auto lp = make_cbc_solver()->relaxation_bounds(
+        assignment(), {{}, {{0, 1, 1}}}, quick());
+    REQUIRE(lp);
+    CHECK((*lp)[0] == Approx(15).margin(1e-7));
+    CHECK((*lp)[1] == Approx(16).margin(1e-7));
+  }
+  SECTION("a backend without them says so") {
+    CHECK_FALSE(make_cbc_program_solver()->relaxation_bounds(
+        knapsack(VarType::kBinary), changes, quick()));
+  }
+}

@@ -35,12 +35,15 @@ std::string until(int a, int b) {
          "] " + kB;
 }
 
-// The plan of `sc` with the until cases on or off, and with or without the
-// whole formula's search before a second case.
-PlanningResult round_of(const Scenario& sc, bool cases, bool whole = true) {
+// The plan of `sc` with the until cases on or off, with or without the
+// cases' LP bounds, and with or without the whole formula's search before a
+// second case (made only without the LP bounds).
+PlanningResult round_of(const Scenario& sc, bool cases, bool whole = true,
+                        bool lp = true) {
   PlannerOptions o = exact_planner(true, 10);
   o.until_cases = cases;
   o.until_whole_search = whole;
+  o.until_lp_bounds = lp;
   return plan_round(sc, sc.truth, uniform_omega(sc), o);
 }
 
@@ -123,11 +126,16 @@ TEST_CASE(
     REQUIRE(whole.plan.status == "optimal");
     CHECK(whole.satisfaction == Approx(best.satisfaction).margin(1e-6));
     CHECK_FALSE(whole.plan.statistics.contains("until_cases"));
-    // With the whole formula's search (which may settle the round) and
-    // without it (the cases decide unless the start does).
-    for (const bool search : {true, false}) {
-      INFO((search ? "with" : "without") << " the whole formula's search");
-      const PlanningResult split = round_of(sc, true, search);
+    // With the cases' LP bounds; without them, with the whole formula's
+    // search (which may settle the round) and without it (the cases decide
+    // unless the start does).
+    for (const auto& [search, lp] :
+         {std::pair{true, true}, std::pair{true, false},
+          std::pair{false, false}}) {
+      INFO((search ? "with" : "without")
+           << " the whole formula's search, " << (lp ? "with" : "without")
+           << " the LP bounds");
+      const PlanningResult split = round_of(sc, true, search, lp);
       REQUIRE(split.plan.status == "optimal");
       CHECK(split.satisfaction == Approx(best.satisfaction).margin(1e-6));
       // A plan on the scenario's horizon, checked by the referee on its own
@@ -145,10 +153,12 @@ TEST_CASE(
       const Interval w = until_cases(sc.formula)->interval;
       CHECK(uc["solved"].get<int>() + uc["pruned"].get<int>() == w.b - w.a + 1);
       CHECK(uc["cut"] == 0);
-      // The whole search runs only when asked for, before a second case or,
-      // with the top ceiling shared, before the first; run before any case,
-      // it settled the round (every case pruned) or the cases went on.
-      if (uc.contains("whole_search")) CHECK(search);
+      // The whole search runs only when asked for and without the LP
+      // bounds, before a second case or, with the top ceiling shared, before
+      // the first; run before any case, it settled the round (every case
+      // pruned) or the cases went on.
+      if (uc.contains("whole_search")) CHECK((search && !lp));
+      CHECK(uc.contains("lp_bounds") == lp);
       CHECK((uc["solved"].get<int>() >= 1 || uc.contains("by_whole_start") ||
              (uc.contains("whole_search") &&
               uc["pruned"].get<int>() == w.b - w.a + 1)));
@@ -255,8 +265,8 @@ TEST_CASE("until cases: the whole formula's search prunes a case",
     {"from": "b", "to": "c", "weight": 1}, {"from": "c", "to": "b", "weight": 1}])";
   const Scenario sc = s.build();
   const Best best = brute_force(sc, 0, Eigen::VectorXd(), {});
-  const PlanningResult with = round_of(sc, true);
-  const PlanningResult without = round_of(sc, true, /*whole=*/false);
+  const PlanningResult with = round_of(sc, true, true, /*lp=*/false);
+  const PlanningResult without = round_of(sc, true, false, /*lp=*/false);
   for (const PlanningResult* r : {&with, &without}) {
     REQUIRE(r->plan.status == "optimal");
     CHECK(r->satisfaction == Approx(best.satisfaction).margin(1e-6));
@@ -290,8 +300,8 @@ TEST_CASE("until cases: a shared top ceiling runs the whole search first",
   const Scenario sc = s.build();
   const Best best = brute_force(sc, 0, Eigen::VectorXd(), {});
   REQUIRE(best.satisfaction == Approx(7.0 / 8).margin(1e-9));
-  const PlanningResult with = round_of(sc, true);
-  const PlanningResult without = round_of(sc, true, /*whole=*/false);
+  const PlanningResult with = round_of(sc, true, true, /*lp=*/false);
+  const PlanningResult without = round_of(sc, true, false, /*lp=*/false);
   for (const PlanningResult* r : {&with, &without}) {
     REQUIRE(r->plan.status == "optimal");
     CHECK(r->satisfaction == Approx(best.satisfaction).margin(1e-6));
@@ -393,4 +403,85 @@ TEST_CASE("until cases: each case's satisfaction bound is solved once",
   CHECK(r.plan.status == "optimal");
   CHECK(solver.bound_solves > 0);
   CHECK(solver.repeated == 0);
+}
+
+TEST_CASE("until cases: each case's LP bound, and the model its bounds keep",
+          "[planner][until_cases][brute]") {
+  // For every switch s: the whole model with the until kept to window s
+  // (Encoding::switch_bounds) has the case's optimum (the brute force of φ
+  // with U[s,s]), and its LP relaxation is at least that.
+  struct Case {
+    std::string spec;
+    std::string robots;
+  };
+  const std::vector<Case> shapes = {
+      {until(0, 3), R"([{"class": "A", "start": "a"}])"},
+      {until(1, 3) + " && F[0,4] T(0, left, {(x,1)})",
+       R"([{"class": "A", "start": "b", "count": 2}])"},
+      {"(" + until(2, 4) + ") || G[0,2] T(0, left, {(x,1)})",
+       R"([{"class": "A", "start": "c"}])"},
+      // windows 0 and 1 cannot hold the right side (constants of the max)
+      {"T(0, left, {(x,1)}) U[0,3] " + std::string(kB),
+       R"([{"class": "A", "start": "a"}])"},
+  };
+  auto solver = make_cbc_solver();
+  for (const Case& c : shapes) {
+    Setup s;
+    s.spec = c.spec;
+    s.robots = c.robots;
+    const Scenario sc = s.build();
+    INFO(c.spec);
+    const auto cases = until_cases(sc.formula);
+    REQUIRE(cases);
+    EncoderOptions eo;
+    eo.alpha = 0;
+    const Encoding enc = encode(sc, sc.truth, uniform_omega(sc), eo);
+    const std::vector<BoundChanges> changes = enc.switch_bounds(cases->node);
+    REQUIRE(changes.size() == cases->formulas.size());
+    SolverOptions so;
+    so.mip_gap = 0;
+    so.time_limit_s = 20;
+    const auto lp = solver->relaxation_bounds(enc.model, changes, so);
+    REQUIRE(lp);
+    for (size_t i = 0; i < changes.size(); ++i) {
+      INFO("switch " << cases->interval.a + static_cast<int>(i));
+      Scenario sub = sc;
+      sub.formula = cases->formulas[i];
+      const Best best = brute_force(sub, 0, Eigen::VectorXd(), {});
+      REQUIRE(best.complete);
+      CHECK((*lp)[i] >= best.satisfaction - 1e-6);
+      MilpModel kept = enc.model;
+      for (const BoundChange& b : changes[i])
+        kept.set_bounds(b.column, b.lb, b.ub);
+      const SolveResult r = solver->solve(kept, so);
+      REQUIRE(r.status == SolveStatus::kOptimal);
+      CHECK(r.objective == Approx(best.satisfaction).margin(1e-6));
+    }
+  }
+}
+
+TEST_CASE("until cases: the LP bounds prune the cases before any is solved",
+          "[planner][until_cases]") {
+  // The shared top ceiling of the test above (every case's formula bound 1,
+  // the optimum 7/8 at switch 4): the cases' LP bounds are 3/4, 5/6 and 7/8,
+  // so the case at 4 is solved first and prunes the other two, with no
+  // whole search; without them (and without the search) all three are
+  // solved.
+  Setup s;
+  s.spec = "T(0, left, {(x,1)}) U[2,4] " + std::string(kB);
+  const Scenario sc = s.build();
+  const PlanningResult with = round_of(sc, true);
+  const PlanningResult without = round_of(sc, true, false, /*lp=*/false);
+  for (const PlanningResult* r : {&with, &without}) {
+    REQUIRE(r->plan.status == "optimal");
+    CHECK(r->satisfaction == Approx(7.0 / 8).margin(1e-6));
+  }
+  const auto& on = with.plan.statistics["until_cases"];
+  CHECK(on["lp_bounds"] == true);
+  CHECK_FALSE(on.contains("whole_search"));
+  CHECK(on["solved"] == 1);
+  CHECK(on["pruned"] == 2);
+  CHECK(on["switch"] == 4);
+  CHECK(without.plan.statistics["until_cases"]["solved"] == 3);
+  CHECK_FALSE(without.plan.statistics["until_cases"].contains("lp_bounds"));
 }

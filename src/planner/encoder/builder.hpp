@@ -21,6 +21,7 @@
 #include "catlas/scenario.hpp"
 #include "planner/deadline.hpp"
 #include "planner/encoder.hpp"
+#include "planner/encoder/operators.hpp"
 
 namespace catlas::detail {
 namespace encoder {
@@ -169,8 +170,14 @@ class Builder {
   /// constant operand becomes u's bound). Constant when an operand is 1 or
   /// all are constant; the operand itself when it is the only column.
   /// `priority` > 0: the β_i's branching priority (MilpModel::set_priority).
+  /// `columns` (optional): receives the operands (constants merged into one,
+  /// last), β and u when a max was emitted.
   Value max_of(std::vector<Value> operands, const std::string& name,
-               int priority = 0);
+               int priority = 0, MaxColumns* columns = nullptr);
+  /// The bounds of Encoding::switch_bounds for the max `columns` emitted
+  /// over the windows `ops` (one change set per window, in order).
+  static std::vector<BoundChanges> switch_bounds(const std::vector<Value>& ops,
+                                                 const MaxColumns& columns);
   /// ζ[π,c,t] with n[q,c,t] − count·ζ ≥ 0 ∀q ∈ L⁻¹(π) (continuous for a
   /// count of 1, binary otherwise); constant 0 where the region is empty or
   /// some state of it cannot get `count` such robots at t; memoised.

@@ -67,10 +67,11 @@ Value Builder::weighted_mean(const std::vector<std::pair<Value, double>>& parts,
 }
 
 Value Builder::max_of(std::vector<Value> operands, const std::string& name,
-                      int priority) {
+                      int priority, MaxColumns* out) {
   MaxColumns columns;
   const Emitted e = emit_max(enc_.model, operands, name, &columns);
   if (!e.fresh) return e.value;
+  if (out) *out = columns;
   if (priority > 0)
     for (int beta : columns.beta) enc_.model.set_priority(beta, priority);
   MaxDerivation d;
@@ -288,6 +289,32 @@ void Builder::whole_unit_claims() {
   for (UnitsDerivation& d : units) enc_.derivations_.push_back(std::move(d));
 }
 
+// The bounds that keep window i of a max alone (Encoding::switch_bounds):
+// `ops` the windows' values in order, `columns` what emit_max made of them
+// (their columns in order, a constant operand last with u ≤ the largest
+// constant).
+std::vector<BoundChanges> Builder::switch_bounds(const std::vector<Value>& ops,
+                                                 const MaxColumns& columns) {
+  std::vector<BoundChanges> out;
+  const int m = static_cast<int>(columns.u.size());
+  const bool has_constant = m > 0 && columns.operands.back().is_constant();
+  int next = 0;  // the column operand of the next column window
+  for (const Value& v : ops) {
+    BoundChanges keep;
+    const int own = v.is_constant() ? -1 : next++;
+    for (int i = 0; i < m; ++i) {
+      if (i == own) continue;
+      const bool constant = has_constant && i == m - 1;
+      const double ub = constant && v.is_constant() ? v.constant : 0.0;
+      keep.push_back(BoundChange{columns.u[i], 0.0, ub});
+    }
+    out.push_back(std::move(keep));
+  }
+  CATLAS_CHECK(next == m - (has_constant ? 1 : 0),
+               "switch bounds: the windows and the max's columns differ");
+  return out;
+}
+
 // ---- the recursion ----------------------------------------------------------
 
 Value Builder::formula_value(const FormulaNode* node, int t) {
@@ -346,7 +373,11 @@ Value Builder::formula_value(const FormulaNode* node, int t) {
           // (the switch first: its window's binaries branched on first)
           const int priority =
               t == 0 && enc_.options.until_switch_first ? 1 : 0;
-          return max_of(ops, "U" + tag, priority);
+          MaxColumns columns;
+          const Value z = max_of(ops, "U" + tag, priority, &columns);
+          if (t == 0 && !columns.u.empty())
+            enc_.switch_bounds_[node] = switch_bounds(ops, columns);
+          return z;
         } else {
           static_assert(kUnhandledNode<T>,
                         "a formula node kind this visitor does not handle");
