@@ -115,8 +115,9 @@ std::vector<SettingRecord> make_table() {
       {"plan", "run", "sweep"});
   add(Setting::kUntilSearch, "until_search", "solver.until_search",
       "--until-search", "until_search", "", T::kSwitch, 0, 1, true,
-      "With the until cases and the start: a search of the whole model, "
-      "branching on the switch first (200 nodes), before a second case",
+      "With the until cases and the start, when the cases have no LP bounds "
+      "(a backend without them): a search of the whole model, branching on "
+      "the switch first (200 nodes), before a second case",
       {"plan", "run", "sweep"});
 
   // --- the loop and the objective ---

@@ -229,9 +229,14 @@ std::optional<PlanningResult> plan_until_cases(
   // The cases' LP bounds cap their ceilings (a margin of 1e-6 for the LP's
   // tolerances).
   bool lp_bounds = false;
+  double lp_s = 0;
   if (case_bounds && !stopped()) {
-    if (const auto lp = case_bounds(left_s());
-        lp && static_cast<int>(lp->size()) == n) {
+    const auto t_lp = std::chrono::steady_clock::now();
+    const auto lp = case_bounds(left_s());
+    lp_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t_lp)
+            .count();
+    if (lp && static_cast<int>(lp->size()) == n) {
       lp_bounds = true;
       for (int i = 0; i < n; ++i)
         ceiling[i] = std::min(
@@ -412,7 +417,10 @@ std::optional<PlanningResult> plan_until_cases(
       {"cut", n - solved - pruned},
   };
   if (searched) st["until_cases"]["whole_search"] = true;
-  if (lp_bounds) st["until_cases"]["lp_bounds"] = true;
+  if (lp_bounds) {
+    st["until_cases"]["lp_bounds"] = true;
+    st["until_cases"]["lp_seconds"] = lp_s;
+  }
   return out;
 }
 

@@ -478,6 +478,7 @@ TEST_CASE("until cases: the LP bounds prune the cases before any is solved",
   }
   const auto& on = with.plan.statistics["until_cases"];
   CHECK(on["lp_bounds"] == true);
+  CHECK(on["lp_seconds"].get<double>() >= 0);
   CHECK_FALSE(on.contains("whole_search"));
   CHECK(on["solved"] == 1);
   CHECK(on["pruned"] == 2);
