@@ -228,14 +228,18 @@ std::optional<PlanningResult> plan_until_cases(
   }
   // The cases' LP bounds cap their ceilings (a margin of 1e-6 for the LP's
   // tolerances).
-  bool lp_bounds = false;
+  // (LP bounds cut by their time, half of what is left, make this round
+  // one the time limit shaped: it says so, as a search cut by time does)
+  bool lp_bounds = false, lp_cut = false;
   double lp_s = 0;
   if (case_bounds && !stopped()) {
     const auto t_lp = std::chrono::steady_clock::now();
-    const auto lp = case_bounds(left_s());
+    const double given_s = left_s();
+    const auto lp = case_bounds(given_s);
     lp_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t_lp)
             .count();
+    lp_cut = !lp && lp_s >= 0.49 * given_s;
     if (lp && static_cast<int>(lp->size()) == n) {
       lp_bounds = true;
       for (int i = 0; i < n; ++i)
@@ -406,7 +410,7 @@ std::optional<PlanningResult> plan_until_cases(
   st["satisfaction_bound"] = out.satisfaction_bound;
   st["heuristic_satisfaction"] = best_start;
   st["proven_by_start"] = all_by_start && !cut;
-  if (cut) stopped_by = "time_limit";
+  if (cut || lp_cut) stopped_by = "time_limit";
   if (!stopped_by.empty()) st["stopped_by"] = stopped_by;
   st["until_cases"] = {
       {"interval", {cases.interval.a, cases.interval.b}},

@@ -3,10 +3,13 @@
 // the whole one and the brute force.
 #include <Eigen/Core>
 #include <catch2/catch.hpp>
+#include <chrono>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <set>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "catlas/formula.hpp"
@@ -485,4 +488,58 @@ TEST_CASE("until cases: the LP bounds prune the cases before any is solved",
   CHECK(on["switch"] == 4);
   CHECK(without.plan.statistics["until_cases"]["solved"] == 3);
   CHECK_FALSE(without.plan.statistics["until_cases"].contains("lp_bounds"));
+}
+
+namespace {
+
+/// CBC for the solves; LP bounds that fail at once, or only once their
+/// time is up (`slow`).
+class NoLpBounds : public MilpSolver {
+ public:
+  explicit NoLpBounds(bool slow) : slow_(slow) {}
+  std::string name() const override { return inner_->name(); }
+  SolveResult solve(const MilpModel& model,
+                    const SolverOptions& options) override {
+    return inner_->solve(model, options);
+  }
+  std::optional<std::vector<double>> relaxation_bounds(
+      const MilpModel&, const std::vector<BoundChanges>&,
+      const SolverOptions& options) override {
+    ++calls;
+    if (slow_)
+      std::this_thread::sleep_for(
+          std::chrono::duration<double>(options.time_limit_s));
+    return std::nullopt;
+  }
+  int calls = 0;
+
+ private:
+  bool slow_;
+  std::unique_ptr<MilpSolver> inner_ = make_cbc_solver();
+};
+
+}  // namespace
+
+TEST_CASE(
+    "until cases: without LP bounds the whole search runs; cut by time, "
+    "the round says so",
+    "[planner][until_cases]") {
+  Setup s;
+  s.spec = "T(0, left, {(x,1)}) U[2,4] " + std::string(kB);
+  const Scenario sc = s.build();
+  PlannerOptions o = exact_planner(true, 4);
+  for (const bool slow : {false, true}) {
+    INFO((slow ? "slow" : "failing") << " LP bounds");
+    NoLpBounds solver(slow);
+    const PlanningResult r =
+        plan_round(sc, sc.truth, uniform_omega(sc), o, solver);
+    CHECK(solver.calls == 1);
+    REQUIRE(r.plan.status == "optimal");
+    CHECK(r.satisfaction == Approx(7.0 / 8).margin(1e-6));
+    const auto& uc = r.plan.statistics["until_cases"];
+    CHECK_FALSE(uc.contains("lp_bounds"));
+    CHECK(uc["whole_search"] == true);  // the round's fallback
+    CHECK(r.plan.statistics.value("stopped_by", "") ==
+          (slow ? "time_limit" : ""));
+  }
 }
