@@ -510,8 +510,12 @@ PlanningResult plan_round_of_robots(const Scenario& sc,
       // Each case's LP bound: the whole model's relaxation with the until
       // kept to the case's window, one LP after the other from the last
       // basis (half the time left at most).
+      // (not for a model too large to build: the whole start's was not)
+      const bool model_fits =
+          first ? first->plan.statistics.value("model_built", true)
+                : !graph_first(sc, options);
       detail::CaseBounds case_bounds;
-      if (options.until_lp_bounds) {
+      if (options.until_lp_bounds && model_fits) {
         case_bounds = [&](double left_s) -> std::optional<std::vector<double>> {
           const double limit_s = std::max(1e-3, left_s / 2);
           const auto end =

@@ -521,7 +521,7 @@ class NoLpBounds : public MilpSolver {
 }  // namespace
 
 TEST_CASE(
-    "until cases: without LP bounds the whole search runs; cut by time, "
+    "until cases: without LP bounds the whole search runs, and cut by time "
     "the round says so",
     "[planner][until_cases]") {
   Setup s;
