@@ -474,9 +474,13 @@ class IsolatedSolver : public MilpSolver {
       return inner_->relaxation_bounds(model, changes, options);
     const int n = static_cast<int>(changes.size());
     const SolveResult r = talk(once, {}, n, model.sense(), options, begin);
-    ::kill(once.pid, SIGKILL);
-    close_all({once.channel, once.output});
-    exited_.push_back(once.pid);
+    // (a child talk() ended already has pid -1: kill(-1) would signal every
+    // process there is)
+    if (once.pid > 0) {
+      ::kill(once.pid, SIGKILL);
+      close_all({once.channel, once.output});
+      exited_.push_back(once.pid);
+    }
     if (r.status != SolveStatus::kOptimal || r.values.size() != changes.size())
       return std::nullopt;
     return r.values;

@@ -924,3 +924,48 @@ TEST_CASE("LP bounds under bound changes, one after the other",
         knapsack(VarType::kBinary), changes, quick()));
   }
 }
+
+namespace {
+
+/// A solver whose LP bounds crash (abort) or overrun their time (hang).
+class BrokenLpBounds : public MilpSolver {
+ public:
+  explicit BrokenLpBounds(bool hang) : hang_(hang) {}
+  std::string name() const override { return "broken"; }
+  SolveResult solve(const MilpModel& model,
+                    const SolverOptions& options) override {
+    return make_cbc_solver()->solve(model, options);
+  }
+  std::optional<std::vector<double>> relaxation_bounds(
+      const MilpModel&, const std::vector<BoundChanges>& changes,
+      const SolverOptions&) override {
+    if (hang_) std::this_thread::sleep_for(std::chrono::seconds(30));
+    if (!hang_) std::abort();
+    return std::vector<double>(changes.size(), 0.0);
+  }
+
+ private:
+  bool hang_;
+};
+
+}  // namespace
+
+TEST_CASE(
+    "LP bounds in a child: a crash or an overrun gives none, the caller "
+    "goes on",
+    "[solver][relaxation]") {
+  for (const bool hang : {false, true}) {
+    INFO((hang ? "overrun" : "crash"));
+    auto solver = make_isolated_solver(std::make_unique<BrokenLpBounds>(hang));
+    SolverOptions o = quick();
+    o.time_limit_s = 0.2;  // the child is stopped max(2 s, 5 %) past it
+    const auto t0 = std::chrono::steady_clock::now();
+    CHECK_FALSE(solver->relaxation_bounds(knapsack(VarType::kBinary),
+                                          {{}, {{2, 0, 0}}}, o));
+    CHECK(std::chrono::steady_clock::now() - t0 < std::chrono::seconds(25));
+    // The same solver still solves.
+    const SolveResult r = solver->solve(knapsack(VarType::kBinary), quick());
+    CHECK(r.status == SolveStatus::kOptimal);
+    CHECK(r.objective == Approx(21));
+  }
+}
