@@ -242,6 +242,13 @@ class FaultySolver : public MilpSolver {
     return inner_->solve(model, options);
   }
 
+  // (LP bounds are no solve: they pass through without a fault)
+  std::optional<std::vector<double>> relaxation_bounds(
+      const MilpModel& model, const std::vector<BoundChanges>& changes,
+      const SolverOptions& options) override {
+    return inner_->relaxation_bounds(model, changes, options);
+  }
+
  private:
   [[noreturn]] void fail(long n) const {
     std::fprintf(stderr, "catlas: injected solver fault at solve %ld\n", n);
@@ -283,6 +290,15 @@ class CatchingSolver : public MilpSolver {
       r.status = SolveStatus::kSolverFailed;
       r.message = std::string("the solver threw: ") + e.what();
       return r;
+    }
+  }
+  std::optional<std::vector<double>> relaxation_bounds(
+      const MilpModel& model, const std::vector<BoundChanges>& changes,
+      const SolverOptions& options) override {
+    try {
+      return inner_->relaxation_bounds(model, changes, options);
+    } catch (const std::exception&) {
+      return std::nullopt;  // no bounds, as from a backend without them
     }
   }
 

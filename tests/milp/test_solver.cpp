@@ -911,6 +911,11 @@ TEST_CASE("LP bounds under bound changes, one after the other",
     o.isolate = true;
     check(*make_solver(o));
   }
+  SECTION("in the caller's process, as make_solver makes it") {
+    SolverOptions o = quick();
+    o.isolate = false;
+    check(*make_solver(o));
+  }
   SECTION("minimising, with an offset") {
     // The assignment (offset 10): 15 at best; with 0 -> 0 taken 16.
     const auto lp = make_cbc_solver()->relaxation_bounds(

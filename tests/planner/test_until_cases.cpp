@@ -488,6 +488,13 @@ TEST_CASE("until cases: the LP bounds prune the cases before any is solved",
   CHECK(on["switch"] == 4);
   CHECK(without.plan.statistics["until_cases"]["solved"] == 3);
   CHECK_FALSE(without.plan.statistics["until_cases"].contains("lp_bounds"));
+  // The same in the caller's process (--isolate off).
+  PlannerOptions here = exact_planner(true, 10);
+  here.solver.isolate = false;
+  const PlanningResult r = plan_round(sc, sc.truth, uniform_omega(sc), here);
+  CHECK(r.satisfaction == Approx(7.0 / 8).margin(1e-6));
+  CHECK(r.plan.statistics["until_cases"]["lp_bounds"] == true);
+  CHECK(r.plan.statistics["until_cases"]["solved"] == 1);
 }
 
 namespace {
