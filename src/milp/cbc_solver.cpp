@@ -132,6 +132,28 @@ struct CoinModel {
   std::vector<double> scale;  ///< model column j = scale[j] · CBC column j
 };
 
+// The model's rows into `coin` (row-ordered), the free ones left out;
+// `used[j]` set for every column in a kept row. false when a constant row
+// (no column) cannot hold, so that the model is infeasible.
+bool add_rows(const MilpModel& model, CoinModel& coin,
+              std::vector<char>& used) {
+  used.assign(model.num_variables(), 0);
+  for (const Row& r : model.rows()) {
+    if (r.index.empty()) {  // a constant row: 0 must lie in [lo, hi]
+      if (r.lo > 1e-9 || r.hi < -1e-9) return false;
+      continue;
+    }
+    if (r.lo == -kInf && r.hi == kInf) continue;
+    coin.index.insert(coin.index.end(), r.index.begin(), r.index.end());
+    coin.value.insert(coin.value.end(), r.coef.begin(), r.coef.end());
+    coin.start.push_back(static_cast<CoinBigIndex>(coin.index.size()));
+    coin.row_lo.push_back(to_coin(r.lo));
+    coin.row_hi.push_back(to_coin(r.hi));
+    for (int j : r.index) used[j] = 1;
+  }
+  return true;
+}
+
 // CBC 2.10's CbcModel::analyzeObjective() takes a continuous column with a
 // cost, integral bounds and +-1 entries that lies in a single row to be
 // integer-valued, even when that row holds other fractional columns. It then
@@ -492,20 +514,8 @@ SolveResult CbcSolver::solve_model(const MilpModel& model,
   result.status = SolveStatus::kInfeasible;
 
   CoinModel coin;
-  std::vector<char> used(n, 0);
-  for (const Row& r : model.rows()) {
-    if (r.index.empty()) {  // a constant row: 0 must lie in [lo, hi]
-      if (r.lo > 1e-9 || r.hi < -1e-9) return result;
-      continue;
-    }
-    if (r.lo == -kInf && r.hi == kInf) continue;
-    coin.index.insert(coin.index.end(), r.index.begin(), r.index.end());
-    coin.value.insert(coin.value.end(), r.coef.begin(), r.coef.end());
-    coin.start.push_back(static_cast<CoinBigIndex>(coin.index.size()));
-    coin.row_lo.push_back(to_coin(r.lo));
-    coin.row_hi.push_back(to_coin(r.hi));
-    for (int j : r.index) used[j] = 1;
-  }
+  std::vector<char> used;
+  if (!add_rows(model, coin, used)) return result;
   // Columns in no row are fixed here at their optimal value (CBC calls an
   // unbounded such column infeasible); an unbounded one makes the model
   // unbounded once the rest is feasible.
@@ -592,35 +602,22 @@ std::optional<std::vector<double>> CbcSolver::relaxation_bounds(
   const int n = model.num_variables();
   const bool maximize = model.sense() == Sense::kMaximize;
   const double infeasible = maximize ? -kInf : kInf;
-  std::vector<CoinBigIndex> start{0};
-  std::vector<int> index;
-  std::vector<double> value, row_lo, row_hi;
-  for (const Row& r : model.rows()) {
-    if (r.index.empty()) {  // a constant row: 0 must lie in [lo, hi]
-      if (r.lo > 1e-9 || r.hi < -1e-9)
-        return std::vector<double>(changes.size(), infeasible);
-      continue;
-    }
-    if (r.lo == -kInf && r.hi == kInf) continue;
-    index.insert(index.end(), r.index.begin(), r.index.end());
-    value.insert(value.end(), r.coef.begin(), r.coef.end());
-    start.push_back(static_cast<CoinBigIndex>(index.size()));
-    row_lo.push_back(to_coin(r.lo));
-    row_hi.push_back(to_coin(r.hi));
-  }
-  std::vector<double> col_lo(n), col_hi(n), cost(n);
+  CoinModel coin;
+  std::vector<char> used;
+  if (!add_rows(model, coin, used))
+    return std::vector<double>(changes.size(), infeasible);
   for (int j = 0; j < n; ++j) {
     const Variable& v = model.variable(j);
-    col_lo[j] = to_coin(v.lb);
-    col_hi[j] = to_coin(v.ub);
-    cost[j] = v.obj;
+    coin.col_lo.push_back(to_coin(v.lb));
+    coin.col_hi.push_back(to_coin(v.ub));
+    coin.cost.push_back(v.obj);
   }
-  const int m = static_cast<int>(row_lo.size());
-  CoinPackedMatrix matrix(false, n, m, start.back(), value.data(), index.data(),
-                          start.data(), nullptr);
+  const int m = static_cast<int>(coin.row_lo.size());
+  CoinPackedMatrix matrix(false, n, m, coin.start.back(), coin.value.data(),
+                          coin.index.data(), coin.start.data(), nullptr);
   ClpSimplex lp;
-  lp.loadProblem(matrix, col_lo.data(), col_hi.data(), cost.data(),
-                 row_lo.data(), row_hi.data());
+  lp.loadProblem(matrix, coin.col_lo.data(), coin.col_hi.data(),
+                 coin.cost.data(), coin.row_lo.data(), coin.row_hi.data());
   lp.setOptimizationDirection(maximize ? -1 : 1);
   lp.setLogLevel(options.log ? 1 : 0);
   lp.setRandomSeed(kClpSeed);

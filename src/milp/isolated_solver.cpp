@@ -430,19 +430,10 @@ class IsolatedSolver : public MilpSolver {
     const Clock::time_point begin = Clock::now();
     SolveResult r;
     if (nonzeros(model) >= kOneShotNonzeros) {
-      Child once;
-      r = start_child(once,
-                      [&] { return solve_catching(*inner_, model, options); })
-              ? talk(once, {}, model.num_variables(), model.sense(), options,
-                     begin)
-              : solve_catching(*inner_, model, options);
-      // A large child takes a while to hand its memory back: it is reaped
-      // later, not waited for here.
-      if (once.pid > 0) {
-        ::kill(once.pid, SIGKILL);
-        close_all({once.channel, once.output});
-        exited_.push_back(once.pid);
-      }
+      auto work = [&] { return solve_catching(*inner_, model, options); };
+      std::optional<SolveResult> got = in_one_shot_child(
+          work, model.num_variables(), model.sense(), options, begin);
+      r = got ? std::move(*got) : work();
     } else if (server_.pid > 0 || start_child(server_, {})) {
       r = talk(server_, encode_request(model, options), model.num_variables(),
                model.sense(), options, begin);
@@ -469,24 +460,36 @@ class IsolatedSolver : public MilpSolver {
       }
       return r;
     };
-    Child once;
-    if (!start_child(once, work))
-      return inner_->relaxation_bounds(model, changes, options);
-    const int n = static_cast<int>(changes.size());
-    const SolveResult r = talk(once, {}, n, model.sense(), options, begin);
-    // (a child talk() ended already has pid -1: kill(-1) would signal every
-    // process there is)
-    if (once.pid > 0) {
-      ::kill(once.pid, SIGKILL);
-      close_all({once.channel, once.output});
-      exited_.push_back(once.pid);
-    }
+    const std::optional<SolveResult> got = in_one_shot_child(
+        work, static_cast<int>(changes.size()), model.sense(), options, begin);
+    if (!got) return inner_->relaxation_bounds(model, changes, options);
+    const SolveResult& r = *got;
     if (r.status != SolveStatus::kOptimal || r.values.size() != changes.size())
       return std::nullopt;
     return r.values;
   }
 
  private:
+  /// `work` in a child made for it (its result has `num_values` values, or
+  /// none); nullopt when no child can be made (the caller then does the
+  /// work here).
+  std::optional<SolveResult> in_one_shot_child(
+      const std::function<SolveResult()>& work, int num_values, Sense sense,
+      const SolverOptions& options, Clock::time_point begin) {
+    Child once;
+    if (!start_child(once, work)) return std::nullopt;
+    SolveResult r = talk(once, {}, num_values, sense, options, begin);
+    // A large child takes a while to hand its memory back: it is reaped
+    // later, not waited for here. (A child talk() ended already has pid -1,
+    // and kill(-1) would signal every process there is.)
+    if (once.pid > 0) {
+      ::kill(once.pid, SIGKILL);
+      close_all({once.channel, once.output});
+      exited_.push_back(once.pid);
+    }
+    return r;
+  }
+
   /// Forks a child: with `once`, one that does it, sends its result and
   /// exits, else the serving child. false (the work then runs here) when the
   /// socket, the pipe or the child cannot be made.

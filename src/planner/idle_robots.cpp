@@ -23,18 +23,18 @@ std::vector<int> idle_robots(const Scenario& sc,
       if (index >= 0) resources.insert(index);  // (else nobody carries it)
     }
   });
-  std::vector<char> seen(sc.num_classes(), 0);
+  std::vector<char> matters(sc.num_classes(), 0);
   for (int g = 0; g < sc.num_classes(); ++g) {
     const RobotClass& cls = sc.classes[g];
     bool counts = false;
     for (const std::string& c : cls.capabilities)
       counts = counts || capabilities.count(c) > 0;
     for (int h : resources) counts = counts || cls.capacity.of(h) > kZeroTol;
-    seen[g] = counts;
+    matters[g] = counts;
   }
   for (int j = 0; j < static_cast<int>(sc.robots.size()); ++j) {
     const Robot& r = sc.robots[j];
-    if (!seen[r.cls] && sc.env.self_loop(r.start) >= 0) idle.push_back(j);
+    if (!matters[r.cls] && sc.env.self_loop(r.start) >= 0) idle.push_back(j);
   }
   return idle;
 }

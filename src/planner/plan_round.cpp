@@ -490,10 +490,14 @@ PlanningResult plan_round_of_robots(const Scenario& sc,
       // first, before a second case is solved (or the first, when the top
       // ceilings tie): proven, it settles the round; otherwise its bound
       // caps every case's.
+      // (neither the search nor the LP bounds below for a model too large
+      // to build: the whole start's was not)
+      const bool model_fits =
+          first ? first->plan.statistics.value("model_built", true)
+                : !graph_first(sc, options);
       detail::WholeSearch search;
       if (first && options.until_whole_search &&
-          has_solution(first->solve.status) &&
-          first->plan.statistics.value("model_built", true)) {
+          has_solution(first->solve.status) && model_fits) {
         search = [&](double left_s) {
           PlannerOptions o = options;
           o.solver.time_limit_s = std::max(1e-3, left_s);
@@ -510,29 +514,19 @@ PlanningResult plan_round_of_robots(const Scenario& sc,
       // Each case's LP bound: the whole model's relaxation with the until
       // kept to the case's window, one LP after the other from the last
       // basis (half the time left at most).
-      // (not for a model too large to build: the whole start's was not)
-      const bool model_fits =
-          first ? first->plan.statistics.value("model_built", true)
-                : !graph_first(sc, options);
       detail::CaseBounds case_bounds;
       if (options.until_lp_bounds && model_fits) {
         case_bounds = [&](double left_s) -> std::optional<std::vector<double>> {
-          const double limit_s = std::max(1e-3, left_s / 2);
-          const auto end =
-              std::chrono::steady_clock::now() +
-              std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                  std::chrono::duration<double>(limit_s));
+          const detail::Deadline end =
+              detail::Deadline::in(std::max(1e-3, left_s / 2));
           try {
-            const detail::Encoding enc = detail::encode(
-                sc, stocks, omega, options.encoder, detail::Deadline{end});
+            const detail::Encoding enc =
+                detail::encode(sc, stocks, omega, options.encoder, end);
             const std::vector<BoundChanges> changes =
                 enc.switch_bounds(cases->node);
             if (changes.size() != cases->formulas.size()) return std::nullopt;
             SolverOptions so = options.solver;
-            so.time_limit_s =
-                std::max(1e-3, std::chrono::duration<double>(
-                                   end - std::chrono::steady_clock::now())
-                                   .count());
+            so.time_limit_s = std::max(1e-3, end.left_s());
             return backend.relaxation_bounds(enc.model, changes, so);
           } catch (const detail::DeadlinePassed&) {
             return std::nullopt;

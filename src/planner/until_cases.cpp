@@ -12,6 +12,7 @@
 #include "catlas/tolerance.hpp"
 #include "plan/schedule.hpp"
 #include "planner/bound.hpp"
+#include "planner/budget.hpp"
 #include "planner/graph_start.hpp"
 #include "planner/verify.hpp"
 
@@ -236,9 +237,7 @@ std::optional<PlanningResult> plan_until_cases(
     const auto t_lp = std::chrono::steady_clock::now();
     const double given_s = left_s();
     const auto lp = case_bounds(given_s);
-    lp_s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t_lp)
-            .count();
+    lp_s = seconds_since(t_lp);
     lp_cut = !lp && lp_s >= 0.49 * given_s;
     if (lp && static_cast<int>(lp->size()) == n) {
       lp_bounds = true;

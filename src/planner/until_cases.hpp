@@ -85,7 +85,7 @@ using WholeSearch = std::function<std::optional<PlanningResult>(double)>;
 /// nullopt; called once, after the cases' ceilings are computed, it caps
 /// them (`until_cases.lp_bounds`), so that cases whose relaxation is no
 /// better than the best plan are not solved and the rest are solved in the
-/// order of their bounds.
+/// order of their bounds; with them `whole_search` is not called.
 using CaseBounds = std::function<std::optional<std::vector<double>>(double)>;
 std::optional<PlanningResult> plan_until_cases(
     const Scenario& scenario, const Eigen::MatrixXd& stocks,
